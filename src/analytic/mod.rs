@@ -1,0 +1,340 @@
+//! The exact event-driven model: flight, event, impact map, flight, ...
+//!
+//! Between impacts the body is in free flight ([`flight`]); the next impact is the earliest closing contact of
+//! any feature with any line ([`events`]); at the impact the contact frame gives `W_N`, `W_H` and
+//! `G = [[A, B], [B, C]]`, the impact map ([`laws`]) gives the impulses, and the generalized velocity jumps by
+//! `q'_E = q'_A + M^-1 (W_N Lambda_N + W_H Lambda_H)` (eq. (12) and (15) added).
+//! Work grows with the number of events, not with simulated time: nothing is sampled on a grid unless the
+//! scene asks for the paper's RK4 method.
+
+pub mod events;
+pub mod flight;
+pub mod laws;
+
+use nalgebra::{Vector2, Vector3};
+
+use crate::body::BodyState;
+use crate::geometry::proximity::{contact_frame, frame_at};
+use crate::geometry::{Feature, Line};
+use crate::scene::Scene;
+use crate::trace::{FinalState, ImpactRecord, Termination};
+use flight::{ballistic, rk4_step, FlightMethod};
+use laws::{resolve, ContactLaw};
+
+/// Two contacts closer in time than this are reported as simultaneous (s).
+pub const SIMULTANEOUS_TOL: f64 = 1e-9;
+
+/// The body's motion as closed-form flight pieces: `state_at(t)` is exact anywhere.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    /// `(t_start, state at t_start just after any impact)`, increasing in time.
+    pub pieces: Vec<(f64, BodyState)>,
+    pub end: f64,
+    pub gravity: Vector2<f64>,
+}
+
+impl Trajectory {
+    /// State at time `t` (clamped to the run's span).
+    pub fn state_at(&self, t: f64) -> BodyState {
+        let t = t.clamp(0.0, self.end);
+        let i = self
+            .pieces
+            .partition_point(|(t0, _)| *t0 <= t)
+            .saturating_sub(1);
+        let (t0, s0) = self.pieces[i];
+        ballistic(&s0, &self.gravity, t - t0)
+    }
+}
+
+/// Counters of the work done.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunStats {
+    /// Event searches started (one per flight segment).
+    pub searches: usize,
+    /// RK4 steps taken (RK4 flight only).
+    pub rk4_steps: usize,
+}
+
+/// The result of one analytic run.
+#[derive(Clone, Debug)]
+pub struct AnalyticRun {
+    pub law: ContactLaw,
+    pub impacts: Vec<ImpactRecord>,
+    pub termination: Termination,
+    pub final_state: FinalState,
+    pub trajectory: Trajectory,
+    pub stats: RunStats,
+}
+
+/// Runs the scene with its own contact law.
+pub fn simulate(scene: &Scene) -> AnalyticRun {
+    simulate_with(scene, &scene.contact)
+}
+
+/// Runs the scene with contact law `law` (to compare laws on one scene).
+pub fn simulate_with(scene: &Scene, law: &ContactLaw) -> AnalyticRun {
+    let mut run = EventLoop::new(scene, law);
+    let termination = match scene.analytic.flight {
+        FlightMethod::ClosedForm => run.closed_form(),
+        FlightMethod::Rk4 => run.rk4(),
+    };
+    let end = termination.time();
+    let final_state = FinalState::new(end, &run.state, &scene.body, &scene.gravity);
+    AnalyticRun {
+        law: *law,
+        impacts: run.impacts,
+        termination,
+        final_state,
+        trajectory: Trajectory {
+            pieces: run.pieces,
+            end,
+            gravity: scene.gravity,
+        },
+        stats: run.stats,
+    }
+}
+
+struct EventLoop<'a> {
+    scene: &'a Scene,
+    law: &'a ContactLaw,
+    t: f64,
+    state: BodyState,
+    impacts: Vec<ImpactRecord>,
+    pieces: Vec<(f64, BodyState)>,
+    stats: RunStats,
+    /// `(line, feature)` of the last impact.
+    anchor: Option<(usize, Feature)>,
+}
+
+impl<'a> EventLoop<'a> {
+    fn new(scene: &'a Scene, law: &'a ContactLaw) -> Self {
+        let s = scene.initial_state();
+        EventLoop {
+            scene,
+            law,
+            t: 0.0,
+            state: s,
+            impacts: Vec::new(),
+            pieces: vec![(0.0, s)],
+            stats: RunStats::default(),
+            anchor: None,
+        }
+    }
+
+    fn closed_form(&mut self) -> Termination {
+        let sc = self.scene;
+        loop {
+            if self.impacts.len() >= sc.analytic.max_impacts {
+                return Termination::ImpactLimit {
+                    t: self.t,
+                    limit: sc.analytic.max_impacts,
+                };
+            }
+            self.stats.searches += 1;
+            let horizon = sc.duration - self.t;
+            let contacts = match events::first_contacts(
+                &sc.body,
+                &sc.obstacles,
+                &self.state,
+                &sc.gravity,
+                horizon,
+                self.anchor,
+            ) {
+                Ok(c) => c,
+                Err(e) => {
+                    return Termination::SearchFailed {
+                        t: self.t,
+                        detail: format!("{e:?}"),
+                    }
+                }
+            };
+            let Some(first) = contacts.first().copied() else {
+                self.state = ballistic(&self.state, &sc.gravity, horizon);
+                self.t = sc.duration;
+                return Termination::Duration { t: sc.duration };
+            };
+            self.state = ballistic(&self.state, &sc.gravity, first.tau);
+            self.t += first.tau;
+            let others: Vec<String> = contacts[1..]
+                .iter()
+                .filter(|c| c.tau - first.tau < SIMULTANEOUS_TOL)
+                .map(|c| {
+                    format!(
+                        "{} of the body on '{}'",
+                        feature_name(c.feature),
+                        sc.obstacles[c.line].name
+                    )
+                })
+                .collect();
+            if let Some(end) = self.impact(first.line, Some(first.feature), others) {
+                return end;
+            }
+        }
+    }
+
+    fn rk4(&mut self) -> Termination {
+        let sc = self.scene;
+        let h = sc.analytic.rk4_step;
+        let gap = |s: &BodyState, line: &Line| contact_frame(&sc.body.shape, s, line).1.gap;
+        self.stats.searches += 1;
+        while self.t < sc.duration {
+            if self.impacts.len() >= sc.analytic.max_impacts {
+                return Termination::ImpactLimit {
+                    t: self.t,
+                    limit: sc.analytic.max_impacts,
+                };
+            }
+            let step = h.min(sc.duration - self.t);
+            let next = rk4_step(&self.state, &sc.gravity, step);
+            self.stats.rk4_steps += 1;
+            // Sampled detection: a line is hit where the gap is negative at the end of a step.
+            let mut hit: Option<(f64, usize)> = None;
+            for (li, line) in sc.obstacles.iter().enumerate() {
+                if gap(&next, line) >= 0.0 {
+                    continue;
+                }
+                let (mut lo, mut hi) = (0.0, step);
+                while hi - lo > events::TIME_TOL {
+                    let mid = 0.5 * (lo + hi);
+                    if gap(&rk4_step(&self.state, &sc.gravity, mid), line) < 0.0 {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                if hit.map_or(true, |(t, _)| lo < t) {
+                    hit = Some((lo, li));
+                }
+            }
+            match hit {
+                Some((tau, li)) => {
+                    self.state = rk4_step(&self.state, &sc.gravity, tau);
+                    self.t += tau;
+                    self.stats.rk4_steps += 1;
+                    if let Some(end) = self.impact(li, None, Vec::new()) {
+                        return end;
+                    }
+                }
+                None => {
+                    self.state = next;
+                    self.t += step;
+                }
+            }
+        }
+        Termination::Duration { t: sc.duration }
+    }
+
+    /// Resolves an impact on line `li` at the current state; returns a termination if impacts accumulate.
+    fn impact(
+        &mut self,
+        li: usize,
+        feature: Option<Feature>,
+        simultaneous: Vec<String>,
+    ) -> Option<Termination> {
+        let sc = self.scene;
+        let line = &sc.obstacles[li];
+        let (support_feature, support_frame) = contact_frame(&sc.body.shape, &self.state, line);
+        // The feature the search tracked; its point where it still answers, else the support point.
+        let u = self.state.rotation().inverse() * (-line.normal);
+        let (feature, frame) =
+            match feature.and_then(|f| sc.body.shape.feature_point(f, u).map(|p| (f, p))) {
+                Some((f, p)) => (f, frame_at(&self.state, line, &p)),
+                None => (support_feature, support_frame),
+            };
+        let m_inv = sc.body.inverse_mass_matrix();
+        let g = frame.delassus(&m_inv);
+        let qdot_a = self.state.qdot();
+        let approach = frame.relative_velocity(&qdot_a);
+        let out = resolve(self.law, &g, &approach);
+        let total = out.total();
+        let qdot_e: Vector3<f64> = qdot_a + m_inv * (frame.w_n() * total.x + frame.w_h() * total.y);
+        let t_a = sc.body.kinetic_energy(&self.state);
+        self.state = self.state.with_qdot(&qdot_e);
+        let t_e = sc.body.kinetic_energy(&self.state);
+        let velocity_e = frame.relative_velocity(&qdot_e);
+
+        let mut warnings = out.warnings.clone();
+        if !simultaneous.is_empty() {
+            warnings.push(format!(
+                "simultaneous contact with {}: resolved as a single-contact impact",
+                simultaneous.join(", ")
+            ));
+        }
+        self.impacts.push(ImpactRecord {
+            t: self.t,
+            obstacle: line.name.clone(),
+            obstacle_index: li,
+            point: [frame.point.x, frame.point.y],
+            normal: [line.normal.x, line.normal.y],
+            tangent: [line.tangent.x, line.tangent.y],
+            g_na: approach.x,
+            g_ha: approach.y,
+            lambda_nc: Some(out.compression.x),
+            lambda_hc: Some(out.compression.y),
+            lambda_ne: Some(out.expansion.x),
+            lambda_he: Some(out.expansion.y),
+            lambda_n: total.x,
+            lambda_h: total.y,
+            g_ne: velocity_e.x,
+            g_he: velocity_e.y,
+            delta_energy: out.delta_energy(&approach),
+            delta_energy_velocities: t_e - t_a,
+            regime: out.regime.name().to_string(),
+            warnings,
+            feature: Some(feature_name(feature)),
+            abc: Some([g[(0, 0)], g[(0, 1)], g[(1, 1)]]),
+        });
+        self.pieces.push((self.t, self.state));
+        self.anchor = Some((li, feature));
+        self.accumulation(li, velocity_e.x)
+    }
+
+    /// Detects an accumulation of impacts on line `li` after an impact that left normal velocity `g_ne`.
+    fn accumulation(&self, li: usize, g_ne: f64) -> Option<Termination> {
+        let sc = self.scene;
+        if g_ne >= sc.analytic.zeno_speed {
+            return None;
+        }
+        // Estimate the accumulation point from the last two intervals on this line: for bounces that shrink
+        // by a constant ratio r, the remaining flights sum to dt_k r / (1 - r).
+        let times: Vec<f64> = self
+            .impacts
+            .iter()
+            .rev()
+            .take_while(|i| i.obstacle_index == li)
+            .map(|i| i.t)
+            .collect();
+        let (ratio, t_acc) = if times.len() >= 3 {
+            let (d1, d0) = (times[0] - times[1], times[1] - times[2]);
+            let r = d1 / d0;
+            if r > 0.0 && r < 1.0 {
+                (r, times[0] + d1 * r / (1.0 - r))
+            } else {
+                (0.0, times[0])
+            }
+        } else {
+            (0.0, self.t)
+        };
+        Some(Termination::Accumulation {
+            t: t_acc,
+            obstacle: sc.obstacles[li].name.clone(),
+            last_impact: self.t,
+            ratio,
+            detail: format!(
+                "post-impact normal velocity {g_ne:.3e} m/s < zeno_speed {:.1e} m/s after {} impacts on it; \
+                 persistent contact follows",
+                sc.analytic.zeno_speed,
+                times.len()
+            ),
+        })
+    }
+}
+
+/// Human name of a feature.
+pub fn feature_name(f: Feature) -> String {
+    match f {
+        Feature::Vertex(i) => format!("vertex {i}"),
+        Feature::Arc => "arc".into(),
+        Feature::Rim => "rim".into(),
+    }
+}

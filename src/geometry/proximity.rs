@@ -1,0 +1,67 @@
+//! Distance between the body and a line: per feature and overall (eq. (1)-(4) for a convex contour and a line).
+
+use nalgebra::{Point2, Vector2};
+
+use super::{ContactFrame, Feature, Line, Shape};
+use crate::body::BodyState;
+
+/// Gap, gap rate and contact point of one feature against one line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FeatureGap {
+    /// Signed distance of the feature from the line, `g_N`.
+    pub gap: f64,
+    /// `d g_N / dt`: the normal velocity of the material point where the feature touches (by the envelope
+    /// theorem this is the derivative of the feature's distance function also for the sliding tangent point
+    /// of the arc).
+    pub rate: f64,
+    /// The touching material point, body frame.
+    pub body_point: Point2<f64>,
+}
+
+/// The body-frame direction in which a line sees the shape: `R^T (-n)`.
+fn direction_to_line(state: &BodyState, line: &Line) -> Vector2<f64> {
+    state.rotation().inverse() * (-line.normal)
+}
+
+/// Gap of feature `f` against `line`, or `None` where the feature cannot be the touching point (the arc
+/// interior facing away).
+pub fn feature_gap(
+    shape: &Shape,
+    f: Feature,
+    state: &BodyState,
+    line: &Line,
+) -> Option<FeatureGap> {
+    let u = direction_to_line(state, line);
+    let s = shape.feature_point(f, u)?;
+    let r = state.rotation() * s.coords;
+    let p = state.position + r;
+    Some(FeatureGap {
+        gap: line.signed_distance(&p),
+        rate: line.normal.dot(&state.point_velocity(&r)),
+        body_point: s,
+    })
+}
+
+/// The contact frame at the closest point of the shape to the line (the support point towards the line).
+pub fn contact_frame(shape: &Shape, state: &BodyState, line: &Line) -> (Feature, ContactFrame) {
+    let (f, s) = shape.support(direction_to_line(state, line));
+    (f, frame_at(state, line, &s))
+}
+
+/// The contact frame at body-frame point `s`.
+pub fn frame_at(state: &BodyState, line: &Line, s: &Point2<f64>) -> ContactFrame {
+    let lever = state.rotation() * s.coords;
+    let point = state.position + lever;
+    ContactFrame {
+        point,
+        normal: line.normal,
+        tangent: line.tangent,
+        lever,
+        gap: line.signed_distance(&point),
+    }
+}
+
+/// Minimum signed distance of the shape from the line.
+pub fn gap(shape: &Shape, state: &BodyState, line: &Line) -> f64 {
+    contact_frame(shape, state, line).1.gap
+}

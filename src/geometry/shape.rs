@@ -1,0 +1,260 @@
+//! Convex body shapes in the body frame (origin at the centre of mass).
+//!
+//! Every shape answers two questions exactly: its *support point* in a direction (the material point that is
+//! farthest along it, which is where a line facing that direction touches first), and its *features*: the finite
+//! set of smooth pieces whose distance functions the event finder tracks one by one (see
+//! [`crate::analytic::events`]).
+
+use nalgebra::{Point2, Vector2};
+
+/// A convex shape in the body frame. The origin is the centre of mass: mass and inertia are given separately by
+/// the scene, as in the paper (Table 1 gives m and I; P2 is the centre of gravity).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// The paper's damper: the dome `y_b = p2 - p1 x_b^2`, `|x_b| <= half_width`, closed by its chord.
+    Parabola(ParabolicArc),
+    /// A disk of the given radius centred on the centre of mass.
+    Circle { radius: f64 },
+    /// An axis-aligned box `|x_b| <= hx, |y_b| <= hy`.
+    Box { half_extents: Vector2<f64> },
+    /// A convex polygon, vertices counter-clockwise.
+    Polygon { vertices: Vec<Point2<f64>> },
+}
+
+/// The parabolic arc of the paper's section 4, `y_b = p2 - p1 x_b^2` for `|x_b| <= w`, with `p1 > 0` (a dome).
+///
+/// The paper prints `p1 = -2` together with `y = -p1 x^2 + p2`, which is an upward cup that cannot touch the
+/// platforms; the dome `y = 2 - 2 x^2` is the reading consistent with its eq. (9) (see reference/README.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParabolicArc {
+    pub p1: f64,
+    pub p2: f64,
+    pub half_width: f64,
+}
+
+impl ParabolicArc {
+    /// The arc point at parameter `x` (body frame).
+    pub fn point(&self, x: f64) -> Point2<f64> {
+        Point2::new(x, self.p2 - self.p1 * x * x)
+    }
+
+    /// Radius of curvature of the arc at `x`: `(1 + 4 p1^2 x^2)^{3/2} / (2 p1)`.
+    pub fn radius_of_curvature(&self, x: f64) -> f64 {
+        (1.0 + 4.0 * self.p1 * self.p1 * x * x).powf(1.5) / (2.0 * self.p1)
+    }
+
+    /// Parameter of the arc point whose outward normal is `u` (body frame), if `u` points into the dome's open
+    /// side (`u_y > 0`) and that point lies within the arc; this is the contact condition of eqs. (1)-(2):
+    /// the arc's tangent `(1, -2 p1 x)` is perpendicular to `u`.
+    pub fn tangent_parameter(&self, u: Vector2<f64>) -> Option<f64> {
+        if u.y <= 0.0 {
+            return None;
+        }
+        let x = u.x / (2.0 * self.p1 * u.y);
+        (x.abs() <= self.half_width).then_some(x)
+    }
+
+    /// Area of the region between the arc and its chord: `(4/3) p1 w^3`.
+    pub fn area(&self) -> f64 {
+        4.0 / 3.0 * self.p1 * self.half_width.powi(3)
+    }
+}
+
+/// One smooth piece of a shape's boundary, tracked separately by the event finder.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Feature {
+    /// A vertex: polygon and box corners, and the two end points of the parabolic arc.
+    Vertex(usize),
+    /// The smooth interior of the parabolic arc (valid while the arc faces the line).
+    Arc,
+    /// The disk's rim.
+    Rim,
+}
+
+impl Shape {
+    /// The vertices of the shape (corners of polygons and boxes, end points of the arc; none for a circle).
+    pub fn vertices(&self) -> Vec<Point2<f64>> {
+        match self {
+            Shape::Parabola(arc) => vec![arc.point(-arc.half_width), arc.point(arc.half_width)],
+            Shape::Circle { .. } => Vec::new(),
+            Shape::Box { half_extents: h } => vec![
+                Point2::new(-h.x, -h.y),
+                Point2::new(h.x, -h.y),
+                Point2::new(h.x, h.y),
+                Point2::new(-h.x, h.y),
+            ],
+            Shape::Polygon { vertices } => vertices.clone(),
+        }
+    }
+
+    /// The features the event finder tracks.
+    pub fn features(&self) -> Vec<Feature> {
+        let mut f: Vec<Feature> = (0..self.vertices().len()).map(Feature::Vertex).collect();
+        match self {
+            Shape::Parabola(_) => f.push(Feature::Arc),
+            Shape::Circle { .. } => f.push(Feature::Rim),
+            _ => {}
+        }
+        f
+    }
+
+    /// Largest distance of a material point from the centre of mass.
+    pub fn bounding_radius(&self) -> f64 {
+        match self {
+            Shape::Circle { radius } => *radius,
+            Shape::Parabola(arc) => {
+                // The arc's distance from the origin is a quadratic in x^2, so its maximum is at x = 0 or at
+                // an end point (or at the stationary point, checked too).
+                let mut r = arc
+                    .point(0.0)
+                    .coords
+                    .norm()
+                    .max(arc.point(arc.half_width).coords.norm());
+                let x2 = (2.0 * arc.p1 * arc.p2 - 1.0) / (2.0 * arc.p1 * arc.p1);
+                if x2 > 0.0 && x2 < arc.half_width * arc.half_width {
+                    r = r.max(arc.point(x2.sqrt()).coords.norm());
+                }
+                r
+            }
+            _ => self
+                .vertices()
+                .iter()
+                .map(|v| v.coords.norm())
+                .fold(0.0, f64::max),
+        }
+    }
+
+    /// Largest radius of curvature along smooth parts of the boundary (0 for polygons).
+    pub fn max_radius_of_curvature(&self) -> f64 {
+        match self {
+            Shape::Parabola(arc) => arc.radius_of_curvature(arc.half_width),
+            Shape::Circle { radius } => *radius,
+            _ => 0.0,
+        }
+    }
+
+    /// The material point of feature `f` that is farthest along body-frame direction `u`, if the feature can
+    /// be the support in that direction. Vertices always answer; the arc answers only where it faces `u`.
+    pub fn feature_point(&self, f: Feature, u: Vector2<f64>) -> Option<Point2<f64>> {
+        match (self, f) {
+            (_, Feature::Vertex(i)) => self.vertices().get(i).copied(),
+            (Shape::Parabola(arc), Feature::Arc) => arc.tangent_parameter(u).map(|x| arc.point(x)),
+            (Shape::Circle { radius }, Feature::Rim) => {
+                let n = u.norm();
+                (n > 0.0).then(|| Point2::from(u * (*radius / n)))
+            }
+            _ => None,
+        }
+    }
+
+    /// The support point in body-frame direction `u`: `argmax_s u . s` over the shape. Ties (an edge or the
+    /// chord parallel to the line) return the first vertex; [`Shape::support_features`] lists all of them.
+    pub fn support(&self, u: Vector2<f64>) -> (Feature, Point2<f64>) {
+        let mut best: Option<(Feature, Point2<f64>, f64)> = None;
+        for f in self.features() {
+            if let Some(p) = self.feature_point(f, u) {
+                let h = u.dot(&p.coords);
+                // Prefer the smooth feature on exact ties: an arc point that coincides with an end point.
+                if best.map_or(true, |(_, _, hb)| h > hb) {
+                    best = Some((f, p, h));
+                }
+            }
+        }
+        let (f, p, _) = best.expect("every shape has a support point");
+        (f, p)
+    }
+
+    /// Polygon area (shoelace) or the exact area of the curved shapes.
+    pub fn area(&self) -> f64 {
+        match self {
+            Shape::Parabola(arc) => arc.area(),
+            Shape::Circle { radius } => std::f64::consts::PI * radius * radius,
+            _ => polygon_area(&self.vertices()),
+        }
+    }
+
+    /// Short human name of the shape kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Shape::Parabola(_) => "parabola",
+            Shape::Circle { .. } => "circle",
+            Shape::Box { .. } => "box",
+            Shape::Polygon { .. } => "polygon",
+        }
+    }
+}
+
+/// Signed area of a polygon (positive when counter-clockwise).
+pub fn polygon_area(v: &[Point2<f64>]) -> f64 {
+    let n = v.len();
+    (0..n)
+        .map(|i| v[i].coords.perp(&v[(i + 1) % n].coords))
+        .sum::<f64>()
+        / 2.0
+}
+
+/// Whether the points form a strictly convex polygon, counter-clockwise, with no repeated vertex.
+pub fn is_strictly_convex_ccw(v: &[Point2<f64>]) -> bool {
+    let n = v.len();
+    if n < 3 {
+        return false;
+    }
+    let mut turning = 0.0;
+    for i in 0..n {
+        let a = v[i];
+        let b = v[(i + 1) % n];
+        let c = v[(i + 2) % n];
+        let cross = (b - a).perp(&(c - b));
+        if cross <= 0.0 {
+            return false;
+        }
+        turning += (b - a).angle(&(c - b));
+    }
+    // A star-shaped polygon can turn left at every vertex yet wind twice.
+    (turning - 2.0 * std::f64::consts::PI).abs() < 1e-6
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dome_support_is_the_tangent_point() {
+        let arc = ParabolicArc {
+            p1: 2.0,
+            p2: 2.0,
+            half_width: 1.0,
+        };
+        let s = Shape::Parabola(arc);
+        // Direction whose tangent point is x = 0.25: u ~ (2 p1 x, 1) = (1, 1).
+        let (f, p) = s.support(Vector2::new(1.0, 1.0));
+        assert_eq!(f, Feature::Arc);
+        assert!((p.x - 0.25).abs() < 1e-15);
+        // Facing down: the chord end points.
+        let (f, p) = s.support(Vector2::new(0.3, -1.0));
+        assert_eq!(f, Feature::Vertex(1));
+        assert_eq!(p, Point2::new(1.0, 0.0));
+    }
+
+    #[test]
+    fn convexity_check() {
+        let sq = [
+            Point2::new(0.0, 0.0),
+            Point2::new(1.0, 0.0),
+            Point2::new(1.0, 1.0),
+            Point2::new(0.0, 1.0),
+        ];
+        assert!(is_strictly_convex_ccw(&sq));
+        let mut cw = sq;
+        cw.reverse();
+        assert!(!is_strictly_convex_ccw(&cw));
+        let dart = [
+            Point2::new(0.0, 0.0),
+            Point2::new(2.0, 1.0),
+            Point2::new(0.0, 2.0),
+            Point2::new(0.5, 1.0),
+        ];
+        assert!(!is_strictly_convex_ccw(&dart));
+        assert!((polygon_area(&sq) - 1.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,180 @@
+//! `xcheck`: the command line. Parses arguments, calls the library, maps errors to exit codes
+//! (0 success, 1 a check failed, 2 bad input).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand};
+
+use impact_xcheck::output::summary::Summary;
+use impact_xcheck::output::{table, write_atomic};
+use impact_xcheck::{run_scene, RunOptions, Scene};
+
+/// Cross-checks rapier2d against exact event-based impact mechanics.
+///
+/// With no command, runs the whole reference suite (every scene under reference/scenes/) and writes the
+/// reports to reports/.
+#[derive(Parser)]
+#[command(name = "xcheck", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run scenes and write DIR/<scene>/summary.json for each.
+    Run(RunArgs),
+}
+
+#[derive(Args, Default)]
+struct RunArgs {
+    /// Scene files (TOML) or folders of them. Default: reference/scenes/.
+    scenes: Vec<PathBuf>,
+    /// Output folder; each scene writes into DIR/<scene name>/.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+    /// Skip the engine side.
+    #[arg(long)]
+    analytic_only: bool,
+    /// Print only the paths written, no impact tables.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// Errors that mean the input was bad (exit code 2).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct InputError(String);
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Run(args)) => run(args),
+        None => run(RunArgs {
+            out: PathBuf::from("reports"),
+            ..RunArgs::default()
+        }),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            if e.downcast_ref::<InputError>().is_some()
+                || e.downcast_ref::<impact_xcheck::SceneError>().is_some()
+            {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(3)
+            }
+        }
+    }
+}
+
+/// Expands files and folders into scene files (a folder gives its `*.toml`, sorted).
+fn scene_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let defaults = [PathBuf::from("reference/scenes")];
+    let inputs = if inputs.is_empty() {
+        &defaults[..]
+    } else {
+        inputs
+    };
+    let mut files = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .with_context(|| format!("reading folder {}", p.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            found.sort();
+            if found.is_empty() {
+                return Err(InputError(format!(
+                    "{}: no *.toml scene files in this folder",
+                    p.display()
+                ))
+                .into());
+            }
+            files.extend(found);
+        } else if p.is_file() {
+            files.push(p.clone());
+        } else {
+            return Err(
+                InputError(format!("{}: no such scene file or folder", p.display())).into(),
+            );
+        }
+    }
+    Ok(files)
+}
+
+fn load_all(files: &[PathBuf]) -> Result<Vec<Scene>> {
+    let mut scenes: Vec<Scene> = Vec::new();
+    for f in files {
+        let s = Scene::load(f)?;
+        if let Some(prev) = scenes.iter().find(|p| p.name == s.name) {
+            return Err(InputError(format!(
+                "{}: scene name '{}' is also used by {}; output folders would collide",
+                f.display(),
+                s.name,
+                prev.source.display()
+            ))
+            .into());
+        }
+        scenes.push(s);
+    }
+    Ok(scenes)
+}
+
+fn run(args: RunArgs) -> Result<ExitCode> {
+    let files = scene_files(&args.scenes)?;
+    // Validate every scene before writing anything.
+    let scenes = load_all(&files)?;
+    let options = RunOptions {
+        analytic_only: args.analytic_only,
+    };
+    let bar = indicatif::ProgressBar::new(scenes.len() as u64).with_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
+            .expect("valid template"),
+    );
+    let mut written = Vec::new();
+    for scene in &scenes {
+        bar.set_message(scene.name.clone());
+        let result = run_scene(scene, &options);
+        let dir = args.out.join(&scene.name);
+        let summary_path = dir.join("summary.json");
+        write_atomic(
+            &summary_path,
+            Summary::from_run(&result).to_json().as_bytes(),
+        )
+        .with_context(|| format!("writing {}", summary_path.display()))?;
+        bar.suspend(|| {
+            if !args.quiet {
+                let a = &result.analytic;
+                println!(
+                    "\n{} ({}, {} friction, e = {}, mu = {}): {} impacts, {}",
+                    scene.name,
+                    a.law.law.name(),
+                    a.law.friction.name(),
+                    a.law.restitution,
+                    a.law.mu,
+                    a.impacts.len(),
+                    a.termination.describe()
+                );
+                print!("{}", table::impact_table(&a.impacts));
+            }
+        });
+        written.push(summary_path);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    println!("\nwrote:");
+    for p in &written {
+        println!("  {}", display(p));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn display(p: &Path) -> String {
+    p.display().to_string()
+}

@@ -1,0 +1,215 @@
+//! The scene file format (TOML) as serde types. Unknown fields are rejected everywhere.
+//!
+//! These types mirror the file; [`super::Scene`] is the validated model the rest of the harness uses.
+
+use serde::{Deserialize, Serialize};
+
+use crate::analytic::flight::FlightMethod;
+use crate::analytic::laws::{FrictionModel, ImpactLaw};
+
+/// A whole scene file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Scene name; also the name of its output folder (letters, digits, `-`, `_`, `.`).
+    pub name: String,
+    /// Free text shown in reports.
+    #[serde(default)]
+    pub description: String,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Gravity vector (m/s^2).
+    #[serde(default = "default_gravity")]
+    pub gravity: [f64; 2],
+    pub body: BodyFile,
+    pub obstacles: Vec<ObstacleFile>,
+    pub contact: ContactFile,
+    #[serde(default)]
+    pub analytic: AnalyticFile,
+    #[serde(default)]
+    pub engine: EngineFile,
+}
+
+fn default_gravity() -> [f64; 2] {
+    [0.0, -9.81]
+}
+
+/// The moving body.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodyFile {
+    /// Mass (kg), > 0.
+    pub mass: f64,
+    /// Moment of inertia about the centre of mass (kg m^2), > 0.
+    pub inertia: f64,
+    /// Centre of mass, world frame (m).
+    pub position: [f64; 2],
+    /// Initial angle (rad).
+    #[serde(default)]
+    pub angle: f64,
+    /// Initial centre-of-mass velocity (m/s).
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    /// Initial angular velocity (rad/s).
+    #[serde(default)]
+    pub angular_velocity: f64,
+    pub shape: ShapeFile,
+}
+
+/// Shape in the body frame, origin at the centre of mass.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum ShapeFile {
+    /// `y_b = p2 - p1 x_b^2`, `|x_b| <= half_width`, closed by its chord; `p1 > 0`.
+    Parabola {
+        p1: f64,
+        p2: f64,
+        half_width: f64,
+    },
+    Circle {
+        radius: f64,
+    },
+    Box {
+        half_extents: [f64; 2],
+    },
+    /// Convex, at least 3 points, either orientation.
+    Polygon {
+        points: Vec<[f64; 2]>,
+    },
+}
+
+/// A fixed obstacle.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleFile {
+    pub name: String,
+    pub kind: ObstacleKind,
+    /// A point on the line (m).
+    pub point: [f64; 2],
+    /// Direction of the line; also the positive tangential direction `H`.
+    pub direction: [f64; 2],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObstacleKind {
+    /// An infinite fixed straight line.
+    Line,
+}
+
+/// The contact law.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactFile {
+    pub law: ImpactLaw,
+    pub friction: FrictionModel,
+    /// Coefficient of restitution in [0, 1].
+    pub restitution: f64,
+    /// Friction coefficient >= 0; required unless `friction = "none"`.
+    pub mu: Option<f64>,
+}
+
+/// Settings of the analytic side.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalyticFile {
+    /// `closed-form` (exact, default) or `rk4` (the paper's method, for comparison).
+    #[serde(default = "default_flight")]
+    pub flight: FlightMethod,
+    /// RK4 step (s); required with `flight = "rk4"`.
+    pub rk4_step: Option<f64>,
+    /// The run stops after this many impacts.
+    #[serde(default = "default_max_impacts")]
+    pub max_impacts: usize,
+    /// Impacts accumulate when the post-impact normal velocity falls below this (m/s).
+    #[serde(default = "default_zeno_speed")]
+    pub zeno_speed: f64,
+}
+
+fn default_flight() -> FlightMethod {
+    FlightMethod::ClosedForm
+}
+fn default_max_impacts() -> usize {
+    10_000
+}
+fn default_zeno_speed() -> f64 {
+    1e-6
+}
+
+impl Default for AnalyticFile {
+    fn default() -> Self {
+        AnalyticFile {
+            flight: default_flight(),
+            rk4_step: None,
+            max_impacts: default_max_impacts(),
+            zeno_speed: default_zeno_speed(),
+        }
+    }
+}
+
+/// Floating-point precision of the engine build used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Precision {
+    F32,
+    F64,
+}
+
+/// Settings of the engine side (rapier2d).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineFile {
+    /// Time step (s).
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// rapier's `num_solver_iterations`.
+    #[serde(default = "default_iterations")]
+    pub solver_iterations: usize,
+    /// Points sampled on the parabolic arc (the polygon is closed by the chord).
+    #[serde(default = "default_vertices")]
+    pub polygon_vertices: usize,
+    #[serde(default = "default_precision")]
+    pub precision: Precision,
+    /// Continuous collision detection on the body.
+    #[serde(default)]
+    pub ccd: bool,
+    /// rapier's `contact_natural_frequency` (Hz) for the soft contact constraint.
+    #[serde(default = "default_softness_hz")]
+    pub contact_natural_frequency: f64,
+    /// rapier's `contact_damping_ratio`.
+    #[serde(default = "default_damping_ratio")]
+    pub contact_damping_ratio: f64,
+}
+
+fn default_dt() -> f64 {
+    1.0 / 1000.0
+}
+fn default_iterations() -> usize {
+    8
+}
+fn default_vertices() -> usize {
+    64
+}
+fn default_precision() -> Precision {
+    Precision::F64
+}
+fn default_softness_hz() -> f64 {
+    30.0
+}
+fn default_damping_ratio() -> f64 {
+    10.0
+}
+
+impl Default for EngineFile {
+    fn default() -> Self {
+        EngineFile {
+            dt: default_dt(),
+            solver_iterations: default_iterations(),
+            polygon_vertices: default_vertices(),
+            precision: default_precision(),
+            ccd: false,
+            contact_natural_frequency: default_softness_hz(),
+            contact_damping_ratio: default_damping_ratio(),
+        }
+    }
+}

@@ -1,0 +1,459 @@
+//! Scenes: parsing a TOML file, validating it, and the validated model both sides consume.
+//!
+//! Every error names the file, the field (a dotted path such as `body.shape.p1` or `obstacles[1].direction`)
+//! and what was expected.
+
+pub mod file;
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Point2, Vector2};
+
+use crate::analytic::flight::FlightMethod;
+use crate::analytic::laws::{ContactLaw, FrictionModel};
+use crate::body::{BodyState, RigidBody};
+use crate::geometry::shape::{is_strictly_convex_ccw, polygon_area};
+use crate::geometry::{proximity, Line, ParabolicArc, Shape};
+pub use file::{EngineFile, Precision, SceneFile};
+
+/// A scene that failed to load.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneError {
+    pub file: PathBuf,
+    /// Dotted path of the offending field, or `(file)` / `(syntax)`.
+    pub field: String,
+    /// What was expected there.
+    pub expected: String,
+    /// What was found (may be empty).
+    pub found: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}: field `{}`: expected {}",
+            self.file.display(),
+            self.field,
+            self.expected
+        )?;
+        if !self.found.is_empty() {
+            write!(f, ", found {}", self.found)?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+/// Settings of the analytic side, validated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnalyticSettings {
+    pub flight: FlightMethod,
+    /// RK4 step (s), with `flight = rk4`.
+    pub rk4_step: f64,
+    pub max_impacts: usize,
+    pub zeno_speed: f64,
+}
+
+/// A validated scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub name: String,
+    pub description: String,
+    /// Where it was loaded from (empty for scenes built in code).
+    pub source: PathBuf,
+    /// The file's text, for hashing and attachment.
+    pub source_text: String,
+    pub duration: f64,
+    pub gravity: Vector2<f64>,
+    pub body: RigidBody,
+    pub initial: BodyState,
+    pub obstacles: Vec<Line>,
+    pub contact: ContactLaw,
+    pub analytic: AnalyticSettings,
+    pub engine: EngineFile,
+}
+
+impl Scene {
+    /// Loads and validates a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+            file: path.to_path_buf(),
+            field: "(file)".into(),
+            expected: "a readable TOML scene file".into(),
+            found: e.to_string(),
+        })?;
+        Scene::parse(&text, path)
+    }
+
+    /// Parses and validates scene text; `path` is used in error messages.
+    pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
+        let err = |field: String, expected: String, found: String| SceneError {
+            file: path.to_path_buf(),
+            field,
+            expected,
+            found,
+        };
+        let de = toml::Deserializer::parse(text).map_err(|e| {
+            err(
+                "(syntax)".into(),
+                "valid TOML".into(),
+                format!("{} {}", e.message(), at(text, e.span())),
+            )
+        })?;
+        let raw: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path_str = e.path().to_string();
+            let inner = e.inner();
+            let msg = inner.message().to_string();
+            let field = if path_str == "." {
+                String::new()
+            } else {
+                path_str
+            };
+            // serde reports a missing field at its parent; name the field itself.
+            let (field, expected) = match msg
+                .strip_prefix("missing field `")
+                .and_then(|m| m.strip_suffix('`'))
+            {
+                Some(name) if field.is_empty() => {
+                    (name.to_string(), "this required field".to_string())
+                }
+                Some(name) => (format!("{field}.{name}"), "this required field".to_string()),
+                None => (
+                    if field.is_empty() {
+                        "(top level)".into()
+                    } else {
+                        field
+                    },
+                    msg,
+                ),
+            };
+            err(field, expected, at(text, inner.span()))
+        })?;
+        validate(raw, text, path)
+    }
+
+    /// The body's initial generalized state.
+    pub fn initial_state(&self) -> BodyState {
+        self.initial
+    }
+
+    /// SHA-256 of the scene file's text, hex.
+    pub fn source_hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        Sha256::digest(self.source_text.as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+}
+
+fn at(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    match span {
+        Some(s) => {
+            let before = &text[..s.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            format!("(line {line}, column {col})")
+        }
+        None => String::new(),
+    }
+}
+
+fn finite_positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+
+fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError> {
+    let fail = |field: &str, expected: &str, found: String| {
+        Err(SceneError {
+            file: path.to_path_buf(),
+            field: field.to_string(),
+            expected: expected.to_string(),
+            found,
+        })
+    };
+    if raw.name.is_empty()
+        || !raw
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+    {
+        return fail(
+            "name",
+            "a non-empty name of letters, digits, '-', '_', '.'",
+            format!("{:?}", raw.name),
+        );
+    }
+    if !finite_positive(raw.duration) {
+        return fail(
+            "duration",
+            "a positive number of seconds",
+            raw.duration.to_string(),
+        );
+    }
+    if !raw.gravity.iter().all(|g| g.is_finite()) {
+        return fail(
+            "gravity",
+            "two finite numbers",
+            format!("{:?}", raw.gravity),
+        );
+    }
+    let b = &raw.body;
+    if !finite_positive(b.mass) {
+        return fail("body.mass", "a positive mass in kg", b.mass.to_string());
+    }
+    if !finite_positive(b.inertia) {
+        return fail(
+            "body.inertia",
+            "a positive moment of inertia in kg m^2",
+            b.inertia.to_string(),
+        );
+    }
+    for (field, v) in [
+        ("body.position", b.position.to_vec()),
+        ("body.velocity", b.velocity.to_vec()),
+        ("body.angle", vec![b.angle]),
+        ("body.angular_velocity", vec![b.angular_velocity]),
+    ] {
+        if !v.iter().all(|x| x.is_finite()) {
+            return fail(field, "finite numbers", format!("{v:?}"));
+        }
+    }
+    let shape = match &b.shape {
+        file::ShapeFile::Parabola { p1, p2, half_width } => {
+            if !finite_positive(*p1) {
+                return fail(
+                    "body.shape.p1",
+                    "p1 > 0 (a dome y = p2 - p1 x^2; the paper's printed p1 = -2 means p1 = 2 here)",
+                    p1.to_string(),
+                );
+            }
+            if !p2.is_finite() {
+                return fail("body.shape.p2", "a finite number", p2.to_string());
+            }
+            if !finite_positive(*half_width) {
+                return fail(
+                    "body.shape.half_width",
+                    "a positive half width",
+                    half_width.to_string(),
+                );
+            }
+            Shape::Parabola(ParabolicArc {
+                p1: *p1,
+                p2: *p2,
+                half_width: *half_width,
+            })
+        }
+        file::ShapeFile::Circle { radius } => {
+            if !finite_positive(*radius) {
+                return fail("body.shape.radius", "a positive radius", radius.to_string());
+            }
+            Shape::Circle { radius: *radius }
+        }
+        file::ShapeFile::Box { half_extents } => {
+            if !half_extents.iter().all(|h| finite_positive(*h)) {
+                return fail(
+                    "body.shape.half_extents",
+                    "two positive half extents",
+                    format!("{half_extents:?}"),
+                );
+            }
+            Shape::Box {
+                half_extents: Vector2::new(half_extents[0], half_extents[1]),
+            }
+        }
+        file::ShapeFile::Polygon { points } => {
+            if points.len() < 3 || !points.iter().flatten().all(|x| x.is_finite()) {
+                return fail(
+                    "body.shape.points",
+                    "at least 3 finite points",
+                    format!("{} points", points.len()),
+                );
+            }
+            let mut v: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
+            if polygon_area(&v) < 0.0 {
+                v.reverse();
+            }
+            if !is_strictly_convex_ccw(&v) {
+                return fail(
+                    "body.shape.points",
+                    "a strictly convex polygon (no reflex or collinear vertex, no self-intersection)",
+                    format!("{points:?}"),
+                );
+            }
+            Shape::Polygon { vertices: v }
+        }
+    };
+    let body = RigidBody {
+        mass: b.mass,
+        inertia: b.inertia,
+        shape,
+    };
+    let initial = BodyState {
+        position: Point2::new(b.position[0], b.position[1]),
+        angle: b.angle,
+        velocity: Vector2::new(b.velocity[0], b.velocity[1]),
+        omega: b.angular_velocity,
+    };
+
+    if raw.obstacles.is_empty() {
+        return fail(
+            "obstacles",
+            "at least one [[obstacles]] entry",
+            "none".into(),
+        );
+    }
+    let mut obstacles = Vec::new();
+    for (i, o) in raw.obstacles.iter().enumerate() {
+        let field = |f: &str| format!("obstacles[{i}].{f}");
+        if o.name.is_empty() || raw.obstacles[..i].iter().any(|p| p.name == o.name) {
+            return fail(
+                &field("name"),
+                "a non-empty name, unique among the obstacles",
+                format!("{:?}", o.name),
+            );
+        }
+        if !o.point.iter().all(|x| x.is_finite()) {
+            return fail(
+                &field("point"),
+                "two finite numbers",
+                format!("{:?}", o.point),
+            );
+        }
+        let dir = Vector2::new(o.direction[0], o.direction[1]);
+        let Some(line) = Line::new(
+            &o.name,
+            Point2::new(o.point[0], o.point[1]),
+            dir,
+            initial.position,
+        ) else {
+            return fail(
+                &field("direction"),
+                "a non-zero direction of a line that does not pass through the body's centre of mass",
+                format!("{:?}", o.direction),
+            );
+        };
+        let g = proximity::gap(&body.shape, &initial, &line);
+        if g < -1e-12 {
+            return fail(
+                "body.position",
+                &format!("the body clear of obstacle '{}' (gap >= 0)", o.name),
+                format!("a penetration of {:.6} m", -g),
+            );
+        }
+        obstacles.push(line);
+    }
+
+    let c = &raw.contact;
+    if !(0.0..=1.0).contains(&c.restitution) {
+        return fail(
+            "contact.restitution",
+            "a coefficient of restitution in [0, 1]",
+            c.restitution.to_string(),
+        );
+    }
+    let mu = match (c.friction, c.mu) {
+        (FrictionModel::None, m) => m.unwrap_or(0.0),
+        (_, None) => {
+            return fail(
+                "contact.mu",
+                "a friction coefficient (required with friction)",
+                "nothing".into(),
+            )
+        }
+        (_, Some(m)) => m,
+    };
+    if !(mu.is_finite() && mu >= 0.0) {
+        return fail("contact.mu", "a friction coefficient >= 0", mu.to_string());
+    }
+    let contact = ContactLaw {
+        law: c.law,
+        friction: c.friction,
+        restitution: c.restitution,
+        mu: if c.friction == FrictionModel::None {
+            0.0
+        } else {
+            mu
+        },
+    };
+
+    let a = &raw.analytic;
+    let rk4_step = match (a.flight, a.rk4_step) {
+        (FlightMethod::Rk4, None) => {
+            return fail(
+                "analytic.rk4_step",
+                "a positive step in seconds (required with flight = \"rk4\")",
+                "nothing".into(),
+            )
+        }
+        (_, Some(h)) if !finite_positive(h) => {
+            return fail(
+                "analytic.rk4_step",
+                "a positive step in seconds",
+                h.to_string(),
+            )
+        }
+        (_, h) => h.unwrap_or(0.0),
+    };
+    if a.max_impacts == 0 {
+        return fail("analytic.max_impacts", "at least 1", "0".into());
+    }
+    if !finite_positive(a.zeno_speed) {
+        return fail(
+            "analytic.zeno_speed",
+            "a positive speed in m/s",
+            a.zeno_speed.to_string(),
+        );
+    }
+    let e = &raw.engine;
+    if !finite_positive(e.dt) {
+        return fail(
+            "engine.dt",
+            "a positive time step in seconds",
+            e.dt.to_string(),
+        );
+    }
+    if e.solver_iterations == 0 {
+        return fail("engine.solver_iterations", "at least 1", "0".into());
+    }
+    if e.polygon_vertices < 3 {
+        return fail(
+            "engine.polygon_vertices",
+            "at least 3 points on the arc",
+            e.polygon_vertices.to_string(),
+        );
+    }
+    if !finite_positive(e.contact_natural_frequency) || !(e.contact_damping_ratio >= 0.0) {
+        return fail(
+            "engine.contact_natural_frequency",
+            "a positive frequency and a non-negative damping ratio",
+            format!(
+                "{} Hz, ratio {}",
+                e.contact_natural_frequency, e.contact_damping_ratio
+            ),
+        );
+    }
+
+    Ok(Scene {
+        name: raw.name.clone(),
+        description: raw.description.clone(),
+        source: path.to_path_buf(),
+        source_text: text.to_string(),
+        duration: raw.duration,
+        gravity: Vector2::new(raw.gravity[0], raw.gravity[1]),
+        body,
+        initial,
+        obstacles,
+        contact,
+        analytic: AnalyticSettings {
+            flight: a.flight,
+            rk4_step,
+            max_impacts: a.max_impacts,
+            zeno_speed: a.zeno_speed,
+        },
+        engine: raw.engine.clone(),
+    })
+}

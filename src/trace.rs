@@ -1,0 +1,134 @@
+//! What both sides produce, in one vocabulary: impact records, how a run ended, and the final state.
+//!
+//! Sign conventions follow the paper: `g_na < 0` while approaching, `g_ne >= 0` after, normal impulses
+//! positive, tangential quantities along the line's `direction`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::body::{BodyState, RigidBody};
+
+/// One impact, as the summary reports it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ImpactRecord {
+    /// Time of the impact (s).
+    pub t: f64,
+    /// Name of the obstacle hit.
+    pub obstacle: String,
+    /// Index of the obstacle in the scene's list.
+    pub obstacle_index: usize,
+    /// Contact point, world frame (m).
+    pub point: [f64; 2],
+    /// Line normal towards the body, and the line's tangent, at the impact.
+    pub normal: [f64; 2],
+    pub tangent: [f64; 2],
+    /// Normal and tangential contact velocities before the impact (m/s).
+    pub g_na: f64,
+    pub g_ha: f64,
+    /// Compression and expansion impulses (N s); `null` where a side cannot split them.
+    pub lambda_nc: Option<f64>,
+    pub lambda_hc: Option<f64>,
+    pub lambda_ne: Option<f64>,
+    pub lambda_he: Option<f64>,
+    /// Total normal and tangential impulse of the impact (N s).
+    pub lambda_n: f64,
+    pub lambda_h: f64,
+    /// Contact velocities after the impact (m/s).
+    pub g_ne: f64,
+    pub g_he: f64,
+    /// Kinetic energy change from the impulse identity `1/2 Lambda . (g'_A + g'_E)` (J).
+    pub delta_energy: f64,
+    /// The same from the body velocities before and after, `T_E - T_A` (J): a cross-check.
+    pub delta_energy_velocities: f64,
+    /// Tangential regime (`frictionless`, `adherence`, `sliding`, `slip`, `stick`, `slip-stick`, `slip-reversal`).
+    pub regime: String,
+    /// Where the impact law's assumption is not physical, and other notes.
+    pub warnings: Vec<String>,
+    /// The shape feature that touched (`vertex 0`, `arc`, `rim`), where known.
+    pub feature: Option<String>,
+    /// `[A, B, C]` of the effective inverse mass at the impact (eq. (19)), where known.
+    pub abc: Option<[f64; 3]>,
+}
+
+/// Why a run stopped.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "reason", rename_all = "kebab-case")]
+pub enum Termination {
+    /// The scene's duration was reached.
+    Duration { t: f64 },
+    /// Impacts accumulated on one contact (Zeno): the bounces shrink geometrically towards `t`, after which the
+    /// body would stay in persistent contact (which this run does not integrate).
+    Accumulation {
+        t: f64,
+        obstacle: String,
+        last_impact: f64,
+        ratio: f64,
+        detail: String,
+    },
+    /// The scene's impact limit was reached.
+    ImpactLimit { t: f64, limit: usize },
+    /// The event search could not decide (should not happen; reported, never hidden).
+    SearchFailed { t: f64, detail: String },
+}
+
+impl Termination {
+    /// Time at which the run ended.
+    pub fn time(&self) -> f64 {
+        match self {
+            Termination::Duration { t }
+            | Termination::Accumulation { t, .. }
+            | Termination::ImpactLimit { t, .. }
+            | Termination::SearchFailed { t, .. } => *t,
+        }
+    }
+
+    /// One-line description.
+    pub fn describe(&self) -> String {
+        match self {
+            Termination::Duration { t } => format!("duration reached at t = {t:.6} s"),
+            Termination::Accumulation {
+                t,
+                obstacle,
+                detail,
+                ..
+            } => {
+                format!("impacts accumulate on '{obstacle}' at t = {t:.9} s ({detail})")
+            }
+            Termination::ImpactLimit { t, limit } => {
+                format!("impact limit {limit} reached at t = {t:.6} s")
+            }
+            Termination::SearchFailed { t, detail } => {
+                format!("event search failed at t = {t:.6} s: {detail}")
+            }
+        }
+    }
+}
+
+/// The body's state where a run ended, with its energies.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FinalState {
+    pub t: f64,
+    pub position: [f64; 2],
+    pub angle: f64,
+    pub velocity: [f64; 2],
+    pub angular_velocity: f64,
+    pub kinetic_energy: f64,
+    pub potential_energy: f64,
+    pub total_energy: f64,
+}
+
+impl FinalState {
+    pub fn new(t: f64, s: &BodyState, body: &RigidBody, gravity: &nalgebra::Vector2<f64>) -> Self {
+        let k = body.kinetic_energy(s);
+        let p = body.potential_energy(s, gravity);
+        FinalState {
+            t,
+            position: [s.position.x, s.position.y],
+            angle: s.angle,
+            velocity: [s.velocity.x, s.velocity.y],
+            angular_velocity: s.omega,
+            kinetic_energy: k,
+            potential_energy: p,
+            total_energy: k + p,
+        }
+    }
+}
