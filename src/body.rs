@@ -21,11 +21,7 @@ impl RigidBody {
 
     /// `M^-1`.
     pub fn inverse_mass_matrix(&self) -> Matrix3<f64> {
-        Matrix3::from_diagonal(&Vector3::new(
-            1.0 / self.mass,
-            1.0 / self.mass,
-            1.0 / self.inertia,
-        ))
+        Matrix3::from_diagonal(&Vector3::new(1.0 / self.mass, 1.0 / self.mass, 1.0 / self.inertia))
     }
 
     /// Kinetic energy `1/2 q'^T M q'`.

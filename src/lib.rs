@@ -13,6 +13,7 @@
 
 pub mod analytic;
 pub mod body;
+pub mod engine;
 pub mod geometry;
 pub mod output;
 pub mod pipeline;

@@ -52,18 +52,13 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Run(args)) => run(args),
-        None => run(RunArgs {
-            out: PathBuf::from("reports"),
-            ..RunArgs::default()
-        }),
+        None => run(RunArgs { out: PathBuf::from("reports"), ..RunArgs::default() }),
     };
     match result {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if e.downcast_ref::<InputError>().is_some()
-                || e.downcast_ref::<impact_xcheck::SceneError>().is_some()
-            {
+            if e.downcast_ref::<InputError>().is_some() || e.downcast_ref::<impact_xcheck::SceneError>().is_some() {
                 ExitCode::from(2)
             } else {
                 ExitCode::from(3)
@@ -75,11 +70,7 @@ fn main() -> ExitCode {
 /// Expands files and folders into scene files (a folder gives its `*.toml`, sorted).
 fn scene_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let defaults = [PathBuf::from("reference/scenes")];
-    let inputs = if inputs.is_empty() {
-        &defaults[..]
-    } else {
-        inputs
-    };
+    let inputs = if inputs.is_empty() { &defaults[..] } else { inputs };
     let mut files = Vec::new();
     for p in inputs {
         if p.is_dir() {
@@ -90,19 +81,13 @@ fn scene_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
                 .collect();
             found.sort();
             if found.is_empty() {
-                return Err(InputError(format!(
-                    "{}: no *.toml scene files in this folder",
-                    p.display()
-                ))
-                .into());
+                return Err(InputError(format!("{}: no *.toml scene files in this folder", p.display())).into());
             }
             files.extend(found);
         } else if p.is_file() {
             files.push(p.clone());
         } else {
-            return Err(
-                InputError(format!("{}: no such scene file or folder", p.display())).into(),
-            );
+            return Err(InputError(format!("{}: no such scene file or folder", p.display())).into());
         }
     }
     Ok(files)
@@ -130,24 +115,17 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     let files = scene_files(&args.scenes)?;
     // Validate every scene before writing anything.
     let scenes = load_all(&files)?;
-    let options = RunOptions {
-        analytic_only: args.analytic_only,
-    };
-    let bar = indicatif::ProgressBar::new(scenes.len() as u64).with_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}")
-            .expect("valid template"),
-    );
+    let options = RunOptions { analytic_only: args.analytic_only };
+    let bar = indicatif::ProgressBar::new(scenes.len() as u64)
+        .with_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").expect("valid template"));
     let mut written = Vec::new();
     for scene in &scenes {
         bar.set_message(scene.name.clone());
         let result = run_scene(scene, &options);
         let dir = args.out.join(&scene.name);
         let summary_path = dir.join("summary.json");
-        write_atomic(
-            &summary_path,
-            Summary::from_run(&result).to_json().as_bytes(),
-        )
-        .with_context(|| format!("writing {}", summary_path.display()))?;
+        write_atomic(&summary_path, Summary::from_run(&result).to_json().as_bytes())
+            .with_context(|| format!("writing {}", summary_path.display()))?;
         bar.suspend(|| {
             if !args.quiet {
                 let a = &result.analytic;

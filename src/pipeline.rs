@@ -19,8 +19,5 @@ pub struct RunResult {
 
 /// Runs one scene.
 pub fn run_scene(scene: &Scene, _options: &RunOptions) -> RunResult {
-    RunResult {
-        scene: scene.clone(),
-        analytic: analytic::simulate(scene),
-    }
+    RunResult { scene: scene.clone(), analytic: analytic::simulate(scene) }
 }

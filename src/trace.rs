@@ -57,13 +57,7 @@ pub enum Termination {
     Duration { t: f64 },
     /// Impacts accumulated on one contact (Zeno): the bounces shrink geometrically towards `t`, after which the
     /// body would stay in persistent contact (which this run does not integrate).
-    Accumulation {
-        t: f64,
-        obstacle: String,
-        last_impact: f64,
-        ratio: f64,
-        detail: String,
-    },
+    Accumulation { t: f64, obstacle: String, last_impact: f64, ratio: f64, detail: String },
     /// The scene's impact limit was reached.
     ImpactLimit { t: f64, limit: usize },
     /// The event search could not decide (should not happen; reported, never hidden).
@@ -85,12 +79,7 @@ impl Termination {
     pub fn describe(&self) -> String {
         match self {
             Termination::Duration { t } => format!("duration reached at t = {t:.6} s"),
-            Termination::Accumulation {
-                t,
-                obstacle,
-                detail,
-                ..
-            } => {
+            Termination::Accumulation { t, obstacle, detail, .. } => {
                 format!("impacts accumulate on '{obstacle}' at t = {t:.9} s ({detail})")
             }
             Termination::ImpactLimit { t, limit } => {

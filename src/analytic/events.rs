@@ -44,11 +44,7 @@ pub struct Contact {
 #[derive(Clone, Debug, PartialEq)]
 pub enum SearchError {
     /// The bound-stepping did not reach a decision within its step budget.
-    NoConvergence {
-        line: usize,
-        feature: Feature,
-        tau: f64,
-    },
+    NoConvergence { line: usize, feature: Feature, tau: f64 },
 }
 
 /// Searches every (line, feature) pair for the first approach to contact within `horizon` seconds of `start`.
@@ -68,17 +64,9 @@ pub fn first_contacts(
         for f in body.shape.features() {
             let anchored = anchor == Some((li, f));
             if let Some(tau) = feature_root(&body.shape, f, line, start, gravity, horizon, anchored)
-                .map_err(|tau| SearchError::NoConvergence {
-                    line: li,
-                    feature: f,
-                    tau,
-                })?
+                .map_err(|tau| SearchError::NoConvergence { line: li, feature: f, tau })?
             {
-                found.push(Contact {
-                    tau,
-                    line: li,
-                    feature: f,
-                });
+                found.push(Contact { tau, line: li, feature: f });
             }
         }
     }
@@ -112,13 +100,7 @@ fn bound_step(g: f64, r: f64, k: f64) -> f64 {
 }
 
 /// Lower bound `kappa_f` on the feature's gap acceleration.
-fn curvature_bound(
-    shape: &Shape,
-    f: Feature,
-    line: &Line,
-    s: &BodyState,
-    gravity: &Vector2<f64>,
-) -> f64 {
+fn curvature_bound(shape: &Shape, f: Feature, line: &Line, s: &BodyState, gravity: &Vector2<f64>) -> f64 {
     let reach = match f {
         Feature::Vertex(i) => shape.vertices()[i].coords.norm(),
         Feature::Arc => shape.max_radius_of_curvature() + shape.bounding_radius(),
@@ -203,12 +185,7 @@ pub fn feature_root(
 }
 
 /// Bisection of the bracket `[lo, hi]` whose lower end has gap `g >= 0` closing at rate `r < 0`.
-fn refine(
-    gap_at: &impl Fn(f64) -> Option<crate::geometry::proximity::FeatureGap>,
-    lo: f64,
-    g: f64,
-    r: f64,
-) -> f64 {
+fn refine(gap_at: &impl Fn(f64) -> Option<crate::geometry::proximity::FeatureGap>, lo: f64, g: f64, r: f64) -> f64 {
     let mut lo = lo;
     let mut width = 2.0 * g.max(0.0) / (-r) + TIME_TOL;
     let mut hi = lo + width;
@@ -266,12 +243,7 @@ mod tests {
 
     #[test]
     fn bound_step_is_the_first_root() {
-        for &(g, r, k) in &[
-            (1.0, -1.0, -1.0),
-            (1.0, 1.0, -2.0),
-            (0.5, -3.0, 1.0),
-            (2.0, -1.0, 0.0),
-        ] {
+        for &(g, r, k) in &[(1.0, -1.0, -1.0), (1.0, 1.0, -2.0), (0.5, -3.0, 1.0), (2.0, -1.0, 0.0)] {
             let h = bound_step(g, r, k);
             println!("g={g} r={r} k={k}: h={h}");
             assert!((g + r * h + 0.5 * k * h * h).abs() < 1e-12);
@@ -282,27 +254,10 @@ mod tests {
     #[test]
     fn a_spinning_square_is_not_missed_near_a_line() {
         // A square spinning at 40 rad/s whose corner dips 0.2 mm below a line for under 1 ms per pass.
-        let body = RigidBody {
-            mass: 1.0,
-            inertia: 1.0,
-            shape: Shape::Box {
-                half_extents: Vector2::new(1.0, 1.0),
-            },
-        };
+        let body = RigidBody { mass: 1.0, inertia: 1.0, shape: Shape::Box { half_extents: Vector2::new(1.0, 1.0) } };
         let depth = 1.414;
-        let line = Line::new(
-            "floor",
-            Point2::new(0.0, -depth),
-            Vector2::new(1.0, 0.0),
-            Point2::origin(),
-        )
-        .unwrap();
-        let s = BodyState {
-            position: Point2::origin(),
-            angle: 0.0,
-            velocity: Vector2::zeros(),
-            omega: 40.0,
-        };
+        let line = Line::new("floor", Point2::new(0.0, -depth), Vector2::new(1.0, 0.0), Point2::origin()).unwrap();
+        let s = BodyState { position: Point2::origin(), angle: 0.0, velocity: Vector2::zeros(), omega: 40.0 };
         let c = first_contacts(&body, &[line], &s, &Vector2::zeros(), 1.0, None).unwrap();
         // The corner at -135 deg turns towards -90 deg and reaches y = -depth at -90 deg - acos(depth / sqrt 2).
         let delta = (depth / 2f64.sqrt()).acos();

@@ -53,12 +53,8 @@ mod tests {
 
     #[test]
     fn rk4_matches_closed_form_for_constant_gravity() {
-        let s = BodyState {
-            position: Point2::new(5.0, 8.0),
-            angle: 0.3,
-            velocity: Vector2::new(-4.0, 12.0),
-            omega: 1.5,
-        };
+        let s =
+            BodyState { position: Point2::new(5.0, 8.0), angle: 0.3, velocity: Vector2::new(-4.0, 12.0), omega: 1.5 };
         let g = Vector2::new(0.0, -9.81);
         let mut r = s;
         for _ in 0..100 {

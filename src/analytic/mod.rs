@@ -37,10 +37,7 @@ impl Trajectory {
     /// State at time `t` (clamped to the run's span).
     pub fn state_at(&self, t: f64) -> BodyState {
         let t = t.clamp(0.0, self.end);
-        let i = self
-            .pieces
-            .partition_point(|(t0, _)| *t0 <= t)
-            .saturating_sub(1);
+        let i = self.pieces.partition_point(|(t0, _)| *t0 <= t).saturating_sub(1);
         let (t0, s0) = self.pieces[i];
         ballistic(&s0, &self.gravity, t - t0)
     }
@@ -85,11 +82,7 @@ pub fn simulate_with(scene: &Scene, law: &ContactLaw) -> AnalyticRun {
         impacts: run.impacts,
         termination,
         final_state,
-        trajectory: Trajectory {
-            pieces: run.pieces,
-            end,
-            gravity: scene.gravity,
-        },
+        trajectory: Trajectory { pieces: run.pieces, end, gravity: scene.gravity },
         stats: run.stats,
     }
 }
@@ -125,29 +118,15 @@ impl<'a> EventLoop<'a> {
         let sc = self.scene;
         loop {
             if self.impacts.len() >= sc.analytic.max_impacts {
-                return Termination::ImpactLimit {
-                    t: self.t,
-                    limit: sc.analytic.max_impacts,
-                };
+                return Termination::ImpactLimit { t: self.t, limit: sc.analytic.max_impacts };
             }
             self.stats.searches += 1;
             let horizon = sc.duration - self.t;
-            let contacts = match events::first_contacts(
-                &sc.body,
-                &sc.obstacles,
-                &self.state,
-                &sc.gravity,
-                horizon,
-                self.anchor,
-            ) {
-                Ok(c) => c,
-                Err(e) => {
-                    return Termination::SearchFailed {
-                        t: self.t,
-                        detail: format!("{e:?}"),
-                    }
-                }
-            };
+            let contacts =
+                match events::first_contacts(&sc.body, &sc.obstacles, &self.state, &sc.gravity, horizon, self.anchor) {
+                    Ok(c) => c,
+                    Err(e) => return Termination::SearchFailed { t: self.t, detail: format!("{e:?}") },
+                };
             let Some(first) = contacts.first().copied() else {
                 self.state = ballistic(&self.state, &sc.gravity, horizon);
                 self.t = sc.duration;
@@ -158,13 +137,7 @@ impl<'a> EventLoop<'a> {
             let others: Vec<String> = contacts[1..]
                 .iter()
                 .filter(|c| c.tau - first.tau < SIMULTANEOUS_TOL)
-                .map(|c| {
-                    format!(
-                        "{} of the body on '{}'",
-                        feature_name(c.feature),
-                        sc.obstacles[c.line].name
-                    )
-                })
+                .map(|c| format!("{} of the body on '{}'", feature_name(c.feature), sc.obstacles[c.line].name))
                 .collect();
             if let Some(end) = self.impact(first.line, Some(first.feature), others) {
                 return end;
@@ -179,10 +152,7 @@ impl<'a> EventLoop<'a> {
         self.stats.searches += 1;
         while self.t < sc.duration {
             if self.impacts.len() >= sc.analytic.max_impacts {
-                return Termination::ImpactLimit {
-                    t: self.t,
-                    limit: sc.analytic.max_impacts,
-                };
+                return Termination::ImpactLimit { t: self.t, limit: sc.analytic.max_impacts };
             }
             let step = h.min(sc.duration - self.t);
             let next = rk4_step(&self.state, &sc.gravity, step);
@@ -225,22 +195,16 @@ impl<'a> EventLoop<'a> {
     }
 
     /// Resolves an impact on line `li` at the current state; returns a termination if impacts accumulate.
-    fn impact(
-        &mut self,
-        li: usize,
-        feature: Option<Feature>,
-        simultaneous: Vec<String>,
-    ) -> Option<Termination> {
+    fn impact(&mut self, li: usize, feature: Option<Feature>, simultaneous: Vec<String>) -> Option<Termination> {
         let sc = self.scene;
         let line = &sc.obstacles[li];
         let (support_feature, support_frame) = contact_frame(&sc.body.shape, &self.state, line);
         // The feature the search tracked; its point where it still answers, else the support point.
         let u = self.state.rotation().inverse() * (-line.normal);
-        let (feature, frame) =
-            match feature.and_then(|f| sc.body.shape.feature_point(f, u).map(|p| (f, p))) {
-                Some((f, p)) => (f, frame_at(&self.state, line, &p)),
-                None => (support_feature, support_frame),
-            };
+        let (feature, frame) = match feature.and_then(|f| sc.body.shape.feature_point(f, u).map(|p| (f, p))) {
+            Some((f, p)) => (f, frame_at(&self.state, line, &p)),
+            None => (support_feature, support_frame),
+        };
         let m_inv = sc.body.inverse_mass_matrix();
         let g = frame.delassus(&m_inv);
         let qdot_a = self.state.qdot();
@@ -297,13 +261,7 @@ impl<'a> EventLoop<'a> {
         }
         // Estimate the accumulation point from the last two intervals on this line: for bounces that shrink
         // by a constant ratio r, the remaining flights sum to dt_k r / (1 - r).
-        let times: Vec<f64> = self
-            .impacts
-            .iter()
-            .rev()
-            .take_while(|i| i.obstacle_index == li)
-            .map(|i| i.t)
-            .collect();
+        let times: Vec<f64> = self.impacts.iter().rev().take_while(|i| i.obstacle_index == li).map(|i| i.t).collect();
         let (ratio, t_acc) = if times.len() >= 3 {
             let (d1, d0) = (times[0] - times[1], times[1] - times[2]);
             let r = d1 / d0;

@@ -36,11 +36,7 @@ impl ContactFrame {
 
     /// `W_H`: the generalized direction of the tangential contact force.
     pub fn w_h(&self) -> Vector3<f64> {
-        Vector3::new(
-            self.tangent.x,
-            self.tangent.y,
-            self.lever.perp(&self.tangent),
-        )
+        Vector3::new(self.tangent.x, self.tangent.y, self.lever.perp(&self.tangent))
     }
 
     /// Relative velocities `(gN', gH')` of eq. (10) for generalized velocity `qdot = (vx, vy, omega)`.

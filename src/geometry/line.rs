@@ -18,12 +18,7 @@ pub struct Line {
 impl Line {
     /// Builds the line through `point` along `direction`, its normal chosen towards `free_side`.
     /// Returns `None` if the direction is zero or `free_side` lies on the line.
-    pub fn new(
-        name: &str,
-        point: Point2<f64>,
-        direction: Vector2<f64>,
-        free_side: Point2<f64>,
-    ) -> Option<Line> {
+    pub fn new(name: &str, point: Point2<f64>, direction: Vector2<f64>, free_side: Point2<f64>) -> Option<Line> {
         let len = direction.norm();
         if !(len > 0.0) || !len.is_finite() {
             return None;
@@ -37,12 +32,7 @@ impl Line {
         if side < 0.0 {
             normal = -normal;
         }
-        Some(Line {
-            name: name.to_string(),
-            point,
-            tangent,
-            normal,
-        })
+        Some(Line { name: name.to_string(), point, tangent, normal })
     }
 
     /// Signed distance of a world point from the line, positive on the free side.

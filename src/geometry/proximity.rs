@@ -25,21 +25,12 @@ fn direction_to_line(state: &BodyState, line: &Line) -> Vector2<f64> {
 
 /// Gap of feature `f` against `line`, or `None` where the feature cannot be the touching point (the arc
 /// interior facing away).
-pub fn feature_gap(
-    shape: &Shape,
-    f: Feature,
-    state: &BodyState,
-    line: &Line,
-) -> Option<FeatureGap> {
+pub fn feature_gap(shape: &Shape, f: Feature, state: &BodyState, line: &Line) -> Option<FeatureGap> {
     let u = direction_to_line(state, line);
     let s = shape.feature_point(f, u)?;
     let r = state.rotation() * s.coords;
     let p = state.position + r;
-    Some(FeatureGap {
-        gap: line.signed_distance(&p),
-        rate: line.normal.dot(&state.point_velocity(&r)),
-        body_point: s,
-    })
+    Some(FeatureGap { gap: line.signed_distance(&p), rate: line.normal.dot(&state.point_velocity(&r)), body_point: s })
 }
 
 /// The contact frame at the closest point of the shape to the line (the support point towards the line).
@@ -52,13 +43,7 @@ pub fn contact_frame(shape: &Shape, state: &BodyState, line: &Line) -> (Feature,
 pub fn frame_at(state: &BodyState, line: &Line, s: &Point2<f64>) -> ContactFrame {
     let lever = state.rotation() * s.coords;
     let point = state.position + lever;
-    ContactFrame {
-        point,
-        normal: line.normal,
-        tangent: line.tangent,
-        lever,
-        gap: line.signed_distance(&point),
-    }
+    ContactFrame { point, normal: line.normal, tangent: line.tangent, lever, gap: line.signed_distance(&point) }
 }
 
 /// Minimum signed distance of the shape from the line.

@@ -77,12 +77,9 @@ impl Shape {
         match self {
             Shape::Parabola(arc) => vec![arc.point(-arc.half_width), arc.point(arc.half_width)],
             Shape::Circle { .. } => Vec::new(),
-            Shape::Box { half_extents: h } => vec![
-                Point2::new(-h.x, -h.y),
-                Point2::new(h.x, -h.y),
-                Point2::new(h.x, h.y),
-                Point2::new(-h.x, h.y),
-            ],
+            Shape::Box { half_extents: h } => {
+                vec![Point2::new(-h.x, -h.y), Point2::new(h.x, -h.y), Point2::new(h.x, h.y), Point2::new(-h.x, h.y)]
+            }
             Shape::Polygon { vertices } => vertices.clone(),
         }
     }
@@ -105,22 +102,14 @@ impl Shape {
             Shape::Parabola(arc) => {
                 // The arc's distance from the origin is a quadratic in x^2, so its maximum is at x = 0 or at
                 // an end point (or at the stationary point, checked too).
-                let mut r = arc
-                    .point(0.0)
-                    .coords
-                    .norm()
-                    .max(arc.point(arc.half_width).coords.norm());
+                let mut r = arc.point(0.0).coords.norm().max(arc.point(arc.half_width).coords.norm());
                 let x2 = (2.0 * arc.p1 * arc.p2 - 1.0) / (2.0 * arc.p1 * arc.p1);
                 if x2 > 0.0 && x2 < arc.half_width * arc.half_width {
                     r = r.max(arc.point(x2.sqrt()).coords.norm());
                 }
                 r
             }
-            _ => self
-                .vertices()
-                .iter()
-                .map(|v| v.coords.norm())
-                .fold(0.0, f64::max),
+            _ => self.vertices().iter().map(|v| v.coords.norm()).fold(0.0, f64::max),
         }
     }
 
@@ -187,10 +176,7 @@ impl Shape {
 /// Signed area of a polygon (positive when counter-clockwise).
 pub fn polygon_area(v: &[Point2<f64>]) -> f64 {
     let n = v.len();
-    (0..n)
-        .map(|i| v[i].coords.perp(&v[(i + 1) % n].coords))
-        .sum::<f64>()
-        / 2.0
+    (0..n).map(|i| v[i].coords.perp(&v[(i + 1) % n].coords)).sum::<f64>() / 2.0
 }
 
 /// Whether the points form a strictly convex polygon, counter-clockwise, with no repeated vertex.
@@ -220,11 +206,7 @@ mod tests {
 
     #[test]
     fn dome_support_is_the_tangent_point() {
-        let arc = ParabolicArc {
-            p1: 2.0,
-            p2: 2.0,
-            half_width: 1.0,
-        };
+        let arc = ParabolicArc { p1: 2.0, p2: 2.0, half_width: 1.0 };
         let s = Shape::Parabola(arc);
         // Direction whose tangent point is x = 0.25: u ~ (2 p1 x, 1) = (1, 1).
         let (f, p) = s.support(Vector2::new(1.0, 1.0));
@@ -238,22 +220,12 @@ mod tests {
 
     #[test]
     fn convexity_check() {
-        let sq = [
-            Point2::new(0.0, 0.0),
-            Point2::new(1.0, 0.0),
-            Point2::new(1.0, 1.0),
-            Point2::new(0.0, 1.0),
-        ];
+        let sq = [Point2::new(0.0, 0.0), Point2::new(1.0, 0.0), Point2::new(1.0, 1.0), Point2::new(0.0, 1.0)];
         assert!(is_strictly_convex_ccw(&sq));
         let mut cw = sq;
         cw.reverse();
         assert!(!is_strictly_convex_ccw(&cw));
-        let dart = [
-            Point2::new(0.0, 0.0),
-            Point2::new(2.0, 1.0),
-            Point2::new(0.0, 2.0),
-            Point2::new(0.5, 1.0),
-        ];
+        let dart = [Point2::new(0.0, 0.0), Point2::new(2.0, 1.0), Point2::new(0.0, 2.0), Point2::new(0.5, 1.0)];
         assert!(!is_strictly_convex_ccw(&dart));
         assert!((polygon_area(&sq) - 1.0).abs() < 1e-15);
     }

@@ -10,19 +10,7 @@ pub fn impact_table(impacts: &[ImpactRecord]) -> String {
     let _ = writeln!(
         s,
         "  {:>3} {:>12} {:<16} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>11} {:<13}",
-        "#",
-        "t [s]",
-        "obstacle",
-        "gNA",
-        "gHA",
-        "LNC",
-        "LHC",
-        "LNE",
-        "LHE",
-        "gNE",
-        "gHE",
-        "dT [J]",
-        "regime"
+        "#", "t [s]", "obstacle", "gNA", "gHA", "LNC", "LHC", "LNE", "LHE", "gNE", "gHE", "dT [J]", "regime"
     );
     let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.4}"));
     for (i, m) in impacts.iter().enumerate() {

@@ -3,9 +3,39 @@
 //! These types mirror the file; [`super::Scene`] is the validated model the rest of the harness uses.
 
 use serde::{Deserialize, Serialize};
+use std::ops::Deref;
 
 use crate::analytic::flight::FlightMethod;
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
+
+/// Two numbers, `[x, y]`. A plain `[f64; 2]` would let a TOML array of three numbers through (the extra
+/// one silently dropped), so the length is checked.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Vec<f64>", into = "Vec<f64>")]
+pub struct Pair(pub [f64; 2]);
+
+impl TryFrom<Vec<f64>> for Pair {
+    type Error = String;
+    fn try_from(v: Vec<f64>) -> Result<Self, String> {
+        match v[..] {
+            [x, y] => Ok(Pair([x, y])),
+            _ => Err(format!("an array of 2 numbers, found {} numbers", v.len())),
+        }
+    }
+}
+
+impl From<Pair> for Vec<f64> {
+    fn from(p: Pair) -> Self {
+        p.0.to_vec()
+    }
+}
+
+impl Deref for Pair {
+    type Target = [f64; 2];
+    fn deref(&self) -> &[f64; 2] {
+        &self.0
+    }
+}
 
 /// A whole scene file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -20,7 +50,7 @@ pub struct SceneFile {
     pub duration: f64,
     /// Gravity vector (m/s^2).
     #[serde(default = "default_gravity")]
-    pub gravity: [f64; 2],
+    pub gravity: Pair,
     pub body: BodyFile,
     pub obstacles: Vec<ObstacleFile>,
     pub contact: ContactFile,
@@ -30,8 +60,12 @@ pub struct SceneFile {
     pub engine: EngineFile,
 }
 
-fn default_gravity() -> [f64; 2] {
-    [0.0, -9.81]
+fn default_gravity() -> Pair {
+    Pair([0.0, -9.81])
+}
+
+fn zero_pair() -> Pair {
+    Pair([0.0, 0.0])
 }
 
 /// The moving body.
@@ -43,13 +77,13 @@ pub struct BodyFile {
     /// Moment of inertia about the centre of mass (kg m^2), > 0.
     pub inertia: f64,
     /// Centre of mass, world frame (m).
-    pub position: [f64; 2],
+    pub position: Pair,
     /// Initial angle (rad).
     #[serde(default)]
     pub angle: f64,
     /// Initial centre-of-mass velocity (m/s).
-    #[serde(default)]
-    pub velocity: [f64; 2],
+    #[serde(default = "zero_pair")]
+    pub velocity: Pair,
     /// Initial angular velocity (rad/s).
     #[serde(default)]
     pub angular_velocity: f64,
@@ -85,9 +119,9 @@ pub struct ObstacleFile {
     pub name: String,
     pub kind: ObstacleKind,
     /// A point on the line (m).
-    pub point: [f64; 2],
+    pub point: Pair,
     /// Direction of the line; also the positive tangential direction `H`.
-    pub direction: [f64; 2],
+    pub direction: Pair,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

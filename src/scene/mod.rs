@@ -27,17 +27,17 @@ pub struct SceneError {
     pub expected: String,
     /// What was found (may be empty).
     pub found: String,
+    /// Line and column in the file, where known.
+    pub location: Option<(usize, usize)>,
 }
 
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}: field `{}`: expected {}",
-            self.file.display(),
-            self.field,
-            self.expected
-        )?;
+        write!(f, "{}", self.file.display())?;
+        if let Some((line, col)) = self.location {
+            write!(f, ":{line}:{col}")?;
+        }
+        write!(f, ": field `{}`: expected {}", self.field, self.expected)?;
         if !self.found.is_empty() {
             write!(f, ", found {}", self.found)?;
         }
@@ -84,53 +84,43 @@ impl Scene {
             field: "(file)".into(),
             expected: "a readable TOML scene file".into(),
             found: e.to_string(),
+            location: None,
         })?;
         Scene::parse(&text, path)
     }
 
     /// Parses and validates scene text; `path` is used in error messages.
     pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
-        let err = |field: String, expected: String, found: String| SceneError {
+        let err = |field: String, expected: String, found: String, span| SceneError {
             file: path.to_path_buf(),
             field,
             expected,
             found,
+            location: at(text, span),
         };
-        let de = toml::Deserializer::parse(text).map_err(|e| {
-            err(
-                "(syntax)".into(),
-                "valid TOML".into(),
-                format!("{} {}", e.message(), at(text, e.span())),
-            )
-        })?;
+        let de = toml::Deserializer::parse(text)
+            .map_err(|e| err("(syntax)".into(), "valid TOML".into(), e.message().trim().to_string(), e.span()))?;
         let raw: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
             let path_str = e.path().to_string();
             let inner = e.inner();
             let msg = inner.message().to_string();
-            let field = if path_str == "." {
-                String::new()
-            } else {
-                path_str
-            };
+            let field = if path_str == "." { String::new() } else { path_str };
             // serde reports a missing field at its parent; name the field itself.
-            let (field, expected) = match msg
-                .strip_prefix("missing field `")
-                .and_then(|m| m.strip_suffix('`'))
+            let required = || ("this required field".to_string(), "nothing".to_string());
+            let (field, (expected, found)) = match msg.strip_prefix("missing field `").and_then(|m| m.strip_suffix('`'))
             {
-                Some(name) if field.is_empty() => {
-                    (name.to_string(), "this required field".to_string())
+                Some(name) if field.is_empty() => (name.to_string(), required()),
+                Some(name) => (format!("{field}.{name}"), required()),
+                None => {
+                    // serde's messages read "<what was found>, expected <what was expected>".
+                    let split = match msg.split_once(", expected ") {
+                        Some((found, expected)) => (expected.to_string(), found.to_string()),
+                        None => (msg.clone(), String::new()),
+                    };
+                    (if field.is_empty() { "(top level)".into() } else { field }, split)
                 }
-                Some(name) => (format!("{field}.{name}"), "this required field".to_string()),
-                None => (
-                    if field.is_empty() {
-                        "(top level)".into()
-                    } else {
-                        field
-                    },
-                    msg,
-                ),
             };
-            err(field, expected, at(text, inner.span()))
+            err(field, expected, found, inner.span())
         })?;
         validate(raw, text, path)
     }
@@ -143,23 +133,17 @@ impl Scene {
     /// SHA-256 of the scene file's text, hex.
     pub fn source_hash(&self) -> String {
         use sha2::{Digest, Sha256};
-        Sha256::digest(self.source_text.as_bytes())
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect()
+        Sha256::digest(self.source_text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect()
     }
 }
 
-fn at(text: &str, span: Option<std::ops::Range<usize>>) -> String {
-    match span {
-        Some(s) => {
-            let before = &text[..s.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            format!("(line {line}, column {col})")
-        }
-        None => String::new(),
-    }
+/// Line and column (1-based) of a byte span's start.
+fn at(text: &str, span: Option<std::ops::Range<usize>>) -> Option<(usize, usize)> {
+    let s = span?;
+    let before = &text[..s.start.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    Some((line, col))
 }
 
 fn finite_positive(v: f64) -> bool {
@@ -173,44 +157,24 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
             field: field.to_string(),
             expected: expected.to_string(),
             found,
+            location: None,
         })
     };
-    if raw.name.is_empty()
-        || !raw
-            .name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-    {
-        return fail(
-            "name",
-            "a non-empty name of letters, digits, '-', '_', '.'",
-            format!("{:?}", raw.name),
-        );
+    if raw.name.is_empty() || !raw.name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) {
+        return fail("name", "a non-empty name of letters, digits, '-', '_', '.'", format!("{:?}", raw.name));
     }
     if !finite_positive(raw.duration) {
-        return fail(
-            "duration",
-            "a positive number of seconds",
-            raw.duration.to_string(),
-        );
+        return fail("duration", "a positive number of seconds", raw.duration.to_string());
     }
     if !raw.gravity.iter().all(|g| g.is_finite()) {
-        return fail(
-            "gravity",
-            "two finite numbers",
-            format!("{:?}", raw.gravity),
-        );
+        return fail("gravity", "two finite numbers", format!("{:?}", raw.gravity));
     }
     let b = &raw.body;
     if !finite_positive(b.mass) {
         return fail("body.mass", "a positive mass in kg", b.mass.to_string());
     }
     if !finite_positive(b.inertia) {
-        return fail(
-            "body.inertia",
-            "a positive moment of inertia in kg m^2",
-            b.inertia.to_string(),
-        );
+        return fail("body.inertia", "a positive moment of inertia in kg m^2", b.inertia.to_string());
     }
     for (field, v) in [
         ("body.position", b.position.to_vec()),
@@ -235,17 +199,9 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
                 return fail("body.shape.p2", "a finite number", p2.to_string());
             }
             if !finite_positive(*half_width) {
-                return fail(
-                    "body.shape.half_width",
-                    "a positive half width",
-                    half_width.to_string(),
-                );
+                return fail("body.shape.half_width", "a positive half width", half_width.to_string());
             }
-            Shape::Parabola(ParabolicArc {
-                p1: *p1,
-                p2: *p2,
-                half_width: *half_width,
-            })
+            Shape::Parabola(ParabolicArc { p1: *p1, p2: *p2, half_width: *half_width })
         }
         file::ShapeFile::Circle { radius } => {
             if !finite_positive(*radius) {
@@ -255,23 +211,13 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
         }
         file::ShapeFile::Box { half_extents } => {
             if !half_extents.iter().all(|h| finite_positive(*h)) {
-                return fail(
-                    "body.shape.half_extents",
-                    "two positive half extents",
-                    format!("{half_extents:?}"),
-                );
+                return fail("body.shape.half_extents", "two positive half extents", format!("{half_extents:?}"));
             }
-            Shape::Box {
-                half_extents: Vector2::new(half_extents[0], half_extents[1]),
-            }
+            Shape::Box { half_extents: Vector2::new(half_extents[0], half_extents[1]) }
         }
         file::ShapeFile::Polygon { points } => {
             if points.len() < 3 || !points.iter().flatten().all(|x| x.is_finite()) {
-                return fail(
-                    "body.shape.points",
-                    "at least 3 finite points",
-                    format!("{} points", points.len()),
-                );
+                return fail("body.shape.points", "at least 3 finite points", format!("{} points", points.len()));
             }
             let mut v: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
             if polygon_area(&v) < 0.0 {
@@ -287,11 +233,7 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
             Shape::Polygon { vertices: v }
         }
     };
-    let body = RigidBody {
-        mass: b.mass,
-        inertia: b.inertia,
-        shape,
-    };
+    let body = RigidBody { mass: b.mass, inertia: b.inertia, shape };
     let initial = BodyState {
         position: Point2::new(b.position[0], b.position[1]),
         angle: b.angle,
@@ -300,36 +242,19 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
     };
 
     if raw.obstacles.is_empty() {
-        return fail(
-            "obstacles",
-            "at least one [[obstacles]] entry",
-            "none".into(),
-        );
+        return fail("obstacles", "at least one [[obstacles]] entry", "none".into());
     }
     let mut obstacles = Vec::new();
     for (i, o) in raw.obstacles.iter().enumerate() {
         let field = |f: &str| format!("obstacles[{i}].{f}");
         if o.name.is_empty() || raw.obstacles[..i].iter().any(|p| p.name == o.name) {
-            return fail(
-                &field("name"),
-                "a non-empty name, unique among the obstacles",
-                format!("{:?}", o.name),
-            );
+            return fail(&field("name"), "a non-empty name, unique among the obstacles", format!("{:?}", o.name));
         }
         if !o.point.iter().all(|x| x.is_finite()) {
-            return fail(
-                &field("point"),
-                "two finite numbers",
-                format!("{:?}", o.point),
-            );
+            return fail(&field("point"), "two finite numbers", format!("{:?}", o.point));
         }
         let dir = Vector2::new(o.direction[0], o.direction[1]);
-        let Some(line) = Line::new(
-            &o.name,
-            Point2::new(o.point[0], o.point[1]),
-            dir,
-            initial.position,
-        ) else {
+        let Some(line) = Line::new(&o.name, Point2::new(o.point[0], o.point[1]), dir, initial.position) else {
             return fail(
                 &field("direction"),
                 "a non-zero direction of a line that does not pass through the body's centre of mass",
@@ -349,21 +274,11 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
 
     let c = &raw.contact;
     if !(0.0..=1.0).contains(&c.restitution) {
-        return fail(
-            "contact.restitution",
-            "a coefficient of restitution in [0, 1]",
-            c.restitution.to_string(),
-        );
+        return fail("contact.restitution", "a coefficient of restitution in [0, 1]", c.restitution.to_string());
     }
     let mu = match (c.friction, c.mu) {
         (FrictionModel::None, m) => m.unwrap_or(0.0),
-        (_, None) => {
-            return fail(
-                "contact.mu",
-                "a friction coefficient (required with friction)",
-                "nothing".into(),
-            )
-        }
+        (_, None) => return fail("contact.mu", "a friction coefficient (required with friction)", "nothing".into()),
         (_, Some(m)) => m,
     };
     if !(mu.is_finite() && mu >= 0.0) {
@@ -373,11 +288,7 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
         law: c.law,
         friction: c.friction,
         restitution: c.restitution,
-        mu: if c.friction == FrictionModel::None {
-            0.0
-        } else {
-            mu
-        },
+        mu: if c.friction == FrictionModel::None { 0.0 } else { mu },
     };
 
     let a = &raw.analytic;
@@ -390,11 +301,7 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
             )
         }
         (_, Some(h)) if !finite_positive(h) => {
-            return fail(
-                "analytic.rk4_step",
-                "a positive step in seconds",
-                h.to_string(),
-            )
+            return fail("analytic.rk4_step", "a positive step in seconds", h.to_string())
         }
         (_, h) => h.unwrap_or(0.0),
     };
@@ -402,38 +309,23 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
         return fail("analytic.max_impacts", "at least 1", "0".into());
     }
     if !finite_positive(a.zeno_speed) {
-        return fail(
-            "analytic.zeno_speed",
-            "a positive speed in m/s",
-            a.zeno_speed.to_string(),
-        );
+        return fail("analytic.zeno_speed", "a positive speed in m/s", a.zeno_speed.to_string());
     }
     let e = &raw.engine;
     if !finite_positive(e.dt) {
-        return fail(
-            "engine.dt",
-            "a positive time step in seconds",
-            e.dt.to_string(),
-        );
+        return fail("engine.dt", "a positive time step in seconds", e.dt.to_string());
     }
     if e.solver_iterations == 0 {
         return fail("engine.solver_iterations", "at least 1", "0".into());
     }
     if e.polygon_vertices < 3 {
-        return fail(
-            "engine.polygon_vertices",
-            "at least 3 points on the arc",
-            e.polygon_vertices.to_string(),
-        );
+        return fail("engine.polygon_vertices", "at least 3 points on the arc", e.polygon_vertices.to_string());
     }
     if !finite_positive(e.contact_natural_frequency) || !(e.contact_damping_ratio >= 0.0) {
         return fail(
             "engine.contact_natural_frequency",
             "a positive frequency and a non-negative damping ratio",
-            format!(
-                "{} Hz, ratio {}",
-                e.contact_natural_frequency, e.contact_damping_ratio
-            ),
+            format!("{} Hz, ratio {}", e.contact_natural_frequency, e.contact_damping_ratio),
         );
     }
 
@@ -448,12 +340,7 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
         initial,
         obstacles,
         contact,
-        analytic: AnalyticSettings {
-            flight: a.flight,
-            rk4_step,
-            max_impacts: a.max_impacts,
-            zeno_speed: a.zeno_speed,
-        },
+        analytic: AnalyticSettings { flight: a.flight, rk4_step, max_impacts: a.max_impacts, zeno_speed: a.zeno_speed },
         engine: raw.engine.clone(),
     })
 }

@@ -46,18 +46,10 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
                     "sliding map degenerate: A - s mu B = {k:.6e} <= 0, gN' cannot reach 0 along the assumed slip"
                 ));
             }
-            let regime = if s == 0.0 {
-                Regime::Frictionless
-            } else {
-                Regime::Sliding
-            };
+            let regime = if s == 0.0 { Regime::Frictionless } else { Regime::Sliding };
             (Vector2::new(ln, -s * mu * ln), -s * mu, regime)
         }
-        FrictionModel::None | FrictionModel::Coulomb => (
-            Vector2::new(-approach.x / a, 0.0),
-            0.0,
-            Regime::Frictionless,
-        ),
+        FrictionModel::None | FrictionModel::Coulomb => (Vector2::new(-approach.x / a, 0.0), 0.0, Regime::Frictionless),
     };
     let velocity_c = approach + g * compression;
 
@@ -71,9 +63,7 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
             if k > 0.0 {
                 e * (2.0 * work_c.abs() / k).sqrt()
             } else {
-                warnings.push(format!(
-                    "Stronge expansion undefined: gN' does not grow along the path (k = {k:.6e})"
-                ));
+                warnings.push(format!("Stronge expansion undefined: gN' does not grow along the path (k = {k:.6e})"));
                 0.0
             }
         }
@@ -83,14 +73,9 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
 
     for (phase, lam) in [("compression", compression), ("expansion", expansion)] {
         if lam.x < 0.0 {
-            warnings.push(format!(
-                "Lambda_N < 0 in {phase}: Lambda_N = {:.6e} (the contact would pull)",
-                lam.x
-            ));
+            warnings.push(format!("Lambda_N < 0 in {phase}: Lambda_N = {:.6e} (the contact would pull)", lam.x));
         }
-        if law.friction == FrictionModel::Adherence
-            && lam.y.abs() > mu * lam.x.max(0.0) * (1.0 + 1e-12)
-        {
+        if law.friction == FrictionModel::Adherence && lam.y.abs() > mu * lam.x.max(0.0) * (1.0 + 1e-12) {
             warnings.push(format!(
                 "adherence needs |Lambda_H| = {:.6e} > mu Lambda_N = {:.6e} in {phase}",
                 lam.y.abs(),
@@ -101,21 +86,12 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
     if law.friction == FrictionModel::Sliding && s != 0.0 {
         for (phase, v) in [("compression", velocity_c.y), ("expansion", velocity_e.y)] {
             if s * v < 0.0 {
-                warnings.push(format!(
-                    "sliding would reverse in {phase}: gH' goes from {:+.6e} to {:+.6e}",
-                    approach.y, v
-                ));
+                warnings
+                    .push(format!("sliding would reverse in {phase}: gH' goes from {:+.6e} to {:+.6e}", approach.y, v));
                 break;
             }
         }
     }
 
-    ImpactOutcome {
-        compression,
-        expansion,
-        velocity_c,
-        velocity_e,
-        regime,
-        warnings,
-    }
+    ImpactOutcome { compression, expansion, velocity_c, velocity_e, regime, warnings }
 }

@@ -84,11 +84,7 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
         let du = Vector2::new(a + b * r, b + c * r);
 
         // Normal impulse until slip stops (only while slipping and decelerating).
-        let to_stop = if s != 0.0 && s * du.y < 0.0 {
-            -u.y / du.y
-        } else {
-            f64::INFINITY
-        };
+        let to_stop = if s != 0.0 && s * du.y < 0.0 { -u.y / du.y } else { f64::INFINITY };
         // Normal impulse until this phase ends.
         let to_end = match phase {
             Phase::Compression => {
@@ -110,27 +106,14 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
                     }
                 }
                 ImpactLaw::Poisson => (e * compression.x - lam.x + compression.x).max(0.0),
-                ImpactLaw::Stronge => {
-                    work_root(u.x, du.x, -e * e * work_c - work_e).unwrap_or(f64::INFINITY)
-                }
+                ImpactLaw::Stronge => work_root(u.x, du.x, -e * e * work_c - work_e).unwrap_or(f64::INFINITY),
             },
         };
         let step = to_stop.min(to_end);
-        assert!(
-            step.is_finite(),
-            "Darboux-Keller path does not end (G not positive definite?)"
-        );
+        assert!(step.is_finite(), "Darboux-Keller path does not end (G not positive definite?)");
 
-        work_c += if phase == Phase::Compression {
-            u.x * step + 0.5 * du.x * step * step
-        } else {
-            0.0
-        };
-        work_e += if phase == Phase::Expansion {
-            u.x * step + 0.5 * du.x * step * step
-        } else {
-            0.0
-        };
+        work_c += if phase == Phase::Compression { u.x * step + 0.5 * du.x * step * step } else { 0.0 };
+        work_e += if phase == Phase::Expansion { u.x * step + 0.5 * du.x * step * step } else { 0.0 };
         lam += Vector2::new(step, r * step);
         u += du * step;
         if to_stop <= to_end {
@@ -160,14 +143,7 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
     } else {
         Regime::Slip
     };
-    ImpactOutcome {
-        compression,
-        expansion: lam - compression,
-        velocity_c,
-        velocity_e: u,
-        regime,
-        warnings: Vec::new(),
-    }
+    ImpactOutcome { compression, expansion: lam - compression, velocity_c, velocity_e: u, regime, warnings: Vec::new() }
 }
 
 #[cfg(test)]
@@ -176,12 +152,7 @@ mod tests {
     use crate::analytic::laws::FrictionModel;
 
     fn law(l: ImpactLaw, e: f64, mu: f64) -> ContactLaw {
-        ContactLaw {
-            law: l,
-            friction: FrictionModel::Coulomb,
-            restitution: e,
-            mu,
-        }
+        ContactLaw { law: l, friction: FrictionModel::Coulomb, restitution: e, mu }
     }
 
     #[test]

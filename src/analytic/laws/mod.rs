@@ -66,12 +66,8 @@ pub enum FrictionModel {
 }
 
 impl FrictionModel {
-    pub const ALL: [FrictionModel; 4] = [
-        FrictionModel::None,
-        FrictionModel::Adherence,
-        FrictionModel::Sliding,
-        FrictionModel::Coulomb,
-    ];
+    pub const ALL: [FrictionModel; 4] =
+        [FrictionModel::None, FrictionModel::Adherence, FrictionModel::Sliding, FrictionModel::Coulomb];
 
     pub fn name(self) -> &'static str {
         match self {

@@ -1,0 +1,62 @@
+//! The engine side: the scene in rapier2d (f32 or f64), stepped, with impacts detected from contact impulses.
+//!
+//! Nothing here knows about the analytic side: it consumes a [`Scene`] and produces the shared vocabulary of
+//! [`crate::trace`].
+
+use crate::scene::Scene;
+use crate::trace::{FinalState, ImpactRecord};
+
+/// Options of an engine run that are not part of the scene.
+#[derive(Clone, Debug, Default)]
+pub struct EngineOptions {
+    /// Keep a [`StepSample`] for every step (for comparison, logging and reports).
+    pub record_samples: bool,
+    /// Test-only: replace the contact coefficients given to the engine (to prove the gate catches it).
+    pub override_restitution: Option<f64>,
+    pub override_mu: Option<f64>,
+}
+
+/// The body's state after one engine step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepSample {
+    pub t: f64,
+    pub position: [f64; 2],
+    pub angle: f64,
+    pub velocity: [f64; 2],
+    pub angular_velocity: f64,
+    pub kinetic_energy: f64,
+    pub potential_energy: f64,
+    /// Signed distance of the exact shape (at the engine's pose) to each obstacle, in scene order.
+    pub gaps: Vec<f64>,
+}
+
+/// How well the engine's collision polygon represents the exact shape.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShapeReport {
+    pub kind: String,
+    pub vertices: usize,
+    pub area_exact: f64,
+    pub area_engine: f64,
+    /// Relative area error `(engine - exact) / exact`.
+    pub area_error: f64,
+    /// Relative error of the polar moment of area about the centre of mass (uniform density).
+    pub inertia_error: f64,
+}
+
+/// The result of one engine run.
+#[derive(Clone, Debug)]
+pub struct EngineRun {
+    pub impacts: Vec<ImpactRecord>,
+    pub samples: Vec<StepSample>,
+    pub final_state: FinalState,
+    pub shape: ShapeReport,
+    /// Largest penetration of the exact shape into any line over the run (m, >= 0).
+    pub max_penetration: f64,
+    pub steps: usize,
+}
+
+/// Runs the scene in rapier2d with the scene's `[engine]` settings.
+pub fn simulate(scene: &Scene, options: &EngineOptions) -> EngineRun {
+    let _ = (scene, options);
+    unimplemented!("engine side: being written")
+}

@@ -1,0 +1,169 @@
+//! Malformed scenes: each error names the file, the field and what was expected; the CLI exits 2 and writes
+//! nothing.
+
+use std::path::Path;
+use std::process::Command;
+
+use impact_xcheck::Scene;
+
+const VALID: &str = r#"
+name = "valid"
+duration = 1.0
+gravity = [0.0, -9.81]
+[body]
+mass = 10.0
+inertia = 30.0
+position = [5.0, 8.0]
+angle = 0.0
+velocity = [-4.0, 12.0]
+angular_velocity = 0.0
+shape = { kind = "parabola", p1 = 2.0, p2 = 2.0, half_width = 1.0 }
+[[obstacles]]
+name = "left platform"
+kind = "line"
+point = [0.0, 5.1942]
+direction = [1.0, 2.5]
+[contact]
+law = "newton"
+friction = "sliding"
+restitution = 1.0
+mu = 0.5
+"#;
+
+/// (what is wrong, text transformation, field the error must name, words the expectation must contain)
+fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
+    let r = |from: &str, to: &str| VALID.replacen(from, to, 1);
+    vec![
+        ("missing field", r("mass = 10.0\n", ""), "body.mass", "required"),
+        ("wrong type", r("mass = 10.0", "mass = \"ten\""), "body.mass", "f64"),
+        ("negative mass", r("mass = 10.0", "mass = -1.0"), "body.mass", "positive"),
+        ("zero inertia", r("inertia = 30.0", "inertia = 0.0"), "body.inertia", "positive"),
+        (
+            "non-convex polygon",
+            r(
+                r#"{ kind = "parabola", p1 = 2.0, p2 = 2.0, half_width = 1.0 }"#,
+                r#"{ kind = "polygon", points = [[0.0, 0.0], [2.0, 1.0], [0.0, 2.0], [0.5, 1.0]] }"#,
+            ),
+            "body.shape.points",
+            "convex",
+        ),
+        ("unknown law", r(r#"law = "newton""#, r#"law = "hertz""#), "contact.law", "newton"),
+        ("body starting in penetration", r("position = [5.0, 8.0]", "position = [2.0, 8.0]"), "body.position", "clear"),
+        ("unknown field", r("angle = 0.0", "angel = 0.0"), "body.angel", "angel"),
+        ("unknown shape kind", r(r#"kind = "parabola""#, r#"kind = "ellipse""#), "body.shape.kind", "ellipse"),
+        ("printed paper sign of p1", r("p1 = 2.0", "p1 = -2.0"), "body.shape.p1", "dome"),
+        ("restitution above 1", r("restitution = 1.0", "restitution = 1.5"), "contact.restitution", "[0, 1]"),
+        ("friction without mu", r("mu = 0.5\n", ""), "contact.mu", "required"),
+        (
+            "zero line direction",
+            r("direction = [1.0, 2.5]", "direction = [0.0, 0.0]"),
+            "obstacles[0].direction",
+            "non-zero",
+        ),
+        ("wrong array length", r("gravity = [0.0, -9.81]", "gravity = [0.0, -9.81, 1.0]"), "gravity", "2"),
+        ("negative duration", r("duration = 1.0", "duration = -1.0"), "duration", "positive"),
+        (
+            "no obstacles",
+            "obstacles = []\n".to_string()
+                + &VALID.replace(&VALID[VALID.find("[[obstacles]]").unwrap()..VALID.find("[contact]").unwrap()], ""),
+            "obstacles",
+            "at least one",
+        ),
+        ("rk4 without a step", VALID.to_string() + "[analytic]\nflight = \"rk4\"\n", "analytic.rk4_step", "required"),
+        ("bad TOML", r("mass = 10.0", "mass = = 10.0"), "(syntax)", "TOML"),
+    ]
+}
+
+#[test]
+fn each_malformed_scene_names_file_field_and_expectation() {
+    assert!(Scene::parse(VALID, Path::new("valid.toml")).is_ok());
+    let cases = cases();
+    assert!(cases.len() >= 10);
+    for (what, text, field, expected) in cases {
+        let err = Scene::parse(&text, Path::new("bad/scene.toml")).expect_err(what);
+        println!("{what:32} -> {err}");
+        assert_eq!(err.file, Path::new("bad/scene.toml"), "{what}");
+        assert_eq!(err.field, field, "{what}: {err}");
+        let msg = err.to_string();
+        assert!(msg.contains("bad/scene.toml") && msg.contains(field), "{what}: {msg}");
+        assert!(
+            (err.expected.clone() + &err.found).contains(expected),
+            "{what}: expected the message to mention {expected:?}: {msg}"
+        );
+    }
+}
+
+#[test]
+fn the_cli_exits_2_and_writes_nothing_on_a_bad_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = dir.path().join("good.toml");
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&good, VALID).unwrap();
+    std::fs::write(&bad, VALID.replace("mass = 10.0", "mass = -1.0").replace("\"valid\"", "\"bad\"")).unwrap();
+    let out = dir.path().join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_xcheck"))
+        .args(["run", good.to_str().unwrap(), bad.to_str().unwrap(), "--analytic-only", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    println!("exit {:?}, stderr: {stderr}", run.status.code());
+    assert_eq!(run.status.code(), Some(2));
+    assert!(stderr.contains("bad.toml") && stderr.contains("body.mass"));
+    assert!(!out.exists(), "nothing is written when any scene is bad");
+}
+
+#[test]
+fn the_cli_runs_a_scene_and_prints_what_it_wrote() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = dir.path().join("good.toml");
+    std::fs::write(&good, VALID).unwrap();
+    let out = dir.path().join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_xcheck"))
+        .args(["run", good.to_str().unwrap(), "--analytic-only", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    println!("{stdout}");
+    assert!(run.status.success());
+    let summary = out.join("valid/summary.json");
+    assert!(stdout.contains(summary.to_str().unwrap()));
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    assert_eq!(json["scene"], "valid");
+    let impacts = json["analytic"]["impacts"].as_array().unwrap();
+    assert!(!impacts.is_empty());
+    for key in [
+        "t",
+        "obstacle",
+        "point",
+        "g_na",
+        "g_ha",
+        "lambda_nc",
+        "lambda_hc",
+        "lambda_ne",
+        "lambda_he",
+        "g_ne",
+        "g_he",
+        "delta_energy",
+        "regime",
+        "warnings",
+    ] {
+        assert!(impacts[0].get(key).is_some(), "impact key {key}");
+    }
+    assert!(impacts[0]["g_na"].as_f64().unwrap() < 0.0, "g_na < 0 when approaching");
+    assert!(json["analytic"]["termination"]["reason"].is_string());
+    assert!(json["analytic"]["final_state"]["position"].is_array());
+    // No temporary files are left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(out.join("valid")).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(leftovers, vec![std::ffi::OsString::from("summary.json")]);
+}
+
+#[test]
+fn help_is_available_on_every_command() {
+    for args in [vec!["--help"], vec!["run", "--help"]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(&args).output().unwrap();
+        assert!(out.status.success(), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"));
+    }
+}
