@@ -60,10 +60,14 @@ pub fn first_contacts(
     anchor: Option<(usize, Feature)>,
 ) -> Result<Vec<Contact>, SearchError> {
     let mut found = Vec::new();
+    let reach = body.shape.bounding_radius();
     for (li, line) in lines.iter().enumerate() {
+        // No point of the body is farther than `reach` from its centre of mass: until the centre's distance
+        // (an exact quadratic in time) falls to `reach`, nothing can touch this line.
+        let Some(entry) = reach_entry(line, start, gravity, reach, horizon) else { continue };
         for f in body.shape.features() {
-            let anchored = anchor == Some((li, f));
-            if let Some(tau) = feature_root(&body.shape, f, line, start, gravity, horizon, anchored)
+            let anchored = anchor == Some((li, f)) && entry == 0.0;
+            if let Some(tau) = feature_root(&body.shape, f, line, start, gravity, entry, horizon, anchored)
                 .map_err(|tau| SearchError::NoConvergence { line: li, feature: f, tau })?
             {
                 found.push(Contact { tau, line: li, feature: f });
@@ -72,6 +76,17 @@ pub fn first_contacts(
     }
     found.sort_by(|a, b| a.tau.total_cmp(&b.tau));
     Ok(found)
+}
+
+/// First time within `horizon` at which the centre of mass comes within `reach` of the line (0 if it is
+/// already), or `None` if it never does.
+fn reach_entry(line: &Line, s: &BodyState, gravity: &Vector2<f64>, reach: f64, horizon: f64) -> Option<f64> {
+    let d = line.signed_distance(&s.position) - reach;
+    if d <= 0.0 {
+        return Some(0.0);
+    }
+    let t = bound_step(d, line.normal.dot(&s.velocity), line.normal.dot(gravity));
+    (t <= horizon).then_some(t)
 }
 
 /// Smallest `h > 0` with `g + r h + k h^2 / 2 = 0` for `g >= 0`, or infinity.
@@ -131,14 +146,16 @@ fn arc_entry_time(shape: &Shape, line: &Line, s: &BodyState) -> f64 {
     t + 1e-12 / s.omega.abs().max(1e-300) + 1e-15
 }
 
-/// First approach time of feature `f` to `line` within `horizon`, `Ok(None)` if none, `Err(tau)` if the search
-/// ran out of steps at `tau`.
+/// First approach time of feature `f` to `line` in `[from, horizon]`, `Ok(None)` if none, `Err(tau)` if the
+/// search ran out of steps at `tau`.
+#[allow(clippy::too_many_arguments)]
 pub fn feature_root(
     shape: &Shape,
     f: Feature,
     line: &Line,
     start: &BodyState,
     gravity: &Vector2<f64>,
+    from: f64,
     horizon: f64,
     anchored: bool,
 ) -> Result<Option<f64>, f64> {
@@ -147,7 +164,7 @@ pub fn feature_root(
     }
     let kappa = curvature_bound(shape, f, line, start, gravity);
     let gap_at = |tau: f64| feature_gap(shape, f, &ballistic(start, gravity, tau), line);
-    let mut tau = 0.0;
+    let mut tau = from;
     for _ in 0..MAX_STEPS {
         if tau > horizon {
             return Ok(None);

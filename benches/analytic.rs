@@ -1,0 +1,69 @@
+//! Cost of the analytic side: one paper run, free flight over 1 s and 100 s, and the paper's RK4 method at
+//! several steps beside the closed form (run time here, error printed once before measuring).
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+
+use impact_xcheck::analytic::simulate;
+use impact_xcheck::Scene;
+
+const PAPER: &str = include_str!("../reference/scenes/paper-fitted-newton-frictionless.toml");
+
+fn scene(text: &str) -> Scene {
+    Scene::parse(text, Path::new("bench.toml")).expect("valid scene")
+}
+
+fn flight(duration: f64) -> Scene {
+    scene(&format!(
+        r#"
+name = "flight"
+duration = {duration}
+[body]
+mass = 1.0
+inertia = 0.1
+position = [0.0, 100.0]
+velocity = [1.0, 30.0]
+angular_velocity = 3.0
+shape = {{ kind = "parabola", p1 = 2.0, p2 = 2.0, half_width = 1.0 }}
+[[obstacles]]
+name = "wall"
+kind = "line"
+point = [-50.0, 0.0]
+direction = [0.0, 1.0]
+[contact]
+law = "newton"
+friction = "none"
+restitution = 1.0
+"#
+    ))
+}
+
+fn bench(c: &mut Criterion) {
+    let paper = scene(PAPER);
+    let mut g = c.benchmark_group("analytic");
+    g.bench_function("paper 1 s, 3 impacts", |b| b.iter(|| simulate(black_box(&paper))));
+    for d in [1.0, 100.0] {
+        let s = flight(d);
+        g.bench_function(format!("free flight {d} s"), |b| b.iter(|| simulate(black_box(&s))));
+    }
+    let exact = simulate(&paper);
+    for h in [1e-2, 1e-3, 1e-4] {
+        let s = scene(&format!("{PAPER}\n[analytic]\nflight = \"rk4\"\nrk4_step = {h}\n"));
+        let rk = simulate(&s);
+        let dt = rk.impacts.iter().zip(&exact.impacts).map(|(a, b)| (a.t - b.t).abs()).fold(0.0, f64::max);
+        let dl =
+            rk.impacts.iter().zip(&exact.impacts).map(|(a, b)| (a.lambda_n - b.lambda_n).abs()).fold(0.0, f64::max);
+        println!(
+            "rk4 h = {h:.0e}: {} steps, impacts {}, worst |dt| {dt:.2e} s, worst |dLambda_N| {dl:.2e} N s",
+            rk.stats.rk4_steps,
+            rk.impacts.len()
+        );
+        g.bench_function(format!("paper rk4 h={h:.0e}"), |b| b.iter(|| simulate(black_box(&s))));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
