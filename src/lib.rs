@@ -13,7 +13,9 @@
 
 pub mod analytic;
 pub mod body;
+pub mod compare;
 pub mod engine;
+pub mod gate;
 pub mod geometry;
 pub mod output;
 pub mod pipeline;

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 
+use impact_xcheck::gate::{self, render, ToleranceError, Tolerances};
 use impact_xcheck::output::summary::Summary;
 use impact_xcheck::output::{table, write_atomic};
 use impact_xcheck::{run_scene, RunOptions, Scene};
@@ -26,6 +27,33 @@ struct Cli {
 enum Command {
     /// Run scenes and write DIR/<scene>/summary.json for each.
     Run(RunArgs),
+    /// Run scenes on both sides and gate the engine's agreement with the exact model: exit 0 when every
+    /// metric is within its tolerance, 1 when any is not, 2 on bad input.
+    Check(CheckArgs),
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    /// Scene files (TOML) or folders of them. Default: reference/scenes/.
+    scenes: Vec<PathBuf>,
+    /// Tolerance file.
+    #[arg(long, default_value = "reference/tolerances.toml")]
+    tolerances: PathBuf,
+    /// Also write the verdicts as JUnit XML here.
+    #[arg(long)]
+    junit: Option<PathBuf>,
+    /// Also write the verdicts as a Markdown table here (e.g. $GITHUB_STEP_SUMMARY).
+    #[arg(long)]
+    markdown: Option<PathBuf>,
+    /// Print every verdict, not only failures.
+    #[arg(long, short)]
+    verbose: bool,
+    /// Test-only: give the engine this restitution instead of the scene's.
+    #[arg(long, hide = true)]
+    override_engine_restitution: Option<f64>,
+    /// Test-only: give the engine this friction coefficient instead of the scene's.
+    #[arg(long, hide = true)]
+    override_engine_mu: Option<f64>,
 }
 
 #[derive(Args, Default)]
@@ -52,13 +80,17 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Run(args)) => run(args),
+        Some(Command::Check(args)) => check(args),
         None => run(RunArgs { out: PathBuf::from("reports"), ..RunArgs::default() }),
     };
     match result {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if e.downcast_ref::<InputError>().is_some() || e.downcast_ref::<impact_xcheck::SceneError>().is_some() {
+            if e.downcast_ref::<InputError>().is_some()
+                || e.downcast_ref::<impact_xcheck::SceneError>().is_some()
+                || e.downcast_ref::<ToleranceError>().is_some()
+            {
                 ExitCode::from(2)
             } else {
                 ExitCode::from(3)
@@ -115,7 +147,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     let files = scene_files(&args.scenes)?;
     // Validate every scene before writing anything.
     let scenes = load_all(&files)?;
-    let options = RunOptions { analytic_only: args.analytic_only };
+    let options = RunOptions { analytic_only: args.analytic_only, all_laws: true, ..RunOptions::default() };
     let bar = indicatif::ProgressBar::new(scenes.len() as u64)
         .with_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").expect("valid template"));
     let mut written = Vec::new();
@@ -140,6 +172,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
                     a.termination.describe()
                 );
                 print!("{}", table::impact_table(&a.impacts));
+                print!("{}", table::side_by_side(&result));
             }
         });
         written.push(summary_path);
@@ -151,6 +184,62 @@ fn run(args: RunArgs) -> Result<ExitCode> {
         println!("  {}", display(p));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn check(args: CheckArgs) -> Result<ExitCode> {
+    let tolerances = Tolerances::load(&args.tolerances)?;
+    let files = scene_files(&args.scenes)?;
+    let scenes = load_all(&files)?;
+    for name in tolerances.scenes.keys() {
+        if !scenes.iter().any(|s| &s.name == name) {
+            eprintln!("note: {} has tolerances for scene '{name}', which is not run", args.tolerances.display());
+        }
+    }
+    let mut options = RunOptions::default();
+    options.engine.override_restitution = args.override_engine_restitution;
+    options.engine.override_mu = args.override_engine_mu;
+    let bar = indicatif::ProgressBar::new(scenes.len() as u64);
+    let mut verdicts = Vec::new();
+    for scene in &scenes {
+        let result = run_scene(scene, &options);
+        let comparison = result.comparison.as_ref().expect("check runs the engine side");
+        verdicts.extend(gate::evaluate(&scene.name, comparison, &tolerances));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let failed = verdicts.iter().filter(|v| !v.pass).count();
+    if args.verbose {
+        for v in &verdicts {
+            println!(
+                "{} {:<36} {:<16} {:>12.4e} <= {:>10}",
+                if v.pass { "ok  " } else { "FAIL" },
+                v.scene,
+                v.metric,
+                v.value,
+                if v.bound.is_infinite() { "off".to_string() } else { format!("{:.3e}", v.bound) }
+            );
+        }
+    }
+    print!("{}", render::failures(&verdicts));
+    let mut written = Vec::new();
+    if let Some(p) = &args.junit {
+        write_atomic(p, render::junit(&verdicts).as_bytes()).with_context(|| format!("writing {}", p.display()))?;
+        written.push(p.clone());
+    }
+    if let Some(p) = &args.markdown {
+        write_atomic(p, render::markdown(&verdicts).as_bytes()).with_context(|| format!("writing {}", p.display()))?;
+        written.push(p.clone());
+    }
+    println!(
+        "gate: {} scenes, {} checks, {failed} failed (tolerances {})",
+        scenes.len(),
+        verdicts.len(),
+        args.tolerances.display()
+    );
+    for p in &written {
+        println!("wrote {}", display(p));
+    }
+    Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
 fn display(p: &Path) -> String {

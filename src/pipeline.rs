@@ -1,23 +1,62 @@
 //! The public pipeline: a scene in, every side's result out.
+//!
+//! `scene -> (analytic model | engine run) -> comparison`; outputs (summary, tables, gate) read a
+//! [`RunResult`] and never recompute.
 
+use crate::analytic::laws::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::analytic::{self, AnalyticRun};
+use crate::compare::{self, Comparison};
+use crate::engine::{self, EngineOptions, EngineRun};
 use crate::scene::Scene;
 
 /// What to run.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
-    /// Skip the engine side.
+    /// Skip the engine side (and the comparison).
     pub analytic_only: bool,
+    /// Engine-side options (samples, test-only overrides).
+    pub engine: EngineOptions,
+    /// Also run every law and friction model on the scene (for the summary's `laws` table).
+    pub all_laws: bool,
 }
 
 /// Everything one scene produced.
 #[derive(Clone, Debug)]
 pub struct RunResult {
     pub scene: Scene,
+    /// The scene's own law.
     pub analytic: AnalyticRun,
+    /// The like-for-like reference for the engine (Newton with Coulomb friction).
+    pub reference: AnalyticRun,
+    /// Every law x friction model on the scene, when asked.
+    pub laws: Vec<AnalyticRun>,
+    pub engine: Option<EngineRun>,
+    pub comparison: Option<Comparison>,
 }
 
 /// Runs one scene.
-pub fn run_scene(scene: &Scene, _options: &RunOptions) -> RunResult {
-    RunResult { scene: scene.clone(), analytic: analytic::simulate(scene) }
+pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
+    let analytic = analytic::simulate(scene);
+    let reference_law = compare::reference_law(scene);
+    let reference =
+        if reference_law == scene.contact { analytic.clone() } else { analytic::simulate_with(scene, &reference_law) };
+    let laws = if options.all_laws {
+        ImpactLaw::ALL
+            .iter()
+            .flat_map(|&law| FrictionModel::ALL.iter().map(move |&friction| (law, friction)))
+            .map(|(law, friction)| analytic::simulate_with(scene, &ContactLaw { law, friction, ..scene.contact }))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let (engine, comparison) = if options.analytic_only {
+        (None, None)
+    } else {
+        let mut opts = options.engine.clone();
+        opts.record_samples = true; // the trajectory metrics need them
+        let e = engine::simulate(scene, &opts);
+        let c = compare::compare(scene, &reference, &e);
+        (Some(e), Some(c))
+    };
+    RunResult { scene: scene.clone(), analytic, reference, laws, engine, comparison }
 }

@@ -4,7 +4,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::analytic::flight::FlightMethod;
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::analytic::AnalyticRun;
+use crate::compare::Comparison;
+use crate::engine::EngineRun;
 use crate::pipeline::RunResult;
+use crate::scene::Precision;
 use crate::trace::{FinalState, ImpactRecord, Termination};
 
 /// Version of the summary layout; bumped on any incompatible change.
@@ -18,7 +22,57 @@ pub struct Summary {
     pub scene_file: String,
     pub scene_sha256: String,
     pub harness_version: String,
+    pub rapier_version: String,
+    /// The scene's own law.
     pub analytic: AnalyticSummary,
+    /// The engine side; `null` with `--analytic-only`.
+    pub engine: Option<EngineSummary>,
+    /// The engine against the like-for-like reference (Newton + Coulomb); `null` with `--analytic-only`.
+    pub comparison: Option<Comparison>,
+    /// Every law and friction model on the same scene (empty unless asked for).
+    pub laws: Vec<AnalyticSummary>,
+}
+
+/// The engine side of a summary.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct EngineSummary {
+    pub precision: Precision,
+    pub dt: f64,
+    pub solver_iterations: usize,
+    pub polygon_vertices: usize,
+    pub ccd: bool,
+    pub steps: usize,
+    pub shape: ShapeSummary,
+    pub impacts: Vec<EngineImpact>,
+    pub final_state: FinalState,
+    pub max_penetration: f64,
+    pub warnings: Vec<String>,
+}
+
+/// How the engine's collision shape differs from the exact one.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ShapeSummary {
+    pub kind: String,
+    pub vertices: usize,
+    pub area_exact: f64,
+    pub area_engine: f64,
+    pub area_error: f64,
+    pub inertia_error: f64,
+}
+
+/// An engine impact: the shared impact keys plus what only the engine has.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct EngineImpact {
+    #[serde(flatten)]
+    pub record: ImpactRecord,
+    /// Gap of the exact shape at the start of the impact window (m; negative: penetrating).
+    pub gap_start: f64,
+    /// Deepest penetration during the window (m).
+    pub penetration: f64,
+    /// Steps in the impact window.
+    pub window_steps: usize,
+    /// The window was cut at `max_impact_steps`.
+    pub capped: bool,
 }
 
 /// The analytic side of a summary.
@@ -34,25 +88,75 @@ pub struct AnalyticSummary {
     pub final_state: FinalState,
 }
 
+/// Version of rapier2d the engine side is built against (kept in step with Cargo.toml by a test).
+pub const RAPIER_VERSION: &str = "0.36";
+
+impl AnalyticSummary {
+    fn new(a: &AnalyticRun, flight: FlightMethod) -> Self {
+        AnalyticSummary {
+            law: a.law.law,
+            friction: a.law.friction,
+            restitution: a.law.restitution,
+            mu: a.law.mu,
+            flight,
+            impacts: a.impacts.clone(),
+            termination: a.termination.clone(),
+            final_state: a.final_state.clone(),
+        }
+    }
+}
+
+impl EngineSummary {
+    fn new(e: &EngineRun, scene: &crate::scene::Scene) -> Self {
+        let s = &scene.engine;
+        EngineSummary {
+            precision: s.precision,
+            dt: s.dt,
+            solver_iterations: s.solver_iterations,
+            polygon_vertices: s.polygon_vertices,
+            ccd: s.ccd,
+            steps: e.steps,
+            shape: ShapeSummary {
+                kind: e.shape.kind.clone(),
+                vertices: e.shape.vertices,
+                area_exact: e.shape.area_exact,
+                area_engine: e.shape.area_engine,
+                area_error: e.shape.area_error,
+                inertia_error: e.shape.inertia_error,
+            },
+            impacts: e
+                .impacts
+                .iter()
+                .zip(&e.impact_details)
+                .map(|(r, d)| EngineImpact {
+                    record: r.clone(),
+                    gap_start: d.gap_start,
+                    penetration: d.penetration,
+                    window_steps: d.steps,
+                    capped: d.capped,
+                })
+                .collect(),
+            final_state: e.final_state.clone(),
+            max_penetration: e.max_penetration,
+            warnings: e.warnings.clone(),
+        }
+    }
+}
+
 impl Summary {
     pub fn from_run(r: &RunResult) -> Summary {
-        let a = &r.analytic;
+        let flight = r.scene.analytic.flight;
         Summary {
             schema_version: SCHEMA_VERSION,
             scene: r.scene.name.clone(),
             scene_file: r.scene.source.display().to_string(),
             scene_sha256: r.scene.source_hash(),
             harness_version: env!("CARGO_PKG_VERSION").to_string(),
-            analytic: AnalyticSummary {
-                law: a.law.law,
-                friction: a.law.friction,
-                restitution: a.law.restitution,
-                mu: a.law.mu,
-                flight: r.scene.analytic.flight,
-                impacts: a.impacts.clone(),
-                termination: a.termination.clone(),
-                final_state: a.final_state.clone(),
-            },
+            rapier_version: RAPIER_VERSION.to_string(),
+            analytic: AnalyticSummary::new(&r.analytic, flight),
+            engine: r.engine.as_ref().map(|e| EngineSummary::new(e, &r.scene)),
+            comparison: r.comparison.clone(),
+            laws: r.laws.iter().map(|a| AnalyticSummary::new(a, flight)).collect(),
         }
     }
 

@@ -43,3 +43,63 @@ fn truncate(s: &str, n: usize) -> String {
         s.chars().take(n - 1).collect::<String>() + "~"
     }
 }
+
+/// The engine beside its like-for-like reference, one row per paired impact, then the unpaired ones.
+pub fn side_by_side(r: &crate::pipeline::RunResult) -> String {
+    let (Some(engine), Some(cmp)) = (&r.engine, &r.comparison) else { return String::new() };
+    let reference = &r.reference;
+    let mut s = String::new();
+    let law = &cmp.reference;
+    let _ = writeln!(
+        s,
+        "  engine (rapier2d {:?}, dt {} s, {} iterations) vs reference ({} law, {} friction):",
+        r.scene.engine.precision,
+        r.scene.engine.dt,
+        r.scene.engine.solver_iterations,
+        law.law.name(),
+        law.friction.name()
+    );
+    let _ = writeln!(
+        s,
+        "  {:>3} {:<16} {:>11} {:>11} {:>9} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8}",
+        "#", "obstacle", "t ref", "t engine", "dt [ms]", "LN ref", "LN eng", "LH ref", "LH eng", "gNE ref", "gNE eng"
+    );
+    for (k, p) in cmp.pairs.iter().enumerate() {
+        let (a, e) = (&reference.impacts[p.analytic], &engine.impacts[p.engine]);
+        let _ = writeln!(
+            s,
+            "  {:>3} {:<16} {:>11.6} {:>11.6} {:>+9.3} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>8.4}",
+            k + 1,
+            truncate(&a.obstacle, 16),
+            a.t,
+            e.t,
+            1e3 * p.errors.time_error,
+            a.lambda_n,
+            e.lambda_n,
+            a.lambda_h,
+            e.lambda_h,
+            a.g_ne,
+            e.g_ne
+        );
+    }
+    for m in &cmp.missing {
+        let _ = writeln!(s, "  missing in the engine: reference impact at t = {:.6} s on '{}'", m.t, m.obstacle);
+    }
+    for x in &cmp.extra {
+        let _ = writeln!(s, "  extra in the engine: impact at t = {:.6} s on '{}'", x.t, x.obstacle);
+    }
+    let m = &cmp.run;
+    let _ = writeln!(
+        s,
+        "  trajectory: position error max {:.3e} m (rms {:.3e}), angle max {:.3e} rad, diverged {}, \
+         penetration max {:.3e} m, energy drift engine {:+.4e} J vs reference {:+.4e} J",
+        m.position_error_max,
+        m.position_error_rms,
+        m.angle_error_max,
+        m.divergence_time.map_or("never".to_string(), |t| format!("at {t:.4} s")),
+        m.max_penetration,
+        m.energy_drift_engine,
+        m.energy_drift_reference
+    );
+    s
+}

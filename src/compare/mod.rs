@@ -1,0 +1,109 @@
+//! The comparison: engine impacts paired with the like-for-like analytic impacts, per-impact and per-run
+//! error metrics, and the other analytic laws on the same scene for context.
+//!
+//! The engine resolves contacts with a Newton-type velocity law and Coulomb friction decided by its solver,
+//! so the like-for-like analytic reference is [`ImpactLaw::Newton`] with [`FrictionModel::Coulomb`] and the
+//! scene's `e` and `mu` (frictionless when `mu = 0`). The scene's own law is reported as well; the difference
+//! between the two is a difference of laws, the difference between the reference and the engine is the solver's.
+
+pub mod metrics;
+pub mod pairing;
+
+use serde::{Deserialize, Serialize};
+
+use crate::analytic::laws::{ContactLaw, FrictionModel, ImpactLaw};
+use crate::analytic::{simulate_with, AnalyticRun};
+use crate::engine::EngineRun;
+use crate::scene::Scene;
+pub use metrics::{ImpactErrors, RunMetrics};
+
+/// The like-for-like analytic reference for a Newton-type engine.
+pub fn reference_law(scene: &Scene) -> ContactLaw {
+    let mu = scene.contact.mu;
+    ContactLaw {
+        law: ImpactLaw::Newton,
+        friction: if mu > 0.0 { FrictionModel::Coulomb } else { FrictionModel::None },
+        restitution: scene.contact.restitution,
+        mu,
+    }
+}
+
+/// One engine impact matched with one reference impact, and their differences.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ImpactPair {
+    /// Index into the reference run's impacts.
+    pub analytic: usize,
+    /// Index into the engine run's impacts.
+    pub engine: usize,
+    pub obstacle: String,
+    pub t_analytic: f64,
+    pub t_engine: f64,
+    #[serde(flatten)]
+    pub errors: ImpactErrors,
+}
+
+/// An impact of one side that the other side does not have.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Unpaired {
+    /// Index into that side's impacts.
+    pub index: usize,
+    pub t: f64,
+    pub obstacle: String,
+}
+
+/// The whole comparison of one scene.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Comparison {
+    /// The like-for-like reference law.
+    pub reference: ContactLaw,
+    /// Impacts are compared up to this time: the scene's duration, or the reference's accumulation point.
+    pub horizon: f64,
+    pub pairs: Vec<ImpactPair>,
+    /// Reference impacts with no engine impact.
+    pub missing: Vec<Unpaired>,
+    /// Engine impacts with no reference impact, before the horizon.
+    pub extra: Vec<Unpaired>,
+    pub run: RunMetrics,
+    /// The worst of each per-impact error over the pairs.
+    pub worst: ImpactErrors,
+}
+
+/// Compares an engine run with the reference analytic run of the same scene.
+pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Comparison {
+    let horizon = reference.termination.time().min(scene.duration);
+    let window = pairing::match_window(scene);
+    let matched = pairing::pair(&reference.impacts, &engine.impacts, horizon, window);
+    let pairs: Vec<ImpactPair> = matched
+        .pairs
+        .iter()
+        .map(|&(a, e)| {
+            let (ra, re) = (&reference.impacts[a], &engine.impacts[e]);
+            ImpactPair {
+                analytic: a,
+                engine: e,
+                obstacle: ra.obstacle.clone(),
+                t_analytic: ra.t,
+                t_engine: re.t,
+                errors: ImpactErrors::between(ra, re),
+            }
+        })
+        .collect();
+    let worst = ImpactErrors::worst(pairs.iter().map(|p| &p.errors));
+    let unpaired = |side: &[crate::trace::ImpactRecord], idx: &[usize]| -> Vec<Unpaired> {
+        idx.iter().map(|&i| Unpaired { index: i, t: side[i].t, obstacle: side[i].obstacle.clone() }).collect()
+    };
+    Comparison {
+        reference: reference.law,
+        horizon,
+        missing: unpaired(&reference.impacts, &matched.missing),
+        extra: unpaired(&engine.impacts, &matched.extra),
+        run: RunMetrics::measure(scene, reference, engine, horizon),
+        pairs,
+        worst,
+    }
+}
+
+/// Runs the reference law for a scene (the analytic run to compare the engine with).
+pub fn reference_run(scene: &Scene) -> AnalyticRun {
+    simulate_with(scene, &reference_law(scene))
+}
