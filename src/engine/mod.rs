@@ -2,9 +2,20 @@
 //!
 //! Nothing here knows about the analytic side: it consumes a [`Scene`] and produces the shared vocabulary of
 //! [`crate::trace`].
+//!
+//! - [`shape`]: the collision shape for each scene shape and its area / polar-moment report;
+//! - [`world`]: the rapier world built from a scene, one adapter written once for both precisions;
+//! - [`detect`]: impact detection from contact impulses (the definition of an engine impact is there);
+//! - [`run`]: the step loop.
 
-use crate::scene::Scene;
+pub mod detect;
+pub mod run;
+pub mod shape;
+pub mod world;
+
+use crate::scene::{Precision, Scene};
 use crate::trace::{FinalState, ImpactRecord};
+pub use detect::ImpactDetail;
 
 /// Options of an engine run that are not part of the scene.
 #[derive(Clone, Debug, Default)]
@@ -19,8 +30,10 @@ pub struct EngineOptions {
 /// The body's state after one engine step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepSample {
+    /// Time at the end of the step (s).
     pub t: f64,
     pub position: [f64; 2],
+    /// Unwrapped angle (rad).
     pub angle: f64,
     pub velocity: [f64; 2],
     pub angular_velocity: f64,
@@ -34,6 +47,7 @@ pub struct StepSample {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShapeReport {
     pub kind: String,
+    /// Vertices of the engine's collision polygon (0 for a ball, 4 for a cuboid).
     pub vertices: usize,
     pub area_exact: f64,
     pub area_engine: f64,
@@ -46,17 +60,27 @@ pub struct ShapeReport {
 /// The result of one engine run.
 #[derive(Clone, Debug)]
 pub struct EngineRun {
+    /// Impacts in time order (see [`detect`] for the definition).
     pub impacts: Vec<ImpactRecord>,
+    /// Engine-side facts about each impact, index for index with `impacts`.
+    pub impact_details: Vec<ImpactDetail>,
+    /// One per step with `record_samples`, else empty.
     pub samples: Vec<StepSample>,
     pub final_state: FinalState,
     pub shape: ShapeReport,
-    /// Largest penetration of the exact shape into any line over the run (m, >= 0).
+    /// Largest penetration of the exact shape into any line over the run (m, >= 0), from the exact-shape
+    /// gaps at the engine's pose after every step.
     pub max_penetration: f64,
+    /// Steps taken (`round(duration / dt)` unless the engine failed).
     pub steps: usize,
+    /// Problems of the run (degenerate collision shape, non-finite state, ...).
+    pub warnings: Vec<String>,
 }
 
 /// Runs the scene in rapier2d with the scene's `[engine]` settings.
 pub fn simulate(scene: &Scene, options: &EngineOptions) -> EngineRun {
-    let _ = (scene, options);
-    unimplemented!("engine side: being written")
+    match scene.engine.precision {
+        Precision::F32 => run::run(world::rapier_f32::build(scene, options), scene, options),
+        Precision::F64 => run::run(world::rapier_f64::build(scene, options), scene, options),
+    }
 }

@@ -189,30 +189,37 @@ pub enum Precision {
     F64,
 }
 
-/// Settings of the engine side (rapier2d).
+/// Settings of the engine side (rapier2d). Defaults are rapier's own where rapier has one.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EngineFile {
-    /// Time step (s).
+    /// Time step (s); `IntegrationParameters::dt` (rapier's default is 1/60 s; 1 ms here).
     #[serde(default = "default_dt")]
     pub dt: f64,
-    /// rapier's `num_solver_iterations`.
+    /// `IntegrationParameters::num_solver_iterations`: substeps per step (rapier's default is 4; 8 here).
     #[serde(default = "default_iterations")]
     pub solver_iterations: usize,
-    /// Points sampled on the parabolic arc (the polygon is closed by the chord).
+    /// Points sampled on the parabolic arc, end points included (the polygon is closed by the chord).
     #[serde(default = "default_vertices")]
     pub polygon_vertices: usize,
+    /// Which build runs the scene: `rapier2d` (`f32`) or `rapier2d-f64` (`f64`, default).
     #[serde(default = "default_precision")]
     pub precision: Precision,
-    /// Continuous collision detection on the body.
+    /// Full ("bullet") continuous collision detection on the body (`RigidBodyBuilder::ccd_enabled`); fast
+    /// bodies are swept against fixed colliders even without it.
     #[serde(default)]
     pub ccd: bool,
-    /// rapier's `contact_natural_frequency` (Hz) for the soft contact constraint.
+    /// `IntegrationParameters::static_contact_softness.natural_frequency` (Hz): stiffness of the soft contact
+    /// constraint against a fixed collider (every contact here). rapier's default: 60 Hz.
     #[serde(default = "default_softness_hz")]
-    pub contact_natural_frequency: f64,
-    /// rapier's `contact_damping_ratio`.
+    pub static_contact_natural_frequency: f64,
+    /// `IntegrationParameters::static_contact_softness.damping_ratio`. rapier's default: 10.
     #[serde(default = "default_damping_ratio")]
-    pub contact_damping_ratio: f64,
+    pub static_contact_damping_ratio: f64,
+    /// Longest impact window (steps): a run of consecutive steps with contact impulse on one obstacle longer
+    /// than this is cut there and reported as persistent contact (see `engine::detect`).
+    #[serde(default = "default_max_impact_steps")]
+    pub max_impact_steps: usize,
 }
 
 fn default_dt() -> f64 {
@@ -228,10 +235,13 @@ fn default_precision() -> Precision {
     Precision::F64
 }
 fn default_softness_hz() -> f64 {
-    30.0
+    60.0
 }
 fn default_damping_ratio() -> f64 {
     10.0
+}
+fn default_max_impact_steps() -> usize {
+    50
 }
 
 impl Default for EngineFile {
@@ -242,8 +252,9 @@ impl Default for EngineFile {
             polygon_vertices: default_vertices(),
             precision: default_precision(),
             ccd: false,
-            contact_natural_frequency: default_softness_hz(),
-            contact_damping_ratio: default_damping_ratio(),
+            static_contact_natural_frequency: default_softness_hz(),
+            static_contact_damping_ratio: default_damping_ratio(),
+            max_impact_steps: default_max_impact_steps(),
         }
     }
 }

@@ -321,12 +321,22 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
     if e.polygon_vertices < 3 {
         return fail("engine.polygon_vertices", "at least 3 points on the arc", e.polygon_vertices.to_string());
     }
-    if !finite_positive(e.contact_natural_frequency) || !(e.contact_damping_ratio >= 0.0) {
+    if !finite_positive(e.static_contact_natural_frequency) {
         return fail(
-            "engine.contact_natural_frequency",
-            "a positive frequency and a non-negative damping ratio",
-            format!("{} Hz, ratio {}", e.contact_natural_frequency, e.contact_damping_ratio),
+            "engine.static_contact_natural_frequency",
+            "a positive frequency in Hz",
+            e.static_contact_natural_frequency.to_string(),
         );
+    }
+    if !(e.static_contact_damping_ratio.is_finite() && e.static_contact_damping_ratio >= 0.0) {
+        return fail(
+            "engine.static_contact_damping_ratio",
+            "a finite damping ratio >= 0",
+            e.static_contact_damping_ratio.to_string(),
+        );
+    }
+    if e.max_impact_steps == 0 {
+        return fail("engine.max_impact_steps", "at least 1", "0".into());
     }
 
     Ok(Scene {

@@ -1,0 +1,256 @@
+//! Impact detection from the engine's contact impulses, one state machine per obstacle.
+//!
+//! # Definition of an engine impact
+//!
+//! The engine has no impact event: it applies contact impulses step by step. On one obstacle:
+//!
+//! - an impact **starts** at the first step whose summed normal impulse on the body's contact pair with that
+//!   obstacle is positive after a step with none (rapier creates predictive contacts a few steps before they
+//!   touch; they carry no impulse until the solver needs them);
+//! - its **window** is the run of consecutive steps with positive normal impulse, at most
+//!   `engine.max_impact_steps` steps: a window that reaches the cap is closed there with a warning, and no new
+//!   impact starts on that obstacle until a step without impulse (persistent contact is not an impact);
+//! - `t` is the start time of the window's first step; the contact point is the impulse-weighted mean of the
+//!   solver contact points (body side) of that step, at the pose at its start; `g_na`, `g_ha` are the line-frame
+//!   velocities of that material point at the start of the window and `g_ne`, `g_he` of the same material
+//!   lever at its end; the impulses are summed over the window (they include gravity's `m g dt` per step
+//!   while in contact); `delta_energy` is the change of mechanical energy `T + V` over the window (so gravity's
+//!   work is excluded: what is left is the contact's work) and `delta_energy_velocities` the change of `T`.
+
+use nalgebra::{Point2, Vector2};
+
+use crate::body::{BodyState, RigidBody};
+use crate::geometry::{proximity, Line};
+use crate::trace::ImpactRecord;
+
+/// Penetrations of the exact shape deeper than this (m) are flagged: rapier's default allowed linear error
+/// (`normalized_allowed_linear_error` 0.005 times `length_unit` 1).
+pub const PENETRATION_WARNING: f64 = 0.005;
+
+/// `|lambda_h| >= SLIP_FRACTION mu lambda_n` counts as slip.
+pub const SLIP_FRACTION: f64 = 0.99;
+
+/// A "stick" impact whose contact point still slides faster than this fraction of the approach speed at the
+/// end of the window is flagged.
+pub const STICK_RESIDUAL: f64 = 0.01;
+
+/// One step's contact between the body and one obstacle, summed over the pair's solver contacts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepContact {
+    /// Sum of rapier's normal impulses (>= 0) over the step: the trigger.
+    pub impulse: f64,
+    /// Impulse on the body along the line's normal and tangent (N s).
+    pub lambda_n: f64,
+    pub lambda_h: f64,
+    /// Sum over the solver contacts of `normal impulse * body-side contact point` (world, pose at the start of
+    /// the step).
+    pub weighted_point: Vector2<f64>,
+}
+
+impl StepContact {
+    /// Whether the step applied a positive normal impulse.
+    pub fn active(&self) -> bool {
+        self.impulse > 0.0
+    }
+}
+
+/// Engine-side facts about one impact that [`ImpactRecord`] has no field for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImpactDetail {
+    /// Signed gap of the exact shape to the line at the start of the window (m; positive: the contact
+    /// fired before touching, negative: it was already penetrating).
+    pub gap_start: f64,
+    /// Deepest penetration of the exact shape into the line after any step of the window (m, >= 0).
+    pub penetration: f64,
+    /// Steps in the window.
+    pub steps: usize,
+    /// The window reached `max_impact_steps`.
+    pub capped: bool,
+}
+
+/// What the detector needs to know about the scene.
+pub struct DetectContext<'a> {
+    pub body: &'a RigidBody,
+    pub gravity: Vector2<f64>,
+    pub lines: &'a [Line],
+    /// Friction coefficient the engine was given.
+    pub mu: f64,
+    pub max_steps: usize,
+}
+
+struct Window {
+    t: f64,
+    pre: BodyState,
+    point: Point2<f64>,
+    steps: usize,
+    lambda_n: f64,
+    lambda_h: f64,
+    post: BodyState,
+    gap_start: f64,
+    penetration: f64,
+}
+
+enum Track {
+    Idle,
+    Open(Box<Window>),
+    /// A capped window whose contact persists.
+    Held,
+}
+
+/// The per-obstacle impact state machines.
+pub struct Detector<'a> {
+    ctx: DetectContext<'a>,
+    tracks: Vec<Track>,
+    pub impacts: Vec<(ImpactRecord, ImpactDetail)>,
+}
+
+impl<'a> Detector<'a> {
+    pub fn new(ctx: DetectContext<'a>) -> Self {
+        let tracks = ctx.lines.iter().map(|_| Track::Idle).collect();
+        Detector {
+            ctx,
+            tracks,
+            impacts: Vec::new(),
+        }
+    }
+
+    /// Feeds one step on obstacle `i`: the step started at `t` in state `pre` and ended in `post`, with
+    /// contact `c`; `gap_post` is the exact shape's gap after the step (only read while `c` is active).
+    pub fn feed(
+        &mut self,
+        i: usize,
+        t: f64,
+        pre: &BodyState,
+        post: &BodyState,
+        c: &StepContact,
+        gap_post: f64,
+    ) {
+        let track = std::mem::replace(&mut self.tracks[i], Track::Idle);
+        self.tracks[i] = match (track, c.active()) {
+            (Track::Idle, false) | (Track::Held, false) => Track::Idle,
+            (Track::Held, true) => Track::Held,
+            (Track::Idle, true) => {
+                let point = Point2::from(c.weighted_point / c.impulse);
+                let w = Window {
+                    t,
+                    pre: *pre,
+                    point,
+                    steps: 0,
+                    lambda_n: 0.0,
+                    lambda_h: 0.0,
+                    post: *post,
+                    gap_start: proximity::gap(&self.ctx.body.shape, pre, &self.ctx.lines[i]),
+                    penetration: 0.0,
+                };
+                self.extend(i, Box::new(w), post, c, gap_post)
+            }
+            (Track::Open(w), true) => self.extend(i, w, post, c, gap_post),
+            (Track::Open(w), false) => {
+                self.close(i, *w, false, false);
+                Track::Idle
+            }
+        };
+    }
+
+    fn extend(
+        &mut self,
+        i: usize,
+        mut w: Box<Window>,
+        post: &BodyState,
+        c: &StepContact,
+        gap_post: f64,
+    ) -> Track {
+        w.steps += 1;
+        w.lambda_n += c.lambda_n;
+        w.lambda_h += c.lambda_h;
+        w.post = *post;
+        w.penetration = w.penetration.max(-gap_post);
+        if w.steps >= self.ctx.max_steps {
+            self.close(i, *w, true, false);
+            Track::Held
+        } else {
+            Track::Open(w)
+        }
+    }
+
+    /// Closes the windows still open when the run ends.
+    pub fn finish(&mut self) {
+        for i in 0..self.tracks.len() {
+            if let Track::Open(w) = std::mem::replace(&mut self.tracks[i], Track::Idle) {
+                self.close(i, *w, false, true);
+            }
+        }
+    }
+
+    fn close(&mut self, i: usize, w: Window, capped: bool, cut: bool) {
+        let line = &self.ctx.lines[i];
+        let body = self.ctx.body;
+        let lever = w.point - w.pre.position;
+        let va = w.pre.point_velocity(&lever);
+        let ve = w.post.point_velocity(&lever);
+        let energy = |s: &BodyState| body.kinetic_energy(s) + body.potential_energy(s, &self.ctx.gravity);
+        let mu = self.ctx.mu;
+        let regime = if mu == 0.0 {
+            "frictionless"
+        } else if w.lambda_h.abs() >= SLIP_FRACTION * mu * w.lambda_n {
+            "slip"
+        } else {
+            "stick"
+        };
+        let mut warnings = Vec::new();
+        if capped {
+            warnings.push(format!(
+                "impact window capped at {} steps: persistent contact",
+                w.steps
+            ));
+        }
+        if cut {
+            warnings.push("the run ended inside the impact window".to_string());
+        }
+        if w.penetration > PENETRATION_WARNING {
+            warnings.push(format!(
+                "exact shape penetrated {:.3e} m (> {PENETRATION_WARNING} m)",
+                w.penetration
+            ));
+        }
+        let (g_he, g_ha) = (line.tangent.dot(&ve), line.tangent.dot(&va));
+        let g_na = line.normal.dot(&va);
+        if regime == "stick" && g_he.abs() > STICK_RESIDUAL * g_ha.abs().max(g_na.abs()) {
+            warnings.push(format!(
+                "the contact still slides after the window (g_he = {g_he:.4e} m/s) although \
+                 |lambda_h| < {SLIP_FRACTION} mu lambda_n: the engine's friction bound is below mu lambda_n"
+            ));
+        }
+        let record = ImpactRecord {
+            t: w.t,
+            obstacle: line.name.clone(),
+            obstacle_index: i,
+            point: [w.point.x, w.point.y],
+            normal: [line.normal.x, line.normal.y],
+            tangent: [line.tangent.x, line.tangent.y],
+            g_na,
+            g_ha,
+            lambda_nc: None,
+            lambda_hc: None,
+            lambda_ne: None,
+            lambda_he: None,
+            lambda_n: w.lambda_n,
+            lambda_h: w.lambda_h,
+            g_ne: line.normal.dot(&ve),
+            g_he,
+            delta_energy: energy(&w.post) - energy(&w.pre),
+            delta_energy_velocities: body.kinetic_energy(&w.post) - body.kinetic_energy(&w.pre),
+            regime: regime.to_string(),
+            warnings,
+            feature: None,
+            abc: None,
+        };
+        let detail = ImpactDetail {
+            gap_start: w.gap_start,
+            penetration: w.penetration,
+            steps: w.steps,
+            capped,
+        };
+        self.impacts.push((record, detail));
+    }
+}

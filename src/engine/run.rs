@@ -1,0 +1,111 @@
+//! The step loop, written once over [`Backend`] (implemented by both precisions in [`super::world`]).
+//!
+//! The no-output path (`record_samples = false`) does per step: one rapier step, one read of the body's
+//! state, one contact-pair lookup per obstacle, and the exact-shape gap only where it can be negative (the
+//! centre of mass within the shape's bounding radius of the line); it allocates nothing.
+
+use super::detect::{DetectContext, Detector, StepContact};
+use super::shape::{shape_report, CollisionShape};
+use super::{EngineOptions, EngineRun, StepSample};
+use crate::body::BodyState;
+use crate::geometry::proximity;
+use crate::scene::Scene;
+use crate::trace::FinalState;
+
+/// One precision's rapier world, as the step loop sees it (all values `f64`).
+pub trait Backend {
+    /// Advances one time step.
+    fn step(&mut self);
+    /// The body's state now.
+    fn state(&self) -> BodyState;
+    /// The contact impulses of the last step on obstacle `i`; `pre` is the state at the step's start.
+    fn contact(&self, i: usize, pre: &BodyState) -> StepContact;
+    /// Why the engine cannot go on, if it cannot.
+    fn failure(&self) -> Option<String>;
+    /// The collision shape as the engine holds it.
+    fn collision_shape(&self) -> &CollisionShape;
+    /// Problems met while building the world (taken once).
+    fn take_warnings(&mut self) -> Vec<String>;
+}
+
+fn finite(s: &BodyState) -> bool {
+    s.position.coords.iter().all(|x| x.is_finite())
+        && s.velocity.iter().all(|x| x.is_finite())
+        && s.angle.is_finite()
+        && s.omega.is_finite()
+}
+
+/// Steps `world` for the scene's duration and detects impacts.
+pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> EngineRun {
+    let mut warnings = world.take_warnings();
+    let dt = scene.engine.dt;
+    let steps = (scene.duration / dt).round().max(0.0) as usize;
+    let lines = &scene.obstacles;
+    let body = &scene.body;
+    let reach = body.shape.bounding_radius();
+    let mu = options.override_mu.unwrap_or(scene.contact.mu);
+    let mut detector = Detector::new(DetectContext {
+        body,
+        gravity: scene.gravity,
+        lines,
+        mu,
+        max_steps: scene.engine.max_impact_steps,
+    });
+    let mut samples = Vec::with_capacity(if options.record_samples { steps } else { 0 });
+    let mut gaps = vec![0.0; lines.len()];
+    let mut max_penetration: f64 = 0.0;
+    let mut pre = world.state();
+    let mut taken = 0;
+    for k in 0..steps {
+        world.step();
+        let post = world.state();
+        if let Some(why) = world.failure() {
+            warnings.push(format!("stopped after {k} steps: {why}"));
+            break;
+        }
+        if !finite(&post) {
+            warnings.push(format!("stopped after {k} steps: non-finite body state {post:?}"));
+            break;
+        }
+        taken = k + 1;
+        let t = k as f64 * dt;
+        for (i, line) in lines.iter().enumerate() {
+            let c = world.contact(i, &pre);
+            let near = line.signed_distance(&post.position) <= reach;
+            gaps[i] = if near || c.active() || options.record_samples {
+                proximity::gap(&body.shape, &post, line)
+            } else {
+                f64::INFINITY
+            };
+            max_penetration = max_penetration.max(-gaps[i]);
+            detector.feed(i, t, &pre, &post, &c, gaps[i]);
+        }
+        if options.record_samples {
+            samples.push(StepSample {
+                t: taken as f64 * dt,
+                position: [post.position.x, post.position.y],
+                angle: post.angle,
+                velocity: [post.velocity.x, post.velocity.y],
+                angular_velocity: post.omega,
+                kinetic_energy: body.kinetic_energy(&post),
+                potential_energy: body.potential_energy(&post, &scene.gravity),
+                gaps: gaps.clone(),
+            });
+        }
+        pre = post;
+    }
+    detector.finish();
+    let mut found = std::mem::take(&mut detector.impacts);
+    found.sort_by(|a, b| a.0.t.total_cmp(&b.0.t));
+    let (impacts, impact_details) = found.into_iter().unzip();
+    EngineRun {
+        impacts,
+        impact_details,
+        samples,
+        final_state: FinalState::new(taken as f64 * dt, &pre, body, &scene.gravity),
+        shape: shape_report(&body.shape, world.collision_shape()),
+        max_penetration,
+        steps: taken,
+        warnings,
+    }
+}

@@ -1,0 +1,308 @@
+//! The rapier world built from a [`Scene`], written once and instantiated for both precisions:
+//! [`rapier_f32`] over the crate `rapier2d` and [`rapier_f64`] over `rapier2d-f64`.
+//!
+//! This is the only place that touches rapier's (glam) types; everything leaving it is nalgebra `f64`.
+//!
+//! What the world is given:
+//!
+//! - the body: a dynamic rigid body at the scene's initial pose and velocity, no damping, never sleeping,
+//!   CCD as `engine.ccd`, and rapier's two speed clamps lifted (`normalized_max_linear_velocity` 400 m/s and
+//!   the 45-degrees-per-step angular clamp, lifted with `allow_fast_rotation`): they are game-tuning limits,
+//!   not physics, and would silently bend fast scenes. Its collider is the [`CollisionShape`] of the scene
+//!   shape, with the scene's mass and inertia set explicitly, centre of mass at the body origin;
+//! - each obstacle: a parentless (fixed) `halfspace` collider at `line.point` whose outward normal is
+//!   `line.normal`, so the solid side is the one the body does not start on. A half-space has no ends and no
+//!   thickness: the body cannot pass around or through it, which a long segment would allow;
+//! - restitution and friction: the scene's values (or the test overrides) on both colliders, with
+//!   `CoefficientCombineRule::Max`, so the combined coefficient is exactly that value;
+//! - `IntegrationParameters`: `dt`, `num_solver_iterations`, and `static_contact_softness` (every contact
+//!   here has a fixed side) from `[engine]`; everything else rapier's defaults.
+
+use crate::body::BodyState;
+use crate::engine::detect::StepContact;
+use crate::engine::run::Backend;
+use crate::engine::shape::CollisionShape;
+use crate::engine::EngineOptions;
+use crate::geometry::Line;
+use crate::scene::Scene;
+
+macro_rules! rapier_adapter {
+    ($krate:ident) => {
+        use nalgebra::{Point2, Vector2};
+
+        use $krate::dynamics::{
+            CoefficientCombineRule, MassProperties, RigidBodyBuilder, RigidBodyHandle,
+            SpringCoefficients,
+        };
+        use $krate::geometry::{ColliderBuilder, ColliderHandle, SharedShape};
+        use $krate::math::{Real, Vector};
+        use $krate::parry::shape::ConvexPolygon;
+        use $krate::pipeline::PhysicsWorld;
+
+        use super::*;
+
+        /// The scene's rapier world, with the handles the harness reads.
+        pub struct EngineWorld {
+            pub physics: PhysicsWorld,
+            pub body: RigidBodyHandle,
+            pub body_collider: ColliderHandle,
+            /// One collider per obstacle, in scene order.
+            pub obstacles: Vec<ColliderHandle>,
+            /// The collision shape as the engine holds it, read back in `f64`.
+            pub shape: CollisionShape,
+            /// Problems met while building (a degenerate polygon, a mass that underflows the precision).
+            pub warnings: Vec<String>,
+            lines: Vec<Line>,
+            /// Body angle, unwrapped (rapier keeps a unit complex number).
+            angle: f64,
+            rotation: (f64, f64),
+        }
+
+        fn vector(x: f64, y: f64) -> Vector {
+            Vector::new(x as Real, y as Real)
+        }
+
+        fn to_f64(v: Vector) -> Vector2<f64> {
+            Vector2::new(v.x as f64, v.y as f64)
+        }
+
+        /// The rapier shape for `shape`, and that shape read back in `f64`.
+        fn collider_shape(
+            shape: &CollisionShape,
+            warnings: &mut Vec<String>,
+        ) -> (SharedShape, CollisionShape) {
+            match shape {
+                CollisionShape::Ball { radius } => {
+                    let r = *radius as Real;
+                    (
+                        SharedShape::ball(r),
+                        CollisionShape::Ball { radius: r as f64 },
+                    )
+                }
+                CollisionShape::Cuboid { half_extents: h } => {
+                    let (hx, hy) = (h[0] as Real, h[1] as Real);
+                    (
+                        SharedShape::cuboid(hx, hy),
+                        CollisionShape::Cuboid {
+                            half_extents: [hx as f64, hy as f64],
+                        },
+                    )
+                }
+                CollisionShape::Polygon { vertices } => {
+                    let points: Vec<Vector> = vertices.iter().map(|p| vector(p.x, p.y)).collect();
+                    // Not `convex_hull`: it merges nearly collinear edges of a finely sampled arc.
+                    let polygon = ConvexPolygon::from_convex_polyline_unmodified(points.clone())
+                        .or_else(|| {
+                            warnings.push(format!(
+                                "collision polygon of {} vertices is degenerate at this precision: \
+                                 its convex hull is used",
+                                points.len()
+                            ));
+                            ConvexPolygon::from_convex_hull(&points)
+                        });
+                    match polygon {
+                        Some(p) => {
+                            let back = p
+                                .points()
+                                .iter()
+                                .map(|v| Point2::new(v.x as f64, v.y as f64))
+                                .collect();
+                            (
+                                SharedShape::new(p),
+                                CollisionShape::Polygon { vertices: back },
+                            )
+                        }
+                        None => {
+                            // Collapsed to a segment or a point: keep the area with a ball.
+                            let area = crate::geometry::shape::polygon_area(vertices).abs();
+                            let r = (area / std::f64::consts::PI).sqrt().max(1e-9) as Real;
+                            warnings.push(format!(
+                                "collision polygon collapsed at this precision: replaced by a ball \
+                                 of radius {r:e}"
+                            ));
+                            (
+                                SharedShape::ball(r),
+                                CollisionShape::Ball { radius: r as f64 },
+                            )
+                        }
+                    }
+                }
+            }
+        }
+
+        /// Builds the scene's world (see the module documentation for what it is given).
+        pub fn build(scene: &Scene, options: &EngineOptions) -> EngineWorld {
+            let e = &scene.engine;
+            let mut warnings = Vec::new();
+            let mut physics = PhysicsWorld::new();
+            physics.gravity = vector(scene.gravity.x, scene.gravity.y);
+            let p = &mut physics.integration_parameters;
+            p.dt = e.dt as Real;
+            p.num_solver_iterations = e.solver_iterations;
+            p.static_contact_softness = SpringCoefficients::new(
+                e.static_contact_natural_frequency as Real,
+                e.static_contact_damping_ratio as Real,
+            );
+            p.normalized_max_linear_velocity = Real::MAX;
+
+            let restitution = options
+                .override_restitution
+                .unwrap_or(scene.contact.restitution) as Real;
+            let mu = options.override_mu.unwrap_or(scene.contact.mu) as Real;
+
+            let s = &scene.initial;
+            let rb = RigidBodyBuilder::dynamic()
+                .translation(vector(s.position.x, s.position.y))
+                .rotation(s.angle as Real)
+                .linvel(vector(s.velocity.x, s.velocity.y))
+                .angvel(s.omega as Real)
+                .linear_damping(0.0)
+                .angular_damping(0.0)
+                .can_sleep(false)
+                .ccd_enabled(e.ccd)
+                .allow_fast_rotation(true);
+            let body = physics.bodies.insert(rb);
+
+            let (mass, inertia) = (scene.body.mass as Real, scene.body.inertia as Real);
+            if !(mass.is_normal() && inertia.is_normal() && mass.is_finite() && inertia.is_finite())
+            {
+                warnings.push(format!(
+                    "mass {} kg or inertia {} kg m^2 is not a normal number at this precision \
+                     ({mass:e}, {inertia:e})",
+                    scene.body.mass, scene.body.inertia
+                ));
+            }
+            let wanted = CollisionShape::for_shape(&scene.body.shape, e.polygon_vertices);
+            let (shared, shape) = collider_shape(&wanted, &mut warnings);
+            let collider = ColliderBuilder::new(shared)
+                .mass_properties(MassProperties::new(Vector::ZERO, mass, inertia))
+                .restitution(restitution)
+                .restitution_combine_rule(CoefficientCombineRule::Max)
+                .friction(mu)
+                .friction_combine_rule(CoefficientCombineRule::Max);
+            let body_collider =
+                physics
+                    .colliders
+                    .insert_with_parent(collider, body, &mut physics.bodies);
+
+            let obstacles = scene
+                .obstacles
+                .iter()
+                .map(|line| {
+                    let c = ColliderBuilder::new(SharedShape::halfspace(vector(
+                        line.normal.x,
+                        line.normal.y,
+                    )))
+                    .translation(vector(line.point.x, line.point.y))
+                    .restitution(restitution)
+                    .restitution_combine_rule(CoefficientCombineRule::Max)
+                    .friction(mu)
+                    .friction_combine_rule(CoefficientCombineRule::Max);
+                    physics.colliders.insert(c)
+                })
+                .collect();
+
+            let rot = physics.bodies[body].rotation();
+            let rotation = (rot.cos() as f64, rot.sin() as f64);
+            EngineWorld {
+                physics,
+                body,
+                body_collider,
+                obstacles,
+                shape,
+                warnings,
+                lines: scene.obstacles.clone(),
+                angle: s.angle,
+                rotation,
+            }
+        }
+
+        impl Backend for EngineWorld {
+            fn step(&mut self) {
+                self.physics.step();
+                let rot = self.physics.bodies[self.body].rotation();
+                let (c1, s1) = (rot.cos() as f64, rot.sin() as f64);
+                let (c0, s0) = self.rotation;
+                self.angle += (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0);
+                self.rotation = (c1, s1);
+            }
+
+            fn state(&self) -> BodyState {
+                let rb = &self.physics.bodies[self.body];
+                BodyState {
+                    position: Point2::from(to_f64(rb.translation())),
+                    angle: self.angle,
+                    velocity: to_f64(rb.linvel()),
+                    omega: rb.angvel() as f64,
+                }
+            }
+
+            fn contact(&self, i: usize, pre: &BodyState) -> StepContact {
+                let mut out = StepContact::default();
+                let Some(pair) = self
+                    .physics
+                    .narrow_phase
+                    .contact_pair(self.body_collider, self.obstacles[i])
+                else {
+                    return out;
+                };
+                let line = &self.lines[i];
+                // The solver pushes collider1 along -normal with `tangent = (n_y, -n_x)` times the tangent
+                // impulse, and collider2 the opposite way.
+                let body_first = pair.collider1 == self.body_collider;
+                let sign = if body_first { -1.0 } else { 1.0 };
+                for m in pair.solver_manifolds() {
+                    let n = to_f64(m.data.normal);
+                    let t = Vector2::new(n.y, -n.x);
+                    for sc in &m.data.solver_contacts {
+                        let Some(pt) = m.points.get(sc.contact_indices()[0] as usize) else {
+                            continue;
+                        };
+                        let lambda = pt.data.impulse as f64;
+                        let tau = pt.data.tangent_impulse.x as f64;
+                        let impulse = (n * lambda - t * tau) * sign;
+                        out.impulse += lambda;
+                        out.lambda_n += impulse.dot(&line.normal);
+                        out.lambda_h += impulse.dot(&line.tangent);
+                        // The body's anchor is in its centre-of-mass frame, fixed at the step's start pose.
+                        let a = if body_first { sc.anchor1 } else { sc.anchor2 };
+                        let world = pre.to_world(&Point2::new(a.x as f64, a.y as f64));
+                        out.weighted_point += world.coords * lambda;
+                    }
+                }
+                out
+            }
+
+            fn collision_shape(&self) -> &CollisionShape {
+                &self.shape
+            }
+
+            fn take_warnings(&mut self) -> Vec<String> {
+                std::mem::take(&mut self.warnings)
+            }
+
+            fn failure(&self) -> Option<String> {
+                let q = self.physics.quarantine();
+                (!q.is_empty()).then(|| {
+                    format!(
+                        "rapier quarantined {} bodies and {} colliders (non-finite state)",
+                        q.bodies().len(),
+                        q.colliders().len()
+                    )
+                })
+            }
+        }
+    };
+}
+
+/// The adapter over `rapier2d` (`f32`).
+#[allow(clippy::unnecessary_cast)]
+pub mod rapier_f32 {
+    rapier_adapter!(rapier2d);
+}
+
+/// The adapter over `rapier2d-f64` (`f64`).
+#[allow(clippy::unnecessary_cast)]
+pub mod rapier_f64 {
+    rapier_adapter!(rapier2d_f64);
+}
