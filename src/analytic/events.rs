@@ -49,15 +49,15 @@ pub enum SearchError {
 
 /// Searches every (line, feature) pair for the first approach to contact within `horizon` seconds of `start`.
 ///
-/// `anchor` is the pair that was just resolved by an impact at `start`: its gap there is zero by construction
-/// (round-off aside), and it is separating.
+/// `anchors` are the pairs that were just resolved by an impact at `start`: its gap there is zero by construction
+/// (round-off aside), and they are separating.
 pub fn first_contacts(
     body: &RigidBody,
     lines: &[Line],
     start: &BodyState,
     gravity: &Vector2<f64>,
     horizon: f64,
-    anchor: Option<(usize, Feature)>,
+    anchors: &[(usize, Feature)],
 ) -> Result<Vec<Contact>, SearchError> {
     let mut found = Vec::new();
     let reach = body.shape.bounding_radius();
@@ -66,7 +66,7 @@ pub fn first_contacts(
         // (an exact quadratic in time) falls to `reach`, nothing can touch this line.
         let Some(entry) = reach_entry(line, start, gravity, reach, horizon) else { continue };
         for f in body.shape.features() {
-            let anchored = anchor == Some((li, f)) && entry == 0.0;
+            let anchored = anchors.contains(&(li, f)) && entry == 0.0;
             if let Some(tau) = feature_root(&body.shape, f, line, start, gravity, entry, horizon, anchored)
                 .map_err(|tau| SearchError::NoConvergence { line: li, feature: f, tau })?
             {
@@ -275,7 +275,7 @@ mod tests {
         let depth = 1.414;
         let line = Line::new("floor", Point2::new(0.0, -depth), Vector2::new(1.0, 0.0), Point2::origin()).unwrap();
         let s = BodyState { position: Point2::origin(), angle: 0.0, velocity: Vector2::zeros(), omega: 40.0 };
-        let c = first_contacts(&body, &[line], &s, &Vector2::zeros(), 1.0, None).unwrap();
+        let c = first_contacts(&body, &[line], &s, &Vector2::zeros(), 1.0, &[]).unwrap();
         // The corner at -135 deg turns towards -90 deg and reaches y = -depth at -90 deg - acos(depth / sqrt 2).
         let delta = (depth / 2f64.sqrt()).acos();
         let exact = (std::f64::consts::FRAC_PI_4 - delta) / 40.0;

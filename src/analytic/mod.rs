@@ -95,8 +95,8 @@ struct EventLoop<'a> {
     impacts: Vec<ImpactRecord>,
     pieces: Vec<(f64, BodyState)>,
     stats: RunStats,
-    /// `(line, feature)` of the last impact.
-    anchor: Option<(usize, Feature)>,
+    /// `(line, feature)` of each contact of the last impact.
+    anchors: Vec<(usize, Feature)>,
 }
 
 impl<'a> EventLoop<'a> {
@@ -110,7 +110,7 @@ impl<'a> EventLoop<'a> {
             impacts: Vec::new(),
             pieces: vec![(0.0, s)],
             stats: RunStats::default(),
-            anchor: None,
+            anchors: Vec::new(),
         }
     }
 
@@ -123,7 +123,8 @@ impl<'a> EventLoop<'a> {
             self.stats.searches += 1;
             let horizon = sc.duration - self.t;
             let contacts =
-                match events::first_contacts(&sc.body, &sc.obstacles, &self.state, &sc.gravity, horizon, self.anchor) {
+                match events::first_contacts(&sc.body, &sc.obstacles, &self.state, &sc.gravity, horizon, &self.anchors)
+                {
                     Ok(c) => c,
                     Err(e) => return Termination::SearchFailed { t: self.t, detail: format!("{e:?}") },
                 };
@@ -134,12 +135,21 @@ impl<'a> EventLoop<'a> {
             };
             self.state = ballistic(&self.state, &sc.gravity, first.tau);
             self.t += first.tau;
-            let others: Vec<String> = contacts[1..]
-                .iter()
-                .filter(|c| c.tau - first.tau < SIMULTANEOUS_TOL)
-                .map(|c| format!("{} of the body on '{}'", feature_name(c.feature), sc.obstacles[c.line].name))
-                .collect();
-            if let Some(end) = self.impact(first.line, Some(first.feature), others) {
+            // Contacts closing together, at distinct body points, are one simultaneous impact.
+            let u = |st: &BodyState, c: &events::Contact| st.rotation().inverse() * (-sc.obstacles[c.line].normal);
+            let mut together: Vec<(usize, Feature, nalgebra::Point2<f64>)> = Vec::new();
+            for c in contacts.iter().filter(|c| c.tau - first.tau < SIMULTANEOUS_TOL) {
+                let Some(p) = sc.body.shape.feature_point(c.feature, u(&self.state, c)) else { continue };
+                if !together.iter().any(|(l, _, q)| *l == c.line && (q - p).norm() < 1e-9) {
+                    together.push((c.line, c.feature, p));
+                }
+            }
+            let end = if together.len() > 1 {
+                self.simultaneous_impact(&together)
+            } else {
+                self.impact(first.line, Some(first.feature), Vec::new())
+            };
+            if let Some(end) = end {
                 return end;
             }
         }
@@ -195,6 +205,7 @@ impl<'a> EventLoop<'a> {
     }
 
     /// Resolves an impact on line `li` at the current state; returns a termination if impacts accumulate.
+    /// `simultaneous` names contacts that closed at the same time but are resolved separately.
     fn impact(&mut self, li: usize, feature: Option<Feature>, simultaneous: Vec<String>) -> Option<Termination> {
         let sc = self.scene;
         let line = &sc.obstacles[li];
@@ -249,8 +260,109 @@ impl<'a> EventLoop<'a> {
             abc: Some([g[(0, 0)], g[(0, 1)], g[(1, 1)]]),
         });
         self.pieces.push((self.t, self.state));
-        self.anchor = Some((li, feature));
+        self.anchors = vec![(li, feature)];
         self.accumulation(li, velocity_e.x)
+    }
+
+    /// Resolves contacts that close at the same instant together (frictionless complementarity problem,
+    /// [`laws::simultaneous`]), reporting one record per obstacle with the impulse-weighted contact point.
+    fn simultaneous_impact(&mut self, contacts: &[(usize, Feature, nalgebra::Point2<f64>)]) -> Option<Termination> {
+        let sc = self.scene;
+        let frames: Vec<_> = contacts.iter().map(|(l, _, p)| frame_at(&self.state, &sc.obstacles[*l], p)).collect();
+        let m_inv = sc.body.inverse_mass_matrix();
+        let qdot_a = self.state.qdot();
+        let slipping = frames.iter().any(|f| f.relative_velocity(&qdot_a).y.abs() > 1e-9);
+        if self.law.friction != laws::FrictionModel::None && self.law.mu > 0.0 && slipping {
+            // Coupled impacts with friction are not modelled: resolve the first alone and say so.
+            let names: Vec<String> = contacts[1..]
+                .iter()
+                .map(|(l, f, _)| format!("{} on '{}'", feature_name(*f), sc.obstacles[*l].name))
+                .collect();
+            return self.impact(contacts[0].0, Some(contacts[0].1), names);
+        }
+        let n = frames.len();
+        let w_n: Vec<Vector3<f64>> = frames.iter().map(|f| f.w_n()).collect();
+        let g = nalgebra::DMatrix::from_fn(n, n, |i, j| w_n[i].dot(&(m_inv * w_n[j])));
+        let u = nalgebra::DVector::from_fn(n, |i, _| w_n[i].dot(&qdot_a));
+        let out = laws::simultaneous::resolve_frictionless(self.law.law, self.law.restitution, &g, &u);
+        let total = &out.compression + &out.expansion;
+        let qdot_e = qdot_a + m_inv * (0..n).fold(Vector3::zeros(), |acc, i| acc + w_n[i] * total[i]);
+        let u_e = nalgebra::DVector::from_fn(n, |i, _| w_n[i].dot(&qdot_e));
+        let t_a = sc.body.kinetic_energy(&self.state);
+        self.state = self.state.with_qdot(&qdot_e);
+        let d_t = sc.body.kinetic_energy(&self.state) - t_a;
+        let share = |i: usize| 0.5 * total[i] * (u[i] + u_e[i]);
+        let share_total: f64 = (0..n).map(share).sum();
+
+        let mut lines: Vec<usize> = contacts.iter().map(|c| c.0).collect();
+        lines.dedup();
+        let mut hit_line = lines[0];
+        let mut best = -1.0;
+        for &li in &lines {
+            let idx: Vec<usize> = (0..n).filter(|&i| contacts[i].0 == li).collect();
+            let sum = |v: &nalgebra::DVector<f64>| idx.iter().map(|&i| v[i]).sum::<f64>();
+            let (ln, lc) = (sum(&total), sum(&out.compression));
+            // Impulse-weighted contact point (the first contact's if nothing pushes).
+            let point = if ln > 0.0 {
+                nalgebra::Point2::from(
+                    idx.iter().fold(Vector2::zeros(), |a, &i| a + frames[i].point.coords * total[i]) / ln,
+                )
+            } else {
+                frames[idx[0]].point
+            };
+            let line = &sc.obstacles[li];
+            let frame = crate::geometry::ContactFrame {
+                point,
+                normal: line.normal,
+                tangent: line.tangent,
+                lever: point - self.state.position,
+                gap: line.signed_distance(&point),
+            };
+            let (before, after) = (frame.relative_velocity(&qdot_a), frame.relative_velocity(&qdot_e));
+            let de: f64 = idx.iter().map(|&i| share(i)).sum();
+            let names: Vec<String> = idx.iter().map(|&i| feature_name(contacts[i].1)).collect();
+            let mut warnings = out.warnings.clone();
+            warnings.push(format!(
+                "simultaneous contact of {} on '{}', solved jointly (frictionless complementarity problem); \
+                 impulses {}",
+                names.join(", "),
+                line.name,
+                idx.iter().map(|&i| format!("{:.6}", total[i])).collect::<Vec<_>>().join(", ")
+            ));
+            self.impacts.push(ImpactRecord {
+                t: self.t,
+                obstacle: line.name.clone(),
+                obstacle_index: li,
+                point: [point.x, point.y],
+                normal: [line.normal.x, line.normal.y],
+                tangent: [line.tangent.x, line.tangent.y],
+                g_na: before.x,
+                g_ha: before.y,
+                lambda_nc: Some(lc),
+                lambda_hc: Some(0.0),
+                lambda_ne: Some(ln - lc),
+                lambda_he: Some(0.0),
+                lambda_n: ln,
+                lambda_h: 0.0,
+                g_ne: after.x,
+                g_he: after.y,
+                delta_energy: de,
+                // One obstacle: the whole kinetic energy change; several: apportioned like the identity's terms.
+                delta_energy_velocities: if share_total != 0.0 { d_t * de / share_total } else { 0.0 },
+                regime: laws::Regime::Frictionless.name().to_string(),
+                warnings,
+                feature: Some(names.join(" + ")),
+                abc: None,
+            });
+            if ln > best {
+                best = ln;
+                hit_line = li;
+            }
+        }
+        self.pieces.push((self.t, self.state));
+        self.anchors = contacts.iter().map(|c| (c.0, c.1)).collect();
+        let g_ne = (0..n).filter(|&i| contacts[i].0 == hit_line).map(|i| u_e[i]).fold(f64::INFINITY, f64::min);
+        self.accumulation(hit_line, g_ne)
     }
 
     /// Detects an accumulation of impacts on line `li` after an impact that left normal velocity `g_ne`.

@@ -21,6 +21,7 @@
 
 pub mod assumed;
 pub mod darboux_keller;
+pub mod simultaneous;
 
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
