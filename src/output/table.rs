@@ -88,6 +88,12 @@ pub fn side_by_side(r: &crate::pipeline::RunResult) -> String {
     for x in &cmp.extra {
         let _ = writeln!(s, "  extra in the engine: impact at t = {:.6} s on '{}'", x.t, x.obstacle);
     }
+    let sh = &engine.shape;
+    let _ = writeln!(
+        s,
+        "  collision shape: {} ({} vertices), area error {:+.3e}, polar-moment error {:+.3e} (relative)",
+        sh.kind, sh.vertices, sh.area_error, sh.inertia_error
+    );
     let m = &cmp.run;
     let _ = writeln!(
         s,
