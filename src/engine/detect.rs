@@ -18,6 +18,7 @@
 //!   work is excluded: what is left is the contact's work) and `delta_energy_velocities` the change of `T`.
 
 use nalgebra::{Point2, Vector2};
+use serde::{Deserialize, Serialize};
 
 use crate::body::{BodyState, RigidBody};
 use crate::geometry::{proximity, Line};
@@ -55,7 +56,7 @@ impl StepContact {
 }
 
 /// Engine-side facts about one impact that [`ImpactRecord`] has no field for.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ImpactDetail {
     /// Signed gap of the exact shape to the line at the start of the window (m; positive: the contact
     /// fired before touching, negative: it was already penetrating).
@@ -107,24 +108,12 @@ pub struct Detector<'a> {
 impl<'a> Detector<'a> {
     pub fn new(ctx: DetectContext<'a>) -> Self {
         let tracks = ctx.lines.iter().map(|_| Track::Idle).collect();
-        Detector {
-            ctx,
-            tracks,
-            impacts: Vec::new(),
-        }
+        Detector { ctx, tracks, impacts: Vec::new() }
     }
 
     /// Feeds one step on obstacle `i`: the step started at `t` in state `pre` and ended in `post`, with
     /// contact `c`; `gap_post` is the exact shape's gap after the step (only read while `c` is active).
-    pub fn feed(
-        &mut self,
-        i: usize,
-        t: f64,
-        pre: &BodyState,
-        post: &BodyState,
-        c: &StepContact,
-        gap_post: f64,
-    ) {
+    pub fn feed(&mut self, i: usize, t: f64, pre: &BodyState, post: &BodyState, c: &StepContact, gap_post: f64) {
         let track = std::mem::replace(&mut self.tracks[i], Track::Idle);
         self.tracks[i] = match (track, c.active()) {
             (Track::Idle, false) | (Track::Held, false) => Track::Idle,
@@ -152,14 +141,7 @@ impl<'a> Detector<'a> {
         };
     }
 
-    fn extend(
-        &mut self,
-        i: usize,
-        mut w: Box<Window>,
-        post: &BodyState,
-        c: &StepContact,
-        gap_post: f64,
-    ) -> Track {
+    fn extend(&mut self, i: usize, mut w: Box<Window>, post: &BodyState, c: &StepContact, gap_post: f64) -> Track {
         w.steps += 1;
         w.lambda_n += c.lambda_n;
         w.lambda_h += c.lambda_h;
@@ -199,19 +181,13 @@ impl<'a> Detector<'a> {
         };
         let mut warnings = Vec::new();
         if capped {
-            warnings.push(format!(
-                "impact window capped at {} steps: persistent contact",
-                w.steps
-            ));
+            warnings.push(format!("impact window capped at {} steps: persistent contact", w.steps));
         }
         if cut {
             warnings.push("the run ended inside the impact window".to_string());
         }
         if w.penetration > PENETRATION_WARNING {
-            warnings.push(format!(
-                "exact shape penetrated {:.3e} m (> {PENETRATION_WARNING} m)",
-                w.penetration
-            ));
+            warnings.push(format!("exact shape penetrated {:.3e} m (> {PENETRATION_WARNING} m)", w.penetration));
         }
         let (g_he, g_ha) = (line.tangent.dot(&ve), line.tangent.dot(&va));
         let g_na = line.normal.dot(&va);
@@ -245,12 +221,7 @@ impl<'a> Detector<'a> {
             feature: None,
             abc: None,
         };
-        let detail = ImpactDetail {
-            gap_start: w.gap_start,
-            penetration: w.penetration,
-            steps: w.steps,
-            capped,
-        };
+        let detail = ImpactDetail { gap_start: w.gap_start, penetration: w.penetration, steps: w.steps, capped };
         self.impacts.push((record, detail));
     }
 }

@@ -6,12 +6,15 @@
 //! - [`shape`]: the collision shape for each scene shape and its area / polar-moment report;
 //! - [`world`]: the rapier world built from a scene, one adapter written once for both precisions;
 //! - [`detect`]: impact detection from contact impulses (the definition of an engine impact is there);
-//! - [`run`]: the step loop.
+//! - [`run`]: the step loop, and [`screen`], which spares it the exact gap far from the lines.
 
 pub mod detect;
 pub mod run;
+pub mod screen;
 pub mod shape;
 pub mod world;
+
+use serde::{Deserialize, Serialize};
 
 use crate::scene::{Precision, Scene};
 use crate::trace::{FinalState, ImpactRecord};
@@ -28,7 +31,7 @@ pub struct EngineOptions {
 }
 
 /// The body's state after one engine step.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StepSample {
     /// Time at the end of the step (s).
     pub t: f64,
@@ -44,7 +47,7 @@ pub struct StepSample {
 }
 
 /// How well the engine's collision polygon represents the exact shape.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ShapeReport {
     pub kind: String,
     /// Vertices of the engine's collision polygon (0 for a ball, 4 for a cuboid).

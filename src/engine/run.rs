@@ -1,10 +1,11 @@
 //! The step loop, written once over [`Backend`] (implemented by both precisions in [`super::world`]).
 //!
 //! The no-output path (`record_samples = false`) does per step: one rapier step, one read of the body's
-//! state, one contact-pair lookup per obstacle, and the exact-shape gap only where it can be negative (the
-//! centre of mass within the shape's bounding radius of the line); it allocates nothing.
+//! state, one contact-pair lookup per obstacle, and the exact-shape gap only where [`screen`] finds that it
+//! may not be positive; it allocates nothing.
 
-use super::detect::{DetectContext, Detector, StepContact};
+use super::detect::{DetectContext, Detector, StepContact, PENETRATION_WARNING};
+use super::screen;
 use super::shape::{shape_report, CollisionShape};
 use super::{EngineOptions, EngineRun, StepSample};
 use crate::body::BodyState;
@@ -51,7 +52,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         mu,
         max_steps: scene.engine.max_impact_steps,
     });
-    let mut samples = Vec::with_capacity(if options.record_samples { steps } else { 0 });
+    let mut samples = Vec::with_capacity(if options.record_samples { steps.min(1 << 20) } else { 0 });
     let mut gaps = vec![0.0; lines.len()];
     let mut max_penetration: f64 = 0.0;
     let mut pre = world.state();
@@ -71,8 +72,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         let t = k as f64 * dt;
         for (i, line) in lines.iter().enumerate() {
             let c = world.contact(i, &pre);
-            let near = line.signed_distance(&post.position) <= reach;
-            gaps[i] = if near || c.active() || options.record_samples {
+            gaps[i] = if options.record_samples || c.active() || !screen::clear_of(&body.shape, reach, &post, line) {
                 proximity::gap(&body.shape, &post, line)
             } else {
                 f64::INFINITY
@@ -95,6 +95,12 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         pre = post;
     }
     detector.finish();
+    if max_penetration > PENETRATION_WARNING {
+        warnings.push(format!(
+            "the exact shape penetrated a line by {max_penetration:.3e} m (> {PENETRATION_WARNING} m); e.g. a body \
+             moving about its size per step (rapier's CCD does not sweep half-spaces) or spinning too fast for the step"
+        ));
+    }
     let mut found = std::mem::take(&mut detector.impacts);
     found.sort_by(|a, b| a.0.t.total_cmp(&b.0.t));
     let (impacts, impact_details) = found.into_iter().unzip();

@@ -16,10 +16,16 @@ use crate::geometry::{ParabolicArc, Shape};
 /// The engine's collision shape in the body frame (origin at the centre of mass), in `f64`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum CollisionShape {
-    Ball { radius: f64 },
-    Cuboid { half_extents: [f64; 2] },
+    Ball {
+        radius: f64,
+    },
+    Cuboid {
+        half_extents: [f64; 2],
+    },
     /// Convex polygon, vertices counter-clockwise.
-    Polygon { vertices: Vec<Point2<f64>> },
+    Polygon {
+        vertices: Vec<Point2<f64>>,
+    },
 }
 
 impl CollisionShape {
@@ -27,15 +33,9 @@ impl CollisionShape {
     pub fn for_shape(shape: &Shape, arc_points: usize) -> CollisionShape {
         match shape {
             Shape::Circle { radius } => CollisionShape::Ball { radius: *radius },
-            Shape::Box { half_extents } => CollisionShape::Cuboid {
-                half_extents: [half_extents.x, half_extents.y],
-            },
-            Shape::Polygon { vertices } => CollisionShape::Polygon {
-                vertices: vertices.clone(),
-            },
-            Shape::Parabola(arc) => CollisionShape::Polygon {
-                vertices: arc_polygon(arc, arc_points),
-            },
+            Shape::Box { half_extents } => CollisionShape::Cuboid { half_extents: [half_extents.x, half_extents.y] },
+            Shape::Polygon { vertices } => CollisionShape::Polygon { vertices: vertices.clone() },
+            Shape::Parabola(arc) => CollisionShape::Polygon { vertices: arc_polygon(arc, arc_points) },
         }
     }
 
@@ -61,9 +61,7 @@ impl CollisionShape {
     pub fn polar_moment(&self) -> f64 {
         match self {
             CollisionShape::Ball { radius } => std::f64::consts::PI * radius.powi(4) / 2.0,
-            CollisionShape::Cuboid { half_extents: h } => {
-                4.0 * h[0] * h[1] * (h[0] * h[0] + h[1] * h[1]) / 3.0
-            }
+            CollisionShape::Cuboid { half_extents: h } => 4.0 * h[0] * h[1] * (h[0] * h[0] + h[1] * h[1]) / 3.0,
             CollisionShape::Polygon { vertices } => polygon_polar_moment(vertices),
         }
     }
@@ -159,18 +157,9 @@ mod tests {
 
     #[test]
     fn dome_polar_moment_matches_a_fine_polygon() {
-        for arc in [
-            ParabolicArc {
-                p1: 2.0,
-                p2: 2.0,
-                half_width: 1.0,
-            },
-            ParabolicArc {
-                p1: 0.7,
-                p2: -0.4,
-                half_width: 1.3,
-            },
-        ] {
+        for arc in
+            [ParabolicArc { p1: 2.0, p2: 2.0, half_width: 1.0 }, ParabolicArc { p1: 0.7, p2: -0.4, half_width: 1.3 }]
+        {
             let exact = dome_polar_moment(&arc);
             let fine = polygon_polar_moment(&arc_polygon(&arc, 20_001));
             println!("J exact {exact:.12}, polygon(20001) {fine:.12}");
@@ -182,9 +171,7 @@ mod tests {
 
     #[test]
     fn box_and_ball_are_exact() {
-        let b = Shape::Box {
-            half_extents: nalgebra::Vector2::new(0.5, 0.25),
-        };
+        let b = Shape::Box { half_extents: nalgebra::Vector2::new(0.5, 0.25) };
         let r = shape_report(&b, &CollisionShape::for_shape(&b, 64));
         assert_eq!(r.area_error, 0.0);
         assert!(r.inertia_error.abs() < 1e-15);

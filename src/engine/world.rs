@@ -11,8 +11,12 @@
 //!   not physics, and would silently bend fast scenes. Its collider is the [`CollisionShape`] of the scene
 //!   shape, with the scene's mass and inertia set explicitly, centre of mass at the body origin;
 //! - each obstacle: a parentless (fixed) `halfspace` collider at `line.point` whose outward normal is
-//!   `line.normal`, so the solid side is the one the body does not start on. A half-space has no ends and no
-//!   thickness: the body cannot pass around or through it, which a long segment would allow;
+//!   `line.normal`, so the solid side is the one the body does not start on. Chosen over a long segment
+//!   (measured): the half-space's contact normal is exactly the line's, while against a segment the manifold
+//!   may take a polygon edge's normal (in `f32` the paper scene then gets tangential impulses of up to 1 % of
+//!   the normal one without friction), and a half-space has no ends and no back side to pass through. Its
+//!   cost: rapier's CCD does not sweep half-spaces, so a body moving about its own size per step (10 m per
+//!   step measured) enters it deeply before the contact acts; the run reports that penetration;
 //! - restitution and friction: the scene's values (or the test overrides) on both colliders, with
 //!   `CoefficientCombineRule::Max`, so the combined coefficient is exactly that value;
 //! - `IntegrationParameters`: `dt`, `num_solver_iterations`, and `static_contact_softness` (every contact
@@ -31,8 +35,7 @@ macro_rules! rapier_adapter {
         use nalgebra::{Point2, Vector2};
 
         use $krate::dynamics::{
-            CoefficientCombineRule, MassProperties, RigidBodyBuilder, RigidBodyHandle,
-            SpringCoefficients,
+            CoefficientCombineRule, MassProperties, RigidBodyBuilder, RigidBodyHandle, SpringCoefficients,
         };
         use $krate::geometry::{ColliderBuilder, ColliderHandle, SharedShape};
         use $krate::math::{Real, Vector};
@@ -67,50 +70,31 @@ macro_rules! rapier_adapter {
         }
 
         /// The rapier shape for `shape`, and that shape read back in `f64`.
-        fn collider_shape(
-            shape: &CollisionShape,
-            warnings: &mut Vec<String>,
-        ) -> (SharedShape, CollisionShape) {
+        fn collider_shape(shape: &CollisionShape, warnings: &mut Vec<String>) -> (SharedShape, CollisionShape) {
             match shape {
                 CollisionShape::Ball { radius } => {
                     let r = *radius as Real;
-                    (
-                        SharedShape::ball(r),
-                        CollisionShape::Ball { radius: r as f64 },
-                    )
+                    (SharedShape::ball(r), CollisionShape::Ball { radius: r as f64 })
                 }
                 CollisionShape::Cuboid { half_extents: h } => {
                     let (hx, hy) = (h[0] as Real, h[1] as Real);
-                    (
-                        SharedShape::cuboid(hx, hy),
-                        CollisionShape::Cuboid {
-                            half_extents: [hx as f64, hy as f64],
-                        },
-                    )
+                    (SharedShape::cuboid(hx, hy), CollisionShape::Cuboid { half_extents: [hx as f64, hy as f64] })
                 }
                 CollisionShape::Polygon { vertices } => {
                     let points: Vec<Vector> = vertices.iter().map(|p| vector(p.x, p.y)).collect();
                     // Not `convex_hull`: it merges nearly collinear edges of a finely sampled arc.
-                    let polygon = ConvexPolygon::from_convex_polyline_unmodified(points.clone())
-                        .or_else(|| {
-                            warnings.push(format!(
-                                "collision polygon of {} vertices is degenerate at this precision: \
+                    let polygon = ConvexPolygon::from_convex_polyline_unmodified(points.clone()).or_else(|| {
+                        warnings.push(format!(
+                            "collision polygon of {} vertices is degenerate at this precision: \
                                  its convex hull is used",
-                                points.len()
-                            ));
-                            ConvexPolygon::from_convex_hull(&points)
-                        });
+                            points.len()
+                        ));
+                        ConvexPolygon::from_convex_hull(&points)
+                    });
                     match polygon {
                         Some(p) => {
-                            let back = p
-                                .points()
-                                .iter()
-                                .map(|v| Point2::new(v.x as f64, v.y as f64))
-                                .collect();
-                            (
-                                SharedShape::new(p),
-                                CollisionShape::Polygon { vertices: back },
-                            )
+                            let back = p.points().iter().map(|v| Point2::new(v.x as f64, v.y as f64)).collect();
+                            (SharedShape::new(p), CollisionShape::Polygon { vertices: back })
                         }
                         None => {
                             // Collapsed to a segment or a point: keep the area with a ball.
@@ -120,10 +104,7 @@ macro_rules! rapier_adapter {
                                 "collision polygon collapsed at this precision: replaced by a ball \
                                  of radius {r:e}"
                             ));
-                            (
-                                SharedShape::ball(r),
-                                CollisionShape::Ball { radius: r as f64 },
-                            )
+                            (SharedShape::ball(r), CollisionShape::Ball { radius: r as f64 })
                         }
                     }
                 }
@@ -145,9 +126,7 @@ macro_rules! rapier_adapter {
             );
             p.normalized_max_linear_velocity = Real::MAX;
 
-            let restitution = options
-                .override_restitution
-                .unwrap_or(scene.contact.restitution) as Real;
+            let restitution = options.override_restitution.unwrap_or(scene.contact.restitution) as Real;
             let mu = options.override_mu.unwrap_or(scene.contact.mu) as Real;
 
             let s = &scene.initial;
@@ -164,8 +143,7 @@ macro_rules! rapier_adapter {
             let body = physics.bodies.insert(rb);
 
             let (mass, inertia) = (scene.body.mass as Real, scene.body.inertia as Real);
-            if !(mass.is_normal() && inertia.is_normal() && mass.is_finite() && inertia.is_finite())
-            {
+            if !(mass.is_normal() && inertia.is_normal() && mass.is_finite() && inertia.is_finite()) {
                 warnings.push(format!(
                     "mass {} kg or inertia {} kg m^2 is not a normal number at this precision \
                      ({mass:e}, {inertia:e})",
@@ -180,24 +158,18 @@ macro_rules! rapier_adapter {
                 .restitution_combine_rule(CoefficientCombineRule::Max)
                 .friction(mu)
                 .friction_combine_rule(CoefficientCombineRule::Max);
-            let body_collider =
-                physics
-                    .colliders
-                    .insert_with_parent(collider, body, &mut physics.bodies);
+            let body_collider = physics.colliders.insert_with_parent(collider, body, &mut physics.bodies);
 
             let obstacles = scene
                 .obstacles
                 .iter()
                 .map(|line| {
-                    let c = ColliderBuilder::new(SharedShape::halfspace(vector(
-                        line.normal.x,
-                        line.normal.y,
-                    )))
-                    .translation(vector(line.point.x, line.point.y))
-                    .restitution(restitution)
-                    .restitution_combine_rule(CoefficientCombineRule::Max)
-                    .friction(mu)
-                    .friction_combine_rule(CoefficientCombineRule::Max);
+                    let c = ColliderBuilder::new(SharedShape::halfspace(vector(line.normal.x, line.normal.y)))
+                        .translation(vector(line.point.x, line.point.y))
+                        .restitution(restitution)
+                        .restitution_combine_rule(CoefficientCombineRule::Max)
+                        .friction(mu)
+                        .friction_combine_rule(CoefficientCombineRule::Max);
                     physics.colliders.insert(c)
                 })
                 .collect();
@@ -239,11 +211,7 @@ macro_rules! rapier_adapter {
 
             fn contact(&self, i: usize, pre: &BodyState) -> StepContact {
                 let mut out = StepContact::default();
-                let Some(pair) = self
-                    .physics
-                    .narrow_phase
-                    .contact_pair(self.body_collider, self.obstacles[i])
-                else {
+                let Some(pair) = self.physics.narrow_phase.contact_pair(self.body_collider, self.obstacles[i]) else {
                     return out;
                 };
                 let line = &self.lines[i];

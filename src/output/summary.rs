@@ -6,7 +6,7 @@ use crate::analytic::flight::FlightMethod;
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::analytic::AnalyticRun;
 use crate::compare::Comparison;
-use crate::engine::EngineRun;
+use crate::engine::{EngineRun, ShapeReport};
 use crate::pipeline::RunResult;
 use crate::scene::Precision;
 use crate::trace::{FinalState, ImpactRecord, Termination};
@@ -42,22 +42,11 @@ pub struct EngineSummary {
     pub polygon_vertices: usize,
     pub ccd: bool,
     pub steps: usize,
-    pub shape: ShapeSummary,
+    pub shape: ShapeReport,
     pub impacts: Vec<EngineImpact>,
     pub final_state: FinalState,
     pub max_penetration: f64,
     pub warnings: Vec<String>,
-}
-
-/// How the engine's collision shape differs from the exact one.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct ShapeSummary {
-    pub kind: String,
-    pub vertices: usize,
-    pub area_exact: f64,
-    pub area_engine: f64,
-    pub area_error: f64,
-    pub inertia_error: f64,
 }
 
 /// An engine impact: the shared impact keys plus what only the engine has.
@@ -116,14 +105,7 @@ impl EngineSummary {
             polygon_vertices: s.polygon_vertices,
             ccd: s.ccd,
             steps: e.steps,
-            shape: ShapeSummary {
-                kind: e.shape.kind.clone(),
-                vertices: e.shape.vertices,
-                area_exact: e.shape.area_exact,
-                area_engine: e.shape.area_engine,
-                area_error: e.shape.area_error,
-                inertia_error: e.shape.inertia_error,
-            },
+            shape: e.shape.clone(),
             impacts: e
                 .impacts
                 .iter()
