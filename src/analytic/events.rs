@@ -117,7 +117,7 @@ fn bound_step(g: f64, r: f64, k: f64) -> f64 {
 /// Lower bound `kappa_f` on the feature's gap acceleration.
 fn curvature_bound(shape: &Shape, f: Feature, line: &Line, s: &BodyState, gravity: &Vector2<f64>) -> f64 {
     let reach = match f {
-        Feature::Vertex(i) => shape.vertices()[i].coords.norm(),
+        Feature::Vertex(i) => shape.vertex(i).map_or(0.0, |v| v.coords.norm()),
         Feature::Arc => shape.max_radius_of_curvature() + shape.bounding_radius(),
         Feature::Rim => 0.0,
     };

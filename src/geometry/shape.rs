@@ -72,27 +72,46 @@ pub enum Feature {
 }
 
 impl Shape {
-    /// The vertices of the shape (corners of polygons and boxes, end points of the arc; none for a circle).
-    pub fn vertices(&self) -> Vec<Point2<f64>> {
+    /// Number of vertices (corners of polygons and boxes, the arc's two end points, none for a circle).
+    pub fn vertex_count(&self) -> usize {
         match self {
-            Shape::Parabola(arc) => vec![arc.point(-arc.half_width), arc.point(arc.half_width)],
-            Shape::Circle { .. } => Vec::new(),
-            Shape::Box { half_extents: h } => {
-                vec![Point2::new(-h.x, -h.y), Point2::new(h.x, -h.y), Point2::new(h.x, h.y), Point2::new(-h.x, h.y)]
-            }
-            Shape::Polygon { vertices } => vertices.clone(),
+            Shape::Parabola(_) => 2,
+            Shape::Circle { .. } => 0,
+            Shape::Box { .. } => 4,
+            Shape::Polygon { vertices } => vertices.len(),
         }
     }
 
-    /// The features the event finder tracks.
-    pub fn features(&self) -> Vec<Feature> {
-        let mut f: Vec<Feature> = (0..self.vertices().len()).map(Feature::Vertex).collect();
+    /// Vertex `i`, counter-clockwise (no allocation: this is on the event finder's hot path).
+    pub fn vertex(&self, i: usize) -> Option<Point2<f64>> {
         match self {
-            Shape::Parabola(_) => f.push(Feature::Arc),
-            Shape::Circle { .. } => f.push(Feature::Rim),
-            _ => {}
+            Shape::Parabola(arc) => match i {
+                0 => Some(arc.point(-arc.half_width)),
+                1 => Some(arc.point(arc.half_width)),
+                _ => None,
+            },
+            Shape::Circle { .. } => None,
+            Shape::Box { half_extents: h } => {
+                let (sx, sy) = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)].get(i).copied()?;
+                Some(Point2::new(sx * h.x, sy * h.y))
+            }
+            Shape::Polygon { vertices } => vertices.get(i).copied(),
         }
-        f
+    }
+
+    /// All vertices, counter-clockwise.
+    pub fn vertices(&self) -> Vec<Point2<f64>> {
+        (0..self.vertex_count()).filter_map(|i| self.vertex(i)).collect()
+    }
+
+    /// The features the event finder tracks: every vertex, then the smooth part if there is one.
+    pub fn features(&self) -> impl Iterator<Item = Feature> + '_ {
+        let smooth = match self {
+            Shape::Parabola(_) => Some(Feature::Arc),
+            Shape::Circle { .. } => Some(Feature::Rim),
+            _ => None,
+        };
+        (0..self.vertex_count()).map(Feature::Vertex).chain(smooth)
     }
 
     /// Largest distance of a material point from the centre of mass.
@@ -109,7 +128,7 @@ impl Shape {
                 }
                 r
             }
-            _ => self.vertices().iter().map(|v| v.coords.norm()).fold(0.0, f64::max),
+            _ => (0..self.vertex_count()).filter_map(|i| self.vertex(i)).map(|v| v.coords.norm()).fold(0.0, f64::max),
         }
     }
 
@@ -126,7 +145,7 @@ impl Shape {
     /// be the support in that direction. Vertices always answer; the arc answers only where it faces `u`.
     pub fn feature_point(&self, f: Feature, u: Vector2<f64>) -> Option<Point2<f64>> {
         match (self, f) {
-            (_, Feature::Vertex(i)) => self.vertices().get(i).copied(),
+            (_, Feature::Vertex(i)) => self.vertex(i),
             (Shape::Parabola(arc), Feature::Arc) => arc.tangent_parameter(u).map(|x| arc.point(x)),
             (Shape::Circle { radius }, Feature::Rim) => {
                 let n = u.norm();
