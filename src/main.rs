@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand};
 use impact_xcheck::gate::{self, render, ToleranceError, Tolerances};
 use impact_xcheck::output::summary::Summary;
 use impact_xcheck::output::{table, write_atomic};
+use impact_xcheck::report;
 use impact_xcheck::{run_scene, RunOptions, Scene};
 
 /// Cross-checks rapier2d against exact event-based impact mechanics.
@@ -69,6 +70,12 @@ struct RunArgs {
     /// Print only the paths written, no impact tables.
     #[arg(long, short)]
     quiet: bool,
+    /// Do not write the HTML reports and figures.
+    #[arg(long)]
+    no_report: bool,
+    /// Tolerance file for the verdicts shown in the reports (skipped if the file does not exist).
+    #[arg(long, default_value = "reference/tolerances.toml")]
+    tolerances: PathBuf,
 }
 
 /// Errors that mean the input was bad (exit code 2).
@@ -81,7 +88,11 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Run(args)) => run(args),
         Some(Command::Check(args)) => check(args),
-        None => run(RunArgs { out: PathBuf::from("reports"), ..RunArgs::default() }),
+        None => run(RunArgs {
+            out: PathBuf::from("reports"),
+            tolerances: PathBuf::from("reference/tolerances.toml"),
+            ..RunArgs::default()
+        }),
     };
     match result {
         Ok(code) => code,
@@ -148,6 +159,9 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     // Validate every scene before writing anything.
     let scenes = load_all(&files)?;
     let options = RunOptions { analytic_only: args.analytic_only, all_laws: true, ..RunOptions::default() };
+    let tolerances =
+        if args.tolerances.is_file() && !args.analytic_only { Some(Tolerances::load(&args.tolerances)?) } else { None };
+    let mut rows = Vec::new();
     let bar = indicatif::ProgressBar::new(scenes.len() as u64)
         .with_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").expect("valid template"));
     let mut written = Vec::new();
@@ -176,9 +190,21 @@ fn run(args: RunArgs) -> Result<ExitCode> {
             }
         });
         written.push(summary_path);
+        if !args.no_report {
+            let verdicts = match (&tolerances, &result.comparison) {
+                (Some(t), Some(c)) => Some(gate::evaluate(&scene.name, c, t)),
+                _ => None,
+            };
+            let files = report::write_scene(&result, &dir, verdicts.as_deref())?;
+            written.push(files.last().expect("the page").clone());
+            rows.push(report::index_row(&result, verdicts.as_deref()));
+        }
         bar.inc(1);
     }
     bar.finish_and_clear();
+    if !args.no_report {
+        written.push(report::write_index(&args.out, &rows)?);
+    }
     println!("\nwrote:");
     for p in &written {
         println!("  {}", display(p));

@@ -1,0 +1,339 @@
+//! The figures of one scene, built from a [`RunResult`] (nothing is recomputed but sampling the exact
+//! trajectory, which is closed form).
+
+use crate::body::BodyState;
+use crate::geometry::proximity::gap;
+use crate::geometry::Shape;
+use crate::pipeline::RunResult;
+
+use super::figure::{BarSeries, Bars, Figure, Mark, Series, Side};
+use super::paper::PaperTable;
+
+/// Impacts shown per figure at most.
+const MAX_IMPACTS: usize = 6;
+/// Points of the sampled exact curves.
+const CURVE_POINTS: usize = 600;
+
+/// The shape's outline in the world at `s`, closed.
+pub fn outline(shape: &Shape, s: &BodyState) -> Vec<[f64; 2]> {
+    use nalgebra::Point2;
+    let body: Vec<Point2<f64>> = match shape {
+        Shape::Parabola(arc) => {
+            let n = 40;
+            (0..=n).map(|i| arc.point(arc.half_width * (2.0 * i as f64 / n as f64 - 1.0))).rev().collect()
+        }
+        Shape::Circle { radius } => (0..48)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 48.0;
+                Point2::new(radius * a.cos(), radius * a.sin())
+            })
+            .collect(),
+        _ => shape.vertices(),
+    };
+    let mut w: Vec<[f64; 2]> = body.iter().map(|p| s.to_world(p)).map(|p| [p.x, p.y]).collect();
+    if let Some(&first) = w.first() {
+        w.push(first);
+    }
+    w
+}
+
+fn engine_state(s: &crate::engine::StepSample) -> BodyState {
+    BodyState {
+        position: nalgebra::Point2::new(s.position[0], s.position[1]),
+        angle: s.angle,
+        velocity: nalgebra::Vector2::new(s.velocity[0], s.velocity[1]),
+        omega: s.angular_velocity,
+    }
+}
+
+/// Times at which the exact curves are sampled, with every impact time included (curves have corners there).
+fn sample_times(r: &RunResult) -> Vec<f64> {
+    let end =
+        r.analytic.termination.time().min(r.scene.duration).max(r.reference.termination.time().min(r.scene.duration));
+    let mut t: Vec<f64> = (0..=CURVE_POINTS).map(|i| end * i as f64 / CURVE_POINTS as f64).collect();
+    t.extend(r.analytic.impacts.iter().chain(&r.reference.impacts).map(|i| i.t).filter(|&x| x <= end));
+    t.sort_by(f64::total_cmp);
+    t
+}
+
+/// Every figure of the scene.
+pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
+    let mut figs = vec![motion(r), gaps(r), energy(r)];
+    figs.extend(impulses(r));
+    if r.engine.is_some() {
+        figs.push(errors_over_time(r));
+        figs.push(impact_errors(r));
+    }
+    if let Some(p) = paper {
+        figs.extend(paper_figures(r, p));
+    }
+    figs
+}
+
+fn motion(r: &RunResult) -> Figure {
+    let sc = &r.scene;
+    let end = r.analytic.termination.time().min(sc.duration);
+    let mut f = Figure::new("motion", "Motion: outlines at every impact and every tenth of the run", "x [m]", "y [m]");
+    f.equal_aspect = true;
+    let snapshots = |impacts: &[f64]| -> Vec<f64> {
+        let mut t: Vec<f64> = (0..=10).map(|i| end * i as f64 / 10.0).collect();
+        t.extend(impacts.iter().copied());
+        t
+    };
+    let exact_times = snapshots(&r.analytic.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
+    let exact_path: Vec<[f64; 2]> =
+        sample_times(r).iter().map(|&t| r.analytic.trajectory.state_at(t).position).map(|p| [p.x, p.y]).collect();
+    let mut exact_paths = vec![exact_path];
+    exact_paths.extend(exact_times.iter().map(|&t| outline(&sc.body.shape, &r.analytic.trajectory.state_at(t))));
+    let law = format!("exact ({} law, {} friction)", r.analytic.law.law.name(), r.analytic.law.friction.name());
+    f.series.push(Series { label: law, side: Side::Analytic, mark: Mark::Line, paths: exact_paths });
+    if let Some(e) = &r.engine {
+        let path: Vec<[f64; 2]> = e.samples.iter().map(|s| s.position).collect();
+        let times = snapshots(&e.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
+        let mut paths = vec![path];
+        for t in times {
+            if let Some(s) = e.samples.iter().find(|s| s.t >= t - 1e-12) {
+                paths.push(outline(&sc.body.shape, &engine_state(s)));
+            }
+        }
+        f.series.push(Series { label: "engine (rapier2d)".into(), side: Side::Engine, mark: Mark::Dashed, paths });
+    }
+    // The lines, across the region the bodies visit.
+    if let Some((x0, x1, y0, y1)) = f.bounds() {
+        let span = (x1 - x0).max(y1 - y0);
+        let c = nalgebra::Point2::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let paths = sc
+            .obstacles
+            .iter()
+            .map(|l| {
+                // Closest point of the line to the centre of the view, then half a span either way.
+                let foot = l.point + l.tangent * l.tangent.dot(&(c - l.point));
+                let (a, b) = (foot - l.tangent * 0.6 * span, foot + l.tangent * 0.6 * span);
+                vec![[a.x, a.y], [b.x, b.y]]
+            })
+            .collect();
+        f.series.push(Series { label: "platforms / lines".into(), side: Side::Geometry, mark: Mark::Line, paths });
+    }
+    f.caption =
+        "Solid: the exact model with the scene's law (centre-of-mass path and outlines); dashed: rapier2d.".into();
+    f
+}
+
+fn gaps(r: &RunResult) -> Figure {
+    let sc = &r.scene;
+    let mut f = Figure::new("gap", "Normal distance g_N to each line", "t [s]", "g_N [m]");
+    let times = sample_times(r);
+    for (i, line) in sc.obstacles.iter().enumerate() {
+        let exact: Vec<[f64; 2]> =
+            times.iter().map(|&t| [t, gap(&sc.body.shape, &r.analytic.trajectory.state_at(t), line)]).collect();
+        f = f.line(&format!("exact, {}", line.name), Side::Law(i), Mark::Line, exact);
+        if let Some(e) = &r.engine {
+            let step = (e.samples.len() / 2000).max(1);
+            let pts = e.samples.iter().step_by(step).map(|s| [s.t, s.gaps[i]]).collect();
+            f = f.line(&format!("engine, {}", line.name), Side::Law(i + 6), Mark::Dashed, pts);
+        }
+    }
+    f.caption = "The paper's figure 3c for each reading: a curve touching zero is an impact.".into();
+    f
+}
+
+fn energy(r: &RunResult) -> Figure {
+    let sc = &r.scene;
+    let mut f = Figure::new("energy", "Kinetic, potential and total energy", "t [s]", "energy [J]");
+    let times = sample_times(r);
+    let exact: Vec<BodyState> = times.iter().map(|&t| r.analytic.trajectory.state_at(t)).collect();
+    let k = |s: &BodyState| sc.body.kinetic_energy(s);
+    let v = |s: &BodyState| sc.body.potential_energy(s, &sc.gravity);
+    let series = |g: &dyn Fn(&BodyState) -> f64| times.iter().zip(&exact).map(|(&t, s)| [t, g(s)]).collect();
+    f = f.line("kinetic, exact", Side::Analytic, Mark::Line, series(&k));
+    f = f.line("potential, exact", Side::Law(0), Mark::Line, series(&v));
+    f = f.line("total, exact", Side::Paper, Mark::Line, series(&|s| k(s) + v(s)));
+    if let Some(e) = &r.engine {
+        let step = (e.samples.len() / 2000).max(1);
+        let pick = |g: &dyn Fn(&crate::engine::StepSample) -> f64| {
+            e.samples.iter().step_by(step).map(|s| [s.t, g(s)]).collect::<Vec<_>>()
+        };
+        f = f.line("kinetic, engine", Side::Engine, Mark::Dashed, pick(&|s| s.kinetic_energy));
+        f = f.line("potential, engine", Side::Law(1), Mark::Dashed, pick(&|s| s.potential_energy));
+        f = f.line("total, engine", Side::Law(3), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
+    }
+    f.caption = "The paper's figure 3d: the total is constant in flight and jumps at dissipative impacts.".into();
+    f
+}
+
+/// Normal and tangential impulses of the k-th impact of every law and of the engine.
+fn impulses(r: &RunResult) -> Vec<Figure> {
+    let n = r.reference.impacts.len().max(r.analytic.impacts.len()).min(MAX_IMPACTS);
+    if n == 0 {
+        return Vec::new();
+    }
+    let groups: Vec<String> = (1..=n).map(|k| format!("impact {k}")).collect();
+    let mut out = Vec::new();
+    for (name, title, unit, pick) in [
+        ("impulse_normal", "Normal impulse Lambda_N of each impact, every law and the engine", "Lambda_N [N s]", 0),
+        (
+            "impulse_tangential",
+            "Tangential impulse Lambda_H of each impact, every law and the engine",
+            "Lambda_H [N s]",
+            1,
+        ),
+    ] {
+        let value = |i: &crate::trace::ImpactRecord| if pick == 0 { i.lambda_n } else { i.lambda_h };
+        let mut series: Vec<BarSeries> = r
+            .laws
+            .iter()
+            .enumerate()
+            .map(|(j, a)| BarSeries {
+                label: format!("{} / {}", a.law.law.name(), a.law.friction.name()),
+                side: Side::Law(j),
+                values: (0..n).map(|k| a.impacts.get(k).map_or(f64::NAN, value)).collect(),
+            })
+            .collect();
+        if let (Some(e), Some(c)) = (&r.engine, &r.comparison) {
+            // The engine's impact paired with the reference's k-th.
+            let values = (0..n)
+                .map(|k| c.pairs.iter().find(|p| p.analytic == k).map_or(f64::NAN, |p| value(&e.impacts[p.engine])))
+                .collect();
+            series.push(BarSeries { label: "engine (rapier2d)".into(), side: Side::Engine, values });
+        }
+        let mut f = Figure::new(name, title, "", unit);
+        f.bars = Some(Bars { groups: groups.clone(), series });
+        f.caption = "Each law's k-th impact (the runs may part ways after the first); the engine's bar is the \
+                     impact paired with the Newton + Coulomb reference's k-th."
+            .into();
+        out.push(f);
+    }
+    out
+}
+
+fn errors_over_time(r: &RunResult) -> Figure {
+    let (Some(e), Some(c)) = (&r.engine, &r.comparison) else { unreachable!("called with an engine run") };
+    let mut f = Figure::new(
+        "errors",
+        "Engine minus exact reference over time",
+        "t [s]",
+        "position [m], angle [rad], energy / 1000 [J]",
+    );
+    let step = (e.samples.len() / 2000).max(1);
+    let within = e.samples.iter().step_by(step).filter(|s| s.t <= c.horizon);
+    let (mut p, mut a, mut en) = (Vec::new(), Vec::new(), Vec::new());
+    let e0 = r.scene.body.kinetic_energy(&r.scene.initial)
+        + r.scene.body.potential_energy(&r.scene.initial, &r.scene.gravity);
+    for s in within {
+        let x = r.reference.trajectory.state_at(s.t);
+        p.push([s.t, ((s.position[0] - x.position.x).powi(2) + (s.position[1] - x.position.y).powi(2)).sqrt()]);
+        a.push([s.t, s.angle - x.angle]);
+        let ex = r.scene.body.kinetic_energy(&x) + r.scene.body.potential_energy(&x, &r.scene.gravity) - e0;
+        en.push([s.t, (s.kinetic_energy + s.potential_energy - e0 - ex) / 1000.0]);
+    }
+    f = f.line("centre-of-mass distance [m]", Side::Engine, Mark::Line, p);
+    f = f.line("angle difference [rad]", Side::Reference, Mark::Line, a);
+    f = f.line("energy difference / 1000 [J]", Side::Analytic, Mark::Line, en);
+    f.caption = "Differences between the engine and the like-for-like exact reference (Newton + Coulomb).".into();
+    f
+}
+
+fn impact_errors(r: &RunResult) -> Figure {
+    let c = r.comparison.as_ref().expect("called with a comparison");
+    let pairs: Vec<_> = c.pairs.iter().take(MAX_IMPACTS).collect();
+    let mut f = Figure::new("impact_errors", "Per-impact errors of the engine against the reference", "", "error");
+    f.bars = Some(Bars {
+        groups: pairs.iter().map(|p| format!("impact {}", p.analytic + 1)).collect(),
+        series: vec![
+            BarSeries {
+                label: "time [ms]".into(),
+                side: Side::Engine,
+                values: pairs.iter().map(|p| 1e3 * p.errors.time_error).collect(),
+            },
+            BarSeries {
+                label: "Lambda_N [%]".into(),
+                side: Side::Analytic,
+                values: pairs.iter().map(|p| 100.0 * p.errors.lambda_n_rel_error).collect(),
+            },
+            BarSeries {
+                label: "Lambda_H [% of max(|Lambda_H|, 5 % Lambda_N)]".into(),
+                side: Side::Reference,
+                values: pairs.iter().map(|p| 100.0 * p.errors.lambda_h_rel_error).collect(),
+            },
+            BarSeries {
+                label: "gN'_E [cm/s]".into(),
+                side: Side::Law(0),
+                values: pairs.iter().map(|p| 100.0 * p.errors.g_ne_error).collect(),
+            },
+        ],
+    });
+    f.caption = "Engine minus reference for each paired impact.".into();
+    f
+}
+
+fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
+    let n = p.impacts.len();
+    let groups: Vec<String> = (1..=n).map(|k| format!("impact {k}")).collect();
+    let ours = |k: usize| r.analytic.impacts.get(k);
+    let engine = |k: usize| {
+        let (e, c) = (r.engine.as_ref()?, r.comparison.as_ref()?);
+        c.pairs.iter().find(|q| q.analytic == k).map(|q| &e.impacts[q.engine])
+    };
+    let mut v = Figure::new("paper_velocities", &format!("Table {}: approach velocities", p.table), "", "m/s");
+    v.bars = Some(Bars {
+        groups: groups.clone(),
+        series: vec![
+            BarSeries {
+                label: "gN'_A paper".into(),
+                side: Side::Paper,
+                values: p.impacts.iter().map(|i| i.g_na).collect(),
+            },
+            BarSeries {
+                label: "gN'_A exact".into(),
+                side: Side::Analytic,
+                values: (0..n).map(|k| ours(k).map_or(f64::NAN, |i| i.g_na)).collect(),
+            },
+            BarSeries {
+                label: "gN'_A engine".into(),
+                side: Side::Engine,
+                values: (0..n).map(|k| engine(k).map_or(f64::NAN, |i| i.g_na)).collect(),
+            },
+            BarSeries {
+                label: "gH'_A paper".into(),
+                side: Side::Law(3),
+                values: p.impacts.iter().map(|i| i.g_ha).collect(),
+            },
+            BarSeries {
+                label: "gH'_A exact".into(),
+                side: Side::Law(5),
+                values: (0..n).map(|k| ours(k).map_or(f64::NAN, |i| i.g_ha)).collect(),
+            },
+        ],
+    });
+    v.caption = "Printed values against the exact model of this reading (and the engine, which follows the Newton + \
+                 Coulomb reference)."
+        .into();
+    let mut l = Figure::new("paper_impulses", &format!("Table {}: compression impulses", p.table), "", "N s");
+    l.bars = Some(Bars {
+        groups,
+        series: vec![
+            BarSeries {
+                label: "Lambda_NC paper".into(),
+                side: Side::Paper,
+                values: p.impacts.iter().map(|i| i.lambda_nc).collect(),
+            },
+            BarSeries {
+                label: "Lambda_NC exact".into(),
+                side: Side::Analytic,
+                values: (0..n).map(|k| ours(k).and_then(|i| i.lambda_nc).unwrap_or(f64::NAN)).collect(),
+            },
+            BarSeries {
+                label: "Lambda_HC paper".into(),
+                side: Side::Law(3),
+                values: p.impacts.iter().map(|i| i.lambda_hc.unwrap_or(f64::NAN)).collect(),
+            },
+            BarSeries {
+                label: "Lambda_HC exact".into(),
+                side: Side::Law(5),
+                values: (0..n).map(|k| ours(k).and_then(|i| i.lambda_hc).unwrap_or(f64::NAN)).collect(),
+            },
+        ],
+    });
+    l.caption = "The engine does not split an impact into compression and expansion, so it has no bar here.".into();
+    vec![v, l]
+}

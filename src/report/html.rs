@@ -1,0 +1,254 @@
+//! The HTML pages: one per scene and the suite index. Self-contained (inline CSS, no script, no external font or
+//! file), and well-formed XML so that any XML parser can check them.
+
+use std::fmt::Write;
+
+use crate::gate::Verdict;
+use crate::pipeline::RunResult;
+use crate::trace::ImpactRecord;
+
+use super::figure::Figure;
+use super::paper::PaperTable;
+
+const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}\
+table{border-collapse:collapse;margin:.5em 0 1.5em;font-size:.85em}td,th{border:1px solid #ccc;padding:.2em .5em;\
+text-align:right}th{background:#f2f2f2}td.l,th.l{text-align:left}figure{margin:1.5em 0}figcaption{font-size:.85em;\
+color:#555}img{max-width:100%;height:auto;border:1px solid #eee}.pass{color:#1a7f37}.fail{color:#c00;font-weight:bold}\
+li{margin:.4em 0}code{background:#f6f6f6}";
+
+/// Escapes text for HTML/XML.
+pub fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn page(title: &str, body: &str) -> String {
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
+        esc(title)
+    )
+}
+
+fn num(x: f64) -> String {
+    if x.is_nan() {
+        "-".into()
+    } else if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) {
+        format!("{x:.4e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or("-".into(), num)
+}
+
+fn impact_table(impacts: &[ImpactRecord]) -> String {
+    let mut s = String::from(
+        "<table>\n<tr><th>#</th><th>t [s]</th><th class=\"l\">obstacle</th><th>gN'_A</th><th>gH'_A</th><th>Lambda_NC</th>\
+         <th>Lambda_HC</th><th>Lambda_NE</th><th>Lambda_HE</th><th>Lambda_N</th><th>Lambda_H</th><th>gN'_E</th>\
+         <th>gH'_E</th><th>dT [J]</th><th class=\"l\">regime</th><th class=\"l\">warnings</th></tr>\n",
+    );
+    for (k, i) in impacts.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "<tr><td>{}</td><td>{:.9}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
+             <td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td></tr>",
+            k + 1,
+            i.t,
+            esc(&i.obstacle),
+            num(i.g_na),
+            num(i.g_ha),
+            opt(i.lambda_nc),
+            opt(i.lambda_hc),
+            opt(i.lambda_ne),
+            opt(i.lambda_he),
+            num(i.lambda_n),
+            num(i.lambda_h),
+            num(i.g_ne),
+            num(i.g_he),
+            num(i.delta_energy),
+            esc(&i.regime),
+            esc(&i.warnings.join("; "))
+        );
+    }
+    s.push_str("</table>\n");
+    s
+}
+
+/// The scene page.
+pub fn scene_page(
+    r: &RunResult,
+    figures: &[Figure],
+    findings: &[String],
+    verdicts: Option<&[Verdict]>,
+    paper: Option<&PaperTable>,
+) -> String {
+    let sc = &r.scene;
+    let mut b = String::new();
+    let _ = writeln!(
+        b,
+        "<p><a href=\"../index.html\">all scenes</a></p>\n<h1>{}</h1>\n<p>{}</p>",
+        esc(&sc.name),
+        esc(&sc.description)
+    );
+    let c = &sc.contact;
+    let _ = writeln!(
+        b,
+        "<table>\n<tr><th class=\"l\">law</th><th class=\"l\">friction</th><th>e</th><th>mu</th><th>duration [s]</th>\
+         <th class=\"l\">engine</th><th class=\"l\">scene file</th></tr>\n<tr><td class=\"l\">{}</td><td class=\"l\">{}</td>\
+         <td>{}</td><td>{}</td><td>{}</td><td class=\"l\">rapier2d {:?}, dt {} s, {} iterations, {} arc points, ccd {}</td>\
+         <td class=\"l\">{} (sha256 {})</td></tr>\n</table>",
+        c.law.name(),
+        c.friction.name(),
+        c.restitution,
+        c.mu,
+        sc.duration,
+        sc.engine.precision,
+        sc.engine.dt,
+        sc.engine.solver_iterations,
+        sc.engine.polygon_vertices,
+        sc.engine.ccd,
+        esc(&sc.source.display().to_string()),
+        &sc.source_hash()[..12]
+    );
+    b.push_str("<h2>Findings</h2>\n<ul>\n");
+    for f in findings {
+        let _ = writeln!(b, "<li>{}</li>", esc(f));
+    }
+    b.push_str("</ul>\n");
+    if let Some(vs) = verdicts {
+        b.push_str("<h2>Gate</h2>\n<table>\n<tr><th class=\"l\">metric</th><th>value</th><th>bound</th><th class=\"l\">verdict</th></tr>\n");
+        for v in vs {
+            let _ = writeln!(
+                b,
+                "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td class=\"l {}\">{}</td></tr>",
+                esc(&v.metric),
+                num(v.value),
+                if v.bound.is_infinite() { "off".into() } else { num(v.bound) },
+                if v.pass { "pass" } else { "fail" },
+                if v.pass { "pass" } else { "FAIL" }
+            );
+        }
+        b.push_str("</table>\n");
+    }
+    b.push_str("<h2>Figures</h2>\n");
+    for f in figures {
+        let _ = writeln!(
+            b,
+            "<figure>\n<img src=\"{n}.svg\" alt=\"{t}\" width=\"900\" height=\"560\"/>\n<figcaption>{c} <a href=\"{n}.png\">PNG</a> \
+             <a href=\"{n}.json\">data</a></figcaption>\n</figure>",
+            n = esc(&f.name),
+            t = esc(&f.title),
+            c = esc(&f.caption)
+        );
+    }
+    let _ = writeln!(
+        b,
+        "<h2>Impacts: exact model, {} law with {} friction</h2>\n<p>{}</p>\n{}",
+        r.analytic.law.law.name(),
+        r.analytic.law.friction.name(),
+        esc(&r.analytic.termination.describe()),
+        impact_table(&r.analytic.impacts)
+    );
+    if r.reference.law != r.analytic.law {
+        let _ = writeln!(
+            b,
+            "<h2>Impacts: like-for-like reference, {} law with {} friction</h2>\n{}",
+            r.reference.law.law.name(),
+            r.reference.law.friction.name(),
+            impact_table(&r.reference.impacts)
+        );
+    }
+    if let Some(e) = &r.engine {
+        let _ = writeln!(b, "<h2>Impacts: engine (rapier2d)</h2>\n{}", impact_table(&e.impacts));
+    }
+    if let Some(p) = paper {
+        let _ = writeln!(
+            b,
+            "<h2>The paper's Table {}</h2>\n<p>{}{}</p>\n<table>\n<tr><th>#</th><th>t paper</th><th>t exact</th>\
+             <th>gN'_A paper</th><th>gN'_A exact</th><th>gH'_A paper</th><th>gH'_A exact</th><th>Lambda_NC paper</th>\
+             <th>Lambda_NC exact</th><th>Lambda_HC paper</th><th>Lambda_HC exact</th><th>gN'_A engine</th></tr>",
+            p.table,
+            esc(&p.caption),
+            p.caption_corrected.as_ref().map_or(String::new(), |c| format!(" (corrected: {})", esc(c)))
+        );
+        for (k, row) in p.impacts.iter().enumerate() {
+            let ours = r.analytic.impacts.get(k);
+            let eng = r
+                .comparison
+                .as_ref()
+                .and_then(|c| c.pairs.iter().find(|q| q.analytic == k))
+                .zip(r.engine.as_ref())
+                .map(|(q, e)| e.impacts[q.engine].g_na);
+            let _ = writeln!(
+                b,
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                k + 1,
+                num(row.t),
+                opt(ours.map(|i| i.t)),
+                num(row.g_na),
+                opt(ours.map(|i| i.g_na)),
+                num(row.g_ha),
+                opt(ours.map(|i| i.g_ha)),
+                num(row.lambda_nc),
+                opt(ours.and_then(|i| i.lambda_nc)),
+                opt(row.lambda_hc),
+                opt(ours.and_then(|i| i.lambda_hc)),
+                opt(eng)
+            );
+        }
+        b.push_str(
+            "</table>\n<p>The engine column follows the Newton + Coulomb reference, not the table's law. See \
+                    reference/README.md for the readings of the paper's example.</p>\n",
+        );
+    }
+    page(&format!("xcheck: {}", sc.name), &b)
+}
+
+/// One row of the suite index.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IndexRow {
+    pub scene: String,
+    pub law: String,
+    pub engine: String,
+    pub impacts: (usize, Option<usize>),
+    /// `(metric, value, bound)` of the verdict closest to (or farthest past) its bound.
+    pub worst: Option<(String, f64, f64)>,
+    pub verdict: Option<bool>,
+}
+
+/// The suite index.
+pub fn index_page(rows: &[IndexRow]) -> String {
+    let failed = rows.iter().filter(|r| r.verdict == Some(false)).count();
+    let mut b = format!(
+        "<h1>impact-xcheck: reference suite</h1>\n<p>{} scenes; gate: {}. Each scene page has its figures, findings \
+         and impact tables; summary.json beside it has every number.</p>\n<table>\n<tr><th class=\"l\">scene</th>\
+         <th class=\"l\">law / friction</th><th class=\"l\">engine</th><th>impacts exact / engine</th>\
+         <th class=\"l\">worst metric (value / bound)</th><th class=\"l\">gate</th></tr>\n",
+        rows.len(),
+        if failed == 0 { "all pass".to_string() } else { format!("{failed} FAIL") }
+    );
+    for r in rows {
+        let worst = r
+            .worst
+            .as_ref()
+            .map_or("-".into(), |(m, v, bd)| format!("{} {} / {} ({:.0} %)", m, num(*v), num(*bd), 100.0 * v / bd));
+        let verdict = match r.verdict {
+            Some(true) => "<td class=\"l pass\">pass</td>",
+            Some(false) => "<td class=\"l fail\">FAIL</td>",
+            None => "<td class=\"l\">no tolerances</td>",
+        };
+        let _ = writeln!(
+            b,
+            "<tr><td class=\"l\"><a href=\"{s}/index.html\">{s}</a></td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{} / {}</td><td class=\"l\">{}</td>{verdict}</tr>",
+            esc(&r.law),
+            esc(&r.engine),
+            r.impacts.0,
+            r.impacts.1.map_or("-".into(), |n| n.to_string()),
+            esc(&worst),
+            s = esc(&r.scene)
+        );
+    }
+    b.push_str("</table>\n");
+    page("impact-xcheck: reference suite", &b)
+}

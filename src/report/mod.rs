@@ -1,0 +1,82 @@
+//! Reports: plotters figures (SVG for the page, PNG beside it, JSON of the plotted data) and HTML pages, one per
+//! scene and one for the suite. Reads a [`RunResult`] and the gate's verdicts; never recomputes a run.
+
+pub mod figure;
+pub mod figures;
+pub mod findings;
+pub mod html;
+pub mod paper;
+pub mod plot;
+
+use std::path::{Path, PathBuf};
+
+use crate::gate::Verdict;
+use crate::output::write_atomic;
+use crate::pipeline::RunResult;
+
+/// A report that could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {message}")]
+pub struct ReportError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
+    move |e| ReportError { path: path.to_path_buf(), message: e.to_string() }
+}
+
+/// Writes `dir/index.html` and every figure of the scene; returns the paths written.
+pub fn write_scene(r: &RunResult, dir: &Path, verdicts: Option<&[Verdict]>) -> Result<Vec<PathBuf>, ReportError> {
+    let paper = paper::table_for(&r.scene.source, &r.scene.name);
+    let figs = figures::scene_figures(r, paper.as_ref());
+    let mut written = Vec::new();
+    for f in &figs {
+        let svg_path = dir.join(format!("{}.svg", f.name));
+        let svg = plot::svg(f).map_err(|m| ReportError { path: svg_path.clone(), message: m })?;
+        write_atomic(&svg_path, svg.as_bytes()).map_err(io(&svg_path))?;
+        let png_path = dir.join(format!("{}.png", f.name));
+        let tmp = dir.join(format!(".{}.tmp{}.png", f.name, std::process::id()));
+        plot::png(f, &tmp).map_err(|m| ReportError { path: png_path.clone(), message: m })?;
+        std::fs::rename(&tmp, &png_path).map_err(io(&png_path))?;
+        let json_path = dir.join(format!("{}.json", f.name));
+        let json = serde_json::to_string(f).expect("figure data serializes");
+        write_atomic(&json_path, json.as_bytes()).map_err(io(&json_path))?;
+        written.extend([svg_path, png_path, json_path]);
+    }
+    let page = html::scene_page(r, &figs, &findings::findings(r), verdicts, paper.as_ref());
+    let index = dir.join("index.html");
+    write_atomic(&index, page.as_bytes()).map_err(io(&index))?;
+    written.push(index);
+    Ok(written)
+}
+
+/// The suite index row of one scene.
+pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> html::IndexRow {
+    let e = &r.scene.engine;
+    let worst = verdicts.and_then(|vs| {
+        vs.iter()
+            .filter(|v| v.bound.is_finite() && v.bound > 0.0)
+            .max_by(|a, b| (a.value / a.bound).total_cmp(&(b.value / b.bound)))
+            .map(|v| (v.metric.clone(), v.value, v.bound))
+    });
+    html::IndexRow {
+        scene: r.scene.name.clone(),
+        law: format!("{} / {}", r.scene.contact.law.name(), r.scene.contact.friction.name()),
+        engine: if r.engine.is_some() {
+            format!("{:?}, dt {} s, {} it., {} pts", e.precision, e.dt, e.solver_iterations, e.polygon_vertices)
+        } else {
+            "not run".into()
+        },
+        impacts: (r.analytic.impacts.len(), r.engine.as_ref().map(|x| x.impacts.len())),
+        worst,
+        verdict: verdicts.map(|vs| vs.iter().all(|v| v.pass)),
+    }
+}
+
+/// Writes the suite index `dir/index.html`.
+pub fn write_index(dir: &Path, rows: &[html::IndexRow]) -> Result<PathBuf, ReportError> {
+    let path = dir.join("index.html");
+    write_atomic(&path, html::index_page(rows).as_bytes()).map_err(io(&path))?;
+    Ok(path)
+}
