@@ -31,6 +31,47 @@ enum Command {
     /// Run scenes on both sides and gate the engine's agreement with the exact model: exit 0 when every
     /// metric is within its tolerance, 1 when any is not, 2 on bad input.
     Check(CheckArgs),
+    /// Run one scene over a grid of engine and analytic settings: run time against error, as CSV and figures.
+    Sweep(SweepArgs),
+    /// Join sweep CSVs (shards) into one table, with its figures.
+    Merge(MergeArgs),
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// The scene file.
+    scene: PathBuf,
+    /// Grid file (TOML: [engine] dt, solver_iterations, polygon_vertices, precision, ccd; [analytic]
+    /// closed_form, rk4_step; repeats). Default: the built-in grid (README).
+    #[arg(long)]
+    grid: Option<PathBuf>,
+    /// Run only share i of n of the grid (1 <= i <= n), e.g. for a CI matrix or Slurm array job.
+    #[arg(long)]
+    shard: Option<impact_xcheck::sweep::Shard>,
+    /// Output folder. Default: reports/sweep/<scene name>/.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Impact-time target for the "cheapest setting" line (s).
+    #[arg(long, default_value_t = 1e-3)]
+    target_time: f64,
+    /// Relative impulse target for the "cheapest setting" line.
+    #[arg(long, default_value_t = 0.01)]
+    target_impulse: f64,
+    /// Worker threads (default: every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Count only the first N impacts in the per-impact errors (later ones follow diverged trajectories).
+    #[arg(long)]
+    first_impacts: Option<usize>,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// Sweep CSV files (the shards).
+    inputs: Vec<PathBuf>,
+    /// The merged CSV; its figures are written beside it.
+    #[arg(long, short, default_value = "sweep.csv")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -88,6 +129,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Run(args)) => run(args),
         Some(Command::Check(args)) => check(args),
+        Some(Command::Sweep(args)) => sweep(args),
+        Some(Command::Merge(args)) => merge(args),
         None => run(RunArgs {
             out: PathBuf::from("reports"),
             tolerances: PathBuf::from("reference/tolerances.toml"),
@@ -101,6 +144,7 @@ fn main() -> ExitCode {
             if e.downcast_ref::<InputError>().is_some()
                 || e.downcast_ref::<impact_xcheck::SceneError>().is_some()
                 || e.downcast_ref::<ToleranceError>().is_some()
+                || e.downcast_ref::<clap::Error>().is_some()
             {
                 ExitCode::from(2)
             } else {
@@ -266,6 +310,96 @@ fn check(args: CheckArgs) -> Result<ExitCode> {
         println!("wrote {}", display(p));
     }
     Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+fn write_sweep(
+    rows: &[impact_xcheck::sweep::Row],
+    csv_path: &Path,
+    scene: &str,
+    figures: bool,
+) -> Result<Vec<PathBuf>> {
+    let csv = impact_xcheck::sweep::to_csv(rows).map_err(|e| anyhow::anyhow!("{e}"))?;
+    write_atomic(csv_path, csv.as_bytes()).with_context(|| format!("writing {}", csv_path.display()))?;
+    let mut written = vec![csv_path.to_path_buf()];
+    if figures {
+        let dir = csv_path.parent().unwrap_or(Path::new("."));
+        for f in impact_xcheck::sweep::figures::sweep_figures(scene, rows) {
+            written.extend(
+                report::write_figure(&f, dir)?.into_iter().filter(|p| p.extension().is_some_and(|x| x == "svg")),
+            );
+        }
+    }
+    Ok(written)
+}
+
+fn print_cheapest(rows: &[impact_xcheck::sweep::Row], time: f64, impulse: f64) {
+    let exact = rows.iter().find(|r| r.method == "closed-form");
+    if let Some(e) = exact {
+        println!("exact model (closed form): {:.3e} s per simulated second", e.wall_time_per_sim_s);
+    }
+    match impact_xcheck::sweep::cheapest(rows, time, impulse) {
+        Some(r) => println!(
+            "cheapest engine setting with impact time within {time:e} s and impulses within {:.1} %: {} dt {} s, {} iterations, {} arc points, ccd {}: {:.3e} s per simulated second (errors: time {:.2e} s, Lambda_N {:.2e}, Lambda_H {:.2e})",
+            100.0 * impulse, r.method, r.dt, r.solver_iterations, r.polygon_vertices, r.ccd, r.wall_time_per_sim_s, r.impact_time_err, r.lambda_n_rel_err, r.lambda_h_rel_err
+        ),
+        None => println!("no engine setting of this grid reaches impact time within {time:e} s and impulses within {:.1} %", 100.0 * impulse),
+    }
+}
+
+fn sweep(args: SweepArgs) -> Result<ExitCode> {
+    let scene = Scene::load(&args.scene)?;
+    let grid = match &args.grid {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| InputError(format!("{}: {e}", p.display())))?;
+            let g: impact_xcheck::sweep::Grid =
+                toml::from_str(&text).map_err(|e| InputError(format!("{}: {}", p.display(), e.to_string().trim())))?;
+            g.validate().map_err(|e| InputError(format!("{}: {e}", p.display())))?;
+            g
+        }
+        None => impact_xcheck::sweep::Grid::default(),
+    };
+    if let Some(n) = args.threads {
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| InputError(e.to_string()))?;
+    }
+    let total = grid.points().iter().enumerate().filter(|(k, _)| args.shard.is_none_or(|s| s.contains(*k))).count();
+    let bar = indicatif::ProgressBar::new(total as u64).with_style(
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} grid points, {elapsed} (eta {eta})")
+            .expect("valid template"),
+    );
+    let rows = impact_xcheck::sweep::run(&scene, &grid, args.shard, args.first_impacts, &|| bar.inc(1));
+    bar.finish_and_clear();
+    let dir = args.out.clone().unwrap_or_else(|| PathBuf::from("reports/sweep").join(&scene.name));
+    let csv_path = match args.shard {
+        Some(s) => dir.join(format!("sweep.shard-{}-of-{}.csv", s.index, s.count)),
+        None => dir.join("sweep.csv"),
+    };
+    let written = write_sweep(&rows, &csv_path, &scene.name, args.shard.is_none())?;
+    print_cheapest(&rows, args.target_time, args.target_impulse);
+    println!("{} grid points of {}", rows.len(), grid.points().len());
+    for p in &written {
+        println!("wrote {}", display(p));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn merge(args: MergeArgs) -> Result<ExitCode> {
+    if args.inputs.is_empty() {
+        return Err(InputError("merge: give the sweep CSV files to join".into()).into());
+    }
+    let tables = args
+        .inputs
+        .iter()
+        .map(|p| impact_xcheck::sweep::read_csv(p))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(InputError)?;
+    let rows = impact_xcheck::sweep::merge(tables).map_err(InputError)?;
+    let name = args.out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let written = write_sweep(&rows, &args.out, &name, true)?;
+    println!("merged {} rows from {} files", rows.len(), args.inputs.len());
+    for p in &written {
+        println!("wrote {}", display(p));
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn display(p: &Path) -> String {

@@ -32,23 +32,32 @@ pub fn write_scene(r: &RunResult, dir: &Path, verdicts: Option<&[Verdict]>) -> R
     let figs = figures::scene_figures(r, paper.as_ref());
     let mut written = Vec::new();
     for f in &figs {
-        let svg_path = dir.join(format!("{}.svg", f.name));
-        let svg = plot::svg(f).map_err(|m| ReportError { path: svg_path.clone(), message: m })?;
-        write_atomic(&svg_path, svg.as_bytes()).map_err(io(&svg_path))?;
-        let png_path = dir.join(format!("{}.png", f.name));
-        let tmp = dir.join(format!(".{}.tmp{}.png", f.name, std::process::id()));
-        plot::png(f, &tmp).map_err(|m| ReportError { path: png_path.clone(), message: m })?;
-        std::fs::rename(&tmp, &png_path).map_err(io(&png_path))?;
-        let json_path = dir.join(format!("{}.json", f.name));
-        let json = serde_json::to_string(f).expect("figure data serializes");
-        write_atomic(&json_path, json.as_bytes()).map_err(io(&json_path))?;
-        written.extend([svg_path, png_path, json_path]);
+        written.extend(write_figure(f, dir)?);
     }
     let page = html::scene_page(r, &figs, &findings::findings(r), verdicts, paper.as_ref());
     let index = dir.join("index.html");
     write_atomic(&index, page.as_bytes()).map_err(io(&index))?;
     written.push(index);
     Ok(written)
+}
+
+/// Writes one figure as `dir/<name>.svg`, `.png` and `.json` (the plotted data), each atomically.
+pub fn write_figure(f: &figure::Figure, dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    let svg_path = dir.join(format!("{}.svg", f.name));
+    let svg = plot::svg(f).map_err(|m| ReportError { path: svg_path.clone(), message: m })?;
+    write_atomic(&svg_path, svg.as_bytes()).map_err(io(&svg_path))?;
+    let png_path = dir.join(format!("{}.png", f.name));
+    // The bitmap backend picks the format from the extension: the temporary name must end in .png.
+    let tmp = dir.join(format!(".{}.tmp{}.png", f.name, std::process::id()));
+    if let Err(m) = plot::png(f, &tmp) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(ReportError { path: png_path, message: m });
+    }
+    std::fs::rename(&tmp, &png_path).map_err(io(&png_path))?;
+    let json_path = dir.join(format!("{}.json", f.name));
+    let json = serde_json::to_string(f).expect("figure data serializes");
+    write_atomic(&json_path, json.as_bytes()).map_err(io(&json_path))?;
+    Ok(vec![svg_path, png_path, json_path])
 }
 
 /// The suite index row of one scene.

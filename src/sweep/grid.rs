@@ -1,0 +1,141 @@
+//! The sweep grid: engine settings (cartesian product) and analytic flight settings, each point numbered so that
+//! shards and merges agree on it.
+
+use serde::{Deserialize, Serialize};
+
+use crate::analytic::flight::FlightMethod;
+use crate::scene::Precision;
+
+/// A grid file (TOML). Every list is optional; absent lists take [`Grid::default`]'s values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Grid {
+    pub engine: EngineAxes,
+    pub analytic: AnalyticAxes,
+    /// Timing repeats per point; the median is reported.
+    pub repeats: usize,
+}
+
+/// Engine axes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EngineAxes {
+    pub dt: Vec<f64>,
+    pub solver_iterations: Vec<usize>,
+    pub polygon_vertices: Vec<usize>,
+    pub precision: Vec<Precision>,
+    pub ccd: Vec<bool>,
+}
+
+/// Analytic axes: the closed form once, RK4 at each step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AnalyticAxes {
+    pub closed_form: bool,
+    pub rk4_step: Vec<f64>,
+}
+
+impl Default for EngineAxes {
+    fn default() -> Self {
+        EngineAxes {
+            dt: vec![4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4],
+            solver_iterations: vec![1, 2, 4, 8],
+            polygon_vertices: vec![16, 64, 256],
+            precision: vec![Precision::F32, Precision::F64],
+            ccd: vec![false],
+        }
+    }
+}
+
+impl Default for AnalyticAxes {
+    fn default() -> Self {
+        AnalyticAxes { closed_form: true, rk4_step: vec![1e-2, 1e-3, 1e-4] }
+    }
+}
+
+impl Default for Grid {
+    fn default() -> Self {
+        Grid { engine: EngineAxes::default(), analytic: AnalyticAxes::default(), repeats: 3 }
+    }
+}
+
+/// One point of the grid.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Point {
+    Engine { dt: f64, solver_iterations: usize, polygon_vertices: usize, precision: Precision, ccd: bool },
+    Analytic { flight: FlightMethod, rk4_step: f64 },
+}
+
+impl Grid {
+    /// Checks the grid's values; `Err` names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        let e = &self.engine;
+        if e.dt.iter().any(|&d| !(d > 0.0 && d.is_finite())) {
+            return Err("engine.dt: expected positive time steps".into());
+        }
+        if e.solver_iterations.contains(&0) {
+            return Err("engine.solver_iterations: expected values >= 1".into());
+        }
+        if e.polygon_vertices.iter().any(|&v| v < 3) {
+            return Err("engine.polygon_vertices: expected values >= 3".into());
+        }
+        if self.analytic.rk4_step.iter().any(|&h| !(h > 0.0 && h.is_finite())) {
+            return Err("analytic.rk4_step: expected positive steps".into());
+        }
+        if self.repeats == 0 {
+            return Err("repeats: expected at least 1".into());
+        }
+        Ok(())
+    }
+
+    /// Every point, numbered by position in this list: analytic points first, then the engine product in
+    /// the order precision, ccd, polygon_vertices, solver_iterations, dt.
+    pub fn points(&self) -> Vec<Point> {
+        let mut p = Vec::new();
+        if self.analytic.closed_form {
+            p.push(Point::Analytic { flight: FlightMethod::ClosedForm, rk4_step: 0.0 });
+        }
+        p.extend(self.analytic.rk4_step.iter().map(|&h| Point::Analytic { flight: FlightMethod::Rk4, rk4_step: h }));
+        let e = &self.engine;
+        for &precision in &e.precision {
+            for &ccd in &e.ccd {
+                for &polygon_vertices in &e.polygon_vertices {
+                    for &solver_iterations in &e.solver_iterations {
+                        for &dt in &e.dt {
+                            p.push(Point::Engine { dt, solver_iterations, polygon_vertices, precision, ccd });
+                        }
+                    }
+                }
+            }
+        }
+        p
+    }
+}
+
+/// A share of the grid: points whose index `k` has `k % count == index - 1` (`index` from 1 to `count`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (i, n) = s.split_once('/').ok_or_else(|| format!("expected i/n (e.g. 2/8), found {s:?}"))?;
+        let (index, count): (usize, usize) = (
+            i.trim().parse().map_err(|_| format!("shard index {i:?}"))?,
+            n.trim().parse().map_err(|_| format!("shard count {n:?}"))?,
+        );
+        if count == 0 || index == 0 || index > count {
+            return Err(format!("expected 1 <= i <= n, found {index}/{count}"));
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl Shard {
+    pub fn contains(&self, k: usize) -> bool {
+        k % self.count == self.index - 1
+    }
+}

@@ -1,0 +1,280 @@
+//! Run time against error: one scene over a grid of engine and analytic settings (measure), errors against the
+//! exact closed-form model (analyse), CSV rows and figures (report). Shardable: `--shard i/n` runs a
+//! deterministic share of the grid, [`merge`] joins the shards' CSVs into the table one run would give.
+
+pub mod figures;
+pub mod grid;
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::analytic::{self, AnalyticRun};
+use crate::compare::{self, pairing, ImpactErrors};
+use crate::engine::{self, EngineOptions};
+use crate::scene::{Precision, Scene};
+pub use grid::{Grid, Point, Shard};
+
+/// One measured grid point: a CSV row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// Position in the grid (stable across shards).
+    pub index: usize,
+    /// `engine` or `analytic`.
+    pub side: String,
+    /// `rapier2d-f32`, `rapier2d-f64`, `closed-form` or `rk4`.
+    pub method: String,
+    /// Engine time step, or RK4 step (s); 0 for the closed form.
+    pub dt: f64,
+    pub solver_iterations: usize,
+    pub polygon_vertices: usize,
+    pub ccd: bool,
+    /// Median wall time per simulated second (s/s), outputs off.
+    pub wall_time_per_sim_s: f64,
+    pub impacts: usize,
+    pub paired: usize,
+    pub missing: usize,
+    pub extra: usize,
+    /// Worst |impact time error| (s), relative normal and tangential impulse errors, post-impact velocity
+    /// errors (m/s), over the paired impacts.
+    pub impact_time_err: f64,
+    pub lambda_n_rel_err: f64,
+    pub lambda_h_rel_err: f64,
+    pub g_ne_err: f64,
+    pub g_he_err: f64,
+    /// Largest centre-of-mass distance from the exact trajectory (m).
+    pub position_err: f64,
+    /// |energy change error| over the compared span (J).
+    pub energy_err: f64,
+}
+
+impl Row {
+    /// The row without its timing, for comparing runs (timings are measurements and differ run to run).
+    pub fn without_timing(&self) -> Row {
+        Row { wall_time_per_sim_s: 0.0, ..self.clone() }
+    }
+}
+
+/// Median wall time of `f`, each sample repeating `f` until at least 5 ms have passed.
+fn median_time(repeats: usize, mut f: impl FnMut()) -> f64 {
+    let mut samples: Vec<f64> = (0..repeats)
+        .map(|_| {
+            let start = Instant::now();
+            let mut n = 0u32;
+            while n == 0 || start.elapsed() < Duration::from_millis(5) {
+                f();
+                n += 1;
+            }
+            start.elapsed().as_secs_f64() / n as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+fn fill_errors(row: &mut Row, worst: &ImpactErrors) {
+    row.impact_time_err = worst.time_error;
+    row.lambda_n_rel_err = worst.lambda_n_rel_error;
+    row.lambda_h_rel_err = worst.lambda_h_rel_error;
+    row.g_ne_err = worst.g_ne_error;
+    row.g_he_err = worst.g_he_error;
+}
+
+fn base_row(index: usize, side: &str, method: &str) -> Row {
+    Row {
+        index,
+        side: side.into(),
+        method: method.into(),
+        dt: 0.0,
+        solver_iterations: 0,
+        polygon_vertices: 0,
+        ccd: false,
+        wall_time_per_sim_s: 0.0,
+        impacts: 0,
+        paired: 0,
+        missing: 0,
+        extra: 0,
+        impact_time_err: 0.0,
+        lambda_n_rel_err: 0.0,
+        lambda_h_rel_err: 0.0,
+        g_ne_err: 0.0,
+        g_he_err: 0.0,
+        position_err: 0.0,
+        energy_err: 0.0,
+    }
+}
+
+/// Measures one analytic point against the exact run of the scene's law.
+fn measure_analytic(
+    scene: &Scene,
+    exact: &AnalyticRun,
+    index: usize,
+    flight: analytic::flight::FlightMethod,
+    h: f64,
+    opts: &SweepOptions,
+) -> Row {
+    let repeats = opts.repeats;
+    let mut sc = scene.clone();
+    sc.analytic.flight = flight;
+    sc.analytic.rk4_step = h;
+    let run = analytic::simulate(&sc);
+    let method = if h > 0.0 { "rk4" } else { "closed-form" };
+    let mut row = base_row(index, "analytic", method);
+    row.dt = h;
+    row.wall_time_per_sim_s =
+        median_time(repeats, || drop(std::hint::black_box(analytic::simulate(&sc)))) / sc.duration;
+    let horizon = exact.termination.time().min(sc.duration);
+    let m = pairing::pair(&exact.impacts, &run.impacts, horizon, pairing::match_window(&sc));
+    let counted = |a: usize| a < opts.first_impacts;
+    let errs: Vec<ImpactErrors> = m
+        .pairs
+        .iter()
+        .filter(|(a, _)| counted(*a))
+        .map(|&(a, b)| ImpactErrors::between(&exact.impacts[a], &run.impacts[b]))
+        .collect();
+    fill_errors(&mut row, &ImpactErrors::worst(errs.iter()));
+    (row.impacts, row.paired, row.missing, row.extra) =
+        (run.impacts.len(), errs.len(), m.missing.iter().filter(|a| counted(**a)).count(), m.extra.len());
+    let energy = |s: &crate::body::BodyState| sc.body.kinetic_energy(s) + sc.body.potential_energy(s, &sc.gravity);
+    let n = (horizon / 1e-3).ceil() as usize;
+    row.position_err = (0..=n)
+        .map(|k| (k as f64 * horizon / n as f64).min(horizon))
+        .map(|t| (run.trajectory.state_at(t).position - exact.trajectory.state_at(t).position).norm())
+        .fold(0.0, f64::max);
+    row.energy_err = (energy(&run.trajectory.state_at(horizon)) - energy(&exact.trajectory.state_at(horizon))).abs();
+    row
+}
+
+/// Measures one engine point against the like-for-like reference.
+#[allow(clippy::too_many_arguments)]
+fn measure_engine(
+    scene: &Scene,
+    reference: &AnalyticRun,
+    index: usize,
+    dt: f64,
+    iterations: usize,
+    vertices: usize,
+    precision: Precision,
+    ccd: bool,
+    opts: &SweepOptions,
+) -> Row {
+    let repeats = opts.repeats;
+    let mut sc = scene.clone();
+    (sc.engine.dt, sc.engine.solver_iterations, sc.engine.polygon_vertices, sc.engine.precision, sc.engine.ccd) =
+        (dt, iterations, vertices, precision, ccd);
+    let method = match precision {
+        Precision::F32 => "rapier2d-f32",
+        Precision::F64 => "rapier2d-f64",
+    };
+    let mut row = base_row(index, "engine", method);
+    (row.dt, row.solver_iterations, row.polygon_vertices, row.ccd) = (dt, iterations, vertices, ccd);
+    let quiet = EngineOptions::default();
+    row.wall_time_per_sim_s =
+        median_time(repeats, || drop(std::hint::black_box(engine::simulate(&sc, &quiet)))) / sc.duration;
+    let run = engine::simulate(&sc, &EngineOptions { record_samples: true, ..EngineOptions::default() });
+    let c = compare::compare(&sc, reference, &run);
+    let counted: Vec<_> = c.pairs.iter().filter(|p| p.analytic < opts.first_impacts).collect();
+    fill_errors(&mut row, &ImpactErrors::worst(counted.iter().map(|p| &p.errors)));
+    let missing = c.missing.iter().filter(|m| m.index < opts.first_impacts).count();
+    (row.impacts, row.paired, row.missing, row.extra) = (run.impacts.len(), counted.len(), missing, c.extra.len());
+    row.position_err = c.run.position_error_max;
+    row.energy_err = c.run.energy_drift_error.abs();
+    row
+}
+
+/// How points are measured.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepOptions {
+    /// Timing repeats per point (median).
+    pub repeats: usize,
+    /// Only the first N reference impacts count in the per-impact errors and the missing count.
+    pub first_impacts: usize,
+}
+
+/// Runs the grid points of `shard` (all if `None`) in parallel, calling `progress` after each.
+pub fn run(
+    scene: &Scene,
+    grid: &Grid,
+    shard: Option<Shard>,
+    first_impacts: Option<usize>,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Row> {
+    let opts = SweepOptions { repeats: grid.repeats, first_impacts: first_impacts.unwrap_or(usize::MAX) };
+    let exact = analytic::simulate(scene);
+    let reference = compare::reference_run(scene);
+    let points: Vec<(usize, Point)> =
+        grid.points().into_iter().enumerate().filter(|(k, _)| shard.is_none_or(|s| s.contains(*k))).collect();
+    let mut rows: Vec<Row> = points
+        .par_iter()
+        .map(|(k, p)| {
+            let row = match *p {
+                Point::Analytic { flight, rk4_step } => measure_analytic(scene, &exact, *k, flight, rk4_step, &opts),
+                Point::Engine { dt, solver_iterations, polygon_vertices, precision, ccd } => measure_engine(
+                    scene,
+                    &reference,
+                    *k,
+                    dt,
+                    solver_iterations,
+                    polygon_vertices,
+                    precision,
+                    ccd,
+                    &opts,
+                ),
+            };
+            progress();
+            row
+        })
+        .collect();
+    rows.sort_by_key(|r| r.index);
+    rows
+}
+
+/// The cheapest engine row within the targets, with no missing impact.
+pub fn cheapest(rows: &[Row], time_target: f64, impulse_target: f64) -> Option<&Row> {
+    rows.iter()
+        .filter(|r| r.side == "engine" && r.missing == 0 && r.impact_time_err <= time_target)
+        .filter(|r| r.lambda_n_rel_err <= impulse_target && r.lambda_h_rel_err <= impulse_target)
+        .min_by(|a, b| a.wall_time_per_sim_s.total_cmp(&b.wall_time_per_sim_s))
+}
+
+/// Rows as CSV text.
+pub fn to_csv(rows: &[Row]) -> Result<String, String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| e.to_string())?;
+    }
+    String::from_utf8(w.into_inner().map_err(|e| e.to_string())?).map_err(|e| e.to_string())
+}
+
+/// Reads a sweep CSV.
+pub fn read_csv(path: &Path) -> Result<Vec<Row>, String> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    r.deserialize().map(|x| x.map_err(|e| format!("{}: {e}", path.display()))).collect()
+}
+
+/// Joins shard tables: rows sorted by grid index; an index present twice must be the same measurement point
+/// (same settings), else it is an error.
+pub fn merge(tables: Vec<Vec<Row>>) -> Result<Vec<Row>, String> {
+    let mut all: Vec<Row> = tables.into_iter().flatten().collect();
+    all.sort_by_key(|r| r.index);
+    let mut out: Vec<Row> = Vec::new();
+    for r in all {
+        match out.last() {
+            Some(prev) if prev.index == r.index => {
+                let same = (prev.side == r.side && prev.method == r.method && prev.dt == r.dt)
+                    && (prev.solver_iterations, prev.polygon_vertices, prev.ccd)
+                        == (r.solver_iterations, r.polygon_vertices, r.ccd);
+                if !same {
+                    return Err(format!(
+                        "grid index {} appears with different settings: the shards come from different grids",
+                        r.index
+                    ));
+                }
+            }
+            _ => out.push(r),
+        }
+    }
+    Ok(out)
+}

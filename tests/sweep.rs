@@ -1,0 +1,113 @@
+//! The sweep: a grid run in parallel, sharded and merged back into the table one run gives; bad grids rejected.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use impact_xcheck::sweep::{read_csv, Row};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn xcheck(args: &[&str]) -> Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).current_dir(root()).args(args).output().unwrap();
+    println!(
+        "$ xcheck {}\nexit {:?}\n{}{}",
+        args.join(" "),
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+const GRID: &str = r#"
+repeats = 1
+[engine]
+dt = [0.002, 0.001]
+solver_iterations = [4]
+polygon_vertices = [16, 64]
+precision = ["f64", "f32"]
+ccd = [false]
+[analytic]
+closed_form = true
+rk4_step = [0.001]
+"#;
+
+const SCENE: &str = "reference/scenes/paper-fitted-newton-frictionless.toml";
+
+fn sweep(dir: &Path, extra: &[&str]) -> Output {
+    let grid = dir.join("grid.toml");
+    std::fs::write(&grid, GRID).unwrap();
+    let mut args = vec!["sweep", SCENE, "--grid", grid.to_str().unwrap(), "--out", dir.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    xcheck(&args)
+}
+
+fn untimed(rows: &[Row]) -> Vec<Row> {
+    rows.iter().map(Row::without_timing).collect()
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_table() {
+    let whole = tempfile::tempdir().unwrap();
+    assert!(sweep(whole.path(), &[]).status.success());
+    let all = read_csv(&whole.path().join("sweep.csv")).unwrap();
+    assert_eq!(all.len(), 2 + 2 * 2 * 2, "closed form + RK4 + 8 engine settings");
+    for name in ["pareto_impact_time.svg", "dt_lambda_n.svg", "pareto_position.png"] {
+        assert!(whole.path().join(name).metadata().unwrap().len() > 2000, "{name}");
+    }
+    // The closed form is the reference itself: no error. Every engine row has a positive cost.
+    let exact = all.iter().find(|r| r.method == "closed-form").unwrap();
+    assert_eq!((exact.impact_time_err, exact.lambda_n_rel_err, exact.position_err), (0.0, 0.0, 0.0));
+    assert!(all.iter().all(|r| r.wall_time_per_sim_s > 0.0));
+
+    let parts = tempfile::tempdir().unwrap();
+    for s in ["1/3", "2/3", "3/3"] {
+        assert!(sweep(parts.path(), &["--shard", s]).status.success());
+    }
+    let shard_files: Vec<String> =
+        (1..=3).map(|i| parts.path().join(format!("sweep.shard-{i}-of-3.csv")).display().to_string()).collect();
+    let sizes: Vec<usize> = shard_files.iter().map(|f| read_csv(Path::new(f)).unwrap().len()).collect();
+    println!("shard sizes {sizes:?}");
+    assert_eq!(sizes.iter().sum::<usize>(), all.len());
+    let merged_path = parts.path().join("merged.csv");
+    let mut args = vec!["merge", "-o", merged_path.to_str().unwrap()];
+    args.extend(shard_files.iter().map(String::as_str));
+    assert!(xcheck(&args).status.success());
+    let merged = read_csv(&merged_path).unwrap();
+    // Same points, same errors; only the measured wall times differ from run to run.
+    assert_eq!(untimed(&merged), untimed(&all));
+}
+
+#[test]
+fn merging_tables_of_different_grids_is_refused() {
+    let a = tempfile::tempdir().unwrap();
+    assert!(sweep(a.path(), &["--shard", "1/2"]).status.success());
+    let mut rows = read_csv(&a.path().join("sweep.shard-1-of-2.csv")).unwrap();
+    rows[0].polygon_vertices += 1; // the same index with other settings
+    let other = a.path().join("other.csv");
+    std::fs::write(&other, impact_xcheck::sweep::to_csv(&rows).unwrap()).unwrap();
+    let out = xcheck(&[
+        "merge",
+        "-o",
+        a.path().join("m.csv").to_str().unwrap(),
+        a.path().join("sweep.shard-1-of-2.csv").to_str().unwrap(),
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("different settings"));
+}
+
+#[test]
+fn bad_grids_and_shards_exit_2() {
+    let d = tempfile::tempdir().unwrap();
+    let bad = d.path().join("bad.toml");
+    std::fs::write(&bad, "[engine]\ndt = [0.001, -1.0]\n").unwrap();
+    let out = xcheck(&["sweep", SCENE, "--grid", bad.to_str().unwrap(), "--out", d.path().to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("engine.dt"));
+    std::fs::write(&bad, "[engine]\nstep = [0.001]\n").unwrap();
+    assert_eq!(xcheck(&["sweep", SCENE, "--grid", bad.to_str().unwrap()]).status.code(), Some(2));
+    assert_eq!(xcheck(&["sweep", SCENE, "--shard", "3/2"]).status.code(), Some(2));
+}
