@@ -21,6 +21,7 @@ pub mod output;
 pub mod pipeline;
 pub mod report;
 pub mod scene;
+pub mod sweep;
 pub mod trace;
 
 pub use pipeline::{run_scene, RunOptions, RunResult};
