@@ -1,24 +1,9 @@
 //! The CI gate: passes on the reference suite with the pinned engine, fails (exit 1, metric named) when the
 //! engine is given a wrong restitution or friction, exits 2 on a bad tolerance file.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn xcheck(args: &[&str]) -> Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).current_dir(root()).args(args).output().unwrap();
-    println!(
-        "$ xcheck {}\nexit {:?}\n{}{}",
-        args.join(" "),
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+use common::{root, xcheck};
 
 #[test]
 fn the_reference_suite_passes_the_gate_and_writes_junit_and_markdown() {

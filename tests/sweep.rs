@@ -1,25 +1,13 @@
 //! The sweep: a grid run in parallel, sharded and merged back into the table one run gives; bad grids rejected.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use std::path::Path;
+use std::process::Output;
+
+use common::xcheck;
 
 use impact_xcheck::sweep::{read_csv, Row};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn xcheck(args: &[&str]) -> Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).current_dir(root()).args(args).output().unwrap();
-    println!(
-        "$ xcheck {}\nexit {:?}\n{}{}",
-        args.join(" "),
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
 
 const GRID: &str = r#"
 repeats = 1
