@@ -146,3 +146,13 @@ impl Summary {
         serde_json::to_string_pretty(self).expect("summary serializes") + "\n"
     }
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rapier_version_matches_cargo_toml() {
+        let manifest = include_str!("../../Cargo.toml");
+        let line = manifest.lines().find(|l| l.starts_with("rapier2d =")).expect("rapier2d dependency");
+        assert!(line.contains(&format!("\"{}\"", super::RAPIER_VERSION)), "{line}");
+    }
+}
