@@ -21,6 +21,7 @@ pub mod output;
 pub mod pipeline;
 pub mod report;
 pub mod scene;
+pub mod stress;
 pub mod sweep;
 pub mod trace;
 

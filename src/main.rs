@@ -35,6 +35,31 @@ enum Command {
     Sweep(SweepArgs),
     /// Join sweep CSVs (shards) into one table, with its figures.
     Merge(MergeArgs),
+    /// Random and targeted stress scenes through both sides, checking the exact model's invariants; exit 1 on a
+    /// violation (each written as a scene file that reproduces it).
+    Stress(StressArgs),
+}
+
+#[derive(Args)]
+struct StressArgs {
+    /// Seed of the random scenes (the same seed gives the same scenes).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Random scenes to run.
+    #[arg(long, default_value_t = 200)]
+    cases: usize,
+    /// Wall-clock budget in seconds; what it does not reach is reported.
+    #[arg(long)]
+    time_budget: Option<f64>,
+    /// Skip the engine side of the random scenes.
+    #[arg(long)]
+    no_engine: bool,
+    /// Skip the targeted cases and the stability map.
+    #[arg(long)]
+    random_only: bool,
+    /// Output folder.
+    #[arg(long, default_value = "reports/stress")]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -131,6 +156,7 @@ fn main() -> ExitCode {
         Some(Command::Check(args)) => check(args),
         Some(Command::Sweep(args)) => sweep(args),
         Some(Command::Merge(args)) => merge(args),
+        Some(Command::Stress(args)) => stress(args),
         None => run(RunArgs {
             out: PathBuf::from("reports"),
             tolerances: PathBuf::from("reference/tolerances.toml"),
@@ -400,6 +426,34 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
         println!("wrote {}", display(p));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn stress(args: StressArgs) -> Result<ExitCode> {
+    use impact_xcheck::stress::{self, StressConfig};
+    if let Some(b) = args.time_budget {
+        if !(b > 0.0 && b.is_finite()) {
+            return Err(InputError(format!("--time-budget: expected a positive number of seconds, found {b}")).into());
+        }
+    }
+    let config = StressConfig {
+        seed: args.seed,
+        cases: args.cases,
+        time_budget: args.time_budget.map(std::time::Duration::from_secs_f64),
+        engine: !args.no_engine,
+        targeted: !args.random_only,
+        stability_map: !args.random_only,
+        ..StressConfig::default()
+    };
+    let spinner = indicatif::ProgressBar::new_spinner().with_message(format!("stress: {} random scenes", args.cases));
+    spinner.enable_steady_tick(std::time::Duration::from_millis(200));
+    let report = stress::run(&config);
+    spinner.finish_and_clear();
+    print!("{}", report.text());
+    let written = report.write(&args.out).map_err(|e| anyhow::anyhow!("{e}"))?;
+    for p in &written {
+        println!("wrote {}", display(p));
+    }
+    Ok(if report.passed() { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
 fn display(p: &Path) -> String {

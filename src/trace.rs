@@ -62,6 +62,9 @@ pub enum Termination {
     ImpactLimit { t: f64, limit: usize },
     /// The event search could not decide (should not happen; reported, never hidden).
     SearchFailed { t: f64, detail: String },
+    /// The impact law produced a state that cannot go on: the contact left closing (an assumed regime with
+    /// `Lambda_N < 0`), or a non-finite or runaway state (a flagged energy-gaining law feeding on itself).
+    Inadmissible { t: f64, detail: String },
 }
 
 impl Termination {
@@ -71,7 +74,8 @@ impl Termination {
             Termination::Duration { t }
             | Termination::Accumulation { t, .. }
             | Termination::ImpactLimit { t, .. }
-            | Termination::SearchFailed { t, .. } => *t,
+            | Termination::SearchFailed { t, .. }
+            | Termination::Inadmissible { t, .. } => *t,
         }
     }
 
@@ -88,6 +92,7 @@ impl Termination {
             Termination::SearchFailed { t, detail } => {
                 format!("event search failed at t = {t:.6} s: {detail}")
             }
+            Termination::Inadmissible { t, detail } => format!("stopped at t = {t:.6} s: {detail}"),
         }
     }
 }

@@ -179,7 +179,15 @@ pub fn feature_root(
         }
         if g <= GAP_TOL {
             if r < -RATE_TOL && !(anchored && tau == 0.0) {
-                return Ok(Some(refine(&gap_at, tau, g, r)));
+                let width = 2.0 * g.max(0.0) / (-r) + TIME_TOL;
+                match refine(&gap_at, tau, (tau + width).min(horizon), horizon) {
+                    Some(t) => return Ok(Some(t)),
+                    // Closing within round-off yet never below zero before the horizon: a graze.
+                    None => {
+                        tau += width.max(1e-9);
+                        continue;
+                    }
+                }
             }
             // Touching but not closing: a graze, or the separating pair of the last impact.
             g = g.max(0.0);
@@ -188,12 +196,19 @@ pub fn feature_root(
                 tau += h;
                 continue;
             }
-            // A graze with g = g' = 0: nudge past it, then decide by the sign of the gap there.
+            // A graze with g = g' = 0: nudge past it. If the gap went negative inside the nudge, the crossing
+            // there is an impact only if the feature is closing at it.
             let nudge = 1e-9;
-            match gap_at(tau + nudge) {
-                Some(n) if n.gap < -GAP_TOL => return Ok(Some(tau)),
-                _ => tau += nudge,
+            if let Some(n) = gap_at(tau + nudge) {
+                if n.gap < -GAP_TOL {
+                    if let Some(t) = refine(&gap_at, tau, tau + nudge, horizon) {
+                        if gap_at(t).is_some_and(|c| c.rate < -RATE_TOL) {
+                            return Ok(Some(t));
+                        }
+                    }
+                }
             }
+            tau += nudge;
             continue;
         }
         tau += bound_step(g, r, kappa);
@@ -201,29 +216,41 @@ pub fn feature_root(
     Err(tau)
 }
 
-/// Bisection of the bracket `[lo, hi]` whose lower end has gap `g >= 0` closing at rate `r < 0`.
-fn refine(gap_at: &impl Fn(f64) -> Option<crate::geometry::proximity::FeatureGap>, lo: f64, g: f64, r: f64) -> f64 {
+/// The first crossing at or after `lo` (where the gap is >= 0): grows `[lo, hi]` until the gap is negative at
+/// its upper end (never past `horizon`), then bisects it to [`TIME_TOL`] or to adjacent floats. `None` if the
+/// gap stays non-negative up to the horizon.
+fn refine(
+    gap_at: &impl Fn(f64) -> Option<crate::geometry::proximity::FeatureGap>,
+    lo: f64,
+    hi: f64,
+    horizon: f64,
+) -> Option<f64> {
     let mut lo = lo;
-    let mut width = 2.0 * g.max(0.0) / (-r) + TIME_TOL;
-    let mut hi = lo + width;
-    // Grow the bracket until the gap is negative at its upper end.
-    for _ in 0..60 {
-        match gap_at(hi) {
-            Some(h) if h.gap < 0.0 => break,
-            _ => {
-                width *= 2.0;
-                hi = lo + width;
-            }
+    let mut hi = hi.max(lo);
+    let below = |t: f64| gap_at(t).is_some_and(|h| h.gap < 0.0);
+    let mut width = (hi - lo).max(TIME_TOL);
+    while !below(hi) {
+        if hi >= horizon {
+            return None;
         }
+        width *= 2.0;
+        hi = (lo + width).min(horizon);
     }
-    while hi - lo > TIME_TOL {
+    // Bisect to TIME_TOL and, for fast bodies, on until the gap at the safe end is within GAP_TOL; return the
+    // safe end, where the gap is still >= 0, so an impact never starts in penetration.
+    let gap_lo = |t: f64| gap_at(t).map_or(f64::INFINITY, |h| h.gap);
+    loop {
         let mid = 0.5 * (lo + hi);
-        match gap_at(mid) {
-            Some(m) if m.gap < 0.0 => hi = mid,
-            _ => lo = mid,
+        if (hi - lo <= TIME_TOL && gap_lo(lo) <= GAP_TOL) || mid <= lo || mid >= hi {
+            break;
+        }
+        if below(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
         }
     }
-    0.5 * (lo + hi)
+    Some(lo)
 }
 
 /// Closed-form first contact of a disk: `g(t) = g0 + g0' t + (n . gravity) t^2 / 2` exactly.

@@ -75,7 +75,9 @@ pub fn simulate_with(scene: &Scene, law: &ContactLaw) -> AnalyticRun {
         FlightMethod::ClosedForm => run.closed_form(),
         FlightMethod::Rk4 => run.rk4(),
     };
-    let end = termination.time();
+    // The run's own end: the duration, or the last impact (an accumulation's extrapolated time lies beyond
+    // what was integrated, and the trajectory is not extended into the persistent contact).
+    let end = run.t;
     let final_state = FinalState::new(end, &run.state, &scene.body, &scene.gravity);
     AnalyticRun {
         law: *law,
@@ -365,9 +367,34 @@ impl<'a> EventLoop<'a> {
         self.accumulation(hit_line, g_ne)
     }
 
-    /// Detects an accumulation of impacts on line `li` after an impact that left normal velocity `g_ne`.
+    /// Detects an accumulation of impacts on line `li` after an impact that left normal velocity `g_ne`, and
+    /// stops runs the impact law has made inadmissible.
     fn accumulation(&self, li: usize, g_ne: f64) -> Option<Termination> {
         let sc = self.scene;
+        let s = &self.state;
+        // Energy scale of the scene: initial kinetic energy plus the potential energy of falling one body size.
+        let b = &sc.body;
+        let scale = b.kinetic_energy(&sc.initial) + b.mass * sc.gravity.norm() * (b.shape.bounding_radius() + 1.0);
+        let kinetic = b.kinetic_energy(s);
+        if !(kinetic.is_finite() && s.position.coords.iter().all(|x| x.is_finite()) && kinetic < 1e6 * scale) {
+            return Some(Termination::Inadmissible {
+                t: self.t,
+                detail: format!(
+                    "runaway: kinetic energy {kinetic:.3e} J, more than 1e6 times the scene's energy scale {scale:.3e} J, \
+                     fed by a flagged energy-gaining impact law"
+                ),
+            });
+        }
+        if g_ne <= -sc.analytic.zeno_speed {
+            return Some(Termination::Inadmissible {
+                t: self.t,
+                detail: format!(
+                    "the impact left the contact on '{}' closing (gN'_E = {g_ne:.6e} m/s): the assumed regime is not \
+                     admissible here",
+                    sc.obstacles[li].name
+                ),
+            });
+        }
         if g_ne >= sc.analytic.zeno_speed {
             return None;
         }

@@ -1,0 +1,506 @@
+//! Stress testing: random scenes through both sides with invariants checked, targeted hard cases, and a
+//! stability map of the engine, all within a time budget.
+//!
+//! ```text
+//! StressConfig -> run -> StressReport { violations (each with the scene TOML that reproduces it),
+//!                                       summary statistics, targeted rows, stability map, not reached }
+//! ```
+//!
+//! - [`rng`]: the seeded generator (`--seed` reproduces a run);
+//! - [`scene_text`]: scenes written as TOML and parsed back, so every scene is a valid scene file;
+//! - [`random_scene`]: the random scenes;
+//! - [`invariants`]: the analytic invariants, checked from the outputs (certified gap sweep, energy);
+//! - [`case`]: one random case through both sides under `catch_unwind`;
+//! - [`targeted`]: the targeted cases;
+//! - [`stability`]: the engine's stability map (figure and CSV);
+//! - [`stats`], [`violation`]: summary statistics and what a violation carries.
+//!
+//! The run takes its units in this order: the targeted cases' rows, the stability map, then the random cases
+//! (each phase in parallel). A unit runs on its own thread ([`watchdog`]) and is started only before the
+//! deadline; it is waited for until `case_timeout` (then it is abandoned and reported as a hang) or until the
+//! deadline plus one second (then it is listed as not reached), so a run ends within its budget plus about a
+//! second even if the code under test loops forever. Whatever was not reached is listed in
+//! [`StressReport::not_reached`].
+
+pub mod case;
+pub mod invariants;
+pub mod random_scene;
+pub mod rng;
+pub mod scene_text;
+pub mod stability;
+pub mod stats;
+pub mod targeted;
+pub mod violation;
+pub mod watchdog;
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::output::write_atomic;
+pub use case::{run_case, CaseMeasurements, CaseOutcome};
+pub use random_scene::{random_scene, Choice, ShapeKind};
+pub use stability::{stability_map, write_stability_map, StabilityMap};
+pub use stats::Distribution;
+pub use targeted::{Row, TargetedReport};
+pub use violation::{Finding, Violation, ViolationKind};
+
+/// What a stress run does.
+#[derive(Clone, Debug)]
+pub struct StressConfig {
+    /// Seed of the random scenes: the same seed gives the same scenes.
+    pub seed: u64,
+    /// Random cases to run.
+    pub cases: usize,
+    /// Wall-clock budget; `None` runs everything.
+    pub time_budget: Option<Duration>,
+    /// Run the engine side of the random cases.
+    pub engine: bool,
+    /// Run the targeted cases.
+    pub targeted: bool,
+    /// Compute the stability map.
+    pub stability_map: bool,
+    /// Longest a unit (one random case, one targeted row, the stability map) may run before it is abandoned
+    /// and reported as a hang.
+    pub case_timeout: Duration,
+}
+
+impl Default for StressConfig {
+    fn default() -> Self {
+        StressConfig {
+            seed: 1,
+            cases: 200,
+            time_budget: None,
+            engine: true,
+            targeted: true,
+            stability_map: true,
+            case_timeout: Duration::from_secs(10),
+        }
+    }
+}
+
+/// One random case in the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseRecord {
+    pub name: String,
+    pub violations: usize,
+    #[serde(flatten)]
+    pub measurements: CaseMeasurements,
+}
+
+/// Summary statistics over the random cases.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Summary {
+    /// Largest engine penetration (m) and the case.
+    pub max_engine_penetration: Option<(f64, String)>,
+    pub engine_penetration: Distribution,
+    /// Engine `(E(horizon) - E_0) / E_scale`.
+    pub engine_energy_drift: Distribution,
+    /// Engine minus reference drift (the solver's share).
+    pub engine_minus_reference_drift: Distribution,
+    /// Analytic (scene's law) `(E_end - E_0) / E_scale`.
+    pub analytic_energy_drift: Distribution,
+    /// Analytic terminations by reason.
+    pub terminations: BTreeMap<String, usize>,
+    /// Cases by shape kind.
+    pub shapes: BTreeMap<String, usize>,
+    /// Analytic impacts with an "energy gained" warning (allowed energy rises).
+    pub flagged_energy_gains: usize,
+    pub analytic_impacts: usize,
+    pub engine_impacts: usize,
+    pub engine_missing_impacts: usize,
+    pub engine_extra_impacts: usize,
+    /// Certified gap sweep: evaluations, and intervals left uncertified (neither clear nor penetrating).
+    pub gap_evaluations: usize,
+    pub uncertified_intervals: usize,
+    /// Smallest exact gap the sweeps saw (m).
+    pub min_analytic_gap: f64,
+    pub slowest_case: Option<(String, f64)>,
+}
+
+/// The result of a stress run.
+#[derive(Clone, Debug, Serialize)]
+pub struct StressReport {
+    pub seed: u64,
+    pub cases_requested: usize,
+    pub cases_run: usize,
+    pub violations: Vec<Violation>,
+    /// Generated scenes that did not validate (each also a violation).
+    pub rejected_scenes: usize,
+    pub summary: Summary,
+    pub cases: Vec<CaseRecord>,
+    pub targeted: TargetedReport,
+    pub stability_map: Option<StabilityMap>,
+    /// What the time budget did not reach.
+    pub not_reached: Vec<String>,
+    pub time_budget_seconds: Option<f64>,
+    pub elapsed_seconds: f64,
+}
+
+/// Grace after the deadline for a unit that started before it.
+const GRACE: Duration = Duration::from_secs(1);
+
+struct Clock {
+    deadline: Option<Instant>,
+    case_timeout: Duration,
+}
+
+impl Clock {
+    fn open(&self) -> bool {
+        self.deadline.is_none_or(|d| Instant::now() < d)
+    }
+
+    /// Runs one unit within its limits; `Err` is a violation-worthy finding or a cut by the budget.
+    fn run<T: Send + 'static>(&self, what: &str, f: impl FnOnce() -> T + Send + 'static) -> Bounded<T> {
+        if !self.open() {
+            return Bounded::NotStarted;
+        }
+        let timeout = Instant::now() + self.case_timeout;
+        let limit = self.deadline.map_or(timeout, |d| timeout.min(d + GRACE));
+        match watchdog::run_bounded(f, limit) {
+            watchdog::Outcome::Done(v) => Bounded::Done(v),
+            watchdog::Outcome::Panicked(m) => {
+                Bounded::Failed(Finding::new(ViolationKind::Panic, what, format!("panicked: {m}")), String::new())
+            }
+            watchdog::Outcome::Abandoned { scene, seconds } if Instant::now() >= timeout => Bounded::Failed(
+                Finding::new(
+                    ViolationKind::Hang,
+                    what,
+                    format!("did not finish in {seconds:.1} s (case timeout); abandoned, its thread still runs"),
+                ),
+                scene,
+            ),
+            watchdog::Outcome::Abandoned { .. } => Bounded::Cut,
+        }
+    }
+}
+
+/// A random case's result, or the generated scene that did not validate.
+type RandomOutcome = Result<CaseOutcome, Box<random_scene::Rejected>>;
+
+enum Bounded<T> {
+    Done(T),
+    /// A finding and the scene it was working on.
+    Failed(Finding, String),
+    /// Started, but still running when the time budget (plus grace) ran out.
+    Cut,
+    NotStarted,
+}
+
+/// Runs the stress test described by `config`.
+pub fn run(config: &StressConfig) -> StressReport {
+    let start = Instant::now();
+    let clock = Clock { deadline: config.time_budget.map(|b| start + b), case_timeout: config.case_timeout };
+    let mut violations = Vec::new();
+    let mut not_reached = Vec::new();
+
+    // Targeted cases, one unit per row.
+    let mut targeted = TargetedReport::default();
+    if config.targeted {
+        let units: Vec<(usize, targeted::Unit)> = targeted::units().into_iter().enumerate().collect();
+        let mut results: Vec<(usize, &'static str, Bounded<targeted::AnyRow>)> = units
+            .into_par_iter()
+            .map(|(i, u)| (i, u.case, clock.run(&format!("targeted case '{}', row {i}", u.case), u.run)))
+            .collect();
+        results.sort_by_key(|r| r.0);
+        let mut unreached: BTreeMap<&str, usize> = BTreeMap::new();
+        for (i, case, r) in results {
+            match r {
+                Bounded::Done(row) => targeted.push(row),
+                Bounded::Failed(f, scene) => {
+                    let name = scene_name(&scene).unwrap_or_else(|| format!("targeted-{case}-row{i}"));
+                    violations.push(Violation::from_finding(&name, f, &scene))
+                }
+                Bounded::Cut | Bounded::NotStarted => *unreached.entry(case).or_default() += 1,
+            }
+        }
+        for (case, n) in unreached {
+            not_reached.push(format!("{n} row(s) of the targeted case '{case}'"));
+        }
+    }
+    for (_, row) in targeted.rows() {
+        for f in row.findings() {
+            violations.push(Violation::from_finding(row.label(), f.clone(), row.toml()));
+        }
+    }
+
+    // Stability map.
+    let mut map = None;
+    if config.stability_map {
+        match clock.run("stability-map", stability::stability_map) {
+            Bounded::Done(m) => map = Some(m),
+            Bounded::Failed(f, scene) => violations.push(Violation::from_finding("stability-map", f, &scene)),
+            Bounded::Cut | Bounded::NotStarted => not_reached.push("the stability map".into()),
+        }
+    }
+
+    // Random cases.
+    let engine = config.engine;
+    let outcomes: Vec<(u64, Bounded<RandomOutcome>)> = (0..config.cases as u64)
+        .into_par_iter()
+        .map(|i| {
+            let seed = config.seed;
+            if !clock.open() {
+                return (i, Bounded::NotStarted);
+            }
+            let r = match random_scene(seed, i, Choice::default()) {
+                Ok(s) => clock.run(&s.name.clone(), move || {
+                    watchdog::announce(&s.text);
+                    Ok(run_case(&s.name, &s.text, &s.scene, engine))
+                }),
+                Err(rejected) => Bounded::Done(Err(rejected)),
+            };
+            (i, r)
+        })
+        .collect();
+    let mut unreached = Vec::new();
+    let mut abandoned = 0;
+    let mut rejected = 0;
+    let mut cases = Vec::new();
+    for (i, o) in outcomes {
+        match o {
+            Bounded::Done(Ok(c)) => {
+                for f in &c.findings {
+                    violations.push(Violation::from_finding(&c.name, f.clone(), &c.text));
+                }
+                cases.push(CaseRecord { name: c.name, violations: c.findings.len(), measurements: c.measurements });
+            }
+            Bounded::Done(Err(r)) => {
+                rejected += 1;
+                violations.push(Violation {
+                    case: r.name,
+                    kind: ViolationKind::GeneratorRejected,
+                    side: "generator".into(),
+                    detail: r.error.to_string(),
+                    scene_toml: r.text,
+                });
+            }
+            Bounded::Failed(f, scene) => {
+                abandoned += 1;
+                let name = f.side.clone();
+                violations.push(Violation::from_finding(&name, f, &scene));
+            }
+            Bounded::Cut | Bounded::NotStarted => unreached.push(i),
+        }
+    }
+    if !unreached.is_empty() {
+        not_reached.push(format!(
+            "{} of {} random cases of seed {} (indices {}): the time budget ran out",
+            unreached.len(),
+            config.cases,
+            config.seed,
+            ranges(&unreached)
+        ));
+    }
+    StressReport {
+        seed: config.seed,
+        cases_requested: config.cases,
+        cases_run: cases.len() + rejected + abandoned,
+        summary: summarize(&cases),
+        violations,
+        rejected_scenes: rejected,
+        cases,
+        targeted,
+        stability_map: map,
+        not_reached,
+        time_budget_seconds: config.time_budget.map(|b| b.as_secs_f64()),
+        elapsed_seconds: start.elapsed().as_secs_f64(),
+    }
+}
+
+/// The `name = "..."` of a scene file's text.
+fn scene_name(text: &str) -> Option<String> {
+    let line = text.lines().find(|l| l.starts_with("name = "))?;
+    Some(line.trim_start_matches("name = ").trim_matches('"').to_string())
+}
+
+/// `0..=4, 7, 9..=12` style ranges of sorted indices.
+fn ranges(idx: &[u64]) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < idx.len() {
+        let mut j = i;
+        while j + 1 < idx.len() && idx[j + 1] == idx[j] + 1 {
+            j += 1;
+        }
+        out.push(if i == j { idx[i].to_string() } else { format!("{}..={}", idx[i], idx[j]) });
+        i = j + 1;
+    }
+    out.join(", ")
+}
+
+/// Summary statistics of the random cases.
+pub fn summarize(cases: &[CaseRecord]) -> Summary {
+    let m = || cases.iter().map(|c| &c.measurements);
+    let mut s = Summary {
+        engine_penetration: Distribution::of(m().filter_map(|x| x.engine_max_penetration)),
+        engine_energy_drift: Distribution::of(m().filter_map(|x| x.engine_energy_drift_rel)),
+        engine_minus_reference_drift: Distribution::of(
+            m().filter_map(|x| Some(x.engine_energy_drift_rel? - x.reference_energy_drift_rel?)),
+        ),
+        analytic_energy_drift: Distribution::of(m().map(|x| x.analytic_energy_drift_rel)),
+        min_analytic_gap: f64::INFINITY,
+        ..Summary::default()
+    };
+    for c in cases {
+        let x = &c.measurements;
+        if !x.termination.is_empty() {
+            *s.terminations.entry(x.termination.clone()).or_default() += 1;
+        }
+        *s.shapes.entry(x.shape.clone()).or_default() += 1;
+        s.flagged_energy_gains += x.flagged_energy_gains;
+        s.analytic_impacts += x.analytic_impacts;
+        s.engine_impacts += x.engine_impacts.unwrap_or(0);
+        s.engine_missing_impacts += x.missing_impacts.unwrap_or(0);
+        s.engine_extra_impacts += x.extra_impacts.unwrap_or(0);
+        s.gap_evaluations += x.gap_evaluations;
+        s.uncertified_intervals += x.uncertified_intervals;
+        s.min_analytic_gap = s.min_analytic_gap.min(x.min_gap);
+        if let Some(p) = x.engine_max_penetration {
+            if s.max_engine_penetration.as_ref().is_none_or(|(q, _)| p > *q) {
+                s.max_engine_penetration = Some((p, c.name.clone()));
+            }
+        }
+        if s.slowest_case.as_ref().is_none_or(|(_, t)| x.wall_seconds > *t) {
+            s.slowest_case = Some((c.name.clone(), x.wall_seconds));
+        }
+    }
+    s
+}
+
+impl StressReport {
+    /// Whether every invariant held.
+    pub fn passed(&self) -> bool {
+        self.violations.is_empty()
+    }
+
+    /// The report for the terminal.
+    pub fn text(&self) -> String {
+        let mut t = String::new();
+        let s = &self.summary;
+        let _ = writeln!(
+            t,
+            "stress: seed {}, {} of {} random cases run in {:.1} s{}",
+            self.seed,
+            self.cases_run,
+            self.cases_requested,
+            self.elapsed_seconds,
+            self.time_budget_seconds.map_or(String::new(), |b| format!(" (budget {b} s)"))
+        );
+        let _ = writeln!(t, "violations: {}", self.violations.len());
+        let mut by_kind: BTreeMap<String, usize> = BTreeMap::new();
+        for v in &self.violations {
+            *by_kind.entry(format!("{:?}", v.kind)).or_default() += 1;
+        }
+        for (k, n) in &by_kind {
+            let _ = writeln!(t, "  {k}: {n}");
+        }
+        for v in self.violations.iter().take(50) {
+            let _ = writeln!(t, "  - {} [{:?}, {}]: {}", v.case, v.kind, v.side, v.detail);
+        }
+        if self.violations.len() > 50 {
+            let _ = writeln!(t, "  ... and {} more (see stress-report.json)", self.violations.len() - 50);
+        }
+        let _ = writeln!(t, "random cases:");
+        let _ = writeln!(t, "  shapes {:?}, terminations {:?}", s.shapes, s.terminations);
+        let _ = writeln!(
+            t,
+            "  impacts: analytic {}, engine {} (missing {}, extra {}); flagged energy gains {}",
+            s.analytic_impacts,
+            s.engine_impacts,
+            s.engine_missing_impacts,
+            s.engine_extra_impacts,
+            s.flagged_energy_gains
+        );
+        let _ = writeln!(
+            t,
+            "  gap sweep: {} evaluations, {} uncertified intervals, smallest gap {:.3e} m",
+            s.gap_evaluations, s.uncertified_intervals, s.min_analytic_gap
+        );
+        if let Some((p, c)) = &s.max_engine_penetration {
+            let _ = writeln!(t, "  max engine penetration {p:.3e} m ({c})");
+        }
+        let _ = writeln!(t, "  engine penetration (m):          {}", s.engine_penetration.describe());
+        let _ = writeln!(t, "  engine energy drift (rel.):      {}", s.engine_energy_drift.describe());
+        let _ = writeln!(t, "  engine - reference drift (rel.): {}", s.engine_minus_reference_drift.describe());
+        let _ = writeln!(t, "  analytic energy drift (rel.):    {}", s.analytic_energy_drift.describe());
+        if let Some((c, w)) = &s.slowest_case {
+            let _ = writeln!(t, "  slowest case {c}: {w:.3} s");
+        }
+        let rows = self.targeted.rows();
+        if !rows.is_empty() {
+            let _ = writeln!(t, "targeted cases:");
+            let mut last = "";
+            for (name, row) in rows {
+                if name != last {
+                    let _ = writeln!(t, "  {name}:");
+                    last = name;
+                }
+                let mark = if row.findings().is_empty() { " " } else { "!" };
+                let _ = writeln!(t, "  {mark} {}", row.line());
+            }
+        }
+        if let Some(map) = &self.stability_map {
+            let _ = writeln!(t, "stability map (worst engine error of the first impact; rows: speed, columns: dt):");
+            let _ = write!(t, "  {:>9}", "v \\ dt");
+            for dt in stability::STEPS {
+                let _ = write!(t, " {dt:>9.0e}");
+            }
+            let _ = writeln!(t);
+            for v in stability::SPEEDS {
+                let _ = write!(t, "  {v:>9}");
+                for dt in stability::STEPS {
+                    let c = map.cells.iter().find(|c| c.dt == dt && c.speed == v);
+                    let _ = write!(t, " {:>9}", c.map_or("-".into(), |c| format!("{:.2e}", c.worst)));
+                }
+                let _ = writeln!(t);
+            }
+        }
+        if self.not_reached.is_empty() {
+            let _ = writeln!(t, "everything was reached");
+        } else {
+            let _ = writeln!(t, "not reached:");
+            for n in &self.not_reached {
+                let _ = writeln!(t, "  - {n}");
+            }
+        }
+        t
+    }
+
+    /// Writes `stress-report.json`, `stress-summary.txt`, one scene file per violating case in `violations/`
+    /// (rerun with `xcheck run`), and the stability map's files if it was computed; returns the paths written.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>, String> {
+        let err = stability::io_error;
+        let mut written = Vec::new();
+        let json = dir.join("stress-report.json");
+        let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
+        write_atomic(&json, text.as_bytes()).map_err(err(&json))?;
+        written.push(json);
+        let summary = dir.join("stress-summary.txt");
+        write_atomic(&summary, self.text().as_bytes()).map_err(err(&summary))?;
+        written.push(summary);
+        // One scene file per case, its violations as comments at the top.
+        let mut by_case: BTreeMap<&str, Vec<&Violation>> = BTreeMap::new();
+        for v in self.violations.iter().filter(|v| !v.scene_toml.is_empty()) {
+            by_case.entry(&v.case).or_default().push(v);
+        }
+        for (case, vs) in by_case {
+            let path = dir.join("violations").join(format!("{case}.toml"));
+            let mut body = String::new();
+            for v in &vs {
+                let _ = writeln!(body, "# violation [{:?}, {}]: {}", v.kind, v.side, v.detail.replace('\n', " "));
+            }
+            body.push_str(&vs[0].scene_toml);
+            write_atomic(&path, body.as_bytes()).map_err(err(&path))?;
+            written.push(path);
+        }
+        if let Some(map) = &self.stability_map {
+            written.extend(stability::write_map(map, dir)?);
+        }
+        Ok(written)
+    }
+}

@@ -1,0 +1,37 @@
+//! Summary statistics of measured numbers.
+
+use serde::Serialize;
+
+/// Order statistics of a sample (NaNs are not counted).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Distribution {
+    pub count: usize,
+    pub min: f64,
+    pub p05: f64,
+    pub median: f64,
+    pub p95: f64,
+    pub max: f64,
+}
+
+impl Distribution {
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Distribution {
+        let mut v: Vec<f64> = values.into_iter().filter(|x| !x.is_nan()).collect();
+        if v.is_empty() {
+            return Distribution::default();
+        }
+        v.sort_by(f64::total_cmp);
+        let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+        Distribution { count: v.len(), min: v[0], p05: q(0.05), median: q(0.5), p95: q(0.95), max: v[v.len() - 1] }
+    }
+
+    /// One line: `min / p5 / median / p95 / max (n)`.
+    pub fn describe(&self) -> String {
+        if self.count == 0 {
+            return "no data".into();
+        }
+        format!(
+            "min {:+.3e}, p5 {:+.3e}, median {:+.3e}, p95 {:+.3e}, max {:+.3e} (n = {})",
+            self.min, self.p05, self.median, self.p95, self.max, self.count
+        )
+    }
+}

@@ -1,0 +1,124 @@
+//! Near-degenerate geometry: a very flat parabola (`p1 = 1e-4`, half width 1 m: 0.1 mm high, radius of
+//! curvature 5 km at its apex) and a very sharp one (`p1 = 1e3`, 1 m high, 6 cm wide), spinning and dropped on
+//! a floor, frictionless and with Coulomb friction. The exact model must not penetrate and its search must not
+//! give up; the engine's collision polygon and penetration are recorded.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::{analytic_checked, build, require, Row};
+use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::engine::{self, EngineOptions};
+use crate::scene::file::ShapeFile;
+use crate::stress::case::{check_engine, reason};
+use crate::stress::scene_text;
+use crate::stress::violation::Finding;
+use crate::trace::Termination;
+
+/// One degenerate dome.
+#[derive(Clone, Debug, Serialize)]
+pub struct DegenerateRow {
+    pub label: String,
+    pub p1: f64,
+    pub half_width: f64,
+    pub friction: String,
+    pub impacts: usize,
+    pub termination: String,
+    pub min_gap: f64,
+    /// Event searches (flight segments) of the analytic run.
+    pub searches: usize,
+    pub analytic_seconds: f64,
+    pub engine_impacts: usize,
+    pub engine_max_penetration: f64,
+    /// Relative area error of the engine's collision polygon.
+    pub engine_area_error: f64,
+    pub toml: String,
+    pub findings: Vec<Finding>,
+}
+
+impl Row for DegenerateRow {
+    fn label(&self) -> &str {
+        &self.label
+    }
+    fn toml(&self) -> &str {
+        &self.toml
+    }
+    fn findings(&self) -> &[Finding] {
+        &self.findings
+    }
+    fn line(&self) -> String {
+        format!(
+            "{:<26} p1 = {:.0e}, w = {:.3}: {} impacts, {}, min gap {:.3e} m, {} searches in {:.2e} s; engine {} impacts, \
+             penetration {:.3e} m, polygon area error {:+.2e}",
+            self.label,
+            self.p1,
+            self.half_width,
+            self.impacts,
+            self.termination,
+            self.min_gap,
+            self.searches,
+            self.analytic_seconds,
+            self.engine_impacts,
+            self.engine_max_penetration,
+            self.engine_area_error
+        )
+    }
+}
+
+/// A dome `p1`, half width `w` (height `p1 w^2`, centre of mass half way up), spinning at 2 rad/s.
+pub fn dome(label: &str, p1: f64, w: f64, mu: Option<f64>) -> DegenerateRow {
+    let height = p1 * w * w;
+    let reach = (w * w + height * height).sqrt();
+    let shape = ShapeFile::Parabola { p1, p2: 0.5 * height, half_width: w };
+    let body = scene_text::body(1.0, reach * reach / 3.0, [0.0, 1.0 + reach], 2.5, [0.5, 0.0], 2.0, shape);
+    let friction = if mu.is_some() { FrictionModel::Coulomb } else { FrictionModel::None };
+    let what =
+        format!("dome p1 = {p1:e}, half width {w} m, spinning, dropped on a floor, friction {}", friction.name());
+    let mut file = scene_text::scene_file(label, &what, 2.0, [0.0, -9.81], body);
+    file.obstacles.push(scene_text::line("floor", [0.0, 0.0], [1.0, 0.0]));
+    file.contact = scene_text::contact(ImpactLaw::Newton, friction, 0.5, mu);
+    let (toml, scene) = build(&file, &what);
+    let start = Instant::now();
+    let (run, check) = analytic_checked(&scene);
+    let analytic_seconds = start.elapsed().as_secs_f64();
+    let mut findings = check.findings;
+    require(&mut findings, label, !matches!(run.termination, Termination::SearchFailed { .. }), || {
+        run.termination.describe()
+    });
+    let e = engine::simulate(&scene, &EngineOptions::default());
+    findings.extend(check_engine(&e));
+    DegenerateRow {
+        label: label.to_string(),
+        p1,
+        half_width: w,
+        friction: friction.name().into(),
+        impacts: run.impacts.len(),
+        termination: reason(&run.termination).to_string(),
+        min_gap: check.min_gap,
+        searches: run.stats.searches,
+        analytic_seconds,
+        engine_impacts: e.impacts.len(),
+        engine_max_penetration: e.max_penetration,
+        engine_area_error: e.shape.area_error,
+        toml,
+        findings,
+    }
+}
+
+/// The flat and the sharp dome, frictionless and with Coulomb friction, not yet run.
+pub fn cases() -> Vec<Box<dyn FnOnce() -> DegenerateRow + Send>> {
+    // Half width of the sharp dome, 1 m high.
+    let sharp = (1e-3f64).sqrt();
+    vec![
+        Box::new(|| dome("degenerate-flat", 1e-4, 1.0, None)),
+        Box::new(|| dome("degenerate-flat-coulomb", 1e-4, 1.0, Some(0.3))),
+        Box::new(move || dome("degenerate-sharp", 1e3, sharp, None)),
+        Box::new(move || dome("degenerate-sharp-coulomb", 1e3, sharp, Some(0.3))),
+    ]
+}
+
+/// The flat and the sharp dome, frictionless and with Coulomb friction.
+pub fn degenerate() -> Vec<DegenerateRow> {
+    cases().into_iter().map(|f| f()).collect()
+}

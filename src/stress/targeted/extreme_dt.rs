@@ -1,0 +1,144 @@
+//! Extreme engine time steps: 1e-5 s and 0.05 s beside the default 1 ms, on a bouncing disk and on the paper's
+//! example (fitted reading, frictionless). Measurements only: the engine's impacts against the reference, its
+//! impulse and timing errors, penetration and energy drift; the requirement is finite engine output.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::{build, Row};
+use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::compare;
+use crate::engine::{self, EngineOptions};
+use crate::scene::file::ShapeFile;
+use crate::scene::SceneFile;
+use crate::stress::case::check_engine;
+use crate::stress::invariants::energy_scale;
+use crate::stress::scene_text;
+use crate::stress::violation::Finding;
+
+/// Engine steps (s).
+pub const STEPS: [f64; 3] = [1e-5, 1e-3, 0.05];
+const PAPER: &str = include_str!("../../../reference/scenes/paper-fitted-newton-frictionless.toml");
+
+/// One scene at one step.
+#[derive(Clone, Debug, Serialize)]
+pub struct ExtremeDtRow {
+    pub label: String,
+    pub dt: f64,
+    pub steps: usize,
+    pub reference_impacts: usize,
+    pub engine_impacts: usize,
+    pub paired: usize,
+    pub missing: usize,
+    pub extra: usize,
+    /// Worst `|Lambda_N,engine / Lambda_N,ref - 1|` and `|t_engine - t_ref|` over the paired impacts.
+    pub worst_lambda_n_rel: f64,
+    pub worst_time_error: f64,
+    pub max_penetration: f64,
+    /// `(E_end - E_0) / E_scale` of the engine and of the reference at the engine's end.
+    pub engine_drift_rel: f64,
+    pub reference_drift_rel: f64,
+    pub engine_seconds: f64,
+    pub toml: String,
+    pub findings: Vec<Finding>,
+}
+
+impl Row for ExtremeDtRow {
+    fn label(&self) -> &str {
+        &self.label
+    }
+    fn toml(&self) -> &str {
+        &self.toml
+    }
+    fn findings(&self) -> &[Finding] {
+        &self.findings
+    }
+    fn line(&self) -> String {
+        format!(
+            "{:<22} dt = {:.0e} s ({} steps, {:.2} s): impacts ref {} / engine {} (paired {}, missing {}, extra {}), \
+             worst dLambda_N {:.3e}, worst dt {:.3e} s, penetration {:.3e} m, drift engine {:+.3e} / ref {:+.3e}",
+            self.label,
+            self.dt,
+            self.steps,
+            self.engine_seconds,
+            self.reference_impacts,
+            self.engine_impacts,
+            self.paired,
+            self.missing,
+            self.extra,
+            self.worst_lambda_n_rel,
+            self.worst_time_error,
+            self.max_penetration,
+            self.engine_drift_rel,
+            self.reference_drift_rel
+        )
+    }
+}
+
+fn disk_file() -> SceneFile {
+    let body = scene_text::body(1.0, 0.125, [0.0, 5.5], 0.0, [0.0, 0.0], 0.0, ShapeFile::Circle { radius: 0.5 });
+    let mut file =
+        scene_text::scene_file("disk", "disk dropped from 5 m, e = 0.8, two bounces", 2.8, [0.0, -9.81], body);
+    file.obstacles.push(scene_text::line("floor", [0.0, 0.0], [1.0, 0.0]));
+    file.contact = scene_text::contact(ImpactLaw::Newton, FrictionModel::None, 0.8, None);
+    file
+}
+
+fn paper_file() -> SceneFile {
+    toml::from_str(PAPER).expect("the reference paper scene parses")
+}
+
+/// One scene file at one engine step.
+pub fn extreme_dt_case(base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
+    let mut file = base.clone();
+    file.name = format!("extreme-dt-{tag}-{dt:.0e}");
+    file.engine.dt = dt;
+    let (toml, scene) = build(&file, &format!("{tag} with engine dt = {dt:e} s"));
+    let reference = compare::reference_run(&scene);
+    let start = Instant::now();
+    let e = engine::simulate(&scene, &EngineOptions::default());
+    let engine_seconds = start.elapsed().as_secs_f64();
+    let findings = check_engine(&e);
+    let c = compare::compare(&scene, &reference, &e);
+    let body = &scene.body;
+    let energy = |s: &crate::body::BodyState| body.kinetic_energy(s) + body.potential_energy(s, &scene.gravity);
+    let e0 = energy(&scene.initial);
+    let scale = energy_scale(&scene);
+    let t_end = e.final_state.t.min(reference.trajectory.end);
+    ExtremeDtRow {
+        label: file.name.clone(),
+        dt,
+        steps: e.steps,
+        reference_impacts: reference.impacts.len(),
+        engine_impacts: e.impacts.len(),
+        paired: c.pairs.len(),
+        missing: c.missing.len(),
+        extra: c.extra.len(),
+        worst_lambda_n_rel: c.worst.lambda_n_rel_error,
+        worst_time_error: c.worst.time_error,
+        max_penetration: e.max_penetration,
+        engine_drift_rel: (e.final_state.total_energy - e0) / scale,
+        reference_drift_rel: (energy(&reference.trajectory.state_at(t_end)) - e0) / scale,
+        engine_seconds,
+        toml,
+        findings,
+    }
+}
+
+/// Both scenes at every step, not yet run.
+pub fn cases() -> Vec<Box<dyn FnOnce() -> ExtremeDtRow + Send>> {
+    let mut c: Vec<Box<dyn FnOnce() -> ExtremeDtRow + Send>> = Vec::new();
+    for (tag, file) in [("disk", disk_file()), ("paper", paper_file())] {
+        for dt in STEPS {
+            let file = file.clone();
+            c.push(Box::new(move || extreme_dt_case(&file, tag, dt)));
+        }
+    }
+    c
+}
+
+/// Both scenes at every step.
+pub fn extreme_dt() -> Vec<ExtremeDtRow> {
+    cases().into_iter().map(|f| f()).collect()
+}

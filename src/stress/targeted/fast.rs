@@ -1,0 +1,147 @@
+//! Very fast bodies: a small disk and a small box flying at a floor at 1 to 1e4 m/s (no gravity), with the
+//! engine's CCD off and on, `dt` = 1 ms. The exact model has one impact at `T_CONTACT`; the engine's tunnelling
+//! is recorded: its missing impacts, how deep the exact shape went into the floor, and whether the body ended
+//! beyond the floor.
+
+use std::time::Instant;
+
+use nalgebra::Vector2;
+use serde::Serialize;
+
+use super::{analytic_checked, build, require, Row};
+use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::compare;
+use crate::engine::{self, EngineOptions};
+use crate::geometry::Shape;
+use crate::scene::file::ShapeFile;
+use crate::stress::case::check_engine;
+use crate::stress::scene_text;
+use crate::stress::violation::Finding;
+
+/// Speeds (m/s).
+pub const SPEEDS: [f64; 5] = [1.0, 10.0, 100.0, 1e3, 1e4];
+/// Exact contact time (s): 10.5 engine steps of 1 ms.
+pub const T_CONTACT: f64 = 0.0105;
+/// Required accuracy of the exact impact time (s): the start gap is `speed T_CONTACT` and the flight is a straight
+/// line, so the time is exact to the round-off of the gap over the speed (1e-16 relative) and the bisection
+/// bracket (1e-13 s).
+pub const TIME_TOL: f64 = 1e-12;
+
+/// One fast body.
+#[derive(Clone, Debug, Serialize)]
+pub struct FastRow {
+    pub label: String,
+    pub shape: String,
+    pub speed: f64,
+    pub ccd: bool,
+    pub analytic_impacts: usize,
+    /// `t - T_CONTACT` of the analytic impact (s).
+    pub analytic_time_error: Option<f64>,
+    pub engine_impacts: usize,
+    /// Reference impacts without an engine impact.
+    pub missing: usize,
+    /// Deepest penetration of the exact shape into the floor at the engine's pose (m).
+    pub max_penetration: f64,
+    /// The engine's body ended with its centre of mass beyond the floor.
+    pub tunnelled: bool,
+    /// The engine's final normal velocity (m/s; exact: +speed, moving away).
+    pub engine_final_vy: f64,
+    pub engine_seconds: f64,
+    pub toml: String,
+    pub findings: Vec<Finding>,
+}
+
+impl Row for FastRow {
+    fn label(&self) -> &str {
+        &self.label
+    }
+    fn toml(&self) -> &str {
+        &self.toml
+    }
+    fn findings(&self) -> &[Finding] {
+        &self.findings
+    }
+    fn line(&self) -> String {
+        format!(
+            "{:<4} {:>7.0e} m/s ccd {:<5}: analytic {} impact(s) (dt {}), engine {} impact(s), missing {}, \
+             penetration {:.3e} m, tunnelled {}, final vy {:+.3e} m/s",
+            self.shape,
+            self.speed,
+            self.ccd,
+            self.analytic_impacts,
+            super::opt(self.analytic_time_error),
+            self.engine_impacts,
+            self.missing,
+            self.max_penetration,
+            self.tunnelled,
+            self.engine_final_vy
+        )
+    }
+}
+
+/// One body, speed and CCD setting.
+pub fn fast_case(disk: bool, speed: f64, ccd: bool) -> FastRow {
+    let (name, shape_file, shape, inertia, angle) = if disk {
+        ("disk", ShapeFile::Circle { radius: 0.1 }, Shape::Circle { radius: 0.1 }, 0.005, 0.0)
+    } else {
+        let h = Vector2::new(0.1, 0.1);
+        ("box", ShapeFile::Box { half_extents: [0.1, 0.1] }, Shape::Box { half_extents: h }, 0.0067, 0.3)
+    };
+    // Height of the centre of mass above the lowest point at this angle.
+    let down = nalgebra::Rotation2::new(-angle) * Vector2::new(0.0, -1.0);
+    let below = shape.support(down).1.coords.dot(&down);
+    let label = format!("fast-{name}-{speed:.0e}-ccd-{}", if ccd { "on" } else { "off" });
+    let body = scene_text::body(1.0, inertia, [0.0, below + speed * T_CONTACT], angle, [0.0, -speed], 0.0, shape_file);
+    let what = format!("{name} at {speed:e} m/s onto a floor, CCD {}", if ccd { "on" } else { "off" });
+    let mut file = scene_text::scene_file(&label, &what, 3.0 * T_CONTACT, [0.0, 0.0], body);
+    file.obstacles.push(scene_text::line("floor", [0.0, 0.0], [1.0, 0.0]));
+    file.contact = scene_text::contact(ImpactLaw::Newton, FrictionModel::None, 1.0, None);
+    file.engine.ccd = ccd;
+    let (toml, scene) = build(&file, &what);
+    let (run, check) = analytic_checked(&scene);
+    let mut findings = check.findings;
+    let time_error = run.impacts.first().map(|r| r.t - T_CONTACT);
+    require(&mut findings, &label, run.impacts.len() == 1, || format!("{} analytic impacts, not 1", run.impacts.len()));
+    require(&mut findings, &label, time_error.is_some_and(|e| e.abs() <= TIME_TOL), || {
+        format!("analytic impact time off by {} s", super::opt(time_error))
+    });
+    let start = Instant::now();
+    let e = engine::simulate(&scene, &EngineOptions::default());
+    let engine_seconds = start.elapsed().as_secs_f64();
+    findings.extend(check_engine(&e));
+    let c = compare::compare(&scene, &run, &e);
+    FastRow {
+        label: label.clone(),
+        shape: name.into(),
+        speed,
+        ccd,
+        analytic_impacts: run.impacts.len(),
+        analytic_time_error: time_error,
+        engine_impacts: e.impacts.len(),
+        missing: c.missing.len(),
+        max_penetration: e.max_penetration,
+        tunnelled: e.final_state.position[1] < 0.0,
+        engine_final_vy: e.final_state.velocity[1],
+        engine_seconds,
+        toml,
+        findings,
+    }
+}
+
+/// Both bodies at every speed, CCD off and on, not yet run.
+pub fn cases() -> Vec<Box<dyn FnOnce() -> FastRow + Send>> {
+    let mut c: Vec<Box<dyn FnOnce() -> FastRow + Send>> = Vec::new();
+    for disk in [true, false] {
+        for speed in SPEEDS {
+            for ccd in [false, true] {
+                c.push(Box::new(move || fast_case(disk, speed, ccd)));
+            }
+        }
+    }
+    c
+}
+
+/// Both bodies at every speed, CCD off and on.
+pub fn fast() -> Vec<FastRow> {
+    cases().into_iter().map(|f| f()).collect()
+}

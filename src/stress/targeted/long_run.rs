@@ -1,0 +1,172 @@
+//! Very long runs: 10^4 impacts of a body bouncing elastically (`e = 1`, frictionless, no gravity) between two
+//! parallel lines, with `analytic.max_impacts` raised. Newton's frictionless law with `e = 1` conserves kinetic
+//! energy exactly at every impact (single or simultaneous), so any drift of the exact model is round-off; the
+//! engine's drift is recorded.
+
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::{build, require, Row};
+use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::engine::{self, EngineOptions};
+use crate::scene::file::ShapeFile;
+use crate::stress::case::{check_engine, reason};
+use crate::stress::invariants::check_analytic;
+use crate::stress::scene_text;
+use crate::stress::violation::Finding;
+use crate::trace::Termination;
+
+/// Impacts of the disk's run.
+pub const DISK_IMPACTS: usize = 10_000;
+/// Required bound on the exact model's relative energy drift over the run. Each impact reverses the normal
+/// velocity with relative round-off ~1e-16; over 10^4 impacts a random walk gives ~1e-14 and a systematic bias
+/// at most ~1e-12, so 1e-9 (the issue's bound) holds with a wide margin unless something is wrong.
+pub const DRIFT_TOL: f64 = 1e-9;
+
+/// One long run.
+#[derive(Clone, Debug, Serialize)]
+pub struct LongRunRow {
+    pub label: String,
+    pub analytic_impacts: usize,
+    pub termination: String,
+    /// `(E_end - E_0) / E_0` of the exact model.
+    pub analytic_drift_rel: f64,
+    /// Largest `|E - E_0| / E_0` after any impact.
+    pub analytic_max_drift_rel: f64,
+    pub engine_impacts: usize,
+    /// `(E_end - E_0) / E_0` of the engine.
+    pub engine_drift_rel: f64,
+    pub engine_max_penetration: f64,
+    pub analytic_seconds: f64,
+    pub engine_seconds: f64,
+    pub toml: String,
+    pub findings: Vec<Finding>,
+}
+
+impl Row for LongRunRow {
+    fn label(&self) -> &str {
+        &self.label
+    }
+    fn toml(&self) -> &str {
+        &self.toml
+    }
+    fn findings(&self) -> &[Finding] {
+        &self.findings
+    }
+    fn line(&self) -> String {
+        format!(
+            "{:<14} analytic {} impacts ({}), drift {:+.3e} (max {:.3e}) in {:.3} s; engine {} impacts, drift {:+.3e}, \
+             penetration {:.3e} m, in {:.3} s",
+            self.label,
+            self.analytic_impacts,
+            self.termination,
+            self.analytic_drift_rel,
+            self.analytic_max_drift_rel,
+            self.analytic_seconds,
+            self.engine_impacts,
+            self.engine_drift_rel,
+            self.engine_max_penetration,
+            self.engine_seconds
+        )
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn long_run(
+    label: &str,
+    what: &str,
+    shape: ShapeFile,
+    inertia: f64,
+    velocity: [f64; 2],
+    omega: f64,
+    duration: f64,
+    expected_impacts: Option<usize>,
+) -> LongRunRow {
+    let body = scene_text::body(1.0, inertia, [0.0, 1.0], 0.0, velocity, omega, shape);
+    let mut file = scene_text::scene_file(label, what, duration, [0.0, 0.0], body);
+    file.obstacles.push(scene_text::line("floor", [0.0, 0.0], [1.0, 0.0]));
+    file.obstacles.push(scene_text::line("ceiling", [0.0, 2.0], [1.0, 0.0]));
+    file.contact = scene_text::contact(ImpactLaw::Newton, FrictionModel::None, 1.0, None);
+    file.analytic.max_impacts = 2 * DISK_IMPACTS;
+    let (toml, scene) = build(&file, what);
+    let start = Instant::now();
+    let run = crate::analytic::simulate(&scene);
+    let analytic_seconds = start.elapsed().as_secs_f64();
+    let check = check_analytic(&scene, &run, "analytic");
+    let body = &scene.body;
+    let e0 = body.kinetic_energy(&scene.initial);
+    let max_drift =
+        run.trajectory.pieces.iter().map(|(_, s)| (body.kinetic_energy(s) - e0).abs() / e0).fold(0.0, f64::max);
+    let drift = (run.final_state.kinetic_energy - e0) / e0;
+    let mut findings = check.findings;
+    require(&mut findings, label, drift.abs() <= DRIFT_TOL && max_drift <= DRIFT_TOL, || {
+        format!("analytic energy drift {drift:+.3e} (max {max_drift:.3e}) > {DRIFT_TOL}")
+    });
+    if let Some(n) = expected_impacts {
+        require(&mut findings, label, run.impacts.len() == n, || {
+            format!("{} impacts, expected {n}", run.impacts.len())
+        });
+        require(&mut findings, label, matches!(run.termination, Termination::Duration { .. }), || {
+            run.termination.describe()
+        });
+    }
+    let start = Instant::now();
+    let e = engine::simulate(&scene, &EngineOptions::default());
+    let engine_seconds = start.elapsed().as_secs_f64();
+    findings.extend(check_engine(&e));
+    let engine_e = e.final_state.kinetic_energy;
+    LongRunRow {
+        label: label.to_string(),
+        analytic_impacts: run.impacts.len(),
+        termination: reason(&run.termination).to_string(),
+        analytic_drift_rel: drift,
+        analytic_max_drift_rel: max_drift,
+        engine_impacts: e.impacts.len(),
+        engine_drift_rel: (engine_e - e0) / e0,
+        engine_max_penetration: e.max_penetration,
+        analytic_seconds,
+        engine_seconds,
+        toml,
+        findings,
+    }
+}
+
+/// A disk of radius 0.5 m between lines 2 m apart at 50 m/s (a flight of 1 m every 20 ms): its impacts fall at
+/// `0.01 + 0.02 k` s, so 200 s hold exactly 10^4.
+pub fn disk() -> LongRunRow {
+    long_run(
+        "long-run-disk",
+        "disk bouncing elastically between two parallel lines, 10^4 impacts",
+        ShapeFile::Circle { radius: 0.5 },
+        0.125,
+        [0.3, 50.0],
+        0.0,
+        200.0,
+        Some(DISK_IMPACTS),
+    )
+}
+
+/// A spinning box between the same lines (corner impacts, occasionally two corners nearly together).
+pub fn spinning_box() -> LongRunRow {
+    long_run(
+        "long-run-box",
+        "box spinning and bouncing elastically between two parallel lines",
+        ShapeFile::Box { half_extents: [0.3, 0.2] },
+        0.0433,
+        [0.3, 60.0],
+        2.0,
+        200.0,
+        None,
+    )
+}
+
+/// Both long runs, not yet run.
+pub fn cases() -> Vec<Box<dyn FnOnce() -> LongRunRow + Send>> {
+    vec![Box::new(disk), Box::new(spinning_box)]
+}
+
+/// Both long runs.
+pub fn long_runs() -> Vec<LongRunRow> {
+    cases().into_iter().map(|f| f()).collect()
+}
