@@ -19,6 +19,7 @@ pub mod gate;
 pub mod geometry;
 pub mod output;
 pub mod pipeline;
+pub mod record;
 pub mod report;
 pub mod scene;
 pub mod stress;

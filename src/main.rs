@@ -35,9 +35,17 @@ enum Command {
     Sweep(SweepArgs),
     /// Join sweep CSVs (shards) into one table, with its figures.
     Merge(MergeArgs),
+    /// List an MCAP log's channels, schemas, message counts and time range (and check its CRCs).
+    Inspect(InspectArgs),
     /// Random and targeted stress scenes through both sides, checking the exact model's invariants; exit 1 on a
     /// violation (each written as a scene file that reproduces it).
     Stress(StressArgs),
+}
+
+#[derive(Args)]
+struct InspectArgs {
+    /// The MCAP file.
+    file: PathBuf,
 }
 
 #[derive(Args)]
@@ -142,6 +150,18 @@ struct RunArgs {
     /// Tolerance file for the verdicts shown in the reports (skipped if the file does not exist).
     #[arg(long, default_value = "reference/tolerances.toml")]
     tolerances: PathBuf,
+    /// Do not write DIR/<scene>/run.mcap.
+    #[arg(long)]
+    no_log: bool,
+    /// Logging rate of run.mcap in samples per simulated second (default: the scene's [log] rate_hz, else 1000).
+    #[arg(long)]
+    log_rate: Option<f64>,
+    /// Channel groups written to run.mcap: all, none, or a list of scene,plots,events.
+    #[arg(long, default_value = "all")]
+    log_channels: impact_xcheck::record::Channels,
+    /// Chunk compression of run.mcap.
+    #[arg(long, value_enum, default_value = "none")]
+    log_compression: impact_xcheck::record::Compression,
 }
 
 /// Errors that mean the input was bad (exit code 2).
@@ -157,9 +177,17 @@ fn main() -> ExitCode {
         Some(Command::Sweep(args)) => sweep(args),
         Some(Command::Merge(args)) => merge(args),
         Some(Command::Stress(args)) => stress(args),
+        Some(Command::Inspect(args)) => match impact_xcheck::record::inspect(&args.file) {
+            Ok(text) => {
+                print!("{text}");
+                Ok(ExitCode::SUCCESS)
+            }
+            Err(e) => Err(InputError(e.to_string()).into()),
+        },
         None => run(RunArgs {
             out: PathBuf::from("reports"),
             tolerances: PathBuf::from("reference/tolerances.toml"),
+            log_channels: impact_xcheck::record::Channels::ALL,
             ..RunArgs::default()
         }),
     };
@@ -260,6 +288,17 @@ fn run(args: RunArgs) -> Result<ExitCode> {
             }
         });
         written.push(summary_path);
+        if !args.no_log {
+            let log = impact_xcheck::record::LogOptions {
+                rate_hz: args.log_rate.or(scene.log_rate_hz).unwrap_or(impact_xcheck::record::DEFAULT_RATE_HZ),
+                channels: args.log_channels,
+                compression: args.log_compression,
+            };
+            log.validate().map_err(|e| InputError(format!("--log-rate: {e}")))?;
+            let path = dir.join("run.mcap");
+            impact_xcheck::record::write_run(&result, &path, &log)?;
+            written.push(path);
+        }
         if !args.no_report {
             let verdicts = match (&tolerances, &result.comparison) {
                 (Some(t), Some(c)) => Some(gate::evaluate(&scene.name, c, t)),

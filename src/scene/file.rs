@@ -58,6 +58,16 @@ pub struct SceneFile {
     pub analytic: AnalyticFile,
     #[serde(default)]
     pub engine: EngineFile,
+    #[serde(default)]
+    pub log: LogFile,
+}
+
+/// Settings of the MCAP log (`run.mcap`).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogFile {
+    /// Samples per simulated second; the CLI's `--log-rate` overrides it; default 1000.
+    pub rate_hz: Option<f64>,
 }
 
 fn default_gravity() -> Pair {

@@ -74,6 +74,8 @@ pub struct Scene {
     pub contact: ContactLaw,
     pub analytic: AnalyticSettings,
     pub engine: EngineFile,
+    /// `[log] rate_hz`, if the scene sets it.
+    pub log_rate_hz: Option<f64>,
 }
 
 impl Scene {
@@ -311,6 +313,11 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
     if !finite_positive(a.zeno_speed) {
         return fail("analytic.zeno_speed", "a positive speed in m/s", a.zeno_speed.to_string());
     }
+    if let Some(r) = raw.log.rate_hz {
+        if !finite_positive(r) {
+            return fail("log.rate_hz", "a positive logging rate in samples per second", r.to_string());
+        }
+    }
     let e = &raw.engine;
     if !finite_positive(e.dt) {
         return fail("engine.dt", "a positive time step in seconds", e.dt.to_string());
@@ -352,5 +359,6 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
         contact,
         analytic: AnalyticSettings { flight: a.flight, rk4_step, max_impacts: a.max_impacts, zeno_speed: a.zeno_speed },
         engine: raw.engine.clone(),
+        log_rate_hz: raw.log.rate_hz,
     })
 }

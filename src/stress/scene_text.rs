@@ -19,6 +19,7 @@ pub fn scene_file(name: &str, description: &str, duration: f64, gravity: [f64; 2
         contact: contact(ImpactLaw::Newton, FrictionModel::None, 1.0, None),
         analytic: AnalyticFile::default(),
         engine: EngineFile::default(),
+        log: Default::default(),
     }
 }
 

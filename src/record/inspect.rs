@@ -1,0 +1,178 @@
+//! `xcheck inspect FILE.mcap`: what a log holds (channels, schemas, message counts, time range, attachments,
+//! metadata), after checking that it is whole.
+//!
+//! Checks: both magic bytes and the footer (a file cut short fails here), the summary section and its CRC,
+//! every chunk's CRC while reading every message, the data section's CRC, each attachment's CRC, and that the
+//! messages read agree with the summary's statistics.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::Path;
+
+use mcap::read::{footer, MessageStream, Options};
+use mcap::records::Record;
+use mcap::Summary;
+
+use super::RecordError;
+
+const MAGIC_LEN: usize = 8;
+/// Opcode + length + summary start + summary offset start + CRC.
+const FOOTER_RECORD_LEN: usize = 1 + 8 + 8 + 8 + 4;
+/// Opcode + length + CRC.
+const DATA_END_RECORD_LEN: usize = 1 + 8 + 4;
+
+#[derive(Default)]
+struct ChannelCount {
+    messages: u64,
+    first: u64,
+    last: u64,
+}
+
+/// Reads and checks `path`; returns a report, or an error naming the file and what is wrong with it.
+pub fn inspect(path: &Path) -> Result<String, RecordError> {
+    let buf =
+        std::fs::read(path).map_err(|e| RecordError::Io { path: path.to_path_buf(), doing: "reading", cause: e })?;
+    report(&buf).map_err(|detail| RecordError::Invalid { path: path.to_path_buf(), detail })
+}
+
+fn secs(ns: u64) -> String {
+    format!("{}.{:09}", ns / 1_000_000_000, ns % 1_000_000_000)
+}
+
+/// The report of an MCAP file in memory.
+pub fn report(buf: &[u8]) -> Result<String, String> {
+    let f = footer(buf).map_err(|e| format!("not a complete MCAP file (cut short or not MCAP): {e}"))?;
+    let (profile, library) = match mcap::read::LinearReader::new(buf).map_err(|e| e.to_string())?.next() {
+        Some(Ok(Record::Header(h))) => (h.profile, h.library),
+        Some(Err(e)) => return Err(format!("unreadable header: {e}")),
+        _ => return Err("no header record at the start".into()),
+    };
+    let summary = Summary::read(buf)
+        .map_err(|e| format!("unreadable summary section: {e}"))?
+        .ok_or("no summary section (nothing to list channels from)")?;
+    let stats = summary.stats.as_ref().ok_or("no statistics record in the summary")?;
+
+    // CRCs of the summary and data sections.
+    let end = buf.len() - MAGIC_LEN;
+    let summary_start = f.summary_start as usize;
+    let slice = |range: std::ops::Range<usize>| buf.get(range).ok_or("the footer points outside the file");
+    if f.summary_crc != 0 {
+        let crc = crc32fast::hash(slice(summary_start..end - 4)?);
+        if crc != f.summary_crc {
+            return Err(format!("summary section CRC mismatch: stored {:08x}, computed {crc:08x}", f.summary_crc));
+        }
+    }
+    let data_end = if summary_start > 0 { summary_start } else { end - FOOTER_RECORD_LEN }
+        .checked_sub(DATA_END_RECORD_LEN)
+        .ok_or("no room for a data end record")?;
+    let record = slice(data_end..data_end + DATA_END_RECORD_LEN)?;
+    if record[0] != mcap::records::op::DATA_END {
+        return Err("no data end record before the summary".into());
+    }
+    let stored = u32::from_le_bytes(record[9..13].try_into().expect("4 bytes"));
+    if stored != 0 {
+        let crc = crc32fast::hash(&buf[..data_end]);
+        if crc != stored {
+            return Err(format!("data section CRC mismatch: stored {stored:08x}, computed {crc:08x}"));
+        }
+    }
+
+    // Every message, chunk CRCs checked.
+    let mut counts: BTreeMap<u16, ChannelCount> = BTreeMap::new();
+    let mut total = 0u64;
+    for m in MessageStream::new_with_options(buf, Options::ValidateChunkCrcs.into()).map_err(|e| e.to_string())? {
+        let m = m.map_err(|e| format!("reading messages: {e}"))?;
+        let c = counts.entry(m.channel.id).or_insert(ChannelCount { messages: 0, first: u64::MAX, last: 0 });
+        c.messages += 1;
+        c.first = c.first.min(m.log_time);
+        c.last = c.last.max(m.log_time);
+        total += 1;
+    }
+    if total != stats.message_count {
+        return Err(format!("{total} messages read, but the statistics record says {}", stats.message_count));
+    }
+    for (id, n) in &stats.channel_message_counts {
+        let read = counts.get(id).map_or(0, |c| c.messages);
+        if read != *n {
+            return Err(format!("channel {id}: {read} messages read, but the statistics record says {n}"));
+        }
+    }
+
+    let mut out = String::new();
+    let w = &mut out;
+    let _ = writeln!(w, "{} bytes, library {library:?}, profile {profile:?}", buf.len());
+    let _ = writeln!(
+        w,
+        "time {} s .. {} s (log time), {} messages, {} channels, {} schemas, {} chunks, {} attachments, {} metadata",
+        secs(stats.message_start_time),
+        secs(stats.message_end_time),
+        stats.message_count,
+        stats.channel_count,
+        stats.schema_count,
+        stats.chunk_count,
+        stats.attachment_count,
+        stats.metadata_count
+    );
+    let mut chunk_kinds: BTreeMap<&str, usize> = BTreeMap::new();
+    for c in &summary.chunk_indexes {
+        *chunk_kinds.entry(if c.compression.is_empty() { "none" } else { &c.compression }).or_default() += 1;
+    }
+    let kinds: Vec<String> = chunk_kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    let _ = writeln!(w, "chunks: {}", if kinds.is_empty() { "none".into() } else { kinds.join(", ") });
+
+    let _ = writeln!(w, "\nchannels:");
+    let _ = writeln!(
+        w,
+        "  {:>3}  {:<28} {:<26} {:<5} {:>8}  {:>12}  {:>12}",
+        "id", "topic", "schema", "enc", "messages", "first (s)", "last (s)"
+    );
+    let channels: BTreeMap<u16, _> = summary.channels.iter().map(|(k, v)| (*k, v)).collect();
+    for (id, ch) in &channels {
+        let c = counts.get(id);
+        let schema = ch.schema.as_ref().map_or("(none)".to_string(), |s| s.name.clone());
+        let (first, last) = c.map_or(("-".into(), "-".into()), |c| (secs(c.first), secs(c.last)));
+        let _ = writeln!(
+            w,
+            "  {:>3}  {:<28} {:<26} {:<5} {:>8}  {:>12}  {:>12}",
+            id,
+            ch.topic,
+            schema,
+            ch.message_encoding,
+            c.map_or(0, |c| c.messages),
+            first,
+            last
+        );
+    }
+
+    let _ = writeln!(w, "\nschemas:");
+    let schemas: BTreeMap<u16, _> = summary.schemas.iter().map(|(k, v)| (*k, v)).collect();
+    for (id, s) in &schemas {
+        let _ = writeln!(w, "  {:>3}  {:<26} {:<11} {:>6} bytes", id, s.name, s.encoding, s.data.len());
+    }
+
+    if !summary.attachment_indexes.is_empty() {
+        let _ = writeln!(w, "\nattachments:");
+    }
+    for a in &summary.attachment_indexes {
+        let (start, len) = (a.offset as usize, a.length as usize);
+        let rec = buf
+            .get(start..start.saturating_add(len))
+            .filter(|r| r.len() >= 13)
+            .ok_or_else(|| format!("attachment '{}' lies outside the file", a.name))?;
+        let stored = u32::from_le_bytes(rec[len - 4..].try_into().expect("4 bytes"));
+        let crc = crc32fast::hash(&rec[9..len - 4]);
+        if stored != 0 && stored != crc {
+            return Err(format!("attachment '{}': CRC mismatch: stored {stored:08x}, computed {crc:08x}", a.name));
+        }
+        let _ = writeln!(w, "  {}  {}  {} bytes  log time {} s", a.name, a.media_type, a.data_size, secs(a.log_time));
+    }
+
+    for index in &summary.metadata_indexes {
+        let m = mcap::read::metadata(buf, index).map_err(|e| format!("metadata '{}': {e}", index.name))?;
+        let _ = writeln!(w, "\nmetadata {}:", m.name);
+        for (k, v) in &m.metadata {
+            let _ = writeln!(w, "  {k} = {v}");
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,227 @@
+//! The run log: both simulations of a run in one MCAP file, for Foxglove and for scripts.
+//!
+//! One file per run, JSON messages with `jsonschema` schemas ([`schema`]), log time = publish time =
+//! simulated time since t = 0 (ns), messages in log-time order. `SIDE` is `analytic` (the scene's own law),
+//! `reference` (the like-for-like Newton + Coulomb run the engine is compared with; logged only when its law
+//! differs from the scene's) and `engine` (when the engine ran).
+//!
+//! | group | topic | schema | when |
+//! |---|---|---|---|
+//! | scene | `/scene/lines` | `foxglove.SceneUpdate` | once, t = 0: the fixed lines |
+//! | scene | `/SIDE/body` | `foxglove.SceneUpdate` | once, t = 0: the outline in frame `SIDE/body` |
+//! | scene | `/SIDE/tf` | `foxglove.FrameTransforms` | at the rate: `world` -> `SIDE/body` |
+//! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow |
+//! | plots | `/SIDE/state` | `xcheck.BodyState` | at the rate: pose, velocities, energies, `g_n[I]` to line I |
+//! | plots | `/diff` | `xcheck.Difference` | each logged engine sample: engine minus reference |
+//! | events | `/log` | `foxglove.Log` | each impact of each side, and each side's closing lines |
+//! | events | `/SIDE/impacts` | `xcheck.Impact` | each impact: the summary's impact keys |
+//!
+//! Also a Metadata record `xcheck.run` (versions, scene hash, settings, log options) and the scene file as an
+//! Attachment. "At the rate": the analytic sides are sampled exactly at `k / rate_hz`; the engine's steps are
+//! decimated to it (see [`sample`]). The 3D scene is drawn once (lines, outlines in the bodies' own frames)
+//! and moved by the transforms; markers appear at impacts and stay.
+//!
+//! - [`schema`]: the message types and their JSON schemas; [`fast`]: direct JSON for the messages at the rate;
+//! - [`sample`]: each side on the logging grid; [`scene`]: what the 3D panel draws;
+//! - [`writer`]: the file (merge by log time, metadata, attachment, atomic replacement);
+//! - [`inspect()`]: what a file holds, after checking it is whole.
+
+pub mod fast;
+pub mod inspect;
+pub mod sample;
+pub mod scene;
+pub mod schema;
+pub mod writer;
+
+use std::fmt;
+use std::path::PathBuf;
+use std::str::FromStr;
+
+pub use inspect::inspect;
+pub use writer::{write_run, write_to, METADATA_NAME};
+
+/// A group of channels, for `--log-channels scene,plots,events`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, clap::ValueEnum)]
+pub enum ChannelGroup {
+    /// What the 3D panel draws: lines, bodies, transforms, contacts.
+    Scene,
+    /// Numbers to plot: states, energies, gaps, engine-minus-reference.
+    Plots,
+    /// Impacts and closing lines: log lines and structured impact messages.
+    Events,
+}
+
+/// Which groups of channels to write.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Channels {
+    pub scene: bool,
+    pub plots: bool,
+    pub events: bool,
+}
+
+impl Channels {
+    pub const ALL: Channels = Channels { scene: true, plots: true, events: true };
+    pub const NONE: Channels = Channels { scene: false, plots: false, events: false };
+
+    /// Exactly the groups listed.
+    pub fn only(groups: &[ChannelGroup]) -> Channels {
+        let has = |g| groups.contains(&g);
+        Channels { scene: has(ChannelGroup::Scene), plots: has(ChannelGroup::Plots), events: has(ChannelGroup::Events) }
+    }
+}
+
+impl Default for Channels {
+    fn default() -> Self {
+        Channels::ALL
+    }
+}
+
+impl fmt::Display for Channels {
+    /// `scene,plots,events` (the groups on), or `none`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let on: Vec<&str> = [(self.scene, "scene"), (self.plots, "plots"), (self.events, "events")]
+            .into_iter()
+            .filter_map(|(on, name)| on.then_some(name))
+            .collect();
+        f.write_str(if on.is_empty() { "none".to_string() } else { on.join(",") }.as_str())
+    }
+}
+
+impl FromStr for Channels {
+    type Err = String;
+
+    /// `all`, `none`, or a comma-separated list of `scene`, `plots`, `events`.
+    fn from_str(s: &str) -> Result<Channels, String> {
+        match s.trim() {
+            "all" => return Ok(Channels::ALL),
+            "none" | "" => return Ok(Channels::NONE),
+            _ => {}
+        }
+        let mut groups = Vec::new();
+        for part in s.split(',').map(str::trim) {
+            groups.push(
+                <ChannelGroup as clap::ValueEnum>::from_str(part, true).map_err(|_| {
+                    format!("unknown channel group '{part}' (expected scene, plots, events, all or none)")
+                })?,
+            );
+        }
+        Ok(Channels::only(&groups))
+    }
+}
+
+/// How the chunks of a log are compressed.
+///
+/// None by default: at 1 kHz, compressing costs more than the engine run being logged (zstd at its
+/// fastest level about 2.5 times as much on the paper scene; see `benches/mcap_logging.rs`), for files about
+/// 4 times smaller (zstd) or 2.5 times smaller (lz4). Foxglove and the `mcap` readers read all three.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Compression {
+    #[default]
+    None,
+    Lz4,
+    Zstd,
+}
+
+/// How a run is logged.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LogOptions {
+    /// Samples per second of simulated time (the analytic side exactly on this grid, the engine's steps
+    /// decimated to it).
+    pub rate_hz: f64,
+    /// The groups of channels written.
+    pub channels: Channels,
+    /// Chunk compression.
+    pub compression: Compression,
+}
+
+/// The default logging rate (Hz).
+pub const DEFAULT_RATE_HZ: f64 = 1000.0;
+
+impl Default for LogOptions {
+    fn default() -> Self {
+        LogOptions { rate_hz: DEFAULT_RATE_HZ, channels: Channels::ALL, compression: Compression::None }
+    }
+}
+
+impl LogOptions {
+    /// Why these options cannot be used, if they cannot.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.rate_hz.is_finite() && self.rate_hz > 0.0) {
+            return Err(format!("log rate must be a positive number of Hz, got {}", self.rate_hz));
+        }
+        Ok(())
+    }
+}
+
+/// What [`write_run`] wrote.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WriteStats {
+    pub messages: usize,
+    pub channels: usize,
+    pub bytes: u64,
+}
+
+/// A log that could not be written or read; every variant names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("{}: {doing}: {cause}", path.display())]
+    Io { path: PathBuf, doing: &'static str, cause: std::io::Error },
+    #[error("{}: writing MCAP: {}", path.display(), describe(cause))]
+    Mcap { path: PathBuf, cause: mcap::McapError },
+    #[error("{}: {detail}", path.display())]
+    Invalid { path: PathBuf, detail: String },
+}
+
+/// An mcap error with the I/O error inside it, if any (its own message leaves that out).
+fn describe(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => format!("{e}: {io}"),
+        other => other.to_string(),
+    }
+}
+
+impl RecordError {
+    /// The file concerned.
+    pub fn path(&self) -> &std::path::Path {
+        match self {
+            RecordError::Io { path, .. } | RecordError::Mcap { path, .. } | RecordError::Invalid { path, .. } => path,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn channel_groups_parse_and_print() {
+        assert_eq!("all".parse::<Channels>().unwrap(), Channels::ALL);
+        assert_eq!("none".parse::<Channels>().unwrap(), Channels::NONE);
+        let c: Channels = "plots, events".parse().unwrap();
+        assert_eq!(c, Channels { scene: false, plots: true, events: true });
+        assert_eq!(c.to_string(), "plots,events");
+        assert_eq!(Channels::NONE.to_string(), "none");
+        assert!("plot".parse::<Channels>().unwrap_err().contains("unknown channel group 'plot'"));
+    }
+
+    #[test]
+    fn errors_name_the_file_and_the_cause() {
+        let e = RecordError::Mcap {
+            path: "out/run.mcap".into(),
+            cause: mcap::McapError::Io(std::io::Error::other("No space left on device")),
+        };
+        assert_eq!(
+            e.to_string(),
+            "out/run.mcap: writing MCAP: I/O error from writing, or reading a compression stream: No space left on device"
+        );
+        assert_eq!(e.path(), std::path::Path::new("out/run.mcap"));
+    }
+
+    #[test]
+    fn rate_is_validated() {
+        assert!(LogOptions::default().validate().is_ok());
+        for r in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(LogOptions { rate_hz: r, ..LogOptions::default() }.validate().is_err());
+        }
+    }
+}

@@ -1,0 +1,206 @@
+//! Each side's states on the logging grid.
+//!
+//! The analytic side is exact at any time, so it is sampled at `k / rate` for `k = 0, 1, ...` up to the end of
+//! its run. The engine side exists only at its steps: its initial state and the state after each step are
+//! decimated to the rate (a step is kept when it is the first at or after the next grid time), each logged at
+//! its own time; at a rate above `1 / dt` every step is kept.
+
+use crate::analytic::Trajectory;
+use crate::body::BodyState;
+use crate::engine::StepSample;
+use crate::geometry::proximity;
+use crate::scene::Scene;
+
+use super::schema::time_ns;
+
+/// Grid times within this fraction of a period count as on the grid (absorbs rounding of `k dt`).
+const GRID_TOL: f64 = 1e-6;
+
+/// Number of samples logged for an analytic run ending at `end` (s): `floor(end rate) + 1`.
+pub fn analytic_count(end: f64, rate: f64) -> usize {
+    (end * rate + GRID_TOL).floor().max(0.0) as usize + 1
+}
+
+/// Keeps the first time at or after each grid time `k / rate`.
+#[derive(Clone, Copy, Debug)]
+pub struct Decimator {
+    rate: f64,
+    next: f64,
+}
+
+impl Decimator {
+    pub fn new(rate: f64) -> Decimator {
+        Decimator { rate, next: 0.0 }
+    }
+
+    /// Whether to keep a sample at time `t` (times must be fed in increasing order).
+    pub fn keep(&mut self, t: f64) -> bool {
+        let g = t * self.rate;
+        if g >= self.next - GRID_TOL {
+            self.next = (g + GRID_TOL).floor() + 1.0;
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// One logged state of one side.
+#[derive(Clone, Debug, Default)]
+pub struct Sample {
+    pub ns: u64,
+    pub t: f64,
+    pub state: Option<BodyState>,
+    pub kinetic_energy: f64,
+    pub potential_energy: f64,
+    /// Gap of the exact shape to each line, in scene order.
+    pub gaps: Vec<f64>,
+}
+
+impl Sample {
+    pub fn state(&self) -> BodyState {
+        self.state.expect("a sample holds a state")
+    }
+}
+
+enum Source<'a> {
+    Analytic {
+        trajectory: &'a Trajectory,
+        count: usize,
+    },
+    /// Candidate `j`: 0 is the initial state, `j > 0` the state after step `j` (`samples[j - 1]`).
+    Engine {
+        samples: &'a [StepSample],
+        decimator: Decimator,
+    },
+}
+
+/// Walks one side's logged samples in time order, computing each only when asked.
+pub struct Sampler<'a> {
+    scene: &'a Scene,
+    source: Source<'a>,
+    rate: f64,
+    /// Analytic: next grid index. Engine: next candidate kept, if any.
+    next: Option<usize>,
+    current: Sample,
+}
+
+impl<'a> Sampler<'a> {
+    pub fn analytic(scene: &'a Scene, trajectory: &'a Trajectory, rate: f64) -> Sampler<'a> {
+        let count = analytic_count(trajectory.end, rate);
+        Sampler {
+            scene,
+            source: Source::Analytic { trajectory, count },
+            rate,
+            next: Some(0),
+            current: Sample::default(),
+        }
+    }
+
+    pub fn engine(scene: &'a Scene, samples: &'a [StepSample], rate: f64) -> Sampler<'a> {
+        let mut s = Sampler {
+            scene,
+            source: Source::Engine { samples, decimator: Decimator::new(rate) },
+            rate,
+            next: None,
+            current: Sample::default(),
+        };
+        s.next = s.find_engine(0);
+        s
+    }
+
+    fn engine_time(samples: &[StepSample], j: usize) -> f64 {
+        if j == 0 {
+            0.0
+        } else {
+            samples[j - 1].t
+        }
+    }
+
+    /// The first kept engine candidate at or after `from`.
+    fn find_engine(&mut self, from: usize) -> Option<usize> {
+        let Source::Engine { samples, decimator } = &mut self.source else { return None };
+        (from..=samples.len()).find(|&j| decimator.keep(Self::engine_time(samples, j)))
+    }
+
+    /// Log time (ns) of the next sample, if any.
+    pub fn peek_ns(&self) -> Option<u64> {
+        let j = self.next?;
+        Some(match &self.source {
+            Source::Analytic { .. } => time_ns(j as f64 / self.rate),
+            Source::Engine { samples, .. } => time_ns(Self::engine_time(samples, j)),
+        })
+    }
+
+    /// The sample last returned by [`Sampler::advance`], if any.
+    pub fn last(&self) -> Option<&Sample> {
+        self.current.state.is_some().then_some(&self.current)
+    }
+
+    /// Computes the next sample and advances.
+    pub fn advance(&mut self) -> Option<&Sample> {
+        let j = self.next?;
+        let scene = self.scene;
+        let c = &mut self.current;
+        match &self.source {
+            Source::Analytic { trajectory, count } => {
+                let t = j as f64 / self.rate;
+                let s = trajectory.state_at(t);
+                c.t = t;
+                c.state = Some(s);
+                c.kinetic_energy = scene.body.kinetic_energy(&s);
+                c.potential_energy = scene.body.potential_energy(&s, &scene.gravity);
+                c.gaps.clear();
+                c.gaps.extend(scene.obstacles.iter().map(|l| proximity::gap(&scene.body.shape, &s, l)));
+                self.next = (j + 1 < *count).then_some(j + 1);
+            }
+            Source::Engine { samples, .. } => {
+                if j == 0 {
+                    let s = scene.initial_state();
+                    c.t = 0.0;
+                    c.state = Some(s);
+                    c.kinetic_energy = scene.body.kinetic_energy(&s);
+                    c.potential_energy = scene.body.potential_energy(&s, &scene.gravity);
+                    c.gaps.clear();
+                    c.gaps.extend(scene.obstacles.iter().map(|l| proximity::gap(&scene.body.shape, &s, l)));
+                } else {
+                    let k = &samples[j - 1];
+                    c.t = k.t;
+                    c.state = Some(BodyState {
+                        position: nalgebra::Point2::new(k.position[0], k.position[1]),
+                        angle: k.angle,
+                        velocity: nalgebra::Vector2::new(k.velocity[0], k.velocity[1]),
+                        omega: k.angular_velocity,
+                    });
+                    c.kinetic_energy = k.kinetic_energy;
+                    c.potential_energy = k.potential_energy;
+                    c.gaps.clear();
+                    c.gaps.extend_from_slice(&k.gaps);
+                }
+                self.next = self.find_engine(j + 1);
+            }
+        }
+        let c = &mut self.current;
+        c.ns = time_ns(c.t);
+        Some(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_one_step_per_period() {
+        let kept = |dt: f64, rate: f64, steps: usize| {
+            let mut d = Decimator::new(rate);
+            (0..=steps).filter(|&j| d.keep(j as f64 * dt)).count()
+        };
+        assert_eq!(kept(1e-3, 1000.0, 1000), 1001);
+        assert_eq!(kept(1e-3, 100.0, 1000), 101);
+        assert_eq!(kept(1e-3, 1e4, 1000), 1001, "no upsampling");
+        assert_eq!(kept(1.0 / 60.0, 25.0, 60), 26);
+        assert_eq!(analytic_count(1.0, 1000.0), 1001);
+        assert_eq!(analytic_count(0.3, 1000.0), 301);
+    }
+}

@@ -1,0 +1,180 @@
+//! What the 3D panel draws: the fixed lines, each side's body outline (in the body's own frame, moved by the
+//! side's transforms), and a contact point with its impulse arrow at each impact.
+//!
+//! Everything lies in the x-y plane (z = 0); the panel's 2D mode looks straight down on it.
+
+use nalgebra::{Point2, Vector2};
+
+use super::schema::{
+    xy, ArrowPrimitive, Color, KeyValuePair, LinePrimitive, Pose, SceneEntity, SceneUpdate, SpherePrimitive,
+    TextPrimitive, Vector3, LINE_LIST, LINE_LOOP,
+};
+use crate::engine::shape::{arc_polygon, CollisionShape};
+use crate::geometry::{Line, Shape};
+use crate::trace::ImpactRecord;
+
+/// The fixed frame everything is drawn in.
+pub const WORLD: &str = "world";
+
+/// Colour of each side: the analytic model blue, the like-for-like reference green, the engine orange.
+pub fn side_color(side: &str) -> Color {
+    match side {
+        "analytic" => Color { r: 0.12, g: 0.47, b: 0.71, a: 1.0 },
+        "reference" => Color { r: 0.17, g: 0.63, b: 0.17, a: 1.0 },
+        _ => Color { r: 1.0, g: 0.50, b: 0.05, a: 1.0 },
+    }
+}
+
+const LINE_COLOR: Color = Color { r: 0.55, g: 0.55, b: 0.55, a: 1.0 };
+
+/// Points drawn on a circle or on the parabolic arc of an exact outline.
+const CURVE_POINTS: usize = 129;
+
+/// The outline of a shape in its body frame, counter-clockwise, closed implicitly.
+pub fn exact_outline(shape: &Shape) -> Vec<Point2<f64>> {
+    match shape {
+        Shape::Parabola(arc) => arc_polygon(arc, CURVE_POINTS),
+        Shape::Circle { radius } => circle(*radius),
+        Shape::Box { .. } | Shape::Polygon { .. } => shape.vertices(),
+    }
+}
+
+/// The outline of the engine's collision shape in its body frame.
+pub fn engine_outline(shape: &CollisionShape) -> Vec<Point2<f64>> {
+    match shape {
+        CollisionShape::Ball { radius } => circle(*radius),
+        CollisionShape::Cuboid { half_extents: [hx, hy] } => {
+            vec![Point2::new(-hx, -hy), Point2::new(*hx, -hy), Point2::new(*hx, *hy), Point2::new(-hx, *hy)]
+        }
+        CollisionShape::Polygon { vertices } => vertices.clone(),
+    }
+}
+
+fn circle(r: f64) -> Vec<Point2<f64>> {
+    let n = CURVE_POINTS - 1;
+    (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            Point2::new(r * a.cos(), r * a.sin())
+        })
+        .collect()
+}
+
+fn kv(key: &str, value: impl ToString) -> KeyValuePair {
+    KeyValuePair { key: key.to_string(), value: value.to_string() }
+}
+
+fn polyline(kind: u8, points: impl IntoIterator<Item = Vector3>, thickness_px: f64, color: Color) -> LinePrimitive {
+    LinePrimitive {
+        r#type: kind,
+        pose: Pose::IDENTITY,
+        thickness: thickness_px,
+        scale_invariant: true,
+        points: points.into_iter().collect(),
+        color,
+        colors: Vec::new(),
+        indices: Vec::new(),
+    }
+}
+
+fn label(position: Vector3, text: &str, color: Color) -> TextPrimitive {
+    TextPrimitive {
+        pose: Pose::at(position, 0.0),
+        billboard: true,
+        font_size: 14.0,
+        scale_invariant: true,
+        color,
+        text: text.to_string(),
+    }
+}
+
+/// The body of one side, drawn once in frame `frame` (the side's body frame) and locked to it: the outline,
+/// a dot at the centre of mass, a radius (so that a disk's rotation shows) and the side's name.
+pub fn body_update(side: &str, frame: &str, outline: &[Point2<f64>], size: f64, description: &str) -> SceneUpdate {
+    let color = side_color(side);
+    let mut e = SceneEntity::new(0, frame, &format!("{side}/body"), true);
+    e.metadata = vec![kv("side", side), kv("outline", description), kv("vertices", outline.len())];
+    e.lines.push(polyline(LINE_LOOP, outline.iter().map(|p| xy(p.x, p.y)), 2.0, color));
+    // The radius towards the outline's first point turns with the body.
+    if let Some(p) = outline.first() {
+        e.lines.push(polyline(LINE_LIST, [xy(0.0, 0.0), xy(p.x, p.y)], 1.0, color));
+    }
+    let dot = 0.04 * size;
+    e.spheres.push(SpherePrimitive { pose: Pose::IDENTITY, size: Vector3 { x: dot, y: dot, z: dot }, color });
+    e.texts.push(label(xy(0.0, 0.0), side, color));
+    SceneUpdate { deletions: Vec::new(), entities: vec![e] }
+}
+
+/// The fixed lines as segments of half length `half_length` about the foot of `centre` on each, labelled.
+pub fn lines_update(lines: &[Line], centre: Point2<f64>, half_length: f64) -> SceneUpdate {
+    let mut e = SceneEntity::new(0, WORLD, "lines", false);
+    let mut segments = Vec::with_capacity(2 * lines.len());
+    for line in lines {
+        let foot = line.point + line.tangent * line.tangent.dot(&(centre - line.point));
+        let (a, b) = (foot - line.tangent * half_length, foot + line.tangent * half_length);
+        segments.extend([xy(a.x, a.y), xy(b.x, b.y)]);
+        let at = foot + line.tangent * (0.9 * half_length);
+        e.texts.push(label(xy(at.x, at.y), &line.name, LINE_COLOR));
+        e.metadata.push(kv(
+            &line.name,
+            format!("point {:?}, normal {:?}", line.point.coords.as_slice(), [line.normal.x, line.normal.y]),
+        ));
+    }
+    e.lines.push(polyline(LINE_LIST, segments, 3.0, LINE_COLOR));
+    SceneUpdate { deletions: Vec::new(), entities: vec![e] }
+}
+
+/// One impact: a dot at the contact point and an arrow along the impulse on the body,
+/// `Lambda_N n + Lambda_H t`, of length `scale * |Lambda|` (m per N s). Stays until the log ends.
+pub fn impact_update(side: &str, index: usize, ns: u64, r: &ImpactRecord, scale: f64, size: f64) -> SceneUpdate {
+    let color = side_color(side);
+    let mut e = SceneEntity::new(ns, WORLD, &format!("{side}/impact/{index}"), false);
+    let p = xy(r.point[0], r.point[1]);
+    let dot = 0.06 * size;
+    e.spheres.push(SpherePrimitive { pose: Pose::at(p, 0.0), size: Vector3 { x: dot, y: dot, z: dot }, color });
+    let impulse =
+        Vector2::new(r.normal[0], r.normal[1]) * r.lambda_n + Vector2::new(r.tangent[0], r.tangent[1]) * r.lambda_h;
+    let length = scale * impulse.norm();
+    if length > 0.0 {
+        let head = (0.25 * length).min(0.3 * size);
+        e.arrows.push(ArrowPrimitive {
+            pose: Pose::at(p, impulse.y.atan2(impulse.x)),
+            shaft_length: length - head,
+            shaft_diameter: 0.03 * size,
+            head_length: head,
+            head_diameter: 0.08 * size,
+            color,
+        });
+    }
+    e.metadata = vec![
+        kv("side", side),
+        kv("index", index),
+        kv("t", r.t),
+        kv("obstacle", &r.obstacle),
+        kv("lambda_n", r.lambda_n),
+        kv("lambda_h", r.lambda_h),
+        kv("g_na", r.g_na),
+        kv("g_ne", r.g_ne),
+        kv("regime", &r.regime),
+    ];
+    SceneUpdate { deletions: Vec::new(), entities: vec![e] }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::shape::polygon_area;
+
+    #[test]
+    fn outlines_are_counter_clockwise() {
+        let arc = crate::geometry::ParabolicArc { p1: 2.0, p2: 2.0, half_width: 1.0 };
+        for shape in
+            [Shape::Parabola(arc), Shape::Circle { radius: 0.5 }, Shape::Box { half_extents: Vector2::new(1.0, 0.5) }]
+        {
+            let o = exact_outline(&shape);
+            let rel = (polygon_area(&o) - shape.area()) / shape.area();
+            println!("{}: {} points, area error {rel:.2e}", shape.kind(), o.len());
+            assert!(rel.abs() < 2e-3, "{}: {rel}", shape.kind());
+        }
+    }
+}

@@ -1,0 +1,667 @@
+//! Writing one run's log: channels, the time-ordered merge of every side's messages, metadata, attachment, and
+//! the atomic file replacement.
+//!
+//! Messages are produced lazily by a few time-ordered streams (the static scene at t = 0; per side, its
+//! samples and its events) and merged by log time, ties broken by a fixed stream order, so the file is in
+//! log-time order and the same input gives the same bytes. Channels of groups not asked for are not
+//! registered and their messages not computed. Encoding and writing overlap: see [`write_to`].
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+use mcap::records::MessageHeader;
+use mcap::{McapError, WriteOptions};
+use nalgebra::Point2;
+use serde::Serialize;
+
+use super::fast;
+use super::sample::{Sample, Sampler};
+use super::scene::{self as draw, WORLD};
+use super::schema::{self, names, time_ns, xy, Quaternion, Time};
+use super::{Compression, LogOptions, RecordError, WriteStats};
+use crate::analytic::AnalyticRun;
+use crate::engine::shape::CollisionShape;
+use crate::engine::ImpactDetail;
+use crate::geometry::proximity;
+use crate::pipeline::RunResult;
+use crate::scene::Scene;
+use crate::trace::ImpactRecord;
+
+/// Name of the metadata record holding the run configuration.
+pub const METADATA_NAME: &str = "xcheck.run";
+/// Media type of the scene-file attachment.
+pub const SCENE_MEDIA_TYPE: &str = "application/toml";
+
+/// Writes `result` to `path` atomically: a temporary file in the same folder, fsynced, then renamed over
+/// `path`. On any error the temporary file is removed and `path` is left as it was.
+pub fn write_run(result: &RunResult, path: &Path, options: &LogOptions) -> Result<WriteStats, RecordError> {
+    options.validate().map_err(|detail| RecordError::Invalid { path: path.to_path_buf(), detail })?;
+    let io =
+        |doing: &'static str| move |e: std::io::Error| RecordError::Io { path: path.to_path_buf(), doing, cause: e };
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(io("creating its folder"))?;
+    let tmp = temp_path(dir, path);
+    let outcome = (|| {
+        let file = File::create(&tmp).map_err(io("creating the temporary file"))?;
+        let (file, stats) = write_to(result, BufWriter::with_capacity(1 << 16, file), options)
+            .map_err(|e| RecordError::Mcap { path: path.to_path_buf(), cause: e })?;
+        let file = file.into_inner().map_err(|e| io("writing")(e.into_error()))?;
+        file.sync_all().map_err(io("writing"))?;
+        let bytes = file.metadata().map_err(io("writing"))?.len();
+        drop(file);
+        std::fs::rename(&tmp, path).map_err(io("moving the temporary file into place"))?;
+        Ok(WriteStats { bytes, ..stats })
+    })();
+    if outcome.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    outcome
+}
+
+/// `DIR/.NAME.tmpPID-N`: unique per process and call, in the destination folder (so the rename is atomic).
+fn temp_path(dir: &Path, path: &Path) -> PathBuf {
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    dir.join(format!(".{name}.tmp{}-{n}", std::process::id()))
+}
+
+/// Messages encoded per batch handed to the writing thread, and batches in flight.
+const BATCH_BYTES: usize = 64 << 10;
+const BATCHES_IN_FLIGHT: usize = 8;
+
+/// Writes the log of `result` to `w` and returns it, finished, with the message and channel counts (the
+/// byte count is left 0).
+///
+/// Two threads: this one samples the runs and encodes the messages, in batches; a second one writes them
+/// through the mcap writer (indexes, CRCs, compression). The file is the same as written by one thread: the
+/// same records in the same order.
+pub fn write_to<W: Write + Seek + Send>(
+    result: &RunResult,
+    w: W,
+    options: &LogOptions,
+) -> Result<(W, WriteStats), McapError> {
+    let compression = match options.compression {
+        Compression::None => None,
+        Compression::Lz4 => Some(mcap::Compression::Lz4),
+        Compression::Zstd => Some(mcap::Compression::Zstd),
+    };
+    let mut mcap = WriteOptions::new()
+        .library(format!("impact-xcheck {} (mcap-rs {})", env!("CARGO_PKG_VERSION"), mcap::VERSION))
+        .compression(compression)
+        // zstd at its fastest level, without worker threads: the same bytes on any machine.
+        .compression_level(1)
+        .compression_threads(0)
+        .create(w)?;
+    let mut log = Log::new(result, options);
+    log.register(&mut mcap)?;
+    log.header(&mut mcap)?;
+    let mut mcap = std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::sync_channel::<Batch>(BATCHES_IN_FLIGHT);
+        let (spare_tx, spare_rx) = mpsc::channel::<Batch>();
+        let writer = scope.spawn(move || -> Result<mcap::Writer<W>, McapError> {
+            for mut batch in rx {
+                for (header, range) in &batch.messages {
+                    mcap.write_to_known_channel(header, &batch.bytes[range.clone()])?;
+                }
+                batch.bytes.clear();
+                batch.messages.clear();
+                let _ = spare_tx.send(batch);
+            }
+            Ok(mcap)
+        });
+        let mut out = Out { batch: Batch::default(), tx, spare: spare_rx, sequence: Vec::new() };
+        let encoded = log.messages(&mut out).and_then(|()| out.send());
+        drop(out); // ends the writer's loop
+        let written = writer.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        // The writer's own error first: the encoder only stops when the writer has.
+        let mcap = written?;
+        encoded.map(|()| mcap)
+    })?;
+    let summary = mcap.finish()?;
+    let stats = summary.stats.as_ref();
+    let ws = WriteStats {
+        messages: stats.map_or(0, |s| s.message_count as usize),
+        channels: summary.channels.len(),
+        bytes: 0,
+    };
+    Ok((mcap.into_inner(), ws))
+}
+
+/// Encoded messages on their way to the writing thread.
+#[derive(Default)]
+struct Batch {
+    bytes: Vec<u8>,
+    messages: Vec<(MessageHeader, std::ops::Range<usize>)>,
+}
+
+/// The encoding side: fills batches, numbers each channel's messages, hands full batches over.
+struct Out {
+    batch: Batch,
+    tx: mpsc::SyncSender<Batch>,
+    spare: mpsc::Receiver<Batch>,
+    /// Last sequence number per channel id.
+    sequence: Vec<u32>,
+}
+
+/// The writing thread has stopped (its error is reported instead).
+fn writer_stopped() -> McapError {
+    McapError::Io(std::io::Error::other("the MCAP writing thread stopped"))
+}
+
+impl Out {
+    fn write<T: Serialize>(&mut self, channel: u16, ns: u64, message: &T) -> Result<(), McapError> {
+        self.write_with(channel, ns, |buf| serde_json::to_writer(buf, message).expect("messages serialize"))
+    }
+
+    /// Adds the message that `encode` appends to the buffer.
+    fn write_with(&mut self, channel: u16, ns: u64, encode: impl FnOnce(&mut Vec<u8>)) -> Result<(), McapError> {
+        let start = self.batch.bytes.len();
+        encode(&mut self.batch.bytes);
+        let c = channel as usize;
+        if self.sequence.len() <= c {
+            self.sequence.resize(c + 1, 0);
+        }
+        self.sequence[c] += 1;
+        let header = MessageHeader { channel_id: channel, sequence: self.sequence[c], log_time: ns, publish_time: ns };
+        self.batch.messages.push((header, start..self.batch.bytes.len()));
+        if self.batch.bytes.len() >= BATCH_BYTES {
+            self.send()?;
+        }
+        Ok(())
+    }
+
+    /// Hands the current batch over (if it holds anything) and starts the next.
+    fn send(&mut self) -> Result<(), McapError> {
+        if self.batch.messages.is_empty() {
+            return Ok(());
+        }
+        let next = self.spare.try_recv().unwrap_or_else(|_| Batch {
+            bytes: Vec::with_capacity(BATCH_BYTES + (BATCH_BYTES >> 2)),
+            messages: Vec::with_capacity(1024),
+        });
+        let full = std::mem::replace(&mut self.batch, next);
+        self.tx.send(full).map_err(|_| writer_stopped())
+    }
+}
+
+/// Registers `topic` (and its schema, once) with the writer.
+fn add_channel<W: Write + Seek>(
+    mcap: &mut mcap::Writer<W>,
+    schemas: &mut BTreeMap<&'static str, u16>,
+    topic: &str,
+    schema: &'static str,
+    meta: &[(&str, String)],
+) -> Result<u16, McapError> {
+    let id = match schemas.get(schema) {
+        Some(&id) => id,
+        None => {
+            let text = schema::schema_json(schema).expect("known schema");
+            let id = mcap.add_schema(schema, "jsonschema", text.as_bytes())?;
+            schemas.insert(schema, id);
+            id
+        }
+    };
+    let meta: BTreeMap<String, String> = meta.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
+    mcap.add_channel(id, topic, "json", &meta)
+}
+
+/// Channels of one side (`None` / empty where the group is off).
+#[derive(Default)]
+struct SideChannels {
+    body: Option<u16>,
+    tf: Option<u16>,
+    contacts: Option<u16>,
+    state: Option<u16>,
+    impacts: Option<u16>,
+}
+
+/// One simulation as logged.
+struct Side<'a> {
+    name: &'static str,
+    frame: String,
+    transform: fast::Transform,
+    impacts: &'a [ImpactRecord],
+    details: &'a [ImpactDetail],
+    sampler: Option<Sampler<'a>>,
+    /// Next impact to log; `impacts.len()` for the closing lines, past it when done.
+    next_event: usize,
+    end: f64,
+    closing: Vec<(u8, String)>,
+    outline: Vec<Point2<f64>>,
+    outline_kind: String,
+    ch: SideChannels,
+    is_engine: bool,
+}
+
+impl Side<'_> {
+    fn events_ns(&self) -> Option<u64> {
+        match self.next_event.cmp(&self.impacts.len()) {
+            std::cmp::Ordering::Less => Some(time_ns(self.impacts[self.next_event].t)),
+            std::cmp::Ordering::Equal => Some(time_ns(self.end)),
+            std::cmp::Ordering::Greater => None,
+        }
+    }
+}
+
+struct Log<'a> {
+    result: &'a RunResult,
+    scene: &'a Scene,
+    options: &'a LogOptions,
+    sides: Vec<Side<'a>>,
+    lines: Option<u16>,
+    log: Option<u16>,
+    diff: Option<u16>,
+    /// Body size (m) for markers, and arrow length per unit impulse (m / N s).
+    size: f64,
+    arrow_scale: f64,
+    /// Reused for the gap differences.
+    gap_buf: Vec<f64>,
+}
+
+fn analytic_side<'a>(name: &'static str, run: &'a AnalyticRun, scene: &'a Scene, options: &LogOptions) -> Side<'a> {
+    let sampled = options.channels.scene || options.channels.plots;
+    let mut closing = vec![(
+        schema::LOG_INFO,
+        format!(
+            "{name} ({}, {} friction): {}, {} impacts",
+            run.law.law.name(),
+            run.law.friction.name(),
+            run.termination.describe(),
+            run.impacts.len()
+        ),
+    )];
+    if !matches!(run.termination, crate::trace::Termination::Duration { .. }) {
+        closing[0].0 = schema::LOG_WARNING;
+    }
+    Side {
+        name,
+        frame: format!("{name}/body"),
+        transform: fast::Transform::new(WORLD, &format!("{name}/body")),
+        impacts: &run.impacts,
+        details: &[],
+        sampler: sampled.then(|| Sampler::analytic(scene, &run.trajectory, options.rate_hz)),
+        next_event: 0,
+        end: run.trajectory.end,
+        closing,
+        outline: draw::exact_outline(&scene.body.shape),
+        outline_kind: format!("exact {}", scene.body.shape.kind()),
+        ch: SideChannels::default(),
+        is_engine: false,
+    }
+}
+
+impl<'a> Log<'a> {
+    fn new(result: &'a RunResult, options: &'a LogOptions) -> Self {
+        let scene = &result.scene;
+        let mut sides = vec![analytic_side("analytic", &result.analytic, scene, options)];
+        if let Some(e) = &result.engine {
+            if result.reference.law != result.analytic.law {
+                sides.push(analytic_side("reference", &result.reference, scene, options));
+            }
+            let collision = CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices);
+            let mut closing = vec![(
+                schema::LOG_INFO,
+                format!(
+                    "engine (rapier2d {}, dt = {} s): {} steps, {} impacts, max penetration {:.3e} m",
+                    serde_json::to_value(scene.engine.precision)
+                        .ok()
+                        .and_then(|v| v.as_str().map(str::to_string))
+                        .unwrap_or_default(),
+                    scene.engine.dt,
+                    e.steps,
+                    e.impacts.len(),
+                    e.max_penetration
+                ),
+            )];
+            closing.extend(e.warnings.iter().map(|w| (schema::LOG_WARNING, format!("engine: {w}"))));
+            let sampled = options.channels.scene || options.channels.plots;
+            sides.push(Side {
+                name: "engine",
+                frame: "engine/body".into(),
+                transform: fast::Transform::new(WORLD, "engine/body"),
+                impacts: &e.impacts,
+                details: &e.impact_details,
+                sampler: sampled.then(|| Sampler::engine(scene, &e.samples, options.rate_hz)),
+                next_event: 0,
+                end: e.final_state.t,
+                closing,
+                outline: draw::engine_outline(&collision),
+                outline_kind: format!("engine collision shape, {} vertices", collision.vertex_count()),
+                ch: SideChannels::default(),
+                is_engine: true,
+            });
+        }
+        let size = scene.body.shape.bounding_radius();
+        let max_impulse =
+            sides.iter().flat_map(|s| s.impacts.iter()).map(|r| r.lambda_n.hypot(r.lambda_h)).fold(0.0, f64::max);
+        let arrow_scale = if max_impulse > 0.0 { size / max_impulse } else { 0.0 };
+        Log {
+            result,
+            scene,
+            options,
+            sides,
+            lines: None,
+            log: None,
+            diff: None,
+            size,
+            arrow_scale,
+            gap_buf: Vec::new(),
+        }
+    }
+
+    /// Registers every channel asked for, in a fixed order.
+    fn register<W: Write + Seek>(&mut self, out: &mut mcap::Writer<W>) -> Result<(), McapError> {
+        let g = self.options.channels;
+        let mut schemas = BTreeMap::new();
+        let rate = format!("{}", self.options.rate_hz);
+        if g.scene {
+            self.lines = Some(add_channel(out, &mut schemas, "/scene/lines", names::SCENE_UPDATE, &[])?);
+        }
+        if g.events {
+            self.log = Some(add_channel(out, &mut schemas, "/log", names::LOG, &[])?);
+        }
+        let has_reference = self.result.engine.is_some();
+        let lines = self.scene.obstacles.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", ");
+        if g.plots && has_reference {
+            self.diff = Some(add_channel(
+                out,
+                &mut schemas,
+                "/diff",
+                names::DIFFERENCE,
+                &[
+                    ("minuend", "engine".into()),
+                    ("subtrahend", "reference".into()),
+                    ("g_n", lines.clone()),
+                    ("rate_hz", rate.clone()),
+                ],
+            )?);
+        }
+        for side in &mut self.sides {
+            let n = side.name;
+            let who = [("side", n.to_string())];
+            if g.scene {
+                side.ch.body = Some(add_channel(out, &mut schemas, &format!("/{n}/body"), names::SCENE_UPDATE, &who)?);
+                side.ch.tf = Some(add_channel(out, &mut schemas, &format!("/{n}/tf"), names::FRAME_TRANSFORMS, &who)?);
+                side.ch.contacts =
+                    Some(add_channel(out, &mut schemas, &format!("/{n}/contacts"), names::SCENE_UPDATE, &who)?);
+            }
+            if g.plots {
+                let meta = [("side", n.to_string()), ("g_n", lines.clone()), ("rate_hz", rate.clone())];
+                side.ch.state = Some(add_channel(out, &mut schemas, &format!("/{n}/state"), names::BODY_STATE, &meta)?);
+            }
+            if g.events {
+                side.ch.impacts = Some(add_channel(out, &mut schemas, &format!("/{n}/impacts"), names::IMPACT, &who)?);
+            }
+            if !(g.scene || g.events) {
+                side.next_event = usize::MAX; // no event stream at all
+            }
+        }
+        Ok(())
+    }
+
+    /// The metadata record and the scene-file attachment (before any message, so no chunk is split).
+    fn header<W: Write + Seek>(&self, mcap: &mut mcap::Writer<W>) -> Result<(), McapError> {
+        let metadata = mcap::records::Metadata {
+            name: METADATA_NAME.into(),
+            metadata: run_metadata(self.result, self.options, &self.sides),
+        };
+        mcap.write_metadata(&metadata)?;
+        let scene = self.scene;
+        if !scene.source_text.is_empty() {
+            let name = scene.source.file_name().map_or("scene.toml".into(), |n| n.to_string_lossy().into_owned());
+            mcap.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name,
+                media_type: SCENE_MEDIA_TYPE.into(),
+                data: std::borrow::Cow::Borrowed(scene.source_text.as_bytes()),
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Merges the streams by log time.
+    fn messages(&mut self, out: &mut Out) -> Result<(), McapError> {
+        self.static_scene(out)?;
+        loop {
+            // (time, side, 0 samples | 1 events): the earliest, ties in that order.
+            let mut best: Option<(u64, usize, u8)> = None;
+            for (i, side) in self.sides.iter().enumerate() {
+                let candidates = [
+                    side.sampler.as_ref().and_then(Sampler::peek_ns).map(|t| (t, i, 0)),
+                    side.events_ns().map(|t| (t, i, 1)),
+                ];
+                for c in candidates.into_iter().flatten() {
+                    if best.is_none_or(|b| c < b) {
+                        best = Some(c);
+                    }
+                }
+            }
+            match best {
+                None => return Ok(()),
+                Some((_, i, 0)) => self.sample(out, i)?,
+                Some((_, i, _)) => self.event(out, i)?,
+            }
+        }
+    }
+
+    /// At t = 0: the fixed lines and each side's body outline.
+    fn static_scene(&self, out: &mut Out) -> Result<(), McapError> {
+        if let Some(ch) = self.lines {
+            let (centre, half) = self.extent();
+            out.write(ch, 0, &draw::lines_update(&self.scene.obstacles, centre, half))?;
+        }
+        for side in &self.sides {
+            if let Some(ch) = side.ch.body {
+                let update = draw::body_update(side.name, &side.frame, &side.outline, self.size, &side.outline_kind);
+                out.write(ch, 0, &update)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Centre and half size of the region the body moves in (the analytic run's, and the engine's end).
+    fn extent(&self) -> (Point2<f64>, f64) {
+        let a = &self.result.analytic.trajectory;
+        let mut pts: Vec<Point2<f64>> = (0..=64).map(|k| a.state_at(a.end * k as f64 / 64.0).position).collect();
+        pts.extend(a.pieces.iter().map(|(_, s)| s.position));
+        if let Some(e) = &self.result.engine {
+            pts.push(Point2::new(e.final_state.position[0], e.final_state.position[1]));
+        }
+        let (mut lo, mut hi) = (pts[0], pts[0]);
+        for p in &pts {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let centre = nalgebra::center(&lo, &hi);
+        let half = (0.5 * (hi - lo).norm() + 3.0 * self.size).max(5.0 * self.size);
+        (centre, half)
+    }
+
+    fn sample(&mut self, out: &mut Out, i: usize) -> Result<(), McapError> {
+        let reference = &self.result.reference;
+        let scene = self.scene;
+        let diff = self.diff;
+        // The side the engine is compared with: `reference` where logged, else `analytic` (the same run).
+        let ref_index = self.sides.iter().position(|s| s.name == "reference").unwrap_or(0);
+        let (before, rest) = self.sides.split_at_mut(i);
+        let side = &mut rest[0];
+        let sampler = side.sampler.as_mut().expect("a sampled side");
+        let s: &Sample = sampler.advance().expect("peeked");
+        let st = s.state();
+        if let Some(ch) = side.ch.tf {
+            let (t, q) = (xy(st.position.x, st.position.y), Quaternion::about_z(st.angle));
+            out.write_with(ch, s.ns, |buf| side.transform.write(buf, Time::from_ns(s.ns), t, q))?;
+        }
+        if let Some(ch) = side.ch.state {
+            let msg = schema::BodyState {
+                x: st.position.x,
+                y: st.position.y,
+                angle: st.angle,
+                vx: st.velocity.x,
+                vy: st.velocity.y,
+                omega: st.omega,
+                kinetic_energy: s.kinetic_energy,
+                potential_energy: s.potential_energy,
+                total_energy: s.kinetic_energy + s.potential_energy,
+                g_n: &s.gaps,
+            };
+            out.write_with(ch, s.ns, |buf| fast::body_state(buf, &msg))?;
+        }
+        if let (true, Some(ch)) = (side.is_engine, diff) {
+            // Up to the reference's end only: past an accumulation point it has no motion to compare with.
+            if s.t <= reference.trajectory.end + 1e-12 {
+                // The reference side's sample at this very time, where it has one (the usual case: the engine's
+                // steps on the logging grid); else the reference state computed here.
+                let same = before.get(ref_index).and_then(|r| r.sampler.as_ref()).and_then(Sampler::last);
+                let gaps = &mut self.gap_buf;
+                gaps.clear();
+                let (r, rk, rp) = match same.filter(|r| r.ns == s.ns) {
+                    Some(r) => {
+                        gaps.extend(s.gaps.iter().zip(&r.gaps).map(|(g, h)| g - h));
+                        (r.state(), r.kinetic_energy, r.potential_energy)
+                    }
+                    None => {
+                        let r = reference.trajectory.state_at(s.t);
+                        let shape = &scene.body.shape;
+                        gaps.extend(scene.obstacles.iter().zip(&s.gaps).map(|(l, g)| g - proximity::gap(shape, &r, l)));
+                        (r, scene.body.kinetic_energy(&r), scene.body.potential_energy(&r, &scene.gravity))
+                    }
+                };
+                let d = st.position - r.position;
+                let msg = schema::Difference {
+                    position_error: d.norm(),
+                    dx: d.x,
+                    dy: d.y,
+                    angle: st.angle - r.angle,
+                    vx: st.velocity.x - r.velocity.x,
+                    vy: st.velocity.y - r.velocity.y,
+                    omega: st.omega - r.omega,
+                    total_energy: s.kinetic_energy + s.potential_energy - rk - rp,
+                    g_n: gaps,
+                };
+                out.write_with(ch, s.ns, |buf| fast::difference(buf, &msg))?;
+            }
+        }
+        Ok(())
+    }
+
+    fn event(&mut self, out: &mut Out, i: usize) -> Result<(), McapError> {
+        let log_ch = self.log;
+        let side = &mut self.sides[i];
+        let name = side.name;
+        let k = side.next_event;
+        side.next_event += 1;
+        if k == side.impacts.len() {
+            if let Some(ch) = log_ch {
+                let ns = time_ns(side.end);
+                for (level, text) in &side.closing {
+                    out.write(ch, ns, &log_line(ns, *level, text.clone(), name))?;
+                }
+            }
+            return Ok(());
+        }
+        let r = &side.impacts[k];
+        let ns = time_ns(r.t);
+        if let Some(ch) = log_ch {
+            let level = if r.warnings.is_empty() { schema::LOG_INFO } else { schema::LOG_WARNING };
+            out.write(ch, ns, &log_line(ns, level, impact_text(name, k, r), name))?;
+        }
+        if let Some(ch) = side.ch.impacts {
+            let mut msg = schema::Impact::new(ns, name, k, r);
+            if let Some(d) = side.details.get(k) {
+                msg.gap_start = Some(d.gap_start);
+                msg.penetration = Some(d.penetration);
+                msg.window_steps = Some(d.steps as u32);
+                msg.capped = Some(d.capped);
+            }
+            out.write(ch, ns, &msg)?;
+        }
+        if let Some(ch) = side.ch.contacts {
+            out.write(ch, ns, &draw::impact_update(name, k, ns, r, self.arrow_scale, self.size))?;
+        }
+        Ok(())
+    }
+}
+
+fn log_line(ns: u64, level: u8, message: String, name: &str) -> schema::Log<'_> {
+    schema::Log { timestamp: Time::from_ns(ns), level, message, name, file: "", line: 0 }
+}
+
+/// One impact as a log line.
+pub fn impact_text(side: &str, index: usize, r: &ImpactRecord) -> String {
+    let mut s = format!(
+        "{side} impact {} on '{}' at t = {:.6} s: Lambda_N = {:.6} N s, Lambda_H = {:.6} N s, g_N {:.4} -> {:.4} m/s, \
+         g_H {:.4} -> {:.4} m/s, dT = {:.6} J, {}",
+        index + 1,
+        r.obstacle,
+        r.t,
+        r.lambda_n,
+        r.lambda_h,
+        r.g_na,
+        r.g_ne,
+        r.g_ha,
+        r.g_he,
+        r.delta_energy,
+        r.regime
+    );
+    for w in &r.warnings {
+        s.push_str("; warning: ");
+        s.push_str(w);
+    }
+    s
+}
+
+/// The metadata record: versions, the scene's identity and settings, the reference law and the log options.
+fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap<String, String> {
+    let sc = &r.scene;
+    let mut m = BTreeMap::new();
+    let mut put = |k: &str, v: String| {
+        m.insert(k.to_string(), v);
+    };
+    put("harness_version", env!("CARGO_PKG_VERSION").into());
+    put("rapier_version", crate::output::summary::RAPIER_VERSION.into());
+    put("mcap_version", mcap::VERSION.into());
+    put("scene", sc.name.clone());
+    put("scene_description", sc.description.clone());
+    put("scene_file", sc.source.display().to_string());
+    put("scene_sha256", sc.source_hash());
+    put("duration", sc.duration.to_string());
+    put("gravity", format!("[{}, {}]", sc.gravity.x, sc.gravity.y));
+    put("body.mass", sc.body.mass.to_string());
+    put("body.inertia", sc.body.inertia.to_string());
+    put("body.shape", sc.body.shape.kind().into());
+    put("obstacles", sc.obstacles.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", "));
+    for (prefix, law) in [("contact", &r.analytic.law), ("reference", &r.reference.law)] {
+        put(&format!("{prefix}.law"), law.law.name().into());
+        put(&format!("{prefix}.friction"), law.friction.name().into());
+        put(&format!("{prefix}.restitution"), law.restitution.to_string());
+        put(&format!("{prefix}.mu"), law.mu.to_string());
+    }
+    let flight = serde_json::to_value(sc.analytic.flight).ok();
+    put("analytic.flight", flight.as_ref().and_then(|v| v.as_str()).unwrap_or_default().to_string());
+    put("analytic.termination", r.analytic.termination.describe());
+    if let Ok(serde_json::Value::Object(engine)) = serde_json::to_value(&sc.engine) {
+        for (k, v) in engine {
+            let text = match &v {
+                serde_json::Value::String(s) => s.clone(),
+                serde_json::Value::Number(n) if n.is_f64() => n.as_f64().unwrap_or(f64::NAN).to_string(),
+                other => other.to_string(),
+            };
+            put(&format!("engine.{k}"), text);
+        }
+    }
+    if let Some(e) = &r.engine {
+        put("engine.steps", e.steps.to_string());
+    }
+    put("log.rate_hz", options.rate_hz.to_string());
+    put("log.channels", options.channels.to_string());
+    put("log.sides", sides.iter().map(|s| s.name).collect::<Vec<_>>().join(","));
+    put("log.time", "log_time = publish_time = simulated time since t = 0, in ns".into());
+    m
+}
