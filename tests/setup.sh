@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Test set-up for tests/mcap.rs: the independent MCAP reader (PyPI `mcap`) and the official Foxglove JSON
+# Test set-up: for tests/mcap.rs the independent MCAP reader (PyPI `mcap`) and the official Foxglove JSON
 # schemas with a validator (npm `@foxglove/schemas`, `ajv`). Idempotent: does nothing that is already done.
 #
 #   bash tests/setup.sh            # installs into target/npm (or $XCHECK_NPM_DIR)
@@ -25,4 +25,16 @@ else
     # A package.json of its own keeps npm from walking up to another project's.
     [ -f "$npm_dir/package.json" ] || echo '{"name": "xcheck-test-npm", "private": true}' > "$npm_dir/package.json"
     (cd "$npm_dir" && npm install --no-save --no-audit --no-fund --loglevel=error @foxglove/schemas ajv)
+fi
+
+# tests/report.rs renders the HTML reports in a real browser: Debian's Chromium.
+if command -v chromium >/dev/null 2>&1; then
+    echo "setup: chromium present"
+elif command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
+    echo "setup: apt-get install chromium"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
+else
+    echo "setup: tests/report.rs needs Chromium; install Debian's 'chromium' package (as root: apt-get install chromium)" >&2
+    exit 1
 fi
