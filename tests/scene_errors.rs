@@ -155,8 +155,10 @@ fn the_cli_runs_a_scene_and_prints_what_it_wrote() {
     assert!(json["analytic"]["termination"]["reason"].is_string());
     assert!(json["analytic"]["final_state"]["position"].is_array());
     // The report is there, and no temporary file is left behind.
-    let names: Vec<String> =
-        std::fs::read_dir(out.join("valid")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> = std::fs::read_dir(out.join("valid"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     assert!(names.contains(&"summary.json".to_string()) && names.contains(&"index.html".to_string()), "{names:?}");
     assert!(names.iter().all(|n| !n.starts_with('.') && !n.contains(".tmp")), "{names:?}");
 }
