@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::{analytic_checked, build, opt, require, Row};
+use super::{analytic_checked, build, opt, require};
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::reason;
@@ -46,30 +46,19 @@ pub struct AccumulationRow {
     pub findings: Vec<Finding>,
 }
 
-impl Row for AccumulationRow {
-    fn label(&self) -> &str {
-        &self.label
-    }
-    fn toml(&self) -> &str {
-        &self.toml
-    }
-    fn findings(&self) -> &[Finding] {
-        &self.findings
-    }
-    fn line(&self) -> String {
-        format!(
-            "{:<32} e = {:<4}: {:<12} at t = {:.9} s (exact {}, rel. error {}), {} impacts, {:.2e} s wall",
-            self.label,
-            self.restitution,
-            self.termination,
-            self.t_end,
-            opt(self.t_exact),
-            opt(self.rel_error),
-            self.impacts,
-            self.wall_seconds
-        )
-    }
-}
+impl_row!(AccumulationRow, |self| {
+    format!(
+        "{:<32} e = {:<4}: {:<12} at t = {:.9} s (exact {}, rel. error {}), {} impacts, {:.2e} s wall",
+        self.label,
+        self.restitution,
+        self.termination,
+        self.t_end,
+        opt(self.t_exact),
+        opt(self.rel_error),
+        self.impacts,
+        self.wall_seconds
+    )
+});
 
 /// One bouncing-body case.
 pub struct Case {

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::{analytic_checked, build, require, Row};
+use super::{analytic_checked, build, require};
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::engine::{self, EngineOptions};
 use crate::scene::file::ShapeFile;
@@ -37,34 +37,23 @@ pub struct DegenerateRow {
     pub findings: Vec<Finding>,
 }
 
-impl Row for DegenerateRow {
-    fn label(&self) -> &str {
-        &self.label
-    }
-    fn toml(&self) -> &str {
-        &self.toml
-    }
-    fn findings(&self) -> &[Finding] {
-        &self.findings
-    }
-    fn line(&self) -> String {
-        format!(
-            "{:<26} p1 = {:.0e}, w = {:.3}: {} impacts, {}, min gap {:.3e} m, {} searches in {:.2e} s; engine {} impacts, \
+impl_row!(DegenerateRow, |self| {
+    format!(
+        "{:<26} p1 = {:.0e}, w = {:.3}: {} impacts, {}, min gap {:.3e} m, {} searches in {:.2e} s; engine {} impacts, \
              penetration {:.3e} m, polygon area error {:+.2e}",
-            self.label,
-            self.p1,
-            self.half_width,
-            self.impacts,
-            self.termination,
-            self.min_gap,
-            self.searches,
-            self.analytic_seconds,
-            self.engine_impacts,
-            self.engine_max_penetration,
-            self.engine_area_error
-        )
-    }
-}
+        self.label,
+        self.p1,
+        self.half_width,
+        self.impacts,
+        self.termination,
+        self.min_gap,
+        self.searches,
+        self.analytic_seconds,
+        self.engine_impacts,
+        self.engine_max_penetration,
+        self.engine_area_error
+    )
+});
 
 /// A dome `p1`, half width `w` (height `p1 w^2`, centre of mass half way up), spinning at 2 rad/s.
 pub fn dome(label: &str, p1: f64, w: f64, mu: Option<f64>) -> DegenerateRow {

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::{build, Row};
+use super::build;
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::compare;
 use crate::engine::{self, EngineOptions};
@@ -44,37 +44,26 @@ pub struct ExtremeDtRow {
     pub findings: Vec<Finding>,
 }
 
-impl Row for ExtremeDtRow {
-    fn label(&self) -> &str {
-        &self.label
-    }
-    fn toml(&self) -> &str {
-        &self.toml
-    }
-    fn findings(&self) -> &[Finding] {
-        &self.findings
-    }
-    fn line(&self) -> String {
-        format!(
-            "{:<22} dt = {:.0e} s ({} steps, {:.2} s): impacts ref {} / engine {} (paired {}, missing {}, extra {}), \
+impl_row!(ExtremeDtRow, |self| {
+    format!(
+        "{:<22} dt = {:.0e} s ({} steps, {:.2} s): impacts ref {} / engine {} (paired {}, missing {}, extra {}), \
              worst dLambda_N {:.3e}, worst dt {:.3e} s, penetration {:.3e} m, drift engine {:+.3e} / ref {:+.3e}",
-            self.label,
-            self.dt,
-            self.steps,
-            self.engine_seconds,
-            self.reference_impacts,
-            self.engine_impacts,
-            self.paired,
-            self.missing,
-            self.extra,
-            self.worst_lambda_n_rel,
-            self.worst_time_error,
-            self.max_penetration,
-            self.engine_drift_rel,
-            self.reference_drift_rel
-        )
-    }
-}
+        self.label,
+        self.dt,
+        self.steps,
+        self.engine_seconds,
+        self.reference_impacts,
+        self.engine_impacts,
+        self.paired,
+        self.missing,
+        self.extra,
+        self.worst_lambda_n_rel,
+        self.worst_time_error,
+        self.max_penetration,
+        self.engine_drift_rel,
+        self.reference_drift_rel
+    )
+});
 
 fn disk_file() -> SceneFile {
     let body = scene_text::body(1.0, 0.125, [0.0, 5.5], 0.0, [0.0, 0.0], 0.0, ShapeFile::Circle { radius: 0.5 });

@@ -8,7 +8,7 @@ use std::time::Instant;
 use nalgebra::Vector2;
 use serde::Serialize;
 
-use super::{analytic_checked, build, require, Row};
+use super::{analytic_checked, build, require};
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::compare;
 use crate::engine::{self, EngineOptions};
@@ -51,33 +51,22 @@ pub struct FastRow {
     pub findings: Vec<Finding>,
 }
 
-impl Row for FastRow {
-    fn label(&self) -> &str {
-        &self.label
-    }
-    fn toml(&self) -> &str {
-        &self.toml
-    }
-    fn findings(&self) -> &[Finding] {
-        &self.findings
-    }
-    fn line(&self) -> String {
-        format!(
-            "{:<4} {:>7.0e} m/s ccd {:<5}: analytic {} impact(s) (dt {}), engine {} impact(s), missing {}, \
+impl_row!(FastRow, |self| {
+    format!(
+        "{:<4} {:>7.0e} m/s ccd {:<5}: analytic {} impact(s) (dt {}), engine {} impact(s), missing {}, \
              penetration {:.3e} m, tunnelled {}, final vy {:+.3e} m/s",
-            self.shape,
-            self.speed,
-            self.ccd,
-            self.analytic_impacts,
-            super::opt(self.analytic_time_error),
-            self.engine_impacts,
-            self.missing,
-            self.max_penetration,
-            self.tunnelled,
-            self.engine_final_vy
-        )
-    }
-}
+        self.shape,
+        self.speed,
+        self.ccd,
+        self.analytic_impacts,
+        super::opt(self.analytic_time_error),
+        self.engine_impacts,
+        self.missing,
+        self.max_penetration,
+        self.tunnelled,
+        self.engine_final_vy
+    )
+});
 
 /// One body, speed and CCD setting.
 pub fn fast_case(disk: bool, speed: f64, ccd: bool) -> FastRow {

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 
 use serde::Serialize;
 
-use super::{analytic_checked, build, require, Row};
+use super::{analytic_checked, build, require};
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::reason;
@@ -39,33 +39,22 @@ pub struct FeatureRow {
     pub findings: Vec<Finding>,
 }
 
-impl Row for FeatureRow {
-    fn label(&self) -> &str {
-        &self.label
-    }
-    fn toml(&self) -> &str {
-        &self.toml
-    }
-    fn findings(&self) -> &[Finding] {
-        &self.findings
-    }
-    fn line(&self) -> String {
-        let first = self
-            .first
-            .as_ref()
-            .map_or("-".into(), |(t, f, a, e)| format!("t = {t:.9} s, {f}, g_na = {a:+.4e}, g_ne = {e:+.4e}"));
-        format!(
-            "{:<28} first: {first}; {} record(s) in 1 ms{}, omega after {}, {} impacts, {}, min gap {:.2e} m",
-            self.label,
-            self.first_group,
-            if self.simultaneous { " (simultaneous)" } else { "" },
-            self.omega_after.map_or("-".into(), |w| format!("{w:+.4e} rad/s")),
-            self.impacts,
-            self.termination,
-            self.min_gap
-        )
-    }
-}
+impl_row!(FeatureRow, |self| {
+    let first = self
+        .first
+        .as_ref()
+        .map_or("-".into(), |(t, f, a, e)| format!("t = {t:.9} s, {f}, g_na = {a:+.4e}, g_ne = {e:+.4e}"));
+    format!(
+        "{:<28} first: {first}; {} record(s) in 1 ms{}, omega after {}, {} impacts, {}, min gap {:.2e} m",
+        self.label,
+        self.first_group,
+        if self.simultaneous { " (simultaneous)" } else { "" },
+        self.omega_after.map_or("-".into(), |w| format!("{w:+.4e} rad/s")),
+        self.impacts,
+        self.termination,
+        self.min_gap
+    )
+});
 
 /// A signed small number as a name part: `m1e-3`, `0e0`, `p1e-9`.
 pub(crate) fn tag(x: f64) -> String {

@@ -11,7 +11,7 @@
 use nalgebra::{Point2, Vector2};
 use serde::Serialize;
 
-use super::{analytic_checked, build, opt, require, Row};
+use super::{analytic_checked, build, opt, require};
 use crate::analytic::flight::ballistic;
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::body::BodyState;
@@ -99,18 +99,8 @@ pub struct GrazingRow {
     pub findings: Vec<Finding>,
 }
 
-impl Row for GrazingRow {
-    fn label(&self) -> &str {
-        &self.label
-    }
-    fn toml(&self) -> &str {
-        &self.toml
-    }
-    fn findings(&self) -> &[Finding] {
-        &self.findings
-    }
-    fn line(&self) -> String {
-        format!(
+impl_row!(GrazingRow, |self| {
+    format!(
             "{:<5} v = {:.0e} m/s: found {:<5} dt = {:>10} s, g_na = {:>11}, rel. error {:>10}, feature {}, min gap {:.3e} m",
             self.shape.name(),
             self.speed,
@@ -121,8 +111,7 @@ impl Row for GrazingRow {
             self.feature.as_deref().unwrap_or("-"),
             self.min_gap
         )
-    }
-}
+});
 
 /// The scene file text of one shape at one approach speed.
 pub fn scene_for(shape: GrazeShape, speed: f64) -> String {

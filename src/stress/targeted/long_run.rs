@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use super::{build, require, Row};
+use super::{build, require};
 use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::engine::{self, EngineOptions};
 use crate::scene::file::ShapeFile;
@@ -44,33 +44,22 @@ pub struct LongRunRow {
     pub findings: Vec<Finding>,
 }
 
-impl Row for LongRunRow {
-    fn label(&self) -> &str {
-        &self.label
-    }
-    fn toml(&self) -> &str {
-        &self.toml
-    }
-    fn findings(&self) -> &[Finding] {
-        &self.findings
-    }
-    fn line(&self) -> String {
-        format!(
-            "{:<14} analytic {} impacts ({}), drift {:+.3e} (max {:.3e}) in {:.3} s; engine {} impacts, drift {:+.3e}, \
+impl_row!(LongRunRow, |self| {
+    format!(
+        "{:<14} analytic {} impacts ({}), drift {:+.3e} (max {:.3e}) in {:.3} s; engine {} impacts, drift {:+.3e}, \
              penetration {:.3e} m, in {:.3} s",
-            self.label,
-            self.analytic_impacts,
-            self.termination,
-            self.analytic_drift_rel,
-            self.analytic_max_drift_rel,
-            self.analytic_seconds,
-            self.engine_impacts,
-            self.engine_drift_rel,
-            self.engine_max_penetration,
-            self.engine_seconds
-        )
-    }
-}
+        self.label,
+        self.analytic_impacts,
+        self.termination,
+        self.analytic_drift_rel,
+        self.analytic_max_drift_rel,
+        self.analytic_seconds,
+        self.engine_impacts,
+        self.engine_drift_rel,
+        self.engine_max_penetration,
+        self.engine_seconds
+    )
+});
 
 #[allow(clippy::too_many_arguments)]
 fn long_run(

@@ -9,6 +9,25 @@
 //! - [`degenerate`]: a very flat and a very sharp parabola;
 //! - [`extreme_dt`]: engine steps of 1e-5 s and 0.05 s.
 
+/// Implements [`Row`] for a row type with `label`, `toml` and `findings` fields; the closure-like body formats
+/// its numbers as one line.
+macro_rules! impl_row {
+    ($ty:ty, |$s:ident| $line:block) => {
+        impl $crate::stress::targeted::Row for $ty {
+            fn label(&self) -> &str {
+                &self.label
+            }
+            fn toml(&self) -> &str {
+                &self.toml
+            }
+            fn findings(&self) -> &[$crate::stress::violation::Finding] {
+                &self.findings
+            }
+            fn line(&$s) -> String $line
+        }
+    };
+}
+
 pub mod accumulation;
 pub mod degenerate;
 pub mod extreme_dt;
