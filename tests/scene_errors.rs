@@ -71,6 +71,7 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
         ),
         ("rk4 without a step", VALID.to_string() + "[analytic]\nflight = \"rk4\"\n", "analytic.rk4_step", "required"),
         ("bad TOML", r("mass = 10.0", "mass = = 10.0"), "(syntax)", "TOML"),
+        ("negative log rate", VALID.to_string() + "[log]\nrate_hz = -5.0\n", "log.rate_hz", "positive"),
     ]
 }
 
@@ -164,8 +165,38 @@ fn the_cli_runs_a_scene_and_prints_what_it_wrote() {
 }
 
 #[test]
+fn the_scene_sets_the_logging_rate_and_the_cli_overrides_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("rate.toml");
+    std::fs::write(&scene, VALID.to_string() + "[log]\nrate_hz = 100.0\n").unwrap();
+    let count = |extra: &[&str]| {
+        let out = dir.path().join("out");
+        let mut args = vec!["run", scene.to_str().unwrap(), "--no-report", "--quiet", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        assert!(Command::new(env!("CARGO_BIN_EXE_xcheck")).args(&args).status().unwrap().success());
+        let log = out.join("valid/run.mcap");
+        let text =
+            Command::new(env!("CARGO_BIN_EXE_xcheck")).args(["inspect", log.to_str().unwrap()]).output().unwrap();
+        let text = String::from_utf8_lossy(&text.stdout).into_owned();
+        let line = text.lines().find(|l| l.contains("/analytic/state")).expect("a state channel").to_string();
+        println!("{extra:?}: {line}");
+        line.split_whitespace().nth(4).unwrap().parse::<usize>().unwrap()
+    };
+    assert_eq!(count(&[]), 101, "1 s at the scene's 100 Hz");
+    assert_eq!(count(&["--log-rate", "20"]), 21, "the CLI flag overrides the scene");
+}
+
+#[test]
 fn help_is_available_on_every_command() {
-    for args in [vec!["--help"], vec!["run", "--help"]] {
+    for args in [
+        vec!["--help"],
+        vec!["run", "--help"],
+        vec!["check", "--help"],
+        vec!["sweep", "--help"],
+        vec!["merge", "--help"],
+        vec!["stress", "--help"],
+        vec!["inspect", "--help"],
+    ] {
         let out = Command::new(env!("CARGO_BIN_EXE_xcheck")).args(&args).output().unwrap();
         assert!(out.status.success(), "{args:?}");
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"));
