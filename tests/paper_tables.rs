@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
+use impact_xcheck::report::paper::{load_all, PaperTable};
 use nalgebra::{Matrix2, Point2, Vector2};
-use serde::Deserialize;
 
 use impact_xcheck::analytic::laws::{resolve, ContactLaw, FrictionModel, ImpactLaw};
 use impact_xcheck::analytic::simulate;
@@ -11,39 +11,15 @@ use impact_xcheck::body::BodyState;
 use impact_xcheck::geometry::proximity::contact_frame;
 use impact_xcheck::Scene;
 
-#[derive(Deserialize)]
-struct Table {
-    table: u32,
-    law: ImpactLaw,
-    friction: FrictionModel,
-    #[serde(default)]
-    mu: Option<f64>,
-    scene: String,
-    fitted_scene: String,
-    impacts: Vec<Row>,
-}
-
-#[derive(Deserialize)]
-struct Row {
-    obstacle: String,
-    t: f64,
-    g_na: f64,
-    g_ha: f64,
-    lambda_nc: f64,
-    lambda_hc: Option<f64>,
-}
+use PaperTable as Table;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 fn tables() -> Vec<Table> {
-    (2..=6)
-        .map(|i| {
-            let p = root().join(format!("reference/paper/table{i}.toml"));
-            toml::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-        })
-        .collect()
+    let all = load_all(&root().join("reference/paper")).unwrap();
+    all.into_iter().filter(|t| (2..=6).contains(&t.table)).collect()
 }
 
 fn scene(name: &str) -> Scene {

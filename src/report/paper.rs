@@ -12,6 +12,11 @@ pub struct PaperTable {
     #[serde(default)]
     pub caption_corrected: Option<String>,
     pub section: String,
+    /// The law and friction model the table's section uses, and its friction coefficient where printed.
+    pub law: crate::analytic::laws::ImpactLaw,
+    pub friction: crate::analytic::laws::FrictionModel,
+    #[serde(default)]
+    pub mu: Option<f64>,
     pub scene: String,
     pub fitted_scene: String,
     pub impacts: Vec<PaperRow>,
@@ -29,14 +34,31 @@ pub struct PaperRow {
     pub lambda_hc: Option<f64>,
 }
 
-/// The table reproduced by scene `name`, looked for in `<scene folder>/../paper/` (the reference layout).
-pub fn table_for(scene_file: &Path, name: &str) -> Option<PaperTable> {
-    let dir = scene_file.parent()?.join("../paper");
-    let mut entries: Vec<_> = std::fs::read_dir(dir).ok()?.filter_map(|e| e.ok().map(|e| e.path())).collect();
+/// Every impact table in folder `dir` (`table*.toml` with `[[impacts]]`; Table 1, the general data, has none), in
+/// file order.
+pub fn load_all(dir: &Path) -> Result<Vec<PaperTable>, String> {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("table")))
+        .collect();
     entries.sort();
     entries
         .iter()
-        .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("table")))
-        .filter_map(|p| toml::from_str::<PaperTable>(&std::fs::read_to_string(p).ok()?).ok())
-        .find(|t| t.scene == name || t.fitted_scene == name)
+        .map(|p| {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let raw: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+            if !raw.contains_key("impacts") {
+                return Ok(None);
+            }
+            toml::from_str::<PaperTable>(&text).map(Some).map_err(|e| format!("{}: {e}", p.display()))
+        })
+        .filter_map(Result::transpose)
+        .collect()
+}
+
+/// The table reproduced by scene `name`, looked for in `<scene folder>/../paper/` (the reference layout).
+pub fn table_for(scene_file: &Path, name: &str) -> Option<PaperTable> {
+    let dir = scene_file.parent()?.join("../paper");
+    load_all(&dir).ok()?.into_iter().find(|t| t.scene == name || t.fitted_scene == name)
 }
