@@ -17,7 +17,7 @@ pub mod world;
 use serde::{Deserialize, Serialize};
 
 use crate::scene::{Precision, Scene};
-use crate::trace::{FinalState, ImpactRecord};
+use crate::trace::{ContactHistory, FinalState, ImpactRecord};
 pub use detect::ImpactDetail;
 
 /// Options of an engine run that are not part of the scene.
@@ -78,6 +78,8 @@ pub struct EngineRun {
     pub steps: usize,
     /// Problems of the run (degenerate collision shape, non-finite state, ...).
     pub warnings: Vec<String>,
+    /// Persistent contact: phases, transitions and force samples per obstacle.
+    pub contact: ContactHistory,
 }
 
 /// Runs the scene in rapier2d with the scene's `[engine]` settings.

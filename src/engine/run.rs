@@ -113,5 +113,6 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         max_penetration,
         steps: taken,
         warnings,
+        contact: crate::trace::ContactHistory::new(lines.len()),
     }
 }

@@ -1,22 +1,71 @@
-//! Fixed straight lines: the blade platforms of the paper's example.
+//! Straight lines: the blade platforms of the paper's example, fixed or moving with a prescribed translation.
 
 use nalgebra::{Point2, Vector2};
 
-/// An infinite fixed line. `normal` points to the side the body starts on (the free side), so the signed
+/// A prescribed rigid translation of a line, `d(t) = v t + a sin(2 pi f t + phase)`: the platform coordinate
+/// `z` of the paper's eq. (8)-(10), with infinite mass (the motion is imposed, contact forces do not change it).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LineMotion {
+    /// Constant drift velocity `v` (m/s).
+    pub velocity: Vector2<f64>,
+    /// Amplitude vector `a`: unit axis times amplitude (m).
+    pub amplitude: Vector2<f64>,
+    /// Frequency `f` of the oscillation (Hz).
+    pub frequency: f64,
+    /// Phase at `t = 0` (rad).
+    pub phase: f64,
+}
+
+impl LineMotion {
+    /// True when the line never moves.
+    pub fn is_fixed(&self) -> bool {
+        self.velocity == Vector2::zeros() && (self.amplitude == Vector2::zeros() || self.frequency == 0.0)
+    }
+
+    fn omega(&self) -> f64 {
+        std::f64::consts::TAU * self.frequency
+    }
+
+    /// Displacement `d(t)` (m).
+    pub fn displacement(&self, t: f64) -> Vector2<f64> {
+        self.velocity * t + self.amplitude * (self.omega() * t + self.phase).sin()
+    }
+
+    /// `d'(t)` (m/s): the paper's `z'`.
+    pub fn velocity_at(&self, t: f64) -> Vector2<f64> {
+        self.velocity + self.amplitude * (self.omega() * (self.omega() * t + self.phase).cos())
+    }
+
+    /// `d''(t)` (m/s^2).
+    pub fn acceleration_at(&self, t: f64) -> Vector2<f64> {
+        -self.amplitude * (self.omega().powi(2) * (self.omega() * t + self.phase).sin())
+    }
+
+    /// `max_t |u . d''(t)|`: a bound on the line's acceleration along `u`.
+    pub fn max_acceleration_along(&self, u: &Vector2<f64>) -> f64 {
+        u.dot(&self.amplitude).abs() * self.omega().powi(2)
+    }
+}
+
+/// An infinite straight line. `normal` points to the side the body starts on (the free side), so the signed
 /// distance [`Line::signed_distance`] is positive while the body is clear of the line, as `g_N` in eq. (4).
+/// A moving line translates rigidly ([`LineMotion`]): its normal and tangent are constant, so `omega_N` and
+/// `omega_H` of eq. (10) stay zero and only the translation enters the relative velocities.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Line {
     pub name: String,
-    /// A point on the line.
+    /// A point on the line at displacement zero.
     pub point: Point2<f64>,
     /// Unit tangent: the scene's `direction`, normalised. The paper's tangential direction `H` (eq. (10)).
     pub tangent: Vector2<f64>,
     /// Unit normal towards the free side.
     pub normal: Vector2<f64>,
+    /// Prescribed motion (fixed by default).
+    pub motion: LineMotion,
 }
 
 impl Line {
-    /// Builds the line through `point` along `direction`, its normal chosen towards `free_side`.
+    /// Builds the fixed line through `point` along `direction`, its normal chosen towards `free_side`.
     /// Returns `None` if the direction is zero or `free_side` lies on the line.
     pub fn new(name: &str, point: Point2<f64>, direction: Vector2<f64>, free_side: Point2<f64>) -> Option<Line> {
         let len = direction.norm();
@@ -32,11 +81,67 @@ impl Line {
         if side < 0.0 {
             normal = -normal;
         }
-        Some(Line { name: name.to_string(), point, tangent, normal })
+        Some(Line { name: name.to_string(), point, tangent, normal, motion: LineMotion::default() })
     }
 
-    /// Signed distance of a world point from the line, positive on the free side.
+    /// The same line moving with `motion`.
+    pub fn with_motion(mut self, motion: LineMotion) -> Line {
+        self.motion = motion;
+        self
+    }
+
+    /// True when the line moves.
+    pub fn is_moving(&self) -> bool {
+        !self.motion.is_fixed()
+    }
+
+    /// Signed distance of a world point from the line at displacement zero, positive on the free side (for a
+    /// moving line use [`Line::at`] first).
     pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
         self.normal.dot(&(p - self.point))
+    }
+
+    /// The line where it is at time `t`, as a fixed snapshot (same name, normal and tangent).
+    pub fn at(&self, t: f64) -> Line {
+        if self.motion.is_fixed() {
+            return self.clone();
+        }
+        Line { point: self.point + self.motion.displacement(t), motion: LineMotion::default(), ..self.clone() }
+    }
+
+    /// Velocity of the line's points at time `t`.
+    pub fn velocity_at(&self, t: f64) -> Vector2<f64> {
+        self.motion.velocity_at(t)
+    }
+
+    /// Acceleration of the line's points at time `t`.
+    pub fn acceleration_at(&self, t: f64) -> Vector2<f64> {
+        self.motion.acceleration_at(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn motion_derivatives_match_finite_differences() {
+        let m = LineMotion {
+            velocity: Vector2::new(0.1, -0.2),
+            amplitude: Vector2::new(0.003, 0.004),
+            frequency: 7.0,
+            phase: 0.4,
+        };
+        let h = 1e-5;
+        for &t in &[0.0, 0.013, 0.31] {
+            let v = (m.displacement(t + h) - m.displacement(t - h)) / (2.0 * h);
+            let a = (m.velocity_at(t + h) - m.velocity_at(t - h)) / (2.0 * h);
+            println!("t = {t}: v {v:?} vs {:?}; a {a:?} vs {:?}", m.velocity_at(t), m.acceleration_at(t));
+            assert!((v - m.velocity_at(t)).norm() < 1e-8);
+            assert!((a - m.acceleration_at(t)).norm() < 1e-5);
+            assert!(m.acceleration_at(t).dot(&Vector2::x()).abs() <= m.max_acceleration_along(&Vector2::x()));
+        }
+        assert!(!m.is_fixed());
+        assert!(LineMotion::default().is_fixed());
     }
 }

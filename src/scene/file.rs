@@ -132,6 +132,29 @@ pub struct ObstacleFile {
     pub point: Pair,
     /// Direction of the line; also the positive tangential direction `H`.
     pub direction: Pair,
+    /// Prescribed motion; the line is fixed without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionFile>,
+}
+
+/// A prescribed translation of a line: `point(t) = point + velocity t + amplitude axis sin(2 pi frequency t + phase)`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionFile {
+    /// Constant drift velocity (m/s).
+    #[serde(default = "zero_pair")]
+    pub velocity: Pair,
+    /// Direction of the oscillation (normalised here); required with a non-zero `amplitude`.
+    pub axis: Option<Pair>,
+    /// Amplitude of the oscillation along `axis` (m).
+    #[serde(default)]
+    pub amplitude: f64,
+    /// Frequency of the oscillation (Hz).
+    #[serde(default)]
+    pub frequency: f64,
+    /// Phase at t = 0 (rad).
+    #[serde(default)]
+    pub phase: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -230,6 +253,9 @@ pub struct EngineFile {
     /// than this is cut there and reported as persistent contact (see `engine::detect`).
     #[serde(default = "default_max_impact_steps")]
     pub max_impact_steps: usize,
+    /// A closed contact whose slip speed is below this sticks, in the engine's contact phases (m/s).
+    #[serde(default = "default_stick_speed")]
+    pub stick_speed: f64,
 }
 
 fn default_dt() -> f64 {
@@ -253,6 +279,9 @@ fn default_damping_ratio() -> f64 {
 fn default_max_impact_steps() -> usize {
     50
 }
+fn default_stick_speed() -> f64 {
+    1e-3
+}
 
 impl Default for EngineFile {
     fn default() -> Self {
@@ -265,6 +294,7 @@ impl Default for EngineFile {
             static_contact_natural_frequency: default_softness_hz(),
             static_contact_damping_ratio: default_damping_ratio(),
             max_impact_steps: default_max_impact_steps(),
+            stick_speed: default_stick_speed(),
         }
     }
 }

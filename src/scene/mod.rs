@@ -14,7 +14,7 @@ use crate::analytic::flight::FlightMethod;
 use crate::analytic::laws::{ContactLaw, FrictionModel};
 use crate::body::{BodyState, RigidBody};
 use crate::geometry::shape::{is_strictly_convex_ccw, polygon_area};
-use crate::geometry::{proximity, Line, ParabolicArc, Shape};
+use crate::geometry::{proximity, Line, LineMotion, ParabolicArc, Shape};
 pub use file::{EngineFile, Precision, SceneFile};
 
 /// A scene that failed to load.
@@ -255,15 +255,53 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
         if !o.point.iter().all(|x| x.is_finite()) {
             return fail(&field("point"), "two finite numbers", format!("{:?}", o.point));
         }
+        let motion = match &o.motion {
+            None => LineMotion::default(),
+            Some(m) => {
+                if !m.velocity.iter().all(|x| x.is_finite()) {
+                    return fail(&field("motion.velocity"), "two finite numbers (m/s)", format!("{:?}", m.velocity));
+                }
+                for (name, v) in [("amplitude", m.amplitude), ("phase", m.phase)] {
+                    if !v.is_finite() {
+                        return fail(&field(&format!("motion.{name}")), "a finite number", v.to_string());
+                    }
+                }
+                if !(m.frequency.is_finite() && m.frequency >= 0.0) {
+                    return fail(&field("motion.frequency"), "a frequency >= 0 in Hz", m.frequency.to_string());
+                }
+                let amplitude = if m.amplitude == 0.0 {
+                    Vector2::zeros()
+                } else {
+                    let Some(axis) = m.axis.map(|a| Vector2::new(a[0], a[1])).filter(|a| finite_positive(a.norm()))
+                    else {
+                        return fail(
+                            &field("motion.axis"),
+                            "a non-zero direction of oscillation (required with a non-zero amplitude)",
+                            format!("{:?}", m.axis.map(|a| a.0)),
+                        );
+                    };
+                    axis.normalize() * m.amplitude
+                };
+                LineMotion {
+                    velocity: Vector2::new(m.velocity[0], m.velocity[1]),
+                    amplitude,
+                    frequency: m.frequency,
+                    phase: m.phase,
+                }
+            }
+        };
         let dir = Vector2::new(o.direction[0], o.direction[1]);
-        let Some(line) = Line::new(&o.name, Point2::new(o.point[0], o.point[1]), dir, initial.position) else {
+        let start = Point2::new(o.point[0], o.point[1]) + motion.displacement(0.0);
+        let Some(line) = Line::new(&o.name, start, dir, initial.position) else {
             return fail(
                 &field("direction"),
                 "a non-zero direction of a line that does not pass through the body's centre of mass",
                 format!("{:?}", o.direction),
             );
         };
-        let g = proximity::gap(&body.shape, &initial, &line);
+        // The free side is decided where the line is at t = 0; `point` is the displacement-zero position.
+        let line = Line { point: Point2::new(o.point[0], o.point[1]), ..line }.with_motion(motion);
+        let g = proximity::gap(&body.shape, &initial, &line.at(0.0));
         if g < -1e-12 {
             return fail(
                 "body.position",
@@ -341,6 +379,9 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
             "a finite damping ratio >= 0",
             e.static_contact_damping_ratio.to_string(),
         );
+    }
+    if !finite_positive(e.stick_speed) {
+        return fail("engine.stick_speed", "a positive slip speed in m/s", e.stick_speed.to_string());
     }
     if e.max_impact_steps == 0 {
         return fail("engine.max_impact_steps", "at least 1", "0".into());

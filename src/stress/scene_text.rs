@@ -38,7 +38,13 @@ pub fn body(
 
 /// An `[[obstacles]]` line.
 pub fn line(name: &str, point: [f64; 2], direction: [f64; 2]) -> ObstacleFile {
-    ObstacleFile { name: name.to_string(), kind: ObstacleKind::Line, point: Pair(point), direction: Pair(direction) }
+    ObstacleFile {
+        name: name.to_string(),
+        kind: ObstacleKind::Line,
+        point: Pair(point),
+        direction: Pair(direction),
+        motion: None,
+    }
 }
 
 /// The `[contact]` table.

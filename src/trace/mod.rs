@@ -3,7 +3,11 @@
 //! Sign conventions follow the paper: `g_na < 0` while approaching, `g_ne >= 0` after, normal impulses
 //! positive, tangential quantities along the line's `direction`.
 
+pub mod contact;
+
 use serde::{Deserialize, Serialize};
+
+pub use contact::{ContactHistory, ContactMode, ContactPhase, ContactSample, ContactTransition, TransitionKind};
 
 use crate::body::{BodyState, RigidBody};
 

@@ -1,0 +1,302 @@
+//! Persistent contact as both sides report it: phases per obstacle, their transitions, and force samples.
+//!
+//! A *contact* here is the body against one obstacle. Several touching points on one obstacle (a box lying
+//! flat) are one contact: forces add up, the slip velocity is the force-weighted mean of the points', and the
+//! contact sticks only while every closed point sticks. Impacts are not phases: they are [`super::ImpactRecord`]s.
+
+use serde::{Deserialize, Serialize};
+
+/// What a closed contact does tangentially.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactMode {
+    /// No slip: `gH' = 0`, `|lambda_H| <= mu lambda_N`.
+    Stick,
+    /// Slip along the line's direction (`gH' > 0`), `lambda_H = -mu lambda_N`.
+    SlipPositive,
+    /// Slip against the line's direction (`gH' < 0`), `lambda_H = +mu lambda_N`.
+    SlipNegative,
+}
+
+impl ContactMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactMode::Stick => "stick",
+            ContactMode::SlipPositive => "slip+",
+            ContactMode::SlipNegative => "slip-",
+        }
+    }
+
+    /// True for either slip direction.
+    pub fn is_slip(self) -> bool {
+        self != ContactMode::Stick
+    }
+
+    /// The slip mode for slip velocity `v` (`v != 0`).
+    pub fn slip(v: f64) -> ContactMode {
+        if v > 0.0 {
+            ContactMode::SlipPositive
+        } else {
+            ContactMode::SlipNegative
+        }
+    }
+}
+
+/// An interval of persistent contact with one obstacle in one mode.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactPhase {
+    pub obstacle: String,
+    pub obstacle_index: usize,
+    pub mode: ContactMode,
+    /// Start and end (s).
+    pub start: f64,
+    pub end: f64,
+}
+
+/// What changed at a contact transition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TransitionKind {
+    /// Persistent contact begins (after an accumulation of impacts, or a touch at zero normal velocity).
+    Close,
+    /// The contact opens (`lambda_N` reaches 0).
+    Open,
+    /// Sticking ends: `|lambda_H|` reached `mu lambda_N`.
+    StickToSlip,
+    /// Slip stops and the contact sticks.
+    SlipToStick,
+    /// Slip stops and restarts the other way.
+    Reversal,
+}
+
+impl TransitionKind {
+    pub const ALL: [TransitionKind; 5] = [
+        TransitionKind::Close,
+        TransitionKind::Open,
+        TransitionKind::StickToSlip,
+        TransitionKind::SlipToStick,
+        TransitionKind::Reversal,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            TransitionKind::Close => "close",
+            TransitionKind::Open => "open",
+            TransitionKind::StickToSlip => "stick-to-slip",
+            TransitionKind::SlipToStick => "slip-to-stick",
+            TransitionKind::Reversal => "reversal",
+        }
+    }
+
+    /// The transition between two consecutive modes of one contact, if they differ.
+    pub fn between(from: ContactMode, to: ContactMode) -> Option<TransitionKind> {
+        match (from, to) {
+            (a, b) if a == b => None,
+            (ContactMode::Stick, _) => Some(TransitionKind::StickToSlip),
+            (_, ContactMode::Stick) => Some(TransitionKind::SlipToStick),
+            _ => Some(TransitionKind::Reversal),
+        }
+    }
+}
+
+/// One contact transition.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactTransition {
+    pub t: f64,
+    pub obstacle: String,
+    pub obstacle_index: usize,
+    pub kind: TransitionKind,
+}
+
+/// The state of one closed contact at one instant.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactSample {
+    pub t: f64,
+    pub obstacle_index: usize,
+    /// Normal contact force `lambda_N` (N), summed over the obstacle's points.
+    pub normal_force: f64,
+    /// Tangential contact force `lambda_H` along the line's direction (N).
+    pub tangential_force: f64,
+    /// Slip velocity `gH'` relative to the (possibly moving) line (m/s).
+    pub slip_velocity: f64,
+    /// Work done by the friction force on this obstacle since the start of the run (J, <= 0).
+    pub friction_work: f64,
+}
+
+/// Persistent contact over a run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ContactHistory {
+    /// Phases in time order (per obstacle, consecutive phases of one obstacle do not overlap).
+    pub phases: Vec<ContactPhase>,
+    /// Transitions in time order.
+    pub transitions: Vec<ContactTransition>,
+    /// Samples in time order; at each sample time one per closed contact.
+    pub samples: Vec<ContactSample>,
+    /// Friction work per obstacle over the whole run, persistent contact only (J), in scene order.
+    pub friction_work: Vec<f64>,
+    /// Problems met (a Painleve case, an integration tolerance not reached, ...).
+    pub warnings: Vec<String>,
+}
+
+impl ContactHistory {
+    /// An empty history for `obstacles` obstacles.
+    pub fn new(obstacles: usize) -> Self {
+        ContactHistory { friction_work: vec![0.0; obstacles], ..Default::default() }
+    }
+
+    /// Time spent on obstacle `i` in persistent contact, in modes accepted by `filter`.
+    pub fn time_in(&self, i: usize, filter: impl Fn(ContactMode) -> bool) -> f64 {
+        self.phases.iter().filter(|p| p.obstacle_index == i && filter(p.mode)).map(|p| p.end - p.start).sum()
+    }
+
+    /// Time sticking on obstacle `i`.
+    pub fn time_sticking(&self, i: usize) -> f64 {
+        self.time_in(i, |m| m == ContactMode::Stick)
+    }
+
+    /// Time sliding on obstacle `i`.
+    pub fn time_sliding(&self, i: usize) -> f64 {
+        self.time_in(i, ContactMode::is_slip)
+    }
+
+    /// Total friction work over every obstacle (J).
+    pub fn total_friction_work(&self) -> f64 {
+        self.friction_work.iter().sum()
+    }
+
+    /// Cumulative friction work on every obstacle at time `t`, interpolated linearly between samples.
+    pub fn friction_work_at(&self, t: f64) -> f64 {
+        let obstacles = self.friction_work.len();
+        (0..obstacles)
+            .map(|i| {
+                let series: Vec<(f64, f64)> =
+                    self.samples.iter().filter(|s| s.obstacle_index == i).map(|s| (s.t, s.friction_work)).collect();
+                interpolate(&series, t)
+            })
+            .sum()
+    }
+
+    /// Friction work per cycle of period `period` over the last `cycles` whole cycles before `end` (J per
+    /// cycle, <= 0): the energy a vibrating platform's contact dissipates in steady state.
+    pub fn friction_work_per_cycle(&self, end: f64, period: f64, cycles: usize) -> f64 {
+        let start = end - period * cycles as f64;
+        (self.friction_work_at(end) - self.friction_work_at(start)) / cycles as f64
+    }
+
+    /// Puts obstacle `i` in `mode` at `t`: opens a phase (closing the previous one of it) and records the
+    /// transition, `close` if the contact was open; a no-op if it is already in that mode.
+    pub fn enter(&mut self, t: f64, obstacle: &str, i: usize, mode: ContactMode) {
+        let previous = self.open_phase(i).map(|k| (k, self.phases[k].mode));
+        let kind = match previous {
+            None => Some(TransitionKind::Close),
+            Some((_, m)) => TransitionKind::between(m, mode),
+        };
+        let Some(kind) = kind else { return };
+        if let Some((k, _)) = previous {
+            self.phases[k].end = t;
+        }
+        self.phases.push(ContactPhase { obstacle: obstacle.to_string(), obstacle_index: i, mode, start: t, end: t });
+        self.transitions.push(ContactTransition { t, obstacle: obstacle.to_string(), obstacle_index: i, kind });
+    }
+
+    /// Closes the open phase of obstacle `i` at `t` with an `open` transition (no-op if none is open).
+    pub fn leave(&mut self, t: f64, obstacle: &str, i: usize) {
+        if let Some(k) = self.open_phase(i) {
+            self.phases[k].end = t;
+            self.transitions.push(ContactTransition {
+                t,
+                obstacle: obstacle.to_string(),
+                obstacle_index: i,
+                kind: TransitionKind::Open,
+            });
+        }
+    }
+
+    /// Extends every open phase to `t` (called as the run advances and at its end).
+    pub fn extend_to(&mut self, t: f64) {
+        let open: Vec<usize> = (0..self.friction_work.len()).filter_map(|i| self.open_phase(i)).collect();
+        for k in open {
+            self.phases[k].end = t;
+        }
+    }
+
+    /// The index of obstacle `i`'s phase that is still open (its last one, unless an `open` transition
+    /// followed it).
+    fn open_phase(&self, i: usize) -> Option<usize> {
+        let last = self.phases.iter().rposition(|p| p.obstacle_index == i)?;
+        let opened = self
+            .transitions
+            .iter()
+            .rev()
+            .find(|tr| tr.obstacle_index == i)
+            .is_some_and(|tr| tr.kind == TransitionKind::Open);
+        (!opened).then_some(last)
+    }
+
+    /// Whether obstacle `i` is in persistent contact now.
+    pub fn is_closed(&self, i: usize) -> bool {
+        self.open_phase(i).is_some()
+    }
+}
+
+/// Linear interpolation in a time series sorted by time; the end values outside it, 0 if empty.
+fn interpolate(series: &[(f64, f64)], t: f64) -> f64 {
+    match series {
+        [] => 0.0,
+        [(t0, v0), ..] if t <= *t0 => *v0,
+        [.., (t1, v1)] if t >= *t1 => *v1,
+        _ => {
+            let k = series.partition_point(|(ti, _)| *ti <= t);
+            let ((ta, va), (tb, vb)) = (series[k - 1], series[k]);
+            if tb > ta {
+                va + (vb - va) * (t - ta) / (tb - ta)
+            } else {
+                vb
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phases_and_transitions_follow_the_modes() {
+        let mut h = ContactHistory::new(2);
+        h.enter(0.0, "floor", 0, ContactMode::SlipPositive);
+        h.enter(0.5, "floor", 0, ContactMode::SlipPositive); // no change
+        h.enter(1.0, "floor", 0, ContactMode::Stick);
+        h.leave(1.5, "floor", 0);
+        h.enter(2.0, "floor", 0, ContactMode::SlipNegative);
+        h.extend_to(3.0);
+        let kinds: Vec<_> = h.transitions.iter().map(|t| t.kind).collect();
+        println!("{kinds:?} {:?}", h.phases);
+        assert_eq!(
+            kinds,
+            [TransitionKind::Close, TransitionKind::SlipToStick, TransitionKind::Open, TransitionKind::Close]
+        );
+        assert_eq!(h.time_sliding(0), 2.0);
+        assert_eq!(h.time_sticking(0), 0.5);
+        assert!(h.is_closed(0) && !h.is_closed(1));
+    }
+
+    #[test]
+    fn work_per_cycle_interpolates_the_cumulative_work() {
+        let mut h = ContactHistory::new(1);
+        for k in 0..=100 {
+            let t = k as f64 * 0.01;
+            h.samples.push(ContactSample {
+                t,
+                obstacle_index: 0,
+                normal_force: 1.0,
+                tangential_force: 0.0,
+                slip_velocity: 0.0,
+                friction_work: -2.0 * t,
+            });
+        }
+        let w = h.friction_work_per_cycle(1.0, 0.25, 2);
+        println!("work per cycle {w}");
+        assert!((w + 0.5).abs() < 1e-12);
+    }
+}
