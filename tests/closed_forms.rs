@@ -52,12 +52,18 @@ fn bouncing_disk_impact_times_and_accumulation_point() {
     println!("worst impact-time error over 30 impacts: {worst:.2e} s");
     assert!(worst < 1e-9);
     let t_inf = t1 * (1.0 + e) / (1.0 - e);
-    let Termination::Accumulation { t, ratio, .. } = run.termination else {
-        panic!("expected an accumulation, got {:?}", run.termination)
-    };
+    let [settle] = &run.contact.settlings[..] else { panic!("expected one settling, got {:?}", run.contact.settlings) };
+    let (t, ratio) = (settle.t_accumulation, settle.ratio);
     println!("accumulation at {t:.12} s (closed form {t_inf:.12} s), ratio {ratio:.12}");
-    assert!((t - t_inf).abs() < 1e-6);
+    assert!((t - t_inf).abs() < 1e-9);
     assert!((ratio - e).abs() < 1e-6);
+    // Then it rests on the floor: persistent contact to the end, the normal force carrying its weight.
+    let fs = &run.final_state;
+    println!("final: y = {:.15}, v = {:?}, termination {:?}", fs.position[1], fs.velocity, run.termination);
+    assert!(matches!(run.termination, Termination::Duration { .. }));
+    assert!((fs.position[1] - 0.5).abs() < 1e-9 && fs.velocity[1].abs() < 1e-9);
+    let last = run.contact.samples.last().expect("samples in persistent contact");
+    assert!((last.normal_force - g).abs() < 1e-9, "normal force {}", last.normal_force);
 }
 
 #[test]
@@ -70,7 +76,9 @@ fn accumulation_is_found_for_several_restitutions() {
         let sc = parse(&text);
         let t1 = (2.0 * 5.0 / 9.81f64).sqrt();
         let run = simulate(&sc);
-        let Termination::Accumulation { t, .. } = run.termination else { panic!("e = {e}: {:?}", run.termination) };
+        let Some(t) = run.contact.settlings.first().map(|s| s.t_accumulation) else {
+            panic!("e = {e}: {:?}", run.termination)
+        };
         let exact = t1 * (1.0 + e) / (1.0 - e);
         println!("e = {e}: {} impacts, accumulation {t:.9} s vs {exact:.9} s", run.impacts.len());
         assert!((t - exact).abs() < 1e-6);

@@ -13,11 +13,15 @@
 //! root from the safe side (quadratically at a transversal crossing) and walks past near-misses; a grazing
 //! touch (`g = 0`, `g' = 0`) is recognised and stepped over. The last bracket is refined by bisection to
 //! [`TIME_TOL`]. A disk's rim is a quadratic in `t` and is solved in closed form.
+//!
+//! A moving line (prescribed translation `d(t)`) adds `-n . d(t)` to every gap: its rate enters `g_f'` and the
+//! bound `max |n . d''|` is taken off `kappa_f`, so the steps stay safe; the disk's closed form then no longer
+//! holds and the rim is stepped like any other feature.
 
 use nalgebra::Vector2;
 
 use crate::body::{BodyState, RigidBody};
-use crate::geometry::proximity::feature_gap;
+use crate::geometry::proximity::feature_gap_at;
 use crate::geometry::{Feature, Line, Shape};
 
 use super::flight::ballistic;
@@ -49,11 +53,14 @@ pub enum SearchError {
 
 /// Searches every (line, feature) pair for the first approach to contact within `horizon` seconds of `start`.
 ///
-/// `anchors` are the pairs that were just resolved by an impact at `start`: its gap there is zero by construction
-/// (round-off aside), and they are separating.
+/// `t0` is the absolute time of `start` (moving lines are where they are at `t0 + tau`). `anchors` are the
+/// pairs that were just resolved by an impact at `start`: its gap there is zero by construction (round-off
+/// aside), and they are separating.
+#[allow(clippy::too_many_arguments)]
 pub fn first_contacts(
     body: &RigidBody,
     lines: &[Line],
+    t0: f64,
     start: &BodyState,
     gravity: &Vector2<f64>,
     horizon: f64,
@@ -64,10 +71,10 @@ pub fn first_contacts(
     for (li, line) in lines.iter().enumerate() {
         // No point of the body is farther than `reach` from its centre of mass: until the centre's distance
         // (an exact quadratic in time) falls to `reach`, nothing can touch this line.
-        let Some(entry) = reach_entry(line, start, gravity, reach, horizon) else { continue };
+        let Some(entry) = reach_entry(line, t0, start, gravity, reach, horizon) else { continue };
         for f in body.shape.features() {
             let anchored = anchors.contains(&(li, f)) && entry == 0.0;
-            if let Some(tau) = feature_root(&body.shape, f, line, start, gravity, entry, horizon, anchored)
+            if let Some(tau) = feature_root(&body.shape, f, line, t0, start, gravity, entry, horizon, anchored)
                 .map_err(|tau| SearchError::NoConvergence { line: li, feature: f, tau })?
             {
                 found.push(Contact { tau, line: li, feature: f });
@@ -80,12 +87,14 @@ pub fn first_contacts(
 
 /// First time within `horizon` at which the centre of mass comes within `reach` of the line (0 if it is
 /// already), or `None` if it never does.
-fn reach_entry(line: &Line, s: &BodyState, gravity: &Vector2<f64>, reach: f64, horizon: f64) -> Option<f64> {
-    let d = line.signed_distance(&s.position) - reach;
+fn reach_entry(line: &Line, t0: f64, s: &BodyState, gravity: &Vector2<f64>, reach: f64, horizon: f64) -> Option<f64> {
+    let d = line.snapshot(t0).signed_distance(&s.position) - reach;
     if d <= 0.0 {
         return Some(0.0);
     }
-    let t = bound_step(d, line.normal.dot(&s.velocity), line.normal.dot(gravity));
+    let n = &line.normal;
+    let rate = n.dot(&(s.velocity - line.velocity_at(t0)));
+    let t = bound_step(d, rate, n.dot(gravity) - line.motion.max_acceleration_along(n));
     (t <= horizon).then_some(t)
 }
 
@@ -121,7 +130,7 @@ fn curvature_bound(shape: &Shape, f: Feature, line: &Line, s: &BodyState, gravit
         Feature::Arc => shape.max_radius_of_curvature() + shape.bounding_radius(),
         Feature::Rim => 0.0,
     };
-    line.normal.dot(gravity) - s.omega * s.omega * reach
+    line.normal.dot(gravity) - s.omega * s.omega * reach - line.motion.max_acceleration_along(&line.normal)
 }
 
 /// Time until the arc feature can next be the touching point (its normal cone turns towards the line).
@@ -146,24 +155,25 @@ fn arc_entry_time(shape: &Shape, line: &Line, s: &BodyState) -> f64 {
     t + 1e-12 / s.omega.abs().max(1e-300) + 1e-15
 }
 
-/// First approach time of feature `f` to `line` in `[from, horizon]`, `Ok(None)` if none, `Err(tau)` if the
-/// search ran out of steps at `tau`.
+/// First approach time of feature `f` to `line` in `[from, horizon]` after absolute time `t0`, `Ok(None)` if
+/// none, `Err(tau)` if the search ran out of steps at `tau`.
 #[allow(clippy::too_many_arguments)]
 pub fn feature_root(
     shape: &Shape,
     f: Feature,
     line: &Line,
+    t0: f64,
     start: &BodyState,
     gravity: &Vector2<f64>,
     from: f64,
     horizon: f64,
     anchored: bool,
 ) -> Result<Option<f64>, f64> {
-    if let Feature::Rim = f {
+    if f == Feature::Rim && !line.is_moving() {
         return Ok(rim_root(shape, line, start, gravity, horizon, anchored));
     }
     let kappa = curvature_bound(shape, f, line, start, gravity);
-    let gap_at = |tau: f64| feature_gap(shape, f, &ballistic(start, gravity, tau), line);
+    let gap_at = |tau: f64| feature_gap_at(shape, f, &ballistic(start, gravity, tau), line, t0 + tau);
     let mut tau = from;
     for _ in 0..MAX_STEPS {
         if tau > horizon {
@@ -262,7 +272,7 @@ fn rim_root(
     horizon: f64,
     anchored: bool,
 ) -> Option<f64> {
-    let fg = feature_gap(shape, Feature::Rim, start, line)?;
+    let fg = crate::geometry::proximity::feature_gap(shape, Feature::Rim, start, line)?;
     let g0 = if anchored { 0.0 } else { fg.gap.max(0.0) };
     let (r, a) = (fg.rate, line.normal.dot(gravity));
     let tau = if g0 == 0.0 {
@@ -302,7 +312,7 @@ mod tests {
         let depth = 1.414;
         let line = Line::new("floor", Point2::new(0.0, -depth), Vector2::new(1.0, 0.0), Point2::origin()).unwrap();
         let s = BodyState { position: Point2::origin(), angle: 0.0, velocity: Vector2::zeros(), omega: 40.0 };
-        let c = first_contacts(&body, &[line], &s, &Vector2::zeros(), 1.0, &[]).unwrap();
+        let c = first_contacts(&body, &[line], 0.0, &s, &Vector2::zeros(), 1.0, &[]).unwrap();
         // The corner at -135 deg turns towards -90 deg and reaches y = -depth at -90 deg - acos(depth / sqrt 2).
         let delta = (depth / 2f64.sqrt()).acos();
         let exact = (std::f64::consts::FRAC_PI_4 - delta) / 40.0;

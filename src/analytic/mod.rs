@@ -6,50 +6,85 @@
 //! `q'_E = q'_A + M^-1 (W_N Lambda_N + W_H Lambda_H)` (eq. (12) and (15) added).
 //! Work grows with the number of events, not with simulated time: nothing is sampled on a grid unless the
 //! scene asks for the paper's RK4 method.
+//!
+//! When impacts accumulate, or a feature touches a line at zero normal speed, the body goes on in persistent
+//! contact ([`persistent`]) until every contact opens; impacts of other features during persistent contact,
+//! and impacts of several features at once, are solved together ([`joint`]).
 
 pub mod events;
 pub mod flight;
+mod joint;
 pub mod laws;
+pub mod ode;
+pub mod persistent;
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector3;
 
 use crate::body::BodyState;
-use crate::geometry::proximity::{contact_frame, frame_at};
+use crate::geometry::proximity::{contact_frame, contact_frame_at, frame_at_time};
 use crate::geometry::{Feature, Line};
 use crate::scene::Scene;
-use crate::trace::{FinalState, ImpactRecord, Termination};
+use crate::trace::{ContactHistory, FinalState, ImpactRecord, Settling, Termination};
 use flight::{ballistic, rk4_step, FlightMethod};
 use laws::{resolve, ContactLaw};
+use persistent::{Closed, Phase, PhaseEnd, Segment};
 
 /// Two contacts closer in time than this are reported as simultaneous (s).
 pub const SIMULTANEOUS_TOL: f64 = 1e-9;
 
-/// The body's motion as closed-form flight pieces: `state_at(t)` is exact anywhere.
+/// The body's motion: closed-form flight pieces and, in persistent contact, dense-output segments;
+/// `state_at(t)` is exact in flight and within the integrator's tolerance in contact.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Trajectory {
-    /// `(t_start, state at t_start just after any impact)`, increasing in time.
+    /// `(t_start, state at t_start just after any impact)`, increasing in time; a flight piece lasts until the
+    /// next piece or the next contact segment.
     pub pieces: Vec<(f64, BodyState)>,
+    /// Persistent-contact segments, increasing in time.
+    pub segments: Vec<Segment>,
     pub end: f64,
-    pub gravity: Vector2<f64>,
+    pub gravity: nalgebra::Vector2<f64>,
 }
 
 impl Trajectory {
     /// State at time `t` (clamped to the run's span).
     pub fn state_at(&self, t: f64) -> BodyState {
         let t = t.clamp(0.0, self.end);
+        let k = self.segments.partition_point(|s| s.end < t);
         let i = self.pieces.partition_point(|(t0, _)| *t0 <= t).saturating_sub(1);
         let (t0, s0) = self.pieces[i];
-        ballistic(&s0, &self.gravity, t - t0)
+        match self.segments.get(k) {
+            // A segment covers t unless a flight piece started inside it later (a release at its end).
+            Some(seg) if seg.start <= t && !seg.steps.is_empty() && !(t0 > seg.start && t0 <= t && t0 >= seg.end) => {
+                seg.state_at(t)
+            }
+            _ => ballistic(&s0, &self.gravity, t - t0),
+        }
+    }
+
+    /// End of flight piece `k`: the next piece's start or the next contact segment's start.
+    pub fn flight_end(&self, k: usize) -> f64 {
+        let t0 = self.pieces[k].0;
+        let next = self.pieces.get(k + 1).map_or(self.end, |p| p.0);
+        let seg = self.segments.iter().find(|s| s.start >= t0).map_or(f64::INFINITY, |s| s.start);
+        next.min(seg)
     }
 }
 
-/// Counters of the work done.
+/// Counters of the work done, and the accuracy reached in persistent contact.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RunStats {
     /// Event searches started (one per flight segment).
     pub searches: usize,
     /// RK4 steps taken (RK4 flight only).
     pub rk4_steps: usize,
+    /// Phases of persistent contact (one per set of contact states).
+    pub contact_phases: usize,
+    /// Accepted integrator steps in persistent contact.
+    pub contact_steps: usize,
+    /// Largest local error estimate of an accepted step, relative to the tolerance (<= 1).
+    pub contact_max_error: f64,
+    /// Largest gap of a closed contact at a step end (m): the drift of the contact constraint.
+    pub contact_max_drift: f64,
 }
 
 /// The result of one analytic run.
@@ -61,6 +96,8 @@ pub struct AnalyticRun {
     pub final_state: FinalState,
     pub trajectory: Trajectory,
     pub stats: RunStats,
+    /// Persistent contact: phases, transitions, forces, friction work.
+    pub contact: ContactHistory,
 }
 
 /// Runs the scene with its own contact law.
@@ -79,13 +116,16 @@ pub fn simulate_with(scene: &Scene, law: &ContactLaw) -> AnalyticRun {
     // what was integrated, and the trajectory is not extended into the persistent contact).
     let end = run.t;
     let final_state = FinalState::new(end, &run.state, &scene.body, &scene.gravity);
+    run.history.extend_to(end);
+    run.history.friction_work = run.work.clone();
     AnalyticRun {
         law: *law,
         impacts: run.impacts,
         termination,
         final_state,
-        trajectory: Trajectory { pieces: run.pieces, end, gravity: scene.gravity },
+        trajectory: Trajectory { pieces: run.pieces, segments: run.segments, end, gravity: scene.gravity },
         stats: run.stats,
+        contact: run.history,
     }
 }
 
@@ -99,6 +139,12 @@ struct EventLoop<'a> {
     stats: RunStats,
     /// `(line, feature)` of each contact of the last impact.
     anchors: Vec<(usize, Feature)>,
+    /// Contacts in persistent contact now.
+    closed: Vec<Closed>,
+    /// Friction work per obstacle in persistent contact so far (J).
+    work: Vec<f64>,
+    history: ContactHistory,
+    segments: Vec<Segment>,
 }
 
 impl<'a> EventLoop<'a> {
@@ -113,20 +159,32 @@ impl<'a> EventLoop<'a> {
             pieces: vec![(0.0, s)],
             stats: RunStats::default(),
             anchors: Vec::new(),
+            closed: Vec::new(),
+            work: vec![0.0; scene.obstacles.len()],
+            history: ContactHistory::new(scene.obstacles.len()),
+            segments: Vec::new(),
         }
     }
 
     fn closed_form(&mut self) -> Termination {
         let sc = self.scene;
+        if sc.analytic.persistent_contact {
+            self.closed = persistent::touching(sc, 0.0, &self.state);
+        }
         loop {
             if self.impacts.len() >= sc.analytic.max_impacts {
                 return Termination::ImpactLimit { t: self.t, limit: sc.analytic.max_impacts };
             }
+            if !self.closed.is_empty() {
+                if let Some(end) = self.persistent() {
+                    return end;
+                }
+            }
             self.stats.searches += 1;
             let horizon = sc.duration - self.t;
+            let (body, lines, gravity) = (&sc.body, &sc.obstacles, &sc.gravity);
             let contacts =
-                match events::first_contacts(&sc.body, &sc.obstacles, &self.state, &sc.gravity, horizon, &self.anchors)
-                {
+                match events::first_contacts(body, lines, self.t, &self.state, gravity, horizon, &self.anchors) {
                     Ok(c) => c,
                     Err(e) => return Termination::SearchFailed { t: self.t, detail: format!("{e:?}") },
                 };
@@ -137,22 +195,175 @@ impl<'a> EventLoop<'a> {
             };
             self.state = ballistic(&self.state, &sc.gravity, first.tau);
             self.t += first.tau;
-            // Contacts closing together, at distinct body points, are one simultaneous impact.
-            let u = |st: &BodyState, c: &events::Contact| st.rotation().inverse() * (-sc.obstacles[c.line].normal);
-            let mut together: Vec<(usize, Feature, nalgebra::Point2<f64>)> = Vec::new();
-            for c in contacts.iter().filter(|c| c.tau - first.tau < SIMULTANEOUS_TOL) {
-                let Some(p) = sc.body.shape.feature_point(c.feature, u(&self.state, c)) else { continue };
-                if !together.iter().any(|(l, _, q)| *l == c.line && (q - p).norm() < 1e-9) {
-                    together.push((c.line, c.feature, p));
+            let together = self.together(&contacts, first.tau);
+            // A touch at (nearly) zero normal speed closes a persistent contact rather than an impact.
+            if sc.analytic.persistent_contact {
+                let touching = persistent::touching(sc, self.t, &self.state);
+                if !touching.is_empty()
+                    && together.iter().all(|c| touching.iter().any(|t| t.line == c.0 && t.feature == c.1))
+                {
+                    self.pieces.push((self.t, self.state));
+                    self.closed = touching;
+                    continue;
                 }
             }
             let end = if together.len() > 1 {
-                self.simultaneous_impact(&together)
+                self.joint_impact(&together)
             } else {
                 self.impact(first.line, Some(first.feature), Vec::new())
             };
             if let Some(end) = end {
                 return end;
+            }
+            if sc.analytic.persistent_contact {
+                self.closed = persistent::touching(sc, self.t, &self.state);
+            }
+        }
+    }
+
+    /// Contacts that close together with the first (within [`SIMULTANEOUS_TOL`]), at distinct body points.
+    fn together(&self, contacts: &[events::Contact], tau: f64) -> Vec<(usize, Feature, nalgebra::Point2<f64>)> {
+        let sc = self.scene;
+        let u = |st: &BodyState, c: &events::Contact| st.rotation().inverse() * (-sc.obstacles[c.line].normal);
+        let mut together: Vec<(usize, Feature, nalgebra::Point2<f64>)> = Vec::new();
+        for c in contacts.iter().filter(|c| c.tau - tau < SIMULTANEOUS_TOL) {
+            let Some(p) = sc.body.shape.feature_point(c.feature, u(&self.state, c)) else { continue };
+            if !together.iter().any(|(l, _, q)| *l == c.line && (q - p).norm() < 1e-9) {
+                together.push((c.line, c.feature, p));
+            }
+        }
+        together
+    }
+
+    /// Persistent contact from the current state until every contact opens (`None`: flight resumes) or the
+    /// run ends.
+    fn persistent(&mut self) -> Option<Termination> {
+        let sc = self.scene;
+        let mut stalled = 0;
+        loop {
+            if self.t >= sc.duration {
+                return Some(Termination::Duration { t: sc.duration });
+            }
+            let states = match persistent::choose(sc, self.t, &self.state, &self.closed) {
+                Ok(s) => s,
+                Err(detail) => {
+                    self.history.warnings.push(detail.clone());
+                    return Some(Termination::Painleve { t: self.t, detail });
+                }
+            };
+            let pairs: Vec<(Closed, laws::complementarity::State)> = self.closed.iter().copied().zip(states).collect();
+            for (li, line) in sc.obstacles.iter().enumerate() {
+                match persistent::obstacle_mode(&pairs, li) {
+                    Some(mode) => self.history.enter(self.t, &line.name, li, mode),
+                    None => self.history.leave(self.t, &line.name, li),
+                }
+            }
+            let kept: Vec<(Closed, laws::complementarity::State)> =
+                pairs.into_iter().filter(|(_, s)| *s != laws::complementarity::State::Open).collect();
+            if kept.is_empty() {
+                self.anchors = self.closed.iter().map(|c| (c.line, c.feature)).collect();
+                self.closed.clear();
+                self.pieces.push((self.t, self.state));
+                return None;
+            }
+            self.closed = kept.iter().map(|(c, _)| *c).collect();
+            // Remove the round-off (or the last bounce's zeno-speed remnant) that violates the equalities; a slip
+            // that just starts from rest is held at zero for the projection too.
+            let held: Vec<_> = kept
+                .iter()
+                .map(|&(c, s)| match s {
+                    laws::complementarity::State::Slip(d) if d != 0.0 => {
+                        let slip =
+                            persistent::kinematics(sc, self.t, &self.state, c, laws::complementarity::Tangential::Free)
+                                .map_or(0.0, |k| k.velocity.y);
+                        (c, if slip.abs() <= persistent::SLIP_TOL { laws::complementarity::State::Stick } else { s })
+                    }
+                    _ => (c, s),
+                })
+                .collect();
+            self.state = persistent::project_velocity(sc, self.t, &self.state, &held);
+            let t0 = self.t;
+            let phase = Phase::new(sc, kept, self.t, &self.state);
+            let res = phase.run(self.t, &self.state, &self.work, sc.duration);
+            self.stats.contact_phases += 1;
+            self.stats.contact_steps += res.steps;
+            self.stats.contact_max_error = self.stats.contact_max_error.max(res.max_error);
+            self.stats.contact_max_drift = self.stats.contact_max_drift.max(res.max_drift);
+            self.record_samples(&res.samples);
+            self.t = res.t;
+            self.state = res.state;
+            self.work = res.work;
+            if !res.segment.steps.is_empty() {
+                self.segments.push(res.segment);
+            }
+            self.history.extend_to(self.t);
+            stalled = if self.t - t0 < 1e-12 { stalled + 1 } else { 0 };
+            if stalled > 16 {
+                return Some(Termination::SearchFailed {
+                    t: self.t,
+                    detail: "persistent contact: the contact states keep changing without time advancing".into(),
+                });
+            }
+            match res.end {
+                PhaseEnd::Duration => return Some(Termination::Duration { t: sc.duration }),
+                PhaseEnd::Transition => {}
+                PhaseEnd::Failed(detail) => return Some(Termination::SearchFailed { t: self.t, detail }),
+                PhaseEnd::Touch { line, feature, rate } => {
+                    self.pieces.push((self.t, self.state));
+                    if rate > -sc.analytic.zeno_speed {
+                        self.closed.push(Closed { line, feature });
+                        continue;
+                    }
+                    // An impact of a new feature: solved together with the closed contacts.
+                    let u = self.state.rotation().inverse();
+                    let mut set: Vec<(usize, Feature, nalgebra::Point2<f64>)> = Vec::new();
+                    for c in self.closed.iter().map(|c| (c.line, c.feature)).chain([(line, feature)]) {
+                        let dir = u * (-sc.obstacles[c.0].normal);
+                        if let Some(p) = sc.body.shape.feature_point(c.1, dir) {
+                            set.push((c.0, c.1, p));
+                        }
+                    }
+                    if let Some(end) = self.joint_impact(&set) {
+                        return Some(end);
+                    }
+                    self.closed = persistent::touching(sc, self.t, &self.state);
+                    if self.closed.is_empty() {
+                        for (li, l) in sc.obstacles.iter().enumerate() {
+                            self.history.leave(self.t, &l.name, li);
+                        }
+                        return None;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds a phase's samples to the history, one per obstacle in contact: forces summed, slip velocity
+    /// normal-force weighted.
+    fn record_samples(&mut self, samples: &[(f64, Vec<(f64, f64, f64)>, Vec<f64>)]) {
+        let sc = self.scene;
+        for (t, forces, work) in samples {
+            for (li, _) in sc.obstacles.iter().enumerate() {
+                let mine: Vec<(f64, f64, f64)> =
+                    self.closed.iter().zip(forces).filter(|(c, _)| c.line == li).map(|(_, f)| *f).collect();
+                if mine.is_empty() {
+                    continue;
+                }
+                let n: f64 = mine.iter().map(|f| f.0).sum();
+                let h: f64 = mine.iter().map(|f| f.1).sum();
+                let slip = if n > 0.0 {
+                    mine.iter().map(|f| f.0 * f.2).sum::<f64>() / n
+                } else {
+                    mine.iter().map(|f| f.2).sum::<f64>() / mine.len() as f64
+                };
+                self.history.samples.push(crate::trace::ContactSample {
+                    t: *t,
+                    obstacle_index: li,
+                    normal_force: n,
+                    tangential_force: h,
+                    slip_velocity: slip,
+                    friction_work: work[li],
+                });
             }
         }
     }
@@ -160,7 +371,7 @@ impl<'a> EventLoop<'a> {
     fn rk4(&mut self) -> Termination {
         let sc = self.scene;
         let h = sc.analytic.rk4_step;
-        let gap = |s: &BodyState, line: &Line| contact_frame(&sc.body.shape, s, line).1.gap;
+        let gap = |s: &BodyState, line: &Line, t: f64| contact_frame(&sc.body.shape, s, &line.snapshot(t)).1.gap;
         self.stats.searches += 1;
         while self.t < sc.duration {
             if self.impacts.len() >= sc.analytic.max_impacts {
@@ -172,13 +383,13 @@ impl<'a> EventLoop<'a> {
             // Sampled detection: a line is hit where the gap is negative at the end of a step.
             let mut hit: Option<(f64, usize)> = None;
             for (li, line) in sc.obstacles.iter().enumerate() {
-                if gap(&next, line) >= 0.0 {
+                if gap(&next, line, self.t + step) >= 0.0 {
                     continue;
                 }
                 let (mut lo, mut hi) = (0.0, step);
                 while hi - lo > events::TIME_TOL {
                     let mid = 0.5 * (lo + hi);
-                    if gap(&rk4_step(&self.state, &sc.gravity, mid), line) < 0.0 {
+                    if gap(&rk4_step(&self.state, &sc.gravity, mid), line, self.t + mid) < 0.0 {
                         hi = mid;
                     } else {
                         lo = mid;
@@ -211,11 +422,11 @@ impl<'a> EventLoop<'a> {
     fn impact(&mut self, li: usize, feature: Option<Feature>, simultaneous: Vec<String>) -> Option<Termination> {
         let sc = self.scene;
         let line = &sc.obstacles[li];
-        let (support_feature, support_frame) = contact_frame(&sc.body.shape, &self.state, line);
+        let (support_feature, support_frame) = contact_frame_at(&sc.body.shape, &self.state, line, self.t);
         // The feature the search tracked; its point where it still answers, else the support point.
         let u = self.state.rotation().inverse() * (-line.normal);
         let (feature, frame) = match feature.and_then(|f| sc.body.shape.feature_point(f, u).map(|p| (f, p))) {
-            Some((f, p)) => (f, frame_at(&self.state, line, &p)),
+            Some((f, p)) => (f, frame_at_time(&self.state, line, &p, self.t)),
             None => (support_feature, support_frame),
         };
         let m_inv = sc.body.inverse_mass_matrix();
@@ -266,110 +477,10 @@ impl<'a> EventLoop<'a> {
         self.accumulation(li, velocity_e.x)
     }
 
-    /// Resolves contacts that close at the same instant together (frictionless complementarity problem,
-    /// [`laws::simultaneous`]), reporting one record per obstacle with the impulse-weighted contact point.
-    fn simultaneous_impact(&mut self, contacts: &[(usize, Feature, nalgebra::Point2<f64>)]) -> Option<Termination> {
-        let sc = self.scene;
-        let frames: Vec<_> = contacts.iter().map(|(l, _, p)| frame_at(&self.state, &sc.obstacles[*l], p)).collect();
-        let m_inv = sc.body.inverse_mass_matrix();
-        let qdot_a = self.state.qdot();
-        let slipping = frames.iter().any(|f| f.relative_velocity(&qdot_a).y.abs() > 1e-9);
-        if self.law.friction != laws::FrictionModel::None && self.law.mu > 0.0 && slipping {
-            // Coupled impacts with friction are not modelled: resolve the first alone and say so.
-            let names: Vec<String> = contacts[1..]
-                .iter()
-                .map(|(l, f, _)| format!("{} on '{}'", feature_name(*f), sc.obstacles[*l].name))
-                .collect();
-            return self.impact(contacts[0].0, Some(contacts[0].1), names);
-        }
-        let n = frames.len();
-        let w_n: Vec<Vector3<f64>> = frames.iter().map(|f| f.w_n()).collect();
-        let g = nalgebra::DMatrix::from_fn(n, n, |i, j| w_n[i].dot(&(m_inv * w_n[j])));
-        let u = nalgebra::DVector::from_fn(n, |i, _| w_n[i].dot(&qdot_a));
-        let out = laws::simultaneous::resolve_frictionless(self.law.law, self.law.restitution, &g, &u);
-        let total = &out.compression + &out.expansion;
-        let qdot_e = qdot_a + m_inv * (0..n).fold(Vector3::zeros(), |acc, i| acc + w_n[i] * total[i]);
-        let u_e = nalgebra::DVector::from_fn(n, |i, _| w_n[i].dot(&qdot_e));
-        let t_a = sc.body.kinetic_energy(&self.state);
-        self.state = self.state.with_qdot(&qdot_e);
-        let d_t = sc.body.kinetic_energy(&self.state) - t_a;
-        let share = |i: usize| 0.5 * total[i] * (u[i] + u_e[i]);
-        let share_total: f64 = (0..n).map(share).sum();
-
-        let mut lines: Vec<usize> = contacts.iter().map(|c| c.0).collect();
-        lines.dedup();
-        let mut hit_line = lines[0];
-        let mut best = -1.0;
-        for &li in &lines {
-            let idx: Vec<usize> = (0..n).filter(|&i| contacts[i].0 == li).collect();
-            let sum = |v: &nalgebra::DVector<f64>| idx.iter().map(|&i| v[i]).sum::<f64>();
-            let (ln, lc) = (sum(&total), sum(&out.compression));
-            // Impulse-weighted contact point (the first contact's if nothing pushes).
-            let point = if ln > 0.0 {
-                nalgebra::Point2::from(
-                    idx.iter().fold(Vector2::zeros(), |a, &i| a + frames[i].point.coords * total[i]) / ln,
-                )
-            } else {
-                frames[idx[0]].point
-            };
-            let line = &sc.obstacles[li];
-            let frame = crate::geometry::ContactFrame {
-                point,
-                normal: line.normal,
-                tangent: line.tangent,
-                lever: point - self.state.position,
-                gap: line.signed_distance(&point),
-            };
-            let (before, after) = (frame.relative_velocity(&qdot_a), frame.relative_velocity(&qdot_e));
-            let de: f64 = idx.iter().map(|&i| share(i)).sum();
-            let names: Vec<String> = idx.iter().map(|&i| feature_name(contacts[i].1)).collect();
-            let mut warnings = out.warnings.clone();
-            warnings.push(format!(
-                "simultaneous contact of {} on '{}', solved jointly (frictionless complementarity problem); \
-                 impulses {}",
-                names.join(", "),
-                line.name,
-                idx.iter().map(|&i| format!("{:.6}", total[i])).collect::<Vec<_>>().join(", ")
-            ));
-            self.impacts.push(ImpactRecord {
-                t: self.t,
-                obstacle: line.name.clone(),
-                obstacle_index: li,
-                point: [point.x, point.y],
-                normal: [line.normal.x, line.normal.y],
-                tangent: [line.tangent.x, line.tangent.y],
-                g_na: before.x,
-                g_ha: before.y,
-                lambda_nc: Some(lc),
-                lambda_hc: Some(0.0),
-                lambda_ne: Some(ln - lc),
-                lambda_he: Some(0.0),
-                lambda_n: ln,
-                lambda_h: 0.0,
-                g_ne: after.x,
-                g_he: after.y,
-                delta_energy: de,
-                // One obstacle: the whole kinetic energy change; several: apportioned like the identity's terms.
-                delta_energy_velocities: if share_total != 0.0 { d_t * de / share_total } else { 0.0 },
-                regime: laws::Regime::Frictionless.name().to_string(),
-                warnings,
-                feature: Some(names.join(" + ")),
-                abc: None,
-            });
-            if ln > best {
-                best = ln;
-                hit_line = li;
-            }
-        }
-        self.pieces.push((self.t, self.state));
-        self.anchors = contacts.iter().map(|c| (c.0, c.1)).collect();
-        let g_ne = (0..n).filter(|&i| contacts[i].0 == hit_line).map(|i| u_e[i]).fold(f64::INFINITY, f64::min);
-        self.accumulation(hit_line, g_ne)
-    }
-
     /// Detects an accumulation of impacts on line `li` after an impact that left normal velocity `g_ne`, and
-    /// stops runs the impact law has made inadmissible.
-    fn accumulation(&self, li: usize, g_ne: f64) -> Option<Termination> {
+    /// stops runs the impact law has made inadmissible. With persistent contact the accumulation is recorded
+    /// ([`Settling`]) and the run goes on in contact; without, it ends the run.
+    fn accumulation(&mut self, li: usize, g_ne: f64) -> Option<Termination> {
         let sc = self.scene;
         let s = &self.state;
         // Energy scale of the scene: initial kinetic energy plus the potential energy of falling one body size.
@@ -412,6 +523,16 @@ impl<'a> EventLoop<'a> {
         } else {
             (0.0, self.t)
         };
+        if sc.analytic.persistent_contact && sc.flight_closed_form() {
+            self.history.settlings.push(Settling {
+                obstacle: sc.obstacles[li].name.clone(),
+                t_last_impact: self.t,
+                t_accumulation: t_acc,
+                ratio,
+                impacts: times.len(),
+            });
+            return None;
+        }
         Some(Termination::Accumulation {
             t: t_acc,
             obstacle: sc.obstacles[li].name.clone(),

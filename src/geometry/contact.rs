@@ -26,6 +26,8 @@ pub struct ContactFrame {
     pub lever: Vector2<f64>,
     /// Signed normal distance `g_N` (eq. (4)).
     pub gap: f64,
+    /// Velocity of the line (the platform's `z'`, zero for a fixed line).
+    pub platform_velocity: Vector2<f64>,
 }
 
 impl ContactFrame {
@@ -39,9 +41,13 @@ impl ContactFrame {
         Vector3::new(self.tangent.x, self.tangent.y, self.lever.perp(&self.tangent))
     }
 
-    /// Relative velocities `(gN', gH')` of eq. (10) for generalized velocity `qdot = (vx, vy, omega)`.
+    /// Relative velocities `(gN', gH')` of eq. (10) for generalized velocity `qdot = (vx, vy, omega)`: the
+    /// body's `W^T q'` minus the platform's velocity along `n` and `t` (the paper's `z'` terms).
     pub fn relative_velocity(&self, qdot: &Vector3<f64>) -> Vector2<f64> {
-        Vector2::new(self.w_n().dot(qdot), self.w_h().dot(qdot))
+        Vector2::new(
+            self.w_n().dot(qdot) - self.normal.dot(&self.platform_velocity),
+            self.w_h().dot(qdot) - self.tangent.dot(&self.platform_velocity),
+        )
     }
 
     /// The effective inverse mass `G = [[A, B], [B, C]]` of eq. (19) for inverse mass matrix `m_inv`.

@@ -109,6 +109,15 @@ impl Line {
         Line { point: self.point + self.motion.displacement(t), motion: LineMotion::default(), ..self.clone() }
     }
 
+    /// The line at time `t`, borrowed when it does not move (no copy on the fixed-line hot paths).
+    pub fn snapshot(&self, t: f64) -> std::borrow::Cow<'_, Line> {
+        if self.is_moving() {
+            std::borrow::Cow::Owned(self.at(t))
+        } else {
+            std::borrow::Cow::Borrowed(self)
+        }
+    }
+
     /// Velocity of the line's points at time `t`.
     pub fn velocity_at(&self, t: f64) -> Vector2<f64> {
         self.motion.velocity_at(t)

@@ -33,6 +33,30 @@ pub fn feature_gap(shape: &Shape, f: Feature, state: &BodyState, line: &Line) ->
     Some(FeatureGap { gap: line.signed_distance(&p), rate: line.normal.dot(&state.point_velocity(&r)), body_point: s })
 }
 
+/// [`feature_gap`] against a line that may move: the line where it is at time `t`, and the gap rate relative to
+/// its velocity.
+pub fn feature_gap_at(shape: &Shape, f: Feature, state: &BodyState, line: &Line, t: f64) -> Option<FeatureGap> {
+    if !line.is_moving() {
+        return feature_gap(shape, f, state, line);
+    }
+    let mut fg = feature_gap(shape, f, state, &line.at(t))?;
+    fg.rate -= line.normal.dot(&line.velocity_at(t));
+    Some(fg)
+}
+
+/// [`contact_frame`] against a line that may move, at time `t`.
+pub fn contact_frame_at(shape: &Shape, state: &BodyState, line: &Line, t: f64) -> (Feature, ContactFrame) {
+    let (f, s) = shape.support(direction_to_line(state, line));
+    (f, frame_at_time(state, line, &s, t))
+}
+
+/// [`frame_at`] against a line that may move, at time `t` (with the platform velocity).
+pub fn frame_at_time(state: &BodyState, line: &Line, s: &Point2<f64>, t: f64) -> ContactFrame {
+    let mut frame = frame_at(state, &line.snapshot(t), s);
+    frame.platform_velocity = line.velocity_at(t);
+    frame
+}
+
 /// The contact frame at the closest point of the shape to the line (the support point towards the line).
 pub fn contact_frame(shape: &Shape, state: &BodyState, line: &Line) -> (Feature, ContactFrame) {
     let (f, s) = shape.support(direction_to_line(state, line));
@@ -43,7 +67,14 @@ pub fn contact_frame(shape: &Shape, state: &BodyState, line: &Line) -> (Feature,
 pub fn frame_at(state: &BodyState, line: &Line, s: &Point2<f64>) -> ContactFrame {
     let lever = state.rotation() * s.coords;
     let point = state.position + lever;
-    ContactFrame { point, normal: line.normal, tangent: line.tangent, lever, gap: line.signed_distance(&point) }
+    ContactFrame {
+        point,
+        normal: line.normal,
+        tangent: line.tangent,
+        lever,
+        gap: line.signed_distance(&point),
+        platform_velocity: Vector2::zeros(),
+    }
 }
 
 /// Minimum signed distance of the shape from the line.

@@ -9,7 +9,7 @@ use crate::compare::Comparison;
 use crate::engine::{EngineRun, ShapeReport};
 use crate::pipeline::RunResult;
 use crate::scene::Precision;
-use crate::trace::{FinalState, ImpactRecord, Termination};
+use crate::trace::{ContactSummary, FinalState, ImpactRecord, Termination};
 
 /// Version of the summary layout; bumped on any incompatible change.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -47,6 +47,8 @@ pub struct EngineSummary {
     pub final_state: FinalState,
     pub max_penetration: f64,
     pub warnings: Vec<String>,
+    /// Persistent contact: per-obstacle totals, phases, transitions.
+    pub contact: ContactSummary,
 }
 
 /// An engine impact: the shared impact keys plus what only the engine has.
@@ -75,13 +77,36 @@ pub struct AnalyticSummary {
     pub impacts: Vec<ImpactRecord>,
     pub termination: Termination,
     pub final_state: FinalState,
+    /// Persistent contact: per-obstacle totals, phases, transitions, accumulations that led into it.
+    pub contact: ContactSummary,
+    /// What the integrator reached in persistent contact.
+    pub contact_accuracy: ContactAccuracy,
+}
+
+/// Accuracy of the persistent-contact integration (Dormand-Prince 5(4), see `analytic::persistent`).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ContactAccuracy {
+    pub rtol: f64,
+    pub atol: f64,
+    pub phases: usize,
+    pub steps: usize,
+    /// Largest local error estimate of an accepted step relative to the tolerance (<= 1 by construction).
+    pub max_error_ratio: f64,
+    /// Largest gap of a closed contact at a step end (m): the drift of the contact constraint.
+    pub max_constraint_drift: f64,
 }
 
 /// Version of rapier2d the engine side is built against (kept in step with Cargo.toml by a test).
 pub const RAPIER_VERSION: &str = "0.36";
 
+fn names(scene: &crate::scene::Scene) -> Vec<&str> {
+    scene.obstacles.iter().map(|o| o.name.as_str()).collect()
+}
+
 impl AnalyticSummary {
-    fn new(a: &AnalyticRun, flight: FlightMethod) -> Self {
+    fn new(a: &AnalyticRun, scene: &crate::scene::Scene) -> Self {
+        let flight = scene.analytic.flight;
+        let tol = scene.analytic.contact_tolerance;
         AnalyticSummary {
             law: a.law.law,
             friction: a.law.friction,
@@ -91,6 +116,15 @@ impl AnalyticSummary {
             impacts: a.impacts.clone(),
             termination: a.termination.clone(),
             final_state: a.final_state.clone(),
+            contact: ContactSummary::new(&a.contact, &names(scene)),
+            contact_accuracy: ContactAccuracy {
+                rtol: tol.rtol,
+                atol: tol.atol,
+                phases: a.stats.contact_phases,
+                steps: a.stats.contact_steps,
+                max_error_ratio: a.stats.contact_max_error,
+                max_constraint_drift: a.stats.contact_max_drift,
+            },
         }
     }
 }
@@ -121,13 +155,13 @@ impl EngineSummary {
             final_state: e.final_state.clone(),
             max_penetration: e.max_penetration,
             warnings: e.warnings.clone(),
+            contact: ContactSummary::new(&e.contact, &names(scene)),
         }
     }
 }
 
 impl Summary {
     pub fn from_run(r: &RunResult) -> Summary {
-        let flight = r.scene.analytic.flight;
         Summary {
             schema_version: SCHEMA_VERSION,
             scene: r.scene.name.clone(),
@@ -135,10 +169,10 @@ impl Summary {
             scene_sha256: r.scene.source_hash(),
             harness_version: env!("CARGO_PKG_VERSION").to_string(),
             rapier_version: RAPIER_VERSION.to_string(),
-            analytic: AnalyticSummary::new(&r.analytic, flight),
+            analytic: AnalyticSummary::new(&r.analytic, &r.scene),
             engine: r.engine.as_ref().map(|e| EngineSummary::new(e, &r.scene)),
             comparison: r.comparison.clone(),
-            laws: r.laws.iter().map(|a| AnalyticSummary::new(a, flight)).collect(),
+            laws: r.laws.iter().map(|a| AnalyticSummary::new(a, &r.scene)).collect(),
         }
     }
 

@@ -191,6 +191,19 @@ pub struct AnalyticFile {
     /// Impacts accumulate when the post-impact normal velocity falls below this (m/s).
     #[serde(default = "default_zeno_speed")]
     pub zeno_speed: f64,
+    /// Relative tolerance of the integrator in persistent contact (Dormand-Prince 5(4), per step).
+    #[serde(default = "default_contact_rtol")]
+    pub contact_rtol: f64,
+    /// Absolute tolerance of the integrator in persistent contact (m, rad, m/s, rad/s, J).
+    #[serde(default = "default_contact_atol")]
+    pub contact_atol: f64,
+    /// After an accumulation of impacts or a touch at zero normal speed, go on in persistent contact (default);
+    /// `false` ends the run there with `accumulation`, as a flight-only model.
+    #[serde(default = "default_true")]
+    pub persistent_contact: bool,
+    /// Interval of the contact-force samples in persistent contact (s).
+    #[serde(default = "default_sample_interval")]
+    pub sample_interval: f64,
 }
 
 fn default_flight() -> FlightMethod {
@@ -202,6 +215,18 @@ fn default_max_impacts() -> usize {
 fn default_zeno_speed() -> f64 {
     1e-6
 }
+fn default_true() -> bool {
+    true
+}
+fn default_contact_rtol() -> f64 {
+    1e-11
+}
+fn default_contact_atol() -> f64 {
+    1e-12
+}
+fn default_sample_interval() -> f64 {
+    1e-3
+}
 
 impl Default for AnalyticFile {
     fn default() -> Self {
@@ -210,6 +235,10 @@ impl Default for AnalyticFile {
             rk4_step: None,
             max_impacts: default_max_impacts(),
             zeno_speed: default_zeno_speed(),
+            contact_rtol: default_contact_rtol(),
+            contact_atol: default_contact_atol(),
+            sample_interval: default_sample_interval(),
+            persistent_contact: true,
         }
     }
 }

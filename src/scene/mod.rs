@@ -55,6 +55,12 @@ pub struct AnalyticSettings {
     pub rk4_step: f64,
     pub max_impacts: usize,
     pub zeno_speed: f64,
+    /// Integrator tolerance in persistent contact.
+    pub contact_tolerance: crate::analytic::ode::Tolerance,
+    /// Interval of contact-force samples (s).
+    pub sample_interval: f64,
+    /// Go on in persistent contact after an accumulation (else stop there).
+    pub persistent_contact: bool,
 }
 
 /// A validated scene.
@@ -130,6 +136,11 @@ impl Scene {
     /// The body's initial generalized state.
     pub fn initial_state(&self) -> BodyState {
         self.initial
+    }
+
+    /// True when the analytic side uses closed-form flight (persistent contact needs it).
+    pub fn flight_closed_form(&self) -> bool {
+        self.analytic.flight == FlightMethod::ClosedForm
     }
 
     /// SHA-256 of the scene file's text, hex.
@@ -351,6 +362,15 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
     if !finite_positive(a.zeno_speed) {
         return fail("analytic.zeno_speed", "a positive speed in m/s", a.zeno_speed.to_string());
     }
+    for (field, v) in [
+        ("analytic.contact_rtol", a.contact_rtol),
+        ("analytic.contact_atol", a.contact_atol),
+        ("analytic.sample_interval", a.sample_interval),
+    ] {
+        if !finite_positive(v) {
+            return fail(field, "a positive number", v.to_string());
+        }
+    }
     if let Some(r) = raw.log.rate_hz {
         if !finite_positive(r) {
             return fail("log.rate_hz", "a positive logging rate in samples per second", r.to_string());
@@ -398,7 +418,15 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
         initial,
         obstacles,
         contact,
-        analytic: AnalyticSettings { flight: a.flight, rk4_step, max_impacts: a.max_impacts, zeno_speed: a.zeno_speed },
+        analytic: AnalyticSettings {
+            flight: a.flight,
+            rk4_step,
+            max_impacts: a.max_impacts,
+            zeno_speed: a.zeno_speed,
+            contact_tolerance: crate::analytic::ode::Tolerance { rtol: a.contact_rtol, atol: a.contact_atol },
+            sample_interval: a.sample_interval,
+            persistent_contact: a.persistent_contact,
+        },
         engine: raw.engine.clone(),
         log_rate_hz: raw.log.rate_hz,
     })

@@ -67,6 +67,7 @@ pub fn reason(t: &Termination) -> &'static str {
         Termination::ImpactLimit { .. } => "impact-limit",
         Termination::SearchFailed { .. } => "search-failed",
         Termination::Inadmissible { .. } => "inadmissible",
+        Termination::Painleve { .. } => "painleve",
     }
 }
 

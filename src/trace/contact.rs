@@ -123,6 +123,21 @@ pub struct ContactSample {
     pub friction_work: f64,
 }
 
+/// Where impacts on one obstacle accumulated and persistent contact began (analytic side).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settling {
+    pub obstacle: String,
+    /// The last impact resolved (s): persistent contact starts here.
+    pub t_last_impact: f64,
+    /// The accumulation point extrapolated from the last bounce intervals (s); for bounces shrinking by a
+    /// constant ratio `r` it is `t_k + dt_k r / (1 - r)` exactly.
+    pub t_accumulation: f64,
+    /// The ratio of the last two bounce intervals (0 when fewer than three impacts on the obstacle).
+    pub ratio: f64,
+    /// Impacts on the obstacle in the run of bounces.
+    pub impacts: usize,
+}
+
 /// Persistent contact over a run.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactHistory {
@@ -136,6 +151,8 @@ pub struct ContactHistory {
     pub friction_work: Vec<f64>,
     /// Problems met (a Painleve case, an integration tolerance not reached, ...).
     pub warnings: Vec<String>,
+    /// Accumulations of impacts that led into persistent contact.
+    pub settlings: Vec<Settling>,
 }
 
 impl ContactHistory {
@@ -236,6 +253,57 @@ impl ContactHistory {
     /// Whether obstacle `i` is in persistent contact now.
     pub fn is_closed(&self, i: usize) -> bool {
         self.open_phase(i).is_some()
+    }
+}
+
+/// Persistent contact on one obstacle over a run, in totals.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObstacleContact {
+    pub obstacle: String,
+    /// Time in persistent contact, sticking and sliding (s).
+    pub time_in_contact: f64,
+    pub time_sticking: f64,
+    pub time_sliding: f64,
+    /// Work of the friction force in persistent contact (J, <= 0).
+    pub friction_work: f64,
+    /// Transitions of each kind, in [`TransitionKind::ALL`] order.
+    pub transitions: [usize; 5],
+}
+
+/// The summary's view of a [`ContactHistory`]: totals per obstacle, phases and transitions (the force samples
+/// go to the MCAP log and the report's figures instead).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactSummary {
+    pub obstacles: Vec<ObstacleContact>,
+    pub phases: Vec<ContactPhase>,
+    pub transitions: Vec<ContactTransition>,
+    pub settlings: Vec<Settling>,
+    pub warnings: Vec<String>,
+}
+
+impl ContactSummary {
+    /// Totals of `h` for obstacles named `names` (scene order).
+    pub fn new(h: &ContactHistory, names: &[&str]) -> Self {
+        let obstacles = names
+            .iter()
+            .enumerate()
+            .map(|(i, name)| ObstacleContact {
+                obstacle: name.to_string(),
+                time_in_contact: h.time_in(i, |_| true),
+                time_sticking: h.time_sticking(i),
+                time_sliding: h.time_sliding(i),
+                friction_work: h.friction_work.get(i).copied().unwrap_or(0.0),
+                transitions: TransitionKind::ALL
+                    .map(|k| h.transitions.iter().filter(|t| t.obstacle_index == i && t.kind == k).count()),
+            })
+            .collect();
+        ContactSummary {
+            obstacles,
+            phases: h.phases.clone(),
+            transitions: h.transitions.clone(),
+            settlings: h.settlings.clone(),
+            warnings: h.warnings.clone(),
+        }
     }
 }
 

@@ -7,7 +7,10 @@ pub mod contact;
 
 use serde::{Deserialize, Serialize};
 
-pub use contact::{ContactHistory, ContactMode, ContactPhase, ContactSample, ContactTransition, TransitionKind};
+pub use contact::{
+    ContactHistory, ContactMode, ContactPhase, ContactSample, ContactSummary, ContactTransition, ObstacleContact,
+    Settling, TransitionKind,
+};
 
 use crate::body::{BodyState, RigidBody};
 
@@ -69,6 +72,9 @@ pub enum Termination {
     /// The impact law produced a state that cannot go on: the contact left closing (an assumed regime with
     /// `Lambda_N < 0`), or a non-finite or runaway state (a flagged energy-gaining law feeding on itself).
     Inadmissible { t: f64, detail: String },
+    /// Persistent contact with friction has no admissible contact state, or several different motions
+    /// (Painleve's paradox); reported, not resolved.
+    Painleve { t: f64, detail: String },
 }
 
 impl Termination {
@@ -79,7 +85,8 @@ impl Termination {
             | Termination::Accumulation { t, .. }
             | Termination::ImpactLimit { t, .. }
             | Termination::SearchFailed { t, .. }
-            | Termination::Inadmissible { t, .. } => *t,
+            | Termination::Inadmissible { t, .. }
+            | Termination::Painleve { t, .. } => *t,
         }
     }
 
@@ -97,6 +104,7 @@ impl Termination {
                 format!("event search failed at t = {t:.6} s: {detail}")
             }
             Termination::Inadmissible { t, detail } => format!("stopped at t = {t:.6} s: {detail}"),
+            Termination::Painleve { t, detail } => format!("stopped at t = {t:.9} s: {detail}"),
         }
     }
 }

@@ -22,3 +22,8 @@ pub fn xcheck(args: &[&str]) -> Output {
     );
     out
 }
+
+/// A reference scene by name (reference/scenes/<name>.toml).
+pub fn reference_scene(name: &str) -> impact_xcheck::Scene {
+    impact_xcheck::Scene::load(&root().join(format!("reference/scenes/{name}.toml"))).unwrap()
+}

@@ -20,8 +20,8 @@
 //! and slip reversal found on the way ([`FrictionModel::Coulomb`], see [`darboux_keller`]).
 
 pub mod assumed;
+pub mod complementarity;
 pub mod darboux_keller;
-pub mod simultaneous;
 
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};

@@ -1,0 +1,459 @@
+//! Persistent contact: the body stays on one or more lines and moves under gravity and contact forces
+//! (the paper's eq. (7) with the index sets `I_N` of persistent and `I_H` of sticking contacts).
+//!
+//! Between events the state of every closed contact is fixed (stick, or slip in a known direction) and the
+//! contact forces follow from the acceleration-level problem of [`complementarity`]: for contact `i` with lever
+//! arm `r` from the centre of mass, radius of curvature `rho` of the body's contour there (0 at a vertex) and
+//! line acceleration `z''`,
+//!
+//! ```text
+//! gN'' = W_N^T q'' - omega^2 (n . r + rho) - n . z''      (support-function identity h'' + h = rho)
+//! gH'' = W_H^T q'' - omega^2 (t . r) - t . z''            (acceleration of the material point)
+//! q''  = M^-1 (f + W_N lambda_N + W_H lambda_H)
+//! ```
+//!
+//! The motion is integrated by Dormand-Prince 5(4) ([`ode`]) with the friction work of each obstacle as extra
+//! states. The events that end a phase are roots of functions of the dense output, bracketed to
+//! [`events::TIME_TOL`]: the state's margin reaching zero (a contact opens: `lambda_N -> 0`; sticking ends:
+//! `|lambda_H| -> mu lambda_N`), a slip velocity reaching zero, and a feature not in contact reaching a line.
+//! At every event the states are chosen anew over all combinations; no admissible one, or two different
+//! motions, is a Painleve-type case and ends the run with a report.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+use super::events::{GAP_TOL, TIME_TOL};
+use super::laws::complementarity::{self, Answer, ContactRow, Normal, Scale, State, Tangential};
+use super::ode::{self, DenseStep};
+use crate::body::BodyState;
+use crate::geometry::proximity::{feature_gap_at, frame_at_time};
+use crate::geometry::{ContactFrame, Feature, Shape};
+use crate::scene::Scene;
+use crate::trace::ContactMode;
+
+/// A slip speed below this is no slip when states are chosen (m/s).
+pub const SLIP_TOL: f64 = 1e-9;
+/// A pair within this distance of a line, not separating faster than the scene's `zeno_speed`, touches (m).
+pub const TOUCH_GAP: f64 = 1e-9;
+
+/// A closed contact: feature `feature` of the body on obstacle `line`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Closed {
+    pub line: usize,
+    pub feature: Feature,
+}
+
+/// A stretch of persistent contact, as dense-output steps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    pub start: f64,
+    pub end: f64,
+    pub steps: Vec<DenseStep>,
+}
+
+impl Segment {
+    /// Body state at `t` in `[start, end]`.
+    pub fn state_at(&self, t: f64) -> BodyState {
+        let k = self.steps.partition_point(|s| s.t1() < t).min(self.steps.len() - 1);
+        from_vector(&self.steps[k].at(t))
+    }
+}
+
+/// Generalized state `(x, y, phi, vx, vy, omega)` followed by the friction work of each obstacle.
+pub fn to_vector(s: &BodyState, work: &[f64]) -> DVector<f64> {
+    let mut v = DVector::zeros(6 + work.len());
+    v.fixed_rows_mut::<6>(0).copy_from_slice(&[
+        s.position.x,
+        s.position.y,
+        s.angle,
+        s.velocity.x,
+        s.velocity.y,
+        s.omega,
+    ]);
+    v.rows_mut(6, work.len()).copy_from_slice(work);
+    v
+}
+
+/// The body state of a state vector.
+pub fn from_vector(v: &DVector<f64>) -> BodyState {
+    BodyState {
+        position: nalgebra::Point2::new(v[0], v[1]),
+        angle: v[2],
+        velocity: nalgebra::Vector2::new(v[3], v[4]),
+        omega: v[5],
+    }
+}
+
+/// Radius of curvature of the contour at body point `s` of feature `f`.
+fn curvature_radius(shape: &Shape, f: Feature, s: &nalgebra::Point2<f64>) -> f64 {
+    match (shape, f) {
+        (Shape::Parabola(arc), Feature::Arc) => arc.radius_of_curvature(s.x),
+        (Shape::Circle { radius }, Feature::Rim) => *radius,
+        _ => 0.0,
+    }
+}
+
+/// One closed contact at one instant: its frame, its row of the complementarity problem, and its velocities.
+#[derive(Clone, Copy, Debug)]
+pub struct Kinematics {
+    pub frame: ContactFrame,
+    pub row: ContactRow,
+    /// `(gN', gH')` relative to the line.
+    pub velocity: nalgebra::Vector2<f64>,
+}
+
+/// The kinematics of contact `c` at `(t, s)`, or `None` where its feature no longer faces the line.
+pub fn kinematics(scene: &Scene, t: f64, s: &BodyState, c: Closed, tangential: Tangential) -> Option<Kinematics> {
+    let line = &scene.obstacles[c.line];
+    let u = s.rotation().inverse() * (-line.normal);
+    let p = scene.body.shape.feature_point(c.feature, u)?;
+    let frame = frame_at_time(s, line, &p, t);
+    let rho = curvature_radius(&scene.body.shape, c.feature, &p);
+    let free = Vector3::new(scene.gravity.x, scene.gravity.y, 0.0);
+    let (w_n, w_h) = (frame.w_n(), frame.w_h());
+    let z2 = line.acceleration_at(t);
+    let w2 = s.omega * s.omega;
+    let r = frame.lever;
+    let row = ContactRow {
+        w_n,
+        w_h,
+        b_n: w_n.dot(&free) - w2 * (line.normal.dot(&r) + rho) - line.normal.dot(&z2),
+        b_h: w_h.dot(&free) - w2 * line.tangent.dot(&r) - line.tangent.dot(&z2),
+        mu: scene.contact.mu,
+        tangential,
+        normal: Normal::Unilateral,
+    };
+    Some(Kinematics { frame, row, velocity: frame.relative_velocity(&s.qdot()) })
+}
+
+/// Force and slack scales of the scene for the complementarity problems.
+pub fn scale(scene: &Scene) -> Scale {
+    let g = scene.gravity.norm().max(1e-3);
+    Scale { force: scene.body.mass * g, mass: scene.body.mass }
+}
+
+/// The tangential constraint a state imposes while it lasts.
+fn tangential_of(state: State) -> Tangential {
+    match state {
+        State::Slip(s) if s != 0.0 => Tangential::Sliding(s),
+        _ => Tangential::Free,
+    }
+}
+
+/// The contact mode of obstacle `line` given its closed contacts' states: stick only if all stick.
+pub fn obstacle_mode(states: &[(Closed, State)], line: usize) -> Option<ContactMode> {
+    let mine: Vec<State> = states.iter().filter(|(c, _)| c.line == line).map(|(_, s)| *s).collect();
+    if mine.is_empty() || mine.iter().all(|s| *s == State::Open) {
+        return None;
+    }
+    let slip = mine.iter().find_map(|s| match s {
+        State::Slip(d) => Some(*d),
+        _ => None,
+    });
+    Some(match slip {
+        Some(d) if d > 0.0 => ContactMode::SlipPositive,
+        Some(d) if d < 0.0 => ContactMode::SlipNegative,
+        // Frictionless closed contacts slip freely; report the direction of their motion.
+        Some(_) => ContactMode::Stick,
+        None => ContactMode::Stick,
+    })
+}
+
+/// What the states of the closed contacts are now, chosen over every combination.
+pub fn choose(scene: &Scene, t: f64, s: &BodyState, closed: &[Closed]) -> Result<Vec<State>, String> {
+    let mut rows = Vec::with_capacity(closed.len());
+    for &c in closed {
+        let k = kinematics(scene, t, s, c, Tangential::Free).ok_or("a closed contact's feature left the line")?;
+        let slip = k.velocity.y;
+        let tangential = if slip.abs() > SLIP_TOL { Tangential::Sliding(slip.signum()) } else { Tangential::Free };
+        rows.push(ContactRow { tangential, ..k.row });
+    }
+    let m_inv = scene.body.inverse_mass_matrix();
+    match complementarity::solve(&m_inv, &rows, scale(scene)) {
+        Answer::Unique(sol) => Ok(sol.states),
+        Answer::Inconsistent => Err(format!(
+            "Painleve inconsistency at t = {t:.9} s: no combination of contact states (open, stick, slip) is \
+             admissible for {} closed contact(s) with mu = {} (the friction force would have to push the body into \
+             the line harder than the normal force can hold: a tangential impact, which this model does not resolve)",
+            closed.len(),
+            scene.contact.mu
+        )),
+        Answer::Indeterminate(sols) => Err(format!(
+            "Painleve indeterminacy at t = {t:.9} s: {} admissible motions ({}) with mu = {}",
+            sols.len(),
+            sols.iter().map(|x| format!("{:?}", x.states)).collect::<Vec<_>>().join(" / "),
+            scene.contact.mu
+        )),
+    }
+}
+
+/// Removes the velocity that violates the closed contacts' equalities (`gN' = 0`; `gH' = 0` where they stick)
+/// by the smallest change in the kinetic metric: `dq' = -M^-1 J^T (J M^-1 J^T)^+ (J q' - v_line)`.
+pub fn project_velocity(scene: &Scene, t: f64, s: &BodyState, closed: &[(Closed, State)]) -> BodyState {
+    let m_inv: Matrix3<f64> = scene.body.inverse_mass_matrix();
+    let mut rows: Vec<(Vector3<f64>, f64)> = Vec::new();
+    for &(c, st) in closed {
+        if st == State::Open {
+            continue;
+        }
+        let Some(k) = kinematics(scene, t, s, c, Tangential::Free) else { continue };
+        rows.push((k.row.w_n, k.velocity.x));
+        if st == State::Stick {
+            rows.push((k.row.w_h, k.velocity.y));
+        }
+    }
+    if rows.is_empty() {
+        return *s;
+    }
+    let j = DMatrix::from_fn(rows.len(), 3, |r, c| rows[r].0[c]);
+    let v = DVector::from_fn(rows.len(), |r, _| rows[r].1);
+    let minv = DMatrix::from_fn(3, 3, |r, c| m_inv[(r, c)]);
+    let a = &j * &minv * j.transpose();
+    let Ok(x) = a.svd(true, true).solve(&v, 1e-12) else { return *s };
+    let dq = &minv * j.transpose() * x;
+    s.with_qdot(&(s.qdot() - Vector3::new(dq[0], dq[1], dq[2])))
+}
+
+/// Everything evaluated at one point of the dense output.
+struct Eval {
+    deriv: DVector<f64>,
+    /// Per closed contact: `(lambda_N, lambda_H, gH')`.
+    forces: Vec<(f64, f64, f64)>,
+    /// Event functions: the states' margin (in units of the force scale), then `s gH'` of each slipping
+    /// contact; the phase holds while each stays above its floor. `-inf` where the states cannot hold at all.
+    events: Vec<f64>,
+    /// A feature not in contact below a line: `(line, feature, gap)`.
+    touch: Option<(usize, Feature, f64)>,
+}
+
+/// How a phase of persistent contact ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PhaseEnd {
+    /// The scene's duration was reached.
+    Duration,
+    /// A contact's state must change (a contact opens, stick <-> slip, slip stops).
+    Transition,
+    /// Feature `feature` reached obstacle `line` with normal velocity `rate` (< 0: closing).
+    Touch { line: usize, feature: Feature, rate: f64 },
+    /// The equalities of the states had no solution, or the integrator could not go on.
+    Failed(String),
+}
+
+/// One phase of persistent contact with fixed contact states, until the first event.
+pub struct Phase<'a> {
+    scene: &'a Scene,
+    closed: Vec<(Closed, State)>,
+    /// Event floors: `min(0, value at the start) - eps`, so a phase whose margin starts at round-off below
+    /// zero does not end at once, and a real crossing is found within `eps` (1e-10 of the force scale for
+    /// the margin, 1e-12 m/s for a slip velocity: ~1e-13 s for a slip stopping at a few m/s^2).
+    floors: Vec<f64>,
+}
+
+/// What a phase produced.
+pub struct PhaseResult {
+    pub end: PhaseEnd,
+    pub t: f64,
+    pub state: BodyState,
+    pub work: Vec<f64>,
+    pub segment: Segment,
+    /// `(t, per closed contact (lambda_N, lambda_H, gH'), friction work per obstacle)` at the sample times.
+    pub samples: Vec<(f64, Vec<(f64, f64, f64)>, Vec<f64>)>,
+    /// Accepted steps, largest relative error estimate, largest gap drift of a closed contact.
+    pub steps: usize,
+    pub max_error: f64,
+    pub max_drift: f64,
+}
+
+impl<'a> Phase<'a> {
+    /// A phase of `closed` contacts (with their states) starting at `(t0, s0)`.
+    pub fn new(scene: &'a Scene, closed: Vec<(Closed, State)>, t0: f64, s0: &BodyState) -> Self {
+        let mut phase = Phase { scene, closed, floors: Vec::new() };
+        let start = phase.eval(t0, &to_vector(s0, &vec![0.0; scene.obstacles.len()]));
+        phase.floors =
+            start.events.iter().enumerate().map(|(i, &v)| v.min(0.0) - if i == 0 { 1e-10 } else { 1e-12 }).collect();
+        phase
+    }
+
+    fn holds(&self, e: &Eval) -> bool {
+        e.touch.is_none() && e.events.iter().zip(&self.floors).all(|(v, f)| v >= f)
+    }
+
+    fn eval(&self, t: f64, y: &DVector<f64>) -> Eval {
+        let sc = self.scene;
+        let s = from_vector(y);
+        let m_inv = sc.body.inverse_mass_matrix();
+        let mut rows = Vec::with_capacity(self.closed.len());
+        let mut slips = Vec::with_capacity(self.closed.len());
+        let mut events = vec![f64::NEG_INFINITY];
+        for &(c, st) in &self.closed {
+            // A feature that left the line (the arc's tangent point past its end) leaves rows short: choose again.
+            if let Some(k) = kinematics(sc, t, &s, c, tangential_of(st)) {
+                rows.push(k.row);
+                slips.push(k.velocity.y);
+            }
+        }
+        let mut deriv = DVector::zeros(y.len());
+        deriv.fixed_rows_mut::<3>(0).copy_from_slice(&[s.velocity.x, s.velocity.y, s.omega]);
+        let mut acc = Vector3::new(sc.gravity.x, sc.gravity.y, 0.0);
+        let mut forces = Vec::new();
+        if rows.len() == self.closed.len() {
+            let states: Vec<State> = self.closed.iter().map(|(_, st)| *st).collect();
+            match complementarity::solve_states(&m_inv, &rows, &states, scale(sc)) {
+                Some(sol) => {
+                    acc += sol.delta;
+                    events[0] = sol.margin.min(1e300) / scale(sc).force;
+                    for (i, &(c, st)) in self.closed.iter().enumerate() {
+                        forces.push((sol.lambda_n[i], sol.lambda_h[i], slips[i]));
+                        deriv[6 + c.line] += sol.lambda_h[i] * slips[i];
+                        if let State::Slip(d) = st {
+                            if d != 0.0 {
+                                events.push(d * slips[i]);
+                            }
+                        }
+                    }
+                }
+                None => {}
+            }
+        }
+        deriv.fixed_rows_mut::<3>(3).copy_from_slice(acc.as_slice());
+        // Features not in contact must stay clear of the lines.
+        let mut touch = None;
+        for (li, line) in sc.obstacles.iter().enumerate() {
+            for f in sc.body.shape.features() {
+                if self.closed.iter().any(|(c, _)| c.line == li && c.feature == f) {
+                    continue;
+                }
+                let Some(fg) = feature_gap_at(&sc.body.shape, f, &s, line, t) else { continue };
+                if fg.gap < 0.0 && touch.is_none_or(|(_, _, g): (usize, Feature, f64)| fg.gap < g) {
+                    touch = Some((li, f, fg.gap));
+                }
+            }
+        }
+        Eval { deriv, forces, events, touch }
+    }
+
+    /// Integrates from `(t0, s0)` with friction work `work0` until the first event or `t_end`.
+    pub fn run(&self, t0: f64, s0: &BodyState, work0: &[f64], t_end: f64) -> PhaseResult {
+        let sc = self.scene;
+        let tol = sc.analytic.contact_tolerance;
+        let f = |t: f64, y: &DVector<f64>| self.eval(t, y).deriv;
+        let dt_sample = sc.analytic.sample_interval;
+        let max_h = (10.0 * dt_sample).min(0.01);
+        let mut y = to_vector(s0, work0);
+        let (mut t, mut h) = (t0, dt_sample.min(1e-3));
+        let mut steps = Vec::new();
+        let mut samples = Vec::new();
+        let (mut max_error, mut max_drift): (f64, f64) = (0.0, 0.0);
+        let mut next_sample = (t0 / dt_sample).floor() * dt_sample + dt_sample;
+        let sample = |t: f64, y: &DVector<f64>| {
+            (t, self.eval(t, y).forces, y.rows(6, y.len() - 6).iter().copied().collect::<Vec<f64>>())
+        };
+        samples.push(sample(t0, &y));
+        let mut end = PhaseEnd::Duration;
+        let mut guard = 0usize;
+        while t < t_end {
+            guard += 1;
+            if guard > 10_000_000 {
+                end = PhaseEnd::Failed("more than 1e7 integration steps in one contact phase".into());
+                break;
+            }
+            let hh = h.min(max_h).min(t_end - t);
+            let attempt = ode::try_step(&f, t, &y, hh, tol);
+            h = attempt.next_h;
+            if !attempt.next_h.is_finite() || hh < 1e-15 {
+                end = PhaseEnd::Failed(format!("step size underflow at t = {t:.9} s"));
+                break;
+            }
+            let Some(step) = attempt.step else { continue };
+            max_error = max_error.max(attempt.error);
+            // Look for the first point where an event function turns negative (end and interior points, so
+            // a feature that dips under a line within one step is not stepped over).
+            let probes = [0.25, 0.5, 0.75, 1.0];
+            let bad = |tt: f64| !self.holds(&self.eval(tt, &step.at(tt)));
+            let hit = probes.iter().map(|p| step.t0 + p * step.h).find(|&tt| bad(tt));
+            let (t1, stop) = match hit {
+                None => (step.t1(), false),
+                Some(mut hi) => {
+                    let mut lo = step.t0;
+                    while hi - lo > TIME_TOL {
+                        let mid = 0.5 * (lo + hi);
+                        if mid <= lo || mid >= hi {
+                            break;
+                        }
+                        if bad(mid) {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    (lo, true)
+                }
+            };
+            while next_sample <= t1 {
+                samples.push(sample(next_sample, &step.at(next_sample)));
+                next_sample += dt_sample;
+            }
+            y = step.at(t1);
+            t = t1;
+            steps.push(step);
+            let s = from_vector(&y);
+            for &(c, _) in &self.closed {
+                if let Some(k) = kinematics(sc, t, &s, c, Tangential::Free) {
+                    max_drift = max_drift.max(k.frame.gap.abs());
+                }
+            }
+            if stop {
+                // Which event: a touch (gap crossing at the bad side) or a change of state.
+                let after = self.eval(t + TIME_TOL, &steps.last().expect("pushed").at(t + TIME_TOL));
+                end = match after.touch {
+                    Some((line, feature, _)) => {
+                        let rate =
+                            feature_gap_at(&sc.body.shape, feature, &s, &sc.obstacles[line], t).map_or(0.0, |g| g.rate);
+                        PhaseEnd::Touch { line, feature, rate }
+                    }
+                    None => PhaseEnd::Transition,
+                };
+                break;
+            }
+        }
+        if samples.last().is_none_or(|(ts, _, _)| *ts < t) {
+            samples.push(sample(t, &y));
+        }
+        let work = y.rows(6, y.len() - 6).iter().copied().collect();
+        PhaseResult {
+            end,
+            t,
+            state: from_vector(&y),
+            work,
+            segment: Segment { start: t0, end: t, steps },
+            samples,
+            steps: 0,
+            max_error,
+            max_drift,
+        }
+        .with_steps()
+    }
+}
+
+impl PhaseResult {
+    fn with_steps(mut self) -> Self {
+        self.steps = self.segment.steps.len();
+        self
+    }
+}
+
+/// Pairs that touch at `(t, s)`: within [`TOUCH_GAP`] of a line, with a normal speed below `zeno_speed`.
+pub fn touching(scene: &Scene, t: f64, s: &BodyState) -> Vec<Closed> {
+    let mut out: Vec<(Closed, nalgebra::Point2<f64>)> = Vec::new();
+    for (li, line) in scene.obstacles.iter().enumerate() {
+        for f in scene.body.shape.features() {
+            let Some(fg) = feature_gap_at(&scene.body.shape, f, s, line, t) else { continue };
+            if fg.gap.abs() <= TOUCH_GAP.max(GAP_TOL) && fg.rate.abs() < scene.analytic.zeno_speed {
+                // One point touching once: the arc's tangent point at an end coincides with the vertex there.
+                if !out.iter().any(|(c, p)| c.line == li && (p - fg.body_point).norm() < 1e-9) {
+                    out.push((Closed { line: li, feature: f }, fg.body_point));
+                }
+            }
+        }
+    }
+    out.into_iter().map(|(c, _)| c).collect()
+}

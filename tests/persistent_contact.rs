@@ -1,0 +1,196 @@
+//! Persistent contact on the analytic side against closed forms: sliding to rest, an incline that holds or
+//! not, a disk that starts rolling, bounces that settle, a box landing flat, and the damper wedged between
+//! vibrating platforms. Every motion here with a closed form is held to 1e-9.
+
+mod common;
+
+use common::reference_scene;
+use impact_xcheck::analytic::{simulate, AnalyticRun};
+use impact_xcheck::trace::{ContactMode, Termination, TransitionKind};
+use impact_xcheck::Scene;
+
+fn transitions(run: &AnalyticRun, kind: TransitionKind) -> Vec<f64> {
+    run.contact.transitions.iter().filter(|t| t.kind == kind).map(|t| t.t).collect()
+}
+
+fn report(name: &str, run: &AnalyticRun) {
+    println!("{name}: {} impacts, {:?}", run.impacts.len(), run.termination);
+    for t in &run.contact.transitions {
+        println!("  {:>14} on {:<15} at t = {:.12} s", t.kind.name(), t.obstacle, t.t);
+    }
+    println!(
+        "  contact phases {}, steps {}, max error ratio {:.3e}, max drift {:.3e} m, friction work {:?} J",
+        run.stats.contact_phases,
+        run.stats.contact_steps,
+        run.stats.contact_max_error,
+        run.stats.contact_max_drift,
+        run.contact.friction_work
+    );
+}
+
+fn assert_close(what: &str, got: f64, exact: f64, tol: f64) {
+    println!("  {what}: {got:.12} vs closed form {exact:.12} (error {:.2e}, tolerance {tol:.0e})", got - exact);
+    assert!((got - exact).abs() <= tol, "{what}: {got} vs {exact}");
+}
+
+#[test]
+fn a_box_slides_to_rest_at_v0_over_mu_g() {
+    let sc = reference_scene("box-slide-to-rest");
+    let run = simulate(&sc);
+    report(&sc.name, &run);
+    let (v0, mu, g) = (sc.initial.velocity.x, sc.contact.mu, -sc.gravity.y);
+    let t_stop = v0 / (mu * g);
+    let stops = transitions(&run, TransitionKind::SlipToStick);
+    assert_eq!(stops.len(), 1, "one stop");
+    assert_close("stop time", stops[0], t_stop, 1e-9);
+    assert_close(
+        "stopping distance",
+        run.final_state.position[0] - sc.initial.position.x,
+        v0 * v0 / (2.0 * mu * g),
+        1e-9,
+    );
+    assert_close("friction work", run.contact.total_friction_work(), -0.5 * sc.body.mass * v0 * v0, 1e-9);
+    assert_close("time sliding", run.contact.time_sliding(0), t_stop, 1e-9);
+    assert_close("final speed", run.final_state.velocity[0], 0.0, 1e-9);
+    assert_close("final angle", run.final_state.angle, 0.0, 1e-12);
+    // The two corners together carry the weight at every sample.
+    let worst = run.contact.samples.iter().map(|s| (s.normal_force - sc.body.mass * g).abs()).fold(0.0, f64::max);
+    assert_close("worst normal force error", worst, 0.0, 1e-9);
+    assert!(matches!(run.termination, Termination::Duration { .. }));
+}
+
+fn incline_angle(sc: &Scene) -> f64 {
+    let t = sc.obstacles[0].tangent;
+    t.y.atan2(t.x)
+}
+
+#[test]
+fn a_block_on_an_incline_sticks_when_tan_theta_is_below_mu() {
+    let sc = reference_scene("incline-stick");
+    let run = simulate(&sc);
+    report(&sc.name, &run);
+    let (th, m, g) = (incline_angle(&sc), sc.body.mass, -sc.gravity.y);
+    assert!(th.tan() <= sc.contact.mu);
+    assert_close("displacement", (run.final_state.position[0] - sc.initial.position.x).abs(), 0.0, 1e-12);
+    assert_close("time sticking", run.contact.time_sticking(0), sc.duration, 1e-12);
+    let last = run.contact.samples.last().unwrap();
+    // Friction holds the block up the slope (+ along the line's direction).
+    assert_close("friction force", last.tangential_force, m * g * th.sin(), 1e-9);
+    assert_close("normal force", last.normal_force, m * g * th.cos(), 1e-9);
+}
+
+#[test]
+fn a_block_on_a_steep_incline_slides_at_g_sin_minus_mu_cos() {
+    let sc = reference_scene("incline-slide");
+    let run = simulate(&sc);
+    report(&sc.name, &run);
+    let (th, mu, g, m) = (incline_angle(&sc), sc.contact.mu, -sc.gravity.y, sc.body.mass);
+    assert!(th.tan() > mu);
+    let a = g * (th.sin() - mu * th.cos());
+    let d = 0.5 * a * sc.duration * sc.duration;
+    let moved = nalgebra::Vector2::new(
+        run.final_state.position[0] - sc.initial.position.x,
+        run.final_state.position[1] - sc.initial.position.y,
+    );
+    assert_close("distance down the slope", -moved.dot(&sc.obstacles[0].tangent), d, 1e-9);
+    assert_close(
+        "speed",
+        -nalgebra::Vector2::from(run.final_state.velocity).dot(&sc.obstacles[0].tangent),
+        a * sc.duration,
+        1e-9,
+    );
+    assert_close("friction work", run.contact.total_friction_work(), -mu * m * g * th.cos() * d, 1e-9);
+    assert_close("time sliding", run.contact.time_sliding(0), sc.duration, 1e-12);
+    assert!(run.contact.phases.iter().all(|p| p.mode == ContactMode::SlipNegative));
+}
+
+#[test]
+fn a_spinning_disk_reaches_pure_rolling_at_the_closed_form_time() {
+    let sc = reference_scene("disk-spin-to-roll");
+    let run = simulate(&sc);
+    report(&sc.name, &run);
+    let (v0, w0, r) = (sc.initial.velocity.x, sc.initial.omega, 0.5);
+    let (mu, g) = (sc.contact.mu, -sc.gravity.y);
+    let kappa = sc.body.inertia / (sc.body.mass * r * r);
+    let t_roll = (v0 + r * w0).abs() / (mu * g * (1.0 + 1.0 / kappa));
+    let rolls = transitions(&run, TransitionKind::SlipToStick);
+    assert_eq!(rolls.len(), 1);
+    assert_close("rolling from", rolls[0], t_roll, 1e-9);
+    let v = (v0 - kappa * r * w0) / (1.0 + kappa);
+    assert_close("rolling speed", run.final_state.velocity[0], v, 1e-9);
+    assert_close("rolling spin", run.final_state.angular_velocity, -v / r, 1e-9);
+    let ke = |vx: f64, w: f64| 0.5 * sc.body.mass * vx * vx + 0.5 * sc.body.inertia * w * w;
+    assert_close(
+        "friction work = kinetic energy lost",
+        run.contact.total_friction_work(),
+        ke(v, -v / r) - ke(v0, w0),
+        1e-9,
+    );
+}
+
+#[test]
+fn a_bouncing_disk_settles_at_its_accumulation_point_then_rolls() {
+    let sc = reference_scene("disk-bounce-settle");
+    let run = simulate(&sc);
+    report(&sc.name, &run);
+    let (e, mu, g, r) = (sc.contact.restitution, sc.contact.mu, -sc.gravity.y, 0.5);
+    let h = sc.initial.position.y - r;
+    let t1 = (2.0 * h / g).sqrt();
+    let settle = &run.contact.settlings[0];
+    assert_close("accumulation point", settle.t_accumulation, t1 * (1.0 + e) / (1.0 - e), 1e-9);
+    // Friction in the bounces: every impact slips, taking mu (1 + e) v_k off the slip times (1 + 1/kappa); over all
+    // bounces sum (1 + e) v_k = (1 + e) v1 / (1 - e). Persistent contact then stops the rest of the slip.
+    let kappa = sc.body.inertia / (sc.body.mass * r * r);
+    let v1 = g * t1;
+    let slip_left = sc.initial.velocity.x - mu * (1.0 + 1.0 / kappa) * (1.0 + e) * v1 / (1.0 - e);
+    let t_roll = t1 * (1.0 + e) / (1.0 - e) + slip_left / (mu * g * (1.0 + 1.0 / kappa));
+    let rolls = transitions(&run, TransitionKind::SlipToStick);
+    assert_eq!(rolls.len(), 1, "rolls once");
+    // The bounces below zeno_speed (1e-7 m/s) are not resolved one by one: persistent contact starts at the last
+    // resolved impact, a few 1e-8 s early, with a slip differing by O(mu zeno_speed): 1e-6 s bounds the effect.
+    assert_close("rolling from", rolls[0], t_roll, 1e-6);
+    let v_roll =
+        sc.initial.velocity.x - mu * g * (t_roll - t1 * (1.0 + e) / (1.0 - e)) - mu * (1.0 + e) * v1 / (1.0 - e);
+    assert_close("rolling speed", run.final_state.velocity[0], v_roll, 1e-6);
+    assert_close("rests on the floor", run.final_state.position[1], r, 1e-9);
+}
+
+#[test]
+fn a_box_landing_flat_does_not_spin_and_settles() {
+    let sc = reference_scene("box-flat-landing");
+    let run = simulate(&sc);
+    report(&sc.name, &run);
+    let first = &run.impacts[0];
+    let e = sc.contact.restitution;
+    println!("  first impact: {first:?}");
+    let after = run.trajectory.state_at(first.t + 1e-6);
+    assert_close("spin after the first landing", after.omega, 0.0, 1e-12);
+    assert_close("vy+ / vy-", first.g_ne / first.g_na, -e, 1e-12);
+    let t1 = (2.0 * 0.2 / 9.81f64).sqrt();
+    assert_close("accumulation point", run.contact.settlings[0].t_accumulation, t1 * (1.0 + e) / (1.0 - e), 1e-9);
+    assert_close("rests at y = h", run.final_state.position[1], 0.25, 1e-9);
+    assert_close("final spin", run.final_state.angular_velocity, 0.0, 1e-12);
+}
+
+#[test]
+fn the_wedged_damper_stays_put_without_vibration_and_dissipates_with_it() {
+    let sc = reference_scene("damper-wedge-vibrating");
+    let text = sc.source_text.replace("amplitude = 0.0005", "amplitude = 0.0");
+    let still = Scene::parse(&text, std::path::Path::new("still.toml")).unwrap();
+    let run = simulate(&still);
+    report("damper, platforms still", &run);
+    assert_close("displacement", run.final_state.position[1] - still.initial.position.y, 0.0, 1e-12);
+    assert_close("time sticking left", run.contact.time_sticking(0), still.duration, 1e-12);
+    let last_l = run.contact.samples.iter().rev().find(|s| s.obstacle_index == 0).unwrap();
+    let last_r = run.contact.samples.iter().rev().find(|s| s.obstacle_index == 1).unwrap();
+    assert_close("symmetric normal forces", last_l.normal_force - last_r.normal_force, 0.0, 1e-9);
+
+    let run = simulate(&sc);
+    report(&sc.name, &run);
+    let period = 1.0 / sc.obstacles[1].motion.frequency;
+    let per_cycle = run.contact.friction_work_per_cycle(sc.duration, period, 5);
+    println!("  friction work per cycle over the last 5 cycles: {per_cycle:.6e} J");
+    assert!(matches!(run.termination, Termination::Duration { .. }), "{:?}", run.termination);
+    assert!(per_cycle < 0.0, "friction dissipates");
+    assert!(run.stats.contact_max_error <= 1.0 && run.stats.contact_max_drift < 1e-9);
+}
