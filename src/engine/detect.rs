@@ -9,13 +9,18 @@
 //!   touch; they carry no impulse until the solver needs them);
 //! - its **window** is the run of consecutive steps with positive normal impulse, at most
 //!   `engine.max_impact_steps` steps: a window that reaches the cap is closed there with a warning, and no new
-//!   impact starts on that obstacle until a step without impulse (persistent contact is not an impact);
+//!   impact starts on that obstacle until a step without impulse (persistent contact is not an impact: its
+//!   phases are [`super::contact`]'s, from the same window's first step);
 //! - `t` is the start time of the window's first step; the contact point is the impulse-weighted mean of the
 //!   solver contact points (body side) of that step, at the pose at its start; `g_na`, `g_ha` are the line-frame
 //!   velocities of that material point at the start of the window and `g_ne`, `g_he` of the same material
-//!   lever at its end; the impulses are summed over the window (they include gravity's `m g dt` per step
-//!   while in contact); `delta_energy` is the change of mechanical energy `T + V` over the window (so gravity's
-//!   work is excluded: what is left is the contact's work) and `delta_energy_velocities` the change of `T`.
+//!   lever at its end, relative to the line: for a moving line, minus the velocity rapier gave it over the
+//!   step before the window (`d'(0)` at `t = 0`) and over the window's last step respectively (the chord
+//!   velocity of its prescribed motion over the step that led to that state, see [`super::contact`]);
+//!   `gap_start` is measured against the line where it is at `t`; the impulses are summed over the window
+//!   (they include gravity's `m g dt` per step while in contact); `delta_energy` is the change of mechanical
+//!   energy `T + V` over the window (so gravity's work is excluded: what is left is the contact's work, which
+//!   on a moving line includes the platform's) and `delta_energy_velocities` the change of `T`.
 
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -46,6 +51,19 @@ pub struct StepContact {
     /// Sum over the solver contacts of `normal impulse * body-side contact point` (world, pose at the start of
     /// the step).
     pub weighted_point: Vector2<f64>,
+    /// The line's velocity over the step as rapier moved it, paired with the state at the step's end (zero
+    /// for a fixed line; only set when the pair exists).
+    pub line_velocity: Vector2<f64>,
+    /// The line's velocity over the previous step (the exact `d'(0)` before the first), paired with the state
+    /// at the step's start.
+    pub line_velocity_pre: Vector2<f64>,
+    /// Sum over the solver contacts of `normal impulse * slip velocity at the end of the step`, the slip being
+    /// the contact point's tangential velocity relative to the line (m/s N s).
+    pub weighted_slip: f64,
+    /// Friction work of the step relative to the line (J): per solver contact, its tangential impulse times the
+    /// mean of its slip velocity at the start (against `line_velocity_pre`) and at the end of the step (against
+    /// `line_velocity`).
+    pub friction_work: f64,
 }
 
 impl StepContact {
@@ -71,17 +89,24 @@ pub struct ImpactDetail {
 
 /// What the detector needs to know about the scene.
 pub struct DetectContext<'a> {
+    /// The body (for energies and the exact gap).
     pub body: &'a RigidBody,
+    /// Gravity (for the mechanical energy).
     pub gravity: Vector2<f64>,
+    /// The obstacles in scene order (normal, tangent and name; constant for a moving line too).
     pub lines: &'a [Line],
     /// Friction coefficient the engine was given.
     pub mu: f64,
+    /// `engine.max_impact_steps`: the longest window.
     pub max_steps: usize,
 }
 
 struct Window {
     t: f64,
     pre: BodyState,
+    /// The line's velocity paired with the window's start state and with its end state.
+    u_first: Vector2<f64>,
+    u_last: Vector2<f64>,
     point: Point2<f64>,
     steps: usize,
     lambda_n: f64,
@@ -112,8 +137,19 @@ impl<'a> Detector<'a> {
     }
 
     /// Feeds one step on obstacle `i`: the step started at `t` in state `pre` and ended in `post`, with
-    /// contact `c`; `gap_post` is the exact shape's gap after the step (only read while `c` is active).
-    pub fn feed(&mut self, i: usize, t: f64, pre: &BodyState, post: &BodyState, c: &StepContact, gap_post: f64) {
+    /// contact `c`; `gap_post` is the exact shape's gap after the step (only read while `c` is active) and
+    /// `line_pre` the line where it was at `t`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn feed(
+        &mut self,
+        i: usize,
+        t: f64,
+        pre: &BodyState,
+        post: &BodyState,
+        c: &StepContact,
+        gap_post: f64,
+        line_pre: &Line,
+    ) {
         let track = std::mem::replace(&mut self.tracks[i], Track::Idle);
         self.tracks[i] = match (track, c.active()) {
             (Track::Idle, false) | (Track::Held, false) => Track::Idle,
@@ -123,12 +159,14 @@ impl<'a> Detector<'a> {
                 let w = Window {
                     t,
                     pre: *pre,
+                    u_first: c.line_velocity_pre,
+                    u_last: c.line_velocity,
                     point,
                     steps: 0,
                     lambda_n: 0.0,
                     lambda_h: 0.0,
                     post: *post,
-                    gap_start: proximity::gap(&self.ctx.body.shape, pre, &self.ctx.lines[i]),
+                    gap_start: proximity::gap(&self.ctx.body.shape, pre, line_pre),
                     penetration: 0.0,
                 };
                 self.extend(i, Box::new(w), post, c, gap_post)
@@ -146,6 +184,7 @@ impl<'a> Detector<'a> {
         w.lambda_n += c.lambda_n;
         w.lambda_h += c.lambda_h;
         w.post = *post;
+        w.u_last = c.line_velocity;
         w.penetration = w.penetration.max(-gap_post);
         if w.steps >= self.ctx.max_steps {
             self.close(i, *w, true, false);
@@ -168,8 +207,9 @@ impl<'a> Detector<'a> {
         let line = &self.ctx.lines[i];
         let body = self.ctx.body;
         let lever = w.point - w.pre.position;
-        let va = w.pre.point_velocity(&lever);
-        let ve = w.post.point_velocity(&lever);
+        // Relative to the (possibly moving) line.
+        let va = w.pre.point_velocity(&lever) - w.u_first;
+        let ve = w.post.point_velocity(&lever) - w.u_last;
         let energy = |s: &BodyState| body.kinetic_energy(s) + body.potential_energy(s, &self.ctx.gravity);
         let mu = self.ctx.mu;
         let regime = if mu == 0.0 {

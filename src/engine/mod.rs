@@ -6,8 +6,13 @@
 //! - [`shape`]: the collision shape for each scene shape and its area / polar-moment report;
 //! - [`world`]: the rapier world built from a scene, one adapter written once for both precisions;
 //! - [`detect`]: impact detection from contact impulses (the definition of an engine impact is there);
+//! - [`contact`]: persistent contact, its phases, forces and friction work (its definition is there);
 //! - [`run`]: the step loop, and [`screen`], which spares it the exact gap far from the lines.
+//!
+//! Moving lines are kinematic bodies in rapier ([`world`]); every gap and relative velocity here is measured
+//! against the line where it is at that time and relative to its velocity.
 
+pub mod contact;
 pub mod detect;
 pub mod run;
 pub mod screen;
@@ -42,7 +47,8 @@ pub struct StepSample {
     pub angular_velocity: f64,
     pub kinetic_energy: f64,
     pub potential_energy: f64,
-    /// Signed distance of the exact shape (at the engine's pose) to each obstacle, in scene order.
+    /// Signed distance of the exact shape (at the engine's pose) to each obstacle where it is at `t`, in scene
+    /// order.
     pub gaps: Vec<f64>,
 }
 
@@ -78,7 +84,8 @@ pub struct EngineRun {
     pub steps: usize,
     /// Problems of the run (degenerate collision shape, non-finite state, ...).
     pub warnings: Vec<String>,
-    /// Persistent contact: phases, transitions and force samples per obstacle.
+    /// Persistent contact: phases, transitions, friction work, and (with `record_samples`) force samples per
+    /// obstacle (see [`contact`] for the definitions).
     pub contact: ContactHistory,
 }
 

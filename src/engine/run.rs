@@ -2,14 +2,19 @@
 //!
 //! The no-output path (`record_samples = false`) does per step: one rapier step, one read of the body's
 //! state, one contact-pair lookup per obstacle, and the exact-shape gap only where [`screen`] finds that it
-//! may not be positive; it allocates nothing.
+//! may not be positive; it allocates nothing (but at impacts and contact-mode changes, which push records).
+//!
+//! Gaps are measured against each line where it is at the time of the state: the loop keeps a snapshot of
+//! every line at the start and at the end of the step ([`Line::at`], updated in place for moving lines only,
+//! so a fixed scene does no more work than before).
 
+use super::contact::ContactTracker;
 use super::detect::{DetectContext, Detector, StepContact, PENETRATION_WARNING};
 use super::screen;
 use super::shape::{shape_report, CollisionShape};
 use super::{EngineOptions, EngineRun, StepSample};
 use crate::body::BodyState;
-use crate::geometry::proximity;
+use crate::geometry::{proximity, Line};
 use crate::scene::Scene;
 use crate::trace::FinalState;
 
@@ -19,8 +24,9 @@ pub trait Backend {
     fn step(&mut self);
     /// The body's state now.
     fn state(&self) -> BodyState;
-    /// The contact impulses of the last step on obstacle `i`; `pre` is the state at the step's start.
-    fn contact(&self, i: usize, pre: &BodyState) -> StepContact;
+    /// The contact impulses of the last step on obstacle `i`; `pre` and `post` are the states at the step's
+    /// start and end.
+    fn contact(&self, i: usize, pre: &BodyState, post: &BodyState) -> StepContact;
     /// Why the engine cannot go on, if it cannot.
     fn failure(&self) -> Option<String>;
     /// The collision shape as the engine holds it.
@@ -52,6 +58,12 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         mu,
         max_steps: scene.engine.max_impact_steps,
     });
+    let mut tracker =
+        ContactTracker::new(lines, dt, scene.engine.stick_speed, scene.engine.max_impact_steps, options.record_samples);
+    // Each line where it is at the start and at the end of the current step.
+    let moving: Vec<usize> = (0..lines.len()).filter(|&i| lines[i].is_moving()).collect();
+    let mut line_pre: Vec<Line> = lines.iter().map(|l| l.at(0.0)).collect();
+    let mut line_post = line_pre.clone();
     let mut samples = Vec::with_capacity(if options.record_samples { steps.min(1 << 20) } else { 0 });
     let mut gaps = vec![0.0; lines.len()];
     let mut max_penetration: f64 = 0.0;
@@ -70,19 +82,27 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         }
         taken = k + 1;
         let t = k as f64 * dt;
-        for (i, line) in lines.iter().enumerate() {
-            let c = world.contact(i, &pre);
+        let t1 = taken as f64 * dt;
+        for &i in &moving {
+            line_post[i].point = lines[i].point + lines[i].motion.displacement(t1);
+        }
+        for (i, line) in line_post.iter().enumerate() {
+            let c = world.contact(i, &pre, &post);
             gaps[i] = if options.record_samples || c.active() || !screen::clear_of(&body.shape, reach, &post, line) {
                 proximity::gap(&body.shape, &post, line)
             } else {
                 f64::INFINITY
             };
             max_penetration = max_penetration.max(-gaps[i]);
-            detector.feed(i, t, &pre, &post, &c, gaps[i]);
+            detector.feed(i, t, &pre, &post, &c, gaps[i], &line_pre[i]);
+            tracker.feed(i, t, t1, &c);
+        }
+        for &i in &moving {
+            line_pre[i].point = line_post[i].point;
         }
         if options.record_samples {
             samples.push(StepSample {
-                t: taken as f64 * dt,
+                t: t1,
                 position: [post.position.x, post.position.y],
                 angle: post.angle,
                 velocity: [post.velocity.x, post.velocity.y],
@@ -113,6 +133,6 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         max_penetration,
         steps: taken,
         warnings,
-        contact: crate::trace::ContactHistory::new(lines.len()),
+        contact: tracker.finish(taken as f64 * dt),
     }
 }

@@ -30,7 +30,8 @@ fn support_value(shape: &Shape, u: Vector2<f64>) -> f64 {
 }
 
 /// Whether the exact shape in state `s` is certainly more than [`MARGIN`] clear of `line`; `reach` is the
-/// shape's bounding radius.
+/// shape's bounding radius. `line` is where the line is at the state's time (a [`Line::at`] snapshot for a
+/// moving line).
 pub fn clear_of(shape: &Shape, reach: f64, s: &BodyState, line: &Line) -> bool {
     let d = line.signed_distance(&s.position);
     if d > reach + MARGIN {

@@ -10,17 +10,27 @@
 //!   the 45-degrees-per-step angular clamp, lifted with `allow_fast_rotation`): they are game-tuning limits,
 //!   not physics, and would silently bend fast scenes. Its collider is the [`CollisionShape`] of the scene
 //!   shape, with the scene's mass and inertia set explicitly, centre of mass at the body origin;
-//! - each obstacle: a parentless (fixed) `halfspace` collider at `line.point` whose outward normal is
+//! - each fixed obstacle: a parentless (fixed) `halfspace` collider at `line.point` whose outward normal is
 //!   `line.normal`, so the solid side is the one the body does not start on. Chosen over a long segment
 //!   (measured): the half-space's contact normal is exactly the line's, while against a segment the manifold
 //!   may take a polygon edge's normal (in `f32` the paper scene then gets tangential impulses of up to 1 % of
 //!   the normal one without friction), and a half-space has no ends and no back side to pass through. Its
 //!   cost: rapier's CCD does not sweep half-spaces, so a body moving about its own size per step (10 m per
 //!   step measured) enters it deeply before the contact acts; the run reports that penetration;
+//! - each moving obstacle ([`Line::is_moving`]): the same collider on a position-based kinematic body (never
+//!   sleeping, no mass) at `line.at(0)`. Before each step from `t` to `t + dt` its next kinematic translation
+//!   is set to the line's position at `t + dt`, so rapier gives it the chord velocity `(d(t + dt) - d(t)) / dt`
+//!   over the step, and the contact constraints and friction act on the velocity relative to it;
 //! - restitution and friction: the scene's values (or the test overrides) on both colliders, with
 //!   `CoefficientCombineRule::Max`, so the combined coefficient is exactly that value;
-//! - `IntegrationParameters`: `dt`, `num_solver_iterations`, and `static_contact_softness` (every contact
-//!   here has a fixed side) from `[engine]`; everything else rapier's defaults.
+//! - `IntegrationParameters`: `dt`, `num_solver_iterations`, and `static_contact_softness` from `[engine]`;
+//!   everything else rapier's defaults, except with a moving line: rapier 0.36 applies
+//!   `static_contact_softness` only where one side is world-attached (solver-body id `u32::MAX`: a fixed or
+//!   sleeping body), and a kinematic body holds a solver slot, so its contacts get `contact_softness`
+//!   (30 Hz / damping 10 by default, half the static stiffness: `ContactWithCoulombFrictionBuilder::update`).
+//!   The world has one dynamic body and no joints, so `contact_softness` is only ever used by moving-line
+//!   contacts; it is set to the static values there, and moving and fixed lines are equally stiff
+//!   (`tests/engine_contact.rs` measures the same landing on both).
 
 use crate::body::BodyState;
 use crate::engine::detect::StepContact;
@@ -51,6 +61,16 @@ macro_rules! rapier_adapter {
             pub body_collider: ColliderHandle,
             /// One collider per obstacle, in scene order.
             pub obstacles: Vec<ColliderHandle>,
+            /// The kinematic body carrying each moving obstacle's collider (`None` for a fixed line).
+            pub kinematic: Vec<Option<RigidBodyHandle>>,
+            /// `(obstacle index, kinematic body)` of the moving lines only: the per-step pose update.
+            moving: Vec<(usize, RigidBodyHandle)>,
+            /// Each line's velocity over the previous step (the exact `d'(0)` before the first), paired with
+            /// the body's state at the start of the current step (zero for a fixed line).
+            previous_velocity: Vec<Vector2<f64>>,
+            /// Steps taken (the time at the start of the next step is `steps * dt`).
+            steps: usize,
+            dt: f64,
             /// The collision shape as the engine holds it, read back in `f64`.
             pub shape: CollisionShape,
             /// Problems met while building (a degenerate polygon, a mass that underflows the precision).
@@ -125,6 +145,10 @@ macro_rules! rapier_adapter {
                 e.static_contact_damping_ratio as Real,
             );
             p.normalized_max_linear_velocity = Real::MAX;
+            if scene.obstacles.iter().any(Line::is_moving) {
+                // Kinematic contacts use `contact_softness` (see the module documentation).
+                p.contact_softness = p.static_contact_softness;
+            }
 
             let restitution = options.override_restitution.unwrap_or(scene.contact.restitution) as Real;
             let mu = options.override_mu.unwrap_or(scene.contact.mu) as Real;
@@ -160,19 +184,30 @@ macro_rules! rapier_adapter {
                 .friction_combine_rule(CoefficientCombineRule::Max);
             let body_collider = physics.colliders.insert_with_parent(collider, body, &mut physics.bodies);
 
-            let obstacles = scene
-                .obstacles
-                .iter()
-                .map(|line| {
-                    let c = ColliderBuilder::new(SharedShape::halfspace(vector(line.normal.x, line.normal.y)))
-                        .translation(vector(line.point.x, line.point.y))
-                        .restitution(restitution)
-                        .restitution_combine_rule(CoefficientCombineRule::Max)
-                        .friction(mu)
-                        .friction_combine_rule(CoefficientCombineRule::Max);
-                    physics.colliders.insert(c)
-                })
-                .collect();
+            let mut kinematic = Vec::with_capacity(scene.obstacles.len());
+            let mut obstacles = Vec::with_capacity(scene.obstacles.len());
+            for line in &scene.obstacles {
+                let start = line.at(0.0).point;
+                let c = ColliderBuilder::new(SharedShape::halfspace(vector(line.normal.x, line.normal.y)))
+                    .restitution(restitution)
+                    .restitution_combine_rule(CoefficientCombineRule::Max)
+                    .friction(mu)
+                    .friction_combine_rule(CoefficientCombineRule::Max);
+                if line.is_moving() {
+                    let rb = RigidBodyBuilder::kinematic_position_based()
+                        .translation(vector(start.x, start.y))
+                        .can_sleep(false);
+                    let h = physics.bodies.insert(rb);
+                    // No mass: a kinematic body's motion is prescribed anyway.
+                    let c = c.density(0.0);
+                    obstacles.push(physics.colliders.insert_with_parent(c, h, &mut physics.bodies));
+                    kinematic.push(Some(h));
+                } else {
+                    obstacles.push(physics.colliders.insert(c.translation(vector(start.x, start.y))));
+                    kinematic.push(None);
+                }
+            }
+            let moving = kinematic.iter().enumerate().filter_map(|(i, h)| h.map(|h| (i, h))).collect();
 
             let rot = physics.bodies[body].rotation();
             let rotation = (rot.cos() as f64, rot.sin() as f64);
@@ -181,6 +216,11 @@ macro_rules! rapier_adapter {
                 body,
                 body_collider,
                 obstacles,
+                kinematic,
+                moving,
+                previous_velocity: scene.obstacles.iter().map(|l| l.velocity_at(0.0)).collect(),
+                steps: 0,
+                dt: e.dt,
                 shape,
                 warnings,
                 lines: scene.obstacles.clone(),
@@ -191,7 +231,21 @@ macro_rules! rapier_adapter {
 
         impl Backend for EngineWorld {
             fn step(&mut self) {
+                if !self.moving.is_empty() {
+                    // The pose at the end of this step; rapier derives the step's velocity from it.
+                    let t1 = (self.steps + 1) as f64 * self.dt;
+                    for &(i, h) in &self.moving {
+                        let line = &self.lines[i];
+                        let p = line.point + line.motion.displacement(t1);
+                        let rb = &mut self.physics.bodies[h];
+                        if self.steps > 0 {
+                            self.previous_velocity[i] = to_f64(rb.linvel());
+                        }
+                        rb.set_next_kinematic_translation(vector(p.x, p.y));
+                    }
+                }
                 self.physics.step();
+                self.steps += 1;
                 let rot = self.physics.bodies[self.body].rotation();
                 let (c1, s1) = (rot.cos() as f64, rot.sin() as f64);
                 let (c0, s0) = self.rotation;
@@ -209,16 +263,25 @@ macro_rules! rapier_adapter {
                 }
             }
 
-            fn contact(&self, i: usize, pre: &BodyState) -> StepContact {
+            fn contact(&self, i: usize, pre: &BodyState, post: &BodyState) -> StepContact {
                 let mut out = StepContact::default();
                 let Some(pair) = self.physics.narrow_phase.contact_pair(self.body_collider, self.obstacles[i]) else {
                     return out;
                 };
                 let line = &self.lines[i];
+                // The velocity rapier gave the line over this step, and over the previous one (see
+                // `engine::contact`); zero for a fixed line.
+                let u = self.kinematic[i].map_or(Vector2::zeros(), |h| to_f64(self.physics.bodies[h].linvel()));
+                let u0 = self.previous_velocity[i];
+                out.line_velocity = u;
+                out.line_velocity_pre = u0;
                 // The solver pushes collider1 along -normal with `tangent = (n_y, -n_x)` times the tangent
                 // impulse, and collider2 the opposite way.
                 let body_first = pair.collider1 == self.body_collider;
                 let sign = if body_first { -1.0 } else { 1.0 };
+                // Rotations of the start and end poses, computed at the first solver contact only (the pair of
+                // a half-space always exists, mostly without contacts).
+                let mut rotations = None;
                 for m in pair.solver_manifolds() {
                     let n = to_f64(m.data.normal);
                     let t = Vector2::new(n.y, -n.x);
@@ -226,16 +289,25 @@ macro_rules! rapier_adapter {
                         let Some(pt) = m.points.get(sc.contact_indices()[0] as usize) else {
                             continue;
                         };
+                        let (r0, r1) = *rotations.get_or_insert_with(|| (pre.rotation(), post.rotation()));
                         let lambda = pt.data.impulse as f64;
                         let tau = pt.data.tangent_impulse.x as f64;
                         let impulse = (n * lambda - t * tau) * sign;
+                        let lambda_h = impulse.dot(&line.tangent);
                         out.impulse += lambda;
                         out.lambda_n += impulse.dot(&line.normal);
-                        out.lambda_h += impulse.dot(&line.tangent);
-                        // The body's anchor is in its centre-of-mass frame, fixed at the step's start pose.
+                        out.lambda_h += lambda_h;
+                        // The body's anchor is in its centre-of-mass frame; the material point is followed from
+                        // the step's start pose to its end pose.
                         let a = if body_first { sc.anchor1 } else { sc.anchor2 };
-                        let world = pre.to_world(&Point2::new(a.x as f64, a.y as f64));
-                        out.weighted_point += world.coords * lambda;
+                        let a = Vector2::new(a.x as f64, a.y as f64);
+                        let (lever0, lever1) = (r0 * a, r1 * a);
+                        out.weighted_point += (pre.position.coords + lever0) * lambda;
+                        let slip0 = line.tangent.dot(&(pre.point_velocity(&lever0) - u0));
+                        let slip1 = line.tangent.dot(&(post.point_velocity(&lever1) - u));
+                        out.weighted_slip += slip1 * lambda;
+                        // Trapezoid over the step (see `engine::contact`).
+                        out.friction_work += lambda_h * 0.5 * (slip0 + slip1);
                     }
                 }
                 out
