@@ -89,6 +89,7 @@ fn accumulation_is_found_for_several_restitutions() {
 fn energy_identity_agrees_with_velocities_on_every_impact() {
     let mut n = 0;
     let mut worst: f64 = 0.0;
+    let mut where_ = String::new();
     for sc in all_reference_scenes() {
         for law in ImpactLaw::ALL {
             for friction in FrictionModel::ALL {
@@ -96,13 +97,16 @@ fn energy_identity_agrees_with_velocities_on_every_impact() {
                 for imp in simulate_with(&sc, &c).impacts {
                     let scale = imp.delta_energy.abs().max(imp.delta_energy_velocities.abs()).max(1e-3);
                     let rel = (imp.delta_energy - imp.delta_energy_velocities).abs() / scale;
-                    worst = worst.max(rel);
+                    if rel > worst {
+                        worst = rel;
+                        where_ = format!("{} {:?} {:?} at t = {}", sc.name, law, friction, imp.t);
+                    }
                     n += 1;
                 }
             }
         }
     }
-    println!("{n} impacts: worst relative difference of dT (impulse identity vs velocities) {worst:.2e}");
+    println!("{n} impacts: worst relative difference of dT (impulse identity vs velocities) {worst:.2e} ({where_})");
     assert!(n > 100);
     assert!(worst < 1e-9);
 }

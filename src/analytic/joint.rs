@@ -129,7 +129,18 @@ impl EventLoop<'_> {
         let qdot_e = qdot_a + compression.delta + expansion.delta;
         let t_a = sc.body.kinetic_energy(&self.state);
         self.state = self.state.with_qdot(&qdot_e);
-        let d_t = sc.body.kinetic_energy(&self.state) - t_a;
+        // Less the work of moving platforms (see `EventLoop::impact`).
+        let platform_work: f64 = (0..frames.len())
+            .map(|i| {
+                let pv = frames[i].platform_velocity;
+                let l = Vector2::new(
+                    compression.lambda_n[i] + expansion.lambda_n[i],
+                    compression.lambda_h[i] + expansion.lambda_h[i],
+                );
+                l.dot(&Vector2::new(frames[i].normal.dot(&pv), frames[i].tangent.dot(&pv)))
+            })
+            .sum();
+        let d_t = sc.body.kinetic_energy(&self.state) - t_a - platform_work;
         let u_e: Vec<Vector2<f64>> = frames.iter().map(|f| f.relative_velocity(&qdot_e)).collect();
         let total = |i: usize| {
             Vector2::new(

@@ -18,7 +18,7 @@ pub mod laws;
 pub mod ode;
 pub mod persistent;
 
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 
 use crate::body::BodyState;
 use crate::geometry::proximity::{contact_frame, contact_frame_at, frame_at_time};
@@ -53,10 +53,7 @@ impl Trajectory {
         let i = self.pieces.partition_point(|(t0, _)| *t0 <= t).saturating_sub(1);
         let (t0, s0) = self.pieces[i];
         match self.segments.get(k) {
-            // A segment covers t unless a flight piece started inside it later (a release at its end).
-            Some(seg) if seg.start <= t && !seg.steps.is_empty() && !(t0 > seg.start && t0 <= t && t0 >= seg.end) => {
-                seg.state_at(t)
-            }
+            Some(seg) if seg.start <= t && t <= seg.end => seg.state_at(t),
             _ => ballistic(&s0, &self.gravity, t - t0),
         }
     }
@@ -438,7 +435,11 @@ impl<'a> EventLoop<'a> {
         let qdot_e: Vector3<f64> = qdot_a + m_inv * (frame.w_n() * total.x + frame.w_h() * total.y);
         let t_a = sc.body.kinetic_energy(&self.state);
         self.state = self.state.with_qdot(&qdot_e);
-        let t_e = sc.body.kinetic_energy(&self.state);
+        // The work a moving platform does on the body in the impact, Lambda . (n . z', t . z'), is not dissipation:
+        // take it off so that T_E - T_A - W_platform = 1/2 Lambda . (g'_A + g'_E) holds for moving lines too.
+        let pv = frame.platform_velocity;
+        let t_e = sc.body.kinetic_energy(&self.state)
+            - total.dot(&Vector2::new(frame.normal.dot(&pv), frame.tangent.dot(&pv)));
         let velocity_e = frame.relative_velocity(&qdot_e);
 
         let mut warnings = out.warnings.clone();

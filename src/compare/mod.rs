@@ -6,6 +6,7 @@
 //! scene's `e` and `mu` (frictionless when `mu = 0`). The scene's own law is reported as well; the difference
 //! between the two is a difference of laws, the difference between the reference and the engine is the solver's.
 
+pub mod contact;
 pub mod metrics;
 pub mod pairing;
 
@@ -15,6 +16,7 @@ use crate::analytic::laws::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::analytic::{simulate_with, AnalyticRun};
 use crate::engine::EngineRun;
 use crate::scene::Scene;
+pub use contact::ContactComparison;
 pub use metrics::{ImpactErrors, RunMetrics};
 
 /// The like-for-like analytic reference for a Newton-type engine.
@@ -66,13 +68,36 @@ pub struct Comparison {
     pub run: RunMetrics,
     /// The worst of each per-impact error over the pairs.
     pub worst: ImpactErrors,
+    /// Persistent contact: phases, friction work, normal force and transitions.
+    pub contact: ContactComparison,
+}
+
+/// Below this approach speed an "impact" is a touch that starts persistent contact (a body set down on a line,
+/// a resting contact taking part in another contact's impact): the engine's `stick_speed`, at least the
+/// analytic side's `zeno_speed`. Touches are not paired; persistent contact is compared instead.
+pub fn touch_speed(scene: &Scene) -> f64 {
+    scene.engine.stick_speed.max(scene.analytic.zeno_speed)
+}
+
+/// Impacts of `all` faster than [`touch_speed`], as `(index in all, record)`.
+fn real_impacts(scene: &Scene, all: &[crate::trace::ImpactRecord]) -> (Vec<usize>, Vec<crate::trace::ImpactRecord>) {
+    let v = touch_speed(scene);
+    all.iter().enumerate().filter(|(_, r)| r.g_na < -v).map(|(i, r)| (i, r.clone())).unzip()
 }
 
 /// Compares an engine run with the reference analytic run of the same scene.
 pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Comparison {
     let horizon = reference.termination.time().min(scene.duration);
     let window = pairing::match_window(scene);
-    let matched = pairing::pair(&reference.impacts, &engine.impacts, horizon, window);
+    let (ref_index, ref_impacts) = real_impacts(scene, &reference.impacts);
+    let (eng_index, eng_impacts) = real_impacts(scene, &engine.impacts);
+    let mut matched = pairing::pair(&ref_impacts, &eng_impacts, horizon, window);
+    // Back to indices into the full impact lists.
+    for p in &mut matched.pairs {
+        *p = (ref_index[p.0], eng_index[p.1]);
+    }
+    matched.missing.iter_mut().for_each(|i| *i = ref_index[*i]);
+    matched.extra.iter_mut().for_each(|i| *i = eng_index[*i]);
     let pairs: Vec<ImpactPair> = matched
         .pairs
         .iter()
@@ -98,6 +123,7 @@ pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Co
         missing: unpaired(&reference.impacts, &matched.missing),
         extra: unpaired(&engine.impacts, &matched.extra),
         run: RunMetrics::measure(scene, reference, engine, horizon),
+        contact: contact::compare(scene, &reference.contact, &engine.contact, horizon),
         pairs,
         worst,
     }

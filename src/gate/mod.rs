@@ -41,6 +41,18 @@ pub struct Bounds {
     pub max_penetration: Option<f64>,
     /// |engine energy drift - reference energy drift| at the horizon (J).
     pub energy_drift: Option<f64>,
+    /// Persistent contact: largest |time sticking| and |time sliding| difference over the obstacles (s).
+    pub sticking_time: Option<f64>,
+    pub sliding_time: Option<f64>,
+    /// |t_engine - t_reference| of paired stick/slip/open/close transitions (s).
+    pub transition_time: Option<f64>,
+    /// Reference transitions the engine does not have, and engine transitions the reference does not (counts).
+    pub missing_transitions: Option<f64>,
+    pub extra_transitions: Option<f64>,
+    /// |friction work error| relative to the reference's (floored at 1 mJ).
+    pub friction_work_rel: Option<f64>,
+    /// RMS normal-force error relative to the reference's RMS force, worst obstacle.
+    pub normal_force_rel: Option<f64>,
 }
 
 /// A whole tolerance file.
@@ -61,7 +73,7 @@ pub struct ToleranceError {
 }
 
 /// Names of the gated metrics, in report order.
-pub const METRICS: [&str; 12] = [
+pub const METRICS: [&str; 19] = [
     "impact_time",
     "lambda_n_rel",
     "lambda_h_rel",
@@ -74,6 +86,13 @@ pub const METRICS: [&str; 12] = [
     "angle_max",
     "max_penetration",
     "energy_drift",
+    "sticking_time",
+    "sliding_time",
+    "transition_time",
+    "missing_transitions",
+    "extra_transitions",
+    "friction_work_rel",
+    "normal_force_rel",
 ];
 
 impl Bounds {
@@ -91,6 +110,13 @@ impl Bounds {
             "angle_max" => self.angle_max,
             "max_penetration" => self.max_penetration,
             "energy_drift" => self.energy_drift,
+            "sticking_time" => self.sticking_time,
+            "sliding_time" => self.sliding_time,
+            "transition_time" => self.transition_time,
+            "missing_transitions" => self.missing_transitions,
+            "extra_transitions" => self.extra_transitions,
+            "friction_work_rel" => self.friction_work_rel,
+            "normal_force_rel" => self.normal_force_rel,
             _ => None,
         }
     }
@@ -167,6 +193,13 @@ pub fn evaluate(scene: &str, c: &Comparison, tol: &Tolerances) -> Vec<Verdict> {
         c.run.angle_error_max,
         c.run.max_penetration,
         c.run.energy_drift_error.abs(),
+        c.contact.sticking_time_error_max,
+        c.contact.sliding_time_error_max,
+        c.contact.transition_time_error_max,
+        c.contact.missing.len() as f64,
+        c.contact.extra.len() as f64,
+        c.contact.friction_work_rel_error,
+        c.contact.normal_force_rel_rms_error,
     ];
     METRICS
         .iter()

@@ -151,7 +151,7 @@ impl<'a> Sampler<'a> {
                 c.kinetic_energy = scene.body.kinetic_energy(&s);
                 c.potential_energy = scene.body.potential_energy(&s, &scene.gravity);
                 c.gaps.clear();
-                c.gaps.extend(scene.obstacles.iter().map(|l| proximity::gap(&scene.body.shape, &s, l)));
+                c.gaps.extend(scene.obstacles.iter().map(|l| proximity::gap(&scene.body.shape, &s, &l.snapshot(t))));
                 self.next = (j + 1 < *count).then_some(j + 1);
             }
             Source::Engine { samples, .. } => {
@@ -162,7 +162,9 @@ impl<'a> Sampler<'a> {
                     c.kinetic_energy = scene.body.kinetic_energy(&s);
                     c.potential_energy = scene.body.potential_energy(&s, &scene.gravity);
                     c.gaps.clear();
-                    c.gaps.extend(scene.obstacles.iter().map(|l| proximity::gap(&scene.body.shape, &s, l)));
+                    c.gaps.extend(
+                        scene.obstacles.iter().map(|l| proximity::gap(&scene.body.shape, &s, &l.snapshot(0.0))),
+                    );
                 } else {
                     let k = &samples[j - 1];
                     c.t = k.t;

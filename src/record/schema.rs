@@ -337,6 +337,22 @@ pub struct Difference<'a> {
     pub g_n: &'a [f64],
 }
 
+/// `xcheck.Contact`: one obstacle's persistent contact at one instant (the summary's contact samples).
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct Contact<'a> {
+    pub timestamp: Time,
+    pub side: &'a str,
+    pub obstacle: &'a str,
+    pub obstacle_index: u32,
+    /// Normal force (N), friction force along the line's direction (N).
+    pub normal_force: f64,
+    pub tangential_force: f64,
+    /// Slip velocity relative to the line (m/s).
+    pub slip_velocity: f64,
+    /// Cumulative friction work on this obstacle (J).
+    pub friction_work: f64,
+}
+
 /// `xcheck.Impact`: one impact of one side, with the keys of the summary's impact records.
 #[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct Impact<'a> {
@@ -430,6 +446,7 @@ pub mod names {
     pub const BODY_STATE: &str = "xcheck.BodyState";
     pub const DIFFERENCE: &str = "xcheck.Difference";
     pub const IMPACT: &str = "xcheck.Impact";
+    pub const CONTACT: &str = "xcheck.Contact";
 }
 
 /// The JSON schema of each schema name, as written into the file (compact JSON). Generated once per process.
@@ -447,14 +464,22 @@ fn generate_named(name: &str) -> Option<String> {
         names::BODY_STATE => generate::<BodyState>(name),
         names::DIFFERENCE => generate::<Difference>(name),
         names::IMPACT => generate::<Impact>(name),
+        names::CONTACT => generate::<Contact>(name),
         _ => return None,
     };
     Some(serde_json::to_string(&v).expect("a schema serializes"))
 }
 
 /// Every schema name [`schema_json`] knows.
-pub const ALL: [&str; 6] =
-    [names::SCENE_UPDATE, names::FRAME_TRANSFORMS, names::LOG, names::BODY_STATE, names::DIFFERENCE, names::IMPACT];
+pub const ALL: [&str; 7] = [
+    names::SCENE_UPDATE,
+    names::FRAME_TRANSFORMS,
+    names::LOG,
+    names::BODY_STATE,
+    names::DIFFERENCE,
+    names::IMPACT,
+    names::CONTACT,
+];
 
 fn generate<T: JsonSchema>(name: &str) -> Value {
     let settings = SchemaSettings::draft07().for_serialize().with(|s| s.inline_subschemas = true);

@@ -29,7 +29,7 @@ use crate::engine::ImpactDetail;
 use crate::geometry::proximity;
 use crate::pipeline::RunResult;
 use crate::scene::Scene;
-use crate::trace::ImpactRecord;
+use crate::trace::{ContactSample, ContactTransition, ImpactRecord};
 
 /// Name of the metadata record holding the run configuration.
 pub const METADATA_NAME: &str = "xcheck.run";
@@ -218,6 +218,7 @@ struct SideChannels {
     contacts: Option<u16>,
     state: Option<u16>,
     impacts: Option<u16>,
+    contact: Option<u16>,
 }
 
 /// One simulation as logged.
@@ -236,9 +237,22 @@ struct Side<'a> {
     outline_kind: String,
     ch: SideChannels,
     is_engine: bool,
+    /// Persistent contact: force samples and transitions, each logged in time order.
+    contact: &'a [ContactSample],
+    transitions: &'a [ContactTransition],
+    next_contact: usize,
+    next_transition: usize,
 }
 
 impl Side<'_> {
+    fn contact_ns(&self) -> Option<u64> {
+        self.ch.contact.and(self.contact.get(self.next_contact)).map(|s| time_ns(s.t))
+    }
+
+    fn transition_ns(&self) -> Option<u64> {
+        self.transitions.get(self.next_transition).map(|s| time_ns(s.t))
+    }
+
     fn events_ns(&self) -> Option<u64> {
         match self.next_event.cmp(&self.impacts.len()) {
             std::cmp::Ordering::Less => Some(time_ns(self.impacts[self.next_event].t)),
@@ -292,6 +306,10 @@ fn analytic_side<'a>(name: &'static str, run: &'a AnalyticRun, scene: &'a Scene,
         outline_kind: format!("exact {}", scene.body.shape.kind()),
         ch: SideChannels::default(),
         is_engine: false,
+        contact: &run.contact.samples,
+        transitions: &run.contact.transitions,
+        next_contact: 0,
+        next_transition: 0,
     }
 }
 
@@ -334,6 +352,10 @@ impl<'a> Log<'a> {
                 outline_kind: format!("engine collision shape, {} vertices", collision.vertex_count()),
                 ch: SideChannels::default(),
                 is_engine: true,
+                contact: &e.contact.samples,
+                transitions: &e.contact.transitions,
+                next_contact: 0,
+                next_transition: 0,
             });
         }
         let size = scene.body.shape.bounding_radius();
@@ -393,12 +415,19 @@ impl<'a> Log<'a> {
             if g.plots {
                 let meta = [("side", n.to_string()), ("g_n", lines.clone()), ("rate_hz", rate.clone())];
                 side.ch.state = Some(add_channel(out, &mut schemas, &format!("/{n}/state"), names::BODY_STATE, &meta)?);
+                if !side.contact.is_empty() {
+                    side.ch.contact =
+                        Some(add_channel(out, &mut schemas, &format!("/{n}/contact"), names::CONTACT, &who)?);
+                }
             }
             if g.events {
                 side.ch.impacts = Some(add_channel(out, &mut schemas, &format!("/{n}/impacts"), names::IMPACT, &who)?);
             }
             if !(g.scene || g.events) {
                 side.next_event = usize::MAX; // no event stream at all
+            }
+            if !g.events {
+                side.next_transition = usize::MAX;
             }
         }
         Ok(())
@@ -435,6 +464,8 @@ impl<'a> Log<'a> {
                 let candidates = [
                     side.sampler.as_ref().and_then(Sampler::peek_ns).map(|t| (t, i, 0)),
                     side.events_ns().map(|t| (t, i, 1)),
+                    side.contact_ns().map(|t| (t, i, 2)),
+                    side.transition_ns().map(|t| (t, i, 3)),
                 ];
                 for c in candidates.into_iter().flatten() {
                     if best.is_none_or(|b| c < b) {
@@ -445,7 +476,9 @@ impl<'a> Log<'a> {
             match best {
                 None => return Ok(()),
                 Some((_, i, 0)) => self.sample(out, i)?,
-                Some((_, i, _)) => self.event(out, i)?,
+                Some((_, i, 1)) => self.event(out, i)?,
+                Some((_, i, 2)) => self.contact_sample(out, i)?,
+                Some((_, i, _)) => self.transition(out, i)?,
             }
         }
     }
@@ -484,6 +517,15 @@ impl<'a> Log<'a> {
     }
 
     fn sample(&mut self, out: &mut Out, i: usize) -> Result<(), McapError> {
+        // Moving platforms are redrawn where they are, on the first side's sample times.
+        if i == 0 && self.scene.obstacles.iter().any(|l| l.is_moving()) {
+            if let (Some(ch), Some(ns)) = (self.lines, self.sides[0].sampler.as_ref().and_then(Sampler::peek_ns)) {
+                let t = ns as f64 * 1e-9;
+                let snapshots: Vec<_> = self.scene.obstacles.iter().map(|l| l.at(t)).collect();
+                let (centre, half) = self.extent();
+                out.write(ch, ns, &draw::lines_update(&snapshots, centre, half))?;
+            }
+        }
         let reference = &self.result.reference;
         let scene = self.scene;
         let diff = self.diff;
@@ -529,7 +571,13 @@ impl<'a> Log<'a> {
                     None => {
                         let r = reference.trajectory.state_at(s.t);
                         let shape = &scene.body.shape;
-                        gaps.extend(scene.obstacles.iter().zip(&s.gaps).map(|(l, g)| g - proximity::gap(shape, &r, l)));
+                        gaps.extend(
+                            scene
+                                .obstacles
+                                .iter()
+                                .zip(&s.gaps)
+                                .map(|(l, g)| g - proximity::gap(shape, &r, &l.snapshot(s.t))),
+                        );
                         (r, scene.body.kinetic_energy(&r), scene.body.potential_energy(&r, &scene.gravity))
                     }
                 };
@@ -547,6 +595,42 @@ impl<'a> Log<'a> {
                 };
                 out.write_with(ch, s.ns, |buf| fast::difference(buf, &msg))?;
             }
+        }
+        Ok(())
+    }
+
+    /// One persistent-contact sample on `/<side>/contact`.
+    fn contact_sample(&mut self, out: &mut Out, i: usize) -> Result<(), McapError> {
+        let scene = self.scene;
+        let side = &mut self.sides[i];
+        let s = &side.contact[side.next_contact];
+        side.next_contact += 1;
+        let ns = time_ns(s.t);
+        if let Some(ch) = side.ch.contact {
+            let msg = schema::Contact {
+                timestamp: Time::from_ns(ns),
+                side: side.name,
+                obstacle: &scene.obstacles[s.obstacle_index].name,
+                obstacle_index: s.obstacle_index as u32,
+                normal_force: s.normal_force,
+                tangential_force: s.tangential_force,
+                slip_velocity: s.slip_velocity,
+                friction_work: s.friction_work,
+            };
+            out.write(ch, ns, &msg)?;
+        }
+        Ok(())
+    }
+
+    /// A contact transition as a `/log` line.
+    fn transition(&mut self, out: &mut Out, i: usize) -> Result<(), McapError> {
+        let side = &mut self.sides[i];
+        let tr = &side.transitions[side.next_transition];
+        side.next_transition += 1;
+        let ns = time_ns(tr.t);
+        if let Some(ch) = self.log {
+            let text = format!("{}: {} on '{}' at t = {:.9} s", side.name, tr.kind.name(), tr.obstacle, tr.t);
+            out.write(ch, ns, &log_line(ns, schema::LOG_INFO, text, side.name))?;
         }
         Ok(())
     }

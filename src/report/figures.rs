@@ -64,6 +64,7 @@ pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
         figs.push(errors_over_time(r));
         figs.push(impact_errors(r));
     }
+    figs.extend(super::contact::contact_figures(r));
     if let Some(p) = paper {
         figs.extend(paper_figures(r, p));
     }
@@ -124,8 +125,10 @@ fn gaps(r: &RunResult) -> Figure {
     let mut f = Figure::new("gap", "Normal distance g_N to each line", "t [s]", "g_N [m]");
     let times = sample_times(r);
     for (i, line) in sc.obstacles.iter().enumerate() {
-        let exact: Vec<[f64; 2]> =
-            times.iter().map(|&t| [t, gap(&sc.body.shape, &r.analytic.trajectory.state_at(t), line)]).collect();
+        let exact: Vec<[f64; 2]> = times
+            .iter()
+            .map(|&t| [t, gap(&sc.body.shape, &r.analytic.trajectory.state_at(t), &line.snapshot(t))])
+            .collect();
         f = f.line(&format!("exact, {}", line.name), Side::Law(i), Mark::Line, exact);
         if let Some(e) = &r.engine {
             let step = (e.samples.len() / 2000).max(1);

@@ -162,6 +162,7 @@ pub fn scene_page(
     if let Some(e) = &r.engine {
         let _ = writeln!(b, "<h2>Impacts: engine (rapier2d)</h2>\n{}", impact_table(&e.impacts));
     }
+    b.push_str(&contact_section(r));
     if let Some(p) = paper {
         let _ = writeln!(
             b,
@@ -203,6 +204,106 @@ pub fn scene_page(
         );
     }
     page(&format!("xcheck: {}", sc.name), &b)
+}
+
+/// Persistent contact: per-obstacle totals on both sides, the paired transitions, and the integrator's accuracy.
+fn contact_section(r: &RunResult) -> String {
+    let reference = &r.reference.contact;
+    let engine = r.engine.as_ref().map(|e| &e.contact);
+    if reference.phases.is_empty() && engine.is_none_or(|e| e.phases.is_empty()) {
+        return String::new();
+    }
+    let mut b = String::from(
+        "<h2>Persistent contact</h2>\n<table>\n<tr><th class=\"l\">obstacle</th><th>in contact exact [s]</th>\
+         <th>engine</th><th>sticking exact [s]</th><th>engine</th><th>sliding exact [s]</th><th>engine</th>\
+         <th>friction work exact [J]</th><th>engine</th><th>normal force RMS error [N]</th></tr>\n",
+    );
+    for (i, line) in r.scene.obstacles.iter().enumerate() {
+        let c = r.comparison.as_ref().and_then(|c| c.contact.obstacles.get(i));
+        let e = |f: &dyn Fn(&crate::trace::ContactHistory) -> f64| engine.map_or("-".into(), |h| num(f(h)));
+        let _ = writeln!(
+            b,
+            "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
+             <td>{}</td><td>{}</td></tr>",
+            esc(&line.name),
+            num(reference.time_in(i, |_| true)),
+            e(&|h| h.time_in(i, |_| true)),
+            num(reference.time_sticking(i)),
+            e(&|h| h.time_sticking(i)),
+            num(reference.time_sliding(i)),
+            e(&|h| h.time_sliding(i)),
+            num(reference.friction_work.get(i).copied().unwrap_or(0.0)),
+            e(&|h| h.friction_work.get(i).copied().unwrap_or(0.0)),
+            c.map_or("-".into(), |c| num(c.normal_force_rms_error))
+        );
+    }
+    b.push_str("</table>\n");
+    for s in &reference.settlings {
+        let _ = writeln!(
+            b,
+            "<p>Impacts on '{}' accumulate at t = {} s (last resolved impact {} s, ratio {}, {} impacts): persistent \
+             contact from there.</p>",
+            esc(&s.obstacle),
+            num(s.t_accumulation),
+            num(s.t_last_impact),
+            num(s.ratio),
+            s.impacts
+        );
+    }
+    let st = &r.reference.stats;
+    let tol = r.scene.analytic.contact_tolerance;
+    let _ = writeln!(
+        b,
+        "<p>Exact side: {} contact phases, {} Dormand-Prince steps at rtol {}, atol {}; largest local error {} of the \
+         tolerance; largest constraint drift {} m.</p>",
+        st.contact_phases,
+        st.contact_steps,
+        num(tol.rtol),
+        num(tol.atol),
+        num(st.contact_max_error),
+        num(st.contact_max_drift)
+    );
+    if let Some(c) = r.comparison.as_ref().map(|c| &c.contact) {
+        if let (Some(p), Some([a, e])) = (c.vibration_period, c.friction_work_per_cycle) {
+            let _ = writeln!(
+                b,
+                "<p>Energy dissipated by friction per platform cycle ({} s), over the last {} cycles: exact {} J, \
+                 engine {} J ({:+.1} %).</p>",
+                num(p),
+                c.cycles,
+                num(-a),
+                num(-e),
+                100.0 * (e - a) / a.abs().max(1e-300)
+            );
+        }
+        let _ = writeln!(
+            b,
+            "<p>{} transitions paired within {} s (worst time error {} s); {} of the exact transitions have no engine \
+             counterpart, {} engine transitions have none in the exact run.</p>\n<table>\n<tr><th class=\"l\">obstacle</th>\
+             <th class=\"l\">transition</th><th>t exact [s]</th><th>t engine [s]</th><th>difference [s]</th></tr>",
+            c.pairs.len(),
+            num(c.window),
+            num(c.transition_time_error_max),
+            c.missing.len(),
+            c.extra.len()
+        );
+        for p in c.pairs.iter().take(40) {
+            let _ = writeln!(
+                b,
+                "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                esc(&p.obstacle),
+                p.kind.name(),
+                num(p.t_reference),
+                num(p.t_engine),
+                num(p.t_engine - p.t_reference)
+            );
+        }
+        b.push_str("</table>\n");
+    }
+    for w in reference.warnings.iter().chain(engine.into_iter().flat_map(|e| e.warnings.iter())) {
+        let _ = writeln!(b, "<p class=\"fail\">{}</p>", esc(w));
+    }
+    b
 }
 
 /// One row of the suite index.

@@ -1,6 +1,7 @@
 //! Reports: plotters figures (SVG for the page, PNG beside it, JSON of the plotted data) and HTML pages, one per
 //! scene and one for the suite. Reads a [`RunResult`] and the gate's verdicts; never recomputes a run.
 
+pub mod contact;
 pub mod figure;
 pub mod figures;
 pub mod findings;

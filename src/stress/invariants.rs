@@ -163,7 +163,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
     let scale = energy_scale(scene);
     for k in 0..traj.pieces.len() {
         let (t0, s0) = traj.pieces[k];
-        let t1 = traj.pieces.get(k + 1).map_or(end, |p| p.0);
+        let t1 = traj.flight_end(k);
         let s1 = crate::analytic::flight::ballistic(&s0, &traj.gravity, t1 - t0);
         let (e_start, e_end) = (energy(scene, &s0), energy(scene, &s1));
         let pe = scene.body.potential_energy(&s0, &scene.gravity).abs();
@@ -173,7 +173,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
                 format!("in flight from t = {t0:.9e} to {t1:.9e} s: E rises by {:+.3e} J", e_end - e_start),
             );
         }
-        if let Some(&(_, after)) = traj.pieces.get(k + 1) {
+        if let Some(&(_, after)) = traj.pieces.get(k + 1).filter(|p| p.0 == t1) {
             let (ta, te) = (scene.body.kinetic_energy(&s1), scene.body.kinetic_energy(&after));
             let at_t: Vec<&ImpactRecord> = run.impacts.iter().filter(|r| (r.t - t1).abs() <= 1e-12).collect();
             let flagged = at_t.iter().any(|r| gained(r));
@@ -247,7 +247,7 @@ fn sweep(scene: &Scene, run: &AnalyticRun, f: &mut Findings, out: &mut AnalyticC
     for k in 0..traj.pieces.len() {
         let tail = accumulates && k + 1 == traj.pieces.len();
         let (t0, s0) = traj.pieces[k];
-        let t1 = traj.pieces.get(k + 1).map_or(traj.end, |p| p.0);
+        let t1 = traj.flight_end(k);
         if t1 <= t0 {
             continue;
         }

@@ -7,7 +7,9 @@ use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::scene::file::{AnalyticFile, BodyFile, ContactFile, ObstacleFile, ObstacleKind, Pair, ShapeFile};
 use crate::scene::{EngineFile, Scene, SceneError, SceneFile};
 
-/// A scene file with one body and no obstacle yet, default analytic and engine settings.
+/// A scene file with one body and no obstacle yet, default analytic and engine settings, except that the
+/// analytic side stops at an accumulation of impacts (`persistent_contact = false`): the stress invariants are
+/// those of flight and impacts; persistent contact has its own closed-form tests (tests/persistent_contact.rs).
 pub fn scene_file(name: &str, description: &str, duration: f64, gravity: [f64; 2], body: BodyFile) -> SceneFile {
     SceneFile {
         name: name.to_string(),
@@ -17,7 +19,7 @@ pub fn scene_file(name: &str, description: &str, duration: f64, gravity: [f64; 2
         body,
         obstacles: Vec::new(),
         contact: contact(ImpactLaw::Newton, FrictionModel::None, 1.0, None),
-        analytic: AnalyticFile::default(),
+        analytic: AnalyticFile { persistent_contact: false, ..AnalyticFile::default() },
         engine: EngineFile::default(),
         log: Default::default(),
     }

@@ -44,7 +44,8 @@ pub struct ImpactRecord {
     pub g_he: f64,
     /// Kinetic energy change from the impulse identity `1/2 Lambda . (g'_A + g'_E)` (J).
     pub delta_energy: f64,
-    /// The same from the body velocities before and after, `T_E - T_A` (J): a cross-check.
+    /// The same from the body velocities before and after, `T_E - T_A` less the work of a moving platform's
+    /// impulse (J): a cross-check.
     pub delta_energy_velocities: f64,
     /// Tangential regime (`frictionless`, `adherence`, `sliding`, `slip`, `stick`, `slip-stick`, `slip-reversal`).
     pub regime: String,

@@ -1,0 +1,165 @@
+//! Persistent contact side by side: time sticking and sliding per obstacle, friction work, the normal force
+//! over time, and the stick/slip transitions paired by obstacle and kind.
+
+use serde::{Deserialize, Serialize};
+
+use crate::scene::Scene;
+use crate::trace::{ContactHistory, ContactSample, ContactTransition, TransitionKind};
+
+/// One obstacle's persistent contact on both sides (`[reference, engine]`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObstacleContactComparison {
+    pub obstacle: String,
+    pub time_in_contact: [f64; 2],
+    pub time_sticking: [f64; 2],
+    pub time_sliding: [f64; 2],
+    pub friction_work: [f64; 2],
+    /// RMS of the reference normal force over the engine's contact samples (N), and of the difference.
+    pub normal_force_rms: f64,
+    pub normal_force_rms_error: f64,
+    /// Engine contact samples compared.
+    pub samples: usize,
+}
+
+/// A reference transition matched with an engine transition of the same kind on the same obstacle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TransitionPair {
+    pub obstacle: String,
+    pub kind: TransitionKind,
+    pub t_reference: f64,
+    pub t_engine: f64,
+}
+
+/// The contact comparison of one scene.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ContactComparison {
+    pub obstacles: Vec<ObstacleContactComparison>,
+    pub pairs: Vec<TransitionPair>,
+    /// Reference transitions with no engine counterpart, and engine transitions with none in the reference.
+    pub missing: Vec<ContactTransition>,
+    pub extra: Vec<ContactTransition>,
+    /// Window within which two transitions pair (s).
+    pub window: f64,
+    /// Largest |t_engine - t_reference| over the pairs (s).
+    pub transition_time_error_max: f64,
+    /// Largest difference of time sticking, of time sliding, over the obstacles (s).
+    pub sticking_time_error_max: f64,
+    pub sliding_time_error_max: f64,
+    /// Total friction work, reference and engine (J), and the difference relative to the reference's
+    /// magnitude (floored at 1 mJ so that a scene with almost no friction work does not divide by ~0).
+    pub friction_work_reference: f64,
+    pub friction_work_engine: f64,
+    pub friction_work_rel_error: f64,
+    /// Largest normal-force RMS error relative to the reference's RMS force, over the obstacles.
+    pub normal_force_rel_rms_error: f64,
+    /// With a vibrating platform: its period (s), the whole cycles averaged over (those in the run's second
+    /// half, the steady state), and the friction work per cycle `[reference, engine]` (J per cycle).
+    pub vibration_period: Option<f64>,
+    pub cycles: usize,
+    pub friction_work_per_cycle: Option<[f64; 2]>,
+}
+
+/// Transitions pair when they are this close: 20 engine steps, at least 20 ms (as impacts do).
+pub fn transition_window(scene: &Scene) -> f64 {
+    super::pairing::match_window(scene)
+}
+
+/// The reference force on obstacle `i` at `t`: interpolated between its samples where it is in contact, else 0.
+fn force_at(h: &ContactHistory, samples: &[&ContactSample], i: usize, t: f64) -> f64 {
+    let in_contact = h.phases.iter().any(|p| p.obstacle_index == i && p.start <= t && t <= p.end);
+    if !in_contact || samples.is_empty() {
+        return 0.0;
+    }
+    let k = samples.partition_point(|s| s.t <= t);
+    match (k.checked_sub(1).map(|j| samples[j]), samples.get(k)) {
+        (Some(a), Some(b)) if b.t > a.t => a.normal_force + (b.normal_force - a.normal_force) * (t - a.t) / (b.t - a.t),
+        (Some(a), _) => a.normal_force,
+        (None, Some(b)) => b.normal_force,
+        (None, None) => 0.0,
+    }
+}
+
+/// Compares the persistent contact of the reference and the engine up to `horizon`.
+pub fn compare(scene: &Scene, reference: &ContactHistory, engine: &ContactHistory, horizon: f64) -> ContactComparison {
+    let window = transition_window(scene);
+    let mut out = ContactComparison { window, ..Default::default() };
+    for (i, line) in scene.obstacles.iter().enumerate() {
+        let ref_samples: Vec<&ContactSample> = reference.samples.iter().filter(|s| s.obstacle_index == i).collect();
+        let (mut sum_ref, mut sum_err, mut n) = (0.0, 0.0, 0usize);
+        for s in engine.samples.iter().filter(|s| s.obstacle_index == i && s.t <= horizon) {
+            let r = force_at(reference, &ref_samples, i, s.t);
+            sum_ref += r * r;
+            sum_err += (s.normal_force - r).powi(2);
+            n += 1;
+        }
+        let rms = |x: f64| if n > 0 { (x / n as f64).sqrt() } else { 0.0 };
+        let both = |f: &dyn Fn(&ContactHistory) -> f64| [f(reference), f(engine)];
+        let o = ObstacleContactComparison {
+            obstacle: line.name.clone(),
+            time_in_contact: both(&|h| h.time_in(i, |_| true)),
+            time_sticking: both(&|h| h.time_sticking(i)),
+            time_sliding: both(&|h| h.time_sliding(i)),
+            friction_work: both(&|h| h.friction_work.get(i).copied().unwrap_or(0.0)),
+            normal_force_rms: rms(sum_ref),
+            normal_force_rms_error: rms(sum_err),
+            samples: n,
+        };
+        out.sticking_time_error_max = out.sticking_time_error_max.max((o.time_sticking[1] - o.time_sticking[0]).abs());
+        out.sliding_time_error_max = out.sliding_time_error_max.max((o.time_sliding[1] - o.time_sliding[0]).abs());
+        if o.normal_force_rms > 0.0 {
+            out.normal_force_rel_rms_error =
+                out.normal_force_rel_rms_error.max(o.normal_force_rms_error / o.normal_force_rms);
+        }
+        out.obstacles.push(o);
+    }
+    out.friction_work_reference = reference.total_friction_work();
+    out.friction_work_engine = engine.total_friction_work();
+    out.friction_work_rel_error =
+        (out.friction_work_engine - out.friction_work_reference).abs() / out.friction_work_reference.abs().max(1e-3);
+    if let Some(f) = scene.obstacles.iter().map(|l| l.motion).find(|m| m.frequency > 0.0 && m.amplitude.norm() > 0.0) {
+        let period = 1.0 / f.frequency;
+        let end = horizon.min(scene.duration);
+        let cycles = (0.5 * end / period).floor() as usize;
+        out.vibration_period = Some(period);
+        out.cycles = cycles;
+        if cycles > 0 {
+            out.friction_work_per_cycle = Some([
+                reference.friction_work_per_cycle(end, period, cycles),
+                engine.friction_work_per_cycle(end, period, cycles),
+            ]);
+        }
+    }
+    // Pair transitions per obstacle and kind, in time order, nearest first within the window.
+    let before = |t: &&ContactTransition| t.t <= horizon;
+    let mut used = vec![false; engine.transitions.len()];
+    for r in reference.transitions.iter().filter(before) {
+        let best = engine
+            .transitions
+            .iter()
+            .enumerate()
+            .filter(|(k, e)| !used[*k] && e.obstacle_index == r.obstacle_index && e.kind == r.kind)
+            .filter(|(_, e)| (e.t - r.t).abs() <= window)
+            .min_by(|a, b| (a.1.t - r.t).abs().total_cmp(&(b.1.t - r.t).abs()));
+        match best {
+            Some((k, e)) => {
+                used[k] = true;
+                out.transition_time_error_max = out.transition_time_error_max.max((e.t - r.t).abs());
+                out.pairs.push(TransitionPair {
+                    obstacle: r.obstacle.clone(),
+                    kind: r.kind,
+                    t_reference: r.t,
+                    t_engine: e.t,
+                });
+            }
+            None => out.missing.push(r.clone()),
+        }
+    }
+    out.extra = engine
+        .transitions
+        .iter()
+        .enumerate()
+        .filter(|(k, e)| !used[*k] && e.t <= horizon)
+        .map(|(_, e)| e.clone())
+        .collect();
+    out
+}
