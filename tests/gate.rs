@@ -16,7 +16,7 @@ fn the_reference_suite_passes_the_gate_and_writes_junit_and_markdown() {
     let scenes = std::fs::read_dir(root().join("reference/scenes")).unwrap().count();
     assert!(xml.starts_with("<?xml") && xml.trim_end().ends_with("</testsuites>"));
     assert_eq!(xml.matches("<testsuite ").count(), scenes);
-    assert_eq!(xml.matches("<testcase ").count(), 12 * scenes);
+    assert_eq!(xml.matches("<testcase ").count(), impact_xcheck::gate::METRICS.len() * scenes);
     assert_eq!(xml.matches("<failure").count(), 0);
     let table = std::fs::read_to_string(&md).unwrap();
     assert!(table.contains("| scene | metric | value | bound | verdict |"));

@@ -355,8 +355,9 @@ fn every_message_validates_against_the_official_foxglove_schemas() {
     let dump = dump_messages(&path);
     let names: Vec<&String> = dump["schemas"].as_object().unwrap().keys().collect();
     println!("schemas in the file: {names:?}");
-    for name in schema::ALL {
-        assert!(dump["schemas"].get(name).is_some(), "schema {name} is not in the log");
+    // The frictionless scene has no persistent contact, so no `xcheck.Contact` (see the contact test below).
+    for name in schema::ALL.iter().filter(|n| **n != schema::names::CONTACT) {
+        assert!(dump["schemas"].get(*name).is_some(), "schema {name} is not in the log");
     }
     let dump_path = dir.path().join("dump.json");
     std::fs::write(&dump_path, serde_json::to_string(&dump).unwrap()).unwrap();
@@ -491,9 +492,36 @@ fn inspect_lists_channels_schemas_counts_and_time_range() {
     assert!(text.contains("time 0.000000000 s .. 1.000000000 s"));
     assert!(text.contains(&format!("scene_sha256 = {}", s.scene_sha256)));
     assert!(text.contains("paper-fitted-newton-frictionless.toml  application/toml"));
-    for name in schema::ALL {
+    for name in schema::ALL.iter().filter(|n| **n != schema::names::CONTACT) {
         assert!(text.contains(name));
     }
+}
+
+#[test]
+fn persistent_contact_is_logged_and_validates() {
+    // The wedged damper: both sides in persistent contact, one platform moving; contact samples on
+    // /<side>/contact (one per obstacle and sample, as in the summary), transitions on /log, the moving platform
+    // redrawn on /scene/lines.
+    let npm = npm_dir();
+    let r = run("reference/scenes/damper-wedge-vibrating.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let (path, _) = write(&r, dir.path(), "run.mcap", &LogOptions::default());
+    let dump = dump_messages(&path);
+    let count = |topic: &str| dump["messages"].as_array().unwrap().iter().filter(|m| m["topic"] == topic).count();
+    let (a, e) = (count("/analytic/contact"), count("/engine/contact"));
+    println!("contact messages: analytic {a}, engine {e}; scene/lines {}", count("/scene/lines"));
+    assert_eq!(a, r.analytic.contact.samples.len());
+    assert_eq!(e, r.engine.as_ref().unwrap().contact.samples.len());
+    assert!(count("/scene/lines") > 100, "the moving platform is redrawn");
+    let logs = dump["messages"].as_array().unwrap().iter().filter(|m| m["topic"] == "/log");
+    let transitions = logs.filter(|m| m["data"]["message"].as_str().unwrap_or("").contains("stick-to-slip")).count();
+    assert!(transitions > 0);
+    let dump_path = dir.path().join("dump.json");
+    std::fs::write(&dump_path, serde_json::to_string(&dump).unwrap()).unwrap();
+    let out =
+        Command::new("node").arg(manifest("tests/foxglove_schemas.js")).arg(&dump_path).arg(&npm).output().unwrap();
+    println!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success());
 }
 
 /// Topics, schemas (by topic) and frames of a log.

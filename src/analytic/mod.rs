@@ -218,12 +218,24 @@ impl<'a> EventLoop<'a> {
         }
     }
 
-    /// Contacts that close together with the first (within [`SIMULTANEOUS_TOL`]), at distinct body points.
+    /// Contacts that close together with the first, at distinct body points: within [`SIMULTANEOUS_TOL`] in
+    /// time, or already within [`events::GAP_TOL`] of their line and closing when the first touches (a slow
+    /// approach turns round-off in the gaps into time differences larger than any time tolerance).
     fn together(&self, contacts: &[events::Contact], tau: f64) -> Vec<(usize, Feature, nalgebra::Point2<f64>)> {
         let sc = self.scene;
         let u = |st: &BodyState, c: &events::Contact| st.rotation().inverse() * (-sc.obstacles[c.line].normal);
+        let touching_now = |c: &events::Contact| {
+            crate::geometry::proximity::feature_gap_at(
+                &sc.body.shape,
+                c.feature,
+                &self.state,
+                &sc.obstacles[c.line],
+                self.t,
+            )
+            .is_some_and(|g| g.gap <= events::GAP_TOL && g.rate < 0.0)
+        };
         let mut together: Vec<(usize, Feature, nalgebra::Point2<f64>)> = Vec::new();
-        for c in contacts.iter().filter(|c| c.tau - tau < SIMULTANEOUS_TOL) {
+        for c in contacts.iter().filter(|c| c.tau - tau < SIMULTANEOUS_TOL || touching_now(c)) {
             let Some(p) = sc.body.shape.feature_point(c.feature, u(&self.state, c)) else { continue };
             if !together.iter().any(|(l, _, q)| *l == c.line && (q - p).norm() < 1e-9) {
                 together.push((c.line, c.feature, p));
