@@ -20,7 +20,7 @@ fn the_reference_suite_passes_the_gate_and_writes_junit_and_markdown() {
     assert_eq!(xml.matches("<failure").count(), 0);
     let table = std::fs::read_to_string(&md).unwrap();
     assert!(table.contains("| scene | metric | value | bound | verdict |"));
-    assert_eq!(table.matches("| pass |").count(), 12 * scenes);
+    assert_eq!(table.matches("| pass |").count(), impact_xcheck::gate::METRICS.len() * scenes);
 }
 
 #[test]

@@ -151,6 +151,16 @@ impl EventLoop<'_> {
         // Energy identity per contact (exact for the linear velocity-impulse map): 1/2 Lambda . (g'_A + g'_E).
         let share = |i: usize| 0.5 * total(i).dot(&(u[i] + u_e[i]));
         let share_total: f64 = (0..n).map(share).sum();
+        // Newton's kinematic law with friction can gain energy when contacts couple (as for one contact with
+        // B != 0); say so, as the single-contact maps do.
+        let energy_scale: f64 = (0..n).map(|i| u[i].norm_squared()).sum::<f64>() * sc.body.mass;
+        if share_total > 1e-12 * energy_scale {
+            warnings.push(format!(
+                "energy gained: dT = {share_total:+.6e} J with the {} law and {} friction (simultaneous contacts)",
+                law.law.name(),
+                law.friction.name()
+            ));
+        }
 
         let mut lines: Vec<usize> = contacts.iter().map(|c| c.0).collect();
         lines.sort_unstable();
