@@ -1,5 +1,7 @@
-//! Cost of the analytic side: one paper run, free flight over 1 s and 100 s, and the paper's RK4 method at
-//! several steps beside the closed form (run time here, error printed once before measuring).
+//! Cost of the analytic side: one paper run, free flight over 1 s and 100 s, the paper's RK4 method at
+//! several steps beside the closed form (run time here, error printed once before measuring), and persistent
+//! contact (a box sliding to rest; the wedged damper with a vibrating platform), with the engine's time for the
+//! same scene measured alongside for the ratio.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -10,6 +12,8 @@ use impact_xcheck::analytic::simulate;
 use impact_xcheck::Scene;
 
 const PAPER: &str = include_str!("../reference/scenes/paper-fitted-newton-frictionless.toml");
+const SLIDE: &str = include_str!("../reference/scenes/box-slide-to-rest.toml");
+const WEDGE: &str = include_str!("../reference/scenes/damper-wedge-vibrating.toml");
 
 fn scene(text: &str) -> Scene {
     Scene::parse(text, Path::new("bench.toml")).expect("valid scene")
@@ -61,6 +65,19 @@ fn bench(c: &mut Criterion) {
             rk.impacts.len()
         );
         g.bench_function(format!("paper rk4 h={h:.0e}"), |b| b.iter(|| simulate(black_box(&s))));
+    }
+    for (name, text) in [("box slide to rest 1 s", SLIDE), ("damper wedge vibrating 0.5 s", WEDGE)] {
+        let s = scene(text);
+        let r = simulate(&s);
+        println!(
+            "{name}: {} contact phases, {} steps, largest error ratio {:.2e}, drift {:.2e} m",
+            r.stats.contact_phases, r.stats.contact_steps, r.stats.contact_max_error, r.stats.contact_max_drift
+        );
+        g.bench_function(format!("contact: {name}"), |b| b.iter(|| simulate(black_box(&s))));
+        let opts = impact_xcheck::engine::EngineOptions::default();
+        g.bench_function(format!("contact: {name}, engine"), |b| {
+            b.iter(|| impact_xcheck::engine::simulate(black_box(&s), &opts))
+        });
     }
     g.finish();
 }

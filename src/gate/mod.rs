@@ -53,6 +53,8 @@ pub struct Bounds {
     pub friction_work_rel: Option<f64>,
     /// RMS normal-force error relative to the reference's RMS force, worst obstacle.
     pub normal_force_rel: Option<f64>,
+    /// With a vibrating platform: |friction work per cycle error| relative to the reference's, in steady state.
+    pub cycle_work_rel: Option<f64>,
 }
 
 /// A whole tolerance file.
@@ -73,7 +75,7 @@ pub struct ToleranceError {
 }
 
 /// Names of the gated metrics, in report order.
-pub const METRICS: [&str; 19] = [
+pub const METRICS: [&str; 20] = [
     "impact_time",
     "lambda_n_rel",
     "lambda_h_rel",
@@ -93,6 +95,7 @@ pub const METRICS: [&str; 19] = [
     "extra_transitions",
     "friction_work_rel",
     "normal_force_rel",
+    "cycle_work_rel",
 ];
 
 impl Bounds {
@@ -117,6 +120,7 @@ impl Bounds {
             "extra_transitions" => self.extra_transitions,
             "friction_work_rel" => self.friction_work_rel,
             "normal_force_rel" => self.normal_force_rel,
+            "cycle_work_rel" => self.cycle_work_rel,
             _ => None,
         }
     }
@@ -200,6 +204,7 @@ pub fn evaluate(scene: &str, c: &Comparison, tol: &Tolerances) -> Vec<Verdict> {
         c.contact.extra.len() as f64,
         c.contact.friction_work_rel_error,
         c.contact.normal_force_rel_rms_error,
+        c.contact.friction_work_per_cycle.map_or(0.0, |[r, e]| (e - r).abs() / r.abs().max(1e-6)),
     ];
     METRICS
         .iter()

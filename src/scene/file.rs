@@ -272,14 +272,15 @@ pub struct EngineFile {
     #[serde(default)]
     pub ccd: bool,
     /// `IntegrationParameters::static_contact_softness.natural_frequency` (Hz): stiffness of the soft contact
-    /// constraint against a fixed collider (every contact here). rapier's default: 60 Hz.
+    /// constraint against a fixed collider (every contact here; contacts with moving lines, which rapier would
+    /// give its `contact_softness`, get the same values). rapier's default: 60 Hz.
     #[serde(default = "default_softness_hz")]
     pub static_contact_natural_frequency: f64,
     /// `IntegrationParameters::static_contact_softness.damping_ratio`. rapier's default: 10.
     #[serde(default = "default_damping_ratio")]
     pub static_contact_damping_ratio: f64,
     /// Longest impact window (steps): a run of consecutive steps with contact impulse on one obstacle longer
-    /// than this is cut there and reported as persistent contact (see `engine::detect`).
+    /// than this is cut there and reported as persistent contact (see `engine::detect` and `engine::contact`).
     #[serde(default = "default_max_impact_steps")]
     pub max_impact_steps: usize,
     /// A closed contact whose slip speed is below this sticks, in the engine's contact phases (m/s).

@@ -264,7 +264,8 @@ pub struct ObstacleContact {
     pub time_in_contact: f64,
     pub time_sticking: f64,
     pub time_sliding: f64,
-    /// Work of the friction force in persistent contact (J, <= 0).
+    /// Work of the friction force in persistent contact (J, <= 0 up to round-off: the engine's step sums can
+    /// be a few 1e-13 J positive where nothing slips).
     pub friction_work: f64,
     /// Transitions of each kind, in [`TransitionKind::ALL`] order.
     pub transitions: [usize; 5],
