@@ -194,3 +194,44 @@ fn the_wedged_damper_stays_put_without_vibration_and_dissipates_with_it() {
     assert!(per_cycle < 0.0, "friction dissipates");
     assert!(run.stats.contact_max_error <= 1.0 && run.stats.contact_max_drift < 1e-9);
 }
+
+#[test]
+fn a_rod_sliding_foot_first_with_high_friction_is_a_painleve_case() {
+    // A rod at 30 deg resting on its lower end, sliding towards that end with mu = 3: A = 3.25, B = -1.299 (m = 1,
+    // I = 1/12, L = 1), so A - s mu B = -0.647 < 0 with gravity pressing the end in. No contact state is
+    // admissible (open needs gN'' >= 0; slip needs lambda_N < 0): the run must stop and say so.
+    let text = r#"
+name = "rod-painleve-slide"
+duration = 0.5
+[body]
+mass = 1.0
+inertia = 0.0833333333333333
+position = [0.0, 0.25433012701892216]
+angle = 0.5235987755982988
+velocity = [-1.0, 0.0]
+shape = { kind = "box", half_extents = [0.5, 0.005] }
+[[obstacles]]
+name = "floor"
+kind = "line"
+point = [0.0, 0.0]
+direction = [1.0, 0.0]
+[contact]
+law = "newton"
+friction = "coulomb"
+restitution = 0.0
+mu = 3.0
+"#;
+    let sc = Scene::parse(text, std::path::Path::new("rod.toml")).unwrap();
+    let run = simulate(&sc);
+    report(&sc.name, &run);
+    let Termination::Painleve { t, detail } = &run.termination else {
+        panic!("expected a Painleve stop, got {:?}", run.termination)
+    };
+    println!("  {detail}");
+    assert!(*t < 1e-12 && detail.contains("inconsistency"));
+    // With mu = 0.5 (A - s mu B > 0) the same rod slides and falls, no Painleve case.
+    let sc = Scene::parse(&text.replace("mu = 3.0", "mu = 0.5"), std::path::Path::new("rod.toml")).unwrap();
+    let run = simulate(&sc);
+    report("rod, mu = 0.5", &run);
+    assert!(!matches!(run.termination, Termination::Painleve { .. }), "{:?}", run.termination);
+}
