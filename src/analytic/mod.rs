@@ -295,7 +295,7 @@ impl<'a> EventLoop<'a> {
             let phase = Phase::new(sc, kept, self.t, &self.state);
             let res = phase.run(self.t, &self.state, &self.work, sc.duration);
             self.stats.contact_phases += 1;
-            self.stats.contact_steps += res.steps;
+            self.stats.contact_steps += res.segment.steps.len();
             self.stats.contact_max_error = self.stats.contact_max_error.max(res.max_error);
             self.stats.contact_max_drift = self.stats.contact_max_drift.max(res.max_drift);
             self.record_samples(&res.samples);

@@ -152,9 +152,8 @@ pub fn obstacle_mode(states: &[(Closed, State)], line: usize) -> Option<ContactM
     Some(match slip {
         Some(d) if d > 0.0 => ContactMode::SlipPositive,
         Some(d) if d < 0.0 => ContactMode::SlipNegative,
-        // Frictionless closed contacts slip freely; report the direction of their motion.
-        Some(_) => ContactMode::Stick,
-        None => ContactMode::Stick,
+        // Sticking, or frictionless (`Slip(0)`: no friction state to report).
+        _ => ContactMode::Stick,
     })
 }
 
@@ -257,8 +256,7 @@ pub struct PhaseResult {
     pub segment: Segment,
     /// `(t, per closed contact (lambda_N, lambda_H, gH'), friction work per obstacle)` at the sample times.
     pub samples: Vec<(f64, Vec<(f64, f64, f64)>, Vec<f64>)>,
-    /// Accepted steps, largest relative error estimate, largest gap drift of a closed contact.
-    pub steps: usize,
+    /// Largest relative error estimate, largest gap drift of a closed contact.
     pub max_error: f64,
     pub max_drift: f64,
 }
@@ -426,18 +424,9 @@ impl<'a> Phase<'a> {
             work,
             segment: Segment { start: t0, end: t, steps },
             samples,
-            steps: 0,
             max_error,
             max_drift,
         }
-        .with_steps()
-    }
-}
-
-impl PhaseResult {
-    fn with_steps(mut self) -> Self {
-        self.steps = self.segment.steps.len();
-        self
     }
 }
 

@@ -4,7 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::scene::Scene;
-use crate::trace::{ContactHistory, ContactSample, ContactTransition, TransitionKind};
+use crate::trace::contact::interpolate;
+use crate::trace::{ContactHistory, ContactTransition, TransitionKind};
 
 /// One obstacle's persistent contact on both sides (`[reference, engine]`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -64,18 +65,14 @@ pub fn transition_window(scene: &Scene) -> f64 {
     super::pairing::match_window(scene)
 }
 
-/// The reference force on obstacle `i` at `t`: interpolated between its samples where it is in contact, else 0.
-fn force_at(h: &ContactHistory, samples: &[&ContactSample], i: usize, t: f64) -> f64 {
+/// The reference force on obstacle `i` at `t`: interpolated between its `(t, normal force)` samples where it is
+/// in contact, else 0.
+fn force_at(h: &ContactHistory, series: &[(f64, f64)], i: usize, t: f64) -> f64 {
     let in_contact = h.phases.iter().any(|p| p.obstacle_index == i && p.start <= t && t <= p.end);
-    if !in_contact || samples.is_empty() {
-        return 0.0;
-    }
-    let k = samples.partition_point(|s| s.t <= t);
-    match (k.checked_sub(1).map(|j| samples[j]), samples.get(k)) {
-        (Some(a), Some(b)) if b.t > a.t => a.normal_force + (b.normal_force - a.normal_force) * (t - a.t) / (b.t - a.t),
-        (Some(a), _) => a.normal_force,
-        (None, Some(b)) => b.normal_force,
-        (None, None) => 0.0,
+    if in_contact {
+        interpolate(series, t)
+    } else {
+        0.0
     }
 }
 
@@ -84,10 +81,11 @@ pub fn compare(scene: &Scene, reference: &ContactHistory, engine: &ContactHistor
     let window = transition_window(scene);
     let mut out = ContactComparison { window, ..Default::default() };
     for (i, line) in scene.obstacles.iter().enumerate() {
-        let ref_samples: Vec<&ContactSample> = reference.samples.iter().filter(|s| s.obstacle_index == i).collect();
+        let ref_series: Vec<(f64, f64)> =
+            reference.samples.iter().filter(|s| s.obstacle_index == i).map(|s| (s.t, s.normal_force)).collect();
         let (mut sum_ref, mut sum_err, mut n) = (0.0, 0.0, 0usize);
         for s in engine.samples.iter().filter(|s| s.obstacle_index == i && s.t <= horizon) {
-            let r = force_at(reference, &ref_samples, i, s.t);
+            let r = force_at(reference, &ref_series, i, s.t);
             sum_ref += r * r;
             sum_err += (s.normal_force - r).powi(2);
             n += 1;

@@ -309,7 +309,7 @@ impl ContactSummary {
 }
 
 /// Linear interpolation in a time series sorted by time; the end values outside it, 0 if empty.
-fn interpolate(series: &[(f64, f64)], t: f64) -> f64 {
+pub fn interpolate(series: &[(f64, f64)], t: f64) -> f64 {
     match series {
         [] => 0.0,
         [(t0, v0), ..] if t <= *t0 => *v0,
