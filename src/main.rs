@@ -7,7 +7,8 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 
-use impact_xcheck::gate::{self, render, ToleranceError, Tolerances};
+use impact_xcheck::gate::{self, render, Gate, GateFileError, Status};
+use impact_xcheck::output::console;
 use impact_xcheck::output::summary::Summary;
 use impact_xcheck::output::{table, write_atomic};
 use impact_xcheck::report;
@@ -28,9 +29,12 @@ struct Cli {
 enum Command {
     /// Run scenes and write DIR/<scene>/summary.json for each.
     Run(RunArgs),
-    /// Run scenes on both sides and gate the engine's agreement with the exact model: exit 0 when every
-    /// metric is within its tolerance, 1 when any is not, 2 on bad input.
+    /// Run scenes on both sides and judge every metric: agrees, known deviation, improved, new deviation or
+    /// regressed. Exit 0 when everything agrees or is a known deviation, 1 on regressed / improved / new
+    /// deviation (or a recorded deviation without a finding), 2 on bad input.
     Check(CheckArgs),
+    /// Compare two result folders (or two summary.json files): which metrics and verdicts changed.
+    Diff(DiffArgs),
     /// Run one scene over a grid of engine and analytic settings: run time against error, as CSV and figures.
     Sweep(SweepArgs),
     /// Join sweep CSVs (shards) into one table, with its figures.
@@ -108,19 +112,50 @@ struct MergeArgs {
 }
 
 #[derive(Args)]
+struct DiffArgs {
+    /// The earlier results: an output folder of `xcheck run` (with <scene>/summary.json) or one summary.json.
+    before: PathBuf,
+    /// The later results, the same way.
+    after: PathBuf,
+    /// Also write the changes as a Markdown table here.
+    #[arg(long)]
+    markdown: Option<PathBuf>,
+    /// Also write the changes as an HTML page here.
+    #[arg(long)]
+    html: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct GateFiles {
+    /// What agreement with exact mechanics means: a bound per metric, each with its reason.
+    #[arg(long, default_value = "reference/agreement.toml")]
+    agreement: PathBuf,
+    /// The known deviations of the pinned engine: measured value, band, finding.
+    #[arg(long, default_value = "reference/deviations.toml")]
+    deviations: PathBuf,
+}
+
+#[derive(Args)]
 struct CheckArgs {
     /// Scene files (TOML) or folders of them. Default: reference/scenes/.
     scenes: Vec<PathBuf>,
-    /// Tolerance file.
-    #[arg(long, default_value = "reference/tolerances.toml")]
-    tolerances: PathBuf,
+    #[command(flatten)]
+    gate: GateFiles,
+    /// Re-measure the scenes given and rewrite their records in the deviations file: new values and bands,
+    /// records removed where the metric now agrees, records added (with an empty finding to write) for new
+    /// deviations. Comments and findings are kept.
+    #[arg(long)]
+    accept: bool,
+    /// Relative half-width of the bands --accept writes.
+    #[arg(long, default_value_t = gate::deviations::BAND_MARGIN)]
+    band_margin: f64,
     /// Also write the verdicts as JUnit XML here.
     #[arg(long)]
     junit: Option<PathBuf>,
     /// Also write the verdicts as a Markdown table here (e.g. $GITHUB_STEP_SUMMARY).
     #[arg(long)]
     markdown: Option<PathBuf>,
-    /// Print every verdict, not only failures.
+    /// Print every metric's verdict, not only the scene lines and failures.
     #[arg(long, short)]
     verbose: bool,
     /// Test-only: give the engine this restitution instead of the scene's.
@@ -141,15 +176,21 @@ struct RunArgs {
     /// Skip the engine side.
     #[arg(long)]
     analytic_only: bool,
-    /// Print only the paths written, no impact tables.
+    /// Print only the summary line and the index path.
     #[arg(long, short)]
     quiet: bool,
+    /// Print each scene's impact tables and every path written, as well as its line.
+    #[arg(long, short)]
+    verbose: bool,
     /// Do not write the HTML reports and figures.
     #[arg(long)]
     no_report: bool,
-    /// Tolerance file for the verdicts shown in the reports (skipped if the file does not exist).
-    #[arg(long, default_value = "reference/tolerances.toml")]
-    tolerances: PathBuf,
+    /// Agreement file for the verdicts (no verdicts if it does not exist).
+    #[arg(long, default_value = "reference/agreement.toml")]
+    agreement: PathBuf,
+    /// Known deviations for the verdicts.
+    #[arg(long, default_value = "reference/deviations.toml")]
+    deviations: PathBuf,
     /// Do not write DIR/<scene>/run.mcap.
     #[arg(long)]
     no_log: bool,
@@ -174,6 +215,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Run(args)) => run(args),
         Some(Command::Check(args)) => check(args),
+        Some(Command::Diff(args)) => diff(args),
         Some(Command::Sweep(args)) => sweep(args),
         Some(Command::Merge(args)) => merge(args),
         Some(Command::Stress(args)) => stress(args),
@@ -186,7 +228,8 @@ fn main() -> ExitCode {
         },
         None => run(RunArgs {
             out: PathBuf::from("reports"),
-            tolerances: PathBuf::from("reference/tolerances.toml"),
+            agreement: PathBuf::from("reference/agreement.toml"),
+            deviations: PathBuf::from("reference/deviations.toml"),
             log_channels: impact_xcheck::record::Channels::ALL,
             ..RunArgs::default()
         }),
@@ -197,7 +240,8 @@ fn main() -> ExitCode {
             eprintln!("error: {e:#}");
             if e.downcast_ref::<InputError>().is_some()
                 || e.downcast_ref::<impact_xcheck::SceneError>().is_some()
-                || e.downcast_ref::<ToleranceError>().is_some()
+                || e.downcast_ref::<GateFileError>().is_some()
+                || e.downcast_ref::<gate::diff::DiffError>().is_some()
                 || e.downcast_ref::<clap::Error>().is_some()
             {
                 ExitCode::from(2)
@@ -254,127 +298,232 @@ fn load_all(files: &[PathBuf]) -> Result<Vec<Scene>> {
 
 fn run(args: RunArgs) -> Result<ExitCode> {
     let files = scene_files(&args.scenes)?;
-    // Validate every scene before writing anything.
+    // Validate every scene, flag and gate file before writing anything.
     let scenes = load_all(&files)?;
     let options = RunOptions { analytic_only: args.analytic_only, all_laws: true, ..RunOptions::default() };
-    let tolerances =
-        if args.tolerances.is_file() && !args.analytic_only { Some(Tolerances::load(&args.tolerances)?) } else { None };
+    let gate = if args.agreement.is_file() && !args.analytic_only {
+        Some(Gate::load(&args.agreement, &args.deviations)?)
+    } else {
+        None
+    };
+    let log_for = |scene: &Scene| impact_xcheck::record::LogOptions {
+        rate_hz: args.log_rate.or(scene.log_rate_hz).unwrap_or(impact_xcheck::record::DEFAULT_RATE_HZ),
+        channels: args.log_channels,
+        compression: args.log_compression,
+    };
+    if !args.no_log {
+        for scene in &scenes {
+            log_for(scene).validate().map_err(|e| InputError(format!("--log-rate: {e}")))?;
+        }
+    }
+    let name_width = scenes.iter().map(|s| s.name.chars().count()).max().unwrap_or(0).min(32);
     let mut rows = Vec::new();
+    let mut statuses = Vec::new();
     let bar = indicatif::ProgressBar::new(scenes.len() as u64)
         .with_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").expect("valid template"));
     let mut written = Vec::new();
     for scene in &scenes {
-        bar.set_message(scene.name.clone());
+        bar.set_message(console::printable(&scene.name));
         let result = run_scene(scene, &options);
+        let verdicts = match (&gate, &result.comparison) {
+            (Some(g), Some(c)) => Some(g.evaluate(&scene.name, c)),
+            _ => None,
+        };
+        if let Some(vs) = &verdicts {
+            statuses.push(gate::verdict::worst(vs));
+        }
         let dir = args.out.join(&scene.name);
         let summary_path = dir.join("summary.json");
-        write_atomic(&summary_path, Summary::from_run(&result).to_json().as_bytes())
+        let summary = Summary::from_run(&result).with_verdicts(verdicts.as_deref());
+        write_atomic(&summary_path, summary.to_json().as_bytes())
             .with_context(|| format!("writing {}", summary_path.display()))?;
         bar.suspend(|| {
-            if !args.quiet {
-                let a = &result.analytic;
-                println!(
-                    "\n{} ({}, {} friction, e = {}, mu = {}): {} impacts, {}",
-                    scene.name,
-                    a.law.law.name(),
-                    a.law.friction.name(),
-                    a.law.restitution,
-                    a.law.mu,
-                    a.impacts.len(),
-                    a.termination.describe()
-                );
-                print!("{}", table::impact_table(&a.impacts));
+            if args.quiet {
+                return;
+            }
+            println!("{}", console::scene_line(&result, verdicts.as_deref(), name_width));
+            if let Some(line) = console::contact_line(&result) {
+                println!("{line}");
+            }
+            if args.verbose {
+                print!("{}", table::impact_table(&result.analytic.impacts));
                 print!("{}", table::side_by_side(&result));
             }
         });
         written.push(summary_path);
         if !args.no_log {
-            let log = impact_xcheck::record::LogOptions {
-                rate_hz: args.log_rate.or(scene.log_rate_hz).unwrap_or(impact_xcheck::record::DEFAULT_RATE_HZ),
-                channels: args.log_channels,
-                compression: args.log_compression,
-            };
-            log.validate().map_err(|e| InputError(format!("--log-rate: {e}")))?;
             let path = dir.join("run.mcap");
-            impact_xcheck::record::write_run(&result, &path, &log)?;
+            impact_xcheck::record::write_run(&result, &path, &log_for(scene))?;
             written.push(path);
         }
         if !args.no_report {
-            let verdicts = match (&tolerances, &result.comparison) {
-                (Some(t), Some(c)) => Some(gate::evaluate(&scene.name, c, t)),
-                _ => None,
-            };
-            let files = report::write_scene(&result, &dir, verdicts.as_deref())?;
+            let findings = gate.as_ref().map(|g| &g.deviations);
+            let files = report::write_scene(&result, &dir, verdicts.as_deref(), findings)?;
             written.push(files.last().expect("the page").clone());
             rows.push(report::index_row(&result, verdicts.as_deref()));
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
-    if !args.no_report {
-        written.push(report::write_index(&args.out, &rows)?);
+    let index = if args.no_report {
+        None
+    } else {
+        let p = report::write_index(&args.out, &rows, gate.as_ref())?;
+        written.push(p.clone());
+        Some(p)
+    };
+    if args.verbose {
+        println!("\nwrote:");
+        for p in &written {
+            println!("  {}", display(p));
+        }
     }
-    println!("\nwrote:");
-    for p in &written {
-        println!("  {}", display(p));
+    println!("\n{}", console::suite_line(&statuses, statuses.len(), scenes.len()));
+    match index {
+        Some(p) => println!(
+            "report: {} (summary.json{} and a page per scene under {}/<scene>/)",
+            display(&p),
+            if args.no_log { "" } else { ", run.mcap" },
+            display(&args.out)
+        ),
+        None => println!("results: {}/<scene>/summary.json", display(&args.out)),
     }
     Ok(ExitCode::SUCCESS)
 }
 
 fn check(args: CheckArgs) -> Result<ExitCode> {
-    let tolerances = Tolerances::load(&args.tolerances)?;
+    let mut gate = Gate::load(&args.gate.agreement, &args.gate.deviations)?;
+    if !(args.band_margin >= 0.0 && args.band_margin < 1.0) {
+        return Err(
+            InputError(format!("--band-margin: expected a number in [0, 1), found {}", args.band_margin)).into()
+        );
+    }
     let files = scene_files(&args.scenes)?;
     let scenes = load_all(&files)?;
-    for name in tolerances.scenes.keys() {
+    for name in gate.agreement.scenes.keys() {
         if !scenes.iter().any(|s| &s.name == name) {
-            eprintln!("note: {} has tolerances for scene '{name}', which is not run", args.tolerances.display());
+            eprintln!("note: {} has bounds for scene '{name}', which is not run", args.gate.agreement.display());
         }
     }
     let mut options = RunOptions::default();
     options.engine.override_restitution = args.override_engine_restitution;
     options.engine.override_mu = args.override_engine_mu;
     let bar = indicatif::ProgressBar::new(scenes.len() as u64);
-    let mut verdicts = Vec::new();
+    let mut comparisons = Vec::new();
     for scene in &scenes {
+        bar.set_message(console::printable(&scene.name));
         let result = run_scene(scene, &options);
-        let comparison = result.comparison.as_ref().expect("check runs the engine side");
-        verdicts.extend(gate::evaluate(&scene.name, comparison, &tolerances));
+        comparisons.push(result);
         bar.inc(1);
     }
     bar.finish_and_clear();
-    let failed = verdicts.iter().filter(|v| !v.pass).count();
-    if args.verbose {
-        for v in &verdicts {
-            println!(
-                "{} {:<36} {:<16} {:>12.4e} <= {:>10}",
-                if v.pass { "ok  " } else { "FAIL" },
-                v.scene,
-                v.metric,
-                v.value,
-                if v.bound.is_infinite() { "off".to_string() } else { format!("{:.3e}", v.bound) }
-            );
+    let judge = |gate: &Gate| -> Vec<Vec<gate::Verdict>> {
+        comparisons
+            .iter()
+            .map(|r| gate.evaluate(&r.scene.name, r.comparison.as_ref().expect("check runs the engine side")))
+            .collect()
+    };
+    let mut per_scene = judge(&gate);
+    let mut written = Vec::new();
+    if args.accept {
+        let path = &args.gate.deviations;
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+            Err(e) => return Err(InputError(format!("{}: cannot read: {e}", path.display())).into()),
+        };
+        let all: Vec<gate::Verdict> = per_scene.iter().flatten().cloned().collect();
+        let (new_text, accepted) = gate::accept::accept(&text, path, &all, args.band_margin)?;
+        // The new file must load before it replaces the old one.
+        let deviations = gate::Deviations::parse(&new_text, path)?;
+        write_atomic(path, new_text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+        let list = |v: &[(String, gate::Metric)]| {
+            v.iter().map(|(s, m)| format!("{}/{m}", console::printable(s))).collect::<Vec<_>>().join(", ")
+        };
+        println!(
+            "accepted {} scenes into {}: {} records updated, {} added, {} removed, {} unchanged",
+            scenes.len(),
+            display(path),
+            accepted.updated.len(),
+            accepted.added.len(),
+            accepted.removed.len(),
+            accepted.unchanged
+        );
+        for (what, v) in [("updated", &accepted.updated), ("added", &accepted.added), ("removed", &accepted.removed)] {
+            if !v.is_empty() {
+                println!("  {what}: {}", list(v));
+            }
+        }
+        gate.deviations = deviations;
+        per_scene = judge(&gate);
+        written.push(path.clone());
+    }
+    let name_width = scenes.iter().map(|s| s.name.chars().count()).max().unwrap_or(0).min(32);
+    for (r, vs) in comparisons.iter().zip(&per_scene) {
+        println!("{}", console::scene_line(r, Some(vs), name_width));
+        if args.verbose {
+            for v in vs {
+                println!(
+                    "    {:<16} {:<20} {:>22}  agreement {:>18}  band {}",
+                    v.status.name(),
+                    v.metric,
+                    v.unit.format(v.measured.value),
+                    v.unit.format(v.agreement),
+                    v.band.map_or("-".into(), |[lo, hi]| format!("{} - {}", gate::fmt_num(lo), gate::fmt_num(hi)))
+                );
+            }
         }
     }
-    print!("{}", render::failures(&verdicts));
-    let mut written = Vec::new();
+    let verdicts: Vec<gate::Verdict> = per_scene.iter().flatten().cloned().collect();
+    let failures = render::failures(&verdicts, &gate);
+    if !failures.is_empty() {
+        println!();
+        print!("{failures}");
+    }
     if let Some(p) = &args.junit {
-        write_atomic(p, render::junit(&verdicts).as_bytes()).with_context(|| format!("writing {}", p.display()))?;
+        write_atomic(p, render::junit(&verdicts, &gate).as_bytes())
+            .with_context(|| format!("writing {}", p.display()))?;
         written.push(p.clone());
     }
     if let Some(p) = &args.markdown {
-        write_atomic(p, render::markdown(&verdicts).as_bytes()).with_context(|| format!("writing {}", p.display()))?;
+        write_atomic(p, render::markdown(&verdicts, &gate).as_bytes())
+            .with_context(|| format!("writing {}", p.display()))?;
         written.push(p.clone());
     }
+    let statuses: Vec<Status> = per_scene.iter().map(|vs| gate::verdict::worst(vs)).collect();
+    let failed = verdicts.iter().filter(|v| v.status.fails()).count() + gate.undocumented().len();
     println!(
-        "gate: {} scenes, {} checks, {failed} failed (tolerances {})",
-        scenes.len(),
+        "\ngate: {}; {} metrics: {}. {}",
+        console::suite_line(&statuses, statuses.len(), scenes.len()),
         verdicts.len(),
-        args.tolerances.display()
+        render::counts(verdicts.iter().map(|v| v.status)),
+        if failed == 0 {
+            "No regression: every metric agrees with exact mechanics or is a known deviation.".to_string()
+        } else {
+            format!("FAILED: {failed} to act on (above).")
+        }
     );
     for p in &written {
         println!("wrote {}", display(p));
     }
     Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+fn diff(args: DiffArgs) -> Result<ExitCode> {
+    use impact_xcheck::gate::diff::{diff, ResultSet};
+    let before = ResultSet::load(&args.before)?;
+    let after = ResultSet::load(&args.after)?;
+    let d = diff(&before, &after);
+    print!("{}", d.text());
+    if let Some(p) = &args.markdown {
+        write_atomic(p, d.markdown().as_bytes()).with_context(|| format!("writing {}", p.display()))?;
+        println!("wrote {}", display(p));
+    }
+    if let Some(p) = &args.html {
+        write_atomic(p, d.html().as_bytes()).with_context(|| format!("writing {}", p.display()))?;
+        println!("wrote {}", display(p));
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn write_sweep(

@@ -1,30 +1,54 @@
-//! The CI gate: passes on the reference suite with the pinned engine, fails (exit 1, metric named) when the
-//! engine is given a wrong restitution or friction, exits 2 on a bad tolerance file.
+//! The CI gate's verdicts: the pinned engine on the reference suite is agreement or known deviation (exit 0); a
+//! wrong restitution or friction given to the engine is `regressed` (exit 1, metric named); compensating a
+//! deviation's cause is `improved`; a disagreeing scene with no record is a `new deviation`; scenes where the
+//! engine agrees pass on the default bounds; `--accept` keeps comments and findings; `diff` names what changed;
+//! bad gate files exit 2.
 
 mod common;
 
 use common::{root, xcheck};
+use impact_xcheck::gate::Metric;
+
+fn stdout(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// A copy of a reference scene with `edit` applied to its text, written into `dir`.
+fn edited_scene(dir: &std::path::Path, name: &str, edit: impl Fn(String) -> String) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join(format!("reference/scenes/{name}.toml"))).unwrap();
+    let p = dir.join(format!("{name}-edited.toml"));
+    std::fs::write(&p, edit(text)).unwrap();
+    p
+}
 
 #[test]
-fn the_reference_suite_passes_the_gate_and_writes_junit_and_markdown() {
+fn the_reference_suite_is_agreement_or_known_deviation_in_junit_and_markdown() {
     let dir = tempfile::tempdir().unwrap();
     let junit = dir.path().join("gate.xml");
     let md = dir.path().join("gate.md");
     let out = xcheck(&["check", "--junit", junit.to_str().unwrap(), "--markdown", md.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0));
+    let text = stdout(&out);
+    assert!(text.contains("No regression"), "{text}");
+    assert!(text.contains("known deviation") && !text.contains(" pass"), "never reads as a plain pass");
     let xml = std::fs::read_to_string(&junit).unwrap();
     let scenes = std::fs::read_dir(root().join("reference/scenes")).unwrap().count();
-    assert!(xml.starts_with("<?xml") && xml.trim_end().ends_with("</testsuites>"));
     assert_eq!(xml.matches("<testsuite ").count(), scenes);
-    assert_eq!(xml.matches("<testcase ").count(), impact_xcheck::gate::METRICS.len() * scenes);
+    assert_eq!(xml.matches("<testcase ").count(), Metric::ALL.len() * scenes);
     assert_eq!(xml.matches("<failure").count(), 0);
+    let known = xml.matches("<system-out>known deviation").count();
+    let records = impact_xcheck::gate::Deviations::load(&root().join("reference/deviations.toml")).unwrap();
+    println!("{known} known deviations in JUnit, {} records", records.records.len());
+    assert_eq!(known, records.records.len(), "every record is a known deviation, with its finding");
     let table = std::fs::read_to_string(&md).unwrap();
-    assert!(table.contains("| scene | metric | value | bound | verdict |"));
-    assert_eq!(table.matches("| pass |").count(), impact_xcheck::gate::METRICS.len() * scenes);
+    assert!(table.contains("| scene | metric | value | agreement | recorded band | verdict | finding |"));
+    assert_eq!(table.matches("| known deviation |").count(), records.records.len());
+    // The headline finding is there in words.
+    assert!(table.contains("restitution in a velocity pass that carries no friction"));
 }
 
 #[test]
-fn a_wrong_engine_restitution_fails_the_gate() {
+fn a_wrong_engine_restitution_is_a_regression() {
     let dir = tempfile::tempdir().unwrap();
     let junit = dir.path().join("gate.xml");
     let out = xcheck(&[
@@ -36,36 +60,187 @@ fn a_wrong_engine_restitution_fails_the_gate() {
         junit.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(1));
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("FAIL paper-fitted-newton-frictionless: g_ne"), "the failing metric is named");
-    assert!(stdout.contains("exceeds"), "and by how much");
-    assert!(std::fs::read_to_string(&junit).unwrap().contains("<failure message=\"g_ne"));
+    let text = stdout(&out);
+    assert!(text.contains("REGRESSED paper-fitted-newton-frictionless: lambda_n_rel"), "the metric is named");
+    assert!(text.contains("worse than the recorded band"), "and how");
+    assert!(text.contains("NEW DEVIATION paper-fitted-newton-frictionless: g_ne"), "a metric that agreed before");
+    assert!(std::fs::read_to_string(&junit).unwrap().contains("<failure message=\"regressed: "));
 }
 
 #[test]
-fn a_wrong_engine_friction_fails_the_gate() {
+fn a_wrong_engine_friction_is_a_new_deviation_where_the_engine_agreed() {
     let out = xcheck(&["check", "reference/scenes/disk-oblique-stick.toml", "--override-engine-mu", "0.1"]);
     assert_eq!(out.status.code(), Some(1));
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("FAIL disk-oblique-stick: lambda_h_rel"));
+    assert!(stdout(&out).contains("NEW DEVIATION disk-oblique-stick: lambda_h_rel"));
 }
 
 #[test]
-fn a_bad_tolerance_file_exits_2() {
+fn compensating_a_deviation_s_cause_is_an_improvement() {
+    // disk-oblique-slip: rapier's friction acts on the compression impulse only, Lambda_H = -mu Lambda_N / (1 + e).
+    // Giving the engine mu (1 + e) = 0.15 restores Coulomb's -mu Lambda_N: the recorded deviation is stale.
+    let out = xcheck(&["check", "reference/scenes/disk-oblique-slip.toml", "--override-engine-mu", "0.15"]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = stdout(&out);
+    assert!(text.contains("IMPROVED disk-oblique-slip: lambda_h_rel"), "{text}");
+    assert!(text.contains("now agrees") && text.contains("--accept disk-oblique-slip"), "says what to do");
+}
+
+#[test]
+fn a_disagreeing_scene_without_records_is_a_new_deviation() {
     let dir = tempfile::tempdir().unwrap();
-    let good = std::fs::read_to_string(root().join("reference/tolerances.toml")).unwrap();
+    let scene = edited_scene(dir.path(), "disk-oblique-slip", |t| {
+        t.replace("name = \"disk-oblique-slip\"", "name = \"disk-oblique-slip-unrecorded\"")
+    });
+    let out = xcheck(&["check", scene.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = stdout(&out);
+    assert!(text.contains("NEW DEVIATION disk-oblique-slip-unrecorded: lambda_h_rel"), "{text}");
+    assert!(text.contains("new deviation: tangential (friction) impulse short by 33.3 %"), "in words: {text}");
+}
+
+#[test]
+fn scenes_where_the_engine_agrees_pass_on_the_default_bounds() {
+    let dir = tempfile::tempdir().unwrap();
+    // Rolling from the start (v = -w R): no slip, so no friction work on either side.
+    let rolling = edited_scene(dir.path(), "disk-spin-to-roll", |t| {
+        t.replace("name = \"disk-spin-to-roll\"", "name = \"disk-rolling\"")
+            .replace("velocity = [3.0, 0.0]", "velocity = [2.0, 0.0]")
+            .replace("angular_velocity = 4.0", "angular_velocity = -4.0")
+    });
+    let mut args = vec!["check", "--verbose", rolling.to_str().unwrap()];
+    let agreeing = ["box-slide-to-rest", "disk-spin-to-roll", "incline-slide", "incline-stick", "disk-oblique-stick"];
+    let files: Vec<String> = agreeing.iter().map(|s| format!("reference/scenes/{s}.toml")).collect();
+    args.extend(files.iter().map(String::as_str));
+    let out = xcheck(&args);
+    assert_eq!(out.status.code(), Some(0));
+    let text = stdout(&out);
+    let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with(' ') && l.contains("impacts")).collect();
+    assert_eq!(lines.len(), agreeing.len() + 1);
+    for l in lines {
+        assert!(l.contains("  agrees"), "{l}");
+    }
+    assert!(text.contains(&format!("{} metrics: {} agrees.", 20 * 6, 20 * 6)), "{text}");
+}
+
+#[test]
+fn accept_rewrites_records_and_keeps_comments_and_findings() {
+    let dir = tempfile::tempdir().unwrap();
+    let dev = dir.path().join("deviations.toml");
+    let original = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
+    let marked = original.replacen(
+        "[deviations.disk-oblique-slip.lambda_h_rel]",
+        "# a reviewer's note on this record\n[deviations.disk-oblique-slip.lambda_h_rel]",
+        1,
+    );
+    std::fs::write(&dev, &marked).unwrap();
+    let d = dev.to_str().unwrap();
+    // Half the friction: the deviation grows (regressed), then is accepted at its new value.
+    let scene = "reference/scenes/disk-oblique-slip.toml";
+    let before = xcheck(&["check", scene, "--deviations", d, "--override-engine-mu", "0.05"]);
+    assert_eq!(before.status.code(), Some(1));
+    let accepted = xcheck(&["check", scene, "--deviations", d, "--override-engine-mu", "0.05", "--accept"]);
+    assert_eq!(accepted.status.code(), Some(0), "accepted: no regression left");
+    assert!(stdout(&accepted).contains("records updated"));
+    let after = std::fs::read_to_string(&dev).unwrap();
+    assert!(after.contains("# a reviewer's note on this record"));
+    assert!(after.contains("finding = \"restitution-pass-without-friction\""));
+    assert!(after.contains("[findings.restitution-pass-without-friction]\ntext = \"rapier applies restitution"));
+    let other = |t: &str| t.split("[deviations.disk-oblique-slip").next().unwrap().to_string();
+    assert_eq!(other(&after), other(&marked), "other scenes' records and every finding untouched");
+    assert_ne!(after, marked);
+    let again = xcheck(&["check", scene, "--deviations", d, "--override-engine-mu", "0.05"]);
+    assert_eq!(again.status.code(), Some(0));
+    // A new scene accepted gets records without findings, which the gate reports until they are written.
+    let dir2 = tempfile::tempdir().unwrap();
+    let renamed =
+        edited_scene(dir2.path(), "disk-oblique-slip", |t| t.replace("\"disk-oblique-slip\"", "\"slip-copy\""));
+    let add = xcheck(&["check", renamed.to_str().unwrap(), "--deviations", d, "--accept"]);
+    assert_eq!(add.status.code(), Some(1), "records without findings fail the gate");
+    assert!(stdout(&add).contains("UNDOCUMENTED slip-copy: lambda_h_rel"));
+    assert!(std::fs::read_to_string(&dev).unwrap().contains("[deviations.slip-copy.lambda_h_rel]\nfinding = \"\""));
+}
+
+#[test]
+fn diff_names_the_metrics_and_verdicts_that_changed() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let finer = edited_scene(dir.path(), "paper-newton-frictionless", |t| format!("{t}\n[engine]\ndt = 5e-4\n"));
+    assert!(std::fs::read_to_string(&finer).unwrap().contains("dt = 5e-4"));
+    let run = |scene: &str, out: &std::path::Path| {
+        let o = xcheck(&["run", scene, "--out", out.to_str().unwrap(), "--no-log", "--no-report"]);
+        assert_eq!(o.status.code(), Some(0));
+    };
+    run("reference/scenes/paper-newton-frictionless.toml", &a);
+    run(finer.to_str().unwrap(), &b);
+    let md = dir.path().join("diff.md");
+    let html = dir.path().join("diff.html");
+    let out = xcheck(&[
+        "diff",
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+        "--markdown",
+        md.to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = stdout(&out);
+    assert!(text.contains("paper-newton-frictionless: impact_time"), "half the step halves the step count: {text}");
+    assert!(std::fs::read_to_string(&md).unwrap().contains("| paper-newton-frictionless | impact_time |"));
+    let page = std::fs::read_to_string(&html).unwrap();
+    let options = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
+    roxmltree::Document::parse_with_options(&page, options).expect("well-formed page");
+    let same = xcheck(&["diff", a.to_str().unwrap(), a.to_str().unwrap()]);
+    assert!(stdout(&same).contains("0 changed, 0 verdicts changed"));
+    let bad = xcheck(&["diff", a.to_str().unwrap(), dir.path().join("missing").to_str().unwrap()]);
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn bad_gate_files_exit_2_naming_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let agreement = std::fs::read_to_string(root().join("reference/agreement.toml")).unwrap();
+    let deviations = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
     let cases = [
-        ("negative bound", good.replacen("impact_time = 1.5e-3", "impact_time = -1.0", 1), "impact_time"),
-        ("missing default", good.replacen("lambda_n_rel = 0.01\n", "", 1), "lambda_n_rel"),
-        ("unknown metric", good.replacen("[default]\n", "[default]\nspeed = 1.0\n", 1), "speed"),
-        ("not TOML", "[default\n".to_string(), "TOML parse error"),
+        ("negative bound", "agreement", agreement.replacen("bound = 1.5,", "bound = -1.0,", 1), "impact_time"),
+        (
+            "missing default",
+            "agreement",
+            agreement.replacen("lambda_n_rel = {", "# lambda_n_rel = {", 1),
+            "lambda_n_rel",
+        ),
+        (
+            "unknown metric",
+            "agreement",
+            agreement.replacen("[default]\n", "[default]\nspeed = { bound = 1, reason = \"x\" }\n", 1),
+            "speed",
+        ),
+        (
+            "no reason",
+            "agreement",
+            agreement.replacen(
+                "[scenes.box-flat-landing]\n",
+                "[scenes.box-flat-landing]\ng_ne = { bound = 1, reason = \"\" }\n",
+                1,
+            ),
+            "reason",
+        ),
+        ("not TOML", "agreement", "[default\n".to_string(), "TOML parse error"),
+        ("band without measured", "deviations", deviations.replacen("band = [", "band = [9, ", 1), "band"),
+        (
+            "unknown finding",
+            "deviations",
+            deviations.replacen("finding = \"bounce-energy-loss\"", "finding = \"nope\"", 1),
+            "nope",
+        ),
     ];
-    for (what, text, needle) in cases {
-        let f = dir.path().join("tol.toml");
+    for (what, which, text, needle) in cases {
+        let f = dir.path().join(format!("{which}.toml"));
         std::fs::write(&f, text).unwrap();
-        let out = xcheck(&["check", "reference/scenes/disk-oblique-stick.toml", "--tolerances", f.to_str().unwrap()]);
+        let flag = format!("--{which}");
+        let out = xcheck(&["check", "reference/scenes/disk-oblique-stick.toml", &flag, f.to_str().unwrap()]);
         assert_eq!(out.status.code(), Some(2), "{what}");
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(stderr.contains("tol.toml") && stderr.contains(needle), "{what}: {stderr}");
+        assert!(stderr.contains(&format!("{which}.toml")) && stderr.contains(needle), "{what}: {stderr}");
     }
 }

@@ -9,6 +9,7 @@
 pub mod contact;
 pub mod metrics;
 pub mod pairing;
+pub mod scales;
 
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +19,7 @@ use crate::engine::EngineRun;
 use crate::scene::Scene;
 pub use contact::ContactComparison;
 pub use metrics::{ImpactErrors, RunMetrics};
+pub use scales::SceneScales;
 
 /// The like-for-like analytic reference for a Newton-type engine.
 pub fn reference_law(scene: &Scene) -> ContactLaw {
@@ -40,6 +42,11 @@ pub struct ImpactPair {
     pub obstacle: String,
     pub t_analytic: f64,
     pub t_engine: f64,
+    /// Approach speed of the reference impact, `|(gN_A, gH_A)|` (m/s): the speed scale of this impact.
+    pub approach_speed: f64,
+    /// The reference impact's `(Lambda_N, Lambda_H)` (N s): the sign of its impulses, so that an error can be
+    /// told as "short" or "over" in magnitude.
+    pub reference_impulse: [f64; 2],
     #[serde(flatten)]
     pub errors: ImpactErrors,
 }
@@ -70,6 +77,8 @@ pub struct Comparison {
     pub worst: ImpactErrors,
     /// Persistent contact: phases, friction work, normal force and transitions.
     pub contact: ContactComparison,
+    /// The scene's time step, body size and energy scale, against which agreement is judged.
+    pub scales: SceneScales,
 }
 
 /// Below this approach speed an "impact" is a touch that starts persistent contact (a body set down on a line,
@@ -109,6 +118,8 @@ pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Co
                 obstacle: ra.obstacle.clone(),
                 t_analytic: ra.t,
                 t_engine: re.t,
+                approach_speed: ra.g_na.hypot(ra.g_ha),
+                reference_impulse: [ra.lambda_n, ra.lambda_h],
                 errors: ImpactErrors::between(ra, re),
             }
         })
@@ -124,6 +135,7 @@ pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Co
         extra: unpaired(&engine.impacts, &matched.extra),
         run: RunMetrics::measure(scene, reference, engine, horizon),
         contact: contact::compare(scene, &reference.contact, &engine.contact, horizon),
+        scales: SceneScales::measure(scene, reference, engine, horizon),
         pairs,
         worst,
     }

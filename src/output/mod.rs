@@ -1,5 +1,6 @@
 //! Outputs written to disk. Every file is written atomically: to a temporary file beside it, then renamed.
 
+pub mod console;
 pub mod summary;
 pub mod table;
 

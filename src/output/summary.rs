@@ -31,6 +31,9 @@ pub struct Summary {
     pub comparison: Option<Comparison>,
     /// Every law and friction model on the same scene (empty unless asked for).
     pub laws: Vec<AnalyticSummary>,
+    /// The gate's verdict on every metric (`null` without the engine side or an agreement file).
+    #[serde(default)]
+    pub verdicts: Option<Vec<crate::gate::Verdict>>,
 }
 
 /// The engine side of a summary.
@@ -173,7 +176,14 @@ impl Summary {
             engine: r.engine.as_ref().map(|e| EngineSummary::new(e, &r.scene)),
             comparison: r.comparison.clone(),
             laws: r.laws.iter().map(|a| AnalyticSummary::new(a, &r.scene)).collect(),
+            verdicts: None,
         }
+    }
+
+    /// The summary with the gate's verdicts.
+    pub fn with_verdicts(mut self, verdicts: Option<&[crate::gate::Verdict]>) -> Summary {
+        self.verdicts = verdicts.map(<[_]>::to_vec);
+        self
     }
 
     pub fn to_json(&self) -> String {

@@ -3,7 +3,8 @@
 
 use std::fmt::Write;
 
-use crate::gate::Verdict;
+use crate::gate::render::in_words;
+use crate::gate::{fmt_num, Deviations, Gate, Status, Verdict};
 use crate::pipeline::RunResult;
 use crate::trace::ImpactRecord;
 
@@ -16,14 +17,20 @@ text-align:right}th{background:#f2f2f2}td.l,th.l{text-align:left}figure{margin:1
 color:#555}img{max-width:100%;height:auto;border:1px solid #eee}.pass{color:#1a7f37}.fail{color:#c00;font-weight:bold}\
 li{margin:.4em 0}code{background:#f6f6f6}";
 
+/// Verdict colours: green agrees, amber known deviation, blue improved (a stale record), red regressed or new.
+const VERDICT_STYLE: &str = ".agrees{color:#1a7f37}.known{color:#9a6700;font-weight:bold}.improved{color:#0550ae;\
+font-weight:bold}.bad{color:#c00;font-weight:bold}td.agrees,td.known,td.improved,td.bad{white-space:nowrap}\
+p.verdict{font-size:1.1em;padding:.4em .6em;border-left:4px solid currentColor}";
+
 /// Escapes text for HTML/XML.
 pub fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-fn page(title: &str, body: &str) -> String {
+/// A whole page around `body`, with the shared style.
+pub fn page(title: &str, body: &str) -> String {
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{}</title>\n<style>{STYLE}{VERDICT_STYLE}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
         esc(title)
     )
 }
@@ -81,6 +88,7 @@ pub fn scene_page(
     figures: &[Figure],
     findings: &[String],
     verdicts: Option<&[Verdict]>,
+    deviations: Option<&Deviations>,
     paper: Option<&PaperTable>,
 ) -> String {
     let sc = &r.scene;
@@ -111,26 +119,14 @@ pub fn scene_page(
         esc(&sc.source.display().to_string()),
         &sc.source_hash()[..12]
     );
+    if let Some(vs) = verdicts {
+        b.push_str(&verdict_section(vs, deviations));
+    }
     b.push_str("<h2>Findings</h2>\n<ul>\n");
     for f in findings {
         let _ = writeln!(b, "<li>{}</li>", esc(f));
     }
     b.push_str("</ul>\n");
-    if let Some(vs) = verdicts {
-        b.push_str("<h2>Gate</h2>\n<table>\n<tr><th class=\"l\">metric</th><th>value</th><th>bound</th><th class=\"l\">verdict</th></tr>\n");
-        for v in vs {
-            let _ = writeln!(
-                b,
-                "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td class=\"l {}\">{}</td></tr>",
-                esc(&v.metric),
-                num(v.value),
-                if v.bound.is_infinite() { "off".into() } else { num(v.bound) },
-                if v.pass { "pass" } else { "fail" },
-                if v.pass { "pass" } else { "FAIL" }
-            );
-        }
-        b.push_str("</table>\n");
-    }
     b.push_str("<h2>Figures</h2>\n");
     for f in figures {
         let _ = writeln!(
@@ -306,6 +302,64 @@ fn contact_section(r: &RunResult) -> String {
     b
 }
 
+/// A verdict cell: the status in its colour.
+fn status_cell(st: Status) -> String {
+    format!("<td class=\"l {}\">{}</td>", st.css(), st.name())
+}
+
+/// The scene's verdict first, then every metric: value, agreement bound, recorded band, verdict, finding.
+/// Metrics outside agreement come first, farthest outside first.
+fn verdict_section(vs: &[Verdict], deviations: Option<&Deviations>) -> String {
+    let worst = crate::gate::verdict::worst(vs);
+    let finding = |v: &Verdict| {
+        v.finding
+            .as_deref()
+            .map(|id| deviations.and_then(|d| d.findings.get(id)).map_or("(no finding written)", |f| f.text.as_str()))
+            .unwrap_or("")
+    };
+    let mut b = format!(
+        "<h2>Verdict</h2>\n<p class=\"verdict {}\">{}</p>\n",
+        worst.css(),
+        esc(&crate::output::console::verdict_words(vs))
+    );
+    let mut sorted: Vec<&Verdict> = vs.iter().collect();
+    sorted.sort_by(|a, c| c.status.cmp(&a.status).then(c.excess().total_cmp(&a.excess())));
+    let outside = sorted.iter().filter(|v| v.status != Status::Agrees).count();
+    let row = |v: &Verdict| {
+        format!(
+            "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td>{}<td class=\"l\">{}</td></tr>\n",
+            v.metric,
+            esc(v.metric.quantity()),
+            esc(&v.unit.format(v.measured.value)),
+            esc(&v.unit.format(v.agreement)),
+            v.band.map_or("-".into(), |[lo, hi]| format!("{} - {}", fmt_num(lo), fmt_num(hi))),
+            status_cell(v.status),
+            esc(finding(v))
+        )
+    };
+    let head = "<table>\n<tr><th class=\"l\">metric</th><th class=\"l\">quantity</th><th>value</th><th>agreement</th>\
+                <th>recorded band</th><th class=\"l\">verdict</th><th class=\"l\">finding</th></tr>\n";
+    let _ = writeln!(b, "<p>{outside} of {} metrics are outside agreement with exact mechanics.</p>", vs.len());
+    b.push_str(head);
+    for v in sorted.iter().filter(|v| v.status != Status::Agrees) {
+        b.push_str(&row(v));
+    }
+    b.push_str("</table>\n");
+    let agree: Vec<&&Verdict> = sorted.iter().filter(|v| v.status == Status::Agrees).collect();
+    if !agree.is_empty() {
+        let _ = writeln!(b, "<details><summary>{} metrics that agree</summary>\n{head}", agree.len());
+        for v in agree {
+            b.push_str(&row(v));
+        }
+        b.push_str("</table>\n</details>\n");
+    }
+    b.push_str(
+        "<p>Values are in the scene's own units: steps of the engine's dt, the body's size, each impact's approach \
+         speed, the scene's energy scale (reference/agreement.toml says why each bound is what it is).</p>\n",
+    );
+    b
+}
+
 /// One row of the suite index.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IndexRow {
@@ -313,43 +367,111 @@ pub struct IndexRow {
     pub law: String,
     pub engine: String,
     pub impacts: (usize, Option<usize>),
-    /// `(metric, value, bound)` of the verdict closest to (or farthest past) its bound.
-    pub worst: Option<(String, f64, f64)>,
-    pub verdict: Option<bool>,
+    /// The scene's verdict (the worst of its metrics), if it was judged.
+    pub verdict: Option<Status>,
+    /// Its largest deviation in words, when it does not agree.
+    pub largest: Option<String>,
+    /// Every metric's verdict.
+    pub verdicts: Vec<Verdict>,
 }
 
-/// The suite index.
-pub fn index_page(rows: &[IndexRow]) -> String {
-    let failed = rows.iter().filter(|r| r.verdict == Some(false)).count();
-    let mut b = format!(
-        "<h1>impact-xcheck: reference suite</h1>\n<p>{} scenes; gate: {}. Each scene page has its figures, findings \
-         and impact tables; summary.json beside it has every number.</p>\n<table>\n<tr><th class=\"l\">scene</th>\
-         <th class=\"l\">law / friction</th><th class=\"l\">engine</th><th>impacts exact / engine</th>\
-         <th class=\"l\">worst metric (value / bound)</th><th class=\"l\">gate</th></tr>\n",
-        rows.len(),
-        if failed == 0 { "all pass".to_string() } else { format!("{failed} FAIL") }
-    );
-    for r in rows {
-        let worst = r
-            .worst
-            .as_ref()
-            .map_or("-".into(), |(m, v, bd)| format!("{} {} / {} ({:.0} %)", m, num(*v), num(*bd), 100.0 * v / bd));
-        let verdict = match r.verdict {
-            Some(true) => "<td class=\"l pass\">pass</td>",
-            Some(false) => "<td class=\"l fail\">FAIL</td>",
-            None => "<td class=\"l\">no tolerances</td>",
+/// "Where rapier2d differs from exact mechanics": one row per finding (and one per new or undocumented
+/// deviation), most important first.
+fn findings_table(rows: &[IndexRow], gate: &Gate) -> String {
+    struct Group<'a> {
+        text: String,
+        upstream: Option<String>,
+        worst: Status,
+        verdicts: Vec<&'a Verdict>,
+    }
+    let mut groups: Vec<Group> = Vec::new();
+    for v in rows.iter().flat_map(|r| &r.verdicts).filter(|v| v.status != Status::Agrees) {
+        let (key, upstream) = match v.finding.as_deref().and_then(|id| gate.deviations.findings.get(id)) {
+            Some(f) => (f.text.clone(), f.upstream.clone()),
+            None if v.finding.is_some() => ("Recorded, but no finding written yet".to_string(), None),
+            None => ("Not recorded: a new deviation".to_string(), None),
         };
+        match groups.iter_mut().find(|g| g.text == key) {
+            Some(g) => {
+                g.worst = g.worst.max(v.status);
+                g.verdicts.push(v);
+            }
+            None => groups.push(Group { text: key, upstream, worst: v.status, verdicts: vec![v] }),
+        }
+    }
+    if groups.is_empty() {
+        return "<h2>Where rapier2d differs from exact mechanics</h2>\n<p class=\"agrees\">Nowhere: every metric of \
+                every scene agrees.</p>\n"
+            .into();
+    }
+    let largest = |g: &Group| g.verdicts.iter().map(|v| v.excess()).fold(0.0, f64::max);
+    groups.sort_by(|a, c| c.worst.cmp(&a.worst).then(largest(c).total_cmp(&largest(a))));
+    let mut b = String::from(
+        "<h2>Where rapier2d differs from exact mechanics</h2>\n<table>\n<tr><th class=\"l\">finding</th>\
+         <th class=\"l\">scenes</th><th class=\"l\">metrics</th><th class=\"l\">largest effect</th>\
+         <th class=\"l\">verdict</th></tr>\n",
+    );
+    for g in &groups {
+        let mut scenes: Vec<&str> = g.verdicts.iter().map(|v| v.scene.as_str()).collect();
+        scenes.dedup();
+        let mut metrics: Vec<&str> = g.verdicts.iter().map(|v| v.metric.name()).collect();
+        metrics.sort();
+        metrics.dedup();
+        let top = g.verdicts.iter().max_by(|a, c| a.excess().total_cmp(&c.excess())).expect("a group has a verdict");
+        let links: Vec<String> = scenes.iter().map(|s| format!("<a href=\"{0}/index.html\">{0}</a>", esc(s))).collect();
         let _ = writeln!(
             b,
-            "<tr><td class=\"l\"><a href=\"{s}/index.html\">{s}</a></td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{} / {}</td><td class=\"l\">{}</td>{verdict}</tr>",
+            "<tr><td class=\"l\">{}{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{} ({}; agreement {})</td>{}</tr>",
+            esc(&g.text),
+            g.upstream.as_ref().map_or(String::new(), |u| format!(" (upstream: {})", esc(u))),
+            links.join(", "),
+            esc(&metrics.join(", ")),
+            esc(&in_words(top)),
+            esc(&top.scene),
+            esc(&top.unit.format(top.agreement)),
+            status_cell(g.worst)
+        );
+    }
+    b.push_str("</table>\n");
+    b
+}
+
+/// The suite index: first where the engine differs from exact mechanics, then every scene with its verdict.
+pub fn index_page(rows: &[IndexRow], gate: Option<&Gate>) -> String {
+    let statuses: Vec<Status> = rows.iter().filter_map(|r| r.verdict).collect();
+    let failing = statuses.iter().filter(|s| s.fails()).count();
+    let mut b = format!(
+        "<h1>impact-xcheck: rapier2d against exact impact mechanics</h1>\n<p class=\"verdict {}\">{} scenes: {}.{}</p>\n",
+        if failing > 0 { "bad" } else if statuses.iter().all(|s| *s == Status::Agrees) { "agrees" } else { "known" },
+        rows.len(),
+        esc(&crate::gate::render::counts(statuses.iter().copied())),
+        if failing > 0 { " The gate fails: see the red rows." } else { "" }
+    );
+    if let Some(g) = gate {
+        b.push_str(&findings_table(rows, g));
+    }
+    b.push_str(
+        "<h2>Scenes</h2>\n<table>\n<tr><th class=\"l\">scene</th><th class=\"l\">law / friction</th>\
+         <th class=\"l\">engine</th><th>impacts exact / engine</th><th class=\"l\">verdict</th>\
+         <th class=\"l\">largest deviation</th></tr>\n",
+    );
+    for r in rows {
+        let verdict = r.verdict.map_or("<td class=\"l\">not judged</td>".to_string(), status_cell);
+        let _ = writeln!(
+            b,
+            "<tr><td class=\"l\"><a href=\"{s}/index.html\">{s}</a></td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{} / {}</td>{verdict}<td class=\"l\">{}</td></tr>",
             esc(&r.law),
             esc(&r.engine),
             r.impacts.0,
             r.impacts.1.map_or("-".into(), |n| n.to_string()),
-            esc(&worst),
+            esc(r.largest.as_deref().unwrap_or("-")),
             s = esc(&r.scene)
         );
     }
-    b.push_str("</table>\n");
+    b.push_str(
+        "</table>\n<p>Each scene page has its verdicts, figures, findings and impact tables; summary.json beside it \
+         has every number. Green: agrees with exact mechanics; amber: a known deviation (outside agreement, inside \
+         its recorded band); blue: improved (the record is stale); red: regressed or a new deviation.</p>\n",
+    );
     page("impact-xcheck: reference suite", &b)
 }

@@ -11,7 +11,7 @@ pub mod plot;
 
 use std::path::{Path, PathBuf};
 
-use crate::gate::Verdict;
+use crate::gate::{verdict, Deviations, Gate, Status, Verdict};
 use crate::output::write_atomic;
 use crate::pipeline::RunResult;
 
@@ -28,14 +28,19 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
 }
 
 /// Writes `dir/index.html` and every figure of the scene; returns the paths written.
-pub fn write_scene(r: &RunResult, dir: &Path, verdicts: Option<&[Verdict]>) -> Result<Vec<PathBuf>, ReportError> {
+pub fn write_scene(
+    r: &RunResult,
+    dir: &Path,
+    verdicts: Option<&[Verdict]>,
+    deviations: Option<&Deviations>,
+) -> Result<Vec<PathBuf>, ReportError> {
     let paper = paper::table_for(&r.scene.source, &r.scene.name);
     let figs = figures::scene_figures(r, paper.as_ref());
     let mut written = Vec::new();
     for f in &figs {
         written.extend(write_figure(f, dir)?);
     }
-    let page = html::scene_page(r, &figs, &findings::findings(r), verdicts, paper.as_ref());
+    let page = html::scene_page(r, &figs, &findings::findings(r), verdicts, deviations, paper.as_ref());
     let index = dir.join("index.html");
     write_atomic(&index, page.as_bytes()).map_err(io(&index))?;
     written.push(index);
@@ -64,12 +69,6 @@ pub fn write_figure(f: &figure::Figure, dir: &Path) -> Result<Vec<PathBuf>, Repo
 /// The suite index row of one scene.
 pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> html::IndexRow {
     let e = &r.scene.engine;
-    let worst = verdicts.and_then(|vs| {
-        vs.iter()
-            .filter(|v| v.bound.is_finite() && v.bound > 0.0)
-            .max_by(|a, b| (a.value / a.bound).total_cmp(&(b.value / b.bound)))
-            .map(|v| (v.metric.clone(), v.value, v.bound))
-    });
     html::IndexRow {
         scene: r.scene.name.clone(),
         law: format!("{} / {}", r.scene.contact.law.name(), r.scene.contact.friction.name()),
@@ -79,14 +78,15 @@ pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> html::IndexRow 
             "not run".into()
         },
         impacts: (r.analytic.impacts.len(), r.engine.as_ref().map(|x| x.impacts.len())),
-        worst,
-        verdict: verdicts.map(|vs| vs.iter().all(|v| v.pass)),
+        verdict: verdicts.map(verdict::worst),
+        largest: verdicts.filter(|vs| verdict::worst(vs) != Status::Agrees).map(crate::output::console::verdict_words),
+        verdicts: verdicts.map(<[_]>::to_vec).unwrap_or_default(),
     }
 }
 
 /// Writes the suite index `dir/index.html`.
-pub fn write_index(dir: &Path, rows: &[html::IndexRow]) -> Result<PathBuf, ReportError> {
+pub fn write_index(dir: &Path, rows: &[html::IndexRow], gate: Option<&Gate>) -> Result<PathBuf, ReportError> {
     let path = dir.join("index.html");
-    write_atomic(&path, html::index_page(rows).as_bytes()).map_err(io(&path))?;
+    write_atomic(&path, html::index_page(rows, gate).as_bytes()).map_err(io(&path))?;
     Ok(path)
 }

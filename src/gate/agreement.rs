@@ -1,0 +1,133 @@
+//! What "the engine agrees with exact mechanics" means: one bound per metric, in the scene's own units
+//! (steps of `dt`, the body's size, the approach speed, the energy scale), each with the physical reason for
+//! it. A scene may override a bound, or limit the per-impact metrics to its first impacts, only with a reason.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::metric::{ImpactScope, Metric};
+
+/// A gate file that cannot be used (exit code 2): the file, the field, what was expected.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{file}: {message}")]
+pub struct GateFileError {
+    pub file: PathBuf,
+    pub message: String,
+}
+
+/// One agreement bound and why it is what it is.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bound {
+    /// In the metric's [`super::metric::Unit`].
+    pub bound: f64,
+    pub reason: String,
+}
+
+/// `first_impacts = { count = N, reason = "..." }`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scope {
+    pub count: usize,
+    pub reason: String,
+}
+
+/// A scene's overrides.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SceneAgreement {
+    pub first_impacts: Option<Scope>,
+    pub bounds: BTreeMap<Metric, Bound>,
+}
+
+/// The agreement file (`reference/agreement.toml`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Agreement {
+    pub file: PathBuf,
+    pub default: BTreeMap<Metric, Bound>,
+    pub scenes: BTreeMap<String, SceneAgreement>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AgreementFile {
+    default: BTreeMap<String, Bound>,
+    #[serde(default)]
+    scenes: BTreeMap<String, BTreeMap<String, toml::Value>>,
+}
+
+impl Agreement {
+    /// Loads and checks an agreement file: every metric has a default, every bound is a number >= 0 with a
+    /// reason, every override names a known metric and gives its reason.
+    pub fn load(path: &Path) -> Result<Agreement, GateFileError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| GateFileError { file: path.to_path_buf(), message: format!("cannot read: {e}") })?;
+        Agreement::parse(&text, path)
+    }
+
+    /// Parses agreement text (`path` names it in errors).
+    pub fn parse(text: &str, path: &Path) -> Result<Agreement, GateFileError> {
+        let err = |message: String| GateFileError { file: path.to_path_buf(), message };
+        let de = toml::Deserializer::parse(text).map_err(|e| err(e.to_string().trim().to_string()))?;
+        let raw: AgreementFile = serde_path_to_error::deserialize(de)
+            .map_err(|e| err(format!("`{}`: {}", e.path(), e.inner().to_string().trim())))?;
+        let metric = |key: &str, table: &str| {
+            Metric::from_name(key).ok_or_else(|| {
+                err(format!("[{table}] `{key}`: not a metric; expected one of {}", super::metric_names()))
+            })
+        };
+        let check = |b: &Bound, at: &str| {
+            if !(b.bound >= 0.0) {
+                return Err(err(format!("`{at}.bound` = {}: expected a number >= 0 (or inf)", b.bound)));
+            }
+            if b.reason.trim().is_empty() {
+                return Err(err(format!("`{at}.reason`: expected the physical reason for this bound")));
+            }
+            Ok(())
+        };
+        let mut out = Agreement { file: path.to_path_buf(), ..Agreement::default() };
+        for (key, b) in raw.default {
+            let m = metric(&key, "default")?;
+            check(&b, &format!("default.{key}"))?;
+            out.default.insert(m, b);
+        }
+        if let Some(m) = Metric::ALL.into_iter().find(|m| !out.default.contains_key(m)) {
+            return Err(err(format!("[default] needs `{m}` = {{ bound = <number>, reason = \"...\" }}")));
+        }
+        for (scene, table) in raw.scenes {
+            let mut s = SceneAgreement::default();
+            for (key, value) in table {
+                let at = format!("scenes.{scene}.{key}");
+                let bad = |e: toml::de::Error| err(format!("`{at}`: {}", e.to_string().trim()));
+                if key == "first_impacts" {
+                    let scope: Scope = value.try_into().map_err(bad)?;
+                    if scope.reason.trim().is_empty() {
+                        return Err(err(format!("`{at}.reason`: expected why only these impacts are comparable")));
+                    }
+                    s.first_impacts = Some(scope);
+                } else {
+                    let m = metric(&key, &format!("scenes.{scene}"))?;
+                    let b: Bound = value.try_into().map_err(bad)?;
+                    check(&b, &at)?;
+                    s.bounds.insert(m, b);
+                }
+            }
+            out.scenes.insert(scene, s);
+        }
+        Ok(out)
+    }
+
+    /// The agreement bound of `metric` for `scene`, and whether it is the scene's own.
+    pub fn bound(&self, scene: &str, metric: Metric) -> (&Bound, bool) {
+        match self.scenes.get(scene).and_then(|s| s.bounds.get(&metric)) {
+            Some(b) => (b, true),
+            None => (&self.default[&metric], false),
+        }
+    }
+
+    /// Which impacts of `scene` count.
+    pub fn scope(&self, scene: &str) -> ImpactScope {
+        ImpactScope { first_impacts: self.scenes.get(scene).and_then(|s| s.first_impacts.as_ref()).map(|s| s.count) }
+    }
+}

@@ -1,0 +1,123 @@
+//! Known deviations: for each (scene, metric) where the pinned engine is outside agreement, the value measured
+//! and the band it is held to (both written by `xcheck check --accept`), and the finding that explains it
+//! (written by people, kept by `--accept`).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::agreement::GateFileError;
+use super::metric::Metric;
+
+/// What differs and why, shared by every record it explains.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Finding {
+    /// One line: what differs and why.
+    pub text: String,
+    /// An upstream issue or document, where one exists.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub upstream: Option<String>,
+}
+
+/// One recorded deviation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Record {
+    /// Key into the findings; empty until somebody writes it (then `check` reports the record undocumented).
+    #[serde(default)]
+    pub finding: String,
+    /// The value measured when the record was accepted, in the metric's unit.
+    pub measured: f64,
+    /// `[low, high]`: inside it the deviation is known; above it the engine regressed, below it improved.
+    pub band: [f64; 2],
+}
+
+/// The deviations file (`reference/deviations.toml`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Deviations {
+    pub file: PathBuf,
+    pub findings: BTreeMap<String, Finding>,
+    pub records: BTreeMap<(String, Metric), Record>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DeviationsFile {
+    #[serde(default)]
+    findings: BTreeMap<String, Finding>,
+    #[serde(default)]
+    deviations: BTreeMap<String, BTreeMap<String, Record>>,
+}
+
+impl Deviations {
+    /// Loads a deviations file; a file that does not exist has no records.
+    pub fn load(path: &Path) -> Result<Deviations, GateFileError> {
+        match std::fs::read_to_string(path) {
+            Ok(text) => Deviations::parse(&text, path),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                Ok(Deviations { file: path.to_path_buf(), ..Deviations::default() })
+            }
+            Err(e) => Err(GateFileError { file: path.to_path_buf(), message: format!("cannot read: {e}") }),
+        }
+    }
+
+    /// Parses deviations text (`path` names it in errors).
+    pub fn parse(text: &str, path: &Path) -> Result<Deviations, GateFileError> {
+        let err = |message: String| GateFileError { file: path.to_path_buf(), message };
+        let de = toml::Deserializer::parse(text).map_err(|e| err(e.to_string().trim().to_string()))?;
+        let raw: DeviationsFile = serde_path_to_error::deserialize(de)
+            .map_err(|e| err(format!("`{}`: {}", e.path(), e.inner().to_string().trim())))?;
+        let mut out = Deviations { file: path.to_path_buf(), findings: raw.findings, ..Deviations::default() };
+        for (id, f) in &out.findings {
+            if f.text.trim().is_empty() {
+                return Err(err(format!("`findings.{id}.text`: expected one line saying what differs and why")));
+            }
+        }
+        for (scene, metrics) in raw.deviations {
+            for (key, r) in metrics {
+                let at = format!("deviations.{scene}.{key}");
+                let m = Metric::from_name(&key)
+                    .ok_or_else(|| err(format!("`{at}`: not a metric; expected one of {}", super::metric_names())))?;
+                let [lo, hi] = r.band;
+                if !(lo >= 0.0 && lo <= r.measured && r.measured <= hi) {
+                    return Err(err(format!(
+                        "`{at}.band` = [{lo}, {hi}]: expected 0 <= low <= measured ({}) <= high",
+                        r.measured
+                    )));
+                }
+                if !r.finding.is_empty() && !out.findings.contains_key(&r.finding) {
+                    return Err(err(format!(
+                        "`{at}.finding` = \"{}\": no [findings.{}] in this file",
+                        r.finding, r.finding
+                    )));
+                }
+                out.records.insert((scene.clone(), m), r);
+            }
+        }
+        Ok(out)
+    }
+
+    /// The record of `metric` on `scene`, if any.
+    pub fn record(&self, scene: &str, metric: Metric) -> Option<&Record> {
+        self.records.get(&(scene.to_string(), metric))
+    }
+}
+
+/// Relative half-width of a band written by `--accept`: a change of the engine's deviation by more than this
+/// fraction of itself is a regression (or an improvement). The engine is deterministic on one build, so the
+/// band only has to absorb floating-point differences between compilers and machines; 5 % also keeps a
+/// physically meaningless wobble (e.g. the last digit of a chattering count) from failing a pipeline.
+pub const BAND_MARGIN: f64 = 0.05;
+
+/// The band `--accept` records around a measured value: `value (1 -/+ margin)`, and for counts at least one
+/// event either side.
+pub fn band(metric: Metric, value: f64, margin: f64) -> [f64; 2] {
+    if metric.is_count() {
+        let d = (margin * value).ceil().max(1.0);
+        [(value - d).max(0.0), value + d]
+    } else {
+        [value * (1.0 - margin), value * (1.0 + margin)]
+    }
+}

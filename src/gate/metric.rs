@@ -1,0 +1,339 @@
+//! The gated metrics: what each measures, in which of the scene's units, and how it is read off a
+//! [`Comparison`].
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::compare::{Comparison, ImpactPair};
+
+/// One gated quantity. Every metric is a non-negative magnitude; 0 is perfect agreement.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// `|t_engine - t_reference|` of paired impacts, in steps.
+    ImpactTime,
+    /// `|Lambda_N error| / Lambda_N,ref` of paired impacts.
+    LambdaNRel,
+    /// `|Lambda_H error| / max(|Lambda_H,ref|, 0.05 Lambda_N,ref)` of paired impacts.
+    LambdaHRel,
+    /// `|gN'_E error|` of paired impacts, relative to each impact's approach speed.
+    GNe,
+    /// `|gH'_E error|` of paired impacts, relative to each impact's approach speed.
+    GHe,
+    /// `|Delta T error|` of paired impacts, relative to the scene's energy scale.
+    DeltaEnergy,
+    /// Reference impacts the engine does not have.
+    MissingImpacts,
+    /// Engine impacts the reference does not have.
+    ExtraImpacts,
+    /// Largest centre-of-mass distance between the runs, relative to the body's size.
+    PositionMax,
+    /// Largest angle difference between the runs (rad).
+    AngleMax,
+    /// Largest penetration of the exact shape at the engine's pose, relative to the body's size.
+    MaxPenetration,
+    /// `|energy drift engine - energy drift reference|` at the horizon, relative to the energy scale.
+    EnergyDrift,
+    /// Largest difference of the time spent sticking on an obstacle, in steps.
+    StickingTime,
+    /// Largest difference of the time spent sliding on an obstacle, in steps.
+    SlidingTime,
+    /// Largest `|t_engine - t_reference|` of paired stick/slip/open/close transitions, in steps.
+    TransitionTime,
+    /// Reference contact transitions the engine does not have.
+    MissingTransitions,
+    /// Engine contact transitions the reference does not have.
+    ExtraTransitions,
+    /// `|W_f,engine - W_f,ref|` (total friction work), relative to the energy scale.
+    FrictionWork,
+    /// RMS normal-force error relative to the reference's RMS force, worst obstacle.
+    NormalForceRel,
+    /// With a vibrating platform: `|friction work per cycle error|` relative to the reference's.
+    CycleWorkRel,
+}
+
+/// The unit a metric's value (and its bounds) is expressed in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Unit {
+    /// Engine time steps `dt`.
+    Steps,
+    /// The body's size `L` (its bounding radius).
+    BodySize,
+    /// The approach speed `|(gN_A, gH_A)|` of the impact it is measured on.
+    ApproachSpeed,
+    /// The scene's energy scale (see [`crate::compare::SceneScales`]).
+    EnergyScale,
+    /// A ratio to the reference's own value.
+    Relative,
+    /// Radians.
+    Radian,
+    /// A number of events.
+    Count,
+}
+
+impl Unit {
+    /// How a value in this unit reads after a number ("3.1 steps", "2.4 % of the body size").
+    pub fn format(self, v: f64) -> String {
+        let pct = |what: &str| format!("{} {what}", super::fmt_pct(v));
+        match self {
+            Unit::Steps => format!("{} steps", super::fmt_num(v)),
+            Unit::BodySize => pct("of the body size"),
+            Unit::ApproachSpeed => pct("of the approach speed"),
+            Unit::EnergyScale => pct("of the energy scale"),
+            Unit::Relative => super::fmt_pct(v),
+            Unit::Radian => format!("{} rad", super::fmt_num(v)),
+            Unit::Count => format!("{}", v.round()),
+        }
+    }
+
+    /// The SI unit of the raw quantity this unit normalises.
+    pub fn raw_unit(self) -> &'static str {
+        match self {
+            Unit::Steps => "s",
+            Unit::BodySize => "m",
+            Unit::ApproachSpeed => "m/s",
+            Unit::EnergyScale => "J",
+            Unit::Relative | Unit::Count => "",
+            Unit::Radian => "rad",
+        }
+    }
+}
+
+impl Metric {
+    /// Every metric, in report order.
+    pub const ALL: [Metric; 20] = [
+        Metric::ImpactTime,
+        Metric::LambdaNRel,
+        Metric::LambdaHRel,
+        Metric::GNe,
+        Metric::GHe,
+        Metric::DeltaEnergy,
+        Metric::MissingImpacts,
+        Metric::ExtraImpacts,
+        Metric::PositionMax,
+        Metric::AngleMax,
+        Metric::MaxPenetration,
+        Metric::EnergyDrift,
+        Metric::StickingTime,
+        Metric::SlidingTime,
+        Metric::TransitionTime,
+        Metric::MissingTransitions,
+        Metric::ExtraTransitions,
+        Metric::FrictionWork,
+        Metric::NormalForceRel,
+        Metric::CycleWorkRel,
+    ];
+
+    /// The name used in files and on the command line (`impact_time`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::ImpactTime => "impact_time",
+            Metric::LambdaNRel => "lambda_n_rel",
+            Metric::LambdaHRel => "lambda_h_rel",
+            Metric::GNe => "g_ne",
+            Metric::GHe => "g_he",
+            Metric::DeltaEnergy => "delta_energy",
+            Metric::MissingImpacts => "missing_impacts",
+            Metric::ExtraImpacts => "extra_impacts",
+            Metric::PositionMax => "position_max",
+            Metric::AngleMax => "angle_max",
+            Metric::MaxPenetration => "max_penetration",
+            Metric::EnergyDrift => "energy_drift",
+            Metric::StickingTime => "sticking_time",
+            Metric::SlidingTime => "sliding_time",
+            Metric::TransitionTime => "transition_time",
+            Metric::MissingTransitions => "missing_transitions",
+            Metric::ExtraTransitions => "extra_transitions",
+            Metric::FrictionWork => "friction_work",
+            Metric::NormalForceRel => "normal_force_rel",
+            Metric::CycleWorkRel => "cycle_work_rel",
+        }
+    }
+
+    /// The metric called `name`.
+    pub fn from_name(name: &str) -> Option<Metric> {
+        Metric::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// What the metric is, in words ("normal impulse").
+    pub fn quantity(self) -> &'static str {
+        match self {
+            Metric::ImpactTime => "impact time",
+            Metric::LambdaNRel => "normal impulse",
+            Metric::LambdaHRel => "tangential (friction) impulse",
+            Metric::GNe => "normal velocity after impact",
+            Metric::GHe => "tangential velocity after impact",
+            Metric::DeltaEnergy => "energy change in impact",
+            Metric::MissingImpacts => "impacts missing in the engine",
+            Metric::ExtraImpacts => "impacts only in the engine",
+            Metric::PositionMax => "position",
+            Metric::AngleMax => "angle",
+            Metric::MaxPenetration => "penetration",
+            Metric::EnergyDrift => "energy at the end",
+            Metric::StickingTime => "time sticking",
+            Metric::SlidingTime => "time sliding",
+            Metric::TransitionTime => "stick/slip transition times",
+            Metric::MissingTransitions => "contact transitions missing in the engine",
+            Metric::ExtraTransitions => "contact transitions only in the engine",
+            Metric::FrictionWork => "friction work",
+            Metric::NormalForceRel => "normal force (RMS)",
+            Metric::CycleWorkRel => "friction work per platform cycle",
+        }
+    }
+
+    /// The unit of its value and bounds.
+    pub fn unit(self) -> Unit {
+        match self {
+            Metric::ImpactTime | Metric::StickingTime | Metric::SlidingTime | Metric::TransitionTime => Unit::Steps,
+            Metric::LambdaNRel | Metric::LambdaHRel | Metric::NormalForceRel | Metric::CycleWorkRel => Unit::Relative,
+            Metric::GNe | Metric::GHe => Unit::ApproachSpeed,
+            Metric::DeltaEnergy | Metric::EnergyDrift | Metric::FrictionWork => Unit::EnergyScale,
+            Metric::MissingImpacts | Metric::ExtraImpacts | Metric::MissingTransitions | Metric::ExtraTransitions => {
+                Unit::Count
+            }
+            Metric::PositionMax | Metric::MaxPenetration => Unit::BodySize,
+            Metric::AngleMax => Unit::Radian,
+        }
+    }
+
+    /// Importance rank, 0 first: what a reader should hear about first when several metrics deviate. The
+    /// impact laws' outputs and the dissipation a damper is designed for lead; consequences (trajectories,
+    /// timing) and event counts follow.
+    pub fn importance(self) -> usize {
+        const ORDER: [Metric; 20] = [
+            Metric::CycleWorkRel,
+            Metric::LambdaHRel,
+            Metric::LambdaNRel,
+            Metric::FrictionWork,
+            Metric::GNe,
+            Metric::GHe,
+            Metric::DeltaEnergy,
+            Metric::NormalForceRel,
+            Metric::StickingTime,
+            Metric::SlidingTime,
+            Metric::EnergyDrift,
+            Metric::PositionMax,
+            Metric::AngleMax,
+            Metric::MaxPenetration,
+            Metric::ImpactTime,
+            Metric::TransitionTime,
+            Metric::MissingImpacts,
+            Metric::ExtraImpacts,
+            Metric::MissingTransitions,
+            Metric::ExtraTransitions,
+        ];
+        ORDER.iter().position(|m| *m == self).expect("every metric is ranked")
+    }
+
+    /// Whether the metric is a count of events (its recorded band is in whole events).
+    pub fn is_count(self) -> bool {
+        self.unit() == Unit::Count
+    }
+}
+
+impl fmt::Display for Metric {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A metric's value on one comparison.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Measurement {
+    /// The value in the metric's [`Unit`] (what the bounds apply to).
+    pub value: f64,
+    /// The same in SI units (`s`, `m`, `m/s`, `J`, `rad`), or the ratio / count itself.
+    pub raw: f64,
+    /// Engine minus reference where the metric has a sign worth telling (friction work, work per cycle,
+    /// impulses): negative when the engine's is smaller in magnitude. `None` for magnitudes only.
+    pub signed: Option<f64>,
+}
+
+/// Which impacts count: all, or only the first N reference impacts (per-impact metrics and the counts).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ImpactScope {
+    pub first_impacts: Option<usize>,
+}
+
+/// Largest of `f(pair)` over the pairs, with the pair it came from.
+fn worst_pair<'a>(pairs: &[&'a ImpactPair], f: impl Fn(&ImpactPair) -> f64) -> Option<(f64, &'a ImpactPair)> {
+    pairs.iter().map(|p| (f(p).abs(), *p)).filter(|(v, _)| v.is_finite()).max_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+/// Reads every metric off a comparison.
+pub fn measure(c: &Comparison, scope: ImpactScope) -> Vec<(Metric, Measurement)> {
+    let first = scope.first_impacts;
+    let in_scope = |analytic_index: usize| first.is_none_or(|n| analytic_index < n);
+    let pairs: Vec<&ImpactPair> = c.pairs.iter().filter(|p| in_scope(p.analytic)).collect();
+    // Extra engine impacts count up to the last gated reference impact (the horizon without a scope).
+    let t_last = match first {
+        Some(n) => c.pairs.iter().filter(|p| p.analytic + 1 == n).map(|p| p.t_engine).next().unwrap_or(c.horizon),
+        None => f64::INFINITY,
+    };
+    let s = &c.scales;
+    let per_length = |x: f64| x / s.length;
+    let per_energy = |x: f64| x / s.energy;
+    let per_step = |x: f64| x / s.step;
+    let magnitude = |value: f64, raw: f64| Measurement { value, raw, signed: None };
+    // Impulse errors signed by magnitude: negative when the engine's impulse is smaller than the reference's.
+    let signed_impulse = |f: fn(&ImpactPair) -> f64, k: usize| {
+        let w = worst_pair(&pairs, f);
+        let sign = |p: &ImpactPair| if p.reference_impulse[k] < 0.0 { -1.0 } else { 1.0 };
+        Measurement {
+            value: w.map_or(0.0, |(v, _)| v),
+            raw: w.map_or(0.0, |(v, _)| v),
+            signed: w.map(|(_, p)| sign(p) * f(p)),
+        }
+    };
+    let per_speed = |f: fn(&ImpactPair) -> f64| {
+        let w = worst_pair(&pairs, |p| f(p) / p.approach_speed.max(1e-300));
+        magnitude(w.map_or(0.0, |(v, _)| v), w.map_or(0.0, |(_, p)| f(p).abs()))
+    };
+    let raw_max = |f: fn(&ImpactPair) -> f64| worst_pair(&pairs, f).map_or(0.0, |(v, _)| v);
+    let time = raw_max(|p| p.errors.time_error);
+    let de = raw_max(|p| p.errors.delta_energy_error);
+    let count = |n: usize| magnitude(n as f64, n as f64);
+    let missing = c.missing.iter().filter(|m| in_scope(m.index)).count();
+    let extra = c.extra.iter().filter(|e| e.t <= t_last).count();
+    let k = &c.contact;
+    let drift = c.run.energy_drift_error.abs();
+    let fw = k.friction_work_engine - k.friction_work_reference;
+    let cycle = k.friction_work_per_cycle.map(|[r, e]| ((e - r) / r.abs().max(1e-300), e.abs() - r.abs()));
+    Metric::ALL
+        .into_iter()
+        .map(|m| {
+            let v = match m {
+                Metric::ImpactTime => magnitude(per_step(time), time),
+                Metric::LambdaNRel => signed_impulse(|p| p.errors.lambda_n_rel_error, 0),
+                Metric::LambdaHRel => signed_impulse(|p| p.errors.lambda_h_rel_error, 1),
+                Metric::GNe => per_speed(|p| p.errors.g_ne_error),
+                Metric::GHe => per_speed(|p| p.errors.g_he_error),
+                Metric::DeltaEnergy => magnitude(per_energy(de), de),
+                Metric::MissingImpacts => count(missing),
+                Metric::ExtraImpacts => count(extra),
+                Metric::PositionMax => magnitude(per_length(c.run.position_error_max), c.run.position_error_max),
+                Metric::AngleMax => magnitude(c.run.angle_error_max, c.run.angle_error_max),
+                Metric::MaxPenetration => magnitude(per_length(c.run.max_penetration), c.run.max_penetration),
+                Metric::EnergyDrift => magnitude(per_energy(drift), drift),
+                Metric::StickingTime => magnitude(per_step(k.sticking_time_error_max), k.sticking_time_error_max),
+                Metric::SlidingTime => magnitude(per_step(k.sliding_time_error_max), k.sliding_time_error_max),
+                Metric::TransitionTime => magnitude(per_step(k.transition_time_error_max), k.transition_time_error_max),
+                Metric::MissingTransitions => count(k.missing.len()),
+                Metric::ExtraTransitions => count(k.extra.len()),
+                Metric::FrictionWork => {
+                    // Friction work is negative; "signed" tells whether the engine dissipates more (> 0) or less.
+                    let more = k.friction_work_engine.abs() - k.friction_work_reference.abs();
+                    Measurement { value: per_energy(fw.abs()), raw: fw.abs(), signed: Some(more) }
+                }
+                Metric::NormalForceRel => magnitude(k.normal_force_rel_rms_error, k.normal_force_rel_rms_error),
+                Metric::CycleWorkRel => match cycle {
+                    Some((rel, more)) => Measurement { value: rel.abs(), raw: rel.abs(), signed: Some(more) },
+                    None => magnitude(0.0, 0.0),
+                },
+            };
+            (m, v)
+        })
+        .collect()
+}

@@ -1,0 +1,205 @@
+//! Verdicts: each metric of each scene against its agreement bound and its recorded band.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use super::agreement::Agreement;
+use super::deviations::{Deviations, Record};
+use super::metric::{measure, Measurement, Metric, Unit};
+use crate::compare::Comparison;
+
+/// What a metric's value says about the engine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Within the agreement bound, and nothing recorded.
+    Agrees,
+    /// Outside agreement, inside its recorded band.
+    KnownDeviation,
+    /// Better than its recorded band, or within agreement although a deviation is recorded: the record is
+    /// stale and must be accepted again.
+    Improved,
+    /// Outside agreement with nothing recorded.
+    NewDeviation,
+    /// Worse than its recorded band.
+    Regressed,
+}
+
+impl Status {
+    /// Every status, from best to worst (a scene takes the worst of its metrics).
+    pub const ALL: [Status; 5] =
+        [Status::Agrees, Status::KnownDeviation, Status::Improved, Status::NewDeviation, Status::Regressed];
+
+    /// `agrees`, `known deviation`, ...
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Agrees => "agrees",
+            Status::KnownDeviation => "known deviation",
+            Status::Improved => "improved",
+            Status::NewDeviation => "new deviation",
+            Status::Regressed => "regressed",
+        }
+    }
+
+    /// Whether this verdict fails the gate (exit 1): the engine changed, or a deviation is not recorded.
+    pub fn fails(self) -> bool {
+        matches!(self, Status::Improved | Status::NewDeviation | Status::Regressed)
+    }
+
+    /// The CSS class (and colour) of this verdict in the reports.
+    pub fn css(self) -> &'static str {
+        match self {
+            Status::Agrees => "agrees",
+            Status::KnownDeviation => "known",
+            Status::Improved => "improved",
+            Status::NewDeviation | Status::Regressed => "bad",
+        }
+    }
+}
+
+impl fmt::Display for Status {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One metric of one scene, judged.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Verdict {
+    pub scene: String,
+    pub metric: Metric,
+    pub unit: Unit,
+    #[serde(flatten)]
+    pub measured: Measurement,
+    /// The agreement bound (in `unit`), and its reason.
+    pub agreement: f64,
+    pub agreement_reason: String,
+    /// The recorded band, if a deviation is recorded.
+    pub band: Option<[f64; 2]>,
+    /// The recorded finding's key ("" when the record has none yet).
+    pub finding: Option<String>,
+    pub status: Status,
+}
+
+impl Verdict {
+    /// `value / agreement`: how far outside agreement (> 1) or inside (< 1) the metric is.
+    pub fn excess(&self) -> f64 {
+        if self.agreement > 0.0 {
+            self.measured.value / self.agreement
+        } else if self.measured.value > 0.0 {
+            f64::INFINITY
+        } else {
+            0.0
+        }
+    }
+
+    /// What to do about a failing verdict, in one sentence.
+    pub fn advice(&self) -> String {
+        let v = self.unit.format(self.measured.value);
+        let a = self.unit.format(self.agreement);
+        match (self.status, self.band) {
+            (Status::Regressed, Some([_, hi])) => format!(
+                "{v} is worse than the recorded band (up to {}): find what made the engine worse, or if intended \
+                 run `xcheck check --accept {}` and say why in the finding",
+                self.unit.format(hi),
+                self.scene
+            ),
+            (Status::Improved, Some(_)) if self.measured.value <= self.agreement => format!(
+                "{v} now agrees (bound {a}): the record is stale; run `xcheck check --accept {}` to remove it",
+                self.scene
+            ),
+            (Status::Improved, Some([lo, _])) => format!(
+                "{v} is better than the recorded band (from {}): run `xcheck check --accept {}` to record it",
+                self.unit.format(lo),
+                self.scene
+            ),
+            (Status::NewDeviation, _) => format!(
+                "{v} is outside agreement ({a}) and not recorded: if it is understood, run `xcheck check --accept {}` \
+                 and write its finding",
+                self.scene
+            ),
+            _ => format!("{v} (agreement {a})"),
+        }
+    }
+}
+
+/// The worst verdict of a list (`agrees` for none).
+pub fn worst(verdicts: &[Verdict]) -> Status {
+    verdicts.iter().map(|v| v.status).max().unwrap_or(Status::Agrees)
+}
+
+/// The scene's most important disagreement: of the metrics with the worst verdict, the first by
+/// [`Metric::importance`]; when all agree, the metric closest to its bound.
+pub fn largest(verdicts: &[Verdict]) -> Option<&Verdict> {
+    let worst = worst(verdicts);
+    if worst == Status::Agrees {
+        return verdicts.iter().filter(|v| v.excess().is_finite()).max_by(|a, b| a.excess().total_cmp(&b.excess()));
+    }
+    verdicts.iter().filter(|v| v.status == worst).min_by_key(|v| v.metric.importance())
+}
+
+/// The verdict on a value (in its metric's unit) against its agreement bound and its record, if any.
+pub fn judge(value: f64, agreement: f64, record: Option<&Record>) -> Status {
+    match record {
+        None if value <= agreement => Status::Agrees,
+        None => Status::NewDeviation,
+        Some(_) if value <= agreement => Status::Improved,
+        Some(r) if value > r.band[1] => Status::Regressed,
+        Some(r) if value < r.band[0] => Status::Improved,
+        Some(_) => Status::KnownDeviation,
+    }
+}
+
+/// Judges every metric of one scene's comparison.
+pub fn evaluate(scene: &str, c: &Comparison, agreement: &Agreement, deviations: &Deviations) -> Vec<Verdict> {
+    measure(c, agreement.scope(scene))
+        .into_iter()
+        .map(|(metric, measured)| {
+            let (bound, _) = agreement.bound(scene, metric);
+            let record = deviations.record(scene, metric);
+            // A metric that cannot be measured (NaN) is as far outside as it gets.
+            let v = if measured.value.is_nan() { f64::INFINITY } else { measured.value };
+            let status = judge(v, bound.bound, record);
+            Verdict {
+                scene: scene.to_string(),
+                metric,
+                unit: metric.unit(),
+                measured,
+                agreement: bound.bound,
+                agreement_reason: bound.reason.clone(),
+                band: record.map(|r| r.band),
+                finding: record.map(|r| r.finding.clone()),
+                status,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_verdict_from_value_bound_and_band() {
+        let rec = Record { finding: "f".into(), measured: 0.30, band: [0.285, 0.315] };
+        let cases = [
+            (0.005, None, Status::Agrees),
+            (0.01, None, Status::Agrees), // on the bound is agreement
+            (0.02, None, Status::NewDeviation),
+            (0.30, Some(&rec), Status::KnownDeviation),
+            (0.315, Some(&rec), Status::KnownDeviation),
+            (0.32, Some(&rec), Status::Regressed),
+            (0.28, Some(&rec), Status::Improved),
+            (0.005, Some(&rec), Status::Improved), // agrees now: the record is stale
+            (f64::INFINITY, Some(&rec), Status::Regressed),
+        ];
+        for (value, record, expected) in cases {
+            let got = judge(value, 0.01, record);
+            println!("value {value} record {:?} -> {got}", record.map(|r| r.band));
+            assert_eq!(got, expected);
+        }
+        assert!(Status::ALL.windows(2).all(|w| w[0] < w[1]), "severity order");
+        assert_eq!(Status::ALL.iter().filter(|s| s.fails()).count(), 3);
+    }
+}
