@@ -469,7 +469,7 @@ fn check(args: CheckArgs) -> Result<ExitCode> {
                     v.metric,
                     v.unit.format(v.measured.value),
                     v.unit.format(v.agreement),
-                    v.band.map_or("-".into(), |[lo, hi]| format!("{} - {}", gate::fmt_num(lo), gate::fmt_num(hi)))
+                    v.band.map_or("-".into(), |[lo, hi]| v.unit.format_range(lo, hi))
                 );
             }
         }

@@ -88,6 +88,15 @@ impl Unit {
         }
     }
 
+    /// A range in this unit, the unit said once ("9.6 - 10.7 % of the approach speed").
+    pub fn format_range(self, lo: f64, hi: f64) -> String {
+        let hi_text = self.format(hi);
+        let lo_text = self.format(lo);
+        // Everything after the first number is the unit: keep it on the upper end only.
+        let lo_number = lo_text.split(' ').next().unwrap_or(&lo_text);
+        format!("{lo_number} - {hi_text}")
+    }
+
     /// The SI unit of the raw quantity this unit normalises.
     pub fn raw_unit(self) -> &'static str {
         match self {

@@ -79,13 +79,9 @@ pub fn fmt_num(x: f64) -> String {
     }
 }
 
-/// A ratio as a percentage for people ("33 %", "1.4 %"), or "N times" from 10 on.
+/// A ratio as a percentage for people ("33.3 %", "1.4 %", "9330 %").
 pub fn fmt_pct(x: f64) -> String {
-    if x.is_finite() && x.abs() >= 10.0 {
-        format!("{} times", fmt_num(x))
-    } else {
-        format!("{} %", fmt_num(100.0 * x))
-    }
+    format!("{} %", fmt_num(100.0 * x))
 }
 
 #[cfg(test)]
@@ -99,6 +95,6 @@ mod tests {
             assert_eq!(fmt_num(x), s);
         }
         assert_eq!(fmt_pct(0.333), "33.3 %");
-        assert_eq!(fmt_pct(93.3), "93.3 times");
+        assert_eq!(fmt_pct(93.3), "9330 %");
     }
 }

@@ -37,6 +37,10 @@ pub fn in_words(v: &Verdict) -> String {
                 v.unit.format(v.measured.value)
             );
         }
+        // `e` is the error along the reference impulse's direction: below -1 the engine's points the other way.
+        (Metric::LambdaNRel | Metric::LambdaHRel, Some(e)) if e < -1.0 => {
+            format!("of the opposite sign (off by {})", v.unit.format(v.measured.value))
+        }
         (Metric::LambdaNRel | Metric::LambdaHRel, Some(e)) if e != 0.0 => {
             format!("{} {}", if e < 0.0 { "short by" } else { "over by" }, v.unit.format(v.measured.value))
         }
@@ -145,7 +149,7 @@ pub fn markdown(verdicts: &[Verdict], gate: &Gate) -> String {
                 v.metric,
                 v.unit.format(v.measured.value),
                 v.unit.format(v.agreement),
-                v.band.map_or("-".into(), |[lo, hi]| format!("{} - {}", fmt_num(lo), fmt_num(hi))),
+                v.band.map_or("-".into(), |[lo, hi]| v.unit.format_range(lo, hi)),
                 if v.status.fails() { format!("**{}**", v.status) } else { v.status.to_string() },
                 gate.finding_text(v).unwrap_or("-").replace('|', "\\|")
             );

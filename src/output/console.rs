@@ -22,7 +22,7 @@ pub fn verdict_words(verdicts: &[Verdict]) -> String {
             v.unit.format(v.agreement),
             match verdicts.iter().filter(|x| x.status != Status::Agrees).count() {
                 1 => String::new(),
-                n => format!(", {} more metrics outside agreement", n - 1),
+                n => format!(", +{} metrics", n - 1),
             }
         ),
         Some(v) => {
@@ -65,7 +65,7 @@ pub fn contact_line(r: &RunResult) -> Option<String> {
         |f: &dyn Fn(&ContactHistory) -> String| format!("{} / {}", f(exact), engine.map_or("-".to_string(), |e| f(e)));
     let stick = |h: &ContactHistory| first_stick(h).map_or("never".to_string(), |t| format!("{} s", fmt_num(t)));
     Some(format!(
-        "    contact (exact / engine): sticks from {}; sticking {} s, sliding {} s; friction work {} J",
+        "    contact (exact / engine): sticks or rolls from {}; sticking {} s, sliding {} s; friction work {} J",
         pair(&stick),
         pair(&|h| fmt_num(total(h, &|h, i| h.time_sticking(i)))),
         pair(&|h| fmt_num(total(h, &|h, i| h.time_sliding(i)))),

@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use crate::gate::render::in_words;
-use crate::gate::{fmt_num, Deviations, Gate, Status, Verdict};
+use crate::gate::{Deviations, Gate, Status, Verdict};
 use crate::pipeline::RunResult;
 use crate::trace::ImpactRecord;
 
@@ -20,7 +20,8 @@ li{margin:.4em 0}code{background:#f6f6f6}";
 /// Verdict colours: green agrees, amber known deviation, blue improved (a stale record), red regressed or new.
 const VERDICT_STYLE: &str = ".agrees{color:#1a7f37}.known{color:#9a6700;font-weight:bold}.improved{color:#0550ae;\
 font-weight:bold}.bad{color:#c00;font-weight:bold}td.agrees,td.known,td.improved,td.bad{white-space:nowrap}\
-p.verdict{font-size:1.1em;padding:.4em .6em;border-left:4px solid currentColor}";
+p.verdict{font-size:1.1em;padding:.4em .6em;border-left:4px solid currentColor}\
+table.findings td:first-child{width:45%}table.findings td{vertical-align:top}";
 
 /// Escapes text for HTML/XML.
 pub fn esc(s: &str) -> String {
@@ -311,20 +312,28 @@ fn status_cell(st: Status) -> String {
 /// Metrics outside agreement come first, farthest outside first.
 fn verdict_section(vs: &[Verdict], deviations: Option<&Deviations>) -> String {
     let worst = crate::gate::verdict::worst(vs);
-    let finding = |v: &Verdict| {
-        v.finding
-            .as_deref()
-            .map(|id| deviations.and_then(|d| d.findings.get(id)).map_or("(no finding written)", |f| f.text.as_str()))
-            .unwrap_or("")
-    };
     let mut b = format!(
         "<h2>Verdict</h2>\n<p class=\"verdict {}\">{}</p>\n",
         worst.css(),
         esc(&crate::output::console::verdict_words(vs))
     );
+    // Worst verdict first, then by importance (the metric order of the headline).
     let mut sorted: Vec<&Verdict> = vs.iter().collect();
-    sorted.sort_by(|a, c| c.status.cmp(&a.status).then(c.excess().total_cmp(&a.excess())));
+    sorted.sort_by(|a, c| c.status.cmp(&a.status).then(a.metric.importance().cmp(&c.metric.importance())));
     let outside = sorted.iter().filter(|v| v.status != Status::Agrees).count();
+    // The findings this scene's records name, each once.
+    let mut ids: Vec<&str> = sorted.iter().filter_map(|v| v.finding.as_deref()).collect();
+    ids.dedup();
+    let mut seen = Vec::new();
+    ids.retain(|id| {
+        if seen.contains(id) {
+            false
+        } else {
+            seen.push(*id);
+            true
+        }
+    });
+    let label = |id: &str| ids.iter().position(|x| *x == id).map_or(String::new(), |k| format!("[{}]", k + 1));
     let row = |v: &Verdict| {
         format!(
             "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td>{}<td class=\"l\">{}</td></tr>\n",
@@ -332,19 +341,35 @@ fn verdict_section(vs: &[Verdict], deviations: Option<&Deviations>) -> String {
             esc(v.metric.quantity()),
             esc(&v.unit.format(v.measured.value)),
             esc(&v.unit.format(v.agreement)),
-            v.band.map_or("-".into(), |[lo, hi]| format!("{} - {}", fmt_num(lo), fmt_num(hi))),
+            v.band.map_or("-".into(), |[lo, hi]| esc(&v.unit.format_range(lo, hi))),
             status_cell(v.status),
-            esc(finding(v))
+            v.finding.as_deref().map_or(String::new(), |id| if id.is_empty() { "not written".into() } else { label(id) })
         )
     };
     let head = "<table>\n<tr><th class=\"l\">metric</th><th class=\"l\">quantity</th><th>value</th><th>agreement</th>\
                 <th>recorded band</th><th class=\"l\">verdict</th><th class=\"l\">finding</th></tr>\n";
     let _ = writeln!(b, "<p>{outside} of {} metrics are outside agreement with exact mechanics.</p>", vs.len());
-    b.push_str(head);
-    for v in sorted.iter().filter(|v| v.status != Status::Agrees) {
-        b.push_str(&row(v));
+    if !ids.is_empty() {
+        b.push_str("<ol class=\"findings\">\n");
+        for id in &ids {
+            let f = deviations.and_then(|d| d.findings.get(*id));
+            let _ = writeln!(
+                b,
+                "<li>{}{}</li>",
+                esc(f.map_or("(no finding written)", |f| f.text.as_str())),
+                f.and_then(|f| f.upstream.as_ref())
+                    .map_or(String::new(), |u| format!(" <small>(upstream: {})</small>", esc(u)))
+            );
+        }
+        b.push_str("</ol>\n");
     }
-    b.push_str("</table>\n");
+    if outside > 0 {
+        b.push_str(head);
+        for v in sorted.iter().filter(|v| v.status != Status::Agrees) {
+            b.push_str(&row(v));
+        }
+        b.push_str("</table>\n");
+    }
     let agree: Vec<&&Verdict> = sorted.iter().filter(|v| v.status == Status::Agrees).collect();
     if !agree.is_empty() {
         let _ = writeln!(b, "<details><summary>{} metrics that agree</summary>\n{head}", agree.len());
@@ -404,12 +429,31 @@ fn findings_table(rows: &[IndexRow], gate: &Gate) -> String {
                 every scene agrees.</p>\n"
             .into();
     }
-    let largest = |g: &Group| g.verdicts.iter().map(|v| v.excess()).fold(0.0, f64::max);
-    groups.sort_by(|a, c| c.worst.cmp(&a.worst).then(largest(c).total_cmp(&largest(a))));
+    // Its headline: the most important metric it shows in (as for a scene), then the farthest outside.
+    let headline = |g: &Group| -> Verdict {
+        let owned: Vec<Verdict> = g.verdicts.iter().map(|v| (*v).clone()).collect();
+        let top = owned.iter().map(|v| v.metric.importance()).min().unwrap_or(0);
+        owned
+            .into_iter()
+            .filter(|v| v.metric.importance() == top)
+            .max_by(|a, c| a.excess().total_cmp(&c.excess()))
+            .expect("a group has a verdict")
+    };
+    // Most important first: the worst verdict, then the most important metric, then the most scenes.
+    let scenes_of = |g: &Group| {
+        let mut s: Vec<&str> = g.verdicts.iter().map(|v| v.scene.as_str()).collect();
+        s.dedup();
+        s.len()
+    };
+    groups.sort_by(|a, c| {
+        c.worst
+            .cmp(&a.worst)
+            .then(headline(a).metric.importance().cmp(&headline(c).metric.importance()))
+            .then(scenes_of(c).cmp(&scenes_of(a)))
+    });
     let mut b = String::from(
-        "<h2>Where rapier2d differs from exact mechanics</h2>\n<table>\n<tr><th class=\"l\">finding</th>\
-         <th class=\"l\">scenes</th><th class=\"l\">metrics</th><th class=\"l\">largest effect</th>\
-         <th class=\"l\">verdict</th></tr>\n",
+        "<h2>Where rapier2d differs from exact mechanics</h2>\n<table class=\"findings\">\n<tr><th class=\"l\">finding</th>\
+         <th class=\"l\">largest effect</th><th class=\"l\">shows in</th><th class=\"l\">verdict</th></tr>\n",
     );
     for g in &groups {
         let mut scenes: Vec<&str> = g.verdicts.iter().map(|v| v.scene.as_str()).collect();
@@ -417,18 +461,19 @@ fn findings_table(rows: &[IndexRow], gate: &Gate) -> String {
         let mut metrics: Vec<&str> = g.verdicts.iter().map(|v| v.metric.name()).collect();
         metrics.sort();
         metrics.dedup();
-        let top = g.verdicts.iter().max_by(|a, c| a.excess().total_cmp(&c.excess())).expect("a group has a verdict");
+        let top = headline(g);
         let links: Vec<String> = scenes.iter().map(|s| format!("<a href=\"{0}/index.html\">{0}</a>", esc(s))).collect();
         let _ = writeln!(
             b,
-            "<tr><td class=\"l\">{}{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{} ({}; agreement {})</td>{}</tr>",
+            "<tr><td class=\"l\">{}{}</td><td class=\"l\"><b>{}</b><br/>{}; agreement {}</td><td class=\"l\">{}<br/>\
+             <small>{}</small></td>{}</tr>",
             esc(&g.text),
-            g.upstream.as_ref().map_or(String::new(), |u| format!(" (upstream: {})", esc(u))),
-            links.join(", "),
-            esc(&metrics.join(", ")),
-            esc(&in_words(top)),
+            g.upstream.as_ref().map_or(String::new(), |u| format!(" <small>(upstream: {})</small>", esc(u))),
+            esc(&in_words(&top)),
             esc(&top.scene),
             esc(&top.unit.format(top.agreement)),
+            links.join(", "),
+            esc(&metrics.join(", ")),
             status_cell(g.worst)
         );
     }

@@ -79,7 +79,10 @@ pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> html::IndexRow 
         },
         impacts: (r.analytic.impacts.len(), r.engine.as_ref().map(|x| x.impacts.len())),
         verdict: verdicts.map(verdict::worst),
-        largest: verdicts.filter(|vs| verdict::worst(vs) != Status::Agrees).map(crate::output::console::verdict_words),
+        largest: verdicts
+            .filter(|vs| verdict::worst(vs) != Status::Agrees)
+            .and_then(verdict::largest)
+            .map(|v| format!("{} (agreement {})", crate::gate::render::in_words(v), v.unit.format(v.agreement))),
         verdicts: verdicts.map(<[_]>::to_vec).unwrap_or_default(),
     }
 }
