@@ -244,3 +244,46 @@ fn bad_gate_files_exit_2_naming_file_and_field() {
         assert!(stderr.contains(&format!("{which}.toml")) && stderr.contains(needle), "{what}: {stderr}");
     }
 }
+
+#[test]
+fn readme_lists_the_recorded_findings_not_a_copy_that_drifts() {
+    let d = impact_xcheck::gate::Deviations::load(&root().join("reference/deviations.toml")).unwrap();
+    let expected = impact_xcheck::gate::render::findings_markdown(&d);
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let (begin, end) = ("<!-- findings:begin -->\n", "<!-- findings:end -->");
+    let start = readme.find(begin).expect("README has the findings block") + begin.len();
+    let block = &readme[start..readme[start..].find(end).unwrap() + start];
+    println!("{} findings", d.findings.len());
+    assert!(
+        block == expected,
+        "README's findings block is stale; between the markers it should read:\n{begin}{expected}{end}"
+    );
+}
+
+#[test]
+fn run_prints_a_line_per_scene_a_summary_and_the_index_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let scenes = ["reference/scenes/disk-oblique-slip.toml", "reference/scenes/box-slide-to-rest.toml"];
+    let o = xcheck(&["run", scenes[0], scenes[1], "--out", out.to_str().unwrap(), "--no-log"]);
+    assert_eq!(o.status.code(), Some(0));
+    let text = stdout(&o);
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+    // Two scene lines, the contact line of the sliding box, the summary line and the index path.
+    assert_eq!(lines.len(), 5, "{text}");
+    assert!(lines[0].starts_with("disk-oblique-slip") && lines[0].contains("known deviation: tangential"));
+    assert!(lines[1].starts_with("box-slide-to-rest") && lines[1].contains("agrees"));
+    assert!(lines[2].contains("contact (exact / engine)") && lines[2].contains("friction work -2 / -2 J"));
+    assert_eq!(lines[3], "2 scenes: 1 agrees, 1 known deviation");
+    assert!(lines[4].starts_with("report: ") && lines[4].contains("index.html"));
+    assert!(lines.iter().all(|l| l.chars().count() <= 200) && !text.contains("-0.0000"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("disk-oblique-slip/summary.json")).unwrap()).unwrap();
+    let verdicts = summary["verdicts"].as_array().unwrap();
+    assert_eq!(verdicts.len(), Metric::ALL.len());
+    let lh = verdicts.iter().find(|v| v["metric"] == "lambda_h_rel").unwrap();
+    assert_eq!(
+        (lh["status"].as_str(), lh["finding"].as_str()),
+        (Some("known-deviation"), Some("restitution-pass-without-friction"))
+    );
+}

@@ -64,7 +64,11 @@ fn pages_are_well_formed_and_every_figure_exists() {
     let index = dir.path().join("index.html");
     let links = references(&index);
     println!("suite index links: {links:?}");
-    assert_eq!(links.iter().filter(|l| l.ends_with("/index.html")).count(), 2);
+    // Each scene is linked from the scenes table (and from the findings table where it deviates).
+    let mut pages: Vec<&String> = links.iter().filter(|l| l.ends_with("/index.html")).collect();
+    pages.sort();
+    pages.dedup();
+    assert_eq!(pages.len(), 2);
     for scene in ["paper-fitted-newton-frictionless", "box-flat-landing"] {
         let page = dir.path().join(scene).join("index.html");
         let refs = references(&page);

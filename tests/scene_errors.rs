@@ -121,7 +121,7 @@ fn the_cli_runs_a_scene_and_prints_what_it_wrote() {
     std::fs::write(&good, VALID).unwrap();
     let out = dir.path().join("out");
     let run = Command::new(env!("CARGO_BIN_EXE_xcheck"))
-        .args(["run", good.to_str().unwrap(), "--analytic-only", "--out"])
+        .args(["run", good.to_str().unwrap(), "--analytic-only", "--verbose", "--out"])
         .arg(&out)
         .output()
         .unwrap();

@@ -162,3 +162,24 @@ pub fn markdown(verdicts: &[Verdict], gate: &Gate) -> String {
     }
     s
 }
+
+/// The findings of a deviations file as a Markdown list, one item per finding with the scenes and metrics it
+/// explains (README's "What the comparison shows" is this list, checked by a test).
+pub fn findings_markdown(d: &super::Deviations) -> String {
+    let mut s = String::new();
+    for (id, f) in &d.findings {
+        let records: Vec<&(String, Metric)> =
+            d.records.iter().filter(|(_, r)| &r.finding == id).map(|(k, _)| k).collect();
+        let mut scenes: Vec<&str> = records.iter().map(|(s, _)| s.as_str()).collect();
+        scenes.dedup();
+        let _ = writeln!(
+            s,
+            "- **{id}**: {}{} *({} records in {})*",
+            f.text,
+            f.upstream.as_ref().map_or(String::new(), |u| format!(" Upstream: {u}.")),
+            records.len(),
+            scenes.join(", ")
+        );
+    }
+    s
+}
