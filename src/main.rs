@@ -405,6 +405,31 @@ fn check(args: CheckArgs) -> Result<ExitCode> {
             eprintln!("note: {} has bounds for scene '{name}', which is not run", args.gate.agreement.display());
         }
     }
+    // Records of scenes that are not run: on the whole default suite they are stale (the scene is gone).
+    let mut unrun: Vec<&str> = gate
+        .deviations
+        .records
+        .keys()
+        .map(|(s, _)| s.as_str())
+        .filter(|name| !scenes.iter().any(|s| s.name == *name))
+        .collect();
+    unrun.dedup();
+    let stale = if args.scenes.is_empty() { unrun.len() } else { 0 };
+    for name in &unrun {
+        if args.scenes.is_empty() {
+            println!(
+                "STALE {}: recorded in {} but not a scene of the suite: remove its records",
+                console::printable(name),
+                args.gate.deviations.display()
+            );
+        } else {
+            eprintln!(
+                "note: {} has records for scene '{}', which is not run",
+                args.gate.deviations.display(),
+                console::printable(name)
+            );
+        }
+    }
     let mut options = RunOptions::default();
     options.engine.override_restitution = args.override_engine_restitution;
     options.engine.override_mu = args.override_engine_mu;
@@ -491,7 +516,7 @@ fn check(args: CheckArgs) -> Result<ExitCode> {
         written.push(p.clone());
     }
     let statuses: Vec<Status> = per_scene.iter().map(|vs| gate::verdict::worst(vs)).collect();
-    let failed = verdicts.iter().filter(|v| v.status.fails()).count() + gate.undocumented().len();
+    let failed = verdicts.iter().filter(|v| v.status.fails()).count() + gate.undocumented().len() + stale;
     println!(
         "\ngate: {}; {} metrics: {}. {}",
         console::suite_line(&statuses, statuses.len(), scenes.len()),

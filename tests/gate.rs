@@ -287,3 +287,15 @@ fn run_prints_a_line_per_scene_a_summary_and_the_index_path() {
         (Some("known-deviation"), Some("restitution-pass-without-friction"))
     );
 }
+
+#[test]
+fn a_record_of_a_scene_no_longer_in_the_suite_is_stale() {
+    let dir = tempfile::tempdir().unwrap();
+    let dev = dir.path().join("deviations.toml");
+    let text = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
+    let extra = "\n[deviations.gone-scene.lambda_n_rel]\nfinding = \"polygonal-dome\"\nmeasured = 0.02\nband = [0.019, 0.021]\n";
+    std::fs::write(&dev, text + extra).unwrap();
+    let out = xcheck(&["check", "--deviations", dev.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stdout(&out).contains("STALE gone-scene"));
+}

@@ -4,6 +4,7 @@
 //! and what was expected.
 
 pub mod file;
+pub mod limits;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -108,6 +109,18 @@ impl Scene {
         };
         let de = toml::Deserializer::parse(text)
             .map_err(|e| err("(syntax)".into(), "valid TOML".into(), e.message().trim().to_string(), e.span()))?;
+        // serde would take a table written as an array (`body = [1.0, ...]`) field by field, position by
+        // position, and drop what is left over: every table must be written as a table.
+        if let Ok(doc) = text.parse::<toml::Table>() {
+            if let Some(field) = positional_table(&doc) {
+                return Err(err(
+                    field,
+                    "a table (`[name]` or `{ key = value, ... }`), with named fields".into(),
+                    "an array".into(),
+                    None,
+                ));
+            }
+        }
         let raw: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
             let path_str = e.path().to_string();
             let inner = e.inner();
@@ -150,6 +163,31 @@ impl Scene {
     }
 }
 
+/// The first field that the scene format defines as a table but the file gives as an array, if any.
+fn positional_table(doc: &toml::Table) -> Option<String> {
+    let is_array = |v: Option<&toml::Value>| matches!(v, Some(toml::Value::Array(_)));
+    for key in ["body", "contact", "analytic", "engine", "log"] {
+        if is_array(doc.get(key)) {
+            return Some(key.to_string());
+        }
+    }
+    if let Some(body) = doc.get("body").and_then(toml::Value::as_table) {
+        if is_array(body.get("shape")) {
+            return Some("body.shape".into());
+        }
+    }
+    if let Some(toml::Value::Array(obstacles)) = doc.get("obstacles") {
+        for (i, o) in obstacles.iter().enumerate() {
+            match o {
+                toml::Value::Table(t) if is_array(t.get("motion")) => return Some(format!("obstacles[{i}].motion")),
+                toml::Value::Table(_) => {}
+                _ => return Some(format!("obstacles[{i}]")),
+            }
+        }
+    }
+    None
+}
+
 /// Line and column (1-based) of a byte span's start.
 fn at(text: &str, span: Option<std::ops::Range<usize>>) -> Option<(usize, usize)> {
     let s = span?;
@@ -173,8 +211,8 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
             location: None,
         })
     };
-    if raw.name.is_empty() || !raw.name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) {
-        return fail("name", "a non-empty name of letters, digits, '-', '_', '.'", format!("{:?}", raw.name));
+    if let Err((field, expected, found)) = limits::check_name(&raw.name) {
+        return fail(&field, &expected, found);
     }
     if !finite_positive(raw.duration) {
         return fail("duration", "a positive number of seconds", raw.duration.to_string());
@@ -229,6 +267,13 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
             Shape::Box { half_extents: Vector2::new(half_extents[0], half_extents[1]) }
         }
         file::ShapeFile::Polygon { points } => {
+            if points.len() > limits::MAX_POLYGON_POINTS {
+                return fail(
+                    "body.shape.points",
+                    &format!("at most {} points", limits::MAX_POLYGON_POINTS),
+                    points.len().to_string(),
+                );
+            }
             if points.len() < 3 || !points.iter().flatten().all(|x| x.is_finite()) {
                 return fail("body.shape.points", "at least 3 finite points", format!("{} points", points.len()));
             }
@@ -246,6 +291,9 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
             Shape::Polygon { vertices: v }
         }
     };
+    if let Err((field, expected, found)) = limits::check(&raw, shape.bounding_radius()) {
+        return fail(&field, &expected, found);
+    }
     let body = RigidBody { mass: b.mass, inertia: b.inertia, shape };
     let initial = BodyState {
         position: Point2::new(b.position[0], b.position[1]),

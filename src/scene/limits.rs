@@ -1,0 +1,205 @@
+//! What a scene may ask for: names that are safe as one path component, and physical scales and amounts of
+//! work that f64 resolves and that finish in bounded time and memory.
+//!
+//! Every limit is checked at validation, with the usual file / field / expected / found error, so a run never
+//! starts on a scene it cannot finish. The bounds are wide compared with the reference suite (README, "Limits").
+
+use super::file::{SceneFile, ShapeFile};
+
+/// Names the run writes in the output folder, and the other commands' default folders beside the scenes.
+pub const RESERVED_NAMES: [&str; 5] = ["index.html", "summary.json", "run.mcap", "sweep", "stress"];
+
+/// Longest scene name (bytes): far below any file system's 255 per component, with room for suffixes.
+pub const MAX_NAME_LEN: usize = 100;
+
+/// Simulated time (s): a few hours of a turbine's damper at 1 ms is far more than any comparison needs.
+pub const MAX_DURATION: f64 = 1e4;
+/// Mass (kg): f64 resolves impulses and energies over this range of the suite's 1-10 kg bodies.
+pub const MASS: (f64, f64) = (1e-6, 1e6);
+/// `I / (m L^2)` with `L` the bounding radius: from a near point mass to a flywheel beyond its shape. Outside it
+/// the impact maps' matrices (`W^T M^-1 W`) lose every digit to the other term.
+pub const INERTIA_RATIO: (f64, f64) = (1e-6, 1e6);
+/// Lengths of the shape and of positions (m): the contact geometry is computed to 1e-12 m in f64.
+pub const SIZE: (f64, f64) = (1e-4, 1e4);
+/// Largest coordinate of a position or line point (m).
+pub const MAX_COORDINATE: f64 = 1e6;
+/// Largest speed (m/s), angular speed (rad/s) and gravity (m/s^2).
+pub const MAX_SPEED: f64 = 1e4;
+pub const MAX_ANGULAR_SPEED: f64 = 1e6;
+pub const MAX_GRAVITY: f64 = 1e6;
+/// Largest Coulomb coefficient: real materials stay below ~2; beyond 100 the friction cone is a wall.
+pub const MAX_MU: f64 = 100.0;
+/// Vertices of a polygon body.
+pub const MAX_POLYGON_POINTS: usize = 1024;
+/// Engine: steps of a run (`duration / dt`), solver iterations per step, points on the arc, impact window.
+pub const MAX_ENGINE_STEPS: f64 = 1e6;
+pub const MAX_SOLVER_ITERATIONS: usize = 1000;
+pub const MAX_ARC_POINTS: usize = 4096;
+pub const MAX_IMPACT_STEPS: usize = 100_000;
+/// Analytic side: impacts, RK4 steps, samples of a run.
+pub const MAX_IMPACTS: usize = 1_000_000;
+pub const MAX_RK4_STEPS: f64 = 1e7;
+pub const MAX_SAMPLES: f64 = 1e7;
+/// Tolerances of the persistent-contact integrator: below 1e-14 relative f64 cannot deliver.
+pub const CONTACT_RTOL: (f64, f64) = (1e-14, 1e-2);
+/// Platform motion: frequency (Hz) and amplitude (m).
+pub const MAX_FREQUENCY: f64 = 1e5;
+/// Logged samples of a run (`rate_hz * duration`).
+pub const MAX_LOG_SAMPLES: f64 = 1e7;
+
+/// A limit that a scene is outside: `(field, expected, found)`.
+pub type Violation = (String, String, String);
+
+/// Whether `name` is safe as the one path component of the scene's output folder.
+pub fn check_name(name: &str) -> Result<(), Violation> {
+    let bad = |why: &str| {
+        Err((
+            "name".to_string(),
+            format!(
+                "a name of letters, digits, '-', '_', '.', starting with a letter or digit, at most {MAX_NAME_LEN} \
+                 bytes, not one of {RESERVED_NAMES:?}{why}"
+            ),
+            format!("{name:?}"),
+        ))
+    };
+    let first_ok = name.chars().next().is_some_and(|c| c.is_ascii_alphanumeric());
+    if !first_ok || !name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c)) {
+        return bad("");
+    }
+    if name.len() > MAX_NAME_LEN {
+        return bad(&format!(" (it has {} bytes)", name.len()));
+    }
+    if RESERVED_NAMES.iter().any(|r| r.eq_ignore_ascii_case(name)) {
+        return bad(" (the run writes a file or folder of that name in the output folder)");
+    }
+    Ok(())
+}
+
+/// A number as found in a file, readable at any magnitude.
+fn show(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}
+
+fn range(field: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), Violation> {
+    if v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err((field.to_string(), format!("a value in [{lo:e}, {hi:e}] {unit}"), show(v)))
+    }
+}
+
+fn at_most(field: &str, v: f64, hi: f64, what: &str) -> Result<(), Violation> {
+    if v <= hi {
+        Ok(())
+    } else {
+        Err((field.to_string(), format!("{what} at most {hi:e}"), show(v)))
+    }
+}
+
+/// Checks the scales and the amounts of work of an otherwise valid scene file; `reach` is the shape's bounding
+/// radius.
+pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
+    let d = raw.duration;
+    at_most("duration", d, MAX_DURATION, "a duration (s)")?;
+    let b = &raw.body;
+    range("body.mass", b.mass, MASS, "kg")?;
+    match &b.shape {
+        ShapeFile::Polygon { points } if points.len() > MAX_POLYGON_POINTS => {
+            return Err((
+                "body.shape.points".into(),
+                format!("at most {MAX_POLYGON_POINTS} points"),
+                points.len().to_string(),
+            ));
+        }
+        ShapeFile::Box { half_extents } => {
+            for h in half_extents {
+                range("body.shape.half_extents", *h, SIZE, "m")?;
+            }
+        }
+        ShapeFile::Parabola { half_width, .. } => range("body.shape.half_width", *half_width, SIZE, "m")?,
+        _ => {}
+    }
+    range("body.shape", reach, SIZE, "m (the shape's bounding radius)")?;
+    let ratio = b.inertia / (b.mass * reach * reach);
+    range("body.inertia", ratio, INERTIA_RATIO, "times m L^2 (L: the shape's bounding radius)")
+        .map_err(|(f, e, _)| (f, e, format!("{} (ratio {})", show(b.inertia), show(ratio))))?;
+    for (field, v) in [("body.position", b.position.0)] {
+        at_most(field, v[0].abs().max(v[1].abs()), MAX_COORDINATE, "coordinates (m) of magnitude")?;
+    }
+    at_most("body.velocity", b.velocity[0].hypot(b.velocity[1]), MAX_SPEED, "a speed (m/s)")?;
+    at_most("body.angular_velocity", b.angular_velocity.abs(), MAX_ANGULAR_SPEED, "an angular speed (rad/s)")?;
+    at_most("gravity", raw.gravity[0].hypot(raw.gravity[1]), MAX_GRAVITY, "an acceleration (m/s^2)")?;
+    for (i, o) in raw.obstacles.iter().enumerate() {
+        at_most(
+            &format!("obstacles[{i}].point"),
+            o.point[0].abs().max(o.point[1].abs()),
+            MAX_COORDINATE,
+            "coordinates (m) of magnitude",
+        )?;
+        if let Some(m) = &o.motion {
+            at_most(&format!("obstacles[{i}].motion.frequency"), m.frequency, MAX_FREQUENCY, "a frequency (Hz)")?;
+            at_most(
+                &format!("obstacles[{i}].motion.amplitude"),
+                m.amplitude.abs(),
+                MAX_COORDINATE,
+                "an amplitude (m)",
+            )?;
+            at_most(
+                &format!("obstacles[{i}].motion.velocity"),
+                m.velocity[0].hypot(m.velocity[1]),
+                MAX_SPEED,
+                "a speed (m/s)",
+            )?;
+        }
+    }
+    if let Some(mu) = raw.contact.mu {
+        at_most("contact.mu", mu, MAX_MU, "a friction coefficient")?;
+    }
+    let a = &raw.analytic;
+    at_most("analytic.max_impacts", a.max_impacts as f64, MAX_IMPACTS as f64, "a number of impacts")?;
+    if let Some(h) = a.rk4_step {
+        at_most("analytic.rk4_step", d / h, MAX_RK4_STEPS, "duration / rk4_step (RK4 steps of the run)")?;
+    }
+    at_most("analytic.sample_interval", d / a.sample_interval, MAX_SAMPLES, "duration / sample_interval (samples)")?;
+    range("analytic.contact_rtol", a.contact_rtol, CONTACT_RTOL, "(relative)")?;
+    range("analytic.contact_atol", a.contact_atol / reach, CONTACT_RTOL, "times the body size")
+        .map_err(|(f, e, _)| (f, e, a.contact_atol.to_string()))?;
+    let e = &raw.engine;
+    at_most("engine.dt", d / e.dt, MAX_ENGINE_STEPS, "duration / dt (engine steps of the run)")?;
+    at_most("engine.solver_iterations", e.solver_iterations as f64, MAX_SOLVER_ITERATIONS as f64, "iterations")?;
+    at_most("engine.polygon_vertices", e.polygon_vertices as f64, MAX_ARC_POINTS as f64, "points on the arc")?;
+    at_most("engine.max_impact_steps", e.max_impact_steps as f64, MAX_IMPACT_STEPS as f64, "steps")?;
+    at_most(
+        "engine.static_contact_natural_frequency",
+        e.static_contact_natural_frequency,
+        MAX_FREQUENCY,
+        "a frequency (Hz)",
+    )?;
+    if let Some(r) = raw.log.rate_hz {
+        at_most("log.rate_hz", r * d, MAX_LOG_SAMPLES, "rate_hz * duration (logged samples)")?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_that_would_leave_or_clobber_the_output_folder_are_refused() {
+        for bad in
+            ["", ".", "..", ".hidden", "a/b", "a\\b", "index.html", "SUMMARY.JSON", "run.mcap", "sweep", "-x", "é"]
+        {
+            println!("{bad:?}: {:?}", check_name(bad).err().map(|e| e.1));
+            assert!(check_name(bad).is_err(), "{bad:?}");
+        }
+        assert!(check_name(&"a".repeat(MAX_NAME_LEN + 1)).is_err());
+        for good in ["paper-newton-frictionless", "a", "disk.v2", "A_1"] {
+            assert!(check_name(good).is_ok(), "{good}");
+        }
+    }
+}
