@@ -1,9 +1,13 @@
-//! Cost of the run log against the engine run it logs, on the frictionless paper scene (1 s, dt = 1 ms, both
-//! sides): `engine::simulate` with samples (as the pipeline runs it), and the log written at 1 kHz (every
-//! channel, uncompressed: the default) into memory and to a file (temporary file, fsync, rename); for scale,
-//! 100 Hz, lz4 and zstd chunks, and one group of channels at a time.
+//! Cost and size of the run log against the engine run it logs, on the frictionless paper scene (1 s, both
+//! sides) and on bouncing-disk (12 s simulated, the analytic side up to its accumulation point).
 //!
-//! Before measuring, prints the median of a few timed runs of each and the ratio log / engine.
+//! Per scene: `engine::simulate` with samples (as the pipeline runs it), and the log written at 1 kHz with every
+//! channel into memory, uncompressed and with lz4 and zstd chunks: the time relative to the engine run and the
+//! bytes per simulated second. On the paper scene also, for scale: into a file (temporary file, fsync, rename),
+//! 100 Hz, and one group of channels at a time.
+//!
+//! Before measuring, prints a table with the median of 15 timed runs of each (engine run and log measured in
+//! the same process, one after the other; the machine may be shared, so compare ratios, not times).
 
 use std::hint::black_box;
 use std::io::Cursor;
@@ -14,9 +18,15 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 use impact_xcheck::engine::{simulate, EngineOptions};
 use impact_xcheck::record::{write_run, write_to, ChannelGroup, Channels, Compression, LogOptions};
-use impact_xcheck::{run_scene, RunOptions, Scene};
+use impact_xcheck::{run_scene, RunOptions, RunResult, Scene};
 
-const PAPER: &str = include_str!("../reference/scenes/paper-fitted-newton-frictionless.toml");
+const PAPER: (&str, &str) = (
+    "paper-fitted-newton-frictionless.toml",
+    include_str!("../reference/scenes/paper-fitted-newton-frictionless.toml"),
+);
+const BOUNCING: (&str, &str) = ("bouncing-disk.toml", include_str!("../reference/scenes/bouncing-disk.toml"));
+
+const COMPRESSIONS: [Compression; 3] = [Compression::None, Compression::Lz4, Compression::Zstd];
 
 fn median_ms(n: usize, mut f: impl FnMut()) -> f64 {
     let mut t: Vec<f64> = (0..n)
@@ -30,79 +40,86 @@ fn median_ms(n: usize, mut f: impl FnMut()) -> f64 {
     t[n / 2]
 }
 
-/// CPU time of this process (user + system, all threads), where /proc tells it (Linux), in ms.
-fn process_cpu_ms() -> Option<f64> {
-    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
-    // Fields after the command name (which may hold spaces): utime and stime are the 12th and 13th.
-    let rest = &stat[stat.rfind(')')? + 2..];
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
-    Some(ticks * 10.0) // USER_HZ = 100 on Linux
+fn load((name, text): (&str, &str)) -> (Scene, RunResult) {
+    let scene = Scene::parse(text, Path::new(name)).expect("valid scene");
+    let result = run_scene(&scene, &RunOptions::default());
+    (scene, result)
 }
 
-/// Mean CPU time (ms) of `f` over `n` runs, all threads counted.
-fn cpu_ms(n: usize, mut f: impl FnMut()) -> Option<f64> {
-    let start = process_cpu_ms()?;
-    for _ in 0..n {
-        f();
+fn engine_options() -> EngineOptions {
+    EngineOptions { record_samples: true, ..EngineOptions::default() }
+}
+
+fn to_memory(result: &RunResult, options: &LogOptions) -> Vec<u8> {
+    write_to(result, Cursor::new(Vec::with_capacity(1 << 20)), options).expect("written").0.into_inner()
+}
+
+fn compressed(compression: Compression) -> LogOptions {
+    LogOptions { compression, ..LogOptions::default() }
+}
+
+/// Simulated time the log spans (s): the longer of the two sides.
+fn simulated(result: &RunResult) -> f64 {
+    let engine_end = result.engine.as_ref().map_or(0.0, |e| e.final_state.t);
+    engine_end.max(result.analytic.trajectory.end)
+}
+
+/// One table row per compression: time against the engine run, bytes per simulated second.
+fn table(name: &str, scene: &Scene, result: &RunResult) {
+    let engine_ms = median_ms(15, || drop(black_box(simulate(scene, &engine_options()))));
+    let seconds = simulated(result);
+    println!("{name}: engine run {engine_ms:.2} ms (median of 15), {seconds:.3} s simulated");
+    println!(
+        "  {:<6} {:>10} {:>8} {:>12} {:>14} {:>14}",
+        "chunks", "log (ms)", "x engine", "bytes", "bytes / sim s", "MB / sim 10 s"
+    );
+    for c in COMPRESSIONS {
+        let o = compressed(c);
+        let ms = median_ms(15, || drop(black_box(to_memory(result, &o))));
+        let bytes = to_memory(result, &o).len();
+        let per_s = bytes as f64 / seconds;
+        println!(
+            "  {:<6} {ms:>10.2} {:>8.2} {bytes:>12} {per_s:>14.0} {:>14.2}",
+            format!("{c:?}").to_lowercase(),
+            ms / engine_ms,
+            per_s * 10.0 / 1e6
+        );
     }
-    Some((process_cpu_ms()? - start) / n as f64)
 }
 
 fn bench(c: &mut Criterion) {
-    let scene = Scene::parse(PAPER, Path::new("paper-fitted-newton-frictionless.toml")).expect("valid scene");
-    let result = run_scene(&scene, &RunOptions::default());
-    let engine_options = EngineOptions { record_samples: true, ..EngineOptions::default() };
-    let at = |rate_hz: f64, channels: Channels| LogOptions { rate_hz, channels, ..LogOptions::default() };
-    let compressed = |compression: Compression| LogOptions { compression, ..LogOptions::default() };
-    let memory = |o: &LogOptions| write_to(&result, Cursor::new(Vec::with_capacity(1 << 20)), o).expect("written");
+    let (paper, paper_run) = load(PAPER);
+    let (bouncing, bouncing_run) = load(BOUNCING);
+    table("paper", &paper, &paper_run);
+    table("bouncing-disk", &bouncing, &bouncing_run);
+
     let dir = tempfile::tempdir().expect("temporary folder");
     let file = dir.path().join("run.mcap");
-
-    let engine_ms = median_ms(15, || drop(black_box(simulate(&scene, &engine_options))));
-    let memory_ms = median_ms(15, || drop(black_box(memory(&LogOptions::default()))));
-    let file_ms = median_ms(15, || {
-        black_box(write_run(&result, &file, &LogOptions::default()).expect("written"));
-    });
-    let zstd_ms = median_ms(15, || drop(black_box(memory(&compressed(Compression::Zstd)))));
-    let stats = write_run(&result, &file, &LogOptions::default()).expect("written");
-    let zstd_bytes = write_run(&result, &file, &compressed(Compression::Zstd)).expect("written").bytes;
-    println!(
-        "median of 15: engine run {engine_ms:.2} ms; log at 1 kHz ({} messages, {} bytes): {memory_ms:.2} ms to memory \
-         ({:.2}x the engine run), {file_ms:.2} ms to a file ({:.2}x); zstd ({zstd_bytes} bytes): {zstd_ms:.2} ms to \
-         memory ({:.2}x)",
-        stats.messages,
-        stats.bytes,
-        memory_ms / engine_ms,
-        file_ms / engine_ms,
-        zstd_ms / engine_ms
-    );
-
-    // CPU time, both threads of the log counted (10 ms clock ticks, so over some 200 runs).
-    if let (Some(engine_cpu), Some(log_cpu)) = (
-        cpu_ms(200, || drop(black_box(simulate(&scene, &engine_options)))),
-        cpu_ms(200, || drop(black_box(memory(&LogOptions::default())))),
-    ) {
-        println!(
-            "CPU time, mean of 200: engine run {engine_cpu:.2} ms; log at 1 kHz to memory {log_cpu:.2} ms ({:.2}x)",
-            log_cpu / engine_cpu
-        );
-    }
+    let at = |rate_hz: f64, channels: Channels| LogOptions { rate_hz, channels, ..LogOptions::default() };
 
     let mut g = c.benchmark_group("mcap_logging");
-    g.bench_function("engine run, samples recorded", |b| b.iter(|| simulate(black_box(&scene), &engine_options)));
-    g.bench_function("log 1 kHz, all channels, to memory", |b| b.iter(|| memory(&LogOptions::default())));
-    g.bench_function("log 1 kHz, all channels, to a file", |b| {
-        b.iter(|| write_run(black_box(&result), &file, &LogOptions::default()).expect("written"))
-    });
-    g.bench_function("log 100 Hz, all channels, to memory", |b| b.iter(|| memory(&at(100.0, Channels::ALL))));
-    for c in [Compression::Lz4, Compression::Zstd] {
-        let o = compressed(c);
-        g.bench_function(format!("log 1 kHz, all channels, {c:?}, to memory"), |b| b.iter(|| memory(&o)));
+    for (name, scene, result) in [("paper", &paper, &paper_run), ("bouncing-disk", &bouncing, &bouncing_run)] {
+        g.bench_function(format!("{name}: engine run, samples recorded"), |b| {
+            b.iter(|| simulate(black_box(scene), &engine_options()))
+        });
+        for c in COMPRESSIONS {
+            let o = compressed(c);
+            g.bench_function(format!("{name}: log 1 kHz, all channels, {c:?}, to memory"), |b| {
+                b.iter(|| to_memory(result, &o))
+            });
+        }
     }
+    g.bench_function("paper: log 1 kHz, all channels, default, to a file", |b| {
+        b.iter(|| write_run(black_box(&paper_run), &file, &LogOptions::default()).expect("written"))
+    });
+    g.bench_function("paper: log 100 Hz, all channels, default, to memory", |b| {
+        b.iter(|| to_memory(&paper_run, &at(100.0, Channels::ALL)))
+    });
     for group in [ChannelGroup::Scene, ChannelGroup::Plots, ChannelGroup::Events] {
         let o = at(1000.0, Channels::only(&[group]));
-        g.bench_function(format!("log 1 kHz, {group:?} only, to memory"), |b| b.iter(|| memory(&o)));
+        g.bench_function(format!("paper: log 1 kHz, {group:?} only, default, to memory"), |b| {
+            b.iter(|| to_memory(&paper_run, &o))
+        });
     }
     g.finish();
 }
