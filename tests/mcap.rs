@@ -1,8 +1,9 @@
-//! The run log (MCAP): read back by an independent reader (Python `mcap`), validated against the official
-//! Foxglove schemas (npm `@foxglove/schemas` with `ajv`), cut short, written twice, written where it cannot be.
+//! The run log (MCAP): read back by an independent reader (Python `mcap` with `mcap-protobuf-support`), its
+//! Foxglove messages checked against the official definitions (`foxglove-schemas-protobuf`), cut short, written
+//! twice, written where it cannot be.
 //!
-//! Needs the test set-up: `bash tests/setup.sh` (pip `mcap`; npm packages into target/npm, or the folder in
-//! `XCHECK_NPM_DIR`). Without it the tests that need it fail and say so.
+//! Needs the test set-up: `bash tests/setup.sh` (pip `mcap`, `mcap-protobuf-support`,
+//! `foxglove-schemas-protobuf`). Without it the tests that need it fail and say so.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -13,8 +14,10 @@ use std::time::Instant;
 use serde_json::{json, Value};
 
 use impact_xcheck::output::summary::Summary;
-use impact_xcheck::record::{self, schema, ChannelGroup, Channels, Compression, LogOptions, RecordError};
+use impact_xcheck::record::messages::{self as schema, names};
+use impact_xcheck::record::{self, ChannelGroup, Channels, Compression, LogOptions, RecordError};
 use impact_xcheck::{run_scene, RunOptions, RunResult, Scene};
+use prost::Message as _;
 
 const FRICTIONLESS: &str = "reference/scenes/paper-fitted-newton-frictionless.toml";
 /// Poisson law with friction: the like-for-like reference differs from the scene's own law.
@@ -36,23 +39,13 @@ fn frictionless() -> &'static RunResult {
 }
 
 fn python_mcap() {
-    let ok = Command::new("python3").args(["-c", "import mcap.reader"]).status().is_ok_and(|s| s.success());
+    let import = "import mcap.reader, mcap_protobuf.decoder, foxglove_schemas_protobuf";
+    let ok = Command::new("python3").args(["-c", import]).status().is_ok_and(|s| s.success());
     assert!(
         ok,
-        "python3 cannot import the `mcap` package: run the test set-up `bash tests/setup.sh` (pip install mcap)"
+        "python3 cannot import `mcap`, `mcap_protobuf` and `foxglove_schemas_protobuf`: run the test set-up \
+         `bash tests/setup.sh` (pip install mcap mcap-protobuf-support foxglove-schemas-protobuf)"
     );
-}
-
-fn npm_dir() -> PathBuf {
-    let dir = std::env::var_os("XCHECK_NPM_DIR").map(PathBuf::from).unwrap_or_else(|| manifest("target/npm"));
-    for pkg in ["@foxglove/schemas", "ajv"] {
-        assert!(
-            dir.join("node_modules").join(pkg).is_dir(),
-            "npm package {pkg} is not installed in {}: run the test set-up `bash tests/setup.sh`",
-            dir.display()
-        );
-    }
-    dir
 }
 
 /// Runs the Python reader; returns (exit code, stdout, stderr).
@@ -83,20 +76,24 @@ fn engine_samples(steps: usize, dt: f64, rate: f64) -> usize {
     steps / stride.round() as usize + 1
 }
 
-/// Expected messages per topic, from the summary (not from the writer).
-fn expected_topics(s: &Summary, rate: f64) -> BTreeMap<String, usize> {
+/// Expected messages per topic, from the summary (not from the writer), and the contact samples of the run.
+fn expected_topics(r: &RunResult, rate: f64) -> BTreeMap<String, usize> {
+    let s = &Summary::from_run(r);
     let mut t = BTreeMap::new();
     let analytic_n = (s.analytic.termination.time() * rate + 1e-6).floor() as usize + 1;
-    let mut sides = vec![("analytic", analytic_n, s.analytic.impacts.len())];
+    let mut sides = vec![("analytic", analytic_n, s.analytic.impacts.len(), r.analytic.contact.samples.len())];
     let mut log = s.analytic.impacts.len() + 1;
     if let Some(e) = &s.engine {
         let n = engine_samples(e.steps, e.dt, rate);
-        sides.push(("engine", n, e.impacts.len()));
+        let samples = r.engine.as_ref().map_or(0, |e| e.contact.samples.len());
+        sides.push(("engine", n, e.impacts.len(), samples));
         log += e.impacts.len() + 1 + e.warnings.len();
         t.insert("/diff".to_string(), n);
     }
-    for (side, n, impacts) in sides {
-        for (topic, count) in [("body", 1), ("tf", n), ("contacts", impacts), ("state", n), ("impacts", impacts)] {
+    for (side, n, impacts, contact) in sides {
+        let topics =
+            [("body", 1), ("tf", n), ("contacts", impacts), ("state", n), ("impacts", impacts), ("contact", contact)];
+        for (topic, count) in topics {
             t.insert(format!("/{side}/{topic}"), count);
         }
     }
@@ -106,7 +103,7 @@ fn expected_topics(s: &Summary, rate: f64) -> BTreeMap<String, usize> {
 }
 
 fn schema_of(topic: &str) -> &'static str {
-    use schema::names::*;
+    use names::*;
     match topic.rsplit('/').next().unwrap() {
         "lines" | "body" | "contacts" => SCENE_UPDATE,
         "tf" => FRAME_TRANSFORMS,
@@ -114,13 +111,14 @@ fn schema_of(topic: &str) -> &'static str {
         "state" => BODY_STATE,
         "diff" => DIFFERENCE,
         "impacts" => IMPACT,
+        "contact" => CONTACT,
         other => panic!("unknown topic kind {other}"),
     }
 }
 
 fn expected_json(r: &RunResult, rate: f64) -> Value {
     let s = Summary::from_run(r);
-    let mut topics = expected_topics(&s, rate);
+    let mut topics = expected_topics(r, rate);
     topics.retain(|_, n| *n > 0); // a channel without messages is not seen by a message reader
     let schemas: BTreeMap<&String, &str> = topics.keys().map(|t| (t, schema_of(t))).collect();
     let end = s.engine.as_ref().map_or(0.0, |e| e.steps as f64 * e.dt).max(s.analytic.termination.time());
@@ -160,7 +158,7 @@ fn check_with_python(r: &RunResult, options: &LogOptions) {
     assert_eq!(code, 0, "the Python reader rejected the log: {err}");
     let total: u64 = exp["topics"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).sum();
     assert_eq!(stats.messages as u64, total);
-    assert_eq!(stats.channels, expected_topics(&Summary::from_run(r), options.rate_hz).len());
+    assert_eq!(stats.channels, expected_topics(r, options.rate_hz).len());
     assert_eq!(stats.bytes, std::fs::metadata(&path).unwrap().len());
 }
 
@@ -249,8 +247,8 @@ fn channel_groups_not_asked_for_are_not_written() {
         let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
         let topics: Vec<String> = summary.channels.values().map(|c| c.topic.clone()).collect();
         let groups = |t: &String| match schema_of(t) {
-            schema::names::SCENE_UPDATE | schema::names::FRAME_TRANSFORMS => ChannelGroup::Scene,
-            schema::names::LOG | schema::names::IMPACT => ChannelGroup::Events,
+            names::SCENE_UPDATE | names::FRAME_TRANSFORMS => ChannelGroup::Scene,
+            names::LOG | names::IMPACT => ChannelGroup::Events,
             _ => ChannelGroup::Plots,
         };
         for t in &topics {
@@ -325,90 +323,93 @@ fn the_same_input_gives_the_same_bytes() {
     }
 }
 
-/// Dumps every message with the schema the file carries for it.
-fn dump_messages(path: &Path) -> Value {
-    let bytes = std::fs::read(path).unwrap();
-    let mut schemas = serde_json::Map::new();
-    let mut messages = Vec::new();
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
-        let m = m.unwrap();
-        let s = m.channel.schema.as_ref().expect("every channel has a schema");
-        assert_eq!(s.encoding, "jsonschema");
-        assert_eq!(m.channel.message_encoding, "json");
-        if !schemas.contains_key(&s.name) {
-            let v: Value = serde_json::from_slice(&s.data).unwrap();
-            let problems = schema::foxglove_readable(&v);
-            assert!(problems.is_empty(), "{}: Foxglove cannot read this schema: {problems:?}", s.name);
-            schemas.insert(s.name.clone(), v);
-        }
-        let data: Value = serde_json::from_slice(&m.data).unwrap();
-        messages.push(json!({ "topic": m.channel.topic, "schema": s.name, "data": data }));
-    }
-    json!({ "schemas": schemas, "messages": messages })
+/// The message descriptor `name` (`package.Message`) of a schema the log writes.
+fn descriptor(name: &str) -> foxglove::prost_types::DescriptorProto {
+    let s = schema::schema(name).unwrap_or_else(|| panic!("no schema {name}"));
+    let set = foxglove::prost_types::FileDescriptorSet::decode(s.data.as_ref()).unwrap();
+    let (package, message) = name.rsplit_once('.').unwrap();
+    set.file
+        .into_iter()
+        .filter(|f| f.package.as_deref() == Some(package))
+        .flat_map(|f| f.message_type)
+        .find(|m| m.name.as_deref() == Some(message))
+        .unwrap_or_else(|| panic!("{name} is not in its own schema"))
 }
 
 #[test]
-fn every_message_validates_against_the_official_foxglove_schemas() {
-    let npm = npm_dir();
+fn every_foxglove_message_is_the_official_one() {
+    // The Python reader compares each `foxglove.*` schema in the file with the official definition and parses
+    // every message with the official class, which must give back the same bytes.
     let dir = tempfile::tempdir().unwrap();
     let (path, _) = write(frictionless(), dir.path(), "run.mcap", &LogOptions::default());
-    let dump = dump_messages(&path);
-    let names: Vec<&String> = dump["schemas"].as_object().unwrap().keys().collect();
-    println!("schemas in the file: {names:?}");
+    let (code, out, err) = python_reader(&path, &[]);
+    println!("{out}{err}");
+    assert_eq!(code, 0, "{err}");
+    for name in [names::SCENE_UPDATE, names::FRAME_TRANSFORMS, names::LOG] {
+        assert!(out.contains(&format!("{name}: ")) && out.contains("match the official definition"), "{name}: {out}");
+    }
     // The frictionless scene has no persistent contact, so no `xcheck.Contact` (see the contact test below).
-    for name in schema::ALL.iter().filter(|n| **n != schema::names::CONTACT) {
-        assert!(dump["schemas"].get(*name).is_some(), "schema {name} is not in the log");
+    let text = record::inspect(&path).unwrap();
+    for name in schema::ALL.iter().filter(|n| **n != names::CONTACT) {
+        assert!(text.contains(name), "schema {name} is not in the log");
     }
-    let dump_path = dir.path().join("dump.json");
-    std::fs::write(&dump_path, serde_json::to_string(&dump).unwrap()).unwrap();
-    let out = Command::new("node")
-        .arg(manifest("tests/foxglove_schemas.js"))
-        .arg(&dump_path)
-        .arg(&npm)
-        .output()
-        .expect("node runs (install Node.js, then bash tests/setup.sh)");
-    let (so, se) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    println!("{so}{se}");
-    assert!(out.status.success(), "schema validation failed:\n{se}");
 }
 
 #[test]
-fn the_validator_catches_a_wrong_message() {
-    // The check above must be able to fail: a transform without `w`, and a log line with a string level.
-    let npm = npm_dir();
+fn the_official_check_catches_a_wrong_message() {
+    // The check above must be able to fail: a "foxglove.FrameTransforms" schema with a field renamed, and a log
+    // line carrying a field the official Log does not have.
     let dir = tempfile::tempdir().unwrap();
-    let (path, _) = write(frictionless(), dir.path(), "run.mcap", &LogOptions::default());
-    let mut dump = dump_messages(&path);
-    for m in dump["messages"].as_array_mut().unwrap() {
-        if m["schema"] == schema::names::FRAME_TRANSFORMS {
-            m["data"]["transforms"][0]["rotation"].as_object_mut().unwrap().remove("w");
-        }
-        if m["schema"] == schema::names::LOG {
-            m["data"]["level"] = json!("INFO");
-        }
-    }
-    let dump_path = dir.path().join("dump.json");
-    std::fs::write(&dump_path, serde_json::to_string(&dump).unwrap()).unwrap();
-    let out =
-        Command::new("node").arg(manifest("tests/foxglove_schemas.js")).arg(&dump_path).arg(&npm).output().unwrap();
-    let se = String::from_utf8_lossy(&out.stderr);
-    println!("{}", se.lines().take(4).collect::<Vec<_>>().join("\n"));
-    assert!(!out.status.success());
-    assert!(se.contains("/analytic/tf (foxglove.FrameTransforms) fails the official schema"), "{se}");
-    assert!(se.contains("/log (foxglove.Log) fails the official schema"), "{se}");
+    let path = dir.path().join("wrong.mcap");
+    let mut w = mcap::Writer::new(std::io::BufWriter::new(std::fs::File::create(&path).unwrap())).unwrap();
+    let official = schema::schema(names::FRAME_TRANSFORMS).unwrap();
+    let mut set = foxglove::prost_types::FileDescriptorSet::decode(official.data.as_ref()).unwrap();
+    let field = set
+        .file
+        .iter_mut()
+        .flat_map(|f| f.message_type.iter_mut())
+        .filter(|m| m.name.as_deref() == Some("FrameTransform"))
+        .flat_map(|m| m.field.iter_mut())
+        .find(|f| f.name.as_deref() == Some("child_frame_id"))
+        .expect("FrameTransform.child_frame_id");
+    field.name = Some("child".into());
+    let tf = w.add_schema(names::FRAME_TRANSFORMS, "protobuf", &set.encode_to_vec()).unwrap();
+    let log = schema::schema(names::LOG).unwrap();
+    let log_schema = w.add_schema(&log.name, &log.encoding, &log.data).unwrap();
+    let tf_channel = w.add_channel(tf, "/analytic/tf", "protobuf", &BTreeMap::new()).unwrap();
+    let log_channel = w.add_channel(log_schema, "/log", "protobuf", &BTreeMap::new()).unwrap();
+    let header =
+        |channel_id, sequence| mcap::records::MessageHeader { channel_id, sequence, log_time: 0, publish_time: 0 };
+    let transform = foxglove::messages::FrameTransform {
+        parent_frame_id: "world".into(),
+        child_frame_id: "analytic/body".into(),
+        ..Default::default()
+    };
+    let bytes = foxglove::messages::FrameTransforms { transforms: vec![transform] }.encode_to_vec();
+    w.write_to_known_channel(&header(tf_channel, 1), &bytes).unwrap();
+    let mut line = schema::log_line(0, schema::LOG_INFO, "hello".into(), "analytic").encode_to_vec();
+    line.extend_from_slice(&[0x98, 0x06, 0x01]); // field 99, varint 1: not in foxglove.Log
+    w.write_to_known_channel(&header(log_channel, 1), &line).unwrap();
+    w.finish().unwrap();
+    drop(w);
+    let (code, out, err) = python_reader(&path, &[]);
+    println!("{out}{}", err.lines().take(8).collect::<Vec<_>>().join("\n"));
+    assert_eq!(code, 1);
+    assert!(err.contains("foxglove.FrameTransforms.transforms: fields"), "{err}");
+    assert!(err.contains("/log (foxglove.Log): the official class does not give back the same bytes"), "{err}");
 }
 
 #[test]
 fn impact_messages_carry_every_summary_impact_key() {
     let r = frictionless();
     let s = Summary::from_run(r);
-    let schema: Value = serde_json::from_str(schema::schema_json(schema::names::IMPACT).unwrap()).unwrap();
-    let props = schema["properties"].as_object().unwrap();
+    let impact = descriptor(names::IMPACT);
+    let props: Vec<&str> = impact.field.iter().filter_map(|f| f.name.as_deref()).collect();
     let engine = serde_json::to_value(&s.engine.as_ref().unwrap().impacts[0]).unwrap();
     let analytic = serde_json::to_value(&s.analytic.impacts[0]).unwrap();
     for record in [analytic, engine] {
         for key in record.as_object().unwrap().keys() {
-            assert!(props.contains_key(key), "the summary's impact key `{key}` is not in xcheck.Impact");
+            assert!(props.contains(&key.as_str()), "the summary's impact key `{key}` is not in xcheck.Impact");
         }
     }
 }
@@ -482,7 +483,7 @@ fn inspect_lists_channels_schemas_counts_and_time_range() {
     let text = record::inspect(&path).unwrap();
     println!("{text}");
     let s = Summary::from_run(r);
-    for (topic, n) in expected_topics(&s, 1000.0) {
+    for (topic, n) in expected_topics(r, 1000.0) {
         let line = text.lines().find(|l| l.split_whitespace().nth(1) == Some(topic.as_str()));
         let line = line.unwrap_or_else(|| panic!("{topic} not listed"));
         let cols: Vec<&str> = line.split_whitespace().collect();
@@ -490,9 +491,15 @@ fn inspect_lists_channels_schemas_counts_and_time_range() {
         assert_eq!(cols[4].parse::<usize>().unwrap(), n, "{line}");
     }
     assert!(text.contains("time 0.000000000 s .. 1.000000000 s"));
+    // The CRCs were checked and matched, and the report says so.
+    let crcs = text.lines().find(|l| l.starts_with("CRCs checked, all match:")).expect("a CRC line");
+    let chunks = text.lines().find_map(|l| l.strip_prefix("time ")).and_then(|l| l.split(", ").nth(4)).unwrap();
+    let n = chunks.split_whitespace().next().unwrap();
+    assert!(crcs.contains(&format!("{n} of {n} chunks")) && crcs.contains("1 of 1 attachments"), "{crcs}");
+    assert!(!crcs.contains("not stored"), "{crcs}");
     assert!(text.contains(&format!("scene_sha256 = {}", s.scene_sha256)));
     assert!(text.contains("paper-fitted-newton-frictionless.toml  application/toml"));
-    for name in schema::ALL.iter().filter(|n| **n != schema::names::CONTACT) {
+    for name in schema::ALL.iter().filter(|n| **n != names::CONTACT) {
         assert!(text.contains(name));
     }
 }
@@ -502,105 +509,135 @@ fn persistent_contact_is_logged_and_validates() {
     // The wedged damper: both sides in persistent contact, one platform moving; contact samples on
     // /<side>/contact (one per obstacle and sample, as in the summary), transitions on /log, the moving platform
     // redrawn on /scene/lines.
-    let npm = npm_dir();
     let r = run("reference/scenes/damper-wedge-vibrating.toml");
     let dir = tempfile::tempdir().unwrap();
     let (path, _) = write(&r, dir.path(), "run.mcap", &LogOptions::default());
-    let dump = dump_messages(&path);
-    let count = |topic: &str| dump["messages"].as_array().unwrap().iter().filter(|m| m["topic"] == topic).count();
+    let bytes = std::fs::read(&path).unwrap();
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    let mut transitions = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+        if m.channel.topic == "/log" {
+            let line = foxglove::messages::Log::decode(m.data.as_ref()).unwrap();
+            transitions += usize::from(line.message.contains("stick-to-slip"));
+        }
+    }
+    let count = |topic: &str| counts.get(topic).copied().unwrap_or(0);
     let (a, e) = (count("/analytic/contact"), count("/engine/contact"));
     println!("contact messages: analytic {a}, engine {e}; scene/lines {}", count("/scene/lines"));
     assert_eq!(a, r.analytic.contact.samples.len());
     assert_eq!(e, r.engine.as_ref().unwrap().contact.samples.len());
+    assert!(a > 0 && e > 0);
     assert!(count("/scene/lines") > 100, "the moving platform is redrawn");
-    let logs = dump["messages"].as_array().unwrap().iter().filter(|m| m["topic"] == "/log");
-    let transitions = logs.filter(|m| m["data"]["message"].as_str().unwrap_or("").contains("stick-to-slip")).count();
     assert!(transitions > 0);
-    let dump_path = dir.path().join("dump.json");
-    std::fs::write(&dump_path, serde_json::to_string(&dump).unwrap()).unwrap();
-    let out =
-        Command::new("node").arg(manifest("tests/foxglove_schemas.js")).arg(&dump_path).arg(&npm).output().unwrap();
-    println!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success());
+    // Read back independently, the Foxglove messages checked against the official definitions.
+    let (code, out, err) = python_reader(&path, &[]);
+    println!("{out}{err}");
+    assert_eq!(code, 0, "{err}");
 }
 
-/// Topics, schemas (by topic) and frames of a log.
-fn contents(path: &Path) -> (BTreeMap<String, Value>, Vec<String>) {
+/// Channels (topic -> schema name, with or without messages) and frames of a log.
+fn contents(path: &Path) -> (BTreeMap<String, String>, Vec<String>) {
     let bytes = std::fs::read(path).unwrap();
-    let mut topics = BTreeMap::new();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let topics = summary
+        .channels
+        .values()
+        .map(|c| (c.topic.clone(), c.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default()))
+        .collect();
     let mut frames = vec!["world".to_string()];
     for m in mcap::MessageStream::new(&bytes).unwrap() {
         let m = m.unwrap();
-        let s = m.channel.schema.as_ref().unwrap();
-        topics.entry(m.channel.topic.clone()).or_insert_with(|| serde_json::from_slice::<Value>(&s.data).unwrap());
-        if s.name == schema::names::FRAME_TRANSFORMS {
-            let v: Value = serde_json::from_slice(&m.data).unwrap();
-            let child = v["transforms"][0]["child_frame_id"].as_str().unwrap().to_string();
-            if !frames.contains(&child) {
-                frames.push(child);
+        if m.channel.schema.as_ref().unwrap().name == names::FRAME_TRANSFORMS {
+            let tf = foxglove::messages::FrameTransforms::decode(m.data.as_ref()).unwrap();
+            for child in tf.transforms.into_iter().map(|t| t.child_frame_id) {
+                if !frames.contains(&child) {
+                    frames.push(child);
+                }
             }
         }
     }
     (topics, frames)
 }
 
+/// Whether message path `field` (`total_energy`, `g_n[1]`, a filter `{obstacle_index==0}` before it) names
+/// fields of the flat message `schema`.
+fn has_field(schema_name: &str, field: &str) -> bool {
+    let d = descriptor(schema_name);
+    let named = |n: &str| d.field.iter().find(|f| f.name.as_deref() == Some(n));
+    let repeated = foxglove::prost_types::field_descriptor_proto::Label::Repeated as i32;
+    let (filter, rest) = match field.strip_prefix('{') {
+        Some(f) => f.split_once("}.").unwrap(),
+        None => ("", field),
+    };
+    let filter_ok = filter.is_empty() || filter.split_once("==").is_some_and(|(f, _)| named(f).is_some());
+    let (name, indexed) = match rest.split_once('[') {
+        Some((n, _)) => (n, true),
+        None => (rest, false),
+    };
+    filter_ok && !name.contains('.') && named(name).is_some_and(|f| (f.label == Some(repeated)) == indexed)
+}
+
 #[test]
 fn the_layout_refers_to_what_the_logs_hold() {
     let layout: Value =
         serde_json::from_str(&std::fs::read_to_string(manifest("reference/foxglove-layout.json")).unwrap()).unwrap();
-    // The union of a log with two sides and one with the reference side too.
+    // A log with two sides, and one with the reference side too.
     let dir = tempfile::tempdir().unwrap();
     let (a, _) = write(frictionless(), dir.path(), "a.mcap", &LogOptions::default());
     let (b, _) = write(&run(POISSON), dir.path(), "b.mcap", &LogOptions::default());
-    let (mut topics, mut frames) = contents(&a);
-    let (more, more_frames) = contents(&b);
-    topics.extend(more);
-    frames.extend(more_frames);
-    let has_field = |topic: &str, path: &str| {
-        let mut s = &topics[topic];
-        for part in path.split('.') {
-            let name = part.split('[').next().unwrap();
-            s = &s["properties"][name];
-            if part.contains('[') {
-                s = &s["items"];
-            }
-            if s.is_null() {
-                return false;
-            }
-        }
-        true
-    };
+    let logs = [contents(&a), contents(&b)];
+    let in_any = |topic: &str| logs.iter().find_map(|(t, _)| t.get(topic));
 
     let panels = layout["configById"].as_object().unwrap();
     let mut checked = 0;
     for (id, config) in panels {
+        // Titles that show in Foxglove and in Lichtblick.
+        let title = config["foxglovePanelTitle"].as_str().unwrap_or_else(|| panic!("{id}: no foxglovePanelTitle"));
+        assert_eq!(config["lichtblickPanelTitle"].as_str(), Some(title), "{id}: titles differ");
         let kind = id.split('!').next().unwrap();
         match kind {
             "3D" => {
                 let follow = config["followTf"].as_str().unwrap();
-                assert!(frames.iter().any(|f| f == follow), "{id}: frame {follow} is not in the logs ({frames:?})");
+                assert!(
+                    logs.iter().any(|(_, frames)| frames.iter().any(|f| f == follow)),
+                    "{id}: frame {follow} is not in the logs"
+                );
+                // No lines from the world origin to each body frame.
+                assert_eq!(config["scene"]["transforms"]["lineWidth"], 0, "{id}");
                 for topic in config["topics"].as_object().unwrap().keys() {
-                    assert!(topics.contains_key(topic), "{id}: topic {topic} is not in the logs");
-                    assert_eq!(topics[topic]["title"], schema::names::SCENE_UPDATE, "{id}: {topic}");
+                    let schema = in_any(topic).unwrap_or_else(|| panic!("{id}: topic {topic} is not in the logs"));
+                    assert_eq!(schema, names::SCENE_UPDATE, "{id}: {topic}");
                     checked += 1;
                 }
             }
             "Plot" => {
                 for p in config["paths"].as_array().unwrap() {
                     let value = p["value"].as_str().unwrap();
-                    let (topic, field) = value.split_once('.').unwrap();
-                    assert!(topics.contains_key(topic), "{id}: topic of {value} is not in the logs");
-                    assert!(has_field(topic, field), "{id}: {value}: no such field in {}", topics[topic]["title"]);
+                    let split = value.find(['{', '.']).unwrap();
+                    let (topic, field) = (&value[..split], value[split..].trim_start_matches('.'));
+                    // In every log, so that no series shows up empty and red for a side the run does not have.
+                    for (topics, _) in &logs {
+                        let schema = topics.get(topic).unwrap_or_else(|| panic!("{id}: {value}: no topic {topic}"));
+                        assert!(has_field(schema, field), "{id}: {value}: no such field in {schema}");
+                    }
                     checked += 1;
                 }
             }
             "RosOut" => {
                 let topic = config["topicToRender"].as_str().unwrap();
-                assert_eq!(topics[topic]["title"], schema::names::LOG, "{id}");
+                assert_eq!(in_any(topic).map(String::as_str), Some(names::LOG), "{id}");
                 checked += 1;
             }
             other => panic!("{id}: unexpected panel type {other}"),
         }
+    }
+    // Every topic with numbers to plot has a plot.
+    let plotted: Vec<&str> =
+        panels.values().filter_map(|c| c["paths"].as_array()).flatten().filter_map(|p| p["value"].as_str()).collect();
+    for kind in ["state", "diff", "contact"] {
+        assert!(plotted.iter().any(|p| p.contains(&format!("/{kind}"))), "no plot of /SIDE/{kind}");
     }
     // Every panel of the layout tree is configured, and every configured panel is placed.
     fn leaves(node: &Value, out: &mut Vec<String>) {

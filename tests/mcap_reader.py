@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
-"""Independent reader of an xcheck run log, with the PyPI `mcap` package (not the Rust crate that wrote it).
+"""Independent reader of an xcheck run log, with the PyPI `mcap` and `mcap-protobuf-support` packages (not the
+Rust crates that wrote it), and the official Foxglove protobuf definitions (`foxglove-schemas-protobuf`).
 
     python3 tests/mcap_reader.py RUN.mcap [--expected EXPECTED.json] [--summary SUMMARY.json]
 
 Reads the whole file twice: once streaming (`NonSeekingReader`, CRCs validated) to count and decode every
-message, once through its summary section (`make_reader`) for statistics, metadata and attachments. With
---expected, checks the counts per topic (exactly these topics), schema names, metadata values and the
+message with the schema the file carries for it, once through its summary section (`make_reader`) for
+statistics, metadata and attachments. Every `foxglove.*` schema in the file must describe the same messages as
+the official definition (field names, numbers, types, labels, nested types and enums), and every message on it
+must parse with the official class and serialize back to the very same bytes (nothing unknown, nothing lost).
+With --expected, checks the counts per topic (exactly these topics), schema names, metadata values and the
 attachment; with --summary (the run's summary.json), checks each side's impact messages against the summary's
 impact records.
 
@@ -14,12 +18,16 @@ Exit status: 0 all checks pass, 1 a check failed, 2 the file could not be read (
 
 import argparse
 import hashlib
+import importlib
 import json
 import sys
 import zlib
 from collections import Counter, defaultdict
 
+from google.protobuf import json_format
+from google.protobuf.descriptor import FieldDescriptor
 from mcap.reader import NonSeekingReader, make_reader
+from mcap_protobuf.decoder import DecoderFactory
 
 
 class Failed(Exception):
@@ -27,14 +35,14 @@ class Failed(Exception):
 
 
 def read_stream(path):
-    """Every message in file order, CRCs validated: (topic, schema name, log_time, publish_time, payload)."""
+    """Every message in file order, CRCs validated and decoded with the file's own schema:
+    (topic, schema, log_time, publish_time, raw bytes, decoded, message encoding)."""
     out = []
     with open(path, "rb") as f:
-        reader = NonSeekingReader(f, validate_crcs=True)
-        for schema, channel, message in reader.iter_messages(log_time_order=False):
-            payload = json.loads(message.data)
-            out.append((channel.topic, schema.name if schema else None, message.log_time, message.publish_time,
-                        payload, channel.message_encoding, schema.encoding if schema else None))
+        reader = NonSeekingReader(f, validate_crcs=True, decoder_factories=[DecoderFactory()])
+        for schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=False):
+            out.append((channel.topic, schema, message.log_time, message.publish_time, bytes(message.data), decoded,
+                        channel.message_encoding))
     return out
 
 
@@ -53,6 +61,86 @@ def read_summary(path):
 def check(cond, what):
     if not cond:
         raise Failed(what)
+
+
+def official_class(schema_name):
+    """The official message class of a `foxglove.X` schema name, or None if there is none."""
+    short = schema_name.split(".", 1)[1]
+    try:
+        module = importlib.import_module(f"foxglove_schemas_protobuf.{short}_pb2")
+    except ImportError:
+        return None
+    return getattr(module, short, None)
+
+
+def compare_descriptors(ours, theirs, at, problems, seen):
+    """Field-by-field comparison of two message descriptors, nested message types included."""
+    if theirs.full_name in seen:
+        return
+    seen.add(theirs.full_name)
+    if ours.full_name != theirs.full_name:
+        problems.append(f"{at}: message {ours.full_name} in the file, {theirs.full_name} officially")
+    a = {f.name: f for f in ours.fields}
+    b = {f.name: f for f in theirs.fields}
+    if sorted(a) != sorted(b):
+        problems.append(f"{at}: fields {sorted(a)} in the file, {sorted(b)} officially")
+    for name in sorted(set(a) & set(b)):
+        x, y = a[name], b[name]
+        where = f"{at}.{name}"
+        for what in ("number", "type", "is_repeated", "has_presence"):
+            if getattr(x, what) != getattr(y, what):
+                problems.append(f"{where}: {what} {getattr(x, what)} in the file, {getattr(y, what)} officially")
+        if y.type == FieldDescriptor.TYPE_MESSAGE and x.message_type is not None:
+            compare_descriptors(x.message_type, y.message_type, where, problems, seen)
+        if y.type == FieldDescriptor.TYPE_ENUM and x.enum_type is not None:
+            values = lambda e: sorted((v.name, v.number) for v in e.values)
+            if x.enum_type.full_name != y.enum_type.full_name or values(x.enum_type) != values(y.enum_type):
+                problems.append(f"{where}: enum {x.enum_type.full_name} differs from the official one")
+
+
+def check_official(messages):
+    """Problems of the `foxglove.*` messages against the official definitions (empty: none)."""
+    problems = []
+    checked = {}
+    for topic, schema, _, _, data, decoded, _ in messages:
+        if not schema.name.startswith("foxglove."):
+            continue
+        if schema.name not in checked:
+            cls = official_class(schema.name)
+            if cls is None:
+                problems.append(f"{schema.name}: no such message in foxglove-schemas-protobuf")
+            else:
+                compare_descriptors(decoded.DESCRIPTOR, cls.DESCRIPTOR, schema.name, problems, set())
+            checked[schema.name] = [cls, 0]
+        cls = checked[schema.name][0]
+        if cls is None:
+            continue
+        official = cls.FromString(data)
+        official.DiscardUnknownFields()  # recursively: a field the official type lacks changes the bytes
+        if official.SerializeToString(deterministic=True) != data:
+            problems.append(f"{topic} ({schema.name}): the official class does not give back the same bytes "
+                            f"(unknown or malformed fields)")
+        checked[schema.name][1] += 1
+    for name, (_, n) in sorted(checked.items()):
+        print(f"  {name}: {n} messages match the official definition")
+    return problems
+
+
+def as_dict(decoded):
+    """A decoded message as a dict keyed by field name, every field without presence written."""
+    return json_format.MessageToDict(decoded, preserving_proto_field_name=True,
+                                     always_print_fields_with_no_presence=True)
+
+
+def log_time_of(decoded):
+    """The message's own `timestamp` field in ns, if it has one."""
+    fields = decoded.DESCRIPTOR.fields_by_name
+    if "timestamp" not in fields:
+        return None
+    ts = decoded.timestamp
+    if fields["timestamp"].message_type.full_name == "google.protobuf.Timestamp":
+        return ts.seconds * 1_000_000_000 + ts.nanos
+    return ts.sec * 1_000_000_000 + ts.nsec
 
 
 def main():
@@ -79,20 +167,20 @@ def main():
         # The streamed read agrees with the summary's statistics.
         check(stats.message_count == len(messages),
               f"statistics say {stats.message_count} messages, {len(messages)} read")
-        per_channel = {channel_topics[cid]: n for cid, n in stats.channel_message_counts.items()}
+        per_channel = {channel_topics[cid]: n for cid, n in stats.channel_message_counts.items() if n}
         check(per_channel == dict(counts), f"statistics per channel {per_channel} != counted {dict(counts)}")
         times = [m[2] for m in messages]
         check(times == sorted(times), "messages are not in log-time order")
         check(stats.message_start_time == times[0] and stats.message_end_time == times[-1],
               "statistics time range differs from the messages'")
-        for topic, schema, log_time, publish_time, payload, enc, schema_enc in messages:
-            check(enc == "json" and schema_enc == "jsonschema", f"{topic}: encoding {enc}/{schema_enc}")
+        for topic, schema, log_time, publish_time, _, decoded, enc in messages:
+            check(enc == "protobuf" and schema.encoding == "protobuf", f"{topic}: encoding {enc}/{schema.encoding}")
+            check(schema.name.split(".")[0] in ("foxglove", "xcheck"), f"{topic}: schema {schema.name}")
             check(publish_time == log_time, f"{topic}: publish_time != log_time")
-            check(isinstance(payload, dict), f"{topic}: payload is not a JSON object")
-            ts = payload.get("timestamp")
-            if ts is not None:
-                check(ts["sec"] * 1_000_000_000 + ts["nsec"] == log_time,
-                      f"{topic}: timestamp {ts} != log time {log_time}")
+            own = log_time_of(decoded)
+            check(own is None or own == log_time, f"{topic}: timestamp {own} != log time {log_time}")
+        problems = check_official(messages)
+        check(not problems, "not the official Foxglove messages:\n  " + "\n  ".join(problems))
         for name, media_type, data, _ in attachments:
             print(f"  attachment {name} ({media_type}, {len(data)} bytes, crc32 {zlib.crc32(data):08x})")
 
@@ -105,7 +193,7 @@ def main():
             check(not missing and not extra,
                   "counts differ: " + ", ".join(f"{t}: want {n}, got {counts.get(t, 0)}" for t, n in missing.items())
                   + (f"; unexpected topics {extra}" if extra else ""))
-            schemas = {m[0]: m[1] for m in messages}
+            schemas = {m[0]: m[1].name for m in messages}
             for topic, name in exp.get("schemas", {}).items():
                 check(schemas.get(topic) == name, f"{topic}: schema {schemas.get(topic)}, want {name}")
             if "time_range" in exp:
@@ -129,9 +217,10 @@ def main():
             with open(args.summary) as f:
                 summary = json.load(f)
             impacts = defaultdict(list)
-            for topic, _, _, _, payload, _, _ in messages:
+            for topic, _, _, _, _, decoded, _ in messages:
                 if topic.endswith("/impacts"):
-                    impacts[payload["side"]].append(payload)
+                    msg = as_dict(decoded)
+                    impacts[msg["side"]].append(msg)
             sides = {"analytic": summary["analytic"]["impacts"]}
             if summary.get("engine"):
                 sides["engine"] = summary["engine"]["impacts"]
@@ -142,7 +231,8 @@ def main():
                     check(msg["index"] == i, f"{side} impact {i}: index {msg['index']}")
                     for key, value in rec.items():
                         if value is None:
-                            check(key not in msg, f"{side} impact {i}: {key} should be absent")
+                            # An absent optional field; a list has no absent state in protobuf: empty.
+                            check(msg.get(key, []) == [], f"{side} impact {i}: {key} should be absent")
                         else:
                             check(msg.get(key) == value, f"{side} impact {i}: {key} = {msg.get(key)!r}, "
                                                          f"summary {value!r}")

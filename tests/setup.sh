@@ -17,6 +17,16 @@ else
     PIP_ROOT_USER_ACTION=ignore "$python" -m pip install --quiet --disable-pip-version-check mcap
 fi
 
+# The logs are protobuf: decoded with the file's own schemas (mcap-protobuf-support) and checked against the
+# official Foxglove definitions (foxglove-schemas-protobuf).
+if "$python" -c "import mcap_protobuf.decoder, foxglove_schemas_protobuf" 2>/dev/null; then
+    echo "setup: python mcap-protobuf-support and foxglove-schemas-protobuf present"
+else
+    echo "setup: pip install mcap-protobuf-support foxglove-schemas-protobuf"
+    PIP_ROOT_USER_ACTION=ignore "$python" -m pip install --quiet --disable-pip-version-check \
+        mcap-protobuf-support foxglove-schemas-protobuf
+fi
+
 if [ -d "$npm_dir/node_modules/@foxglove/schemas" ] && [ -d "$npm_dir/node_modules/ajv" ]; then
     echo "setup: npm @foxglove/schemas and ajv present in $npm_dir"
 else

@@ -3,7 +3,8 @@
 //!
 //! Checks: both magic bytes and the footer (a file cut short fails here), the summary section and its CRC,
 //! every chunk's CRC while reading every message, the data section's CRC, each attachment's CRC, and that the
-//! messages read agree with the summary's statistics.
+//! messages read agree with the summary's statistics. The report says which CRCs were checked (a CRC stored as 0
+//! means "not computed" in MCAP, and is listed as absent).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -26,6 +27,38 @@ struct ChannelCount {
     messages: u64,
     first: u64,
     last: u64,
+}
+
+/// The CRCs checked, each of which matched (a mismatch is an error, not a report).
+#[derive(Default)]
+struct Crcs {
+    data: Option<u32>,
+    summary: Option<u32>,
+    chunks: usize,
+    chunks_absent: usize,
+    attachments: usize,
+    attachments_absent: usize,
+}
+
+impl std::fmt::Display for Crcs {
+    /// `CRCs checked, all match: data section 1a2b3c4d, summary section ..., 2 chunks, 1 attachment`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let section = |crc: Option<u32>| crc.map_or("not stored".to_string(), |c| format!("{c:08x}"));
+        write!(
+            f,
+            "CRCs checked, all match: data section {}, summary section {}, {} of {} chunks, {} of {} attachments",
+            section(self.data),
+            section(self.summary),
+            self.chunks,
+            self.chunks + self.chunks_absent,
+            self.attachments,
+            self.attachments + self.attachments_absent
+        )?;
+        if self.chunks_absent + self.attachments_absent > 0 {
+            write!(f, " (the others store no CRC)")?;
+        }
+        Ok(())
+    }
 }
 
 /// Reads and checks `path`; returns a report, or an error naming the file and what is wrong with it.
@@ -53,6 +86,7 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
     let stats = summary.stats.as_ref().ok_or("no statistics record in the summary")?;
 
     // CRCs of the summary and data sections.
+    let mut crcs = Crcs::default();
     let end = buf.len() - MAGIC_LEN;
     let summary_start = f.summary_start as usize;
     let slice = |range: std::ops::Range<usize>| buf.get(range).ok_or("the footer points outside the file");
@@ -61,6 +95,7 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
         if crc != f.summary_crc {
             return Err(format!("summary section CRC mismatch: stored {:08x}, computed {crc:08x}", f.summary_crc));
         }
+        crcs.summary = Some(crc);
     }
     let data_end = if summary_start > 0 { summary_start } else { end - FOOTER_RECORD_LEN }
         .checked_sub(DATA_END_RECORD_LEN)
@@ -74,6 +109,16 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
         let crc = crc32fast::hash(&buf[..data_end]);
         if crc != stored {
             return Err(format!("data section CRC mismatch: stored {stored:08x}, computed {crc:08x}"));
+        }
+        crcs.data = Some(crc);
+    }
+    for c in &summary.chunk_indexes {
+        // Opcode, record length, start and end time, uncompressed size; then the uncompressed data's CRC.
+        let at = c.chunk_start_offset as usize + 1 + 8 + 8 + 8 + 8;
+        let stored = slice(at..at + 4)?;
+        match u32::from_le_bytes(stored.try_into().expect("4 bytes")) {
+            0 => crcs.chunks_absent += 1,
+            _ => crcs.chunks += 1,
         }
     }
 
@@ -164,8 +209,14 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
         if stored != 0 && stored != crc {
             return Err(format!("attachment '{}': CRC mismatch: stored {stored:08x}, computed {crc:08x}", a.name));
         }
+        match stored {
+            0 => crcs.attachments_absent += 1,
+            _ => crcs.attachments += 1,
+        }
         let _ = writeln!(w, "  {}  {}  {} bytes  log time {} s", a.name, a.media_type, a.data_size, secs(a.log_time));
     }
+
+    let _ = writeln!(w, "\n{crcs}");
 
     for index in &summary.metadata_indexes {
         let m = mcap::read::metadata(buf, index).map_err(|e| format!("metadata '{}': {e}", index.name))?;

@@ -1,6 +1,6 @@
 //! The run log: both simulations of a run in one MCAP file, for Foxglove and for scripts.
 //!
-//! One file per run, JSON messages with `jsonschema` schemas ([`schema`]), log time = publish time =
+//! One file per run, protobuf messages with their schemas ([`messages`]), log time = publish time =
 //! simulated time since t = 0 (ns), messages in log-time order. `SIDE` is `analytic` (the scene's own law),
 //! `reference` (the like-for-like Newton + Coulomb run the engine is compared with; logged only when its law
 //! differs from the scene's) and `engine` (when the engine ran).
@@ -12,6 +12,7 @@
 //! | scene | `/SIDE/tf` | `foxglove.FrameTransforms` | at the rate: `world` -> `SIDE/body` |
 //! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow |
 //! | plots | `/SIDE/state` | `xcheck.BodyState` | at the rate: pose, velocities, energies, `g_n[I]` to line I |
+//! | plots | `/SIDE/contact` | `xcheck.Contact` | each persistent-contact sample, per obstacle (empty without persistent contact) |
 //! | plots | `/diff` | `xcheck.Difference` | each logged engine sample: engine minus reference |
 //! | events | `/log` | `foxglove.Log` | each impact of each side, and each side's closing lines |
 //! | events | `/SIDE/impacts` | `xcheck.Impact` | each impact: the summary's impact keys |
@@ -21,16 +22,15 @@
 //! decimated to it (see [`sample`]). The 3D scene is drawn once (lines, outlines in the bodies' own frames)
 //! and moved by the transforms; markers appear at impacts and stay.
 //!
-//! - [`schema`]: the message types and their JSON schemas; [`fast`]: direct JSON for the messages at the rate;
+//! - [`messages`]: the message types (the Foxglove SDK's and this project's) and their protobuf schemas;
 //! - [`sample`]: each side on the logging grid; [`scene`]: what the 3D panel draws;
 //! - [`writer`]: the file (merge by log time, metadata, attachment, atomic replacement);
 //! - [`inspect()`]: what a file holds, after checking it is whole.
 
-pub mod fast;
 pub mod inspect;
+pub mod messages;
 pub mod sample;
 pub mod scene;
-pub mod schema;
 pub mod writer;
 
 use std::fmt;
@@ -120,6 +120,17 @@ pub enum Compression {
     None,
     Lz4,
     Zstd,
+}
+
+impl fmt::Display for Compression {
+    /// `none`, `lz4` or `zstd`, as on the command line.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Compression::None => "none",
+            Compression::Lz4 => "lz4",
+            Compression::Zstd => "zstd",
+        })
+    }
 }
 
 /// How a run is logged.

@@ -11,7 +11,7 @@ use crate::engine::StepSample;
 use crate::geometry::proximity;
 use crate::scene::Scene;
 
-use super::schema::time_ns;
+use super::messages::time_ns;
 
 /// Grid times within this fraction of a period count as on the grid (absorbs rounding of `k dt`).
 const GRID_TOL: f64 = 1e-6;

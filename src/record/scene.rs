@@ -5,10 +5,13 @@
 
 use nalgebra::{Point2, Vector2};
 
-use super::schema::{
-    xy, ArrowPrimitive, Color, KeyValuePair, LinePrimitive, Pose, SceneEntity, SceneUpdate, SpherePrimitive,
-    TextPrimitive, Vector3, LINE_LIST, LINE_LOOP,
+use foxglove::messages::line_primitive::Type as LineType;
+use foxglove::messages::{
+    ArrowPrimitive, Color, Duration, KeyValuePair, LinePrimitive, Point3, Pose, SceneEntity, SceneUpdate,
+    SpherePrimitive, TextPrimitive, Vector3,
 };
+
+use super::messages::{about_z, timestamp, xy};
 use crate::engine::shape::{arc_polygon, CollisionShape};
 use crate::geometry::{Line, Shape};
 use crate::trace::ImpactRecord;
@@ -64,14 +67,28 @@ fn kv(key: &str, value: impl ToString) -> KeyValuePair {
     KeyValuePair { key: key.to_string(), value: value.to_string() }
 }
 
-fn polyline(kind: u8, points: impl IntoIterator<Item = Vector3>, thickness_px: f64, color: Color) -> LinePrimitive {
+/// A pose at `position`, turned by `angle` (rad) about z.
+fn pose(position: Vector3, angle: f64) -> Option<Pose> {
+    Some(Pose { position: Some(position), orientation: Some(about_z(angle)) })
+}
+
+fn identity() -> Option<Pose> {
+    pose(xy(0.0, 0.0), 0.0)
+}
+
+/// A point of the x-y plane as a line vertex.
+fn vertex(x: f64, y: f64) -> Point3 {
+    Point3 { x, y, z: 0.0 }
+}
+
+fn polyline(kind: LineType, points: Vec<Point3>, thickness_px: f64, color: Color) -> LinePrimitive {
     LinePrimitive {
-        r#type: kind,
-        pose: Pose::IDENTITY,
+        r#type: kind as i32,
+        pose: identity(),
         thickness: thickness_px,
         scale_invariant: true,
-        points: points.into_iter().collect(),
-        color,
+        points,
+        color: Some(color),
         colors: Vec::new(),
         indices: Vec::new(),
     }
@@ -79,40 +96,60 @@ fn polyline(kind: u8, points: impl IntoIterator<Item = Vector3>, thickness_px: f
 
 fn label(position: Vector3, text: &str, color: Color) -> TextPrimitive {
     TextPrimitive {
-        pose: Pose::at(position, 0.0),
+        pose: pose(position, 0.0),
         billboard: true,
         font_size: 14.0,
         scale_invariant: true,
-        color,
+        color: Some(color),
         text: text.to_string(),
     }
+}
+
+/// A sphere of diameter `d` at `position`.
+fn dot(position: Vector3, d: f64, color: Color) -> SpherePrimitive {
+    SpherePrimitive { pose: pose(position, 0.0), size: Some(Vector3 { x: d, y: d, z: d }), color: Some(color) }
+}
+
+/// An entity with no primitives yet, lasting until replaced (a zero lifetime).
+fn entity(ns: u64, frame_id: &str, id: &str, frame_locked: bool) -> SceneEntity {
+    SceneEntity {
+        timestamp: Some(timestamp(ns)),
+        frame_id: frame_id.to_string(),
+        id: id.to_string(),
+        lifetime: Some(Duration::default()),
+        frame_locked,
+        ..SceneEntity::default()
+    }
+}
+
+fn update(e: SceneEntity) -> SceneUpdate {
+    SceneUpdate { deletions: Vec::new(), entities: vec![e] }
 }
 
 /// The body of one side, drawn once in frame `frame` (the side's body frame) and locked to it: the outline,
 /// a dot at the centre of mass, a radius (so that a disk's rotation shows) and the side's name.
 pub fn body_update(side: &str, frame: &str, outline: &[Point2<f64>], size: f64, description: &str) -> SceneUpdate {
     let color = side_color(side);
-    let mut e = SceneEntity::new(0, frame, &format!("{side}/body"), true);
+    let mut e = entity(0, frame, &format!("{side}/body"), true);
     e.metadata = vec![kv("side", side), kv("outline", description), kv("vertices", outline.len())];
-    e.lines.push(polyline(LINE_LOOP, outline.iter().map(|p| xy(p.x, p.y)), 2.0, color));
+    e.lines.push(polyline(LineType::LineLoop, outline.iter().map(|p| vertex(p.x, p.y)).collect(), 2.0, color));
     // The radius towards the outline's first point turns with the body.
     if let Some(p) = outline.first() {
-        e.lines.push(polyline(LINE_LIST, [xy(0.0, 0.0), xy(p.x, p.y)], 1.0, color));
+        e.lines.push(polyline(LineType::LineList, vec![vertex(0.0, 0.0), vertex(p.x, p.y)], 1.0, color));
     }
-    let dot = 0.04 * size;
-    e.spheres.push(SpherePrimitive { pose: Pose::IDENTITY, size: Vector3 { x: dot, y: dot, z: dot }, color });
+    e.spheres.push(dot(xy(0.0, 0.0), 0.04 * size, color));
     e.texts.push(label(xy(0.0, 0.0), side, color));
-    SceneUpdate { deletions: Vec::new(), entities: vec![e] }
+    update(e)
 }
 
 /// The fixed lines as segments of half length `half_length` about the foot of `centre` on each, labelled.
 pub fn lines_update(lines: &[Line], centre: Point2<f64>, half_length: f64) -> SceneUpdate {
-    let mut e = SceneEntity::new(0, WORLD, "lines", false);
+    let mut e = entity(0, WORLD, "lines", false);
     let mut segments = Vec::with_capacity(2 * lines.len());
     for line in lines {
         let foot = line.point + line.tangent * line.tangent.dot(&(centre - line.point));
         let (a, b) = (foot - line.tangent * half_length, foot + line.tangent * half_length);
-        segments.extend([xy(a.x, a.y), xy(b.x, b.y)]);
+        segments.extend([vertex(a.x, a.y), vertex(b.x, b.y)]);
         let at = foot + line.tangent * (0.9 * half_length);
         e.texts.push(label(xy(at.x, at.y), &line.name, LINE_COLOR));
         e.metadata.push(kv(
@@ -120,30 +157,29 @@ pub fn lines_update(lines: &[Line], centre: Point2<f64>, half_length: f64) -> Sc
             format!("point {:?}, normal {:?}", line.point.coords.as_slice(), [line.normal.x, line.normal.y]),
         ));
     }
-    e.lines.push(polyline(LINE_LIST, segments, 3.0, LINE_COLOR));
-    SceneUpdate { deletions: Vec::new(), entities: vec![e] }
+    e.lines.push(polyline(LineType::LineList, segments, 3.0, LINE_COLOR));
+    update(e)
 }
 
 /// One impact: a dot at the contact point and an arrow along the impulse on the body,
 /// `Lambda_N n + Lambda_H t`, of length `scale * |Lambda|` (m per N s). Stays until the log ends.
 pub fn impact_update(side: &str, index: usize, ns: u64, r: &ImpactRecord, scale: f64, size: f64) -> SceneUpdate {
     let color = side_color(side);
-    let mut e = SceneEntity::new(ns, WORLD, &format!("{side}/impact/{index}"), false);
+    let mut e = entity(ns, WORLD, &format!("{side}/impact/{index}"), false);
     let p = xy(r.point[0], r.point[1]);
-    let dot = 0.06 * size;
-    e.spheres.push(SpherePrimitive { pose: Pose::at(p, 0.0), size: Vector3 { x: dot, y: dot, z: dot }, color });
+    e.spheres.push(dot(p, 0.06 * size, color));
     let impulse =
         Vector2::new(r.normal[0], r.normal[1]) * r.lambda_n + Vector2::new(r.tangent[0], r.tangent[1]) * r.lambda_h;
     let length = scale * impulse.norm();
     if length > 0.0 {
         let head = (0.25 * length).min(0.3 * size);
         e.arrows.push(ArrowPrimitive {
-            pose: Pose::at(p, impulse.y.atan2(impulse.x)),
+            pose: pose(p, impulse.y.atan2(impulse.x)),
             shaft_length: length - head,
             shaft_diameter: 0.03 * size,
             head_length: head,
             head_diameter: 0.08 * size,
-            color,
+            color: Some(color),
         });
     }
     e.metadata = vec![
@@ -157,7 +193,7 @@ pub fn impact_update(side: &str, index: usize, ns: u64, r: &ImpactRecord, scale:
         kv("g_ne", r.g_ne),
         kv("regime", &r.regime),
     ];
-    SceneUpdate { deletions: Vec::new(), entities: vec![e] }
+    update(e)
 }
 
 #[cfg(test)]

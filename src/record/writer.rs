@@ -13,15 +13,16 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 
+use foxglove::messages::log::Level;
+use foxglove::messages::{FrameTransform, FrameTransforms};
+use foxglove::Encode;
 use mcap::records::MessageHeader;
 use mcap::{McapError, WriteOptions};
 use nalgebra::Point2;
-use serde::Serialize;
 
-use super::fast;
+use super::messages::{self, about_z, log_line, names, time_ns, timestamp, xy, BodyState, Difference};
 use super::sample::{Sample, Sampler};
 use super::scene::{self as draw, WORLD};
-use super::schema::{self, names, time_ns, xy, Quaternion, Time};
 use super::{Compression, LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
 use crate::engine::shape::CollisionShape;
@@ -91,7 +92,12 @@ pub fn write_to<W: Write + Seek + Send>(
         Compression::Zstd => Some(mcap::Compression::Zstd),
     };
     let mut mcap = WriteOptions::new()
-        .library(format!("impact-xcheck {} (mcap-rs {})", env!("CARGO_PKG_VERSION"), mcap::VERSION))
+        .library(format!(
+            "impact-xcheck {} (foxglove-sdk-rust {}, mcap-rs {})",
+            env!("CARGO_PKG_VERSION"),
+            messages::FOXGLOVE_SDK_VERSION,
+            mcap::VERSION
+        ))
         .compression(compression)
         // zstd at its fastest level, without worker threads: the same bytes on any machine.
         .compression_level(1)
@@ -154,14 +160,11 @@ fn writer_stopped() -> McapError {
 }
 
 impl Out {
-    fn write<T: Serialize>(&mut self, channel: u16, ns: u64, message: &T) -> Result<(), McapError> {
-        self.write_with(channel, ns, |buf| serde_json::to_writer(buf, message).expect("messages serialize"))
-    }
-
-    /// Adds the message that `encode` appends to the buffer.
-    fn write_with(&mut self, channel: u16, ns: u64, encode: impl FnOnce(&mut Vec<u8>)) -> Result<(), McapError> {
+    /// Adds `message`, encoded, to the batch.
+    fn write<T: Encode>(&mut self, channel: u16, ns: u64, message: &T) -> Result<(), McapError> {
         let start = self.batch.bytes.len();
-        encode(&mut self.batch.bytes);
+        // Encoding fails only on a buffer too small; a Vec grows.
+        message.encode(&mut self.batch.bytes).unwrap_or_else(|e| panic!("encoding a message into memory: {e}"));
         let c = channel as usize;
         if self.sequence.len() <= c {
             self.sequence.resize(c + 1, 0);
@@ -200,14 +203,14 @@ fn add_channel<W: Write + Seek>(
     let id = match schemas.get(schema) {
         Some(&id) => id,
         None => {
-            let text = schema::schema_json(schema).expect("known schema");
-            let id = mcap.add_schema(schema, "jsonschema", text.as_bytes())?;
+            let s = messages::schema(schema).expect("known schema");
+            let id = mcap.add_schema(&s.name, &s.encoding, &s.data)?;
             schemas.insert(schema, id);
             id
         }
     };
     let meta: BTreeMap<String, String> = meta.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
-    mcap.add_channel(id, topic, "json", &meta)
+    mcap.add_channel(id, topic, messages::MESSAGE_ENCODING, &meta)
 }
 
 /// Channels of one side (`None` / empty where the group is off).
@@ -225,14 +228,17 @@ struct SideChannels {
 struct Side<'a> {
     name: &'static str,
     frame: String,
-    transform: fast::Transform,
+    /// The side's transform message, reused: only its time and pose change.
+    transform: FrameTransforms,
+    /// The side's state message, reused (its gap list keeps its allocation).
+    state: BodyState,
     impacts: &'a [ImpactRecord],
     details: &'a [ImpactDetail],
     sampler: Option<Sampler<'a>>,
     /// Next impact to log; `impacts.len()` for the closing lines, past it when done.
     next_event: usize,
     end: f64,
-    closing: Vec<(u8, String)>,
+    closing: Vec<(Level, String)>,
     outline: Vec<Point2<f64>>,
     outline_kind: String,
     ch: SideChannels,
@@ -273,14 +279,27 @@ struct Log<'a> {
     /// Body size (m) for markers, and arrow length per unit impulse (m / N s).
     size: f64,
     arrow_scale: f64,
-    /// Reused for the gap differences.
-    gap_buf: Vec<f64>,
+    /// The difference message, reused.
+    difference: Difference,
+}
+
+/// A transform from the world to a side's body frame, at t = 0 and the identity until set.
+fn body_transform(child: &str) -> FrameTransforms {
+    FrameTransforms {
+        transforms: vec![FrameTransform {
+            timestamp: Some(timestamp(0)),
+            parent_frame_id: WORLD.into(),
+            child_frame_id: child.into(),
+            translation: Some(xy(0.0, 0.0)),
+            rotation: Some(about_z(0.0)),
+        }],
+    }
 }
 
 fn analytic_side<'a>(name: &'static str, run: &'a AnalyticRun, scene: &'a Scene, options: &LogOptions) -> Side<'a> {
     let sampled = options.channels.scene || options.channels.plots;
     let mut closing = vec![(
-        schema::LOG_INFO,
+        messages::LOG_INFO,
         format!(
             "{name} ({}, {} friction): {}, {} impacts",
             run.law.law.name(),
@@ -290,12 +309,13 @@ fn analytic_side<'a>(name: &'static str, run: &'a AnalyticRun, scene: &'a Scene,
         ),
     )];
     if !matches!(run.termination, crate::trace::Termination::Duration { .. }) {
-        closing[0].0 = schema::LOG_WARNING;
+        closing[0].0 = messages::LOG_WARNING;
     }
     Side {
         name,
         frame: format!("{name}/body"),
-        transform: fast::Transform::new(WORLD, &format!("{name}/body")),
+        transform: body_transform(&format!("{name}/body")),
+        state: BodyState::default(),
         impacts: &run.impacts,
         details: &[],
         sampler: sampled.then(|| Sampler::analytic(scene, &run.trajectory, options.rate_hz)),
@@ -323,7 +343,7 @@ impl<'a> Log<'a> {
             }
             let collision = CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices);
             let mut closing = vec![(
-                schema::LOG_INFO,
+                messages::LOG_INFO,
                 format!(
                     "engine (rapier2d {}, dt = {} s): {} steps, {} impacts, max penetration {:.3e} m",
                     serde_json::to_value(scene.engine.precision)
@@ -336,12 +356,13 @@ impl<'a> Log<'a> {
                     e.max_penetration
                 ),
             )];
-            closing.extend(e.warnings.iter().map(|w| (schema::LOG_WARNING, format!("engine: {w}"))));
+            closing.extend(e.warnings.iter().map(|w| (messages::LOG_WARNING, format!("engine: {w}"))));
             let sampled = options.channels.scene || options.channels.plots;
             sides.push(Side {
                 name: "engine",
                 frame: "engine/body".into(),
-                transform: fast::Transform::new(WORLD, "engine/body"),
+                transform: body_transform("engine/body"),
+                state: BodyState::default(),
                 impacts: &e.impacts,
                 details: &e.impact_details,
                 sampler: sampled.then(|| Sampler::engine(scene, &e.samples, options.rate_hz)),
@@ -372,7 +393,7 @@ impl<'a> Log<'a> {
             diff: None,
             size,
             arrow_scale,
-            gap_buf: Vec::new(),
+            difference: Difference::default(),
         }
     }
 
@@ -415,10 +436,9 @@ impl<'a> Log<'a> {
             if g.plots {
                 let meta = [("side", n.to_string()), ("g_n", lines.clone()), ("rate_hz", rate.clone())];
                 side.ch.state = Some(add_channel(out, &mut schemas, &format!("/{n}/state"), names::BODY_STATE, &meta)?);
-                if !side.contact.is_empty() {
-                    side.ch.contact =
-                        Some(add_channel(out, &mut schemas, &format!("/{n}/contact"), names::CONTACT, &who)?);
-                }
+                // Registered without persistent contact too (then empty), so that the layout's contact plot
+                // finds its topics in every log.
+                side.ch.contact = Some(add_channel(out, &mut schemas, &format!("/{n}/contact"), names::CONTACT, &who)?);
             }
             if g.events {
                 side.ch.impacts = Some(add_channel(out, &mut schemas, &format!("/{n}/impacts"), names::IMPACT, &who)?);
@@ -537,23 +557,21 @@ impl<'a> Log<'a> {
         let s: &Sample = sampler.advance().expect("peeked");
         let st = s.state();
         if let Some(ch) = side.ch.tf {
-            let (t, q) = (xy(st.position.x, st.position.y), Quaternion::about_z(st.angle));
-            out.write_with(ch, s.ns, |buf| side.transform.write(buf, Time::from_ns(s.ns), t, q))?;
+            let tf = &mut side.transform.transforms[0];
+            tf.timestamp = Some(timestamp(s.ns));
+            tf.translation = Some(xy(st.position.x, st.position.y));
+            tf.rotation = Some(about_z(st.angle));
+            out.write(ch, s.ns, &side.transform)?;
         }
         if let Some(ch) = side.ch.state {
-            let msg = schema::BodyState {
-                x: st.position.x,
-                y: st.position.y,
-                angle: st.angle,
-                vx: st.velocity.x,
-                vy: st.velocity.y,
-                omega: st.omega,
-                kinetic_energy: s.kinetic_energy,
-                potential_energy: s.potential_energy,
-                total_energy: s.kinetic_energy + s.potential_energy,
-                g_n: &s.gaps,
-            };
-            out.write_with(ch, s.ns, |buf| fast::body_state(buf, &msg))?;
+            let m = &mut side.state;
+            (m.x, m.y, m.angle) = (st.position.x, st.position.y, st.angle);
+            (m.vx, m.vy, m.omega) = (st.velocity.x, st.velocity.y, st.omega);
+            (m.kinetic_energy, m.potential_energy) = (s.kinetic_energy, s.potential_energy);
+            m.total_energy = s.kinetic_energy + s.potential_energy;
+            m.g_n.clear();
+            m.g_n.extend_from_slice(&s.gaps);
+            out.write(ch, s.ns, m)?;
         }
         if let (true, Some(ch)) = (side.is_engine, diff) {
             // Up to the reference's end only: past an accumulation point it has no motion to compare with.
@@ -561,7 +579,8 @@ impl<'a> Log<'a> {
                 // The reference side's sample at this very time, where it has one (the usual case: the engine's
                 // steps on the logging grid); else the reference state computed here.
                 let same = before.get(ref_index).and_then(|r| r.sampler.as_ref()).and_then(Sampler::last);
-                let gaps = &mut self.gap_buf;
+                let msg = &mut self.difference;
+                let gaps = &mut msg.g_n;
                 gaps.clear();
                 let (r, rk, rp) = match same.filter(|r| r.ns == s.ns) {
                     Some(r) => {
@@ -582,18 +601,12 @@ impl<'a> Log<'a> {
                     }
                 };
                 let d = st.position - r.position;
-                let msg = schema::Difference {
-                    position_error: d.norm(),
-                    dx: d.x,
-                    dy: d.y,
-                    angle: st.angle - r.angle,
-                    vx: st.velocity.x - r.velocity.x,
-                    vy: st.velocity.y - r.velocity.y,
-                    omega: st.omega - r.omega,
-                    total_energy: s.kinetic_energy + s.potential_energy - rk - rp,
-                    g_n: gaps,
-                };
-                out.write_with(ch, s.ns, |buf| fast::difference(buf, &msg))?;
+                (msg.position_error, msg.dx, msg.dy) = (d.norm(), d.x, d.y);
+                msg.angle = st.angle - r.angle;
+                (msg.vx, msg.vy, msg.omega) =
+                    (st.velocity.x - r.velocity.x, st.velocity.y - r.velocity.y, st.omega - r.omega);
+                msg.total_energy = s.kinetic_energy + s.potential_energy - rk - rp;
+                out.write(ch, s.ns, msg)?;
             }
         }
         Ok(())
@@ -607,8 +620,8 @@ impl<'a> Log<'a> {
         side.next_contact += 1;
         let ns = time_ns(s.t);
         if let Some(ch) = side.ch.contact {
-            let msg = schema::Contact {
-                timestamp: Time::from_ns(ns),
+            let msg = messages::Contact {
+                timestamp: timestamp(ns),
                 side: side.name,
                 obstacle: &scene.obstacles[s.obstacle_index].name,
                 obstacle_index: s.obstacle_index as u32,
@@ -630,7 +643,7 @@ impl<'a> Log<'a> {
         let ns = time_ns(tr.t);
         if let Some(ch) = self.log {
             let text = format!("{}: {} on '{}' at t = {:.9} s", side.name, tr.kind.name(), tr.obstacle, tr.t);
-            out.write(ch, ns, &log_line(ns, schema::LOG_INFO, text, side.name))?;
+            out.write(ch, ns, &log_line(ns, messages::LOG_INFO, text, side.name))?;
         }
         Ok(())
     }
@@ -653,11 +666,11 @@ impl<'a> Log<'a> {
         let r = &side.impacts[k];
         let ns = time_ns(r.t);
         if let Some(ch) = log_ch {
-            let level = if r.warnings.is_empty() { schema::LOG_INFO } else { schema::LOG_WARNING };
+            let level = if r.warnings.is_empty() { messages::LOG_INFO } else { messages::LOG_WARNING };
             out.write(ch, ns, &log_line(ns, level, impact_text(name, k, r), name))?;
         }
         if let Some(ch) = side.ch.impacts {
-            let mut msg = schema::Impact::new(ns, name, k, r);
+            let mut msg = messages::Impact::new(ns, name, k, r);
             if let Some(d) = side.details.get(k) {
                 msg.gap_start = Some(d.gap_start);
                 msg.penetration = Some(d.penetration);
@@ -671,10 +684,6 @@ impl<'a> Log<'a> {
         }
         Ok(())
     }
-}
-
-fn log_line(ns: u64, level: u8, message: String, name: &str) -> schema::Log<'_> {
-    schema::Log { timestamp: Time::from_ns(ns), level, message, name, file: "", line: 0 }
 }
 
 /// One impact as a log line.
@@ -711,6 +720,7 @@ fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap
     put("harness_version", env!("CARGO_PKG_VERSION").into());
     put("rapier_version", crate::output::summary::RAPIER_VERSION.into());
     put("mcap_version", mcap::VERSION.into());
+    put("foxglove_sdk_version", messages::FOXGLOVE_SDK_VERSION.into());
     put("scene", sc.name.clone());
     put("scene_description", sc.description.clone());
     put("scene_file", sc.source.display().to_string());
@@ -745,6 +755,8 @@ fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap
     }
     put("log.rate_hz", options.rate_hz.to_string());
     put("log.channels", options.channels.to_string());
+    put("log.compression", options.compression.to_string());
+    put("log.encoding", messages::MESSAGE_ENCODING.into());
     put("log.sides", sides.iter().map(|s| s.name).collect::<Vec<_>>().join(","));
     put("log.time", "log_time = publish_time = simulated time since t = 0, in ns".into());
     m
