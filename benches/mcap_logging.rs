@@ -6,8 +6,10 @@
 //! bytes per simulated second. On the paper scene also, for scale: into a file (temporary file, fsync, rename),
 //! 100 Hz, and one group of channels at a time.
 //!
-//! Before measuring, prints a table with the median of 15 timed runs of each (engine run and log measured in
-//! the same process, one after the other; the machine may be shared, so compare ratios, not times).
+//! Before measuring, prints a table: per scene and compression the median wall time of 15 runs and the mean CPU
+//! time (all threads: the log encodes on one and writes on another) over some 2 s of runs, each against the
+//! engine run's, measured in the same process one after the other; and the bytes. The machine may be shared:
+//! compare ratios, not times.
 
 use std::hint::black_box;
 use std::io::Cursor;
@@ -40,6 +42,28 @@ fn median_ms(n: usize, mut f: impl FnMut()) -> f64 {
     t[n / 2]
 }
 
+/// CPU time of this process (user + system, all threads), where /proc tells it (Linux), in ms.
+fn process_cpu_ms() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which may hold spaces): utime and stime are the 12th and 13th.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks * 10.0) // USER_HZ = 100 on Linux
+}
+
+/// Mean CPU time (ms, all threads) of `f` over as many runs as fill about `budget_ms` of wall time (the clock
+/// ticks are 10 ms), or None where /proc does not tell.
+fn cpu_ms(budget_ms: f64, mut f: impl FnMut()) -> Option<f64> {
+    let start = (process_cpu_ms()?, Instant::now());
+    let mut n = 0;
+    while n < 3 || start.1.elapsed().as_secs_f64() * 1e3 < budget_ms {
+        f();
+        n += 1;
+    }
+    Some((process_cpu_ms()? - start.0) / n as f64)
+}
+
 fn load((name, text): (&str, &str)) -> (Scene, RunResult) {
     let scene = Scene::parse(text, Path::new(name)).expect("valid scene");
     let result = run_scene(&scene, &RunOptions::default());
@@ -66,22 +90,30 @@ fn simulated(result: &RunResult) -> f64 {
 
 /// One table row per compression: time against the engine run, bytes per simulated second.
 fn table(name: &str, scene: &Scene, result: &RunResult) {
-    let engine_ms = median_ms(15, || drop(black_box(simulate(scene, &engine_options()))));
+    let engine = || drop(black_box(simulate(scene, &engine_options())));
+    let engine_ms = median_ms(15, engine);
+    let engine_cpu = cpu_ms(2000.0, engine).unwrap_or(f64::NAN);
     let seconds = simulated(result);
-    println!("{name}: engine run {engine_ms:.2} ms (median of 15), {seconds:.3} s simulated");
     println!(
-        "  {:<6} {:>10} {:>8} {:>12} {:>14} {:>14}",
-        "chunks", "log (ms)", "x engine", "bytes", "bytes / sim s", "MB / sim 10 s"
+        "{name}: engine run {engine_ms:.2} ms wall (median of 15), {engine_cpu:.2} ms CPU (mean over 2 s), \
+         {seconds:.3} s simulated"
+    );
+    println!(
+        "  {:<6} {:>9} {:>8} {:>9} {:>8} {:>10} {:>13} {:>13}",
+        "chunks", "wall (ms)", "x engine", "CPU (ms)", "x engine", "bytes", "bytes / sim s", "MB / sim 10 s"
     );
     for c in COMPRESSIONS {
         let o = compressed(c);
-        let ms = median_ms(15, || drop(black_box(to_memory(result, &o))));
+        let log = || drop(black_box(to_memory(result, &o)));
+        let ms = median_ms(15, log);
+        let cpu = cpu_ms(2000.0, log).unwrap_or(f64::NAN);
         let bytes = to_memory(result, &o).len();
         let per_s = bytes as f64 / seconds;
         println!(
-            "  {:<6} {ms:>10.2} {:>8.2} {bytes:>12} {per_s:>14.0} {:>14.2}",
+            "  {:<6} {ms:>9.2} {:>8.2} {cpu:>9.2} {:>8.2} {bytes:>10} {per_s:>13.0} {:>13.2}",
             format!("{c:?}").to_lowercase(),
             ms / engine_ms,
+            cpu / engine_cpu,
             per_s * 10.0 / 1e6
         );
     }

@@ -111,9 +111,9 @@ impl FromStr for Channels {
 
 /// How the chunks of a log are compressed.
 ///
-/// None by default: at 1 kHz, compressing costs more than the engine run being logged (zstd at its
-/// fastest level about 2.5 times as much on the paper scene; see `benches/mcap_logging.rs`), for files about
-/// 4 times smaller (zstd) or 2.5 times smaller (lz4). Foxglove and the `mcap` readers read all three.
+/// None by default: at 1 kHz, compressing the protobuf log adds 0.4-0.7 times the CPU time of the engine run
+/// being logged (see `benches/mcap_logging.rs` and README), beyond the 0.5x the log may cost, for files about
+/// 2.7 times smaller (zstd) or 2 times smaller (lz4). Foxglove and the `mcap` readers read all three.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Compression {
     #[default]
