@@ -27,6 +27,8 @@ else
         mcap-protobuf-support foxglove-schemas-protobuf
 fi
 
+# Note: since the logs are protobuf, tests/mcap.rs no longer uses the npm packages below (nor tests/foxglove_schemas.js,
+# removed); the block can go once nothing else needs them.
 if [ -d "$npm_dir/node_modules/@foxglove/schemas" ] && [ -d "$npm_dir/node_modules/ajv" ]; then
     echo "setup: npm @foxglove/schemas and ajv present in $npm_dir"
 else
