@@ -10,7 +10,7 @@ use clap::{Args, Parser, Subcommand};
 use impact_xcheck::gate::{self, render, Gate, GateFileError, Status};
 use impact_xcheck::output::console;
 use impact_xcheck::output::summary::Summary;
-use impact_xcheck::output::{table, write_atomic};
+use impact_xcheck::output::{scene_dir, table, write_atomic};
 use impact_xcheck::report;
 use impact_xcheck::{run_scene, RunOptions, Scene};
 
@@ -211,6 +211,13 @@ struct RunArgs {
 struct InputError(String);
 
 fn main() -> ExitCode {
+    // A closed pipe (`xcheck run | head`) ends the process quietly, as it does for any Unix filter, instead of
+    // a panic in `println!`.
+    #[cfg(unix)]
+    // SAFETY: restores the default disposition of one signal before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Run(args)) => run(args),
@@ -332,7 +339,13 @@ fn run(args: RunArgs) -> Result<ExitCode> {
         if let Some(vs) = &verdicts {
             statuses.push(gate::verdict::worst(vs));
         }
-        let dir = args.out.join(&scene.name);
+        let dir = scene_dir(&args.out, &scene.name).map_err(|e| InputError(e.to_string()))?;
+        let orphans = impact_xcheck::output::remove_orphans(&dir);
+        if orphans > 0 {
+            bar.suspend(|| {
+                eprintln!("note: removed {orphans} temporary files of an interrupted run in {}", dir.display())
+            });
+        }
         let summary_path = dir.join("summary.json");
         let summary = Summary::from_run(&result).with_verdicts(verdicts.as_deref());
         write_atomic(&summary_path, summary.to_json().as_bytes())
@@ -365,6 +378,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
         bar.inc(1);
     }
     bar.finish_and_clear();
+    impact_xcheck::output::remove_orphans(&args.out);
     let index = if args.no_report {
         None
     } else {
@@ -592,12 +606,15 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
             let text = std::fs::read_to_string(p).map_err(|e| InputError(format!("{}: {e}", p.display())))?;
             let g: impact_xcheck::sweep::Grid =
                 toml::from_str(&text).map_err(|e| InputError(format!("{}: {}", p.display(), e.to_string().trim())))?;
-            g.validate().map_err(|e| InputError(format!("{}: {e}", p.display())))?;
+            g.validate_for(scene.duration).map_err(|e| InputError(format!("{}: {e}", p.display())))?;
             g
         }
         None => impact_xcheck::sweep::Grid::default(),
     };
     if let Some(n) = args.threads {
+        if n == 0 || n > MAX_THREADS {
+            return Err(InputError(format!("--threads: expected 1 to {MAX_THREADS}, found {n}")).into());
+        }
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| InputError(e.to_string()))?;
     }
     let total = grid.points().iter().enumerate().filter(|(k, _)| args.shard.is_none_or(|s| s.contains(*k))).count();
@@ -628,7 +645,7 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
     let tables = args
         .inputs
         .iter()
-        .map(|p| impact_xcheck::sweep::read_csv(p))
+        .map(|p| impact_xcheck::sweep::read_csv(p).map(|rows| (p.clone(), rows)))
         .collect::<Result<Vec<_>, _>>()
         .map_err(InputError)?;
     let rows = impact_xcheck::sweep::merge(tables).map_err(InputError)?;
@@ -644,9 +661,15 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
 fn stress(args: StressArgs) -> Result<ExitCode> {
     use impact_xcheck::stress::{self, StressConfig};
     if let Some(b) = args.time_budget {
-        if !(b > 0.0 && b.is_finite()) {
-            return Err(InputError(format!("--time-budget: expected a positive number of seconds, found {b}")).into());
+        if !(b > 0.0 && b <= MAX_TIME_BUDGET) {
+            return Err(InputError(format!(
+                "--time-budget: expected a positive number of seconds, at most {MAX_TIME_BUDGET}, found {b}"
+            ))
+            .into());
         }
+    }
+    if args.cases > MAX_STRESS_CASES {
+        return Err(InputError(format!("--cases: expected at most {MAX_STRESS_CASES}, found {}", args.cases)).into());
     }
     let config = StressConfig {
         seed: args.seed,
@@ -668,6 +691,15 @@ fn stress(args: StressArgs) -> Result<ExitCode> {
     }
     Ok(if report.passed() { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
+
+/// Most worker threads `sweep` starts: far more than any machine's cores, far fewer than a thread bomb.
+const MAX_THREADS: usize = 1024;
+
+/// Most random scenes of one `stress` run.
+const MAX_STRESS_CASES: usize = 1_000_000;
+
+/// Longest `stress --time-budget` (s): a week; longer would overflow nothing but helps no one.
+const MAX_TIME_BUDGET: f64 = 7.0 * 86400.0;
 
 fn display(p: &Path) -> String {
     p.display().to_string()

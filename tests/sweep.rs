@@ -84,7 +84,30 @@ fn merging_tables_of_different_grids_is_refused() {
         other.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("different settings"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("also in"), "the same grid point twice");
+    // Half the shards: the merge says a shard is missing.
+    let half = xcheck(&[
+        "merge",
+        "-o",
+        a.path().join("m.csv").to_str().unwrap(),
+        a.path().join("sweep.shard-1-of-2.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(half.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&half.stderr).contains("a shard is missing"));
+    // A shard of another scene.
+    let mut rows = read_csv(&a.path().join("sweep.shard-1-of-2.csv")).unwrap();
+    rows.iter_mut().for_each(|r| r.scene = "another-scene".into());
+    std::fs::write(&other, impact_xcheck::sweep::to_csv(&rows).unwrap()).unwrap();
+    let mixed = xcheck(&[
+        "merge",
+        "-o",
+        a.path().join("m.csv").to_str().unwrap(),
+        a.path().join("sweep.shard-1-of-2.csv").to_str().unwrap(),
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(mixed.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&mixed.stderr).contains("shards of different sweeps"));
+    assert!(!a.path().join("m.csv").exists(), "nothing written");
 }
 
 #[test]

@@ -24,3 +24,79 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
     result
 }
+
+/// The output folder of scene `name` under `out`. Scene names are checked at validation
+/// ([`crate::scene::limits::check_name`]); this is the one place an output path is built from one, and it
+/// refuses anything that is not a single plain path component, so no output can land outside `out`.
+pub fn scene_dir(out: &Path, name: &str) -> std::io::Result<std::path::PathBuf> {
+    let mut parts = Path::new(name).components();
+    match (parts.next(), parts.next()) {
+        (Some(std::path::Component::Normal(n)), None)
+            if n == name && crate::scene::limits::check_name(name).is_ok() =>
+        {
+            Ok(out.join(name))
+        }
+        _ => Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("scene name {name:?} is not a single plain path component"),
+        )),
+    }
+}
+
+/// Whether `file_name` is one of this program's temporary files (`.NAME.tmpPID`, `.NAME.tmpPID-N`,
+/// `.NAME.tmpPID.png`), and the process id it names.
+fn temporary_pid(file_name: &str) -> Option<u32> {
+    let rest = file_name.strip_prefix('.')?;
+    let (_, tail) = rest.rsplit_once(".tmp")?;
+    let tail = tail.strip_suffix(".png").unwrap_or(tail);
+    let pid = tail.split('-').next()?;
+    pid.parse().ok()
+}
+
+/// Removes temporary files left in `dir` by a run that was killed (their process is gone); returns how many.
+/// A file of a process that still runs (another `xcheck` writing into the same folder) is left alone.
+pub fn remove_orphans(dir: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else { return 0 };
+    let alive = |pid: u32| pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists();
+    let mut removed = 0;
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if let Some(pid) = temporary_pid(&name) {
+            if !alive(pid) && e.file_type().is_ok_and(|t| t.is_file()) && std::fs::remove_file(e.path()).is_ok() {
+                removed += 1;
+            }
+        }
+    }
+    removed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scene_folders_stay_inside_the_output_folder() {
+        let out = Path::new("reports");
+        assert_eq!(scene_dir(out, "disk").unwrap(), out.join("disk"));
+        for bad in ["..", ".", "a/b", "/abs", "", "index.html", "a/../.."] {
+            assert!(scene_dir(out, bad).is_err(), "{bad:?}");
+        }
+    }
+
+    #[test]
+    fn orphaned_temporary_files_are_recognised_and_removed() {
+        assert_eq!(temporary_pid(".summary.json.tmp123"), Some(123));
+        assert_eq!(temporary_pid(".run.mcap.tmp77-3"), Some(77));
+        assert_eq!(temporary_pid(".figure.tmp9.png"), Some(9));
+        assert_eq!(temporary_pid("summary.json"), None);
+        assert_eq!(temporary_pid(".hidden"), None);
+        let dir = tempfile::tempdir().unwrap();
+        // pid 0 never names a user process; our own pid is alive.
+        std::fs::write(dir.path().join(".index.html.tmp0"), "half").unwrap();
+        let mine = format!(".index.html.tmp{}", std::process::id());
+        std::fs::write(dir.path().join(&mine), "in progress").unwrap();
+        std::fs::write(dir.path().join("index.html"), "kept").unwrap();
+        assert_eq!(remove_orphans(dir.path()), 1);
+        assert!(dir.path().join(&mine).exists() && dir.path().join("index.html").exists());
+    }
+}

@@ -37,6 +37,8 @@ pub fn impact_table(impacts: &[ImpactRecord]) -> String {
 }
 
 fn truncate(s: &str, n: usize) -> String {
+    // Names come from scene files: control characters are shown escaped, never sent to the terminal.
+    let s = &super::console::printable(s);
     if s.chars().count() <= n {
         s.to_string()
     } else {
@@ -83,10 +85,20 @@ pub fn side_by_side(r: &crate::pipeline::RunResult) -> String {
         );
     }
     for m in &cmp.missing {
-        let _ = writeln!(s, "  missing in the engine: reference impact at t = {:.6} s on '{}'", m.t, m.obstacle);
+        let _ = writeln!(
+            s,
+            "  missing in the engine: reference impact at t = {:.6} s on '{}'",
+            m.t,
+            super::console::printable(&m.obstacle)
+        );
     }
     for x in &cmp.extra {
-        let _ = writeln!(s, "  extra in the engine: impact at t = {:.6} s on '{}'", x.t, x.obstacle);
+        let _ = writeln!(
+            s,
+            "  extra in the engine: impact at t = {:.6} s on '{}'",
+            x.t,
+            super::console::printable(&x.obstacle)
+        );
     }
     let sh = &engine.shape;
     let _ = writeln!(

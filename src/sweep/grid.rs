@@ -85,6 +85,44 @@ impl Grid {
         if self.repeats == 0 {
             return Err("repeats: expected at least 1".into());
         }
+        if self.points().is_empty() {
+            return Err(
+                "the grid has no point: give at least one engine setting (every list non-empty) or the closed form"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
+
+    /// Checks the grid against a scene of `duration` seconds: every point within the scene limits
+    /// ([`crate::scene::limits`]), so that no grid point runs without bound.
+    pub fn validate_for(&self, duration: f64) -> Result<(), String> {
+        use crate::scene::limits;
+        self.validate()?;
+        let e = &self.engine;
+        if let Some(dt) = e.dt.iter().find(|&&d| duration / d > limits::MAX_ENGINE_STEPS) {
+            return Err(format!(
+                "engine.dt: {dt} s gives {:e} steps; expected at most {:e}",
+                duration / dt,
+                limits::MAX_ENGINE_STEPS
+            ));
+        }
+        if let Some(n) = e.solver_iterations.iter().find(|&&n| n > limits::MAX_SOLVER_ITERATIONS) {
+            return Err(format!("engine.solver_iterations: {n}; expected at most {}", limits::MAX_SOLVER_ITERATIONS));
+        }
+        if let Some(n) = e.polygon_vertices.iter().find(|&&n| n > limits::MAX_ARC_POINTS) {
+            return Err(format!("engine.polygon_vertices: {n}; expected at most {}", limits::MAX_ARC_POINTS));
+        }
+        if let Some(h) = self.analytic.rk4_step.iter().find(|&&h| duration / h > limits::MAX_RK4_STEPS) {
+            return Err(format!(
+                "analytic.rk4_step: {h} s gives {:e} steps; expected at most {:e}",
+                duration / h,
+                limits::MAX_RK4_STEPS
+            ));
+        }
+        if self.repeats > 1000 {
+            return Err(format!("repeats: {}; expected at most 1000", self.repeats));
+        }
         Ok(())
     }
 

@@ -5,6 +5,7 @@
 pub mod figures;
 pub mod grid;
 
+use std::collections::BTreeMap;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -20,6 +21,11 @@ pub use grid::{Grid, Point, Shard};
 /// One measured grid point: a CSV row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
+    /// The scene swept, and the first 16 hex digits of its file's SHA-256: shards of one sweep share both.
+    pub scene: String,
+    pub scene_sha256: String,
+    /// Points of the whole grid (every shard's rows together cover `0..grid_points` once).
+    pub grid_points: usize,
     /// Position in the grid (stable across shards).
     pub index: usize,
     /// `engine` or `analytic`.
@@ -84,6 +90,9 @@ fn fill_errors(row: &mut Row, worst: &ImpactErrors) {
 
 fn base_row(index: usize, side: &str, method: &str) -> Row {
     Row {
+        scene: String::new(),
+        scene_sha256: String::new(),
+        grid_points: 0,
         index,
         side: side.into(),
         method: method.into(),
@@ -227,6 +236,10 @@ pub fn run(
             row
         })
         .collect();
+    let (name, hash, total) = (scene.name.clone(), scene.source_hash()[..16].to_string(), grid.points().len());
+    for r in &mut rows {
+        (r.scene, r.scene_sha256, r.grid_points) = (name.clone(), hash.clone(), total);
+    }
     rows.sort_by_key(|r| r.index);
     rows
 }
@@ -254,27 +267,53 @@ pub fn read_csv(path: &Path) -> Result<Vec<Row>, String> {
     r.deserialize().map(|x| x.map_err(|e| format!("{}: {e}", path.display()))).collect()
 }
 
-/// Joins shard tables: rows sorted by grid index; an index present twice must be the same measurement point
-/// (same settings), else it is an error.
-pub fn merge(tables: Vec<Vec<Row>>) -> Result<Vec<Row>, String> {
-    let mut all: Vec<Row> = tables.into_iter().flatten().collect();
-    all.sort_by_key(|r| r.index);
+/// Joins shard tables (each with the file it came from, for errors) into the table one run gives: every
+/// shard must come from the same scene file and grid, and together they must cover the grid once.
+pub fn merge(tables: Vec<(std::path::PathBuf, Vec<Row>)>) -> Result<Vec<Row>, String> {
+    let Some(first) = tables.iter().find_map(|(p, t)| t.first().map(|r| (p.clone(), r.clone()))) else {
+        return Err("the shards have no rows".into());
+    };
+    let (first_path, first) = first;
+    let mut owner: BTreeMap<usize, &std::path::Path> = BTreeMap::new();
     let mut out: Vec<Row> = Vec::new();
-    for r in all {
-        match out.last() {
-            Some(prev) if prev.index == r.index => {
-                let same = (prev.side == r.side && prev.method == r.method && prev.dt == r.dt)
-                    && (prev.solver_iterations, prev.polygon_vertices, prev.ccd)
-                        == (r.solver_iterations, r.polygon_vertices, r.ccd);
-                if !same {
-                    return Err(format!(
-                        "grid index {} appears with different settings: the shards come from different grids",
-                        r.index
-                    ));
-                }
+    for (path, rows) in &tables {
+        if rows.is_empty() {
+            return Err(format!("{}: an empty shard", path.display()));
+        }
+        for r in rows {
+            if (&r.scene, &r.scene_sha256, r.grid_points) != (&first.scene, &first.scene_sha256, first.grid_points) {
+                return Err(format!(
+                    "{}: a shard of scene '{}' ({}, a grid of {} points), but {} is of '{}' ({}, {} points): shards of different sweeps",
+                    path.display(),
+                    r.scene,
+                    r.scene_sha256,
+                    r.grid_points,
+                    first_path.display(),
+                    first.scene,
+                    first.scene_sha256,
+                    first.grid_points
+                ));
             }
-            _ => out.push(r),
+            if let Some(other) = owner.insert(r.index, path) {
+                return Err(format!(
+                    "{}: grid point {} is also in {}: a shard given twice, or shards of different splits",
+                    path.display(),
+                    r.index,
+                    other.display()
+                ));
+            }
+            out.push(r.clone());
         }
     }
+    let missing: Vec<usize> = (0..first.grid_points).filter(|k| !owner.contains_key(k)).collect();
+    if !missing.is_empty() {
+        return Err(format!(
+            "{} of {} grid points are in no shard (first: {:?}): a shard is missing",
+            missing.len(),
+            first.grid_points,
+            &missing[..missing.len().min(5)]
+        ));
+    }
+    out.sort_by_key(|r| r.index);
     Ok(out)
 }
