@@ -663,7 +663,7 @@ fn stress(args: StressArgs) -> Result<ExitCode> {
     if let Some(b) = args.time_budget {
         if !(b > 0.0 && b <= MAX_TIME_BUDGET) {
             return Err(InputError(format!(
-                "--time-budget: expected a positive number of seconds, at most {MAX_TIME_BUDGET}, found {b}"
+                "--time-budget: expected a positive number of seconds, at most {MAX_TIME_BUDGET}, found {b:e}"
             ))
             .into());
         }

@@ -168,9 +168,27 @@ impl<'a> EventLoop<'a> {
         if sc.analytic.persistent_contact {
             self.closed = persistent::touching(sc, 0.0, &self.state);
         }
+        // Events that do not move time on: a few are legitimate (a contact closing and opening at one instant), an
+        // unbounded run of them is a scene whose settings contradict each other (e.g. a zeno_speed above the
+        // impact speeds, so every impact is a touch that opens at once).
+        let (mut last_t, mut idle) = (self.t, 0usize);
         loop {
             if self.impacts.len() >= sc.analytic.max_impacts {
                 return Termination::ImpactLimit { t: self.t, limit: sc.analytic.max_impacts };
+            }
+            if self.t > last_t {
+                (last_t, idle) = (self.t, 0);
+            } else {
+                idle += 1;
+                if idle > MAX_IDLE_EVENTS {
+                    return Termination::SearchFailed {
+                        t: self.t,
+                        detail: format!(
+                            "no progress: {MAX_IDLE_EVENTS} events at t = {} s without time advancing (is zeno_speed                              = {} m/s above the scene's impact speeds?)",
+                            self.t, sc.analytic.zeno_speed
+                        ),
+                    };
+                }
             }
             if !self.closed.is_empty() {
                 if let Some(end) = self.persistent() {
@@ -560,6 +578,9 @@ impl<'a> EventLoop<'a> {
         })
     }
 }
+
+/// Most consecutive events at one instant before the event loop stops as making no progress.
+pub const MAX_IDLE_EVENTS: usize = 1000;
 
 /// Human name of a feature.
 pub fn feature_name(f: Feature) -> String {
