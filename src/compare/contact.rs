@@ -58,6 +58,24 @@ pub struct ContactComparison {
     pub vibration_period: Option<f64>,
     pub cycles: usize,
     pub friction_work_per_cycle: Option<[f64; 2]>,
+    /// With a vibrating platform: the friction work of every whole cycle from the start, per obstacle.
+    #[serde(default)]
+    pub cycle_friction_work: Vec<CycleFrictionWork>,
+}
+
+/// The friction work of one platform cycle `[start, start + period]`, per obstacle in scene order,
+/// `[reference, engine]` (J, <= 0).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CycleFrictionWork {
+    pub start: f64,
+    pub work: [Vec<f64>; 2],
+}
+
+/// Obstacle `i`'s cumulative friction work at every time of `times`, interpolated between its samples.
+fn friction_work_on(h: &ContactHistory, i: usize, times: &[f64]) -> Vec<f64> {
+    let series: Vec<(f64, f64)> =
+        h.samples.iter().filter(|s| s.obstacle_index == i).map(|s| (s.t, s.friction_work)).collect();
+    times.iter().map(|&t| interpolate(&series, t)).collect()
 }
 
 /// Transitions pair when they are this close: 20 engine steps, at least 20 ms (as impacts do).
@@ -120,6 +138,15 @@ pub fn compare(scene: &Scene, reference: &ContactHistory, engine: &ContactHistor
         let cycles = (0.5 * end / period).floor() as usize;
         out.vibration_period = Some(period);
         out.cycles = cycles;
+        let bounds: Vec<f64> = (0..=(end / period).floor() as usize).map(|k| k as f64 * period).collect();
+        let per_obstacle = |h: &ContactHistory| -> Vec<Vec<f64>> {
+            (0..scene.obstacles.len()).map(|i| friction_work_on(h, i, &bounds)).collect()
+        };
+        let (w_ref, w_eng) = (per_obstacle(reference), per_obstacle(engine));
+        let diff = |w: &[Vec<f64>], k: usize| w.iter().map(|o| o[k + 1] - o[k]).collect::<Vec<f64>>();
+        out.cycle_friction_work = (0..bounds.len().saturating_sub(1))
+            .map(|k| CycleFrictionWork { start: bounds[k], work: [diff(&w_ref, k), diff(&w_eng, k)] })
+            .collect();
         if cycles > 0 {
             out.friction_work_per_cycle = Some([
                 reference.friction_work_per_cycle(end, period, cycles),

@@ -1,52 +1,107 @@
 //! Figures of persistent contact: normal and friction force, slip velocity and friction work over time, per
-//! obstacle, the exact reference beside the engine.
+//! obstacle, the exact reference (solid) beside the engine (dashed); the impulses of the impacts between the
+//! contact phases as markers in a panel of their own (an impulse is not a force); and with a vibrating platform,
+//! the friction work of every platform cycle.
 
-use super::figure::{Figure, Mark, Side};
+use super::figure::{Figure, Mark, Series, Side};
 use crate::pipeline::RunResult;
-use crate::trace::{ContactHistory, ContactSample};
+use crate::trace::{ContactHistory, ContactSample, ImpactRecord};
 
-/// Splits one obstacle's samples into paths where the contact was open for more than a few sample intervals.
-fn paths(samples: &[&ContactSample], value: impl Fn(&ContactSample) -> f64) -> Vec<Vec<[f64; 2]>> {
-    let step = samples.windows(2).map(|w| w[1].t - w[0].t).filter(|d| *d > 0.0).fold(f64::INFINITY, f64::min);
-    let mut out: Vec<Vec<[f64; 2]>> = Vec::new();
-    let mut last = f64::NEG_INFINITY;
-    // Thin long series to about 2000 points per path.
-    let stride = (samples.len() / 2000).max(1);
-    for s in samples.iter().step_by(stride) {
-        if out.is_empty() || s.t - last > 3.0 * step * stride as f64 {
-            out.push(Vec::new());
+/// Points per path at most (longer paths are thinned evenly, their ends kept).
+const MAX_PATH_POINTS: usize = 2000;
+
+/// The intervals in which obstacle `i` is in persistent contact: its phases, joined where one mode follows the
+/// other without the contact opening (a stick-slip transition does not break the curve).
+fn intervals(h: &ContactHistory, i: usize) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for p in h.phases.iter().filter(|p| p.obstacle_index == i) {
+        match out.last_mut() {
+            Some(last) if p.start <= last.1 => last.1 = last.1.max(p.end),
+            _ => out.push((p.start, p.end)),
         }
-        out.last_mut().expect("pushed").push([s.t, value(s)]);
-        last = s.t;
     }
     out
 }
 
-fn add(
-    f: &mut Figure,
-    h: &ContactHistory,
-    i: usize,
-    name: &str,
-    side: Side,
-    mark: Mark,
-    value: &dyn Fn(&ContactSample) -> f64,
-) {
-    let mine: Vec<&ContactSample> = h.samples.iter().filter(|s| s.obstacle_index == i).collect();
-    if mine.is_empty() {
-        return;
+/// One path per contact interval of obstacle `i`: its samples in time order.
+fn paths(h: &ContactHistory, i: usize, value: &dyn Fn(&ContactSample) -> f64) -> Vec<Vec<[f64; 2]>> {
+    // Samples are stamped at the interval's ends to within rounding.
+    let tol = 1e-9;
+    intervals(h, i)
+        .into_iter()
+        .map(|(a, b)| {
+            let mine: Vec<[f64; 2]> = h
+                .samples
+                .iter()
+                .filter(|s| s.obstacle_index == i && s.t >= a - tol && s.t <= b + tol)
+                .map(|s| [s.t, value(s)])
+                .collect();
+            thin(mine)
+        })
+        .filter(|p| !p.is_empty())
+        .collect()
+}
+
+/// Every k-th point so that at most [`MAX_PATH_POINTS`] remain, the last point kept.
+fn thin(p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
+    if p.len() <= MAX_PATH_POINTS {
+        return p;
     }
-    let label = match side {
-        Side::Engine => format!("engine, {name}"),
-        _ => format!("exact, {name}"),
-    };
-    f.series.push(super::figure::Series { label, side, mark, paths: paths(&mine, value) });
+    let stride = p.len().div_ceil(MAX_PATH_POINTS);
+    let last = p[p.len() - 1];
+    let mut out: Vec<[f64; 2]> = p.into_iter().step_by(stride).collect();
+    if out.last() != Some(&last) {
+        out.push(last);
+    }
+    out
+}
+
+/// The side of a contact series: which run produced it, its label, colour and mark.
+#[derive(Clone, Copy)]
+enum Run {
+    Exact,
+    Engine,
+}
+
+impl Run {
+    fn label(self, obstacle: &str) -> String {
+        match self {
+            Run::Exact => format!("exact, {obstacle}"),
+            Run::Engine => format!("engine, {obstacle}"),
+        }
+    }
+    fn side(self, i: usize) -> Side {
+        match self {
+            Run::Exact => Side::ExactOn(i),
+            Run::Engine => Side::EngineOn(i),
+        }
+    }
+    fn line(self) -> Mark {
+        match self {
+            Run::Exact => Mark::Line,
+            Run::Engine => Mark::Dashed,
+        }
+    }
+    fn marker(self) -> Mark {
+        match self {
+            Run::Exact => Mark::Points,
+            Run::Engine => Mark::Crosses,
+        }
+    }
+}
+
+/// The two histories of a run, the exact reference's first.
+fn histories(r: &RunResult) -> Vec<(Run, &ContactHistory)> {
+    let mut out = vec![(Run::Exact, &r.reference.contact)];
+    if let Some(e) = &r.engine {
+        out.push((Run::Engine, &e.contact));
+    }
+    out
 }
 
 /// The contact figures of a scene, if either side was ever in persistent contact.
 pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
-    let reference = &r.reference.contact;
-    let engine = r.engine.as_ref().map(|e| &e.contact);
-    if reference.samples.is_empty() && engine.is_none_or(|e| e.samples.is_empty()) {
+    if histories(r).iter().all(|(_, h)| h.samples.is_empty()) {
         return Vec::new();
     }
     let specs: [(&str, &str, &str, &dyn Fn(&ContactSample) -> f64, &str); 4] = [
@@ -55,7 +110,8 @@ pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
             "Normal contact force in persistent contact",
             "lambda_N [N]",
             &|s| s.normal_force,
-            "Sum over the obstacle's touching points; the engine's is its normal impulse per step divided by dt.",
+            "Sum over the obstacle's touching points; the engine's is its normal impulse per step divided by dt. \
+             Impacts are in the impulse figure, not here.",
         ),
         (
             "contact-friction-force",
@@ -83,13 +139,102 @@ pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
     for (name, title, y, value, caption) in specs {
         let mut f = Figure::new(name, title, "t [s]", y);
         for (i, line) in r.scene.obstacles.iter().enumerate() {
-            add(&mut f, reference, i, &line.name, Side::Law(i), Mark::Line, value);
-            if let Some(e) = engine {
-                add(&mut f, e, i, &line.name, Side::Law(i + 6), Mark::Dashed, value);
+            for (run, h) in histories(r) {
+                let paths = paths(h, i, value);
+                if !paths.is_empty() {
+                    f.series.push(Series { label: run.label(&line.name), side: run.side(i), mark: run.line(), paths });
+                }
             }
         }
-        f.caption = format!("Solid: the exact reference (Newton + Coulomb); dashed: rapier2d. {caption}");
+        f.caption = format!(
+            "Solid: the exact reference (Newton + Coulomb); dashed: rapier2d; one curve per contact interval \
+             (a gap is the contact open). {caption}"
+        );
         out.push(f);
     }
+    out.extend(impact_impulses(r));
+    out.extend(cycle_work(r));
     out
+}
+
+/// The normal impulse of every impact over time, per obstacle: the impacts between (and into) the contact phases.
+fn impact_impulses(r: &RunResult) -> Option<Figure> {
+    let mut f = Figure::new("contact-impacts", "Normal impulse of each impact", "t [s]", "Lambda_N [N s]");
+    let runs: Vec<(Run, &[ImpactRecord])> = std::iter::once((Run::Exact, r.reference.impacts.as_slice()))
+        .chain(r.engine.as_ref().map(|e| (Run::Engine, e.impacts.as_slice())))
+        .collect();
+    for (i, line) in r.scene.obstacles.iter().enumerate() {
+        for (run, impacts) in &runs {
+            let pts: Vec<[f64; 2]> =
+                impacts.iter().filter(|m| m.obstacle_index == i).map(|m| [m.t, m.lambda_n]).collect();
+            if !pts.is_empty() {
+                f.series.push(Series {
+                    label: run.label(&line.name),
+                    side: run.side(i),
+                    mark: run.marker(),
+                    paths: vec![pts],
+                });
+            }
+        }
+    }
+    if f.series.is_empty() {
+        return None;
+    }
+    let windowed = r.engine.as_ref().is_some_and(|e| e.impacts.iter().any(super::findings::windowed));
+    f.caption = format!(
+        "Circles: the exact reference's impacts; crosses: the engine's. {}",
+        if windowed {
+            format!(
+                "An engine impact whose window reached {} steps is booked as that whole window's impulse (persistent \
+                 contact follows), so it is not comparable with an exact touch.",
+                r.scene.engine.max_impact_steps
+            )
+        } else {
+            String::new()
+        }
+    );
+    Some(f)
+}
+
+/// With a vibrating platform: the energy friction takes out in each platform cycle, per obstacle and summed.
+fn cycle_work(r: &RunResult) -> Option<Figure> {
+    let c = &r.comparison.as_ref()?.contact;
+    let period = c.vibration_period?;
+    if c.cycle_friction_work.is_empty() {
+        return None;
+    }
+    let mut f = Figure::new(
+        "contact-cycle-work",
+        &format!("Energy dissipated by friction in each platform cycle ({:.4} s)", period),
+        "cycle",
+        "-W_friction per cycle [J]",
+    );
+    let runs = [(Run::Exact, 0), (Run::Engine, 1)];
+    for (run, k) in runs.into_iter().filter(|(run, _)| matches!(run, Run::Exact) || r.engine.is_some()) {
+        let series = |pick: &dyn Fn(&crate::compare::contact::CycleFrictionWork) -> f64| -> Vec<[f64; 2]> {
+            c.cycle_friction_work.iter().enumerate().map(|(n, w)| [(n + 1) as f64, -pick(w)]).collect()
+        };
+        let total = series(&|w| w.work[k].iter().sum());
+        let (label, side) = match run {
+            Run::Exact => ("exact, all contacts", Side::Paper),
+            Run::Engine => ("engine, all contacts", Side::Law(2)),
+        };
+        f.series.push(Series { label: label.into(), side, mark: run.line(), paths: vec![total.clone()] });
+        f.series.push(Series { label: String::new(), side, mark: run.marker(), paths: vec![total] });
+        for (i, line) in r.scene.obstacles.iter().enumerate() {
+            let per = series(&|w| w.work[k].get(i).copied().unwrap_or(0.0));
+            if per.iter().any(|p| p[1] != 0.0) {
+                f.series.push(Series {
+                    label: run.label(&line.name),
+                    side: run.side(i),
+                    mark: run.line(),
+                    paths: vec![per],
+                });
+            }
+        }
+    }
+    f.caption = "Solid: the exact reference; dashed: rapier2d; black (exact) and purple (engine) with markers: the sum over the contacts. A \
+                 flat curve is a steady state; a rising or falling one is not (yet)."
+        .into();
+    Some(f)
 }

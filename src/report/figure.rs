@@ -16,35 +16,47 @@ pub enum Side {
     Engine,
     /// The paper's printed values.
     Paper,
-    /// Another analytic law (index into a palette).
+    /// Another analytic law, or any other series of a family (index into a 13-colour qualitative palette).
     Law(usize),
+    /// The exact side on obstacle `i` (cold colours, one per obstacle).
+    ExactOn(usize),
+    /// The engine on obstacle `i` (warm colours, one per obstacle).
+    EngineOn(usize),
     /// Fixed geometry (the lines).
     Geometry,
 }
 
+/// A qualitative palette that keeps 13 series apart (after Kelly's colours of maximum contrast, without the
+/// engine's orange and the paper's black so that those stay unambiguous beside it).
+pub const QUALITATIVE: [(u8, u8, u8); 13] = [
+    (190, 0, 50),
+    (0, 136, 86),
+    (135, 86, 146),
+    (243, 195, 0),
+    (0, 103, 165),
+    (132, 132, 130),
+    (136, 45, 23),
+    (141, 182, 0),
+    (230, 143, 172),
+    (96, 78, 151),
+    (161, 202, 241),
+    (194, 178, 128),
+    (43, 61, 38),
+];
+
 impl Side {
     /// RGB colour.
     pub fn rgb(self) -> (u8, u8, u8) {
-        const LAWS: [(u8, u8, u8); 12] = [
-            (148, 103, 189),
-            (140, 86, 75),
-            (227, 119, 194),
-            (127, 127, 127),
-            (188, 189, 34),
-            (23, 190, 207),
-            (174, 199, 232),
-            (255, 187, 120),
-            (152, 223, 138),
-            (255, 152, 150),
-            (197, 176, 213),
-            (196, 156, 148),
-        ];
+        const EXACT: [(u8, u8, u8); 3] = [(31, 119, 180), (23, 160, 175), (44, 140, 44)];
+        const ENGINE: [(u8, u8, u8); 3] = [(255, 127, 14), (214, 39, 40), (140, 86, 75)];
         match self {
             Side::Analytic => (31, 119, 180),
             Side::Reference => (44, 160, 44),
             Side::Engine => (255, 127, 14),
             Side::Paper => (0, 0, 0),
-            Side::Law(i) => LAWS[i % LAWS.len()],
+            Side::Law(i) => QUALITATIVE[i % QUALITATIVE.len()],
+            Side::ExactOn(i) => EXACT[i % EXACT.len()],
+            Side::EngineOn(i) => ENGINE[i % ENGINE.len()],
             Side::Geometry => (90, 90, 90),
         }
     }
@@ -58,8 +70,10 @@ pub enum Mark {
     Line,
     /// Each path a dashed polyline (the second side of a pair, so overlapping curves stay visible).
     Dashed,
-    /// Each point a marker.
+    /// Each point a filled circle.
     Points,
+    /// Each point a cross (the second side of a pair of marker series: tells them apart in greyscale).
+    Crosses,
 }
 
 /// One legend entry: one or more paths.
@@ -86,7 +100,27 @@ pub struct BarSeries {
     pub values: Vec<f64>,
 }
 
-/// A figure: either line/point series on x-y axes, or grouped bars.
+/// A heat map over rectangular cells, coloured on a sequential scale of `log10(value)`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HeatMap {
+    /// What the colour shows (written beside the colour bar).
+    pub metric: String,
+    pub cells: Vec<HeatCell>,
+    /// Legend entry of the cells without a value (drawn in a colour off the scale).
+    pub missing: String,
+}
+
+/// One cell of a heat map: `[x0, x1] x [y0, y1]` in data coordinates, `None` where there is no value, and the
+/// value as written in the cell.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct HeatCell {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+    pub value: Option<f64>,
+    pub text: String,
+}
+
+/// A figure: line/point series on x-y axes, grouped bars, or a heat map.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Figure {
     /// File stem (`motion` -> `motion.svg`, `motion.png`, `motion.json`).
@@ -98,6 +132,7 @@ pub struct Figure {
     pub equal_aspect: bool,
     pub series: Vec<Series>,
     pub bars: Option<Bars>,
+    pub heat: Option<HeatMap>,
     /// One sentence under the figure.
     pub caption: String,
 }
@@ -112,6 +147,7 @@ impl Figure {
             equal_aspect: false,
             series: Vec::new(),
             bars: None,
+            heat: None,
             caption: String::new(),
         }
     }
@@ -122,10 +158,15 @@ impl Figure {
         self
     }
 
-    /// Data bounds `(x0, x1, y0, y1)` over every series, or of the bars.
+    /// Data bounds `(x0, x1, y0, y1)` over every series and heat-map cell.
     pub fn bounds(&self) -> Option<(f64, f64, f64, f64)> {
-        let pts =
-            self.series.iter().flat_map(|s| s.paths.iter().flatten()).filter(|p| p[0].is_finite() && p[1].is_finite());
+        let corners = self.heat.iter().flat_map(|h| h.cells.iter()).flat_map(|c| [[c.x[0], c.y[0]], [c.x[1], c.y[1]]]);
+        let pts = self
+            .series
+            .iter()
+            .flat_map(|s| s.paths.iter().flatten().copied())
+            .chain(corners)
+            .filter(|p| p[0].is_finite() && p[1].is_finite());
         let mut b: Option<(f64, f64, f64, f64)> = None;
         for p in pts {
             b = Some(match b {

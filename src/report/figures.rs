@@ -129,14 +129,19 @@ fn gaps(r: &RunResult) -> Figure {
             .iter()
             .map(|&t| [t, gap(&sc.body.shape, &r.analytic.trajectory.state_at(t), &line.snapshot(t))])
             .collect();
-        f = f.line(&format!("exact, {}", line.name), Side::Law(i), Mark::Line, exact);
+        f = f.line(&format!("exact, {}", line.name), Side::ExactOn(i), Mark::Line, exact);
         if let Some(e) = &r.engine {
             let step = (e.samples.len() / 2000).max(1);
             let pts = e.samples.iter().step_by(step).map(|s| [s.t, s.gaps[i]]).collect();
-            f = f.line(&format!("engine, {}", line.name), Side::Law(i + 6), Mark::Dashed, pts);
+            f = f.line(&format!("engine, {}", line.name), Side::EngineOn(i), Mark::Dashed, pts);
         }
     }
-    f.caption = "The paper's figure 3c for each reading: a curve touching zero is an impact.".into();
+    let persistent = has_persistent_contact(r);
+    f.caption = format!(
+        "Solid: exact model; dashed: rapier2d. A curve touching zero is an impact{}{}",
+        if persistent { ", one staying at zero persistent contact" } else { "" },
+        if paper_scene(r) { " (the paper's figure 3c for this reading)." } else { "." }
+    );
     f
 }
 
@@ -160,8 +165,36 @@ fn energy(r: &RunResult) -> Figure {
         f = f.line("potential, engine", Side::Law(1), Mark::Dashed, pick(&|s| s.potential_energy));
         f = f.line("total, engine", Side::Law(3), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
     }
-    f.caption = "The paper's figure 3d: the total is constant in flight and jumps at dissipative impacts.".into();
+    f.caption = energy_caption(r);
     f
+}
+
+/// Whether either side was ever in persistent contact.
+fn has_persistent_contact(r: &RunResult) -> bool {
+    !r.reference.contact.phases.is_empty()
+        || !r.analytic.contact.phases.is_empty()
+        || r.engine.as_ref().is_some_and(|e| !e.contact.phases.is_empty())
+}
+
+/// One of the paper's example scenes (their figures are the paper's figure 3).
+fn paper_scene(r: &RunResult) -> bool {
+    r.scene.name.starts_with("paper-")
+}
+
+/// What the energy curves do in this scene: only a body in free flight between impacts on fixed lines keeps its
+/// total energy between impacts.
+fn energy_caption(r: &RunResult) -> String {
+    let moving = r.scene.obstacles.iter().any(|l| !l.motion.is_fixed());
+    let mut s = String::from("Solid: exact model; dashed: rapier2d. ");
+    if has_persistent_contact(r) {
+        s.push_str("In persistent contact the total falls by the work of friction; ");
+    }
+    if moving {
+        s.push_str("a moving platform does work on the body, so the total can also rise; ");
+    }
+    s.push_str("in free flight the total is constant, and it jumps down at dissipative impacts");
+    s.push_str(if paper_scene(r) { " (the paper's figure 3d)." } else { "." });
+    s
 }
 
 /// Normal and tangential impulses of the k-th impact of every law and of the engine.

@@ -1,101 +1,423 @@
-//! The findings section: sentences written from the numbers of one run, saying where the engine differs from
-//! the like-for-like law and by how much, and where the laws differ among themselves.
+//! The findings section: sentences written from the numbers of one run (the comparison the pipeline made; nothing
+//! is recomputed), saying where the engine differs from the like-for-like reference and by how much, the largest
+//! disagreement first, and then what the reader needs to place them.
+//!
+//! Each finding names the metric it comes from (the gate's name where the gate has one). A difference is given
+//! relative to the reference only when the reference is well away from zero; otherwise absolutely, with its unit.
 
+use crate::compare::contact::{ContactComparison, CycleFrictionWork, ObstacleContactComparison};
+use crate::compare::Comparison;
+use crate::engine::EngineRun;
 use crate::pipeline::RunResult;
 
-fn pct(x: f64) -> String {
-    format!("{:+.1} %", 100.0 * x)
+/// One finding.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Finding {
+    /// The metric it comes from (a gate metric, or a summary.json quantity).
+    pub metric: String,
+    pub text: String,
+    /// A quantity the scene exists to show (friction work per cycle for a vibrating platform, the contact for a
+    /// persistent-contact scene, the impact for an impact scene): listed before the others.
+    pub primary: bool,
+    /// How large the disagreement is, relative to its reference's scale (0 for context): the order within
+    /// primary and secondary findings.
+    pub weight: f64,
 }
 
-/// Findings of one scene, most important first.
-pub fn findings(r: &RunResult) -> Vec<String> {
+fn finding(metric: &str, weight: f64, text: String) -> Finding {
+    Finding { metric: metric.into(), text, primary: false, weight }
+}
+
+fn primary(mut f: Finding) -> Finding {
+    f.primary = true;
+    f
+}
+
+/// A difference in words: `"50 % less"` against a reference well away from zero (`|exact| > floor`), else
+/// `"0.049 J more"`; and its size relative to `max(|exact|, floor)`.
+fn difference(engine: f64, exact: f64, floor: f64, unit: &str, more: &str, less: &str) -> (String, f64) {
+    let d = engine - exact;
+    let word = if d >= 0.0 { more } else { less };
+    let size = d.abs() / exact.abs().max(floor);
+    let text = if exact.abs() > floor {
+        format!("{:.1} % {word}", 100.0 * d.abs() / exact.abs())
+    } else {
+        format!("{} {unit} {word}", sig(d.abs()))
+    };
+    (text, size)
+}
+
+/// Four significant digits.
+fn sig(x: f64) -> String {
+    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) {
+        format!("{x:.3e}")
+    } else {
+        format!("{:.*}", (3 - x.abs().max(1e-300).log10().floor() as i32).clamp(0, 6) as usize, x)
+    }
+}
+
+/// Findings of one scene, the largest disagreement first, context after.
+pub fn findings(r: &RunResult) -> Vec<Finding> {
+    let mut out = Vec::new();
+    if let (Some(e), Some(c)) = (&r.engine, &r.comparison) {
+        // What the scene is for comes first: the platform's dissipation, else the contact, else the impact.
+        let (cycles, contact, impact) = (cycle_work(&c.contact), contact(r, &c.contact), first_impact(r, e, c));
+        let lead =
+            [!cycles.is_empty(), cycles.is_empty() && !contact.is_empty(), cycles.is_empty() && contact.is_empty()];
+        for (group, lead) in [cycles, contact, impact].into_iter().zip(lead) {
+            out.extend(group.into_iter().map(|f| if lead { primary(f) } else { f }));
+        }
+        out.extend(trajectory(r, c));
+    }
+    out.sort_by(|a, b| b.primary.cmp(&a.primary).then(b.weight.total_cmp(&a.weight)));
+    out.extend(context(r));
+    out
+}
+
+/// The energy friction takes out per platform cycle, and whether it has settled.
+fn cycle_work(c: &ContactComparison) -> Vec<Finding> {
+    let (Some(period), Some([a, e])) = (c.vibration_period, c.friction_work_per_cycle) else { return Vec::new() };
+    let n = c.cycle_friction_work.len();
+    let (what, size) = difference(-e, -a, 1e-6, "J", "more", "less");
+    let mut out = vec![finding(
+        "cycle_work_rel",
+        size,
+        format!(
+            "Friction dissipation per platform cycle ({} s): the engine dissipates {what} than the exact reference \
+             ({} vs {} J per cycle, mean over cycles {}-{}).",
+            sig(period),
+            sig(-e),
+            sig(-a),
+            n + 1 - c.cycles,
+            n
+        ),
+    )];
+    if n >= 4 {
+        let side = |k: usize| trend(&c.cycle_friction_work, k);
+        out.push(finding(
+            "cycle_friction_work",
+            // Right after the per-cycle difference it qualifies.
+            size * (1.0 - 1e-9),
+            format!(
+                "Friction dissipation per cycle over the run: exact {}; engine {}. {}",
+                side(0),
+                side(1),
+                if [0, 1].iter().all(|&k| settled(&c.cycle_friction_work, k)) {
+                    "Both have settled, so the means above are steady-state values."
+                } else {
+                    "The run is too short for a steady state: the means above describe these cycles, not the limit."
+                }
+            ),
+        ));
+    }
+    out
+}
+
+/// The energy dissipated in each cycle by side `k` (J, >= 0).
+fn dissipation(cycles: &[CycleFrictionWork], k: usize) -> Vec<f64> {
+    cycles.iter().map(|w| -w.work[k].iter().sum::<f64>()).collect()
+}
+
+/// Relative change of the dissipation per cycle over the second half of the cycles, from a least-squares line.
+fn half_change(cycles: &[CycleFrictionWork], k: usize) -> f64 {
+    let d = dissipation(cycles, k);
+    let tail = &d[d.len() / 2..];
+    let m = tail.len() as f64;
+    let (mx, my) = ((m - 1.0) / 2.0, tail.iter().sum::<f64>() / m);
+    let (sxy, sxx) = tail.iter().enumerate().fold((0.0, 0.0), |(a, b), (i, y)| {
+        let x = i as f64 - mx;
+        (a + x * (y - my), b + x * x)
+    });
+    (sxy / sxx) * (m - 1.0) / my.abs().max(1e-300)
+}
+
+/// A steady state: the dissipation per cycle changes by less than 5 % over the second half of the run.
+fn settled(cycles: &[CycleFrictionWork], k: usize) -> bool {
+    half_change(cycles, k).abs() < 0.05
+}
+
+/// The trend of side `k` in words.
+fn trend(cycles: &[CycleFrictionWork], k: usize) -> String {
+    let d = dissipation(cycles, k);
+    let n = d.len();
+    let change = half_change(cycles, k);
+    let state = if settled(cycles, k) {
+        "settled".to_string()
+    } else {
+        format!("{}, not settled", if change > 0.0 { "still rising" } else { "still falling" })
+    };
+    format!(
+        "{} J in cycle 1, {} J in cycle 2, {} J in cycle {n} ({state}: {:+.1} % over cycles {}-{n})",
+        sig(d[0]),
+        sig(d[1]),
+        sig(d[n - 1]),
+        100.0 * change,
+        n / 2 + 1
+    )
+}
+
+/// Persistent contact: friction work, time sticking and sliding, normal force, transitions.
+fn contact(r: &RunResult, c: &ContactComparison) -> Vec<Finding> {
+    let mut out = Vec::new();
+    if c.obstacles.iter().all(|o| o.time_in_contact == [0.0, 0.0]) {
+        return out;
+    }
+    if c.vibration_period.is_none() {
+        let (what, size) = difference(-c.friction_work_engine, -c.friction_work_reference, 1e-3, "J", "more", "less");
+        out.push(finding(
+            "friction_work_rel",
+            size,
+            format!(
+                "Friction work in persistent contact over the run: the engine dissipates {what} than the exact \
+                 reference ({} vs {} J).",
+                sig(-c.friction_work_engine),
+                sig(-c.friction_work_reference)
+            ),
+        ));
+    }
+    type Pick = fn(&ObstacleContactComparison) -> [f64; 2];
+    let sticking: Pick = |o| o.time_sticking;
+    let sliding: Pick = |o| o.time_sliding;
+    for (metric, what, pick) in [("sticking_time", "sticks", sticking), ("sliding_time", "slides", sliding)] {
+        let gap = |o: &&ObstacleContactComparison| (pick(o)[1] - pick(o)[0]).abs();
+        let Some(o) = c.obstacles.iter().max_by(|a, b| gap(a).total_cmp(&gap(b))) else { continue };
+        let [a, e] = pick(o);
+        let span = o.time_in_contact[0].max(o.time_in_contact[1]);
+        if span <= 0.0 || (e - a).abs() < 1e-9 {
+            continue;
+        }
+        out.push(finding(
+            metric,
+            (e - a).abs() / span,
+            format!(
+                "On {}, the engine {what} {} s {} than the exact reference ({} vs {} s of {} s in contact).",
+                o.obstacle,
+                sig((e - a).abs()),
+                if e > a { "longer" } else { "shorter" },
+                sig(e),
+                sig(a),
+                sig(span)
+            ),
+        ));
+    }
+    if let Some(o) = c.obstacles.iter().filter(|o| o.normal_force_rms > 0.0).max_by(|a, b| {
+        (a.normal_force_rms_error / a.normal_force_rms).total_cmp(&(b.normal_force_rms_error / b.normal_force_rms))
+    }) {
+        let rel = o.normal_force_rms_error / o.normal_force_rms;
+        out.push(finding(
+            "normal_force_rel",
+            rel,
+            format!(
+                "Normal contact force on {}: the RMS difference is {:.0} % of the exact RMS force ({} of {} N, over \
+                 the engine's {} contact samples).",
+                o.obstacle,
+                100.0 * rel,
+                sig(o.normal_force_rms_error),
+                sig(o.normal_force_rms),
+                o.samples
+            ),
+        ));
+    }
+    let exact = r
+        .reference
+        .contact
+        .transitions
+        .iter()
+        .filter(|t| t.t <= r.comparison.as_ref().map_or(0.0, |c| c.horizon))
+        .count();
+    if exact > 0 || !c.extra.is_empty() {
+        out.push(finding(
+            "missing_transitions",
+            c.missing.len() as f64 / exact.max(1) as f64,
+            format!(
+                "Stick/slip/open/close transitions: {} of the {exact} exact ones have an engine counterpart within {} s \
+                 (worst time difference {} s); the engine has {} of its own.",
+                c.pairs.len(),
+                sig(c.window),
+                sig(c.transition_time_error_max),
+                c.extra.len()
+            ),
+        ));
+    }
+    out
+}
+
+/// Whether the engine booked this impact as a whole capped window (persistent contact followed); the engine's
+/// impact detection says so in the impact's warnings.
+pub fn windowed(i: &crate::trace::ImpactRecord) -> bool {
+    i.warnings.iter().any(|w| w.starts_with("impact window capped"))
+}
+
+/// The first paired impact: time, normal and friction impulse, separation velocity.
+fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Finding> {
+    let mut out = Vec::new();
+    let Some(p) = c.pairs.first() else { return out };
+    let law = &c.reference;
+    let (a, g) = (&r.reference.impacts[p.analytic], &e.impacts[p.engine]);
+    if windowed(g) {
+        out.push(finding(
+            "lambda_n_rel",
+            0.0,
+            format!(
+                "First contact on {} (not compared): the exact model has an impact of {} N s at {} s; the engine's \
+                 contact there lasted its whole {}-step impact window and became persistent contact, so its {} N s is \
+                 the impulse of that window, not of an impact.",
+                a.obstacle,
+                sig(a.lambda_n),
+                sig(a.t),
+                r.scene.engine.max_impact_steps,
+                sig(g.lambda_n)
+            ),
+        ));
+        return out;
+    }
+    let (what, size) = difference(g.lambda_n, a.lambda_n, 1e-9, "N s", "larger", "smaller");
+    out.push(finding(
+        "lambda_n_rel",
+        size,
+        format!(
+            "First impact ({}): the engine's normal impulse is {what} than the exact one ({} vs {} N s); it starts {} ms \
+             {} the exact time {:.6} s (impacts begin in the step that ends in contact); the normal separation \
+             velocity differs by {:+.4} m/s.",
+            a.obstacle,
+            sig(g.lambda_n),
+            sig(a.lambda_n),
+            sig(1e3 * p.errors.time_error.abs()),
+            if p.errors.time_error <= 0.0 { "before" } else { "after" },
+            a.t,
+            p.errors.g_ne_error
+        ),
+    ));
+    if law.mu > 0.0 && a.lambda_h.abs() > 0.05 * a.lambda_n {
+        let ratio = g.lambda_h / a.lambda_h;
+        let restitution_pass = 1.0 / (1.0 + law.restitution);
+        let why = if a.regime == "slip" && (ratio - restitution_pass).abs() < 0.05 {
+            format!(
+                " The exact impact slips throughout, so Coulomb gives -mu Lambda_N; the ratio matches 1/(1+e) = {:.3}: \
+                 rapier applies restitution in an end-of-step pass without friction, so only the compression impulse \
+                 carries friction.",
+                restitution_pass
+            )
+        } else {
+            format!(" The exact impact's regime is {}.", a.regime)
+        };
+        out.push(finding(
+            "lambda_h_rel",
+            (ratio - 1.0).abs(),
+            format!(
+                "Friction impulse of the first impact: the engine's is {:.3} times the exact one ({} vs {} N s).{why}",
+                ratio,
+                sig(g.lambda_h),
+                sig(a.lambda_h)
+            ),
+        ));
+    }
+    if a.feature.as_deref().is_some_and(|f| f.contains('+')) {
+        let after = e.samples.iter().find(|s| s.t > g.t + 0.01);
+        let exact_after = r.reference.trajectory.state_at(a.t + 1e-9);
+        if let Some(s) = after {
+            let (ratio_e, ratio_a) = (-g.g_ne / g.g_na, -a.g_ne / a.g_na);
+            out.push(finding(
+                "g_ne",
+                (ratio_e - ratio_a).abs() / ratio_a.abs().max(0.05),
+                format!(
+                    "Simultaneous contacts ({}): the exact impact leaves the body spinning at {:.2e} rad/s; the engine, \
+                     at {:.3} rad/s 10 ms later, with gN'_E/gN'_A = {:.3} instead of {:.3}.",
+                    a.feature.as_deref().unwrap_or(""),
+                    exact_after.omega,
+                    s.angular_velocity,
+                    ratio_e,
+                    ratio_a
+                ),
+            ));
+        }
+    }
+    out
+}
+
+/// The whole run: trajectory, penetration, energy.
+fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Finding> {
+    let m = &c.run;
+    let size = r.scene.body.shape.bounding_radius();
+    // Energy changes are compared absolutely (a conservative reference changes by ~0), and sized against the
+    // energy that moved: the reference's change and its friction work.
+    let d = m.energy_drift_engine - m.energy_drift_reference;
+    let moved = m.energy_drift_reference.abs().max(c.contact.friction_work_reference.abs()).max(1e-3);
+    vec![
+        finding(
+            "position_max",
+            m.position_error_max / size,
+            format!(
+                "Trajectory: the centre of mass differs by at most {} m ({:.1} % of the body's radius {} m; RMS {} m), \
+                 the angle by {} rad; the runs {}.",
+                sig(m.position_error_max),
+                100.0 * m.position_error_max / size,
+                sig(size),
+                sig(m.position_error_rms),
+                sig(m.angle_error_max),
+                m.divergence_time
+                    .map_or("never part by more than 1 cm".into(), |t| format!("part by 1 cm at t = {t:.4} s"))
+            ),
+        ),
+        finding(
+            "max_penetration",
+            m.max_penetration / size,
+            format!(
+                "Penetration: the exact shape at the engine's pose goes at most {} m into a line ({:.2} % of the body's \
+                 radius).",
+                sig(m.max_penetration),
+                100.0 * m.max_penetration / size
+            ),
+        ),
+        finding(
+            "energy_drift",
+            (d.abs() / moved).min(10.0),
+            format!(
+                "Energy: the engine ends the run with {} J {} energy than the exact model (change over the run: engine \
+                 {} J, exact {} J).",
+                sig(d.abs()),
+                if d >= 0.0 { "more" } else { "less" },
+                sig(m.energy_drift_engine),
+                sig(m.energy_drift_reference)
+            ),
+        ),
+    ]
+}
+
+/// What the reader needs to place the findings: what is compared, the engine's polygon, the other laws.
+fn context(r: &RunResult) -> Vec<Finding> {
     let mut out = Vec::new();
     let sc = &r.scene;
     if let (Some(e), Some(c)) = (&r.engine, &r.comparison) {
         let law = &c.reference;
-        out.push(format!(
-            "The engine is compared with the exact {} law with {} friction (e = {}, mu = {}), the like-for-like \
-             reference for rapier's Newton-type velocity law; {} of {} reference impacts are paired, {} missing, {} extra.",
-            law.law.name(),
-            law.friction.name(),
-            law.restitution,
-            law.mu,
-            c.pairs.len(),
-            r.reference.impacts.iter().filter(|i| i.t <= c.horizon).count(),
-            c.missing.len(),
-            c.extra.len()
-        ));
-        if let Some(p) = c.pairs.first() {
-            let (a, g) = (&r.reference.impacts[p.analytic], &e.impacts[p.engine]);
-            out.push(format!(
-                "First impact ({}): the engine's starts {:.3} ms {} the exact time {:.6} s (impacts begin in the step \
-                 that ends in contact); normal impulse {} ({:.4} vs {:.4} N s), normal separation velocity {:+.4} m/s.",
-                a.obstacle,
-                1e3 * p.errors.time_error.abs(),
-                if p.errors.time_error <= 0.0 { "before" } else { "after" },
-                a.t,
-                pct(p.errors.lambda_n_rel_error),
-                g.lambda_n,
-                a.lambda_n,
-                p.errors.g_ne_error
-            ));
-            if law.mu > 0.0 && a.lambda_h.abs() > 0.05 * a.lambda_n {
-                let ratio = g.lambda_h / a.lambda_h;
-                let restitution_pass = 1.0 / (1.0 + law.restitution);
-                let why = if a.regime == "slip" && (ratio - restitution_pass).abs() < 0.05 {
-                    format!(
-                        " The exact impact slips throughout, so Coulomb gives -mu Lambda_N; the engine's ratio {:.3} \
-                         matches 1/(1+e) = {:.3}: rapier applies restitution in an end-of-step pass without friction, \
-                         so only the compression impulse carries friction.",
-                        ratio, restitution_pass
-                    )
-                } else {
-                    format!(" The exact impact's regime is {}; the engine/exact ratio is {:.3}.", a.regime, ratio)
-                };
-                out.push(format!(
-                    "Friction impulse of the first impact: engine {:.4} N s, exact {:.4} N s ({}).{}",
-                    g.lambda_h,
-                    a.lambda_h,
-                    pct((g.lambda_h - a.lambda_h) / a.lambda_h),
-                    why
-                ));
-            }
-            if a.feature.as_deref().is_some_and(|f| f.contains('+')) {
-                let after = e.samples.iter().find(|s| s.t > g.t + 0.01);
-                let exact_after = r.reference.trajectory.state_at(a.t + 1e-9);
-                if let Some(s) = after {
-                    out.push(format!(
-                        "Simultaneous contacts ({}): the exact impact leaves the body spinning at {:.2e} rad/s; the \
-                         engine, at {:.3} rad/s 10 ms later, with gN'_E/gN'_A = {:.3} instead of {:.3}.",
-                        a.feature.as_deref().unwrap_or(""),
-                        exact_after.omega,
-                        s.angular_velocity,
-                        -g.g_ne / g.g_na,
-                        -a.g_ne / a.g_na
-                    ));
-                }
-            }
-        }
-        let m = &c.run;
-        out.push(format!(
-            "Trajectory: the centre of mass differs by at most {:.3e} m (RMS {:.3e} m), the angle by {:.3e} rad; the \
-             runs {}. Largest penetration of the exact shape at the engine's pose: {:.3e} m. Energy change over the \
-             run: engine {:+.4e} J, exact {:+.4e} J.",
-            m.position_error_max,
-            m.position_error_rms,
-            m.angle_error_max,
-            m.divergence_time
-                .map_or("never part by more than 1 cm".into(), |t| format!("part by 1 cm at t = {t:.4} s")),
-            m.max_penetration,
-            m.energy_drift_engine,
-            m.energy_drift_reference
+        out.push(finding(
+            "pairs",
+            0.0,
+            format!(
+                "The engine is compared with the exact {} law with {} friction (e = {}, mu = {}), the like-for-like \
+                 reference for rapier's Newton-type velocity law; {} of {} reference impacts are paired, {} missing, {} \
+                 extra.",
+                law.law.name(),
+                law.friction.name(),
+                law.restitution,
+                law.mu,
+                c.pairs.len(),
+                r.reference.impacts.iter().filter(|i| i.t <= c.horizon).count(),
+                c.missing.len(),
+                c.extra.len()
+            ),
         ));
         if e.shape.vertices > 4 {
-            out.push(format!(
-                "The engine's collision polygon has {} vertices: area {} and polar moment {} against the exact shape.",
-                e.shape.vertices,
-                pct(e.shape.area_error),
-                pct(e.shape.inertia_error)
+            out.push(finding(
+                "engine.shape",
+                0.0,
+                format!(
+                    "The engine's collision polygon has {} vertices: area {:+.2} % and polar moment {:+.2} % against \
+                     the exact shape.",
+                    e.shape.vertices,
+                    100.0 * e.shape.area_error,
+                    100.0 * e.shape.inertia_error
+                ),
             ));
         }
     }
@@ -110,22 +432,33 @@ pub fn findings(r: &RunResult) -> Vec<String> {
             .filter(|(_, i)| i.delta_energy > 1e-9 * i.lambda_n.abs().max(1.0))
             .map(|(a, i)| format!("{}/{} ({:+.4} J)", a.law.law.name(), a.law.friction.name(), i.delta_energy))
             .collect();
-        out.push(format!(
-            "Across the {} laws and friction models, the first impact's normal impulse ranges from {:.4} to {:.4} N s{}.{}",
-            firsts.len(),
-            lo,
-            hi,
-            if hi - lo < 1e-9 * hi.abs().max(1.0) { " (they coincide)" } else { "" },
-            if gains.is_empty() { String::new() } else { format!(" Energy gained by: {}.", gains.join(", ")) }
+        out.push(finding(
+            "laws[].impacts[0].lambda_n",
+            0.0,
+            format!(
+                "Across the {} laws and friction models, the first impact's normal impulse ranges from {} to {} N s{}.{}",
+                firsts.len(),
+                sig(lo),
+                sig(hi),
+                if hi - lo < 1e-9 * hi.abs().max(1.0) { " (they coincide)" } else { "" },
+                if gains.is_empty() { String::new() } else { format!(" Energy gained by: {}.", gains.join(", ")) }
+            ),
         ));
     }
     let warned: Vec<String> = r.analytic.impacts.iter().flat_map(|i| i.warnings.iter().cloned()).collect();
     if !warned.is_empty() {
-        out.push(format!(
-            "The scene's own law ({} / {}) is flagged: {}.",
-            sc.contact.law.name(),
-            sc.contact.friction.name(),
-            warned.join("; ")
+        let shown = warned.iter().take(3).cloned().collect::<Vec<_>>().join("; ");
+        out.push(finding(
+            "analytic.impacts[].warnings",
+            0.0,
+            format!(
+                "The scene's own law ({} / {}) is flagged at {} impacts: {}{}.",
+                sc.contact.law.name(),
+                sc.contact.friction.name(),
+                warned.len(),
+                shown,
+                if warned.len() > 3 { "; ... (see the impact table)" } else { "" }
+            ),
         ));
     }
     out

@@ -8,13 +8,16 @@ use crate::pipeline::RunResult;
 use crate::trace::ImpactRecord;
 
 use super::figure::Figure;
+use super::findings::Finding;
 use super::paper::PaperTable;
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}\
 table{border-collapse:collapse;margin:.5em 0 1.5em;font-size:.85em}td,th{border:1px solid #ccc;padding:.2em .5em;\
 text-align:right}th{background:#f2f2f2}td.l,th.l{text-align:left}figure{margin:1.5em 0}figcaption{font-size:.85em;\
 color:#555}img{max-width:100%;height:auto;border:1px solid #eee}.pass{color:#1a7f37}.fail{color:#c00;font-weight:bold}\
-li{margin:.4em 0}code{background:#f6f6f6}";
+li{margin:.4em 0}code{background:#f6f6f6}.metric{color:#666;font-size:.85em;white-space:nowrap}\
+td.w{text-align:left;max-width:16em;white-space:normal;overflow-wrap:anywhere}summary{cursor:pointer;color:#555}\
+caption{caption-side:top;text-align:left;font-size:.9em;color:#555;padding:.2em 0}";
 
 /// Escapes text for HTML/XML.
 pub fn esc(s: &str) -> String {
@@ -42,44 +45,85 @@ fn opt(x: Option<f64>) -> String {
     x.map_or("-".into(), num)
 }
 
-fn impact_table(impacts: &[ImpactRecord]) -> String {
-    let mut s = String::from(
-        "<table>\n<tr><th>#</th><th>t [s]</th><th class=\"l\">obstacle</th><th>gN'_A</th><th>gH'_A</th><th>Lambda_NC</th>\
-         <th>Lambda_HC</th><th>Lambda_NE</th><th>Lambda_HE</th><th>Lambda_N</th><th>Lambda_H</th><th>gN'_E</th>\
-         <th>gH'_E</th><th>dT [J]</th><th class=\"l\">regime</th><th class=\"l\">warnings</th></tr>\n",
-    );
-    for (k, i) in impacts.iter().enumerate() {
+/// Rows of a table beyond which the rest are folded into a `<details>` element.
+const ROWS_SHOWN: usize = 40;
+
+/// A table of `rows` under `header` (one `<tr>` each): the first [`ROWS_SHOWN`] shown, "N of M shown" said, the
+/// rest one click away in a `<details>` element (no script).
+fn folded_table(header: &str, rows: &[String]) -> String {
+    let shown = rows.len().min(ROWS_SHOWN);
+    let mut s = String::from("<table>\n");
+    if rows.len() > shown {
         let _ = writeln!(
             s,
-            "<tr><td>{}</td><td>{:.9}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
-             <td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td></tr>",
-            k + 1,
-            i.t,
-            esc(&i.obstacle),
-            num(i.g_na),
-            num(i.g_ha),
-            opt(i.lambda_nc),
-            opt(i.lambda_hc),
-            opt(i.lambda_ne),
-            opt(i.lambda_he),
-            num(i.lambda_n),
-            num(i.lambda_h),
-            num(i.g_ne),
-            num(i.g_he),
-            num(i.delta_energy),
-            esc(&i.regime),
-            esc(&i.warnings.join("; "))
+            "<caption>{shown} of {} rows shown; the other {} below.</caption>",
+            rows.len(),
+            rows.len() - shown
         );
     }
+    s.push_str(header);
+    rows[..shown].iter().for_each(|r| s.push_str(r));
     s.push_str("</table>\n");
+    if rows.len() > shown {
+        let _ = writeln!(
+            s,
+            "<details><summary>the other {} rows</summary>\n<table>\n{header}{}</table>\n</details>",
+            rows.len() - shown,
+            rows[shown..].concat()
+        );
+    }
     s
+}
+
+/// A warnings cell: short text as it is, longer text folded behind its first words.
+fn warnings_cell(w: &[String]) -> String {
+    let text = w.join("; ");
+    if text.len() <= 60 {
+        return format!("<td class=\"w\">{}</td>", esc(&text));
+    }
+    let head: String = text.chars().take(40).collect();
+    format!("<td class=\"w\"><details><summary>{} ...</summary>{}</details></td>", esc(&head), esc(&text))
+}
+
+fn impact_table(impacts: &[ImpactRecord]) -> String {
+    let header =
+        "<tr><th>#</th><th>t [s]</th><th class=\"l\">obstacle</th><th>gN'_A</th><th>gH'_A</th><th>Lambda_NC</th>\
+         <th>Lambda_HC</th><th>Lambda_NE</th><th>Lambda_HE</th><th>Lambda_N</th><th>Lambda_H</th><th>gN'_E</th>\
+         <th>gH'_E</th><th>dT [J]</th><th class=\"l\">regime</th><th class=\"l\">warnings</th></tr>\n";
+    let rows: Vec<String> = impacts
+        .iter()
+        .enumerate()
+        .map(|(k, i)| {
+            format!(
+                "<tr><td>{}</td><td>{:.9}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
+                 <td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td>{}</tr>\n",
+                k + 1,
+                i.t,
+                esc(&i.obstacle),
+                num(i.g_na),
+                num(i.g_ha),
+                opt(i.lambda_nc),
+                opt(i.lambda_hc),
+                opt(i.lambda_ne),
+                opt(i.lambda_he),
+                num(i.lambda_n),
+                num(i.lambda_h),
+                num(i.g_ne),
+                num(i.g_he),
+                num(i.delta_energy),
+                esc(&i.regime),
+                warnings_cell(&i.warnings)
+            )
+        })
+        .collect();
+    folded_table(header, &rows)
 }
 
 /// The scene page.
 pub fn scene_page(
     r: &RunResult,
     figures: &[Figure],
-    findings: &[String],
+    findings: &[Finding],
     verdicts: Option<&[Verdict]>,
     paper: Option<&PaperTable>,
 ) -> String {
@@ -113,7 +157,7 @@ pub fn scene_page(
     );
     b.push_str("<h2>Findings</h2>\n<ul>\n");
     for f in findings {
-        let _ = writeln!(b, "<li>{}</li>", esc(f));
+        let _ = writeln!(b, "<li>{} <span class=\"metric\">[{}]</span></li>", esc(&f.text), esc(&f.metric));
     }
     b.push_str("</ul>\n");
     if let Some(vs) = verdicts {
@@ -135,8 +179,10 @@ pub fn scene_page(
     for f in figures {
         let _ = writeln!(
             b,
-            "<figure>\n<img src=\"{n}.svg\" alt=\"{t}\" width=\"900\" height=\"560\"/>\n<figcaption>{c} <a href=\"{n}.png\">PNG</a> \
+            "<figure>\n<img src=\"{n}.svg\" alt=\"{t}\" width=\"{w}\" height=\"{h}\"/>\n<figcaption>{c} <a href=\"{n}.png\">PNG</a> \
              <a href=\"{n}.json\">data</a></figcaption>\n</figure>",
+            w = super::plot::size(f).0,
+            h = super::plot::size(f).1,
             n = esc(&f.name),
             t = esc(&f.title),
             c = esc(&f.caption)
@@ -267,38 +313,42 @@ fn contact_section(r: &RunResult) -> String {
         if let (Some(p), Some([a, e])) = (c.vibration_period, c.friction_work_per_cycle) {
             let _ = writeln!(
                 b,
-                "<p>Energy dissipated by friction per platform cycle ({} s), over the last {} cycles: exact {} J, \
-                 engine {} J ({:+.1} %).</p>",
+                "<p>Energy dissipated by friction per platform cycle ({} s), mean over cycles {}-{}: exact {} J, \
+                 engine {} J (every cycle: the figure contact-cycle-work).</p>",
                 num(p),
-                c.cycles,
+                c.cycle_friction_work.len() + 1 - c.cycles,
+                c.cycle_friction_work.len(),
                 num(-a),
-                num(-e),
-                100.0 * (e - a) / a.abs().max(1e-300)
+                num(-e)
             );
         }
         let _ = writeln!(
             b,
             "<p>{} transitions paired within {} s (worst time error {} s); {} of the exact transitions have no engine \
-             counterpart, {} engine transitions have none in the exact run.</p>\n<table>\n<tr><th class=\"l\">obstacle</th>\
-             <th class=\"l\">transition</th><th>t exact [s]</th><th>t engine [s]</th><th>difference [s]</th></tr>",
+             counterpart, {} engine transitions have none in the exact run.</p>",
             c.pairs.len(),
             num(c.window),
             num(c.transition_time_error_max),
             c.missing.len(),
             c.extra.len()
         );
-        for p in c.pairs.iter().take(40) {
-            let _ = writeln!(
-                b,
-                "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                esc(&p.obstacle),
-                p.kind.name(),
-                num(p.t_reference),
-                num(p.t_engine),
-                num(p.t_engine - p.t_reference)
-            );
-        }
-        b.push_str("</table>\n");
+        let header = "<tr><th class=\"l\">obstacle</th><th class=\"l\">transition</th><th>t exact [s]</th>\
+                      <th>t engine [s]</th><th>difference [s]</th></tr>\n";
+        let rows: Vec<String> = c
+            .pairs
+            .iter()
+            .map(|p| {
+                format!(
+                    "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                    esc(&p.obstacle),
+                    p.kind.name(),
+                    num(p.t_reference),
+                    num(p.t_engine),
+                    num(p.t_engine - p.t_reference)
+                )
+            })
+            .collect();
+        b.push_str(&folded_table(header, &rows));
     }
     for w in reference.warnings.iter().chain(engine.into_iter().flat_map(|e| e.warnings.iter())) {
         let _ = writeln!(b, "<p class=\"fail\">{}</p>", esc(w));

@@ -1,17 +1,29 @@
 //! The plotting backend: draws a [`Figure`] with plotters, as SVG (for the page) and PNG (for documents).
 //! The only module that knows plotters. Text uses DejaVu Sans, embedded in the binary (crate `dejavu`), so
 //! figures look the same on every machine and need no system fonts.
+//!
+//! Layout: the chart on top, the legend in a band below it (never over the data), a colour bar to the right of
+//! a heat map. In the SVG every data series is its own `<g class="series" data-label=... data-mark=...>` and the
+//! legend is `<g class="legend">`, so that a test can find them in the rendered document.
 
 use std::path::Path;
 use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::figure::{Figure, Mark};
+use super::figure::{Bars, Figure, HeatMap, Mark, Side};
 
-/// Pixel size of every figure.
-pub const SIZE: (u32, u32) = (900, 560);
+/// Width of every figure, and height of its chart (the legend band below adds to the height).
+pub const WIDTH: u32 = 900;
+pub const CHART_HEIGHT: u32 = 560;
+/// Width of the colour bar beside a heat map.
+const COLOUR_BAR: u32 = 170;
+const LEGEND_FONT: u32 = 13;
+const LEGEND_ROW: u32 = 20;
+/// Swatch and gap before a legend label (px).
+const SWATCH: u32 = 34;
 
 fn register_font() {
     static ONCE: Once = Once::new();
@@ -21,29 +33,145 @@ fn register_font() {
     });
 }
 
-/// Draws `fig` as an SVG document.
-pub fn svg(fig: &Figure) -> Result<String, String> {
+/// How a legend entry's sample is drawn.
+#[derive(Clone, Copy, PartialEq)]
+enum Swatch {
+    Mark(Mark),
+    Bar,
+    Missing,
+}
+
+struct Entry {
+    label: String,
+    color: RGBColor,
+    swatch: Swatch,
+}
+
+fn rgb(side: Side) -> RGBColor {
+    let (r, g, b) = side.rgb();
+    RGBColor(r, g, b)
+}
+
+fn entries(fig: &Figure) -> Vec<Entry> {
+    let mut out: Vec<Entry> = fig
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .map(|s| Entry { label: s.label.clone(), color: rgb(s.side), swatch: Swatch::Mark(s.mark) })
+        .collect();
+    if let Some(b) = &fig.bars {
+        out.extend(b.series.iter().map(|s| Entry { label: s.label.clone(), color: rgb(s.side), swatch: Swatch::Bar }));
+    }
+    if let Some(h) = fig.heat.as_ref().filter(|h| h.cells.iter().any(|c| c.value.is_none())) {
+        out.push(Entry { label: h.missing.clone(), color: MISSING, swatch: Swatch::Missing });
+    }
+    out
+}
+
+/// Legend grid: `(columns, column width, rows)`.
+fn legend_grid(entries: &[Entry]) -> (u32, u32, u32) {
+    if entries.is_empty() {
+        return (1, WIDTH, 0);
+    }
     register_font();
+    let font = ("sans-serif", LEGEND_FONT).into_font();
+    let widest = entries.iter().map(|e| font.box_size(&e.label).map_or(8 * e.label.len() as u32, |b| b.0)).max();
+    let column = widest.unwrap_or(0) + SWATCH + 18;
+    let columns = ((WIDTH - 24) / column).clamp(1, entries.len() as u32);
+    let rows = (entries.len() as u32).div_ceil(columns);
+    (columns, column, rows)
+}
+
+/// Pixel size of `fig`: the chart plus the legend band.
+pub fn size(fig: &Figure) -> (u32, u32) {
+    let (_, _, rows) = legend_grid(&entries(fig));
+    (WIDTH, CHART_HEIGHT + if rows > 0 { rows * LEGEND_ROW + 16 } else { 0 })
+}
+
+/// What one drawing pass draws.
+#[derive(Clone, Copy, PartialEq)]
+enum Layer {
+    /// Everything (the PNG).
+    All,
+    /// Background, axes, grid, title, colour bar.
+    Base,
+    /// The k-th data layer (see [`data_layers`]).
+    Data(usize),
+    Legend,
+}
+
+impl Layer {
+    fn base(self) -> bool {
+        matches!(self, Layer::All | Layer::Base)
+    }
+    fn data(self, k: usize) -> bool {
+        self == Layer::All || self == Layer::Data(k)
+    }
+}
+
+/// The data layers of a figure, `(label, mark name)`: its series, its bar series, or its heat-map cells.
+fn data_layers(fig: &Figure) -> Vec<(String, &'static str)> {
+    let name = |m: Mark| match m {
+        Mark::Line => "line",
+        Mark::Dashed => "dashed",
+        Mark::Points => "points",
+        Mark::Crosses => "crosses",
+    };
+    if let Some(b) = &fig.bars {
+        b.series.iter().map(|s| (s.label.clone(), "bars")).collect()
+    } else if let Some(h) = &fig.heat {
+        vec![(h.metric.clone(), "heat")]
+    } else {
+        fig.series
+            .iter()
+            .map(|s| (s.label.clone(), if s.side == Side::Geometry { "geometry" } else { name(s.mark) }))
+            .collect()
+    }
+}
+
+fn render_svg(fig: &Figure, layer: Layer) -> Result<String, String> {
     let mut out = String::new();
     {
-        let root = SVGBackend::with_string(&mut out, SIZE).into_drawing_area();
-        draw(&root, fig)?;
+        let root = SVGBackend::with_string(&mut out, size(fig)).into_drawing_area();
+        draw(&root, fig, layer)?;
         root.present().map_err(|e| e.to_string())?;
     }
-    Ok(out)
+    // The elements only, without the document's own <svg> element.
+    let start = out.find("<svg").and_then(|i| out[i..].find('>').map(|j| i + j + 1)).unwrap_or(0);
+    let end = out.rfind("</svg>").unwrap_or(out.len());
+    Ok(out[start..end].trim_matches('\n').to_string() + "\n")
+}
+
+/// Draws `fig` as an SVG document, one group per data layer and one for the legend.
+pub fn svg(fig: &Figure) -> Result<String, String> {
+    register_font();
+    let (w, h) = size(fig);
+    let mut doc =
+        format!("<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" xmlns=\"http://www.w3.org/2000/svg\">\n");
+    doc.push_str(&render_svg(fig, Layer::Base)?);
+    for (k, (label, mark)) in data_layers(fig).iter().enumerate() {
+        doc.push_str(&format!(
+            "<g class=\"series\" data-label=\"{}\" data-mark=\"{mark}\">\n",
+            super::html::esc(label)
+        ));
+        doc.push_str(&render_svg(fig, Layer::Data(k))?);
+        doc.push_str("</g>\n");
+    }
+    if !entries(fig).is_empty() {
+        doc.push_str("<g class=\"legend\">\n");
+        doc.push_str(&render_svg(fig, Layer::Legend)?);
+        doc.push_str("</g>\n");
+    }
+    doc.push_str("</svg>\n");
+    Ok(doc)
 }
 
 /// Draws `fig` into a PNG file.
 pub fn png(fig: &Figure, path: &Path) -> Result<(), String> {
     register_font();
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    draw(&root, fig)?;
+    let root = BitMapBackend::new(path, size(fig)).into_drawing_area();
+    draw(&root, fig, Layer::All)?;
     root.present().map_err(|e| format!("{}: {e}", path.display()))
-}
-
-fn rgb(side: super::figure::Side) -> RGBColor {
-    let (r, g, b) = side.rgb();
-    RGBColor(r, g, b)
 }
 
 /// Padded data range; a degenerate range is widened so that the axes exist.
@@ -53,18 +181,27 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), String> {
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: Layer) -> Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
-    root.fill(&WHITE).map_err(e)?;
+    if layer.base() {
+        root.fill(&WHITE).map_err(e)?;
+    }
+    let (chart_area, legend_area) = root.split_vertically(CHART_HEIGHT);
+    if layer == Layer::All || layer == Layer::Legend {
+        draw_legend(&legend_area, &entries(fig))?;
+    }
     if let Some(bars) = &fig.bars {
-        return draw_bars(root, fig, bars);
+        return draw_bars(&chart_area, fig, bars, layer);
+    }
+    if let Some(heat) = &fig.heat {
+        return draw_heat(&chart_area, fig, heat, layer);
     }
     let Some((x0, x1, y0, y1)) = fig.bounds() else { return Ok(()) };
     let (mut x0, mut x1) = padded(x0, x1);
     let (mut y0, mut y1) = padded(y0, y1);
     if fig.equal_aspect {
-        // Plot area is about (SIZE.0 - 90) x (SIZE.1 - 100) pixels.
-        let aspect = (SIZE.0 as f64 - 90.0) / (SIZE.1 as f64 - 100.0);
+        // Plot area is about (WIDTH - 90) x (CHART_HEIGHT - 100) pixels.
+        let aspect = (WIDTH as f64 - 90.0) / (CHART_HEIGHT as f64 - 100.0);
         let (w, h) = (x1 - x0, y1 - y0);
         if w / h > aspect {
             let extra = w / aspect - h;
@@ -76,103 +213,316 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Resu
             x1 += extra / 2.0;
         }
     }
-    let mut chart = ChartBuilder::on(root)
-        .caption(&fig.title, ("sans-serif", 20))
+    let mut chart = ChartBuilder::on(&chart_area)
+        .caption(&fig.title, ("sans-serif", 20).into_font().color(&BLACK.mix(if layer.base() { 1.0 } else { 0.0 })))
         .margin(12)
         .x_label_area_size(40)
-        .y_label_area_size(70)
+        .y_label_area_size(80)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
-    chart
-        .configure_mesh()
-        .x_desc(fig.x_label.as_str())
-        .y_desc(fig.y_label.as_str())
-        .label_style(("sans-serif", 13))
-        .draw()
-        .map_err(e)?;
-    for s in &fig.series {
+    if layer.base() {
+        chart
+            .configure_mesh()
+            .x_desc(fig.x_label.as_str())
+            .y_desc(fig.y_label.as_str())
+            .x_label_formatter(&|v| tick(*v, x1 - x0))
+            .y_label_formatter(&|v| tick(*v, y1 - y0))
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(e)?;
+    }
+    for (_, s) in fig.series.iter().enumerate().filter(|(k, _)| layer.data(*k)) {
         let color = rgb(s.side);
-        let style = color.stroke_width(2);
-        for (k, path) in s.paths.iter().enumerate() {
+        let style = color.stroke_width(if s.side == Side::Geometry { 1 } else { 2 });
+        for path in &s.paths {
             let pts = path.iter().map(|p| (p[0], p[1]));
-            let anno = match s.mark {
-                Mark::Line => chart.draw_series(LineSeries::new(pts, style)).map_err(e)?,
-                Mark::Dashed => chart.draw_series(DashedLineSeries::new(pts, 6, 4, style)).map_err(e)?,
-                Mark::Points => chart.draw_series(pts.map(|p| Circle::new(p, 3, color.filled()))).map_err(e)?,
-            };
-            if k == 0 && !s.label.is_empty() {
-                anno.label(s.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(3)));
+            match s.mark {
+                // A path of one point draws no line: mark it, so that no datum vanishes.
+                Mark::Line | Mark::Dashed if path.len() == 1 => {
+                    chart.draw_series(pts.map(|p| Circle::new(p, 2, color.filled()))).map_err(e)?;
+                }
+                Mark::Line => {
+                    chart.draw_series(LineSeries::new(pts, style)).map_err(e)?;
+                }
+                Mark::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(pts, 7, 5, style)).map_err(e)?;
+                }
+                Mark::Points => {
+                    chart.draw_series(pts.map(|p| Circle::new(p, 4, color.filled()))).map_err(e)?;
+                }
+                Mark::Crosses => {
+                    chart.draw_series(pts.map(|p| Cross::new(p, 5, color.stroke_width(2)))).map_err(e)?;
+                }
             }
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.4))
-        .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(e)?;
     Ok(())
+}
+
+/// An axis tick on an axis spanning `span`: at most four significant digits, no trailing zeros ("2", "0.05",
+/// "1.5e-4"); rounding noise next to zero is zero.
+fn tick(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
+        return "0".into();
+    }
+    if v.abs() < 1e-3 || v.abs() >= 1e6 {
+        return format!("{v:.2e}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// The legend band: entries in rows of equal columns, each a sample of the mark and its label.
+fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[Entry]) -> Result<(), String> {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let (columns, column, rows) = legend_grid(entries);
+    let width = (columns * column).min(WIDTH - 16);
+    let left = ((WIDTH - width) / 2) as i32;
+    let box_ =
+        Rectangle::new([(left - 6, 4), (left + width as i32 + 6, (rows * LEGEND_ROW + 10) as i32)], BLACK.mix(0.4));
+    area.draw(&box_).map_err(e)?;
+    let text = ("sans-serif", LEGEND_FONT).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
+    for (k, entry) in entries.iter().enumerate() {
+        let (row, col) = (k as u32 / columns, k as u32 % columns);
+        let x = left + (col * column) as i32;
+        let y = (14 + row * LEGEND_ROW) as i32;
+        let c = entry.color;
+        match entry.swatch {
+            Swatch::Mark(Mark::Line) => area.draw(&PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(2))),
+            Swatch::Mark(Mark::Dashed) => {
+                for d in [0, 10, 20] {
+                    area.draw(&PathElement::new(vec![(x + d, y), (x + d + 6, y)], c.stroke_width(2))).map_err(e)?;
+                }
+                Ok(())
+            }
+            Swatch::Mark(Mark::Points) => area.draw(&Circle::new((x + 12, y), 4, c.filled())),
+            Swatch::Mark(Mark::Crosses) => area.draw(&Cross::new((x + 12, y), 5, c.stroke_width(2))),
+            Swatch::Bar => area.draw(&Rectangle::new([(x + 4, y - 6), (x + 20, y + 6)], c.filled())),
+            Swatch::Missing => {
+                area.draw(&Rectangle::new([(x + 4, y - 6), (x + 20, y + 6)], c.filled())).map_err(e)?;
+                area.draw(&Cross::new((x + 12, y), 5, BLACK.stroke_width(1)))
+            }
+        }
+        .map_err(e)?;
+        area.draw(&Text::new(entry.label.clone(), (x + SWATCH as i32, y), text.clone())).map_err(e)?;
+    }
+    Ok(())
+}
+
+/// Where a bar chart's value axis is cut, if one bar would flatten the rest: at four times the 75th percentile
+/// of the nonzero magnitudes, when some bar exceeds that.
+pub fn bar_cut(bars: &Bars) -> Option<f64> {
+    let mut m: Vec<f64> = bars
+        .series
+        .iter()
+        .flat_map(|s| s.values.iter())
+        .map(|v| v.abs())
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .collect();
+    if m.len() < 3 {
+        return None;
+    }
+    m.sort_by(f64::total_cmp);
+    let cut = 4.0 * m[(3 * (m.len() - 1)) / 4];
+    (m[m.len() - 1] > cut).then_some(cut)
+}
+
+/// A short value for a cut bar's label.
+fn short(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e4) {
+        format!("{v:.2e}")
+    } else {
+        format!("{v:.3}")
+    }
 }
 
 fn draw_bars<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
-    bars: &super::figure::Bars,
+    bars: &Bars,
+    layer: Layer,
 ) -> Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
-    let values = bars.series.iter().flat_map(|s| s.values.iter().copied()).filter(|v| v.is_finite());
+    let cut = bar_cut(bars);
+    let clip = |v: f64| cut.map_or(v, |c| v.clamp(-c, c));
+    let values = bars.series.iter().flat_map(|s| s.values.iter().copied()).filter(|v| v.is_finite()).map(clip);
     let (lo, hi) = values.fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
     let (y0, y1) = padded(lo, hi);
     let n = bars.groups.len().max(1);
     let groups = bars.groups.clone();
     let mut chart = ChartBuilder::on(root)
-        .caption(&fig.title, ("sans-serif", 20))
+        .caption(&fig.title, ("sans-serif", 20).into_font().color(&BLACK.mix(if layer.base() { 1.0 } else { 0.0 })))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(80)
+        .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y0..y1)
+        .map_err(e)?;
+    if layer.base() {
+        let y_desc = match cut {
+            Some(c) => format!("{} (axis cut at {})", fig.y_label, short(c)),
+            None => fig.y_label.clone(),
+        };
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(n)
+            .x_label_formatter(&|x| {
+                let i = x.round();
+                if (x - i).abs() < 1e-6 && i >= 0.0 {
+                    groups.get(i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .x_desc(fig.x_label.as_str())
+            .y_desc(y_desc)
+            .y_label_formatter(&|v| tick(*v, y1 - y0))
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(e)?;
+    }
+    let k = bars.series.len().max(1) as f64;
+    let width = 0.8 / k;
+    // The height of a zero bar, so that a zero reads as a zero and not as a missing value.
+    let tick = 0.004 * (y1 - y0);
+    let label = ("sans-serif", 11).into_font().transform(FontTransform::Rotate90).color(&BLACK);
+    for (j, s) in bars.series.iter().enumerate().filter(|(j, _)| layer.data(*j)) {
+        let color = rgb(s.side);
+        for (g, &v) in s.values.iter().enumerate().filter(|(_, v)| v.is_finite()) {
+            let left = g as f64 - 0.4 + j as f64 * width;
+            let right = left + width * 0.9;
+            let top = if v.abs() < tick { tick.copysign(v) } else { clip(v) };
+            chart.draw_series([Rectangle::new([(left, 0.0), (right, top)], color.filled())]).map_err(e)?;
+            if clip(v) != v {
+                // A white break across the cut bar, below its value written beside it.
+                let b = 0.6 * top;
+                chart.draw_series([Rectangle::new([(left, b), (right, b - 0.03 * top)], WHITE.filled())]).map_err(e)?;
+                chart
+                    .draw_series([Text::new(format!("{} (cut)", short(v)), (right, top), label.clone())])
+                    .map_err(e)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Colour of heat-map cells without a value.
+const MISSING: RGBColor = RGBColor(215, 215, 215);
+
+/// Viridis, a perceptually uniform sequential scale that also reads in greyscale, at `u` in [0, 1].
+fn viridis(u: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 9] = [
+        (68, 1, 84),
+        (71, 45, 123),
+        (59, 82, 139),
+        (44, 114, 142),
+        (33, 145, 140),
+        (40, 174, 128),
+        (94, 201, 98),
+        (173, 220, 48),
+        (253, 231, 37),
+    ];
+    let x = u.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - i as f64;
+    let mix = |a: u8, b: u8| (a as f64 + f * (b as f64 - a as f64)).round() as u8;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The `log10` range of a heat map's values, widened to whole decades.
+fn heat_range(heat: &HeatMap) -> (f64, f64) {
+    let logs = heat.cells.iter().filter_map(|c| c.value).filter(|v| *v > 0.0 && v.is_finite()).map(f64::log10);
+    let (lo, hi) = logs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi {
+        (-3.0, 0.0)
+    } else {
+        (lo.floor(), hi.ceil().max(lo.floor() + 1.0))
+    }
+}
+
+fn draw_heat<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    heat: &HeatMap,
+    layer: Layer,
+) -> Result<(), String> {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    let Some((x0, x1, y0, y1)) = fig.bounds() else { return Ok(()) };
+    let (map_area, bar_area) = root.split_horizontally(WIDTH - COLOUR_BAR);
+    let (lo, hi) = heat_range(heat);
+    let colour = |v: f64| viridis((v.max(f64::MIN_POSITIVE).log10().max(lo) - lo) / (hi - lo));
+    let mut chart = ChartBuilder::on(&map_area)
+        .caption(&fig.title, ("sans-serif", 18).into_font().color(&BLACK.mix(if layer.base() { 1.0 } else { 0.0 })))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
-        .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y0..y1)
+        .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(n)
-        .x_label_formatter(&|x| {
-            let i = x.round();
-            if (x - i).abs() < 1e-6 && i >= 0.0 {
-                groups.get(i as usize).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        })
-        .x_desc(fig.x_label.as_str())
-        .y_desc(fig.y_label.as_str())
-        .label_style(("sans-serif", 13))
-        .draw()
-        .map_err(e)?;
-    let k = bars.series.len().max(1) as f64;
-    let width = 0.8 / k;
-    for (j, s) in bars.series.iter().enumerate() {
-        let color = rgb(s.side);
-        let rects = s.values.iter().enumerate().filter(|(_, v)| v.is_finite()).map(move |(g, &v)| {
-            let left = g as f64 - 0.4 + j as f64 * width;
-            Rectangle::new([(left, 0.0), (left + width * 0.9, v)], color.filled())
-        });
+    if layer.base() {
         chart
-            .draw_series(rects)
-            .map_err(e)?
-            .label(s.label.as_str())
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], color.filled()));
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.4))
-        .label_font(("sans-serif", 12))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc(fig.x_label.as_str())
+            .y_desc(fig.y_label.as_str())
+            .x_label_formatter(&|v| tick(*v, x1 - x0))
+            .y_label_formatter(&|v| tick(*v, y1 - y0))
+            .label_style(("sans-serif", 13))
+            .draw()
+            .map_err(e)?;
+        // The colour bar: the scale in decades, and the name of the metric along it.
+        let mut bar = ChartBuilder::on(&bar_area)
+            .margin_top(44)
+            .margin_bottom(52)
+            .margin_right(66)
+            .y_label_area_size(0)
+            .right_y_label_area_size(44)
+            .build_cartesian_2d(0.0..1.0, lo..hi)
+            .map_err(e)?;
+        bar.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_labels((hi - lo) as usize + 1)
+            .y_label_formatter(&|v| format!("1e{}", v.round()))
+            .label_style(("sans-serif", 12))
+            .draw()
+            .map_err(e)?;
+        let steps = 64;
+        bar.draw_series((0..steps).map(|k| {
+            let (a, b) = (lo + (hi - lo) * k as f64 / steps as f64, lo + (hi - lo) * (k + 1) as f64 / steps as f64);
+            Rectangle::new([(0.0, a), (1.0, b)], viridis((k as f64 + 0.5) / steps as f64).filled())
+        }))
         .map_err(e)?;
+        let (w, h) = bar_area.dim_in_pixel();
+        let name = ("sans-serif", 13).into_font().transform(FontTransform::Rotate270).color(&BLACK);
+        bar_area
+            .draw(&Text::new(
+                heat.metric.clone(),
+                (w as i32 - 22, h as i32 / 2 + 4 * heat.metric.len() as i32 / 2),
+                name,
+            ))
+            .map_err(e)?;
+    }
+    if layer.data(0) {
+        let text = ("sans-serif", 12).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Center));
+        for c in &heat.cells {
+            let fill = c.value.map_or(MISSING, colour);
+            chart.draw_series([Rectangle::new([(c.x[0], c.y[0]), (c.x[1], c.y[1])], fill.filled())]).map_err(e)?;
+            let dark = c.value.is_some_and(|v| (v.max(f64::MIN_POSITIVE).log10() - lo) / (hi - lo) < 0.6);
+            let centre = (0.5 * (c.x[0] + c.x[1]), 0.5 * (c.y[0] + c.y[1]));
+            let label = if c.value.is_none() { "missed".to_string() } else { c.text.clone() };
+            chart
+                .draw_series([Text::new(label, centre, text.clone().color(if dark { &WHITE } else { &BLACK }))])
+                .map_err(e)?;
+        }
+    }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! A stability map of the engine: for a disk dropped on a floor (`e = 0.5`, frictionless, rapier f64), the
 //! worst engine error of the first impact over a grid of engine time steps and impact speeds. The error is the
 //! larger of the relative normal-impulse error and the exact shape's penetration relative to the radius; a
-//! missing engine impact counts as infinite. The figure is a heat map drawn as one point series per error band.
+//! missing engine impact counts as infinite. The figure is a heat map of it on a sequential colour scale.
 
 use std::path::{Path, PathBuf};
 
@@ -12,7 +12,7 @@ use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::compare;
 use crate::engine::{self, EngineOptions};
 use crate::output::write_atomic;
-use crate::report::figure::{Figure, Mark, Side};
+use crate::report::figure::{Figure, HeatCell, HeatMap};
 use crate::report::plot;
 use crate::scene::file::ShapeFile;
 
@@ -22,8 +22,6 @@ pub const STEPS: [f64; 7] = [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1];
 pub const SPEEDS: [f64; 7] = [0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0];
 /// Disk radius (m).
 pub const RADIUS: f64 = 0.5;
-/// Upper edges of the error bands (the last band is everything above, and missed impacts).
-pub const BANDS: [f64; 4] = [1e-3, 1e-2, 1e-1, 1.0];
 
 /// One grid cell.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -89,16 +87,21 @@ pub fn cell(dt: f64, speed: f64) -> Cell {
     }
 }
 
-fn band_label(i: usize) -> String {
-    let pct = |x: f64| format!("{}", x * 100.0);
-    match i {
-        0 => format!("< {} %", pct(BANDS[0])),
-        i if i < BANDS.len() => format!("{}-{} %", pct(BANDS[i - 1]), pct(BANDS[i])),
-        _ => format!(">= {} % or missed", pct(BANDS[BANDS.len() - 1])),
-    }
+/// Edges of the cells around sorted grid values: midway between neighbours, as far out at the ends.
+fn edges(centres: &[f64]) -> Vec<f64> {
+    let n = centres.len();
+    let mid = |i: usize| 0.5 * (centres[i] + centres[i + 1]);
+    let mut e = vec![if n > 1 { 2.0 * centres[0] - mid(0) } else { centres[0] - 0.5 }];
+    e.extend((0..n.saturating_sub(1)).map(mid));
+    e.push(if n > 1 { 2.0 * centres[n - 1] - mid(n - 2) } else { centres[0] + 0.5 });
+    e
 }
 
-/// The figure of a grid: x = log10 dt, y = log10 speed, one point series per error band.
+/// The name of the metric the map shows.
+pub const METRIC: &str = "worst of |Lambda_N rel. error| and penetration / radius";
+
+/// The figure of a grid: a heat map over x = log10 dt, y = log10 speed, coloured by the cell's worst error on a
+/// sequential (log) scale, each cell's value written in it.
 pub fn figure(cells: &[Cell]) -> Figure {
     let mut fig = Figure::new(
         "stability-map",
@@ -106,24 +109,24 @@ pub fn figure(cells: &[Cell]) -> Figure {
         "log10 engine dt (s)",
         "log10 impact speed (m/s)",
     );
-    for i in 0..=BANDS.len() {
-        let lo = if i == 0 { f64::NEG_INFINITY } else { BANDS[i - 1] };
-        let hi = BANDS.get(i).copied().unwrap_or(f64::INFINITY);
-        let pts: Vec<[f64; 2]> = cells
-            .iter()
-            .filter(|c| c.worst >= lo && (c.worst < hi || (i == BANDS.len() && c.worst.is_infinite())))
-            .map(|c| [c.dt.log10(), c.speed.log10()])
-            .collect();
-        if !pts.is_empty() {
-            fig = fig.line(&band_label(i), Side::Law(i), Mark::Points, pts);
-        }
-    }
-    // Room above the grid for the legend (an unlabelled one-point line: nothing is drawn).
-    let top = SPEEDS[SPEEDS.len() - 1].log10() + 1.0;
-    fig = fig.line("", Side::Geometry, Mark::Line, vec![[STEPS[0].log10(), top]]);
-    fig.caption = "Worst of |Lambda_N,engine / Lambda_N,exact - 1| and penetration / radius at the first impact; \
-                   rapier2d f64, 8 solver iterations, exact model Newton frictionless."
-        .into();
+    let logs = |v: &[f64]| v.iter().map(|x| x.log10()).collect::<Vec<_>>();
+    let (xs, ys) = (edges(&logs(&STEPS)), edges(&logs(&SPEEDS)));
+    let cell_of = |c: &Cell| {
+        let i = STEPS.iter().position(|&d| d == c.dt)?;
+        let j = SPEEDS.iter().position(|&v| v == c.speed)?;
+        let value = c.worst.is_finite().then_some(c.worst);
+        let text = value.map_or(String::new(), |v| format!("{:.2} %", 100.0 * v));
+        Some(HeatCell { x: [xs[i], xs[i + 1]], y: [ys[j], ys[j + 1]], value, text })
+    };
+    fig.heat = Some(HeatMap {
+        metric: METRIC.into(),
+        cells: cells.iter().filter_map(cell_of).collect(),
+        missing: "no engine impact paired (missed)".into(),
+    });
+    fig.caption = format!(
+        "Colour: {METRIC} at the first impact (log scale, colour bar), each cell's value written in it; grey: \
+         the engine missed the impact. rapier2d f64, 8 solver iterations, exact model Newton frictionless."
+    );
     fig
 }
 
