@@ -62,7 +62,7 @@ pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
     figs.extend(impulses(r));
     if r.engine.is_some() {
         figs.push(errors_over_time(r));
-        figs.push(impact_errors(r));
+        figs.extend(impact_errors(r));
     }
     figs.extend(super::contact::contact_figures(r));
     if let Some(p) = paper {
@@ -154,7 +154,7 @@ fn energy(r: &RunResult) -> Figure {
     let v = |s: &BodyState| sc.body.potential_energy(s, &sc.gravity);
     let series = |g: &dyn Fn(&BodyState) -> f64| times.iter().zip(&exact).map(|(&t, s)| [t, g(s)]).collect();
     f = f.line("kinetic, exact", Side::Analytic, Mark::Line, series(&k));
-    f = f.line("potential, exact", Side::Law(0), Mark::Line, series(&v));
+    f = f.line("potential, exact", Side::ExactOn(1), Mark::Line, series(&v));
     f = f.line("total, exact", Side::Paper, Mark::Line, series(&|s| k(s) + v(s)));
     if let Some(e) = &r.engine {
         let step = (e.samples.len() / 2000).max(1);
@@ -162,8 +162,8 @@ fn energy(r: &RunResult) -> Figure {
             e.samples.iter().step_by(step).map(|s| [s.t, g(s)]).collect::<Vec<_>>()
         };
         f = f.line("kinetic, engine", Side::Engine, Mark::Dashed, pick(&|s| s.kinetic_energy));
-        f = f.line("potential, engine", Side::Law(1), Mark::Dashed, pick(&|s| s.potential_energy));
-        f = f.line("total, engine", Side::Law(3), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
+        f = f.line("potential, engine", Side::EngineOn(1), Mark::Dashed, pick(&|s| s.potential_energy));
+        f = f.line("total, engine", Side::EngineOn(2), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
     }
     f.caption = energy_caption(r);
     f
@@ -269,9 +269,13 @@ fn errors_over_time(r: &RunResult) -> Figure {
     f
 }
 
-fn impact_errors(r: &RunResult) -> Figure {
-    let c = r.comparison.as_ref().expect("called with a comparison");
+/// The per-impact errors, if any impact is paired.
+fn impact_errors(r: &RunResult) -> Option<Figure> {
+    let c = r.comparison.as_ref()?;
     let pairs: Vec<_> = c.pairs.iter().take(MAX_IMPACTS).collect();
+    if pairs.is_empty() {
+        return None;
+    }
     let mut f = Figure::new("impact_errors", "Per-impact errors of the engine against the reference", "", "error");
     f.bars = Some(Bars {
         groups: pairs.iter().map(|p| format!("impact {}", p.analytic + 1)).collect(),
@@ -299,7 +303,7 @@ fn impact_errors(r: &RunResult) -> Figure {
         ],
     });
     f.caption = "Engine minus reference for each paired impact.".into();
-    f
+    Some(f)
 }
 
 fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
@@ -371,5 +375,12 @@ fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
         ],
     });
     l.caption = "The engine does not split an impact into compression and expansion, so it has no bar here.".into();
-    vec![v, l]
+    let mut figs = vec![v, l];
+    // A quantity the table does not print (Lambda_HC without friction) has no bars.
+    for f in &mut figs {
+        if let Some(b) = &mut f.bars {
+            b.series.retain(|s| s.values.iter().any(|v| v.is_finite()));
+        }
+    }
+    figs
 }

@@ -49,10 +49,12 @@ fn difference(engine: f64, exact: f64, floor: f64, unit: &str, more: &str, less:
 
 /// Four significant digits.
 fn sig(x: f64) -> String {
-    if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() < 1e-3 || x.abs() >= 1e5 {
         format!("{x:.3e}")
     } else {
-        format!("{:.*}", (3 - x.abs().max(1e-300).log10().floor() as i32).clamp(0, 6) as usize, x)
+        format!("{:.*}", (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize, x)
     }
 }
 

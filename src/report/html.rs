@@ -11,8 +11,8 @@ use super::figure::Figure;
 use super::findings::Finding;
 use super::paper::PaperTable;
 
-const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}\
-table{border-collapse:collapse;margin:.5em 0 1.5em;font-size:.85em}td,th{border:1px solid #ccc;padding:.2em .5em;\
+const STYLE: &str = "body{font-family:sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222}\
+table{border-collapse:collapse;margin:.5em 0 1.5em;font-size:.8em}td,th{border:1px solid #ccc;padding:.2em .4em;\
 text-align:right}th{background:#f2f2f2}td.l,th.l{text-align:left}figure{margin:1.5em 0}figcaption{font-size:.85em;\
 color:#555}img{max-width:100%;height:auto;border:1px solid #eee}.pass{color:#1a7f37}.fail{color:#c00;font-weight:bold}\
 li{margin:.4em 0}code{background:#f6f6f6}.metric{color:#666;font-size:.85em;white-space:nowrap}\
