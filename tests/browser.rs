@@ -17,7 +17,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::root;
+use common::{distinct_colours, root};
 use serde_json::Value;
 
 /// Viewport width the pages must fit.
@@ -144,18 +144,11 @@ fn instrumented(page: &Path) -> String {
     out.push_str(rest);
     // The images' own style: at most the page's width, aspect kept.
     let css = "<style>span.inlined svg{display:block;max-width:100%;height:auto;border:1px solid #eee}</style>";
-    out.replacen("</head>", &format!("{css}</head>"), 1).replacen("</body>", &format!("<script>{SCRIPT}</script></body>"), 1)
-}
-
-fn distinct_colours(png_path: &Path) -> usize {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(png_path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    let mut colours: Vec<&[u8]> = buf[..info.buffer_size()].chunks(info.color_type.samples()).collect();
-    colours.sort();
-    colours.dedup();
-    colours.len()
+    out.replacen("</head>", &format!("{css}</head>"), 1).replacen(
+        "</body>",
+        &format!("<script>{SCRIPT}</script></body>"),
+        1,
+    )
 }
 
 /// Checks one page; returns what is wrong with it.
@@ -219,7 +212,8 @@ fn check_page(page: &Path, shots: &Path, name: &str) -> Vec<String> {
         format!("--screenshot={}", shot.display()),
         format!("file://{}", page.display()),
     ]);
-    let console: Vec<&str> = log.lines().filter(|l| l.contains("CONSOLE") || l.contains("ERR_FILE_NOT_FOUND")).collect();
+    let console: Vec<&str> =
+        log.lines().filter(|l| l.contains("CONSOLE") || l.contains("ERR_FILE_NOT_FOUND")).collect();
     if !ok || !console.is_empty() {
         problems.push(format!("{name}: screenshot failed or console errors: {console:?}"));
     } else if distinct_colours(&shot) <= 16 {
@@ -243,8 +237,11 @@ fn every_page_shows_its_data_and_fits_the_viewport() {
         .unwrap()
         .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "toml"))
         .count();
-    let mut dirs: Vec<PathBuf> =
-        std::fs::read_dir(&reports).unwrap().map(|e| e.unwrap().path()).filter(|p| p.join("index.html").exists()).collect();
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&reports)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.join("index.html").exists())
+        .collect();
     dirs.sort();
     assert_eq!(dirs.len(), scenes, "a page per scene file in reference/scenes");
     for d in &dirs {
@@ -256,4 +253,30 @@ fn every_page_shows_its_data_and_fits_the_viewport() {
         println!("PROBLEM {p}");
     }
     assert!(problems.is_empty(), "{} problems (listed above)", problems.len());
+}
+
+/// The checks can fail: a page with a legend over a data path, a series of one-point paths and a table wider than
+/// the viewport is reported on all three counts.
+#[test]
+fn the_checks_catch_a_broken_page() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = "<svg width=\"400\" height=\"300\" viewBox=\"0 0 400 300\" xmlns=\"http://www.w3.org/2000/svg\">\n\
+               <g class=\"series\" data-label=\"under the legend\" data-mark=\"line\">\
+               <polyline fill=\"none\" stroke=\"#000\" points=\"10,10 100,100 200,150 300,200 350,250 390,290\"/></g>\n\
+               <g class=\"series\" data-label=\"one-point paths\" data-mark=\"line\">\
+               <polyline fill=\"none\" stroke=\"#000\" points=\"10,10\"/><polyline fill=\"none\" stroke=\"#000\" points=\"20,20\"/></g>\n\
+               <g class=\"legend\"><rect x=\"150\" y=\"120\" width=\"100\" height=\"60\" fill=\"none\" stroke=\"#000\"/></g>\n</svg>\n";
+    std::fs::write(dir.path().join("fig.svg"), svg).unwrap();
+    let page = dir.path().join("index.html");
+    std::fs::write(
+        &page,
+        "<!DOCTYPE html>\n<html><head><title>t</title></head><body><img src=\"fig.svg\" width=\"400\" height=\"300\"/>\
+         <table style=\"width:1500px\"><tr><td>wide</td></tr></table></body></html>\n",
+    )
+    .unwrap();
+    let problems = check_page(&page, dir.path(), "broken");
+    println!("{problems:#?}");
+    assert!(problems.iter().any(|p| p.contains("'under the legend'") && p.contains("under the legend")));
+    assert!(problems.iter().any(|p| p.contains("'one-point paths'") && p.contains("draws 0 line vertices")));
+    assert!(problems.iter().any(|p| p.contains("px wide in a 1280 px viewport")));
 }

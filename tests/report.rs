@@ -1,27 +1,28 @@
 //! The HTML reports: well formed, every referenced figure present and non-trivial, figure data equal to the
-//! summary it came from, and a real browser (headless Chromium) renders the pages without console errors.
+//! summary it came from, findings that read right, long tables folded. (tests/browser.rs renders them.)
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::Command;
 
+use common::{distinct_colours, root};
 use serde_json::Value;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 /// Runs two reference scenes (one of them a paper scene) into a fresh folder.
 fn run_reports() -> tempfile::TempDir {
+    run_scenes(&["paper-fitted-newton-frictionless", "box-flat-landing"])
+}
+
+/// Runs reference scenes into a fresh folder.
+fn run_scenes(names: &[&str]) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
+    let files: Vec<String> = names.iter().map(|n| format!("reference/scenes/{n}.toml")).collect();
     let out = Command::new(env!("CARGO_BIN_EXE_xcheck"))
         .current_dir(root())
-        .args([
-            "run",
-            "reference/scenes/paper-fitted-newton-frictionless.toml",
-            "reference/scenes/box-flat-landing.toml",
-            "--quiet",
-            "--out",
-        ])
+        .arg("run")
+        .args(&files)
+        .args(["--quiet", "--no-log", "--out"])
         .arg(dir.path())
         .output()
         .unwrap();
@@ -44,18 +45,6 @@ fn references(page: &Path) -> Vec<String> {
     .unwrap_or_else(|e| panic!("{} is not well formed: {e}", page.display()));
     assert!(!text.contains("http://") && !text.contains("https://") && !text.contains("<script"), "offline page");
     doc.descendants().filter_map(|n| n.attribute("src").or(n.attribute("href"))).map(str::to_string).collect()
-}
-
-fn distinct_colours(png_path: &Path) -> usize {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(png_path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    let px = info.color_type.samples();
-    let mut colours: Vec<&[u8]> = buf[..info.buffer_size()].chunks(px).collect();
-    colours.sort();
-    colours.dedup();
-    colours.len()
 }
 
 #[test]
@@ -143,44 +132,73 @@ fn figure_data_match_the_summary() {
     }
 }
 
-/// Headless Chromium, started as the machine notes prescribe for this closed network.
-fn chromium_screenshot(page: &Path, png_out: &Path) -> (bool, String) {
-    let profile = tempfile::tempdir().unwrap();
-    let out = Command::new("chromium")
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--enable-logging=stderr",
-            "--v=0",
-            "--window-size=1100,1400",
-            "--hide-scrollbars",
-        ])
-        .arg(format!("--user-data-dir={}", profile.path().display()))
-        .arg(format!("--screenshot={}", png_out.display()))
-        .arg(format!("file://{}", page.display()))
-        .output()
-        .expect("chromium is installed by tests/setup.sh (apt-get install chromium)");
-    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
-
+/// The contact figures of the vibrating damper: one path per contact interval (never a run of one-point paths),
+/// each side labelled by the run that produced it, and the per-cycle friction work equal to the comparison's.
 #[test]
-fn a_real_browser_renders_the_pages() {
-    let dir = run_reports();
-    for page in [dir.path().join("index.html"), dir.path().join("paper-fitted-newton-frictionless/index.html")] {
-        let shot = dir.path().join("shot.png");
-        let (ok, log) = chromium_screenshot(&page, &shot);
-        let console: Vec<&str> =
-            log.lines().filter(|l| l.contains("CONSOLE") || l.contains("ERR_FILE_NOT_FOUND")).collect();
-        let colours = distinct_colours(&shot);
-        println!("{}: exit ok {ok}, {} distinct colours, console lines {console:?}", page.display(), colours);
-        assert!(ok, "{log}");
-        assert!(console.is_empty(), "console errors: {console:?}");
-        assert!(colours > 16, "the screenshot is blank");
+fn contact_figures_are_continuous_and_match_the_summary() {
+    let dir = run_scenes(&["damper-wedge-vibrating", "bouncing-disk"]);
+    let scene = dir.path().join("damper-wedge-vibrating");
+    let summary = json(&scene.join("summary.json"));
+    let force = json(&scene.join("contact-normal-force.json"));
+    let series = force["series"].as_array().unwrap();
+    let labels: Vec<&str> = series.iter().map(|s| s["label"].as_str().unwrap()).collect();
+    println!("normal force series: {labels:?}");
+    for side in ["exact", "engine"] {
+        for line in ["left-platform", "right-platform"] {
+            let label = format!("{side}, {line}");
+            assert_eq!(labels.iter().filter(|l| **l == label).count(), 1, "one series '{label}'");
+        }
     }
+    for s in series {
+        let paths = s["paths"].as_array().unwrap();
+        let lens: Vec<usize> = paths.iter().map(|p| p.as_array().unwrap().len()).collect();
+        println!("{}: {} paths of {:?} points", s["label"], paths.len(), &lens[..lens.len().min(8)]);
+        let points: usize = lens.iter().sum();
+        assert!(points > 100 && paths.len() * 10 <= points, "{} is broken into short paths", s["label"]);
+        let mark = if s["label"].as_str().unwrap().starts_with("exact") { "line" } else { "dashed" };
+        assert_eq!(s["mark"], mark, "solid exact, dashed engine");
+    }
+    // Per cycle: the figure's sum over the contacts is the comparison's, sign turned into dissipation.
+    let cycles = summary["comparison"]["contact"]["cycle_friction_work"].as_array().unwrap();
+    println!("{} cycles", cycles.len());
+    assert!(cycles.len() >= 14, "0.5 s at 30 Hz");
+    let fig = json(&scene.join("contact-cycle-work.json"));
+    for (label, k) in [("exact, all contacts", 0), ("engine, all contacts", 1)] {
+        let s = fig["series"].as_array().unwrap().iter().find(|s| s["label"] == label).unwrap();
+        let pts = s["paths"][0].as_array().unwrap();
+        assert_eq!(pts.len(), cycles.len());
+        for (p, c) in pts.iter().zip(cycles) {
+            let w: f64 = c["work"][k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).sum();
+            assert!((p[1].as_f64().unwrap() + w).abs() <= 1e-12 * w.abs().max(1e-12), "{label}: {p} vs {w}");
+        }
+    }
+    // The mean over the last cycles that the gate uses is the mean of those cycles' work.
+    let [a, e] = [0, 1].map(|k| summary["comparison"]["contact"]["friction_work_per_cycle"][k].as_f64().unwrap());
+    let n = summary["comparison"]["contact"]["cycles"].as_u64().unwrap() as usize;
+    let mean = |k: usize| {
+        cycles[cycles.len() - n..]
+            .iter()
+            .map(|c| c["work"][k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).sum::<f64>())
+            .sum::<f64>()
+            / n as f64
+    };
+    println!("per cycle over the last {n}: exact {a} (cycles {}), engine {e} (cycles {})", mean(0), mean(1));
+    assert!((mean(0) - a).abs() < 1e-9 && (mean(1) - e).abs() < 1e-9);
+
+    // The first finding is the per-cycle dissipation, with the word the numbers call for.
+    let page = std::fs::read_to_string(scene.join("index.html")).unwrap();
+    let first = page.split("<li>").nth(1).unwrap().split("</li>").next().unwrap();
+    println!("first finding: {first}");
+    let word = if -e < -a { "less" } else { "more" };
+    assert!(first.contains("[cycle_work_rel]") && first.contains(&format!("dissipates")) && first.contains(word));
+    let second = page.split("<li>").nth(2).unwrap();
+    assert!(second.contains("[cycle_friction_work]") && second.contains("not settled"), "{second}");
+
+    // A long impact table says how much of it is shown and folds the rest.
+    let bouncing = std::fs::read_to_string(dir.path().join("bouncing-disk/index.html")).unwrap();
+    let impacts = json(&dir.path().join("bouncing-disk/summary.json"))["analytic"]["impacts"].as_array().unwrap().len();
+    println!("bouncing-disk: {impacts} exact impacts");
+    assert!(impacts > 40);
+    assert!(bouncing.contains(&format!("40 of {impacts} rows shown")));
+    assert!(bouncing.contains(&format!("<details><summary>the other {} rows</summary>", impacts - 40)));
 }

@@ -138,6 +138,7 @@ pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
     let mut out = Vec::new();
     for (name, title, y, value, caption) in specs {
         let mut f = Figure::new(name, title, "t [s]", y);
+        f.x_range = Some([0.0, r.scene.duration]);
         for (i, line) in r.scene.obstacles.iter().enumerate() {
             for (run, h) in histories(r) {
                 let paths = paths(h, i, value);
@@ -160,6 +161,7 @@ pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
 /// The normal impulse of every impact over time, per obstacle: the impacts between (and into) the contact phases.
 fn impact_impulses(r: &RunResult) -> Option<Figure> {
     let mut f = Figure::new("contact-impacts", "Normal impulse of each impact", "t [s]", "Lambda_N [N s]");
+    f.x_range = Some([0.0, r.scene.duration]);
     let runs: Vec<(Run, &[ImpactRecord])> = std::iter::once((Run::Exact, r.reference.impacts.as_slice()))
         .chain(r.engine.as_ref().map(|e| (Run::Engine, e.impacts.as_slice())))
         .collect();

@@ -130,6 +130,8 @@ pub struct Figure {
     pub y_label: String,
     /// Same scale on both axes (for the motion in the plane).
     pub equal_aspect: bool,
+    /// The x axis spans at least this range (so that figures over the same run share their time axis).
+    pub x_range: Option<[f64; 2]>,
     pub series: Vec<Series>,
     pub bars: Option<Bars>,
     pub heat: Option<HeatMap>,
@@ -145,6 +147,7 @@ impl Figure {
             x_label: x_label.into(),
             y_label: y_label.into(),
             equal_aspect: false,
+            x_range: None,
             series: Vec::new(),
             bars: None,
             heat: None,
@@ -166,14 +169,16 @@ impl Figure {
             .iter()
             .flat_map(|s| s.paths.iter().flatten().copied())
             .chain(corners)
-            .filter(|p| p[0].is_finite() && p[1].is_finite());
+            .chain(self.x_range.iter().flat_map(|r| r.map(|x| [x, f64::NAN])))
+            .filter(|p| p[0].is_finite() && !p[1].is_infinite());
         let mut b: Option<(f64, f64, f64, f64)> = None;
+        // A point without a finite y widens only the x range (f64::min and max ignore NaN).
         for p in pts {
             b = Some(match b {
                 None => (p[0], p[0], p[1], p[1]),
                 Some((a, c, d, e)) => (a.min(p[0]), c.max(p[0]), d.min(p[1]), e.max(p[1])),
             });
         }
-        b
+        b.filter(|b| b.2.is_finite() && b.3.is_finite())
     }
 }

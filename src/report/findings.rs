@@ -40,16 +40,17 @@ fn difference(engine: f64, exact: f64, floor: f64, unit: &str, more: &str, less:
     let word = if d >= 0.0 { more } else { less };
     let size = d.abs() / exact.abs().max(floor);
     let text = if exact.abs() > floor {
-        format!("{:.1} % {word}", 100.0 * d.abs() / exact.abs())
+        let pct = 100.0 * d.abs() / exact.abs();
+        format!("{pct:.*} % {word}", if pct < 1.0 { 2 } else { 1 })
     } else {
         format!("{} {unit} {word}", sig(d.abs()))
     };
     (text, size)
 }
 
-/// Four significant digits.
+/// Four significant digits; rounding noise (below 1e-15) is zero.
 fn sig(x: f64) -> String {
-    if x == 0.0 {
+    if x.abs() < 1e-15 {
         "0".into()
     } else if x.abs() < 1e-3 || x.abs() >= 1e5 {
         format!("{x:.3e}")

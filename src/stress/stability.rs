@@ -115,7 +115,14 @@ pub fn figure(cells: &[Cell]) -> Figure {
         let i = STEPS.iter().position(|&d| d == c.dt)?;
         let j = SPEEDS.iter().position(|&v| v == c.speed)?;
         let value = c.worst.is_finite().then_some(c.worst);
-        let text = value.map_or(String::new(), |v| format!("{:.2} %", 100.0 * v));
+        let text = value.map_or(String::new(), |v| {
+            let pct = 100.0 * v;
+            if pct >= 0.01 || pct == 0.0 {
+                format!("{pct:.2} %")
+            } else {
+                format!("{pct:.1e} %")
+            }
+        });
         Some(HeatCell { x: [xs[i], xs[i + 1]], y: [ys[j], ys[j + 1]], value, text })
     };
     fig.heat = Some(HeatMap {

@@ -27,3 +27,15 @@ pub fn xcheck(args: &[&str]) -> Output {
 pub fn reference_scene(name: &str) -> impact_xcheck::Scene {
     impact_xcheck::Scene::load(&root().join(format!("reference/scenes/{name}.toml"))).unwrap()
 }
+
+/// Distinct colours in a PNG file (a blank image has one or two).
+pub fn distinct_colours(png_path: &std::path::Path) -> usize {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(png_path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let mut colours: Vec<&[u8]> = buf[..info.buffer_size()].chunks(info.color_type.samples()).collect();
+    colours.sort();
+    colours.dedup();
+    colours.len()
+}
