@@ -501,15 +501,12 @@ fn draw_heat<DB: DrawingBackend>(
             Rectangle::new([(0.0, a), (1.0, b)], viridis((k as f64 + 0.5) / steps as f64).filled())
         }))
         .map_err(e)?;
+        // The metric's name along the bar, centred on it (rotated text runs upwards from its anchor).
         let (w, h) = bar_area.dim_in_pixel();
-        let name = ("sans-serif", 13).into_font().transform(FontTransform::Rotate270).color(&BLACK);
-        bar_area
-            .draw(&Text::new(
-                heat.metric.clone(),
-                (w as i32 - 22, h as i32 / 2 + 4 * heat.metric.len() as i32 / 2),
-                name,
-            ))
-            .map_err(e)?;
+        let font = ("sans-serif", 13).into_font();
+        let length = font.box_size(&heat.metric).map_or(0, |b| b.0) as i32;
+        let name = font.transform(FontTransform::Rotate270).color(&BLACK);
+        bar_area.draw(&Text::new(heat.metric.clone(), (w as i32 - 22, (h as i32 + length) / 2), name)).map_err(e)?;
     }
     if layer.data(0) {
         let text = ("sans-serif", 12).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Center));
