@@ -62,7 +62,7 @@ pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
     figs.extend(impulses(r));
     if r.engine.is_some() {
         figs.push(errors_over_time(r));
-        figs.push(impact_errors(r));
+        figs.extend(impact_errors(r));
     }
     figs.extend(super::contact::contact_figures(r));
     if let Some(p) = paper {
@@ -129,14 +129,19 @@ fn gaps(r: &RunResult) -> Figure {
             .iter()
             .map(|&t| [t, gap(&sc.body.shape, &r.analytic.trajectory.state_at(t), &line.snapshot(t))])
             .collect();
-        f = f.line(&format!("exact, {}", line.name), Side::Law(i), Mark::Line, exact);
+        f = f.line(&format!("exact, {}", line.name), Side::ExactOn(i), Mark::Line, exact);
         if let Some(e) = &r.engine {
             let step = (e.samples.len() / 2000).max(1);
             let pts = e.samples.iter().step_by(step).map(|s| [s.t, s.gaps[i]]).collect();
-            f = f.line(&format!("engine, {}", line.name), Side::Law(i + 6), Mark::Dashed, pts);
+            f = f.line(&format!("engine, {}", line.name), Side::EngineOn(i), Mark::Dashed, pts);
         }
     }
-    f.caption = "The paper's figure 3c for each reading: a curve touching zero is an impact.".into();
+    let persistent = has_persistent_contact(r);
+    f.caption = format!(
+        "Solid: exact model; dashed: rapier2d. A curve touching zero is an impact{}{}",
+        if persistent { ", one staying at zero persistent contact" } else { "" },
+        if paper_scene(r) { " (the paper's figure 3c for this reading)." } else { "." }
+    );
     f
 }
 
@@ -149,7 +154,7 @@ fn energy(r: &RunResult) -> Figure {
     let v = |s: &BodyState| sc.body.potential_energy(s, &sc.gravity);
     let series = |g: &dyn Fn(&BodyState) -> f64| times.iter().zip(&exact).map(|(&t, s)| [t, g(s)]).collect();
     f = f.line("kinetic, exact", Side::Analytic, Mark::Line, series(&k));
-    f = f.line("potential, exact", Side::Law(0), Mark::Line, series(&v));
+    f = f.line("potential, exact", Side::ExactOn(1), Mark::Line, series(&v));
     f = f.line("total, exact", Side::Paper, Mark::Line, series(&|s| k(s) + v(s)));
     if let Some(e) = &r.engine {
         let step = (e.samples.len() / 2000).max(1);
@@ -157,11 +162,39 @@ fn energy(r: &RunResult) -> Figure {
             e.samples.iter().step_by(step).map(|s| [s.t, g(s)]).collect::<Vec<_>>()
         };
         f = f.line("kinetic, engine", Side::Engine, Mark::Dashed, pick(&|s| s.kinetic_energy));
-        f = f.line("potential, engine", Side::Law(1), Mark::Dashed, pick(&|s| s.potential_energy));
-        f = f.line("total, engine", Side::Law(3), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
+        f = f.line("potential, engine", Side::EngineOn(1), Mark::Dashed, pick(&|s| s.potential_energy));
+        f = f.line("total, engine", Side::EngineOn(2), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
     }
-    f.caption = "The paper's figure 3d: the total is constant in flight and jumps at dissipative impacts.".into();
+    f.caption = energy_caption(r);
     f
+}
+
+/// Whether either side was ever in persistent contact.
+fn has_persistent_contact(r: &RunResult) -> bool {
+    !r.reference.contact.phases.is_empty()
+        || !r.analytic.contact.phases.is_empty()
+        || r.engine.as_ref().is_some_and(|e| !e.contact.phases.is_empty())
+}
+
+/// One of the paper's example scenes (their figures are the paper's figure 3).
+fn paper_scene(r: &RunResult) -> bool {
+    r.scene.name.starts_with("paper-")
+}
+
+/// What the energy curves do in this scene: only a body in free flight between impacts on fixed lines keeps its
+/// total energy between impacts.
+fn energy_caption(r: &RunResult) -> String {
+    let moving = r.scene.obstacles.iter().any(|l| !l.motion.is_fixed());
+    let mut s = String::from("Solid: exact model; dashed: rapier2d. ");
+    if has_persistent_contact(r) {
+        s.push_str("In persistent contact the total falls by the work of friction; ");
+    }
+    if moving {
+        s.push_str("a moving platform does work on the body, so the total can also rise; ");
+    }
+    s.push_str("in free flight the total is constant, and it jumps down at dissipative impacts");
+    s.push_str(if paper_scene(r) { " (the paper's figure 3d)." } else { "." });
+    s
 }
 
 /// Normal and tangential impulses of the k-th impact of every law and of the engine.
@@ -236,9 +269,13 @@ fn errors_over_time(r: &RunResult) -> Figure {
     f
 }
 
-fn impact_errors(r: &RunResult) -> Figure {
-    let c = r.comparison.as_ref().expect("called with a comparison");
+/// The per-impact errors, if any impact is paired.
+fn impact_errors(r: &RunResult) -> Option<Figure> {
+    let c = r.comparison.as_ref()?;
     let pairs: Vec<_> = c.pairs.iter().take(MAX_IMPACTS).collect();
+    if pairs.is_empty() {
+        return None;
+    }
     let mut f = Figure::new("impact_errors", "Per-impact errors of the engine against the reference", "", "error");
     f.bars = Some(Bars {
         groups: pairs.iter().map(|p| format!("impact {}", p.analytic + 1)).collect(),
@@ -266,7 +303,7 @@ fn impact_errors(r: &RunResult) -> Figure {
         ],
     });
     f.caption = "Engine minus reference for each paired impact.".into();
-    f
+    Some(f)
 }
 
 fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
@@ -338,5 +375,12 @@ fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
         ],
     });
     l.caption = "The engine does not split an impact into compression and expansion, so it has no bar here.".into();
-    vec![v, l]
+    let mut figs = vec![v, l];
+    // A quantity the table does not print (Lambda_HC without friction) has no bars.
+    for f in &mut figs {
+        if let Some(b) = &mut f.bars {
+            b.series.retain(|s| s.values.iter().any(|v| v.is_finite()));
+        }
+    }
+    figs
 }
