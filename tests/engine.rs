@@ -382,7 +382,7 @@ fn persistent_contact_is_one_capped_window() {
     assert!((r.final_state.position[1] - 0.5).abs() < 1e-3);
 }
 
-/// Extreme but valid scenes run to the end without panics or NaN. A body moving 10 m per step reaches deep
+/// Extreme but valid scenes (at the edges of `scene::limits`) run to the end without panics or NaN. A body moving 10 m per step reaches deep
 /// into the half-space before the contact acts (rapier's CCD does not sweep half-spaces): reported, not hidden.
 #[test]
 fn extreme_scenes_stay_finite() {
@@ -392,7 +392,7 @@ fn extreme_scenes_stay_finite() {
             (1e9, 1e8, -5.0, 0.0),
             (2.0, 0.25, -1e4, 0.0),
             (2.0, 0.25, -3.0, 5e3),
-            (1e-30, 1e-30, -5.0, 1.0),
+            (1e-9, 1e-10, -5.0, 1.0),
         ] {
             let body = format!(
                 "mass = {mass:e}\ninertia = {inertia:e}\nposition = [0.0, 2.0]\nvelocity = [1.0, {vy}]\n\

@@ -202,3 +202,35 @@ fn help_is_available_on_every_command() {
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"));
     }
 }
+
+#[test]
+fn scales_outside_the_limits_are_rejected_with_the_range() {
+    let dir = tempfile::tempdir().unwrap();
+    for (edit, field) in [
+        (VALID.replacen("mass = 10.0", "mass = 1e-30", 1), "body.mass"),
+        (VALID.replacen("duration = ", "duration = 1e9 #", 1), "duration"),
+        (VALID.replacen("[body]", "[engine]\ndt = 1e-300\n\n[body]", 1), "engine.dt"),
+        (
+            VALID.replacen("[body]", "[engine]\nsolver_iterations = 1000000000000\n\n[body]", 1),
+            "engine.solver_iterations",
+        ),
+        (VALID.replacen("[body]", "[analytic]\nrk4_step = 1e-300\nflight = \"rk4\"\n\n[body]", 1), "analytic.rk4_step"),
+    ] {
+        let f = dir.path().join("limits.toml");
+        std::fs::write(&f, &edit).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_xcheck"))
+            .args(["run", f.to_str().unwrap(), "--analytic-only", "--out"])
+            .arg(dir.path().join("out"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        println!("{field}: {stderr}");
+        assert_eq!(out.status.code(), Some(2), "{field}");
+        assert!(
+            stderr.contains("limits.toml") && stderr.contains(field) && stderr.contains("at most")
+                || stderr.contains("a value in ["),
+            "{stderr}"
+        );
+        assert!(!dir.path().join("out").exists(), "nothing written");
+    }
+}

@@ -171,20 +171,21 @@ impl<'a> EventLoop<'a> {
         // Events that do not move time on: a few are legitimate (a contact closing and opening at one instant), an
         // unbounded run of them is a scene whose settings contradict each other (e.g. a zeno_speed above the
         // impact speeds, so every impact is a touch that opens at once).
-        let (mut last_t, mut idle) = (self.t, 0usize);
+        let (mut last, mut idle) = ((self.t, self.impacts.len()), 0usize);
         loop {
             if self.impacts.len() >= sc.analytic.max_impacts {
                 return Termination::ImpactLimit { t: self.t, limit: sc.analytic.max_impacts };
             }
-            if self.t > last_t {
-                (last_t, idle) = (self.t, 0);
+            // Impacts at one instant are bounded by max_impacts; touches and contact phases are not.
+            if self.t > last.0 || self.impacts.len() > last.1 {
+                (last, idle) = ((self.t, self.impacts.len()), 0);
             } else {
                 idle += 1;
                 if idle > MAX_IDLE_EVENTS {
                     return Termination::SearchFailed {
                         t: self.t,
                         detail: format!(
-                            "no progress: {MAX_IDLE_EVENTS} events at t = {} s without time advancing (is zeno_speed                              = {} m/s above the scene's impact speeds?)",
+                            "no progress: {MAX_IDLE_EVENTS} events at t = {} s without time advancing or an impact (is zeno_speed = {} m/s above the scene's impact speeds?)",
                             self.t, sc.analytic.zeno_speed
                         ),
                     };

@@ -54,7 +54,7 @@ pub struct ContactComparison {
     /// Largest normal-force RMS error relative to the reference's RMS force, over the obstacles.
     pub normal_force_rel_rms_error: f64,
     /// With a vibrating platform: its period (s), the whole cycles averaged over (those in the run's second
-    /// half, taken as the steady state; [`Self::cycle_friction_work`] shows whether it is one), and the friction
+    /// half, not necessarily a steady state: [`Self::cycle_friction_work`] shows whether it is one), and the friction
     /// work per cycle `[reference, engine]` (J per cycle).
     pub vibration_period: Option<f64>,
     pub cycles: usize,

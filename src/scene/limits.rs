@@ -14,8 +14,9 @@ pub const MAX_NAME_LEN: usize = 100;
 
 /// Simulated time (s): a few hours of a turbine's damper at 1 ms is far more than any comparison needs.
 pub const MAX_DURATION: f64 = 1e4;
-/// Mass (kg): f64 resolves impulses and energies over this range of the suite's 1-10 kg bodies.
-pub const MASS: (f64, f64) = (1e-6, 1e6);
+/// Mass (kg): nine decades either side of the suite's 1-10 kg bodies; beyond them the laws' matrices and the
+/// engine's f32 build lose the digits an impact needs (a mass of 1e18 kg made the Darboux-Keller path diverge).
+pub const MASS: (f64, f64) = (1e-9, 1e9);
 /// `I / (m L^2)` with `L` the bounding radius: from a near point mass to a flywheel beyond its shape. Outside it
 /// the impact maps' matrices (`W^T M^-1 W`) lose every digit to the other term.
 pub const INERTIA_RATIO: (f64, f64) = (1e-6, 1e6);
@@ -24,7 +25,7 @@ pub const SIZE: (f64, f64) = (1e-4, 1e4);
 /// Largest coordinate of a position or line point (m).
 pub const MAX_COORDINATE: f64 = 1e6;
 /// Largest speed (m/s), angular speed (rad/s) and gravity (m/s^2).
-pub const MAX_SPEED: f64 = 1e4;
+pub const MAX_SPEED: f64 = 1e5;
 pub const MAX_ANGULAR_SPEED: f64 = 1e6;
 pub const MAX_GRAVITY: f64 = 1e6;
 /// Largest Coulomb coefficient: real materials stay below ~2; beyond 100 the friction cone is a wall.

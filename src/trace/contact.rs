@@ -194,7 +194,7 @@ impl ContactHistory {
     }
 
     /// Friction work per cycle of period `period` over the last `cycles` whole cycles before `end` (J per
-    /// cycle, <= 0): the energy a vibrating platform's contact dissipates in steady state.
+    /// cycle, <= 0): the energy a vibrating platform's contact dissipates per cycle over those cycles.
     pub fn friction_work_per_cycle(&self, end: f64, period: f64, cycles: usize) -> f64 {
         let start = end - period * cycles as f64;
         (self.friction_work_at(end) - self.friction_work_at(start)) / cycles as f64
