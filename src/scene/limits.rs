@@ -35,6 +35,9 @@ pub const MAX_POLYGON_POINTS: usize = 1024;
 /// Engine: steps of a run (`duration / dt`), solver iterations per step, points on the arc, impact window.
 pub const MAX_ENGINE_STEPS: f64 = 1e6;
 pub const MAX_SOLVER_ITERATIONS: usize = 1000;
+/// Solver iterations of a whole run (`duration / dt * solver_iterations`): with the step limit, what bounds the
+/// engine side's time (about 1 us per iteration of a contact step here).
+pub const MAX_SOLVER_WORK: f64 = 1e8;
 pub const MAX_ARC_POINTS: usize = 4096;
 pub const MAX_IMPACT_STEPS: usize = 100_000;
 /// Analytic side: impacts, RK4 steps, samples of a run.
@@ -172,6 +175,12 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
     let e = &raw.engine;
     at_most("engine.dt", d / e.dt, MAX_ENGINE_STEPS, "duration / dt (engine steps of the run)")?;
     at_most("engine.solver_iterations", e.solver_iterations as f64, MAX_SOLVER_ITERATIONS as f64, "iterations")?;
+    at_most(
+        "engine.solver_iterations",
+        d / e.dt * e.solver_iterations as f64,
+        MAX_SOLVER_WORK,
+        "duration / dt * solver_iterations (solver iterations of the run)",
+    )?;
     at_most("engine.polygon_vertices", e.polygon_vertices as f64, MAX_ARC_POINTS as f64, "points on the arc")?;
     at_most("engine.max_impact_steps", e.max_impact_steps as f64, MAX_IMPACT_STEPS as f64, "steps")?;
     at_most(
