@@ -235,3 +235,50 @@ mu = 3.0
     report("rod, mu = 0.5", &run);
     assert!(!matches!(run.termination, Termination::Painleve { .. }), "{:?}", run.termination);
 }
+
+/// Friction work of the wedged damper (both platforms) in each whole cycle of the vibrating platform, and on
+/// each platform over the run.
+fn damper_cycle_work(run: &AnalyticRun, sc: &Scene) -> (Vec<f64>, Vec<f64>) {
+    let period = 1.0 / sc.obstacles[1].motion.frequency;
+    let cycles = (sc.duration / period + 1e-9).floor() as usize;
+    let per_cycle = (1..=cycles).map(|k| run.contact.friction_work_per_cycle(k as f64 * period, period, 1)).collect();
+    (per_cycle, run.contact.friction_work.clone())
+}
+
+/// The wedged damper's friction work in each of its 15 cycles (both platforms, J) and on each platform over the
+/// run, as computed by the general (DMatrix + SVD) contact solver at commit d578ffa, before the fixed-size one.
+const DAMPER_CYCLE_WORK_D578FFA: [f64; 15] = [
+    -1.477809153994393e-1,
+    -7.939406818724942e-2,
+    -8.116294240817742e-2,
+    -8.304799723683309e-2,
+    -8.490947156610540e-2,
+    -8.674641631674829e-2,
+    -8.855787618599731e-2,
+    -9.034374795007927e-2,
+    -9.210301359942763e-2,
+    -9.383501154497220e-2,
+    -9.554027759656769e-2,
+    -9.721758023128491e-2,
+    -9.886649110644186e-2,
+    -1.004880412395273e-1,
+    -1.020808420361612e-1,
+];
+const DAMPER_PLATFORM_WORK_D578FFA: [f64; 2] = [-0.7927193055313088, -0.6293553870737036];
+
+#[test]
+fn the_wedged_damper_dissipates_what_the_general_solver_gave_in_every_cycle() {
+    // A regression check of the contact solver's fast path: the same stick-slip history to 1e-6 J per cycle.
+    let sc = reference_scene("damper-wedge-vibrating");
+    let run = simulate(&sc);
+    let (per_cycle, per_platform) = damper_cycle_work(&run, &sc);
+    assert_eq!(per_cycle.len(), DAMPER_CYCLE_WORK_D578FFA.len());
+    for (k, (w, w0)) in per_cycle.iter().zip(DAMPER_CYCLE_WORK_D578FFA).enumerate() {
+        println!("  cycle {:>2}: {w:.15e} J, recorded {w0:.15e} J, difference {:.2e} J", k + 1, w - w0);
+        assert!((w - w0).abs() <= 1e-6, "cycle {}: {w} J against {w0} J", k + 1);
+    }
+    for (i, (w, w0)) in per_platform.iter().zip(DAMPER_PLATFORM_WORK_D578FFA).enumerate() {
+        println!("  platform {i}: {w:.15e} J, recorded {w0:.15e} J, difference {:.2e} J", w - w0);
+        assert!((w - w0).abs() <= 1e-6, "platform {i}: {w} J against {w0} J");
+    }
+}
