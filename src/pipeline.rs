@@ -3,6 +3,8 @@
 //! `scene -> (analytic model | engine run) -> comparison`; outputs (summary, tables, gate) read a
 //! [`RunResult`] and never recompute.
 
+use rayon::prelude::*;
+
 use crate::analytic::laws::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::analytic::{self, AnalyticRun};
 use crate::compare::{self, Comparison};
@@ -40,15 +42,7 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
     let reference_law = compare::reference_law(scene);
     let reference =
         if reference_law == scene.contact { analytic.clone() } else { analytic::simulate_with(scene, &reference_law) };
-    let laws = if options.all_laws {
-        ImpactLaw::ALL
-            .iter()
-            .flat_map(|&law| FrictionModel::ALL.iter().map(move |&friction| (law, friction)))
-            .map(|(law, friction)| analytic::simulate_with(scene, &ContactLaw { law, friction, ..scene.contact }))
-            .collect()
-    } else {
-        Vec::new()
-    };
+    let laws = if options.all_laws { every_law(scene, &analytic, &reference) } else { Vec::new() };
     let (engine, comparison) = if options.analytic_only {
         (None, None)
     } else {
@@ -59,4 +53,22 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
         (Some(e), Some(c))
     };
     RunResult { scene: scene.clone(), analytic, reference, laws, engine, comparison }
+}
+
+/// The scene under every law and friction model (the summary's `laws`, the impulse figures, the findings), in
+/// parallel. A variant equal to a run already made is that run (the model is deterministic), and so is every
+/// variant of a run that resolved no impact ([`AnalyticRun::law_independent`]).
+fn every_law(scene: &Scene, analytic: &AnalyticRun, reference: &AnalyticRun) -> Vec<AnalyticRun> {
+    let variants: Vec<ContactLaw> = ImpactLaw::ALL
+        .iter()
+        .flat_map(|&law| FrictionModel::ALL.iter().map(move |&friction| ContactLaw { law, friction, ..scene.contact }))
+        .collect();
+    variants
+        .par_iter()
+        .map(|law| match [analytic, reference].into_iter().find(|r| r.law == *law) {
+            Some(run) => run.clone(),
+            None if analytic.law_independent() => AnalyticRun { law: *law, ..analytic.clone() },
+            None => analytic::simulate_with(scene, law),
+        })
+        .collect()
 }

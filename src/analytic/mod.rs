@@ -97,6 +97,15 @@ pub struct AnalyticRun {
     pub contact: ContactHistory,
 }
 
+impl AnalyticRun {
+    /// True when the run would be the same under any contact law of the scene's coefficients: the law enters
+    /// the model only through the impact maps ([`EventLoop::impact`], [`EventLoop::joint_impact`]), each of
+    /// which records an impact; persistent contact uses the scene's `mu` whatever the law.
+    pub fn law_independent(&self) -> bool {
+        self.impacts.is_empty()
+    }
+}
+
 /// Runs the scene with its own contact law.
 pub fn simulate(scene: &Scene) -> AnalyticRun {
     simulate_with(scene, &scene.contact)
@@ -292,7 +301,10 @@ impl<'a> EventLoop<'a> {
                 .collect();
             self.state = persistent::project_velocity(sc, self.t, &self.state, &held);
             let t0 = self.t;
-            let phase = Phase::new(sc, kept, self.t, &self.state);
+            let phase = match Phase::new(sc, kept, self.t, &self.state) {
+                Ok(p) => p,
+                Err(detail) => return Some(Termination::SearchFailed { t: self.t, detail }),
+            };
             let res = phase.run(self.t, &self.state, &self.work, sc.duration);
             self.stats.contact_phases += 1;
             self.stats.contact_steps += res.segment.steps.len();

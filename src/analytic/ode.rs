@@ -4,8 +4,10 @@
 //! Differential Equations I" (2nd ed., 1993), section II.5 and II.6 (their code DOPRI5). The method is exact
 //! for polynomial solutions of degree <= 5 and the interpolant for degree <= 4, so a contact phase with
 //! constant accelerations (a box sliding on a fixed line, a disk slipping) is integrated to round-off.
+//!
+//! The state is a fixed-size vector (`SVector<f64, N>`): a step allocates nothing.
 
-use nalgebra::DVector;
+use nalgebra::SVector;
 
 const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
 const A: [[f64; 6]; 7] = [
@@ -40,21 +42,21 @@ pub struct Tolerance {
 
 /// One accepted step with its interpolant: `y(t0 + theta h)` for `theta` in `[0, 1]`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct DenseStep {
+pub struct DenseStep<const N: usize> {
     pub t0: f64,
     pub h: f64,
     /// Hairer's `rcont1..rcont5`.
-    r: [DVector<f64>; 5],
+    r: [SVector<f64, N>; 5],
 }
 
-impl DenseStep {
+impl<const N: usize> DenseStep<N> {
     /// End time of the step.
     pub fn t1(&self) -> f64 {
         self.t0 + self.h
     }
 
     /// The interpolated solution at `t` (clamped to the step).
-    pub fn at(&self, t: f64) -> DVector<f64> {
+    pub fn at(&self, t: f64) -> SVector<f64, N> {
         let th = ((t - self.t0) / self.h).clamp(0.0, 1.0);
         let th1 = 1.0 - th;
         let [r1, r2, r3, r4, r5] = &self.r;
@@ -62,15 +64,20 @@ impl DenseStep {
     }
 
     /// The solution at the step's end.
-    pub fn end(&self) -> DVector<f64> {
-        &self.r[0] + &self.r[1]
+    pub fn end(&self) -> SVector<f64, N> {
+        self.r[0] + self.r[1]
+    }
+
+    /// The interpolant of the first `M` components (`M <= N`).
+    pub fn head<const M: usize>(&self) -> DenseStep<M> {
+        DenseStep { t0: self.t0, h: self.h, r: self.r.map(|r| r.fixed_rows::<M>(0).into_owned()) }
     }
 }
 
 /// The result of one attempted step.
-pub struct Attempt {
+pub struct Attempt<const N: usize> {
     /// The accepted step, or `None` if the error was too large.
-    pub step: Option<DenseStep>,
+    pub step: Option<DenseStep<N>>,
     /// Error norm relative to the tolerance (accepted when <= 1).
     pub error: f64,
     /// Suggested next step size.
@@ -78,31 +85,31 @@ pub struct Attempt {
 }
 
 /// Tries one step of size `h` from `(t, y)`; `f(t, y)` is the right-hand side.
-pub fn try_step(
-    f: &impl Fn(f64, &DVector<f64>) -> DVector<f64>,
+pub fn try_step<const N: usize>(
+    f: &impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
     t: f64,
-    y: &DVector<f64>,
+    y: &SVector<f64, N>,
     h: f64,
     tol: Tolerance,
-) -> Attempt {
-    let mut k: Vec<DVector<f64>> = Vec::with_capacity(7);
-    k.push(f(t, y));
+) -> Attempt<N> {
+    let mut k = [SVector::<f64, N>::zeros(); 7];
+    k[0] = f(t, y);
     for s in 1..7 {
-        let mut ys = y.clone();
-        for (j, kj) in k.iter().enumerate() {
+        let mut ys = *y;
+        for (j, kj) in k.iter().enumerate().take(s) {
             if A[s][j] != 0.0 {
                 ys.axpy(h * A[s][j], kj, 1.0);
             }
         }
-        k.push(f(t + C[s] * h, &ys));
+        k[s] = f(t + C[s] * h, &ys);
     }
     // y1 = y + h sum b_j k_j, with b = A[6] (FSAL: stage 7 is evaluated at y1).
-    let mut y1 = y.clone();
+    let mut y1 = *y;
     for (j, kj) in k.iter().enumerate().take(6) {
         y1.axpy(h * A[6][j], kj, 1.0);
     }
     let mut err = 0.0_f64;
-    for i in 0..y.len() {
+    for i in 0..N {
         let e: f64 = (0..7).map(|j| E[j] * k[j][i]).sum::<f64>() * h;
         let scale = tol.atol + tol.rtol * y[i].abs().max(y1[i].abs());
         err = err.max(e.abs() / scale);
@@ -112,11 +119,11 @@ pub fn try_step(
     if !(err <= 1.0) {
         return Attempt { step: None, error: err, next_h: h * factor.min(1.0) };
     }
-    let r1 = y.clone();
-    let r2 = &y1 - y;
-    let r3 = &k[0] * h - &r2;
-    let r4 = &r2 - &k[6] * h - &r3;
-    let mut r5 = DVector::zeros(y.len());
+    let r1 = *y;
+    let r2 = y1 - y;
+    let r3 = k[0] * h - r2;
+    let r4 = r2 - k[6] * h - r3;
+    let mut r5 = SVector::<f64, N>::zeros();
     for (j, kj) in k.iter().enumerate() {
         if D[j] != 0.0 {
             r5.axpy(h * D[j], kj, 1.0);
@@ -132,9 +139,9 @@ mod tests {
     #[test]
     fn harmonic_oscillator_and_its_interpolant() {
         // y'' = -y, y(0) = 1, y'(0) = 0: y = cos t.
-        let f = |_t: f64, y: &DVector<f64>| DVector::from_vec(vec![y[1], -y[0]]);
+        let f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -y[0]);
         let tol = Tolerance { rtol: 1e-12, atol: 1e-12 };
-        let (mut t, mut y, mut h): (f64, _, f64) = (0.0, DVector::from_vec(vec![1.0, 0.0]), 1e-3);
+        let (mut t, mut y, mut h): (f64, _, f64) = (0.0, SVector::<f64, 2>::new(1.0, 0.0), 1e-3);
         let mut worst_dense: f64 = 0.0;
         while t < 10.0 {
             let a = try_step(&f, t, &y, h.min(10.0 - t), tol);
@@ -155,8 +162,8 @@ mod tests {
     #[test]
     fn constant_acceleration_is_exact() {
         // x'' = -3: x = 1 + 2 t - 1.5 t^2, one big step and its interpolant are exact.
-        let f = |_t: f64, y: &DVector<f64>| DVector::from_vec(vec![y[1], -3.0]);
-        let y0 = DVector::from_vec(vec![1.0, 2.0]);
+        let f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -3.0);
+        let y0 = SVector::<f64, 2>::new(1.0, 2.0);
         let a = try_step(&f, 0.0, &y0, 0.7, Tolerance { rtol: 1e-14, atol: 1e-14 });
         let s = a.step.expect("exact step is accepted");
         for t in [0.1, 0.35, 0.7] {

@@ -19,14 +19,16 @@
 //! At every event the states are chosen anew over all combinations; no admissible one, or two different
 //! motions, is a Painleve-type case and ends the run with a report.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation2, SVector, Vector3};
 
 use super::events::{GAP_TOL, TIME_TOL};
-use super::laws::complementarity::{self, Answer, ContactRow, Normal, Scale, State, Tangential};
+use super::laws::complementarity::{
+    self, Answer, ContactForces, ContactRow, Normal, Scale, State, Tangential, MAX_CONTACTS,
+};
 use super::ode::{self, DenseStep};
 use crate::body::BodyState;
-use crate::geometry::proximity::{feature_gap_at, frame_at_time};
-use crate::geometry::{ContactFrame, Feature, Shape};
+use crate::geometry::proximity::{feature_gap_at, feature_gap_on, frame_on};
+use crate::geometry::{ContactFrame, Feature, LineAt, Shape};
 use crate::scene::Scene;
 use crate::trace::ContactMode;
 
@@ -35,6 +37,11 @@ pub const SLIP_TOL: f64 = 1e-9;
 /// A pair within this distance of a line, not separating faster than the scene's `zeno_speed`, touches (m).
 pub const TOUCH_GAP: f64 = 1e-9;
 
+/// Length of the integrated state: `(x, y, phi, vx, vy, omega)`, then the friction work on each obstacle in
+/// contact in the phase (at most one per contact).
+const DIM: usize = 6 + MAX_CONTACTS;
+type StateVector = SVector<f64, DIM>;
+
 /// A closed contact: feature `feature` of the body on obstacle `line`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Closed {
@@ -42,12 +49,12 @@ pub struct Closed {
     pub feature: Feature,
 }
 
-/// A stretch of persistent contact, as dense-output steps.
+/// A stretch of persistent contact, as dense-output steps of the body's state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Segment {
     pub start: f64,
     pub end: f64,
-    pub steps: Vec<DenseStep>,
+    pub steps: Vec<DenseStep<6>>,
 }
 
 impl Segment {
@@ -58,23 +65,8 @@ impl Segment {
     }
 }
 
-/// Generalized state `(x, y, phi, vx, vy, omega)` followed by the friction work of each obstacle.
-pub fn to_vector(s: &BodyState, work: &[f64]) -> DVector<f64> {
-    let mut v = DVector::zeros(6 + work.len());
-    v.fixed_rows_mut::<6>(0).copy_from_slice(&[
-        s.position.x,
-        s.position.y,
-        s.angle,
-        s.velocity.x,
-        s.velocity.y,
-        s.omega,
-    ]);
-    v.rows_mut(6, work.len()).copy_from_slice(work);
-    v
-}
-
-/// The body state of a state vector.
-pub fn from_vector(v: &DVector<f64>) -> BodyState {
+/// The body state of the first six components of a state vector.
+fn from_vector<const N: usize>(v: &SVector<f64, N>) -> BodyState {
     BodyState {
         position: nalgebra::Point2::new(v[0], v[1]),
         angle: v[2],
@@ -103,21 +95,32 @@ pub struct Kinematics {
 
 /// The kinematics of contact `c` at `(t, s)`, or `None` where its feature no longer faces the line.
 pub fn kinematics(scene: &Scene, t: f64, s: &BodyState, c: Closed, tangential: Tangential) -> Option<Kinematics> {
-    let line = &scene.obstacles[c.line];
-    let u = s.rotation().inverse() * (-line.normal);
-    let p = scene.body.shape.feature_point(c.feature, u)?;
-    let frame = frame_at_time(s, line, &p, t);
-    let rho = curvature_radius(&scene.body.shape, c.feature, &p);
+    kinematics_on(scene, s, &s.rotation(), &scene.obstacles[c.line].at_time(t), c.feature, tangential)
+}
+
+/// [`kinematics`] of feature `feature` on the line at its instant `line`, with the body's rotation `rot`.
+fn kinematics_on(
+    scene: &Scene,
+    s: &BodyState,
+    rot: &Rotation2<f64>,
+    line: &LineAt,
+    feature: Feature,
+    tangential: Tangential,
+) -> Option<Kinematics> {
+    let (normal, tangent) = (line.line.normal, line.line.tangent);
+    let p = scene.body.shape.feature_point(feature, rot.inverse() * (-normal))?;
+    let frame = frame_on(s, rot, line, &p);
+    let rho = curvature_radius(&scene.body.shape, feature, &p);
     let free = Vector3::new(scene.gravity.x, scene.gravity.y, 0.0);
     let (w_n, w_h) = (frame.w_n(), frame.w_h());
-    let z2 = line.acceleration_at(t);
+    let z2 = line.acceleration;
     let w2 = s.omega * s.omega;
     let r = frame.lever;
     let row = ContactRow {
         w_n,
         w_h,
-        b_n: w_n.dot(&free) - w2 * (line.normal.dot(&r) + rho) - line.normal.dot(&z2),
-        b_h: w_h.dot(&free) - w2 * line.tangent.dot(&r) - line.tangent.dot(&z2),
+        b_n: w_n.dot(&free) - w2 * (normal.dot(&r) + rho) - normal.dot(&z2),
+        b_h: w_h.dot(&free) - w2 * tangent.dot(&r) - tangent.dot(&z2),
         mu: scene.contact.mu,
         tangential,
         normal: Normal::Unilateral,
@@ -212,14 +215,18 @@ pub fn project_velocity(scene: &Scene, t: f64, s: &BodyState, closed: &[(Closed,
     s.with_qdot(&(s.qdot() - Vector3::new(dq[0], dq[1], dq[2])))
 }
 
-/// Everything evaluated at one point of the dense output.
+/// Everything evaluated at one point of the dense output (fixed size: an evaluation allocates nothing).
 struct Eval {
-    deriv: DVector<f64>,
-    /// Per closed contact: `(lambda_N, lambda_H, gH')`.
-    forces: Vec<(f64, f64, f64)>,
-    /// Event functions: the states' margin (in units of the force scale), then `s gH'` of each slipping
-    /// contact; the phase holds while each stays above its floor. `-inf` where the states cannot hold at all.
-    events: Vec<f64>,
+    deriv: StateVector,
+    /// Per closed contact: `(lambda_N, lambda_H, gH')`, when `solved`.
+    forces: [(f64, f64, f64); MAX_CONTACTS],
+    /// Every closed contact's feature faced its line and the states' equalities had a solution.
+    solved: bool,
+    /// Event functions (the first `events_len`): the states' margin (in units of the force scale), then `s gH'`
+    /// of each slipping contact; the phase holds while each stays above its floor. `-inf` where the states
+    /// cannot hold at all.
+    events: [f64; 1 + MAX_CONTACTS],
+    events_len: usize,
     /// A feature not in contact below a line: `(line, feature, gap)`.
     touch: Option<(usize, Feature, f64)>,
 }
@@ -241,10 +248,16 @@ pub enum PhaseEnd {
 pub struct Phase<'a> {
     scene: &'a Scene,
     closed: Vec<(Closed, State)>,
+    /// The states of `closed`, and the slot of each one's obstacle among the integrated friction works.
+    states: [State; MAX_CONTACTS],
+    slot: [usize; MAX_CONTACTS],
+    /// The obstacle of each friction-work slot.
+    slot_line: Vec<usize>,
     /// Event floors: `min(0, value at the start) - eps`, so a phase whose margin starts at round-off below
     /// zero does not end at once, and a real crossing is found within `eps` (1e-10 of the force scale for
     /// the margin, 1e-12 m/s for a slip velocity: ~1e-13 s for a slip stopping at a few m/s^2).
-    floors: Vec<f64>,
+    floors: [f64; 1 + MAX_CONTACTS],
+    floors_len: usize,
 }
 
 /// What a phase produced.
@@ -262,88 +275,147 @@ pub struct PhaseResult {
 }
 
 impl<'a> Phase<'a> {
-    /// A phase of `closed` contacts (with their states) starting at `(t0, s0)`.
-    pub fn new(scene: &'a Scene, closed: Vec<(Closed, State)>, t0: f64, s0: &BodyState) -> Self {
-        let mut phase = Phase { scene, closed, floors: Vec::new() };
-        let start = phase.eval(t0, &to_vector(s0, &vec![0.0; scene.obstacles.len()]));
-        phase.floors =
-            start.events.iter().enumerate().map(|(i, &v)| v.min(0.0) - if i == 0 { 1e-10 } else { 1e-12 }).collect();
-        phase
+    /// A phase of `closed` contacts (with their states) starting at `(t0, s0)`; at most [`MAX_CONTACTS`].
+    pub fn new(scene: &'a Scene, closed: Vec<(Closed, State)>, t0: f64, s0: &BodyState) -> Result<Self, String> {
+        if closed.len() > MAX_CONTACTS {
+            return Err(format!(
+                "{} contacts closed at once at t = {t0:.9} s: persistent contact takes at most {MAX_CONTACTS}",
+                closed.len()
+            ));
+        }
+        let (mut states, mut slot) = ([State::Open; MAX_CONTACTS], [0; MAX_CONTACTS]);
+        let mut slot_line = Vec::new();
+        for (i, &(c, st)) in closed.iter().enumerate() {
+            states[i] = st;
+            slot[i] = slot_line.iter().position(|&l| l == c.line).unwrap_or_else(|| {
+                slot_line.push(c.line);
+                slot_line.len() - 1
+            });
+        }
+        let mut phase =
+            Phase { scene, closed, states, slot, slot_line, floors: [0.0; 1 + MAX_CONTACTS], floors_len: 0 };
+        let start = phase.eval(t0, &phase.to_vector(s0, &vec![0.0; scene.obstacles.len()]));
+        for (i, (f, v)) in phase.floors.iter_mut().zip(&start.events[..start.events_len]).enumerate() {
+            *f = v.min(0.0) - if i == 0 { 1e-10 } else { 1e-12 };
+        }
+        phase.floors_len = start.events_len;
+        Ok(phase)
+    }
+
+    /// The state vector of body state `s` and friction work per obstacle `work`.
+    fn to_vector(&self, s: &BodyState, work: &[f64]) -> StateVector {
+        let mut v = StateVector::zeros();
+        v.fixed_rows_mut::<6>(0).copy_from_slice(&[
+            s.position.x,
+            s.position.y,
+            s.angle,
+            s.velocity.x,
+            s.velocity.y,
+            s.omega,
+        ]);
+        for (k, &l) in self.slot_line.iter().enumerate() {
+            v[6 + k] = work[l];
+        }
+        v
+    }
+
+    /// Friction work per obstacle: `work0` updated with the slots of `y`.
+    fn work_of(&self, y: &StateVector, work0: &[f64]) -> Vec<f64> {
+        let mut w = work0.to_vec();
+        for (k, &l) in self.slot_line.iter().enumerate() {
+            w[l] = y[6 + k];
+        }
+        w
     }
 
     fn holds(&self, e: &Eval) -> bool {
-        e.touch.is_none() && e.events.iter().zip(&self.floors).all(|(v, f)| v >= f)
+        e.touch.is_none() && e.events[..e.events_len].iter().zip(&self.floors[..self.floors_len]).all(|(v, f)| v >= f)
     }
 
-    fn eval(&self, t: f64, y: &DVector<f64>) -> Eval {
+    fn eval(&self, t: f64, y: &StateVector) -> Eval {
         let sc = self.scene;
+        let n = self.closed.len();
         let s = from_vector(y);
-        let m_inv = sc.body.inverse_mass_matrix();
-        let mut rows = Vec::with_capacity(self.closed.len());
-        let mut slips = Vec::with_capacity(self.closed.len());
-        let mut events = vec![f64::NEG_INFINITY];
-        for &(c, st) in &self.closed {
-            // A feature that left the line (the arc's tangent point past its end) leaves rows short: choose again.
-            if let Some(k) = kinematics(sc, t, &s, c, tangential_of(st)) {
-                rows.push(k.row);
-                slips.push(k.velocity.y);
-            }
-        }
-        let mut deriv = DVector::zeros(y.len());
-        deriv.fixed_rows_mut::<3>(0).copy_from_slice(&[s.velocity.x, s.velocity.y, s.omega]);
-        let mut acc = Vector3::new(sc.gravity.x, sc.gravity.y, 0.0);
-        let mut forces = Vec::new();
-        if rows.len() == self.closed.len() {
-            let states: Vec<State> = self.closed.iter().map(|(_, st)| *st).collect();
-            match complementarity::solve_states(&m_inv, &rows, &states, scale(sc)) {
-                Some(sol) => {
-                    acc += sol.delta;
-                    events[0] = sol.margin.min(1e300) / scale(sc).force;
-                    for (i, &(c, st)) in self.closed.iter().enumerate() {
-                        forces.push((sol.lambda_n[i], sol.lambda_h[i], slips[i]));
-                        deriv[6 + c.line] += sol.lambda_h[i] * slips[i];
-                        if let State::Slip(d) = st {
-                            if d != 0.0 {
-                                events.push(d * slips[i]);
-                            }
-                        }
-                    }
-                }
-                None => {}
-            }
-        }
-        deriv.fixed_rows_mut::<3>(3).copy_from_slice(acc.as_slice());
+        let rot = s.rotation();
+        let mut rows = [ContactRow::default(); MAX_CONTACTS];
+        let mut slips = [0.0; MAX_CONTACTS];
+        let mut faced = 0;
         // Features not in contact must stay clear of the lines.
         let mut touch = None;
         for (li, line) in sc.obstacles.iter().enumerate() {
+            let at = line.at_time(t);
+            for (i, &(c, st)) in self.closed.iter().enumerate().filter(|(_, (c, _))| c.line == li) {
+                // A feature that left the line (the arc's tangent point past its end) leaves rows short: choose again.
+                if let Some(k) = kinematics_on(sc, &s, &rot, &at, c.feature, tangential_of(st)) {
+                    rows[i] = k.row;
+                    slips[i] = k.velocity.y;
+                    faced += 1;
+                }
+            }
             for f in sc.body.shape.features() {
                 if self.closed.iter().any(|(c, _)| c.line == li && c.feature == f) {
                     continue;
                 }
-                let Some(fg) = feature_gap_at(&sc.body.shape, f, &s, line, t) else { continue };
+                let Some(fg) = feature_gap_on(&sc.body.shape, f, &s, &rot, &at) else { continue };
                 if fg.gap < 0.0 && touch.is_none_or(|(_, _, g): (usize, Feature, f64)| fg.gap < g) {
                     touch = Some((li, f, fg.gap));
                 }
             }
         }
-        Eval { deriv, forces, events, touch }
+        let mut deriv = StateVector::zeros();
+        deriv.fixed_rows_mut::<3>(0).copy_from_slice(&[s.velocity.x, s.velocity.y, s.omega]);
+        let mut acc = Vector3::new(sc.gravity.x, sc.gravity.y, 0.0);
+        let mut e = Eval {
+            deriv,
+            forces: [(0.0, 0.0, 0.0); MAX_CONTACTS],
+            solved: false,
+            events: [f64::NEG_INFINITY; 1 + MAX_CONTACTS],
+            events_len: 1,
+            touch,
+        };
+        let mut out = [ContactForces::default(); MAX_CONTACTS];
+        let m_inv = sc.body.inverse_mass_matrix();
+        if faced == n {
+            if let Some(sol) =
+                complementarity::solve_mode(&m_inv, &rows[..n], &self.states[..n], scale(sc), &mut out[..n])
+            {
+                e.solved = true;
+                acc += sol.delta;
+                e.events[0] = sol.margin.min(1e300) / scale(sc).force;
+                for i in 0..n {
+                    e.forces[i] = (out[i].lambda_n, out[i].lambda_h, slips[i]);
+                    e.deriv[6 + self.slot[i]] += out[i].lambda_h * slips[i];
+                    if let State::Slip(d) = self.states[i] {
+                        if d != 0.0 {
+                            e.events[e.events_len] = d * slips[i];
+                            e.events_len += 1;
+                        }
+                    }
+                }
+            }
+        }
+        e.deriv.fixed_rows_mut::<3>(3).copy_from_slice(acc.as_slice());
+        e
     }
 
     /// Integrates from `(t0, s0)` with friction work `work0` until the first event or `t_end`.
     pub fn run(&self, t0: f64, s0: &BodyState, work0: &[f64], t_end: f64) -> PhaseResult {
         let sc = self.scene;
         let tol = sc.analytic.contact_tolerance;
-        let f = |t: f64, y: &DVector<f64>| self.eval(t, y).deriv;
+        let f = |t: f64, y: &StateVector| self.eval(t, y).deriv;
         let dt_sample = sc.analytic.sample_interval;
         let max_h = (10.0 * dt_sample).min(0.01);
-        let mut y = to_vector(s0, work0);
+        let mut y = self.to_vector(s0, work0);
         let (mut t, mut h) = (t0, dt_sample.min(1e-3));
         let mut steps = Vec::new();
         let mut samples = Vec::new();
         let (mut max_error, mut max_drift): (f64, f64) = (0.0, 0.0);
         let mut next_sample = (t0 / dt_sample).floor() * dt_sample + dt_sample;
-        let sample = |t: f64, y: &DVector<f64>| {
-            (t, self.eval(t, y).forces, y.rows(6, y.len() - 6).iter().copied().collect::<Vec<f64>>())
+        let n = self.closed.len();
+        let sample = |t: f64, y: &StateVector| {
+            let e = self.eval(t, y);
+            let forces = if e.solved { e.forces[..n].to_vec() } else { Vec::new() };
+            (t, forces, self.work_of(y, work0))
         };
         samples.push(sample(t0, &y));
         let mut end = PhaseEnd::Duration;
@@ -392,16 +464,18 @@ impl<'a> Phase<'a> {
             }
             y = step.at(t1);
             t = t1;
-            steps.push(step);
+            steps.push(step.head::<6>());
             let s = from_vector(&y);
+            let rot = s.rotation();
             for &(c, _) in &self.closed {
-                if let Some(k) = kinematics(sc, t, &s, c, Tangential::Free) {
+                let at = sc.obstacles[c.line].at_time(t);
+                if let Some(k) = kinematics_on(sc, &s, &rot, &at, c.feature, Tangential::Free) {
                     max_drift = max_drift.max(k.frame.gap.abs());
                 }
             }
             if stop {
                 // Which event: a touch (gap crossing at the bad side) or a change of state.
-                let after = self.eval(t + TIME_TOL, &steps.last().expect("pushed").at(t + TIME_TOL));
+                let after = self.eval(t + TIME_TOL, &step.at(t + TIME_TOL));
                 end = match after.touch {
                     Some((line, feature, _)) => {
                         let rate =
@@ -416,12 +490,11 @@ impl<'a> Phase<'a> {
         if samples.last().is_none_or(|(ts, _, _)| *ts < t) {
             samples.push(sample(t, &y));
         }
-        let work = y.rows(6, y.len() - 6).iter().copied().collect();
         PhaseResult {
             end,
             t,
             state: from_vector(&y),
-            work,
+            work: self.work_of(&y, work0),
             segment: Segment { start: t0, end: t, steps },
             samples,
             max_error,

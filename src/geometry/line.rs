@@ -41,6 +41,18 @@ impl LineMotion {
         -self.amplitude * (self.omega().powi(2) * (self.omega() * t + self.phase).sin())
     }
 
+    /// `(d(t), d'(t), d''(t))` with the phase's sine and cosine computed once (the same values as
+    /// [`LineMotion::displacement`], [`LineMotion::velocity_at`] and [`LineMotion::acceleration_at`]).
+    pub fn kinematics_at(&self, t: f64) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
+        let w = self.omega();
+        let (sin, cos) = (w * t + self.phase).sin_cos();
+        (
+            self.velocity * t + self.amplitude * sin,
+            self.velocity + self.amplitude * (w * cos),
+            -self.amplitude * (w.powi(2) * sin),
+        )
+    }
+
     /// `max_t |u . d''(t)|`: a bound on the line's acceleration along `u`.
     pub fn max_acceleration_along(&self, u: &Vector2<f64>) -> f64 {
         u.dot(&self.amplitude).abs() * self.omega().powi(2)
@@ -127,6 +139,34 @@ impl Line {
     pub fn acceleration_at(&self, t: f64) -> Vector2<f64> {
         self.motion.acceleration_at(t)
     }
+
+    /// Where the line is and how it moves at time `t`, without copying it.
+    pub fn at_time(&self, t: f64) -> LineAt<'_> {
+        if self.is_moving() {
+            let (d, velocity, acceleration) = self.motion.kinematics_at(t);
+            LineAt { line: self, origin: self.point + d, velocity, acceleration }
+        } else {
+            LineAt { line: self, origin: self.point, velocity: Vector2::zeros(), acceleration: Vector2::zeros() }
+        }
+    }
+}
+
+/// A line at one instant: its point moved by the displacement `d(t)`, and the velocity and acceleration of its
+/// points (zero for a fixed line). The normal and tangent are the line's own (a translation keeps them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LineAt<'a> {
+    pub line: &'a Line,
+    /// `point + d(t)`.
+    pub origin: Point2<f64>,
+    pub velocity: Vector2<f64>,
+    pub acceleration: Vector2<f64>,
+}
+
+impl LineAt<'_> {
+    /// Signed distance of a world point from the line where it is now, positive on the free side.
+    pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
+        self.line.normal.dot(&(p - self.origin))
+    }
 }
 
 #[cfg(test)]
@@ -149,6 +189,7 @@ mod tests {
             assert!((v - m.velocity_at(t)).norm() < 1e-8);
             assert!((a - m.acceleration_at(t)).norm() < 1e-5);
             assert!(m.acceleration_at(t).dot(&Vector2::x()).abs() <= m.max_acceleration_along(&Vector2::x()));
+            assert_eq!(m.kinematics_at(t), (m.displacement(t), m.velocity_at(t), m.acceleration_at(t)));
         }
         assert!(!m.is_fixed());
         assert!(LineMotion::default().is_fixed());

@@ -6,5 +6,5 @@ pub mod proximity;
 pub mod shape;
 
 pub use contact::{delassus, ContactFrame};
-pub use line::{Line, LineMotion};
+pub use line::{Line, LineAt, LineMotion};
 pub use shape::{Feature, ParabolicArc, Shape};

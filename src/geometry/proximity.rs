@@ -1,8 +1,8 @@
 //! Distance between the body and a line: per feature and overall (eq. (1)-(4) for a convex contour and a line).
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::{Point2, Rotation2, Vector2};
 
-use super::{ContactFrame, Feature, Line, Shape};
+use super::{ContactFrame, Feature, Line, LineAt, Shape};
 use crate::body::BodyState;
 
 /// Gap, gap rate and contact point of one feature against one line.
@@ -26,22 +26,31 @@ fn direction_to_line(state: &BodyState, line: &Line) -> Vector2<f64> {
 /// Gap of feature `f` against `line`, or `None` where the feature cannot be the touching point (the arc
 /// interior facing away).
 pub fn feature_gap(shape: &Shape, f: Feature, state: &BodyState, line: &Line) -> Option<FeatureGap> {
-    let u = direction_to_line(state, line);
-    let s = shape.feature_point(f, u)?;
-    let r = state.rotation() * s.coords;
-    let p = state.position + r;
-    Some(FeatureGap { gap: line.signed_distance(&p), rate: line.normal.dot(&state.point_velocity(&r)), body_point: s })
+    let at = LineAt { line, origin: line.point, velocity: Vector2::zeros(), acceleration: Vector2::zeros() };
+    feature_gap_on(shape, f, state, &state.rotation(), &at)
 }
 
 /// [`feature_gap`] against a line that may move: the line where it is at time `t`, and the gap rate relative to
 /// its velocity.
 pub fn feature_gap_at(shape: &Shape, f: Feature, state: &BodyState, line: &Line, t: f64) -> Option<FeatureGap> {
-    if !line.is_moving() {
-        return feature_gap(shape, f, state, line);
-    }
-    let mut fg = feature_gap(shape, f, state, &line.at(t))?;
-    fg.rate -= line.normal.dot(&line.velocity_at(t));
-    Some(fg)
+    feature_gap_on(shape, f, state, &state.rotation(), &line.at_time(t))
+}
+
+/// [`feature_gap_at`] with the body's rotation `rot` and the line's instant `at` given, so that one evaluation
+/// of many features does the trigonometry once.
+pub fn feature_gap_on(
+    shape: &Shape,
+    f: Feature,
+    state: &BodyState,
+    rot: &Rotation2<f64>,
+    at: &LineAt,
+) -> Option<FeatureGap> {
+    let normal = at.line.normal;
+    let s = shape.feature_point(f, rot.inverse() * (-normal))?;
+    let r = rot * s.coords;
+    let p = state.position + r;
+    let rate = normal.dot(&state.point_velocity(&r)) - normal.dot(&at.velocity);
+    Some(FeatureGap { gap: at.signed_distance(&p), rate, body_point: s })
 }
 
 /// [`contact_frame`] against a line that may move, at time `t`.
@@ -52,9 +61,21 @@ pub fn contact_frame_at(shape: &Shape, state: &BodyState, line: &Line, t: f64) -
 
 /// [`frame_at`] against a line that may move, at time `t` (with the platform velocity).
 pub fn frame_at_time(state: &BodyState, line: &Line, s: &Point2<f64>, t: f64) -> ContactFrame {
-    let mut frame = frame_at(state, &line.snapshot(t), s);
-    frame.platform_velocity = line.velocity_at(t);
-    frame
+    frame_on(state, &state.rotation(), &line.at_time(t), s)
+}
+
+/// [`frame_at_time`] with the body's rotation `rot` and the line's instant `at` given.
+pub fn frame_on(state: &BodyState, rot: &Rotation2<f64>, at: &LineAt, s: &Point2<f64>) -> ContactFrame {
+    let lever = rot * s.coords;
+    let point = state.position + lever;
+    ContactFrame {
+        point,
+        normal: at.line.normal,
+        tangent: at.line.tangent,
+        lever,
+        gap: at.signed_distance(&point),
+        platform_velocity: at.velocity,
+    }
 }
 
 /// The contact frame at the closest point of the shape to the line (the support point towards the line).

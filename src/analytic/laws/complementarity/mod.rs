@@ -19,13 +19,20 @@
 //!
 //! A contact already sliding (`gH' != 0` at the acceleration level) can only be open or slip in its direction;
 //! a contact with a prescribed normal force (Poisson's expansion phase) cannot open. The problem is solved for
-//! every combination; each combination is a linear system, solved by SVD so that redundant contacts (a box
+//! every combination; each combination is a linear system of rank at most 3, solved by closed forms on
+//! fixed-size matrices where it is well conditioned ([`closed_form`], no allocation: the path of every
+//! right-hand side in persistent contact) and by SVD otherwise ([`general`]), so that redundant contacts (a box
 //! lying flat: two corners, three degrees of freedom) are handled: when one force combination is undetermined
 //! the forces are chosen inside the cone as far as possible from its faces (max-min slack), which keeps
 //! symmetric cases symmetric. Solutions are compared by the motion they give (`M^-1 W lambda`), not by their
 //! forces. None means a Painleve-type inconsistency, several with a positive margin an indeterminacy.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+mod closed_form;
+mod general;
+
+use nalgebra::{Matrix3, Vector3};
+
+pub use closed_form::MAX_CONTACTS;
 
 /// What one contact can do tangentially in this problem.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,6 +65,21 @@ pub struct ContactRow {
     pub normal: Normal,
 }
 
+impl Default for ContactRow {
+    /// A placeholder row (no direction, frictionless, free), for fixed-size buffers.
+    fn default() -> Self {
+        ContactRow {
+            w_n: Vector3::zeros(),
+            w_h: Vector3::zeros(),
+            b_n: 0.0,
+            b_h: 0.0,
+            mu: 0.0,
+            tangential: Tangential::Free,
+            normal: Normal::Unilateral,
+        }
+    }
+}
+
 /// The state a solution gives one contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum State {
@@ -81,6 +103,41 @@ pub struct Solution {
     /// Smallest slack of the state's inequalities, in force units (negative: not admissible).
     pub margin: f64,
     /// The forces are not unique (redundant contacts); the margin-maximising choice was taken.
+    pub redundant: bool,
+}
+
+impl Solution {
+    fn new(states: &[State], forces: &[ContactForces], o: ModeOutcome) -> Solution {
+        Solution {
+            states: states.to_vec(),
+            lambda_n: forces.iter().map(|f| f.lambda_n).collect(),
+            lambda_h: forces.iter().map(|f| f.lambda_h).collect(),
+            y_n: forces.iter().map(|f| f.y_n).collect(),
+            y_h: forces.iter().map(|f| f.y_h).collect(),
+            delta: o.delta,
+            margin: o.margin,
+            redundant: o.redundant,
+        }
+    }
+}
+
+/// Forces and contact quantities of one contact in a solution.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForces {
+    pub lambda_n: f64,
+    pub lambda_h: f64,
+    pub y_n: f64,
+    pub y_h: f64,
+}
+
+/// What one combination of states gives besides its per-contact forces (see [`Solution`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModeOutcome {
+    /// `M^-1 W lambda`.
+    pub delta: Vector3<f64>,
+    /// Smallest slack of the state's inequalities, in force units.
+    pub margin: f64,
+    /// The forces are not unique.
     pub redundant: bool,
 }
 
@@ -124,24 +181,22 @@ pub fn solve(m_inv: &Matrix3<f64>, rows: &[ContactRow], scale: Scale) -> Answer 
     let total: usize = options.iter().map(Vec::len).product();
     let tol = 1e-9 * scale.force;
     let mut found: Vec<Solution> = Vec::new();
+    let mut states = vec![State::Open; rows.len()];
+    let mut forces = vec![ContactForces::default(); rows.len()];
     for mut code in 0..total {
-        let states: Vec<State> = options
-            .iter()
-            .map(|o| {
-                let s = o[code % o.len()];
-                code /= o.len();
-                s
-            })
-            .collect();
-        let Some(sol) = solve_states(m_inv, rows, &states, scale) else { continue };
+        for (s, o) in states.iter_mut().zip(&options) {
+            *s = o[code % o.len()];
+            code /= o.len();
+        }
+        let Some(sol) = solve_mode(m_inv, rows, &states, scale, &mut forces) else { continue };
         if sol.margin < -tol {
             continue;
         }
         let same = |a: &Solution| (a.delta - sol.delta).amax() <= 1e-9 * (1.0 + sol.delta.amax());
         match found.iter_mut().find(|f| same(f)) {
-            Some(f) if f.margin < sol.margin => *f = sol,
+            Some(f) if f.margin < sol.margin => *f = Solution::new(&states, &forces, sol),
             Some(_) => {}
-            None => found.push(sol),
+            None => found.push(Solution::new(&states, &forces, sol)),
         }
     }
     found.sort_by(|a, b| b.margin.total_cmp(&a.margin));
@@ -159,143 +214,31 @@ pub fn solve(m_inv: &Matrix3<f64>, rows: &[ContactRow], scale: Scale) -> Answer 
 /// Forces, contact quantities and margin for one combination of states, or `None` if its equalities have no
 /// solution.
 pub fn solve_states(m_inv: &Matrix3<f64>, rows: &[ContactRow], states: &[State], scale: Scale) -> Option<Solution> {
-    let n = rows.len();
-    // Unknowns x; forces lambda = L x + l0 (rows 2i: normal, 2i+1: tangential of contact i).
-    let mut k = 0;
-    let mut cols: Vec<(usize, f64, usize)> = Vec::new(); // (force index, coefficient, unknown)
-    let mut l0 = DVector::zeros(2 * n);
-    for (i, (row, st)) in rows.iter().zip(states).enumerate() {
-        let normal_unknown = match (st, row.normal) {
-            (State::Open, _) => None,
-            (_, Normal::Fixed(v)) => {
-                l0[2 * i] = v;
-                None
-            }
-            (_, Normal::Unilateral) => {
-                k += 1;
-                Some(k - 1)
-            }
-        };
-        match *st {
-            State::Open => {}
-            State::Stick => {
-                cols.push((2 * i + 1, 1.0, k));
-                k += 1;
-            }
-            State::Slip(s) => {
-                let c = -s * row.mu;
-                match normal_unknown {
-                    Some(u) => cols.push((2 * i + 1, c, u)),
-                    None => l0[2 * i + 1] = c * l0[2 * i],
-                }
-            }
-        }
-        if let Some(u) = normal_unknown {
-            cols.push((2 * i, 1.0, u));
-        }
-    }
-    let mut l = DMatrix::zeros(2 * n, k);
-    for &(f, c, u) in &cols {
-        l[(f, u)] += c;
-    }
-    let w = DMatrix::from_fn(3, 2 * n, |r, c| if c % 2 == 0 { rows[c / 2].w_n[r] } else { rows[c / 2].w_h[r] });
-    let b = DVector::from_fn(2 * n, |c, _| if c % 2 == 0 { rows[c / 2].b_n } else { rows[c / 2].b_h });
-    let minv = DMatrix::from_fn(3, 3, |r, c| m_inv[(r, c)]);
-    let g = w.transpose() * &minv * &w;
-    // y = Y x + y0.
-    let ym = &g * &l;
-    let y0 = &g * &l0 + &b;
-    // Equalities: y_N = 0 for closed contacts with an unknown normal force, y_H = 0 for sticking ones.
-    let mut eq: Vec<usize> = Vec::new();
-    for (i, (row, st)) in rows.iter().zip(states).enumerate() {
-        if *st != State::Open && row.normal == Normal::Unilateral {
-            eq.push(2 * i);
-        }
-        if *st == State::Stick {
-            eq.push(2 * i + 1);
-        }
-    }
-    let (x, null) = if k == 0 {
-        (DVector::zeros(0), DMatrix::zeros(0, 0))
-    } else {
-        let a = DMatrix::from_fn(eq.len(), k, |r, c| ym[(eq[r], c)]);
-        let rhs = DVector::from_fn(eq.len(), |r, _| -y0[eq[r]]);
-        let svd = a.clone().svd(true, true);
-        let smax = svd.singular_values.amax();
-        let eps = 1e-10 * smax.max(f64::MIN_POSITIVE);
-        let x = svd.solve(&rhs, eps).ok()?;
-        let residual = (&a * &x - &rhs).amax();
-        if residual > 1e-9 * (1.0 + rhs.amax()) {
-            return None;
-        }
-        let v_t = svd.v_t.as_ref()?;
-        let rank = svd.singular_values.iter().filter(|&&s| s > eps).count();
-        // Rows of V^T past the rank span the null space (nalgebra's thin SVD has min(eq, k) rows: complete it).
-        let null = if v_t.nrows() < k { complete_null_space(&a, eps) } else { v_t.rows(rank, k - rank).transpose() };
-        (x, null)
-    };
-    // Inequalities as slack(x) = a . x + c >= 0, in force units.
-    let mut ineq: Vec<(DVector<f64>, f64)> = Vec::new();
-    let force_row = |idx: usize| (l.row(idx).transpose(), l0[idx]);
-    let y_row = |idx: usize, s: f64| ((ym.row(idx).transpose()) * (s * scale.mass), y0[idx] * s * scale.mass);
-    for (i, (row, st)) in rows.iter().zip(states).enumerate() {
-        match *st {
-            State::Open => ineq.push(y_row(2 * i, 1.0)),
-            State::Stick => {
-                let (ln, cn) = force_row(2 * i);
-                let (lh, ch) = force_row(2 * i + 1);
-                if row.normal == Normal::Unilateral {
-                    ineq.push((ln.clone(), cn));
-                }
-                ineq.push((&ln * row.mu - &lh, row.mu * cn - ch));
-                ineq.push((&ln * row.mu + &lh, row.mu * cn + ch));
-            }
-            State::Slip(s) => {
-                if row.normal == Normal::Unilateral {
-                    ineq.push(force_row(2 * i));
-                }
-                if row.tangential == Tangential::Free && s != 0.0 {
-                    ineq.push(y_row(2 * i + 1, s));
-                }
-            }
-        }
-    }
-    let slack_at = |x: &DVector<f64>| ineq.iter().map(|(a, c)| a.dot(x) + c).fold(f64::INFINITY, f64::min);
-    let redundant = null.ncols() > 0;
-    let x = if null.ncols() == 1 {
-        best_along(&x, &null.column(0).into_owned(), &ineq)
-    } else {
-        x // no freedom, or more than one: the minimum-norm forces
-    };
-    let margin = if ineq.is_empty() { f64::INFINITY } else { slack_at(&x) };
-    let lambda = &l * &x + &l0;
-    let y = &ym * &x + &y0;
-    let delta3 = &minv * (&w * &lambda);
-    Some(Solution {
-        states: states.to_vec(),
-        lambda_n: (0..n).map(|i| lambda[2 * i]).collect(),
-        lambda_h: (0..n).map(|i| lambda[2 * i + 1]).collect(),
-        y_n: (0..n).map(|i| y[2 * i]).collect(),
-        y_h: (0..n).map(|i| y[2 * i + 1]).collect(),
-        delta: Vector3::new(delta3[0], delta3[1], delta3[2]),
-        margin,
-        redundant,
-    })
+    let mut forces = vec![ContactForces::default(); rows.len()];
+    let o = solve_mode(m_inv, rows, states, scale, &mut forces)?;
+    Some(Solution::new(states, &forces, o))
 }
 
-/// Null space of `a` (columns), from the SVD of `a^T a` (square, so every right singular vector is there).
-fn complete_null_space(a: &DMatrix<f64>, eps: f64) -> DMatrix<f64> {
-    let ata = a.transpose() * a;
-    let svd = ata.svd(false, true);
-    let v_t = svd.v_t.expect("requested");
-    let idx: Vec<usize> = (0..v_t.nrows()).filter(|&r| svd.singular_values[r] <= eps * eps.max(1.0)).collect();
-    DMatrix::from_fn(a.ncols(), idx.len(), |r, c| v_t[(idx[c], r)])
+/// [`solve_states`] without allocating: the per-contact results go to `forces` (one per row). Closed forms
+/// where they apply, else the SVD.
+pub fn solve_mode(
+    m_inv: &Matrix3<f64>,
+    rows: &[ContactRow],
+    states: &[State],
+    scale: Scale,
+    forces: &mut [ContactForces],
+) -> Option<ModeOutcome> {
+    match closed_form::solve(m_inv, rows, states, scale, forces) {
+        closed_form::ClosedForm::Solved(o) => Some(o),
+        closed_form::ClosedForm::Inconsistent => None,
+        closed_form::ClosedForm::Degenerate => general::solve(m_inv, rows, states, scale, forces),
+    }
 }
 
-/// `x0 + z v` maximising the smallest slack over `z`: the maximum of a concave piecewise-linear function lies
-/// where two of its lines cross (or at `z = 0` if none bounds it).
-fn best_along(x0: &DVector<f64>, v: &DVector<f64>, ineq: &[(DVector<f64>, f64)]) -> DVector<f64> {
-    let lines: Vec<(f64, f64)> = ineq.iter().map(|(a, c)| (a.dot(v), a.dot(x0) + c)).collect();
+/// The shift `z` along a free force combination that maximises the smallest slack, for slacks `a z + c` given
+/// as lines `(a, c)`: the maximum of a concave piecewise-linear function lies where two of its lines cross (or
+/// at `z = 0` if none bounds it).
+fn best_shift(lines: &[(f64, f64)]) -> f64 {
     let min_at = |z: f64| lines.iter().map(|(al, be)| al * z + be).fold(f64::INFINITY, f64::min);
     let mut best = (0.0, min_at(0.0));
     for (i, &(a1, b1)) in lines.iter().enumerate() {
@@ -309,12 +252,13 @@ fn best_along(x0: &DVector<f64>, v: &DVector<f64>, ineq: &[(DVector<f64>, f64)])
             }
         }
     }
-    x0 + v * best.0
+    best.0
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector2;
 
     fn box_rows(mu: f64, b: [f64; 4], tangential: Tangential) -> (Matrix3<f64>, Vec<ContactRow>) {
         // A 2 x 1 box (m = 1, I = 5/12) lying flat on y = 0: corners at lever (-1, -0.5), (1, -0.5).
@@ -365,6 +309,126 @@ mod tests {
                 assert!((s.lambda_h[0] + s.lambda_h[1] + f).abs() < 1e-12);
             } else {
                 assert!((s.delta.x + 0.5 * 9.81).abs() < 1e-12);
+            }
+        }
+    }
+
+    /// xorshift64: a deterministic stream of numbers in [0, 1).
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+
+        fn range(&mut self, a: f64, b: f64) -> f64 {
+            a + (b - a) * self.next()
+        }
+    }
+
+    /// A random problem: 1-4 contacts on lines at random angles (sometimes two on one line, as a box's corners),
+    /// random lever arms, masses and friction, random states; half of them with `b` made consistent with a
+    /// random motion so that redundant combinations (more than three equalities) have solutions.
+    fn random_problem(rng: &mut Rng) -> (Matrix3<f64>, Vec<ContactRow>, Vec<State>, Scale) {
+        let m = rng.range(0.1, 10.0);
+        let inertia = m * rng.range(0.01, 2.0);
+        let m_inv = Matrix3::from_diagonal(&Vector3::new(1.0 / m, 1.0 / m, 1.0 / inertia));
+        let n = 1 + (rng.next() * 4.0) as usize;
+        let consistent = rng.next() < 0.5;
+        let motion = Vector3::new(rng.range(-10.0, 10.0), rng.range(-10.0, 10.0), rng.range(-10.0, 10.0));
+        let mut angle = rng.range(0.0, std::f64::consts::TAU);
+        let mut rows = Vec::new();
+        let mut states = Vec::new();
+        for _ in 0..n {
+            if rng.next() < 0.6 {
+                angle = rng.range(0.0, std::f64::consts::TAU);
+            }
+            let (normal, tangent) = (Vector2::new(angle.cos(), angle.sin()), Vector2::new(-angle.sin(), angle.cos()));
+            let r = Vector2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0));
+            let (w_n, w_h) = (
+                Vector3::new(normal.x, normal.y, r.perp(&normal)),
+                Vector3::new(tangent.x, tangent.y, r.perp(&tangent)),
+            );
+            let mu = if rng.next() < 0.2 { 0.0 } else { rng.range(0.05, 1.5) };
+            let tangential = match rng.next() {
+                v if v < 0.25 => Tangential::Sliding(1.0),
+                v if v < 0.5 => Tangential::Sliding(-1.0),
+                _ => Tangential::Free,
+            };
+            let (b_n, b_h) = if consistent {
+                (-w_n.dot(&motion), -w_h.dot(&motion))
+            } else {
+                (rng.range(-20.0, 20.0), rng.range(-20.0, 20.0))
+            };
+            let row = ContactRow { w_n, w_h, b_n, b_h, mu, tangential, normal: Normal::Unilateral };
+            let options = choices(&row);
+            states.push(options[(rng.next() * options.len() as f64) as usize]);
+            rows.push(row);
+        }
+        (m_inv, rows, states, Scale { force: m * 9.81, mass: m })
+    }
+
+    #[test]
+    fn the_closed_forms_agree_with_the_svd() {
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let (mut solved, mut redundant, mut inconsistent, mut degenerate) = (0, 0, 0, 0);
+        let (mut worst_motion, mut worst_force, mut worst_margin) = (0.0_f64, 0.0_f64, 0.0_f64);
+        let cases = 20_000;
+        for case in 0..cases {
+            let (m_inv, rows, states, scale) = random_problem(&mut rng);
+            let (mut fast, mut svd) =
+                (vec![ContactForces::default(); rows.len()], vec![ContactForces::default(); rows.len()]);
+            let reference = general::solve(&m_inv, &rows, &states, scale, &mut svd);
+            match closed_form::solve(&m_inv, &rows, &states, scale, &mut fast) {
+                closed_form::ClosedForm::Degenerate => degenerate += 1,
+                closed_form::ClosedForm::Inconsistent => {
+                    inconsistent += 1;
+                    assert!(reference.is_none(), "case {case}: the SVD solves {states:?}: {reference:?}");
+                }
+                closed_form::ClosedForm::Solved(o) => {
+                    let r =
+                        reference.unwrap_or_else(|| panic!("case {case}: the SVD finds no solution for {states:?}"));
+                    solved += 1;
+                    redundant += usize::from(o.redundant);
+                    assert_eq!(o.redundant, r.redundant, "case {case}");
+                    let size = svd.iter().map(|f| f.lambda_n.abs().max(f.lambda_h.abs())).fold(scale.force, f64::max);
+                    let dm = (o.delta - r.delta).amax() / (1.0 + r.delta.amax());
+                    let df = fast
+                        .iter()
+                        .zip(&svd)
+                        .map(|(a, b)| (a.lambda_n - b.lambda_n).abs().max((a.lambda_h - b.lambda_h).abs()))
+                        .fold(0.0, f64::max)
+                        / size;
+                    let dg = if r.margin.is_finite() { (o.margin - r.margin).abs() / size } else { 0.0 };
+                    assert!(o.margin.is_finite() == r.margin.is_finite(), "case {case}");
+                    worst_motion = worst_motion.max(dm);
+                    worst_force = worst_force.max(df);
+                    worst_margin = worst_margin.max(dg);
+                    assert!(dm < 1e-9 && df < 1e-9 && dg < 1e-9, "case {case} {states:?}: motion {dm:.2e}, forces {df:.2e}, margin {dg:.2e}\n{o:?}\n{r:?}\n{fast:?}\n{svd:?}");
+                }
+            }
+        }
+        println!(
+            "{cases} cases: {solved} solved by closed forms ({redundant} redundant), {inconsistent} inconsistent, \
+             {degenerate} left to the SVD; worst differences (relative): motion {worst_motion:.2e}, forces \
+             {worst_force:.2e}, margin {worst_margin:.2e}"
+        );
+        assert!(solved > cases / 3 && redundant > cases / 50 && degenerate < cases / 10);
+    }
+
+    #[test]
+    fn the_box_lying_flat_takes_the_closed_forms_in_every_state() {
+        // Both corners stick (4 unknowns, rank 3: the redundant case), slip, or one opens.
+        let (m_inv, rows) = box_rows(0.5, [-9.81, 0.0, -9.81, 0.0], Tangential::Free);
+        let options = choices(&rows[0]);
+        for a in &options {
+            for b in &options {
+                let mut out = [ContactForces::default(); 2];
+                let r = closed_form::solve(&m_inv, &rows, &[*a, *b], Scale { force: 9.81, mass: 1.0 }, &mut out);
+                assert!(!matches!(r, closed_form::ClosedForm::Degenerate), "{a:?} {b:?}");
             }
         }
     }

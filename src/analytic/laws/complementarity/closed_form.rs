@@ -1,0 +1,225 @@
+//! One combination of contact states solved by closed forms on fixed-size matrices, without allocating: the
+//! path every right-hand side of a persistent-contact phase takes.
+//!
+//! Each unknown force `x_j` has a constrained direction `p_j` (the `W_N` or `W_H` whose contact quantity it holds
+//! at zero) and a force direction `q_j` (`W_N`, `W_H`, or `W_N - s mu W_H` for the normal force of a contact
+//! slipping in direction `s`). The equalities of the states are then
+//!
+//! ```text
+//! P^T M^-1 Q x = -b      (k unknowns, k equations, rank <= 3: the body's degrees of freedom)
+//! ```
+//!
+//! In the kinetic-energy metric, `S = M^-1/2`, `P~ = S P`, `Q~ = S Q`, the matrix is `P~^T Q~`, and:
+//! - `k <= 3`: the `k x k` system is solved directly (LU) when its conditioning guarantees that the SVD of
+//!   [`super::general`] would find it of full rank (the bound is at [`direct_is_safe`]);
+//! - `k > 3` with `P~` and `Q~` of rank 3 (the body held in all three degrees of freedom: a box lying flat and
+//!   sticking, the damper sticking on both platforms): the motion comes first, `d~ = -(P~ P~^T)^-1 P~ b` (the
+//!   least-squares solution of `P~^T d~ = -b`, exact when the states are consistent), then the minimum-norm
+//!   forces `x = Q~^T (Q~ Q~^T)^-1 d~` (the pseudo-inverse solution, as the SVD gives: `null(P~^T Q~) =
+//!   null(Q~)` here), and for `k = 4` the one free force combination `v` with `Q~ v = 0`, the generalized cross
+//!   product of the columns of `Q~`, along which the forces move to the max-min slack point.
+//!
+//! Anything else (prescribed normal forces, a non-diagonal mass matrix, degenerate geometry, more than
+//! [`MAX_CONTACTS`] contacts) is [`ClosedForm::Degenerate`] and left to the SVD.
+
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+use super::{best_shift, ContactForces, ContactRow, ModeOutcome, Normal, Scale, State, Tangential};
+
+/// Most contacts the closed forms take.
+pub const MAX_CONTACTS: usize = 8;
+const MAX_UNKNOWNS: usize = 2 * MAX_CONTACTS;
+/// At most three inequalities per contact (stick: `lambda_N >= 0` and both cone faces).
+const MAX_SLACKS: usize = 3 * MAX_CONTACTS;
+/// No unknown holds this force.
+const NONE: usize = usize::MAX;
+
+/// What the closed forms made of one combination.
+pub(super) enum ClosedForm {
+    Solved(ModeOutcome),
+    /// The equalities have no solution (the SVD would find the same residual).
+    Inconsistent,
+    /// Not a case the closed forms take: use the SVD.
+    Degenerate,
+}
+
+/// The unknowns of one combination: scaled directions `p~_j`, `q~_j` and the `b` of each one's equality.
+struct Unknowns {
+    p: SMatrix<f64, 3, MAX_UNKNOWNS>,
+    q: SMatrix<f64, 3, MAX_UNKNOWNS>,
+    b: SVector<f64, MAX_UNKNOWNS>,
+    k: usize,
+}
+
+impl Unknowns {
+    fn push(&mut self, p: Vector3<f64>, q: Vector3<f64>, b: f64) -> usize {
+        self.p.set_column(self.k, &p);
+        self.q.set_column(self.k, &q);
+        self.b[self.k] = b;
+        self.k += 1;
+        self.k - 1
+    }
+}
+
+/// Solves combination `states` of `rows`; per-contact results go to `out`.
+pub(super) fn solve(
+    m_inv: &Matrix3<f64>,
+    rows: &[ContactRow],
+    states: &[State],
+    scale: Scale,
+    out: &mut [ContactForces],
+) -> ClosedForm {
+    let n = rows.len();
+    let diagonal = (0..3).all(|r| (0..3).all(|c| r == c || m_inv[(r, c)] == 0.0));
+    if n > MAX_CONTACTS || !diagonal || rows.iter().any(|r| r.normal != Normal::Unilateral) {
+        return ClosedForm::Degenerate;
+    }
+    let s = m_inv.diagonal().map(f64::sqrt);
+    let mut u = Unknowns { p: SMatrix::zeros(), q: SMatrix::zeros(), b: SVector::zeros(), k: 0 };
+    // Which unknown holds contact i's normal and tangential force; the friction coefficient of a slip.
+    let (mut normal_of, mut tangent_of, mut slip_c) = ([NONE; MAX_CONTACTS], [NONE; MAX_CONTACTS], [0.0; MAX_CONTACTS]);
+    for (i, (row, st)) in rows.iter().zip(states).enumerate() {
+        let (wn, wh) = (row.w_n.component_mul(&s), row.w_h.component_mul(&s));
+        match *st {
+            State::Open => {}
+            State::Stick => {
+                normal_of[i] = u.push(wn, wn, row.b_n);
+                tangent_of[i] = u.push(wh, wh, row.b_h);
+            }
+            State::Slip(sd) => {
+                slip_c[i] = -sd * row.mu;
+                normal_of[i] = u.push(wn, wn + wh * slip_c[i], row.b_n);
+            }
+        }
+    }
+    let k = u.k;
+    let mut x = SVector::<f64, MAX_UNKNOWNS>::zeros();
+    let mut free: Option<SVector<f64, MAX_UNKNOWNS>> = None;
+    // The motion in scaled coordinates, d~ = S^-1 M^-1 Q x.
+    let motion = match k {
+        0 => Vector3::zeros(),
+        1..=3 => {
+            let mut a = Matrix3::identity();
+            let mut rhs = Vector3::zeros();
+            for r in 0..k {
+                rhs[r] = -u.b[r];
+                for c in 0..k {
+                    a[(r, c)] = u.p.column(r).dot(&u.q.column(c));
+                }
+            }
+            if !direct_is_safe(&a, k) {
+                return ClosedForm::Degenerate;
+            }
+            let Some(sol) = a.lu().solve(&rhs) else { return ClosedForm::Degenerate };
+            let residual = (a * sol - rhs).amax();
+            if residual > 1e-9 * (1.0 + rhs.amax()) {
+                return ClosedForm::Inconsistent;
+            }
+            x.fixed_rows_mut::<3>(0).copy_from(&sol);
+            u.q.fixed_columns::<3>(0) * sol
+        }
+        _ => {
+            let (Some(gp), Some(gq)) = (well_conditioned_cholesky(u.p * u.p.transpose()), {
+                well_conditioned_cholesky(u.q * u.q.transpose())
+            }) else {
+                return ClosedForm::Degenerate;
+            };
+            let motion = -gp.solve(&(u.p * u.b));
+            let residual = (u.p.transpose() * motion + u.b).amax();
+            if residual > 1e-9 * (1.0 + u.b.amax()) {
+                return ClosedForm::Inconsistent;
+            }
+            x = u.q.transpose() * gq.solve(&motion);
+            if k == 4 {
+                free = Some(null_of_four(&u.q));
+            }
+            motion
+        }
+    };
+    let delta = motion.component_mul(&s);
+    // Forces of contact i at unknowns x (linear: also the change along a free combination).
+    let forces = |i: usize, x: &SVector<f64, MAX_UNKNOWNS>| {
+        let ln = if normal_of[i] == NONE { 0.0 } else { x[normal_of[i]] };
+        let lh = if tangent_of[i] == NONE { slip_c[i] * ln } else { x[tangent_of[i]] };
+        (ln, lh)
+    };
+    // Slacks (in force units) of the states' inequalities at x, and their change along `v`.
+    let slacks = |x: &SVector<f64, MAX_UNKNOWNS>, v: &SVector<f64, MAX_UNKNOWNS>, dv: &Vector3<f64>| {
+        let mut out = [(0.0, 0.0); MAX_SLACKS];
+        let mut m = 0;
+        let mut push = |slope: f64, value: f64| {
+            out[m] = (slope, value);
+            m += 1;
+        };
+        for (i, (row, st)) in rows.iter().zip(states).enumerate() {
+            let ((ln, lh), (vn, vh)) = (forces(i, x), forces(i, v));
+            match *st {
+                State::Open => push(scale.mass * row.w_n.dot(dv), scale.mass * (row.w_n.dot(&delta) + row.b_n)),
+                State::Stick => {
+                    push(vn, ln);
+                    push(row.mu * vn - vh, row.mu * ln - lh);
+                    push(row.mu * vn + vh, row.mu * ln + lh);
+                }
+                State::Slip(sd) => {
+                    push(vn, ln);
+                    if row.tangential == Tangential::Free && sd != 0.0 {
+                        let sm = sd * scale.mass;
+                        push(sm * row.w_h.dot(dv), sm * (row.w_h.dot(&delta) + row.b_h));
+                    }
+                }
+            }
+        }
+        (out, m)
+    };
+    if let Some(v) = free {
+        // The motion the free combination causes (zero up to round-off).
+        let dv = (u.q * v).component_mul(&s);
+        let (lines, m) = slacks(&x, &v, &dv);
+        x += v * best_shift(&lines[..m]);
+    }
+    let (lines, m) = slacks(&x, &SVector::zeros(), &Vector3::zeros());
+    let margin = lines[..m].iter().map(|l| l.1).fold(f64::INFINITY, f64::min);
+    for (i, (row, o)) in rows.iter().zip(out.iter_mut()).enumerate() {
+        let (lambda_n, lambda_h) = forces(i, &x);
+        *o = ContactForces {
+            lambda_n,
+            lambda_h,
+            y_n: row.w_n.dot(&delta) + row.b_n,
+            y_h: row.w_h.dot(&delta) + row.b_h,
+        };
+    }
+    ClosedForm::Solved(ModeOutcome { delta, margin, redundant: k > 3 })
+}
+
+/// True when the SVD of the `k x k` block of `a` (identity beyond it) would keep every singular value, i.e.
+/// `s_min > 1e-10 s_max`. With column norms `c_j` (largest `c`), `rho = min c_j / c >= 1e-2` and the Hadamard
+/// ratio `h = |det| / prod c_j >= 1e-3`: `s_min >= |det| / s_max^(k-1)` and `s_max <= sqrt(k) c` give
+/// `s_min / s_max >= h rho^(k-1) / k^(k/2) >= 1.9e-8` for `k <= 3`.
+fn direct_is_safe(a: &Matrix3<f64>, k: usize) -> bool {
+    let norms = (0..k).map(|j| a.column(j).rows(0, k).norm());
+    let (lo, hi, product) = norms.fold((f64::INFINITY, 0.0_f64, 1.0), |(l, h, p), c| (l.min(c), h.max(c), p * c));
+    hi > 0.0 && lo >= 1e-2 * hi && a.determinant().abs() >= 1e-3 * product
+}
+
+/// The Cholesky factor of the Gram matrix `g = A A^T` of a `3 x k` matrix, if `A` has a condition number below
+/// 1e3: with pivots `d_i = L_ii^2 >= 1e-2 tr g`, `l_min >= prod d_i / l_max^2 >= 1e-6 l_max`. Two such
+/// factors bound the condition of `P~^T Q~` by 1e6, far from the SVD's 1e10 cut.
+fn well_conditioned_cholesky(g: Matrix3<f64>) -> Option<nalgebra::Cholesky<f64, nalgebra::U3>> {
+    let trace = g.trace();
+    let c = g.cholesky()?;
+    let l = c.l_dirty();
+    (0..3).all(|i| l[(i, i)] * l[(i, i)] >= 1e-2 * trace).then_some(c)
+}
+
+/// The unit vector `v` with `Q v = 0` for the first four columns of `q` (rank 3): `v_j = (-1)^j det(Q without
+/// column j)`, the Laplace expansion of a determinant with a repeated row.
+fn null_of_four(q: &SMatrix<f64, 3, MAX_UNKNOWNS>) -> SVector<f64, MAX_UNKNOWNS> {
+    let c = |j: usize| -> Vector3<f64> { q.column(j).into_owned() };
+    let det = |a: usize, b: usize, d: usize| c(a).dot(&c(b).cross(&c(d)));
+    let mut v = SVector::<f64, MAX_UNKNOWNS>::zeros();
+    v[0] = det(1, 2, 3);
+    v[1] = -det(0, 2, 3);
+    v[2] = det(0, 1, 3);
+    v[3] = -det(0, 1, 2);
+    v / v.norm()
+}
