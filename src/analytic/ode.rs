@@ -84,16 +84,19 @@ pub struct Attempt<const N: usize> {
     pub next_h: f64,
 }
 
-/// Tries one step of size `h` from `(t, y)`; `f(t, y)` is the right-hand side.
+/// Tries one step of size `h` from `(t, y)`; `f(t, y)` is the right-hand side and `f0 = f(t, y)` (the caller
+/// keeps it: a rejected step is retried from the same point, and an accepted one's end is where the caller
+/// evaluates anyway).
 pub fn try_step<const N: usize>(
     f: &impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
     t: f64,
     y: &SVector<f64, N>,
+    f0: &SVector<f64, N>,
     h: f64,
     tol: Tolerance,
 ) -> Attempt<N> {
     let mut k = [SVector::<f64, N>::zeros(); 7];
-    k[0] = f(t, y);
+    k[0] = *f0;
     for s in 1..7 {
         let mut ys = *y;
         for (j, kj) in k.iter().enumerate().take(s) {
@@ -144,7 +147,7 @@ mod tests {
         let (mut t, mut y, mut h): (f64, _, f64) = (0.0, SVector::<f64, 2>::new(1.0, 0.0), 1e-3);
         let mut worst_dense: f64 = 0.0;
         while t < 10.0 {
-            let a = try_step(&f, t, &y, h.min(10.0 - t), tol);
+            let a = try_step(&f, t, &y, &f(t, &y), h.min(10.0 - t), tol);
             h = a.next_h;
             let Some(s) = a.step else { continue };
             for th in [0.25, 0.5, 0.75] {
@@ -164,7 +167,7 @@ mod tests {
         // x'' = -3: x = 1 + 2 t - 1.5 t^2, one big step and its interpolant are exact.
         let f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -3.0);
         let y0 = SVector::<f64, 2>::new(1.0, 2.0);
-        let a = try_step(&f, 0.0, &y0, 0.7, Tolerance { rtol: 1e-14, atol: 1e-14 });
+        let a = try_step(&f, 0.0, &y0, &f(0.0, &y0), 0.7, Tolerance { rtol: 1e-14, atol: 1e-14 });
         let s = a.step.expect("exact step is accepted");
         for t in [0.1, 0.35, 0.7] {
             let exact = 1.0 + 2.0 * t - 1.5 * t * t;

@@ -258,6 +258,8 @@ pub struct Phase<'a> {
     /// the margin, 1e-12 m/s for a slip velocity: ~1e-13 s for a slip stopping at a few m/s^2).
     floors: [f64; 1 + MAX_CONTACTS],
     floors_len: usize,
+    m_inv: Matrix3<f64>,
+    scale: Scale,
 }
 
 /// What a phase produced.
@@ -292,8 +294,17 @@ impl<'a> Phase<'a> {
                 slot_line.len() - 1
             });
         }
-        let mut phase =
-            Phase { scene, closed, states, slot, slot_line, floors: [0.0; 1 + MAX_CONTACTS], floors_len: 0 };
+        let mut phase = Phase {
+            scene,
+            closed,
+            states,
+            slot,
+            slot_line,
+            floors: [0.0; 1 + MAX_CONTACTS],
+            floors_len: 0,
+            m_inv: scene.body.inverse_mass_matrix(),
+            scale: scale(scene),
+        };
         let start = phase.eval(t0, &phase.to_vector(s0, &vec![0.0; scene.obstacles.len()]));
         for (i, (f, v)) in phase.floors.iter_mut().zip(&start.events[..start.events_len]).enumerate() {
             *f = v.min(0.0) - if i == 0 { 1e-10 } else { 1e-12 };
@@ -374,14 +385,13 @@ impl<'a> Phase<'a> {
             touch,
         };
         let mut out = [ContactForces::default(); MAX_CONTACTS];
-        let m_inv = sc.body.inverse_mass_matrix();
         if faced == n {
             if let Some(sol) =
-                complementarity::solve_mode(&m_inv, &rows[..n], &self.states[..n], scale(sc), &mut out[..n])
+                complementarity::solve_mode(&self.m_inv, &rows[..n], &self.states[..n], self.scale, &mut out[..n])
             {
                 e.solved = true;
                 acc += sol.delta;
-                e.events[0] = sol.margin.min(1e300) / scale(sc).force;
+                e.events[0] = sol.margin.min(1e300) / self.scale.force;
                 for i in 0..n {
                     e.forces[i] = (out[i].lambda_n, out[i].lambda_h, slips[i]);
                     e.deriv[6 + self.slot[i]] += out[i].lambda_h * slips[i];
@@ -412,12 +422,14 @@ impl<'a> Phase<'a> {
         let (mut max_error, mut max_drift): (f64, f64) = (0.0, 0.0);
         let mut next_sample = (t0 / dt_sample).floor() * dt_sample + dt_sample;
         let n = self.closed.len();
-        let sample = |t: f64, y: &StateVector| {
-            let e = self.eval(t, y);
+        let record = |t: f64, y: &StateVector, e: &Eval| {
             let forces = if e.solved { e.forces[..n].to_vec() } else { Vec::new() };
             (t, forces, self.work_of(y, work0))
         };
-        samples.push(sample(t0, &y));
+        let sample = |t: f64, y: &StateVector| record(t, y, &self.eval(t, y));
+        let first = self.eval(t0, &y);
+        samples.push(record(t0, &y, &first));
+        let mut f0 = first.deriv;
         let mut end = PhaseEnd::Duration;
         let mut guard = 0usize;
         while t < t_end {
@@ -427,7 +439,7 @@ impl<'a> Phase<'a> {
                 break;
             }
             let hh = h.min(max_h).min(t_end - t);
-            let attempt = ode::try_step(&f, t, &y, hh, tol);
+            let attempt = ode::try_step(&f, t, &y, &f0, hh, tol);
             h = attempt.next_h;
             if !attempt.next_h.is_finite() || hh < 1e-15 {
                 end = PhaseEnd::Failed(format!("step size underflow at t = {t:.9} s"));
@@ -436,10 +448,15 @@ impl<'a> Phase<'a> {
             let Some(step) = attempt.step else { continue };
             max_error = max_error.max(attempt.error);
             // Look for the first point where an event function turns negative (end and interior points, so
-            // a feature that dips under a line within one step is not stepped over).
+            // a feature that dips under a line within one step is not stepped over). The end's evaluation is
+            // the next step's first stage.
             let probes = [0.25, 0.5, 0.75, 1.0];
             let bad = |tt: f64| !self.holds(&self.eval(tt, &step.at(tt)));
-            let hit = probes.iter().map(|p| step.t0 + p * step.h).find(|&tt| bad(tt));
+            let hit = probes.iter().map(|p| step.t0 + p * step.h).find(|&tt| {
+                let e = self.eval(tt, &step.at(tt));
+                f0 = e.deriv;
+                !self.holds(&e)
+            });
             let (t1, stop) = match hit {
                 None => (step.t1(), false),
                 Some(mut hi) => {

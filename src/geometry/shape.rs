@@ -40,7 +40,8 @@ impl ParabolicArc {
 
     /// Radius of curvature of the arc at `x`: `(1 + 4 p1^2 x^2)^{3/2} / (2 p1)`.
     pub fn radius_of_curvature(&self, x: f64) -> f64 {
-        (1.0 + 4.0 * self.p1 * self.p1 * x * x).powf(1.5) / (2.0 * self.p1)
+        let q = 1.0 + 4.0 * self.p1 * self.p1 * x * x;
+        q * q.sqrt() / (2.0 * self.p1)
     }
 
     /// Parameter of the arc point whose outward normal is `u` (body frame), if `u` points into the dome's open

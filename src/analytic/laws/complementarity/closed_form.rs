@@ -22,7 +22,7 @@
 //! Anything else (prescribed normal forces, a non-diagonal mass matrix, degenerate geometry, more than
 //! [`MAX_CONTACTS`] contacts) is [`ClosedForm::Degenerate`] and left to the SVD.
 
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::{best_shift, ContactForces, ContactRow, ModeOutcome, Normal, Scale, State, Tangential};
 
@@ -45,19 +45,22 @@ pub(super) enum ClosedForm {
 
 /// The unknowns of one combination: scaled directions `p~_j`, `q~_j` and the `b` of each one's equality.
 struct Unknowns {
-    p: SMatrix<f64, 3, MAX_UNKNOWNS>,
-    q: SMatrix<f64, 3, MAX_UNKNOWNS>,
-    b: SVector<f64, MAX_UNKNOWNS>,
+    p: [Vector3<f64>; MAX_UNKNOWNS],
+    q: [Vector3<f64>; MAX_UNKNOWNS],
+    b: [f64; MAX_UNKNOWNS],
     k: usize,
 }
 
 impl Unknowns {
     fn push(&mut self, p: Vector3<f64>, q: Vector3<f64>, b: f64) -> usize {
-        self.p.set_column(self.k, &p);
-        self.q.set_column(self.k, &q);
-        self.b[self.k] = b;
+        (self.p[self.k], self.q[self.k], self.b[self.k]) = (p, q, b);
         self.k += 1;
         self.k - 1
+    }
+
+    /// `sum_j a_j a_j^T` over the first `k` columns `a`.
+    fn gram(a: &[Vector3<f64>]) -> Matrix3<f64> {
+        a.iter().fold(Matrix3::zeros(), |g, v| g + v * v.transpose())
     }
 }
 
@@ -75,7 +78,12 @@ pub(super) fn solve(
         return ClosedForm::Degenerate;
     }
     let s = m_inv.diagonal().map(f64::sqrt);
-    let mut u = Unknowns { p: SMatrix::zeros(), q: SMatrix::zeros(), b: SVector::zeros(), k: 0 };
+    let mut u = Unknowns {
+        p: [Vector3::zeros(); MAX_UNKNOWNS],
+        q: [Vector3::zeros(); MAX_UNKNOWNS],
+        b: [0.0; MAX_UNKNOWNS],
+        k: 0,
+    };
     // Which unknown holds contact i's normal and tangential force; the friction coefficient of a slip.
     let (mut normal_of, mut tangent_of, mut slip_c) = ([NONE; MAX_CONTACTS], [NONE; MAX_CONTACTS], [0.0; MAX_CONTACTS]);
     for (i, (row, st)) in rows.iter().zip(states).enumerate() {
@@ -93,8 +101,9 @@ pub(super) fn solve(
         }
     }
     let k = u.k;
-    let mut x = SVector::<f64, MAX_UNKNOWNS>::zeros();
-    let mut free: Option<SVector<f64, MAX_UNKNOWNS>> = None;
+    let (p, q, b) = (&u.p[..k], &u.q[..k], &u.b[..k]);
+    let mut x = [0.0; MAX_UNKNOWNS];
+    let mut free: Option<[f64; MAX_UNKNOWNS]> = None;
     // The motion in scaled coordinates, d~ = S^-1 M^-1 Q x.
     let motion = match k {
         0 => Vector3::zeros(),
@@ -102,9 +111,9 @@ pub(super) fn solve(
             let mut a = Matrix3::identity();
             let mut rhs = Vector3::zeros();
             for r in 0..k {
-                rhs[r] = -u.b[r];
+                rhs[r] = -b[r];
                 for c in 0..k {
-                    a[(r, c)] = u.p.column(r).dot(&u.q.column(c));
+                    a[(r, c)] = p[r].dot(&q[c]);
                 }
             }
             if !direct_is_safe(&a, k) {
@@ -115,40 +124,45 @@ pub(super) fn solve(
             if residual > 1e-9 * (1.0 + rhs.amax()) {
                 return ClosedForm::Inconsistent;
             }
-            x.fixed_rows_mut::<3>(0).copy_from(&sol);
-            u.q.fixed_columns::<3>(0) * sol
+            x[..3].copy_from_slice(sol.as_slice());
+            q.iter().zip(&x).fold(Vector3::zeros(), |m, (qc, xc)| m + qc * *xc)
         }
         _ => {
-            let (Some(gp), Some(gq)) = (well_conditioned_cholesky(u.p * u.p.transpose()), {
-                well_conditioned_cholesky(u.q * u.q.transpose())
-            }) else {
+            let (Some(gp), Some(gq)) =
+                (well_conditioned_cholesky(Unknowns::gram(p)), well_conditioned_cholesky(Unknowns::gram(q)))
+            else {
                 return ClosedForm::Degenerate;
             };
-            let motion = -gp.solve(&(u.p * u.b));
-            let residual = (u.p.transpose() * motion + u.b).amax();
-            if residual > 1e-9 * (1.0 + u.b.amax()) {
+            let pb = p.iter().zip(b).fold(Vector3::zeros(), |m, (pj, bj)| m + pj * *bj);
+            let motion = -gp.solve(&pb);
+            let residual = p.iter().zip(b).map(|(pj, bj)| (pj.dot(&motion) + bj).abs()).fold(0.0, f64::max);
+            if residual > 1e-9 * (1.0 + b.iter().fold(0.0_f64, |m, v| m.max(v.abs()))) {
                 return ClosedForm::Inconsistent;
             }
-            x = u.q.transpose() * gq.solve(&motion);
+            let y = gq.solve(&motion);
+            for (xj, qj) in x.iter_mut().zip(q) {
+                *xj = qj.dot(&y);
+            }
             if k == 4 {
-                free = Some(null_of_four(&u.q));
+                free = Some(null_of_four(q));
             }
             motion
         }
     };
     let delta = motion.component_mul(&s);
     // Forces of contact i at unknowns x (linear: also the change along a free combination).
-    let forces = |i: usize, x: &SVector<f64, MAX_UNKNOWNS>| {
+    let forces = |i: usize, x: &[f64; MAX_UNKNOWNS]| {
         let ln = if normal_of[i] == NONE { 0.0 } else { x[normal_of[i]] };
         let lh = if tangent_of[i] == NONE { slip_c[i] * ln } else { x[tangent_of[i]] };
         (ln, lh)
     };
-    // Slacks (in force units) of the states' inequalities at x, and their change along `v`.
-    let slacks = |x: &SVector<f64, MAX_UNKNOWNS>, v: &SVector<f64, MAX_UNKNOWNS>, dv: &Vector3<f64>| {
-        let mut out = [(0.0, 0.0); MAX_SLACKS];
+    // Slacks (in force units) of the states' inequalities at x as `(change along v, value)`; `dv` is the
+    // motion `v` causes.
+    let slacks = |x: &[f64; MAX_UNKNOWNS], v: &[f64; MAX_UNKNOWNS], dv: &Vector3<f64>| {
+        let mut lines = [(0.0, 0.0); MAX_SLACKS];
         let mut m = 0;
         let mut push = |slope: f64, value: f64| {
-            out[m] = (slope, value);
+            lines[m] = (slope, value);
             m += 1;
         };
         for (i, (row, st)) in rows.iter().zip(states).enumerate() {
@@ -169,15 +183,18 @@ pub(super) fn solve(
                 }
             }
         }
-        (out, m)
+        (lines, m)
     };
     if let Some(v) = free {
         // The motion the free combination causes (zero up to round-off).
-        let dv = (u.q * v).component_mul(&s);
+        let dv = q.iter().zip(&v).fold(Vector3::zeros(), |m, (qj, vj)| m + qj * *vj).component_mul(&s);
         let (lines, m) = slacks(&x, &v, &dv);
-        x += v * best_shift(&lines[..m]);
+        let z = best_shift(&lines[..m]);
+        for (xj, vj) in x.iter_mut().zip(&v) {
+            *xj += z * vj;
+        }
     }
-    let (lines, m) = slacks(&x, &SVector::zeros(), &Vector3::zeros());
+    let (lines, m) = slacks(&x, &[0.0; MAX_UNKNOWNS], &Vector3::zeros());
     let margin = lines[..m].iter().map(|l| l.1).fold(f64::INFINITY, f64::min);
     for (i, (row, o)) in rows.iter().zip(out.iter_mut()).enumerate() {
         let (lambda_n, lambda_h) = forces(i, &x);
@@ -211,15 +228,15 @@ fn well_conditioned_cholesky(g: Matrix3<f64>) -> Option<nalgebra::Cholesky<f64, 
     (0..3).all(|i| l[(i, i)] * l[(i, i)] >= 1e-2 * trace).then_some(c)
 }
 
-/// The unit vector `v` with `Q v = 0` for the first four columns of `q` (rank 3): `v_j = (-1)^j det(Q without
+/// The unit vector `v` with `Q v = 0` for the four columns `q` of a rank-3 `Q`: `v_j = (-1)^j det(Q without
 /// column j)`, the Laplace expansion of a determinant with a repeated row.
-fn null_of_four(q: &SMatrix<f64, 3, MAX_UNKNOWNS>) -> SVector<f64, MAX_UNKNOWNS> {
-    let c = |j: usize| -> Vector3<f64> { q.column(j).into_owned() };
-    let det = |a: usize, b: usize, d: usize| c(a).dot(&c(b).cross(&c(d)));
-    let mut v = SVector::<f64, MAX_UNKNOWNS>::zeros();
-    v[0] = det(1, 2, 3);
-    v[1] = -det(0, 2, 3);
-    v[2] = det(0, 1, 3);
-    v[3] = -det(0, 1, 2);
-    v / v.norm()
+fn null_of_four(q: &[Vector3<f64>]) -> [f64; MAX_UNKNOWNS] {
+    let det = |a: usize, b: usize, d: usize| q[a].dot(&q[b].cross(&q[d]));
+    let v = [det(1, 2, 3), -det(0, 2, 3), det(0, 1, 3), -det(0, 1, 2)];
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let mut out = [0.0; MAX_UNKNOWNS];
+    for (o, x) in out.iter_mut().zip(v) {
+        *o = x / norm;
+    }
+    out
 }
