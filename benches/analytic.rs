@@ -1,7 +1,8 @@
 //! Cost of the analytic side: one paper run, free flight over 1 s and 100 s, the paper's RK4 method at
-//! several steps beside the closed form (run time here, error printed once before measuring), and persistent
-//! contact (a box sliding to rest; the wedged damper with a vibrating platform), with the engine's time for the
-//! same scene measured alongside for the ratio.
+//! several steps beside the closed form (run time here, error printed once before measuring), and, in the
+//! `contact` group, persistent contact (a box sliding to rest; the wedged damper with a vibrating platform over
+//! its 0.5 s and over 2 s) with the exact model and the engine side by side on the same scene
+//! (`contact/<scene>/exact` against `contact/<scene>/engine`).
 
 use std::hint::black_box;
 use std::path::Path;
@@ -66,16 +67,24 @@ fn bench(c: &mut Criterion) {
         );
         g.bench_function(format!("paper rk4 h={h:.0e}"), |b| b.iter(|| simulate(black_box(&s))));
     }
-    for (name, text) in [("box slide to rest 1 s", SLIDE), ("damper wedge vibrating 0.5 s", WEDGE)] {
+    g.finish();
+
+    let mut g = c.benchmark_group("contact");
+    let wedge_2s = WEDGE.replace("duration = 0.5", "duration = 2.0");
+    for (name, text) in [
+        ("box slide to rest 1 s", SLIDE),
+        ("damper wedge vibrating 0.5 s", WEDGE),
+        ("damper wedge vibrating 2 s", &wedge_2s),
+    ] {
         let s = scene(text);
         let r = simulate(&s);
         println!(
             "{name}: {} contact phases, {} steps, largest error ratio {:.2e}, drift {:.2e} m",
             r.stats.contact_phases, r.stats.contact_steps, r.stats.contact_max_error, r.stats.contact_max_drift
         );
-        g.bench_function(format!("contact: {name}"), |b| b.iter(|| simulate(black_box(&s))));
+        g.bench_function(format!("{name}/exact"), |b| b.iter(|| simulate(black_box(&s))));
         let opts = impact_xcheck::engine::EngineOptions::default();
-        g.bench_function(format!("contact: {name}, engine"), |b| {
+        g.bench_function(format!("{name}/engine"), |b| {
             b.iter(|| impact_xcheck::engine::simulate(black_box(&s), &opts))
         });
     }
