@@ -78,6 +78,8 @@ impl<const N: usize> DenseStep<N> {
 pub struct Attempt<const N: usize> {
     /// The accepted step, or `None` if the error was too large.
     pub step: Option<DenseStep<N>>,
+    /// The fifth-order solution at the step's end, where the seventh stage was evaluated (FSAL).
+    pub end: SVector<f64, N>,
     /// Error norm relative to the tolerance (accepted when <= 1).
     pub error: f64,
     /// Suggested next step size.
@@ -120,7 +122,7 @@ pub fn try_step<const N: usize>(
     // Standard controller, order 5: factor 0.9 err^(-1/5), limited to [0.2, 5].
     let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
     if !(err <= 1.0) {
-        return Attempt { step: None, error: err, next_h: h * factor.min(1.0) };
+        return Attempt { step: None, end: y1, error: err, next_h: h * factor.min(1.0) };
     }
     let r1 = *y;
     let r2 = y1 - y;
@@ -132,7 +134,7 @@ pub fn try_step<const N: usize>(
             r5.axpy(h * D[j], kj, 1.0);
         }
     }
-    Attempt { step: Some(DenseStep { t0: t, h, r: [r1, r2, r3, r4, r5] }), error: err, next_h: h * factor }
+    Attempt { step: Some(DenseStep { t0: t, h, r: [r1, r2, r3, r4, r5] }), end: y1, error: err, next_h: h * factor }
 }
 
 #[cfg(test)]

@@ -19,6 +19,8 @@
 //! At every event the states are chosen anew over all combinations; no admissible one, or two different
 //! motions, is a Painleve-type case and ends the run with a report.
 
+use std::cell::Cell;
+
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation2, SVector, Vector3};
 
 use super::events::{GAP_TOL, TIME_TOL};
@@ -216,6 +218,7 @@ pub fn project_velocity(scene: &Scene, t: f64, s: &BodyState, closed: &[(Closed,
 }
 
 /// Everything evaluated at one point of the dense output (fixed size: an evaluation allocates nothing).
+#[derive(Clone, Copy)]
 struct Eval {
     deriv: StateVector,
     /// Per closed contact: `(lambda_N, lambda_H, gH')`, when `solved`.
@@ -229,6 +232,8 @@ struct Eval {
     events_len: usize,
     /// A feature not in contact below a line: `(line, feature, gap)`.
     touch: Option<(usize, Feature, f64)>,
+    /// The smallest gap of a feature not in contact (`inf` if none).
+    clearance: f64,
 }
 
 /// How a phase of persistent contact ended.
@@ -353,6 +358,7 @@ impl<'a> Phase<'a> {
         let mut faced = 0;
         // Features not in contact must stay clear of the lines.
         let mut touch = None;
+        let mut clearance = f64::INFINITY;
         for (li, line) in sc.obstacles.iter().enumerate() {
             let at = line.at_time(t);
             for (i, &(c, st)) in self.closed.iter().enumerate().filter(|(_, (c, _))| c.line == li) {
@@ -368,6 +374,7 @@ impl<'a> Phase<'a> {
                     continue;
                 }
                 let Some(fg) = feature_gap_on(&sc.body.shape, f, &s, &rot, &at) else { continue };
+                clearance = clearance.min(fg.gap);
                 if fg.gap < 0.0 && touch.is_none_or(|(_, _, g): (usize, Feature, f64)| fg.gap < g) {
                     touch = Some((li, f, fg.gap));
                 }
@@ -383,6 +390,7 @@ impl<'a> Phase<'a> {
             events: [f64::NEG_INFINITY; 1 + MAX_CONTACTS],
             events_len: 1,
             touch,
+            clearance,
         };
         let mut out = [ContactForces::default(); MAX_CONTACTS];
         if faced == n {
@@ -408,11 +416,66 @@ impl<'a> Phase<'a> {
         e
     }
 
+    /// How far the phase is from its end at one evaluation, one continuous number that is `>= 0` where the phase
+    /// holds: the smallest of the event functions above their floors and of the gaps of the features not in
+    /// contact (mixed units; only its zero matters).
+    fn distance(&self, e: &Eval) -> f64 {
+        let events = e.events[..e.events_len].iter().zip(&self.floors[..self.floors_len]).map(|(v, f)| v - f);
+        events.fold(e.clearance, f64::min)
+    }
+
+    /// The end of the phase inside a step: from `good = (t, eval)` where it holds to `bad` where it does not,
+    /// the last time it holds, within [`TIME_TOL`] of the first time it does not. Regula falsi on
+    /// [`Phase::distance`] with the Illinois modification (the end kept twice has its value halved), trial points
+    /// kept `TIME_TOL / 2` inside the bracket so that it closes from both sides; a bisection whenever the bracket
+    /// did not halve, or the distance cannot guide (not finite, or not of the signs `holds` gives).
+    fn locate(&self, step: &DenseStep<DIM>, good: (f64, Eval), bad: (f64, Eval)) -> f64 {
+        let ((mut lo, e_lo), (mut hi, e_hi)) = (good, bad);
+        let (mut d_lo, mut d_hi) = (self.distance(&e_lo), self.distance(&e_hi));
+        let (mut bisect, mut moved) = (!self.holds(&e_lo), 0);
+        for _ in 0..400 {
+            let width = hi - lo;
+            if width <= TIME_TOL {
+                break;
+            }
+            let guided = !bisect && d_lo.is_finite() && d_hi.is_finite() && d_lo >= 0.0 && d_hi < 0.0;
+            let z = if guided { lo + width * d_lo / (d_lo - d_hi) } else { 0.5 * (lo + hi) };
+            let z = z.clamp(lo + 0.5 * TIME_TOL, hi - 0.5 * TIME_TOL);
+            if !(z > lo && z < hi) {
+                break;
+            }
+            let e = self.eval(z, &step.at(z));
+            let d = self.distance(&e);
+            if self.holds(&e) {
+                (lo, d_lo) = (z, d);
+                if moved == 1 {
+                    d_hi *= 0.5;
+                }
+                moved = 1;
+            } else {
+                (hi, d_hi) = (z, d);
+                if moved == -1 {
+                    d_lo *= 0.5;
+                }
+                moved = -1;
+            }
+            bisect = hi - lo > 0.5 * width;
+        }
+        lo
+    }
+
     /// Integrates from `(t0, s0)` with friction work `work0` until the first event or `t_end`.
     pub fn run(&self, t0: f64, s0: &BodyState, work0: &[f64], t_end: f64) -> PhaseResult {
         let sc = self.scene;
         let tol = sc.analytic.contact_tolerance;
-        let f = |t: f64, y: &StateVector| self.eval(t, y).deriv;
+        // The last right-hand side evaluated: after an accepted step, its seventh stage at the step's end (FSAL),
+        // which is also the end's probe and the next step's first stage.
+        let last_stage = Cell::new(self.eval(t0, &self.to_vector(s0, work0)));
+        let f = |t: f64, y: &StateVector| {
+            let e = self.eval(t, y);
+            last_stage.set(e);
+            e.deriv
+        };
         let dt_sample = sc.analytic.sample_interval;
         let max_h = (10.0 * dt_sample).min(0.01);
         let mut y = self.to_vector(s0, work0);
@@ -427,9 +490,9 @@ impl<'a> Phase<'a> {
             (t, forces, self.work_of(y, work0))
         };
         let sample = |t: f64, y: &StateVector| record(t, y, &self.eval(t, y));
-        let first = self.eval(t0, &y);
-        samples.push(record(t0, &y, &first));
-        let mut f0 = first.deriv;
+        // The evaluation at (t, y).
+        let mut here = last_stage.get();
+        samples.push(record(t0, &y, &here));
         let mut end = PhaseEnd::Duration;
         let mut guard = 0usize;
         while t < t_end {
@@ -439,7 +502,7 @@ impl<'a> Phase<'a> {
                 break;
             }
             let hh = h.min(max_h).min(t_end - t);
-            let attempt = ode::try_step(&f, t, &y, &f0, hh, tol);
+            let attempt = ode::try_step(&f, t, &y, &here.deriv, hh, tol);
             h = attempt.next_h;
             if !attempt.next_h.is_finite() || hh < 1e-15 {
                 end = PhaseEnd::Failed(format!("step size underflow at t = {t:.9} s"));
@@ -448,38 +511,28 @@ impl<'a> Phase<'a> {
             let Some(step) = attempt.step else { continue };
             max_error = max_error.max(attempt.error);
             // Look for the first point where an event function turns negative (end and interior points, so
-            // a feature that dips under a line within one step is not stepped over). The end's evaluation is
-            // the next step's first stage.
-            let probes = [0.25, 0.5, 0.75, 1.0];
-            let bad = |tt: f64| !self.holds(&self.eval(tt, &step.at(tt)));
-            let hit = probes.iter().map(|p| step.t0 + p * step.h).find(|&tt| {
-                let e = self.eval(tt, &step.at(tt));
-                f0 = e.deriv;
-                !self.holds(&e)
-            });
+            // a feature that dips under a line within one step is not stepped over); the end's evaluation is
+            // the step's last stage.
+            let mut good = (step.t0, here);
+            let mut hit = None;
+            for p in [0.25, 0.5, 0.75, 1.0] {
+                let tt = step.t0 + p * step.h;
+                let e = if p == 1.0 { last_stage.get() } else { self.eval(tt, &step.at(tt)) };
+                if !self.holds(&e) {
+                    hit = Some((tt, e));
+                    break;
+                }
+                good = (tt, e);
+            }
             let (t1, stop) = match hit {
                 None => (step.t1(), false),
-                Some(mut hi) => {
-                    let mut lo = step.t0;
-                    while hi - lo > TIME_TOL {
-                        let mid = 0.5 * (lo + hi);
-                        if mid <= lo || mid >= hi {
-                            break;
-                        }
-                        if bad(mid) {
-                            hi = mid;
-                        } else {
-                            lo = mid;
-                        }
-                    }
-                    (lo, true)
-                }
+                Some((hi, e_hi)) => (self.locate(&step, good, (hi, e_hi)), true),
             };
             while next_sample <= t1 {
                 samples.push(sample(next_sample, &step.at(next_sample)));
                 next_sample += dt_sample;
             }
-            y = step.at(t1);
+            (y, here) = if stop { (step.at(t1), here) } else { (attempt.end, good.1) };
             t = t1;
             steps.push(step.head::<6>());
             let s = from_vector(&y);

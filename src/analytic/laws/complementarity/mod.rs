@@ -374,7 +374,7 @@ mod tests {
     #[test]
     fn the_closed_forms_agree_with_the_svd() {
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
-        let (mut solved, mut redundant, mut inconsistent, mut degenerate) = (0, 0, 0, 0);
+        let (mut solved, mut redundant, mut inconsistent, mut degenerate, mut ties) = (0, 0, 0, 0, 0);
         let (mut worst_motion, mut worst_force, mut worst_margin) = (0.0_f64, 0.0_f64, 0.0_f64);
         let cases = 20_000;
         for case in 0..cases {
@@ -405,18 +405,29 @@ mod tests {
                     let dg = if r.margin.is_finite() { (o.margin - r.margin).abs() / size } else { 0.0 };
                     assert!(o.margin.is_finite() == r.margin.is_finite(), "case {case}");
                     worst_motion = worst_motion.max(dm);
-                    worst_force = worst_force.max(df);
                     worst_margin = worst_margin.max(dg);
-                    assert!(dm < 1e-9 && df < 1e-9 && dg < 1e-9, "case {case} {states:?}: motion {dm:.2e}, forces {df:.2e}, margin {dg:.2e}\n{o:?}\n{r:?}\n{fast:?}\n{svd:?}");
+                    assert!(
+                        dm < 1e-9 && dg < 1e-9,
+                        "case {case} {states:?}: motion {dm:.2e}, margin {dg:.2e}\n{o:?}\n{r:?}"
+                    );
+                    // Redundant forces are unique unless the max-min slack is flat along the free combination (a
+                    // binding slack that does not change along it): then any point of the flat top is as good,
+                    // and round-off picks one. Same motion and margin there; count them.
+                    if df > 1e-9 {
+                        assert!(o.redundant, "case {case} {states:?}: forces {df:.2e}\n{fast:?}\n{svd:?}");
+                        ties += 1;
+                    } else {
+                        worst_force = worst_force.max(df);
+                    }
                 }
             }
         }
         println!(
-            "{cases} cases: {solved} solved by closed forms ({redundant} redundant), {inconsistent} inconsistent, \
-             {degenerate} left to the SVD; worst differences (relative): motion {worst_motion:.2e}, forces \
-             {worst_force:.2e}, margin {worst_margin:.2e}"
+            "{cases} cases: {solved} solved by closed forms ({redundant} redundant, {ties} with a flat max-min), \
+             {inconsistent} inconsistent, {degenerate} left to the SVD; worst differences (relative): motion \
+             {worst_motion:.2e}, forces {worst_force:.2e} (unique ones), margin {worst_margin:.2e}"
         );
-        assert!(solved > cases / 3 && redundant > cases / 50 && degenerate < cases / 10);
+        assert!(solved > cases / 3 && redundant > cases / 50 && degenerate < cases / 10 && ties < redundant / 5);
     }
 
     #[test]
