@@ -58,7 +58,7 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
 /// The scene under every law and friction model (the summary's `laws`, the impulse figures, the findings), in
 /// parallel. A variant equal to a run already made is that run (the model is deterministic), and so is every
 /// variant of a run that resolved no impact ([`AnalyticRun::law_independent`]).
-fn every_law(scene: &Scene, analytic: &AnalyticRun, reference: &AnalyticRun) -> Vec<AnalyticRun> {
+pub fn every_law(scene: &Scene, analytic: &AnalyticRun, reference: &AnalyticRun) -> Vec<AnalyticRun> {
     let variants: Vec<ContactLaw> = ImpactLaw::ALL
         .iter()
         .flat_map(|&law| FrictionModel::ALL.iter().map(move |&friction| ContactLaw { law, friction, ..scene.contact }))

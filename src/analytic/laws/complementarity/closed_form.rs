@@ -116,10 +116,7 @@ pub(super) fn solve(
                     a[(r, c)] = p[r].dot(&q[c]);
                 }
             }
-            if !direct_is_safe(&a, k) {
-                return ClosedForm::Degenerate;
-            }
-            let Some(sol) = a.lu().solve(&rhs) else { return ClosedForm::Degenerate };
+            let Some(sol) = direct_solve(&a, &rhs, k) else { return ClosedForm::Degenerate };
             let residual = (a * sol - rhs).amax();
             if residual > 1e-9 * (1.0 + rhs.amax()) {
                 return ClosedForm::Inconsistent;
@@ -208,14 +205,21 @@ pub(super) fn solve(
     ClosedForm::Solved(ModeOutcome { delta, margin, redundant: k > 3 })
 }
 
-/// True when the SVD of the `k x k` block of `a` (identity beyond it) would keep every singular value, i.e.
-/// `s_min > 1e-10 s_max`. With column norms `c_j` (largest `c`), `rho = min c_j / c >= 1e-2` and the Hadamard
-/// ratio `h = |det| / prod c_j >= 1e-3`: `s_min >= |det| / s_max^(k-1)` and `s_max <= sqrt(k) c` give
-/// `s_min / s_max >= h rho^(k-1) / k^(k/2) >= 1.9e-8` for `k <= 3`.
-fn direct_is_safe(a: &Matrix3<f64>, k: usize) -> bool {
+/// Solves `a x = rhs` for the `k x k` block of `a` (identity beyond it) by Cramer's rule, if the SVD of
+/// [`super::general`] would keep every singular value of the block (`s_min > 1e-10 s_max`), else `None`. With
+/// column norms `c_j` (largest `c`), `rho = min c_j / c >= 1e-2` and the Hadamard ratio `h = |det| / prod c_j >=
+/// 1e-3`: `s_min >= |det| / s_max^(k-1)` and `s_max <= sqrt(k) c` give `s_min / s_max >= h rho^(k-1) / k^(k/2) >=
+/// 1.9e-8` for `k <= 3`.
+fn direct_solve(a: &Matrix3<f64>, rhs: &Vector3<f64>, k: usize) -> Option<Vector3<f64>> {
     let norms = (0..k).map(|j| a.column(j).rows(0, k).norm());
     let (lo, hi, product) = norms.fold((f64::INFINITY, 0.0_f64, 1.0), |(l, h, p), c| (l.min(c), h.max(c), p * c));
-    hi > 0.0 && lo >= 1e-2 * hi && a.determinant().abs() >= 1e-3 * product
+    let (c0, c1, c2) = (a.column(0).into_owned(), a.column(1).into_owned(), a.column(2).into_owned());
+    let c12 = c1.cross(&c2);
+    let det = c0.dot(&c12);
+    if !(hi > 0.0 && lo >= 1e-2 * hi && det.abs() >= 1e-3 * product) {
+        return None;
+    }
+    Some(Vector3::new(rhs.dot(&c12), c0.dot(&rhs.cross(&c2)), c0.dot(&c1.cross(rhs))) / det)
 }
 
 /// The Cholesky factor of the Gram matrix `g = A A^T` of a `3 x k` matrix, if `A` has a condition number below

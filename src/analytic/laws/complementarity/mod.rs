@@ -374,7 +374,8 @@ mod tests {
     #[test]
     fn the_closed_forms_agree_with_the_svd() {
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
-        let (mut solved, mut redundant, mut inconsistent, mut degenerate, mut ties) = (0, 0, 0, 0, 0);
+        let (mut solved, mut redundant, mut inconsistent, mut degenerate, mut ties, mut svd_missed) =
+            (0, 0, 0, 0, 0, 0);
         let (mut worst_motion, mut worst_force, mut worst_margin) = (0.0_f64, 0.0_f64, 0.0_f64);
         let cases = 20_000;
         for case in 0..cases {
@@ -389,8 +390,23 @@ mod tests {
                     assert!(reference.is_none(), "case {case}: the SVD solves {states:?}: {reference:?}");
                 }
                 closed_form::ClosedForm::Solved(o) => {
-                    let r =
-                        reference.unwrap_or_else(|| panic!("case {case}: the SVD finds no solution for {states:?}"));
+                    let Some(r) = reference else {
+                        // The SVD path rejects a few solvable combinations (its least-squares solution misses the
+                        // residual test): the closed form's equalities must hold then.
+                        let size = rows.iter().map(|r| r.b_n.abs().max(r.b_h.abs())).fold(1.0, f64::max);
+                        let worst = fast
+                            .iter()
+                            .zip(&states)
+                            .map(|(f, st)| match st {
+                                State::Open => 0.0,
+                                State::Stick => f.y_n.abs().max(f.y_h.abs()),
+                                State::Slip(_) => f.y_n.abs(),
+                            })
+                            .fold(0.0, f64::max);
+                        assert!(worst <= 1e-9 * size, "case {case} {states:?}: equalities off by {worst:.2e}");
+                        svd_missed += 1;
+                        continue;
+                    };
                     solved += 1;
                     redundant += usize::from(o.redundant);
                     assert_eq!(o.redundant, r.redundant, "case {case}");
@@ -424,10 +440,17 @@ mod tests {
         }
         println!(
             "{cases} cases: {solved} solved by closed forms ({redundant} redundant, {ties} with a flat max-min), \
-             {inconsistent} inconsistent, {degenerate} left to the SVD; worst differences (relative): motion \
+             {inconsistent} inconsistent, {degenerate} left to the SVD, {svd_missed} solved where the SVD finds \
+             none; worst differences (relative): motion \
              {worst_motion:.2e}, forces {worst_force:.2e} (unique ones), margin {worst_margin:.2e}"
         );
-        assert!(solved > cases / 3 && redundant > cases / 50 && degenerate < cases / 10 && ties < redundant / 5);
+        assert!(
+            solved > cases / 3
+                && redundant > cases / 50
+                && degenerate < cases / 10
+                && ties < redundant / 5
+                && svd_missed < cases / 100
+        );
     }
 
     #[test]
