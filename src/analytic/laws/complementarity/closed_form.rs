@@ -19,15 +19,15 @@
 //!   null(Q~)` here), and for `k = 4` the one free force combination `v` with `Q~ v = 0`, the generalized cross
 //!   product of the columns of `Q~`, along which the forces move to the max-min slack point.
 //!
-//! Anything else (prescribed normal forces, a non-diagonal mass matrix, degenerate geometry, more than
-//! [`MAX_CONTACTS`] contacts) is [`ClosedForm::Degenerate`] and left to the SVD.
+//! Anything else (prescribed normal forces, a non-diagonal mass matrix, degenerate geometry, more than four
+//! contacts) is [`ClosedForm::Degenerate`] and left to the SVD.
 
 use nalgebra::{Matrix3, Vector3};
 
 use super::{best_shift, ContactForces, ContactRow, ModeOutcome, Normal, Scale, State, Tangential};
 
-/// Most contacts the closed forms take.
-pub const MAX_CONTACTS: usize = 8;
+/// Most contacts the closed forms take (two on each of two lines: the damper in its V, a box on a floor).
+const MAX_CONTACTS: usize = 4;
 const MAX_UNKNOWNS: usize = 2 * MAX_CONTACTS;
 /// At most three inequalities per contact (stick: `lambda_N >= 0` and both cone faces).
 const MAX_SLACKS: usize = 3 * MAX_CONTACTS;

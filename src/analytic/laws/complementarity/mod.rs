@@ -32,7 +32,9 @@ mod general;
 
 use nalgebra::{Matrix3, Vector3};
 
-pub use closed_form::MAX_CONTACTS;
+/// Most contacts closed at once in persistent contact (fixed-size buffers there; the closed forms take up to four,
+/// the SVD the rest).
+pub const MAX_CONTACTS: usize = 8;
 
 /// What one contact can do tangentially in this problem.
 #[derive(Clone, Copy, Debug, PartialEq)]
