@@ -324,60 +324,64 @@ fn run(args: RunArgs) -> Result<ExitCode> {
         }
     }
     let name_width = scenes.iter().map(|s| s.name.chars().count()).max().unwrap_or(0).min(32);
-    let mut rows = Vec::new();
-    let mut statuses = Vec::new();
     let bar = indicatif::ProgressBar::new(scenes.len() as u64)
-        .with_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").expect("valid template"));
-    let mut written = Vec::new();
-    for scene in &scenes {
-        bar.set_message(console::printable(&scene.name));
-        let result = run_scene(scene, &options);
-        let verdicts = match (&gate, &result.comparison) {
-            (Some(g), Some(c)) => Some(g.evaluate(&scene.name, c)),
-            _ => None,
-        };
-        if let Some(vs) = &verdicts {
-            statuses.push(gate::verdict::worst(vs));
-        }
-        let dir = scene_dir(&args.out, &scene.name).map_err(|e| InputError(e.to_string()))?;
-        let orphans = impact_xcheck::output::remove_orphans(&dir);
-        if orphans > 0 {
-            bar.suspend(|| {
-                eprintln!("note: removed {orphans} temporary files of an interrupted run in {}", dir.display())
-            });
-        }
-        let summary_path = dir.join("summary.json");
-        let summary = Summary::from_run(&result).with_verdicts(verdicts.as_deref());
-        write_atomic(&summary_path, summary.to_json().as_bytes())
-            .with_context(|| format!("writing {}", summary_path.display()))?;
-        bar.suspend(|| {
-            if args.quiet {
-                return;
+        .with_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} scenes").expect("valid template"));
+    // Scenes are independent: run and write them on every core, then report them in the suite's order.
+    use rayon::prelude::*;
+    let done: Vec<SceneDone> = scenes
+        .par_iter()
+        .map(|scene| -> Result<SceneDone> {
+            let result = run_scene(scene, &options);
+            let verdicts = match (&gate, &result.comparison) {
+                (Some(g), Some(c)) => Some(g.evaluate(&scene.name, c)),
+                _ => None,
+            };
+            let dir = scene_dir(&args.out, &scene.name).map_err(|e| InputError(e.to_string()))?;
+            let orphans = impact_xcheck::output::remove_orphans(&dir);
+            let mut written = Vec::new();
+            let summary_path = dir.join("summary.json");
+            let summary = Summary::from_run(&result).with_verdicts(verdicts.as_deref());
+            write_atomic(&summary_path, summary.to_json().as_bytes())
+                .with_context(|| format!("writing {}", summary_path.display()))?;
+            written.push(summary_path);
+            if !args.no_log {
+                let path = dir.join("run.mcap");
+                impact_xcheck::record::write_run(&result, &path, &log_for(scene))?;
+                written.push(path);
             }
-            println!("{}", console::scene_line(&result, verdicts.as_deref(), name_width));
+            let mut row = None;
+            if !args.no_report {
+                let findings = gate.as_ref().map(|g| &g.deviations);
+                let files = report::write_scene(&result, &dir, verdicts.as_deref(), findings)?;
+                written.push(files.last().expect("the page").clone());
+                row = Some(report::index_row(&result, verdicts.as_deref()));
+            }
+            let mut text = console::scene_line(&result, verdicts.as_deref(), name_width) + "\n";
             if let Some(line) = console::contact_line(&result) {
-                println!("{line}");
+                text += &(line + "\n");
             }
             if args.verbose {
-                print!("{}", table::impact_table(&result.analytic.impacts));
-                print!("{}", table::side_by_side(&result));
+                text += &table::impact_table(&result.analytic.impacts);
+                text += &table::side_by_side(&result);
             }
-        });
-        written.push(summary_path);
-        if !args.no_log {
-            let path = dir.join("run.mcap");
-            impact_xcheck::record::write_run(&result, &path, &log_for(scene))?;
-            written.push(path);
-        }
-        if !args.no_report {
-            let findings = gate.as_ref().map(|g| &g.deviations);
-            let files = report::write_scene(&result, &dir, verdicts.as_deref(), findings)?;
-            written.push(files.last().expect("the page").clone());
-            rows.push(report::index_row(&result, verdicts.as_deref()));
-        }
-        bar.inc(1);
-    }
+            bar.inc(1);
+            Ok(SceneDone { text, status: verdicts.as_deref().map(gate::verdict::worst), row, written, orphans, dir })
+        })
+        .collect::<Result<Vec<_>>>()?;
     bar.finish_and_clear();
+    let mut written = Vec::new();
+    let mut rows = Vec::new();
+    for d in &done {
+        if d.orphans > 0 {
+            eprintln!("note: removed {} temporary files of an interrupted run in {}", d.orphans, d.dir.display());
+        }
+        if !args.quiet {
+            print!("{}", d.text);
+        }
+        written.extend(d.written.iter().cloned());
+        rows.extend(d.row.clone());
+    }
+    let statuses: Vec<Status> = done.iter().filter_map(|d| d.status).collect();
     impact_xcheck::output::remove_orphans(&args.out);
     let index = if args.no_report {
         None
@@ -405,6 +409,18 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// What one scene of `run` produced, to be reported in the suite's order.
+struct SceneDone {
+    /// Its lines for the terminal.
+    text: String,
+    status: Option<Status>,
+    row: Option<report::html::IndexRow>,
+    written: Vec<PathBuf>,
+    /// Temporary files of an interrupted run removed from its folder.
+    orphans: usize,
+    dir: PathBuf,
+}
+
 fn check(args: CheckArgs) -> Result<ExitCode> {
     let mut gate = Gate::load(&args.gate.agreement, &args.gate.deviations)?;
     if !(args.band_margin >= 0.0 && args.band_margin < 1.0) {
@@ -414,10 +430,12 @@ fn check(args: CheckArgs) -> Result<ExitCode> {
     }
     let files = scene_files(&args.scenes)?;
     let scenes = load_all(&files)?;
-    for name in gate.agreement.scenes.keys() {
-        if !scenes.iter().any(|s| &s.name == name) {
-            eprintln!("note: {} has bounds for scene '{name}', which is not run", args.gate.agreement.display());
-        }
+    let unrun_bounds = gate.agreement.scenes.keys().filter(|n| !scenes.iter().any(|s| &s.name == *n)).count();
+    if unrun_bounds > 0 && args.scenes.is_empty() {
+        eprintln!(
+            "note: {} has bounds for {unrun_bounds} scenes that are not in the suite",
+            args.gate.agreement.display()
+        );
     }
     // Records of scenes that are not run: on the whole default suite they are stale (the scene is gone).
     let mut unrun: Vec<&str> = gate
@@ -429,20 +447,13 @@ fn check(args: CheckArgs) -> Result<ExitCode> {
         .collect();
     unrun.dedup();
     let stale = if args.scenes.is_empty() { unrun.len() } else { 0 };
-    for name in &unrun {
-        if args.scenes.is_empty() {
-            println!(
-                "STALE {}: recorded in {} but not a scene of the suite: remove its records",
-                console::printable(name),
-                args.gate.deviations.display()
-            );
-        } else {
-            eprintln!(
-                "note: {} has records for scene '{}', which is not run",
-                args.gate.deviations.display(),
-                console::printable(name)
-            );
-        }
+    // On a subset of the suite the other scenes' records are simply not judged.
+    for name in unrun.iter().filter(|_| args.scenes.is_empty()) {
+        println!(
+            "STALE {}: recorded in {} but not a scene of the suite: remove its records",
+            console::printable(name),
+            args.gate.deviations.display()
+        );
     }
     let mut options = RunOptions::default();
     options.engine.override_restitution = args.override_engine_restitution;
