@@ -330,6 +330,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     use rayon::prelude::*;
     let done: Vec<SceneDone> = scenes
         .par_iter()
+        .with_max_len(1) // one scene per task: a long scene does not hold back the short ones queued behind it
         .map(|scene| -> Result<SceneDone> {
             let result = run_scene(scene, &options);
             let verdicts = match (&gate, &result.comparison) {

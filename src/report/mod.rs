@@ -53,13 +53,8 @@ pub fn write_figure(f: &figure::Figure, dir: &Path) -> Result<Vec<PathBuf>, Repo
     let svg = plot::svg(f).map_err(|m| ReportError { path: svg_path.clone(), message: m })?;
     write_atomic(&svg_path, svg.as_bytes()).map_err(io(&svg_path))?;
     let png_path = dir.join(format!("{}.png", f.name));
-    // The bitmap backend picks the format from the extension: the temporary name must end in .png.
-    let tmp = dir.join(format!(".{}.tmp{}.png", f.name, std::process::id()));
-    if let Err(m) = plot::png(f, &tmp) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(ReportError { path: png_path, message: m });
-    }
-    std::fs::rename(&tmp, &png_path).map_err(io(&png_path))?;
+    let png = plot::png(f).map_err(|m| ReportError { path: png_path.clone(), message: m })?;
+    write_atomic(&png_path, &png).map_err(io(&png_path))?;
     let json_path = dir.join(format!("{}.json", f.name));
     let json = serde_json::to_string(f).expect("figure data serializes");
     write_atomic(&json_path, json.as_bytes()).map_err(io(&json_path))?;

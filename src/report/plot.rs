@@ -6,7 +6,6 @@
 //! a heat map. In the SVG every data series is its own `<g class="series" data-label=... data-mark=...>` and the
 //! legend is `<g class="legend">`, so that a test can find them in the rendered document.
 
-use std::path::Path;
 use std::sync::Once;
 
 use plotters::coord::Shift;
@@ -167,11 +166,27 @@ pub fn svg(fig: &Figure) -> Result<String, String> {
 }
 
 /// Draws `fig` into a PNG file.
-pub fn png(fig: &Figure, path: &Path) -> Result<(), String> {
+pub fn png(fig: &Figure) -> Result<Vec<u8>, String> {
     register_font();
-    let root = BitMapBackend::new(path, size(fig)).into_drawing_area();
-    draw(&root, fig, Layer::All)?;
-    root.present().map_err(|e| format!("{}: {e}", path.display()))
+    let (w, h) = size(fig);
+    let mut rgb = vec![0u8; 3 * w as usize * h as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        draw(&root, fig, Layer::All)?;
+        root.present().map_err(|e| format!("{}: {e}", fig.name))?;
+    }
+    // Encoded here rather than by the backend, so that the bytes go through the one atomic write every output
+    // uses.
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    let mut writer = enc.write_header().map_err(|e| format!("{}: {e}", fig.name))?;
+    writer.write_image_data(&rgb).map_err(|e| format!("{}: {e}", fig.name))?;
+    writer.finish().map_err(|e| format!("{}: {e}", fig.name))?;
+    Ok(out)
 }
 
 /// Padded data range; a degenerate range is widened so that the axes exist.

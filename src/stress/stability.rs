@@ -177,9 +177,7 @@ pub fn write_map(map: &StabilityMap, dir: &Path) -> Result<Vec<PathBuf>, String>
     let svg_path = dir.join(format!("{stem}.svg"));
     write_atomic(&svg_path, plot::svg(&map.figure)?.as_bytes()).map_err(err(&svg_path))?;
     let png_path = dir.join(format!("{stem}.png"));
-    let tmp = dir.join(format!(".{stem}.tmp{}.png", std::process::id()));
-    plot::png(&map.figure, &tmp)?;
-    std::fs::rename(&tmp, &png_path).map_err(err(&png_path))?;
+    write_atomic(&png_path, &plot::png(&map.figure)?).map_err(err(&png_path))?;
     let csv_path = dir.join(format!("{stem}.csv"));
     write_atomic(&csv_path, map.csv.as_bytes()).map_err(err(&csv_path))?;
     let json_path = dir.join(format!("{stem}.json"));
