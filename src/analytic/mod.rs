@@ -474,6 +474,16 @@ impl<'a> EventLoop<'a> {
         let qdot_a = self.state.qdot();
         let approach = frame.relative_velocity(&qdot_a);
         let out = resolve(self.law, &g, &approach);
+        if out.warnings.iter().any(|w| w == laws::darboux_keller::PATH_DOES_NOT_END) {
+            return Some(Termination::Inadmissible {
+                t: self.t,
+                detail: format!(
+                    "{} at the impact on '{}'",
+                    laws::darboux_keller::PATH_DOES_NOT_END,
+                    sc.obstacles[li].name
+                ),
+            });
+        }
         let total = out.total();
         let qdot_e: Vector3<f64> = qdot_a + m_inv * (frame.w_n() * total.x + frame.w_h() * total.y);
         let t_a = sc.body.kinetic_energy(&self.state);

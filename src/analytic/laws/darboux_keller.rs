@@ -56,6 +56,7 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
     let mut velocity_c = Vector2::zeros();
     let (mut slipped, mut stuck, mut reversed) = (false, false, false);
     let initial_slip = slip_sign(approach.y);
+    let mut unfinished = false;
 
     // At most: slip, (stop), stick or reversed slip, in each phase.
     for _ in 0..16 {
@@ -110,7 +111,11 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
             },
         };
         let step = to_stop.min(to_end);
-        assert!(step.is_finite(), "Darboux-Keller path does not end (G not positive definite?)");
+        if !step.is_finite() {
+            // Only for a G that is not positive definite in f64 (scales outside scene::limits).
+            unfinished = true;
+            break;
+        }
 
         work_c += if phase == Phase::Compression { u.x * step + 0.5 * du.x * step * step } else { 0.0 };
         work_e += if phase == Phase::Expansion { u.x * step + 0.5 * du.x * step * step } else { 0.0 };
@@ -143,8 +148,13 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
     } else {
         Regime::Slip
     };
-    ImpactOutcome { compression, expansion: lam - compression, velocity_c, velocity_e: u, regime, warnings: Vec::new() }
+    let warnings = if unfinished { vec![PATH_DOES_NOT_END.to_string()] } else { Vec::new() };
+    ImpactOutcome { compression, expansion: lam - compression, velocity_c, velocity_e: u, regime, warnings }
 }
+
+/// The warning of an impact whose impulse path does not end (`G` not positive definite in f64): the event
+/// loop stops the run as inadmissible rather than continue from it.
+pub const PATH_DOES_NOT_END: &str = "the Darboux-Keller impulse path does not end (G not positive definite in f64)";
 
 #[cfg(test)]
 mod tests {
@@ -175,5 +185,16 @@ mod tests {
         let x = work_root(1.0, 2.0, 4.0).unwrap();
         assert!((1.0 * x + 0.5 * 2.0 * x * x - 4.0).abs() < 1e-14);
         assert_eq!(work_root(-1.0, 0.0, 1.0), None);
+    }
+
+    #[test]
+    fn a_g_that_is_not_positive_definite_is_reported_not_a_panic() {
+        // det G < 0: along the slip path the normal velocity falls, compression never ends.
+        let g = Matrix2::new(1.0, 2.0, 2.0, 1.0);
+        for l in [ImpactLaw::Newton, ImpactLaw::Poisson, ImpactLaw::Stronge] {
+            let out = resolve(&law(l, 0.5, 0.6), &g, &Vector2::new(-1.0, 1.0));
+            println!("{l:?}: {:?}", out.warnings);
+            assert_eq!(out.warnings, vec![PATH_DOES_NOT_END.to_string()]);
+        }
     }
 }
