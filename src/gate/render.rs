@@ -138,7 +138,7 @@ pub fn markdown(verdicts: &[Verdict], gate: &Gate) -> String {
         counts(verdicts.iter().map(|v| v.status))
     );
     let mut shown: Vec<&Verdict> = verdicts.iter().filter(|v| v.status != Status::Agrees).collect();
-    shown.sort_by(|a, b| b.status.cmp(&a.status));
+    shown.sort_by_key(|v| std::cmp::Reverse(v.status));
     if !shown.is_empty() {
         s.push_str("| scene | metric | value | agreement | recorded band | verdict | finding |\n|---|---|---:|---:|---:|---|---|\n");
         for v in shown {

@@ -61,8 +61,7 @@ pub fn contact_line(r: &RunResult) -> Option<String> {
     }
     let n = r.scene.obstacles.len();
     let total = |h: &ContactHistory, f: &dyn Fn(&ContactHistory, usize) -> f64| (0..n).map(|i| f(h, i)).sum::<f64>();
-    let pair =
-        |f: &dyn Fn(&ContactHistory) -> String| format!("{} / {}", f(exact), engine.map_or("-".to_string(), |e| f(e)));
+    let pair = |f: &dyn Fn(&ContactHistory) -> String| format!("{} / {}", f(exact), engine.map_or("-".to_string(), f));
     let stick = |h: &ContactHistory| first_stick(h).map_or("never".to_string(), |t| format!("{} s", fmt_num(t)));
     Some(format!(
         "    contact (exact / engine): sticks or rolls from {}; sticking {} s, sliding {} s; friction work {} J",

@@ -131,9 +131,8 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
     let ratio = b.inertia / (b.mass * reach * reach);
     range("body.inertia", ratio, INERTIA_RATIO, "times m L^2 (L: the shape's bounding radius)")
         .map_err(|(f, e, _)| (f, e, format!("{} (ratio {})", show(b.inertia), show(ratio))))?;
-    for (field, v) in [("body.position", b.position.0)] {
-        at_most(field, v[0].abs().max(v[1].abs()), MAX_COORDINATE, "coordinates (m) of magnitude")?;
-    }
+    let p = b.position;
+    at_most("body.position", p[0].abs().max(p[1].abs()), MAX_COORDINATE, "coordinates (m) of magnitude")?;
     at_most("body.velocity", b.velocity[0].hypot(b.velocity[1]), MAX_SPEED, "a speed (m/s)")?;
     at_most("body.angular_velocity", b.angular_velocity.abs(), MAX_ANGULAR_SPEED, "an angular speed (rad/s)")?;
     at_most("gravity", raw.gravity[0].hypot(raw.gravity[1]), MAX_GRAVITY, "an acceleration (m/s^2)")?;
