@@ -56,19 +56,28 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
 }
 
 /// The scene under every law and friction model (the summary's `laws`, the impulse figures, the findings), in
-/// parallel. A variant equal to a run already made is that run (the model is deterministic), and so is every
-/// variant of a run that resolved no impact ([`AnalyticRun::law_independent`]).
+/// parallel. A variant equal to a run already made is that run (the model is deterministic), and so is a
+/// variant under which a run is the same ([`AnalyticRun::same_under`]: no impact, same persistent friction).
 pub fn every_law(scene: &Scene, analytic: &AnalyticRun, reference: &AnalyticRun) -> Vec<AnalyticRun> {
     let variants: Vec<ContactLaw> = ImpactLaw::ALL
         .iter()
         .flat_map(|&law| FrictionModel::ALL.iter().map(move |&friction| ContactLaw { law, friction, ..scene.contact }))
         .collect();
+    let mu = scene.contact.mu;
+    // Without impacts, the frictionless variants share one run, which neither made run may be.
+    let frictionless = ContactLaw { friction: FrictionModel::None, ..scene.contact };
+    let base = (analytic.impacts.is_empty()
+        && !analytic.same_under(&frictionless, mu)
+        && !reference.same_under(&frictionless, mu))
+    .then(|| analytic::simulate_with(scene, &frictionless));
     variants
         .par_iter()
-        .map(|law| match [analytic, reference].into_iter().find(|r| r.law == *law) {
+        .map(|law| match [analytic, reference].into_iter().chain(base.as_ref()).find(|r| r.law == *law) {
             Some(run) => run.clone(),
-            None if analytic.law_independent() => AnalyticRun { law: *law, ..analytic.clone() },
-            None => analytic::simulate_with(scene, law),
+            None => match [analytic, reference].into_iter().chain(base.as_ref()).find(|r| r.same_under(law, mu)) {
+                Some(run) => AnalyticRun { law: *law, ..run.clone() },
+                None => analytic::simulate_with(scene, law),
+            },
         })
         .collect()
 }

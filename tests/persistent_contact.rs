@@ -282,3 +282,31 @@ fn the_wedged_damper_dissipates_what_the_general_solver_gave_in_every_cycle() {
         assert!((w - w0).abs() <= 1e-6, "platform {i}: {w} J against {w0} J");
     }
 }
+
+/// The laws table: a frictionless variant is frictionless in persistent contact too (the sliding box slides the
+/// whole run and does no friction work), and every variant equals its own run made alone.
+#[test]
+fn every_law_variant_is_its_own_run_and_frictionless_means_frictionless_in_contact() {
+    use impact_xcheck::analytic::laws::{ContactLaw, FrictionModel};
+    for name in ["box-slide-to-rest", "disk-bounce-settle"] {
+        let sc = reference_scene(name);
+        let options = impact_xcheck::RunOptions { analytic_only: true, all_laws: true, ..Default::default() };
+        let r = impact_xcheck::run_scene(&sc, &options);
+        assert_eq!(r.laws.len(), 12);
+        for run in &r.laws {
+            let alone = impact_xcheck::analytic::simulate_with(&sc, &ContactLaw { ..run.law });
+            let w = run.contact.total_friction_work();
+            println!(
+                "{name} {:?}/{:?}: friction work {w:.6} J, {} impacts",
+                run.law.law,
+                run.law.friction,
+                run.impacts.len()
+            );
+            assert_eq!(run.impacts.len(), alone.impacts.len());
+            assert_eq!(w.to_bits(), alone.contact.total_friction_work().to_bits(), "{:?}", run.law);
+            if run.law.friction == FrictionModel::None {
+                assert_eq!(w, 0.0, "frictionless in persistent contact");
+            }
+        }
+    }
+}

@@ -26,7 +26,7 @@ use crate::geometry::{Feature, Line};
 use crate::scene::Scene;
 use crate::trace::{ContactHistory, FinalState, ImpactRecord, Settling, Termination};
 use flight::{ballistic, rk4_step, FlightMethod};
-use laws::{resolve, ContactLaw};
+use laws::{resolve, ContactLaw, FrictionModel};
 use persistent::{Closed, Phase, PhaseEnd, Segment};
 
 /// Two contacts closer in time than this are reported as simultaneous (s).
@@ -98,11 +98,12 @@ pub struct AnalyticRun {
 }
 
 impl AnalyticRun {
-    /// True when the run would be the same under any contact law of the scene's coefficients: the law enters
-    /// the model only through the impact maps ([`EventLoop::impact`], [`EventLoop::joint_impact`]), each of
-    /// which records an impact; persistent contact uses the scene's `mu` whatever the law.
-    pub fn law_independent(&self) -> bool {
-        self.impacts.is_empty()
+    /// True when the run would be the same under `law`: the law enters the model through the impact maps
+    /// ([`EventLoop::impact`], [`EventLoop::joint_impact`]), each of which records an impact, and through the
+    /// friction coefficient of persistent contact (0 for a frictionless law, the scene's `mu` otherwise).
+    pub fn same_under(&self, law: &ContactLaw, scene_mu: f64) -> bool {
+        let persistent_mu = |l: &ContactLaw| if l.friction == FrictionModel::None { 0.0 } else { scene_mu };
+        self.impacts.is_empty() && persistent_mu(&self.law) == persistent_mu(law)
     }
 }
 
@@ -113,6 +114,15 @@ pub fn simulate(scene: &Scene) -> AnalyticRun {
 
 /// Runs the scene with contact law `law` (to compare laws on one scene).
 pub fn simulate_with(scene: &Scene, law: &ContactLaw) -> AnalyticRun {
+    // Persistent contact takes its friction coefficient from the scene: a frictionless law is frictionless there
+    // too (a scene file with `friction = "none"` has mu = 0 already; this is for the laws table's variants).
+    let frictionless;
+    let scene = if law.friction == FrictionModel::None && scene.contact.mu != 0.0 {
+        frictionless = Scene { contact: ContactLaw { mu: 0.0, ..scene.contact }, ..scene.clone() };
+        &frictionless
+    } else {
+        scene
+    };
     let mut run = EventLoop::new(scene, law);
     let termination = match scene.analytic.flight {
         FlightMethod::ClosedForm => run.closed_form(),
