@@ -70,12 +70,13 @@ pub fn every_law(scene: &Scene, analytic: &AnalyticRun, reference: &AnalyticRun)
         && !analytic.same_under(&frictionless, mu)
         && !reference.same_under(&frictionless, mu))
     .then(|| analytic::simulate_with(scene, &frictionless));
+    let made: Vec<&AnalyticRun> = [analytic, reference].into_iter().chain(base.as_ref()).collect();
     variants
         .par_iter()
-        .map(|law| match [analytic, reference].into_iter().chain(base.as_ref()).find(|r| r.law == *law) {
-            Some(run) => run.clone(),
-            None => match [analytic, reference].into_iter().chain(base.as_ref()).find(|r| r.same_under(law, mu)) {
-                Some(run) => AnalyticRun { law: *law, ..run.clone() },
+        .map(|law| match made.iter().find(|r| r.law == *law) {
+            Some(run) => (*run).clone(),
+            None => match made.iter().find(|r| r.same_under(law, mu)) {
+                Some(run) => AnalyticRun { law: *law, ..(*run).clone() },
                 None => analytic::simulate_with(scene, law),
             },
         })

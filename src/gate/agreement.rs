@@ -118,12 +118,9 @@ impl Agreement {
         Ok(out)
     }
 
-    /// The agreement bound of `metric` for `scene`, and whether it is the scene's own.
-    pub fn bound(&self, scene: &str, metric: Metric) -> (&Bound, bool) {
-        match self.scenes.get(scene).and_then(|s| s.bounds.get(&metric)) {
-            Some(b) => (b, true),
-            None => (&self.default[&metric], false),
-        }
+    /// The agreement bound of `metric` for `scene`: the scene's own, else the default.
+    pub fn bound(&self, scene: &str, metric: Metric) -> &Bound {
+        self.scenes.get(scene).and_then(|s| s.bounds.get(&metric)).unwrap_or(&self.default[&metric])
     }
 
     /// Which impacts of `scene` count.

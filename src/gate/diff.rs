@@ -142,6 +142,12 @@ fn relative(c: &Change) -> String {
 }
 
 impl Diff {
+    /// Scenes in one set only, with the set's path.
+    fn only_in(&self) -> impl Iterator<Item = (&str, &str)> {
+        let before = self.only_before.iter().map(|s| (s.as_str(), self.before.as_str()));
+        before.chain(self.only_after.iter().map(|s| (s.as_str(), self.after.as_str())))
+    }
+
     /// Verdicts that changed.
     pub fn verdict_changes(&self) -> impl Iterator<Item = &Change> {
         self.changes.iter().filter(|c| c.status_before != c.status_after)
@@ -181,11 +187,8 @@ impl Diff {
                 c.status_after
             );
         }
-        for sc in &self.only_before {
-            let _ = writeln!(s, "  scene {sc} only in {}", self.before);
-        }
-        for sc in &self.only_after {
-            let _ = writeln!(s, "  scene {sc} only in {}", self.after);
+        for (sc, set) in self.only_in() {
+            let _ = writeln!(s, "  scene {sc} only in {set}");
         }
         s
     }
@@ -218,11 +221,8 @@ impl Diff {
                 );
             }
         }
-        for sc in &self.only_before {
-            let _ = writeln!(s, "- scene {sc} only in `{}`", self.before);
-        }
-        for sc in &self.only_after {
-            let _ = writeln!(s, "- scene {sc} only in `{}`", self.after);
+        for (sc, set) in self.only_in() {
+            let _ = writeln!(s, "- scene {sc} only in `{set}`");
         }
         s
     }
@@ -257,10 +257,8 @@ impl Diff {
             );
         }
         b.push_str("</table>\n");
-        for sc in
-            self.only_before.iter().map(|s| (s, &self.before)).chain(self.only_after.iter().map(|s| (s, &self.after)))
-        {
-            let _ = writeln!(b, "<p>scene {} only in <code>{}</code></p>", esc(sc.0), esc(sc.1));
+        for (sc, set) in self.only_in() {
+            let _ = writeln!(b, "<p>scene {} only in <code>{}</code></p>", esc(sc), esc(set));
         }
         crate::report::html::page("xcheck diff", &b)
     }

@@ -74,27 +74,39 @@ pub enum Unit {
 }
 
 impl Unit {
-    /// How a value in this unit reads after a number ("3.1 steps", "2.4 % of the body size").
+    /// How a value in this unit reads ("3.1 steps", "2.4 % of the body size").
     pub fn format(self, v: f64) -> String {
-        let pct = |what: &str| format!("{} {what}", super::fmt_pct(v));
+        match self.suffix() {
+            "" => self.number(v),
+            suffix => format!("{} {suffix}", self.number(v)),
+        }
+    }
+
+    /// A range in this unit, the unit said once ("9.64 - 10.7 % of the approach speed").
+    pub fn format_range(self, lo: f64, hi: f64) -> String {
+        format!("{} - {}", self.number(lo), self.format(hi))
+    }
+
+    /// The number of a value in this unit (percent for ratios).
+    fn number(self, v: f64) -> String {
         match self {
-            Unit::Steps => format!("{} steps", super::fmt_num(v)),
-            Unit::BodySize => pct("of the body size"),
-            Unit::ApproachSpeed => pct("of the approach speed"),
-            Unit::EnergyScale => pct("of the energy scale"),
-            Unit::Relative => super::fmt_pct(v),
-            Unit::Radian => format!("{} rad", super::fmt_num(v)),
+            Unit::BodySize | Unit::ApproachSpeed | Unit::EnergyScale | Unit::Relative => super::fmt_num(100.0 * v),
+            Unit::Steps | Unit::Radian => super::fmt_num(v),
             Unit::Count => format!("{}", v.round()),
         }
     }
 
-    /// A range in this unit, the unit said once ("9.6 - 10.7 % of the approach speed").
-    pub fn format_range(self, lo: f64, hi: f64) -> String {
-        let hi_text = self.format(hi);
-        let lo_text = self.format(lo);
-        // Everything after the first number is the unit: keep it on the upper end only.
-        let lo_number = lo_text.split(' ').next().unwrap_or(&lo_text);
-        format!("{lo_number} - {hi_text}")
+    /// What follows the number.
+    fn suffix(self) -> &'static str {
+        match self {
+            Unit::Steps => "steps",
+            Unit::BodySize => "% of the body size",
+            Unit::ApproachSpeed => "% of the approach speed",
+            Unit::EnergyScale => "% of the energy scale",
+            Unit::Relative => "%",
+            Unit::Radian => "rad",
+            Unit::Count => "",
+        }
     }
 
     /// The SI unit of the raw quantity this unit normalises.

@@ -156,7 +156,7 @@ pub fn evaluate(scene: &str, c: &Comparison, agreement: &Agreement, deviations: 
     measure(c, agreement.scope(scene))
         .into_iter()
         .map(|(metric, measured)| {
-            let (bound, _) = agreement.bound(scene, metric);
+            let bound = agreement.bound(scene, metric);
             let record = deviations.record(scene, metric);
             // A metric that cannot be measured (NaN) is as far outside as it gets.
             let v = if measured.value.is_nan() { f64::INFINITY } else { measured.value };

@@ -372,17 +372,12 @@ fn verdict_section(vs: &[Verdict], deviations: Option<&Deviations>) -> String {
     sorted.sort_by(|a, c| c.status.cmp(&a.status).then(a.metric.importance().cmp(&c.metric.importance())));
     let outside = sorted.iter().filter(|v| v.status != Status::Agrees).count();
     // The findings this scene's records name, each once.
-    let mut ids: Vec<&str> = sorted.iter().filter_map(|v| v.finding.as_deref()).collect();
-    ids.dedup();
-    let mut seen = Vec::new();
-    ids.retain(|id| {
-        if seen.contains(id) {
-            false
-        } else {
-            seen.push(*id);
-            true
+    let mut ids: Vec<&str> = Vec::new();
+    for id in sorted.iter().filter_map(|v| v.finding.as_deref()) {
+        if !ids.contains(&id) {
+            ids.push(id);
         }
-    });
+    }
     let label = |id: &str| ids.iter().position(|x| *x == id).map_or(String::new(), |k| format!("[{}]", k + 1));
     let row = |v: &Verdict| {
         format!(
@@ -480,38 +475,42 @@ fn findings_table(rows: &[IndexRow], gate: &Gate) -> String {
             .into();
     }
     // Its headline: the most important metric it shows in (as for a scene), then the farthest outside.
-    let headline = |g: &Group| -> Verdict {
-        let owned: Vec<Verdict> = g.verdicts.iter().map(|v| (*v).clone()).collect();
-        let top = owned.iter().map(|v| v.metric.importance()).min().unwrap_or(0);
-        owned
-            .into_iter()
-            .filter(|v| v.metric.importance() == top)
-            .max_by(|a, c| a.excess().total_cmp(&c.excess()))
+    let headline = |g: &Group<'_>| -> usize {
+        (0..g.verdicts.len())
+            .max_by(|&i, &j| {
+                let (a, c) = (g.verdicts[i], g.verdicts[j]);
+                c.metric.importance().cmp(&a.metric.importance()).then(a.excess().total_cmp(&c.excess()))
+            })
             .expect("a group has a verdict")
     };
+    let tops: Vec<usize> = groups.iter().map(headline).collect();
+    let mut order: Vec<usize> = (0..groups.len()).collect();
     // Most important first: the worst verdict, then the most important metric, then the most scenes.
     let scenes_of = |g: &Group| {
         let mut s: Vec<&str> = g.verdicts.iter().map(|v| v.scene.as_str()).collect();
         s.dedup();
         s.len()
     };
-    groups.sort_by(|a, c| {
-        c.worst
-            .cmp(&a.worst)
-            .then(headline(a).metric.importance().cmp(&headline(c).metric.importance()))
-            .then(scenes_of(c).cmp(&scenes_of(a)))
+    let importance = |k: usize| groups[k].verdicts[tops[k]].metric.importance();
+    order.sort_by(|&a, &c| {
+        groups[c]
+            .worst
+            .cmp(&groups[a].worst)
+            .then(importance(a).cmp(&importance(c)))
+            .then(scenes_of(&groups[c]).cmp(&scenes_of(&groups[a])))
     });
     let mut b = String::from(
         "<h2>Where rapier2d differs from exact mechanics</h2>\n<table class=\"findings\">\n<tr><th class=\"l\">finding</th>\
          <th class=\"l\">largest effect</th><th class=\"l\">shows in</th><th class=\"l\">verdict</th></tr>\n",
     );
-    for g in &groups {
+    for k in order {
+        let g = &groups[k];
         let mut scenes: Vec<&str> = g.verdicts.iter().map(|v| v.scene.as_str()).collect();
         scenes.dedup();
         let mut metrics: Vec<&str> = g.verdicts.iter().map(|v| v.metric.name()).collect();
         metrics.sort();
         metrics.dedup();
-        let top = headline(g);
+        let top = g.verdicts[tops[k]];
         let links: Vec<String> = scenes.iter().map(|s| format!("<a href=\"{0}/index.html\">{0}</a>", esc(s))).collect();
         let _ = writeln!(
             b,
@@ -519,7 +518,7 @@ fn findings_table(rows: &[IndexRow], gate: &Gate) -> String {
              <small>{}</small></td>{}</tr>",
             esc(&g.text),
             g.upstream.as_ref().map_or(String::new(), |u| format!(" <small>(upstream: {})</small>", esc(u))),
-            esc(&in_words(&top)),
+            esc(&in_words(top)),
             esc(&top.scene),
             esc(&top.unit.format(top.agreement)),
             links.join(", "),

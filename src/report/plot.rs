@@ -8,6 +8,7 @@
 
 use std::sync::Once;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -196,6 +197,26 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The axes of a chart over `(x0, x1, y0, y1)`: labels, ticks, and the grid where `grid`.
+fn axes<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    fig: &Figure,
+    (x0, x1, y0, y1): (f64, f64, f64, f64),
+    grid: bool,
+) -> Result<(), String> {
+    let mut mesh = chart.configure_mesh();
+    if !grid {
+        mesh.disable_mesh();
+    }
+    mesh.x_desc(fig.x_label.as_str())
+        .y_desc(fig.y_label.as_str())
+        .x_label_formatter(&|v| tick(*v, x1 - x0))
+        .y_label_formatter(&|v| tick(*v, y1 - y0))
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(|x| x.to_string())
+}
+
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: Layer) -> Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     if layer.base() {
@@ -236,15 +257,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
     if layer.base() {
-        chart
-            .configure_mesh()
-            .x_desc(fig.x_label.as_str())
-            .y_desc(fig.y_label.as_str())
-            .x_label_formatter(&|v| tick(*v, x1 - x0))
-            .y_label_formatter(&|v| tick(*v, y1 - y0))
-            .label_style(("sans-serif", 13))
-            .draw()
-            .map_err(e)?;
+        axes(&mut chart, fig, (x0, x1, y0, y1), true)?;
     }
     for (_, s) in fig.series.iter().enumerate().filter(|(k, _)| layer.data(*k)) {
         let color = rgb(s.side);
@@ -483,16 +496,7 @@ fn draw_heat<DB: DrawingBackend>(
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
     if layer.base() {
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(fig.x_label.as_str())
-            .y_desc(fig.y_label.as_str())
-            .x_label_formatter(&|v| tick(*v, x1 - x0))
-            .y_label_formatter(&|v| tick(*v, y1 - y0))
-            .label_style(("sans-serif", 13))
-            .draw()
-            .map_err(e)?;
+        axes(&mut chart, fig, (x0, x1, y0, y1), false)?;
         // The colour bar: the scale in decades, and the name of the metric along it.
         let mut bar = ChartBuilder::on(&bar_area)
             .margin_top(44)
