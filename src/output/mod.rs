@@ -1,29 +1,13 @@
 //! Outputs written to disk. Every file is written atomically: to a temporary file beside it, then renamed.
 
+mod atomic;
 pub mod console;
 pub mod summary;
 pub mod table;
 
-use std::io::Write;
-use std::path::Path;
+pub use atomic::{write_atomic, AtomicFile};
 
-/// Writes `bytes` to `path` atomically (temporary file in the same folder, fsync, rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
-}
+use std::path::Path;
 
 /// The output folder of scene `name` under `out`. Scene names are checked at validation
 /// ([`crate::scene::limits::check_name`]); this is the one place an output path is built from one, and it

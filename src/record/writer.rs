@@ -7,10 +7,8 @@
 //! registered and their messages not computed. Encoding and writing overlap: see [`write_to`].
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::{BufWriter, Seek, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::io::{Seek, Write};
+use std::path::Path;
 use std::sync::mpsc;
 
 use foxglove::messages::log::Level;
@@ -28,6 +26,7 @@ use crate::analytic::AnalyticRun;
 use crate::engine::shape::CollisionShape;
 use crate::engine::ImpactDetail;
 use crate::geometry::proximity;
+use crate::output::AtomicFile;
 use crate::pipeline::RunResult;
 use crate::scene::Scene;
 use crate::trace::{ContactSample, ContactTransition, ImpactRecord};
@@ -37,38 +36,16 @@ pub const METADATA_NAME: &str = "xcheck.run";
 /// Media type of the scene-file attachment.
 pub const SCENE_MEDIA_TYPE: &str = "application/toml";
 
-/// Writes `result` to `path` atomically: a temporary file in the same folder, fsynced, then renamed over
-/// `path`. On any error the temporary file is removed and `path` is left as it was.
+/// Writes `result` to `path` atomically ([`crate::output::AtomicFile`]): on any error `path` is left as it was.
 pub fn write_run(result: &RunResult, path: &Path, options: &LogOptions) -> Result<WriteStats, RecordError> {
     options.validate().map_err(|detail| RecordError::Invalid { path: path.to_path_buf(), detail })?;
     let io =
         |doing: &'static str| move |e: std::io::Error| RecordError::Io { path: path.to_path_buf(), doing, cause: e };
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(io("creating its folder"))?;
-    let tmp = temp_path(dir, path);
-    let outcome = (|| {
-        let file = File::create(&tmp).map_err(io("creating the temporary file"))?;
-        let (file, stats) = write_to(result, BufWriter::with_capacity(1 << 16, file), options)
-            .map_err(|e| RecordError::Mcap { path: path.to_path_buf(), cause: e })?;
-        let file = file.into_inner().map_err(|e| io("writing")(e.into_error()))?;
-        file.sync_all().map_err(io("writing"))?;
-        let bytes = file.metadata().map_err(io("writing"))?.len();
-        drop(file);
-        std::fs::rename(&tmp, path).map_err(io("moving the temporary file into place"))?;
-        Ok(WriteStats { bytes, ..stats })
-    })();
-    if outcome.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    outcome
-}
-
-/// `DIR/.NAME.tmpPID-N`: unique per process and call, in the destination folder (so the rename is atomic).
-fn temp_path(dir: &Path, path: &Path) -> PathBuf {
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    dir.join(format!(".{name}.tmp{}-{n}", std::process::id()))
+    let file = AtomicFile::create(path).map_err(io("creating the temporary file"))?;
+    let (file, stats) =
+        write_to(result, file, options).map_err(|e| RecordError::Mcap { path: path.to_path_buf(), cause: e })?;
+    let bytes = file.commit().map_err(io("writing"))?;
+    Ok(WriteStats { bytes, ..stats })
 }
 
 /// Messages encoded per batch handed to the writing thread, and batches in flight.
