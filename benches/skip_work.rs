@@ -14,9 +14,10 @@ use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use impact_xcheck::analytic::laws::{resolve, ContactLaw, FrictionModel, ImpactLaw};
+use impact_xcheck::analytic::laws::resolve;
 use impact_xcheck::analytic::{flight::FlightMethod, simulate};
 use impact_xcheck::engine::{self, EngineOptions};
+use impact_xcheck::model::{ContactLaw, FrictionModel, ImpactLaw};
 use impact_xcheck::scene::file::ShapeFile;
 use impact_xcheck::scene::{Scene, SceneFile};
 use impact_xcheck::stress::scene_text;
@@ -60,7 +61,7 @@ fn bench(c: &mut Criterion) {
     let mu = with_friction(FrictionModel::Coulomb, Some(0.5));
     for (name, s) in [("none", &none), ("coulomb mu=0", &mu0), ("coulomb mu=0.5", &mu)] {
         let r = simulate(s);
-        let regimes: std::collections::BTreeSet<&str> = r.impacts.iter().map(|i| i.regime.as_str()).collect();
+        let regimes: std::collections::BTreeSet<&str> = r.impacts.iter().map(|i| i.regime.name()).collect();
         println!("friction {name}: {} impacts, regimes {regimes:?}, {}", r.impacts.len(), r.termination.describe());
     }
     let mut g = c.benchmark_group("friction");

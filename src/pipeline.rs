@@ -5,10 +5,10 @@
 
 use rayon::prelude::*;
 
-use crate::analytic::laws::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::analytic::{self, AnalyticRun};
 use crate::compare::{self, Comparison};
 use crate::engine::{self, EngineOptions, EngineRun};
+use crate::model::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::scene::Scene;
 
 /// What to run.

@@ -2,8 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use impact_xcheck::analytic::laws::{ContactLaw, FrictionModel, ImpactLaw};
 use impact_xcheck::analytic::{simulate, simulate_with};
+use impact_xcheck::model::{ContactLaw, FrictionModel, ImpactLaw};
 use impact_xcheck::trace::Termination;
 use impact_xcheck::Scene;
 
@@ -156,7 +156,7 @@ fn oblique_disk_sticks_or_slips_as_the_closed_form_says() {
     let i = first_impact(&sc, sc.contact.law);
     let m = sc.body.mass;
     println!("stick: {i:?}");
-    assert_eq!(i.regime, "slip-stick");
+    assert_eq!(i.regime, impact_xcheck::model::Regime::SlipStick);
     assert!(i.g_he.abs() < 1e-12, "the contact point stops: gHE = {}", i.g_he);
     assert!((i.lambda_h + m * i.g_ha / 3.0).abs() < 1e-12, "Lambda_H = -gHA / C");
     assert!((i.lambda_n - 1.5 * m * -i.g_na).abs() < 1e-12);
@@ -164,7 +164,7 @@ fn oblique_disk_sticks_or_slips_as_the_closed_form_says() {
     let sc = scene("disk-oblique-slip");
     let i = first_impact(&sc, sc.contact.law);
     println!("slip: {i:?}");
-    assert_eq!(i.regime, "slip");
+    assert_eq!(i.regime, impact_xcheck::model::Regime::Slip);
     assert!((i.lambda_h + sc.contact.mu * i.lambda_n).abs() < 1e-12, "Lambda_H = -mu Lambda_N");
     let expected_he = i.g_ha + 3.0 / m * i.lambda_h;
     assert!((i.g_he - expected_he).abs() < 1e-12);
@@ -183,7 +183,7 @@ fn painleve_jam_breaks_assumed_sliding_and_coulomb_resolves_it() {
     let coulomb = simulate(&sc);
     let c = &coulomb.impacts[0];
     println!("coulomb: Lambda_NC {:?}, Lambda_HC {:?}, regime {}", c.lambda_nc, c.lambda_hc, c.regime);
-    assert_eq!(c.regime, "slip-stick");
+    assert_eq!(c.regime, impact_xcheck::model::Regime::SlipStick);
     assert!(c.lambda_nc.unwrap() > 0.0 && c.lambda_ne.unwrap() > 0.0);
     assert!(c.g_ne > 0.0 && c.g_he.abs() < 1e-12);
     assert!(c.warnings.is_empty(), "{:?}", c.warnings);
@@ -316,7 +316,7 @@ restitution = 0.5
     let run = simulate(&parse(text));
     let i = &run.impacts[0];
     println!("{i:?}");
-    assert!(i.feature.as_deref().unwrap().starts_with("vertex"));
+    assert!(matches!(i.feature[..], [impact_xcheck::model::Feature::Vertex(_)]));
     // At the impact the vertex is exactly on the floor.
     assert!(i.point[1].abs() < 1e-11);
 }

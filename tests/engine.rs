@@ -182,7 +182,7 @@ fn dropped_disk_bounces_with_its_restitution() {
         let tol = g * dt / i.g_na.abs();
         assert!((ratio - e).abs() <= tol);
         assert!((i.lambda_n - expected_lambda).abs() <= m * g * dt);
-        assert!(i.lambda_h.abs() < 1e-9 * i.lambda_n && i.regime == "frictionless");
+        assert!(i.lambda_h.abs() < 1e-9 * i.lambda_n && i.regime == impact_xcheck::model::Regime::Frictionless);
         // The kinetic energy lost is 1/2 m g_na^2 (1 - e^2), up to the same one step of gravity.
         let lost = 0.5 * m * i.g_na * i.g_na * (1.0 - e * e);
         assert!((i.delta_energy_velocities + lost).abs() <= m * i.g_na.abs() * g * dt * 2.0);
@@ -355,7 +355,7 @@ fn overrides_change_what_the_engine_is_given() {
         let r = simulate(&sc, &EngineOptions { override_mu: Some(0.2), ..Default::default() });
         let i = &r.impacts[0];
         println!("{p}: scene frictionless, engine given mu 0.2: lambda_h {:.4} N s, regime {}", i.lambda_h, i.regime);
-        assert!(i.lambda_h < -0.1 && i.regime != "frictionless");
+        assert!(i.lambda_h < -0.1 && i.regime != impact_xcheck::model::Regime::Frictionless);
     }
 }
 

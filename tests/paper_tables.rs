@@ -5,10 +5,11 @@ use std::path::PathBuf;
 use impact_xcheck::report::paper::{load_all, PaperTable};
 use nalgebra::{Matrix2, Point2, Vector2};
 
-use impact_xcheck::analytic::laws::{resolve, ContactLaw, FrictionModel, ImpactLaw};
+use impact_xcheck::analytic::laws::resolve;
 use impact_xcheck::analytic::simulate;
-use impact_xcheck::body::BodyState;
 use impact_xcheck::geometry::proximity::contact_frame;
+use impact_xcheck::model::BodyState;
+use impact_xcheck::model::{ContactLaw, FrictionModel, ImpactLaw};
 use impact_xcheck::Scene;
 
 use PaperTable as Table;
@@ -136,7 +137,7 @@ fn geometry_matches_the_corrected_equations_9_and_10() {
             omega: 0.0,
         };
         let (feature, frame) = contact_frame(&sc.body.shape, &st, line);
-        if feature != impact_xcheck::geometry::Feature::Arc {
+        if feature != impact_xcheck::model::Feature::Arc {
             continue;
         }
         let (gap, w_n, w_h) = paper_gap_and_directions(2.0, 2.0, a, b, &st);

@@ -287,7 +287,7 @@ fn the_wedged_damper_dissipates_what_the_general_solver_gave_in_every_cycle() {
 /// whole run and does no friction work), and every variant equals its own run made alone.
 #[test]
 fn every_law_variant_is_its_own_run_and_frictionless_means_frictionless_in_contact() {
-    use impact_xcheck::analytic::laws::{ContactLaw, FrictionModel};
+    use impact_xcheck::model::{ContactLaw, FrictionModel};
     for name in ["box-slide-to-rest", "disk-bounce-settle"] {
         let sc = reference_scene(name);
         let options = impact_xcheck::RunOptions { analytic_only: true, all_laws: true, ..Default::default() };

@@ -98,7 +98,7 @@ fn flat_landing_of_a_box() {
     let after = reference.trajectory.state_at(first.t + 1e-6);
     println!(
         "exact: {} contacts' impulse {:.6}, spin after {:.3e} rad/s, gNE/gNA = {:.6}",
-        first.feature.as_deref().unwrap(),
+        first.features().unwrap(),
         first.lambda_n,
         after.omega,
         -first.g_ne / first.g_na
@@ -139,7 +139,7 @@ fn a_slipping_bounce_gets_friction_on_its_compression_impulse_only() {
             r.lambda_h / (-sc.contact.mu * r.lambda_n),
             1.0 / (1.0 + e)
         );
-        assert_eq!(r.regime, "slip");
+        assert_eq!(r.regime, impact_xcheck::model::Regime::Slip);
         assert!((ratio - 1.0 / (1.0 + e)).abs() < 0.02);
     }
 }

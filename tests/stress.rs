@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 use proptest::prelude::*;
 use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 
-use impact_xcheck::analytic::laws::{FrictionModel, ImpactLaw};
+use impact_xcheck::model::{FrictionModel, ImpactLaw};
 use impact_xcheck::stress::targeted::{self, Row};
 use impact_xcheck::stress::watchdog::{run_bounded, Outcome};
 use impact_xcheck::stress::{self, Choice, Finding, ShapeKind, StressConfig, ViolationKind};

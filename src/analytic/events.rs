@@ -20,9 +20,11 @@
 
 use nalgebra::Vector2;
 
-use crate::body::{BodyState, RigidBody};
+use crate::body::RigidBody;
 use crate::geometry::proximity::feature_gap_at;
-use crate::geometry::{Feature, Line, Shape};
+use crate::geometry::{Line, Shape};
+use crate::model::BodyState;
+use crate::model::Feature;
 
 use super::flight::ballistic;
 

@@ -5,20 +5,9 @@
 //! and error. For this right-hand side (constant acceleration) RK4 reproduces the polynomial solution up to
 //! round-off, so its only error in this harness comes from detecting impacts on its step grid.
 
+use crate::model::BodyState;
+pub use crate::model::FlightMethod;
 use nalgebra::{Point2, Vector2};
-use serde::{Deserialize, Serialize};
-
-use crate::body::BodyState;
-
-/// How the analytic side advances free flight.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum FlightMethod {
-    /// Exact ballistic motion; impacts found by guaranteed-bound root finding.
-    ClosedForm,
-    /// Fixed-step RK4; impacts detected where the gap changes sign between steps (the paper's method).
-    Rk4,
-}
 
 /// Exact ballistic state after `tau` seconds.
 pub fn ballistic(s: &BodyState, gravity: &Vector2<f64>, tau: f64) -> BodyState {

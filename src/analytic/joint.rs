@@ -15,9 +15,10 @@ use nalgebra::{Point2, Vector2, Vector3};
 
 use super::laws::complementarity::{self, Answer, ContactRow, Normal, Scale, Solution, State, Tangential};
 use super::laws::{FrictionModel, ImpactLaw, Regime};
-use super::{feature_name, EventLoop};
+use super::EventLoop;
 use crate::geometry::proximity::frame_at_time;
-use crate::geometry::{ContactFrame, Feature};
+use crate::geometry::ContactFrame;
+use crate::model::Feature;
 use crate::trace::{ImpactRecord, Termination};
 
 /// Solves one impulse problem; falls back to the most admissible combination with a warning.
@@ -180,7 +181,8 @@ impl EventLoop<'_> {
             let frame = ContactFrame { point, lever: point - self.state.position, ..frames[idx[0]] };
             let (before, after) = (frame.relative_velocity(&qdot_a), frame.relative_velocity(&qdot_e));
             let de: f64 = idx.iter().map(|&i| share(i)).sum();
-            let names: Vec<String> = idx.iter().map(|&i| feature_name(contacts[i].1)).collect();
+            let features: Vec<Feature> = idx.iter().map(|&i| contacts[i].1).collect();
+            let names: Vec<String> = features.iter().map(Feature::to_string).collect();
             let state_name = |s: State| match s {
                 State::Open => "open",
                 State::Stick => "stick",
@@ -223,9 +225,9 @@ impl EventLoop<'_> {
                 delta_energy: de,
                 // One obstacle: the whole kinetic energy change; several: apportioned like the identity's terms.
                 delta_energy_velocities: if share_total != 0.0 { d_t * de / share_total } else { 0.0 },
-                regime: regime.name().to_string(),
+                regime,
                 warnings: notes,
-                feature: Some(names.join(" + ")),
+                feature: features,
                 abc: None,
             });
             if ln > best {

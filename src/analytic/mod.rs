@@ -20,9 +20,10 @@ pub mod persistent;
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::body::BodyState;
 use crate::geometry::proximity::{contact_frame, contact_frame_at, frame_at_time};
-use crate::geometry::{Feature, Line};
+use crate::geometry::Line;
+use crate::model::BodyState;
+use crate::model::Feature;
 use crate::scene::Scene;
 use crate::trace::{ContactHistory, FinalState, ImpactRecord, Settling, Termination};
 use flight::{ballistic, rk4_step, FlightMethod};
@@ -531,9 +532,9 @@ impl<'a> EventLoop<'a> {
             g_he: velocity_e.y,
             delta_energy: out.delta_energy(&approach),
             delta_energy_velocities: t_e - t_a,
-            regime: out.regime.name().to_string(),
+            regime: out.regime,
             warnings,
-            feature: Some(feature_name(feature)),
+            feature: vec![feature],
             abc: Some([g[(0, 0)], g[(0, 1)], g[(1, 1)]]),
         });
         self.pieces.push((self.t, self.state));
@@ -614,12 +615,3 @@ impl<'a> EventLoop<'a> {
 
 /// Most consecutive events at one instant before the event loop stops as making no progress.
 pub const MAX_IDLE_EVENTS: usize = 1000;
-
-/// Human name of a feature.
-pub fn feature_name(f: Feature) -> String {
-    match f {
-        Feature::Vertex(i) => format!("vertex {i}"),
-        Feature::Arc => "arc".into(),
-        Feature::Rim => "rim".into(),
-    }
-}

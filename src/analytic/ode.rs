@@ -33,12 +33,7 @@ const D: [f64; 7] = [
     69997945.0 / 29380423.0,
 ];
 
-/// Error tolerances: a step is accepted when `|err_i| <= atol + rtol |y_i|` for every component (max norm).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tolerance {
-    pub rtol: f64,
-    pub atol: f64,
-}
+pub use crate::model::Tolerance;
 
 /// One accepted step with its interpolant: `y(t0 + theta h)` for `theta` in `[0, 1]`.
 #[derive(Clone, Debug, PartialEq)]

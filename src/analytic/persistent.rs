@@ -28,9 +28,10 @@ use super::laws::complementarity::{
     self, Answer, ContactForces, ContactRow, Normal, Scale, State, Tangential, MAX_CONTACTS,
 };
 use super::ode::{self, DenseStep};
-use crate::body::BodyState;
 use crate::geometry::proximity::{feature_gap_at, feature_gap_on, frame_on};
-use crate::geometry::{ContactFrame, Feature, LineAt, Shape};
+use crate::geometry::{ContactFrame, LineAt, Shape};
+use crate::model::BodyState;
+use crate::model::Feature;
 use crate::scene::Scene;
 use crate::trace::ContactMode;
 

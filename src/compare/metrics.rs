@@ -82,7 +82,7 @@ impl RunMetrics {
         let mut m = RunMetrics { divergence_threshold: DIVERGENCE_THRESHOLD, ..RunMetrics::default() };
         let (mut sum_p, mut sum_a) = (0.0, 0.0);
         let energy =
-            |s: &crate::body::BodyState| scene.body.kinetic_energy(s) + scene.body.potential_energy(s, &scene.gravity);
+            |s: &crate::model::BodyState| scene.body.kinetic_energy(s) + scene.body.potential_energy(s, &scene.gravity);
         let e0 = energy(&scene.initial);
         for s in engine.samples.iter().filter(|s| s.t <= horizon) {
             let r = reference.trajectory.state_at(s.t);

@@ -13,9 +13,9 @@ pub mod scales;
 
 use serde::{Deserialize, Serialize};
 
-use crate::analytic::laws::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::analytic::{simulate_with, AnalyticRun};
 use crate::engine::EngineRun;
+use crate::model::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::scene::Scene;
 pub use contact::ContactComparison;
 pub use metrics::{ImpactErrors, RunMetrics};

@@ -25,8 +25,9 @@
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 
-use crate::body::{BodyState, RigidBody};
+use crate::body::RigidBody;
 use crate::geometry::{proximity, Line};
+use crate::model::{BodyState, Regime};
 use crate::trace::ImpactRecord;
 
 /// Penetrations of the exact shape deeper than this (m) are flagged: rapier's default allowed linear error
@@ -213,11 +214,11 @@ impl<'a> Detector<'a> {
         let energy = |s: &BodyState| body.kinetic_energy(s) + body.potential_energy(s, &self.ctx.gravity);
         let mu = self.ctx.mu;
         let regime = if mu == 0.0 {
-            "frictionless"
+            Regime::Frictionless
         } else if w.lambda_h.abs() >= SLIP_FRACTION * mu * w.lambda_n {
-            "slip"
+            Regime::Slip
         } else {
-            "stick"
+            Regime::Stick
         };
         let mut warnings = Vec::new();
         if capped {
@@ -231,7 +232,7 @@ impl<'a> Detector<'a> {
         }
         let (g_he, g_ha) = (line.tangent.dot(&ve), line.tangent.dot(&va));
         let g_na = line.normal.dot(&va);
-        if regime == "stick" && g_he.abs() > STICK_RESIDUAL * g_ha.abs().max(g_na.abs()) {
+        if regime == Regime::Stick && g_he.abs() > STICK_RESIDUAL * g_ha.abs().max(g_na.abs()) {
             warnings.push(format!(
                 "the contact still slides after the window (g_he = {g_he:.4e} m/s) although \
                  |lambda_h| < {SLIP_FRACTION} mu lambda_n: the engine's friction bound is below mu lambda_n"
@@ -256,9 +257,9 @@ impl<'a> Detector<'a> {
             g_he,
             delta_energy: energy(&w.post) - energy(&w.pre),
             delta_energy_velocities: body.kinetic_energy(&w.post) - body.kinetic_energy(&w.pre),
-            regime: regime.to_string(),
+            regime,
             warnings,
-            feature: None,
+            feature: Vec::new(),
             abc: None,
         };
         let detail = ImpactDetail { gap_start: w.gap_start, penetration: w.penetration, steps: w.steps, capped };

@@ -13,8 +13,8 @@ use super::detect::{DetectContext, Detector, StepContact, PENETRATION_WARNING};
 use super::screen;
 use super::shape::{shape_report, CollisionShape};
 use super::{EngineOptions, EngineRun, StepSample};
-use crate::body::BodyState;
 use crate::geometry::{proximity, Line};
+use crate::model::BodyState;
 use crate::scene::Scene;
 use crate::trace::FinalState;
 

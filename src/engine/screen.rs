@@ -7,8 +7,8 @@
 
 use nalgebra::{Rotation2, Vector2};
 
-use crate::body::BodyState;
 use crate::geometry::{Line, Shape};
+use crate::model::BodyState;
 
 /// Gaps above this (m) are certainly positive: the step needs no exact gap.
 pub const MARGIN: f64 = 1e-9;

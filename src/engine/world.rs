@@ -32,12 +32,12 @@
 //!   contacts; it is set to the static values there, and moving and fixed lines are equally stiff
 //!   (`tests/engine_contact.rs` measures the same landing on both).
 
-use crate::body::BodyState;
 use crate::engine::detect::StepContact;
 use crate::engine::run::Backend;
 use crate::engine::shape::CollisionShape;
 use crate::engine::EngineOptions;
 use crate::geometry::Line;
+use crate::model::BodyState;
 use crate::scene::Scene;
 
 macro_rules! rapier_adapter {

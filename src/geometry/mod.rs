@@ -7,4 +7,4 @@ pub mod shape;
 
 pub use contact::{delassus, ContactFrame};
 pub use line::{Line, LineAt, LineMotion};
-pub use shape::{Feature, ParabolicArc, Shape};
+pub use shape::{ParabolicArc, Shape};

@@ -2,8 +2,8 @@
 
 use nalgebra::{Point2, Rotation2, Vector2};
 
-use super::{ContactFrame, Feature, Line, LineAt, Shape};
-use crate::body::BodyState;
+use super::{ContactFrame, Line, LineAt, Shape};
+use crate::model::{BodyState, Feature};
 
 /// Gap, gap rate and contact point of one feature against one line.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,6 +7,8 @@
 
 use nalgebra::{Point2, Vector2};
 
+use crate::model::Feature;
+
 /// A convex shape in the body frame. The origin is the centre of mass: mass and inertia are given separately by
 /// the scene, as in the paper (Table 1 gives m and I; P2 is the centre of gravity).
 #[derive(Clone, Debug, PartialEq)]
@@ -59,17 +61,6 @@ impl ParabolicArc {
     pub fn area(&self) -> f64 {
         4.0 / 3.0 * self.p1 * self.half_width.powi(3)
     }
-}
-
-/// One smooth piece of a shape's boundary, tracked separately by the event finder.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Feature {
-    /// A vertex: polygon and box corners, and the two end points of the parabolic arc.
-    Vertex(usize),
-    /// The smooth interior of the parabolic arc (valid while the arc faces the line).
-    Arc,
-    /// The disk's rim.
-    Rim,
 }
 
 impl Shape {

@@ -2,11 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::analytic::flight::FlightMethod;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::analytic::AnalyticRun;
 use crate::compare::Comparison;
 use crate::engine::{EngineRun, ShapeReport};
+use crate::model::{FlightMethod, FrictionModel, ImpactLaw};
 use crate::pipeline::RunResult;
 use crate::scene::Precision;
 use crate::trace::{ContactSummary, FinalState, ImpactRecord, Termination};

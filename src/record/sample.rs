@@ -6,9 +6,9 @@
 //! its own time; at a rate above `1 / dt` every step is kept.
 
 use crate::analytic::Trajectory;
-use crate::body::BodyState;
 use crate::engine::StepSample;
 use crate::geometry::proximity;
+use crate::model::BodyState;
 use crate::scene::Scene;
 
 use super::messages::time_ns;

@@ -1,9 +1,9 @@
 //! The figures of one scene, built from a [`RunResult`] (nothing is recomputed but sampling the exact
 //! trajectory, which is closed form).
 
-use crate::body::BodyState;
 use crate::geometry::proximity::gap;
 use crate::geometry::Shape;
+use crate::model::BodyState;
 use crate::pipeline::RunResult;
 
 use super::figure::{BarSeries, Bars, Figure, Mark, Series, Side};

@@ -8,6 +8,7 @@
 use crate::compare::contact::{ContactComparison, CycleFrictionWork, ObstacleContactComparison};
 use crate::compare::Comparison;
 use crate::engine::EngineRun;
+use crate::model::Regime;
 use crate::pipeline::RunResult;
 
 /// One finding.
@@ -294,7 +295,7 @@ fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Finding> {
     if law.mu > 0.0 && a.lambda_h.abs() > 0.05 * a.lambda_n {
         let ratio = g.lambda_h / a.lambda_h;
         let restitution_pass = 1.0 / (1.0 + law.restitution);
-        let why = if a.regime == "slip" && (ratio - restitution_pass).abs() < 0.05 {
+        let why = if a.regime == Regime::Slip && (ratio - restitution_pass).abs() < 0.05 {
             format!(
                 " The exact impact slips throughout, so Coulomb gives -mu Lambda_N; the ratio matches 1/(1+e) = {:.3}: \
                  rapier applies restitution in an end-of-step pass without friction, so only the compression impulse \
@@ -315,7 +316,7 @@ fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Finding> {
             ),
         ));
     }
-    if a.feature.as_deref().is_some_and(|f| f.contains('+')) {
+    if a.feature.len() > 1 {
         let after = e.samples.iter().find(|s| s.t > g.t + 0.01);
         let exact_after = r.reference.trajectory.state_at(a.t + 1e-9);
         if let Some(s) = after {
@@ -326,7 +327,7 @@ fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Finding> {
                 format!(
                     "Simultaneous contacts ({}): the exact impact leaves the body spinning at {:.2e} rad/s; the engine, \
                      at {:.3} rad/s 10 ms later, with gN'_E/gN'_A = {:.3} instead of {:.3}.",
-                    a.feature.as_deref().unwrap_or(""),
+                    a.features().unwrap_or_default(),
                     exact_after.omega,
                     s.angular_velocity,
                     ratio_e,

@@ -119,7 +119,7 @@ fn impact_table(impacts: &[ImpactRecord]) -> String {
                 num(i.g_ne),
                 num(i.g_he),
                 num(i.delta_energy),
-                esc(&i.regime),
+                i.regime.name(),
                 warnings_cell(&i.warnings)
             )
         })

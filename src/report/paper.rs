@@ -13,8 +13,8 @@ pub struct PaperTable {
     pub caption_corrected: Option<String>,
     pub section: String,
     /// The law and friction model the table's section uses, and its friction coefficient where printed.
-    pub law: crate::analytic::laws::ImpactLaw,
-    pub friction: crate::analytic::laws::FrictionModel,
+    pub law: crate::model::ImpactLaw,
+    pub friction: crate::model::FrictionModel,
     #[serde(default)]
     pub mu: Option<f64>,
     pub scene: String,

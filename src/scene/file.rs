@@ -5,8 +5,7 @@
 use serde::{Deserialize, Serialize};
 use std::ops::Deref;
 
-use crate::analytic::flight::FlightMethod;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::model::{FlightMethod, FrictionModel, ImpactLaw};
 
 /// Two numbers, `[x, y]`. A plain `[f64; 2]` would let a TOML array of three numbers through (the extra
 /// one silently dropped), so the length is checked.

@@ -11,11 +11,11 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Point2, Vector2};
 
-use crate::analytic::flight::FlightMethod;
-use crate::analytic::laws::{ContactLaw, FrictionModel};
-use crate::body::{BodyState, RigidBody};
+use crate::body::RigidBody;
 use crate::geometry::shape::{is_strictly_convex_ccw, polygon_area};
 use crate::geometry::{proximity, Line, LineMotion, ParabolicArc, Shape};
+use crate::model::BodyState;
+use crate::model::{ContactLaw, FlightMethod, FrictionModel};
 pub use file::{EngineFile, Precision, SceneFile};
 
 /// A scene that failed to load.
@@ -57,7 +57,7 @@ pub struct AnalyticSettings {
     pub max_impacts: usize,
     pub zeno_speed: f64,
     /// Integrator tolerance in persistent contact.
-    pub contact_tolerance: crate::analytic::ode::Tolerance,
+    pub contact_tolerance: crate::model::Tolerance,
     /// Interval of contact-force samples (s).
     pub sample_interval: f64,
     /// Go on in persistent contact after an accumulation (else stop there).
@@ -471,7 +471,7 @@ fn validate(raw: SceneFile, text: &str, path: &Path) -> Result<Scene, SceneError
             rk4_step,
             max_impacts: a.max_impacts,
             zeno_speed: a.zeno_speed,
-            contact_tolerance: crate::analytic::ode::Tolerance { rtol: a.contact_rtol, atol: a.contact_atol },
+            contact_tolerance: crate::model::Tolerance { rtol: a.contact_rtol, atol: a.contact_atol },
             sample_interval: a.sample_interval,
             persistent_contact: a.persistent_contact,
         },

@@ -14,8 +14,8 @@
 //! ([`ViolationKind::AccumulationTail`]).
 
 use crate::analytic::AnalyticRun;
-use crate::body::BodyState;
 use crate::geometry::{proximity, Shape};
+use crate::model::BodyState;
 use crate::scene::Scene;
 use crate::trace::{ImpactRecord, Termination};
 
@@ -183,7 +183,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
                     format!(
                         "impact at t = {t1:.12e} s ({}): T rises from {ta:.9e} to {te:.9e} J ({:+.3e} relative) \
                          with no \"energy gained\" warning",
-                        at_t.iter().map(|r| r.feature.clone().unwrap_or_default()).collect::<Vec<_>>().join(", "),
+                        at_t.iter().map(|r| r.features().unwrap_or_default()).collect::<Vec<_>>().join(", "),
                         (te - ta) / ta.max(1e-300)
                     ),
                 );
@@ -218,7 +218,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
                     line.name,
                     r.t,
                     r.g_na,
-                    r.feature.clone().unwrap_or_default()
+                    r.features().unwrap_or_default()
                 ),
             );
         }

@@ -8,8 +8,8 @@ use nalgebra::{Point2, Vector2};
 
 use super::rng::Rng;
 use super::scene_text;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::geometry::{ParabolicArc, Shape};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::scene::{Precision, Scene, SceneError, SceneFile};
 

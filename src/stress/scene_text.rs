@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::{AnalyticFile, BodyFile, ContactFile, ObstacleFile, ObstacleKind, Pair, ShapeFile};
 use crate::scene::{EngineFile, Scene, SceneError, SceneFile};
 

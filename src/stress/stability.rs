@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::scene_text;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::compare;
 use crate::engine::{self, EngineOptions};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::output::write_atomic;
 use crate::report::figure::{Figure, HeatCell, HeatMap};
 use crate::report::plot;

@@ -61,8 +61,11 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
                 });
             }
         }
-        let engine: Vec<(f64, f64)> =
-            rows.iter().filter(|r| r.side == "engine").map(|r| (r.wall_time_per_sim_s, get(r))).collect();
+        let engine: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.side == crate::model::Side::Engine)
+            .map(|r| (r.wall_time_per_sim_s, get(r)))
+            .collect();
         let front: Vec<[f64; 2]> = pareto(&engine).into_iter().map(|(t, e)| [lg(t), lg(e)]).collect();
         f = f.line("engine Pareto front", Side::Reference, Mark::Line, front);
         f.caption = format!("Each point a grid setting; errors of 0 are drawn at {FLOOR:e}. The line joins the engine settings no other setting beats on both cost and error.");
@@ -76,7 +79,7 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
         );
         let max_vertices = rows.iter().map(|r| r.polygon_vertices).max().unwrap_or(0);
         let mut iterations: Vec<usize> =
-            rows.iter().filter(|r| r.side == "engine").map(|r| r.solver_iterations).collect();
+            rows.iter().filter(|r| r.side == crate::model::Side::Engine).map(|r| r.solver_iterations).collect();
         iterations.sort();
         iterations.dedup();
         for (k, it) in iterations.iter().enumerate() {

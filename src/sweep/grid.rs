@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::analytic::flight::FlightMethod;
+use crate::model::FlightMethod;
 use crate::scene::Precision;
 
 /// A grid file (TOML). Every list is optional; absent lists take [`Grid::default`]'s values.
@@ -67,6 +67,14 @@ pub enum Point {
 }
 
 impl Grid {
+    /// Reads and checks a grid file for a scene of `duration` seconds; the error names the file.
+    pub fn load(path: &std::path::Path, duration: f64) -> Result<Grid, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let grid: Grid = toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.to_string().trim()))?;
+        grid.validate_for(duration).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(grid)
+    }
+
     /// Checks the grid's values; `Err` names the field.
     pub fn validate(&self) -> Result<(), String> {
         let e = &self.engine;

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::analytic::{self, AnalyticRun};
 use crate::compare::{self, pairing, ImpactErrors};
 use crate::engine::{self, EngineOptions};
+use crate::model::Side;
 use crate::scene::{Precision, Scene};
 pub use grid::{Grid, Point, Shard};
 
@@ -29,7 +30,7 @@ pub struct Row {
     /// Position in the grid (stable across shards).
     pub index: usize,
     /// `engine` or `analytic`.
-    pub side: String,
+    pub side: Side,
     /// `rapier2d-f32`, `rapier2d-f64`, `closed-form` or `rk4`.
     pub method: String,
     /// Engine time step, or RK4 step (s); 0 for the closed form.
@@ -88,13 +89,13 @@ fn fill_errors(row: &mut Row, worst: &ImpactErrors) {
     row.g_he_err = worst.g_he_error;
 }
 
-fn base_row(index: usize, side: &str, method: &str) -> Row {
+fn base_row(index: usize, side: Side, method: &str) -> Row {
     Row {
         scene: String::new(),
         scene_sha256: String::new(),
         grid_points: 0,
         index,
-        side: side.into(),
+        side,
         method: method.into(),
         dt: 0.0,
         solver_iterations: 0,
@@ -120,7 +121,7 @@ fn measure_analytic(
     scene: &Scene,
     exact: &AnalyticRun,
     index: usize,
-    flight: analytic::flight::FlightMethod,
+    flight: crate::model::FlightMethod,
     h: f64,
     opts: &SweepOptions,
 ) -> Row {
@@ -130,7 +131,7 @@ fn measure_analytic(
     sc.analytic.rk4_step = h;
     let run = analytic::simulate(&sc);
     let method = if h > 0.0 { "rk4" } else { "closed-form" };
-    let mut row = base_row(index, "analytic", method);
+    let mut row = base_row(index, Side::Analytic, method);
     row.dt = h;
     row.wall_time_per_sim_s =
         median_time(repeats, || drop(std::hint::black_box(analytic::simulate(&sc)))) / sc.duration;
@@ -146,7 +147,7 @@ fn measure_analytic(
     fill_errors(&mut row, &ImpactErrors::worst(errs.iter()));
     (row.impacts, row.paired, row.missing, row.extra) =
         (run.impacts.len(), errs.len(), m.missing.iter().filter(|a| counted(**a)).count(), m.extra.len());
-    let energy = |s: &crate::body::BodyState| sc.body.kinetic_energy(s) + sc.body.potential_energy(s, &sc.gravity);
+    let energy = |s: &crate::model::BodyState| sc.body.kinetic_energy(s) + sc.body.potential_energy(s, &sc.gravity);
     let n = (horizon / 1e-3).ceil() as usize;
     row.position_err = (0..=n)
         .map(|k| (k as f64 * horizon / n as f64).min(horizon))
@@ -177,7 +178,7 @@ fn measure_engine(
         Precision::F32 => "rapier2d-f32",
         Precision::F64 => "rapier2d-f64",
     };
-    let mut row = base_row(index, "engine", method);
+    let mut row = base_row(index, Side::Engine, method);
     (row.dt, row.solver_iterations, row.polygon_vertices, row.ccd) = (dt, iterations, vertices, ccd);
     let quiet = EngineOptions::default();
     row.wall_time_per_sim_s =
@@ -244,10 +245,41 @@ pub fn run(
     rows
 }
 
+/// The sweep's conclusion for the terminal: the exact model's cost and the cheapest engine setting that meets
+/// the impact-time and impulse targets (or that none does).
+pub fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
+    let mut text = String::new();
+    if let Some(e) = rows.iter().find(|r| r.method == "closed-form") {
+        text += &format!("exact model (closed form): {:.3e} s per simulated second\n", e.wall_time_per_sim_s);
+    }
+    text += &match cheapest(rows, time, impulse) {
+        Some(r) => format!(
+            "cheapest engine setting with impact time within {time:e} s and impulses within {:.1} %: {} dt {} s, {} \
+             iterations, {} arc points, ccd {}: {:.3e} s per simulated second (errors: time {:.2e} s, Lambda_N {:.2e}, \
+             Lambda_H {:.2e})\n",
+            100.0 * impulse,
+            r.method,
+            r.dt,
+            r.solver_iterations,
+            r.polygon_vertices,
+            r.ccd,
+            r.wall_time_per_sim_s,
+            r.impact_time_err,
+            r.lambda_n_rel_err,
+            r.lambda_h_rel_err
+        ),
+        None => format!(
+            "no engine setting of this grid reaches impact time within {time:e} s and impulses within {:.1} %\n",
+            100.0 * impulse
+        ),
+    };
+    text
+}
+
 /// The cheapest engine row within the targets, with no missing impact.
 pub fn cheapest(rows: &[Row], time_target: f64, impulse_target: f64) -> Option<&Row> {
     rows.iter()
-        .filter(|r| r.side == "engine" && r.missing == 0 && r.impact_time_err <= time_target)
+        .filter(|r| r.side == Side::Engine && r.missing == 0 && r.impact_time_err <= time_target)
         .filter(|r| r.lambda_n_rel_err <= impulse_target && r.lambda_h_rel_err <= impulse_target)
         .min_by(|a, b| a.wall_time_per_sim_s.total_cmp(&b.wall_time_per_sim_s))
 }

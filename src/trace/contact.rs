@@ -6,41 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// What a closed contact does tangentially.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ContactMode {
-    /// No slip: `gH' = 0`, `|lambda_H| <= mu lambda_N`.
-    Stick,
-    /// Slip along the line's direction (`gH' > 0`), `lambda_H = -mu lambda_N`.
-    SlipPositive,
-    /// Slip against the line's direction (`gH' < 0`), `lambda_H = +mu lambda_N`.
-    SlipNegative,
-}
-
-impl ContactMode {
-    pub fn name(self) -> &'static str {
-        match self {
-            ContactMode::Stick => "stick",
-            ContactMode::SlipPositive => "slip+",
-            ContactMode::SlipNegative => "slip-",
-        }
-    }
-
-    /// True for either slip direction.
-    pub fn is_slip(self) -> bool {
-        self != ContactMode::Stick
-    }
-
-    /// The slip mode for slip velocity `v` (`v != 0`).
-    pub fn slip(v: f64) -> ContactMode {
-        if v > 0.0 {
-            ContactMode::SlipPositive
-        } else {
-            ContactMode::SlipNegative
-        }
-    }
-}
+pub use crate::model::{ContactMode, TransitionKind};
 
 /// An interval of persistent contact with one obstacle in one mode.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,52 +17,6 @@ pub struct ContactPhase {
     /// Start and end (s).
     pub start: f64,
     pub end: f64,
-}
-
-/// What changed at a contact transition.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TransitionKind {
-    /// Persistent contact begins (after an accumulation of impacts, or a touch at zero normal velocity).
-    Close,
-    /// The contact opens (`lambda_N` reaches 0).
-    Open,
-    /// Sticking ends: `|lambda_H|` reached `mu lambda_N`.
-    StickToSlip,
-    /// Slip stops and the contact sticks.
-    SlipToStick,
-    /// Slip stops and restarts the other way.
-    Reversal,
-}
-
-impl TransitionKind {
-    pub const ALL: [TransitionKind; 5] = [
-        TransitionKind::Close,
-        TransitionKind::Open,
-        TransitionKind::StickToSlip,
-        TransitionKind::SlipToStick,
-        TransitionKind::Reversal,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            TransitionKind::Close => "close",
-            TransitionKind::Open => "open",
-            TransitionKind::StickToSlip => "stick-to-slip",
-            TransitionKind::SlipToStick => "slip-to-stick",
-            TransitionKind::Reversal => "reversal",
-        }
-    }
-
-    /// The transition between two consecutive modes of one contact, if they differ.
-    pub fn between(from: ContactMode, to: ContactMode) -> Option<TransitionKind> {
-        match (from, to) {
-            (a, b) if a == b => None,
-            (ContactMode::Stick, _) => Some(TransitionKind::StickToSlip),
-            (_, ContactMode::Stick) => Some(TransitionKind::SlipToStick),
-            _ => Some(TransitionKind::Reversal),
-        }
-    }
 }
 
 /// One contact transition.

@@ -12,7 +12,8 @@ pub use contact::{
     Settling, TransitionKind,
 };
 
-use crate::body::{BodyState, RigidBody};
+use crate::body::RigidBody;
+use crate::model::{BodyState, Feature, Regime};
 
 /// One impact, as the summary reports it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -47,14 +48,23 @@ pub struct ImpactRecord {
     /// The same from the body velocities before and after, `T_E - T_A` less the work of a moving platform's
     /// impulse (J): a cross-check.
     pub delta_energy_velocities: f64,
-    /// Tangential regime (`frictionless`, `adherence`, `sliding`, `slip`, `stick`, `slip-stick`, `slip-reversal`).
-    pub regime: String,
+    /// What the impact did tangentially.
+    pub regime: Regime,
     /// Where the impact law's assumption is not physical, and other notes.
     pub warnings: Vec<String>,
-    /// The shape feature that touched (`vertex 0`, `arc`, `rim`), where known.
-    pub feature: Option<String>,
+    /// The shape features that touched (one, or several in a simultaneous impact); empty where a side does not
+    /// know them. Written `"vertex 0 + vertex 1"`, `null` when empty.
+    #[serde(default, with = "crate::model::feature::touching")]
+    pub feature: Vec<Feature>,
     /// `[A, B, C]` of the effective inverse mass at the impact (eq. (19)), where known.
     pub abc: Option<[f64; 3]>,
+}
+
+impl ImpactRecord {
+    /// The features that touched, as written in files (`"vertex 0 + vertex 1"`), `None` where unknown.
+    pub fn features(&self) -> Option<String> {
+        crate::model::feature::joined(&self.feature)
+    }
 }
 
 /// Why a run stopped.

@@ -9,7 +9,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::{analytic_checked, build, opt, require};
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::reason;
 use crate::stress::scene_text;

@@ -7,9 +7,9 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::build;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::compare;
 use crate::engine::{self, EngineOptions};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::scene::SceneFile;
 use crate::stress::case::check_engine;
@@ -91,7 +91,7 @@ pub fn extreme_dt_case(base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
     let findings = check_engine(&e);
     let c = compare::compare(&scene, &reference, &e);
     let body = &scene.body;
-    let energy = |s: &crate::body::BodyState| body.kinetic_energy(s) + body.potential_energy(s, &scene.gravity);
+    let energy = |s: &crate::model::BodyState| body.kinetic_energy(s) + body.potential_energy(s, &scene.gravity);
     let e0 = energy(&scene.initial);
     let scale = energy_scale(&scene);
     let t_end = e.final_state.t.min(reference.trajectory.end);

@@ -9,10 +9,10 @@ use nalgebra::Vector2;
 use serde::Serialize;
 
 use super::{analytic_checked, build, require};
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::compare;
 use crate::engine::{self, EngineOptions};
 use crate::geometry::Shape;
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::check_engine;
 use crate::stress::scene_text;

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use super::{analytic_checked, build, require};
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::reason;
 use crate::stress::scene_text;
@@ -96,7 +96,7 @@ fn floor_case(
         label: label.to_string(),
         impacts: run.impacts.len(),
         termination: reason(&run.termination).to_string(),
-        first: first.map(|r| (r.t, r.feature.clone().unwrap_or_default(), r.g_na, r.g_ne)),
+        first: first.map(|r| (r.t, r.features().unwrap_or_default(), r.g_na, r.g_ne)),
         first_group: t1.map_or(0, |t| run.impacts.iter().filter(|r| r.t - t < 1e-3).count()),
         simultaneous: first.is_some_and(|r| r.warnings.iter().any(|w| w.contains("simultaneous"))),
         omega_after: t1.filter(|t| t + 1e-3 <= run.trajectory.end).map(|t| run.trajectory.state_at(t + 1e-3).omega),

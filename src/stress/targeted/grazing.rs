@@ -13,9 +13,9 @@ use serde::Serialize;
 
 use super::{analytic_checked, build, opt, require};
 use crate::analytic::flight::ballistic;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
-use crate::body::BodyState;
 use crate::geometry::{ParabolicArc, Shape};
+use crate::model::BodyState;
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::scene_text;
 use crate::stress::violation::Finding;
@@ -169,7 +169,7 @@ pub fn grazing_case(shape: GrazeShape, speed: f64) -> GrazingRow {
         time_error: hit.map(|r| r.t - T_CONTACT),
         g_na: hit.map(|r| r.g_na),
         speed_rel_error: hit.map(|r| r.g_na / -speed - 1.0),
-        feature: hit.and_then(|r| r.feature.clone()),
+        feature: hit.and_then(|r| r.features()),
         min_gap: check.min_gap,
         toml: toml.clone(),
         findings,

@@ -8,8 +8,8 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::{build, require};
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::engine::{self, EngineOptions};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::{check_engine, reason};
 use crate::stress::invariants::check_analytic;

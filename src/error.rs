@@ -1,0 +1,58 @@
+//! Every way a command can fail, each knowing its exit code.
+//!
+//! Exit codes: 0 success, 1 a check failed (the gate, a stress invariant; not an error, returned by the command),
+//! 2 bad input (nothing written), 3 an output could not be written.
+
+use std::path::PathBuf;
+
+use crate::gate::diff::DiffError;
+use crate::gate::GateFileError;
+use crate::record::RecordError;
+use crate::report::ReportError;
+use crate::scene::SceneError;
+
+/// A failed command.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A malformed scene file (names the file, the line and the field).
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A malformed agreement or deviations file.
+    #[error(transparent)]
+    GateFile(#[from] GateFileError),
+    /// A result folder `diff` cannot read.
+    #[error(transparent)]
+    Diff(#[from] DiffError),
+    /// A bad flag or input file other than the above; the text names it and says what was expected.
+    #[error("{0}")]
+    Input(String),
+    /// An MCAP log could not be written.
+    #[error(transparent)]
+    Record(#[from] RecordError),
+    /// A report page or figure could not be written.
+    #[error(transparent)]
+    Report(#[from] ReportError),
+    /// Another output file could not be written.
+    #[error("writing {}: {cause}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        cause: std::io::Error,
+    },
+}
+
+impl Error {
+    /// The process exit code for this error: 2 for bad input, 3 for an output that could not be written.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Scene(_) | Error::GateFile(_) | Error::Diff(_) | Error::Input(_) => 2,
+            Error::Record(_) | Error::Report(_) | Error::Write { .. } => 3,
+        }
+    }
+
+    /// A writing error for `path`, for `map_err`.
+    pub fn write(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+        move |cause| Error::Write { path: path.to_path_buf(), cause }
+    }
+}

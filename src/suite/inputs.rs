@@ -1,0 +1,54 @@
+//! Scene files from the command line: files and folders, loaded and checked before anything runs.
+
+use std::path::PathBuf;
+
+use crate::scene::Scene;
+use crate::Error;
+
+/// The reference suite's folder, used when no scene is given.
+pub const DEFAULT_SCENES: &str = "reference/scenes";
+
+/// Expands files and folders into scene files (a folder gives its `*.toml`, sorted); no input means
+/// [`DEFAULT_SCENES`].
+pub fn scene_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+    let defaults = [PathBuf::from(DEFAULT_SCENES)];
+    let inputs = if inputs.is_empty() { &defaults[..] } else { inputs };
+    let mut files = Vec::new();
+    for p in inputs {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| Error::Input(format!("{}: cannot read this folder: {e}", p.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            found.sort();
+            if found.is_empty() {
+                return Err(Error::Input(format!("{}: no *.toml scene files in this folder", p.display())));
+            }
+            files.extend(found);
+        } else if p.is_file() {
+            files.push(p.clone());
+        } else {
+            return Err(Error::Input(format!("{}: no such scene file or folder", p.display())));
+        }
+    }
+    Ok(files)
+}
+
+/// Loads and validates every scene of `inputs`; two scenes may not share a name (their output folders would).
+pub fn load_scenes(inputs: &[PathBuf]) -> Result<Vec<Scene>, Error> {
+    let mut scenes: Vec<Scene> = Vec::new();
+    for f in scene_files(inputs)? {
+        let s = Scene::load(&f)?;
+        if let Some(prev) = scenes.iter().find(|p| p.name == s.name) {
+            return Err(Error::Input(format!(
+                "{}: scene name '{}' is also used by {}; output folders would collide",
+                f.display(),
+                s.name,
+                prev.source.display()
+            )));
+        }
+        scenes.push(s);
+    }
+    Ok(scenes)
+}

@@ -1,0 +1,185 @@
+//! `xcheck run`: every scene through both sides, judged, written (summary, MCAP log, report pages), and an
+//! index over them.
+//!
+//! Everything that can be wrong with the input (scene files, flags, gate files, log settings) is found by
+//! [`RunPlan::new`], before the first file is written.
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+
+use crate::gate::{self, Gate, Status, Verdict};
+use crate::output::{console, remove_orphans, scene_dir, summary::Summary, table, write_atomic};
+use crate::pipeline::{run_scene, RunOptions, RunResult};
+use crate::record::{self, Channels, Compression, LogOptions};
+use crate::report;
+use crate::scene::Scene;
+use crate::Error;
+
+/// What `xcheck run` was asked for.
+#[derive(Clone, Debug)]
+pub struct RunSettings {
+    /// Scene files or folders (none: the reference suite).
+    pub scenes: Vec<PathBuf>,
+    /// Output folder; each scene writes into `out/<scene name>/`.
+    pub out: PathBuf,
+    /// Skip the engine side (and so the comparison and the verdicts).
+    pub analytic_only: bool,
+    /// Write the HTML pages and figures.
+    pub report: bool,
+    /// Write `run.mcap`; its rate (`None`: the scene's `[log] rate_hz`, else [`record::DEFAULT_RATE_HZ`]),
+    /// channel groups and compression.
+    pub log: Option<(Option<f64>, Channels, Compression)>,
+    /// The agreement file (no verdicts if it does not exist) and the deviations file.
+    pub agreement: PathBuf,
+    /// The known deviations of the pinned engine.
+    pub deviations: PathBuf,
+    /// Each scene's impact tables in its terminal text, as well as its line.
+    pub verbose: bool,
+}
+
+/// A validated run: scenes loaded, gate files read, log settings checked.
+#[derive(Debug)]
+pub struct RunPlan {
+    settings: RunSettings,
+    scenes: Vec<Scene>,
+    gate: Option<Gate>,
+}
+
+/// What one scene produced.
+#[derive(Clone, Debug)]
+pub struct SceneOutcome {
+    /// The scene's output folder.
+    pub dir: PathBuf,
+    /// Its lines for the terminal (verdict line, contact line, tables when verbose).
+    pub text: String,
+    /// Its worst verdict, when judged.
+    pub status: Option<Status>,
+    /// Files written, in order.
+    pub written: Vec<PathBuf>,
+    /// Temporary files of an interrupted run removed from its folder.
+    pub orphans: usize,
+}
+
+/// What the whole run produced.
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    /// Per scene, in the order given.
+    pub scenes: Vec<SceneOutcome>,
+    /// The suite's index page, when reports are written.
+    pub index: Option<PathBuf>,
+}
+
+impl RunPlan {
+    /// Loads and checks everything the run needs; writes nothing.
+    pub fn new(settings: RunSettings) -> Result<RunPlan, Error> {
+        let scenes = super::load_scenes(&settings.scenes)?;
+        let gate = if settings.agreement.is_file() && !settings.analytic_only {
+            Some(Gate::load(&settings.agreement, &settings.deviations)?)
+        } else {
+            None
+        };
+        let plan = RunPlan { settings, scenes, gate };
+        for scene in &plan.scenes {
+            if let Some(log) = plan.log_options(scene) {
+                log.validate().map_err(|e| Error::Input(format!("--log-rate: {e}")))?;
+            }
+            scene_dir(&plan.settings.out, &scene.name).map_err(|e| Error::Input(e.to_string()))?;
+        }
+        Ok(plan)
+    }
+
+    /// The scenes, in the order given.
+    pub fn scenes(&self) -> &[Scene] {
+        &self.scenes
+    }
+
+    /// The settings the plan was made from.
+    pub fn settings(&self) -> &RunSettings {
+        &self.settings
+    }
+
+    fn log_options(&self, scene: &Scene) -> Option<LogOptions> {
+        self.settings.log.map(|(rate, channels, compression)| LogOptions {
+            rate_hz: rate.or(scene.log_rate_hz).unwrap_or(record::DEFAULT_RATE_HZ),
+            channels,
+            compression,
+        })
+    }
+
+    /// Runs and writes every scene (in parallel, one scene per task), then the index. `done` is called after
+    /// each scene (a progress bar).
+    pub fn run(&self, done: &(dyn Fn() + Sync)) -> Result<RunOutcome, Error> {
+        let name_width = self.scenes.iter().map(|s| s.name.chars().count()).max().unwrap_or(0).min(32);
+        let outcomes: Vec<(SceneOutcome, Option<report::html::IndexRow>)> = self
+            .scenes
+            .par_iter()
+            .with_max_len(1) // one scene per task: a long scene does not hold back the short ones queued behind it
+            .map(|scene| {
+                let r = self.run_one(scene, name_width);
+                done();
+                r
+            })
+            .collect::<Result<_, Error>>()?;
+        let out = &self.settings.out;
+        remove_orphans(out);
+        let rows: Vec<report::html::IndexRow> = outcomes.iter().filter_map(|(_, row)| row.clone()).collect();
+        let index =
+            if self.settings.report { Some(report::write_index(out, &rows, self.gate.as_ref())?) } else { None };
+        Ok(RunOutcome { scenes: outcomes.into_iter().map(|(o, _)| o).collect(), index })
+    }
+
+    /// One scene: run both sides, judge, write summary, log and page.
+    fn run_one(
+        &self,
+        scene: &Scene,
+        name_width: usize,
+    ) -> Result<(SceneOutcome, Option<report::html::IndexRow>), Error> {
+        let options =
+            RunOptions { analytic_only: self.settings.analytic_only, all_laws: true, ..RunOptions::default() };
+        let result = run_scene(scene, &options);
+        let verdicts = match (&self.gate, &result.comparison) {
+            (Some(g), Some(c)) => Some(g.evaluate(&scene.name, c)),
+            _ => None,
+        };
+        let dir = scene_dir(&self.settings.out, &scene.name).map_err(|e| Error::Input(e.to_string()))?;
+        let orphans = remove_orphans(&dir);
+        let written = self.write_scene(&result, verdicts.as_deref(), &dir)?;
+        let row = self.settings.report.then(|| report::index_row(&result, verdicts.as_deref()));
+        let text = scene_text(&result, verdicts.as_deref(), name_width, self.settings.verbose);
+        let status = verdicts.as_deref().map(gate::verdict::worst);
+        Ok((SceneOutcome { dir, text, status, written, orphans }, row))
+    }
+
+    fn write_scene(&self, result: &RunResult, verdicts: Option<&[Verdict]>, dir: &Path) -> Result<Vec<PathBuf>, Error> {
+        let mut written = Vec::new();
+        let summary_path = dir.join("summary.json");
+        let summary = Summary::from_run(result).with_verdicts(verdicts);
+        write_atomic(&summary_path, summary.to_json().as_bytes()).map_err(Error::write(&summary_path))?;
+        written.push(summary_path);
+        if let Some(log) = self.log_options(&result.scene) {
+            let path = dir.join("run.mcap");
+            record::write_run(result, &path, &log)?;
+            written.push(path);
+        }
+        if self.settings.report {
+            let findings = self.gate.as_ref().map(|g| &g.deviations);
+            let files = report::write_scene(result, dir, verdicts, findings)?;
+            written.push(files.last().expect("the page").clone());
+        }
+        Ok(written)
+    }
+}
+
+/// A scene's lines for the terminal.
+fn scene_text(result: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize, verbose: bool) -> String {
+    let mut text = console::scene_line(result, verdicts, name_width) + "\n";
+    if let Some(line) = console::contact_line(result) {
+        text += &(line + "\n");
+    }
+    if verbose {
+        text += &table::impact_table(&result.analytic.impacts);
+        text += &table::side_by_side(result);
+    }
+    text
+}
