@@ -202,4 +202,73 @@ mod tests {
         assert!(Status::ALL.windows(2).all(|w| w[0] < w[1]), "severity order");
         assert_eq!(Status::ALL.iter().filter(|s| s.fails()).count(), 3);
     }
+
+    /// A disk dropped onto a floor (e = 0.8, frictionless), 1 s: one impact on both sides.
+    const DISK: &str = r#"
+        name = "disk"
+        duration = 1.0
+        gravity = [0.0, -9.81]
+        [body]
+        mass = 1.0
+        inertia = 0.125
+        position = [0.0, 1.5]
+        velocity = [0.0, 0.0]
+        shape = { kind = "circle", radius = 0.5 }
+        [[obstacles]]
+        name = "floor"
+        kind = "line"
+        point = [0.0, 0.0]
+        direction = [1.0, 0.0]
+        [contact]
+        law = "newton"
+        friction = "none"
+        restitution = 0.8
+    "#;
+
+    #[test]
+    fn evaluation_takes_each_metrics_bound_and_record() {
+        use crate::pipeline::{run_scene, RunOptions};
+        use std::path::Path;
+        let scene = crate::scene::Scene::parse(DISK, Path::new("disk.toml")).unwrap();
+        let c = run_scene(&scene, &RunOptions::default()).comparison.expect("both sides ran");
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut agreement = Agreement::load(&root.join("reference/agreement.toml")).unwrap();
+        let plain = evaluate("disk", &c, &agreement, &Deviations::default());
+        for v in &plain {
+            println!("{:<20} {:>12.4e}  bound {:.4e}  {}", v.metric.name(), v.measured.value, v.agreement, v.status);
+            assert_eq!(v.agreement, agreement.bound("disk", v.metric).bound, "{}: its own bound", v.metric);
+            let expected = if v.measured.value <= v.agreement { Status::Agrees } else { Status::NewDeviation };
+            assert_eq!(v.status, expected, "{}: no record, so agrees or new", v.metric);
+        }
+        // Bound the impact-time error at a tenth of its value, then records around, above and below it: known,
+        // improved, regressed.
+        let x = plain.iter().find(|v| v.metric == Metric::ImpactTime).expect("an impact was paired").measured.value;
+        assert!(x > 0.0, "the engine's impact time is on its step grid, not exact");
+        agreement.default.get_mut(&Metric::ImpactTime).unwrap().bound = 0.1 * x;
+        for (band, expected) in [
+            ([0.5 * x, 2.0 * x], Status::KnownDeviation),
+            ([2.0 * x, 4.0 * x], Status::Improved),
+            ([0.25 * x, 0.5 * x], Status::Regressed),
+        ] {
+            let text = format!(
+                "[findings.f]\ntext = \"why\"\n[deviations.disk.impact_time]\nfinding = \"f\"\nmeasured = {:e}\n\
+                 band = [{:e}, {:e}]\n",
+                0.5 * (band[0] + band[1]),
+                band[0],
+                band[1]
+            );
+            let deviations = Deviations::parse(&text, Path::new("deviations.toml")).unwrap();
+            let vs = evaluate("disk", &c, &agreement, &deviations);
+            let v = vs.iter().find(|v| v.metric == Metric::ImpactTime).unwrap();
+            println!("band {band:?}: {}", v.status);
+            assert_eq!((v.status, v.band, v.finding.as_deref()), (expected, Some(band), Some("f")));
+            // The other metrics are judged as before.
+            assert!(vs.iter().zip(&plain).filter(|(a, _)| a.metric != Metric::ImpactTime).all(|(a, b)| a == b));
+            // Within agreement, the same record is stale: `improved`, whatever its band.
+            let mut loose = agreement.clone();
+            loose.default.get_mut(&Metric::ImpactTime).unwrap().bound = 2.0 * x;
+            let v = evaluate("disk", &c, &loose, &deviations).into_iter().find(|v| v.metric == Metric::ImpactTime);
+            assert_eq!(v.unwrap().status, Status::Improved);
+        }
+    }
 }

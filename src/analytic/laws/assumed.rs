@@ -95,3 +95,85 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
 
     ImpactOutcome { compression, expansion, velocity_c, velocity_e, regime, warnings }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `G` of a disk of radius 0.5 m, mass 1 kg, `I = m R^2 / 2` hit at its bottom: `A = 1/m`, `B = 0`,
+    /// `C = 1/m + R^2/I = 3`.
+    fn disk() -> Matrix2<f64> {
+        Matrix2::new(1.0, 0.0, 0.0, 3.0)
+    }
+
+    fn law(law: ImpactLaw, friction: FrictionModel, e: f64, mu: f64) -> ContactLaw {
+        ContactLaw { law, friction, restitution: e, mu }
+    }
+
+    fn run(l: ContactLaw, g: &Matrix2<f64>, approach: Vector2<f64>) -> ImpactOutcome {
+        let o = resolve(&l, g, &approach);
+        println!(
+            "{} / {}: Lambda_C {:?}, Lambda_E {:?}, g'_E {:?}, regime {}, warnings {:?}",
+            l.law, l.friction, o.compression, o.expansion, o.velocity_e, o.regime, o.warnings
+        );
+        o
+    }
+
+    #[test]
+    fn frictionless_newton_poisson_and_stronge_agree_on_a_constant_g() {
+        // Section 4.1: with no friction the three laws coincide, gN'_E = -e gN'_A.
+        let approach = Vector2::new(-2.0, 0.7);
+        for l in ImpactLaw::ALL {
+            let o = run(law(l, FrictionModel::None, 0.6, 0.3), &disk(), approach);
+            assert!((o.compression.x - 2.0).abs() < 1e-15 && o.compression.y == 0.0);
+            assert!((o.velocity_e.x - 1.2).abs() < 1e-14, "gN'_E = -e gN'_A");
+            assert_eq!((o.velocity_e.y, o.regime), (0.7, Regime::Frictionless));
+            assert!(o.warnings.is_empty());
+        }
+    }
+
+    #[test]
+    fn adherence_stops_the_contact_point_and_flags_an_impulse_beyond_mu() {
+        // 4.2.1: gN'_C = gH'_C = 0 after compression, and the expansion keeps gH' = 0 (r_E = -B/C).
+        let g = Matrix2::new(1.5, 0.4, 0.4, 2.0);
+        let o = run(law(ImpactLaw::Newton, FrictionModel::Adherence, 0.5, 1.0), &g, Vector2::new(-1.0, 0.3));
+        assert!(o.velocity_c.norm() < 1e-15, "the contact point stops: {:?}", o.velocity_c);
+        assert!((o.velocity_e.x - 0.5).abs() < 1e-15 && o.velocity_e.y.abs() < 1e-15);
+        assert_eq!(o.regime, Regime::Adherence);
+        assert!(o.warnings.is_empty(), "|Lambda_H| <= mu Lambda_N at mu = 1");
+        // The same impact at mu = 0.05 needs more friction than Coulomb allows: reported, not enforced.
+        let o = run(law(ImpactLaw::Newton, FrictionModel::Adherence, 0.5, 0.05), &g, Vector2::new(-1.0, 0.3));
+        assert!(o.warnings.iter().any(|w| w.contains("adherence needs")), "{:?}", o.warnings);
+    }
+
+    #[test]
+    fn sliding_follows_minus_mu_and_flags_a_reversal() {
+        // 4.2.2 / eq. (21): Lambda_H = -s mu Lambda_N in both phases, Lambda_NC = -gN'_A / (A - s mu B).
+        let (mu, approach) = (0.2, Vector2::new(-1.0, 2.0));
+        let o = run(law(ImpactLaw::Poisson, FrictionModel::Sliding, 0.5, mu), &disk(), approach);
+        assert!((o.compression.x - 1.0).abs() < 1e-15 && (o.compression.y + mu).abs() < 1e-15);
+        assert!((o.expansion.x - 0.5).abs() < 1e-15, "Poisson: Lambda_NE = e Lambda_NC");
+        assert!((o.expansion.y + mu * 0.5).abs() < 1e-15);
+        assert_eq!(o.regime, Regime::Sliding);
+        assert!(o.warnings.is_empty(), "the slip stays positive: 2 - 3 * 0.3 > 0");
+        // A slow slip would stop and reverse under the assumed sliding: flagged.
+        let o = run(law(ImpactLaw::Poisson, FrictionModel::Sliding, 0.5, mu), &disk(), Vector2::new(-1.0, 0.1));
+        assert!(o.warnings.iter().any(|w| w.contains("reverse")), "{:?}", o.warnings);
+        // No slip at all: the sliding map has no direction and acts frictionless.
+        let o = run(law(ImpactLaw::Poisson, FrictionModel::Sliding, 0.5, mu), &disk(), Vector2::new(-1.0, 0.0));
+        assert_eq!((o.regime, o.compression.y), (Regime::Frictionless, 0.0));
+    }
+
+    #[test]
+    fn stronge_restores_e_squared_of_the_compression_work() {
+        // Along a straight path the normal impulse's expansion work is e^2 times minus its compression work.
+        let g = Matrix2::new(1.5, 0.4, 0.4, 2.0);
+        let (e, approach) = (0.7, Vector2::new(-1.0, 0.3));
+        let o = run(law(ImpactLaw::Stronge, FrictionModel::Adherence, e, 1.0), &g, approach);
+        // gN' is linear in Lambda_N on each phase, so the work is the mean velocity times the impulse.
+        let w_c = 0.5 * (approach.x + o.velocity_c.x) * o.compression.x;
+        let w_e = 0.5 * (o.velocity_c.x + o.velocity_e.x) * o.expansion.x;
+        println!("W_C = {w_c:.15}, W_E = {w_e:.15}");
+        assert!((w_e + e * e * w_c).abs() < 1e-14);
+    }
+}

@@ -1,12 +1,10 @@
 //! The HTML reports: well formed, every referenced figure present and non-trivial, figure data equal to the
 //! summary it came from, findings that read right, long tables folded. (tests/browser.rs renders them.)
 
-mod common;
-
 use std::path::Path;
 use std::process::Command;
 
-use common::{distinct_colours, root};
+use crate::common::{distinct_colours, root};
 use serde_json::Value;
 
 /// Runs two reference scenes (one of them a paper scene) into a fresh folder.

@@ -2,9 +2,7 @@
 //! not, a disk that starts rolling, bounces that settle, a box landing flat, and the damper wedged between
 //! vibrating platforms. Every motion here with a closed form is held to 1e-9.
 
-mod common;
-
-use common::reference_scene;
+use crate::common::reference_scene;
 use impact_xcheck::analytic::{simulate, AnalyticRun};
 use impact_xcheck::trace::{ContactMode, Termination, TransitionKind};
 use impact_xcheck::Scene;

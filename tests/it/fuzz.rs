@@ -6,8 +6,6 @@
 //! Seeded and reproducible. `XCHECK_FUZZ_CASES` (default 3000) sets the number of mutated scenes and
 //! `XCHECK_FUZZ_RUNS` (default 150) how many accepted ones run end to end; README quotes a longer campaign.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -166,7 +164,7 @@ fn run_bounded(scene: &Path, out: &Path, limit: Duration) -> (Option<i32>, Strin
 
 #[test]
 fn mutated_scenes_never_panic_hang_or_write_outside_the_output_folder() {
-    let root = common::root();
+    let root = crate::common::root();
     let mut bases: Vec<(String, String)> = std::fs::read_dir(root.join("reference/scenes"))
         .unwrap()
         .flatten()

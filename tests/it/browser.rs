@@ -12,12 +12,10 @@
 //! which every `<img src="*.svg">` is replaced by the SVG itself, sized as the image was, so its geometry can be
 //! read. Screenshots of the real pages, and the pages, are kept in `target/report-screenshots/` (a CI artifact).
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{distinct_colours, root};
+use crate::common::{distinct_colours, root};
 use serde_json::Value;
 
 /// Viewport width the pages must fit.
@@ -230,7 +228,7 @@ fn every_page_shows_its_data_and_fits_the_viewport() {
     let _ = std::fs::remove_dir_all(&shots);
     let reports = shots.join("reports");
     let reports_arg = reports.to_string_lossy().into_owned();
-    let out = common::xcheck(&["run", "reference/scenes", "--out", &reports_arg, "--quiet", "--no-log"]);
+    let out = crate::common::xcheck(&["run", "reference/scenes", "--out", &reports_arg, "--quiet", "--no-log"]);
     assert!(out.status.success());
     let mut pages = vec![("index".to_string(), reports.join("index.html"))];
     let scenes = std::fs::read_dir(root().join("reference/scenes"))

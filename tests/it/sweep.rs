@@ -1,11 +1,9 @@
 //! The sweep: a grid run in parallel, sharded and merged back into the table one run gives; bad grids rejected.
 
-mod common;
-
 use std::path::Path;
 use std::process::Output;
 
-use common::xcheck;
+use crate::common::xcheck;
 
 use impact_xcheck::sweep::{read_csv, Row};
 

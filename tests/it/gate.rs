@@ -4,9 +4,7 @@
 //! engine agrees pass on the default bounds; `--accept` keeps comments and findings; `diff` names what changed;
 //! bad gate files exit 2.
 
-mod common;
-
-use common::{root, xcheck};
+use crate::common::{root, xcheck};
 use impact_xcheck::gate::Metric;
 
 fn stdout(out: &std::process::Output) -> String {

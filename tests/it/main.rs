@@ -1,0 +1,34 @@
+//! The integration tests, one binary (linking rapier, plotters and mcap once), one module per capability.
+//!
+//! Run one capability with `cargo test --release --test it mcap::` (a module path filter).
+
+mod common;
+
+/// Reports rendered in headless Chromium.
+mod browser;
+/// Closed forms of flight, impacts and the laws (to 1e-9).
+mod closed_forms;
+/// The rapier2d side: impacts, windows, free flight against the closed form.
+mod engine;
+/// The rapier2d side in persistent contact.
+mod engine_contact;
+/// Seeded fuzzing of scene files and flags through the binary.
+mod fuzz;
+/// The CI gate: verdicts, `--accept`, `diff`, the README findings block.
+mod gate;
+/// MCAP logs read back by an independent reader.
+mod mcap;
+/// The paper's Tables 1-6 reproduced from the exact model.
+mod paper_tables;
+/// Persistent contact: sliding, sticking, rolling, the wedged damper.
+mod persistent_contact;
+/// Reports: pages, figures and their data against summary.json.
+mod report;
+/// Malformed scene files: the file, the field, what was expected; exit 2, nothing written.
+mod scene_errors;
+/// Measured solver behaviour the findings rest on.
+mod solver_probes;
+/// `xcheck stress` and the scenes of the bugs it found.
+mod stress;
+/// `xcheck sweep` and `merge`.
+mod sweep;
