@@ -36,6 +36,12 @@ pub struct RunResult {
     pub comparison: Option<Comparison>,
 }
 
+/// The scene under its like-for-like reference law ([`compare::reference_law`]): the exact run the engine is
+/// compared with.
+pub fn reference_run(scene: &Scene) -> AnalyticRun {
+    analytic::simulate_with(scene, &compare::reference_law(scene))
+}
+
 /// Runs one scene.
 pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
     let analytic = analytic::simulate(scene);

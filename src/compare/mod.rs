@@ -13,7 +13,7 @@ pub mod scales;
 
 use serde::{Deserialize, Serialize};
 
-use crate::analytic::{simulate_with, AnalyticRun};
+use crate::analytic::AnalyticRun;
 use crate::engine::EngineRun;
 use crate::model::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::scene::Scene;
@@ -139,9 +139,4 @@ pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Co
         pairs,
         worst,
     }
-}
-
-/// Runs the reference law for a scene (the analytic run to compare the engine with).
-pub fn reference_run(scene: &Scene) -> AnalyticRun {
-    simulate_with(scene, &reference_law(scene))
 }

@@ -77,6 +77,8 @@ pub struct EngineRun {
     pub samples: Vec<StepSample>,
     pub final_state: FinalState,
     pub shape: ShapeReport,
+    /// The collision shape as rapier holds it (read back from its collider, in `f64`): what logs draw.
+    pub collision: shape::CollisionShape,
     /// Largest penetration of the exact shape into any line over the run (m, >= 0), from the exact-shape
     /// gaps at the engine's pose after every step.
     pub max_penetration: f64,

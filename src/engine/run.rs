@@ -130,6 +130,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         samples,
         final_state: FinalState::new(taken as f64 * dt, &pre, body, &scene.gravity),
         shape: shape_report(&body.shape, world.collision_shape()),
+        collision: world.collision_shape().clone(),
         max_penetration,
         steps: taken,
         warnings,

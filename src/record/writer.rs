@@ -23,7 +23,6 @@ use super::sample::{Sample, Sampler};
 use super::scene::{self as draw, WORLD};
 use super::{Compression, LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
-use crate::engine::shape::CollisionShape;
 use crate::engine::ImpactDetail;
 use crate::geometry::proximity;
 use crate::output::AtomicFile;
@@ -318,7 +317,7 @@ impl<'a> Log<'a> {
             if result.reference.law != result.analytic.law {
                 sides.push(analytic_side("reference", &result.reference, scene, options));
             }
-            let collision = CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices);
+            let collision = &e.collision;
             let mut closing = vec![(
                 messages::LOG_INFO,
                 format!(
@@ -346,7 +345,7 @@ impl<'a> Log<'a> {
                 next_event: 0,
                 end: e.final_state.t,
                 closing,
-                outline: draw::engine_outline(&collision),
+                outline: draw::engine_outline(collision),
                 outline_kind: format!("engine collision shape, {} vertices", collision.vertex_count()),
                 ch: SideChannels::default(),
                 is_engine: true,

@@ -139,7 +139,7 @@ pub fn run_case(name: &str, text: &str, scene: &Scene, engine: bool) -> CaseOutc
     let reference_law = compare::reference_law(scene);
     let reference = match &own {
         Ok(run) if reference_law == scene.contact => Ok(run.clone()),
-        _ => guarded("reference", || compare::reference_run(scene)),
+        _ => guarded("reference", || crate::pipeline::reference_run(scene)),
     };
     if let Ok(run) = &reference {
         m.reference_impacts = run.impacts.len();

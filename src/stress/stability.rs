@@ -69,7 +69,7 @@ pub fn cell_scene(dt: f64, speed: f64) -> (String, crate::scene::Scene) {
 /// Runs one cell.
 pub fn cell(dt: f64, speed: f64) -> Cell {
     let (_, scene) = cell_scene(dt, speed);
-    let reference = compare::reference_run(&scene);
+    let reference = crate::pipeline::reference_run(&scene);
     let e = engine::simulate(&scene, &EngineOptions::default());
     let c = compare::compare(&scene, &reference, &e);
     let pair = c.pairs.iter().find(|p| p.analytic == 0);

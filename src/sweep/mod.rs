@@ -213,7 +213,7 @@ pub fn run(
 ) -> Vec<Row> {
     let opts = SweepOptions { repeats: grid.repeats, first_impacts: first_impacts.unwrap_or(usize::MAX) };
     let exact = analytic::simulate(scene);
-    let reference = compare::reference_run(scene);
+    let reference = crate::pipeline::reference_run(scene);
     let points: Vec<(usize, Point)> =
         grid.points().into_iter().enumerate().filter(|(k, _)| shard.is_none_or(|s| s.contains(*k))).collect();
     let mut rows: Vec<Row> = points

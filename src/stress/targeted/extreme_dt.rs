@@ -84,7 +84,7 @@ pub fn extreme_dt_case(base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
     file.name = format!("extreme-dt-{tag}-{dt:.0e}");
     file.engine.dt = dt;
     let (toml, scene) = build(&file, &format!("{tag} with engine dt = {dt:e} s"));
-    let reference = compare::reference_run(&scene);
+    let reference = crate::pipeline::reference_run(&scene);
     let start = Instant::now();
     let e = engine::simulate(&scene, &EngineOptions::default());
     let engine_seconds = start.elapsed().as_secs_f64();
