@@ -8,9 +8,11 @@ use crate::model::BodyState;
 /// Mass properties and shape of the moving body. The centre of mass is the body-frame origin.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigidBody {
+    /// Mass `m` (kg).
     pub mass: f64,
     /// Moment of inertia about the centre of mass.
     pub inertia: f64,
+    /// Outline in the body frame, the centre of mass at its origin.
     pub shape: Shape,
 }
 

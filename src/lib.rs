@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! impact-xcheck: cross-checks a rigid-body engine against exact, event-based impact mechanics.
 //!
 //! Data flows one way:

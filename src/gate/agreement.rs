@@ -13,7 +13,9 @@ use super::metric::{ImpactScope, Metric};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{file}: {message}")]
 pub struct GateFileError {
+    /// The gate file that failed.
     pub file: PathBuf,
+    /// Which field is wrong and what was expected there.
     pub message: String,
 }
 
@@ -23,6 +25,7 @@ pub struct GateFileError {
 pub struct Bound {
     /// In the metric's [`super::metric::Unit`].
     pub bound: f64,
+    /// The physical reason for the bound (required, non-empty).
     pub reason: String,
 }
 
@@ -30,22 +33,29 @@ pub struct Bound {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scope {
+    /// How many of the first reference impacts the per-impact metrics and impact counts look at.
     pub count: usize,
+    /// Why only these impacts are comparable (required, non-empty).
     pub reason: String,
 }
 
 /// A scene's overrides.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneAgreement {
+    /// The scene's `first_impacts` limit, if it sets one.
     pub first_impacts: Option<Scope>,
+    /// The scene's own bounds, replacing the defaults of these metrics.
     pub bounds: BTreeMap<Metric, Bound>,
 }
 
 /// The agreement file (`reference/agreement.toml`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Agreement {
+    /// The file the agreement was read from (named in error messages and reports).
     pub file: PathBuf,
+    /// The `[default]` bound of every metric.
     pub default: BTreeMap<Metric, Bound>,
+    /// Per-scene overrides, keyed by scene name.
     pub scenes: BTreeMap<String, SceneAgreement>,
 }
 

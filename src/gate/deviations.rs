@@ -37,8 +37,11 @@ pub struct Record {
 /// The deviations file (`reference/deviations.toml`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Deviations {
+    /// The file the deviations were read from (`xcheck check --accept` rewrites it).
     pub file: PathBuf,
+    /// The findings, keyed by the id records refer to.
     pub findings: BTreeMap<String, Finding>,
+    /// The recorded deviations, keyed by `(scene, metric)`.
     pub records: BTreeMap<(String, Metric), Record>,
 }
 

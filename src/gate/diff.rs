@@ -23,9 +23,13 @@ struct SummaryVerdicts {
 /// One side of a diff: the verdicts of every scene found.
 #[derive(Clone, Debug, Default)]
 pub struct ResultSet {
+    /// The folder or `summary.json` read.
     pub path: PathBuf,
+    /// The rapier version the summaries were written with (the last one read).
     pub rapier_version: String,
+    /// Every verdict found, keyed by `(scene, metric)`.
     pub verdicts: BTreeMap<(String, Metric), Verdict>,
+    /// The scenes found, in the order read.
     pub scenes: Vec<String>,
 }
 
@@ -33,7 +37,9 @@ pub struct ResultSet {
 #[derive(Debug, thiserror::Error)]
 #[error("{path}: {message}")]
 pub struct DiffError {
+    /// The file or folder that cannot be read.
     pub path: PathBuf,
+    /// What is wrong with it.
     pub message: String,
 }
 
@@ -78,12 +84,19 @@ impl ResultSet {
 /// One (scene, metric) in both sets.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Change {
+    /// The scene's name.
     pub scene: String,
+    /// The metric.
     pub metric: Metric,
+    /// The metric's unit (of `before` and `after`).
     pub unit: Unit,
+    /// The value in the `before` set (in `unit`).
     pub before: f64,
+    /// The value in the `after` set (in `unit`).
     pub after: f64,
+    /// The verdict in the `before` set.
     pub status_before: Status,
+    /// The verdict in the `after` set.
     pub status_after: Status,
 }
 
@@ -98,11 +111,15 @@ impl Change {
 /// The whole diff.
 #[derive(Clone, Debug, Default)]
 pub struct Diff {
+    /// Path of the `before` set, as given.
     pub before: String,
+    /// Path of the `after` set, as given.
     pub after: String,
+    /// Every (scene, metric) whose value or verdict changed, in key order.
     pub changes: Vec<Change>,
     /// Scenes in only one of the sets.
     pub only_before: Vec<String>,
+    /// Scenes in the `after` set only.
     pub only_after: Vec<String>,
     /// (scene, metric) pairs compared.
     pub compared: usize,

@@ -275,6 +275,7 @@ pub struct Measurement {
 /// Which impacts count: all, or only the first N reference impacts (per-impact metrics and the counts).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ImpactScope {
+    /// `Some(n)`: only the first `n` reference impacts (in time order) count; `None`: all of them.
     pub first_impacts: Option<usize>,
 }
 

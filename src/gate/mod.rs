@@ -24,7 +24,9 @@ pub use verdict::{evaluate, Status, Verdict};
 /// The agreement and deviation files together: everything a verdict needs besides the measurement.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Gate {
+    /// The agreement bounds (`reference/agreement.toml`).
     pub agreement: Agreement,
+    /// The recorded deviations and their findings (`reference/deviations.toml`).
     pub deviations: Deviations,
 }
 

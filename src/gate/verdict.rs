@@ -67,18 +67,24 @@ impl fmt::Display for Status {
 /// One metric of one scene, judged.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Verdict {
+    /// The scene's name.
     pub scene: String,
+    /// The metric judged.
     pub metric: Metric,
+    /// The unit of `measured.value`, `agreement` and `band`.
     pub unit: Unit,
+    /// The metric's value on this scene's comparison.
     #[serde(flatten)]
     pub measured: Measurement,
     /// The agreement bound (in `unit`), and its reason.
     pub agreement: f64,
+    /// Why the agreement bound is what it is (from the agreement file).
     pub agreement_reason: String,
     /// The recorded band, if a deviation is recorded.
     pub band: Option<[f64; 2]>,
     /// The recorded finding's key ("" when the record has none yet).
     pub finding: Option<String>,
+    /// The verdict.
     pub status: Status,
 }
 

@@ -65,6 +65,7 @@ impl LineMotion {
 /// `omega_H` of eq. (10) stay zero and only the translation enters the relative velocities.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Line {
+    /// The line's name in the scene file (reported as the contact's partner).
     pub name: String,
     /// A point on the line at displacement zero.
     pub point: Point2<f64>,
@@ -155,10 +156,13 @@ impl Line {
 /// points (zero for a fixed line). The normal and tangent are the line's own (a translation keeps them).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LineAt<'a> {
+    /// The line itself (its normal, tangent and name).
     pub line: &'a Line,
     /// `point + d(t)`.
     pub origin: Point2<f64>,
+    /// Velocity of the line's points `d'(t)` (m/s).
     pub velocity: Vector2<f64>,
+    /// Acceleration of the line's points `d''(t)` (m/s^2).
     pub acceleration: Vector2<f64>,
 }
 

@@ -29,8 +29,11 @@ pub enum Shape {
 /// platforms; the dome `y = 2 - 2 x^2` is the reading consistent with its eq. (9) (see reference/README.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParabolicArc {
+    /// Curvature coefficient `p1` (1/m), positive for a dome.
     pub p1: f64,
+    /// Height `p2` of the apex above the centre of mass (m).
     pub p2: f64,
+    /// Half width `w` of the arc: it spans `|x_b| <= w` (m).
     pub half_width: f64,
 }
 
