@@ -10,13 +10,19 @@ use crate::trace::{ContactHistory, ContactTransition, TransitionKind};
 /// One obstacle's persistent contact on both sides (`[reference, engine]`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ObstacleContactComparison {
+    /// Name of the obstacle.
     pub obstacle: String,
+    /// Time in persistent contact, `[reference, engine]` (s).
     pub time_in_contact: [f64; 2],
+    /// Time sticking, `[reference, engine]` (s).
     pub time_sticking: [f64; 2],
+    /// Time sliding, `[reference, engine]` (s).
     pub time_sliding: [f64; 2],
+    /// Friction work in persistent contact, `[reference, engine]` (J, <= 0).
     pub friction_work: [f64; 2],
     /// RMS of the reference normal force over the engine's contact samples (N), and of the difference.
     pub normal_force_rms: f64,
+    /// RMS of the normal-force difference `engine - reference` over the engine's contact samples (N).
     pub normal_force_rms_error: f64,
     /// Engine contact samples compared.
     pub samples: usize,
@@ -25,19 +31,26 @@ pub struct ObstacleContactComparison {
 /// A reference transition matched with an engine transition of the same kind on the same obstacle.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TransitionPair {
+    /// Name of the obstacle.
     pub obstacle: String,
+    /// The kind of both transitions.
     pub kind: TransitionKind,
+    /// Time of the reference transition (s).
     pub t_reference: f64,
+    /// Time of the engine transition (s).
     pub t_engine: f64,
 }
 
 /// The contact comparison of one scene.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactComparison {
+    /// Per obstacle, in scene order.
     pub obstacles: Vec<ObstacleContactComparison>,
+    /// Transitions paired by obstacle and kind, in reference time order.
     pub pairs: Vec<TransitionPair>,
     /// Reference transitions with no engine counterpart, and engine transitions with none in the reference.
     pub missing: Vec<ContactTransition>,
+    /// Engine transitions with no reference counterpart, before the horizon.
     pub extra: Vec<ContactTransition>,
     /// Window within which two transitions pair (s).
     pub window: f64,
@@ -45,11 +58,14 @@ pub struct ContactComparison {
     pub transition_time_error_max: f64,
     /// Largest difference of time sticking, of time sliding, over the obstacles (s).
     pub sticking_time_error_max: f64,
+    /// Largest difference of time sliding over the obstacles (s).
     pub sliding_time_error_max: f64,
     /// Total friction work, reference and engine (J), and the difference relative to the reference's
     /// magnitude (floored at 1 mJ so that a scene with almost no friction work does not divide by ~0).
     pub friction_work_reference: f64,
+    /// Total friction work of the engine (J).
     pub friction_work_engine: f64,
+    /// `|W_f,engine - W_f,ref| / max(|W_f,ref|, 1e-3 J)`.
     pub friction_work_rel_error: f64,
     /// Largest normal-force RMS error relative to the reference's RMS force, over the obstacles.
     pub normal_force_rel_rms_error: f64,
@@ -57,7 +73,9 @@ pub struct ContactComparison {
     /// half, not necessarily a steady state: [`Self::cycle_friction_work`] shows whether it is one), and the friction
     /// work per cycle `[reference, engine]` (J per cycle).
     pub vibration_period: Option<f64>,
+    /// Whole cycles averaged over (0 without a vibrating platform).
     pub cycles: usize,
+    /// Friction work per cycle `[reference, engine]` (J per cycle, <= 0), when at least one whole cycle fits.
     pub friction_work_per_cycle: Option<[f64; 2]>,
     /// With a vibrating platform: the friction work of every whole cycle from the start, per obstacle.
     #[serde(default)]
@@ -68,7 +86,9 @@ pub struct ContactComparison {
 /// `[reference, engine]` (J, <= 0).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CycleFrictionWork {
+    /// Start of the cycle (s).
     pub start: f64,
+    /// Friction work in the cycle, `[reference, engine]`, each per obstacle in scene order (J, <= 0).
     pub work: [Vec<f64>; 2],
 }
 

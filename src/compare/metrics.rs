@@ -26,6 +26,7 @@ pub struct ImpactErrors {
 }
 
 impl ImpactErrors {
+    /// The differences of one pair, engine minus reference.
     pub fn between(reference: &ImpactRecord, engine: &ImpactRecord) -> ImpactErrors {
         let n = reference.lambda_n.abs().max(1e-300);
         ImpactErrors {
@@ -56,17 +57,21 @@ impl ImpactErrors {
 pub struct RunMetrics {
     /// Centre-of-mass distance between the runs over the horizon: largest and root-mean-square (m).
     pub position_error_max: f64,
+    /// Root-mean-square centre-of-mass distance over the engine's samples up to the horizon (m).
     pub position_error_rms: f64,
     /// Angle difference (rad).
     pub angle_error_max: f64,
+    /// Root-mean-square angle difference (rad).
     pub angle_error_rms: f64,
     /// First time the centre-of-mass distance exceeds [`DIVERGENCE_THRESHOLD`], if it does.
     pub divergence_time: Option<f64>,
+    /// The distance used for `divergence_time`: [`DIVERGENCE_THRESHOLD`] (m).
     pub divergence_threshold: f64,
     /// Largest penetration of the exact shape at the engine's pose (m).
     pub max_penetration: f64,
     /// Total mechanical energy at the horizon minus at the start, engine and reference (J).
     pub energy_drift_engine: f64,
+    /// Energy drift of the reference at the engine's last sample time (J).
     pub energy_drift_reference: f64,
     /// `energy_drift_engine - energy_drift_reference` (J).
     pub energy_drift_error: f64,
@@ -78,6 +83,7 @@ pub struct RunMetrics {
 pub const DIVERGENCE_THRESHOLD: f64 = 0.01;
 
 impl RunMetrics {
+    /// Measures an engine run against the reference run on the engine's samples up to `horizon` (s).
     pub fn measure(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun, horizon: f64) -> RunMetrics {
         let mut m = RunMetrics { divergence_threshold: DIVERGENCE_THRESHOLD, ..RunMetrics::default() };
         let (mut sum_p, mut sum_a) = (0.0, 0.0);

@@ -39,14 +39,18 @@ pub struct ImpactPair {
     pub analytic: usize,
     /// Index into the engine run's impacts.
     pub engine: usize,
+    /// Name of the obstacle hit (the reference impact's).
     pub obstacle: String,
+    /// Time of the reference impact (s).
     pub t_analytic: f64,
+    /// Time of the engine impact (s).
     pub t_engine: f64,
     /// Approach speed of the reference impact, `|(gN_A, gH_A)|` (m/s): the speed scale of this impact.
     pub approach_speed: f64,
     /// The reference impact's `(Lambda_N, Lambda_H)` (N s): the sign of its impulses, so that an error can be
     /// told as "short" or "over" in magnitude.
     pub reference_impulse: [f64; 2],
+    /// Engine minus reference, per quantity.
     #[serde(flatten)]
     pub errors: ImpactErrors,
 }
@@ -56,7 +60,9 @@ pub struct ImpactPair {
 pub struct Unpaired {
     /// Index into that side's impacts.
     pub index: usize,
+    /// Time of the impact (s).
     pub t: f64,
+    /// Name of the obstacle hit.
     pub obstacle: String,
 }
 
@@ -67,11 +73,13 @@ pub struct Comparison {
     pub reference: ContactLaw,
     /// Impacts are compared up to this time: the scene's duration, or the reference's accumulation point.
     pub horizon: f64,
+    /// Paired impacts, in reference order.
     pub pairs: Vec<ImpactPair>,
     /// Reference impacts with no engine impact.
     pub missing: Vec<Unpaired>,
     /// Engine impacts with no reference impact, before the horizon.
     pub extra: Vec<Unpaired>,
+    /// Whole-run metrics up to the horizon.
     pub run: RunMetrics,
     /// The worst of each per-impact error over the pairs.
     pub worst: ImpactErrors,

@@ -15,7 +15,9 @@ pub fn match_window(scene: &Scene) -> f64 {
 pub struct Matching {
     /// `(reference index, engine index)`.
     pub pairs: Vec<(usize, usize)>,
+    /// Reference indices with no engine impact.
     pub missing: Vec<usize>,
+    /// Engine indices with no reference impact, up to `horizon + window`.
     pub extra: Vec<usize>,
 }
 

@@ -11,27 +11,37 @@ pub use crate::model::{ContactMode, TransitionKind};
 /// An interval of persistent contact with one obstacle in one mode.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContactPhase {
+    /// Name of the obstacle.
     pub obstacle: String,
+    /// Index of the obstacle in the scene's list.
     pub obstacle_index: usize,
+    /// The contact's mode during the phase.
     pub mode: ContactMode,
     /// Start and end (s).
     pub start: f64,
+    /// End of the phase (s); for a phase still open, the time the run has advanced it to.
     pub end: f64,
 }
 
 /// One contact transition.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContactTransition {
+    /// Time of the transition (s).
     pub t: f64,
+    /// Name of the obstacle.
     pub obstacle: String,
+    /// Index of the obstacle in the scene's list.
     pub obstacle_index: usize,
+    /// What changed.
     pub kind: TransitionKind,
 }
 
 /// The state of one closed contact at one instant.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContactSample {
+    /// Sample time (s).
     pub t: f64,
+    /// Index of the obstacle in the scene's list.
     pub obstacle_index: usize,
     /// Normal contact force `lambda_N` (N), summed over the obstacle's points.
     pub normal_force: f64,
@@ -46,6 +56,7 @@ pub struct ContactSample {
 /// Where impacts on one obstacle accumulated and persistent contact began (analytic side).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Settling {
+    /// Name of the obstacle the impacts accumulated on.
     pub obstacle: String,
     /// The last impact resolved (s): persistent contact starts here.
     pub t_last_impact: f64,
@@ -179,10 +190,13 @@ impl ContactHistory {
 /// Persistent contact on one obstacle over a run, in totals.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ObstacleContact {
+    /// Name of the obstacle.
     pub obstacle: String,
     /// Time in persistent contact, sticking and sliding (s).
     pub time_in_contact: f64,
+    /// Time sticking (s).
     pub time_sticking: f64,
+    /// Time sliding, either direction (s).
     pub time_sliding: f64,
     /// Work of the friction force in persistent contact (J, <= 0 up to round-off: the engine's step sums can
     /// be a few 1e-13 J positive where nothing slips).
@@ -195,10 +209,15 @@ pub struct ObstacleContact {
 /// go to the MCAP log and the report's figures instead).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContactSummary {
+    /// Totals per obstacle, in scene order.
     pub obstacles: Vec<ObstacleContact>,
+    /// Every persistent-contact phase, in time order.
     pub phases: Vec<ContactPhase>,
+    /// Every transition, in time order.
     pub transitions: Vec<ContactTransition>,
+    /// Accumulations of impacts that led into persistent contact (analytic side).
     pub settlings: Vec<Settling>,
+    /// Problems met (a Painleve case, an integration tolerance not reached, ...).
     pub warnings: Vec<String>,
 }
 

@@ -28,20 +28,27 @@ pub struct ImpactRecord {
     pub point: [f64; 2],
     /// Line normal towards the body, and the line's tangent, at the impact.
     pub normal: [f64; 2],
+    /// The line's unit tangent at the impact (its `direction`): tangential quantities are signed along it.
     pub tangent: [f64; 2],
     /// Normal and tangential contact velocities before the impact (m/s).
     pub g_na: f64,
+    /// Tangential contact velocity `gH'_A` before the impact, along `tangent` (m/s).
     pub g_ha: f64,
     /// Compression and expansion impulses (N s); `null` where a side cannot split them.
     pub lambda_nc: Option<f64>,
+    /// Tangential impulse of the compression phase `Lambda_HC`, along `tangent` (N s); `null` where not split.
     pub lambda_hc: Option<f64>,
+    /// Normal impulse of the expansion phase `Lambda_NE` (N s); `null` where not split.
     pub lambda_ne: Option<f64>,
+    /// Tangential impulse of the expansion phase `Lambda_HE`, along `tangent` (N s); `null` where not split.
     pub lambda_he: Option<f64>,
     /// Total normal and tangential impulse of the impact (N s).
     pub lambda_n: f64,
+    /// Total tangential impulse `Lambda_H = Lambda_HC + Lambda_HE`, along `tangent` (N s).
     pub lambda_h: f64,
     /// Contact velocities after the impact (m/s).
     pub g_ne: f64,
+    /// Tangential contact velocity `gH'_E` after the impact, along `tangent` (m/s).
     pub g_he: f64,
     /// Kinetic energy change from the impulse identity `1/2 Lambda . (g'_A + g'_E)` (J).
     pub delta_energy: f64,
@@ -123,17 +130,26 @@ impl Termination {
 /// The body's state where a run ended, with its energies.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FinalState {
+    /// Time at which the run ended (s).
     pub t: f64,
+    /// Centre-of-mass position, world frame (m).
     pub position: [f64; 2],
+    /// Body angle `phi` (rad).
     pub angle: f64,
+    /// Centre-of-mass velocity, world frame (m/s).
     pub velocity: [f64; 2],
+    /// Angular velocity `phi'` (rad/s).
     pub angular_velocity: f64,
+    /// Kinetic energy `1/2 q'^T M q'` (J).
     pub kinetic_energy: f64,
+    /// Potential energy `-m g . x`, zero at the world origin (J).
     pub potential_energy: f64,
+    /// `kinetic_energy + potential_energy` (J).
     pub total_energy: f64,
 }
 
 impl FinalState {
+    /// The final state of `s` at time `t`, with the body's energies under `gravity` (m/s^2).
     pub fn new(t: f64, s: &BodyState, body: &RigidBody, gravity: &nalgebra::Vector2<f64>) -> Self {
         let k = body.kinetic_energy(s);
         let p = body.potential_energy(s, gravity);
