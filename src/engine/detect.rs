@@ -48,6 +48,7 @@ pub struct StepContact {
     pub impulse: f64,
     /// Impulse on the body along the line's normal and tangent (N s).
     pub lambda_n: f64,
+    /// Tangential impulse on the body along the line's tangent (N s).
     pub lambda_h: f64,
     /// Sum over the solver contacts of `normal impulse * body-side contact point` (world, pose at the start of
     /// the step).
@@ -128,10 +129,12 @@ enum Track {
 pub struct Detector<'a> {
     ctx: DetectContext<'a>,
     tracks: Vec<Track>,
+    /// Impacts closed so far, in the order they closed, with their engine-side facts.
     pub impacts: Vec<(ImpactRecord, ImpactDetail)>,
 }
 
 impl<'a> Detector<'a> {
+    /// A detector with every obstacle idle (no impact open).
     pub fn new(ctx: DetectContext<'a>) -> Self {
         let tracks = ctx.lines.iter().map(|_| Track::Idle).collect();
         Detector { ctx, tracks, impacts: Vec::new() }

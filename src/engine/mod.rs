@@ -32,6 +32,7 @@ pub struct EngineOptions {
     pub record_samples: bool,
     /// Test-only: replace the contact coefficients given to the engine (to prove the gate catches it).
     pub override_restitution: Option<f64>,
+    /// Test-only: replaces the friction coefficient `mu` given to the engine.
     pub override_mu: Option<f64>,
 }
 
@@ -40,12 +41,17 @@ pub struct EngineOptions {
 pub struct StepSample {
     /// Time at the end of the step (s).
     pub t: f64,
+    /// Centre-of-mass position, world frame (m).
     pub position: [f64; 2],
     /// Unwrapped angle (rad).
     pub angle: f64,
+    /// Centre-of-mass velocity, world frame (m/s).
     pub velocity: [f64; 2],
+    /// Angular velocity (rad/s).
     pub angular_velocity: f64,
+    /// Kinetic energy `1/2 m |v|^2 + 1/2 I omega^2` with the scene's mass and inertia (J).
     pub kinetic_energy: f64,
+    /// Potential energy `-m g . x`, zero at the world origin (J).
     pub potential_energy: f64,
     /// Signed distance of the exact shape (at the engine's pose) to each obstacle where it is at `t`, in scene
     /// order.
@@ -55,10 +61,13 @@ pub struct StepSample {
 /// How well the engine's collision polygon represents the exact shape.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ShapeReport {
+    /// The scene shape's kind (`parabola`, `circle`, `box`, `polygon`).
     pub kind: String,
     /// Vertices of the engine's collision polygon (0 for a ball, 4 for a cuboid).
     pub vertices: usize,
+    /// Area of the exact shape (m^2).
     pub area_exact: f64,
+    /// Area of the engine's collision shape (m^2).
     pub area_engine: f64,
     /// Relative area error `(engine - exact) / exact`.
     pub area_error: f64,
@@ -75,7 +84,9 @@ pub struct EngineRun {
     pub impact_details: Vec<ImpactDetail>,
     /// One per step with `record_samples`, else empty.
     pub samples: Vec<StepSample>,
+    /// The body's state where the run ended, with its energies.
     pub final_state: FinalState,
+    /// How well the engine's collision shape represents the exact one.
     pub shape: ShapeReport,
     /// Largest penetration of the exact shape into any line over the run (m, >= 0), from the exact-shape
     /// gaps at the engine's pose after every step.

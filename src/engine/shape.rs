@@ -16,14 +16,19 @@ use crate::geometry::{ParabolicArc, Shape};
 /// The engine's collision shape in the body frame (origin at the centre of mass), in `f64`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum CollisionShape {
+    /// A disk centred on the centre of mass (rapier's `ball`).
     Ball {
+        /// Radius (m).
         radius: f64,
     },
+    /// An axis-aligned box centred on the centre of mass (rapier's `cuboid`).
     Cuboid {
+        /// Half extents `[hx, hy]` (m).
         half_extents: [f64; 2],
     },
     /// Convex polygon, vertices counter-clockwise.
     Polygon {
+        /// Vertices, body frame (m).
         vertices: Vec<Point2<f64>>,
     },
 }

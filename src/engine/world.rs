@@ -56,8 +56,11 @@ macro_rules! rapier_adapter {
 
         /// The scene's rapier world, with the handles the harness reads.
         pub struct EngineWorld {
+            /// The rapier world: bodies, colliders and the pipeline that steps them.
             pub physics: PhysicsWorld,
+            /// The moving body.
             pub body: RigidBodyHandle,
+            /// The moving body's collider.
             pub body_collider: ColliderHandle,
             /// One collider per obstacle, in scene order.
             pub obstacles: Vec<ColliderHandle>,
