@@ -50,13 +50,19 @@ pub struct SceneFile {
     /// Gravity vector (m/s^2).
     #[serde(default = "default_gravity")]
     pub gravity: Pair,
+    /// The moving body: mass, inertia, initial state, shape.
     pub body: BodyFile,
+    /// The obstacles (lines) the body can hit, at least one.
     pub obstacles: Vec<ObstacleFile>,
+    /// The contact law.
     pub contact: ContactFile,
+    /// Settings of the analytic side (defaults when absent).
     #[serde(default)]
     pub analytic: AnalyticFile,
+    /// Settings of the engine side (defaults when absent).
     #[serde(default)]
     pub engine: EngineFile,
+    /// Settings of the MCAP log (defaults when absent).
     #[serde(default)]
     pub log: LogFile,
 }
@@ -96,6 +102,7 @@ pub struct BodyFile {
     /// Initial angular velocity (rad/s).
     #[serde(default)]
     pub angular_velocity: f64,
+    /// Shape in the body frame, origin at the centre of mass.
     pub shape: ShapeFile,
 }
 
@@ -105,18 +112,26 @@ pub struct BodyFile {
 pub enum ShapeFile {
     /// `y_b = p2 - p1 x_b^2`, `|x_b| <= half_width`, closed by its chord; `p1 > 0`.
     Parabola {
+        /// Curvature coefficient (1/m), > 0.
         p1: f64,
+        /// Height of the apex above the centre of mass (m).
         p2: f64,
+        /// Half width of the arc (m).
         half_width: f64,
     },
+    /// A disk centred on the centre of mass.
     Circle {
+        /// Radius (m), > 0.
         radius: f64,
     },
+    /// A box centred on the centre of mass, axis-aligned in the body frame.
     Box {
+        /// Half extents `[hx, hy]` (m), > 0.
         half_extents: [f64; 2],
     },
     /// Convex, at least 3 points, either orientation.
     Polygon {
+        /// Vertices, body frame (m).
         points: Vec<[f64; 2]>,
     },
 }
@@ -125,7 +140,9 @@ pub enum ShapeFile {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleFile {
+    /// Obstacle name, unique in the scene (reported in impacts and contacts).
     pub name: String,
+    /// What the obstacle is (only `line`).
     pub kind: ObstacleKind,
     /// A point on the line (m).
     pub point: Pair,
@@ -156,6 +173,7 @@ pub struct MotionFile {
     pub phase: f64,
 }
 
+/// Kind of obstacle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ObstacleKind {
@@ -167,7 +185,9 @@ pub enum ObstacleKind {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactFile {
+    /// Impact law: `newton`, `poisson` or `stronge`.
     pub law: ImpactLaw,
+    /// Friction model: `none`, `adherence`, `sliding` or `coulomb`.
     pub friction: FrictionModel,
     /// Coefficient of restitution in [0, 1].
     pub restitution: f64,
@@ -246,7 +266,9 @@ impl Default for AnalyticFile {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Precision {
+    /// `f32`: the `rapier2d` crate.
     F32,
+    /// `f64`: the `rapier2d-f64` crate.
     F64,
 }
 

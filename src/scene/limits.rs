@@ -26,7 +26,9 @@ pub const SIZE: (f64, f64) = (1e-4, 1e4);
 pub const MAX_COORDINATE: f64 = 1e6;
 /// Largest speed (m/s), angular speed (rad/s) and gravity (m/s^2).
 pub const MAX_SPEED: f64 = 1e5;
+/// Largest angular speed (rad/s).
 pub const MAX_ANGULAR_SPEED: f64 = 1e6;
+/// Largest gravity magnitude (m/s^2).
 pub const MAX_GRAVITY: f64 = 1e6;
 /// Largest Coulomb coefficient: real materials stay below ~2; beyond 100 the friction cone is a wall.
 pub const MAX_MU: f64 = 100.0;
@@ -34,15 +36,20 @@ pub const MAX_MU: f64 = 100.0;
 pub const MAX_POLYGON_POINTS: usize = 1024;
 /// Engine: steps of a run (`duration / dt`), solver iterations per step, points on the arc, impact window.
 pub const MAX_ENGINE_STEPS: f64 = 1e6;
+/// Largest solver iterations per engine step.
 pub const MAX_SOLVER_ITERATIONS: usize = 1000;
 /// Solver iterations of a whole run (`duration / dt * solver_iterations`): with the step limit, what bounds the
 /// engine side's time (about 1 us per iteration of a contact step here).
 pub const MAX_SOLVER_WORK: f64 = 1e8;
+/// Largest number of points on the parabolic arc (`engine.polygon_vertices`).
 pub const MAX_ARC_POINTS: usize = 4096;
+/// Longest impact window (`engine.max_impact_steps`, steps).
 pub const MAX_IMPACT_STEPS: usize = 100_000;
 /// Analytic side: impacts, RK4 steps, samples of a run.
 pub const MAX_IMPACTS: usize = 1_000_000;
+/// Largest number of RK4 steps of a run (`duration / rk4_step`).
 pub const MAX_RK4_STEPS: f64 = 1e7;
+/// Largest number of contact-force samples of a run (`duration / sample_interval`).
 pub const MAX_SAMPLES: f64 = 1e7;
 /// Tolerances of the persistent-contact integrator: below 1e-14 relative f64 cannot deliver.
 pub const CONTACT_RTOL: (f64, f64) = (1e-14, 1e-2);

@@ -21,6 +21,7 @@ pub use file::{EngineFile, Precision, SceneFile};
 /// A scene that failed to load.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneError {
+    /// The scene file (empty for scenes built in code).
     pub file: PathBuf,
     /// Dotted path of the offending field, or `(file)` / `(syntax)`.
     pub field: String,
@@ -51,10 +52,13 @@ impl std::error::Error for SceneError {}
 /// Settings of the analytic side, validated.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnalyticSettings {
+    /// How flight between impacts is integrated.
     pub flight: FlightMethod,
     /// RK4 step (s), with `flight = rk4`.
     pub rk4_step: f64,
+    /// The run stops after this many impacts.
     pub max_impacts: usize,
+    /// Impacts accumulate (Zeno) when the post-impact normal velocity falls below this (m/s).
     pub zeno_speed: f64,
     /// Integrator tolerance in persistent contact.
     pub contact_tolerance: crate::model::Tolerance,
@@ -67,19 +71,29 @@ pub struct AnalyticSettings {
 /// A validated scene.
 #[derive(Clone, Debug)]
 pub struct Scene {
+    /// Scene name; also the name of its output folder.
     pub name: String,
+    /// Free text shown in reports.
     pub description: String,
     /// Where it was loaded from (empty for scenes built in code).
     pub source: PathBuf,
     /// The file's text, for hashing and attachment.
     pub source_text: String,
+    /// Simulated time (s).
     pub duration: f64,
+    /// Gravity vector (m/s^2).
     pub gravity: Vector2<f64>,
+    /// Mass, inertia and shape of the moving body.
     pub body: RigidBody,
+    /// The body's state at `t = 0`.
     pub initial: BodyState,
+    /// The obstacles (lines), in file order: indices into this list name them everywhere.
     pub obstacles: Vec<Line>,
+    /// The scene's own contact law: impact law, friction model, `e` and `mu`.
     pub contact: ContactLaw,
+    /// Settings of the analytic side.
     pub analytic: AnalyticSettings,
+    /// Settings of the engine side (rapier2d).
     pub engine: EngineFile,
     /// `[log] rate_hz`, if the scene sets it.
     pub log_rate_hz: Option<f64>,
