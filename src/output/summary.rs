@@ -16,11 +16,17 @@ pub const SCHEMA_VERSION: u32 = 1;
 /// Top level of `summary.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Summary {
+    /// Version of this layout: [`SCHEMA_VERSION`].
     pub schema_version: u32,
+    /// The scene's name.
     pub scene: String,
+    /// Path of the scene file, as given.
     pub scene_file: String,
+    /// SHA-256 of the scene file's text, hex.
     pub scene_sha256: String,
+    /// Version of this harness (the crate's).
     pub harness_version: String,
+    /// Version of rapier2d the engine side is built against: [`RAPIER_VERSION`].
     pub rapier_version: String,
     /// The scene's own law.
     pub analytic: AnalyticSummary,
@@ -38,16 +44,27 @@ pub struct Summary {
 /// The engine side of a summary.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct EngineSummary {
+    /// Which rapier build ran the scene.
     pub precision: Precision,
+    /// Engine time step (s).
     pub dt: f64,
+    /// Solver iterations per step.
     pub solver_iterations: usize,
+    /// Points sampled on a parabolic arc (the collision polygon's vertices).
     pub polygon_vertices: usize,
+    /// Whether full continuous collision detection was on for the body.
     pub ccd: bool,
+    /// Steps taken.
     pub steps: usize,
+    /// How well the collision shape represents the exact one.
     pub shape: ShapeReport,
+    /// Impacts in time order (see `engine::detect` for the definition).
     pub impacts: Vec<EngineImpact>,
+    /// The body's state where the run ended.
     pub final_state: FinalState,
+    /// Largest penetration of the exact shape into any line over the run (m, >= 0).
     pub max_penetration: f64,
+    /// Problems met in the run (a degenerate collision polygon, a run stopped early, a deep penetration).
     pub warnings: Vec<String>,
     /// Persistent contact: per-obstacle totals, phases, transitions.
     pub contact: ContactSummary,
@@ -56,6 +73,7 @@ pub struct EngineSummary {
 /// An engine impact: the shared impact keys plus what only the engine has.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct EngineImpact {
+    /// The impact keys both sides share.
     #[serde(flatten)]
     pub record: ImpactRecord,
     /// Gap of the exact shape at the start of the impact window (m; negative: penetrating).
@@ -71,13 +89,21 @@ pub struct EngineImpact {
 /// The analytic side of a summary.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct AnalyticSummary {
+    /// Impact law.
     pub law: ImpactLaw,
+    /// Friction model.
     pub friction: FrictionModel,
+    /// Coefficient of restitution `e`.
     pub restitution: f64,
+    /// Friction coefficient `mu`.
     pub mu: f64,
+    /// How flight between impacts was integrated.
     pub flight: FlightMethod,
+    /// Impacts in time order.
     pub impacts: Vec<ImpactRecord>,
+    /// Why the run stopped.
     pub termination: Termination,
+    /// The body's state where the run ended.
     pub final_state: FinalState,
     /// Persistent contact: per-obstacle totals, phases, transitions, accumulations that led into it.
     pub contact: ContactSummary,
@@ -88,9 +114,13 @@ pub struct AnalyticSummary {
 /// Accuracy of the persistent-contact integration (Dormand-Prince 5(4), see `analytic::persistent`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ContactAccuracy {
+    /// Relative tolerance of the integrator.
     pub rtol: f64,
+    /// Absolute tolerance of the integrator (in each component's unit).
     pub atol: f64,
+    /// Phases of persistent contact integrated.
     pub phases: usize,
+    /// Accepted integrator steps in persistent contact.
     pub steps: usize,
     /// Largest local error estimate of an accepted step relative to the tolerance (<= 1 by construction).
     pub max_error_ratio: f64,
@@ -163,6 +193,7 @@ impl EngineSummary {
 }
 
 impl Summary {
+    /// The summary of one scene's run (no verdicts: see [`Summary::with_verdicts`]).
     pub fn from_run(r: &RunResult) -> Summary {
         Summary {
             schema_version: SCHEMA_VERSION,
@@ -185,6 +216,7 @@ impl Summary {
         self
     }
 
+    /// Pretty-printed JSON, newline-terminated.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("summary serializes") + "\n"
     }

@@ -79,24 +79,33 @@ pub enum Mark {
 /// One legend entry: one or more paths.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Series {
+    /// Legend text.
     pub label: String,
+    /// Which run it belongs to (decides its colour).
     pub side: Side,
+    /// How it is drawn.
     pub mark: Mark,
+    /// Its paths in data coordinates, each a list of `[x, y]` points.
     pub paths: Vec<Vec<[f64; 2]>>,
 }
 
 /// Grouped bars: one group per category (e.g. an impact), one bar per series in each group.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Bars {
+    /// Category labels along the x axis, one per group.
     pub groups: Vec<String>,
+    /// The series, each with one bar per group.
     pub series: Vec<BarSeries>,
 }
 
 /// One bar per group.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BarSeries {
+    /// Legend text.
     pub label: String,
+    /// Which run it belongs to (decides its colour).
     pub side: Side,
+    /// One value per group, in group order.
     pub values: Vec<f64>,
 }
 
@@ -105,6 +114,7 @@ pub struct BarSeries {
 pub struct HeatMap {
     /// What the colour shows (written beside the colour bar).
     pub metric: String,
+    /// The cells.
     pub cells: Vec<HeatCell>,
     /// Legend entry of the cells without a value (drawn in a colour off the scale).
     pub missing: String,
@@ -114,9 +124,13 @@ pub struct HeatMap {
 /// value as written in the cell.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct HeatCell {
+    /// `[x0, x1]` (data coordinates).
     pub x: [f64; 2],
+    /// `[y0, y1]` (data coordinates).
     pub y: [f64; 2],
+    /// The value coloured, `None` where there is none.
     pub value: Option<f64>,
+    /// The value as written in the cell.
     pub text: String,
 }
 
@@ -125,21 +139,28 @@ pub struct HeatCell {
 pub struct Figure {
     /// File stem (`motion` -> `motion.svg`, `motion.png`, `motion.json`).
     pub name: String,
+    /// Title above the chart.
     pub title: String,
+    /// x axis label, with its unit.
     pub x_label: String,
+    /// y axis label, with its unit.
     pub y_label: String,
     /// Same scale on both axes (for the motion in the plane).
     pub equal_aspect: bool,
     /// The x axis spans at least this range (so that figures over the same run share their time axis).
     pub x_range: Option<[f64; 2]>,
+    /// Line and point series (empty for bars or a heat map).
     pub series: Vec<Series>,
+    /// Grouped bars, for a bar chart.
     pub bars: Option<Bars>,
+    /// A heat map.
     pub heat: Option<HeatMap>,
     /// One sentence under the figure.
     pub caption: String,
 }
 
 impl Figure {
+    /// An empty line chart named `name` (the file stem) with its title and axis labels.
     pub fn new(name: &str, title: &str, x_label: &str, y_label: &str) -> Figure {
         Figure {
             name: name.into(),

@@ -16,6 +16,7 @@ use crate::pipeline::RunResult;
 pub struct Finding {
     /// The metric it comes from (a gate metric, or a summary.json quantity).
     pub metric: String,
+    /// The finding in one sentence, with its numbers.
     pub text: String,
     /// A quantity the scene exists to show (friction work per cycle for a vibrating platform, the contact for a
     /// persistent-contact scene, the impact for an impact scene): listed before the others.

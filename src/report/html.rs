@@ -433,9 +433,13 @@ fn verdict_section(vs: &[Verdict], deviations: Option<&Deviations>) -> String {
 /// One row of the suite index.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IndexRow {
+    /// The scene's name.
     pub scene: String,
+    /// `law / friction model` of the scene's own contact law.
     pub law: String,
+    /// The engine's settings in short (precision, dt, solver iterations, arc points), or `not run`.
     pub engine: String,
+    /// Impacts of the analytic run, and of the engine run if there is one.
     pub impacts: (usize, Option<usize>),
     /// The scene's verdict (the worst of its metrics), if it was judged.
     pub verdict: Option<Status>,

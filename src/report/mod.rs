@@ -19,7 +19,9 @@ use crate::pipeline::RunResult;
 #[derive(Debug, thiserror::Error)]
 #[error("{path}: {message}")]
 pub struct ReportError {
+    /// The file or folder that could not be written.
     pub path: PathBuf,
+    /// What went wrong.
     pub message: String,
 }
 

@@ -7,29 +7,44 @@ use serde::Deserialize;
 /// One printed table.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct PaperTable {
+    /// The table's number in the paper.
     pub table: u32,
+    /// The caption as printed.
     pub caption: String,
+    /// The caption corrected, where the printed one contradicts the table's section.
     #[serde(default)]
     pub caption_corrected: Option<String>,
+    /// The paper's section the table belongs to (`4.1`, `4.2.2`, ...).
     pub section: String,
     /// The law and friction model the table's section uses, and its friction coefficient where printed.
     pub law: crate::model::ImpactLaw,
+    /// The friction model of the table's section.
     pub friction: crate::model::FrictionModel,
+    /// The friction coefficient, where printed.
     #[serde(default)]
     pub mu: Option<f64>,
+    /// The scene that reproduces the table with the paper's data as printed.
     pub scene: String,
+    /// The same with the fitted dome (see reference/README.md).
     pub fitted_scene: String,
+    /// The printed impacts, in order.
     pub impacts: Vec<PaperRow>,
 }
 
 /// One printed impact.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct PaperRow {
+    /// The obstacle hit (not printed: read from the velocities).
     pub obstacle: String,
+    /// Time of the impact (s).
     pub t: f64,
+    /// Normal contact velocity before the impact `gN'_A` (m/s, < 0 approaching).
     pub g_na: f64,
+    /// Tangential contact velocity before the impact `gH'_A` (m/s).
     pub g_ha: f64,
+    /// Normal compression impulse `Lambda_NC` (N s).
     pub lambda_nc: f64,
+    /// Tangential compression impulse `Lambda_HC` (N s), where printed.
     #[serde(default)]
     pub lambda_hc: Option<f64>,
 }

@@ -17,6 +17,7 @@ use super::figure::{Bars, Figure, HeatMap, Mark, Side};
 
 /// Width of every figure, and height of its chart (the legend band below adds to the height).
 pub const WIDTH: u32 = 900;
+/// Height of every figure's chart, without the legend band (px).
 pub const CHART_HEIGHT: u32 = 560;
 /// Width of the colour bar beside a heat map.
 const COLOUR_BAR: u32 = 170;
