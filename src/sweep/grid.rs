@@ -10,7 +10,9 @@ use crate::scene::Precision;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Grid {
+    /// The engine axes, swept as a cartesian product.
     pub engine: EngineAxes,
+    /// The analytic flight settings.
     pub analytic: AnalyticAxes,
     /// Timing repeats per point; the median is reported.
     pub repeats: usize,
@@ -20,10 +22,15 @@ pub struct Grid {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineAxes {
+    /// Engine time steps (s).
     pub dt: Vec<f64>,
+    /// Solver iterations per step.
     pub solver_iterations: Vec<usize>,
+    /// Points sampled on a parabolic arc.
     pub polygon_vertices: Vec<usize>,
+    /// Engine builds (`f32`, `f64`).
     pub precision: Vec<Precision>,
+    /// Continuous collision detection off and/or on.
     pub ccd: Vec<bool>,
 }
 
@@ -31,7 +38,9 @@ pub struct EngineAxes {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AnalyticAxes {
+    /// Whether to measure the closed-form flight.
     pub closed_form: bool,
+    /// RK4 steps (s), one point each.
     pub rk4_step: Vec<f64>,
 }
 
@@ -62,7 +71,9 @@ impl Default for Grid {
 /// One point of the grid.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Point {
+    /// An engine point: one combination of the engine axes.
     Engine { dt: f64, solver_iterations: usize, polygon_vertices: usize, precision: Precision, ccd: bool },
+    /// An analytic point: the closed form (`rk4_step` 0) or RK4 at `rk4_step` (s).
     Analytic { flight: FlightMethod, rk4_step: f64 },
 }
 
@@ -161,7 +172,9 @@ impl Grid {
 /// A share of the grid: points whose index `k` has `k % count == index - 1` (`index` from 1 to `count`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
+    /// Which share, from 1 to `count`.
     pub index: usize,
+    /// Number of shares.
     pub count: usize,
 }
 
@@ -181,6 +194,7 @@ impl std::str::FromStr for Shard {
 }
 
 impl Shard {
+    /// Whether grid point `k` belongs to this share.
     pub fn contains(&self, k: usize) -> bool {
         k % self.count == self.index - 1
     }

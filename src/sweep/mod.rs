@@ -24,6 +24,7 @@ pub use grid::{Grid, Point, Shard};
 pub struct Row {
     /// The scene swept, and the first 16 hex digits of its file's SHA-256: shards of one sweep share both.
     pub scene: String,
+    /// First 16 hex digits of the scene file's SHA-256.
     pub scene_sha256: String,
     /// Points of the whole grid (every shard's rows together cover `0..grid_points` once).
     pub grid_points: usize,
@@ -35,21 +36,32 @@ pub struct Row {
     pub method: String,
     /// Engine time step, or RK4 step (s); 0 for the closed form.
     pub dt: f64,
+    /// Engine solver iterations per step; 0 on analytic rows.
     pub solver_iterations: usize,
+    /// Points sampled on a parabolic arc; 0 on analytic rows.
     pub polygon_vertices: usize,
+    /// Whether full continuous collision detection was on; `false` on analytic rows.
     pub ccd: bool,
     /// Median wall time per simulated second (s/s), outputs off.
     pub wall_time_per_sim_s: f64,
+    /// Impacts of the run measured.
     pub impacts: usize,
+    /// Impacts paired with the reference's, among its first `first_impacts`.
     pub paired: usize,
+    /// Reference impacts, among its first `first_impacts`, with no counterpart.
     pub missing: usize,
+    /// Impacts of the run with no reference counterpart.
     pub extra: usize,
     /// Worst |impact time error| (s), relative normal and tangential impulse errors, post-impact velocity
     /// errors (m/s), over the paired impacts.
     pub impact_time_err: f64,
+    /// Worst `|Lambda_N error| / Lambda_N,ref` over the paired impacts.
     pub lambda_n_rel_err: f64,
+    /// Worst `|Lambda_H error| / max(|Lambda_H,ref|, 0.05 Lambda_N,ref)` over the paired impacts.
     pub lambda_h_rel_err: f64,
+    /// Worst `|gN'_E error|` over the paired impacts (m/s).
     pub g_ne_err: f64,
+    /// Worst `|gH'_E error|` over the paired impacts (m/s).
     pub g_he_err: f64,
     /// Largest centre-of-mass distance from the exact trajectory (m).
     pub position_err: f64,
