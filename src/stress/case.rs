@@ -17,12 +17,17 @@ use crate::trace::Termination;
 /// What one case measured.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct CaseMeasurements {
+    /// The body's shape kind (`parabola`, `circle`, `box`, `polygon`).
     pub shape: String,
+    /// The scene's impact law.
     pub law: String,
+    /// The scene's friction model.
     pub friction: String,
+    /// Impacts of the scene's own law.
     pub analytic_impacts: usize,
     /// `duration`, `accumulation`, `impact-limit`, `search-failed` (empty if the side panicked).
     pub termination: String,
+    /// Impacts of the Newton + Coulomb reference.
     pub reference_impacts: usize,
     /// Impacts with an "energy gained" warning, in the scene's law and the reference.
     pub flagged_energy_gains: usize,
@@ -30,26 +35,36 @@ pub struct CaseMeasurements {
     pub analytic_energy_drift_rel: f64,
     /// Smallest exact gap seen by the sweeps (m).
     pub min_gap: f64,
+    /// Gap evaluations of the certified sweeps.
     pub gap_evaluations: usize,
+    /// Intervals the sweeps left uncertified (neither clear nor penetrating).
     pub uncertified_intervals: usize,
+    /// Engine impacts (`None` without the engine side, or if it panicked).
     pub engine_impacts: Option<usize>,
     /// Largest penetration of the exact shape at the engine's pose (m).
     pub engine_max_penetration: Option<f64>,
     /// Engine and reference `(E(horizon) - E_0) / E_scale`, horizon as in the comparison.
     pub engine_energy_drift_rel: Option<f64>,
+    /// Reference `(E(horizon) - E_0) / E_scale`.
     pub reference_energy_drift_rel: Option<f64>,
     /// Reference impacts the engine did not have, and engine impacts the reference did not have.
     pub missing_impacts: Option<usize>,
+    /// Engine impacts the reference did not have.
     pub extra_impacts: Option<usize>,
+    /// Wall time of the case (s).
     pub wall_seconds: f64,
 }
 
 /// The result of one case.
 #[derive(Clone, Debug)]
 pub struct CaseOutcome {
+    /// The case's name.
     pub name: String,
+    /// The case's scene file text (reproduces it).
     pub text: String,
+    /// What went wrong, if anything.
     pub findings: Vec<Finding>,
+    /// What the case measured.
     pub measurements: CaseMeasurements,
 }
 

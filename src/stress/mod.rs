@@ -86,8 +86,11 @@ impl Default for StressConfig {
 /// One random case in the report.
 #[derive(Clone, Debug, Serialize)]
 pub struct CaseRecord {
+    /// The case's name (its scene's).
     pub name: String,
+    /// Violations the case found.
     pub violations: usize,
+    /// What the case measured.
     #[serde(flatten)]
     pub measurements: CaseMeasurements,
 }
@@ -97,6 +100,7 @@ pub struct CaseRecord {
 pub struct Summary {
     /// Largest engine penetration (m) and the case.
     pub max_engine_penetration: Option<(f64, String)>,
+    /// Engine penetration over the cases (m).
     pub engine_penetration: Distribution,
     /// Engine `(E(horizon) - E_0) / E_scale`.
     pub engine_energy_drift: Distribution,
@@ -110,34 +114,50 @@ pub struct Summary {
     pub shapes: BTreeMap<String, usize>,
     /// Analytic impacts with an "energy gained" warning (allowed energy rises).
     pub flagged_energy_gains: usize,
+    /// Analytic impacts over every case (the scene's law).
     pub analytic_impacts: usize,
+    /// Engine impacts over every case.
     pub engine_impacts: usize,
+    /// Reference impacts the engine did not have, over every case.
     pub engine_missing_impacts: usize,
+    /// Engine impacts the reference did not have, over every case.
     pub engine_extra_impacts: usize,
     /// Certified gap sweep: evaluations, and intervals left uncertified (neither clear nor penetrating).
     pub gap_evaluations: usize,
+    /// Intervals the certified gap sweep left uncertified, over every case.
     pub uncertified_intervals: usize,
     /// Smallest exact gap the sweeps saw (m).
     pub min_analytic_gap: f64,
+    /// The case that took longest, and its wall time (s).
     pub slowest_case: Option<(String, f64)>,
 }
 
 /// The result of a stress run.
 #[derive(Clone, Debug, Serialize)]
 pub struct StressReport {
+    /// Seed of the random scenes.
     pub seed: u64,
+    /// Random cases asked for.
     pub cases_requested: usize,
+    /// Random cases run (including rejected and abandoned ones).
     pub cases_run: usize,
+    /// Every violation, each with the scene that reproduces it.
     pub violations: Vec<Violation>,
     /// Generated scenes that did not validate (each also a violation).
     pub rejected_scenes: usize,
+    /// Statistics over the random cases.
     pub summary: Summary,
+    /// One record per random case that ran to the end.
     pub cases: Vec<CaseRecord>,
+    /// The targeted cases' rows.
     pub targeted: TargetedReport,
+    /// The engine's stability map, if computed.
     pub stability_map: Option<StabilityMap>,
     /// What the time budget did not reach.
     pub not_reached: Vec<String>,
+    /// The wall-clock budget (s), if one was given.
     pub time_budget_seconds: Option<f64>,
+    /// Wall time of the whole run (s).
     pub elapsed_seconds: f64,
 }
 
