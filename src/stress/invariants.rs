@@ -48,6 +48,7 @@ const MAX_FINDINGS_PER_KIND: usize = 3;
 /// What the checks found and measured on one analytic run.
 #[derive(Clone, Debug, Default)]
 pub struct AnalyticCheck {
+    /// Invariant violations found.
     pub findings: Vec<Finding>,
     /// Gap evaluations of the sweep.
     pub gap_evaluations: usize,

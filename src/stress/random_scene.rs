@@ -16,37 +16,51 @@ use crate::scene::{Precision, Scene, SceneError, SceneFile};
 /// The shape kinds of the scene format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ShapeKind {
+    /// A disk.
     Circle,
+    /// An axis-aligned box.
     Box,
+    /// A convex polygon.
     Polygon,
+    /// The paper's parabolic dome.
     Parabola,
 }
 
 impl ShapeKind {
+    /// Every kind, in the order drawn from.
     pub const ALL: [ShapeKind; 4] = [ShapeKind::Circle, ShapeKind::Box, ShapeKind::Polygon, ShapeKind::Parabola];
 }
 
 /// What a random scene must be; `None` fields are drawn at random.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Choice {
+    /// The body's shape kind.
     pub shape: Option<ShapeKind>,
+    /// The impact law.
     pub law: Option<ImpactLaw>,
+    /// The friction model.
     pub friction: Option<FrictionModel>,
 }
 
 /// A generated scene: its file text (which reproduces it) and the parsed scene.
 #[derive(Clone, Debug)]
 pub struct RandomScene {
+    /// The scene's name (`stress-s<seed>-c<index>`).
     pub name: String,
+    /// The scene file text, which reproduces the scene.
     pub text: String,
+    /// The parsed, validated scene.
     pub scene: Scene,
 }
 
 /// A scene that did not validate (a generator bug, reported with its text).
 #[derive(Clone, Debug)]
 pub struct Rejected {
+    /// The scene's name (`stress-s<seed>-c<index>`).
     pub name: String,
+    /// The scene file text that did not validate.
     pub text: String,
+    /// Why it did not validate.
     pub error: SceneError,
 }
 

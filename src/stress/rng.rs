@@ -9,6 +9,7 @@ pub struct Rng {
 }
 
 impl Rng {
+    /// A generator whose state starts at `seed`.
     pub fn new(seed: u64) -> Rng {
         Rng { state: seed }
     }
@@ -20,6 +21,7 @@ impl Rng {
         r
     }
 
+    /// The next 64 random bits: the state advanced by the golden-ratio increment, then mixed.
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.state;

@@ -26,7 +26,9 @@ pub const RADIUS: f64 = 0.5;
 /// One grid cell.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Cell {
+    /// Engine time step (s).
     pub dt: f64,
+    /// Impact speed (m/s).
     pub speed: f64,
     /// The engine had an impact paired with the first exact impact.
     pub found: bool,
@@ -43,8 +45,11 @@ pub struct Cell {
 /// The grid, its figure and its CSV.
 #[derive(Clone, Debug, Serialize)]
 pub struct StabilityMap {
+    /// Every cell, one per (time step, speed).
     pub cells: Vec<Cell>,
+    /// The heat map of the cells' `worst`.
     pub figure: Figure,
+    /// The cells as CSV text.
     pub csv: String,
 }
 

@@ -5,15 +5,22 @@ use serde::Serialize;
 /// Order statistics of a sample (NaNs are not counted).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Distribution {
+    /// Values counted (NaNs excluded).
     pub count: usize,
+    /// Smallest value.
     pub min: f64,
+    /// 5th percentile (the sorted value at index `round(0.05 (n - 1))`, from 0).
     pub p05: f64,
+    /// Median (the sorted value at index `round(0.5 (n - 1))`, from 0).
     pub median: f64,
+    /// 95th percentile (the sorted value at index `round(0.95 (n - 1))`, from 0).
     pub p95: f64,
+    /// Largest value.
     pub max: f64,
 }
 
 impl Distribution {
+    /// The statistics of `values`; all zero when there are none.
     pub fn of(values: impl IntoIterator<Item = f64>) -> Distribution {
         let mut v: Vec<f64> = values.into_iter().filter(|x| !x.is_nan()).collect();
         if v.is_empty() {

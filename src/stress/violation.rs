@@ -42,13 +42,16 @@ pub enum ViolationKind {
 /// One finding of a check, before it is attached to its case.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Finding {
+    /// What kind of violation.
     pub kind: ViolationKind,
     /// `analytic`, `reference` (the Newton + Coulomb run), `engine`, or a targeted case's name.
     pub side: String,
+    /// What was found, with its numbers.
     pub detail: String,
 }
 
 impl Finding {
+    /// A finding of `kind` on `side`.
     pub fn new(kind: ViolationKind, side: &str, detail: impl Into<String>) -> Finding {
         Finding { kind, side: side.to_string(), detail: detail.into() }
     }
@@ -59,14 +62,18 @@ impl Finding {
 pub struct Violation {
     /// The case's scene name.
     pub case: String,
+    /// What kind of violation.
     pub kind: ViolationKind,
+    /// `analytic`, `reference` (the Newton + Coulomb run), `engine`, or a targeted case's name.
     pub side: String,
+    /// What was found, with its numbers.
     pub detail: String,
     /// The scene file's text: save it and run `xcheck run` on it.
     pub scene_toml: String,
 }
 
 impl Violation {
+    /// The violation `f` of case `case`, with the scene file text that reproduces it.
     pub fn from_finding(case: &str, f: Finding, scene_toml: &str) -> Violation {
         Violation {
             case: case.to_string(),

@@ -30,11 +30,15 @@ pub fn announce(scene_toml: &str) {
 /// How a unit ended.
 #[derive(Debug)]
 pub enum Outcome<T> {
+    /// It finished, with its result.
     Done(T),
+    /// It panicked, with the panic message.
     Panicked(String),
     /// Still running at the limit; the last scene it announced.
     Abandoned {
+        /// The scene the unit last announced.
         scene: String,
+        /// Time it had run when it was abandoned (s).
         seconds: f64,
     },
 }
