@@ -31,18 +31,25 @@ pub const WALL_LIMIT: f64 = 1.0;
 /// One bouncing body.
 #[derive(Clone, Debug, Serialize)]
 pub struct AccumulationRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// Coefficient of restitution `e`.
     pub restitution: f64,
+    /// How the analytic run ended, as summary.json names it (`duration`, `accumulation`, ...).
     pub termination: String,
     /// The run's end (the accumulation time when it accumulates) (s).
     pub t_end: f64,
     /// The closed-form accumulation time, where there is one (s).
     pub t_exact: Option<f64>,
+    /// `(t_end - t_exact) / t_exact`, where there is a closed form.
     pub rel_error: Option<f64>,
+    /// Impacts resolved before the run ended.
     pub impacts: usize,
     /// Wall time of the analytic run (s).
     pub wall_seconds: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 

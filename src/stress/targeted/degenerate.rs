@@ -19,21 +19,33 @@ use crate::trace::Termination;
 /// One degenerate dome.
 #[derive(Clone, Debug, Serialize)]
 pub struct DegenerateRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// Curvature coefficient `p1` of the dome (1/m).
     pub p1: f64,
+    /// Half width of the dome (m).
     pub half_width: f64,
+    /// Friction model (`none` or `coulomb`).
     pub friction: String,
+    /// Analytic impacts.
     pub impacts: usize,
+    /// How the analytic run ended, as summary.json names it (`duration`, `accumulation`, ...).
     pub termination: String,
+    /// Smallest exact gap the certified sweep saw (m).
     pub min_gap: f64,
     /// Event searches (flight segments) of the analytic run.
     pub searches: usize,
+    /// Wall time of the analytic run (s).
     pub analytic_seconds: f64,
+    /// Engine impacts.
     pub engine_impacts: usize,
+    /// Largest penetration of the exact shape at the engine's pose (m).
     pub engine_max_penetration: f64,
     /// Relative area error of the engine's collision polygon.
     pub engine_area_error: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 

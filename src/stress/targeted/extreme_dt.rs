@@ -24,23 +24,37 @@ const PAPER: &str = include_str!("../../../reference/scenes/paper-fitted-newton-
 /// One scene at one step.
 #[derive(Clone, Debug, Serialize)]
 pub struct ExtremeDtRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// Engine time step (s).
     pub dt: f64,
+    /// Engine steps taken.
     pub steps: usize,
+    /// Impacts of the Newton + Coulomb reference.
     pub reference_impacts: usize,
+    /// Engine impacts.
     pub engine_impacts: usize,
+    /// Engine impacts paired with reference impacts.
     pub paired: usize,
+    /// Reference impacts the engine does not have.
     pub missing: usize,
+    /// Engine impacts the reference does not have.
     pub extra: usize,
     /// Worst `|Lambda_N,engine / Lambda_N,ref - 1|` and `|t_engine - t_ref|` over the paired impacts.
     pub worst_lambda_n_rel: f64,
+    /// Worst `|t_engine - t_ref|` over the paired impacts (s).
     pub worst_time_error: f64,
+    /// Largest penetration of the exact shape at the engine's pose (m).
     pub max_penetration: f64,
     /// `(E_end - E_0) / E_scale` of the engine and of the reference at the engine's end.
     pub engine_drift_rel: f64,
+    /// The reference's `(E - E_0) / E_scale` at the engine's end time.
     pub reference_drift_rel: f64,
+    /// Wall time of the engine run (s).
     pub engine_seconds: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 

@@ -30,13 +30,19 @@ pub const TIME_TOL: f64 = 1e-12;
 /// One fast body.
 #[derive(Clone, Debug, Serialize)]
 pub struct FastRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// The body: `disk` or `box`.
     pub shape: String,
+    /// Impact speed (m/s).
     pub speed: f64,
+    /// Whether the engine's continuous collision detection was on.
     pub ccd: bool,
+    /// Analytic impacts (exactly 1 is required).
     pub analytic_impacts: usize,
     /// `t - T_CONTACT` of the analytic impact (s).
     pub analytic_time_error: Option<f64>,
+    /// Engine impacts.
     pub engine_impacts: usize,
     /// Reference impacts without an engine impact.
     pub missing: usize,
@@ -46,8 +52,11 @@ pub struct FastRow {
     pub tunnelled: bool,
     /// The engine's final normal velocity (m/s; exact: +speed, moving away).
     pub engine_final_vy: f64,
+    /// Wall time of the engine run (s).
     pub engine_seconds: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 

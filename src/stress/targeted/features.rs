@@ -23,8 +23,11 @@ pub const ARC_END_OFFSETS: [f64; 5] = [-1e-3, -1e-9, 0.0, 1e-9, 1e-3];
 /// The first contact of one feature case.
 #[derive(Clone, Debug, Serialize)]
 pub struct FeatureRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// Analytic impacts.
     pub impacts: usize,
+    /// How the analytic run ended, as summary.json names it (`duration`, `accumulation`, ...).
     pub termination: String,
     /// `(t, feature, g_na, g_ne)` of the first impact.
     pub first: Option<(f64, String, f64, f64)>,
@@ -34,8 +37,11 @@ pub struct FeatureRow {
     pub simultaneous: bool,
     /// Angular velocity 1 ms after the first impact (rad/s).
     pub omega_after: Option<f64>,
+    /// Smallest exact gap the certified sweep saw (m).
     pub min_gap: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 

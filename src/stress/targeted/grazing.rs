@@ -47,6 +47,7 @@ pub enum GrazeShape {
 }
 
 impl GrazeShape {
+    /// Every grazing body, in the order run.
     pub const ALL: [GrazeShape; 3] = [GrazeShape::Disk, GrazeShape::SpinningBox, GrazeShape::SpinningDome];
 
     fn name(self) -> &'static str {
@@ -79,7 +80,9 @@ impl GrazeShape {
 /// One grazing impact.
 #[derive(Clone, Debug, Serialize)]
 pub struct GrazingRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// The grazing body.
     pub shape: GrazeShape,
     /// Approach speed at the contact (m/s).
     pub speed: f64,
@@ -95,7 +98,9 @@ pub struct GrazingRow {
     pub feature: Option<String>,
     /// Smallest exact gap of the run (m).
     pub min_gap: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 

@@ -27,20 +27,29 @@ pub const DRIFT_TOL: f64 = 1e-9;
 /// One long run.
 #[derive(Clone, Debug, Serialize)]
 pub struct LongRunRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// Analytic impacts.
     pub analytic_impacts: usize,
+    /// How the analytic run ended, as summary.json names it (`duration`, `accumulation`, ...).
     pub termination: String,
     /// `(E_end - E_0) / E_0` of the exact model.
     pub analytic_drift_rel: f64,
     /// Largest `|E - E_0| / E_0` after any impact.
     pub analytic_max_drift_rel: f64,
+    /// Engine impacts.
     pub engine_impacts: usize,
     /// `(E_end - E_0) / E_0` of the engine.
     pub engine_drift_rel: f64,
+    /// Largest penetration of the exact shape at the engine's pose (m).
     pub engine_max_penetration: f64,
+    /// Wall time of the analytic run (s).
     pub analytic_seconds: f64,
+    /// Wall time of the engine run (s).
     pub engine_seconds: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 

@@ -66,12 +66,19 @@ pub trait Row {
 /// The targeted cases' results; `None` for a case none of whose rows ran.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct TargetedReport {
+    /// Grazing impacts: approach speeds down to 1e-9 m/s, against the known exact time and speed.
     pub grazing: Option<Vec<GrazingRow>>,
+    /// Impacts at shape features: a triangle's vertex, the dome's arc end points, a box landing almost flat.
     pub features: Option<Vec<FeatureRow>>,
+    /// Accumulations of impacts against their closed-form times.
     pub accumulation: Option<Vec<AccumulationRow>>,
+    /// Fast bodies against a floor, CCD off and on.
     pub fast: Option<Vec<FastRow>>,
+    /// Long runs: energy drift over 10^4 elastic impacts.
     pub long_run: Option<Vec<LongRunRow>>,
+    /// Degenerate domes: almost flat and very sharp.
     pub degenerate: Option<Vec<DegenerateRow>>,
+    /// Extreme engine time steps.
     pub extreme_dt: Option<Vec<ExtremeDtRow>>,
 }
 
@@ -101,12 +108,19 @@ pub const CASES: [&str; 7] = ["grazing", "features", "accumulation", "fast", "lo
 /// A row of any targeted case.
 #[derive(Clone, Debug)]
 pub enum AnyRow {
+    /// A grazing row.
     Grazing(GrazingRow),
+    /// A feature row.
     Features(FeatureRow),
+    /// An accumulation row.
     Accumulation(AccumulationRow),
+    /// A fast-body row.
     Fast(FastRow),
+    /// A long-run row.
     LongRun(LongRunRow),
+    /// A degenerate-dome row.
     Degenerate(DegenerateRow),
+    /// An extreme-time-step row.
     ExtremeDt(ExtremeDtRow),
 }
 
@@ -114,6 +128,7 @@ pub enum AnyRow {
 pub struct Unit {
     /// The targeted case it belongs to (one of [`CASES`]).
     pub case: &'static str,
+    /// Runs the row (on the watchdog's thread).
     pub run: Box<dyn FnOnce() -> AnyRow + Send>,
 }
 
