@@ -151,7 +151,8 @@ impl Shape {
     }
 
     /// The support point in body-frame direction `u`: `argmax_s u . s` over the shape. Ties (an edge or the
-    /// chord parallel to the line) return the first vertex; [`Shape::support_features`] lists all of them.
+    /// chord parallel to the line) return the first vertex; [`Shape::features`] and [`Shape::feature_point`]
+    /// give every candidate.
     pub fn support(&self, u: Vector2<f64>) -> (Feature, Point2<f64>) {
         let mut best: Option<(Feature, Point2<f64>, f64)> = None;
         for f in self.features() {

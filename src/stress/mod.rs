@@ -8,7 +8,7 @@
 //!
 //! - [`rng`]: the seeded generator (`--seed` reproduces a run);
 //! - [`scene_text`]: scenes written as TOML and parsed back, so every scene is a valid scene file;
-//! - [`random_scene`]: the random scenes;
+//! - [`random_scene`](mod@random_scene): the random scenes;
 //! - [`invariants`]: the analytic invariants, checked from the outputs (certified gap sweep, energy);
 //! - [`case`]: one random case through both sides under `catch_unwind`;
 //! - [`targeted`]: the targeted cases;
