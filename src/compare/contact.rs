@@ -12,13 +12,13 @@ use crate::trace::{ContactHistory, ContactTransition, TransitionKind};
 pub struct ObstacleContactComparison {
     /// Name of the obstacle.
     pub obstacle: String,
-    /// Time in persistent contact, `[reference, engine]` (s).
+    /// Time in persistent contact over the run, `[reference, engine]` (s).
     pub time_in_contact: [f64; 2],
-    /// Time sticking, `[reference, engine]` (s).
+    /// Time sticking over the run, `[reference, engine]` (s).
     pub time_sticking: [f64; 2],
-    /// Time sliding, `[reference, engine]` (s).
+    /// Time sliding over the run, `[reference, engine]` (s).
     pub time_sliding: [f64; 2],
-    /// Friction work in persistent contact, `[reference, engine]` (J, <= 0).
+    /// Friction work in persistent contact over the run, `[reference, engine]` (J, <= 0 up to round-off).
     pub friction_work: [f64; 2],
     /// RMS of the reference normal force over the engine's contact samples (N), and of the difference.
     pub normal_force_rms: f64,

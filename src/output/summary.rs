@@ -50,7 +50,7 @@ pub struct EngineSummary {
     pub dt: f64,
     /// Solver iterations per step.
     pub solver_iterations: usize,
-    /// Points sampled on a parabolic arc (the collision polygon's vertices).
+    /// Points sampled on a parabolic arc (`engine.polygon_vertices`; unused by other shapes).
     pub polygon_vertices: usize,
     /// Whether full continuous collision detection was on for the body.
     pub ccd: bool,

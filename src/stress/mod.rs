@@ -100,7 +100,7 @@ pub struct CaseRecord {
 pub struct Summary {
     /// Largest engine penetration (m) and the case.
     pub max_engine_penetration: Option<(f64, String)>,
-    /// Engine penetration over the cases (m).
+    /// Distribution over the cases of the engine's largest penetration of the exact shape (m).
     pub engine_penetration: Distribution,
     /// Engine `(E(horizon) - E_0) / E_scale`.
     pub engine_energy_drift: Distribution,

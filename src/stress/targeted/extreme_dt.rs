@@ -48,7 +48,7 @@ pub struct ExtremeDtRow {
     pub max_penetration: f64,
     /// `(E_end - E_0) / E_scale` of the engine and of the reference at the engine's end.
     pub engine_drift_rel: f64,
-    /// The reference's `(E - E_0) / E_scale` at the engine's end time.
+    /// The reference's `(E - E_0) / E_scale` at the engine's end time (or the reference's, if earlier).
     pub reference_drift_rel: f64,
     /// Wall time of the engine run (s).
     pub engine_seconds: f64,
