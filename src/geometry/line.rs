@@ -65,7 +65,7 @@ impl LineMotion {
 /// `omega_H` of eq. (10) stay zero and only the translation enters the relative velocities.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Line {
-    /// The line's name in the scene file (reported as the contact's partner).
+    /// The line's name in the scene file (impacts and contacts name their obstacle by it).
     pub name: String,
     /// A point on the line at displacement zero.
     pub point: Point2<f64>,
