@@ -20,7 +20,7 @@ pub struct ObstacleContactComparison {
     pub time_sliding: [f64; 2],
     /// Friction work in persistent contact over the run, `[reference, engine]` (J, <= 0 up to round-off).
     pub friction_work: [f64; 2],
-    /// RMS of the reference normal force over the engine's contact samples (N), and of the difference.
+    /// RMS of the reference normal force over the engine's contact samples (N).
     pub normal_force_rms: f64,
     /// RMS of the normal-force difference `engine - reference` over the engine's contact samples (N).
     pub normal_force_rms_error: f64,
@@ -48,7 +48,7 @@ pub struct ContactComparison {
     pub obstacles: Vec<ObstacleContactComparison>,
     /// Transitions paired by obstacle and kind, in reference time order.
     pub pairs: Vec<TransitionPair>,
-    /// Reference transitions with no engine counterpart, and engine transitions with none in the reference.
+    /// Reference transitions with no engine counterpart, before the horizon.
     pub missing: Vec<ContactTransition>,
     /// Engine transitions with no reference counterpart, before the horizon.
     pub extra: Vec<ContactTransition>,
@@ -56,24 +56,23 @@ pub struct ContactComparison {
     pub window: f64,
     /// Largest |t_engine - t_reference| over the pairs (s).
     pub transition_time_error_max: f64,
-    /// Largest difference of time sticking, of time sliding, over the obstacles (s).
+    /// Largest difference of time sticking over the obstacles (s).
     pub sticking_time_error_max: f64,
     /// Largest difference of time sliding over the obstacles (s).
     pub sliding_time_error_max: f64,
-    /// Total friction work, reference and engine (J), and the difference relative to the reference's
-    /// magnitude (floored at 1 mJ so that a scene with almost no friction work does not divide by ~0).
+    /// Total friction work of the reference (J).
     pub friction_work_reference: f64,
     /// Total friction work of the engine (J).
     pub friction_work_engine: f64,
-    /// `|W_f,engine - W_f,ref| / max(|W_f,ref|, 1e-3 J)`.
+    /// `|W_f,engine - W_f,ref| / max(|W_f,ref|, 1 mJ)`: floored so that a scene with almost no friction work does
+    /// not divide by ~0.
     pub friction_work_rel_error: f64,
     /// Largest normal-force RMS error relative to the reference's RMS force, over the obstacles.
     pub normal_force_rel_rms_error: f64,
-    /// With a vibrating platform: its period (s), the whole cycles averaged over (those in the run's second
-    /// half, not necessarily a steady state: [`Self::cycle_friction_work`] shows whether it is one), and the friction
-    /// work per cycle `[reference, engine]` (J per cycle).
+    /// With a vibrating platform: its period (s).
     pub vibration_period: Option<f64>,
-    /// Whole cycles averaged over (0 without a vibrating platform).
+    /// Whole cycles averaged over: those in the run's second half, not necessarily a steady state
+    /// ([`Self::cycle_friction_work`] shows whether it is one); 0 without a vibrating platform.
     pub cycles: usize,
     /// Friction work per cycle `[reference, engine]` (J per cycle, <= 0), when at least one whole cycle fits.
     pub friction_work_per_cycle: Option<[f64; 2]>,

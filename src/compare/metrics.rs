@@ -55,11 +55,11 @@ impl ImpactErrors {
 /// Whole-run metrics.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RunMetrics {
-    /// Centre-of-mass distance between the runs over the horizon: largest and root-mean-square (m).
+    /// Largest centre-of-mass distance between the runs over the engine's samples up to the horizon (m).
     pub position_error_max: f64,
     /// Root-mean-square centre-of-mass distance over the engine's samples up to the horizon (m).
     pub position_error_rms: f64,
-    /// Angle difference (rad).
+    /// Largest angle difference between the runs (rad).
     pub angle_error_max: f64,
     /// Root-mean-square angle difference (rad).
     pub angle_error_rms: f64,
@@ -69,9 +69,9 @@ pub struct RunMetrics {
     pub divergence_threshold: f64,
     /// Largest penetration of the exact shape at the engine's pose (m).
     pub max_penetration: f64,
-    /// Total mechanical energy at the horizon minus at the start, engine and reference (J).
+    /// The engine's total mechanical energy at the horizon (its last sample up to it) minus at the start (J).
     pub energy_drift_engine: f64,
-    /// Energy drift of the reference at the engine's last sample time (J).
+    /// The same for the reference, at the same time (J).
     pub energy_drift_reference: f64,
     /// `energy_drift_engine - energy_drift_reference` (J).
     pub energy_drift_error: f64,

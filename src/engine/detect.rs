@@ -46,7 +46,7 @@ pub const STICK_RESIDUAL: f64 = 0.01;
 pub struct StepContact {
     /// Sum of rapier's normal impulses (>= 0) over the step: the trigger.
     pub impulse: f64,
-    /// Impulse on the body along the line's normal and tangent (N s).
+    /// Impulse on the body along the line's normal (N s).
     pub lambda_n: f64,
     /// Tangential impulse on the body along the line's tangent (N s).
     pub lambda_h: f64,

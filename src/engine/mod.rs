@@ -30,9 +30,9 @@ pub use detect::ImpactDetail;
 pub struct EngineOptions {
     /// Keep a [`StepSample`] for every step (for comparison, logging and reports).
     pub record_samples: bool,
-    /// Test-only: replace the contact coefficients given to the engine (to prove the gate catches it).
+    /// Test-only: replaces the restitution `e` given to the engine (to prove the gate catches it).
     pub override_restitution: Option<f64>,
-    /// Test-only: replaces the friction coefficient `mu` given to the engine.
+    /// Test-only: replaces the friction coefficient `mu` given to the engine (to prove the gate catches it).
     pub override_mu: Option<f64>,
 }
 

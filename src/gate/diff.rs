@@ -117,7 +117,7 @@ pub struct Diff {
     pub after: String,
     /// Every (scene, metric) whose value or verdict changed, in key order.
     pub changes: Vec<Change>,
-    /// Scenes in only one of the sets.
+    /// Scenes in the `before` set only.
     pub only_before: Vec<String>,
     /// Scenes in the `after` set only.
     pub only_after: Vec<String>,

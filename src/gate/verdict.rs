@@ -76,7 +76,7 @@ pub struct Verdict {
     /// The metric's value on this scene's comparison.
     #[serde(flatten)]
     pub measured: Measurement,
-    /// The agreement bound (in `unit`), and its reason.
+    /// The agreement bound (in `unit`).
     pub agreement: f64,
     /// Why the agreement bound is what it is (from the agreement file).
     pub agreement_reason: String,

@@ -16,7 +16,7 @@ pub struct PaperTable {
     pub caption_corrected: Option<String>,
     /// The paper's section the table belongs to (`4.1`, `4.2.2`, ...).
     pub section: String,
-    /// The law and friction model the table's section uses, and its friction coefficient where printed.
+    /// The impact law of the table's section.
     pub law: crate::model::ImpactLaw,
     /// The friction model of the table's section.
     pub friction: crate::model::FrictionModel,

@@ -15,9 +15,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::figure::{Bars, Figure, HeatMap, Mark, Side};
 
-/// Width of every figure, and height of its chart (the legend band below adds to the height).
+/// Width of every figure (px).
 pub const WIDTH: u32 = 900;
-/// Height of every figure's chart, without the legend band (px).
+/// Height of every figure's chart (px); the legend band below adds to the figure's height.
 pub const CHART_HEIGHT: u32 = 560;
 /// Width of the colour bar beside a heat map.
 const COLOUR_BAR: u32 = 170;

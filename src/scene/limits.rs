@@ -24,7 +24,7 @@ pub const INERTIA_RATIO: (f64, f64) = (1e-6, 1e6);
 pub const SIZE: (f64, f64) = (1e-4, 1e4);
 /// Largest coordinate of a position or line point (m).
 pub const MAX_COORDINATE: f64 = 1e6;
-/// Largest speed (m/s), angular speed (rad/s) and gravity (m/s^2).
+/// Largest speed (m/s).
 pub const MAX_SPEED: f64 = 1e5;
 /// Largest angular speed (rad/s).
 pub const MAX_ANGULAR_SPEED: f64 = 1e6;
@@ -34,7 +34,7 @@ pub const MAX_GRAVITY: f64 = 1e6;
 pub const MAX_MU: f64 = 100.0;
 /// Vertices of a polygon body.
 pub const MAX_POLYGON_POINTS: usize = 1024;
-/// Engine: steps of a run (`duration / dt`), solver iterations per step, points on the arc, impact window.
+/// Engine: largest number of steps of a run (`duration / dt`).
 pub const MAX_ENGINE_STEPS: f64 = 1e6;
 /// Largest solver iterations per engine step.
 pub const MAX_SOLVER_ITERATIONS: usize = 1000;
@@ -45,7 +45,7 @@ pub const MAX_SOLVER_WORK: f64 = 1e8;
 pub const MAX_ARC_POINTS: usize = 4096;
 /// Longest impact window (`engine.max_impact_steps`, steps).
 pub const MAX_IMPACT_STEPS: usize = 100_000;
-/// Analytic side: impacts, RK4 steps, samples of a run.
+/// Analytic side: largest number of impacts of a run (`analytic.max_impacts`).
 pub const MAX_IMPACTS: usize = 1_000_000;
 /// Largest number of RK4 steps of a run (`duration / rk4_step`).
 pub const MAX_RK4_STEPS: f64 = 1e7;

@@ -43,11 +43,11 @@ pub struct CaseMeasurements {
     pub engine_impacts: Option<usize>,
     /// Largest penetration of the exact shape at the engine's pose (m).
     pub engine_max_penetration: Option<f64>,
-    /// Engine and reference `(E(horizon) - E_0) / E_scale`, horizon as in the comparison.
+    /// Engine `(E(horizon) - E_0) / E_scale`, horizon as in the comparison.
     pub engine_energy_drift_rel: Option<f64>,
     /// Reference `(E(horizon) - E_0) / E_scale`.
     pub reference_energy_drift_rel: Option<f64>,
-    /// Reference impacts the engine did not have, and engine impacts the reference did not have.
+    /// Reference impacts the engine did not have.
     pub missing_impacts: Option<usize>,
     /// Engine impacts the reference did not have.
     pub extra_impacts: Option<usize>,

@@ -122,9 +122,9 @@ pub struct Summary {
     pub engine_missing_impacts: usize,
     /// Engine impacts the reference did not have, over every case.
     pub engine_extra_impacts: usize,
-    /// Certified gap sweep: evaluations, and intervals left uncertified (neither clear nor penetrating).
+    /// Gap evaluations of the certified sweeps, over every case.
     pub gap_evaluations: usize,
-    /// Intervals the certified gap sweep left uncertified, over every case.
+    /// Intervals the certified gap sweeps left uncertified (neither clear nor penetrating), over every case.
     pub uncertified_intervals: usize,
     /// Smallest exact gap the sweeps saw (m).
     pub min_analytic_gap: f64,

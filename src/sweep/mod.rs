@@ -22,7 +22,7 @@ pub use grid::{Grid, Point, Shard};
 /// One measured grid point: a CSV row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
-    /// The scene swept, and the first 16 hex digits of its file's SHA-256: shards of one sweep share both.
+    /// The scene swept (shards of one sweep share it and `scene_sha256`).
     pub scene: String,
     /// First 16 hex digits of the scene file's SHA-256.
     pub scene_sha256: String,
@@ -52,8 +52,7 @@ pub struct Row {
     pub missing: usize,
     /// Impacts of the run with no reference counterpart.
     pub extra: usize,
-    /// Worst |impact time error| (s), relative normal and tangential impulse errors, post-impact velocity
-    /// errors (m/s), over the paired impacts.
+    /// Worst `|impact time error|` over the paired impacts (s).
     pub impact_time_err: f64,
     /// Worst `|Lambda_N error| / Lambda_N,ref` over the paired impacts.
     pub lambda_n_rel_err: f64,

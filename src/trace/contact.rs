@@ -17,7 +17,7 @@ pub struct ContactPhase {
     pub obstacle_index: usize,
     /// The contact's mode during the phase.
     pub mode: ContactMode,
-    /// Start and end (s).
+    /// Start of the phase (s).
     pub start: f64,
     /// End of the phase (s); for a phase still open, the time the run has advanced it to.
     pub end: f64,
@@ -192,7 +192,7 @@ impl ContactHistory {
 pub struct ObstacleContact {
     /// Name of the obstacle.
     pub obstacle: String,
-    /// Time in persistent contact, sticking and sliding (s).
+    /// Time in persistent contact, any mode (s).
     pub time_in_contact: f64,
     /// Time sticking (s).
     pub time_sticking: f64,

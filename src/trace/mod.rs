@@ -26,15 +26,16 @@ pub struct ImpactRecord {
     pub obstacle_index: usize,
     /// Contact point, world frame (m).
     pub point: [f64; 2],
-    /// Line normal towards the body, and the line's tangent, at the impact.
+    /// Unit line normal towards the body (the free side) at the impact.
     pub normal: [f64; 2],
     /// The line's unit tangent at the impact (its `direction`): tangential quantities are signed along it.
     pub tangent: [f64; 2],
-    /// Normal and tangential contact velocities before the impact (m/s).
+    /// Normal contact velocity `gN'_A` before the impact (m/s, < 0 approaching).
     pub g_na: f64,
     /// Tangential contact velocity `gH'_A` before the impact, along `tangent` (m/s).
     pub g_ha: f64,
-    /// Compression and expansion impulses (N s); `null` where a side cannot split them.
+    /// Normal impulse of the compression phase `Lambda_NC` (N s); `null` where a side cannot split the impulse
+    /// into compression and expansion.
     pub lambda_nc: Option<f64>,
     /// Tangential impulse of the compression phase `Lambda_HC`, along `tangent` (N s); `null` where not split.
     pub lambda_hc: Option<f64>,
@@ -42,11 +43,11 @@ pub struct ImpactRecord {
     pub lambda_ne: Option<f64>,
     /// Tangential impulse of the expansion phase `Lambda_HE`, along `tangent` (N s); `null` where not split.
     pub lambda_he: Option<f64>,
-    /// Total normal and tangential impulse of the impact (N s).
+    /// Total normal impulse `Lambda_N` (N s): `Lambda_NC + Lambda_NE` where split.
     pub lambda_n: f64,
-    /// Total tangential impulse `Lambda_H = Lambda_HC + Lambda_HE`, along `tangent` (N s).
+    /// Total tangential impulse `Lambda_H`, along `tangent` (N s): `Lambda_HC + Lambda_HE` where split.
     pub lambda_h: f64,
-    /// Contact velocities after the impact (m/s).
+    /// Normal contact velocity `gN'_E` after the impact (m/s).
     pub g_ne: f64,
     /// Tangential contact velocity `gH'_E` after the impact, along `tangent` (m/s).
     pub g_he: f64,

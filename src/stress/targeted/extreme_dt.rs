@@ -40,13 +40,13 @@ pub struct ExtremeDtRow {
     pub missing: usize,
     /// Engine impacts the reference does not have.
     pub extra: usize,
-    /// Worst `|Lambda_N,engine / Lambda_N,ref - 1|` and `|t_engine - t_ref|` over the paired impacts.
+    /// Worst `|Lambda_N,engine / Lambda_N,ref - 1|` over the paired impacts.
     pub worst_lambda_n_rel: f64,
     /// Worst `|t_engine - t_ref|` over the paired impacts (s).
     pub worst_time_error: f64,
     /// Largest penetration of the exact shape at the engine's pose (m).
     pub max_penetration: f64,
-    /// `(E_end - E_0) / E_scale` of the engine and of the reference at the engine's end.
+    /// `(E_end - E_0) / E_scale` of the engine.
     pub engine_drift_rel: f64,
     /// The reference's `(E - E_0) / E_scale` at the engine's end time (or the reference's, if earlier).
     pub reference_drift_rel: f64,
