@@ -16,11 +16,20 @@ pub enum Shape {
     /// The paper's damper: the dome `y_b = p2 - p1 x_b^2`, `|x_b| <= half_width`, closed by its chord.
     Parabola(ParabolicArc),
     /// A disk of the given radius centred on the centre of mass.
-    Circle { radius: f64 },
+    Circle {
+        /// Radius (m).
+        radius: f64,
+    },
     /// An axis-aligned box `|x_b| <= hx, |y_b| <= hy`.
-    Box { half_extents: Vector2<f64> },
+    Box {
+        /// Half extents `(hx, hy)` (m).
+        half_extents: Vector2<f64>,
+    },
     /// A convex polygon, vertices counter-clockwise.
-    Polygon { vertices: Vec<Point2<f64>> },
+    Polygon {
+        /// Vertices, body frame (m).
+        vertices: Vec<Point2<f64>>,
+    },
 }
 
 /// The parabolic arc of the paper's section 4, `y_b = p2 - p1 x_b^2` for `|x_b| <= w`, with `p1 > 0` (a dome).

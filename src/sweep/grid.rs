@@ -72,9 +72,25 @@ impl Default for Grid {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Point {
     /// An engine point: one combination of the engine axes.
-    Engine { dt: f64, solver_iterations: usize, polygon_vertices: usize, precision: Precision, ccd: bool },
+    Engine {
+        /// Engine time step (s).
+        dt: f64,
+        /// Solver iterations per step.
+        solver_iterations: usize,
+        /// Points sampled on a parabolic arc.
+        polygon_vertices: usize,
+        /// Engine build.
+        precision: Precision,
+        /// Continuous collision detection on the body.
+        ccd: bool,
+    },
     /// An analytic point: the closed form (`rk4_step` 0) or RK4 at `rk4_step` (s).
-    Analytic { flight: FlightMethod, rk4_step: f64 },
+    Analytic {
+        /// Closed form or RK4.
+        flight: FlightMethod,
+        /// RK4 step (s); 0 for the closed form.
+        rk4_step: f64,
+    },
 }
 
 impl Grid {

@@ -80,20 +80,56 @@ impl ImpactRecord {
 #[serde(tag = "reason", rename_all = "kebab-case")]
 pub enum Termination {
     /// The scene's duration was reached.
-    Duration { t: f64 },
+    Duration {
+        /// Time at which the run ended (s).
+        t: f64,
+    },
     /// Impacts accumulated on one contact (Zeno): the bounces shrink geometrically towards `t`, after which the
     /// body would stay in persistent contact (which this run does not integrate).
-    Accumulation { t: f64, obstacle: String, last_impact: f64, ratio: f64, detail: String },
+    Accumulation {
+        /// The accumulation point, extrapolated from the last bounce intervals (the last impact's time where it
+        /// cannot be) (s).
+        t: f64,
+        /// Name of the obstacle the impacts accumulate on.
+        obstacle: String,
+        /// Time of the last impact resolved (s).
+        last_impact: f64,
+        /// Ratio of the last two bounce intervals (0 when fewer than three impacts on the obstacle, or when
+        /// the intervals do not shrink).
+        ratio: f64,
+        /// What happened, in words.
+        detail: String,
+    },
     /// The scene's impact limit was reached.
-    ImpactLimit { t: f64, limit: usize },
+    ImpactLimit {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// The limit (`analytic.max_impacts`).
+        limit: usize,
+    },
     /// The event search could not decide (should not happen; reported, never hidden).
-    SearchFailed { t: f64, detail: String },
+    SearchFailed {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// What happened, in words.
+        detail: String,
+    },
     /// The impact law produced a state that cannot go on: the contact left closing (an assumed regime with
     /// `Lambda_N < 0`), or a non-finite or runaway state (a flagged energy-gaining law feeding on itself).
-    Inadmissible { t: f64, detail: String },
+    Inadmissible {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// What happened, in words.
+        detail: String,
+    },
     /// Persistent contact with friction has no admissible contact state, or several different motions
     /// (Painleve's paradox); reported, not resolved.
-    Painleve { t: f64, detail: String },
+    Painleve {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// What happened, in words.
+        detail: String,
+    },
 }
 
 impl Termination {
