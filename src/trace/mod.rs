@@ -26,22 +26,30 @@ pub struct ImpactRecord {
     pub obstacle_index: usize,
     /// Contact point, world frame (m).
     pub point: [f64; 2],
-    /// Line normal towards the body, and the line's tangent, at the impact.
+    /// Unit line normal towards the body (the free side) at the impact.
     pub normal: [f64; 2],
+    /// The line's unit tangent at the impact (its `direction`): tangential quantities are signed along it.
     pub tangent: [f64; 2],
-    /// Normal and tangential contact velocities before the impact (m/s).
+    /// Normal contact velocity `gN'_A` before the impact (m/s, < 0 approaching).
     pub g_na: f64,
+    /// Tangential contact velocity `gH'_A` before the impact, along `tangent` (m/s).
     pub g_ha: f64,
-    /// Compression and expansion impulses (N s); `null` where a side cannot split them.
+    /// Normal impulse of the compression phase `Lambda_NC` (N s); `null` where a side cannot split the impulse
+    /// into compression and expansion.
     pub lambda_nc: Option<f64>,
+    /// Tangential impulse of the compression phase `Lambda_HC`, along `tangent` (N s); `null` where not split.
     pub lambda_hc: Option<f64>,
+    /// Normal impulse of the expansion phase `Lambda_NE` (N s); `null` where not split.
     pub lambda_ne: Option<f64>,
+    /// Tangential impulse of the expansion phase `Lambda_HE`, along `tangent` (N s); `null` where not split.
     pub lambda_he: Option<f64>,
-    /// Total normal and tangential impulse of the impact (N s).
+    /// Total normal impulse `Lambda_N` (N s): `Lambda_NC + Lambda_NE` where split.
     pub lambda_n: f64,
+    /// Total tangential impulse `Lambda_H`, along `tangent` (N s): `Lambda_HC + Lambda_HE` where split.
     pub lambda_h: f64,
-    /// Contact velocities after the impact (m/s).
+    /// Normal contact velocity `gN'_E` after the impact (m/s).
     pub g_ne: f64,
+    /// Tangential contact velocity `gH'_E` after the impact, along `tangent` (m/s).
     pub g_he: f64,
     /// Kinetic energy change from the impulse identity `1/2 Lambda . (g'_A + g'_E)` (J).
     pub delta_energy: f64,
@@ -72,20 +80,56 @@ impl ImpactRecord {
 #[serde(tag = "reason", rename_all = "kebab-case")]
 pub enum Termination {
     /// The scene's duration was reached.
-    Duration { t: f64 },
+    Duration {
+        /// Time at which the run ended (s).
+        t: f64,
+    },
     /// Impacts accumulated on one contact (Zeno): the bounces shrink geometrically towards `t`, after which the
     /// body would stay in persistent contact (which this run does not integrate).
-    Accumulation { t: f64, obstacle: String, last_impact: f64, ratio: f64, detail: String },
+    Accumulation {
+        /// The accumulation point, extrapolated from the last bounce intervals (the last impact's time where it
+        /// cannot be) (s).
+        t: f64,
+        /// Name of the obstacle the impacts accumulate on.
+        obstacle: String,
+        /// Time of the last impact resolved (s).
+        last_impact: f64,
+        /// Ratio of the last two bounce intervals (0 when fewer than three impacts on the obstacle, or when
+        /// the intervals do not shrink).
+        ratio: f64,
+        /// What happened, in words.
+        detail: String,
+    },
     /// The scene's impact limit was reached.
-    ImpactLimit { t: f64, limit: usize },
+    ImpactLimit {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// The limit (`analytic.max_impacts`).
+        limit: usize,
+    },
     /// The event search could not decide (should not happen; reported, never hidden).
-    SearchFailed { t: f64, detail: String },
+    SearchFailed {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// What happened, in words.
+        detail: String,
+    },
     /// The impact law produced a state that cannot go on: the contact left closing (an assumed regime with
     /// `Lambda_N < 0`), or a non-finite or runaway state (a flagged energy-gaining law feeding on itself).
-    Inadmissible { t: f64, detail: String },
+    Inadmissible {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// What happened, in words.
+        detail: String,
+    },
     /// Persistent contact with friction has no admissible contact state, or several different motions
     /// (Painleve's paradox); reported, not resolved.
-    Painleve { t: f64, detail: String },
+    Painleve {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// What happened, in words.
+        detail: String,
+    },
 }
 
 impl Termination {
@@ -123,17 +167,26 @@ impl Termination {
 /// The body's state where a run ended, with its energies.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FinalState {
+    /// Time at which the run ended (s).
     pub t: f64,
+    /// Centre-of-mass position, world frame (m).
     pub position: [f64; 2],
+    /// Body angle `phi` (rad).
     pub angle: f64,
+    /// Centre-of-mass velocity, world frame (m/s).
     pub velocity: [f64; 2],
+    /// Angular velocity `phi'` (rad/s).
     pub angular_velocity: f64,
+    /// Kinetic energy `1/2 q'^T M q'` (J).
     pub kinetic_energy: f64,
+    /// Potential energy `-m g . x`, zero at the world origin (J).
     pub potential_energy: f64,
+    /// `kinetic_energy + potential_energy` (J).
     pub total_energy: f64,
 }
 
 impl FinalState {
+    /// The final state of `s` at time `t`, with the body's energies under `gravity` (m/s^2).
     pub fn new(t: f64, s: &BodyState, body: &RigidBody, gravity: &nalgebra::Vector2<f64>) -> Self {
         let k = body.kinetic_energy(s);
         let p = body.potential_energy(s, gravity);
