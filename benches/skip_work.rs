@@ -18,7 +18,7 @@ use impact_xcheck::analytic::laws::resolve;
 use impact_xcheck::analytic::{flight::FlightMethod, simulate};
 use impact_xcheck::engine::{self, EngineOptions};
 use impact_xcheck::model::{ContactLaw, FrictionModel, ImpactLaw};
-use impact_xcheck::scene::file::ShapeFile;
+use impact_xcheck::scene::ShapeFile;
 use impact_xcheck::scene::{Scene, SceneFile};
 use impact_xcheck::stress::scene_text;
 

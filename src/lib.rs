@@ -21,7 +21,7 @@ pub mod gate;
 pub mod geometry;
 pub mod model;
 pub mod output;
-pub mod pipeline;
+mod pipeline;
 pub mod record;
 pub mod report;
 pub mod scene;
@@ -31,5 +31,5 @@ pub mod sweep;
 pub mod trace;
 
 pub use error::Error;
-pub use pipeline::{run_scene, RunOptions, RunResult};
+pub use pipeline::{reference_run, run_scene, RunOptions, RunResult};
 pub use scene::{Scene, SceneError};

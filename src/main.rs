@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
-use impact_xcheck::output::{console, write_atomic};
+use impact_xcheck::output::{printable, suite_line, write_atomic};
 use impact_xcheck::suite::{CheckPlan, CheckSettings, RunPlan, RunSettings};
 use impact_xcheck::{gate, record, report, stress, sweep, Error, Scene};
 
@@ -144,7 +144,7 @@ struct CheckArgs {
     #[arg(long)]
     accept: bool,
     /// Relative half-width of the bands --accept writes.
-    #[arg(long, default_value_t = gate::deviations::BAND_MARGIN)]
+    #[arg(long, default_value_t = gate::BAND_MARGIN)]
     band_margin: f64,
     /// Also write the verdicts as JUnit XML here.
     #[arg(long)]
@@ -270,7 +270,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
         }
     }
     let statuses: Vec<gate::Status> = outcome.scenes.iter().filter_map(|s| s.status).collect();
-    println!("\n{}", console::suite_line(&statuses, statuses.len(), outcome.scenes.len()));
+    println!("\n{}", suite_line(&statuses, statuses.len(), outcome.scenes.len()));
     let out = &plan.settings().out;
     match &outcome.index {
         Some(p) => println!(
@@ -297,7 +297,7 @@ fn check(args: CheckArgs) -> Result<ExitCode> {
     })?;
     let bar = indicatif::ProgressBar::new(plan.scenes().len() as u64);
     let outcome = plan.run(&|scene: &Scene| {
-        bar.set_message(console::printable(&scene.name));
+        bar.set_message(printable(&scene.name));
         bar.inc(1);
     })?;
     bar.finish_and_clear();
@@ -333,7 +333,7 @@ fn write_sweep(rows: &[sweep::Row], csv_path: &Path, scene: &str, figures: bool)
     let mut written = vec![csv_path.to_path_buf()];
     if figures {
         let dir = csv_path.parent().unwrap_or(Path::new("."));
-        for f in sweep::figures::sweep_figures(scene, rows) {
+        for f in sweep::sweep_figures(scene, rows) {
             written.extend(
                 report::write_figure(&f, dir)?.into_iter().filter(|p| p.extension().is_some_and(|x| x == "svg")),
             );

@@ -1,7 +1,7 @@
 //! The public pipeline: a scene in, every side's result out.
 //!
-//! `scene -> (analytic model | engine run) -> comparison`; outputs (summary, tables, gate) read a
-//! [`RunResult`] and never recompute.
+//! `scene -> (analytic model | engine run) -> comparison`; outputs (summary, tables, logs, reports, gate) read
+//! a [`RunResult`].
 
 use rayon::prelude::*;
 
@@ -25,6 +25,7 @@ pub struct RunOptions {
 /// Everything one scene produced.
 #[derive(Clone, Debug)]
 pub struct RunResult {
+    /// The scene as loaded.
     pub scene: Scene,
     /// The scene's own law.
     pub analytic: AnalyticRun,
@@ -32,7 +33,9 @@ pub struct RunResult {
     pub reference: AnalyticRun,
     /// Every law x friction model on the scene, when asked.
     pub laws: Vec<AnalyticRun>,
+    /// The engine's run, unless analytic only.
     pub engine: Option<EngineRun>,
+    /// The engine against the reference, unless analytic only.
     pub comparison: Option<Comparison>,
 }
 

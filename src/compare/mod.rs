@@ -6,10 +6,10 @@
 //! scene's `e` and `mu` (frictionless when `mu = 0`). The scene's own law is reported as well; the difference
 //! between the two is a difference of laws, the difference between the reference and the engine is the solver's.
 
-pub mod contact;
-pub mod metrics;
-pub mod pairing;
-pub mod scales;
+pub(crate) mod contact;
+pub(crate) mod metrics;
+pub(crate) mod pairing;
+pub(crate) mod scales;
 
 use serde::{Deserialize, Serialize};
 

@@ -12,12 +12,12 @@
 //! Moving lines are kinematic bodies in rapier ([`world`]); every gap and relative velocity here is measured
 //! against the line where it is at that time and relative to its velocity.
 
-pub mod contact;
-pub mod detect;
-pub mod run;
-pub mod screen;
-pub mod shape;
-pub mod world;
+pub(crate) mod contact;
+pub(crate) mod detect;
+pub(crate) mod run;
+pub(crate) mod screen;
+pub(crate) mod shape;
+pub(crate) mod world;
 
 use serde::{Deserialize, Serialize};
 

@@ -8,17 +8,18 @@
 //! - [`accept`]: rewrites the records from fresh measurements, keeping comments and findings;
 //! - [`render`]: terminal lines, JUnit XML and Markdown; [`diff`]: two result folders side by side.
 
-pub mod accept;
-pub mod agreement;
-pub mod deviations;
+pub(crate) mod accept;
+pub(crate) mod agreement;
+pub(crate) mod deviations;
 pub mod diff;
-pub mod metric;
-pub mod render;
-pub mod verdict;
+pub(crate) mod metric;
+pub(crate) mod render;
+pub(crate) mod verdict;
 
 pub use agreement::{Agreement, GateFileError};
-pub use deviations::{Deviations, Finding, Record};
+pub use deviations::{Deviations, Finding, Record, BAND_MARGIN};
 pub use metric::{Measurement, Metric, Unit};
+pub use render::findings_markdown;
 pub use verdict::{evaluate, Status, Verdict};
 
 /// The agreement and deviation files together: everything a verdict needs besides the measurement.

@@ -1,10 +1,11 @@
 //! Geometry: shapes, lines, contact frames. Pure functions of a pose; nothing here steps time.
 
-pub mod contact;
-pub mod line;
-pub mod proximity;
-pub mod shape;
+pub(crate) mod contact;
+pub(crate) mod line;
+pub(crate) mod proximity;
+pub(crate) mod shape;
 
 pub use contact::{delassus, ContactFrame};
 pub use line::{Line, LineAt, LineMotion};
+pub use proximity::{contact_frame, gap};
 pub use shape::{ParabolicArc, Shape};

@@ -8,7 +8,7 @@
 #[macro_use]
 mod named;
 mod contact;
-pub mod feature;
+pub(crate) mod feature;
 mod integration;
 mod law;
 mod side;

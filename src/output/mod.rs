@@ -1,11 +1,13 @@
 //! Outputs written to disk. Every file is written atomically: to a temporary file beside it, then renamed.
 
 mod atomic;
-pub mod console;
-pub mod summary;
-pub mod table;
+pub(crate) mod console;
+pub(crate) mod summary;
+pub(crate) mod table;
 
 pub use atomic::{write_atomic, AtomicFile};
+pub use console::{printable, suite_line};
+pub use summary::Summary;
 
 use std::path::Path;
 

@@ -1,19 +1,21 @@
 //! Reports: plotters figures (SVG for the page, PNG beside it, JSON of the plotted data) and HTML pages, one per
 //! scene and one for the suite. Reads a [`RunResult`] and the gate's verdicts; never recomputes a run.
 
-pub mod contact;
-pub mod figure;
-pub mod figures;
-pub mod findings;
-pub mod html;
-pub mod paper;
-pub mod plot;
+pub(crate) mod contact;
+pub(crate) mod figure;
+pub(crate) mod figures;
+pub(crate) mod findings;
+pub(crate) mod html;
+pub(crate) mod paper;
+pub(crate) mod plot;
 
 use std::path::{Path, PathBuf};
 
 use crate::gate::{verdict, Deviations, Gate, Status, Verdict};
 use crate::output::write_atomic;
 use crate::pipeline::RunResult;
+
+pub use paper::{load_all as load_paper_tables, PaperTable};
 
 /// A report that could not be written.
 #[derive(Debug, thiserror::Error)]

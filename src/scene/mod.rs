@@ -3,8 +3,8 @@
 //! Every error names the file, the field (a dotted path such as `body.shape.p1` or `obstacles[1].direction`)
 //! and what was expected.
 
-pub mod file;
-pub mod limits;
+pub(crate) mod file;
+pub(crate) mod limits;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -16,7 +16,7 @@ use crate::geometry::shape::{is_strictly_convex_ccw, polygon_area};
 use crate::geometry::{proximity, Line, LineMotion, ParabolicArc, Shape};
 use crate::model::BodyState;
 use crate::model::{ContactLaw, FlightMethod, FrictionModel};
-pub use file::{EngineFile, Precision, SceneFile};
+pub use file::{EngineFile, Precision, SceneFile, ShapeFile};
 
 /// A scene that failed to load.
 #[derive(Clone, Debug, PartialEq)]

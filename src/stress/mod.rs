@@ -22,16 +22,16 @@
 //! second even if the code under test loops forever. Whatever was not reached is listed in
 //! [`StressReport::not_reached`].
 
-pub mod case;
-pub mod invariants;
-pub mod random_scene;
-pub mod rng;
+pub(crate) mod case;
+pub(crate) mod invariants;
+pub(crate) mod random_scene;
+pub(crate) mod rng;
 pub mod scene_text;
-pub mod stability;
-pub mod stats;
+pub(crate) mod stability;
+pub(crate) mod stats;
 pub mod targeted;
-pub mod violation;
-pub mod watchdog;
+pub(crate) mod violation;
+pub(crate) mod watchdog;
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -43,11 +43,15 @@ use serde::Serialize;
 
 use crate::output::write_atomic;
 pub use case::{run_case, CaseMeasurements, CaseOutcome};
-pub use random_scene::{random_scene, Choice, ShapeKind};
-pub use stability::{stability_map, write_stability_map, StabilityMap};
+pub use invariants::GAP_TOL;
+pub use random_scene::{random_scene, Choice, RandomScene, ShapeKind};
+pub use stability::{
+    stability_map, write_stability_map, StabilityMap, SPEEDS as STABILITY_SPEEDS, STEPS as STABILITY_STEPS,
+};
 pub use stats::Distribution;
 pub use targeted::{Row, TargetedReport};
 pub use violation::{Finding, Violation, ViolationKind};
+pub use watchdog::{run_bounded, Outcome};
 
 /// What a stress run does.
 #[derive(Clone, Debug)]

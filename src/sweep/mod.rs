@@ -2,8 +2,8 @@
 //! exact closed-form model (analyse), CSV rows and figures (report). Shardable: `--shard i/n` runs a
 //! deterministic share of the grid, [`merge`] joins the shards' CSVs into the table one run would give.
 
-pub mod figures;
-pub mod grid;
+pub(crate) mod figures;
+pub(crate) mod grid;
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -17,6 +17,7 @@ use crate::compare::{self, pairing, ImpactErrors};
 use crate::engine::{self, EngineOptions};
 use crate::model::Side;
 use crate::scene::{Precision, Scene};
+pub use figures::sweep_figures;
 pub use grid::{Grid, Point, Shard};
 
 /// One measured grid point: a CSV row.

@@ -3,7 +3,7 @@
 //! Sign conventions follow the paper: `g_na < 0` while approaching, `g_ne >= 0` after, normal impulses
 //! positive, tangential quantities along the line's `direction`.
 
-pub mod contact;
+pub(crate) mod contact;
 
 use serde::{Deserialize, Serialize};
 

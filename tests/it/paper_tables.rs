@@ -2,12 +2,12 @@
 
 use std::path::PathBuf;
 
-use impact_xcheck::report::paper::{load_all, PaperTable};
+use impact_xcheck::report::{load_paper_tables, PaperTable};
 use nalgebra::{Matrix2, Point2, Vector2};
 
 use impact_xcheck::analytic::laws::resolve;
 use impact_xcheck::analytic::simulate;
-use impact_xcheck::geometry::proximity::contact_frame;
+use impact_xcheck::geometry::contact_frame;
 use impact_xcheck::model::BodyState;
 use impact_xcheck::model::{ContactLaw, FrictionModel, ImpactLaw};
 use impact_xcheck::Scene;
@@ -19,7 +19,7 @@ fn root() -> PathBuf {
 }
 
 fn tables() -> Vec<Table> {
-    let all = load_all(&root().join("reference/paper")).unwrap();
+    let all = load_paper_tables(&root().join("reference/paper")).unwrap();
     all.into_iter().filter(|t| (2..=6).contains(&t.table)).collect()
 }
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use impact_xcheck::compare::compare;
 use impact_xcheck::engine::{self, EngineOptions};
-use impact_xcheck::pipeline::reference_run;
+use impact_xcheck::reference_run;
 use impact_xcheck::Scene;
 
 fn root() -> PathBuf {

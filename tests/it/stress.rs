@@ -12,8 +12,8 @@ use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 
 use impact_xcheck::model::{FrictionModel, ImpactLaw};
 use impact_xcheck::stress::targeted::{self, Row};
-use impact_xcheck::stress::watchdog::{run_bounded, Outcome};
 use impact_xcheck::stress::{self, Choice, Finding, ShapeKind, StressConfig, ViolationKind};
+use impact_xcheck::stress::{run_bounded, Outcome};
 use impact_xcheck::Scene;
 
 /// A deterministic proptest configuration: `cases` cases from a fixed seed, no shrinking (a seed shrinks to
@@ -46,7 +46,7 @@ fn random_case(seed: u64, choice: Choice, engine: bool) -> Result<stress::CaseOu
     }
 }
 
-fn random_scene_or_fail(seed: u64, choice: Choice) -> Result<stress::random_scene::RandomScene, String> {
+fn random_scene_or_fail(seed: u64, choice: Choice) -> Result<stress::RandomScene, String> {
     stress::random_scene(seed, 0, choice).map_err(|r| format!("generated scene rejected: {}\n{}", r.error, r.text))
 }
 
@@ -320,7 +320,7 @@ fn degenerate_parabolas_do_not_penetrate() {
     let r = rows(targeted::degenerate::cases(), Duration::from_secs(10));
     print_rows(&r);
     for row in r.iter().flatten() {
-        assert!(row.min_gap >= -stress::invariants::GAP_TOL, "{}: gap {:e} m", row.label, row.min_gap);
+        assert!(row.min_gap >= -stress::GAP_TOL, "{}: gap {:e} m", row.label, row.min_gap);
         assert_ne!(row.termination, "search-failed", "{}", row.label);
         assert!(row.impacts > 0, "{}: no impact", row.label);
     }
@@ -353,7 +353,7 @@ fn stability_map_is_written() {
         assert!(names.iter().any(|x| x == n), "{n} not written: {names:?}");
         assert!(std::fs::metadata(dir.path().join(n)).unwrap().len() > 0, "{n} is empty");
     }
-    let cells = stress::stability::STEPS.len() * stress::stability::SPEEDS.len();
+    let cells = stress::STABILITY_STEPS.len() * stress::STABILITY_SPEEDS.len();
     assert_eq!(csv.lines().count(), cells + 1);
     let svg = std::fs::read_to_string(dir.path().join("stability-map.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("Disk on a floor"));
