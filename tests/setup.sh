@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Test set-up: for tests/mcap.rs the independent MCAP reader (PyPI `mcap`, `mcap-protobuf-support`) and the
-# official Foxglove protobuf definitions (PyPI `foxglove-schemas-protobuf`); for tests/report.rs Debian's
+# Test set-up: for tests/it/mcap.rs the independent MCAP reader (PyPI `mcap`, `mcap-protobuf-support`) and the
+# official Foxglove protobuf definitions (PyPI `foxglove-schemas-protobuf`); for tests/it/report.rs Debian's
 # Chromium. Idempotent: does nothing that is already done.
 #
 #   bash tests/setup.sh
@@ -25,7 +25,7 @@ else
         mcap-protobuf-support foxglove-schemas-protobuf
 fi
 
-# tests/report.rs renders the HTML reports in a real browser: Debian's Chromium.
+# tests/it/browser.rs renders the HTML reports in a real browser: Debian's Chromium.
 if command -v chromium >/dev/null 2>&1; then
     echo "setup: chromium present"
 elif command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
@@ -33,6 +33,6 @@ elif command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
 else
-    echo "setup: tests/report.rs needs Chromium; install Debian's 'chromium' package (as root: apt-get install chromium)" >&2
+    echo "setup: tests/it/browser.rs needs Chromium; install Debian's 'chromium' package (as root: apt-get install chromium)" >&2
     exit 1
 fi

@@ -35,7 +35,7 @@
 //!   kinetic energy the friction takes, also in the step where the slip stops); the end value alone would book
 //!   no work in that step and the start value too much. Pairing `t0` with the current step's line velocity
 //!   instead would book `-m (u_k - u_(k-1))^2 / 2` per step on a contact that sticks to an accelerating line
-//!   (-1.25 mJ over 2 s on the vibrating platform of `tests/engine_contact.rs`, where it now books none).
+//!   (-1.25 mJ over 2 s on the vibrating platform of `tests/it/engine_contact.rs`, where it now books none).
 //!   Accumulated per obstacle over its persistent contacts (`friction_work`, and each sample's cumulative
 //!   `friction_work`).
 //!

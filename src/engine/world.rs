@@ -30,7 +30,7 @@
 //!   (30 Hz / damping 10 by default, half the static stiffness: `ContactWithCoulombFrictionBuilder::update`).
 //!   The world has one dynamic body and no joints, so `contact_softness` is only ever used by moving-line
 //!   contacts; it is set to the static values there, and moving and fixed lines are equally stiff
-//!   (`tests/engine_contact.rs` measures the same landing on both).
+//!   (`tests/it/engine_contact.rs` measures the same landing on both).
 
 use crate::engine::detect::StepContact;
 use crate::engine::run::Backend;

@@ -13,7 +13,7 @@ pub fn counts<I: IntoIterator<Item = Status>>(statuses: I) -> String {
         n[Status::ALL.iter().position(|x| *x == s).expect("every status is listed")] += 1;
     }
     let parts: Vec<String> =
-        Status::ALL.iter().zip(n).filter(|(_, k)| *k > 0).map(|(s, k)| format!("{k} {}", s.name())).collect();
+        Status::ALL.iter().zip(n).filter(|(_, k)| *k > 0).map(|(s, k)| format!("{k} {}", s.counted(k))).collect();
     if parts.is_empty() {
         "none".into()
     } else {

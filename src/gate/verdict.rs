@@ -42,6 +42,19 @@ impl Status {
         }
     }
 
+    /// The verdict after a count of `n`: "1 agrees", "5 agree", "18 known deviations".
+    pub fn counted(self, n: usize) -> &'static str {
+        match (self, n) {
+            (Status::Agrees, 1) => "agrees",
+            (Status::Agrees, _) => "agree",
+            (Status::KnownDeviation, 1) => "known deviation",
+            (Status::KnownDeviation, _) => "known deviations",
+            (Status::NewDeviation, 1) => "new deviation",
+            (Status::NewDeviation, _) => "new deviations",
+            (s, _) => s.name(),
+        }
+    }
+
     /// Whether this verdict fails the gate (exit 1): the engine changed, or a deviation is not recorded.
     pub fn fails(self) -> bool {
         matches!(self, Status::Improved | Status::NewDeviation | Status::Regressed)

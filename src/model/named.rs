@@ -4,15 +4,8 @@
 //! `Display`, `FromStr` and serde (a plain string; an unknown one gets serde's usual "unknown variant `x`,
 //! expected one of ..." error). No other code spells these names.
 
-/// Declares a unit-only enum with one name per value (see the module documentation).
-///
-/// ```ignore
-/// named_enum! {
-///     /// The restitution law.
-///     #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-///     pub enum ImpactLaw { /// Newton's. Newton = "newton", /// Poisson's. Poisson = "poisson" }
-/// }
-/// ```
+/// Declares a unit-only enum with one name per value (see the module documentation): each variant is
+/// written `Variant = "name"` with its doc comment, the enum's derives above it; `law.rs` shows it in use.
 macro_rules! named_enum {
     (
         $(#[$meta:meta])*

@@ -9,7 +9,7 @@ use crate::scene::{EngineFile, Scene, SceneError, SceneFile};
 
 /// A scene file with one body and no obstacle yet, default analytic and engine settings, except that the
 /// analytic side stops at an accumulation of impacts (`persistent_contact = false`): the stress invariants are
-/// those of flight and impacts; persistent contact has its own closed-form tests (tests/persistent_contact.rs).
+/// those of flight and impacts; persistent contact has its own closed-form tests (tests/it/persistent_contact.rs).
 pub fn scene_file(name: &str, description: &str, duration: f64, gravity: [f64; 2], body: BodyFile) -> SceneFile {
     SceneFile {
         name: name.to_string(),

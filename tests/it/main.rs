@@ -22,6 +22,8 @@ mod mcap;
 mod paper_tables;
 /// Persistent contact: sliding, sticking, rolling, the wedged damper.
 mod persistent_contact;
+/// README's counts against the repository.
+mod readme;
 /// Reports: pages, figures and their data against summary.json.
 mod report;
 /// Malformed scene files: the file, the field, what was expected; exit 2, nothing written.

@@ -1,5 +1,5 @@
 //! The HTML reports: well formed, every referenced figure present and non-trivial, figure data equal to the
-//! summary it came from, findings that read right, long tables folded. (tests/browser.rs renders them.)
+//! summary it came from, findings that read right, long tables folded. (tests/it/browser.rs renders them.)
 
 use std::path::Path;
 use std::process::Command;
