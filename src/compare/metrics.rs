@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::analytic::AnalyticRun;
+use super::ReferenceSample;
 use crate::engine::EngineRun;
 use crate::scene::Scene;
 use crate::trace::ImpactRecord;
@@ -84,14 +84,14 @@ pub const DIVERGENCE_THRESHOLD: f64 = 0.01;
 
 impl RunMetrics {
     /// Measures an engine run against the reference run on the engine's samples up to `horizon` (s).
-    pub fn measure(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun, horizon: f64) -> RunMetrics {
+    pub fn measure(scene: &Scene, engine: &EngineRun, reference: &[ReferenceSample], horizon: f64) -> RunMetrics {
         let mut m = RunMetrics { divergence_threshold: DIVERGENCE_THRESHOLD, ..RunMetrics::default() };
         let (mut sum_p, mut sum_a) = (0.0, 0.0);
         let energy =
             |s: &crate::model::BodyState| scene.body.kinetic_energy(s) + scene.body.potential_energy(s, &scene.gravity);
         let e0 = energy(&scene.initial);
-        for s in engine.samples.iter().filter(|s| s.t <= horizon) {
-            let r = reference.trajectory.state_at(s.t);
+        for (s, rs) in engine.samples.iter().zip(reference).filter(|(s, _)| s.t <= horizon) {
+            let r = rs.state;
             let dp = ((s.position[0] - r.position.x).powi(2) + (s.position[1] - r.position.y).powi(2)).sqrt();
             let da = (s.angle - r.angle).abs();
             m.position_error_max = m.position_error_max.max(dp);
@@ -103,7 +103,7 @@ impl RunMetrics {
                 m.divergence_time = Some(s.t);
             }
             m.energy_drift_engine = s.kinetic_energy + s.potential_energy - e0;
-            m.energy_drift_reference = energy(&r) - e0;
+            m.energy_drift_reference = rs.kinetic_energy + rs.potential_energy - e0;
         }
         if m.samples > 0 {
             m.position_error_rms = (sum_p / m.samples as f64).sqrt();

@@ -7,6 +7,7 @@
 //! between the two is a difference of laws, the difference between the reference and the engine is the solver's.
 
 pub(crate) mod contact;
+mod grid;
 pub(crate) mod metrics;
 pub(crate) mod pairing;
 pub(crate) mod scales;
@@ -18,6 +19,7 @@ use crate::engine::EngineRun;
 use crate::model::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::scene::Scene;
 pub use contact::ContactComparison;
+pub use grid::ReferenceSample;
 pub use metrics::{ImpactErrors, RunMetrics};
 pub use scales::SceneScales;
 
@@ -87,6 +89,10 @@ pub struct Comparison {
     pub contact: ContactComparison,
     /// The scene's time step, body size and energy scale, against which agreement is judged.
     pub scales: SceneScales,
+    /// The reference at each engine sample, index for index with the engine's samples (not written to
+    /// summary.json: it is the reference's trajectory, which the summary has).
+    #[serde(skip)]
+    pub reference_on_engine_grid: Vec<ReferenceSample>,
 }
 
 /// Below this approach speed an "impact" is a touch that starts persistent contact (a body set down on a line,
@@ -136,15 +142,17 @@ pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Co
     let unpaired = |side: &[crate::trace::ImpactRecord], idx: &[usize]| -> Vec<Unpaired> {
         idx.iter().map(|&i| Unpaired { index: i, t: side[i].t, obstacle: side[i].obstacle.clone() }).collect()
     };
+    let on_grid = grid::on_engine_grid(scene, reference, engine, horizon);
     Comparison {
         reference: reference.law,
         horizon,
         missing: unpaired(&reference.impacts, &matched.missing),
         extra: unpaired(&engine.impacts, &matched.extra),
-        run: RunMetrics::measure(scene, reference, engine, horizon),
+        run: RunMetrics::measure(scene, engine, &on_grid, horizon),
         contact: contact::compare(scene, &reference.contact, &engine.contact, horizon),
-        scales: SceneScales::measure(scene, reference, engine, horizon),
+        scales: SceneScales::measure(scene, reference, engine, &on_grid, horizon),
         pairs,
         worst,
+        reference_on_engine_grid: on_grid,
     }
 }

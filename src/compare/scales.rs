@@ -7,6 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::ReferenceSample;
 use crate::analytic::AnalyticRun;
 use crate::engine::EngineRun;
 use crate::scene::Scene;
@@ -27,14 +28,21 @@ pub struct SceneScales {
 
 impl SceneScales {
     /// Measures the scales from the scene and the reference run, up to `horizon`.
-    pub fn measure(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun, horizon: f64) -> SceneScales {
+    pub fn measure(
+        scene: &Scene,
+        reference: &AnalyticRun,
+        engine: &EngineRun,
+        on_grid: &[ReferenceSample],
+        horizon: f64,
+    ) -> SceneScales {
         let body = &scene.body;
         let length = body.shape.bounding_radius();
         let kinetic = engine
             .samples
             .iter()
-            .filter(|s| s.t <= horizon)
-            .map(|s| body.kinetic_energy(&reference.trajectory.state_at(s.t)))
+            .zip(on_grid)
+            .filter(|(s, _)| s.t <= horizon)
+            .map(|(_, r)| r.kinetic_energy)
             .fold(body.kinetic_energy(&scene.initial), f64::max);
         let weight = body.mass * scene.gravity.norm() * length;
         let friction = reference.contact.total_friction_work().abs();

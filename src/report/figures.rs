@@ -251,15 +251,15 @@ fn errors_over_time(r: &RunResult) -> Figure {
         "position [m], angle [rad], energy / 1000 [J]",
     );
     let step = (e.samples.len() / 2000).max(1);
-    let within = e.samples.iter().step_by(step).filter(|s| s.t <= c.horizon);
+    let within = e.samples.iter().zip(&c.reference_on_engine_grid).step_by(step).filter(|(s, _)| s.t <= c.horizon);
     let (mut p, mut a, mut en) = (Vec::new(), Vec::new(), Vec::new());
     let e0 = r.scene.body.kinetic_energy(&r.scene.initial)
         + r.scene.body.potential_energy(&r.scene.initial, &r.scene.gravity);
-    for s in within {
-        let x = r.reference.trajectory.state_at(s.t);
+    for (s, rs) in within {
+        let x = rs.state;
         p.push([s.t, ((s.position[0] - x.position.x).powi(2) + (s.position[1] - x.position.y).powi(2)).sqrt()]);
         a.push([s.t, s.angle - x.angle]);
-        let ex = r.scene.body.kinetic_energy(&x) + r.scene.body.potential_energy(&x, &r.scene.gravity) - e0;
+        let ex = rs.kinetic_energy + rs.potential_energy - e0;
         en.push([s.t, (s.kinetic_energy + s.potential_energy - e0 - ex) / 1000.0]);
     }
     f = f.line("centre-of-mass distance [m]", Side::Engine, Mark::Line, p);
