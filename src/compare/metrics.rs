@@ -63,9 +63,9 @@ pub struct RunMetrics {
     pub angle_error_max: f64,
     /// Root-mean-square angle difference (rad).
     pub angle_error_rms: f64,
-    /// First time the centre-of-mass distance exceeds [`DIVERGENCE_THRESHOLD`], if it does.
+    /// First time the centre-of-mass distance exceeds `DIVERGENCE_THRESHOLD`, if it does.
     pub divergence_time: Option<f64>,
-    /// The distance used for `divergence_time`: [`DIVERGENCE_THRESHOLD`] (m).
+    /// The distance used for `divergence_time`: `DIVERGENCE_THRESHOLD` (m).
     pub divergence_threshold: f64,
     /// Largest penetration of the exact shape at the engine's pose (m).
     pub max_penetration: f64,

@@ -3,13 +3,13 @@
 //! Nothing here knows about the analytic side: it consumes a [`Scene`] and produces the shared vocabulary of
 //! [`crate::trace`].
 //!
-//! - [`shape`]: the collision shape for each scene shape and its area / polar-moment report;
-//! - [`world`]: the rapier world built from a scene, one adapter written once for both precisions;
-//! - [`detect`]: impact detection from contact impulses (the definition of an engine impact is there);
-//! - [`contact`]: persistent contact, its phases, forces and friction work (its definition is there);
-//! - [`run`]: the step loop, and [`screen`], which spares it the exact gap far from the lines.
+//! - `shape`: the collision shape for each scene shape and its area / polar-moment report;
+//! - `world`: the rapier world built from a scene, one adapter written once for both precisions;
+//! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
+//! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
+//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines.
 //!
-//! Moving lines are kinematic bodies in rapier ([`world`]); every gap and relative velocity here is measured
+//! Moving lines are kinematic bodies in rapier (`world`); every gap and relative velocity here is measured
 //! against the line where it is at that time and relative to its velocity.
 
 pub(crate) mod contact;
@@ -78,7 +78,7 @@ pub struct ShapeReport {
 /// The result of one engine run.
 #[derive(Clone, Debug)]
 pub struct EngineRun {
-    /// Impacts in time order (see [`detect`] for the definition).
+    /// Impacts in time order (see `detect` for the definition).
     pub impacts: Vec<ImpactRecord>,
     /// Engine-side facts about each impact, index for index with `impacts`.
     pub impact_details: Vec<ImpactDetail>,
@@ -98,7 +98,7 @@ pub struct EngineRun {
     /// Problems of the run (degenerate collision shape, non-finite state, ...).
     pub warnings: Vec<String>,
     /// Persistent contact: phases, transitions, friction work, and (with `record_samples`) force samples per
-    /// obstacle (see [`contact`] for the definitions).
+    /// obstacle (see `contact` for the definitions).
     pub contact: ContactHistory,
 }
 

@@ -1,12 +1,12 @@
 //! The CI gate: tells agreement with exact mechanics from a known deviation from a regression.
 //!
-//! - [`agreement`]: what agreement means, one bound per [`Metric`] in the scene's own units
+//! - `agreement`: what agreement means, one bound per [`Metric`] in the scene's own units
 //!   (`reference/agreement.toml`, every bound with its physical reason);
-//! - [`deviations`]: where the pinned engine is outside agreement, the value and band recorded by
+//! - `deviations`: where the pinned engine is outside agreement, the value and band recorded by
 //!   `xcheck check --accept` and the finding people wrote (`reference/deviations.toml`);
-//! - [`verdict`]: each metric judged `agrees`, `known deviation`, `improved`, `new deviation` or `regressed`;
-//! - [`accept`]: rewrites the records from fresh measurements, keeping comments and findings;
-//! - [`render`]: terminal lines, JUnit XML and Markdown; [`diff`]: two result folders side by side.
+//! - `verdict`: each metric judged `agrees`, `known deviation`, `improved`, `new deviation` or `regressed`;
+//! - `accept`: rewrites the records from fresh measurements, keeping comments and findings;
+//! - `render`: terminal lines, JUnit XML and Markdown; [`diff`]: two result folders side by side.
 
 pub(crate) mod accept;
 pub(crate) mod agreement;

@@ -3,7 +3,7 @@
 //!
 //! This module sits at the bottom of the crate and imports nothing from it: the scene file, both sides and
 //! every output speak these words. A named value's name is spelled once, in its declaration
-//! ([`named_enum!`](named)); files, command line and reports all take it from there.
+//! (`named_enum!`); files, command line and reports all take it from there.
 
 #[macro_use]
 mod named;

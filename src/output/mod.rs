@@ -12,7 +12,7 @@ pub use summary::Summary;
 use std::path::Path;
 
 /// The output folder of scene `name` under `out`. Scene names are checked at validation
-/// ([`crate::scene::limits::check_name`]); this is the one place an output path is built from one, and it
+/// (`crate::scene::limits::check_name`); this is the one place an output path is built from one, and it
 /// refuses anything that is not a single plain path component, so no output can land outside `out`.
 pub fn scene_dir(out: &Path, name: &str) -> std::io::Result<std::path::PathBuf> {
     let mut parts = Path::new(name).components();

@@ -16,7 +16,7 @@ pub const SCHEMA_VERSION: u32 = 1;
 /// Top level of `summary.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Summary {
-    /// Version of this layout: [`SCHEMA_VERSION`].
+    /// Version of this layout: `SCHEMA_VERSION`.
     pub schema_version: u32,
     /// The scene's name.
     pub scene: String,
@@ -26,7 +26,7 @@ pub struct Summary {
     pub scene_sha256: String,
     /// Version of this harness (the crate's).
     pub harness_version: String,
-    /// Version of rapier2d the engine side is built against: [`RAPIER_VERSION`].
+    /// Version of rapier2d the engine side is built against: `RAPIER_VERSION`.
     pub rapier_version: String,
     /// The scene's own law.
     pub analytic: AnalyticSummary,

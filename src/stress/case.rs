@@ -31,7 +31,7 @@ pub struct CaseMeasurements {
     pub reference_impacts: usize,
     /// Impacts with an "energy gained" warning, in the scene's law and the reference.
     pub flagged_energy_gains: usize,
-    /// Analytic `(E_end - E_0) / E_scale` ([`super::invariants::energy_scale`]).
+    /// Analytic `(E_end - E_0) / E_scale` (`super::invariants::energy_scale`).
     pub analytic_energy_drift_rel: f64,
     /// Smallest exact gap seen by the sweeps (m).
     pub min_gap: f64,

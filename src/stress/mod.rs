@@ -6,17 +6,17 @@
 //!                                       summary statistics, targeted rows, stability map, not reached }
 //! ```
 //!
-//! - [`rng`]: the seeded generator (`--seed` reproduces a run);
+//! - `rng`: the seeded generator (`--seed` reproduces a run);
 //! - [`scene_text`]: scenes written as TOML and parsed back, so every scene is a valid scene file;
-//! - [`random_scene`](mod@random_scene): the random scenes;
-//! - [`invariants`]: the analytic invariants, checked from the outputs (certified gap sweep, energy);
-//! - [`case`]: one random case through both sides under `catch_unwind`;
+//! - `random_scene`: the random scenes;
+//! - `invariants`: the analytic invariants, checked from the outputs (certified gap sweep, energy);
+//! - `case`: one random case through both sides under `catch_unwind`;
 //! - [`targeted`]: the targeted cases;
-//! - [`stability`]: the engine's stability map (figure and CSV);
-//! - [`stats`], [`violation`]: summary statistics and what a violation carries.
+//! - `stability`: the engine's stability map (figure and CSV);
+//! - `stats`, `violation`: summary statistics and what a violation carries.
 //!
 //! The run takes its units in this order: the targeted cases' rows, the stability map, then the random cases
-//! (each phase in parallel). A unit runs on its own thread ([`watchdog`]) and is started only before the
+//! (each phase in parallel). A unit runs on its own thread (`watchdog`) and is started only before the
 //! deadline; it is waited for until `case_timeout` (then it is abandoned and reported as a hang) or until the
 //! deadline plus one second (then it is listed as not reached), so a run ends within its budget plus about a
 //! second even if the code under test loops forever. Whatever was not reached is listed in

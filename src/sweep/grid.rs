@@ -130,7 +130,7 @@ impl Grid {
     }
 
     /// Checks the grid against a scene of `duration` seconds: every point within the scene limits
-    /// ([`crate::scene::limits`]), so that no grid point runs without bound.
+    /// (`crate::scene::limits`), so that no grid point runs without bound.
     pub fn validate_for(&self, duration: f64) -> Result<(), String> {
         use crate::scene::limits;
         self.validate()?;
