@@ -1,0 +1,331 @@
+//! Scene validation: from the file's serde types to the model both sides consume, one section at a time. Each
+//! check names the field (a dotted path), what was expected and what was found.
+
+use nalgebra::{Point2, Vector2};
+
+use super::file::{self, SceneFile};
+use super::limits::{self, Violation};
+use super::{AnalyticSettings, Scene, SceneError};
+use crate::body::RigidBody;
+use crate::geometry::shape::{is_strictly_convex_ccw, polygon_area};
+use crate::geometry::{proximity, Line, LineMotion, ParabolicArc, Shape};
+use crate::model::{BodyState, ContactLaw, FlightMethod, FrictionModel};
+
+/// The failed check: field, what was expected, what was found.
+fn invalid<T>(field: &str, expected: &str, found: String) -> Result<T, Violation> {
+    Err((field.to_string(), expected.to_string(), found))
+}
+
+fn finite_positive(v: f64) -> bool {
+    v.is_finite() && v > 0.0
+}
+
+/// Validates a parsed scene file (`text` and `path` are kept in the scene and name it in errors).
+pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Result<Scene, SceneError> {
+    let checked = (|| {
+        name_duration_gravity(&raw)?;
+        let (body, initial) = body(&raw)?;
+        let obstacles = obstacles(&raw, &body, &initial)?;
+        let contact = contact_law(&raw)?;
+        let analytic = analytic_settings(&raw)?;
+        log_settings(&raw)?;
+        engine_settings(&raw)?;
+        Ok((body, initial, obstacles, contact, analytic))
+    })();
+    let (body, initial, obstacles, contact, analytic) = checked.map_err(|(field, expected, found): Violation| {
+        SceneError { file: path.to_path_buf(), field, expected, found, location: None }
+    })?;
+    Ok(Scene {
+        name: raw.name.clone(),
+        description: raw.description.clone(),
+        source: path.to_path_buf(),
+        source_text: text.to_string(),
+        duration: raw.duration,
+        gravity: Vector2::new(raw.gravity[0], raw.gravity[1]),
+        body,
+        initial,
+        obstacles,
+        contact,
+        analytic,
+        engine: raw.engine.clone(),
+        log_rate_hz: raw.log.rate_hz,
+    })
+}
+
+/// The scene's name, duration and gravity.
+fn name_duration_gravity(raw: &SceneFile) -> Result<(), Violation> {
+    limits::check_name(&raw.name)?;
+    if !finite_positive(raw.duration) {
+        return invalid("duration", "a positive number of seconds", raw.duration.to_string());
+    }
+    if !raw.gravity.iter().all(|g| g.is_finite()) {
+        return invalid("gravity", "two finite numbers", format!("{:?}", raw.gravity));
+    }
+    Ok(())
+}
+
+/// The body: mass properties, initial state, shape; then the work limits that depend on its size.
+fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
+    let b = &raw.body;
+    if !finite_positive(b.mass) {
+        return invalid("body.mass", "a positive mass in kg", b.mass.to_string());
+    }
+    if !finite_positive(b.inertia) {
+        return invalid("body.inertia", "a positive moment of inertia in kg m^2", b.inertia.to_string());
+    }
+    for (field, v) in [
+        ("body.position", b.position.to_vec()),
+        ("body.velocity", b.velocity.to_vec()),
+        ("body.angle", vec![b.angle]),
+        ("body.angular_velocity", vec![b.angular_velocity]),
+    ] {
+        if !v.iter().all(|x| x.is_finite()) {
+            return invalid(field, "finite numbers", format!("{v:?}"));
+        }
+    }
+    let shape = match &b.shape {
+        file::ShapeFile::Parabola { p1, p2, half_width } => {
+            if !finite_positive(*p1) {
+                return invalid(
+                    "body.shape.p1",
+                    "p1 > 0 (a dome y = p2 - p1 x^2; the paper's printed p1 = -2 means p1 = 2 here)",
+                    p1.to_string(),
+                );
+            }
+            if !p2.is_finite() {
+                return invalid("body.shape.p2", "a finite number", p2.to_string());
+            }
+            if !finite_positive(*half_width) {
+                return invalid("body.shape.half_width", "a positive half width", half_width.to_string());
+            }
+            Shape::Parabola(ParabolicArc { p1: *p1, p2: *p2, half_width: *half_width })
+        }
+        file::ShapeFile::Circle { radius } => {
+            if !finite_positive(*radius) {
+                return invalid("body.shape.radius", "a positive radius", radius.to_string());
+            }
+            Shape::Circle { radius: *radius }
+        }
+        file::ShapeFile::Box { half_extents } => {
+            if !half_extents.iter().all(|h| finite_positive(*h)) {
+                return invalid("body.shape.half_extents", "two positive half extents", format!("{half_extents:?}"));
+            }
+            Shape::Box { half_extents: Vector2::new(half_extents[0], half_extents[1]) }
+        }
+        file::ShapeFile::Polygon { points } => {
+            if points.len() > limits::MAX_POLYGON_POINTS {
+                return invalid(
+                    "body.shape.points",
+                    &format!("at most {} points", limits::MAX_POLYGON_POINTS),
+                    points.len().to_string(),
+                );
+            }
+            if points.len() < 3 || !points.iter().flatten().all(|x| x.is_finite()) {
+                return invalid("body.shape.points", "at least 3 finite points", format!("{} points", points.len()));
+            }
+            let mut v: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
+            if polygon_area(&v) < 0.0 {
+                v.reverse();
+            }
+            if !is_strictly_convex_ccw(&v) {
+                return invalid(
+                    "body.shape.points",
+                    "a strictly convex polygon (no reflex or collinear vertex, no self-intersection)",
+                    format!("{points:?}"),
+                );
+            }
+            Shape::Polygon { vertices: v }
+        }
+    };
+    limits::check(raw, shape.bounding_radius())?;
+    let body = RigidBody { mass: b.mass, inertia: b.inertia, shape };
+    let initial = BodyState {
+        position: Point2::new(b.position[0], b.position[1]),
+        angle: b.angle,
+        velocity: Vector2::new(b.velocity[0], b.velocity[1]),
+        omega: b.angular_velocity,
+    };
+    Ok((body, initial))
+}
+
+/// The obstacles: named lines (moving or not) with the body starting clear of each.
+fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<Vec<Line>, Violation> {
+    if raw.obstacles.is_empty() {
+        return invalid("obstacles", "at least one [[obstacles]] entry", "none".into());
+    }
+    let mut obstacles = Vec::new();
+    for (i, o) in raw.obstacles.iter().enumerate() {
+        let field = |f: &str| format!("obstacles[{i}].{f}");
+        if o.name.is_empty() || raw.obstacles[..i].iter().any(|p| p.name == o.name) {
+            return invalid(&field("name"), "a non-empty name, unique among the obstacles", format!("{:?}", o.name));
+        }
+        if !o.point.iter().all(|x| x.is_finite()) {
+            return invalid(&field("point"), "two finite numbers", format!("{:?}", o.point));
+        }
+        let motion = match &o.motion {
+            None => LineMotion::default(),
+            Some(m) => {
+                if !m.velocity.iter().all(|x| x.is_finite()) {
+                    return invalid(&field("motion.velocity"), "two finite numbers (m/s)", format!("{:?}", m.velocity));
+                }
+                for (name, v) in [("amplitude", m.amplitude), ("phase", m.phase)] {
+                    if !v.is_finite() {
+                        return invalid(&field(&format!("motion.{name}")), "a finite number", v.to_string());
+                    }
+                }
+                if !(m.frequency.is_finite() && m.frequency >= 0.0) {
+                    return invalid(&field("motion.frequency"), "a frequency >= 0 in Hz", m.frequency.to_string());
+                }
+                let amplitude = if m.amplitude == 0.0 {
+                    Vector2::zeros()
+                } else {
+                    let Some(axis) = m.axis.map(|a| Vector2::new(a[0], a[1])).filter(|a| finite_positive(a.norm()))
+                    else {
+                        return invalid(
+                            &field("motion.axis"),
+                            "a non-zero direction of oscillation (required with a non-zero amplitude)",
+                            format!("{:?}", m.axis.map(|a| a.0)),
+                        );
+                    };
+                    axis.normalize() * m.amplitude
+                };
+                LineMotion {
+                    velocity: Vector2::new(m.velocity[0], m.velocity[1]),
+                    amplitude,
+                    frequency: m.frequency,
+                    phase: m.phase,
+                }
+            }
+        };
+        let dir = Vector2::new(o.direction[0], o.direction[1]);
+        let start = Point2::new(o.point[0], o.point[1]) + motion.displacement(0.0);
+        let Some(line) = Line::new(&o.name, start, dir, initial.position) else {
+            return invalid(
+                &field("direction"),
+                "a non-zero direction of a line that does not pass through the body's centre of mass",
+                format!("{:?}", o.direction),
+            );
+        };
+        // The free side is decided where the line is at t = 0; `point` is the displacement-zero position.
+        let line = Line { point: Point2::new(o.point[0], o.point[1]), ..line }.with_motion(motion);
+        let g = proximity::gap(&body.shape, &initial, &line.at(0.0));
+        if g < -1e-12 {
+            return invalid(
+                "body.position",
+                &format!("the body clear of obstacle '{}' (gap >= 0)", o.name),
+                format!("a penetration of {:.6} m", -g),
+            );
+        }
+        obstacles.push(line);
+    }
+    Ok(obstacles)
+}
+
+/// The contact law: restitution in [0, 1], a friction coefficient where friction is asked for.
+fn contact_law(raw: &SceneFile) -> Result<ContactLaw, Violation> {
+    let c = &raw.contact;
+    if !(0.0..=1.0).contains(&c.restitution) {
+        return invalid("contact.restitution", "a coefficient of restitution in [0, 1]", c.restitution.to_string());
+    }
+    let mu = match (c.friction, c.mu) {
+        (FrictionModel::None, m) => m.unwrap_or(0.0),
+        (_, None) => return invalid("contact.mu", "a friction coefficient (required with friction)", "nothing".into()),
+        (_, Some(m)) => m,
+    };
+    if !(mu.is_finite() && mu >= 0.0) {
+        return invalid("contact.mu", "a friction coefficient >= 0", mu.to_string());
+    }
+    Ok(ContactLaw {
+        law: c.law,
+        friction: c.friction,
+        restitution: c.restitution,
+        mu: if c.friction == FrictionModel::None { 0.0 } else { mu },
+    })
+}
+
+/// The exact side's settings.
+fn analytic_settings(raw: &SceneFile) -> Result<AnalyticSettings, Violation> {
+    let a = &raw.analytic;
+    let rk4_step = match (a.flight, a.rk4_step) {
+        (FlightMethod::Rk4, None) => {
+            return invalid(
+                "analytic.rk4_step",
+                "a positive step in seconds (required with flight = \"rk4\")",
+                "nothing".into(),
+            )
+        }
+        (_, Some(h)) if !finite_positive(h) => {
+            return invalid("analytic.rk4_step", "a positive step in seconds", h.to_string())
+        }
+        (_, h) => h.unwrap_or(0.0),
+    };
+    if a.max_impacts == 0 {
+        return invalid("analytic.max_impacts", "at least 1", "0".into());
+    }
+    if !finite_positive(a.zeno_speed) {
+        return invalid("analytic.zeno_speed", "a positive speed in m/s", a.zeno_speed.to_string());
+    }
+    for (field, v) in [
+        ("analytic.contact_rtol", a.contact_rtol),
+        ("analytic.contact_atol", a.contact_atol),
+        ("analytic.sample_interval", a.sample_interval),
+    ] {
+        if !finite_positive(v) {
+            return invalid(field, "a positive number", v.to_string());
+        }
+    }
+    Ok(AnalyticSettings {
+        flight: a.flight,
+        rk4_step,
+        max_impacts: a.max_impacts,
+        zeno_speed: a.zeno_speed,
+        contact_tolerance: crate::model::Tolerance { rtol: a.contact_rtol, atol: a.contact_atol },
+        sample_interval: a.sample_interval,
+        persistent_contact: a.persistent_contact,
+    })
+}
+
+/// The `[log]` table.
+fn log_settings(raw: &SceneFile) -> Result<(), Violation> {
+    if let Some(r) = raw.log.rate_hz {
+        if !finite_positive(r) {
+            return invalid("log.rate_hz", "a positive logging rate in samples per second", r.to_string());
+        }
+    }
+    Ok(())
+}
+
+/// The engine's settings.
+fn engine_settings(raw: &SceneFile) -> Result<(), Violation> {
+    let e = &raw.engine;
+    if !finite_positive(e.dt) {
+        return invalid("engine.dt", "a positive time step in seconds", e.dt.to_string());
+    }
+    if e.solver_iterations == 0 {
+        return invalid("engine.solver_iterations", "at least 1", "0".into());
+    }
+    if e.polygon_vertices < 3 {
+        return invalid("engine.polygon_vertices", "at least 3 points on the arc", e.polygon_vertices.to_string());
+    }
+    if !finite_positive(e.static_contact_natural_frequency) {
+        return invalid(
+            "engine.static_contact_natural_frequency",
+            "a positive frequency in Hz",
+            e.static_contact_natural_frequency.to_string(),
+        );
+    }
+    if !(e.static_contact_damping_ratio.is_finite() && e.static_contact_damping_ratio >= 0.0) {
+        return invalid(
+            "engine.static_contact_damping_ratio",
+            "a finite damping ratio >= 0",
+            e.static_contact_damping_ratio.to_string(),
+        );
+    }
+    if !finite_positive(e.stick_speed) {
+        return invalid("engine.stick_speed", "a positive slip speed in m/s", e.stick_speed.to_string());
+    }
+    if e.max_impact_steps == 0 {
+        return invalid("engine.max_impact_steps", "at least 1", "0".into());
+    }
+    Ok(())
+}
