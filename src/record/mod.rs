@@ -24,13 +24,16 @@
 //!
 //! - [`messages`]: the message types (the Foxglove SDK's and this project's) and their protobuf schemas;
 //! - [`sample`]: each side on the logging grid; [`scene`]: what the 3D panel draws;
-//! - [`writer`]: the file (merge by log time, metadata, attachment, atomic replacement);
+//! - [`writer`]: the log (merge by log time, metadata, attachment, atomic replacement); `container`: the
+//!   MCAP framing (chunks, indexes, summary, CRCs, compression);
 //! - [`inspect()`]: what a file holds, after checking it is whole.
 
+mod container;
 pub mod inspect;
 pub mod messages;
 pub mod sample;
 pub mod scene;
+mod side;
 pub mod writer;
 
 use std::fmt;

@@ -12,6 +12,7 @@ use foxglove::messages::{
 };
 
 use super::messages::{about_z, timestamp, xy};
+use super::side::LoggedSide;
 use crate::engine::shape::{arc_polygon, CollisionShape};
 use crate::geometry::{Line, Shape};
 use crate::trace::ImpactRecord;
@@ -20,11 +21,11 @@ use crate::trace::ImpactRecord;
 pub const WORLD: &str = "world";
 
 /// Colour of each side: the analytic model blue, the like-for-like reference green, the engine orange.
-pub fn side_color(side: &str) -> Color {
+pub fn side_color(side: LoggedSide) -> Color {
     match side {
-        "analytic" => Color { r: 0.12, g: 0.47, b: 0.71, a: 1.0 },
-        "reference" => Color { r: 0.17, g: 0.63, b: 0.17, a: 1.0 },
-        _ => Color { r: 1.0, g: 0.50, b: 0.05, a: 1.0 },
+        LoggedSide::Analytic => Color { r: 0.12, g: 0.47, b: 0.71, a: 1.0 },
+        LoggedSide::Reference => Color { r: 0.17, g: 0.63, b: 0.17, a: 1.0 },
+        LoggedSide::Engine => Color { r: 1.0, g: 0.50, b: 0.05, a: 1.0 },
     }
 }
 
@@ -128,17 +129,23 @@ fn update(e: SceneEntity) -> SceneUpdate {
 
 /// The body of one side, drawn once in frame `frame` (the side's body frame) and locked to it: the outline,
 /// a dot at the centre of mass, a radius (so that a disk's rotation shows) and the side's name.
-pub fn body_update(side: &str, frame: &str, outline: &[Point2<f64>], size: f64, description: &str) -> SceneUpdate {
+pub fn body_update(
+    side: LoggedSide,
+    frame: &str,
+    outline: &[Point2<f64>],
+    size: f64,
+    description: &str,
+) -> SceneUpdate {
     let color = side_color(side);
     let mut e = entity(0, frame, &format!("{side}/body"), true);
-    e.metadata = vec![kv("side", side), kv("outline", description), kv("vertices", outline.len())];
+    e.metadata = vec![kv("side", side.name()), kv("outline", description), kv("vertices", outline.len())];
     e.lines.push(polyline(LineType::LineLoop, outline.iter().map(|p| vertex(p.x, p.y)).collect(), 2.0, color));
     // The radius towards the outline's first point turns with the body.
     if let Some(p) = outline.first() {
         e.lines.push(polyline(LineType::LineList, vec![vertex(0.0, 0.0), vertex(p.x, p.y)], 1.0, color));
     }
     e.spheres.push(dot(xy(0.0, 0.0), 0.04 * size, color));
-    e.texts.push(label(xy(0.0, 0.0), side, color));
+    e.texts.push(label(xy(0.0, 0.0), side.name(), color));
     update(e)
 }
 
@@ -163,7 +170,7 @@ pub fn lines_update(lines: &[Line], centre: Point2<f64>, half_length: f64) -> Sc
 
 /// One impact: a dot at the contact point and an arrow along the impulse on the body,
 /// `Lambda_N n + Lambda_H t`, of length `scale * |Lambda|` (m per N s). Stays until the log ends.
-pub fn impact_update(side: &str, index: usize, ns: u64, r: &ImpactRecord, scale: f64, size: f64) -> SceneUpdate {
+pub fn impact_update(side: LoggedSide, index: usize, ns: u64, r: &ImpactRecord, scale: f64, size: f64) -> SceneUpdate {
     let color = side_color(side);
     let mut e = entity(ns, WORLD, &format!("{side}/impact/{index}"), false);
     let p = xy(r.point[0], r.point[1]);
@@ -183,7 +190,7 @@ pub fn impact_update(side: &str, index: usize, ns: u64, r: &ImpactRecord, scale:
         });
     }
     e.metadata = vec![
-        kv("side", side),
+        kv("side", side.name()),
         kv("index", index),
         kv("t", r.t),
         kv("obstacle", &r.obstacle),

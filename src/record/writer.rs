@@ -2,9 +2,10 @@
 //! the atomic file replacement.
 //!
 //! Messages are produced lazily by a few time-ordered streams (the static scene at t = 0; per side, its
-//! samples and its events) and merged by log time, ties broken by a fixed stream order, so the file is in
-//! log-time order and the same input gives the same bytes. Channels of groups not asked for are not
-//! registered and their messages not computed. Encoding and writing overlap: see [`write_to`].
+//! samples, its events, its contact samples and its contact transitions) and merged by log time, ties broken
+//! by a fixed stream order, so the file is in log-time order and the same input gives the same bytes. Channels
+//! of groups not asked for are not registered and their messages not computed. Encoding and writing overlap:
+//! see [`write_to`].
 
 use std::collections::BTreeMap;
 use std::io::{Seek, Write};
@@ -14,14 +15,15 @@ use std::sync::mpsc;
 use foxglove::messages::log::Level;
 use foxglove::messages::{FrameTransform, FrameTransforms};
 use foxglove::Encode;
-use mcap::records::MessageHeader;
-use mcap::{McapError, WriteOptions};
+use mcap::McapError;
 use nalgebra::Point2;
 
+use super::container::{ChunkBuilder, Container};
 use super::messages::{self, about_z, log_line, names, time_ns, timestamp, xy, BodyState, Difference};
 use super::sample::{Sample, Sampler};
 use super::scene::{self as draw, WORLD};
-use super::{Compression, LogOptions, RecordError, WriteStats};
+use super::side::LoggedSide;
+use super::{LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
 use crate::engine::shape::CollisionShape;
 use crate::engine::ImpactDetail;
@@ -48,85 +50,58 @@ pub fn write_run(result: &RunResult, path: &Path, options: &LogOptions) -> Resul
     Ok(WriteStats { bytes, ..stats })
 }
 
-/// Messages encoded per batch handed to the writing thread, and batches in flight.
-const BATCH_BYTES: usize = 64 << 10;
-const BATCHES_IN_FLIGHT: usize = 8;
+/// Uncompressed bytes per chunk (the `mcap` writers' default order of size: a viewer decompresses one chunk
+/// to seek into it), and chunks in flight between the two threads.
+const CHUNK_BYTES: usize = 1 << 20;
+const CHUNKS_IN_FLIGHT: usize = 2;
 
 /// Writes the log of `result` to `w` and returns it, finished, with the message and channel counts (the
 /// byte count is left 0).
 ///
-/// Two threads: this one samples the runs and encodes the messages, in batches; a second one writes them
-/// through the mcap writer (indexes, CRCs, compression). The file is the same as written by one thread: the
-/// same records in the same order.
+/// Two threads: this one samples the runs and encodes the messages straight into a chunk's buffer; a second
+/// one checksums, compresses and writes each full chunk with its message indexes ([`Container`]). The file is
+/// the same as written by one thread: chunks end at the same messages, whatever the timing.
 pub fn write_to<W: Write + Seek + Send>(
     result: &RunResult,
     w: W,
     options: &LogOptions,
 ) -> Result<(W, WriteStats), McapError> {
-    let compression = match options.compression {
-        Compression::None => None,
-        Compression::Lz4 => Some(mcap::Compression::Lz4),
-        Compression::Zstd => Some(mcap::Compression::Zstd),
-    };
-    let mut mcap = WriteOptions::new()
-        .library(format!(
-            "impact-xcheck {} (foxglove-sdk-rust {}, mcap-rs {})",
-            env!("CARGO_PKG_VERSION"),
-            messages::FOXGLOVE_SDK_VERSION,
-            mcap::VERSION
-        ))
-        .compression(compression)
-        // zstd at its fastest level, without worker threads: the same bytes on any machine.
-        .compression_level(1)
-        .compression_threads(0)
-        .create(w)?;
+    let library = format!(
+        "impact-xcheck {} (foxglove-sdk-rust {} messages, MCAP framed by impact-xcheck)",
+        env!("CARGO_PKG_VERSION"),
+        messages::FOXGLOVE_SDK_VERSION,
+    );
+    let mut file = Container::new(w, &library, options.compression)?;
     let mut log = Log::new(result, options);
-    log.register(&mut mcap)?;
-    log.header(&mut mcap)?;
-    let mut mcap = std::thread::scope(|scope| {
-        let (tx, rx) = mpsc::sync_channel::<Batch>(BATCHES_IN_FLIGHT);
-        let (spare_tx, spare_rx) = mpsc::channel::<Batch>();
-        let writer = scope.spawn(move || -> Result<mcap::Writer<W>, McapError> {
-            for mut batch in rx {
-                for (header, range) in &batch.messages {
-                    mcap.write_to_known_channel(header, &batch.bytes[range.clone()])?;
-                }
-                batch.bytes.clear();
-                batch.messages.clear();
-                let _ = spare_tx.send(batch);
+    log.register(&mut file)?;
+    log.header(&mut file)?;
+    let file = std::thread::scope(|scope| {
+        let (tx, rx) = mpsc::sync_channel::<ChunkBuilder>(CHUNKS_IN_FLIGHT);
+        let (spare_tx, spare_rx) = mpsc::channel::<ChunkBuilder>();
+        let writer = scope.spawn(move || -> Result<Container<W>, McapError> {
+            for mut chunk in rx {
+                file.write_chunk(&mut chunk)?;
+                let _ = spare_tx.send(chunk);
             }
-            Ok(mcap)
+            Ok(file)
         });
-        let mut out = Out { batch: Batch::default(), tx, spare: spare_rx, sequence: Vec::new() };
+        let mut out = Out { chunk: ChunkBuilder::default(), tx, spare: spare_rx, sequence: Vec::new() };
         let encoded = log.messages(&mut out).and_then(|()| out.send());
         drop(out); // ends the writer's loop
         let written = writer.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
         // The writer's own error first: the encoder only stops when the writer has.
-        let mcap = written?;
-        encoded.map(|()| mcap)
+        let file = written?;
+        encoded.map(|()| file)
     })?;
-    let summary = mcap.finish()?;
-    let stats = summary.stats.as_ref();
-    let ws = WriteStats {
-        messages: stats.map_or(0, |s| s.message_count as usize),
-        channels: summary.channels.len(),
-        bytes: 0,
-    };
-    Ok((mcap.into_inner(), ws))
+    let (w, totals) = file.finish()?;
+    Ok((w, WriteStats { messages: totals.messages as usize, channels: totals.channels, bytes: 0 }))
 }
 
-/// Encoded messages on their way to the writing thread.
-#[derive(Default)]
-struct Batch {
-    bytes: Vec<u8>,
-    messages: Vec<(MessageHeader, std::ops::Range<usize>)>,
-}
-
-/// The encoding side: fills batches, numbers each channel's messages, hands full batches over.
+/// The encoding side: fills a chunk, numbers each channel's messages, hands full chunks over.
 struct Out {
-    batch: Batch,
-    tx: mpsc::SyncSender<Batch>,
-    spare: mpsc::Receiver<Batch>,
+    chunk: ChunkBuilder,
+    tx: mpsc::SyncSender<ChunkBuilder>,
+    spare: mpsc::Receiver<ChunkBuilder>,
     /// Last sequence number per channel id.
     sequence: Vec<u32>,
 }
@@ -137,41 +112,37 @@ fn writer_stopped() -> McapError {
 }
 
 impl Out {
-    /// Adds `message`, encoded, to the batch.
+    /// Adds `message`, encoded, to the chunk; log time = publish time = `ns`.
     fn write<T: Encode>(&mut self, channel: u16, ns: u64, message: &T) -> Result<(), McapError> {
-        let start = self.batch.bytes.len();
-        // Encoding fails only on a buffer too small; a Vec grows.
-        message.encode(&mut self.batch.bytes).unwrap_or_else(|e| panic!("encoding a message into memory: {e}"));
         let c = channel as usize;
         if self.sequence.len() <= c {
             self.sequence.resize(c + 1, 0);
         }
         self.sequence[c] += 1;
-        let header = MessageHeader { channel_id: channel, sequence: self.sequence[c], log_time: ns, publish_time: ns };
-        self.batch.messages.push((header, start..self.batch.bytes.len()));
-        if self.batch.bytes.len() >= BATCH_BYTES {
+        self.chunk.message(channel, self.sequence[c], ns, |buf| {
+            // Encoding fails only on a buffer too small; a Vec grows.
+            message.encode(buf).unwrap_or_else(|e| panic!("encoding a message into memory: {e}"));
+        });
+        if self.chunk.len() >= CHUNK_BYTES {
             self.send()?;
         }
         Ok(())
     }
 
-    /// Hands the current batch over (if it holds anything) and starts the next.
+    /// Hands the current chunk over (if it holds anything) and starts the next.
     fn send(&mut self) -> Result<(), McapError> {
-        if self.batch.messages.is_empty() {
+        if self.chunk.is_empty() {
             return Ok(());
         }
-        let next = self.spare.try_recv().unwrap_or_else(|_| Batch {
-            bytes: Vec::with_capacity(BATCH_BYTES + (BATCH_BYTES >> 2)),
-            messages: Vec::with_capacity(1024),
-        });
-        let full = std::mem::replace(&mut self.batch, next);
+        let next = self.spare.try_recv().unwrap_or_default();
+        let full = std::mem::replace(&mut self.chunk, next);
         self.tx.send(full).map_err(|_| writer_stopped())
     }
 }
 
-/// Registers `topic` (and its schema, once) with the writer.
-fn add_channel<W: Write + Seek>(
-    mcap: &mut mcap::Writer<W>,
+/// Registers `topic` (and its schema, once) with the file.
+fn add_channel<W: Write>(
+    file: &mut Container<W>,
     schemas: &mut BTreeMap<&'static str, u16>,
     topic: &str,
     schema: &'static str,
@@ -181,13 +152,26 @@ fn add_channel<W: Write + Seek>(
         Some(&id) => id,
         None => {
             let s = messages::schema(schema).expect("known schema");
-            let id = mcap.add_schema(&s.name, &s.encoding, &s.data)?;
+            let id = file.add_schema(&s.name, &s.encoding, &s.data)?;
             schemas.insert(schema, id);
             id
         }
     };
     let meta: BTreeMap<String, String> = meta.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
-    mcap.add_channel(id, topic, messages::MESSAGE_ENCODING, &meta)
+    Ok(file.add_channel(id, topic, messages::MESSAGE_ENCODING, meta)?)
+}
+
+/// The time-ordered message streams of one side; at equal log times they are written in this order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Stream {
+    /// States on the logging grid: transforms, body state, difference.
+    Samples,
+    /// Impacts (log line, impact message, marker), then the closing log lines at the side's end.
+    Events,
+    /// Persistent-contact force samples.
+    Contact,
+    /// Persistent-contact transitions, as log lines.
+    Transitions,
 }
 
 /// Channels of one side (`None` / empty where the group is off).
@@ -203,7 +187,7 @@ struct SideChannels {
 
 /// One simulation as logged.
 struct Side<'a> {
-    name: &'static str,
+    kind: LoggedSide,
     frame: String,
     /// The side's transform message, reused: only its time and pose change.
     transform: FrameTransforms,
@@ -219,7 +203,6 @@ struct Side<'a> {
     outline: Vec<Point2<f64>>,
     outline_kind: String,
     ch: SideChannels,
-    is_engine: bool,
     /// Persistent contact: force samples and transitions, each logged in time order.
     contact: &'a [ContactSample],
     transitions: &'a [ContactTransition],
@@ -228,6 +211,10 @@ struct Side<'a> {
 }
 
 impl Side<'_> {
+    fn name(&self) -> &'static str {
+        self.kind.name()
+    }
+
     fn contact_ns(&self) -> Option<u64> {
         self.ch.contact.and(self.contact.get(self.next_contact)).map(|s| time_ns(s.t))
     }
@@ -273,7 +260,8 @@ fn body_transform(child: &str) -> FrameTransforms {
     }
 }
 
-fn analytic_side<'a>(name: &'static str, run: &'a AnalyticRun, scene: &'a Scene, options: &LogOptions) -> Side<'a> {
+fn analytic_side<'a>(kind: LoggedSide, run: &'a AnalyticRun, scene: &'a Scene, options: &LogOptions) -> Side<'a> {
+    let name = kind.name();
     let sampled = options.channels.scene || options.channels.plots;
     let mut closing = vec![(
         messages::LOG_INFO,
@@ -289,7 +277,7 @@ fn analytic_side<'a>(name: &'static str, run: &'a AnalyticRun, scene: &'a Scene,
         closing[0].0 = messages::LOG_WARNING;
     }
     Side {
-        name,
+        kind,
         frame: format!("{name}/body"),
         transform: body_transform(&format!("{name}/body")),
         state: BodyState::default(),
@@ -302,7 +290,6 @@ fn analytic_side<'a>(name: &'static str, run: &'a AnalyticRun, scene: &'a Scene,
         outline: draw::exact_outline(&scene.body.shape),
         outline_kind: format!("exact {}", scene.body.shape.kind()),
         ch: SideChannels::default(),
-        is_engine: false,
         contact: &run.contact.samples,
         transitions: &run.contact.transitions,
         next_contact: 0,
@@ -313,10 +300,10 @@ fn analytic_side<'a>(name: &'static str, run: &'a AnalyticRun, scene: &'a Scene,
 impl<'a> Log<'a> {
     fn new(result: &'a RunResult, options: &'a LogOptions) -> Self {
         let scene = &result.scene;
-        let mut sides = vec![analytic_side("analytic", &result.analytic, scene, options)];
+        let mut sides = vec![analytic_side(LoggedSide::Analytic, &result.analytic, scene, options)];
         if let Some(e) = &result.engine {
             if result.reference.law != result.analytic.law {
-                sides.push(analytic_side("reference", &result.reference, scene, options));
+                sides.push(analytic_side(LoggedSide::Reference, &result.reference, scene, options));
             }
             let collision = CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices);
             let mut closing = vec![(
@@ -336,7 +323,7 @@ impl<'a> Log<'a> {
             closing.extend(e.warnings.iter().map(|w| (messages::LOG_WARNING, format!("engine: {w}"))));
             let sampled = options.channels.scene || options.channels.plots;
             sides.push(Side {
-                name: "engine",
+                kind: LoggedSide::Engine,
                 frame: "engine/body".into(),
                 transform: body_transform("engine/body"),
                 state: BodyState::default(),
@@ -349,7 +336,6 @@ impl<'a> Log<'a> {
                 outline: draw::engine_outline(&collision),
                 outline_kind: format!("engine collision shape, {} vertices", collision.vertex_count()),
                 ch: SideChannels::default(),
-                is_engine: true,
                 contact: &e.contact.samples,
                 transitions: &e.contact.transitions,
                 next_contact: 0,
@@ -375,7 +361,7 @@ impl<'a> Log<'a> {
     }
 
     /// Registers every channel asked for, in a fixed order.
-    fn register<W: Write + Seek>(&mut self, out: &mut mcap::Writer<W>) -> Result<(), McapError> {
+    fn register<W: Write>(&mut self, out: &mut Container<W>) -> Result<(), McapError> {
         let g = self.options.channels;
         let mut schemas = BTreeMap::new();
         let rate = format!("{}", self.options.rate_hz);
@@ -402,7 +388,7 @@ impl<'a> Log<'a> {
             )?);
         }
         for side in &mut self.sides {
-            let n = side.name;
+            let n = side.name();
             let who = [("side", n.to_string())];
             if g.scene {
                 side.ch.body = Some(add_channel(out, &mut schemas, &format!("/{n}/body"), names::SCENE_UPDATE, &who)?);
@@ -431,22 +417,12 @@ impl<'a> Log<'a> {
     }
 
     /// The metadata record and the scene-file attachment (before any message, so no chunk is split).
-    fn header<W: Write + Seek>(&self, mcap: &mut mcap::Writer<W>) -> Result<(), McapError> {
-        let metadata = mcap::records::Metadata {
-            name: METADATA_NAME.into(),
-            metadata: run_metadata(self.result, self.options, &self.sides),
-        };
-        mcap.write_metadata(&metadata)?;
+    fn header<W: Write>(&self, file: &mut Container<W>) -> Result<(), McapError> {
+        file.write_metadata(METADATA_NAME, &run_metadata(self.result, self.options, &self.sides))?;
         let scene = self.scene;
         if !scene.source_text.is_empty() {
             let name = scene.source.file_name().map_or("scene.toml".into(), |n| n.to_string_lossy().into_owned());
-            mcap.attach(&mcap::Attachment {
-                log_time: 0,
-                create_time: 0,
-                name,
-                media_type: SCENE_MEDIA_TYPE.into(),
-                data: std::borrow::Cow::Borrowed(scene.source_text.as_bytes()),
-            })?;
+            file.attach(0, 0, &name, SCENE_MEDIA_TYPE, scene.source_text.as_bytes())?;
         }
         Ok(())
     }
@@ -455,14 +431,14 @@ impl<'a> Log<'a> {
     fn messages(&mut self, out: &mut Out) -> Result<(), McapError> {
         self.static_scene(out)?;
         loop {
-            // (time, side, 0 samples | 1 events): the earliest, ties in that order.
-            let mut best: Option<(u64, usize, u8)> = None;
+            // (time, side, stream): the earliest, ties by side and then stream order.
+            let mut best: Option<(u64, usize, Stream)> = None;
             for (i, side) in self.sides.iter().enumerate() {
                 let candidates = [
-                    side.sampler.as_ref().and_then(Sampler::peek_ns).map(|t| (t, i, 0)),
-                    side.events_ns().map(|t| (t, i, 1)),
-                    side.contact_ns().map(|t| (t, i, 2)),
-                    side.transition_ns().map(|t| (t, i, 3)),
+                    side.sampler.as_ref().and_then(Sampler::peek_ns).map(|t| (t, i, Stream::Samples)),
+                    side.events_ns().map(|t| (t, i, Stream::Events)),
+                    side.contact_ns().map(|t| (t, i, Stream::Contact)),
+                    side.transition_ns().map(|t| (t, i, Stream::Transitions)),
                 ];
                 for c in candidates.into_iter().flatten() {
                     if best.is_none_or(|b| c < b) {
@@ -472,10 +448,10 @@ impl<'a> Log<'a> {
             }
             match best {
                 None => return Ok(()),
-                Some((_, i, 0)) => self.sample(out, i)?,
-                Some((_, i, 1)) => self.event(out, i)?,
-                Some((_, i, 2)) => self.contact_sample(out, i)?,
-                Some((_, i, _)) => self.transition(out, i)?,
+                Some((_, i, Stream::Samples)) => self.sample(out, i)?,
+                Some((_, i, Stream::Events)) => self.event(out, i)?,
+                Some((_, i, Stream::Contact)) => self.contact_sample(out, i)?,
+                Some((_, i, Stream::Transitions)) => self.transition(out, i)?,
             }
         }
     }
@@ -488,7 +464,7 @@ impl<'a> Log<'a> {
         }
         for side in &self.sides {
             if let Some(ch) = side.ch.body {
-                let update = draw::body_update(side.name, &side.frame, &side.outline, self.size, &side.outline_kind);
+                let update = draw::body_update(side.kind, &side.frame, &side.outline, self.size, &side.outline_kind);
                 out.write(ch, 0, &update)?;
             }
         }
@@ -527,7 +503,7 @@ impl<'a> Log<'a> {
         let scene = self.scene;
         let diff = self.diff;
         // The side the engine is compared with: `reference` where logged, else `analytic` (the same run).
-        let ref_index = self.sides.iter().position(|s| s.name == "reference").unwrap_or(0);
+        let ref_index = self.sides.iter().position(|s| s.kind == LoggedSide::Reference).unwrap_or(0);
         let (before, rest) = self.sides.split_at_mut(i);
         let side = &mut rest[0];
         let sampler = side.sampler.as_mut().expect("a sampled side");
@@ -550,7 +526,7 @@ impl<'a> Log<'a> {
             m.g_n.extend_from_slice(&s.gaps);
             out.write(ch, s.ns, m)?;
         }
-        if let (true, Some(ch)) = (side.is_engine, diff) {
+        if let (LoggedSide::Engine, Some(ch)) = (side.kind, diff) {
             // Up to the reference's end only: past an accumulation point it has no motion to compare with.
             if s.t <= reference.trajectory.end + 1e-12 {
                 // The reference side's sample at this very time, where it has one (the usual case: the engine's
@@ -599,7 +575,7 @@ impl<'a> Log<'a> {
         if let Some(ch) = side.ch.contact {
             let msg = messages::Contact {
                 timestamp: timestamp(ns),
-                side: side.name,
+                side: side.name(),
                 obstacle: &scene.obstacles[s.obstacle_index].name,
                 obstacle_index: s.obstacle_index as u32,
                 normal_force: s.normal_force,
@@ -619,8 +595,8 @@ impl<'a> Log<'a> {
         side.next_transition += 1;
         let ns = time_ns(tr.t);
         if let Some(ch) = self.log {
-            let text = format!("{}: {} on '{}' at t = {:.9} s", side.name, tr.kind.name(), tr.obstacle, tr.t);
-            out.write(ch, ns, &log_line(ns, messages::LOG_INFO, text, side.name))?;
+            let text = format!("{}: {} on '{}' at t = {:.9} s", side.name(), tr.kind.name(), tr.obstacle, tr.t);
+            out.write(ch, ns, &log_line(ns, messages::LOG_INFO, text, side.name()))?;
         }
         Ok(())
     }
@@ -628,7 +604,7 @@ impl<'a> Log<'a> {
     fn event(&mut self, out: &mut Out, i: usize) -> Result<(), McapError> {
         let log_ch = self.log;
         let side = &mut self.sides[i];
-        let name = side.name;
+        let (kind, name) = (side.kind, side.name());
         let k = side.next_event;
         side.next_event += 1;
         if k == side.impacts.len() {
@@ -657,7 +633,7 @@ impl<'a> Log<'a> {
             out.write(ch, ns, &msg)?;
         }
         if let Some(ch) = side.ch.contacts {
-            out.write(ch, ns, &draw::impact_update(name, k, ns, r, self.arrow_scale, self.size))?;
+            out.write(ch, ns, &draw::impact_update(kind, k, ns, r, self.arrow_scale, self.size))?;
         }
         Ok(())
     }
@@ -696,7 +672,6 @@ fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap
     };
     put("harness_version", env!("CARGO_PKG_VERSION").into());
     put("rapier_version", crate::output::summary::RAPIER_VERSION.into());
-    put("mcap_version", mcap::VERSION.into());
     put("foxglove_sdk_version", messages::FOXGLOVE_SDK_VERSION.into());
     put("scene", sc.name.clone());
     put("scene_description", sc.description.clone());
@@ -734,7 +709,7 @@ fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap
     put("log.channels", options.channels.to_string());
     put("log.compression", options.compression.to_string());
     put("log.encoding", messages::MESSAGE_ENCODING.into());
-    put("log.sides", sides.iter().map(|s| s.name).collect::<Vec<_>>().join(","));
+    put("log.sides", sides.iter().map(|s| s.name()).collect::<Vec<_>>().join(","));
     put("log.time", "log_time = publish_time = simulated time since t = 0, in ns".into());
     m
 }
