@@ -508,7 +508,7 @@ fn inspect_lists_channels_schemas_counts_and_time_range() {
 fn persistent_contact_is_logged_and_validates() {
     // The wedged damper: both sides in persistent contact, one platform moving; contact samples on
     // /<side>/contact (one per obstacle and sample, as in the summary), transitions on /log, the moving platform
-    // redrawn on /scene/lines.
+    // drawn once on /scene/lines in its own frame and moved by transforms on /scene/tf.
     let r = run("reference/scenes/damper-wedge-vibrating.toml");
     let dir = tempfile::tempdir().unwrap();
     let (path, _) = write(&r, dir.path(), "run.mcap", &LogOptions::default());
@@ -525,11 +525,12 @@ fn persistent_contact_is_logged_and_validates() {
     }
     let count = |topic: &str| counts.get(topic).copied().unwrap_or(0);
     let (a, e) = (count("/analytic/contact"), count("/engine/contact"));
-    println!("contact messages: analytic {a}, engine {e}; scene/lines {}", count("/scene/lines"));
+    println!("contact messages: analytic {a}, engine {e}; scene/tf {}", count("/scene/tf"));
     assert_eq!(a, r.analytic.contact.samples.len());
     assert_eq!(e, r.engine.as_ref().unwrap().contact.samples.len());
     assert!(a > 0 && e > 0);
-    assert!(count("/scene/lines") > 100, "the moving platform is redrawn");
+    assert_eq!(count("/scene/lines"), 1, "the lines are drawn once");
+    assert_eq!(count("/scene/tf"), count("/analytic/tf"), "the moving platform moves at every analytic sample");
     assert!(transitions > 0);
     // Read back independently, the Foxglove messages checked against the official definitions.
     let (code, out, err) = python_reader(&path, &[]);

@@ -102,14 +102,19 @@ pub struct ChunkBuilder {
 }
 
 impl ChunkBuilder {
+    /// An empty chunk with room for `bytes` of records.
+    pub fn with_capacity(bytes: usize) -> Self {
+        ChunkBuilder { records: Vec::with_capacity(bytes), ..ChunkBuilder::default() }
+    }
+
     /// Uncompressed bytes so far.
     pub fn len(&self) -> usize {
         self.records.len()
     }
 
-    /// Whether the chunk holds no message.
+    /// Whether the chunk holds no record.
     pub fn is_empty(&self) -> bool {
-        self.messages == 0
+        self.records.is_empty()
     }
 
     /// Appends a message record whose data `encode` writes; `log_time` is also the publish time.
@@ -135,6 +140,8 @@ impl ChunkBuilder {
 
     /// Empties the chunk, keeping its allocations.
     fn clear(&mut self) {
+        self.start = 0;
+        self.end = 0;
         self.records.clear();
         self.index.iter_mut().for_each(Vec::clear);
         self.messages = 0;
@@ -289,30 +296,28 @@ impl<W: Write> Container<W> {
         result
     }
 
-    /// Adds a schema (ids from 1: 0 means "no schema"), written at once and again in the summary.
-    pub fn add_schema(&mut self, name: &str, encoding: &str, data: &[u8]) -> io::Result<u16> {
+    /// Adds a schema (ids from 1: 0 means "no schema"). Its record goes at the start of the first chunk
+    /// (compressed with it, before any message; [`Container::first_chunk`]) and again into the summary.
+    pub fn add_schema(&mut self, name: &str, encoding: &str, data: &[u8]) -> u16 {
         let id = self.schemas.len() as u16 + 1;
         self.schemas.push(Schema { id, name: name.into(), encoding: encoding.into(), data: data.to_vec() });
-        let mut r = std::mem::take(&mut self.scratch);
-        put_schema(&mut r, self.schemas.last().expect("just added"));
-        self.emit_scratch(r)?;
-        Ok(id)
+        id
     }
 
-    /// Adds a channel (ids from 0), written at once and again in the summary.
-    pub fn add_channel(
-        &mut self,
-        schema: u16,
-        topic: &str,
-        encoding: &str,
-        metadata: BTreeMap<String, String>,
-    ) -> io::Result<u16> {
+    /// Adds a channel (ids from 0); its record goes where its schema's does.
+    pub fn add_channel(&mut self, schema: u16, topic: &str, encoding: &str, metadata: BTreeMap<String, String>) -> u16 {
         let id = self.channels.len() as u16;
         self.channels.push(Channel { id, schema, topic: topic.into(), encoding: encoding.into(), metadata });
-        let mut r = std::mem::take(&mut self.scratch);
-        put_channel(&mut r, self.channels.last().expect("just added"));
-        self.emit_scratch(r)?;
-        Ok(id)
+        id
+    }
+
+    /// The chunk to fill first: it opens with every schema and channel record, so that a reader that streams
+    /// the file meets each before the messages that refer to it (as the `mcap` writers do).
+    pub fn first_chunk(&self, capacity: usize) -> ChunkBuilder {
+        let mut chunk = ChunkBuilder::with_capacity(capacity);
+        self.schemas.iter().for_each(|s| put_schema(&mut chunk.records, s));
+        self.channels.iter().for_each(|c| put_channel(&mut chunk.records, c));
+        chunk
     }
 
     /// A metadata record, indexed in the summary.
@@ -376,7 +381,7 @@ impl<W: Write> Container<W> {
     /// Writes `chunk` (compressed as asked, with the CRC of its uncompressed records), then its message
     /// indexes in channel order, records its chunk index, and empties it.
     pub fn write_chunk(&mut self, chunk: &mut ChunkBuilder) -> io::Result<()> {
-        if chunk.is_empty() {
+        if chunk.records.is_empty() {
             return Ok(());
         }
         let mut compressed = std::mem::take(&mut self.compressed);
@@ -557,13 +562,13 @@ mod tests {
     fn the_mcap_crate_reads_what_is_written() {
         for compression in [Compression::None, Compression::Lz4, Compression::Zstd] {
             let mut c = Container::new(Cursor::new(Vec::new()), "test", compression).unwrap();
-            let schema = c.add_schema("test.Message", "protobuf", b"descriptor").unwrap();
+            let schema = c.add_schema("test.Message", "protobuf", b"descriptor");
             let meta = BTreeMap::from([("k".to_string(), "v".to_string())]);
-            let a = c.add_channel(schema, "/a", "protobuf", meta.clone()).unwrap();
-            let b = c.add_channel(schema, "/b", "protobuf", BTreeMap::new()).unwrap();
+            let a = c.add_channel(schema, "/a", "protobuf", meta.clone());
+            let b = c.add_channel(schema, "/b", "protobuf", BTreeMap::new());
             c.write_metadata("run", &meta).unwrap();
             c.attach(0, 0, "scene.toml", "application/toml", b"x = 1").unwrap();
-            let mut chunk = ChunkBuilder::default();
+            let mut chunk = c.first_chunk(0);
             for k in 0..1000u64 {
                 let ch = if k % 3 == 0 { b } else { a };
                 chunk.message(ch, k as u32 + 1, k * 1000, |out| out.extend_from_slice(&k.to_le_bytes()));

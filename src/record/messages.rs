@@ -47,44 +47,99 @@ pub fn xy(x: f64, y: f64) -> fg::Vector3 {
     fg::Vector3 { x, y, z: 0.0 }
 }
 
-/// `xcheck.BodyState`: the body's state, energies and gaps at one instant of one side (at the log time).
+/// A number computed in f64, as the sampled channels carry it: rounded to the nearest f32.
+///
+/// The channels at the logging rate (states, differences, contact forces) are for plots, where 7 significant
+/// digits (a relative step of 6e-8) are finer than any panel shows; every difference is taken in f64 before
+/// it is rounded, so a small difference keeps its own 7 digits. f32 fields take half the bytes of f64 ones
+/// and, once compressed, about 55 % (measured on the paper scene; see README). The exact values are in
+/// `summary.json`; impacts are logged in f64.
+pub fn plotted(x: f64) -> f32 {
+    x as f32
+}
+
+/// A coordinate of a 3D-panel pose, rounded to f32 precision (kept in the official f64 field): the panel draws
+/// in f32 (WebGL), so nothing visible changes, while the low 29 bits of each number become zeros that the
+/// chunk compression removes.
+pub fn drawn(x: f64) -> f64 {
+    x as f32 as f64
+}
+
+/// `xcheck.BodyState`: the body's state, energies and gaps at one instant of one side (at the log time), in
+/// f32 ([`plotted`]).
 #[derive(Clone, Debug, Default, PartialEq, Encode)]
 pub struct BodyState {
     /// Centre of mass (m).
-    pub x: f64,
-    pub y: f64,
+    pub x: f32,
+    pub y: f32,
     /// Rotation angle (rad, counter-clockwise, unwrapped).
-    pub angle: f64,
+    pub angle: f32,
     /// Centre-of-mass velocity (m/s).
-    pub vx: f64,
-    pub vy: f64,
+    pub vx: f32,
+    pub vy: f32,
     /// Angular velocity (rad/s).
-    pub omega: f64,
+    pub omega: f32,
     /// Kinetic, potential (zero at the world origin) and total mechanical energy (J).
-    pub kinetic_energy: f64,
-    pub potential_energy: f64,
-    pub total_energy: f64,
+    pub kinetic_energy: f32,
+    pub potential_energy: f32,
+    pub total_energy: f32,
     /// Gap `g_N` of the exact shape to each line, in scene order (m; negative: penetrating).
-    pub g_n: Vec<f64>,
+    pub g_n: Vec<f32>,
 }
 
-/// `xcheck.Difference`: engine minus reference (the like-for-like analytic run) at one engine sample.
+impl BodyState {
+    /// Sets every field: the state `s`, its kinetic and potential energy (J), its gaps (m).
+    pub fn set(&mut self, s: &crate::body::BodyState, kinetic: f64, potential: f64, gaps: &[f64]) {
+        (self.x, self.y, self.angle) = (plotted(s.position.x), plotted(s.position.y), plotted(s.angle));
+        (self.vx, self.vy, self.omega) = (plotted(s.velocity.x), plotted(s.velocity.y), plotted(s.omega));
+        (self.kinetic_energy, self.potential_energy) = (plotted(kinetic), plotted(potential));
+        self.total_energy = plotted(kinetic + potential);
+        self.g_n.clear();
+        self.g_n.extend(gaps.iter().map(|&g| plotted(g)));
+    }
+}
+
+/// `xcheck.Difference`: engine minus reference (the like-for-like analytic run) at one engine sample, each
+/// difference taken in f64 and then rounded to f32 ([`plotted`]).
 #[derive(Clone, Debug, Default, PartialEq, Encode)]
 pub struct Difference {
     /// Centre-of-mass distance (m).
-    pub position_error: f64,
-    pub dx: f64,
-    pub dy: f64,
-    pub angle: f64,
-    pub vx: f64,
-    pub vy: f64,
-    pub omega: f64,
-    pub total_energy: f64,
+    pub position_error: f32,
+    pub dx: f32,
+    pub dy: f32,
+    pub angle: f32,
+    pub vx: f32,
+    pub vy: f32,
+    pub omega: f32,
+    pub total_energy: f32,
     /// Gap differences, one per line in scene order.
-    pub g_n: Vec<f64>,
+    pub g_n: Vec<f32>,
 }
 
-/// `xcheck.Contact`: one obstacle's persistent contact at one instant (the summary's contact samples).
+impl Difference {
+    /// Sets every field: `engine` minus `reference` (states), the difference of their total energies (J) and
+    /// of their gaps (m), each already taken in f64.
+    pub fn set(
+        &mut self,
+        engine: &crate::body::BodyState,
+        reference: &crate::body::BodyState,
+        total_energy: f64,
+        gaps: &[f64],
+    ) {
+        let d = engine.position - reference.position;
+        (self.position_error, self.dx, self.dy) = (plotted(d.norm()), plotted(d.x), plotted(d.y));
+        self.angle = plotted(engine.angle - reference.angle);
+        self.vx = plotted(engine.velocity.x - reference.velocity.x);
+        self.vy = plotted(engine.velocity.y - reference.velocity.y);
+        self.omega = plotted(engine.omega - reference.omega);
+        self.total_energy = plotted(total_energy);
+        self.g_n.clear();
+        self.g_n.extend(gaps.iter().map(|&g| plotted(g)));
+    }
+}
+
+/// `xcheck.Contact`: one obstacle's persistent contact at one instant (the summary's contact samples), the
+/// forces in f32 ([`plotted`]).
 #[derive(Clone, Debug, PartialEq, Encode)]
 pub struct Contact<'a> {
     pub timestamp: Timestamp,
@@ -92,12 +147,12 @@ pub struct Contact<'a> {
     pub obstacle: &'a str,
     pub obstacle_index: u32,
     /// Normal force (N), friction force along the line's direction (N).
-    pub normal_force: f64,
-    pub tangential_force: f64,
+    pub normal_force: f32,
+    pub tangential_force: f32,
     /// Slip velocity relative to the line (m/s).
-    pub slip_velocity: f64,
+    pub slip_velocity: f32,
     /// Cumulative friction work on this obstacle (J).
-    pub friction_work: f64,
+    pub friction_work: f32,
 }
 
 /// `xcheck.Impact`: one impact of one side, with the keys of the summary's impact records. An `Option` is a

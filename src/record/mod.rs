@@ -7,7 +7,8 @@
 //!
 //! | group | topic | schema | when |
 //! |---|---|---|---|
-//! | scene | `/scene/lines` | `foxglove.SceneUpdate` | once, t = 0: the fixed lines |
+//! | scene | `/scene/lines` | `foxglove.SceneUpdate` | once, t = 0: the lines (a moving one in its frame `lines/NAME`) |
+//! | scene | `/scene/tf` | `foxglove.FrameTransforms` | at the rate, with moving lines only: `world` -> `lines/NAME` |
 //! | scene | `/SIDE/body` | `foxglove.SceneUpdate` | once, t = 0: the outline in frame `SIDE/body` |
 //! | scene | `/SIDE/tf` | `foxglove.FrameTransforms` | at the rate: `world` -> `SIDE/body` |
 //! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow |
@@ -20,7 +21,8 @@
 //! Also a Metadata record `xcheck.run` (versions, scene hash, settings, log options) and the scene file as an
 //! Attachment. "At the rate": the analytic sides are sampled exactly at `k / rate_hz`; the engine's steps are
 //! decimated to it (see [`sample`]). The 3D scene is drawn once (lines, outlines in the bodies' own frames)
-//! and moved by the transforms; markers appear at impacts and stay.
+//! and moved by the transforms; markers appear at impacts and stay. The numbers at the rate are f32, the
+//! poses rounded to f32 ([`messages::plotted`], [`messages::drawn`]); impacts are f64.
 //!
 //! - [`messages`]: the message types (the Foxglove SDK's and this project's) and their protobuf schemas;
 //! - [`sample`]: each side on the logging grid; [`scene`]: what the 3D panel draws;

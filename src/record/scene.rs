@@ -149,9 +149,31 @@ pub fn body_update(
     update(e)
 }
 
-/// The fixed lines as segments of half length `half_length` about the foot of `centre` on each, labelled.
+/// The frame a moving line is drawn in, `lines/NAME`: the world frame shifted by the line's displacement
+/// (its motion is a translation), moved by the transforms on `/scene/tf`.
+pub fn line_frame(line: &Line) -> String {
+    format!("lines/{}", line.name)
+}
+
+/// The lines, drawn once: each as a segment of half length `half_length` about the foot of `centre` on it,
+/// labelled; the fixed ones in the world frame, each moving one (at displacement zero) in its own frame
+/// [`line_frame`], so that its transforms move it and it is never redrawn.
 pub fn lines_update(lines: &[Line], centre: Point2<f64>, half_length: f64) -> SceneUpdate {
-    let mut e = entity(0, WORLD, "lines", false);
+    let fixed: Vec<&Line> = lines.iter().filter(|l| !l.is_moving()).collect();
+    let mut entities = Vec::new();
+    if !fixed.is_empty() {
+        entities.push(lines_entity(&fixed, WORLD, "lines", centre, half_length));
+    }
+    for line in lines.iter().filter(|l| l.is_moving()) {
+        let frame = line_frame(line);
+        entities.push(lines_entity(&[line], &frame, &frame, centre, half_length));
+    }
+    SceneUpdate { deletions: Vec::new(), entities }
+}
+
+/// One entity drawing `lines` in `frame` (locked to it unless it is the world).
+fn lines_entity(lines: &[&Line], frame: &str, id: &str, centre: Point2<f64>, half_length: f64) -> SceneEntity {
+    let mut e = entity(0, frame, id, frame != WORLD);
     let mut segments = Vec::with_capacity(2 * lines.len());
     for line in lines {
         let foot = line.point + line.tangent * line.tangent.dot(&(centre - line.point));
@@ -165,7 +187,7 @@ pub fn lines_update(lines: &[Line], centre: Point2<f64>, half_length: f64) -> Sc
         ));
     }
     e.lines.push(polyline(LineType::LineList, segments, 3.0, LINE_COLOR));
-    update(e)
+    e
 }
 
 /// One impact: a dot at the contact point and an arrow along the impulse on the body,

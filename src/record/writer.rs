@@ -13,13 +13,13 @@ use std::path::Path;
 use std::sync::mpsc;
 
 use foxglove::messages::log::Level;
-use foxglove::messages::{FrameTransform, FrameTransforms};
+use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion};
 use foxglove::Encode;
 use mcap::McapError;
 use nalgebra::Point2;
 
 use super::container::{ChunkBuilder, Container};
-use super::messages::{self, about_z, log_line, names, time_ns, timestamp, xy, BodyState, Difference};
+use super::messages::{self, about_z, drawn, log_line, names, plotted, time_ns, timestamp, xy, BodyState, Difference};
 use super::sample::{Sample, Sampler};
 use super::scene::{self as draw, WORLD};
 use super::side::LoggedSide;
@@ -54,6 +54,8 @@ pub fn write_run(result: &RunResult, path: &Path, options: &LogOptions) -> Resul
 /// to seek into it), and chunks in flight between the two threads.
 const CHUNK_BYTES: usize = 1 << 20;
 const CHUNKS_IN_FLIGHT: usize = 2;
+/// Room beyond a chunk's size for the message that fills it (the largest are a few kB).
+const CHUNK_SLACK: usize = 64 << 10;
 
 /// Writes the log of `result` to `w` and returns it, finished, with the message and channel counts (the
 /// byte count is left 0).
@@ -73,8 +75,9 @@ pub fn write_to<W: Write + Seek + Send>(
     );
     let mut file = Container::new(w, &library, options.compression)?;
     let mut log = Log::new(result, options);
-    log.register(&mut file)?;
+    log.register(&mut file);
     log.header(&mut file)?;
+    let first = file.first_chunk(CHUNK_BYTES + CHUNK_SLACK);
     let file = std::thread::scope(|scope| {
         let (tx, rx) = mpsc::sync_channel::<ChunkBuilder>(CHUNKS_IN_FLIGHT);
         let (spare_tx, spare_rx) = mpsc::channel::<ChunkBuilder>();
@@ -85,7 +88,7 @@ pub fn write_to<W: Write + Seek + Send>(
             }
             Ok(file)
         });
-        let mut out = Out { chunk: ChunkBuilder::default(), tx, spare: spare_rx, sequence: Vec::new() };
+        let mut out = Out { chunk: first, tx, spare: spare_rx, sequence: Vec::new() };
         let encoded = log.messages(&mut out).and_then(|()| out.send());
         drop(out); // ends the writer's loop
         let written = writer.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
@@ -134,7 +137,7 @@ impl Out {
         if self.chunk.is_empty() {
             return Ok(());
         }
-        let next = self.spare.try_recv().unwrap_or_default();
+        let next = self.spare.try_recv().unwrap_or_else(|_| ChunkBuilder::with_capacity(CHUNK_BYTES + CHUNK_SLACK));
         let full = std::mem::replace(&mut self.chunk, next);
         self.tx.send(full).map_err(|_| writer_stopped())
     }
@@ -147,18 +150,18 @@ fn add_channel<W: Write>(
     topic: &str,
     schema: &'static str,
     meta: &[(&str, String)],
-) -> Result<u16, McapError> {
+) -> u16 {
     let id = match schemas.get(schema) {
         Some(&id) => id,
         None => {
             let s = messages::schema(schema).expect("known schema");
-            let id = file.add_schema(&s.name, &s.encoding, &s.data)?;
+            let id = file.add_schema(&s.name, &s.encoding, &s.data);
             schemas.insert(schema, id);
             id
         }
     };
     let meta: BTreeMap<String, String> = meta.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
-    Ok(file.add_channel(id, topic, messages::MESSAGE_ENCODING, meta)?)
+    file.add_channel(id, topic, messages::MESSAGE_ENCODING, meta)
 }
 
 /// The time-ordered message streams of one side; at equal log times they are written in this order.
@@ -238,26 +241,33 @@ struct Log<'a> {
     options: &'a LogOptions,
     sides: Vec<Side<'a>>,
     lines: Option<u16>,
+    /// The moving lines' transforms (`None` without moving lines), one per moving line, reused.
+    lines_tf: Option<u16>,
+    line_transforms: FrameTransforms,
     log: Option<u16>,
     diff: Option<u16>,
     /// Body size (m) for markers, and arrow length per unit impulse (m / N s).
     size: f64,
     arrow_scale: f64,
-    /// The difference message, reused.
+    /// The difference message, reused, and the gap differences in f64 before it takes them.
     difference: Difference,
+    gap_difference: Vec<f64>,
 }
 
-/// A transform from the world to a side's body frame, at t = 0 and the identity until set.
-fn body_transform(child: &str) -> FrameTransforms {
-    FrameTransforms {
-        transforms: vec![FrameTransform {
-            timestamp: Some(timestamp(0)),
-            parent_frame_id: WORLD.into(),
-            child_frame_id: child.into(),
-            translation: Some(xy(0.0, 0.0)),
-            rotation: Some(about_z(0.0)),
-        }],
+/// A transform from the world to frame `child`, at t = 0 and the identity until set.
+fn world_to(child: &str) -> FrameTransform {
+    FrameTransform {
+        timestamp: Some(timestamp(0)),
+        parent_frame_id: WORLD.into(),
+        child_frame_id: child.into(),
+        translation: Some(xy(0.0, 0.0)),
+        rotation: Some(about_z(0.0)),
     }
+}
+
+/// The transforms message of a side's body frame.
+fn body_transform(child: &str) -> FrameTransforms {
+    FrameTransforms { transforms: vec![world_to(child)] }
 }
 
 fn analytic_side<'a>(kind: LoggedSide, run: &'a AnalyticRun, scene: &'a Scene, options: &LogOptions) -> Side<'a> {
@@ -352,24 +362,37 @@ impl<'a> Log<'a> {
             options,
             sides,
             lines: None,
+            lines_tf: None,
+            line_transforms: FrameTransforms {
+                transforms: scene
+                    .obstacles
+                    .iter()
+                    .filter(|l| l.is_moving())
+                    .map(|l| world_to(&draw::line_frame(l)))
+                    .collect(),
+            },
             log: None,
             diff: None,
             size,
             arrow_scale,
             difference: Difference::default(),
+            gap_difference: Vec::new(),
         }
     }
 
     /// Registers every channel asked for, in a fixed order.
-    fn register<W: Write>(&mut self, out: &mut Container<W>) -> Result<(), McapError> {
+    fn register<W: Write>(&mut self, out: &mut Container<W>) {
         let g = self.options.channels;
         let mut schemas = BTreeMap::new();
         let rate = format!("{}", self.options.rate_hz);
         if g.scene {
-            self.lines = Some(add_channel(out, &mut schemas, "/scene/lines", names::SCENE_UPDATE, &[])?);
+            self.lines = Some(add_channel(out, &mut schemas, "/scene/lines", names::SCENE_UPDATE, &[]));
+            if self.scene.obstacles.iter().any(|l| l.is_moving()) {
+                self.lines_tf = Some(add_channel(out, &mut schemas, "/scene/tf", names::FRAME_TRANSFORMS, &[]));
+            }
         }
         if g.events {
-            self.log = Some(add_channel(out, &mut schemas, "/log", names::LOG, &[])?);
+            self.log = Some(add_channel(out, &mut schemas, "/log", names::LOG, &[]));
         }
         let has_reference = self.result.engine.is_some();
         let lines = self.scene.obstacles.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", ");
@@ -380,31 +403,31 @@ impl<'a> Log<'a> {
                 "/diff",
                 names::DIFFERENCE,
                 &[
-                    ("minuend", "engine".into()),
-                    ("subtrahend", "reference".into()),
+                    ("minuend", LoggedSide::Engine.name().into()),
+                    ("subtrahend", LoggedSide::Reference.name().into()),
                     ("g_n", lines.clone()),
                     ("rate_hz", rate.clone()),
                 ],
-            )?);
+            ));
         }
         for side in &mut self.sides {
             let n = side.name();
             let who = [("side", n.to_string())];
             if g.scene {
-                side.ch.body = Some(add_channel(out, &mut schemas, &format!("/{n}/body"), names::SCENE_UPDATE, &who)?);
-                side.ch.tf = Some(add_channel(out, &mut schemas, &format!("/{n}/tf"), names::FRAME_TRANSFORMS, &who)?);
+                side.ch.body = Some(add_channel(out, &mut schemas, &format!("/{n}/body"), names::SCENE_UPDATE, &who));
+                side.ch.tf = Some(add_channel(out, &mut schemas, &format!("/{n}/tf"), names::FRAME_TRANSFORMS, &who));
                 side.ch.contacts =
-                    Some(add_channel(out, &mut schemas, &format!("/{n}/contacts"), names::SCENE_UPDATE, &who)?);
+                    Some(add_channel(out, &mut schemas, &format!("/{n}/contacts"), names::SCENE_UPDATE, &who));
             }
             if g.plots {
                 let meta = [("side", n.to_string()), ("g_n", lines.clone()), ("rate_hz", rate.clone())];
-                side.ch.state = Some(add_channel(out, &mut schemas, &format!("/{n}/state"), names::BODY_STATE, &meta)?);
+                side.ch.state = Some(add_channel(out, &mut schemas, &format!("/{n}/state"), names::BODY_STATE, &meta));
                 // Registered without persistent contact too (then empty), so that the layout's contact plot
                 // finds its topics in every log.
-                side.ch.contact = Some(add_channel(out, &mut schemas, &format!("/{n}/contact"), names::CONTACT, &who)?);
+                side.ch.contact = Some(add_channel(out, &mut schemas, &format!("/{n}/contact"), names::CONTACT, &who));
             }
             if g.events {
-                side.ch.impacts = Some(add_channel(out, &mut schemas, &format!("/{n}/impacts"), names::IMPACT, &who)?);
+                side.ch.impacts = Some(add_channel(out, &mut schemas, &format!("/{n}/impacts"), names::IMPACT, &who));
             }
             if !(g.scene || g.events) {
                 side.next_event = usize::MAX; // no event stream at all
@@ -413,10 +436,9 @@ impl<'a> Log<'a> {
                 side.next_transition = usize::MAX;
             }
         }
-        Ok(())
     }
 
-    /// The metadata record and the scene-file attachment (before any message, so no chunk is split).
+    /// The metadata record and the scene-file attachment (in the data section before the first chunk).
     fn header<W: Write>(&self, file: &mut Container<W>) -> Result<(), McapError> {
         file.write_metadata(METADATA_NAME, &run_metadata(self.result, self.options, &self.sides))?;
         let scene = self.scene;
@@ -490,13 +512,17 @@ impl<'a> Log<'a> {
     }
 
     fn sample(&mut self, out: &mut Out, i: usize) -> Result<(), McapError> {
-        // Moving platforms are redrawn where they are, on the first side's sample times.
-        if i == 0 && self.scene.obstacles.iter().any(|l| l.is_moving()) {
-            if let (Some(ch), Some(ns)) = (self.lines, self.sides[0].sampler.as_ref().and_then(Sampler::peek_ns)) {
+        // Moving lines are moved by their frames' transforms, on the first side's sample times.
+        if i == 0 {
+            if let (Some(ch), Some(ns)) = (self.lines_tf, self.sides[0].sampler.as_ref().and_then(Sampler::peek_ns)) {
                 let t = ns as f64 * 1e-9;
-                let snapshots: Vec<_> = self.scene.obstacles.iter().map(|l| l.at(t)).collect();
-                let (centre, half) = self.extent();
-                out.write(ch, ns, &draw::lines_update(&snapshots, centre, half))?;
+                let moving = self.scene.obstacles.iter().filter(|l| l.is_moving());
+                for (tf, line) in self.line_transforms.transforms.iter_mut().zip(moving) {
+                    let d = line.motion.displacement(t);
+                    tf.timestamp = Some(timestamp(ns));
+                    tf.translation = Some(xy(drawn(d.x), drawn(d.y)));
+                }
+                out.write(ch, ns, &self.line_transforms)?;
             }
         }
         let reference = &self.result.reference;
@@ -512,19 +538,14 @@ impl<'a> Log<'a> {
         if let Some(ch) = side.ch.tf {
             let tf = &mut side.transform.transforms[0];
             tf.timestamp = Some(timestamp(s.ns));
-            tf.translation = Some(xy(st.position.x, st.position.y));
-            tf.rotation = Some(about_z(st.angle));
+            tf.translation = Some(xy(drawn(st.position.x), drawn(st.position.y)));
+            let q = about_z(st.angle);
+            tf.rotation = Some(Quaternion { x: 0.0, y: 0.0, z: drawn(q.z), w: drawn(q.w) });
             out.write(ch, s.ns, &side.transform)?;
         }
         if let Some(ch) = side.ch.state {
-            let m = &mut side.state;
-            (m.x, m.y, m.angle) = (st.position.x, st.position.y, st.angle);
-            (m.vx, m.vy, m.omega) = (st.velocity.x, st.velocity.y, st.omega);
-            (m.kinetic_energy, m.potential_energy) = (s.kinetic_energy, s.potential_energy);
-            m.total_energy = s.kinetic_energy + s.potential_energy;
-            m.g_n.clear();
-            m.g_n.extend_from_slice(&s.gaps);
-            out.write(ch, s.ns, m)?;
+            side.state.set(&st, s.kinetic_energy, s.potential_energy, &s.gaps);
+            out.write(ch, s.ns, &side.state)?;
         }
         if let (LoggedSide::Engine, Some(ch)) = (side.kind, diff) {
             // Up to the reference's end only: past an accumulation point it has no motion to compare with.
@@ -532,8 +553,7 @@ impl<'a> Log<'a> {
                 // The reference side's sample at this very time, where it has one (the usual case: the engine's
                 // steps on the logging grid); else the reference state computed here.
                 let same = before.get(ref_index).and_then(|r| r.sampler.as_ref()).and_then(Sampler::last);
-                let msg = &mut self.difference;
-                let gaps = &mut msg.g_n;
+                let gaps = &mut self.gap_difference;
                 gaps.clear();
                 let (r, rk, rp) = match same.filter(|r| r.ns == s.ns) {
                     Some(r) => {
@@ -553,12 +573,8 @@ impl<'a> Log<'a> {
                         (r, scene.body.kinetic_energy(&r), scene.body.potential_energy(&r, &scene.gravity))
                     }
                 };
-                let d = st.position - r.position;
-                (msg.position_error, msg.dx, msg.dy) = (d.norm(), d.x, d.y);
-                msg.angle = st.angle - r.angle;
-                (msg.vx, msg.vy, msg.omega) =
-                    (st.velocity.x - r.velocity.x, st.velocity.y - r.velocity.y, st.omega - r.omega);
-                msg.total_energy = s.kinetic_energy + s.potential_energy - rk - rp;
+                let msg = &mut self.difference;
+                msg.set(&st, &r, s.kinetic_energy + s.potential_energy - rk - rp, gaps);
                 out.write(ch, s.ns, msg)?;
             }
         }
@@ -578,10 +594,10 @@ impl<'a> Log<'a> {
                 side: side.name(),
                 obstacle: &scene.obstacles[s.obstacle_index].name,
                 obstacle_index: s.obstacle_index as u32,
-                normal_force: s.normal_force,
-                tangential_force: s.tangential_force,
-                slip_velocity: s.slip_velocity,
-                friction_work: s.friction_work,
+                normal_force: plotted(s.normal_force),
+                tangential_force: plotted(s.tangential_force),
+                slip_velocity: plotted(s.slip_velocity),
+                friction_work: plotted(s.friction_work),
             };
             out.write(ch, ns, &msg)?;
         }
