@@ -116,14 +116,18 @@ impl FromStr for Channels {
 
 /// How the chunks of a log are compressed.
 ///
-/// None by default: at 1 kHz, compressing the protobuf log adds 0.4-0.7 times the CPU time of the engine run
-/// being logged (see `benches/mcap_logging.rs` and README), beyond the 0.5x the log may cost, for files about
-/// 2.7 times smaller (zstd) or 2 times smaller (lz4). Foxglove and the `mcap` readers read all three.
+/// zstd (level 1) by default, the MCAP convention: at 1 kHz it makes the log 2.3-3.2 times smaller than
+/// uncompressed, for about 0.2-0.5 times the engine run's CPU time more; the compression runs on the writing
+/// thread, beside the encoding, so the wall time grows less (see `benches/mcap_logging.rs` and README). lz4 is
+/// no faster here and 1.3-1.4 times larger. Foxglove and the `mcap` readers read all three.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Compression {
-    #[default]
+    /// Chunks stored as they are.
     None,
+    /// LZ4 frames.
     Lz4,
+    /// Zstandard frames, level 1.
+    #[default]
     Zstd,
 }
 
@@ -155,7 +159,7 @@ pub const DEFAULT_RATE_HZ: f64 = 1000.0;
 
 impl Default for LogOptions {
     fn default() -> Self {
-        LogOptions { rate_hz: DEFAULT_RATE_HZ, channels: Channels::ALL, compression: Compression::None }
+        LogOptions { rate_hz: DEFAULT_RATE_HZ, channels: Channels::ALL, compression: Compression::default() }
     }
 }
 

@@ -177,6 +177,11 @@ enum Stream {
     Transitions,
 }
 
+impl Stream {
+    /// Every stream, in tie-breaking order (`ALL[s as usize] == s`).
+    const ALL: [Stream; 4] = [Stream::Samples, Stream::Events, Stream::Contact, Stream::Transitions];
+}
+
 /// Channels of one side (`None` / empty where the group is off).
 #[derive(Default)]
 struct SideChannels {
@@ -216,6 +221,16 @@ struct Side<'a> {
 impl Side<'_> {
     fn name(&self) -> &'static str {
         self.kind.name()
+    }
+
+    /// Log time of the next message of `stream`, if any.
+    fn next_ns(&self, stream: Stream) -> Option<u64> {
+        match stream {
+            Stream::Samples => self.sampler.as_ref().and_then(Sampler::peek_ns),
+            Stream::Events => self.events_ns(),
+            Stream::Contact => self.contact_ns(),
+            Stream::Transitions => self.transition_ns(),
+        }
     }
 
     fn contact_ns(&self) -> Option<u64> {
@@ -452,29 +467,29 @@ impl<'a> Log<'a> {
     /// Merges the streams by log time.
     fn messages(&mut self, out: &mut Out) -> Result<(), McapError> {
         self.static_scene(out)?;
+        // Each stream's next log time, recomputed only when that stream advances.
+        let mut heads: Vec<[Option<u64>; 4]> =
+            self.sides.iter().map(|side| Stream::ALL.map(|stream| side.next_ns(stream))).collect();
         loop {
             // (time, side, stream): the earliest, ties by side and then stream order.
             let mut best: Option<(u64, usize, Stream)> = None;
-            for (i, side) in self.sides.iter().enumerate() {
-                let candidates = [
-                    side.sampler.as_ref().and_then(Sampler::peek_ns).map(|t| (t, i, Stream::Samples)),
-                    side.events_ns().map(|t| (t, i, Stream::Events)),
-                    side.contact_ns().map(|t| (t, i, Stream::Contact)),
-                    side.transition_ns().map(|t| (t, i, Stream::Transitions)),
-                ];
-                for c in candidates.into_iter().flatten() {
-                    if best.is_none_or(|b| c < b) {
-                        best = Some(c);
+            for (i, side) in heads.iter().enumerate() {
+                for (t, stream) in side.iter().zip(Stream::ALL) {
+                    if let Some(t) = *t {
+                        if best.is_none_or(|b| (t, i, stream) < b) {
+                            best = Some((t, i, stream));
+                        }
                     }
                 }
             }
-            match best {
-                None => return Ok(()),
-                Some((_, i, Stream::Samples)) => self.sample(out, i)?,
-                Some((_, i, Stream::Events)) => self.event(out, i)?,
-                Some((_, i, Stream::Contact)) => self.contact_sample(out, i)?,
-                Some((_, i, Stream::Transitions)) => self.transition(out, i)?,
+            let Some((_, i, stream)) = best else { return Ok(()) };
+            match stream {
+                Stream::Samples => self.sample(out, i)?,
+                Stream::Events => self.event(out, i)?,
+                Stream::Contact => self.contact_sample(out, i)?,
+                Stream::Transitions => self.transition(out, i)?,
             }
+            heads[i][stream as usize] = self.sides[i].next_ns(stream);
         }
     }
 
