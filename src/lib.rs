@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! impact-xcheck: cross-checks a rigid-body engine against exact, event-based impact mechanics.
 //!
 //! Data flows one way:
@@ -15,16 +16,20 @@ pub mod analytic;
 pub mod body;
 pub mod compare;
 pub mod engine;
+mod error;
 pub mod gate;
 pub mod geometry;
+pub mod model;
 pub mod output;
 pub mod pipeline;
 pub mod record;
 pub mod report;
 pub mod scene;
 pub mod stress;
+pub mod suite;
 pub mod sweep;
 pub mod trace;
 
+pub use error::Error;
 pub use pipeline::{run_scene, RunOptions, RunResult};
 pub use scene::{Scene, SceneError};

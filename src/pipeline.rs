@@ -5,10 +5,10 @@
 
 use rayon::prelude::*;
 
-use crate::analytic::laws::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::analytic::{self, AnalyticRun};
 use crate::compare::{self, Comparison};
 use crate::engine::{self, EngineOptions, EngineRun};
+use crate::model::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::scene::Scene;
 
 /// What to run.
@@ -34,6 +34,12 @@ pub struct RunResult {
     pub laws: Vec<AnalyticRun>,
     pub engine: Option<EngineRun>,
     pub comparison: Option<Comparison>,
+}
+
+/// The scene under its like-for-like reference law ([`compare::reference_law`]): the exact run the engine is
+/// compared with.
+pub fn reference_run(scene: &Scene) -> AnalyticRun {
+    analytic::simulate_with(scene, &compare::reference_law(scene))
 }
 
 /// Runs one scene.

@@ -7,6 +7,8 @@
 
 use nalgebra::{Point2, Vector2};
 
+use crate::model::Feature;
+
 /// A convex shape in the body frame. The origin is the centre of mass: mass and inertia are given separately by
 /// the scene, as in the paper (Table 1 gives m and I; P2 is the centre of gravity).
 #[derive(Clone, Debug, PartialEq)]
@@ -14,11 +16,20 @@ pub enum Shape {
     /// The paper's damper: the dome `y_b = p2 - p1 x_b^2`, `|x_b| <= half_width`, closed by its chord.
     Parabola(ParabolicArc),
     /// A disk of the given radius centred on the centre of mass.
-    Circle { radius: f64 },
+    Circle {
+        /// Radius (m).
+        radius: f64,
+    },
     /// An axis-aligned box `|x_b| <= hx, |y_b| <= hy`.
-    Box { half_extents: Vector2<f64> },
+    Box {
+        /// Half extents `(hx, hy)` (m).
+        half_extents: Vector2<f64>,
+    },
     /// A convex polygon, vertices counter-clockwise.
-    Polygon { vertices: Vec<Point2<f64>> },
+    Polygon {
+        /// Vertices, body frame (m).
+        vertices: Vec<Point2<f64>>,
+    },
 }
 
 /// The parabolic arc of the paper's section 4, `y_b = p2 - p1 x_b^2` for `|x_b| <= w`, with `p1 > 0` (a dome).
@@ -27,8 +38,11 @@ pub enum Shape {
 /// platforms; the dome `y = 2 - 2 x^2` is the reading consistent with its eq. (9) (see reference/README.md).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParabolicArc {
+    /// Curvature coefficient `p1` (1/m), positive for a dome.
     pub p1: f64,
+    /// Height `p2` of the apex above the centre of mass (m).
     pub p2: f64,
+    /// Half width `w` of the arc: it spans `|x_b| <= w` (m).
     pub half_width: f64,
 }
 
@@ -59,17 +73,6 @@ impl ParabolicArc {
     pub fn area(&self) -> f64 {
         4.0 / 3.0 * self.p1 * self.half_width.powi(3)
     }
-}
-
-/// One smooth piece of a shape's boundary, tracked separately by the event finder.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Feature {
-    /// A vertex: polygon and box corners, and the two end points of the parabolic arc.
-    Vertex(usize),
-    /// The smooth interior of the parabolic arc (valid while the arc faces the line).
-    Arc,
-    /// The disk's rim.
-    Rim,
 }
 
 impl Shape {
@@ -157,7 +160,8 @@ impl Shape {
     }
 
     /// The support point in body-frame direction `u`: `argmax_s u . s` over the shape. Ties (an edge or the
-    /// chord parallel to the line) return the first vertex; [`Shape::support_features`] lists all of them.
+    /// chord parallel to the line) return the first vertex; [`Shape::features`] and [`Shape::feature_point`]
+    /// give every candidate.
     pub fn support(&self, u: Vector2<f64>) -> (Feature, Point2<f64>) {
         let mut best: Option<(Feature, Point2<f64>, f64)> = None;
         for f in self.features() {

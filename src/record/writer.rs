@@ -25,7 +25,6 @@ use super::scene::{self as draw, WORLD};
 use super::side::LoggedSide;
 use super::{LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
-use crate::engine::shape::CollisionShape;
 use crate::engine::ImpactDetail;
 use crate::geometry::proximity;
 use crate::output::AtomicFile;
@@ -330,7 +329,7 @@ impl<'a> Log<'a> {
             if result.reference.law != result.analytic.law {
                 sides.push(analytic_side(LoggedSide::Reference, &result.reference, scene, options));
             }
-            let collision = CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices);
+            let collision = &e.collision;
             let mut closing = vec![(
                 messages::LOG_INFO,
                 format!(
@@ -358,7 +357,7 @@ impl<'a> Log<'a> {
                 next_event: 0,
                 end: e.final_state.t,
                 closing,
-                outline: draw::engine_outline(&collision),
+                outline: draw::engine_outline(collision),
                 outline_kind: format!("engine collision shape, {} vertices", collision.vertex_count()),
                 ch: SideChannels::default(),
                 contact: &e.contact.samples,

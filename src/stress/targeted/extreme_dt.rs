@@ -7,9 +7,9 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::build;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::compare;
 use crate::engine::{self, EngineOptions};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::scene::SceneFile;
 use crate::stress::case::check_engine;
@@ -24,23 +24,37 @@ const PAPER: &str = include_str!("../../../reference/scenes/paper-fitted-newton-
 /// One scene at one step.
 #[derive(Clone, Debug, Serialize)]
 pub struct ExtremeDtRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// Engine time step (s).
     pub dt: f64,
+    /// Engine steps taken.
     pub steps: usize,
+    /// Impacts of the Newton + Coulomb reference.
     pub reference_impacts: usize,
+    /// Engine impacts.
     pub engine_impacts: usize,
+    /// Engine impacts paired with reference impacts.
     pub paired: usize,
+    /// Reference impacts the engine does not have.
     pub missing: usize,
+    /// Engine impacts the reference does not have.
     pub extra: usize,
-    /// Worst `|Lambda_N,engine / Lambda_N,ref - 1|` and `|t_engine - t_ref|` over the paired impacts.
+    /// Worst `|Lambda_N,engine / Lambda_N,ref - 1|` over the paired impacts.
     pub worst_lambda_n_rel: f64,
+    /// Worst `|t_engine - t_ref|` over the paired impacts (s).
     pub worst_time_error: f64,
+    /// Largest penetration of the exact shape at the engine's pose (m).
     pub max_penetration: f64,
-    /// `(E_end - E_0) / E_scale` of the engine and of the reference at the engine's end.
+    /// `(E_end - E_0) / E_scale` of the engine.
     pub engine_drift_rel: f64,
+    /// The reference's `(E - E_0) / E_scale` at the engine's end time (or the reference's, if earlier).
     pub reference_drift_rel: f64,
+    /// Wall time of the engine run (s).
     pub engine_seconds: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 
@@ -84,14 +98,14 @@ pub fn extreme_dt_case(base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
     file.name = format!("extreme-dt-{tag}-{dt:.0e}");
     file.engine.dt = dt;
     let (toml, scene) = build(&file, &format!("{tag} with engine dt = {dt:e} s"));
-    let reference = compare::reference_run(&scene);
+    let reference = crate::pipeline::reference_run(&scene);
     let start = Instant::now();
     let e = engine::simulate(&scene, &EngineOptions::default());
     let engine_seconds = start.elapsed().as_secs_f64();
     let findings = check_engine(&e);
     let c = compare::compare(&scene, &reference, &e);
     let body = &scene.body;
-    let energy = |s: &crate::body::BodyState| body.kinetic_energy(s) + body.potential_energy(s, &scene.gravity);
+    let energy = |s: &crate::model::BodyState| body.kinetic_energy(s) + body.potential_energy(s, &scene.gravity);
     let e0 = energy(&scene.initial);
     let scale = energy_scale(&scene);
     let t_end = e.final_state.t.min(reference.trajectory.end);

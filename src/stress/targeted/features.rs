@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use super::{analytic_checked, build, require};
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::reason;
 use crate::stress::scene_text;
@@ -23,8 +23,11 @@ pub const ARC_END_OFFSETS: [f64; 5] = [-1e-3, -1e-9, 0.0, 1e-9, 1e-3];
 /// The first contact of one feature case.
 #[derive(Clone, Debug, Serialize)]
 pub struct FeatureRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// Analytic impacts.
     pub impacts: usize,
+    /// How the analytic run ended, as summary.json names it (`duration`, `accumulation`, ...).
     pub termination: String,
     /// `(t, feature, g_na, g_ne)` of the first impact.
     pub first: Option<(f64, String, f64, f64)>,
@@ -34,8 +37,11 @@ pub struct FeatureRow {
     pub simultaneous: bool,
     /// Angular velocity 1 ms after the first impact (rad/s).
     pub omega_after: Option<f64>,
+    /// Smallest exact gap the certified sweep saw (m).
     pub min_gap: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 
@@ -96,7 +102,7 @@ fn floor_case(
         label: label.to_string(),
         impacts: run.impacts.len(),
         termination: reason(&run.termination).to_string(),
-        first: first.map(|r| (r.t, r.feature.clone().unwrap_or_default(), r.g_na, r.g_ne)),
+        first: first.map(|r| (r.t, r.features().unwrap_or_default(), r.g_na, r.g_ne)),
         first_group: t1.map_or(0, |t| run.impacts.iter().filter(|r| r.t - t < 1e-3).count()),
         simultaneous: first.is_some_and(|r| r.warnings.iter().any(|w| w.contains("simultaneous"))),
         omega_after: t1.filter(|t| t + 1e-3 <= run.trajectory.end).map(|t| run.trajectory.state_at(t + 1e-3).omega),

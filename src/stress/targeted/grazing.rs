@@ -13,9 +13,9 @@ use serde::Serialize;
 
 use super::{analytic_checked, build, opt, require};
 use crate::analytic::flight::ballistic;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
-use crate::body::BodyState;
 use crate::geometry::{ParabolicArc, Shape};
+use crate::model::BodyState;
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::scene_text;
 use crate::stress::violation::Finding;
@@ -47,6 +47,7 @@ pub enum GrazeShape {
 }
 
 impl GrazeShape {
+    /// Every grazing body, in the order run.
     pub const ALL: [GrazeShape; 3] = [GrazeShape::Disk, GrazeShape::SpinningBox, GrazeShape::SpinningDome];
 
     fn name(self) -> &'static str {
@@ -79,7 +80,9 @@ impl GrazeShape {
 /// One grazing impact.
 #[derive(Clone, Debug, Serialize)]
 pub struct GrazingRow {
+    /// Unique label (also the scene's name).
     pub label: String,
+    /// The grazing body.
     pub shape: GrazeShape,
     /// Approach speed at the contact (m/s).
     pub speed: f64,
@@ -95,7 +98,9 @@ pub struct GrazingRow {
     pub feature: Option<String>,
     /// Smallest exact gap of the run (m).
     pub min_gap: f64,
+    /// The scene file that reproduces the row.
     pub toml: String,
+    /// Invariant findings and failed requirements.
     pub findings: Vec<Finding>,
 }
 
@@ -169,7 +174,7 @@ pub fn grazing_case(shape: GrazeShape, speed: f64) -> GrazingRow {
         time_error: hit.map(|r| r.t - T_CONTACT),
         g_na: hit.map(|r| r.g_na),
         speed_rel_error: hit.map(|r| r.g_na / -speed - 1.0),
-        feature: hit.and_then(|r| r.feature.clone()),
+        feature: hit.and_then(|r| r.features()),
         min_gap: check.min_gap,
         toml: toml.clone(),
         findings,

@@ -2,9 +2,7 @@
 //! not, a disk that starts rolling, bounces that settle, a box landing flat, and the damper wedged between
 //! vibrating platforms. Every motion here with a closed form is held to 1e-9.
 
-mod common;
-
-use common::reference_scene;
+use crate::common::reference_scene;
 use impact_xcheck::analytic::{simulate, AnalyticRun};
 use impact_xcheck::trace::{ContactMode, Termination, TransitionKind};
 use impact_xcheck::Scene;
@@ -287,7 +285,7 @@ fn the_wedged_damper_dissipates_what_the_general_solver_gave_in_every_cycle() {
 /// whole run and does no friction work), and every variant equals its own run made alone.
 #[test]
 fn every_law_variant_is_its_own_run_and_frictionless_means_frictionless_in_contact() {
-    use impact_xcheck::analytic::laws::{ContactLaw, FrictionModel};
+    use impact_xcheck::model::{ContactLaw, FrictionModel};
     for name in ["box-slide-to-rest", "disk-bounce-settle"] {
         let sc = reference_scene(name);
         let options = impact_xcheck::RunOptions { analytic_only: true, all_laws: true, ..Default::default() };

@@ -4,8 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use impact_xcheck::compare::{compare, reference_run};
+use impact_xcheck::compare::compare;
 use impact_xcheck::engine::{self, EngineOptions};
+use impact_xcheck::pipeline::reference_run;
 use impact_xcheck::Scene;
 
 fn root() -> PathBuf {
@@ -98,7 +99,7 @@ fn flat_landing_of_a_box() {
     let after = reference.trajectory.state_at(first.t + 1e-6);
     println!(
         "exact: {} contacts' impulse {:.6}, spin after {:.3e} rad/s, gNE/gNA = {:.6}",
-        first.feature.as_deref().unwrap(),
+        first.features().unwrap(),
         first.lambda_n,
         after.omega,
         -first.g_ne / first.g_na
@@ -139,7 +140,7 @@ fn a_slipping_bounce_gets_friction_on_its_compression_impulse_only() {
             r.lambda_h / (-sc.contact.mu * r.lambda_n),
             1.0 / (1.0 + e)
         );
-        assert_eq!(r.regime, "slip");
+        assert_eq!(r.regime, impact_xcheck::model::Regime::Slip);
         assert!((ratio - 1.0 / (1.0 + e)).abs() < 0.02);
     }
 }
