@@ -69,19 +69,23 @@ pub fn drawn(x: f64) -> f64 {
 /// f32 ([`plotted`]).
 #[derive(Clone, Debug, Default, PartialEq, Encode)]
 pub struct BodyState {
-    /// Centre of mass (m).
+    /// Centre of mass, x (m).
     pub x: f32,
+    /// Centre of mass, y (m).
     pub y: f32,
     /// Rotation angle (rad, counter-clockwise, unwrapped).
     pub angle: f32,
-    /// Centre-of-mass velocity (m/s).
+    /// Centre-of-mass velocity, x (m/s).
     pub vx: f32,
+    /// Centre-of-mass velocity, y (m/s).
     pub vy: f32,
     /// Angular velocity (rad/s).
     pub omega: f32,
-    /// Kinetic, potential (zero at the world origin) and total mechanical energy (J).
+    /// Kinetic energy (J).
     pub kinetic_energy: f32,
+    /// Potential energy, zero at the world origin (J).
     pub potential_energy: f32,
+    /// Total mechanical energy (J).
     pub total_energy: f32,
     /// Gap `g_N` of the exact shape to each line, in scene order (m; negative: penetrating).
     pub g_n: Vec<f32>,
@@ -89,7 +93,7 @@ pub struct BodyState {
 
 impl BodyState {
     /// Sets every field: the state `s`, its kinetic and potential energy (J), its gaps (m).
-    pub fn set(&mut self, s: &crate::body::BodyState, kinetic: f64, potential: f64, gaps: &[f64]) {
+    pub fn set(&mut self, s: &crate::model::BodyState, kinetic: f64, potential: f64, gaps: &[f64]) {
         (self.x, self.y, self.angle) = (plotted(s.position.x), plotted(s.position.y), plotted(s.angle));
         (self.vx, self.vy, self.omega) = (plotted(s.velocity.x), plotted(s.velocity.y), plotted(s.omega));
         (self.kinetic_energy, self.potential_energy) = (plotted(kinetic), plotted(potential));
@@ -105,12 +109,19 @@ impl BodyState {
 pub struct Difference {
     /// Centre-of-mass distance (m).
     pub position_error: f32,
+    /// Centre-of-mass offset, x (m).
     pub dx: f32,
+    /// Centre-of-mass offset, y (m).
     pub dy: f32,
+    /// Angle (rad).
     pub angle: f32,
+    /// Velocity, x (m/s).
     pub vx: f32,
+    /// Velocity, y (m/s).
     pub vy: f32,
+    /// Angular velocity (rad/s).
     pub omega: f32,
+    /// Total mechanical energy (J).
     pub total_energy: f32,
     /// Gap differences, one per line in scene order.
     pub g_n: Vec<f32>,
@@ -121,8 +132,8 @@ impl Difference {
     /// of their gaps (m), each already taken in f64.
     pub fn set(
         &mut self,
-        engine: &crate::body::BodyState,
-        reference: &crate::body::BodyState,
+        engine: &crate::model::BodyState,
+        reference: &crate::model::BodyState,
         total_energy: f64,
         gaps: &[f64],
     ) {
@@ -146,8 +157,9 @@ pub struct Contact<'a> {
     pub side: &'a str,
     pub obstacle: &'a str,
     pub obstacle_index: u32,
-    /// Normal force (N), friction force along the line's direction (N).
+    /// Normal force (N).
     pub normal_force: f32,
+    /// Friction force along the line's direction (N).
     pub tangential_force: f32,
     /// Slip velocity relative to the line (m/s).
     pub slip_velocity: f32,
