@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Test set-up: for tests/mcap.rs the independent MCAP reader (PyPI `mcap`, `mcap-protobuf-support`) and the
-# official Foxglove protobuf definitions (PyPI `foxglove-schemas-protobuf`); for tests/report.rs Debian's
-# Chromium. Idempotent: does nothing that is already done.
+# Test set-up: for tests/it/mcap.rs the independent MCAP reader (PyPI `mcap`, `mcap-protobuf-support`, with
+# `zstandard` and `lz4` for compressed chunks) and the official Foxglove protobuf definitions (PyPI
+# `foxglove-schemas-protobuf`); for tests/it/report.rs Debian's Chromium. Idempotent: does nothing that is
+# already done.
 #
 #   bash tests/setup.sh
 set -euo pipefail
@@ -13,6 +14,15 @@ if "$python" -c "import mcap, mcap.reader" 2>/dev/null; then
 else
     echo "setup: pip install mcap"
     PIP_ROOT_USER_ACTION=ignore "$python" -m pip install --quiet --disable-pip-version-check mcap
+fi
+
+# Compressed logs (--log-compression zstd or lz4): the Python reader decompresses their chunks with the
+# `zstandard` and `lz4` packages (dependencies of `mcap`, checked here all the same).
+if "$python" -c "import zstandard, lz4.frame" 2>/dev/null; then
+    echo "setup: python zstandard and lz4 present"
+else
+    echo "setup: pip install zstandard lz4"
+    PIP_ROOT_USER_ACTION=ignore "$python" -m pip install --quiet --disable-pip-version-check zstandard lz4
 fi
 
 # The logs are protobuf: decoded with the file's own schemas (mcap-protobuf-support) and checked against the

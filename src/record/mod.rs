@@ -116,18 +116,18 @@ impl FromStr for Channels {
 
 /// How the chunks of a log are compressed.
 ///
-/// zstd (level 1) by default, the MCAP convention: at 1 kHz it makes the log 2.3-3.2 times smaller than
-/// uncompressed, for about 0.2-0.5 times the engine run's CPU time more; the compression runs on the writing
-/// thread, beside the encoding, so the wall time grows less (see `benches/mcap_logging.rs` and README). lz4 is
-/// no faster here and 1.3-1.4 times larger. Foxglove and the `mcap` readers read all three.
+/// None by default: at 1 kHz, zstd (level 1) makes the log 2.6-3.1 times smaller than uncompressed but adds
+/// 0.25-0.4 times the CPU time of the engine run being logged, beyond the 0.5x the log may cost (paper scene
+/// 0.8x, bouncing-disk 0.54x in all; uncompressed 0.3-0.45x); lz4 costs as much and is 1.3-1.4 times larger
+/// than zstd (see `benches/mcap_logging.rs` and README). Foxglove and the `mcap` readers read all three.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Compression {
     /// Chunks stored as they are.
+    #[default]
     None,
     /// LZ4 frames.
     Lz4,
     /// Zstandard frames, level 1.
-    #[default]
     Zstd,
 }
 
