@@ -7,7 +7,8 @@
 //!
 //! | group | topic | schema | when |
 //! |---|---|---|---|
-//! | scene | `/scene/lines` | `foxglove.SceneUpdate` | once, t = 0: the fixed lines |
+//! | scene | `/scene/lines` | `foxglove.SceneUpdate` | once, t = 0: the lines (a moving one in its frame `lines/NAME`) |
+//! | scene | `/scene/tf` | `foxglove.FrameTransforms` | at the rate, with moving lines only: `world` -> `lines/NAME` |
 //! | scene | `/SIDE/body` | `foxglove.SceneUpdate` | once, t = 0: the outline in frame `SIDE/body` |
 //! | scene | `/SIDE/tf` | `foxglove.FrameTransforms` | at the rate: `world` -> `SIDE/body` |
 //! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow |
@@ -20,17 +21,21 @@
 //! Also a Metadata record `xcheck.run` (versions, scene hash, settings, log options) and the scene file as an
 //! Attachment. "At the rate": the analytic sides are sampled exactly at `k / rate_hz`; the engine's steps are
 //! decimated to it (see [`sample`]). The 3D scene is drawn once (lines, outlines in the bodies' own frames)
-//! and moved by the transforms; markers appear at impacts and stay.
+//! and moved by the transforms; markers appear at impacts and stay. The numbers at the rate are f32, the
+//! poses rounded to f32 ([`messages::plotted`], [`messages::drawn`]); impacts are f64.
 //!
 //! - [`messages`]: the message types (the Foxglove SDK's and this project's) and their protobuf schemas;
 //! - [`sample`]: each side on the logging grid; [`scene`]: what the 3D panel draws;
-//! - [`writer`]: the file (merge by log time, metadata, attachment, atomic replacement);
+//! - [`writer`]: the log (merge by log time, metadata, attachment, atomic replacement); `container`: the
+//!   MCAP framing (chunks, indexes, summary, CRCs, compression);
 //! - [`inspect()`]: what a file holds, after checking it is whole.
 
+mod container;
 pub mod inspect;
 pub mod messages;
 pub mod sample;
 pub mod scene;
+mod side;
 pub mod writer;
 
 use std::fmt;
@@ -111,14 +116,18 @@ impl FromStr for Channels {
 
 /// How the chunks of a log are compressed.
 ///
-/// None by default: at 1 kHz, compressing the protobuf log adds 0.4-0.7 times the CPU time of the engine run
-/// being logged (see `benches/mcap_logging.rs` and README), beyond the 0.5x the log may cost, for files about
-/// 2.7 times smaller (zstd) or 2 times smaller (lz4). Foxglove and the `mcap` readers read all three.
+/// None by default: at 1 kHz, zstd (level 1) makes the log 2.6-3.1 times smaller than uncompressed but adds
+/// 0.25-0.4 times the CPU time of the engine run being logged, beyond the 0.5x the log may cost (paper scene
+/// 0.8x, bouncing-disk 0.54x in all; uncompressed 0.3-0.45x); lz4 costs as much and is 1.3-1.4 times larger
+/// than zstd (see `benches/mcap_logging.rs` and README). Foxglove and the `mcap` readers read all three.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Compression {
+    /// Chunks stored as they are.
     #[default]
     None,
+    /// LZ4 frames.
     Lz4,
+    /// Zstandard frames, level 1.
     Zstd,
 }
 
@@ -150,7 +159,7 @@ pub const DEFAULT_RATE_HZ: f64 = 1000.0;
 
 impl Default for LogOptions {
     fn default() -> Self {
-        LogOptions { rate_hz: DEFAULT_RATE_HZ, channels: Channels::ALL, compression: Compression::None }
+        LogOptions { rate_hz: DEFAULT_RATE_HZ, channels: Channels::ALL, compression: Compression::default() }
     }
 }
 
