@@ -26,7 +26,6 @@ use super::side::LoggedSide;
 use super::{LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
 use crate::engine::ImpactDetail;
-use crate::geometry::proximity;
 use crate::output::AtomicFile;
 use crate::pipeline::RunResult;
 use crate::scene::Scene;
@@ -540,12 +539,8 @@ impl<'a> Log<'a> {
             }
         }
         let reference = &self.result.reference;
-        let scene = self.scene;
         let diff = self.diff;
-        // The side the engine is compared with: `reference` where logged, else `analytic` (the same run).
-        let ref_index = self.sides.iter().position(|s| s.kind == LoggedSide::Reference).unwrap_or(0);
-        let (before, rest) = self.sides.split_at_mut(i);
-        let side = &mut rest[0];
+        let side = &mut self.sides[i];
         let sampler = side.sampler.as_mut().expect("a sampled side");
         let s: &Sample = sampler.advance().expect("peeked");
         let st = s.state();
@@ -564,27 +559,20 @@ impl<'a> Log<'a> {
         if let (LoggedSide::Engine, Some(ch)) = (side.kind, diff) {
             // Up to the reference's end only: past an accumulation point it has no motion to compare with.
             if s.t <= reference.trajectory.end + 1e-12 {
-                // The reference side's sample at this very time, where it has one (the usual case: the engine's
-                // steps on the logging grid); else the reference state computed here.
-                let same = before.get(ref_index).and_then(|r| r.sampler.as_ref()).and_then(Sampler::last);
+                // The reference at this engine sample, computed once upstream; the initial state has no entry
+                // there, and needs none: both sides start from the scene's initial state.
+                let on_grid = self.result.comparison.as_ref().map_or(&[][..], |c| &c.reference_on_engine_grid);
+                let at = on_grid.binary_search_by(|r| r.t.total_cmp(&s.t)).ok().map(|k| &on_grid[k]);
                 let gaps = &mut self.gap_difference;
                 gaps.clear();
-                let (r, rk, rp) = match same.filter(|r| r.ns == s.ns) {
+                let (r, rk, rp) = match at {
                     Some(r) => {
                         gaps.extend(s.gaps.iter().zip(&r.gaps).map(|(g, h)| g - h));
-                        (r.state(), r.kinetic_energy, r.potential_energy)
+                        (r.state, r.kinetic_energy, r.potential_energy)
                     }
                     None => {
-                        let r = reference.trajectory.state_at(s.t);
-                        let shape = &scene.body.shape;
-                        gaps.extend(
-                            scene
-                                .obstacles
-                                .iter()
-                                .zip(&s.gaps)
-                                .map(|(l, g)| g - proximity::gap(shape, &r, &l.snapshot(s.t))),
-                        );
-                        (r, scene.body.kinetic_energy(&r), scene.body.potential_energy(&r, &scene.gravity))
+                        gaps.extend(s.gaps.iter().map(|_| 0.0));
+                        (st, s.kinetic_energy, s.potential_energy)
                     }
                 };
                 let msg = &mut self.difference;
