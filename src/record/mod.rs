@@ -31,12 +31,12 @@
 //! - [`inspect()`]: what a file holds, after checking it is whole.
 
 mod container;
-pub mod inspect;
+mod inspect;
 pub mod messages;
-pub mod sample;
-pub mod scene;
+mod sample;
+mod scene;
 mod side;
-pub mod writer;
+mod writer;
 
 use std::fmt;
 use std::path::PathBuf;
