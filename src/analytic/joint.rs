@@ -13,11 +13,12 @@
 
 use nalgebra::{Point2, Vector2, Vector3};
 
+use super::contact_loop::ContactPoint;
 use super::laws::complementarity::{self, Answer, ContactRow, Normal, Scale, Solution, State, Tangential};
 use super::laws::{FrictionModel, ImpactLaw, Regime};
 use super::{feature_name, EventLoop};
 use crate::geometry::proximity::frame_at_time;
-use crate::geometry::{ContactFrame, Feature};
+use crate::geometry::ContactFrame;
 use crate::trace::{ImpactRecord, Termination};
 
 /// Solves one impulse problem; falls back to the most admissible combination with a warning.
@@ -48,11 +49,11 @@ fn solve_reported(
 impl EventLoop<'_> {
     /// Resolves an impact of the contacts `contacts` (line, feature, body point) together; one impact record
     /// per obstacle, with the impulse-weighted contact point.
-    pub(super) fn joint_impact(&mut self, contacts: &[(usize, Feature, Point2<f64>)]) -> Option<Termination> {
+    pub(super) fn joint_impact(&mut self, contacts: &[ContactPoint]) -> Option<Termination> {
         let sc = self.scene;
         let law = self.law;
         let frames: Vec<ContactFrame> =
-            contacts.iter().map(|(l, _, p)| frame_at_time(&self.state, &sc.obstacles[*l], p, self.t)).collect();
+            contacts.iter().map(|c| frame_at_time(&self.state, &sc.obstacles[c.line], &c.body_point, self.t)).collect();
         let m_inv = sc.body.inverse_mass_matrix();
         let qdot_a = self.state.qdot();
         let u: Vec<Vector2<f64>> = frames.iter().map(|f| f.relative_velocity(&qdot_a)).collect();
@@ -162,12 +163,12 @@ impl EventLoop<'_> {
             ));
         }
 
-        let mut lines: Vec<usize> = contacts.iter().map(|c| c.0).collect();
+        let mut lines: Vec<usize> = contacts.iter().map(|c| c.line).collect();
         lines.sort_unstable();
         lines.dedup();
         let (mut hit_line, mut best) = (lines[0], f64::NEG_INFINITY);
         for &li in &lines {
-            let idx: Vec<usize> = (0..n).filter(|&i| contacts[i].0 == li).collect();
+            let idx: Vec<usize> = (0..n).filter(|&i| contacts[i].line == li).collect();
             let ln: f64 = idx.iter().map(|&i| total(i).x).sum();
             let lh: f64 = idx.iter().map(|&i| total(i).y).sum();
             let sum = |v: &[f64]| idx.iter().map(|&i| v[i]).sum::<f64>();
@@ -180,7 +181,7 @@ impl EventLoop<'_> {
             let frame = ContactFrame { point, lever: point - self.state.position, ..frames[idx[0]] };
             let (before, after) = (frame.relative_velocity(&qdot_a), frame.relative_velocity(&qdot_e));
             let de: f64 = idx.iter().map(|&i| share(i)).sum();
-            let names: Vec<String> = idx.iter().map(|&i| feature_name(contacts[i].1)).collect();
+            let names: Vec<String> = idx.iter().map(|&i| feature_name(contacts[i].feature)).collect();
             let state_name = |s: State| match s {
                 State::Open => "open",
                 State::Stick => "stick",
@@ -234,8 +235,8 @@ impl EventLoop<'_> {
             }
         }
         self.pieces.push((self.t, self.state));
-        self.anchors = contacts.iter().map(|c| (c.0, c.1)).collect();
-        let g_ne = (0..n).filter(|&i| contacts[i].0 == hit_line).map(|i| u_e[i].x).fold(f64::INFINITY, f64::min);
+        self.anchors = contacts.iter().map(|c| (c.line, c.feature)).collect();
+        let g_ne = (0..n).filter(|&i| contacts[i].line == hit_line).map(|i| u_e[i].x).fold(f64::INFINITY, f64::min);
         self.accumulation(hit_line, g_ne)
     }
 }

@@ -11,6 +11,7 @@
 //! contact ([`persistent`]) until every contact opens; impacts of other features during persistent contact,
 //! and impacts of several features at once, are solved together ([`joint`]).
 
+mod contact_loop;
 pub mod events;
 pub mod flight;
 mod joint;
@@ -25,9 +26,10 @@ use crate::geometry::proximity::{contact_frame, contact_frame_at, frame_at_time}
 use crate::geometry::{Feature, Line};
 use crate::scene::Scene;
 use crate::trace::{ContactHistory, FinalState, ImpactRecord, Settling, Termination};
+use contact_loop::ContactPoint;
 use flight::{ballistic, rk4_step, FlightMethod};
 use laws::{resolve, ContactLaw, FrictionModel};
-use persistent::{Closed, Phase, PhaseEnd, Segment};
+use persistent::{Closed, Segment};
 
 /// Two contacts closer in time than this are reported as simultaneous (s).
 pub const SIMULTANEOUS_TOL: f64 = 1e-9;
@@ -235,7 +237,7 @@ impl<'a> EventLoop<'a> {
             if sc.analytic.persistent_contact {
                 let touching = persistent::touching(sc, self.t, &self.state);
                 if !touching.is_empty()
-                    && together.iter().all(|c| touching.iter().any(|t| t.line == c.0 && t.feature == c.1))
+                    && together.iter().all(|c| touching.iter().any(|t| t.line == c.line && t.feature == c.feature))
                 {
                     self.pieces.push((self.t, self.state));
                     self.closed = touching;
@@ -259,7 +261,7 @@ impl<'a> EventLoop<'a> {
     /// Contacts that close together with the first, at distinct body points: within [`SIMULTANEOUS_TOL`] in
     /// time, or already within [`events::GAP_TOL`] of their line and closing when the first touches (a slow
     /// approach turns round-off in the gaps into time differences larger than any time tolerance).
-    fn together(&self, contacts: &[events::Contact], tau: f64) -> Vec<(usize, Feature, nalgebra::Point2<f64>)> {
+    fn together(&self, contacts: &[events::Contact], tau: f64) -> Vec<ContactPoint> {
         let sc = self.scene;
         let u = |st: &BodyState, c: &events::Contact| st.rotation().inverse() * (-sc.obstacles[c.line].normal);
         let touching_now = |c: &events::Contact| {
@@ -272,150 +274,14 @@ impl<'a> EventLoop<'a> {
             )
             .is_some_and(|g| g.gap <= events::GAP_TOL && g.rate < 0.0)
         };
-        let mut together: Vec<(usize, Feature, nalgebra::Point2<f64>)> = Vec::new();
+        let mut together: Vec<ContactPoint> = Vec::new();
         for c in contacts.iter().filter(|c| c.tau - tau < SIMULTANEOUS_TOL || touching_now(c)) {
             let Some(p) = sc.body.shape.feature_point(c.feature, u(&self.state, c)) else { continue };
-            if !together.iter().any(|(l, _, q)| *l == c.line && (q - p).norm() < 1e-9) {
-                together.push((c.line, c.feature, p));
+            if !together.iter().any(|q| q.line == c.line && (q.body_point - p).norm() < 1e-9) {
+                together.push(ContactPoint { line: c.line, feature: c.feature, body_point: p });
             }
         }
         together
-    }
-
-    /// Persistent contact from the current state until every contact opens (`None`: flight resumes) or the
-    /// run ends.
-    fn persistent(&mut self) -> Option<Termination> {
-        let sc = self.scene;
-        let mut stalled = 0;
-        loop {
-            if self.t >= sc.duration {
-                return Some(Termination::Duration { t: sc.duration });
-            }
-            let states = match persistent::choose(sc, self.t, &self.state, &self.closed) {
-                Ok(s) => s,
-                Err(detail) => {
-                    self.history.warnings.push(detail.clone());
-                    return Some(Termination::Painleve { t: self.t, detail });
-                }
-            };
-            let pairs: Vec<(Closed, laws::complementarity::State)> = self.closed.iter().copied().zip(states).collect();
-            for (li, line) in sc.obstacles.iter().enumerate() {
-                match persistent::obstacle_mode(&pairs, li) {
-                    Some(mode) => self.history.enter(self.t, &line.name, li, mode),
-                    None => self.history.leave(self.t, &line.name, li),
-                }
-            }
-            let kept: Vec<(Closed, laws::complementarity::State)> =
-                pairs.into_iter().filter(|(_, s)| *s != laws::complementarity::State::Open).collect();
-            if kept.is_empty() {
-                self.anchors = self.closed.iter().map(|c| (c.line, c.feature)).collect();
-                self.closed.clear();
-                self.pieces.push((self.t, self.state));
-                return None;
-            }
-            self.closed = kept.iter().map(|(c, _)| *c).collect();
-            // Remove the round-off (or the last bounce's zeno-speed remnant) that violates the equalities; a slip
-            // that just starts from rest is held at zero for the projection too.
-            let held: Vec<_> = kept
-                .iter()
-                .map(|&(c, s)| match s {
-                    laws::complementarity::State::Slip(d) if d != 0.0 => {
-                        let slip =
-                            persistent::kinematics(sc, self.t, &self.state, c, laws::complementarity::Tangential::Free)
-                                .map_or(0.0, |k| k.velocity.y);
-                        (c, if slip.abs() <= persistent::SLIP_TOL { laws::complementarity::State::Stick } else { s })
-                    }
-                    _ => (c, s),
-                })
-                .collect();
-            self.state = persistent::project_velocity(sc, self.t, &self.state, &held);
-            let t0 = self.t;
-            let phase = match Phase::new(sc, kept, self.t, &self.state) {
-                Ok(p) => p,
-                Err(detail) => return Some(Termination::SearchFailed { t: self.t, detail }),
-            };
-            let res = phase.run(self.t, &self.state, &self.work, sc.duration);
-            self.stats.contact_phases += 1;
-            self.stats.contact_steps += res.segment.steps.len();
-            self.stats.contact_max_error = self.stats.contact_max_error.max(res.max_error);
-            self.stats.contact_max_drift = self.stats.contact_max_drift.max(res.max_drift);
-            self.record_samples(&res.samples);
-            self.t = res.t;
-            self.state = res.state;
-            self.work = res.work;
-            if !res.segment.steps.is_empty() {
-                self.segments.push(res.segment);
-            }
-            self.history.extend_to(self.t);
-            stalled = if self.t - t0 < 1e-12 { stalled + 1 } else { 0 };
-            if stalled > 16 {
-                return Some(Termination::SearchFailed {
-                    t: self.t,
-                    detail: "persistent contact: the contact states keep changing without time advancing".into(),
-                });
-            }
-            match res.end {
-                PhaseEnd::Duration => return Some(Termination::Duration { t: sc.duration }),
-                PhaseEnd::Transition => {}
-                PhaseEnd::Failed(detail) => return Some(Termination::SearchFailed { t: self.t, detail }),
-                PhaseEnd::Touch { line, feature, rate } => {
-                    self.pieces.push((self.t, self.state));
-                    if rate > -sc.analytic.zeno_speed {
-                        self.closed.push(Closed { line, feature });
-                        continue;
-                    }
-                    // An impact of a new feature: solved together with the closed contacts.
-                    let u = self.state.rotation().inverse();
-                    let mut set: Vec<(usize, Feature, nalgebra::Point2<f64>)> = Vec::new();
-                    for c in self.closed.iter().map(|c| (c.line, c.feature)).chain([(line, feature)]) {
-                        let dir = u * (-sc.obstacles[c.0].normal);
-                        if let Some(p) = sc.body.shape.feature_point(c.1, dir) {
-                            set.push((c.0, c.1, p));
-                        }
-                    }
-                    if let Some(end) = self.joint_impact(&set) {
-                        return Some(end);
-                    }
-                    self.closed = persistent::touching(sc, self.t, &self.state);
-                    if self.closed.is_empty() {
-                        for (li, l) in sc.obstacles.iter().enumerate() {
-                            self.history.leave(self.t, &l.name, li);
-                        }
-                        return None;
-                    }
-                }
-            }
-        }
-    }
-
-    /// Adds a phase's samples to the history, one per obstacle in contact: forces summed, slip velocity
-    /// normal-force weighted.
-    fn record_samples(&mut self, samples: &[(f64, Vec<(f64, f64, f64)>, Vec<f64>)]) {
-        let sc = self.scene;
-        for (t, forces, work) in samples {
-            for (li, _) in sc.obstacles.iter().enumerate() {
-                let mine: Vec<(f64, f64, f64)> =
-                    self.closed.iter().zip(forces).filter(|(c, _)| c.line == li).map(|(_, f)| *f).collect();
-                if mine.is_empty() {
-                    continue;
-                }
-                let n: f64 = mine.iter().map(|f| f.0).sum();
-                let h: f64 = mine.iter().map(|f| f.1).sum();
-                let slip = if n > 0.0 {
-                    mine.iter().map(|f| f.0 * f.2).sum::<f64>() / n
-                } else {
-                    mine.iter().map(|f| f.2).sum::<f64>() / mine.len() as f64
-                };
-                self.history.samples.push(crate::trace::ContactSample {
-                    t: *t,
-                    obstacle_index: li,
-                    normal_force: n,
-                    tangential_force: h,
-                    slip_velocity: slip,
-                    friction_work: work[li],
-                });
-            }
-        }
     }
 
     fn rk4(&mut self) -> Termination {

@@ -56,6 +56,7 @@ impl<const N: usize> DenseStep<N> {
     }
 
     /// The interpolated solution at `t` (clamped to the step).
+    #[inline]
     pub fn at(&self, t: f64) -> SVector<f64, N> {
         let th = ((t - self.t0) / self.h).clamp(0.0, 1.0);
         let th1 = 1.0 - th;

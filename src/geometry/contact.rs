@@ -32,17 +32,20 @@ pub struct ContactFrame {
 
 impl ContactFrame {
     /// `W_N`: the generalized direction of the normal contact force.
+    #[inline]
     pub fn w_n(&self) -> Vector3<f64> {
         Vector3::new(self.normal.x, self.normal.y, self.lever.perp(&self.normal))
     }
 
     /// `W_H`: the generalized direction of the tangential contact force.
+    #[inline]
     pub fn w_h(&self) -> Vector3<f64> {
         Vector3::new(self.tangent.x, self.tangent.y, self.lever.perp(&self.tangent))
     }
 
     /// Relative velocities `(gN', gH')` of eq. (10) for generalized velocity `qdot = (vx, vy, omega)`: the
     /// body's `W^T q'` minus the platform's velocity along `n` and `t` (the paper's `z'` terms).
+    #[inline]
     pub fn relative_velocity(&self, qdot: &Vector3<f64>) -> Vector2<f64> {
         Vector2::new(
             self.w_n().dot(qdot) - self.normal.dot(&self.platform_velocity),

@@ -43,6 +43,7 @@ impl LineMotion {
 
     /// `(d(t), d'(t), d''(t))` with the phase's sine and cosine computed once (the same values as
     /// [`LineMotion::displacement`], [`LineMotion::velocity_at`] and [`LineMotion::acceleration_at`]).
+    #[inline]
     pub fn kinematics_at(&self, t: f64) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
         let w = self.omega();
         let (sin, cos) = (w * t + self.phase).sin_cos();
@@ -103,12 +104,14 @@ impl Line {
     }
 
     /// True when the line moves.
+    #[inline]
     pub fn is_moving(&self) -> bool {
         !self.motion.is_fixed()
     }
 
     /// Signed distance of a world point from the line at displacement zero, positive on the free side (for a
     /// moving line use [`Line::at`] first).
+    #[inline]
     pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
         self.normal.dot(&(p - self.point))
     }
@@ -141,6 +144,7 @@ impl Line {
     }
 
     /// Where the line is and how it moves at time `t`, without copying it.
+    #[inline]
     pub fn at_time(&self, t: f64) -> LineAt<'_> {
         if self.is_moving() {
             let (d, velocity, acceleration) = self.motion.kinematics_at(t);
@@ -164,6 +168,7 @@ pub struct LineAt<'a> {
 
 impl LineAt<'_> {
     /// Signed distance of a world point from the line where it is now, positive on the free side.
+    #[inline]
     pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
         self.line.normal.dot(&(p - self.origin))
     }

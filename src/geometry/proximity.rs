@@ -65,6 +65,7 @@ pub fn frame_at_time(state: &BodyState, line: &Line, s: &Point2<f64>, t: f64) ->
 }
 
 /// [`frame_at_time`] with the body's rotation `rot` and the line's instant `at` given.
+#[inline]
 pub fn frame_on(state: &BodyState, rot: &Rotation2<f64>, at: &LineAt, s: &Point2<f64>) -> ContactFrame {
     let lever = rot * s.coords;
     let point = state.position + lever;

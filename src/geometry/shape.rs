@@ -34,11 +34,13 @@ pub struct ParabolicArc {
 
 impl ParabolicArc {
     /// The arc point at parameter `x` (body frame).
+    #[inline]
     pub fn point(&self, x: f64) -> Point2<f64> {
         Point2::new(x, self.p2 - self.p1 * x * x)
     }
 
     /// Radius of curvature of the arc at `x`: `(1 + 4 p1^2 x^2)^{3/2} / (2 p1)`.
+    #[inline]
     pub fn radius_of_curvature(&self, x: f64) -> f64 {
         let q = 1.0 + 4.0 * self.p1 * self.p1 * x * x;
         q * q.sqrt() / (2.0 * self.p1)
@@ -47,6 +49,7 @@ impl ParabolicArc {
     /// Parameter of the arc point whose outward normal is `u` (body frame), if `u` points into the dome's open
     /// side (`u_y > 0`) and that point lies within the arc; this is the contact condition of eqs. (1)-(2):
     /// the arc's tangent `(1, -2 p1 x)` is perpendicular to `u`.
+    #[inline]
     pub fn tangent_parameter(&self, u: Vector2<f64>) -> Option<f64> {
         if u.y <= 0.0 {
             return None;
@@ -84,6 +87,7 @@ impl Shape {
     }
 
     /// Vertex `i`, counter-clockwise (no allocation: this is on the event finder's hot path).
+    #[inline]
     pub fn vertex(&self, i: usize) -> Option<Point2<f64>> {
         match self {
             Shape::Parabola(arc) => match i {
@@ -144,6 +148,7 @@ impl Shape {
 
     /// The material point of feature `f` that is farthest along body-frame direction `u`, if the feature can
     /// be the support in that direction. Vertices always answer; the arc answers only where it faces `u`.
+    #[inline]
     pub fn feature_point(&self, f: Feature, u: Vector2<f64>) -> Option<Point2<f64>> {
         match (self, f) {
             (_, Feature::Vertex(i)) => self.vertex(i),

@@ -153,10 +153,9 @@ pub(super) fn solve(
         let lh = if tangent_of[i] == NONE { slip_c[i] * ln } else { x[tangent_of[i]] };
         (ln, lh)
     };
-    // Slacks (in force units) of the states' inequalities at x as `(change along v, value)`; `dv` is the
-    // motion `v` causes.
-    let slacks = |x: &[f64; MAX_UNKNOWNS], v: &[f64; MAX_UNKNOWNS], dv: &Vector3<f64>| {
-        let mut lines = [(0.0, 0.0); MAX_SLACKS];
+    // Slacks (in force units) of the states' inequalities at x as `(change along v, value)` into `lines`; `dv` is
+    // the motion `v` causes. Returns how many.
+    let slacks = |x: &[f64; MAX_UNKNOWNS], v: &[f64; MAX_UNKNOWNS], dv: &Vector3<f64>, lines: &mut [(f64, f64)]| {
         let mut m = 0;
         let mut push = |slope: f64, value: f64| {
             lines[m] = (slope, value);
@@ -180,18 +179,19 @@ pub(super) fn solve(
                 }
             }
         }
-        (lines, m)
+        m
     };
+    let mut lines = [(0.0, 0.0); MAX_SLACKS];
     if let Some(v) = free {
         // The motion the free combination causes (zero up to round-off).
         let dv = q.iter().zip(&v).fold(Vector3::zeros(), |m, (qj, vj)| m + qj * *vj).component_mul(&s);
-        let (lines, m) = slacks(&x, &v, &dv);
+        let m = slacks(&x, &v, &dv, &mut lines);
         let z = best_shift(&lines[..m]);
         for (xj, vj) in x.iter_mut().zip(&v) {
             *xj += z * vj;
         }
     }
-    let (lines, m) = slacks(&x, &[0.0; MAX_UNKNOWNS], &Vector3::zeros());
+    let m = slacks(&x, &[0.0; MAX_UNKNOWNS], &Vector3::zeros(), &mut lines);
     let margin = lines[..m].iter().map(|l| l.1).fold(f64::INFINITY, f64::min);
     for (i, (row, o)) in rows.iter().zip(out.iter_mut()).enumerate() {
         let (lambda_n, lambda_h) = forces(i, &x);

@@ -247,6 +247,10 @@ fn best_shift(lines: &[(f64, f64)]) -> f64 {
         for &(a2, b2) in &lines[i + 1..] {
             if (a1 - a2).abs() > 1e-300 {
                 let z = (b2 - b1) / (a1 - a2);
+                // `min_at(z)` is at most this line's value there (the same expression): no better point.
+                if a1 * z + b1 <= best.1 {
+                    continue;
+                }
                 let m = min_at(z);
                 if m > best.1 + 1e-15 * m.abs().max(1.0) {
                     best = (z, m);

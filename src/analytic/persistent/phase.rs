@@ -1,0 +1,567 @@
+//! One phase of persistent contact: fixed contact states, integrated by Dormand-Prince 5(4) until the first
+//! event ([`super`] has the model).
+//!
+//! Cost: one right-hand side per Runge-Kutta stage (six per step, FSAL), a few more to bracket an event to
+//! [`TIME_TOL`], one per force sample. Events are looked for at the step's end and at its interior stages (their
+//! state events: margin, slip velocity) and at a quarter, a half and three quarters of the step on the dense
+//! output (the gaps of the features not in contact, from geometry alone): a state event is seen at 0.2, 0.3, 0.8
+//! and 8/9 of the step (the stages' own states, confirmed on the dense output before they count), a feature
+//! dipping under a line at the same quarter points as when every probe was a full evaluation.
+
+use std::cell::Cell;
+
+use nalgebra::{Matrix3, Point2, Rotation2, SVector, Vector2, Vector3};
+
+use super::kinematics::kinematics_on;
+use super::{from_vector, scale, tangential_of, Closed, Segment};
+use crate::analytic::events::TIME_TOL;
+use crate::analytic::laws::complementarity::{self, ContactForces, ContactRow, Scale, State, MAX_CONTACTS};
+use crate::analytic::ode::{self, DenseStep};
+use crate::body::BodyState;
+use crate::geometry::proximity::feature_gap_at;
+use crate::geometry::{Feature, LineAt};
+use crate::scene::Scene;
+
+/// Length of the integrated state: `(x, y, phi, vx, vy, omega)`, then the friction work on each obstacle in
+/// contact in the phase (at most one per contact).
+const DIM: usize = 6 + MAX_CONTACTS;
+type StateVector = SVector<f64, DIM>;
+
+/// The dense-output points (fractions of a step) where the features not in contact are checked.
+const GAP_PROBES: [f64; 3] = [0.25, 0.5, 0.75];
+
+/// A feature not in contact found below a line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Dip {
+    line: usize,
+    feature: Feature,
+    gap: f64,
+}
+
+/// The gaps of the features not in contact at one instant.
+#[derive(Clone, Copy, Debug)]
+struct Clearance {
+    /// The deepest feature below a line, if any.
+    dip: Option<Dip>,
+    /// The smallest gap (`inf` if no feature is watched).
+    gap: f64,
+}
+
+/// The force on one closed contact at a sample, and its slip velocity.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForce {
+    pub lambda_n: f64,
+    pub lambda_h: f64,
+    /// `gH'`.
+    pub slip: f64,
+}
+
+/// The contact forces and friction work at one sample time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForceSample {
+    pub t: f64,
+    /// Per closed contact of the phase, in its order; empty where the states' equalities had no solution.
+    pub forces: Vec<ContactForce>,
+    /// Friction work per obstacle so far (J).
+    pub work: Vec<f64>,
+}
+
+/// Everything evaluated at one point of the dense output (fixed size: an evaluation allocates nothing).
+#[derive(Clone, Copy)]
+struct Eval {
+    deriv: StateVector,
+    /// Every closed contact's feature faced its line and the states' equalities had a solution.
+    solved: bool,
+    /// Event functions (the first `events_len`): the states' margin (in units of the force scale), then `s gH'`
+    /// of each slipping contact; the phase holds while each stays above its floor. `-inf` where the states
+    /// cannot hold at all.
+    events: [f64; 1 + MAX_CONTACTS],
+    events_len: usize,
+    clearance: Clearance,
+    /// Largest `|gN|` of a closed contact: the drift of the constraint.
+    drift: f64,
+}
+
+/// How a phase of persistent contact ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PhaseEnd {
+    /// The scene's duration was reached.
+    Duration,
+    /// A contact's state must change (a contact opens, stick <-> slip, slip stops).
+    Transition,
+    /// Feature `feature` reached obstacle `line` with normal velocity `rate` (< 0: closing).
+    Touch { line: usize, feature: Feature, rate: f64 },
+    /// The equalities of the states had no solution, or the integrator could not go on.
+    Failed(String),
+}
+
+/// What a phase produced.
+pub struct PhaseResult {
+    pub end: PhaseEnd,
+    pub t: f64,
+    pub state: BodyState,
+    pub work: Vec<f64>,
+    pub segment: Segment,
+    /// The forces at the phase's start, at every multiple of the sample interval inside it, and at its end.
+    pub samples: Vec<ForceSample>,
+    /// Largest relative error estimate, largest gap drift of a closed contact.
+    pub max_error: f64,
+    pub max_drift: f64,
+    /// The step size the integrator suggested last: the next phase's first try.
+    pub next_step: f64,
+}
+
+/// The contacts of one obstacle in a phase.
+struct PhaseLine {
+    index: usize,
+    /// Indices into the phase's closed contacts.
+    closed: Vec<usize>,
+    /// The shape's features not in contact with this obstacle.
+    watched: Vec<Watched>,
+}
+
+/// A feature watched for reaching a line, with its body point where that is fixed (a vertex).
+struct Watched {
+    feature: Feature,
+    vertex: Option<Point2<f64>>,
+}
+
+/// One phase of persistent contact with fixed contact states, until the first event.
+pub struct Phase<'a> {
+    scene: &'a Scene,
+    closed: Vec<(Closed, State)>,
+    /// The states of `closed`, and the slot of each one's obstacle among the integrated friction works.
+    states: [State; MAX_CONTACTS],
+    slot: [usize; MAX_CONTACTS],
+    /// The obstacle of each friction-work slot.
+    slot_line: Vec<usize>,
+    lines: Vec<PhaseLine>,
+    /// Event floors: `min(0, value at the start) - eps`, so a phase whose margin starts at round-off below
+    /// zero does not end at once, and a real crossing is found within `eps` (1e-10 of the force scale for
+    /// the margin, 1e-12 m/s for a slip velocity: ~1e-13 s for a slip stopping at a few m/s^2).
+    floors: [f64; 1 + MAX_CONTACTS],
+    floors_len: usize,
+    m_inv: Matrix3<f64>,
+    scale: Scale,
+    t0: f64,
+    y0: StateVector,
+    work0: Vec<f64>,
+    /// The evaluation at the start and its forces.
+    start: Eval,
+    start_forces: [ContactForce; MAX_CONTACTS],
+}
+
+impl<'a> Phase<'a> {
+    /// A phase of `closed` contacts (with their states) starting at `(t0, s0)` with friction work per obstacle
+    /// `work0`; at most [`MAX_CONTACTS`].
+    pub fn new(
+        scene: &'a Scene,
+        closed: Vec<(Closed, State)>,
+        t0: f64,
+        s0: &BodyState,
+        work0: &[f64],
+    ) -> Result<Self, String> {
+        if closed.len() > MAX_CONTACTS {
+            return Err(format!(
+                "{} contacts closed at once at t = {t0:.9} s: persistent contact takes at most {MAX_CONTACTS}",
+                closed.len()
+            ));
+        }
+        let (mut states, mut slot) = ([State::Open; MAX_CONTACTS], [0; MAX_CONTACTS]);
+        let mut slot_line = Vec::new();
+        for (i, &(c, st)) in closed.iter().enumerate() {
+            states[i] = st;
+            slot[i] = slot_line.iter().position(|&l| l == c.line).unwrap_or_else(|| {
+                slot_line.push(c.line);
+                slot_line.len() - 1
+            });
+        }
+        let lines = (0..scene.obstacles.len())
+            .map(|li| PhaseLine {
+                index: li,
+                closed: (0..closed.len()).filter(|&i| closed[i].0.line == li).collect(),
+                watched: scene
+                    .body
+                    .shape
+                    .features()
+                    .filter(|&f| !closed.iter().any(|(c, _)| c.line == li && c.feature == f))
+                    .map(|feature| Watched {
+                        feature,
+                        vertex: matches!(feature, Feature::Vertex(_))
+                            .then(|| scene.body.shape.feature_point(feature, Vector2::zeros()))
+                            .flatten(),
+                    })
+                    .collect(),
+            })
+            .collect();
+        let mut y0 = StateVector::zeros();
+        y0.fixed_rows_mut::<6>(0).copy_from_slice(&[
+            s0.position.x,
+            s0.position.y,
+            s0.angle,
+            s0.velocity.x,
+            s0.velocity.y,
+            s0.omega,
+        ]);
+        for (k, &l) in slot_line.iter().enumerate() {
+            y0[6 + k] = work0[l];
+        }
+        let mut phase = Phase {
+            scene,
+            closed,
+            states,
+            slot,
+            slot_line,
+            lines,
+            floors: [0.0; 1 + MAX_CONTACTS],
+            floors_len: 0,
+            m_inv: scene.body.inverse_mass_matrix(),
+            scale: scale(scene),
+            t0,
+            y0,
+            work0: work0.to_vec(),
+            start: Eval {
+                deriv: StateVector::zeros(),
+                solved: false,
+                events: [0.0; 1 + MAX_CONTACTS],
+                events_len: 0,
+                clearance: Clearance { dip: None, gap: f64::INFINITY },
+                drift: 0.0,
+            },
+            start_forces: [ContactForce::default(); MAX_CONTACTS],
+        };
+        let mut forces = [ContactForce::default(); MAX_CONTACTS];
+        let start = phase.eval(t0, &y0, Some(&mut forces));
+        for (i, (f, v)) in phase.floors.iter_mut().zip(&start.events[..start.events_len]).enumerate() {
+            *f = v.min(0.0) - if i == 0 { 1e-10 } else { 1e-12 };
+        }
+        phase.floors_len = start.events_len;
+        (phase.start, phase.start_forces) = (start, forces);
+        Ok(phase)
+    }
+
+    /// Friction work per obstacle: the start's updated with the slots of `y`.
+    fn work_of(&self, y: &StateVector) -> Vec<f64> {
+        let mut w = self.work0.clone();
+        for (k, &l) in self.slot_line.iter().enumerate() {
+            w[l] = y[6 + k];
+        }
+        w
+    }
+
+    fn holds(&self, e: &Eval) -> bool {
+        e.clearance.dip.is_none()
+            && e.events[..e.events_len].iter().zip(&self.floors[..self.floors_len]).all(|(v, f)| v >= f)
+    }
+
+    /// The gaps of the features not in contact with the line `pl` at its instant `at`, folded into `c`.
+    /// A feature's gap is `n . (x - o) + (R^T n) . s` for its body point `s` (`g_N` of eq. (4)).
+    fn watch(&self, s: &BodyState, rot: &Rotation2<f64>, pl: &PhaseLine, at: &LineAt, c: &mut Clearance) {
+        let base = at.signed_distance(&s.position);
+        let u = rot.inverse() * at.line.normal;
+        for w in &pl.watched {
+            let Some(p) = w.vertex.or_else(|| self.scene.body.shape.feature_point(w.feature, -u)) else { continue };
+            let gap = base + u.dot(&p.coords);
+            c.gap = c.gap.min(gap);
+            if gap < 0.0 && c.dip.is_none_or(|d| gap < d.gap) {
+                c.dip = Some(Dip { line: pl.index, feature: w.feature, gap });
+            }
+        }
+    }
+
+    /// The gaps of the features not in contact at `(t, y)`: geometry only, no contact forces.
+    fn clearance(&self, t: f64, y: &StateVector) -> Clearance {
+        let s = from_vector(y);
+        let rot = s.rotation();
+        let mut c = Clearance { dip: None, gap: f64::INFINITY };
+        for pl in &self.lines {
+            if !pl.watched.is_empty() {
+                self.watch(&s, &rot, pl, &self.scene.obstacles[pl.index].at_time(t), &mut c);
+            }
+        }
+        c
+    }
+
+    /// The right-hand side, event functions and clearance at `(t, y)`; the contact forces into `forces` if given.
+    fn eval(&self, t: f64, y: &StateVector, forces: Option<&mut [ContactForce; MAX_CONTACTS]>) -> Eval {
+        let sc = self.scene;
+        let n = self.closed.len();
+        let s = from_vector(y);
+        let rot = s.rotation();
+        let mut rows = [ContactRow::default(); MAX_CONTACTS];
+        let mut slips = [0.0; MAX_CONTACTS];
+        let (mut faced, mut drift) = (0, 0.0_f64);
+        let mut clearance = Clearance { dip: None, gap: f64::INFINITY };
+        for pl in &self.lines {
+            if pl.closed.is_empty() && pl.watched.is_empty() {
+                continue;
+            }
+            let at = sc.obstacles[pl.index].at_time(t);
+            for &i in &pl.closed {
+                let (c, st) = self.closed[i];
+                // A feature that left the line (the arc's tangent point past its end) leaves rows short: choose again.
+                if let Some(k) = kinematics_on(sc, &s, &rot, &at, c.feature, tangential_of(st)) {
+                    rows[i] = k.row;
+                    slips[i] = k.velocity.y;
+                    drift = drift.max(k.frame.gap.abs());
+                    faced += 1;
+                }
+            }
+            // Features not in contact must stay clear of the lines.
+            self.watch(&s, &rot, pl, &at, &mut clearance);
+        }
+        let mut deriv = StateVector::zeros();
+        deriv.fixed_rows_mut::<3>(0).copy_from_slice(&[s.velocity.x, s.velocity.y, s.omega]);
+        let mut acc = Vector3::new(sc.gravity.x, sc.gravity.y, 0.0);
+        let mut e = Eval {
+            deriv,
+            solved: false,
+            events: [f64::NEG_INFINITY; 1 + MAX_CONTACTS],
+            events_len: 1,
+            clearance,
+            drift,
+        };
+        let mut out = [ContactForces::default(); MAX_CONTACTS];
+        if faced == n {
+            if let Some(sol) =
+                complementarity::solve_mode(&self.m_inv, &rows[..n], &self.states[..n], self.scale, &mut out[..n])
+            {
+                e.solved = true;
+                acc += sol.delta;
+                e.events[0] = sol.margin.min(1e300) / self.scale.force;
+                for i in 0..n {
+                    e.deriv[6 + self.slot[i]] += out[i].lambda_h * slips[i];
+                    if let State::Slip(d) = self.states[i] {
+                        if d != 0.0 {
+                            e.events[e.events_len] = d * slips[i];
+                            e.events_len += 1;
+                        }
+                    }
+                }
+                if let Some(f) = forces {
+                    for i in 0..n {
+                        f[i] = ContactForce { lambda_n: out[i].lambda_n, lambda_h: out[i].lambda_h, slip: slips[i] };
+                    }
+                }
+            }
+        }
+        e.deriv.fixed_rows_mut::<3>(3).copy_from_slice(acc.as_slice());
+        e
+    }
+
+    /// The forces and friction work at `(t, y)`.
+    fn sample(&self, t: f64, y: &StateVector) -> ForceSample {
+        let mut forces = [ContactForce::default(); MAX_CONTACTS];
+        let e = self.eval(t, y, Some(&mut forces));
+        self.sample_of(t, y, &e, &forces)
+    }
+
+    fn sample_of(&self, t: f64, y: &StateVector, e: &Eval, forces: &[ContactForce; MAX_CONTACTS]) -> ForceSample {
+        let forces = if e.solved { forces[..self.closed.len()].to_vec() } else { Vec::new() };
+        ForceSample { t, forces, work: self.work_of(y) }
+    }
+
+    /// How far the phase is from its end at one evaluation, one continuous number that is `>= 0` where the phase
+    /// holds: the smallest of the event functions above their floors and of the gaps of the features not in
+    /// contact (mixed units; only its zero matters).
+    fn distance(&self, e: &Eval) -> f64 {
+        let events = e.events[..e.events_len].iter().zip(&self.floors[..self.floors_len]).map(|(v, f)| v - f);
+        events.fold(e.clearance.gap, f64::min)
+    }
+
+    /// The end of the phase inside a step: from `good = (t, eval)` where it holds to `bad` where it does not,
+    /// the last time it holds, within [`TIME_TOL`] of the first time it does not. Regula falsi on
+    /// [`Phase::distance`] with the Illinois modification (the end kept twice has its value halved), trial points
+    /// kept `TIME_TOL / 2` inside the bracket so that it closes from both sides; a bisection whenever the bracket
+    /// did not halve, or the distance cannot guide (not finite, or not of the signs `holds` gives).
+    fn locate(&self, step: &DenseStep<DIM>, good: (f64, Eval), bad: (f64, Eval)) -> f64 {
+        let ((mut lo, e_lo), (mut hi, e_hi)) = (good, bad);
+        let (mut d_lo, mut d_hi) = (self.distance(&e_lo), self.distance(&e_hi));
+        let (mut bisect, mut moved) = (!self.holds(&e_lo), 0);
+        for _ in 0..400 {
+            let width = hi - lo;
+            if width <= TIME_TOL {
+                break;
+            }
+            let guided = !bisect && d_lo.is_finite() && d_hi.is_finite() && d_lo >= 0.0 && d_hi < 0.0;
+            let z = if guided { lo + width * d_lo / (d_lo - d_hi) } else { 0.5 * (lo + hi) };
+            let z = z.clamp(lo + 0.5 * TIME_TOL, hi - 0.5 * TIME_TOL);
+            if !(z > lo && z < hi) {
+                break;
+            }
+            let e = self.eval(z, &step.at(z), None);
+            let d = self.distance(&e);
+            if self.holds(&e) {
+                (lo, d_lo) = (z, d);
+                if moved == 1 {
+                    d_hi *= 0.5;
+                }
+                moved = 1;
+            } else {
+                (hi, d_hi) = (z, d);
+                if moved == -1 {
+                    d_lo *= 0.5;
+                }
+                moved = -1;
+            }
+            bisect = hi - lo > 0.5 * width;
+        }
+        lo
+    }
+
+    /// The first point of an accepted step where the phase no longer holds, with the last point before it where
+    /// it does: candidates are the interior stages whose evaluation failed (`stage_fails`, confirmed on the dense
+    /// output), the [`GAP_PROBES`] where a feature not in contact is below a line, and the step's end (`end`, the
+    /// step's last stage). `None` if the phase holds throughout.
+    fn first_failure(
+        &self,
+        step: &DenseStep<DIM>,
+        start: Eval,
+        end: Eval,
+        stage_fails: &[f64],
+    ) -> (Option<(f64, Eval)>, (f64, Eval)) {
+        let mut candidates = [0.0; 8];
+        let mut m = 0;
+        for &t in stage_fails {
+            candidates[m] = t;
+            m += 1;
+        }
+        if self.lines.iter().any(|pl| !pl.watched.is_empty()) {
+            for p in GAP_PROBES {
+                let t = step.t0 + p * step.h;
+                if self.clearance(t, &step.at(t)).dip.is_some() {
+                    candidates[m] = t;
+                    m += 1;
+                }
+            }
+        }
+        let candidates = &mut candidates[..m];
+        candidates.sort_by(f64::total_cmp);
+        let mut good = (step.t0, start);
+        for &t in candidates.iter() {
+            if t <= good.0 {
+                continue;
+            }
+            let e = self.eval(t, &step.at(t), None);
+            if !self.holds(&e) {
+                return (Some((t, e)), good);
+            }
+            good = (t, e);
+        }
+        if self.holds(&end) {
+            (None, (step.t1(), end))
+        } else {
+            (Some((step.t1(), end)), good)
+        }
+    }
+
+    /// Integrates from the phase's start with first step size `h0` until the first event or `t_end`.
+    pub fn run(&self, h0: f64, t_end: f64) -> PhaseResult {
+        let sc = self.scene;
+        let tol = sc.analytic.contact_tolerance;
+        // The last right-hand side evaluated: after an accepted step, its seventh stage at the step's end (FSAL),
+        // which is also the end's probe and the next step's first stage. The interior stages where the phase did
+        // not hold, for the step being tried (its end at `attempt_end`).
+        let last_stage = Cell::new(self.start);
+        let attempt_end = Cell::new(f64::INFINITY);
+        let stage_fails = Cell::new(([0.0; 6], 0usize));
+        let f = |t: f64, y: &StateVector| {
+            let e = self.eval(t, y, None);
+            if t < attempt_end.get() && !self.holds(&e) {
+                let (mut fails, m) = stage_fails.get();
+                fails[m] = t;
+                stage_fails.set((fails, m + 1));
+            }
+            last_stage.set(e);
+            e.deriv
+        };
+        let dt_sample = sc.analytic.sample_interval;
+        let max_h = (10.0 * dt_sample).min(0.01);
+        let mut y = self.y0;
+        let (mut t, mut h) = (self.t0, h0);
+        let mut steps = Vec::new();
+        let (mut max_error, mut max_drift): (f64, f64) = (0.0, 0.0);
+        let mut next_sample = (self.t0 / dt_sample).floor() * dt_sample + dt_sample;
+        // The evaluation at (t, y).
+        let mut here = self.start;
+        let mut samples = vec![self.sample_of(t, &y, &here, &self.start_forces)];
+        let mut end = PhaseEnd::Duration;
+        let mut guard = 0usize;
+        while t < t_end {
+            guard += 1;
+            if guard > 10_000_000 {
+                end = PhaseEnd::Failed("more than 1e7 integration steps in one contact phase".into());
+                break;
+            }
+            let hh = h.min(max_h).min(t_end - t);
+            attempt_end.set(t + hh);
+            stage_fails.set(([0.0; 6], 0));
+            let attempt = ode::try_step(&f, t, &y, &here.deriv, hh, tol);
+            h = attempt.next_h;
+            if !attempt.next_h.is_finite() || hh < 1e-15 {
+                end = PhaseEnd::Failed(format!("step size underflow at t = {t:.9} s"));
+                break;
+            }
+            let Some(step) = attempt.step else { continue };
+            max_error = max_error.max(attempt.error);
+            let (fails, m) = stage_fails.get();
+            let (hit, good) = self.first_failure(&step, here, last_stage.get(), &fails[..m]);
+            let stop = hit.is_some();
+            let t1 = match hit {
+                None => step.t1(),
+                Some(bad) => self.locate(&step, good, bad),
+            };
+            while next_sample <= t1 {
+                samples.push(self.sample(next_sample, &step.at(next_sample)));
+                next_sample += dt_sample;
+            }
+            t = t1;
+            steps.push(step.head::<6>());
+            if !stop {
+                (y, here) = (attempt.end, good.1);
+                max_drift = max_drift.max(here.drift);
+                continue;
+            }
+            y = step.at(t1);
+            max_drift = max_drift.max(self.drift_at(t, &y));
+            // Which event: a touch (a gap crossing at the bad side) or a change of state.
+            end = match self.clearance(t + TIME_TOL, &step.at(t + TIME_TOL)).dip {
+                Some(Dip { line, feature, .. }) => {
+                    let rate = feature_gap_at(&sc.body.shape, feature, &from_vector(&y), &sc.obstacles[line], t)
+                        .map_or(0.0, |g| g.rate);
+                    PhaseEnd::Touch { line, feature, rate }
+                }
+                None => PhaseEnd::Transition,
+            };
+            break;
+        }
+        if samples.last().is_none_or(|s| s.t < t) {
+            samples.push(self.sample(t, &y));
+        }
+        PhaseResult {
+            end,
+            t,
+            state: from_vector(&y),
+            work: self.work_of(&y),
+            segment: Segment { start: self.t0, end: t, steps },
+            samples,
+            max_error,
+            max_drift,
+            next_step: h,
+        }
+    }
+
+    /// Largest `|gN|` of a closed contact at `(t, y)`.
+    fn drift_at(&self, t: f64, y: &StateVector) -> f64 {
+        let s = from_vector(y);
+        let rot = s.rotation();
+        let mut drift = 0.0_f64;
+        for &(c, st) in &self.closed {
+            let at = self.scene.obstacles[c.line].at_time(t);
+            if let Some(k) = kinematics_on(self.scene, &s, &rot, &at, c.feature, tangential_of(st)) {
+                drift = drift.max(k.frame.gap.abs());
+            }
+        }
+        drift
+    }
+}
