@@ -79,8 +79,12 @@ fn bench(c: &mut Criterion) {
         let s = scene(text);
         let r = simulate(&s);
         println!(
-            "{name}: {} contact phases, {} steps, largest error ratio {:.2e}, drift {:.2e} m",
-            r.stats.contact_phases, r.stats.contact_steps, r.stats.contact_max_error, r.stats.contact_max_drift
+            "{name}: {} contact phases, {} steps, {} right-hand sides, largest error ratio {:.2e}, drift {:.2e} m",
+            r.stats.contact_phases,
+            r.stats.contact_steps,
+            r.stats.contact_evaluations,
+            r.stats.contact_max_error,
+            r.stats.contact_max_drift
         );
         g.bench_function(format!("{name}/exact"), |b| b.iter(|| simulate(black_box(&s))));
         let opts = impact_xcheck::engine::EngineOptions::default();

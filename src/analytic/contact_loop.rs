@@ -117,11 +117,12 @@ impl EventLoop<'_> {
         self.state = persistent::project_velocity(sc, self.t, &self.state, &held);
         let phase = Phase::new(sc, kept, self.t, &self.state, &self.work)
             .map_err(|detail| Termination::SearchFailed { t: self.t, detail })?;
-        let PhaseResult { end, t, state, work, segment, samples, max_error, max_drift, next_step } =
+        let PhaseResult { end, t, state, work, segment, samples, max_error, max_drift, next_step, evaluations } =
             phase.run(*step, sc.duration);
         *step = next_step;
         self.stats.contact_phases += 1;
         self.stats.contact_steps += segment.steps.len();
+        self.stats.contact_evaluations += evaluations;
         self.stats.contact_max_error = self.stats.contact_max_error.max(max_error);
         self.stats.contact_max_drift = self.stats.contact_max_drift.max(max_drift);
         self.record_samples(&samples);

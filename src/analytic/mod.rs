@@ -80,6 +80,9 @@ pub struct RunStats {
     pub contact_phases: usize,
     /// Accepted integrator steps in persistent contact.
     pub contact_steps: usize,
+    /// Right-hand sides (contact kinematics and one solve of the contact mode each) evaluated in persistent
+    /// contact: the integrator's stages, the event checks that need forces, the event location, the samples.
+    pub contact_evaluations: usize,
     /// Largest local error estimate of an accepted step, relative to the tolerance (<= 1).
     pub contact_max_error: f64,
     /// Largest gap of a closed contact at a step end (m): the drift of the contact constraint.

@@ -18,8 +18,11 @@ pub struct LineMotion {
 
 impl LineMotion {
     /// True when the line never moves.
+    #[inline]
     pub fn is_fixed(&self) -> bool {
-        self.velocity == Vector2::zeros() && (self.amplitude == Vector2::zeros() || self.frequency == 0.0)
+        // Component by component: this is on every right-hand side of persistent contact.
+        let zero = |v: &Vector2<f64>| v.x == 0.0 && v.y == 0.0;
+        zero(&self.velocity) && (zero(&self.amplitude) || self.frequency == 0.0)
     }
 
     fn omega(&self) -> f64 {

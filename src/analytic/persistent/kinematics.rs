@@ -35,7 +35,7 @@ pub fn kinematics(scene: &Scene, t: f64, s: &BodyState, c: Closed, tangential: T
 }
 
 /// [`kinematics`] of feature `feature` on the line at its instant `line`, with the body's rotation `rot`.
-#[inline]
+#[inline(always)]
 pub(super) fn kinematics_on(
     scene: &Scene,
     s: &BodyState,

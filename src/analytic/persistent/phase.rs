@@ -109,6 +109,8 @@ pub struct PhaseResult {
     pub max_drift: f64,
     /// The step size the integrator suggested last: the next phase's first try.
     pub next_step: f64,
+    /// Right-hand sides evaluated in the phase, its start's included.
+    pub evaluations: usize,
 }
 
 /// The contacts of one obstacle in a phase.
@@ -146,6 +148,8 @@ pub struct Phase<'a> {
     t0: f64,
     y0: StateVector,
     work0: Vec<f64>,
+    /// Right-hand sides evaluated so far (every kind: stages, event probes, samples).
+    evaluations: Cell<usize>,
     /// The evaluation at the start and its forces.
     start: Eval,
     start_forces: [ContactForce; MAX_CONTACTS],
@@ -220,6 +224,7 @@ impl<'a> Phase<'a> {
             t0,
             y0,
             work0: work0.to_vec(),
+            evaluations: Cell::new(0),
             start: Eval {
                 deriv: StateVector::zeros(),
                 solved: false,
@@ -284,6 +289,7 @@ impl<'a> Phase<'a> {
 
     /// The right-hand side, event functions and clearance at `(t, y)`; the contact forces into `forces` if given.
     fn eval(&self, t: f64, y: &StateVector, forces: Option<&mut [ContactForce; MAX_CONTACTS]>) -> Eval {
+        self.evaluations.set(self.evaluations.get() + 1);
         let sc = self.scene;
         let n = self.closed.len();
         let s = from_vector(y);
@@ -548,6 +554,7 @@ impl<'a> Phase<'a> {
             max_error,
             max_drift,
             next_step: h,
+            evaluations: self.evaluations.get(),
         }
     }
 
