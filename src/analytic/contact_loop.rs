@@ -7,7 +7,7 @@ use nalgebra::Point2;
 use super::laws::complementarity::{State, Tangential};
 use super::persistent::{self, Closed, ForceSample, Phase, PhaseEnd, PhaseResult};
 use super::EventLoop;
-use crate::geometry::Feature;
+use crate::model::Feature;
 use crate::trace::{ContactSample, Termination};
 
 /// Most consecutive phases that do not move time on before the run stops.

@@ -13,8 +13,8 @@ use super::detect::{DetectContext, Detector, StepContact, PENETRATION_WARNING};
 use super::screen;
 use super::shape::{shape_report, CollisionShape};
 use super::{EngineOptions, EngineRun, StepSample};
-use crate::body::BodyState;
 use crate::geometry::{proximity, Line};
+use crate::model::BodyState;
 use crate::scene::Scene;
 use crate::trace::FinalState;
 
@@ -130,6 +130,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         samples,
         final_state: FinalState::new(taken as f64 * dt, &pre, body, &scene.gravity),
         shape: shape_report(&body.shape, world.collision_shape()),
+        collision: world.collision_shape().clone(),
         max_penetration,
         steps: taken,
         warnings,

@@ -32,12 +32,12 @@
 //!   contacts; it is set to the static values there, and moving and fixed lines are equally stiff
 //!   (`tests/engine_contact.rs` measures the same landing on both).
 
-use crate::body::BodyState;
 use crate::engine::detect::StepContact;
 use crate::engine::run::Backend;
 use crate::engine::shape::CollisionShape;
 use crate::engine::EngineOptions;
 use crate::geometry::Line;
+use crate::model::BodyState;
 use crate::scene::Scene;
 
 macro_rules! rapier_adapter {
@@ -56,8 +56,11 @@ macro_rules! rapier_adapter {
 
         /// The scene's rapier world, with the handles the harness reads.
         pub struct EngineWorld {
+            /// The rapier world: bodies, colliders and the pipeline that steps them.
             pub physics: PhysicsWorld,
+            /// The moving body.
             pub body: RigidBodyHandle,
+            /// The moving body's collider.
             pub body_collider: ColliderHandle,
             /// One collider per obstacle, in scene order.
             pub obstacles: Vec<ColliderHandle>,

@@ -8,9 +8,9 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::scene_text;
-use crate::analytic::laws::{FrictionModel, ImpactLaw};
 use crate::compare;
 use crate::engine::{self, EngineOptions};
+use crate::model::{FrictionModel, ImpactLaw};
 use crate::output::write_atomic;
 use crate::report::figure::{Figure, HeatCell, HeatMap};
 use crate::report::plot;
@@ -26,7 +26,9 @@ pub const RADIUS: f64 = 0.5;
 /// One grid cell.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Cell {
+    /// Engine time step (s).
     pub dt: f64,
+    /// Impact speed (m/s).
     pub speed: f64,
     /// The engine had an impact paired with the first exact impact.
     pub found: bool,
@@ -43,8 +45,11 @@ pub struct Cell {
 /// The grid, its figure and its CSV.
 #[derive(Clone, Debug, Serialize)]
 pub struct StabilityMap {
+    /// Every cell, one per (time step, speed).
     pub cells: Vec<Cell>,
+    /// The heat map of the cells' `worst`.
     pub figure: Figure,
+    /// The cells as CSV text.
     pub csv: String,
 }
 
@@ -69,7 +74,7 @@ pub fn cell_scene(dt: f64, speed: f64) -> (String, crate::scene::Scene) {
 /// Runs one cell.
 pub fn cell(dt: f64, speed: f64) -> Cell {
     let (_, scene) = cell_scene(dt, speed);
-    let reference = compare::reference_run(&scene);
+    let reference = crate::pipeline::reference_run(&scene);
     let e = engine::simulate(&scene, &EngineOptions::default());
     let c = compare::compare(&scene, &reference, &e);
     let pair = c.pairs.iter().find(|p| p.analytic == 0);

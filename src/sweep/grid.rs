@@ -3,14 +3,16 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::analytic::flight::FlightMethod;
+use crate::model::FlightMethod;
 use crate::scene::Precision;
 
 /// A grid file (TOML). Every list is optional; absent lists take [`Grid::default`]'s values.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Grid {
+    /// The engine axes, swept as a cartesian product.
     pub engine: EngineAxes,
+    /// The analytic flight settings.
     pub analytic: AnalyticAxes,
     /// Timing repeats per point; the median is reported.
     pub repeats: usize,
@@ -20,10 +22,15 @@ pub struct Grid {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineAxes {
+    /// Engine time steps (s).
     pub dt: Vec<f64>,
+    /// Solver iterations per step.
     pub solver_iterations: Vec<usize>,
+    /// Points sampled on a parabolic arc.
     pub polygon_vertices: Vec<usize>,
+    /// Engine builds (`f32`, `f64`).
     pub precision: Vec<Precision>,
+    /// Continuous collision detection off and/or on.
     pub ccd: Vec<bool>,
 }
 
@@ -31,7 +38,9 @@ pub struct EngineAxes {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct AnalyticAxes {
+    /// Whether to measure the closed-form flight.
     pub closed_form: bool,
+    /// RK4 steps (s), one point each.
     pub rk4_step: Vec<f64>,
 }
 
@@ -62,11 +71,37 @@ impl Default for Grid {
 /// One point of the grid.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Point {
-    Engine { dt: f64, solver_iterations: usize, polygon_vertices: usize, precision: Precision, ccd: bool },
-    Analytic { flight: FlightMethod, rk4_step: f64 },
+    /// An engine point: one combination of the engine axes.
+    Engine {
+        /// Engine time step (s).
+        dt: f64,
+        /// Solver iterations per step.
+        solver_iterations: usize,
+        /// Points sampled on a parabolic arc.
+        polygon_vertices: usize,
+        /// Engine build.
+        precision: Precision,
+        /// Continuous collision detection on the body.
+        ccd: bool,
+    },
+    /// An analytic point: the closed form (`rk4_step` 0) or RK4 at `rk4_step` (s).
+    Analytic {
+        /// Closed form or RK4.
+        flight: FlightMethod,
+        /// RK4 step (s); 0 for the closed form.
+        rk4_step: f64,
+    },
 }
 
 impl Grid {
+    /// Reads and checks a grid file for a scene of `duration` seconds; the error names the file.
+    pub fn load(path: &std::path::Path, duration: f64) -> Result<Grid, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let grid: Grid = toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.to_string().trim()))?;
+        grid.validate_for(duration).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(grid)
+    }
+
     /// Checks the grid's values; `Err` names the field.
     pub fn validate(&self) -> Result<(), String> {
         let e = &self.engine;
@@ -153,7 +188,9 @@ impl Grid {
 /// A share of the grid: points whose index `k` has `k % count == index - 1` (`index` from 1 to `count`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
+    /// Which share, from 1 to `count`.
     pub index: usize,
+    /// Number of shares.
     pub count: usize,
 }
 
@@ -173,6 +210,7 @@ impl std::str::FromStr for Shard {
 }
 
 impl Shard {
+    /// Whether grid point `k` belongs to this share.
     pub fn contains(&self, k: usize) -> bool {
         k % self.count == self.index - 1
     }

@@ -5,9 +5,10 @@ use nalgebra::{Rotation2, Vector3};
 
 use super::Closed;
 use crate::analytic::laws::complementarity::{ContactRow, Normal, Tangential};
-use crate::body::BodyState;
 use crate::geometry::proximity::frame_on;
-use crate::geometry::{ContactFrame, Feature, LineAt, Shape};
+use crate::geometry::{ContactFrame, LineAt, Shape};
+use crate::model::BodyState;
+use crate::model::Feature;
 use crate::scene::Scene;
 
 /// Radius of curvature of the contour at body point `s` of feature `f`.
@@ -23,7 +24,9 @@ fn curvature_radius(shape: &Shape, f: Feature, s: &nalgebra::Point2<f64>) -> f64
 /// One closed contact at one instant: its frame, its row of the complementarity problem, and its velocities.
 #[derive(Clone, Copy, Debug)]
 pub struct Kinematics {
+    /// The contact frame at the feature's point.
     pub frame: ContactFrame,
+    /// The contact's row of the acceleration-level problem.
     pub row: ContactRow,
     /// `(gN', gH')` relative to the line.
     pub velocity: nalgebra::Vector2<f64>,

@@ -27,9 +27,9 @@ use nalgebra::{DMatrix, DVector, Matrix3, SVector, Vector3};
 use super::events::GAP_TOL;
 use super::laws::complementarity::{self, Answer, ContactRow, Scale, State, Tangential};
 use super::ode::DenseStep;
-use crate::body::BodyState;
 use crate::geometry::proximity::feature_gap_at;
-use crate::geometry::Feature;
+use crate::model::BodyState;
+use crate::model::Feature;
 use crate::scene::Scene;
 use crate::trace::ContactMode;
 
@@ -44,15 +44,20 @@ pub const TOUCH_GAP: f64 = 1e-9;
 /// A closed contact: feature `feature` of the body on obstacle `line`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Closed {
+    /// Index of the obstacle in the scene.
     pub line: usize,
+    /// The body's feature on it.
     pub feature: Feature,
 }
 
 /// A stretch of persistent contact, as dense-output steps of the body's state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Segment {
+    /// Start time (s).
     pub start: f64,
+    /// End time (s).
     pub end: f64,
+    /// The integrator's accepted steps with their interpolants of `(x, y, phi, vx, vy, omega)`.
     pub steps: Vec<DenseStep<6>>,
 }
 

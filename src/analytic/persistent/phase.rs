@@ -17,9 +17,10 @@ use super::{from_vector, scale, tangential_of, Closed, Segment};
 use crate::analytic::events::TIME_TOL;
 use crate::analytic::laws::complementarity::{self, ContactForces, ContactRow, Scale, State, MAX_CONTACTS};
 use crate::analytic::ode::{self, DenseStep};
-use crate::body::BodyState;
 use crate::geometry::proximity::feature_gap_at;
-use crate::geometry::{Feature, LineAt};
+use crate::geometry::LineAt;
+use crate::model::BodyState;
+use crate::model::Feature;
 use crate::scene::Scene;
 
 /// Length of the integrated state: `(x, y, phi, vx, vy, omega)`, then the friction work on each obstacle in
@@ -50,7 +51,9 @@ struct Clearance {
 /// The force on one closed contact at a sample, and its slip velocity.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactForce {
+    /// Normal force `lambda_N` (N).
     pub lambda_n: f64,
+    /// Tangential (friction) force `lambda_H` (N).
     pub lambda_h: f64,
     /// `gH'`.
     pub slip: f64,
@@ -59,6 +62,7 @@ pub struct ContactForce {
 /// The contact forces and friction work at one sample time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ForceSample {
+    /// Sample time (s).
     pub t: f64,
     /// Per closed contact of the phase, in its order; empty where the states' equalities had no solution.
     pub forces: Vec<ContactForce>,
@@ -89,23 +93,36 @@ pub enum PhaseEnd {
     Duration,
     /// A contact's state must change (a contact opens, stick <-> slip, slip stops).
     Transition,
-    /// Feature `feature` reached obstacle `line` with normal velocity `rate` (< 0: closing).
-    Touch { line: usize, feature: Feature, rate: f64 },
+    /// A feature not in contact reached an obstacle.
+    Touch {
+        /// Index of the obstacle.
+        line: usize,
+        /// The feature that reached it.
+        feature: Feature,
+        /// Its normal velocity relative to the obstacle there (m/s; < 0: closing).
+        rate: f64,
+    },
     /// The equalities of the states had no solution, or the integrator could not go on.
     Failed(String),
 }
 
 /// What a phase produced.
 pub struct PhaseResult {
+    /// What ended the phase.
     pub end: PhaseEnd,
+    /// The phase's end time (s).
     pub t: f64,
+    /// The body's state there.
     pub state: BodyState,
+    /// Friction work per obstacle up to there (J).
     pub work: Vec<f64>,
+    /// The phase's motion.
     pub segment: Segment,
     /// The forces at the phase's start, at every multiple of the sample interval inside it, and at its end.
     pub samples: Vec<ForceSample>,
-    /// Largest relative error estimate, largest gap drift of a closed contact.
+    /// Largest local error estimate of an accepted step, relative to the tolerance.
     pub max_error: f64,
+    /// Largest `|gN|` of a closed contact at a step's end (m).
     pub max_drift: f64,
     /// The step size the integrator suggested last: the next phase's first try.
     pub next_step: f64,
