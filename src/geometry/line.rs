@@ -18,8 +18,11 @@ pub struct LineMotion {
 
 impl LineMotion {
     /// True when the line never moves.
+    #[inline]
     pub fn is_fixed(&self) -> bool {
-        self.velocity == Vector2::zeros() && (self.amplitude == Vector2::zeros() || self.frequency == 0.0)
+        // Component by component: this is on every right-hand side of persistent contact.
+        let zero = |v: &Vector2<f64>| v.x == 0.0 && v.y == 0.0;
+        zero(&self.velocity) && (zero(&self.amplitude) || self.frequency == 0.0)
     }
 
     fn omega(&self) -> f64 {
@@ -43,6 +46,7 @@ impl LineMotion {
 
     /// `(d(t), d'(t), d''(t))` with the phase's sine and cosine computed once (the same values as
     /// [`LineMotion::displacement`], [`LineMotion::velocity_at`] and [`LineMotion::acceleration_at`]).
+    #[inline]
     pub fn kinematics_at(&self, t: f64) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
         let w = self.omega();
         let (sin, cos) = (w * t + self.phase).sin_cos();
@@ -104,12 +108,14 @@ impl Line {
     }
 
     /// True when the line moves.
+    #[inline]
     pub fn is_moving(&self) -> bool {
         !self.motion.is_fixed()
     }
 
     /// Signed distance of a world point from the line at displacement zero, positive on the free side (for a
     /// moving line use [`Line::at`] first).
+    #[inline]
     pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
         self.normal.dot(&(p - self.point))
     }
@@ -142,6 +148,7 @@ impl Line {
     }
 
     /// Where the line is and how it moves at time `t`, without copying it.
+    #[inline]
     pub fn at_time(&self, t: f64) -> LineAt<'_> {
         if self.is_moving() {
             let (d, velocity, acceleration) = self.motion.kinematics_at(t);
@@ -168,6 +175,7 @@ pub struct LineAt<'a> {
 
 impl LineAt<'_> {
     /// Signed distance of a world point from the line where it is now, positive on the free side.
+    #[inline]
     pub fn signed_distance(&self, p: &Point2<f64>) -> f64 {
         self.line.normal.dot(&(p - self.origin))
     }
