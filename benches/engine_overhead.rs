@@ -8,7 +8,7 @@ use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use impact_xcheck::engine::world::rapier_f64;
+use impact_xcheck::engine::rapier_f64;
 use impact_xcheck::engine::{simulate, EngineOptions};
 use impact_xcheck::scene::{Precision, Scene};
 

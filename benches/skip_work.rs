@@ -15,8 +15,9 @@ use std::path::Path;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 use impact_xcheck::analytic::laws::resolve;
-use impact_xcheck::analytic::{flight::FlightMethod, simulate};
+use impact_xcheck::analytic::simulate;
 use impact_xcheck::engine::{self, EngineOptions};
+use impact_xcheck::model::FlightMethod;
 use impact_xcheck::model::{ContactLaw, FrictionModel, ImpactLaw};
 use impact_xcheck::scene::ShapeFile;
 use impact_xcheck::scene::{Scene, SceneFile};

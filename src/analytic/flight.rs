@@ -6,7 +6,6 @@
 //! round-off, so its only error in this harness comes from detecting impacts on its step grid.
 
 use crate::model::BodyState;
-pub use crate::model::FlightMethod;
 use nalgebra::{Point2, Vector2};
 
 /// Exact ballistic state after `tau` seconds.

@@ -15,11 +15,11 @@ use nalgebra::{Point2, Vector2, Vector3};
 
 use super::contact_loop::ContactPoint;
 use super::laws::complementarity::{self, Answer, ContactRow, Normal, Scale, Solution, State, Tangential};
-use super::laws::{FrictionModel, ImpactLaw, Regime};
 use super::EventLoop;
 use crate::geometry::proximity::frame_at_time;
 use crate::geometry::ContactFrame;
 use crate::model::Feature;
+use crate::model::{FrictionModel, ImpactLaw, Regime};
 use crate::trace::{ImpactRecord, Termination};
 
 /// Solves one impulse problem; falls back to the most admissible combination with a warning.

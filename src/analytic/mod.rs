@@ -1,23 +1,23 @@
 //! The exact event-driven model: flight, event, impact map, flight, ...
 //!
-//! Between impacts the body is in free flight ([`flight`]); the next impact is the earliest closing contact of
-//! any feature with any line ([`events`]); at the impact the contact frame gives `W_N`, `W_H` and
+//! Between impacts the body is in free flight (`flight`); the next impact is the earliest closing contact of
+//! any feature with any line (`events`); at the impact the contact frame gives `W_N`, `W_H` and
 //! `G = [[A, B], [B, C]]`, the impact map ([`laws`]) gives the impulses, and the generalized velocity jumps by
 //! `q'_E = q'_A + M^-1 (W_N Lambda_N + W_H Lambda_H)` (eq. (12) and (15) added).
 //! Work grows with the number of events, not with simulated time: nothing is sampled on a grid unless the
 //! scene asks for the paper's RK4 method.
 //!
 //! When impacts accumulate, or a feature touches a line at zero normal speed, the body goes on in persistent
-//! contact ([`persistent`]) until every contact opens; impacts of other features during persistent contact,
-//! and impacts of several features at once, are solved together ([`joint`]).
+//! contact (`persistent`) until every contact opens; impacts of other features during persistent contact,
+//! and impacts of several features at once, are solved together (`joint`).
 
 mod contact_loop;
-pub mod events;
-pub mod flight;
+pub(crate) mod events;
+pub(crate) mod flight;
 mod joint;
 pub mod laws;
-pub mod ode;
-pub mod persistent;
+pub(crate) mod ode;
+pub(crate) mod persistent;
 
 use nalgebra::{Vector2, Vector3};
 
@@ -25,11 +25,14 @@ use crate::geometry::proximity::{contact_frame, contact_frame_at, frame_at_time}
 use crate::geometry::Line;
 use crate::model::BodyState;
 use crate::model::Feature;
+use crate::model::{ContactLaw, FlightMethod, FrictionModel};
 use crate::scene::Scene;
 use crate::trace::{ContactHistory, FinalState, ImpactRecord, Settling, Termination};
 use contact_loop::ContactPoint;
-use flight::{ballistic, rk4_step, FlightMethod};
-use laws::{resolve, ContactLaw, FrictionModel};
+use flight::rk4_step;
+use laws::resolve;
+
+pub use flight::ballistic;
 use persistent::{Closed, Segment};
 
 /// Two contacts closer in time than this are reported as simultaneous (s).
@@ -44,7 +47,9 @@ pub struct Trajectory {
     pub pieces: Vec<(f64, BodyState)>,
     /// Persistent-contact segments, increasing in time.
     pub segments: Vec<Segment>,
+    /// Where the motion ends (s): the run's end, or the accumulation point.
     pub end: f64,
+    /// The scene's gravity (m/s^2), for the closed-form flight between pieces.
     pub gravity: nalgebra::Vector2<f64>,
 }
 
@@ -93,11 +98,17 @@ pub struct RunStats {
 /// The result of one analytic run.
 #[derive(Clone, Debug)]
 pub struct AnalyticRun {
+    /// The contact law the run was made with.
     pub law: ContactLaw,
+    /// Impacts in time order.
     pub impacts: Vec<ImpactRecord>,
+    /// Why the run stopped.
     pub termination: Termination,
+    /// The state where it stopped, with its energies.
     pub final_state: FinalState,
+    /// The motion, exact at any time of the run.
     pub trajectory: Trajectory,
+    /// What the run cost: events, steps, evaluations.
     pub stats: RunStats,
     /// Persistent contact: phases, transitions, forces, friction work.
     pub contact: ContactHistory,
@@ -105,7 +116,7 @@ pub struct AnalyticRun {
 
 impl AnalyticRun {
     /// True when the run would be the same under `law`: the law enters the model through the impact maps
-    /// ([`EventLoop::impact`], [`EventLoop::joint_impact`]), each of which records an impact, and through the
+    /// (`EventLoop::impact`, `EventLoop::joint_impact`), each of which records an impact, and through the
     /// friction coefficient of persistent contact (0 for a frictionless law, the scene's `mu` otherwise).
     pub fn same_under(&self, law: &ContactLaw, scene_mu: f64) -> bool {
         let persistent_mu = |l: &ContactLaw| if l.friction == FrictionModel::None { 0.0 } else { scene_mu };

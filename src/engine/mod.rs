@@ -24,6 +24,7 @@ use serde::{Deserialize, Serialize};
 use crate::scene::{Precision, Scene};
 use crate::trace::{ContactHistory, FinalState, ImpactRecord};
 pub use detect::ImpactDetail;
+pub use world::{rapier_f32, rapier_f64};
 
 /// Options of an engine run that are not part of the scene.
 #[derive(Clone, Debug, Default)]

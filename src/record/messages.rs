@@ -153,9 +153,13 @@ impl Difference {
 /// forces in f32 ([`plotted`]).
 #[derive(Clone, Debug, PartialEq, Encode)]
 pub struct Contact<'a> {
+    /// Log time: the simulated time.
     pub timestamp: Timestamp,
+    /// `analytic`, `reference` or `engine`.
     pub side: &'a str,
+    /// The obstacle's name.
     pub obstacle: &'a str,
+    /// The obstacle's index in the scene's list.
     pub obstacle_index: u32,
     /// Normal force (N).
     pub normal_force: f32,
@@ -172,31 +176,55 @@ pub struct Contact<'a> {
 /// (protobuf has no absent list).
 #[derive(Clone, Debug, PartialEq, Encode)]
 pub struct Impact<'a> {
+    /// Log time: the simulated time.
     pub timestamp: Timestamp,
+    /// `analytic`, `reference` or `engine`.
     pub side: &'a str,
     /// Index in that side's impact list (the summary's order).
     pub index: u32,
+    /// Time of the impact (s).
     pub t: f64,
+    /// The obstacle's name.
     pub obstacle: &'a str,
+    /// The obstacle's index in the scene's list.
     pub obstacle_index: u32,
+    /// Contact point, world frame (m).
     pub point: [f64; 2],
+    /// Line normal towards the body at the impact.
     pub normal: [f64; 2],
+    /// The line's direction at the impact.
     pub tangent: [f64; 2],
+    /// Normal contact velocity before the impact, `gN'_A < 0` approaching (m/s).
     pub g_na: f64,
+    /// Tangential contact velocity before the impact, `gH'_A` (m/s).
     pub g_ha: f64,
+    /// Normal impulse of the compression phase `Lambda_NC` (N s), where the side splits it.
     pub lambda_nc: Option<f64>,
+    /// Tangential impulse of the compression phase `Lambda_HC` (N s).
     pub lambda_hc: Option<f64>,
+    /// Normal impulse of the expansion phase `Lambda_NE` (N s).
     pub lambda_ne: Option<f64>,
+    /// Tangential impulse of the expansion phase `Lambda_HE` (N s).
     pub lambda_he: Option<f64>,
+    /// Total normal impulse `Lambda_N` (N s).
     pub lambda_n: f64,
+    /// Total tangential impulse `Lambda_H` (N s).
     pub lambda_h: f64,
+    /// Normal contact velocity after the impact, `gN'_E` (m/s).
     pub g_ne: f64,
+    /// Tangential contact velocity after the impact, `gH'_E` (m/s).
     pub g_he: f64,
+    /// Kinetic energy change from the impulse identity `1/2 Lambda . (g'_A + g'_E)` (J).
     pub delta_energy: f64,
+    /// The same from the body velocities before and after (J).
     pub delta_energy_velocities: f64,
+    /// What the impact did tangentially (a [`crate::model::Regime`] name).
     pub regime: &'static str,
+    /// Where the law's assumption is not physical, and other notes.
     pub warnings: Vec<String>,
+    /// The shape features that touched (`vertex 0 + vertex 1`), where known.
     pub feature: Option<String>,
+    /// `[A, B, C]` of the effective inverse mass (eq. (19)), empty where unknown.
     pub abc: Vec<f64>,
     /// Engine only: gap at the start of the impact window (m).
     pub gap_start: Option<f64>,
@@ -209,6 +237,7 @@ pub struct Impact<'a> {
 }
 
 impl<'a> Impact<'a> {
+    /// The message for impact `index` of `side`, logged at `ns`.
     pub fn new(ns: u64, side: &'a str, index: usize, r: &'a ImpactRecord) -> Impact<'a> {
         Impact {
             timestamp: timestamp(ns),
@@ -246,6 +275,7 @@ impl<'a> Impact<'a> {
 
 /// `foxglove.Log` levels.
 pub const LOG_INFO: fg::log::Level = fg::log::Level::Info;
+/// The log level of warnings.
 pub const LOG_WARNING: fg::log::Level = fg::log::Level::Warning;
 
 /// A `foxglove.Log` line logged by `name` (the side: `analytic`, `reference`, `engine`).
@@ -262,12 +292,19 @@ pub fn log_line(ns: u64, level: fg::log::Level, message: String, name: &str) -> 
 
 /// Schema names, as written in the file and matched by Foxglove's panels.
 pub mod names {
+    /// Foxglove's scene entities.
     pub const SCENE_UPDATE: &str = "foxglove.SceneUpdate";
+    /// Foxglove's frame transforms.
     pub const FRAME_TRANSFORMS: &str = "foxglove.FrameTransforms";
+    /// Foxglove's log line.
     pub const LOG: &str = "foxglove.Log";
+    /// The body's state at the logging rate.
     pub const BODY_STATE: &str = "xcheck.BodyState";
+    /// Engine minus reference at the logging rate.
     pub const DIFFERENCE: &str = "xcheck.Difference";
+    /// One impact, with the summary's keys.
     pub const IMPACT: &str = "xcheck.Impact";
+    /// One obstacle's persistent contact at one instant.
     pub const CONTACT: &str = "xcheck.Contact";
 }
 

@@ -20,13 +20,13 @@
 //!
 //! Also a Metadata record `xcheck.run` (versions, scene hash, settings, log options) and the scene file as an
 //! Attachment. "At the rate": the analytic sides are sampled exactly at `k / rate_hz`; the engine's steps are
-//! decimated to it (see [`sample`]). The 3D scene is drawn once (lines, outlines in the bodies' own frames)
+//! decimated to it (see `sample`). The 3D scene is drawn once (lines, outlines in the bodies' own frames)
 //! and moved by the transforms; markers appear at impacts and stay. The numbers at the rate are f32, the
 //! poses rounded to f32 ([`messages::plotted`], [`messages::drawn`]); impacts are f64.
 //!
 //! - [`messages`]: the message types (the Foxglove SDK's and this project's) and their protobuf schemas;
-//! - [`sample`]: each side on the logging grid; [`scene`]: what the 3D panel draws;
-//! - [`writer`]: the log (merge by log time, metadata, attachment, atomic replacement); `container`: the
+//! - `sample`: each side on the logging grid; `scene`: what the 3D panel draws;
+//! - `writer`: the log (merge by log time, metadata, attachment, atomic replacement); `container`: the
 //!   MCAP framing (chunks, indexes, summary, CRCs, compression);
 //! - [`inspect()`]: what a file holds, after checking it is whole.
 
@@ -59,13 +59,18 @@ pub enum ChannelGroup {
 /// Which groups of channels to write.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Channels {
+    /// The scene drawn in 3D: lines, bodies, their transforms, impact markers.
     pub scene: bool,
+    /// The plotted series: body states, differences, contact forces.
     pub plots: bool,
+    /// Impacts and closing lines: log lines and structured impact messages.
     pub events: bool,
 }
 
 impl Channels {
+    /// Every group.
     pub const ALL: Channels = Channels { scene: true, plots: true, events: true };
+    /// No group (no log is written).
     pub const NONE: Channels = Channels { scene: false, plots: false, events: false };
 
     /// Exactly the groups listed.
@@ -176,20 +181,43 @@ impl LogOptions {
 /// What [`write_run`] wrote.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct WriteStats {
+    /// Messages written.
     pub messages: usize,
+    /// Channels registered.
     pub channels: usize,
+    /// Size of the file (bytes).
     pub bytes: u64,
 }
 
 /// A log that could not be written or read; every variant names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
+    /// The file could not be created, written or moved into place.
     #[error("{}: {doing}: {cause}", path.display())]
-    Io { path: PathBuf, doing: &'static str, cause: std::io::Error },
+    Io {
+        /// The log.
+        path: PathBuf,
+        /// What was being done.
+        doing: &'static str,
+        /// The I/O error.
+        cause: std::io::Error,
+    },
+    /// The MCAP writer or reader failed.
     #[error("{}: writing MCAP: {}", path.display(), describe(cause))]
-    Mcap { path: PathBuf, cause: mcap::McapError },
+    Mcap {
+        /// The log.
+        path: PathBuf,
+        /// The mcap error.
+        cause: mcap::McapError,
+    },
+    /// Bad log options, or a file that is not a valid log (`inspect`).
     #[error("{}: {detail}", path.display())]
-    Invalid { path: PathBuf, detail: String },
+    Invalid {
+        /// The log.
+        path: PathBuf,
+        /// What is wrong.
+        detail: String,
+    },
 }
 
 /// An mcap error with the I/O error inside it, if any (its own message leaves that out).

@@ -132,11 +132,6 @@ impl<'a> Sampler<'a> {
         })
     }
 
-    /// The sample last returned by [`Sampler::advance`], if any.
-    pub fn last(&self) -> Option<&Sample> {
-        self.current.state.is_some().then_some(&self.current)
-    }
-
     /// Computes the next sample and advances.
     pub fn advance(&mut self) -> Option<&Sample> {
         let j = self.next?;

@@ -59,7 +59,7 @@ const CHUNK_SLACK: usize = 64 << 10;
 /// byte count is left 0).
 ///
 /// Two threads: this one samples the runs and encodes the messages straight into a chunk's buffer; a second
-/// one checksums, compresses and writes each full chunk with its message indexes ([`Container`]). The file is
+/// one checksums, compresses and writes each full chunk with its message indexes (`Container`). The file is
 /// the same as written by one thread: chunks end at the same messages, whatever the timing.
 pub fn write_to<W: Write + Seek + Send>(
     result: &RunResult,

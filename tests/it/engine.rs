@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use impact_xcheck::analytic::flight::ballistic;
+use impact_xcheck::analytic::ballistic;
 use impact_xcheck::engine::{simulate, EngineOptions, EngineRun};
 use impact_xcheck::scene::Scene;
 

@@ -16,16 +16,16 @@
 //!
 //! The *friction model* decides how `Lambda_H` grows with `Lambda_N`: not at all ([`FrictionModel::None`]), as
 //! the paper's assumed adherence or sliding ([`FrictionModel::Adherence`], [`FrictionModel::Sliding`], sections
-//! 4.2.1-4.2.4, see [`assumed`]), or by Coulomb's law applied at every instant of the impact, with stick, slip
-//! and slip reversal found on the way ([`FrictionModel::Coulomb`], see [`darboux_keller`]).
+//! 4.2.1-4.2.4, see `assumed`), or by Coulomb's law applied at every instant of the impact, with stick, slip
+//! and slip reversal found on the way ([`FrictionModel::Coulomb`], see `darboux_keller`).
 
-pub mod assumed;
-pub mod complementarity;
-pub mod darboux_keller;
+pub(crate) mod assumed;
+pub(crate) mod complementarity;
+pub(crate) mod darboux_keller;
 
 use nalgebra::{Matrix2, Vector2};
 
-pub use crate::model::{ContactLaw, FrictionModel, ImpactLaw, Regime};
+use crate::model::{ContactLaw, FrictionModel, ImpactLaw, Regime};
 
 /// The result of one impact map.
 #[derive(Clone, Debug, PartialEq)]
@@ -38,8 +38,9 @@ pub struct ImpactOutcome {
     pub velocity_c: Vector2<f64>,
     /// `(gN'_E, gH'_E)` at the end of the impact.
     pub velocity_e: Vector2<f64>,
+    /// What the impact did tangentially.
     pub regime: Regime,
-    /// Where the law's assumption is not physical (see [`assumed`]).
+    /// Where the law's assumption is not physical (see `assumed`).
     pub warnings: Vec<String>,
 }
 

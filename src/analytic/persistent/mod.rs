@@ -33,8 +33,8 @@ use crate::model::Feature;
 use crate::scene::Scene;
 use crate::trace::ContactMode;
 
-pub use kinematics::{kinematics, Kinematics};
-pub use phase::{ContactForce, ForceSample, Phase, PhaseEnd, PhaseResult};
+pub use kinematics::kinematics;
+pub use phase::{ForceSample, Phase, PhaseEnd, PhaseResult};
 
 /// A slip speed below this is no slip when states are chosen (m/s).
 pub const SLIP_TOL: f64 = 1e-9;

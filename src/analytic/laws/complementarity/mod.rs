@@ -214,14 +214,7 @@ pub fn solve(m_inv: &Matrix3<f64>, rows: &[ContactRow], scale: Scale) -> Answer 
 }
 
 /// Forces, contact quantities and margin for one combination of states, or `None` if its equalities have no
-/// solution.
-pub fn solve_states(m_inv: &Matrix3<f64>, rows: &[ContactRow], states: &[State], scale: Scale) -> Option<Solution> {
-    let mut forces = vec![ContactForces::default(); rows.len()];
-    let o = solve_mode(m_inv, rows, states, scale, &mut forces)?;
-    Some(Solution::new(states, &forces, o))
-}
-
-/// [`solve_states`] without allocating: the per-contact results go to `forces` (one per row). Closed forms
+/// solution; without allocating: the per-contact results go to `forces` (one per row). Closed forms
 /// where they apply, else the SVD.
 pub fn solve_mode(
     m_inv: &Matrix3<f64>,
