@@ -117,7 +117,7 @@ fn scenes_where_the_engine_agrees_pass_on_the_default_bounds() {
     for l in lines {
         assert!(l.contains("  agrees"), "{l}");
     }
-    assert!(text.contains(&format!("{} metrics: {} agrees.", 20 * 6, 20 * 6)), "{text}");
+    assert!(text.contains(&format!("{} metrics: {} agree.", 20 * 6, 20 * 6)), "{text}");
 }
 
 #[test]
