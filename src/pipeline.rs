@@ -10,6 +10,7 @@ use crate::compare::{self, Comparison};
 use crate::engine::{self, EngineOptions, EngineRun};
 use crate::model::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::scene::Scene;
+use crate::trace::StateSample;
 
 /// What to run.
 #[derive(Clone, Debug, Default)]
@@ -37,6 +38,21 @@ pub struct RunResult {
     pub engine: Option<EngineRun>,
     /// The engine against the reference, unless analytic only.
     pub comparison: Option<Comparison>,
+    /// The scene's own run sampled for the figures: [`CURVE_POINTS`] even steps to the later end of it and the
+    /// reference, and every impact time of both (curves have corners there).
+    pub exact_curve: Vec<StateSample>,
+}
+
+/// Even steps of [`RunResult::exact_curve`].
+pub const CURVE_POINTS: usize = 600;
+
+/// The times of [`RunResult::exact_curve`].
+fn curve_times(scene: &Scene, analytic: &AnalyticRun, reference: &AnalyticRun) -> Vec<f64> {
+    let end = analytic.termination.time().min(scene.duration).max(reference.termination.time().min(scene.duration));
+    let mut t: Vec<f64> = (0..=CURVE_POINTS).map(|i| end * i as f64 / CURVE_POINTS as f64).collect();
+    t.extend(analytic.impacts.iter().chain(&reference.impacts).map(|i| i.t).filter(|&x| x <= end));
+    t.sort_by(f64::total_cmp);
+    t
 }
 
 /// The scene under its like-for-like reference law ([`compare::reference_law`]): the exact run the engine is
@@ -61,7 +77,9 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
         let c = compare::compare(scene, &reference, &e);
         (Some(e), Some(c))
     };
-    RunResult { scene: scene.clone(), analytic, reference, laws, engine, comparison }
+    let exact_curve =
+        curve_times(scene, &analytic, &reference).into_iter().map(|t| analytic.trajectory.sample(scene, t)).collect();
+    RunResult { scene: scene.clone(), analytic, reference, laws, engine, comparison, exact_curve }
 }
 
 /// The scene under every law and friction model (the summary's `laws`, the impulse figures, the findings), in

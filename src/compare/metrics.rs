@@ -2,10 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::ReferenceSample;
 use crate::engine::EngineRun;
 use crate::scene::Scene;
 use crate::trace::ImpactRecord;
+use crate::trace::StateSample;
 
 /// Differences between an engine impact and its reference impact (engine minus reference).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -84,7 +84,7 @@ pub const DIVERGENCE_THRESHOLD: f64 = 0.01;
 
 impl RunMetrics {
     /// Measures an engine run against the reference run on the engine's samples up to `horizon` (s).
-    pub fn measure(scene: &Scene, engine: &EngineRun, reference: &[ReferenceSample], horizon: f64) -> RunMetrics {
+    pub fn measure(scene: &Scene, engine: &EngineRun, reference: &[StateSample], horizon: f64) -> RunMetrics {
         let mut m = RunMetrics { divergence_threshold: DIVERGENCE_THRESHOLD, ..RunMetrics::default() };
         let (mut sum_p, mut sum_a) = (0.0, 0.0);
         let energy =

@@ -19,7 +19,6 @@ use crate::engine::EngineRun;
 use crate::model::{ContactLaw, FrictionModel, ImpactLaw};
 use crate::scene::Scene;
 pub use contact::ContactComparison;
-pub use grid::ReferenceSample;
 pub use metrics::{ImpactErrors, RunMetrics};
 pub use scales::SceneScales;
 
@@ -92,7 +91,7 @@ pub struct Comparison {
     /// The reference at each engine sample, index for index with the engine's samples (not written to
     /// summary.json: it is the reference's trajectory, which the summary has).
     #[serde(skip)]
-    pub reference_on_engine_grid: Vec<ReferenceSample>,
+    pub reference_on_engine_grid: Vec<crate::trace::StateSample>,
 }
 
 /// Below this approach speed an "impact" is a touch that starts persistent contact (a body set down on a line,

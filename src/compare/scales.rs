@@ -7,10 +7,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::ReferenceSample;
 use crate::analytic::AnalyticRun;
 use crate::engine::EngineRun;
 use crate::scene::Scene;
+use crate::trace::StateSample;
 
 /// Scales of one scene (SI units).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -32,7 +32,7 @@ impl SceneScales {
         scene: &Scene,
         reference: &AnalyticRun,
         engine: &EngineRun,
-        on_grid: &[ReferenceSample],
+        on_grid: &[StateSample],
         horizon: f64,
     ) -> SceneScales {
         let body = &scene.body;

@@ -222,35 +222,15 @@ mod tests {
         assert_eq!(Status::ALL.iter().filter(|s| s.fails()).count(), 3);
     }
 
-    /// A disk dropped onto a floor (e = 0.8, frictionless), 1 s: one impact on both sides.
-    const DISK: &str = r#"
-        name = "disk"
-        duration = 1.0
-        gravity = [0.0, -9.81]
-        [body]
-        mass = 1.0
-        inertia = 0.125
-        position = [0.0, 1.5]
-        velocity = [0.0, 0.0]
-        shape = { kind = "circle", radius = 0.5 }
-        [[obstacles]]
-        name = "floor"
-        kind = "line"
-        point = [0.0, 0.0]
-        direction = [1.0, 0.0]
-        [contact]
-        law = "newton"
-        friction = "none"
-        restitution = 0.8
-    "#;
-
     #[test]
     fn evaluation_takes_each_metrics_bound_and_record() {
         use crate::pipeline::{run_scene, RunOptions};
         use std::path::Path;
-        let scene = crate::scene::Scene::parse(DISK, Path::new("disk.toml")).unwrap();
-        let c = run_scene(&scene, &RunOptions::default()).comparison.expect("both sides ran");
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        // The bouncing disk until 2 s: one impact (at sqrt(2 h / g) = 1.01 s; the next at 2.62 s).
+        let mut scene = crate::scene::Scene::load(&root.join("reference/scenes/bouncing-disk.toml")).unwrap();
+        (scene.name, scene.duration) = ("disk".into(), 2.0);
+        let c = run_scene(&scene, &RunOptions::default()).comparison.expect("both sides ran");
         let mut agreement = Agreement::load(&root.join("reference/agreement.toml")).unwrap();
         let plain = evaluate("disk", &c, &agreement, &Deviations::default());
         for v in &plain {

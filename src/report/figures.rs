@@ -1,10 +1,10 @@
 //! The figures of one scene, built from a [`RunResult`] (nothing is recomputed but sampling the exact
 //! trajectory, which is closed form).
 
-use crate::geometry::proximity::gap;
 use crate::geometry::Shape;
 use crate::model::BodyState;
 use crate::pipeline::RunResult;
+use crate::trace::StateSample;
 
 use super::figure::{BarSeries, Bars, Figure, Mark, Series, Side};
 use super::paper::PaperTable;
@@ -12,7 +12,6 @@ use super::paper::PaperTable;
 /// Impacts shown per figure at most.
 const MAX_IMPACTS: usize = 6;
 /// Points of the sampled exact curves.
-const CURVE_POINTS: usize = 600;
 
 /// The shape's outline in the world at `s`, closed.
 pub fn outline(shape: &Shape, s: &BodyState) -> Vec<[f64; 2]> {
@@ -46,16 +45,6 @@ fn engine_state(s: &crate::engine::StepSample) -> BodyState {
     }
 }
 
-/// Times at which the exact curves are sampled, with every impact time included (curves have corners there).
-fn sample_times(r: &RunResult) -> Vec<f64> {
-    let end =
-        r.analytic.termination.time().min(r.scene.duration).max(r.reference.termination.time().min(r.scene.duration));
-    let mut t: Vec<f64> = (0..=CURVE_POINTS).map(|i| end * i as f64 / CURVE_POINTS as f64).collect();
-    t.extend(r.analytic.impacts.iter().chain(&r.reference.impacts).map(|i| i.t).filter(|&x| x <= end));
-    t.sort_by(f64::total_cmp);
-    t
-}
-
 /// Every figure of the scene.
 pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
     let mut figs = vec![motion(r), gaps(r), energy(r)];
@@ -82,8 +71,7 @@ fn motion(r: &RunResult) -> Figure {
         t
     };
     let exact_times = snapshots(&r.analytic.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
-    let exact_path: Vec<[f64; 2]> =
-        sample_times(r).iter().map(|&t| r.analytic.trajectory.state_at(t).position).map(|p| [p.x, p.y]).collect();
+    let exact_path: Vec<[f64; 2]> = r.exact_curve.iter().map(|s| [s.state.position.x, s.state.position.y]).collect();
     let mut exact_paths = vec![exact_path];
     exact_paths.extend(exact_times.iter().map(|&t| outline(&sc.body.shape, &r.analytic.trajectory.state_at(t))));
     let law = format!("exact ({} law, {} friction)", r.analytic.law.law.name(), r.analytic.law.friction.name());
@@ -123,12 +111,8 @@ fn motion(r: &RunResult) -> Figure {
 fn gaps(r: &RunResult) -> Figure {
     let sc = &r.scene;
     let mut f = Figure::new("gap", "Normal distance g_N to each line", "t [s]", "g_N [m]");
-    let times = sample_times(r);
     for (i, line) in sc.obstacles.iter().enumerate() {
-        let exact: Vec<[f64; 2]> = times
-            .iter()
-            .map(|&t| [t, gap(&sc.body.shape, &r.analytic.trajectory.state_at(t), &line.snapshot(t))])
-            .collect();
+        let exact: Vec<[f64; 2]> = r.exact_curve.iter().map(|s| [s.t, s.gaps[i]]).collect();
         f = f.line(&format!("exact, {}", line.name), Side::ExactOn(i), Mark::Line, exact);
         if let Some(e) = &r.engine {
             let step = (e.samples.len() / 2000).max(1);
@@ -146,16 +130,11 @@ fn gaps(r: &RunResult) -> Figure {
 }
 
 fn energy(r: &RunResult) -> Figure {
-    let sc = &r.scene;
     let mut f = Figure::new("energy", "Kinetic, potential and total energy", "t [s]", "energy [J]");
-    let times = sample_times(r);
-    let exact: Vec<BodyState> = times.iter().map(|&t| r.analytic.trajectory.state_at(t)).collect();
-    let k = |s: &BodyState| sc.body.kinetic_energy(s);
-    let v = |s: &BodyState| sc.body.potential_energy(s, &sc.gravity);
-    let series = |g: &dyn Fn(&BodyState) -> f64| times.iter().zip(&exact).map(|(&t, s)| [t, g(s)]).collect();
-    f = f.line("kinetic, exact", Side::Analytic, Mark::Line, series(&k));
-    f = f.line("potential, exact", Side::ExactOn(1), Mark::Line, series(&v));
-    f = f.line("total, exact", Side::Paper, Mark::Line, series(&|s| k(s) + v(s)));
+    let series = |g: &dyn Fn(&StateSample) -> f64| r.exact_curve.iter().map(|s| [s.t, g(s)]).collect::<Vec<[f64; 2]>>();
+    f = f.line("kinetic, exact", Side::Analytic, Mark::Line, series(&|s| s.kinetic_energy));
+    f = f.line("potential, exact", Side::ExactOn(1), Mark::Line, series(&|s| s.potential_energy));
+    f = f.line("total, exact", Side::Paper, Mark::Line, series(&|s| s.kinetic_energy + s.potential_energy));
     if let Some(e) = &r.engine {
         let step = (e.samples.len() / 2000).max(1);
         let pick = |g: &dyn Fn(&crate::engine::StepSample) -> f64| {

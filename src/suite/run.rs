@@ -83,6 +83,18 @@ impl RunPlan {
         for scene in &plan.scenes {
             if let Some(log) = plan.log_options(scene) {
                 log.validate().map_err(|e| Error::Input(format!("--log-rate: {e}")))?;
+                // The scene's own rate is bounded at validation; the flag's is bounded here, per scene.
+                let samples = log.rate_hz * scene.duration;
+                if samples > crate::scene::limits::MAX_LOG_SAMPLES {
+                    return Err(Error::Input(format!(
+                        "--log-rate: {} Hz over the {} s of scene '{}' would log {samples:.3e} samples per side; \
+                         at most {:.0e}",
+                        log.rate_hz,
+                        scene.duration,
+                        crate::output::printable(&scene.name),
+                        crate::scene::limits::MAX_LOG_SAMPLES
+                    )));
+                }
             }
             scene_dir(&plan.settings.out, &scene.name).map_err(|e| Error::Input(e.to_string()))?;
         }

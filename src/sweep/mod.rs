@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::analytic::{self, AnalyticRun};
 use crate::compare::{self, pairing, ImpactErrors};
 use crate::engine::{self, EngineOptions};
-use crate::model::Side;
+use crate::model::{FlightMethod, Side};
 use crate::scene::{Precision, Scene};
 pub use figures::sweep_figures;
 pub use grid::{Grid, Point, Shard};
@@ -133,7 +133,7 @@ fn measure_analytic(
     scene: &Scene,
     exact: &AnalyticRun,
     index: usize,
-    flight: crate::model::FlightMethod,
+    flight: FlightMethod,
     h: f64,
     opts: &SweepOptions,
 ) -> Row {
@@ -142,7 +142,7 @@ fn measure_analytic(
     sc.analytic.flight = flight;
     sc.analytic.rk4_step = h;
     let run = analytic::simulate(&sc);
-    let method = if h > 0.0 { "rk4" } else { "closed-form" };
+    let method = if h > 0.0 { FlightMethod::Rk4 } else { FlightMethod::ClosedForm }.name();
     let mut row = base_row(index, Side::Analytic, method);
     row.dt = h;
     row.wall_time_per_sim_s =
@@ -261,7 +261,7 @@ pub fn run(
 /// the impact-time and impulse targets (or that none does).
 pub fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
     let mut text = String::new();
-    if let Some(e) = rows.iter().find(|r| r.method == "closed-form") {
+    if let Some(e) = rows.iter().find(|r| r.method.parse() == Ok(FlightMethod::ClosedForm)) {
         text += &format!("exact model (closed form): {:.3e} s per simulated second\n", e.wall_time_per_sim_s);
     }
     text += &match cheapest(rows, time, impulse) {

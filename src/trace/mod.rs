@@ -4,6 +4,7 @@
 //! positive, tangential quantities along the line's `direction`.
 
 pub(crate) mod contact;
+mod sample;
 
 use serde::{Deserialize, Serialize};
 
@@ -11,6 +12,7 @@ pub use contact::{
     ContactHistory, ContactMode, ContactPhase, ContactSample, ContactSummary, ContactTransition, ObstacleContact,
     Settling, TransitionKind,
 };
+pub use sample::StateSample;
 
 use crate::body::RigidBody;
 use crate::model::{BodyState, Feature, Regime};

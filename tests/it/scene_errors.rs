@@ -114,6 +114,29 @@ fn the_cli_exits_2_and_writes_nothing_on_a_bad_scene() {
     assert!(!out.exists(), "nothing is written when any scene is bad");
 }
 
+/// A bad flag is found before the first scene is written, whatever the order of the work.
+#[test]
+fn the_cli_exits_2_and_writes_nothing_on_a_bad_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a.toml"), dir.path().join("b.toml"));
+    std::fs::write(&a, VALID.replace("\"valid\"", "\"a\"")).unwrap();
+    std::fs::write(&b, VALID.replace("\"valid\"", "\"b\"")).unwrap();
+    let out = dir.path().join("out");
+    for flags in [&["--log-rate", "0"][..], &["--log-rate", "-5"], &["--log-rate", "1e12"]] {
+        let run = Command::new(env!("CARGO_BIN_EXE_xcheck"))
+            .args(["run", a.to_str().unwrap(), b.to_str().unwrap(), "--out"])
+            .arg(&out)
+            .args(flags)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        println!("{flags:?}: exit {:?}, stderr: {stderr}", run.status.code());
+        assert_eq!(run.status.code(), Some(2), "{flags:?}");
+        assert!(stderr.contains("--log-rate"), "the error names the flag");
+        assert!(!out.exists(), "{flags:?}: nothing written");
+    }
+}
+
 #[test]
 fn the_cli_runs_a_scene_and_prints_what_it_wrote() {
     let dir = tempfile::tempdir().unwrap();
