@@ -56,15 +56,7 @@ pub struct Trajectory {
 impl Trajectory {
     /// The state at `t` with its energies and the gap to each of `scene`'s obstacles: what outputs plot.
     pub fn sample(&self, scene: &Scene, t: f64) -> crate::trace::StateSample {
-        let body = &scene.body;
-        let state = self.state_at(t);
-        crate::trace::StateSample {
-            t,
-            kinetic_energy: body.kinetic_energy(&state),
-            potential_energy: body.potential_energy(&state, &scene.gravity),
-            gaps: scene.obstacles.iter().map(|l| crate::geometry::gap(&body.shape, &state, &l.snapshot(t))).collect(),
-            state,
-        }
+        crate::trace::StateSample::new(scene, t, self.state_at(t))
     }
 
     /// State at time `t` (clamped to the run's span).

@@ -3,7 +3,7 @@
 use nalgebra::{Point2, Rotation2, Vector2, Vector3};
 
 /// Pose and velocity of the body at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BodyState {
     /// Centre of mass, world frame.
     pub position: Point2<f64>,

@@ -7,9 +7,9 @@
 
 use crate::analytic::Trajectory;
 use crate::engine::StepSample;
-use crate::geometry::proximity;
 use crate::model::BodyState;
 use crate::scene::Scene;
+use crate::trace::StateSample;
 
 use super::messages::time_ns;
 
@@ -45,21 +45,19 @@ impl Decimator {
     }
 }
 
-/// One logged state of one side.
+/// One logged state of one side: the state with its energies and gaps, at its log time.
 #[derive(Clone, Debug, Default)]
 pub struct Sample {
+    /// Log time (ns).
     pub ns: u64,
-    pub t: f64,
-    pub state: Option<BodyState>,
-    pub kinetic_energy: f64,
-    pub potential_energy: f64,
-    /// Gap of the exact shape to each line, in scene order.
-    pub gaps: Vec<f64>,
+    /// The state, energies and gaps of the exact shape to each line.
+    pub at: StateSample,
 }
 
-impl Sample {
-    pub fn state(&self) -> BodyState {
-        self.state.expect("a sample holds a state")
+impl std::ops::Deref for Sample {
+    type Target = StateSample;
+    fn deref(&self) -> &StateSample {
+        &self.at
     }
 }
 
@@ -140,45 +138,32 @@ impl<'a> Sampler<'a> {
         match &self.source {
             Source::Analytic { trajectory, count } => {
                 let t = j as f64 / self.rate;
-                let s = trajectory.state_at(t);
-                c.t = t;
-                c.state = Some(s);
-                c.kinetic_energy = scene.body.kinetic_energy(&s);
-                c.potential_energy = scene.body.potential_energy(&s, &scene.gravity);
-                c.gaps.clear();
-                c.gaps.extend(scene.obstacles.iter().map(|l| proximity::gap(&scene.body.shape, &s, &l.snapshot(t))));
+                c.at.set(scene, t, trajectory.state_at(t));
                 self.next = (j + 1 < *count).then_some(j + 1);
             }
             Source::Engine { samples, .. } => {
                 if j == 0 {
-                    let s = scene.initial_state();
-                    c.t = 0.0;
-                    c.state = Some(s);
-                    c.kinetic_energy = scene.body.kinetic_energy(&s);
-                    c.potential_energy = scene.body.potential_energy(&s, &scene.gravity);
-                    c.gaps.clear();
-                    c.gaps.extend(
-                        scene.obstacles.iter().map(|l| proximity::gap(&scene.body.shape, &s, &l.snapshot(0.0))),
-                    );
+                    // The engine starts from the scene's initial state.
+                    c.at.set(scene, 0.0, scene.initial_state());
                 } else {
                     let k = &samples[j - 1];
-                    c.t = k.t;
-                    c.state = Some(BodyState {
+                    let at = &mut c.at;
+                    at.t = k.t;
+                    at.state = BodyState {
                         position: nalgebra::Point2::new(k.position[0], k.position[1]),
                         angle: k.angle,
                         velocity: nalgebra::Vector2::new(k.velocity[0], k.velocity[1]),
                         omega: k.angular_velocity,
-                    });
-                    c.kinetic_energy = k.kinetic_energy;
-                    c.potential_energy = k.potential_energy;
-                    c.gaps.clear();
-                    c.gaps.extend_from_slice(&k.gaps);
+                    };
+                    (at.kinetic_energy, at.potential_energy) = (k.kinetic_energy, k.potential_energy);
+                    at.gaps.clear();
+                    at.gaps.extend_from_slice(&k.gaps);
                 }
                 self.next = self.find_engine(j + 1);
             }
         }
         let c = &mut self.current;
-        c.ns = time_ns(c.t);
+        c.ns = time_ns(c.at.t);
         Some(c)
     }
 }

@@ -543,7 +543,7 @@ impl<'a> Log<'a> {
         let side = &mut self.sides[i];
         let sampler = side.sampler.as_mut().expect("a sampled side");
         let s: &Sample = sampler.advance().expect("peeked");
-        let st = s.state();
+        let st = s.state;
         if let Some(ch) = side.ch.tf {
             let tf = &mut side.transform.transforms[0];
             tf.timestamp = Some(timestamp(s.ns));
