@@ -122,7 +122,7 @@ fn the_cli_exits_2_and_writes_nothing_on_a_bad_flag() {
     std::fs::write(&a, VALID.replace("\"valid\"", "\"a\"")).unwrap();
     std::fs::write(&b, VALID.replace("\"valid\"", "\"b\"")).unwrap();
     let out = dir.path().join("out");
-    for flags in [&["--log-rate", "0"][..], &["--log-rate", "-5"], &["--log-rate", "1e12"]] {
+    for flags in [&["--log-rate", "0"][..], &["--log-rate=-5"], &["--log-rate", "1e12"]] {
         let run = Command::new(env!("CARGO_BIN_EXE_xcheck"))
             .args(["run", a.to_str().unwrap(), b.to_str().unwrap(), "--out"])
             .arg(&out)
