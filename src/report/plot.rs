@@ -191,6 +191,17 @@ pub fn png(fig: &Figure) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
+/// Whether paths `a` lie on paths `b` to within a tenth of a pixel of a plot `height` high in data units (about
+/// 500 pixels): same points in x, the same y to the eye.
+fn covers(a: &[Vec<[f64; 2]>], b: &[Vec<[f64; 2]>], height: f64) -> bool {
+    let tol = height / 5000.0;
+    !b.is_empty()
+        && a.len() == b.len()
+        && a.iter().zip(b).all(|(p, q)| {
+            p.len() == q.len() && p.iter().zip(q).all(|(u, v)| u[0] == v[0] && (u[1] - v[1]).abs() <= tol)
+        })
+}
+
 /// Padded data range; a degenerate range is widened so that the axes exist.
 fn padded(lo: f64, hi: f64) -> (f64, f64) {
     let span = hi - lo;
@@ -260,9 +271,17 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
     if layer.base() {
         axes(&mut chart, fig, (x0, x1, y0, y1), true)?;
     }
-    for (_, s) in fig.series.iter().enumerate().filter(|(k, _)| layer.data(*k)) {
+    for (k, s) in fig.series.iter().enumerate().filter(|(k, _)| layer.data(*k)) {
         let color = rgb(s.side);
-        let style = color.stroke_width(if s.side == Side::Geometry { 1 } else { 2 });
+        // A solid curve that a later solid curve covers exactly (two platforms both at zero gap) is drawn wide,
+        // so that it shows as a border around the one on top instead of vanishing under it.
+        let covered = s.mark == Mark::Line
+            && fig.series[k + 1..].iter().any(|t| t.mark == Mark::Line && covers(&t.paths, &s.paths, y1 - y0));
+        let style = color.stroke_width(match s.side {
+            Side::Geometry => 1,
+            _ if covered => 6,
+            _ => 2,
+        });
         for path in &s.paths {
             let pts = path.iter().map(|p| (p[0], p[1]));
             match s.mark {
