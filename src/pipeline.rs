@@ -21,6 +21,8 @@ pub struct RunOptions {
     pub engine: EngineOptions,
     /// Also run every law and friction model on the scene (for the summary's `laws` table).
     pub all_laws: bool,
+    /// Also sample the scene's own run for the figures ([`RunResult::exact_curve`]).
+    pub figures: bool,
 }
 
 /// Everything one scene produced.
@@ -38,7 +40,7 @@ pub struct RunResult {
     pub engine: Option<EngineRun>,
     /// The engine against the reference, unless analytic only.
     pub comparison: Option<Comparison>,
-    /// The scene's own run sampled for the figures: [`CURVE_POINTS`] even steps to the later end of it and the
+    /// The scene's own run sampled for the figures (empty unless [`RunOptions::figures`]): [`CURVE_POINTS`] even steps to the later end of it and the
     /// reference, and every impact time of both (curves have corners there).
     pub exact_curve: Vec<StateSample>,
 }
@@ -77,8 +79,11 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
         let c = compare::compare(scene, &reference, &e);
         (Some(e), Some(c))
     };
-    let exact_curve =
-        curve_times(scene, &analytic, &reference).into_iter().map(|t| analytic.trajectory.sample(scene, t)).collect();
+    let exact_curve = if options.figures {
+        curve_times(scene, &analytic, &reference).into_iter().map(|t| analytic.trajectory.sample(scene, t)).collect()
+    } else {
+        Vec::new()
+    };
     RunResult { scene: scene.clone(), analytic, reference, laws, engine, comparison, exact_curve }
 }
 

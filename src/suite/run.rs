@@ -43,6 +43,8 @@ pub struct RunSettings {
 pub struct RunPlan {
     settings: RunSettings,
     scenes: Vec<Scene>,
+    /// Each scene's output folder, index for index with `scenes`.
+    dirs: Vec<PathBuf>,
     gate: Option<Gate>,
 }
 
@@ -79,7 +81,11 @@ impl RunPlan {
         } else {
             None
         };
-        let plan = RunPlan { settings, scenes, gate };
+        let dirs = scenes
+            .iter()
+            .map(|s| scene_dir(&settings.out, &s.name).map_err(|e| Error::Input(e.to_string())))
+            .collect::<Result<_, _>>()?;
+        let plan = RunPlan { settings, scenes, dirs, gate };
         for scene in &plan.scenes {
             if let Some(log) = plan.log_options(scene) {
                 log.validate().map_err(|e| Error::Input(format!("--log-rate: {e}")))?;
@@ -96,7 +102,6 @@ impl RunPlan {
                     )));
                 }
             }
-            scene_dir(&plan.settings.out, &scene.name).map_err(|e| Error::Input(e.to_string()))?;
         }
         Ok(plan)
     }
@@ -126,9 +131,10 @@ impl RunPlan {
         let outcomes: Vec<(SceneOutcome, Option<report::html::IndexRow>)> = self
             .scenes
             .par_iter()
+            .zip(&self.dirs)
             .with_max_len(1) // one scene per task: a long scene does not hold back the short ones queued behind it
-            .map(|scene| {
-                let r = self.run_one(scene, name_width);
+            .map(|(scene, dir)| {
+                let r = self.run_one(scene, dir, name_width);
                 done();
                 r
             })
@@ -145,22 +151,26 @@ impl RunPlan {
     fn run_one(
         &self,
         scene: &Scene,
+        dir: &Path,
         name_width: usize,
     ) -> Result<(SceneOutcome, Option<report::html::IndexRow>), Error> {
-        let options =
-            RunOptions { analytic_only: self.settings.analytic_only, all_laws: true, ..RunOptions::default() };
+        let options = RunOptions {
+            analytic_only: self.settings.analytic_only,
+            all_laws: true,
+            figures: self.settings.report,
+            ..RunOptions::default()
+        };
         let result = run_scene(scene, &options);
         let verdicts = match (&self.gate, &result.comparison) {
             (Some(g), Some(c)) => Some(g.evaluate(&scene.name, c)),
             _ => None,
         };
-        let dir = scene_dir(&self.settings.out, &scene.name).map_err(|e| Error::Input(e.to_string()))?;
-        let orphans = remove_orphans(&dir);
-        let written = self.write_scene(&result, verdicts.as_deref(), &dir)?;
+        let orphans = remove_orphans(dir);
+        let written = self.write_scene(&result, verdicts.as_deref(), dir)?;
         let row = self.settings.report.then(|| report::index_row(&result, verdicts.as_deref()));
         let text = scene_text(&result, verdicts.as_deref(), name_width, self.settings.verbose);
         let status = verdicts.as_deref().map(gate::verdict::worst);
-        Ok((SceneOutcome { dir, text, status, written, orphans }, row))
+        Ok((SceneOutcome { dir: dir.to_path_buf(), text, status, written, orphans }, row))
     }
 
     fn write_scene(&self, result: &RunResult, verdicts: Option<&[Verdict]>, dir: &Path) -> Result<Vec<PathBuf>, Error> {
