@@ -1,37 +1,61 @@
-//! Dormand-Prince 5(4) with its continuous extension (dense output), for the contact phases.
+//! Dormand-Prince 8(5,3) (Hairer's DOP853) with its seventh-order continuous extension, for the contact phases.
 //!
-//! Coefficients and the fourth-order interpolant are those of Hairer, Norsett and Wanner, "Solving Ordinary
-//! Differential Equations I" (2nd ed., 1993), section II.5 and II.6 (their code DOPRI5). The method is exact
-//! for polynomial solutions of degree <= 5 and the interpolant for degree <= 4, so a contact phase with
+//! Coefficients: Hairer, Norsett and Wanner, "Solving Ordinary Differential Equations I" (2nd ed., 1993),
+//! section II.10 and their code DOP853 (as tabulated, to 30 digits, in SciPy's `dop853_coefficients.py`;
+//! each row of `A` sums to its `C`, checked by a test). Order 8 with an error estimate that blends the
+//! embedded fifth- and third-order differences (`err5^2 / sqrt(err5^2 + 0.01 err3^2)`, DOP853's estimator);
+//! the interpolant costs three more evaluations per accepted step and is of order 7, so a contact phase with
 //! constant accelerations (a box sliding on a fixed line, a disk slipping) is integrated to round-off.
+//!
+//! Why order 8 and not 5: at the phases' tolerance (1e-11 relative) an eighth-order step is several times
+//! longer than a fifth-order one, which pays for its 15 evaluations against Dormand-Prince 5(4)'s 6 (the
+//! wedged damper: 2,077 steps and 15.0 k right-hand sides with 5(4); see `benches/analytic.rs`).
 //!
 //! The state is a fixed-size vector (`SVector<f64, N>`): a step allocates nothing.
 
 use nalgebra::SVector;
 
-const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
-const A: [[f64; 6]; 7] = [
-    [0.0; 6],
-    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+const C: [f64; 16] = [0.0, 0.05260015195876773, 0.0789002279381516, 0.1183503419072274, 0.2816496580927726, 0.3333333333333333, 0.25, 0.3076923076923077, 0.6512820512820513, 0.6, 0.8571428571428571, 1.0, 1.0, 0.1, 0.2, 0.7777777777777778];
+const A: [[f64; 15]; 16] = [
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.05260015195876773, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.0197250569845379, 0.0591751709536137, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.02958758547680685, 0.0, 0.08876275643042054, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.2413651341592667, 0.0, -0.8845494793282861, 0.924834003261792, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.037037037037037035, 0.0, 0.0, 0.17082860872947386, 0.12546768756682242, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.037109375, 0.0, 0.0, 0.17025221101954405, 0.06021653898045596, -0.017578125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.03709200011850479, 0.0, 0.0, 0.17038392571223998, 0.10726203044637328, -0.015319437748624402, 0.008273789163814023, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.6241109587160757, 0.0, 0.0, -3.3608926294469414, -0.868219346841726, 27.59209969944671, 20.154067550477894, -43.48988418106996, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.47766253643826434, 0.0, 0.0, -2.4881146199716677, -0.590290826836843, 21.230051448181193, 15.279233632882423, -33.28821096898486, -0.020331201708508627, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [-0.9371424300859873, 0.0, 0.0, 5.186372428844064, 1.0914373489967295, -8.149787010746927, -18.52006565999696, 22.739487099350505, 2.4936055526796523, -3.0467644718982196, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [2.273310147516538, 0.0, 0.0, -10.53449546673725, -2.0008720582248625, -17.9589318631188, 27.94888452941996, -2.8589982771350235, -8.87285693353063, 12.360567175794303, 0.6433927460157636, 0.0, 0.0, 0.0, 0.0],
+    [0.054293734116568765, 0.0, 0.0, 0.0, 0.0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, 0.3111643669578199, -0.1521609496625161, 0.20136540080403034, 0.04471061572777259, 0.0, 0.0, 0.0],
+    [0.056167502283047954, 0.0, 0.0, 0.0, 0.0, 0.0, 0.25350021021662483, -0.2462390374708025, -0.12419142326381637, 0.15329179827876568, 0.00820105229563469, 0.007567897660545699, -0.008298, 0.0, 0.0],
+    [0.03183464816350214, 0.0, 0.0, 0.0, 0.0, 0.028300909672366776, 0.053541988307438566, -0.05492374857139099, 0.0, 0.0, -0.00010834732869724932, 0.0003825710908356584, -0.00034046500868740456, 0.1413124436746325, 0.0],
+    [-0.42889630158379194, 0.0, 0.0, 0.0, 0.0, -4.697621415361164, 7.683421196062599, 4.06898981839711, 0.3567271874552811, 0.0, 0.0, 0.0, -0.0013990241651590145, 2.9475147891527724, -9.15095847217987],
 ];
-/// Fifth-order minus embedded fourth-order weights (the local error estimate).
-const E: [f64; 7] =
-    [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
-/// Dense-output weights (DOPRI5's `d` coefficients).
-const D: [f64; 7] = [
-    -12715105075.0 / 11282082432.0,
-    0.0,
-    87487479700.0 / 32700410799.0,
-    -10690763975.0 / 1880347072.0,
-    701980252875.0 / 199316789632.0,
-    -1453857185.0 / 822651844.0,
-    69997945.0 / 29380423.0,
+const E3: [f64; 13] = [-0.18980075407240762, 0.0, 0.0, 0.0, 0.0, 4.450312892752409, 1.8915178993145003, -5.801203960010585, -0.4226823213237919, -0.1521609496625161, 0.20136540080403034, 0.02265179219836082, 0.0];
+const E5: [f64; 13] = [0.01312004499419488, 0.0, 0.0, 0.0, 0.0, -1.2251564463762044, -0.4957589496572502, 1.6643771824549864, -0.35032884874997366, 0.3341791187130175, 0.08192320648511571, -0.022355307863886294, 0.0];
+const D: [[f64; 16]; 4] = [
+    [-8.428938276109013, 0.0, 0.0, 0.0, 0.0, 0.5667149535193777, -3.0689499459498917, 2.38466765651207, 2.117034582445028, -0.871391583777973, 2.2404374302607883, 0.6315787787694688, -0.08899033645133331, 18.148505520854727, -9.194632392478356, -4.436036387594894],
+    [10.427508642579134, 0.0, 0.0, 0.0, 0.0, 242.28349177525817, 165.20045171727028, -374.5467547226902, -22.113666853125306, 7.733432668472264, -30.674084731089398, -9.332130526430229, 15.697238121770845, -31.139403219565178, -9.35292435884448, 35.81684148639408],
+    [19.985053242002433, 0.0, 0.0, 0.0, 0.0, -387.0373087493518, -189.17813819516758, 527.8081592054236, -11.57390253995963, 6.8812326946963, -1.0006050966910838, 0.7777137798053443, -2.778205752353508, -60.19669523126412, 84.32040550667716, 11.99229113618279],
+    [-25.69393346270375, 0.0, 0.0, 0.0, 0.0, -154.18974869023643, -231.5293791760455, 357.6391179106141, 93.40532418362432, -37.45832313645163, 104.0996495089623, 29.8402934266605, -43.53345659001114, 96.32455395918828, -39.17726167561544, -149.72683625798564],
 ];
+
+/// Weights of the eighth-order solution: the thirteenth stage is evaluated there (FSAL).
+const B: [f64; 12] = {
+    let mut b = [0.0; 12];
+    let mut j = 0;
+    while j < 12 {
+        b[j] = A[12][j];
+        j += 1;
+    }
+    b
+};
+
+/// Stages of a step: twelve, the thirteenth at the new point (the next step's first), three for the interpolant.
+const STAGES: usize = 16;
 
 pub use crate::model::Tolerance;
 
@@ -40,8 +64,9 @@ pub use crate::model::Tolerance;
 pub struct DenseStep<const N: usize> {
     pub t0: f64,
     pub h: f64,
-    /// Hairer's `rcont1..rcont5`.
-    r: [SVector<f64, N>; 5],
+    y0: SVector<f64, N>,
+    /// The interpolant's coefficients `F_0..F_6`: `y = y0 + th (F0 + (1-th) (F1 + th (F2 + (1-th) (F3 + ...))))`.
+    f: [SVector<f64, N>; 7],
 }
 
 impl<const N: usize> DenseStep<N> {
@@ -55,18 +80,24 @@ impl<const N: usize> DenseStep<N> {
     pub fn at(&self, t: f64) -> SVector<f64, N> {
         let th = ((t - self.t0) / self.h).clamp(0.0, 1.0);
         let th1 = 1.0 - th;
-        let [r1, r2, r3, r4, r5] = &self.r;
-        r1 + (r2 + (r3 + (r4 + r5 * th1) * th) * th1) * th
+        let [f0, f1, f2, f3, f4, f5, f6] = &self.f;
+        let inner = f4 + (f5 + f6 * th) * th1;
+        self.y0 + (f0 + (f1 + (f2 + (f3 + inner * th) * th1) * th) * th1) * th
     }
 
     /// The solution at the step's end.
     pub fn end(&self) -> SVector<f64, N> {
-        self.r[0] + self.r[1]
+        self.y0 + self.f[0]
     }
 
     /// The interpolant of the first `M` components (`M <= N`).
     pub fn head<const M: usize>(&self) -> DenseStep<M> {
-        DenseStep { t0: self.t0, h: self.h, r: self.r.map(|r| r.fixed_rows::<M>(0).into_owned()) }
+        DenseStep {
+            t0: self.t0,
+            h: self.h,
+            y0: self.y0.fixed_rows::<M>(0).into_owned(),
+            f: self.f.map(|r| r.fixed_rows::<M>(0).into_owned()),
+        }
     }
 }
 
@@ -74,7 +105,7 @@ impl<const N: usize> DenseStep<N> {
 pub struct Attempt<const N: usize> {
     /// The accepted step, or `None` if the error was too large.
     pub step: Option<DenseStep<N>>,
-    /// The fifth-order solution at the step's end, where the seventh stage was evaluated (FSAL).
+    /// The eighth-order solution at the step's end (where the thirteenth stage was evaluated, if accepted).
     pub end: SVector<f64, N>,
     /// Error norm relative to the tolerance (accepted when <= 1).
     pub error: f64,
@@ -82,9 +113,21 @@ pub struct Attempt<const N: usize> {
     pub next_h: f64,
 }
 
+/// `y + h sum_j a_j k_j` over the first `s` stages.
+#[inline(always)]
+fn stage_point<const N: usize>(y: &SVector<f64, N>, k: &[SVector<f64, N>; STAGES], a: &[f64], h: f64) -> SVector<f64, N> {
+    let mut ys = *y;
+    for (aj, kj) in a.iter().zip(k) {
+        if *aj != 0.0 {
+            ys.axpy(h * aj, kj, 1.0);
+        }
+    }
+    ys
+}
+
 /// Tries one step of size `h` from `(t, y)`; `f(t, y)` is the right-hand side and `f0 = f(t, y)` (the caller
-/// keeps it: a rejected step is retried from the same point, and an accepted one's end is where the caller
-/// evaluates anyway).
+/// keeps it: a rejected step is retried from the same point). An accepted step evaluates, in this order, its
+/// end (`t + h`, at `Attempt::end`) and then the interpolant's three stages (inside the step).
 pub fn try_step<const N: usize>(
     f: &impl Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
     t: f64,
@@ -93,44 +136,48 @@ pub fn try_step<const N: usize>(
     h: f64,
     tol: Tolerance,
 ) -> Attempt<N> {
-    let mut k = [SVector::<f64, N>::zeros(); 7];
+    let mut k = [SVector::<f64, N>::zeros(); STAGES];
     k[0] = *f0;
-    for s in 1..7 {
-        let mut ys = *y;
-        for (j, kj) in k.iter().enumerate().take(s) {
-            if A[s][j] != 0.0 {
-                ys.axpy(h * A[s][j], kj, 1.0);
-            }
-        }
+    for s in 1..12 {
+        let ys = stage_point(y, &k, &A[s][..s], h);
         k[s] = f(t + C[s] * h, &ys);
     }
-    // y1 = y + h sum b_j k_j, with b = A[6] (FSAL: stage 7 is evaluated at y1).
-    let mut y1 = *y;
-    for (j, kj) in k.iter().enumerate().take(6) {
-        y1.axpy(h * A[6][j], kj, 1.0);
-    }
-    let mut err = 0.0_f64;
+    let y1 = stage_point(y, &k, &B, h);
+    // DOP853's estimator on the max norm: h |e5|^2 / sqrt(|e5|^2 + 0.01 |e3|^2), e_i scaled by the tolerance.
+    let (mut e5, mut e3) = (0.0_f64, 0.0_f64);
     for i in 0..N {
-        let e: f64 = (0..7).map(|j| E[j] * k[j][i]).sum::<f64>() * h;
         let scale = tol.atol + tol.rtol * y[i].abs().max(y1[i].abs());
-        err = err.max(e.abs() / scale);
+        let (mut d5, mut d3) = (0.0, 0.0);
+        for j in 0..12 {
+            d5 += E5[j] * k[j][i];
+            d3 += E3[j] * k[j][i];
+        }
+        e5 = e5.max((d5 / scale).abs());
+        e3 = e3.max((d3 / scale).abs());
     }
-    // Standard controller, order 5: factor 0.9 err^(-1/5), limited to [0.2, 5].
-    let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+    let denominator = (e5 * e5 + 0.01 * e3 * e3).sqrt();
+    let err = if denominator > 0.0 { h.abs() * e5 * e5 / denominator } else { 0.0 };
+    // Standard controller, order 8 (DOP853's): factor 0.9 err^(-1/8), limited to [1/3, 6].
+    let factor = if err == 0.0 { 6.0 } else { (0.9 * err.powf(-0.125)).clamp(1.0 / 3.0, 6.0) };
     if !(err <= 1.0) {
         return Attempt { step: None, end: y1, error: err, next_h: h * factor.min(1.0) };
     }
-    let r1 = *y;
-    let r2 = y1 - y;
-    let r3 = k[0] * h - r2;
-    let r4 = r2 - k[6] * h - r3;
-    let mut r5 = SVector::<f64, N>::zeros();
-    for (j, kj) in k.iter().enumerate() {
-        if D[j] != 0.0 {
-            r5.axpy(h * D[j], kj, 1.0);
-        }
+    k[12] = f(t + h, &y1);
+    for s in 13..STAGES {
+        let ys = stage_point(y, &k, &A[s][..s], h);
+        k[s] = f(t + C[s] * h, &ys);
     }
-    Attempt { step: Some(DenseStep { t0: t, h, r: [r1, r2, r3, r4, r5] }), end: y1, error: err, next_h: h * factor }
+    let dy = y1 - y;
+    let mut coefficients = [dy, k[0] * h - dy, dy * 2.0 - (k[0] + k[12]) * h, dy, dy, dy, dy];
+    for (c, d) in coefficients[3..].iter_mut().zip(&D) {
+        *c = stage_point(&SVector::zeros(), &k, d, h);
+    }
+    Attempt {
+        step: Some(DenseStep { t0: t, h, y0: *y, f: coefficients }),
+        end: y1,
+        error: err,
+        next_h: h * factor,
+    }
 }
 
 #[cfg(test)]
@@ -138,26 +185,39 @@ mod tests {
     use super::*;
 
     #[test]
+    fn each_row_of_a_sums_to_its_node() {
+        for (s, row) in A.iter().enumerate() {
+            let sum: f64 = row.iter().sum();
+            let node = if s == 12 { 1.0 } else { C[s] };
+            assert!((sum - node).abs() < 1e-14, "row {s}: {sum} vs {node}");
+        }
+        assert!((E3.iter().sum::<f64>()).abs() < 1e-14 && (E5.iter().sum::<f64>()).abs() < 1e-14);
+    }
+
+    #[test]
     fn harmonic_oscillator_and_its_interpolant() {
         // y'' = -y, y(0) = 1, y'(0) = 0: y = cos t.
         let f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -y[0]);
         let tol = Tolerance { rtol: 1e-12, atol: 1e-12 };
         let (mut t, mut y, mut h): (f64, _, f64) = (0.0, SVector::<f64, 2>::new(1.0, 0.0), 1e-3);
-        let mut worst_dense: f64 = 0.0;
+        let (mut worst_dense, mut steps): (f64, usize) = (0.0, 0);
         while t < 10.0 {
             let a = try_step(&f, t, &y, &f(t, &y), h.min(10.0 - t), tol);
             h = a.next_h;
             let Some(s) = a.step else { continue };
+            steps += 1;
             for th in [0.25, 0.5, 0.75] {
                 let tm = s.t0 + th * s.h;
                 worst_dense = worst_dense.max((s.at(tm)[0] - tm.cos()).abs());
             }
+            // The interpolant's end is the step's end up to the round-off of `y0 + (y1 - y0)`.
+            assert!((s.end() - a.end).amax() <= 4.0 * f64::EPSILON * a.end.amax());
             t = s.t1();
             y = s.end();
         }
-        println!("y(10) error {:.3e}, worst dense error {worst_dense:.3e}", (y[0] - 10f64.cos()).abs());
+        println!("{steps} steps; y(10) error {:.3e}, worst dense error {worst_dense:.3e}", (y[0] - 10f64.cos()).abs());
         assert!((y[0] - 10f64.cos()).abs() < 1e-10);
-        assert!(worst_dense < 1e-9);
+        assert!(worst_dense < 1e-10);
     }
 
     #[test]

@@ -111,7 +111,7 @@ pub struct AnalyticSummary {
     pub contact_accuracy: ContactAccuracy,
 }
 
-/// Accuracy of the persistent-contact integration (Dormand-Prince 5(4), see `analytic::persistent`).
+/// Accuracy of the persistent-contact integration (Dormand-Prince 8(5,3), see `analytic::persistent`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ContactAccuracy {
     /// Relative tolerance of the integrator.

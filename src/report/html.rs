@@ -297,7 +297,7 @@ fn contact_section(r: &RunResult) -> String {
     let tol = r.scene.analytic.contact_tolerance;
     let _ = writeln!(
         b,
-        "<p>Exact side: {} contact phases, {} Dormand-Prince steps at rtol {}, atol {}; largest local error {} of the \
+        "<p>Exact side: {} contact phases, {} Dormand-Prince 8(5,3) steps at rtol {}, atol {}; largest local error {} of the \
          tolerance; largest constraint drift {} m.</p>",
         st.contact_phases,
         st.contact_steps,

@@ -210,7 +210,7 @@ pub struct AnalyticFile {
     /// Impacts accumulate when the post-impact normal velocity falls below this (m/s).
     #[serde(default = "default_zeno_speed")]
     pub zeno_speed: f64,
-    /// Relative tolerance of the integrator in persistent contact (Dormand-Prince 5(4), per step).
+    /// Relative tolerance of the integrator in persistent contact (Dormand-Prince 8(5,3), per step).
     #[serde(default = "default_contact_rtol")]
     pub contact_rtol: f64,
     /// Absolute tolerance of the integrator in persistent contact (m, rad, m/s, rad/s, J).

@@ -12,7 +12,7 @@
 //! q''  = M^-1 (f + W_N lambda_N + W_H lambda_H)
 //! ```
 //!
-//! The motion is integrated by Dormand-Prince 5(4) ([`ode`]) with the friction work of each obstacle as extra
+//! The motion is integrated by Dormand-Prince 8(5,3) ([`ode`], Hairer's DOP853) with the friction work of each obstacle as extra
 //! states. The events that end a phase are roots of functions of the dense output, bracketed to
 //! [`events::TIME_TOL`]: the state's margin reaching zero (a contact opens: `lambda_N -> 0`; sticking ends:
 //! `|lambda_H| -> mu lambda_N`), a slip velocity reaching zero, and a feature not in contact reaching a line.

@@ -1,12 +1,12 @@
-//! One phase of persistent contact: fixed contact states, integrated by Dormand-Prince 5(4) until the first
-//! event ([`super`] has the model).
+//! One phase of persistent contact: fixed contact states, integrated by Dormand-Prince 8(5,3) (DOP853, see
+//! [`ode`]) until the first event ([`super`] has the model).
 //!
-//! Cost: one right-hand side per Runge-Kutta stage (six per step, FSAL), a few more to bracket an event to
-//! [`TIME_TOL`], one per force sample. Events are looked for at the step's end and at its interior stages (their
-//! state events: margin, slip velocity) and at a quarter, a half and three quarters of the step on the dense
-//! output (the gaps of the features not in contact, from geometry alone): a state event is seen at 0.2, 0.3, 0.8
-//! and 8/9 of the step (the stages' own states, confirmed on the dense output before they count), a feature
-//! dipping under a line at the same quarter points as when every probe was a full evaluation.
+//! Cost: one right-hand side per Runge-Kutta stage (fifteen per accepted step with the interpolant's three,
+//! FSAL), about eight more to bracket an event to [`TIME_TOL`] (Brent's method), one per force sample. Events
+//! are looked for at the step's end, at its thirteen interior stages (their state events: margin, slip velocity,
+//! and the features' gaps; the stages' own states, confirmed on the dense output before they count) and at a
+//! quarter, a half and three quarters of the step on the dense output (the gaps of the features not in contact,
+//! from geometry alone).
 
 use std::cell::Cell;
 
@@ -30,6 +30,8 @@ type StateVector = SVector<f64, DIM>;
 
 /// The dense-output points (fractions of a step) where the features not in contact are checked.
 const GAP_PROBES: [f64; 3] = [0.25, 0.5, 0.75];
+/// Most stages of a step inside it (the integrator's interior stages and its interpolant's).
+const STAGE_FAILS: usize = 16;
 
 /// A feature not in contact found below a line.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -393,43 +395,92 @@ impl<'a> Phase<'a> {
     }
 
     /// The end of the phase inside a step: from `good = (t, eval)` where it holds to `bad` where it does not,
-    /// the last time it holds, within [`TIME_TOL`] of the first time it does not. Regula falsi on
-    /// [`Phase::distance`] with the Illinois modification (the end kept twice has its value halved), trial points
-    /// kept `TIME_TOL / 2` inside the bracket so that it closes from both sides; a bisection whenever the bracket
-    /// did not halve, or the distance cannot guide (not finite, or not of the signs `holds` gives).
+    /// the last time it holds, within [`TIME_TOL`] of the first time it does not.
+    ///
+    /// Brent's method (R. P. Brent, "Algorithms for Minimization without Derivatives", 1973, ch. 4, procedure
+    /// `zero`) on [`Phase::distance`], signed by [`Phase::holds`]: inverse quadratic or secant steps where they
+    /// fall well inside the bracket, bisection otherwise, and steps of at least `TIME_TOL / 2` so that the
+    /// bracket closes from both sides (about 8 evaluations from a step's width to 1e-13 s, against 14 for the
+    /// Illinois regula falsi it replaces). If `good` does not hold (a phase starting at round-off outside its
+    /// states), bisection on `holds` alone.
     fn locate(&self, step: &DenseStep<DIM>, good: (f64, Eval), bad: (f64, Eval)) -> f64 {
-        let ((mut lo, e_lo), (mut hi, e_hi)) = (good, bad);
-        let (mut d_lo, mut d_hi) = (self.distance(&e_lo), self.distance(&e_hi));
-        let (mut bisect, mut moved) = (!self.holds(&e_lo), 0);
-        for _ in 0..400 {
-            let width = hi - lo;
-            if width <= TIME_TOL {
-                break;
-            }
-            let guided = !bisect && d_lo.is_finite() && d_hi.is_finite() && d_lo >= 0.0 && d_hi < 0.0;
-            let z = if guided { lo + width * d_lo / (d_lo - d_hi) } else { 0.5 * (lo + hi) };
-            let z = z.clamp(lo + 0.5 * TIME_TOL, hi - 0.5 * TIME_TOL);
-            if !(z > lo && z < hi) {
-                break;
-            }
-            let e = self.eval(z, &step.at(z), None);
-            let d = self.distance(&e);
-            if self.holds(&e) {
-                (lo, d_lo) = (z, d);
-                if moved == 1 {
-                    d_hi *= 0.5;
-                }
-                moved = 1;
+        // Positive where the phase holds, negative where not; finite, so that interpolation never sees inf.
+        let value = |e: &Eval| {
+            let d = self.distance(e);
+            let d = if d.is_nan() { 0.0 } else { d.clamp(-1e300, 1e300) };
+            if self.holds(e) {
+                d.max(f64::MIN_POSITIVE)
             } else {
-                (hi, d_hi) = (z, d);
-                if moved == -1 {
-                    d_lo *= 0.5;
-                }
-                moved = -1;
+                d.min(-f64::MIN_POSITIVE)
             }
-            bisect = hi - lo > 0.5 * width;
+        };
+        let at = |t: f64| value(&self.eval(t, &step.at(t), None));
+        let (mut a, mut b) = (good.0, bad.0);
+        let (mut fa, mut fb) = (value(&good.1), value(&bad.1));
+        if fa < 0.0 {
+            for _ in 0..400 {
+                let z = 0.5 * (a + b);
+                if b - a <= TIME_TOL || !(z > a && z < b) {
+                    break;
+                }
+                if at(z) > 0.0 {
+                    a = z;
+                } else {
+                    b = z;
+                }
+            }
+            return a;
         }
-        lo
+        let (mut c, mut fc) = (b, fb);
+        let (mut d, mut e) = (b - a, b - a);
+        for _ in 0..400 {
+            if (fb > 0.0) == (fc > 0.0) {
+                (c, fc) = (a, fa);
+                (d, e) = (b - a, b - a);
+            }
+            if fc.abs() < fb.abs() {
+                (a, b, c) = (b, c, b);
+                (fa, fb, fc) = (fb, fc, fb);
+            }
+            let tol1 = (0.5 * TIME_TOL).max(2.0 * f64::EPSILON * b.abs());
+            let xm = 0.5 * (c - b);
+            if xm.abs() <= tol1 {
+                break;
+            }
+            if e.abs() >= tol1 && fa.abs() > fb.abs() {
+                let s = fb / fa;
+                let (mut p, mut q) = if a == c {
+                    (2.0 * xm * s, 1.0 - s)
+                } else {
+                    let (q, r) = (fa / fc, fb / fc);
+                    (s * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0)), (q - 1.0) * (r - 1.0) * (s - 1.0))
+                };
+                if p > 0.0 {
+                    q = -q;
+                }
+                p = p.abs();
+                if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
+                    (e, d) = (d, p / q);
+                } else {
+                    (d, e) = (xm, xm);
+                }
+            } else {
+                (d, e) = (xm, xm);
+            }
+            (a, fa) = (b, fb);
+            let next = b + if d.abs() > tol1 { d } else { tol1.copysign(xm) };
+            if next == b {
+                break;
+            }
+            b = next;
+            fb = at(b);
+        }
+        // b and c bracket the end: the one where the phase holds.
+        if fb > 0.0 {
+            b
+        } else {
+            c
+        }
     }
 
     /// The first point of an accepted step where the phase no longer holds, with the last point before it where
@@ -443,7 +494,7 @@ impl<'a> Phase<'a> {
         end: Eval,
         stage_fails: &[f64],
     ) -> (Option<(f64, Eval)>, (f64, Eval)) {
-        let mut candidates = [0.0; 8];
+        let mut candidates = [0.0; STAGE_FAILS + GAP_PROBES.len()];
         let mut m = 0;
         for &t in stage_fails {
             candidates[m] = t;
@@ -482,20 +533,24 @@ impl<'a> Phase<'a> {
     pub fn run(&self, h0: f64, t_end: f64) -> PhaseResult {
         let sc = self.scene;
         let tol = sc.analytic.contact_tolerance;
-        // The last right-hand side evaluated: after an accepted step, its seventh stage at the step's end (FSAL),
-        // which is also the end's probe and the next step's first stage. The interior stages where the phase did
-        // not hold, for the step being tried (its end at `attempt_end`).
-        let last_stage = Cell::new(self.start);
+        // The last right-hand side evaluated at the end of the step being tried (`attempt_end`): after an accepted
+        // step, its stage at the new point (FSAL), which is also the end's probe and the next step's first stage
+        // (the interpolant's stages, evaluated after it, lie inside the step). The interior stages where the
+        // phase did not hold.
+        let end_stage = Cell::new(self.start);
         let attempt_end = Cell::new(f64::INFINITY);
-        let stage_fails = Cell::new(([0.0; 6], 0usize));
+        let stage_fails = Cell::new(([0.0; STAGE_FAILS], 0usize));
         let f = |t: f64, y: &StateVector| {
             let e = self.eval(t, y, None);
-            if t < attempt_end.get() && !self.holds(&e) {
-                let (mut fails, m) = stage_fails.get();
-                fails[m] = t;
-                stage_fails.set((fails, m + 1));
+            if t < attempt_end.get() {
+                if !self.holds(&e) {
+                    let (mut fails, m) = stage_fails.get();
+                    fails[m] = t;
+                    stage_fails.set((fails, m + 1));
+                }
+            } else {
+                end_stage.set(e);
             }
-            last_stage.set(e);
             e.deriv
         };
         let dt_sample = sc.analytic.sample_interval;
@@ -510,6 +565,7 @@ impl<'a> Phase<'a> {
         let mut samples = vec![self.sample_of(t, &y, &here, &self.start_forces)];
         let mut end = PhaseEnd::Duration;
         let mut guard = 0usize;
+        let mut rejected = false;
         while t < t_end {
             guard += 1;
             if guard > 10_000_000 {
@@ -518,17 +574,24 @@ impl<'a> Phase<'a> {
             }
             let hh = h.min(max_h).min(t_end - t);
             attempt_end.set(t + hh);
-            stage_fails.set(([0.0; 6], 0));
+            stage_fails.set(([0.0; STAGE_FAILS], 0));
             let attempt = ode::try_step(&f, t, &y, &here.deriv, hh, tol);
             h = attempt.next_h;
             if !attempt.next_h.is_finite() || hh < 1e-15 {
                 end = PhaseEnd::Failed(format!("step size underflow at t = {t:.9} s"));
                 break;
             }
-            let Some(step) = attempt.step else { continue };
+            let Some(step) = attempt.step else {
+                rejected = true;
+                continue;
+            };
+            // As DOP853 does: the step after a rejection does not grow (a failed growth is not tried again at once).
+            if std::mem::take(&mut rejected) {
+                h = h.min(hh);
+            }
             max_error = max_error.max(attempt.error);
             let (fails, m) = stage_fails.get();
-            let (hit, good) = self.first_failure(&step, here, last_stage.get(), &fails[..m]);
+            let (hit, good) = self.first_failure(&step, here, end_stage.get(), &fails[..m]);
             let stop = hit.is_some();
             let t1 = match hit {
                 None => step.t1(),
