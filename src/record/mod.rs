@@ -11,7 +11,7 @@
 //! | scene | `/scene/tf` | `foxglove.FrameTransforms` | at the rate, with moving lines only: `world` -> `lines/NAME` |
 //! | scene | `/SIDE/body` | `foxglove.SceneUpdate` | once, t = 0: the outline in frame `SIDE/body` |
 //! | scene | `/SIDE/tf` | `foxglove.FrameTransforms` | at the rate: `world` -> `SIDE/body` |
-//! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow |
+//! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow of it and of every impact before |
 //! | plots | `/SIDE/state` | `xcheck.BodyState` | at the rate: pose, velocities, energies, `g_n[I]` to line I |
 //! | plots | `/SIDE/contact` | `xcheck.Contact` | each persistent-contact sample, per obstacle (empty without persistent contact) |
 //! | plots | `/diff` | `xcheck.Difference` | each logged engine sample: engine minus reference |

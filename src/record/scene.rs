@@ -190,9 +190,32 @@ fn lines_entity(lines: &[&Line], frame: &str, id: &str, centre: Point2<f64>, hal
     e
 }
 
-/// One impact: a dot at the contact point and an arrow along the impulse on the body,
-/// `Lambda_N n + Lambda_H t`, of length `scale * |Lambda|` (m per N s). Stays until the log ends.
-pub fn impact_update(side: LoggedSide, index: usize, ns: u64, r: &ImpactRecord, scale: f64, size: f64) -> SceneUpdate {
+/// The impacts of one side so far, at the time `ns` of the last: for each, a dot at the contact point and an arrow
+/// along the impulse on the body, `Lambda_N n + Lambda_H t`, of length `scale * |Lambda|` (m per N s); the last
+/// one carries its numbers as metadata (every impact's are on `/SIDE/impacts`).
+///
+/// Every message holds all the impacts before it: a viewer that jumps to an instant shows only the latest
+/// message of a topic (Lichtblick does), and each impact's marker must still be there. Entities keep their ids,
+/// so a viewer playing through replaces them in place.
+pub fn impacts_update(side: LoggedSide, ns: u64, impacts: &[ImpactRecord], scale: f64, size: f64) -> SceneUpdate {
+    let last = impacts.len().saturating_sub(1);
+    let entities = impacts
+        .iter()
+        .enumerate()
+        .map(|(index, r)| impact_entity(side, index, ns, r, scale, size, index == last))
+        .collect();
+    SceneUpdate { deletions: Vec::new(), entities }
+}
+
+fn impact_entity(
+    side: LoggedSide,
+    index: usize,
+    ns: u64,
+    r: &ImpactRecord,
+    scale: f64,
+    size: f64,
+    with_metadata: bool,
+) -> SceneEntity {
     let color = side_color(side);
     let mut e = entity(ns, WORLD, &format!("{side}/impact/{index}"), false);
     let p = xy(r.point[0], r.point[1]);
@@ -211,18 +234,20 @@ pub fn impact_update(side: LoggedSide, index: usize, ns: u64, r: &ImpactRecord, 
             color: Some(color),
         });
     }
-    e.metadata = vec![
-        kv("side", side.name()),
-        kv("index", index),
-        kv("t", r.t),
-        kv("obstacle", &r.obstacle),
-        kv("lambda_n", r.lambda_n),
-        kv("lambda_h", r.lambda_h),
-        kv("g_na", r.g_na),
-        kv("g_ne", r.g_ne),
-        kv("regime", &r.regime),
-    ];
-    update(e)
+    if with_metadata {
+        e.metadata = vec![
+            kv("side", side.name()),
+            kv("index", index),
+            kv("t", r.t),
+            kv("obstacle", &r.obstacle),
+            kv("lambda_n", r.lambda_n),
+            kv("lambda_h", r.lambda_h),
+            kv("g_na", r.g_na),
+            kv("g_ne", r.g_ne),
+            kv("regime", &r.regime),
+        ];
+    }
+    e
 }
 
 #[cfg(test)]

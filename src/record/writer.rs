@@ -651,7 +651,7 @@ impl<'a> Log<'a> {
             out.write(ch, ns, &msg)?;
         }
         if let Some(ch) = side.ch.contacts {
-            out.write(ch, ns, &draw::impact_update(kind, k, ns, r, self.arrow_scale, self.size))?;
+            out.write(ch, ns, &draw::impacts_update(kind, ns, &side.impacts[..=k], self.arrow_scale, self.size))?;
         }
         Ok(())
     }

@@ -505,6 +505,38 @@ fn inspect_lists_channels_schemas_counts_and_time_range() {
 }
 
 #[test]
+fn each_impact_marker_message_carries_every_impact_before_it() {
+    // A viewer that jumps to an instant shows only the latest message of a topic: the k-th /SIDE/contacts
+    // message holds the markers of impacts 0..=k, at their own points, and only the newest one its numbers.
+    let r = frictionless();
+    let dir = tempfile::tempdir().unwrap();
+    let (path, _) = write(r, dir.path(), "run.mcap", &LogOptions::default());
+    let bytes = std::fs::read(&path).unwrap();
+    let mut seen: BTreeMap<String, usize> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let Some(side) = m.channel.topic.strip_suffix("/contacts").map(|s| s.trim_start_matches('/').to_string())
+        else {
+            continue;
+        };
+        let impacts = if side == "engine" { &r.engine.as_ref().unwrap().impacts } else { &r.analytic.impacts };
+        let update = foxglove::messages::SceneUpdate::decode(m.data.as_ref()).unwrap();
+        let k = seen.entry(side.clone()).or_default();
+        println!("/{side}/contacts #{k}: {} entities", update.entities.len());
+        assert_eq!(update.entities.len(), *k + 1, "/{side}/contacts message {k}");
+        for (i, e) in update.entities.iter().enumerate() {
+            assert_eq!(e.id, format!("{side}/impact/{i}"));
+            let p = e.spheres[0].pose.as_ref().unwrap().position.as_ref().unwrap();
+            assert!((p.x - impacts[i].point[0]).abs() < 1e-6 && (p.y - impacts[i].point[1]).abs() < 1e-6);
+            assert_eq!(e.metadata.is_empty(), i < *k, "entity {i}: metadata only on the newest");
+        }
+        *k += 1;
+    }
+    assert_eq!(seen.get("analytic"), Some(&r.analytic.impacts.len()));
+    assert_eq!(seen.get("engine"), Some(&r.engine.as_ref().unwrap().impacts.len()));
+}
+
+#[test]
 fn persistent_contact_is_logged_and_validates() {
     // The wedged damper: both sides in persistent contact, one platform moving; contact samples on
     // /<side>/contact (one per obstacle and sample, as in the summary), transitions on /log, the moving platform
@@ -605,8 +637,21 @@ fn the_layout_refers_to_what_the_logs_hold() {
                     logs.iter().any(|(_, frames)| frames.iter().any(|f| f == follow)),
                     "{id}: frame {follow} is not in the logs"
                 );
-                // No lines from the world origin to each body frame.
+                // No lines from the world origin to each body frame, and no frame axes: each frame of the logs
+                // that the 3D panel would draw is hidden (moving lines' frames: those of the reference scenes).
                 assert_eq!(config["scene"]["transforms"]["lineWidth"], 0, "{id}");
+                // Transforms preloaded, so that a jump on the timeline finds them (Lichtblick warns otherwise).
+                assert_eq!(config["scene"]["transforms"]["enablePreloading"], true, "{id}");
+                let mut frames: Vec<String> = logs.iter().flat_map(|(_, frames)| frames.clone()).collect();
+                for path in std::fs::read_dir(manifest("reference/scenes")).unwrap() {
+                    let path = path.unwrap().path();
+                    let scene = Scene::parse(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+                    frames.extend(scene.obstacles.iter().filter(|o| o.is_moving()).map(|o| format!("lines/{}", o.name)));
+                }
+                for frame in &frames {
+                    let key = format!("frame:{frame}");
+                    assert_eq!(config["transforms"][key.as_str()]["visible"], false, "{id}: {key} is drawn");
+                }
                 for topic in config["topics"].as_object().unwrap().keys() {
                     let schema = in_any(topic).unwrap_or_else(|| panic!("{id}: topic {topic} is not in the logs"));
                     assert_eq!(schema, names::SCENE_UPDATE, "{id}: {topic}");
