@@ -5,7 +5,7 @@ pub(crate) mod console;
 pub(crate) mod summary;
 pub(crate) mod table;
 
-pub use atomic::{write_atomic, AtomicFile};
+pub use atomic::{write_atomic, AtomicFile, ReproducibleOutputs};
 pub use console::{printable, suite_line};
 pub use summary::Summary;
 

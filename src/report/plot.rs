@@ -184,7 +184,11 @@ pub fn png(fig: &Figure) -> Result<Vec<u8>, String> {
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(png::Compression::Fast);
-    enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    // Paeth on every row rather than the best of five per row: the same files within 3 % (figures are mostly
+    // flat colour) for 12 % less CPU in the whole suite (adaptive 1.41 s, Paeth 1.23 s of CPU, `--no-log`,
+    // mean of 5; Up makes files 5x larger, no filter 9x).
+    enc.set_filter(png::FilterType::Paeth);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
     let mut writer = enc.write_header().map_err(|e| format!("{}: {e}", fig.name))?;
     writer.write_image_data(&rgb).map_err(|e| format!("{}: {e}", fig.name))?;
     writer.finish().map_err(|e| format!("{}: {e}", fig.name))?;
