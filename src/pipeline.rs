@@ -40,7 +40,7 @@ pub struct RunResult {
     pub engine: Option<EngineRun>,
     /// The engine against the reference, unless analytic only.
     pub comparison: Option<Comparison>,
-    /// The scene's own run sampled for the figures (empty unless [`RunOptions::figures`]): [`CURVE_POINTS`] even steps to the later end of it and the
+    /// The scene's own run sampled for the figures (empty unless [`RunOptions::figures`]): `CURVE_POINTS` (600) even steps to the later end of it and the
     /// reference, and every impact time of both (curves have corners there).
     pub exact_curve: Vec<StateSample>,
 }
