@@ -221,6 +221,31 @@ mod tests {
     }
 
     #[test]
+    fn the_step_is_of_order_eight_and_the_interpolant_of_order_seven() {
+        // y'' = -y over [0, 1] in fixed steps (a tolerance that accepts every one): halving h divides the global
+        // error by about 2^8 and the interpolant's local error (mid-step, first step) by about 2^8 too.
+        let f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -y[0]);
+        let loose = Tolerance { rtol: 1.0, atol: 1.0 };
+        let run = |n: usize| {
+            let h = 1.0 / n as f64;
+            let (mut y, mut mid) = (SVector::<f64, 2>::new(1.0, 0.0), 0.0);
+            for i in 0..n {
+                let t = i as f64 * h;
+                let s = try_step(&f, t, &y, &f(t, &y), h, loose).step.expect("accepted");
+                if i == 0 {
+                    mid = (s.at(0.5 * h)[0] - (0.5 * h).cos()).abs();
+                }
+                y = s.end();
+            }
+            ((y[0] - 1f64.cos()).abs(), mid)
+        };
+        let ((e1, m1), (e2, m2)) = (run(2), run(4));
+        println!("global error {e1:.3e} -> {e2:.3e} (x{:.0}), interpolant {m1:.3e} -> {m2:.3e} (x{:.0})", e1 / e2, m1 / m2);
+        assert!((150.0..450.0).contains(&(e1 / e2)), "global order: ratio {}", e1 / e2);
+        assert!((150.0..450.0).contains(&(m1 / m2)), "dense order: ratio {}", m1 / m2);
+    }
+
+    #[test]
     fn constant_acceleration_is_exact() {
         // x'' = -3: x = 1 + 2 t - 1.5 t^2, one big step and its interpolant are exact.
         let f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -3.0);
