@@ -646,7 +646,8 @@ fn the_layout_refers_to_what_the_logs_hold() {
                 for path in std::fs::read_dir(manifest("reference/scenes")).unwrap() {
                     let path = path.unwrap().path();
                     let scene = Scene::parse(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
-                    frames.extend(scene.obstacles.iter().filter(|o| o.is_moving()).map(|o| format!("lines/{}", o.name)));
+                    frames
+                        .extend(scene.obstacles.iter().filter(|o| o.is_moving()).map(|o| format!("lines/{}", o.name)));
                 }
                 for frame in &frames {
                     let key = format!("frame:{frame}");
