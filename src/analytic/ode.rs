@@ -61,7 +61,7 @@ const B: [f64; 12] = {
 };
 
 /// Stages of a step: twelve, the thirteenth at the new point (the next step's first), three for the interpolant.
-const STAGES: usize = 16;
+pub(crate) const STAGES: usize = 16;
 
 pub use crate::model::Tolerance;
 

@@ -4,7 +4,7 @@
 //! Cost: one right-hand side per Runge-Kutta stage (fifteen per accepted step with the interpolant's three,
 //! FSAL), about eight more to bracket an event to [`TIME_TOL`] (Brent's method), one per force sample. Events
 //! are looked for at the step's end, at its thirteen interior stages (their state events: margin, slip velocity,
-//! and the features' gaps; the stages' own states, confirmed on the dense output before they count) and at a
+//! and the features' gaps; the stages' own states, confirmed on the dense output before they count) and at
 //! a quarter, a half and three quarters of the step on the dense output (the gaps of the features not in contact,
 //! from geometry alone). Sixteen points per step of about 1.5 ms on the wedged damper: sparser in time than the
 //! seven per 0.24 ms step of Dormand-Prince 5(4) before: a feature that dips under a line and comes back within
@@ -33,8 +33,8 @@ type StateVector = SVector<f64, DIM>;
 /// The dense-output points (fractions of a step) where the features not in contact are checked, besides the
 /// step's thirteen interior stages (16 points per step in all; each probe costs about 2 % of a step).
 const GAP_PROBES: [f64; 3] = [0.25, 0.5, 0.75];
-/// Most stages of a step inside it (the integrator's interior stages and its interpolant's).
-const STAGE_FAILS: usize = 16;
+/// Room for the stages of a step that fall inside it (the integrator's and its interpolant's: 13 of 16).
+const STAGE_FAILS: usize = ode::STAGES;
 
 /// A feature not in contact found below a line.
 #[derive(Clone, Copy, Debug, PartialEq)]
