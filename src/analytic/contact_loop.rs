@@ -1,11 +1,11 @@
 //! The event loop in persistent contact: at every event the contact states are chosen anew
-//! ([`persistent::choose`]), the velocity is made to satisfy them, and one [`Phase`] runs to the next event;
+//! ([`persistent::choose`]), the velocity is made to satisfy them, and one phase ([`persistent::run_phase`]) runs to the next event;
 //! a feature that reaches a line closes a contact, or is an impact solved together with the closed contacts.
 
 use nalgebra::Point2;
 
 use super::laws::complementarity::{State, Tangential};
-use super::persistent::{self, Closed, ForceSample, Phase, PhaseEnd, PhaseResult};
+use super::persistent::{self, Closed, ForceSample, PhaseEnd, PhaseResult};
 use super::EventLoop;
 use crate::model::Feature;
 use crate::trace::{ContactSample, Termination};
@@ -115,10 +115,9 @@ impl EventLoop<'_> {
             })
             .collect();
         self.state = persistent::project_velocity(sc, self.t, &self.state, &held);
-        let phase = Phase::new(sc, kept, self.t, &self.state, &self.work)
-            .map_err(|detail| Termination::SearchFailed { t: self.t, detail })?;
         let PhaseResult { end, t, state, work, segment, samples, max_error, max_drift, next_step, evaluations } =
-            phase.run(*step, sc.duration);
+            persistent::run_phase(sc, kept, (self.t, &self.state), &self.work, *step, sc.duration)
+                .map_err(|detail| Termination::SearchFailed { t: self.t, detail })?;
         *step = next_step;
         self.stats.contact_phases += 1;
         self.stats.contact_steps += segment.steps.len();

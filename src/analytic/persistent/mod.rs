@@ -22,7 +22,7 @@
 mod kinematics;
 mod phase;
 
-use nalgebra::{DMatrix, DVector, Matrix3, SVector, Vector3};
+use nalgebra::{Matrix3, SVector, Vector3};
 
 use super::events::GAP_TOL;
 use super::laws::complementarity::{self, Answer, ContactRow, Scale, State, Tangential};
@@ -34,7 +34,7 @@ use crate::scene::Scene;
 use crate::trace::ContactMode;
 
 pub use kinematics::kinematics;
-pub use phase::{ForceSample, Phase, PhaseEnd, PhaseResult};
+pub use phase::{run as run_phase, ForceSample, PhaseEnd, PhaseResult};
 
 /// A slip speed below this is no slip when states are chosen (m/s).
 pub const SLIP_TOL: f64 = 1e-9;
@@ -141,29 +141,33 @@ pub fn choose(scene: &Scene, t: f64, s: &BodyState, closed: &[Closed]) -> Result
 
 /// Removes the velocity that violates the closed contacts' equalities (`gN' = 0`; `gH' = 0` where they stick)
 /// by the smallest change in the kinetic metric: `dq' = -M^-1 J^T (J M^-1 J^T)^+ (J q' - v_line)`.
+///
+/// On three-by-three matrices whatever the number of rows: with `M^-1 = L L^T` (Cholesky) and `A = J L`,
+/// `M^-1 J^T (J M^-1 J^T)^+ = L A^+ = L (A^T A)^+ A^T`, and `A^T A = L^T J^T J L` has the nonzero singular
+/// values of `J M^-1 J^T` (the same `1e-12` cut applies).
 pub fn project_velocity(scene: &Scene, t: f64, s: &BodyState, closed: &[(Closed, State)]) -> BodyState {
     let m_inv: Matrix3<f64> = scene.body.inverse_mass_matrix();
-    let mut rows: Vec<(Vector3<f64>, f64)> = Vec::new();
+    let (mut jtj, mut jtr, mut any) = (Matrix3::zeros(), Vector3::zeros(), false);
+    let mut add = |row: &Vector3<f64>, residual: f64| {
+        jtj += row * row.transpose();
+        jtr += row * residual;
+        any = true;
+    };
     for &(c, st) in closed {
         if st == State::Open {
             continue;
         }
         let Some(k) = kinematics(scene, t, s, c, Tangential::Free) else { continue };
-        rows.push((k.row.w_n, k.velocity.x));
+        add(&k.row.w_n, k.velocity.x);
         if st == State::Stick {
-            rows.push((k.row.w_h, k.velocity.y));
+            add(&k.row.w_h, k.velocity.y);
         }
     }
-    if rows.is_empty() {
-        return *s;
-    }
-    let j = DMatrix::from_fn(rows.len(), 3, |r, c| rows[r].0[c]);
-    let v = DVector::from_fn(rows.len(), |r, _| rows[r].1);
-    let minv = DMatrix::from_fn(3, 3, |r, c| m_inv[(r, c)]);
-    let a = &j * &minv * j.transpose();
-    let Ok(x) = a.svd(true, true).solve(&v, 1e-12) else { return *s };
-    let dq = &minv * j.transpose() * x;
-    s.with_qdot(&(s.qdot() - Vector3::new(dq[0], dq[1], dq[2])))
+    let Some(chol) = m_inv.cholesky().filter(|_| any) else { return *s };
+    let l = chol.l();
+    let gram = l.transpose() * jtj * l;
+    let Ok(z) = gram.svd(true, true).solve(&(l.transpose() * jtr), 1e-12) else { return *s };
+    s.with_qdot(&(s.qdot() - l * z))
 }
 
 /// Pairs that touch at `(t, s)`: within [`TOUCH_GAP`] of a line, with a normal speed below `zeno_speed`.
@@ -181,4 +185,71 @@ pub fn touching(scene: &Scene, t: f64, s: &BodyState) -> Vec<Closed> {
         }
     }
     out.into_iter().map(|(c, _)| c).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 0.4 m x 0.2 m box (m = 2 kg, I = 0.05 kg m^2) lying flat on the floor, moving off it.
+    fn box_on_floor() -> (Scene, BodyState, Vec<Closed>) {
+        let text = r#"
+            name = "box"
+            duration = 1.0
+            gravity = [0.0, -9.81]
+            [body]
+            mass = 2.0
+            inertia = 0.05
+            position = [0.0, 0.1]
+            shape = { kind = "box", half_extents = [0.2, 0.1] }
+            [[obstacles]]
+            name = "floor"
+            kind = "line"
+            point = [0.0, 0.0]
+            direction = [1.0, 0.0]
+            [contact]
+            law = "newton"
+            friction = "coulomb"
+            restitution = 0.0
+            mu = 0.3
+        "#;
+        let scene = Scene::parse(text, std::path::Path::new("box.toml")).unwrap();
+        let mut s = BodyState {
+            position: nalgebra::Point2::new(0.0, 0.1),
+            angle: 0.0,
+            velocity: nalgebra::Vector2::zeros(),
+            omega: 0.0,
+        };
+        let closed = touching(&scene, 0.0, &s);
+        s = s.with_qdot(&Vector3::new(0.7, -0.3, 0.4));
+        (scene, s, closed)
+    }
+
+    #[test]
+    fn projection_takes_the_smallest_kinetic_change_that_satisfies_the_states() {
+        let (scene, s, closed) = box_on_floor();
+        assert_eq!(closed.len(), 2, "two corners on the floor: {closed:?}");
+        let (m, inertia) = (scene.body.mass, scene.body.inertia);
+        let with = |states: [State; 2]| {
+            let pairs: Vec<(Closed, State)> = closed.iter().copied().zip(states).collect();
+            project_velocity(&scene, 0.0, &s, &pairs).qdot()
+        };
+        // Both corners stick: four equalities of rank three hold the box still.
+        let stuck = with([State::Stick, State::Stick]);
+        println!("stick, stick: {stuck:?}");
+        assert!(stuck.amax() < 1e-15);
+        // Both slip: the normal rows (vy -+ 0.2 omega = 0) fix vy and omega, and vx is not touched.
+        let sliding = with([State::Slip(1.0), State::Slip(1.0)]);
+        println!("slip, slip: {sliding:?}");
+        assert!((sliding - Vector3::new(0.7, 0.0, 0.0)).amax() < 1e-15);
+        // One corner: dq = -M^-1 w (w . q') / (w^T M^-1 w) for its normal row w = (0, 1, r_x).
+        let one = [(closed[0], State::Slip(1.0)), (closed[1], State::Open)];
+        let r_x = kinematics(&scene, 0.0, &s, closed[0], Tangential::Free).unwrap().row.w_n.z;
+        let w = Vector3::new(0.0, 1.0, r_x);
+        let m_inv = Vector3::new(1.0 / m, 1.0 / m, 1.0 / inertia);
+        let expected = s.qdot() - m_inv.component_mul(&w) * (w.dot(&s.qdot()) / w.dot(&m_inv.component_mul(&w)));
+        let got = project_velocity(&scene, 0.0, &s, &one).qdot();
+        println!("one corner (r_x = {r_x}): {got:?} vs {expected:?}");
+        assert!((got - expected).amax() < 1e-14 && (w.dot(&got)).abs() < 1e-14);
+    }
 }

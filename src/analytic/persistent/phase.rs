@@ -12,12 +12,12 @@
 
 use std::cell::Cell;
 
-use nalgebra::{Matrix3, Point2, Rotation2, SVector, Vector2, Vector3};
+use nalgebra::{Point2, Rotation2, SVector, Vector2, Vector3};
 
 use super::kinematics::kinematics_on;
 use super::{from_vector, scale, tangential_of, Closed, Segment};
 use crate::analytic::events::TIME_TOL;
-use crate::analytic::laws::complementarity::{self, ContactForces, ContactRow, Scale, State, MAX_CONTACTS};
+use crate::analytic::laws::complementarity::{ContactForces, ContactRow, ModePlan, Scale, State, MAX_CONTACTS};
 use crate::analytic::ode::{self, DenseStep};
 use crate::geometry::proximity::feature_gap_at;
 use crate::geometry::LineAt;
@@ -26,9 +26,11 @@ use crate::model::Feature;
 use crate::scene::Scene;
 
 /// Length of the integrated state: `(x, y, phi, vx, vy, omega)`, then the friction work on each obstacle in
-/// contact in the phase (at most one per contact).
-const DIM: usize = 6 + MAX_CONTACTS;
-type StateVector = SVector<f64, DIM>;
+/// contact in the phase (at most one per contact). A phase integrates the shortest state that holds its
+/// obstacles ([`run`]): every stage of a step costs a multiple of the state's length.
+const DIM_MAX: usize = 6 + MAX_CONTACTS;
+/// The state length of a phase on at most two obstacles (the damper in its V, a box on a floor).
+const DIM_TWO: usize = 6 + 2;
 
 /// The dense-output points (fractions of a step) where the features not in contact are checked, besides the
 /// step's thirteen interior stages (16 points per step in all; each probe costs about 2 % of a step).
@@ -77,8 +79,8 @@ pub struct ForceSample {
 
 /// Everything evaluated at one point of the dense output (fixed size: an evaluation allocates nothing).
 #[derive(Clone, Copy)]
-struct Eval {
-    deriv: StateVector,
+struct Eval<const DIM: usize> {
+    deriv: SVector<f64, DIM>,
     /// Every closed contact's feature faced its line and the states' equalities had a solution.
     solved: bool,
     /// Event functions (the first `events_len`): the states' margin (in units of the force scale), then `s gH'`
@@ -135,6 +137,27 @@ pub struct PhaseResult {
     pub evaluations: usize,
 }
 
+/// One phase of `closed` contacts (with their states) from `(t0, s0)` with friction work per obstacle `work0`,
+/// integrated with first step size `h0` until its first event or `t_end` ([`Phase::run`]); the state vector
+/// is as short as the phase's obstacles allow.
+pub fn run(
+    scene: &Scene,
+    closed: Vec<(Closed, State)>,
+    (t0, s0): (f64, &BodyState),
+    work0: &[f64],
+    h0: f64,
+    t_end: f64,
+) -> Result<PhaseResult, String> {
+    let mut lines: Vec<usize> = closed.iter().map(|(c, _)| c.line).collect();
+    lines.sort_unstable();
+    lines.dedup();
+    if lines.len() <= DIM_TWO - 6 {
+        Ok(Phase::<DIM_TWO>::new(scene, closed, t0, s0, work0)?.run(h0, t_end))
+    } else {
+        Ok(Phase::<DIM_MAX>::new(scene, closed, t0, s0, work0)?.run(h0, t_end))
+    }
+}
+
 /// The contacts of one obstacle in a phase.
 struct PhaseLine {
     index: usize,
@@ -150,8 +173,9 @@ struct Watched {
     vertex: Option<Point2<f64>>,
 }
 
-/// One phase of persistent contact with fixed contact states, until the first event.
-pub struct Phase<'a> {
+/// One phase of persistent contact with fixed contact states, until the first event; `DIM` is `6 +` the number
+/// of obstacles it can hold.
+pub struct Phase<'a, const DIM: usize> {
     scene: &'a Scene,
     closed: Vec<(Closed, State)>,
     /// The states of `closed`, and the slot of each one's obstacle among the integrated friction works.
@@ -165,19 +189,20 @@ pub struct Phase<'a> {
     /// the margin, 1e-12 m/s for a slip velocity: ~1e-13 s for a slip stopping at a few m/s^2).
     floors: [f64; 1 + MAX_CONTACTS],
     floors_len: usize,
-    m_inv: Matrix3<f64>,
+    /// The contact problem of the states, planned once for the phase.
+    mode: ModePlan,
     scale: Scale,
     t0: f64,
-    y0: StateVector,
+    y0: SVector<f64, DIM>,
     work0: Vec<f64>,
     /// Right-hand sides evaluated so far (every kind: stages, event probes, samples).
     evaluations: Cell<usize>,
     /// The evaluation at the start and its forces.
-    start: Eval,
+    start: Eval<DIM>,
     start_forces: [ContactForce; MAX_CONTACTS],
 }
 
-impl<'a> Phase<'a> {
+impl<'a, const DIM: usize> Phase<'a, DIM> {
     /// A phase of `closed` contacts (with their states) starting at `(t0, s0)` with friction work per obstacle
     /// `work0`; at most [`MAX_CONTACTS`].
     pub fn new(
@@ -202,6 +227,9 @@ impl<'a> Phase<'a> {
                 slot_line.len() - 1
             });
         }
+        if slot_line.len() > DIM - 6 {
+            return Err(format!("{} obstacles in one phase, the state holds {}", slot_line.len(), DIM - 6));
+        }
         let lines = (0..scene.obstacles.len())
             .map(|li| PhaseLine {
                 index: li,
@@ -220,7 +248,7 @@ impl<'a> Phase<'a> {
                     .collect(),
             })
             .collect();
-        let mut y0 = StateVector::zeros();
+        let mut y0 = SVector::<f64, DIM>::zeros();
         y0.fixed_rows_mut::<6>(0).copy_from_slice(&[
             s0.position.x,
             s0.position.y,
@@ -232,6 +260,12 @@ impl<'a> Phase<'a> {
         for (k, &l) in slot_line.iter().enumerate() {
             y0[6 + k] = work0[l];
         }
+        // What the plan reads of the rows is fixed for the phase: `mu` and the states' tangential constraints.
+        let template: Vec<ContactRow> = closed
+            .iter()
+            .map(|&(_, st)| ContactRow { mu: scene.contact.mu, tangential: tangential_of(st), ..Default::default() })
+            .collect();
+        let mode = ModePlan::new(&scene.body.inverse_mass_matrix(), &template, &states[..closed.len()], scale(scene));
         let mut phase = Phase {
             scene,
             closed,
@@ -241,14 +275,14 @@ impl<'a> Phase<'a> {
             lines,
             floors: [0.0; 1 + MAX_CONTACTS],
             floors_len: 0,
-            m_inv: scene.body.inverse_mass_matrix(),
+            mode,
             scale: scale(scene),
             t0,
             y0,
             work0: work0.to_vec(),
             evaluations: Cell::new(0),
             start: Eval {
-                deriv: StateVector::zeros(),
+                deriv: SVector::<f64, DIM>::zeros(),
                 solved: false,
                 events: [0.0; 1 + MAX_CONTACTS],
                 events_len: 0,
@@ -268,7 +302,7 @@ impl<'a> Phase<'a> {
     }
 
     /// Friction work per obstacle: the start's updated with the slots of `y`.
-    fn work_of(&self, y: &StateVector) -> Vec<f64> {
+    fn work_of(&self, y: &SVector<f64, DIM>) -> Vec<f64> {
         let mut w = self.work0.clone();
         for (k, &l) in self.slot_line.iter().enumerate() {
             w[l] = y[6 + k];
@@ -276,7 +310,7 @@ impl<'a> Phase<'a> {
         w
     }
 
-    fn holds(&self, e: &Eval) -> bool {
+    fn holds(&self, e: &Eval<DIM>) -> bool {
         e.clearance.dip.is_none()
             && e.events[..e.events_len].iter().zip(&self.floors[..self.floors_len]).all(|(v, f)| v >= f)
     }
@@ -297,7 +331,7 @@ impl<'a> Phase<'a> {
     }
 
     /// The gaps of the features not in contact at `(t, y)`: geometry only, no contact forces.
-    fn clearance(&self, t: f64, y: &StateVector) -> Clearance {
+    fn clearance(&self, t: f64, y: &SVector<f64, DIM>) -> Clearance {
         let s = from_vector(y);
         let rot = s.rotation();
         let mut c = Clearance { dip: None, gap: f64::INFINITY };
@@ -310,7 +344,7 @@ impl<'a> Phase<'a> {
     }
 
     /// The right-hand side, event functions and clearance at `(t, y)`; the contact forces into `forces` if given.
-    fn eval(&self, t: f64, y: &StateVector, forces: Option<&mut [ContactForce; MAX_CONTACTS]>) -> Eval {
+    fn eval(&self, t: f64, y: &SVector<f64, DIM>, forces: Option<&mut [ContactForce; MAX_CONTACTS]>) -> Eval<DIM> {
         self.evaluations.set(self.evaluations.get() + 1);
         let sc = self.scene;
         let n = self.closed.len();
@@ -338,7 +372,7 @@ impl<'a> Phase<'a> {
             // Features not in contact must stay clear of the lines.
             self.watch(&s, &rot, pl, &at, &mut clearance);
         }
-        let mut deriv = StateVector::zeros();
+        let mut deriv = SVector::<f64, DIM>::zeros();
         deriv.fixed_rows_mut::<3>(0).copy_from_slice(&[s.velocity.x, s.velocity.y, s.omega]);
         let mut acc = Vector3::new(sc.gravity.x, sc.gravity.y, 0.0);
         let mut e = Eval {
@@ -351,9 +385,7 @@ impl<'a> Phase<'a> {
         };
         let mut out = [ContactForces::default(); MAX_CONTACTS];
         if faced == n {
-            if let Some(sol) =
-                complementarity::solve_mode(&self.m_inv, &rows[..n], &self.states[..n], self.scale, &mut out[..n])
-            {
+            if let Some(sol) = self.mode.solve(&rows[..n], &mut out[..n]) {
                 e.solved = true;
                 acc += sol.delta;
                 e.events[0] = sol.margin.min(1e300) / self.scale.force;
@@ -378,13 +410,19 @@ impl<'a> Phase<'a> {
     }
 
     /// The forces and friction work at `(t, y)`.
-    fn sample(&self, t: f64, y: &StateVector) -> ForceSample {
+    fn sample(&self, t: f64, y: &SVector<f64, DIM>) -> ForceSample {
         let mut forces = [ContactForce::default(); MAX_CONTACTS];
         let e = self.eval(t, y, Some(&mut forces));
         self.sample_of(t, y, &e, &forces)
     }
 
-    fn sample_of(&self, t: f64, y: &StateVector, e: &Eval, forces: &[ContactForce; MAX_CONTACTS]) -> ForceSample {
+    fn sample_of(
+        &self,
+        t: f64,
+        y: &SVector<f64, DIM>,
+        e: &Eval<DIM>,
+        forces: &[ContactForce; MAX_CONTACTS],
+    ) -> ForceSample {
         let forces = if e.solved { forces[..self.closed.len()].to_vec() } else { Vec::new() };
         ForceSample { t, forces, work: self.work_of(y) }
     }
@@ -392,7 +430,7 @@ impl<'a> Phase<'a> {
     /// How far the phase is from its end at one evaluation, one continuous number that is `>= 0` where the phase
     /// holds: the smallest of the event functions above their floors and of the gaps of the features not in
     /// contact (mixed units; only its zero matters).
-    fn distance(&self, e: &Eval) -> f64 {
+    fn distance(&self, e: &Eval<DIM>) -> f64 {
         let events = e.events[..e.events_len].iter().zip(&self.floors[..self.floors_len]).map(|(v, f)| v - f);
         events.fold(e.clearance.gap, f64::min)
     }
@@ -406,9 +444,9 @@ impl<'a> Phase<'a> {
     /// bracket closes from both sides (about 8 evaluations from a step's width to 1e-13 s, against 14 for the
     /// Illinois regula falsi it replaces). If `good` does not hold (a phase starting at round-off outside its
     /// states), bisection on `holds` alone.
-    fn locate(&self, step: &DenseStep<DIM>, good: (f64, Eval), bad: (f64, Eval)) -> f64 {
+    fn locate(&self, step: &DenseStep<DIM>, good: (f64, Eval<DIM>), bad: (f64, Eval<DIM>)) -> f64 {
         // Positive where the phase holds, negative where not; finite, so that interpolation never sees inf.
-        let value = |e: &Eval| {
+        let value = |e: &Eval<DIM>| {
             let d = self.distance(e);
             let d = if d.is_nan() { 0.0 } else { d.clamp(-1e300, 1e300) };
             if self.holds(e) {
@@ -493,10 +531,10 @@ impl<'a> Phase<'a> {
     fn first_failure(
         &self,
         step: &DenseStep<DIM>,
-        start: Eval,
-        end: Eval,
+        start: Eval<DIM>,
+        end: Eval<DIM>,
         stage_fails: &[f64],
-    ) -> (Option<(f64, Eval)>, (f64, Eval)) {
+    ) -> (Option<(f64, Eval<DIM>)>, (f64, Eval<DIM>)) {
         let mut candidates = [0.0; STAGE_FAILS + GAP_PROBES.len()];
         let mut m = 0;
         for &t in stage_fails {
@@ -543,7 +581,7 @@ impl<'a> Phase<'a> {
         let end_stage = Cell::new(self.start);
         let attempt_end = Cell::new(f64::INFINITY);
         let stage_fails = Cell::new(([0.0; STAGE_FAILS], 0usize));
-        let f = |t: f64, y: &StateVector| {
+        let f = |t: f64, y: &SVector<f64, DIM>| {
             let e = self.eval(t, y, None);
             if t < attempt_end.get() {
                 if !self.holds(&e) {
@@ -642,7 +680,7 @@ impl<'a> Phase<'a> {
     }
 
     /// Largest `|gN|` of a closed contact at `(t, y)`.
-    fn drift_at(&self, t: f64, y: &StateVector) -> f64 {
+    fn drift_at(&self, t: f64, y: &SVector<f64, DIM>) -> f64 {
         let s = from_vector(y);
         let rot = s.rotation();
         let mut drift = 0.0_f64;

@@ -43,28 +43,241 @@ pub(super) enum ClosedForm {
     Degenerate,
 }
 
-/// The unknowns of one combination: scaled directions `p~_j`, `q~_j` and the `b` of each one's equality.
-struct Unknowns {
-    p: [Vector3<f64>; MAX_UNKNOWNS],
-    q: [Vector3<f64>; MAX_UNKNOWNS],
-    b: [f64; MAX_UNKNOWNS],
-    k: usize,
+/// What one unknown force is: its contact, and whether it is the normal force (with the friction factor `c` of a
+/// slip, `lambda_H = c lambda_N`; `None` for a stick, whose tangential force is an unknown of its own) or the
+/// tangential force of a stick.
+#[derive(Clone, Copy, Debug)]
+enum Role {
+    Normal { contact: usize, slip: Option<f64> },
+    Tangent { contact: usize },
 }
 
-impl Unknowns {
-    fn push(&mut self, p: Vector3<f64>, q: Vector3<f64>, b: f64) -> usize {
-        (self.p[self.k], self.q[self.k], self.b[self.k]) = (p, q, b);
-        self.k += 1;
-        self.k - 1
+/// The part of one combination that does not change while its states last: which unknown holds which force, and
+/// the metric `S = M^-1/2`. Built once per phase of persistent contact ([`super::ModePlan`]); the right-hand
+/// sides then only do arithmetic on fixed-size arrays.
+#[derive(Clone, Debug)]
+pub(super) struct Plan {
+    /// Diagonal of `S`.
+    s: Vector3<f64>,
+    n: usize,
+    roles: [Role; MAX_UNKNOWNS],
+    k: usize,
+    /// Which unknown holds contact i's normal and tangential force; the friction factor of a slip.
+    normal_of: [usize; MAX_CONTACTS],
+    tangent_of: [usize; MAX_CONTACTS],
+    slip_c: [f64; MAX_CONTACTS],
+    /// Per contact: its state, `mu`, and whether a slip must not reverse (`s y_H >= 0`: it starts from rest).
+    slacks: [(State, f64, bool); MAX_CONTACTS],
+    scale: Scale,
+}
+
+impl Plan {
+    /// The plan of combination `states` of rows like `rows` (only their `mu`, `tangential` and `normal` are
+    /// read), or `None` if the closed forms do not take it (more than four contacts, a non-diagonal mass matrix,
+    /// a prescribed normal force).
+    pub(super) fn new(m_inv: &Matrix3<f64>, rows: &[ContactRow], states: &[State], scale: Scale) -> Option<Plan> {
+        let n = rows.len();
+        let diagonal = (0..3).all(|r| (0..3).all(|c| r == c || m_inv[(r, c)] == 0.0));
+        if n > MAX_CONTACTS || !diagonal || rows.iter().any(|r| r.normal != Normal::Unilateral) {
+            return None;
+        }
+        let mut plan = Plan {
+            s: m_inv.diagonal().map(f64::sqrt),
+            n,
+            roles: [Role::Tangent { contact: 0 }; MAX_UNKNOWNS],
+            k: 0,
+            normal_of: [NONE; MAX_CONTACTS],
+            tangent_of: [NONE; MAX_CONTACTS],
+            slip_c: [0.0; MAX_CONTACTS],
+            slacks: [(State::Open, 0.0, false); MAX_CONTACTS],
+            scale,
+        };
+        let push = |plan: &mut Plan, role: Role| {
+            plan.roles[plan.k] = role;
+            plan.k += 1;
+            plan.k - 1
+        };
+        for (i, (row, st)) in rows.iter().zip(states).enumerate() {
+            match *st {
+                State::Open => {}
+                State::Stick => {
+                    plan.normal_of[i] = push(&mut plan, Role::Normal { contact: i, slip: None });
+                    plan.tangent_of[i] = push(&mut plan, Role::Tangent { contact: i });
+                }
+                State::Slip(sd) => {
+                    let c = -sd * row.mu;
+                    plan.slip_c[i] = c;
+                    plan.normal_of[i] = push(&mut plan, Role::Normal { contact: i, slip: Some(c) });
+                }
+            }
+            let reversal = matches!(*st, State::Slip(sd) if sd != 0.0) && row.tangential == Tangential::Free;
+            plan.slacks[i] = (*st, row.mu, reversal);
+        }
+        Some(plan)
     }
 
-    /// `sum_j a_j a_j^T` over the first `k` columns `a`.
-    fn gram(a: &[Vector3<f64>]) -> Matrix3<f64> {
-        a.iter().fold(Matrix3::zeros(), |g, v| g + v * v.transpose())
+    /// Solves the plan's combination for `rows` (the rows it was planned for, at another instant); per-contact
+    /// results go to `out`.
+    pub(super) fn solve(&self, rows: &[ContactRow], out: &mut [ContactForces]) -> ClosedForm {
+        debug_assert_eq!(rows.len(), self.n);
+        let (s, k) = (self.s, self.k);
+        // Scaled directions p~_j, q~_j and the b of each unknown's equality.
+        let (mut p, mut q, mut b) =
+            ([Vector3::zeros(); MAX_UNKNOWNS], [Vector3::zeros(); MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
+        for (j, role) in self.roles[..k].iter().enumerate() {
+            (p[j], q[j], b[j]) = match *role {
+                Role::Normal { contact, slip } => {
+                    let wn = rows[contact].w_n.component_mul(&s);
+                    let qn = match slip {
+                        None => wn,
+                        Some(c) => wn + rows[contact].w_h.component_mul(&s) * c,
+                    };
+                    (wn, qn, rows[contact].b_n)
+                }
+                Role::Tangent { contact } => {
+                    let wh = rows[contact].w_h.component_mul(&s);
+                    (wh, wh, rows[contact].b_h)
+                }
+            };
+        }
+        let (p, q, b) = (&p[..k], &q[..k], &b[..k]);
+        let mut x = [0.0; MAX_UNKNOWNS];
+        let mut free: Option<[f64; MAX_UNKNOWNS]> = None;
+        // The motion in scaled coordinates, d~ = S^-1 M^-1 Q x.
+        let motion = match k {
+            0 => Vector3::zeros(),
+            1..=3 => {
+                let mut a = Matrix3::identity();
+                let mut rhs = Vector3::zeros();
+                for r in 0..k {
+                    rhs[r] = -b[r];
+                    for c in 0..k {
+                        a[(r, c)] = p[r].dot(&q[c]);
+                    }
+                }
+                let Some(sol) = direct_solve(&a, &rhs, k) else { return ClosedForm::Degenerate };
+                let residual = (a * sol - rhs).amax();
+                if residual > 1e-9 * (1.0 + rhs.amax()) {
+                    return ClosedForm::Inconsistent;
+                }
+                x[..3].copy_from_slice(sol.as_slice());
+                q.iter().zip(&x).fold(Vector3::zeros(), |m, (qc, xc)| m + qc * *xc)
+            }
+            _ => {
+                let gram = |a: &[Vector3<f64>]| a.iter().fold(Matrix3::zeros(), |g, v| g + v * v.transpose());
+                let (Some(gp), Some(gq)) = (well_conditioned_cholesky(gram(p)), well_conditioned_cholesky(gram(q)))
+                else {
+                    return ClosedForm::Degenerate;
+                };
+                let pb = p.iter().zip(b).fold(Vector3::zeros(), |m, (pj, bj)| m + pj * *bj);
+                let motion = -gp.solve(&pb);
+                let residual = p.iter().zip(b).map(|(pj, bj)| (pj.dot(&motion) + bj).abs()).fold(0.0, f64::max);
+                if residual > 1e-9 * (1.0 + b.iter().fold(0.0_f64, |m, v| m.max(v.abs()))) {
+                    return ClosedForm::Inconsistent;
+                }
+                let y = gq.solve(&motion);
+                for (xj, qj) in x.iter_mut().zip(q) {
+                    *xj = qj.dot(&y);
+                }
+                if k == 4 {
+                    free = Some(null_of_four(q));
+                }
+                motion
+            }
+        };
+        let delta = motion.component_mul(&s);
+        if let Some(v) = free {
+            // The motion the free combination causes (zero up to round-off).
+            let dv = q.iter().zip(&v).fold(Vector3::zeros(), |m, (qj, vj)| m + qj * *vj).component_mul(&s);
+            let mut lines = [(0.0, 0.0); MAX_SLACKS];
+            let m = self.slack_lines(rows, &x, &v, &dv, &delta, &mut lines);
+            let z = best_shift(&lines[..m]);
+            for (xj, vj) in x.iter_mut().zip(&v) {
+                *xj += z * vj;
+            }
+        }
+        let margin = self.margin(rows, &x, &delta);
+        for (i, (row, o)) in rows.iter().zip(out.iter_mut()).enumerate() {
+            let (lambda_n, lambda_h) = self.forces(i, &x);
+            *o = ContactForces {
+                lambda_n,
+                lambda_h,
+                y_n: row.w_n.dot(&delta) + row.b_n,
+                y_h: row.w_h.dot(&delta) + row.b_h,
+            };
+        }
+        ClosedForm::Solved(ModeOutcome { delta, margin, redundant: k > 3 })
+    }
+
+    /// Forces of contact `i` at unknowns `x` (linear: also the change along a free combination).
+    #[inline]
+    fn forces(&self, i: usize, x: &[f64; MAX_UNKNOWNS]) -> (f64, f64) {
+        let ln = if self.normal_of[i] == NONE { 0.0 } else { x[self.normal_of[i]] };
+        let lh = if self.tangent_of[i] == NONE { self.slip_c[i] * ln } else { x[self.tangent_of[i]] };
+        (ln, lh)
+    }
+
+    /// Slacks (in force units) of the states' inequalities at `x` as `(change along v, value)` into `lines`, for
+    /// motion `delta`; `dv` is the motion `v` causes. Returns how many.
+    fn slack_lines(
+        &self,
+        rows: &[ContactRow],
+        x: &[f64; MAX_UNKNOWNS],
+        v: &[f64; MAX_UNKNOWNS],
+        dv: &Vector3<f64>,
+        delta: &Vector3<f64>,
+        lines: &mut [(f64, f64)],
+    ) -> usize {
+        let mass = self.scale.mass;
+        let mut m = 0;
+        let mut push = |slope: f64, value: f64| {
+            lines[m] = (slope, value);
+            m += 1;
+        };
+        for (i, (row, &(st, mu, reversal))) in rows.iter().zip(&self.slacks).enumerate() {
+            let ((ln, lh), (vn, vh)) = (self.forces(i, x), self.forces(i, v));
+            match st {
+                State::Open => push(mass * row.w_n.dot(dv), mass * (row.w_n.dot(delta) + row.b_n)),
+                State::Stick => {
+                    push(vn, ln);
+                    push(mu * vn - vh, mu * ln - lh);
+                    push(mu * vn + vh, mu * ln + lh);
+                }
+                State::Slip(sd) => {
+                    push(vn, ln);
+                    if reversal {
+                        let sm = sd * mass;
+                        push(sm * row.w_h.dot(dv), sm * (row.w_h.dot(delta) + row.b_h));
+                    }
+                }
+            }
+        }
+        m
+    }
+
+    /// The smallest slack of the states' inequalities at `x` and motion `delta` (force units; `inf` if none).
+    fn margin(&self, rows: &[ContactRow], x: &[f64; MAX_UNKNOWNS], delta: &Vector3<f64>) -> f64 {
+        let mass = self.scale.mass;
+        let mut margin = f64::INFINITY;
+        for (i, (row, &(st, mu, reversal))) in rows.iter().zip(&self.slacks).enumerate() {
+            let (ln, lh) = self.forces(i, x);
+            match st {
+                State::Open => margin = margin.min(mass * (row.w_n.dot(delta) + row.b_n)),
+                State::Stick => margin = margin.min(ln).min(mu * ln - lh).min(mu * ln + lh),
+                State::Slip(sd) => {
+                    margin = margin.min(ln);
+                    if reversal {
+                        margin = margin.min(sd * mass * (row.w_h.dot(delta) + row.b_h));
+                    }
+                }
+            }
+        }
+        margin
     }
 }
 
 /// Solves combination `states` of `rows`; per-contact results go to `out`.
+#[cfg(test)]
 pub(super) fn solve(
     m_inv: &Matrix3<f64>,
     rows: &[ContactRow],
@@ -72,137 +285,10 @@ pub(super) fn solve(
     scale: Scale,
     out: &mut [ContactForces],
 ) -> ClosedForm {
-    let n = rows.len();
-    let diagonal = (0..3).all(|r| (0..3).all(|c| r == c || m_inv[(r, c)] == 0.0));
-    if n > MAX_CONTACTS || !diagonal || rows.iter().any(|r| r.normal != Normal::Unilateral) {
-        return ClosedForm::Degenerate;
+    match Plan::new(m_inv, rows, states, scale) {
+        Some(plan) => plan.solve(rows, out),
+        None => ClosedForm::Degenerate,
     }
-    let s = m_inv.diagonal().map(f64::sqrt);
-    let mut u = Unknowns {
-        p: [Vector3::zeros(); MAX_UNKNOWNS],
-        q: [Vector3::zeros(); MAX_UNKNOWNS],
-        b: [0.0; MAX_UNKNOWNS],
-        k: 0,
-    };
-    // Which unknown holds contact i's normal and tangential force; the friction coefficient of a slip.
-    let (mut normal_of, mut tangent_of, mut slip_c) = ([NONE; MAX_CONTACTS], [NONE; MAX_CONTACTS], [0.0; MAX_CONTACTS]);
-    for (i, (row, st)) in rows.iter().zip(states).enumerate() {
-        let (wn, wh) = (row.w_n.component_mul(&s), row.w_h.component_mul(&s));
-        match *st {
-            State::Open => {}
-            State::Stick => {
-                normal_of[i] = u.push(wn, wn, row.b_n);
-                tangent_of[i] = u.push(wh, wh, row.b_h);
-            }
-            State::Slip(sd) => {
-                slip_c[i] = -sd * row.mu;
-                normal_of[i] = u.push(wn, wn + wh * slip_c[i], row.b_n);
-            }
-        }
-    }
-    let k = u.k;
-    let (p, q, b) = (&u.p[..k], &u.q[..k], &u.b[..k]);
-    let mut x = [0.0; MAX_UNKNOWNS];
-    let mut free: Option<[f64; MAX_UNKNOWNS]> = None;
-    // The motion in scaled coordinates, d~ = S^-1 M^-1 Q x.
-    let motion = match k {
-        0 => Vector3::zeros(),
-        1..=3 => {
-            let mut a = Matrix3::identity();
-            let mut rhs = Vector3::zeros();
-            for r in 0..k {
-                rhs[r] = -b[r];
-                for c in 0..k {
-                    a[(r, c)] = p[r].dot(&q[c]);
-                }
-            }
-            let Some(sol) = direct_solve(&a, &rhs, k) else { return ClosedForm::Degenerate };
-            let residual = (a * sol - rhs).amax();
-            if residual > 1e-9 * (1.0 + rhs.amax()) {
-                return ClosedForm::Inconsistent;
-            }
-            x[..3].copy_from_slice(sol.as_slice());
-            q.iter().zip(&x).fold(Vector3::zeros(), |m, (qc, xc)| m + qc * *xc)
-        }
-        _ => {
-            let (Some(gp), Some(gq)) =
-                (well_conditioned_cholesky(Unknowns::gram(p)), well_conditioned_cholesky(Unknowns::gram(q)))
-            else {
-                return ClosedForm::Degenerate;
-            };
-            let pb = p.iter().zip(b).fold(Vector3::zeros(), |m, (pj, bj)| m + pj * *bj);
-            let motion = -gp.solve(&pb);
-            let residual = p.iter().zip(b).map(|(pj, bj)| (pj.dot(&motion) + bj).abs()).fold(0.0, f64::max);
-            if residual > 1e-9 * (1.0 + b.iter().fold(0.0_f64, |m, v| m.max(v.abs()))) {
-                return ClosedForm::Inconsistent;
-            }
-            let y = gq.solve(&motion);
-            for (xj, qj) in x.iter_mut().zip(q) {
-                *xj = qj.dot(&y);
-            }
-            if k == 4 {
-                free = Some(null_of_four(q));
-            }
-            motion
-        }
-    };
-    let delta = motion.component_mul(&s);
-    // Forces of contact i at unknowns x (linear: also the change along a free combination).
-    let forces = |i: usize, x: &[f64; MAX_UNKNOWNS]| {
-        let ln = if normal_of[i] == NONE { 0.0 } else { x[normal_of[i]] };
-        let lh = if tangent_of[i] == NONE { slip_c[i] * ln } else { x[tangent_of[i]] };
-        (ln, lh)
-    };
-    // Slacks (in force units) of the states' inequalities at x as `(change along v, value)` into `lines`; `dv` is
-    // the motion `v` causes. Returns how many.
-    let slacks = |x: &[f64; MAX_UNKNOWNS], v: &[f64; MAX_UNKNOWNS], dv: &Vector3<f64>, lines: &mut [(f64, f64)]| {
-        let mut m = 0;
-        let mut push = |slope: f64, value: f64| {
-            lines[m] = (slope, value);
-            m += 1;
-        };
-        for (i, (row, st)) in rows.iter().zip(states).enumerate() {
-            let ((ln, lh), (vn, vh)) = (forces(i, x), forces(i, v));
-            match *st {
-                State::Open => push(scale.mass * row.w_n.dot(dv), scale.mass * (row.w_n.dot(&delta) + row.b_n)),
-                State::Stick => {
-                    push(vn, ln);
-                    push(row.mu * vn - vh, row.mu * ln - lh);
-                    push(row.mu * vn + vh, row.mu * ln + lh);
-                }
-                State::Slip(sd) => {
-                    push(vn, ln);
-                    if row.tangential == Tangential::Free && sd != 0.0 {
-                        let sm = sd * scale.mass;
-                        push(sm * row.w_h.dot(dv), sm * (row.w_h.dot(&delta) + row.b_h));
-                    }
-                }
-            }
-        }
-        m
-    };
-    let mut lines = [(0.0, 0.0); MAX_SLACKS];
-    if let Some(v) = free {
-        // The motion the free combination causes (zero up to round-off).
-        let dv = q.iter().zip(&v).fold(Vector3::zeros(), |m, (qj, vj)| m + qj * *vj).component_mul(&s);
-        let m = slacks(&x, &v, &dv, &mut lines);
-        let z = best_shift(&lines[..m]);
-        for (xj, vj) in x.iter_mut().zip(&v) {
-            *xj += z * vj;
-        }
-    }
-    let m = slacks(&x, &[0.0; MAX_UNKNOWNS], &Vector3::zeros(), &mut lines);
-    let margin = lines[..m].iter().map(|l| l.1).fold(f64::INFINITY, f64::min);
-    for (i, (row, o)) in rows.iter().zip(out.iter_mut()).enumerate() {
-        let (lambda_n, lambda_h) = forces(i, &x);
-        *o = ContactForces {
-            lambda_n,
-            lambda_h,
-            y_n: row.w_n.dot(&delta) + row.b_n,
-            y_h: row.w_h.dot(&delta) + row.b_h,
-        };
-    }
-    ClosedForm::Solved(ModeOutcome { delta, margin, redundant: k > 3 })
 }
 
 /// Solves `a x = rhs` for the `k x k` block of `a` (identity beyond it) by Cramer's rule, if the SVD of

@@ -223,10 +223,62 @@ pub fn solve_mode(
     scale: Scale,
     forces: &mut [ContactForces],
 ) -> Option<ModeOutcome> {
-    match closed_form::solve(m_inv, rows, states, scale, forces) {
-        closed_form::ClosedForm::Solved(o) => Some(o),
-        closed_form::ClosedForm::Inconsistent => None,
-        closed_form::ClosedForm::Degenerate => general::solve(m_inv, rows, states, scale, forces),
+    let plan = closed_form::Plan::new(m_inv, rows, states, scale);
+    solve_planned(plan.as_ref(), m_inv, rows, states, scale, forces)
+}
+
+/// [`solve_mode`] with the closed forms' plan made (`None`: the SVD).
+fn solve_planned(
+    plan: Option<&closed_form::Plan>,
+    m_inv: &Matrix3<f64>,
+    rows: &[ContactRow],
+    states: &[State],
+    scale: Scale,
+    forces: &mut [ContactForces],
+) -> Option<ModeOutcome> {
+    match plan.map(|p| p.solve(rows, forces)) {
+        Some(closed_form::ClosedForm::Solved(o)) => Some(o),
+        Some(closed_form::ClosedForm::Inconsistent) => None,
+        Some(closed_form::ClosedForm::Degenerate) | None => general::solve(m_inv, rows, states, scale, forces),
+    }
+}
+
+/// One combination of contact states planned once and solved for many rows: the contact problem of a phase of
+/// persistent contact, whose states hold between events while its rows change with the motion. What the plan
+/// fixes (which unknown holds which force, the kinetic metric, whether the closed forms take it) depends only on
+/// the states and on each row's `mu`, `tangential` and `normal`; [`ModePlan::solve`] gives what [`solve_mode`]
+/// gives for the same rows.
+#[derive(Clone, Debug)]
+pub struct ModePlan {
+    m_inv: Matrix3<f64>,
+    states: [State; MAX_CONTACTS],
+    n: usize,
+    scale: Scale,
+    /// `None`: always the SVD.
+    closed_form: Option<closed_form::Plan>,
+}
+
+impl ModePlan {
+    /// The plan of combination `states` for rows like `rows` (only their `mu`, `tangential` and `normal` are read);
+    /// at most [`MAX_CONTACTS`] contacts.
+    ///
+    /// # Panics
+    /// With more than [`MAX_CONTACTS`] rows, or not one state per row.
+    pub fn new(m_inv: &Matrix3<f64>, rows: &[ContactRow], states: &[State], scale: Scale) -> ModePlan {
+        let n = rows.len();
+        assert!(n <= MAX_CONTACTS && states.len() == n, "{n} rows, {} states", states.len());
+        let mut fixed = [State::Open; MAX_CONTACTS];
+        fixed[..n].copy_from_slice(states);
+        let closed_form = closed_form::Plan::new(m_inv, rows, states, scale);
+        ModePlan { m_inv: *m_inv, states: fixed, n, scale, closed_form }
+    }
+
+    /// Forces and contact quantities (into `forces`, one per row) and margin for `rows`, or `None` if the
+    /// equalities of the states have no solution. `rows` must have the `mu`, `tangential` and `normal` the plan
+    /// was made for.
+    pub fn solve(&self, rows: &[ContactRow], forces: &mut [ContactForces]) -> Option<ModeOutcome> {
+        let states = &self.states[..self.n];
+        solve_planned(self.closed_form.as_ref(), &self.m_inv, rows, states, self.scale, forces)
     }
 }
 
