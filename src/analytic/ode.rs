@@ -65,6 +65,23 @@ pub(crate) const STAGES: usize = 16;
 
 pub use crate::model::Tolerance;
 
+/// Error tolerances per component: a step is accepted when `|err_i| <= atol_i + rtol |y_i|` for every `i`
+/// (max norm), so that components in different units (metres, radians, joules) each get their own absolute floor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances<const N: usize> {
+    /// Relative tolerance, all components.
+    pub rtol: f64,
+    /// Absolute tolerance of each component, in its unit.
+    pub atol: SVector<f64, N>,
+}
+
+impl<const N: usize> From<Tolerance> for Tolerances<N> {
+    /// The same absolute tolerance for every component.
+    fn from(t: Tolerance) -> Self {
+        Tolerances { rtol: t.rtol, atol: SVector::repeat(t.atol) }
+    }
+}
+
 /// One accepted step with its interpolant: `y(t0 + theta h)` for `theta` in `[0, 1]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DenseStep<const N: usize> {
@@ -145,7 +162,7 @@ pub fn try_step<const N: usize>(
     y: &SVector<f64, N>,
     f0: &SVector<f64, N>,
     h: f64,
-    tol: Tolerance,
+    tol: &Tolerances<N>,
 ) -> Attempt<N> {
     let mut k = [SVector::<f64, N>::zeros(); STAGES];
     k[0] = *f0;
@@ -157,7 +174,7 @@ pub fn try_step<const N: usize>(
     // DOP853's estimator on the max norm: h |e5|^2 / sqrt(|e5|^2 + 0.01 |e3|^2), e_i scaled by the tolerance.
     let (mut e5, mut e3) = (0.0_f64, 0.0_f64);
     for i in 0..N {
-        let scale = tol.atol + tol.rtol * y[i].abs().max(y1[i].abs());
+        let scale = tol.atol[i] + tol.rtol * y[i].abs().max(y1[i].abs());
         let (mut d5, mut d3) = (0.0, 0.0);
         for j in 0..12 {
             d5 += E5[j] * k[j][i];
@@ -208,7 +225,7 @@ mod tests {
         let (mut t, mut y, mut h): (f64, _, f64) = (0.0, SVector::<f64, 2>::new(1.0, 0.0), 1e-3);
         let (mut worst_dense, mut steps): (f64, usize) = (0.0, 0);
         while t < 10.0 {
-            let a = try_step(&f, t, &y, &f(t, &y), h.min(10.0 - t), tol);
+            let a = try_step(&f, t, &y, &f(t, &y), h.min(10.0 - t), &tol.into());
             h = a.next_h;
             let Some(s) = a.step else { continue };
             steps += 1;
@@ -237,7 +254,7 @@ mod tests {
             let (mut y, mut mid) = (SVector::<f64, 2>::new(1.0, 0.0), 0.0);
             for i in 0..n {
                 let t = i as f64 * h;
-                let s = try_step(&f, t, &y, &f(t, &y), h, loose).step.expect("accepted");
+                let s = try_step(&f, t, &y, &f(t, &y), h, &loose.into()).step.expect("accepted");
                 if i == 0 {
                     mid = (s.at(0.5 * h)[0] - (0.5 * h).cos()).abs();
                 }
@@ -260,7 +277,7 @@ mod tests {
         // x'' = -3: x = 1 + 2 t - 1.5 t^2, one big step and its interpolant are exact.
         let f = |_t: f64, y: &SVector<f64, 2>| SVector::<f64, 2>::new(y[1], -3.0);
         let y0 = SVector::<f64, 2>::new(1.0, 2.0);
-        let a = try_step(&f, 0.0, &y0, &f(0.0, &y0), 0.7, Tolerance { rtol: 1e-14, atol: 1e-14 });
+        let a = try_step(&f, 0.0, &y0, &f(0.0, &y0), 0.7, &Tolerance { rtol: 1e-14, atol: 1e-14 }.into());
         let s = a.step.expect("exact step is accepted");
         for t in [0.1, 0.35, 0.7] {
             let exact = 1.0 + 2.0 * t - 1.5 * t * t;

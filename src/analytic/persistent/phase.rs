@@ -573,7 +573,14 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
     /// Integrates from the phase's start with first step size `h0` until the first event or `t_end`.
     pub fn run(&self, h0: f64, t_end: f64) -> PhaseResult {
         let sc = self.scene;
-        let tol = sc.analytic.contact_tolerance;
+        let tol = {
+            // The friction works (J) get the position tolerance times the force scale, the work a position error of
+            // `atol` makes under the scene's typical force; the motion's components get `atol` itself.
+            let t = sc.analytic.contact_tolerance;
+            let mut atol = SVector::<f64, DIM>::repeat(t.atol);
+            atol.rows_mut(6, DIM - 6).fill(t.atol * self.scale.force);
+            ode::Tolerances { rtol: t.rtol, atol }
+        };
         // The last right-hand side evaluated at the end of the step being tried (`attempt_end`): after an accepted
         // step, its stage at the new point (FSAL), which is also the end's probe and the next step's first stage
         // (the interpolant's stages, evaluated after it, lie inside the step). The interior stages where the
@@ -616,7 +623,7 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
             let hh = h.min(max_h).min(t_end - t);
             attempt_end.set(t + hh);
             stage_fails.set(([0.0; STAGE_FAILS], 0));
-            let attempt = ode::try_step(&f, t, &y, &here.deriv, hh, tol);
+            let attempt = ode::try_step(&f, t, &y, &here.deriv, hh, &tol);
             h = attempt.next_h;
             if !attempt.next_h.is_finite() || hh < 1e-15 {
                 end = PhaseEnd::Failed(format!("step size underflow at t = {t:.9} s"));

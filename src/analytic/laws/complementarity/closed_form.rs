@@ -120,75 +120,25 @@ impl Plan {
     /// results go to `out`.
     pub(super) fn solve(&self, rows: &[ContactRow], out: &mut [ContactForces]) -> ClosedForm {
         debug_assert_eq!(rows.len(), self.n);
-        let (s, k) = (self.s, self.k);
-        // Scaled directions p~_j, q~_j and the b of each unknown's equality.
-        let (mut p, mut q, mut b) =
-            ([Vector3::zeros(); MAX_UNKNOWNS], [Vector3::zeros(); MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
-        for (j, role) in self.roles[..k].iter().enumerate() {
-            (p[j], q[j], b[j]) = match *role {
-                Role::Normal { contact, slip } => {
-                    let wn = rows[contact].w_n.component_mul(&s);
-                    let qn = match slip {
-                        None => wn,
-                        Some(c) => wn + rows[contact].w_h.component_mul(&s) * c,
-                    };
-                    (wn, qn, rows[contact].b_n)
-                }
-                Role::Tangent { contact } => {
-                    let wh = rows[contact].w_h.component_mul(&s);
-                    (wh, wh, rows[contact].b_h)
-                }
-            };
-        }
-        let (p, q, b) = (&p[..k], &q[..k], &b[..k]);
-        let mut x = [0.0; MAX_UNKNOWNS];
-        let mut free: Option<[f64; MAX_UNKNOWNS]> = None;
-        // The motion in scaled coordinates, d~ = S^-1 M^-1 Q x.
-        let motion = match k {
-            0 => Vector3::zeros(),
-            1..=3 => {
-                let mut a = Matrix3::identity();
-                let mut rhs = Vector3::zeros();
-                for r in 0..k {
-                    rhs[r] = -b[r];
-                    for c in 0..k {
-                        a[(r, c)] = p[r].dot(&q[c]);
-                    }
-                }
-                let Some(sol) = direct_solve(&a, &rhs, k) else { return ClosedForm::Degenerate };
-                let residual = (a * sol - rhs).amax();
-                if residual > 1e-9 * (1.0 + rhs.amax()) {
-                    return ClosedForm::Inconsistent;
-                }
-                x[..3].copy_from_slice(sol.as_slice());
-                q.iter().zip(&x).fold(Vector3::zeros(), |m, (qc, xc)| m + qc * *xc)
-            }
-            _ => {
-                let gram = |a: &[Vector3<f64>]| a.iter().fold(Matrix3::zeros(), |g, v| g + v * v.transpose());
-                let (Some(gp), Some(gq)) = (well_conditioned_cholesky(gram(p)), well_conditioned_cholesky(gram(q)))
-                else {
-                    return ClosedForm::Degenerate;
-                };
-                let pb = p.iter().zip(b).fold(Vector3::zeros(), |m, (pj, bj)| m + pj * *bj);
-                let motion = -gp.solve(&pb);
-                let residual = p.iter().zip(b).map(|(pj, bj)| (pj.dot(&motion) + bj).abs()).fold(0.0, f64::max);
-                if residual > 1e-9 * (1.0 + b.iter().fold(0.0_f64, |m, v| m.max(v.abs()))) {
-                    return ClosedForm::Inconsistent;
-                }
-                let y = gq.solve(&motion);
-                for (xj, qj) in x.iter_mut().zip(q) {
-                    *xj = qj.dot(&y);
-                }
-                if k == 4 {
-                    free = Some(null_of_four(q));
-                }
-                motion
-            }
+        // The unknowns and the motion in scaled coordinates, d~ = S^-1 M^-1 Q x.
+        let solved = match self.k {
+            0 => Ok(([0.0; MAX_UNKNOWNS], Vector3::zeros())),
+            1 => self.direct::<1>(rows),
+            2 => self.direct::<2>(rows),
+            3 => self.direct::<3>(rows),
+            _ => self.redundant(rows),
         };
-        let delta = motion.component_mul(&s);
-        if let Some(v) = free {
+        let (mut x, motion) = match solved {
+            Ok(solved) => solved,
+            Err(answer) => return answer,
+        };
+        let delta = motion.component_mul(&self.s);
+        if self.k == 4 {
+            // The one free force combination v (Q~ v = 0): the forces move along it to the max-min slack point.
+            let q: [Vector3<f64>; 4] = std::array::from_fn(|j| self.direction(rows, j).1);
+            let v = null_of_four(&q);
             // The motion the free combination causes (zero up to round-off).
-            let dv = q.iter().zip(&v).fold(Vector3::zeros(), |m, (qj, vj)| m + qj * *vj).component_mul(&s);
+            let dv = q.iter().zip(&v).fold(Vector3::zeros(), |m, (qj, vj)| m + qj * *vj).component_mul(&self.s);
             let mut lines = [(0.0, 0.0); MAX_SLACKS];
             let m = self.slack_lines(rows, &x, &v, &dv, &delta, &mut lines);
             let z = best_shift(&lines[..m]);
@@ -206,7 +156,76 @@ impl Plan {
                 y_h: row.w_h.dot(&delta) + row.b_h,
             };
         }
-        ClosedForm::Solved(ModeOutcome { delta, margin, redundant: k > 3 })
+        ClosedForm::Solved(ModeOutcome { delta, margin, redundant: self.k > 3 })
+    }
+
+    /// Unknown `j`'s scaled constrained direction `p~_j`, force direction `q~_j` and the `b` of its equality.
+    #[inline(always)]
+    fn direction(&self, rows: &[ContactRow], j: usize) -> (Vector3<f64>, Vector3<f64>, f64) {
+        match self.roles[j] {
+            Role::Normal { contact, slip } => {
+                let wn = rows[contact].w_n.component_mul(&self.s);
+                let qn = match slip {
+                    None => wn,
+                    Some(c) => wn + rows[contact].w_h.component_mul(&self.s) * c,
+                };
+                (wn, qn, rows[contact].b_n)
+            }
+            Role::Tangent { contact } => {
+                let wh = rows[contact].w_h.component_mul(&self.s);
+                (wh, wh, rows[contact].b_h)
+            }
+        }
+    }
+
+    /// `K <= 3` unknowns: the `K x K` system `P~^T Q~ x = -b` solved directly.
+    #[inline(always)]
+    fn direct<const K: usize>(&self, rows: &[ContactRow]) -> Result<([f64; MAX_UNKNOWNS], Vector3<f64>), ClosedForm> {
+        let d: [_; K] = std::array::from_fn(|j| self.direction(rows, j));
+        let mut a = Matrix3::identity();
+        let mut rhs = Vector3::zeros();
+        for r in 0..K {
+            rhs[r] = -d[r].2;
+            for c in 0..K {
+                a[(r, c)] = d[r].0.dot(&d[c].1);
+            }
+        }
+        let sol = direct_solve(&a, &rhs, K).ok_or(ClosedForm::Degenerate)?;
+        let residual = (a * sol - rhs).amax();
+        if residual > 1e-9 * (1.0 + rhs.amax()) {
+            return Err(ClosedForm::Inconsistent);
+        }
+        let mut x = [0.0; MAX_UNKNOWNS];
+        x[..3].copy_from_slice(sol.as_slice());
+        Ok((x, d.iter().zip(&x).fold(Vector3::zeros(), |m, (dc, xc)| m + dc.1 * *xc)))
+    }
+
+    /// More than three unknowns with `P~` and `Q~` of rank 3: the motion from the least-squares equalities, then
+    /// the minimum-norm forces.
+    fn redundant(&self, rows: &[ContactRow]) -> Result<([f64; MAX_UNKNOWNS], Vector3<f64>), ClosedForm> {
+        let k = self.k;
+        let (mut p, mut q, mut b) =
+            ([Vector3::zeros(); MAX_UNKNOWNS], [Vector3::zeros(); MAX_UNKNOWNS], [0.0; MAX_UNKNOWNS]);
+        for j in 0..k {
+            (p[j], q[j], b[j]) = self.direction(rows, j);
+        }
+        let (p, q, b) = (&p[..k], &q[..k], &b[..k]);
+        let gram = |a: &[Vector3<f64>]| a.iter().fold(Matrix3::zeros(), |g, v| g + v * v.transpose());
+        let (Some(gp), Some(gq)) = (well_conditioned_cholesky(gram(p)), well_conditioned_cholesky(gram(q))) else {
+            return Err(ClosedForm::Degenerate);
+        };
+        let pb = p.iter().zip(b).fold(Vector3::zeros(), |m, (pj, bj)| m + pj * *bj);
+        let motion = -gp.solve(&pb);
+        let residual = p.iter().zip(b).map(|(pj, bj)| (pj.dot(&motion) + bj).abs()).fold(0.0, f64::max);
+        if residual > 1e-9 * (1.0 + b.iter().fold(0.0_f64, |m, v| m.max(v.abs()))) {
+            return Err(ClosedForm::Inconsistent);
+        }
+        let y = gq.solve(&motion);
+        let mut x = [0.0; MAX_UNKNOWNS];
+        for (xj, qj) in x.iter_mut().zip(q) {
+            *xj = qj.dot(&y);
+        }
+        Ok((x, motion))
     }
 
     /// Forces of contact `i` at unknowns `x` (linear: also the change along a free combination).
@@ -297,7 +316,8 @@ pub(super) fn solve(
 /// 1e-3`: `s_min >= |det| / s_max^(k-1)` and `s_max <= sqrt(k) c` give `s_min / s_max >= h rho^(k-1) / k^(k/2) >=
 /// 1.9e-8` for `k <= 3`.
 fn direct_solve(a: &Matrix3<f64>, rhs: &Vector3<f64>, k: usize) -> Option<Vector3<f64>> {
-    let norms = (0..k).map(|j| a.column(j).rows(0, k).norm());
+    // Beyond the block `a` is the identity: a column of the block is zero below it.
+    let norms = (0..k).map(|j| a.column(j).norm());
     let (lo, hi, product) = norms.fold((f64::INFINITY, 0.0_f64, 1.0), |(l, h, p), c| (l.min(c), h.max(c), p * c));
     let (c0, c1, c2) = (a.column(0).into_owned(), a.column(1).into_owned(), a.column(2).into_owned());
     let c12 = c1.cross(&c2);
@@ -320,7 +340,7 @@ fn well_conditioned_cholesky(g: Matrix3<f64>) -> Option<nalgebra::Cholesky<f64, 
 
 /// The unit vector `v` with `Q v = 0` for the four columns `q` of a rank-3 `Q`: `v_j = (-1)^j det(Q without
 /// column j)`, the Laplace expansion of a determinant with a repeated row.
-fn null_of_four(q: &[Vector3<f64>]) -> [f64; MAX_UNKNOWNS] {
+fn null_of_four(q: &[Vector3<f64>; 4]) -> [f64; MAX_UNKNOWNS] {
     let det = |a: usize, b: usize, d: usize| q[a].dot(&q[b].cross(&q[d]));
     let v = [det(1, 2, 3), -det(0, 2, 3), det(0, 1, 3), -det(0, 1, 2)];
     let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
