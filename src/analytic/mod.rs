@@ -18,6 +18,7 @@ mod joint;
 pub mod laws;
 pub(crate) mod ode;
 pub(crate) mod persistent;
+pub(crate) mod root;
 
 use nalgebra::{Vector2, Vector3};
 

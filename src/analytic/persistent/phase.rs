@@ -19,6 +19,7 @@ use super::{from_vector, scale, tangential_of, Closed, Segment};
 use crate::analytic::events::TIME_TOL;
 use crate::analytic::laws::complementarity::{ContactForces, ContactRow, ModePlan, Scale, State, MAX_CONTACTS};
 use crate::analytic::ode::{self, DenseStep};
+use crate::analytic::root;
 use crate::geometry::proximity::feature_gap_at;
 use crate::geometry::LineAt;
 use crate::model::BodyState;
@@ -37,6 +38,13 @@ const DIM_TWO: usize = 6 + 2;
 const GAP_PROBES: [f64; 3] = [0.25, 0.5, 0.75];
 /// Room for the stages of a step that fall inside it (the integrator's and its interpolant's: 13 of 16).
 const STAGE_FAILS: usize = ode::STAGES;
+
+/// What ends a phase: an event function below its floor (its index), or a feature not in contact below a line.
+#[derive(Clone, Copy, Debug)]
+enum Failure {
+    Event(usize),
+    Dip(Dip),
+}
 
 /// A feature not in contact found below a line.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -318,9 +326,23 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
     /// The gaps of the features not in contact with the line `pl` at its instant `at`, folded into `c`.
     /// A feature's gap is `n . (x - o) + (R^T n) . s` for its body point `s` (`g_N` of eq. (4)).
     fn watch(&self, s: &BodyState, rot: &Rotation2<f64>, pl: &PhaseLine, at: &LineAt, c: &mut Clearance) {
+        self.watch_features(s, rot, pl, at, pl.watched.iter(), c);
+    }
+
+    /// [`Phase::watch`] for some of the line's watched features.
+    #[inline(always)]
+    fn watch_features<'w>(
+        &self,
+        s: &BodyState,
+        rot: &Rotation2<f64>,
+        pl: &PhaseLine,
+        at: &LineAt,
+        watched: impl Iterator<Item = &'w Watched>,
+        c: &mut Clearance,
+    ) {
         let base = at.signed_distance(&s.position);
         let u = rot.inverse() * at.line.normal;
-        for w in &pl.watched {
+        for w in watched {
             let Some(p) = w.vertex.or_else(|| self.scene.body.shape.feature_point(w.feature, -u)) else { continue };
             let gap = base + u.dot(&p.coords);
             c.gap = c.gap.min(gap);
@@ -427,101 +449,107 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
         ForceSample { t, forces, work: self.work_of(y) }
     }
 
-    /// How far the phase is from its end at one evaluation, one continuous number that is `>= 0` where the phase
-    /// holds: the smallest of the event functions above their floors and of the gaps of the features not in
-    /// contact (mixed units; only its zero matters).
-    fn distance(&self, e: &Eval<DIM>) -> f64 {
-        let events = e.events[..e.events_len].iter().zip(&self.floors[..self.floors_len]).map(|(v, f)| v - f);
-        events.fold(e.clearance.gap, f64::min)
+    /// Event function `j` above its floor at an evaluation (`-inf` where the states' equalities had no solution).
+    fn event_margin(&self, e: &Eval<DIM>, j: usize) -> f64 {
+        if j < e.events_len {
+            e.events[j] - self.floors[j]
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+
+    /// What fails at an evaluation where the phase does not hold: the first event function below its floor, else
+    /// the deepest feature below a line.
+    fn failure(&self, e: &Eval<DIM>) -> Option<Failure> {
+        (0..self.floors_len.min(e.events_len))
+            .find(|&j| !(self.event_margin(e, j) >= 0.0))
+            .map(Failure::Event)
+            .or(e.clearance.dip.map(Failure::Dip))
+    }
+
+    /// The gap of feature `feature` (not in contact) to obstacle `line` at `(t, y)`; `inf` where the feature does
+    /// not face it.
+    fn gap_of(&self, t: f64, y: &SVector<f64, DIM>, line: usize, feature: Feature) -> f64 {
+        let s = from_vector(y);
+        let rot = s.rotation();
+        let at = self.scene.obstacles[line].at_time(t);
+        let mut c = Clearance { dip: None, gap: f64::INFINITY };
+        let pl = &self.lines[line];
+        self.watch_features(&s, &rot, pl, &at, pl.watched.iter().filter(|w| w.feature == feature), &mut c);
+        c.gap
     }
 
     /// The end of the phase inside a step: from `good = (t, eval)` where it holds to `bad` where it does not,
     /// the last time it holds, within [`TIME_TOL`] of the first time it does not.
     ///
-    /// Brent's method (R. P. Brent, "Algorithms for Minimization without Derivatives", 1973, ch. 4, procedure
-    /// `zero`) on [`Phase::distance`], signed by [`Phase::holds`]: inverse quadratic or secant steps where they
-    /// fall well inside the bracket, bisection otherwise, and steps of at least `TIME_TOL / 2` so that the
-    /// bracket closes from both sides (about 8 evaluations from a step's width to 1e-13 s, against 14 for the
-    /// Illinois regula falsi it replaces). If `good` does not hold (a phase starting at round-off outside its
-    /// states), bisection on `holds` alone.
-    fn locate(&self, step: &DenseStep<DIM>, good: (f64, Eval<DIM>), bad: (f64, Eval<DIM>)) -> f64 {
-        // Positive where the phase holds, negative where not; finite, so that interpolation never sees inf.
-        let value = |e: &Eval<DIM>| {
-            let d = self.distance(e);
-            let d = if d.is_nan() { 0.0 } else { d.clamp(-1e300, 1e300) };
-            if self.holds(e) {
-                d.max(f64::MIN_POSITIVE)
+    /// The condition that fails at `bad` (one event function, or one feature's gap) is a smooth function of
+    /// time, and its end is found by Brent's method ([`root::last_positive`]; about 5 evaluations from a step's
+    /// width to 1e-13 s, where the minimum of all conditions, a kinked function, took about 9); a gap needs
+    /// geometry only, no contact forces. If another condition fails at that end, it failed earlier: its end is
+    /// found the same way. If `good` does not hold (a phase starting at round-off outside its states), bisection
+    /// on [`Phase::holds`].
+    fn locate(&self, step: &DenseStep<DIM>, good: (f64, Eval<DIM>), mut bad: (f64, Eval<DIM>)) -> f64 {
+        // Positive where the condition holds, negative where not; finite, so that interpolation never sees inf.
+        let signed = |v: f64| {
+            if v >= 0.0 {
+                v.clamp(f64::MIN_POSITIVE, 1e300)
+            } else if v < 0.0 {
+                v.clamp(-1e300, -f64::MIN_POSITIVE)
             } else {
-                d.min(-f64::MIN_POSITIVE)
+                -f64::MIN_POSITIVE
             }
         };
-        let at = |t: f64| value(&self.eval(t, &step.at(t), None));
-        let (mut a, mut b) = (good.0, bad.0);
-        let (mut fa, mut fb) = (value(&good.1), value(&bad.1));
-        if fa < 0.0 {
-            for _ in 0..400 {
-                let z = 0.5 * (a + b);
-                if b - a <= TIME_TOL || !(z > a && z < b) {
-                    break;
-                }
-                if at(z) > 0.0 {
-                    a = z;
-                } else {
-                    b = z;
-                }
-            }
-            return a;
-        }
-        let (mut c, mut fc) = (b, fb);
-        let (mut d, mut e) = (b - a, b - a);
-        for _ in 0..400 {
-            if (fb > 0.0) == (fc > 0.0) {
-                (c, fc) = (a, fa);
-                (d, e) = (b - a, b - a);
-            }
-            if fc.abs() < fb.abs() {
-                (a, b, c) = (b, c, b);
-                (fa, fb, fc) = (fb, fc, fb);
-            }
-            let tol1 = (0.5 * TIME_TOL).max(2.0 * f64::EPSILON * b.abs());
-            let xm = 0.5 * (c - b);
-            if xm.abs() <= tol1 {
-                break;
-            }
-            if e.abs() >= tol1 && fa.abs() > fb.abs() {
-                let s = fb / fa;
-                let (mut p, mut q) = if a == c {
-                    (2.0 * xm * s, 1.0 - s)
-                } else {
-                    let (q, r) = (fa / fc, fb / fc);
-                    (s * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0)), (q - 1.0) * (r - 1.0) * (s - 1.0))
+        if self.holds(&good.1) {
+            // Each round ends a different condition (at most one per event function and per watched feature).
+            for _ in 0..self.floors_len + self.lines.iter().map(|l| l.watched.len()).sum::<usize>() {
+                let Some(fail) = self.failure(&bad.1) else { break };
+                // The latest evaluation where the condition held: Brent's answer, when it is an evaluation.
+                let mut held: Option<(f64, Eval<DIM>)> = None;
+                let end = match fail {
+                    Failure::Event(j) => {
+                        let value = |t: f64| {
+                            let e = self.eval(t, &step.at(t), None);
+                            let v = signed(self.event_margin(&e, j));
+                            if v > 0.0 {
+                                held = Some((t, e));
+                            }
+                            v
+                        };
+                        let ends = (
+                            (good.0, signed(self.event_margin(&good.1, j))),
+                            (bad.0, signed(self.event_margin(&bad.1, j))),
+                        );
+                        root::last_positive(value, ends.0, ends.1, TIME_TOL)
+                    }
+                    Failure::Dip(d) => {
+                        let gap = |t: f64| signed(self.gap_of(t, &step.at(t), d.line, d.feature));
+                        root::last_positive(gap, (good.0, gap(good.0)), (bad.0, signed(d.gap)), TIME_TOL)
+                    }
                 };
-                if p > 0.0 {
-                    q = -q;
+                let e = match held {
+                    Some((t, e)) if t == end => e,
+                    _ if end == good.0 => good.1,
+                    _ => self.eval(end, &step.at(end), None),
+                };
+                if self.holds(&e) {
+                    return end;
                 }
-                p = p.abs();
-                if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
-                    (e, d) = (d, p / q);
-                } else {
-                    (d, e) = (xm, xm);
-                }
-            } else {
-                (d, e) = (xm, xm);
+                bad = (end, e);
             }
-            (a, fa) = (b, fb);
-            let next = b + if d.abs() > tol1 { d } else { tol1.copysign(xm) };
-            if next == b {
+        }
+        let (mut a, mut b) = (good.0, bad.0);
+        for _ in 0..400 {
+            let z = 0.5 * (a + b);
+            if b - a <= TIME_TOL || !(z > a && z < b) {
                 break;
             }
-            b = next;
-            fb = at(b);
+            if self.holds(&self.eval(z, &step.at(z), None)) {
+                a = z;
+            } else {
+                b = z;
+            }
         }
-        // b and c bracket the end: the one where the phase holds.
-        if fb > 0.0 {
-            b
-        } else {
-            c
-        }
+        a
     }
 
     /// The first point of an accepted step where the phase no longer holds, with the last point before it where
