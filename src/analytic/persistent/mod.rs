@@ -165,8 +165,21 @@ pub fn project_velocity(scene: &Scene, t: f64, s: &BodyState, closed: &[(Closed,
     }
     let Some(chol) = m_inv.cholesky().filter(|_| any) else { return *s };
     let l = chol.l();
-    let gram = l.transpose() * jtj * l;
-    let Ok(z) = gram.svd(true, true).solve(&(l.transpose() * jtr), 1e-12) else { return *s };
+    let (gram, rhs) = (l.transpose() * jtj * l, l.transpose() * jtr);
+    // Full rank with every singular value above the cut (`s_min >= det / s_max^2 >= det / tr^2`): the inverse,
+    // by Cholesky. Otherwise the pseudo-inverse, by SVD.
+    let full = gram.cholesky().filter(|c| {
+        let d = c.l_dirty().diagonal();
+        let det = (d[0] * d[1] * d[2]).powi(2);
+        det >= 1e-11 * gram.trace().powi(2)
+    });
+    let z = match full {
+        Some(c) => c.solve(&rhs),
+        None => match gram.svd(true, true).solve(&rhs, 1e-12) {
+            Ok(z) => z,
+            Err(_) => return *s,
+        },
+    };
     s.with_qdot(&(s.qdot() - l * z))
 }
 

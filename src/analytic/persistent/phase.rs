@@ -2,12 +2,13 @@
 //! [`ode`]) until the first event ([`super`] has the model).
 //!
 //! Cost: one right-hand side per Runge-Kutta stage (fifteen per accepted step with the interpolant's three,
-//! FSAL), about eight more to bracket an event to [`TIME_TOL`] (Brent's method), one per force sample. Events
+//! FSAL), about five more to bracket an event to [`TIME_TOL`] (Brent's method on the condition that fails;
+//! one for a feature reaching a line, whose gap is geometry, to check the others there), one per force sample. Events
 //! are looked for at the step's end, at its thirteen interior stages (their state events: margin, slip velocity,
 //! and the features' gaps; the stages' own states, confirmed on the dense output before they count) and at
 //! a quarter, a half and three quarters of the step on the dense output (the gaps of the features not in contact,
 //! from geometry alone). Sixteen points per step of about 1.5 ms on the wedged damper: sparser in time than the
-//! seven per 0.24 ms step of Dormand-Prince 5(4) before: a feature that dips under a line and comes back within
+//! seven per 0.24 ms step of Dormand-Prince 5(4) before it: a feature that dips under a line and comes back within
 //! about a sixteenth of a step is not seen.
 
 use std::cell::Cell;
@@ -633,12 +634,14 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
         let max_h = (10.0 * dt_sample).min(0.01);
         let mut y = self.y0;
         let (mut t, mut h) = (self.t0, h0);
-        let mut steps = Vec::new();
+        // Phases are short (the wedged damper: 2.5 steps, 5 samples on average): room for most at once.
+        let mut steps = Vec::with_capacity(4);
         let (mut max_error, mut max_drift): (f64, f64) = (0.0, 0.0);
         let mut next_sample = (self.t0 / dt_sample).floor() * dt_sample + dt_sample;
         // The evaluation at (t, y).
         let mut here = self.start;
-        let mut samples = vec![self.sample_of(t, &y, &here, &self.start_forces)];
+        let mut samples = Vec::with_capacity(8);
+        samples.push(self.sample_of(t, &y, &here, &self.start_forces));
         let mut end = PhaseEnd::Duration;
         let mut guard = 0usize;
         let mut rejected = false;

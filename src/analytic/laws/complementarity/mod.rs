@@ -182,34 +182,44 @@ pub fn solve(m_inv: &Matrix3<f64>, rows: &[ContactRow], scale: Scale) -> Answer 
     let options: Vec<Vec<State>> = rows.iter().map(choices).collect();
     let total: usize = options.iter().map(Vec::len).product();
     let tol = 1e-9 * scale.force;
-    let mut found: Vec<Solution> = Vec::new();
     let mut states = vec![State::Open; rows.len()];
-    let mut forces = vec![ContactForces::default(); rows.len()];
-    for mut code in 0..total {
+    let combination = |mut code: usize, states: &mut [State]| {
         for (s, o) in states.iter_mut().zip(&options) {
             *s = o[code % o.len()];
             code /= o.len();
         }
+    };
+    let mut forces = vec![ContactForces::default(); rows.len()];
+    // Per distinct motion, the admissible combination with the largest margin (its code and outcome); the
+    // solutions are built for these alone.
+    let mut found: Vec<(usize, ModeOutcome)> = Vec::new();
+    for code in 0..total {
+        combination(code, &mut states);
         let Some(sol) = solve_mode(m_inv, rows, &states, scale, &mut forces) else { continue };
         if sol.margin < -tol {
             continue;
         }
-        let same = |a: &Solution| (a.delta - sol.delta).amax() <= 1e-9 * (1.0 + sol.delta.amax());
-        match found.iter_mut().find(|f| same(f)) {
-            Some(f) if f.margin < sol.margin => *f = Solution::new(&states, &forces, sol),
+        let same = |a: &ModeOutcome| (a.delta - sol.delta).amax() <= 1e-9 * (1.0 + sol.delta.amax());
+        match found.iter_mut().find(|(_, f)| same(f)) {
+            Some(f) if f.1.margin < sol.margin => *f = (code, sol),
             Some(_) => {}
-            None => found.push(Solution::new(&states, &forces, sol)),
+            None => found.push((code, sol)),
         }
     }
-    found.sort_by(|a, b| b.margin.total_cmp(&a.margin));
+    found.sort_by(|a, b| b.1.margin.total_cmp(&a.1.margin));
+    let mut solution = |(code, _): (usize, ModeOutcome)| {
+        combination(code, &mut states);
+        let sol = solve_mode(m_inv, rows, &states, scale, &mut forces).expect("solved before");
+        Solution::new(&states, &forces, sol)
+    };
     // Two motions both strictly admissible are an indeterminacy; one at the boundary of its state (margin ~ 0,
     // as at a transition) is the state being left.
     let strict = 1e-6 * scale.force;
     match found.len() {
         0 => Answer::Inconsistent,
-        1 => Answer::Unique(found.remove(0)),
-        _ if found[1].margin > strict => Answer::Indeterminate(found),
-        _ => Answer::Unique(found.remove(0)),
+        1 => Answer::Unique(solution(found[0])),
+        _ if found[1].1.margin > strict => Answer::Indeterminate(found.into_iter().map(solution).collect()),
+        _ => Answer::Unique(solution(found[0])),
     }
 }
 
