@@ -2,10 +2,12 @@
 //! several steps beside the closed form (run time here, error printed once before measuring), and, in the
 //! `contact` group, persistent contact (a box sliding to rest; the wedged damper with a vibrating platform over
 //! its 0.5 s and over 2 s) with the exact model and the engine side by side on the same scene
-//! (`contact/<scene>/exact` against `contact/<scene>/engine`).
+//! (`contact/<scene>/exact` against `contact/<scene>/engine`), and before each pair the median ratio of 101
+//! alternating runs of the two.
 
 use std::hint::black_box;
 use std::path::Path;
+use std::time::Instant;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -43,6 +45,27 @@ friction = "none"
 restitution = 1.0
 "#
     ))
+}
+
+/// Medians of `n` runs of each side taken alternately, and the median of their ratios: a shared machine's
+/// slow spells then fall on both sides alike (criterion measures one side after the other).
+fn interleaved(s: &Scene, opts: &impact_xcheck::engine::EngineOptions, n: usize) -> (f64, f64, f64) {
+    let time = |f: &dyn Fn()| {
+        let t = Instant::now();
+        f();
+        t.elapsed().as_secs_f64()
+    };
+    let (mut exact, mut engine, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..n {
+        let a = time(&|| drop(black_box(simulate(black_box(s)))));
+        let b = time(&|| drop(black_box(impact_xcheck::engine::simulate(black_box(s), opts))));
+        (exact.push(a), engine.push(b), ratio.push(a / b));
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    (median(&mut exact), median(&mut engine), median(&mut ratio))
 }
 
 fn bench(c: &mut Criterion) {
@@ -86,8 +109,14 @@ fn bench(c: &mut Criterion) {
             r.stats.contact_max_error,
             r.stats.contact_max_drift
         );
-        g.bench_function(format!("{name}/exact"), |b| b.iter(|| simulate(black_box(&s))));
         let opts = impact_xcheck::engine::EngineOptions::default();
+        let (exact, engine, ratio) = interleaved(&s, &opts, 101);
+        println!(
+            "{name}: interleaved, median of 101 alternating runs: exact {:.3} ms, engine {:.3} ms, exact / engine {ratio:.3}",
+            exact * 1e3,
+            engine * 1e3
+        );
+        g.bench_function(format!("{name}/exact"), |b| b.iter(|| simulate(black_box(&s))));
         g.bench_function(format!("{name}/engine"), |b| {
             b.iter(|| impact_xcheck::engine::simulate(black_box(&s), &opts))
         });

@@ -285,4 +285,31 @@ mod tests {
             assert!((s.at(t)[0] - exact).abs() < 1e-14);
         }
     }
+
+    #[test]
+    fn each_component_is_held_to_its_own_absolute_tolerance() {
+        // A slow oscillator (components 0, 1: 1 rad/s, amplitude 1) beside a fast one (2, 3: 20 rad/s, amplitude
+        // 5e-5, so that its absolute floor is what binds): with a loose floor on the fast pair the steps are the
+        // slow pair's; with a tight one they are the fast pair's, whatever the slow pair's floor.
+        let f = |_t: f64, y: &SVector<f64, 4>| SVector::<f64, 4>::new(y[1], -y[0], y[3], -400.0 * y[2]);
+        let steps = |atol: [f64; 4]| {
+            let tol = Tolerances { rtol: 1e-10, atol: SVector::<f64, 4>::from(atol) };
+            let (mut t, mut y, mut h, mut n): (f64, _, f64, usize) =
+                (0.0, SVector::<f64, 4>::new(1.0, 0.0, 0.0, 1e-3), 1e-3, 0);
+            while t < 2.0 {
+                let a = try_step(&f, t, &y, &f(t, &y), h.min(2.0 - t), &tol);
+                h = a.next_h;
+                let Some(s) = a.step else { continue };
+                (t, y, n) = (s.t1(), s.end(), n + 1);
+            }
+            n
+        };
+        let (all_tight, fast_loose, slow_loose) =
+            (steps([1e-12; 4]), steps([1e-12, 1e-12, 1.0, 1.0]), steps([1.0, 1.0, 1e-12, 1e-12]));
+        println!(
+            "all floors 1e-12: {all_tight} steps; fast pair's floor 1: {fast_loose}; slow pair's floor 1: {slow_loose}"
+        );
+        assert!(fast_loose < all_tight / 4, "the fast pair's loose floor must free the steps");
+        assert!(slow_loose == all_tight, "the fast pair sets the steps when its floor is tight");
+    }
 }
