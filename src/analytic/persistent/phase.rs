@@ -33,6 +33,8 @@ use crate::scene::Scene;
 const DIM_MAX: usize = 6 + MAX_CONTACTS;
 /// The state length of a phase on at most two obstacles (the damper in its V, a box on a floor).
 const DIM_TWO: usize = 6 + 2;
+/// The closed contacts such a phase holds in its fixed-size buffers without the general sizes (two per line).
+const CONTACTS_FOUR: usize = 4;
 
 /// The dense-output points (fractions of a step) where the features not in contact are checked, besides the
 /// step's thirteen interior stages (16 points per step in all; each probe costs about 2 % of a step).
@@ -160,10 +162,10 @@ pub fn run(
     let mut lines: Vec<usize> = closed.iter().map(|(c, _)| c.line).collect();
     lines.sort_unstable();
     lines.dedup();
-    if lines.len() <= DIM_TWO - 6 {
-        Ok(Phase::<DIM_TWO>::new(scene, closed, t0, s0, work0)?.run(h0, t_end))
+    if lines.len() <= DIM_TWO - 6 && closed.len() <= CONTACTS_FOUR {
+        Ok(Phase::<DIM_TWO, CONTACTS_FOUR>::new(scene, closed, t0, s0, work0)?.run(h0, t_end))
     } else {
-        Ok(Phase::<DIM_MAX>::new(scene, closed, t0, s0, work0)?.run(h0, t_end))
+        Ok(Phase::<DIM_MAX, MAX_CONTACTS>::new(scene, closed, t0, s0, work0)?.run(h0, t_end))
     }
 }
 
@@ -183,13 +185,13 @@ struct Watched {
 }
 
 /// One phase of persistent contact with fixed contact states, until the first event; `DIM` is `6 +` the number
-/// of obstacles it can hold.
-pub struct Phase<'a, const DIM: usize> {
+/// of obstacles it can hold, `NC` the number of closed contacts (the sizes of its per-evaluation buffers).
+pub struct Phase<'a, const DIM: usize, const NC: usize> {
     scene: &'a Scene,
     closed: Vec<(Closed, State)>,
     /// The states of `closed`, and the slot of each one's obstacle among the integrated friction works.
-    states: [State; MAX_CONTACTS],
-    slot: [usize; MAX_CONTACTS],
+    states: [State; NC],
+    slot: [usize; NC],
     /// The obstacle of each friction-work slot.
     slot_line: Vec<usize>,
     lines: Vec<PhaseLine>,
@@ -208,10 +210,10 @@ pub struct Phase<'a, const DIM: usize> {
     evaluations: Cell<usize>,
     /// The evaluation at the start and its forces.
     start: Eval<DIM>,
-    start_forces: [ContactForce; MAX_CONTACTS],
+    start_forces: [ContactForce; NC],
 }
 
-impl<'a, const DIM: usize> Phase<'a, DIM> {
+impl<'a, const DIM: usize, const NC: usize> Phase<'a, DIM, NC> {
     /// A phase of `closed` contacts (with their states) starting at `(t0, s0)` with friction work per obstacle
     /// `work0`; at most [`MAX_CONTACTS`].
     pub fn new(
@@ -221,13 +223,13 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
         s0: &BodyState,
         work0: &[f64],
     ) -> Result<Self, String> {
-        if closed.len() > MAX_CONTACTS {
+        if closed.len() > NC {
             return Err(format!(
-                "{} contacts closed at once at t = {t0:.9} s: persistent contact takes at most {MAX_CONTACTS}",
+                "{} contacts closed at once at t = {t0:.9} s: persistent contact takes at most {NC}",
                 closed.len()
             ));
         }
-        let (mut states, mut slot) = ([State::Open; MAX_CONTACTS], [0; MAX_CONTACTS]);
+        let (mut states, mut slot) = ([State::Open; NC], [0; NC]);
         let mut slot_line = Vec::new();
         for (i, &(c, st)) in closed.iter().enumerate() {
             states[i] = st;
@@ -298,9 +300,9 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
                 clearance: Clearance { dip: None, gap: f64::INFINITY },
                 drift: 0.0,
             },
-            start_forces: [ContactForce::default(); MAX_CONTACTS],
+            start_forces: [ContactForce::default(); NC],
         };
-        let mut forces = [ContactForce::default(); MAX_CONTACTS];
+        let mut forces = [ContactForce::default(); NC];
         let start = phase.eval(t0, &y0, Some(&mut forces));
         for (i, (f, v)) in phase.floors.iter_mut().zip(&start.events[..start.events_len]).enumerate() {
             *f = v.min(0.0) - if i == 0 { 1e-10 } else { 1e-12 };
@@ -367,14 +369,14 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
     }
 
     /// The right-hand side, event functions and clearance at `(t, y)`; the contact forces into `forces` if given.
-    fn eval(&self, t: f64, y: &SVector<f64, DIM>, forces: Option<&mut [ContactForce; MAX_CONTACTS]>) -> Eval<DIM> {
+    fn eval(&self, t: f64, y: &SVector<f64, DIM>, forces: Option<&mut [ContactForce; NC]>) -> Eval<DIM> {
         self.evaluations.set(self.evaluations.get() + 1);
         let sc = self.scene;
         let n = self.closed.len();
         let s = from_vector(y);
         let rot = s.rotation();
-        let mut rows = [ContactRow::default(); MAX_CONTACTS];
-        let mut slips = [0.0; MAX_CONTACTS];
+        let mut rows = [ContactRow::default(); NC];
+        let mut slips = [0.0; NC];
         let (mut faced, mut drift) = (0, 0.0_f64);
         let mut clearance = Clearance { dip: None, gap: f64::INFINITY };
         for pl in &self.lines {
@@ -406,7 +408,7 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
             clearance,
             drift,
         };
-        let mut out = [ContactForces::default(); MAX_CONTACTS];
+        let mut out = [ContactForces::default(); NC];
         if faced == n {
             if let Some(sol) = self.mode.solve(&rows[..n], &mut out[..n]) {
                 e.solved = true;
@@ -434,18 +436,12 @@ impl<'a, const DIM: usize> Phase<'a, DIM> {
 
     /// The forces and friction work at `(t, y)`.
     fn sample(&self, t: f64, y: &SVector<f64, DIM>) -> ForceSample {
-        let mut forces = [ContactForce::default(); MAX_CONTACTS];
+        let mut forces = [ContactForce::default(); NC];
         let e = self.eval(t, y, Some(&mut forces));
         self.sample_of(t, y, &e, &forces)
     }
 
-    fn sample_of(
-        &self,
-        t: f64,
-        y: &SVector<f64, DIM>,
-        e: &Eval<DIM>,
-        forces: &[ContactForce; MAX_CONTACTS],
-    ) -> ForceSample {
+    fn sample_of(&self, t: f64, y: &SVector<f64, DIM>, e: &Eval<DIM>, forces: &[ContactForce; NC]) -> ForceSample {
         let forces = if e.solved { forces[..self.closed.len()].to_vec() } else { Vec::new() };
         ForceSample { t, forces, work: self.work_of(y) }
     }

@@ -316,17 +316,29 @@ pub(super) fn solve(
 /// 1e-3`: `s_min >= |det| / s_max^(k-1)` and `s_max <= sqrt(k) c` give `s_min / s_max >= h rho^(k-1) / k^(k/2) >=
 /// 1.9e-8` for `k <= 3`.
 fn direct_solve(a: &Matrix3<f64>, rhs: &Vector3<f64>, k: usize) -> Option<Vector3<f64>> {
-    // Beyond the block `a` is the identity: a column of the block is zero below it. The bounds are compared
-    // squared (no square roots on the path of every right-hand side).
+    // Beyond the block `a` is the identity: a column of the block is zero below it, and its determinant and
+    // Cramer's rule are those of the block (written out for one and two unknowns, the phases' usual cases).
+    // The bounds are compared squared (no square roots on the path of every right-hand side).
     let norms2 = (0..k).map(|j| a.column(j).norm_squared());
     let (lo2, hi2, product2) = norms2.fold((f64::INFINITY, 0.0_f64, 1.0), |(l, h, p), c| (l.min(c), h.max(c), p * c));
-    let (c0, c1, c2) = (a.column(0).into_owned(), a.column(1).into_owned(), a.column(2).into_owned());
-    let c12 = c1.cross(&c2);
-    let det = c0.dot(&c12);
-    if !(hi2 > 0.0 && lo2 >= 1e-4 * hi2 && det * det >= 1e-6 * product2) {
-        return None;
+    let safe = |det: f64| hi2 > 0.0 && lo2 >= 1e-4 * hi2 && det * det >= 1e-6 * product2;
+    match k {
+        1 => safe(a[(0, 0)]).then(|| Vector3::new(rhs[0] / a[(0, 0)], 0.0, 0.0)),
+        2 => {
+            let det = a[(0, 0)] * a[(1, 1)] - a[(1, 0)] * a[(0, 1)];
+            safe(det).then(|| {
+                let x0 = rhs[0] * a[(1, 1)] - rhs[1] * a[(0, 1)];
+                let x1 = a[(0, 0)] * rhs[1] - a[(1, 0)] * rhs[0];
+                Vector3::new(x0 / det, x1 / det, 0.0)
+            })
+        }
+        _ => {
+            let (c0, c1, c2) = (a.column(0).into_owned(), a.column(1).into_owned(), a.column(2).into_owned());
+            let c12 = c1.cross(&c2);
+            let det = c0.dot(&c12);
+            safe(det).then(|| Vector3::new(rhs.dot(&c12), c0.dot(&rhs.cross(&c2)), c0.dot(&c1.cross(rhs))) / det)
+        }
     }
-    Some(Vector3::new(rhs.dot(&c12), c0.dot(&rhs.cross(&c2)), c0.dot(&c1.cross(rhs))) / det)
 }
 
 /// The Cholesky factor of the Gram matrix `g = A A^T` of a `3 x k` matrix, if `A` has a condition number below
