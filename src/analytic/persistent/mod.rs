@@ -204,29 +204,11 @@ pub fn touching(scene: &Scene, t: f64, s: &BodyState) -> Vec<Closed> {
 mod tests {
     use super::*;
 
-    /// A 0.4 m x 0.2 m box (m = 2 kg, I = 0.05 kg m^2) lying flat on the floor, moving off it.
+    /// The reference scene's 0.4 m x 0.2 m box (m = 1 kg, I = 1/60 kg m^2) lying flat on the floor, given a
+    /// velocity off it.
     fn box_on_floor() -> (Scene, BodyState, Vec<Closed>) {
-        let text = r#"
-            name = "box"
-            duration = 1.0
-            gravity = [0.0, -9.81]
-            [body]
-            mass = 2.0
-            inertia = 0.05
-            position = [0.0, 0.1]
-            shape = { kind = "box", half_extents = [0.2, 0.1] }
-            [[obstacles]]
-            name = "floor"
-            kind = "line"
-            point = [0.0, 0.0]
-            direction = [1.0, 0.0]
-            [contact]
-            law = "newton"
-            friction = "coulomb"
-            restitution = 0.0
-            mu = 0.3
-        "#;
-        let scene = Scene::parse(text, std::path::Path::new("box.toml")).unwrap();
+        let text = include_str!("../../../reference/scenes/box-slide-to-rest.toml");
+        let scene = Scene::parse(text, std::path::Path::new("box-slide-to-rest.toml")).unwrap();
         let mut s = BodyState {
             position: nalgebra::Point2::new(0.0, 0.1),
             angle: 0.0,
@@ -250,11 +232,12 @@ mod tests {
         // Both corners stick: four equalities of rank three hold the box still.
         let stuck = with([State::Stick, State::Stick]);
         println!("stick, stick: {stuck:?}");
-        assert!(stuck.amax() < 1e-15);
+        // Round-off of unit-size velocities (the corners' rows are solved, not cancelled exactly).
+        assert!(stuck.amax() < 1e-14);
         // Both slip: the normal rows (vy -+ 0.2 omega = 0) fix vy and omega, and vx is not touched.
         let sliding = with([State::Slip(1.0), State::Slip(1.0)]);
         println!("slip, slip: {sliding:?}");
-        assert!((sliding - Vector3::new(0.7, 0.0, 0.0)).amax() < 1e-15);
+        assert!((sliding - Vector3::new(0.7, 0.0, 0.0)).amax() < 1e-14);
         // One corner: dq = -M^-1 w (w . q') / (w^T M^-1 w) for its normal row w = (0, 1, r_x).
         let one = [(closed[0], State::Slip(1.0)), (closed[1], State::Open)];
         let r_x = kinematics(&scene, 0.0, &s, closed[0], Tangential::Free).unwrap().row.w_n.z;
