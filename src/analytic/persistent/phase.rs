@@ -1,15 +1,15 @@
 //! One phase of persistent contact: fixed contact states, integrated by Dormand-Prince 8(5,3) (DOP853, see
 //! [`ode`]) until the first event ([`super`] has the model).
 //!
-//! Cost: one right-hand side per Runge-Kutta stage (fifteen per accepted step with the interpolant's three,
-//! FSAL), about five more to bracket an event to [`TIME_TOL`] (Brent's method on the condition that fails;
-//! one for a feature reaching a line, whose gap is geometry, to check the others there), one per force sample. Events
-//! are looked for at the step's end, at its thirteen interior stages (their state events: margin, slip velocity,
-//! and the features' gaps; the stages' own states, confirmed on the dense output before they count) and at
-//! a quarter, a half and three quarters of the step on the dense output (the gaps of the features not in contact,
-//! from geometry alone). Sixteen points per step of about 1.5 ms on the wedged damper: sparser in time than the
-//! seven per 0.24 ms step of Dormand-Prince 5(4) before it: a feature that dips under a line and comes back within
-//! about a sixteenth of a step is not seen.
+//! Cost: one right-hand side per Runge-Kutta stage (fifteen per accepted step with the interpolant's three, FSAL),
+//! about five more to bracket an event to [`TIME_TOL`] (Brent's method on the condition that fails; one for a
+//! feature reaching a line, whose gap is geometry, to check the others there), one per force sample. Events are
+//! looked for at the step's end, at its thirteen interior stages (their state events: margin, slip velocity, and the
+//! features' gaps; the stages' own states, confirmed on the dense output before they count) and at a quarter, a half
+//! and three quarters of the step on the dense output (the gaps of the features not in contact, from geometry
+//! alone). Sixteen points per step of about 1.5 ms on the wedged damper: sparser in time than the seven per 0.24 ms
+//! step of Dormand-Prince 5(4) before it: a feature that dips under a line and comes back within about a sixteenth
+//! of a step is not seen.
 
 use std::cell::Cell;
 
@@ -215,7 +215,7 @@ pub struct Phase<'a, const DIM: usize, const NC: usize> {
 
 impl<'a, const DIM: usize, const NC: usize> Phase<'a, DIM, NC> {
     /// A phase of `closed` contacts (with their states) starting at `(t0, s0)` with friction work per obstacle
-    /// `work0`; at most [`MAX_CONTACTS`].
+    /// `work0`; at most `NC` contacts on at most `DIM - 6` obstacles.
     pub fn new(
         scene: &'a Scene,
         closed: Vec<(Closed, State)>,
