@@ -602,9 +602,9 @@ impl<'a, const DIM: usize, const NC: usize> Phase<'a, DIM, NC> {
             // The friction works (J) get the position tolerance times the force scale, the work a position error of
             // `atol` makes under the scene's typical force; the motion's components get `atol` itself.
             let t = sc.analytic.contact_tolerance;
-            let mut atol = SVector::<f64, DIM>::repeat(t.atol);
-            atol.rows_mut(6, DIM - 6).fill(t.atol * self.scale.force);
-            ode::Tolerances { rtol: t.rtol, atol }
+            let mut tol = ode::Tolerances::<DIM>::from(t);
+            tol.atol.rows_mut(6, DIM - 6).fill(t.atol * self.scale.force);
+            tol
         };
         // The last right-hand side evaluated at the end of the step being tried (`attempt_end`): after an accepted
         // step, its stage at the new point (FSAL), which is also the end's probe and the next step's first stage

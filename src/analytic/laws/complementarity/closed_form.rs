@@ -43,12 +43,11 @@ pub(super) enum ClosedForm {
     Degenerate,
 }
 
-/// What one unknown force is: its contact, and whether it is the normal force (with the friction factor `c` of a
-/// slip, `lambda_H = c lambda_N`; `None` for a stick, whose tangential force is an unknown of its own) or the
-/// tangential force of a stick.
+/// What one unknown force is: the normal force of a contact (whose tangential force is then its own unknown if
+/// it sticks, `slip_c lambda_N` if it slips), or the tangential force of a sticking contact.
 #[derive(Clone, Copy, Debug)]
 enum Role {
-    Normal { contact: usize, slip: Option<f64> },
+    Normal { contact: usize },
     Tangent { contact: usize },
 }
 
@@ -101,13 +100,12 @@ impl Plan {
             match *st {
                 State::Open => {}
                 State::Stick => {
-                    plan.normal_of[i] = push(&mut plan, Role::Normal { contact: i, slip: None });
+                    plan.normal_of[i] = push(&mut plan, Role::Normal { contact: i });
                     plan.tangent_of[i] = push(&mut plan, Role::Tangent { contact: i });
                 }
                 State::Slip(sd) => {
-                    let c = -sd * row.mu;
-                    plan.slip_c[i] = c;
-                    plan.normal_of[i] = push(&mut plan, Role::Normal { contact: i, slip: Some(c) });
+                    plan.slip_c[i] = -sd * row.mu;
+                    plan.normal_of[i] = push(&mut plan, Role::Normal { contact: i });
                 }
             }
             let reversal = matches!(*st, State::Slip(sd) if sd != 0.0) && row.tangential == Tangential::Free;
@@ -163,11 +161,13 @@ impl Plan {
     #[inline(always)]
     fn direction(&self, rows: &[ContactRow], j: usize) -> (Vector3<f64>, Vector3<f64>, f64) {
         match self.roles[j] {
-            Role::Normal { contact, slip } => {
+            Role::Normal { contact } => {
                 let wn = rows[contact].w_n.component_mul(&self.s);
-                let qn = match slip {
-                    None => wn,
-                    Some(c) => wn + rows[contact].w_h.component_mul(&self.s) * c,
+                // A slip's friction force acts along with its normal force; a stick's is an unknown of its own.
+                let qn = if self.tangent_of[contact] == NONE {
+                    wn + rows[contact].w_h.component_mul(&self.s) * self.slip_c[contact]
+                } else {
+                    wn
                 };
                 (wn, qn, rows[contact].b_n)
             }
