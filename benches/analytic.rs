@@ -58,7 +58,13 @@ fn interleaved(s: &Scene, opts: &impact_xcheck::engine::EngineOptions, n: usize)
     let (mut exact, mut engine, mut ratio) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..n {
         let a = time(&|| drop(black_box(simulate(black_box(s)))));
-        let b = time(&|| drop(black_box(impact_xcheck::engine::simulate(black_box(s), opts))));
+        let b = time(&|| {
+            drop(black_box(impact_xcheck::engine::simulate(
+                impact_xcheck::model::EngineId::Rapier2d,
+                black_box(s),
+                opts,
+            )))
+        });
         (exact.push(a), engine.push(b), ratio.push(a / b));
     }
     let median = |v: &mut Vec<f64>| {
@@ -118,7 +124,7 @@ fn bench(c: &mut Criterion) {
         );
         g.bench_function(format!("{name}/exact"), |b| b.iter(|| simulate(black_box(&s))));
         g.bench_function(format!("{name}/engine"), |b| {
-            b.iter(|| impact_xcheck::engine::simulate(black_box(&s), &opts))
+            b.iter(|| impact_xcheck::engine::simulate(impact_xcheck::model::EngineId::Rapier2d, black_box(&s), &opts))
         });
     }
     g.finish();

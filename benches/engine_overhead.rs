@@ -10,6 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 use impact_xcheck::engine::rapier_f64;
 use impact_xcheck::engine::{simulate, EngineOptions};
+use impact_xcheck::model::EngineId;
 use impact_xcheck::scene::{Precision, Scene};
 
 const PAPER: &str = include_str!("../reference/scenes/paper-newton-frictionless.toml");
@@ -21,7 +22,9 @@ fn overhead(c: &mut Criterion) {
     let steps = (scene.duration / scene.engine.dt).round() as usize;
 
     let mut group = c.benchmark_group("engine_overhead");
-    group.bench_function("simulate", |b| b.iter(|| black_box(simulate(black_box(&scene), &options))));
+    group.bench_function("simulate", |b| {
+        b.iter(|| black_box(simulate(EngineId::Rapier2d, black_box(&scene), &options)))
+    });
     group.bench_function("bare_step_loop", |b| {
         b.iter(|| {
             let mut world = rapier_f64::build(black_box(&scene), &options);

@@ -19,6 +19,7 @@ use std::time::Instant;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 use impact_xcheck::engine::{simulate, EngineOptions};
+use impact_xcheck::model::EngineId;
 use impact_xcheck::record::{write_run, write_to, ChannelGroup, Channels, Compression, LogOptions};
 use impact_xcheck::{run_scene, RunOptions, RunResult, Scene};
 
@@ -84,13 +85,13 @@ fn compressed(compression: Compression) -> LogOptions {
 
 /// Simulated time the log spans (s): the longer of the two sides.
 fn simulated(result: &RunResult) -> f64 {
-    let engine_end = result.engine.as_ref().map_or(0.0, |e| e.final_state.t);
+    let engine_end = result.engines.iter().map(|e| e.run.final_state.t).fold(0.0, f64::max);
     engine_end.max(result.analytic.trajectory.end)
 }
 
 /// One table row per compression: time against the engine run, bytes per simulated second.
 fn table(name: &str, scene: &Scene, result: &RunResult) {
-    let engine = || drop(black_box(simulate(scene, &engine_options())));
+    let engine = || drop(black_box(simulate(EngineId::Rapier2d, scene, &engine_options())));
     let engine_ms = median_ms(15, engine);
     let engine_cpu = cpu_ms(2000.0, engine).unwrap_or(f64::NAN);
     let seconds = simulated(result);
@@ -132,7 +133,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("mcap_logging");
     for (name, scene, result) in [("paper", &paper, &paper_run), ("bouncing-disk", &bouncing, &bouncing_run)] {
         g.bench_function(format!("{name}: engine run, samples recorded"), |b| {
-            b.iter(|| simulate(black_box(scene), &engine_options()))
+            b.iter(|| simulate(EngineId::Rapier2d, black_box(scene), &engine_options()))
         });
         for c in COMPRESSIONS {
             let o = compressed(c);

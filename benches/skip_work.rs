@@ -100,13 +100,17 @@ fn bench(c: &mut Criterion) {
     let (off, on) = (EngineOptions::default(), EngineOptions { record_samples: true, ..EngineOptions::default() });
     println!(
         "engine: {} steps; samples off: {}, on: {}",
-        engine::simulate(&paper, &off).steps,
-        engine::simulate(&paper, &off).samples.len(),
-        engine::simulate(&paper, &on).samples.len()
+        engine::simulate(impact_xcheck::model::EngineId::Rapier2d, &paper, &off).steps,
+        engine::simulate(impact_xcheck::model::EngineId::Rapier2d, &paper, &off).samples.len(),
+        engine::simulate(impact_xcheck::model::EngineId::Rapier2d, &paper, &on).samples.len()
     );
     let mut g = c.benchmark_group("engine samples");
-    g.bench_function("off", |b| b.iter(|| engine::simulate(black_box(&paper), &off)));
-    g.bench_function("on", |b| b.iter(|| engine::simulate(black_box(&paper), &on)));
+    g.bench_function("off", |b| {
+        b.iter(|| engine::simulate(impact_xcheck::model::EngineId::Rapier2d, black_box(&paper), &off))
+    });
+    g.bench_function("on", |b| {
+        b.iter(|| engine::simulate(impact_xcheck::model::EngineId::Rapier2d, black_box(&paper), &on))
+    });
     g.finish();
 
     // Flight.
@@ -142,8 +146,12 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("lines in reach");
     g.bench_function("analytic 1 line", |b| b.iter(|| simulate(black_box(&none))));
     g.bench_function("analytic 1 line + 20 out of reach", |b| b.iter(|| simulate(black_box(&far))));
-    g.bench_function("engine 1 line", |b| b.iter(|| engine::simulate(black_box(&none), &off)));
-    g.bench_function("engine 1 line + 20 out of reach", |b| b.iter(|| engine::simulate(black_box(&far), &off)));
+    g.bench_function("engine 1 line", |b| {
+        b.iter(|| engine::simulate(impact_xcheck::model::EngineId::Rapier2d, black_box(&none), &off))
+    });
+    g.bench_function("engine 1 line + 20 out of reach", |b| {
+        b.iter(|| engine::simulate(impact_xcheck::model::EngineId::Rapier2d, black_box(&far), &off))
+    });
     g.finish();
 }
 

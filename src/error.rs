@@ -29,9 +29,38 @@ pub enum Error {
     /// An MCAP log could not be written.
     #[error(transparent)]
     Record(#[from] RecordError),
+    /// An MCAP log given to read is damaged or cannot be read.
+    #[error(transparent)]
+    Unreadable(RecordError),
+    /// A flag's value is outside what it accepts.
+    #[error("{flag}: expected {expected}, found {found}")]
+    Flag {
+        /// The flag, as written on the command line (`--threads`).
+        flag: &'static str,
+        /// What it accepts.
+        expected: String,
+        /// What it was given.
+        found: String,
+    },
+    /// An input file other than a scene or gate file (a sweep grid, a shard) is malformed.
+    #[error("{}: {message}", path.display())]
+    InputFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A report page or figure could not be written.
     #[error(transparent)]
     Report(#[from] ReportError),
+    /// An output could not be made or written (the message says why).
+    #[error("writing {}: {message}", path.display())]
+    Output {
+        /// The file or folder.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
     /// Another output file could not be written.
     #[error("writing {}: {cause}", path.display())]
     Write {
@@ -46,8 +75,14 @@ impl Error {
     /// The process exit code for this error: 2 for bad input, 3 for an output that could not be written.
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Scene(_) | Error::GateFile(_) | Error::Diff(_) | Error::Input(_) => 2,
-            Error::Record(_) | Error::Report(_) | Error::Write { .. } => 3,
+            Error::Scene(_)
+            | Error::GateFile(_)
+            | Error::Diff(_)
+            | Error::Input(_)
+            | Error::Unreadable(_)
+            | Error::Flag { .. }
+            | Error::InputFile { .. } => 2,
+            Error::Record(_) | Error::Report(_) | Error::Write { .. } | Error::Output { .. } => 3,
         }
     }
 

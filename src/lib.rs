@@ -62,6 +62,10 @@
 //! # Ok::<(), impact_xcheck::SceneError>(())
 //! ```
 
+// First: its `named_enum!` is used by the modules after it.
+#[macro_use]
+pub mod model;
+
 pub mod analytic;
 pub mod body;
 pub mod compare;
@@ -69,17 +73,17 @@ pub mod engine;
 mod error;
 pub mod gate;
 pub mod geometry;
-pub mod model;
 pub mod output;
-mod pipeline;
+pub mod present;
 pub mod record;
 pub mod report;
 pub mod scene;
+pub mod sides;
 pub mod stress;
 pub mod suite;
 pub mod sweep;
 pub mod trace;
 
 pub use error::Error;
-pub use pipeline::{reference_run, run_scene, RunOptions, RunResult};
 pub use scene::{Scene, SceneError};
+pub use sides::{run_scene, EngineSide, RunOptions, RunResult};

@@ -223,7 +223,7 @@ def main():
                     impacts[msg["side"]].append(msg)
             sides = {"analytic": summary["analytic"]["impacts"]}
             if summary.get("engine"):
-                sides["engine"] = summary["engine"]["impacts"]
+                sides["rapier2d"] = summary["engine"]["impacts"]
             for side, records in sides.items():
                 got = impacts.get(side, [])
                 check(len(got) == len(records), f"{side}: {len(got)} impact messages, summary has {len(records)}")

@@ -1,10 +1,8 @@
 //! The comparison: engine impacts paired with the like-for-like analytic impacts, per-impact and per-run
 //! error metrics, and the other analytic laws on the same scene for context.
 //!
-//! The engine resolves contacts with a Newton-type velocity law and Coulomb friction decided by its solver,
-//! so the like-for-like analytic reference is [`ImpactLaw::Newton`] with [`FrictionModel::Coulomb`] and the
-//! scene's `e` and `mu` (frictionless when `mu = 0`). The scene's own law is reported as well; the difference
-//! between the two is a difference of laws, the difference between the reference and the engine is the solver's.
+//! The reference is given: which exact run an engine is compared with is chosen where the sides meet
+//! ([`crate::sides::reference_law`]).
 
 pub(crate) mod contact;
 mod grid;
@@ -16,22 +14,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::analytic::AnalyticRun;
 use crate::engine::EngineRun;
-use crate::model::{ContactLaw, FrictionModel, ImpactLaw};
+use crate::model::ContactLaw;
 use crate::scene::Scene;
 pub use contact::ContactComparison;
 pub use metrics::{ImpactErrors, RunMetrics};
 pub use scales::SceneScales;
-
-/// The like-for-like analytic reference for a Newton-type engine.
-pub fn reference_law(scene: &Scene) -> ContactLaw {
-    let mu = scene.contact.mu;
-    ContactLaw {
-        law: ImpactLaw::Newton,
-        friction: if mu > 0.0 { FrictionModel::Coulomb } else { FrictionModel::None },
-        restitution: scene.contact.restitution,
-        mu,
-    }
-}
 
 /// One engine impact matched with one reference impact, and their differences.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -21,9 +21,11 @@ pub(crate) mod world;
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::EngineId;
 use crate::scene::{Precision, Scene};
 use crate::trace::{ContactHistory, FinalState, ImpactRecord};
 pub use detect::ImpactDetail;
+pub use shape::CollisionShape;
 pub use world::{rapier_f32, rapier_f64};
 
 /// Options of an engine run that are not part of the scene.
@@ -35,6 +37,22 @@ pub struct EngineOptions {
     pub override_restitution: Option<f64>,
     /// Test-only: replaces the friction coefficient `mu` given to the engine (to prove the gate catches it).
     pub override_mu: Option<f64>,
+}
+
+/// Test-only coefficients given to the engine instead of the scene's, to prove that the gate catches an engine
+/// asked for the wrong physics.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EngineOverrides {
+    /// The restitution `e`.
+    pub restitution: Option<f64>,
+    /// The friction coefficient `mu`.
+    pub mu: Option<f64>,
+}
+
+impl From<EngineOverrides> for EngineOptions {
+    fn from(o: EngineOverrides) -> Self {
+        EngineOptions { record_samples: false, override_restitution: o.restitution, override_mu: o.mu }
+    }
 }
 
 /// The body's state after one engine step.
@@ -96,6 +114,8 @@ pub struct EngineRun {
     pub max_penetration: f64,
     /// Steps taken (`round(duration / dt)` unless the engine failed).
     pub steps: usize,
+    /// Wall time of the run, building the world included (s): a measurement, different on every run.
+    pub wall_seconds: f64,
     /// Problems of the run (degenerate collision shape, non-finite state, ...).
     pub warnings: Vec<String>,
     /// Persistent contact: phases, transitions, friction work, and (with `record_samples`) force samples per
@@ -103,10 +123,18 @@ pub struct EngineRun {
     pub contact: ContactHistory,
 }
 
-/// Runs the scene in rapier2d with the scene's `[engine]` settings.
-pub fn simulate(scene: &Scene, options: &EngineOptions) -> EngineRun {
-    match scene.engine.precision {
-        Precision::F32 => run::run(world::rapier_f32::build(scene, options), scene, options),
-        Precision::F64 => run::run(world::rapier_f64::build(scene, options), scene, options),
-    }
+/// The engines this build can run, in report order.
+pub const BUILT: &[EngineId] = &[EngineId::Rapier2d];
+
+/// Runs the scene in engine `id` with the scene's `[engine]` settings.
+pub fn simulate(id: EngineId, scene: &Scene, options: &EngineOptions) -> EngineRun {
+    let start = std::time::Instant::now();
+    let mut run = match id {
+        EngineId::Rapier2d => match scene.engine.precision {
+            Precision::F32 => run::run(world::rapier_f32::build(scene, options), scene, options),
+            Precision::F64 => run::run(world::rapier_f64::build(scene, options), scene, options),
+        },
+    };
+    run.wall_seconds = start.elapsed().as_secs_f64();
+    run
 }

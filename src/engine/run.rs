@@ -133,6 +133,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         collision: world.collision_shape().clone(),
         max_penetration,
         steps: taken,
+        wall_seconds: 0.0,
         warnings,
         contact: tracker.finish(taken as f64 * dt),
     }

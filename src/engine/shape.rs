@@ -40,7 +40,7 @@ impl CollisionShape {
             Shape::Circle { radius } => CollisionShape::Ball { radius: *radius },
             Shape::Box { half_extents } => CollisionShape::Cuboid { half_extents: [half_extents.x, half_extents.y] },
             Shape::Polygon { vertices } => CollisionShape::Polygon { vertices: vertices.clone() },
-            Shape::Parabola(arc) => CollisionShape::Polygon { vertices: arc_polygon(arc, arc_points) },
+            Shape::Parabola(arc) => CollisionShape::Polygon { vertices: arc.polygon(arc_points) },
         }
     }
 
@@ -70,20 +70,6 @@ impl CollisionShape {
             CollisionShape::Polygon { vertices } => polygon_polar_moment(vertices),
         }
     }
-}
-
-/// `n >= 3` points on the arc `y = p2 - p1 x^2`, equally spaced in `x` from `+w` to `-w` (end points
-/// included): counter-clockwise once the chord from `-w` back to `+w` closes the polygon.
-pub fn arc_polygon(arc: &ParabolicArc, n: usize) -> Vec<Point2<f64>> {
-    let n = n.max(3);
-    let w = arc.half_width;
-    (0..n)
-        .map(|i| {
-            // Written symmetrically so that the end points are exactly +-w.
-            let s = i as f64 / (n - 1) as f64;
-            arc.point(w * (1.0 - 2.0 * s))
-        })
-        .collect()
 }
 
 /// Polar moment of area of a simple polygon about the origin (vertices counter-clockwise):
@@ -166,10 +152,10 @@ mod tests {
             [ParabolicArc { p1: 2.0, p2: 2.0, half_width: 1.0 }, ParabolicArc { p1: 0.7, p2: -0.4, half_width: 1.3 }]
         {
             let exact = dome_polar_moment(&arc);
-            let fine = polygon_polar_moment(&arc_polygon(&arc, 20_001));
+            let fine = polygon_polar_moment(&arc.polygon(20_001));
             println!("J exact {exact:.12}, polygon(20001) {fine:.12}");
             assert!(((fine - exact) / exact).abs() < 1e-7);
-            let area = polygon_area(&arc_polygon(&arc, 20_001));
+            let area = polygon_area(&arc.polygon(20_001));
             assert!(((area - arc.area()) / arc.area()).abs() < 1e-7);
         }
     }

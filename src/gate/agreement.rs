@@ -83,8 +83,8 @@ impl Agreement {
         let raw: AgreementFile = serde_path_to_error::deserialize(de)
             .map_err(|e| err(format!("`{}`: {}", e.path(), e.inner().to_string().trim())))?;
         let metric = |key: &str, table: &str| {
-            Metric::from_name(key).ok_or_else(|| {
-                err(format!("[{table}] `{key}`: not a metric; expected one of {}", super::metric_names()))
+            key.parse::<Metric>().map_err(|_| {
+                err(format!("[{table}] `{key}`: not a metric; expected one of {}", Metric::NAMES.join(", ")))
             })
         };
         let check = |b: &Bound, at: &str| {

@@ -81,8 +81,9 @@ impl Deviations {
         for (scene, metrics) in raw.deviations {
             for (key, r) in metrics {
                 let at = format!("deviations.{scene}.{key}");
-                let m = Metric::from_name(&key)
-                    .ok_or_else(|| err(format!("`{at}`: not a metric; expected one of {}", super::metric_names())))?;
+                let m = key
+                    .parse::<Metric>()
+                    .map_err(|_| err(format!("`{at}`: not a metric; expected one of {}", Metric::NAMES.join(", "))))?;
                 let [lo, hi] = r.band;
                 if !(lo >= 0.0 && lo <= r.measured && r.measured <= hi) {
                     return Err(err(format!(

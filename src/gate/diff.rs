@@ -2,7 +2,6 @@
 //! metric: what changed and which verdicts changed. For reviewing an engine upgrade or a scene's settings.
 
 use std::collections::BTreeMap;
-use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
@@ -150,17 +149,9 @@ pub fn diff(before: &ResultSet, after: &ResultSet) -> Diff {
     d
 }
 
-fn relative(c: &Change) -> String {
-    if c.before.abs() > 0.0 {
-        format!("{:+.1} %", 100.0 * (c.after - c.before) / c.before.abs())
-    } else {
-        "new".into()
-    }
-}
-
 impl Diff {
     /// Scenes in one set only, with the set's path.
-    fn only_in(&self) -> impl Iterator<Item = (&str, &str)> {
+    pub fn only_in(&self) -> impl Iterator<Item = (&str, &str)> {
         let before = self.only_before.iter().map(|s| (s.as_str(), self.before.as_str()));
         before.chain(self.only_after.iter().map(|s| (s.as_str(), self.after.as_str())))
     }
@@ -168,115 +159,5 @@ impl Diff {
     /// Verdicts that changed.
     pub fn verdict_changes(&self) -> impl Iterator<Item = &Change> {
         self.changes.iter().filter(|c| c.status_before != c.status_after)
-    }
-
-    /// Terminal text: verdict changes first, then every changed value.
-    pub fn text(&self) -> String {
-        let mut s = format!(
-            "diff {} -> {}: {} metrics compared, {} changed",
-            self.before,
-            self.after,
-            self.compared,
-            self.changes.len()
-        );
-        let _ = writeln!(s, ", {} verdicts changed", self.verdict_changes().count());
-        for c in self.verdict_changes() {
-            let _ = writeln!(
-                s,
-                "  verdict  {}: {}: {} -> {} ({} -> {})",
-                c.scene,
-                c.metric,
-                c.status_before,
-                c.status_after,
-                c.unit.format(c.before),
-                c.unit.format(c.after)
-            );
-        }
-        for c in self.changes.iter().filter(|c| c.status_before == c.status_after) {
-            let _ = writeln!(
-                s,
-                "  value    {}: {}: {} -> {} ({}), still {}",
-                c.scene,
-                c.metric,
-                c.unit.format(c.before),
-                c.unit.format(c.after),
-                relative(c),
-                c.status_after
-            );
-        }
-        for (sc, set) in self.only_in() {
-            let _ = writeln!(s, "  scene {sc} only in {set}");
-        }
-        s
-    }
-
-    /// A Markdown table of the changes.
-    pub fn markdown(&self) -> String {
-        let mut s = format!(
-            "### xcheck diff\n\n`{}` -> `{}`: {} metrics compared, {} changed, {} verdicts changed.\n\n",
-            self.before,
-            self.after,
-            self.compared,
-            self.changes.len(),
-            self.verdict_changes().count()
-        );
-        if !self.changes.is_empty() {
-            s.push_str("| scene | metric | before | after | change | verdict before | verdict after |\n|---|---|---:|---:|---:|---|---|\n");
-            for c in &self.changes {
-                let _ = writeln!(
-                    s,
-                    "| {} | {} | {} | {} | {} | {} | {}{}{} |",
-                    c.scene,
-                    c.metric,
-                    c.unit.format(c.before),
-                    c.unit.format(c.after),
-                    relative(c),
-                    c.status_before,
-                    if c.status_before != c.status_after { "**" } else { "" },
-                    c.status_after,
-                    if c.status_before != c.status_after { "**" } else { "" }
-                );
-            }
-        }
-        for (sc, set) in self.only_in() {
-            let _ = writeln!(s, "- scene {sc} only in `{set}`");
-        }
-        s
-    }
-
-    /// A self-contained HTML page of the changes.
-    pub fn html(&self) -> String {
-        let esc = crate::report::html::esc;
-        let mut b = format!(
-            "<h1>xcheck diff</h1>\n<p><code>{}</code> &#8594; <code>{}</code>: {} metrics compared, {} changed, {} verdicts \
-             changed.</p>\n<table>\n<tr><th class=\"l\">scene</th><th class=\"l\">metric</th><th>before</th><th>after</th>\
-             <th>change</th><th class=\"l\">verdict before</th><th class=\"l\">verdict after</th></tr>\n",
-            esc(&self.before),
-            esc(&self.after),
-            self.compared,
-            self.changes.len(),
-            self.verdict_changes().count()
-        );
-        for c in &self.changes {
-            let _ = writeln!(
-                b,
-                "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td>\
-                 <td class=\"l {}\">{}</td><td class=\"l {}\">{}</td></tr>",
-                esc(&c.scene),
-                c.metric,
-                esc(&c.unit.format(c.before)),
-                esc(&c.unit.format(c.after)),
-                esc(&relative(c)),
-                c.status_before.css(),
-                c.status_before,
-                c.status_after.css(),
-                c.status_after
-            );
-        }
-        b.push_str("</table>\n");
-        for (sc, set) in self.only_in() {
-            let _ = writeln!(b, "<p>scene {} only in <code>{}</code></p>", esc(sc), esc(set));
-        }
-        crate::report::html::page("xcheck diff", &b)
     }
 }

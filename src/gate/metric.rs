@@ -1,114 +1,115 @@
 //! The gated metrics: what each measures, in which of the scene's units, and how it is read off a
 //! [`Comparison`].
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
 use crate::compare::{Comparison, ImpactPair};
 
-/// One gated quantity. Every metric is a non-negative magnitude; 0 is perfect agreement.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Metric {
-    /// `|t_engine - t_reference|` of paired impacts, in steps.
-    ImpactTime,
-    /// `|Lambda_N error| / Lambda_N,ref` of paired impacts.
-    LambdaNRel,
-    /// `|Lambda_H error| / max(|Lambda_H,ref|, 0.05 Lambda_N,ref)` of paired impacts.
-    LambdaHRel,
-    /// `|gN'_E error|` of paired impacts, relative to each impact's approach speed.
-    GNe,
-    /// `|gH'_E error|` of paired impacts, relative to each impact's approach speed.
-    GHe,
-    /// `|Delta T error|` of paired impacts, relative to the scene's energy scale.
-    DeltaEnergy,
-    /// Reference impacts the engine does not have.
-    MissingImpacts,
-    /// Engine impacts the reference does not have.
-    ExtraImpacts,
-    /// Largest centre-of-mass distance between the runs, relative to the body's size.
-    PositionMax,
-    /// Largest angle difference between the runs (rad).
-    AngleMax,
-    /// Largest penetration of the exact shape at the engine's pose, relative to the body's size.
-    MaxPenetration,
-    /// `|energy drift engine - energy drift reference|` at the horizon, relative to the energy scale.
-    EnergyDrift,
-    /// Largest difference of the time spent sticking on an obstacle, in steps.
-    StickingTime,
-    /// Largest difference of the time spent sliding on an obstacle, in steps.
-    SlidingTime,
-    /// Largest `|t_engine - t_reference|` of paired stick/slip/open/close transitions, in steps.
-    TransitionTime,
-    /// Reference contact transitions the engine does not have.
-    MissingTransitions,
-    /// Engine contact transitions the reference does not have.
-    ExtraTransitions,
-    /// `|W_f,engine - W_f,ref|` (total friction work), relative to the energy scale.
-    FrictionWork,
-    /// RMS normal-force error relative to the reference's RMS force, worst obstacle.
-    NormalForceRel,
-    /// With a vibrating platform: `|friction work per cycle error|` relative to the reference's.
-    CycleWorkRel,
+/// Declares [`Metric`] from one table: per metric its doc, name (in files and on the command line), the
+/// quantity in words, its [`Unit`] and its importance rank (0 first). Adding a metric is one row here and its
+/// measurement in [`measure`].
+macro_rules! metrics {
+    ($( $(#[$doc:meta])* $variant:ident = $name:literal, $quantity:literal, $unit:ident, $rank:literal; )+) => {
+        named_enum! {
+            /// One gated quantity. Every metric is a non-negative magnitude; 0 is perfect agreement.
+            #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+            pub enum Metric {
+                $( $(#[$doc])* $variant = $name ),+
+            }
+        }
+
+        impl Metric {
+            /// What the metric is, in words ("normal impulse").
+            pub fn quantity(self) -> &'static str {
+                match self {
+                    $( Metric::$variant => $quantity ),+
+                }
+            }
+
+            /// The unit of its value and bounds.
+            pub fn unit(self) -> Unit {
+                match self {
+                    $( Metric::$variant => Unit::$unit ),+
+                }
+            }
+
+            /// Importance rank, 0 first: what a reader should hear about first when several metrics deviate.
+            /// The impact laws' outputs and the dissipation a damper is designed for lead; consequences
+            /// (trajectories, timing) and event counts follow.
+            pub fn importance(self) -> usize {
+                match self {
+                    $( Metric::$variant => $rank ),+
+                }
+            }
+        }
+    };
 }
 
-/// The unit a metric's value (and its bounds) is expressed in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Unit {
-    /// Engine time steps `dt`.
-    Steps,
-    /// The body's size `L` (its bounding radius).
-    BodySize,
-    /// The approach speed `|(gN_A, gH_A)|` of the impact it is measured on.
-    ApproachSpeed,
-    /// The scene's energy scale (see [`crate::compare::SceneScales`]).
-    EnergyScale,
-    /// A ratio to the reference's own value.
-    Relative,
-    /// Radians.
-    Radian,
-    /// A number of events.
-    Count,
+metrics! {
+    /// `|t_engine - t_reference|` of paired impacts, in steps.
+    ImpactTime = "impact_time", "impact time", Steps, 14;
+    /// `|Lambda_N error| / Lambda_N,ref` of paired impacts.
+    LambdaNRel = "lambda_n_rel", "normal impulse", Relative, 2;
+    /// `|Lambda_H error| / max(|Lambda_H,ref|, 0.05 Lambda_N,ref)` of paired impacts.
+    LambdaHRel = "lambda_h_rel", "tangential (friction) impulse", Relative, 1;
+    /// `|gN'_E error|` of paired impacts, relative to each impact's approach speed.
+    GNe = "g_ne", "normal velocity after impact", ApproachSpeed, 4;
+    /// `|gH'_E error|` of paired impacts, relative to each impact's approach speed.
+    GHe = "g_he", "tangential velocity after impact", ApproachSpeed, 5;
+    /// `|Delta T error|` of paired impacts, relative to the scene's energy scale.
+    DeltaEnergy = "delta_energy", "energy change in impact", EnergyScale, 6;
+    /// Reference impacts the engine does not have.
+    MissingImpacts = "missing_impacts", "impacts missing in the engine", Count, 16;
+    /// Engine impacts the reference does not have.
+    ExtraImpacts = "extra_impacts", "impacts only in the engine", Count, 17;
+    /// Largest centre-of-mass distance between the runs, relative to the body's size.
+    PositionMax = "position_max", "position", BodySize, 11;
+    /// Largest angle difference between the runs (rad).
+    AngleMax = "angle_max", "angle", Radian, 12;
+    /// Largest penetration of the exact shape at the engine's pose, relative to the body's size.
+    MaxPenetration = "max_penetration", "penetration", BodySize, 13;
+    /// `|energy drift engine - energy drift reference|` at the horizon, relative to the energy scale.
+    EnergyDrift = "energy_drift", "energy at the end", EnergyScale, 10;
+    /// Largest difference of the time spent sticking on an obstacle, in steps.
+    StickingTime = "sticking_time", "time sticking", Steps, 8;
+    /// Largest difference of the time spent sliding on an obstacle, in steps.
+    SlidingTime = "sliding_time", "time sliding", Steps, 9;
+    /// Largest `|t_engine - t_reference|` of paired stick/slip/open/close transitions, in steps.
+    TransitionTime = "transition_time", "stick/slip transition times", Steps, 15;
+    /// Reference contact transitions the engine does not have.
+    MissingTransitions = "missing_transitions", "contact transitions missing in the engine", Count, 18;
+    /// Engine contact transitions the reference does not have.
+    ExtraTransitions = "extra_transitions", "contact transitions only in the engine", Count, 19;
+    /// `|W_f,engine - W_f,ref|` (total friction work), relative to the energy scale.
+    FrictionWork = "friction_work", "friction work", EnergyScale, 3;
+    /// RMS normal-force error relative to the reference's RMS force, worst obstacle.
+    NormalForceRel = "normal_force_rel", "normal force (RMS)", Relative, 7;
+    /// With a vibrating platform: `|friction work per cycle error|` relative to the reference's.
+    CycleWorkRel = "cycle_work_rel", "friction work per platform cycle", Relative, 0;
+}
+
+named_enum! {
+    /// The unit a metric's value (and its bounds) is expressed in.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Unit {
+        /// Engine time steps `dt`.
+        Steps = "steps",
+        /// The body's size `L` (its bounding radius).
+        BodySize = "body-size",
+        /// The approach speed `|(gN_A, gH_A)|` of the impact it is measured on.
+        ApproachSpeed = "approach-speed",
+        /// The scene's energy scale (see [`crate::compare::SceneScales`]).
+        EnergyScale = "energy-scale",
+        /// A ratio to the reference's own value.
+        Relative = "relative",
+        /// Radians.
+        Radian = "radian",
+        /// A number of events.
+        Count = "count",
+    }
 }
 
 impl Unit {
-    /// How a value in this unit reads ("3.1 steps", "2.4 % of the body size").
-    pub fn format(self, v: f64) -> String {
-        match self.suffix() {
-            "" => self.number(v),
-            suffix => format!("{} {suffix}", self.number(v)),
-        }
-    }
-
-    /// A range in this unit, the unit said once ("9.64 - 10.7 % of the approach speed").
-    pub fn format_range(self, lo: f64, hi: f64) -> String {
-        format!("{} - {}", self.number(lo), self.format(hi))
-    }
-
-    /// The number of a value in this unit (percent for ratios).
-    fn number(self, v: f64) -> String {
-        match self {
-            Unit::BodySize | Unit::ApproachSpeed | Unit::EnergyScale | Unit::Relative => super::fmt_num(100.0 * v),
-            Unit::Steps | Unit::Radian => super::fmt_num(v),
-            Unit::Count => format!("{}", v.round()),
-        }
-    }
-
-    /// What follows the number.
-    fn suffix(self) -> &'static str {
-        match self {
-            Unit::Steps => "steps",
-            Unit::BodySize => "% of the body size",
-            Unit::ApproachSpeed => "% of the approach speed",
-            Unit::EnergyScale => "% of the energy scale",
-            Unit::Relative => "%",
-            Unit::Radian => "rad",
-            Unit::Count => "",
-        }
-    }
-
     /// The SI unit of the raw quantity this unit normalises.
     pub fn raw_unit(self) -> &'static str {
         match self {
@@ -120,143 +121,17 @@ impl Unit {
             Unit::Radian => "rad",
         }
     }
+
+    /// Whether values in this unit are ratios (shown as percentages).
+    pub fn is_ratio(self) -> bool {
+        matches!(self, Unit::BodySize | Unit::ApproachSpeed | Unit::EnergyScale | Unit::Relative)
+    }
 }
 
 impl Metric {
-    /// Every metric, in report order.
-    pub const ALL: [Metric; 20] = [
-        Metric::ImpactTime,
-        Metric::LambdaNRel,
-        Metric::LambdaHRel,
-        Metric::GNe,
-        Metric::GHe,
-        Metric::DeltaEnergy,
-        Metric::MissingImpacts,
-        Metric::ExtraImpacts,
-        Metric::PositionMax,
-        Metric::AngleMax,
-        Metric::MaxPenetration,
-        Metric::EnergyDrift,
-        Metric::StickingTime,
-        Metric::SlidingTime,
-        Metric::TransitionTime,
-        Metric::MissingTransitions,
-        Metric::ExtraTransitions,
-        Metric::FrictionWork,
-        Metric::NormalForceRel,
-        Metric::CycleWorkRel,
-    ];
-
-    /// The name used in files and on the command line (`impact_time`, ...).
-    pub fn name(self) -> &'static str {
-        match self {
-            Metric::ImpactTime => "impact_time",
-            Metric::LambdaNRel => "lambda_n_rel",
-            Metric::LambdaHRel => "lambda_h_rel",
-            Metric::GNe => "g_ne",
-            Metric::GHe => "g_he",
-            Metric::DeltaEnergy => "delta_energy",
-            Metric::MissingImpacts => "missing_impacts",
-            Metric::ExtraImpacts => "extra_impacts",
-            Metric::PositionMax => "position_max",
-            Metric::AngleMax => "angle_max",
-            Metric::MaxPenetration => "max_penetration",
-            Metric::EnergyDrift => "energy_drift",
-            Metric::StickingTime => "sticking_time",
-            Metric::SlidingTime => "sliding_time",
-            Metric::TransitionTime => "transition_time",
-            Metric::MissingTransitions => "missing_transitions",
-            Metric::ExtraTransitions => "extra_transitions",
-            Metric::FrictionWork => "friction_work",
-            Metric::NormalForceRel => "normal_force_rel",
-            Metric::CycleWorkRel => "cycle_work_rel",
-        }
-    }
-
-    /// The metric called `name`.
-    pub fn from_name(name: &str) -> Option<Metric> {
-        Metric::ALL.into_iter().find(|m| m.name() == name)
-    }
-
-    /// What the metric is, in words ("normal impulse").
-    pub fn quantity(self) -> &'static str {
-        match self {
-            Metric::ImpactTime => "impact time",
-            Metric::LambdaNRel => "normal impulse",
-            Metric::LambdaHRel => "tangential (friction) impulse",
-            Metric::GNe => "normal velocity after impact",
-            Metric::GHe => "tangential velocity after impact",
-            Metric::DeltaEnergy => "energy change in impact",
-            Metric::MissingImpacts => "impacts missing in the engine",
-            Metric::ExtraImpacts => "impacts only in the engine",
-            Metric::PositionMax => "position",
-            Metric::AngleMax => "angle",
-            Metric::MaxPenetration => "penetration",
-            Metric::EnergyDrift => "energy at the end",
-            Metric::StickingTime => "time sticking",
-            Metric::SlidingTime => "time sliding",
-            Metric::TransitionTime => "stick/slip transition times",
-            Metric::MissingTransitions => "contact transitions missing in the engine",
-            Metric::ExtraTransitions => "contact transitions only in the engine",
-            Metric::FrictionWork => "friction work",
-            Metric::NormalForceRel => "normal force (RMS)",
-            Metric::CycleWorkRel => "friction work per platform cycle",
-        }
-    }
-
-    /// The unit of its value and bounds.
-    pub fn unit(self) -> Unit {
-        match self {
-            Metric::ImpactTime | Metric::StickingTime | Metric::SlidingTime | Metric::TransitionTime => Unit::Steps,
-            Metric::LambdaNRel | Metric::LambdaHRel | Metric::NormalForceRel | Metric::CycleWorkRel => Unit::Relative,
-            Metric::GNe | Metric::GHe => Unit::ApproachSpeed,
-            Metric::DeltaEnergy | Metric::EnergyDrift | Metric::FrictionWork => Unit::EnergyScale,
-            Metric::MissingImpacts | Metric::ExtraImpacts | Metric::MissingTransitions | Metric::ExtraTransitions => {
-                Unit::Count
-            }
-            Metric::PositionMax | Metric::MaxPenetration => Unit::BodySize,
-            Metric::AngleMax => Unit::Radian,
-        }
-    }
-
-    /// Importance rank, 0 first: what a reader should hear about first when several metrics deviate. The
-    /// impact laws' outputs and the dissipation a damper is designed for lead; consequences (trajectories,
-    /// timing) and event counts follow.
-    pub fn importance(self) -> usize {
-        const ORDER: [Metric; 20] = [
-            Metric::CycleWorkRel,
-            Metric::LambdaHRel,
-            Metric::LambdaNRel,
-            Metric::FrictionWork,
-            Metric::GNe,
-            Metric::GHe,
-            Metric::DeltaEnergy,
-            Metric::NormalForceRel,
-            Metric::StickingTime,
-            Metric::SlidingTime,
-            Metric::EnergyDrift,
-            Metric::PositionMax,
-            Metric::AngleMax,
-            Metric::MaxPenetration,
-            Metric::ImpactTime,
-            Metric::TransitionTime,
-            Metric::MissingImpacts,
-            Metric::ExtraImpacts,
-            Metric::MissingTransitions,
-            Metric::ExtraTransitions,
-        ];
-        ORDER.iter().position(|m| *m == self).expect("every metric is ranked")
-    }
-
     /// Whether the metric is a count of events (its recorded band is in whole events).
     pub fn is_count(self) -> bool {
         self.unit() == Unit::Count
-    }
-}
-
-impl fmt::Display for Metric {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
     }
 }
 

@@ -6,20 +6,20 @@
 //!   `xcheck check --accept` and the finding people wrote (`reference/deviations.toml`);
 //! - `verdict`: each metric judged `agrees`, `known deviation`, `improved`, `new deviation` or `regressed`;
 //! - `accept`: rewrites the records from fresh measurements, keeping comments and findings;
-//! - `render`: terminal lines, JUnit XML and Markdown; [`diff`]: two result folders side by side.
+//! - [`diff`]: two result folders side by side, what changed.
+//!
+//! The gate judges and returns verdicts; it writes no text (that is [`crate::present`]).
 
 pub(crate) mod accept;
 pub(crate) mod agreement;
 pub(crate) mod deviations;
 pub mod diff;
 pub(crate) mod metric;
-pub(crate) mod render;
 pub(crate) mod verdict;
 
 pub use agreement::{Agreement, GateFileError};
 pub use deviations::{Deviations, Finding, Record, BAND_MARGIN};
 pub use metric::{Measurement, Metric, Unit};
-pub use render::findings_markdown;
 pub use verdict::{evaluate, Status, Verdict};
 
 /// The agreement and deviation files together: everything a verdict needs besides the measurement.
@@ -50,54 +50,5 @@ impl Gate {
     /// The finding text of a verdict's record, if it has one.
     pub fn finding_text(&self, v: &Verdict) -> Option<&str> {
         v.finding.as_deref().and_then(|id| self.deviations.findings.get(id)).map(|f| f.text.as_str())
-    }
-}
-
-/// Every metric's name, for error messages.
-pub(crate) fn metric_names() -> String {
-    Metric::ALL.iter().map(|m| m.name()).collect::<Vec<_>>().join(", ")
-}
-
-/// A number for people: 3 significant digits, scientific outside [1e-3, 1e5); what would print as 0 is 0.
-pub fn fmt_num(x: f64) -> String {
-    if x.is_nan() {
-        return "NaN".into();
-    }
-    if x.is_infinite() {
-        return if x > 0.0 { "inf".into() } else { "-inf".into() };
-    }
-    let a = x.abs();
-    if a < 1e-12 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{x:.2e}")
-    } else {
-        let digits = (2 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{x:.digits$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    }
-}
-
-/// A ratio as a percentage for people ("33.3 %", "1.4 %", "9330 %").
-pub fn fmt_pct(x: f64) -> String {
-    format!("{} %", fmt_num(100.0 * x))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_print_without_negative_zero_or_noise() {
-        for (x, s) in [(0.0, "0"), (-1e-15, "0"), (0.33333, "0.333"), (93.3, "93.3"), (1.5, "1.5"), (2e-5, "2.00e-5")] {
-            println!("{x} -> {}", fmt_num(x));
-            assert_eq!(fmt_num(x), s);
-        }
-        assert_eq!(fmt_pct(0.333), "33.3 %");
-        assert_eq!(fmt_pct(93.3), "9330 %");
     }
 }

@@ -1,7 +1,5 @@
 //! Verdicts: each metric of each scene against its agreement bound and its recorded band.
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
 use super::agreement::Agreement;
@@ -9,71 +7,28 @@ use super::deviations::{Deviations, Record};
 use super::metric::{measure, Measurement, Metric, Unit};
 use crate::compare::Comparison;
 
-/// What a metric's value says about the engine.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Status {
-    /// Within the agreement bound, and nothing recorded.
-    Agrees,
-    /// Outside agreement, inside its recorded band.
-    KnownDeviation,
-    /// Better than its recorded band, or within agreement although a deviation is recorded: the record is
-    /// stale and must be accepted again.
-    Improved,
-    /// Outside agreement with nothing recorded.
-    NewDeviation,
-    /// Worse than its recorded band.
-    Regressed,
+named_enum! {
+    /// What a metric's value says about the engine, from best to worst (a scene takes the worst of its metrics).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+    pub enum Status {
+        /// Within the agreement bound, and nothing recorded.
+        Agrees = "agrees",
+        /// Outside agreement, inside its recorded band.
+        KnownDeviation = "known-deviation",
+        /// Better than its recorded band, or within agreement although a deviation is recorded: the record is
+        /// stale and must be accepted again.
+        Improved = "improved",
+        /// Outside agreement with nothing recorded.
+        NewDeviation = "new-deviation",
+        /// Worse than its recorded band.
+        Regressed = "regressed",
+    }
 }
 
 impl Status {
-    /// Every status, from best to worst (a scene takes the worst of its metrics).
-    pub const ALL: [Status; 5] =
-        [Status::Agrees, Status::KnownDeviation, Status::Improved, Status::NewDeviation, Status::Regressed];
-
-    /// `agrees`, `known deviation`, ...
-    pub fn name(self) -> &'static str {
-        match self {
-            Status::Agrees => "agrees",
-            Status::KnownDeviation => "known deviation",
-            Status::Improved => "improved",
-            Status::NewDeviation => "new deviation",
-            Status::Regressed => "regressed",
-        }
-    }
-
-    /// The verdict after a count of `n`: "1 agrees", "5 agree", "18 known deviations".
-    pub fn counted(self, n: usize) -> &'static str {
-        match (self, n) {
-            (Status::Agrees, 1) => "agrees",
-            (Status::Agrees, _) => "agree",
-            (Status::KnownDeviation, 1) => "known deviation",
-            (Status::KnownDeviation, _) => "known deviations",
-            (Status::NewDeviation, 1) => "new deviation",
-            (Status::NewDeviation, _) => "new deviations",
-            (s, _) => s.name(),
-        }
-    }
-
     /// Whether this verdict fails the gate (exit 1): the engine changed, or a deviation is not recorded.
     pub fn fails(self) -> bool {
         matches!(self, Status::Improved | Status::NewDeviation | Status::Regressed)
-    }
-
-    /// The CSS class (and colour) of this verdict in the reports.
-    pub fn css(self) -> &'static str {
-        match self {
-            Status::Agrees => "agrees",
-            Status::KnownDeviation => "known",
-            Status::Improved => "improved",
-            Status::NewDeviation | Status::Regressed => "bad",
-        }
-    }
-}
-
-impl fmt::Display for Status {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
     }
 }
 
@@ -110,35 +65,6 @@ impl Verdict {
             f64::INFINITY
         } else {
             0.0
-        }
-    }
-
-    /// What to do about a failing verdict, in one sentence.
-    pub fn advice(&self) -> String {
-        let v = self.unit.format(self.measured.value);
-        let a = self.unit.format(self.agreement);
-        match (self.status, self.band) {
-            (Status::Regressed, Some([_, hi])) => format!(
-                "{v} is worse than the recorded band (up to {}): find what made the engine worse, or if intended \
-                 run `xcheck check --accept {}` and say why in the finding",
-                self.unit.format(hi),
-                self.scene
-            ),
-            (Status::Improved, Some(_)) if self.measured.value <= self.agreement => format!(
-                "{v} now agrees (bound {a}): the record is stale; run `xcheck check --accept {}` to remove it",
-                self.scene
-            ),
-            (Status::Improved, Some([lo, _])) => format!(
-                "{v} is better than the recorded band (from {}): run `xcheck check --accept {}` to record it",
-                self.unit.format(lo),
-                self.scene
-            ),
-            (Status::NewDeviation, _) => format!(
-                "{v} is outside agreement ({a}) and not recorded: if it is understood, run `xcheck check --accept {}` \
-                 and write its finding",
-                self.scene
-            ),
-            _ => format!("{v} (agreement {a})"),
         }
     }
 }
@@ -224,13 +150,13 @@ mod tests {
 
     #[test]
     fn evaluation_takes_each_metrics_bound_and_record() {
-        use crate::pipeline::{run_scene, RunOptions};
+        use crate::sides::{run_scene, RunOptions};
         use std::path::Path;
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         // The bouncing disk until 2 s: one impact (at sqrt(2 h / g) = 1.01 s; the next at 2.62 s).
         let mut scene = crate::scene::Scene::load(&root.join("reference/scenes/bouncing-disk.toml")).unwrap();
         (scene.name, scene.duration) = ("disk".into(), 2.0);
-        let c = run_scene(&scene, &RunOptions::default()).comparison.expect("both sides ran");
+        let c = run_scene(&scene, &RunOptions::default()).engines.remove(0).comparison;
         let mut agreement = Agreement::load(&root.join("reference/agreement.toml")).unwrap();
         let plain = evaluate("disk", &c, &agreement, &Deviations::default());
         for v in &plain {

@@ -47,6 +47,20 @@ pub struct ParabolicArc {
 }
 
 impl ParabolicArc {
+    /// `n >= 3` points on the arc, equally spaced in `x` from `+w` to `-w` (end points included):
+    /// counter-clockwise once the chord from `-w` back to `+w` closes the polygon, which is inscribed in the dome.
+    pub fn polygon(&self, n: usize) -> Vec<Point2<f64>> {
+        let n = n.max(3);
+        let w = self.half_width;
+        (0..n)
+            .map(|i| {
+                // Written symmetrically so that the end points are exactly +-w.
+                let s = i as f64 / (n - 1) as f64;
+                self.point(w * (1.0 - 2.0 * s))
+            })
+            .collect()
+    }
+
     /// The arc point at parameter `x` (body frame).
     #[inline]
     pub fn point(&self, x: f64) -> Point2<f64> {

@@ -1,5 +1,5 @@
-//! The vocabulary every stage shares: contact laws, regimes, contact modes, shape features, sides, the body's
-//! state and the integrator's settings.
+//! The vocabulary every stage shares: contact laws, regimes, contact modes, shape features, engines, sides, the
+//! body's state and the integrator's settings.
 //!
 //! This module sits at the bottom of the crate and imports nothing from it: the scene file, both sides and
 //! every output speak these words. A named value's name is spelled once, in its declaration
@@ -8,6 +8,7 @@
 #[macro_use]
 mod named;
 mod contact;
+mod engine;
 pub(crate) mod feature;
 mod integration;
 mod law;
@@ -15,6 +16,7 @@ mod side;
 mod state;
 
 pub use contact::{ContactMode, TransitionKind};
+pub use engine::EngineId;
 pub use feature::Feature;
 pub use integration::{FlightMethod, Tolerance};
 pub use law::{ContactLaw, FrictionModel, ImpactLaw, Regime};
@@ -38,6 +40,10 @@ mod tests {
         println!("{e}");
         assert!(e.contains("unknown variant `hooke`, expected one of `newton`, `poisson`, `stronge`"), "{e}");
         assert_eq!(ContactMode::SlipNegative.to_string(), "slip-negative");
-        assert_eq!(Side::ALL, [Side::Analytic, Side::Reference, Side::Engine]);
+        assert_eq!(Side::ALL, [Side::Analytic, Side::Reference, Side::Engine(EngineId::Rapier2d)]);
+        for side in Side::ALL {
+            assert_eq!(side.name().parse::<Side>(), Ok(side));
+            assert_eq!(serde_json::to_string(&side).unwrap(), format!("\"{side}\""));
+        }
     }
 }

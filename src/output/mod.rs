@@ -1,12 +1,9 @@
 //! Outputs written to disk. Every file is written atomically: to a temporary file beside it, then renamed.
 
 mod atomic;
-pub(crate) mod console;
 pub(crate) mod summary;
-pub(crate) mod table;
 
 pub use atomic::{write_atomic, AtomicFile, ReproducibleOutputs};
-pub use console::{printable, suite_line};
 pub use summary::Summary;
 
 use std::path::Path;

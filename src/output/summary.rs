@@ -6,8 +6,8 @@ use crate::analytic::AnalyticRun;
 use crate::compare::Comparison;
 use crate::engine::{EngineRun, ShapeReport};
 use crate::model::{FlightMethod, FrictionModel, ImpactLaw};
-use crate::pipeline::RunResult;
 use crate::scene::Precision;
+use crate::sides::RunResult;
 use crate::trace::{ContactSummary, FinalState, ImpactRecord, Termination};
 
 /// Version of the summary layout; bumped on any incompatible change.
@@ -203,8 +203,8 @@ impl Summary {
             harness_version: env!("CARGO_PKG_VERSION").to_string(),
             rapier_version: RAPIER_VERSION.to_string(),
             analytic: AnalyticSummary::new(&r.analytic, &r.scene),
-            engine: r.engine.as_ref().map(|e| EngineSummary::new(e, &r.scene)),
-            comparison: r.comparison.clone(),
+            engine: r.engines.first().map(|e| EngineSummary::new(&e.run, &r.scene)),
+            comparison: r.engines.first().map(|e| e.comparison.clone()),
             laws: r.laws.iter().map(|a| AnalyticSummary::new(a, &r.scene)).collect(),
             verdicts: None,
         }

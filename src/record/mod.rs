@@ -35,7 +35,6 @@ mod inspect;
 pub mod messages;
 mod sample;
 mod scene;
-mod side;
 mod writer;
 
 use std::fmt;

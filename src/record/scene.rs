@@ -12,21 +12,19 @@ use foxglove::messages::{
 };
 
 use super::messages::{about_z, timestamp, xy};
-use super::side::LoggedSide;
-use crate::engine::shape::{arc_polygon, CollisionShape};
+use crate::engine::CollisionShape;
 use crate::geometry::{Line, Shape};
+use crate::model::Side;
+use crate::present::side_rgb;
 use crate::trace::ImpactRecord;
 
 /// The fixed frame everything is drawn in.
 pub const WORLD: &str = "world";
 
-/// Colour of each side: the analytic model blue, the like-for-like reference green, the engine orange.
-pub fn side_color(side: LoggedSide) -> Color {
-    match side {
-        LoggedSide::Analytic => Color { r: 0.12, g: 0.47, b: 0.71, a: 1.0 },
-        LoggedSide::Reference => Color { r: 0.17, g: 0.63, b: 0.17, a: 1.0 },
-        LoggedSide::Engine => Color { r: 1.0, g: 0.50, b: 0.05, a: 1.0 },
-    }
+/// Colour of each side ([`side_rgb`]).
+pub fn side_color(side: Side) -> Color {
+    let (r, g, b) = side_rgb(side);
+    Color { r: f64::from(r) / 255.0, g: f64::from(g) / 255.0, b: f64::from(b) / 255.0, a: 1.0 }
 }
 
 const LINE_COLOR: Color = Color { r: 0.55, g: 0.55, b: 0.55, a: 1.0 };
@@ -37,7 +35,7 @@ const CURVE_POINTS: usize = 129;
 /// The outline of a shape in its body frame, counter-clockwise, closed implicitly.
 pub fn exact_outline(shape: &Shape) -> Vec<Point2<f64>> {
     match shape {
-        Shape::Parabola(arc) => arc_polygon(arc, CURVE_POINTS),
+        Shape::Parabola(arc) => arc.polygon(CURVE_POINTS),
         Shape::Circle { radius } => circle(*radius),
         Shape::Box { .. } | Shape::Polygon { .. } => shape.vertices(),
     }
@@ -129,13 +127,7 @@ fn update(e: SceneEntity) -> SceneUpdate {
 
 /// The body of one side, drawn once in frame `frame` (the side's body frame) and locked to it: the outline,
 /// a dot at the centre of mass, a radius (so that a disk's rotation shows) and the side's name.
-pub fn body_update(
-    side: LoggedSide,
-    frame: &str,
-    outline: &[Point2<f64>],
-    size: f64,
-    description: &str,
-) -> SceneUpdate {
+pub fn body_update(side: Side, frame: &str, outline: &[Point2<f64>], size: f64, description: &str) -> SceneUpdate {
     let color = side_color(side);
     let mut e = entity(0, frame, &format!("{side}/body"), true);
     e.metadata = vec![kv("side", side.name()), kv("outline", description), kv("vertices", outline.len())];
@@ -197,7 +189,7 @@ fn lines_entity(lines: &[&Line], frame: &str, id: &str, centre: Point2<f64>, hal
 /// Every message holds all the impacts before it: a viewer that jumps to an instant shows only the latest
 /// message of a topic (Lichtblick does), and each impact's marker must still be there. Entities keep their ids,
 /// so a viewer playing through replaces them in place.
-pub fn impacts_update(side: LoggedSide, ns: u64, impacts: &[ImpactRecord], scale: f64, size: f64) -> SceneUpdate {
+pub fn impacts_update(side: Side, ns: u64, impacts: &[ImpactRecord], scale: f64, size: f64) -> SceneUpdate {
     let last = impacts.len().saturating_sub(1);
     let entities = impacts
         .iter()
@@ -208,7 +200,7 @@ pub fn impacts_update(side: LoggedSide, ns: u64, impacts: &[ImpactRecord], scale
 }
 
 fn impact_entity(
-    side: LoggedSide,
+    side: Side,
     index: usize,
     ns: u64,
     r: &ImpactRecord,

@@ -22,14 +22,14 @@ use super::container::{ChunkBuilder, Container};
 use super::messages::{self, about_z, drawn, log_line, names, plotted, time_ns, timestamp, xy, BodyState, Difference};
 use super::sample::{Sample, Sampler};
 use super::scene::{self as draw, WORLD};
-use super::side::LoggedSide;
 use super::{LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
 use crate::engine::ImpactDetail;
+use crate::model::Side as RunSide;
 use crate::output::AtomicFile;
-use crate::pipeline::RunResult;
 use crate::scene::Scene;
-use crate::trace::{ContactSample, ContactTransition, ImpactRecord};
+use crate::sides::RunResult;
+use crate::trace::{ContactSample, ContactTransition, ImpactRecord, StateSample};
 
 /// Name of the metadata record holding the run configuration.
 pub const METADATA_NAME: &str = "xcheck.run";
@@ -189,11 +189,13 @@ struct SideChannels {
     state: Option<u16>,
     impacts: Option<u16>,
     contact: Option<u16>,
+    /// An engine's difference from the reference.
+    diff: Option<u16>,
 }
 
 /// One simulation as logged.
 struct Side<'a> {
-    kind: LoggedSide,
+    kind: RunSide,
     frame: String,
     /// The side's transform message, reused: only its time and pose change.
     transform: FrameTransforms,
@@ -214,6 +216,8 @@ struct Side<'a> {
     transitions: &'a [ContactTransition],
     next_contact: usize,
     next_transition: usize,
+    /// An engine's reference at each of its samples (empty for an exact side).
+    on_grid: &'a [StateSample],
 }
 
 impl Side<'_> {
@@ -258,7 +262,6 @@ struct Log<'a> {
     lines_tf: Option<u16>,
     line_transforms: FrameTransforms,
     log: Option<u16>,
-    diff: Option<u16>,
     /// Body size (m) for markers, and arrow length per unit impulse (m / N s).
     size: f64,
     arrow_scale: f64,
@@ -283,7 +286,7 @@ fn body_transform(child: &str) -> FrameTransforms {
     FrameTransforms { transforms: vec![world_to(child)] }
 }
 
-fn analytic_side<'a>(kind: LoggedSide, run: &'a AnalyticRun, scene: &'a Scene, options: &LogOptions) -> Side<'a> {
+fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, options: &LogOptions) -> Side<'a> {
     let name = kind.name();
     let sampled = options.channels.scene || options.channels.plots;
     let mut closing = vec![(
@@ -317,22 +320,24 @@ fn analytic_side<'a>(kind: LoggedSide, run: &'a AnalyticRun, scene: &'a Scene, o
         transitions: &run.contact.transitions,
         next_contact: 0,
         next_transition: 0,
+        on_grid: &[],
     }
 }
 
 impl<'a> Log<'a> {
     fn new(result: &'a RunResult, options: &'a LogOptions) -> Self {
         let scene = &result.scene;
-        let mut sides = vec![analytic_side(LoggedSide::Analytic, &result.analytic, scene, options)];
-        if let Some(e) = &result.engine {
-            if result.reference.law != result.analytic.law {
-                sides.push(analytic_side(LoggedSide::Reference, &result.reference, scene, options));
-            }
+        let mut sides = vec![analytic_side(RunSide::Analytic, &result.analytic, scene, options)];
+        if !result.engines.is_empty() && result.reference.law != result.analytic.law {
+            sides.push(analytic_side(RunSide::Reference, &result.reference, scene, options));
+        }
+        for engine in &result.engines {
+            let (e, kind) = (&engine.run, RunSide::Engine(engine.engine));
             let collision = &e.collision;
             let mut closing = vec![(
                 messages::LOG_INFO,
                 format!(
-                    "engine (rapier2d {}, dt = {} s): {} steps, {} impacts, max penetration {:.3e} m",
+                    "{kind} ({}, dt = {} s): {} steps, {} impacts, max penetration {:.3e} m",
                     serde_json::to_value(scene.engine.precision)
                         .ok()
                         .and_then(|v| v.as_str().map(str::to_string))
@@ -343,12 +348,12 @@ impl<'a> Log<'a> {
                     e.max_penetration
                 ),
             )];
-            closing.extend(e.warnings.iter().map(|w| (messages::LOG_WARNING, format!("engine: {w}"))));
+            closing.extend(e.warnings.iter().map(|w| (messages::LOG_WARNING, format!("{kind}: {w}"))));
             let sampled = options.channels.scene || options.channels.plots;
             sides.push(Side {
-                kind: LoggedSide::Engine,
-                frame: "engine/body".into(),
-                transform: body_transform("engine/body"),
+                kind,
+                frame: format!("{kind}/body"),
+                transform: body_transform(&format!("{kind}/body")),
                 state: BodyState::default(),
                 impacts: &e.impacts,
                 details: &e.impact_details,
@@ -363,6 +368,7 @@ impl<'a> Log<'a> {
                 transitions: &e.contact.transitions,
                 next_contact: 0,
                 next_transition: 0,
+                on_grid: &engine.comparison.reference_on_engine_grid,
             });
         }
         let size = scene.body.shape.bounding_radius();
@@ -385,7 +391,6 @@ impl<'a> Log<'a> {
                     .collect(),
             },
             log: None,
-            diff: None,
             size,
             arrow_scale,
             difference: Difference::default(),
@@ -407,22 +412,7 @@ impl<'a> Log<'a> {
         if g.events {
             self.log = Some(add_channel(out, &mut schemas, "/log", names::LOG, &[]));
         }
-        let has_reference = self.result.engine.is_some();
         let lines = self.scene.obstacles.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", ");
-        if g.plots && has_reference {
-            self.diff = Some(add_channel(
-                out,
-                &mut schemas,
-                "/diff",
-                names::DIFFERENCE,
-                &[
-                    ("minuend", LoggedSide::Engine.name().into()),
-                    ("subtrahend", LoggedSide::Reference.name().into()),
-                    ("g_n", lines.clone()),
-                    ("rate_hz", rate.clone()),
-                ],
-            ));
-        }
         for side in &mut self.sides {
             let n = side.name();
             let who = [("side", n.to_string())];
@@ -438,6 +428,20 @@ impl<'a> Log<'a> {
                 // Registered without persistent contact too (then empty), so that the layout's contact plot
                 // finds its topics in every log.
                 side.ch.contact = Some(add_channel(out, &mut schemas, &format!("/{n}/contact"), names::CONTACT, &who));
+                if !side.kind.is_exact() {
+                    side.ch.diff = Some(add_channel(
+                        out,
+                        &mut schemas,
+                        &format!("/{n}/diff"),
+                        names::DIFFERENCE,
+                        &[
+                            ("minuend", n.into()),
+                            ("subtrahend", RunSide::Reference.name().into()),
+                            ("g_n", lines.clone()),
+                            ("rate_hz", rate.clone()),
+                        ],
+                    ));
+                }
             }
             if g.events {
                 side.ch.impacts = Some(add_channel(out, &mut schemas, &format!("/{n}/impacts"), names::IMPACT, &who));
@@ -511,8 +515,8 @@ impl<'a> Log<'a> {
         let a = &self.result.analytic.trajectory;
         let mut pts: Vec<Point2<f64>> = (0..=64).map(|k| a.state_at(a.end * k as f64 / 64.0).position).collect();
         pts.extend(a.pieces.iter().map(|(_, s)| s.position));
-        if let Some(e) = &self.result.engine {
-            pts.push(Point2::new(e.final_state.position[0], e.final_state.position[1]));
+        for e in &self.result.engines {
+            pts.push(Point2::new(e.run.final_state.position[0], e.run.final_state.position[1]));
         }
         let (mut lo, mut hi) = (pts[0], pts[0]);
         for p in &pts {
@@ -539,7 +543,6 @@ impl<'a> Log<'a> {
             }
         }
         let reference = &self.result.reference;
-        let diff = self.diff;
         let side = &mut self.sides[i];
         let sampler = side.sampler.as_mut().expect("a sampled side");
         let s: &Sample = sampler.advance().expect("peeked");
@@ -556,12 +559,12 @@ impl<'a> Log<'a> {
             side.state.set(&st, s.kinetic_energy, s.potential_energy, &s.gaps);
             out.write(ch, s.ns, &side.state)?;
         }
-        if let (LoggedSide::Engine, Some(ch)) = (side.kind, diff) {
+        if let Some(ch) = side.ch.diff {
             // Up to the reference's end only: past an accumulation point it has no motion to compare with.
             if s.t <= reference.trajectory.end + 1e-12 {
                 // The reference at this engine sample, computed once upstream; the initial state has no entry
                 // there, and needs none: both sides start from the scene's initial state.
-                let on_grid = self.result.comparison.as_ref().map_or(&[][..], |c| &c.reference_on_engine_grid);
+                let on_grid = side.on_grid;
                 let at = on_grid.binary_search_by(|r| r.t.total_cmp(&s.t)).ok().map(|k| &on_grid[k]);
                 let gaps = &mut self.gap_difference;
                 gaps.clear();
@@ -720,8 +723,8 @@ fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap
             put(&format!("engine.{k}"), text);
         }
     }
-    if let Some(e) = &r.engine {
-        put("engine.steps", e.steps.to_string());
+    for e in &r.engines {
+        put(&format!("{}.steps", e.engine), e.run.steps.to_string());
     }
     put("log.rate_hz", options.rate_hz.to_string());
     put("log.channels", options.channels.to_string());

@@ -3,8 +3,9 @@
 //! contact phases as markers in a panel of their own (an impulse is not a force); and with a vibrating platform,
 //! the friction work of every platform cycle.
 
-use super::figure::{Figure, Mark, Series, Side};
-use crate::pipeline::RunResult;
+use super::figure::{Figure, Mark, Series, Style};
+use crate::model::EngineId;
+use crate::sides::RunResult;
 use crate::trace::{ContactHistory, ContactSample, ImpactRecord};
 
 /// Points per path at most (longer paths are thinned evenly, their ends kept).
@@ -60,32 +61,32 @@ fn thin(p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
 #[derive(Clone, Copy)]
 enum Run {
     Exact,
-    Engine,
+    Engine(EngineId),
 }
 
 impl Run {
     fn label(self, obstacle: &str) -> String {
         match self {
             Run::Exact => format!("exact, {obstacle}"),
-            Run::Engine => format!("engine, {obstacle}"),
+            Run::Engine(_) => format!("engine, {obstacle}"),
         }
     }
-    fn side(self, i: usize) -> Side {
+    fn style(self, i: usize) -> Style {
         match self {
-            Run::Exact => Side::ExactOn(i),
-            Run::Engine => Side::EngineOn(i),
+            Run::Exact => Style::ExactOn(i),
+            Run::Engine(_) => Style::EngineOn(i),
         }
     }
     fn line(self) -> Mark {
         match self {
             Run::Exact => Mark::Line,
-            Run::Engine => Mark::Dashed,
+            Run::Engine(_) => Mark::Dashed,
         }
     }
     fn marker(self) -> Mark {
         match self {
             Run::Exact => Mark::Points,
-            Run::Engine => Mark::Crosses,
+            Run::Engine(_) => Mark::Crosses,
         }
     }
 }
@@ -93,9 +94,7 @@ impl Run {
 /// The two histories of a run, the exact reference's first.
 fn histories(r: &RunResult) -> Vec<(Run, &ContactHistory)> {
     let mut out = vec![(Run::Exact, &r.reference.contact)];
-    if let Some(e) = &r.engine {
-        out.push((Run::Engine, &e.contact));
-    }
+    out.extend(r.engines.iter().map(|e| (Run::Engine(e.engine), &e.run.contact)));
     out
 }
 
@@ -143,7 +142,12 @@ pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
             for (run, h) in histories(r) {
                 let paths = paths(h, i, value);
                 if !paths.is_empty() {
-                    f.series.push(Series { label: run.label(&line.name), side: run.side(i), mark: run.line(), paths });
+                    f.series.push(Series {
+                        label: run.label(&line.name),
+                        style: run.style(i),
+                        mark: run.line(),
+                        paths,
+                    });
                 }
             }
         }
@@ -163,7 +167,7 @@ fn impact_impulses(r: &RunResult) -> Option<Figure> {
     let mut f = Figure::new("contact-impacts", "Normal impulse of each impact", "t [s]", "Lambda_N [N s]");
     f.x_range = Some([0.0, r.scene.duration]);
     let runs: Vec<(Run, &[ImpactRecord])> = std::iter::once((Run::Exact, r.reference.impacts.as_slice()))
-        .chain(r.engine.as_ref().map(|e| (Run::Engine, e.impacts.as_slice())))
+        .chain(r.engines.iter().map(|e| (Run::Engine(e.engine), e.run.impacts.as_slice())))
         .collect();
     for (i, line) in r.scene.obstacles.iter().enumerate() {
         for (run, impacts) in &runs {
@@ -172,7 +176,7 @@ fn impact_impulses(r: &RunResult) -> Option<Figure> {
             if !pts.is_empty() {
                 f.series.push(Series {
                     label: run.label(&line.name),
-                    side: run.side(i),
+                    style: run.style(i),
                     mark: run.marker(),
                     paths: vec![pts],
                 });
@@ -182,7 +186,7 @@ fn impact_impulses(r: &RunResult) -> Option<Figure> {
     if f.series.is_empty() {
         return None;
     }
-    let windowed = r.engine.as_ref().is_some_and(|e| e.impacts.iter().any(super::findings::windowed));
+    let windowed = r.engines.iter().any(|e| e.run.impacts.iter().any(super::observations::windowed));
     f.caption = format!(
         "Circles: the exact reference's impacts; crosses: the engine's. {}",
         if windowed {
@@ -200,9 +204,10 @@ fn impact_impulses(r: &RunResult) -> Option<Figure> {
 
 /// With a vibrating platform: the energy friction takes out in each platform cycle, per obstacle and summed.
 fn cycle_work(r: &RunResult) -> Option<Figure> {
-    let c = &r.comparison.as_ref()?.contact;
-    let period = c.vibration_period?;
-    if c.cycle_friction_work.is_empty() {
+    // Each comparison holds the reference's cycles (index 0) beside its engine's (index 1).
+    let first = &r.engines.first()?.comparison.contact;
+    let period = first.vibration_period?;
+    if first.cycle_friction_work.is_empty() {
         return None;
     }
     let mut f = Figure::new(
@@ -211,24 +216,25 @@ fn cycle_work(r: &RunResult) -> Option<Figure> {
         "cycle",
         "-W_friction per cycle [J]",
     );
-    let runs = [(Run::Exact, 0), (Run::Engine, 1)];
-    for (run, k) in runs.into_iter().filter(|(run, _)| matches!(run, Run::Exact) || r.engine.is_some()) {
+    let runs = std::iter::once((Run::Exact, first, 0))
+        .chain(r.engines.iter().map(|e| (Run::Engine(e.engine), &e.comparison.contact, 1)));
+    for (run, c, k) in runs {
         let series = |pick: &dyn Fn(&crate::compare::contact::CycleFrictionWork) -> f64| -> Vec<[f64; 2]> {
             c.cycle_friction_work.iter().enumerate().map(|(n, w)| [(n + 1) as f64, -pick(w)]).collect()
         };
         let total = series(&|w| w.work[k].iter().sum());
-        let (label, side) = match run {
-            Run::Exact => ("exact, all contacts", Side::Paper),
-            Run::Engine => ("engine, all contacts", Side::Law(2)),
+        let (label, style) = match run {
+            Run::Exact => ("exact, all contacts", Style::Paper),
+            Run::Engine(_) => ("engine, all contacts", Style::Law(2)),
         };
-        f.series.push(Series { label: label.into(), side, mark: run.line(), paths: vec![total.clone()] });
-        f.series.push(Series { label: String::new(), side, mark: run.marker(), paths: vec![total] });
+        f.series.push(Series { label: label.into(), style, mark: run.line(), paths: vec![total.clone()] });
+        f.series.push(Series { label: String::new(), style, mark: run.marker(), paths: vec![total] });
         for (i, line) in r.scene.obstacles.iter().enumerate() {
             let per = series(&|w| w.work[k].get(i).copied().unwrap_or(0.0));
             if per.iter().any(|p| p[1] != 0.0) {
                 f.series.push(Series {
                     label: run.label(&line.name),
-                    side: run.side(i),
+                    style: run.style(i),
                     mark: run.line(),
                     paths: vec![per],
                 });

@@ -4,16 +4,14 @@
 
 use serde::Serialize;
 
-/// Which run a series belongs to; decides its colour everywhere.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Side {
-    /// The analytic model with the scene's own law.
-    Analytic,
-    /// The like-for-like analytic reference (Newton + Coulomb).
-    Reference,
-    /// rapier2d.
-    Engine,
+use crate::model::{EngineId, Side};
+use crate::present::side_rgb;
+
+/// How a series is coloured: by the run it belongs to, or as one of a family; decides its colour everywhere.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// A run of the scene: the exact model, its reference, or an engine.
+    Side(Side),
     /// The paper's printed values.
     Paper,
     /// Another analytic law, or any other series of a family (index into a 13-colour qualitative palette).
@@ -25,6 +23,32 @@ pub enum Side {
     /// Fixed geometry (the lines).
     Geometry,
 }
+
+/// Written as the run's name (`analytic`, `reference`, `rapier2d`), `paper`, `geometry`, or `{"law": i}`,
+/// `{"exact-on": i}`, `{"engine-on": i}`.
+impl Serialize for Style {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let indexed = |key: &str, i: usize, s: S| {
+            let mut m = s.serialize_map(Some(1))?;
+            m.serialize_entry(key, &i)?;
+            m.end()
+        };
+        match *self {
+            Style::Side(side) => s.serialize_str(side.name()),
+            Style::Paper => s.serialize_str("paper"),
+            Style::Geometry => s.serialize_str("geometry"),
+            Style::Law(i) => indexed("law", i, s),
+            Style::ExactOn(i) => indexed("exact-on", i, s),
+            Style::EngineOn(i) => indexed("engine-on", i, s),
+        }
+    }
+}
+
+/// The exact model under the scene's law.
+pub const ANALYTIC: Style = Style::Side(Side::Analytic);
+/// The like-for-like reference.
+pub const REFERENCE: Style = Style::Side(Side::Reference);
 
 /// A qualitative palette that keeps 13 series apart (after Kelly's colours of maximum contrast, without the
 /// engine's orange and the paper's black so that those stay unambiguous beside it).
@@ -44,20 +68,23 @@ pub const QUALITATIVE: [(u8, u8, u8); 13] = [
     (43, 61, 38),
 ];
 
-impl Side {
+impl Style {
+    /// Engine `id`'s own colour.
+    pub const fn engine(id: EngineId) -> Style {
+        Style::Side(Side::Engine(id))
+    }
+
     /// RGB colour.
     pub fn rgb(self) -> (u8, u8, u8) {
         const EXACT: [(u8, u8, u8); 3] = [(31, 119, 180), (23, 160, 175), (44, 140, 44)];
         const ENGINE: [(u8, u8, u8); 3] = [(255, 127, 14), (214, 39, 40), (140, 86, 75)];
         match self {
-            Side::Analytic => (31, 119, 180),
-            Side::Reference => (44, 160, 44),
-            Side::Engine => (255, 127, 14),
-            Side::Paper => (0, 0, 0),
-            Side::Law(i) => QUALITATIVE[i % QUALITATIVE.len()],
-            Side::ExactOn(i) => EXACT[i % EXACT.len()],
-            Side::EngineOn(i) => ENGINE[i % ENGINE.len()],
-            Side::Geometry => (90, 90, 90),
+            Style::Side(side) => side_rgb(side),
+            Style::Paper => (0, 0, 0),
+            Style::Law(i) => QUALITATIVE[i % QUALITATIVE.len()],
+            Style::ExactOn(i) => EXACT[i % EXACT.len()],
+            Style::EngineOn(i) => ENGINE[i % ENGINE.len()],
+            Style::Geometry => (90, 90, 90),
         }
     }
 }
@@ -82,7 +109,7 @@ pub struct Series {
     /// Legend text.
     pub label: String,
     /// Which run it belongs to (decides its colour).
-    pub side: Side,
+    pub style: Style,
     /// How it is drawn.
     pub mark: Mark,
     /// Its paths in data coordinates, each a list of `[x, y]` points.
@@ -104,7 +131,7 @@ pub struct BarSeries {
     /// Legend text.
     pub label: String,
     /// Which run it belongs to (decides its colour).
-    pub side: Side,
+    pub style: Style,
     /// One value per group, in group order.
     pub values: Vec<f64>,
 }
@@ -177,8 +204,8 @@ impl Figure {
     }
 
     /// Adds a series with a single path.
-    pub fn line(mut self, label: &str, side: Side, mark: Mark, points: Vec<[f64; 2]>) -> Figure {
-        self.series.push(Series { label: label.into(), side, mark, paths: vec![points] });
+    pub fn line(mut self, label: &str, style: Style, mark: Mark, points: Vec<[f64; 2]>) -> Figure {
+        self.series.push(Series { label: label.into(), style, mark, paths: vec![points] });
         self
     }
 

@@ -3,15 +3,33 @@
 
 use crate::geometry::Shape;
 use crate::model::BodyState;
-use crate::pipeline::RunResult;
+use crate::sides::{EngineSide, RunResult};
 use crate::trace::StateSample;
 
-use super::figure::{BarSeries, Bars, Figure, Mark, Series, Side};
+use super::figure::{BarSeries, Bars, Figure, Mark, Series, Style, ANALYTIC, REFERENCE};
 use super::paper::PaperTable;
 
 /// Impacts shown per figure at most.
 const MAX_IMPACTS: usize = 6;
-/// Points of the sampled exact curves.
+
+/// Even steps of the sampled exact curves.
+const CURVE_POINTS: usize = 600;
+
+/// The scene's own run sampled for the figures: [`CURVE_POINTS`] even steps to the later end of it and the
+/// reference, and every impact time of both (the curves have corners there).
+pub fn exact_curve(r: &RunResult) -> Vec<StateSample> {
+    let (scene, analytic, reference) = (&r.scene, &r.analytic, &r.reference);
+    let end = analytic.termination.time().min(scene.duration).max(reference.termination.time().min(scene.duration));
+    let mut t: Vec<f64> = (0..=CURVE_POINTS).map(|i| end * i as f64 / CURVE_POINTS as f64).collect();
+    t.extend(analytic.impacts.iter().chain(&reference.impacts).map(|i| i.t).filter(|&x| x <= end));
+    t.sort_by(f64::total_cmp);
+    t.into_iter().map(|t| analytic.trajectory.sample(scene, t)).collect()
+}
+
+/// An engine's legend label: "engine (rapier2d)".
+fn engine_label(e: &EngineSide) -> String {
+    format!("engine ({})", e.engine)
+}
 
 /// The shape's outline in the world at `s`, closed.
 pub fn outline(shape: &Shape, s: &BodyState) -> Vec<[f64; 2]> {
@@ -47,11 +65,12 @@ fn engine_state(s: &crate::engine::StepSample) -> BodyState {
 
 /// Every figure of the scene.
 pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
-    let mut figs = vec![motion(r), gaps(r), energy(r)];
+    let curve = exact_curve(r);
+    let mut figs = vec![motion(r, &curve), gaps(r, &curve), energy(r, &curve)];
     figs.extend(impulses(r));
-    if r.engine.is_some() {
-        figs.push(errors_over_time(r));
-        figs.extend(impact_errors(r));
+    for e in &r.engines {
+        figs.push(errors_over_time(r, e));
+        figs.extend(impact_errors(e));
     }
     figs.extend(super::contact::contact_figures(r));
     if let Some(p) = paper {
@@ -60,7 +79,7 @@ pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
     figs
 }
 
-fn motion(r: &RunResult) -> Figure {
+fn motion(r: &RunResult, curve: &[StateSample]) -> Figure {
     let sc = &r.scene;
     let end = r.analytic.termination.time().min(sc.duration);
     let mut f = Figure::new("motion", "Motion: outlines at every impact and every tenth of the run", "x [m]", "y [m]");
@@ -71,12 +90,13 @@ fn motion(r: &RunResult) -> Figure {
         t
     };
     let exact_times = snapshots(&r.analytic.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
-    let exact_path: Vec<[f64; 2]> = r.exact_curve.iter().map(|s| [s.state.position.x, s.state.position.y]).collect();
+    let exact_path: Vec<[f64; 2]> = curve.iter().map(|s| [s.state.position.x, s.state.position.y]).collect();
     let mut exact_paths = vec![exact_path];
     exact_paths.extend(exact_times.iter().map(|&t| outline(&sc.body.shape, &r.analytic.trajectory.state_at(t))));
     let law = format!("exact ({} law, {} friction)", r.analytic.law.law.name(), r.analytic.law.friction.name());
-    f.series.push(Series { label: law, side: Side::Analytic, mark: Mark::Line, paths: exact_paths });
-    if let Some(e) = &r.engine {
+    f.series.push(Series { label: law, style: ANALYTIC, mark: Mark::Line, paths: exact_paths });
+    for side in &r.engines {
+        let e = &side.run;
         let path: Vec<[f64; 2]> = e.samples.iter().map(|s| s.position).collect();
         let times = snapshots(&e.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
         let mut paths = vec![path];
@@ -85,7 +105,12 @@ fn motion(r: &RunResult) -> Figure {
                 paths.push(outline(&sc.body.shape, &engine_state(s)));
             }
         }
-        f.series.push(Series { label: "engine (rapier2d)".into(), side: Side::Engine, mark: Mark::Dashed, paths });
+        f.series.push(Series {
+            label: engine_label(side),
+            style: Style::engine(side.engine),
+            mark: Mark::Dashed,
+            paths,
+        });
     }
     // The lines, across the region the bodies visit.
     if let Some((x0, x1, y0, y1)) = f.bounds() {
@@ -101,23 +126,24 @@ fn motion(r: &RunResult) -> Figure {
                 vec![[a.x, a.y], [b.x, b.y]]
             })
             .collect();
-        f.series.push(Series { label: "platforms / lines".into(), side: Side::Geometry, mark: Mark::Line, paths });
+        f.series.push(Series { label: "platforms / lines".into(), style: Style::Geometry, mark: Mark::Line, paths });
     }
     f.caption =
         "Solid: the exact model with the scene's law (centre-of-mass path and outlines); dashed: rapier2d.".into();
     f
 }
 
-fn gaps(r: &RunResult) -> Figure {
+fn gaps(r: &RunResult, curve: &[StateSample]) -> Figure {
     let sc = &r.scene;
     let mut f = Figure::new("gap", "Normal distance g_N to each line", "t [s]", "g_N [m]");
     for (i, line) in sc.obstacles.iter().enumerate() {
-        let exact: Vec<[f64; 2]> = r.exact_curve.iter().map(|s| [s.t, s.gaps[i]]).collect();
-        f = f.line(&format!("exact, {}", line.name), Side::ExactOn(i), Mark::Line, exact);
-        if let Some(e) = &r.engine {
+        let exact: Vec<[f64; 2]> = curve.iter().map(|s| [s.t, s.gaps[i]]).collect();
+        f = f.line(&format!("exact, {}", line.name), Style::ExactOn(i), Mark::Line, exact);
+        for side in &r.engines {
+            let e = &side.run;
             let step = (e.samples.len() / 2000).max(1);
             let pts = e.samples.iter().step_by(step).map(|s| [s.t, s.gaps[i]]).collect();
-            f = f.line(&format!("engine, {}", line.name), Side::EngineOn(i), Mark::Dashed, pts);
+            f = f.line(&format!("engine, {}", line.name), Style::EngineOn(i), Mark::Dashed, pts);
         }
     }
     let persistent = has_persistent_contact(r);
@@ -129,20 +155,21 @@ fn gaps(r: &RunResult) -> Figure {
     f
 }
 
-fn energy(r: &RunResult) -> Figure {
+fn energy(r: &RunResult, curve: &[StateSample]) -> Figure {
     let mut f = Figure::new("energy", "Kinetic, potential and total energy", "t [s]", "energy [J]");
-    let series = |g: &dyn Fn(&StateSample) -> f64| r.exact_curve.iter().map(|s| [s.t, g(s)]).collect::<Vec<[f64; 2]>>();
-    f = f.line("kinetic, exact", Side::Analytic, Mark::Line, series(&|s| s.kinetic_energy));
-    f = f.line("potential, exact", Side::ExactOn(1), Mark::Line, series(&|s| s.potential_energy));
-    f = f.line("total, exact", Side::Paper, Mark::Line, series(&|s| s.kinetic_energy + s.potential_energy));
-    if let Some(e) = &r.engine {
+    let series = |g: &dyn Fn(&StateSample) -> f64| curve.iter().map(|s| [s.t, g(s)]).collect::<Vec<[f64; 2]>>();
+    f = f.line("kinetic, exact", ANALYTIC, Mark::Line, series(&|s| s.kinetic_energy));
+    f = f.line("potential, exact", Style::ExactOn(1), Mark::Line, series(&|s| s.potential_energy));
+    f = f.line("total, exact", Style::Paper, Mark::Line, series(&|s| s.kinetic_energy + s.potential_energy));
+    for side in &r.engines {
+        let e = &side.run;
         let step = (e.samples.len() / 2000).max(1);
         let pick = |g: &dyn Fn(&crate::engine::StepSample) -> f64| {
             e.samples.iter().step_by(step).map(|s| [s.t, g(s)]).collect::<Vec<_>>()
         };
-        f = f.line("kinetic, engine", Side::Engine, Mark::Dashed, pick(&|s| s.kinetic_energy));
-        f = f.line("potential, engine", Side::EngineOn(1), Mark::Dashed, pick(&|s| s.potential_energy));
-        f = f.line("total, engine", Side::EngineOn(2), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
+        f = f.line("kinetic, engine", Style::engine(side.engine), Mark::Dashed, pick(&|s| s.kinetic_energy));
+        f = f.line("potential, engine", Style::EngineOn(1), Mark::Dashed, pick(&|s| s.potential_energy));
+        f = f.line("total, engine", Style::EngineOn(2), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
     }
     f.caption = energy_caption(r);
     f
@@ -152,7 +179,7 @@ fn energy(r: &RunResult) -> Figure {
 fn has_persistent_contact(r: &RunResult) -> bool {
     !r.reference.contact.phases.is_empty()
         || !r.analytic.contact.phases.is_empty()
-        || r.engine.as_ref().is_some_and(|e| !e.contact.phases.is_empty())
+        || r.engines.iter().any(|e| !e.run.contact.phases.is_empty())
 }
 
 /// One of the paper's example scenes (their figures are the paper's figure 3).
@@ -200,16 +227,17 @@ fn impulses(r: &RunResult) -> Vec<Figure> {
             .enumerate()
             .map(|(j, a)| BarSeries {
                 label: format!("{} / {}", a.law.law.name(), a.law.friction.name()),
-                side: Side::Law(j),
+                style: Style::Law(j),
                 values: (0..n).map(|k| a.impacts.get(k).map_or(f64::NAN, value)).collect(),
             })
             .collect();
-        if let (Some(e), Some(c)) = (&r.engine, &r.comparison) {
+        for side in &r.engines {
+            let (e, c) = (&side.run, &side.comparison);
             // The engine's impact paired with the reference's k-th.
             let values = (0..n)
                 .map(|k| c.pairs.iter().find(|p| p.analytic == k).map_or(f64::NAN, |p| value(&e.impacts[p.engine])))
                 .collect();
-            series.push(BarSeries { label: "engine (rapier2d)".into(), side: Side::Engine, values });
+            series.push(BarSeries { label: engine_label(side), style: Style::engine(side.engine), values });
         }
         let mut f = Figure::new(name, title, "", unit);
         f.bars = Some(Bars { groups: groups.clone(), series });
@@ -221,8 +249,8 @@ fn impulses(r: &RunResult) -> Vec<Figure> {
     out
 }
 
-fn errors_over_time(r: &RunResult) -> Figure {
-    let (Some(e), Some(c)) = (&r.engine, &r.comparison) else { unreachable!("called with an engine run") };
+fn errors_over_time(r: &RunResult, side: &EngineSide) -> Figure {
+    let (e, c) = (&side.run, &side.comparison);
     let mut f = Figure::new(
         "errors",
         "Engine minus exact reference over time",
@@ -241,16 +269,16 @@ fn errors_over_time(r: &RunResult) -> Figure {
         let ex = rs.kinetic_energy + rs.potential_energy - e0;
         en.push([s.t, (s.kinetic_energy + s.potential_energy - e0 - ex) / 1000.0]);
     }
-    f = f.line("centre-of-mass distance [m]", Side::Engine, Mark::Line, p);
-    f = f.line("angle difference [rad]", Side::Reference, Mark::Line, a);
-    f = f.line("energy difference / 1000 [J]", Side::Analytic, Mark::Line, en);
+    f = f.line("centre-of-mass distance [m]", Style::engine(side.engine), Mark::Line, p);
+    f = f.line("angle difference [rad]", REFERENCE, Mark::Line, a);
+    f = f.line("energy difference / 1000 [J]", ANALYTIC, Mark::Line, en);
     f.caption = "Differences between the engine and the like-for-like exact reference (Newton + Coulomb).".into();
     f
 }
 
 /// The per-impact errors, if any impact is paired.
-fn impact_errors(r: &RunResult) -> Option<Figure> {
-    let c = r.comparison.as_ref()?;
+fn impact_errors(side: &EngineSide) -> Option<Figure> {
+    let c = &side.comparison;
     let pairs: Vec<_> = c.pairs.iter().take(MAX_IMPACTS).collect();
     if pairs.is_empty() {
         return None;
@@ -261,22 +289,22 @@ fn impact_errors(r: &RunResult) -> Option<Figure> {
         series: vec![
             BarSeries {
                 label: "time [ms]".into(),
-                side: Side::Engine,
+                style: Style::engine(side.engine),
                 values: pairs.iter().map(|p| 1e3 * p.errors.time_error).collect(),
             },
             BarSeries {
                 label: "Lambda_N [%]".into(),
-                side: Side::Analytic,
+                style: ANALYTIC,
                 values: pairs.iter().map(|p| 100.0 * p.errors.lambda_n_rel_error).collect(),
             },
             BarSeries {
                 label: "Lambda_H [% of max(|Lambda_H|, 5 % Lambda_N)]".into(),
-                side: Side::Reference,
+                style: REFERENCE,
                 values: pairs.iter().map(|p| 100.0 * p.errors.lambda_h_rel_error).collect(),
             },
             BarSeries {
                 label: "gN'_E [cm/s]".into(),
-                side: Side::Law(0),
+                style: Style::Law(0),
                 values: pairs.iter().map(|p| 100.0 * p.errors.g_ne_error).collect(),
             },
         ],
@@ -289,9 +317,10 @@ fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
     let n = p.impacts.len();
     let groups: Vec<String> = (1..=n).map(|k| format!("impact {k}")).collect();
     let ours = |k: usize| r.analytic.impacts.get(k);
+    let first = r.engines.first();
     let engine = |k: usize| {
-        let (e, c) = (r.engine.as_ref()?, r.comparison.as_ref()?);
-        c.pairs.iter().find(|q| q.analytic == k).map(|q| &e.impacts[q.engine])
+        let side = first?;
+        side.comparison.pairs.iter().find(|q| q.analytic == k).map(|q| &side.run.impacts[q.engine])
     };
     let mut v = Figure::new("paper_velocities", &format!("Table {}: approach velocities", p.table), "", "m/s");
     v.bars = Some(Bars {
@@ -299,27 +328,27 @@ fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
         series: vec![
             BarSeries {
                 label: "gN'_A paper".into(),
-                side: Side::Paper,
+                style: Style::Paper,
                 values: p.impacts.iter().map(|i| i.g_na).collect(),
             },
             BarSeries {
                 label: "gN'_A exact".into(),
-                side: Side::Analytic,
+                style: ANALYTIC,
                 values: (0..n).map(|k| ours(k).map_or(f64::NAN, |i| i.g_na)).collect(),
             },
             BarSeries {
                 label: "gN'_A engine".into(),
-                side: Side::Engine,
+                style: first.map_or(Style::Law(1), |e| Style::engine(e.engine)),
                 values: (0..n).map(|k| engine(k).map_or(f64::NAN, |i| i.g_na)).collect(),
             },
             BarSeries {
                 label: "gH'_A paper".into(),
-                side: Side::Law(3),
+                style: Style::Law(3),
                 values: p.impacts.iter().map(|i| i.g_ha).collect(),
             },
             BarSeries {
                 label: "gH'_A exact".into(),
-                side: Side::Law(5),
+                style: Style::Law(5),
                 values: (0..n).map(|k| ours(k).map_or(f64::NAN, |i| i.g_ha)).collect(),
             },
         ],
@@ -333,22 +362,22 @@ fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
         series: vec![
             BarSeries {
                 label: "Lambda_NC paper".into(),
-                side: Side::Paper,
+                style: Style::Paper,
                 values: p.impacts.iter().map(|i| i.lambda_nc).collect(),
             },
             BarSeries {
                 label: "Lambda_NC exact".into(),
-                side: Side::Analytic,
+                style: ANALYTIC,
                 values: (0..n).map(|k| ours(k).and_then(|i| i.lambda_nc).unwrap_or(f64::NAN)).collect(),
             },
             BarSeries {
                 label: "Lambda_HC paper".into(),
-                side: Side::Law(3),
+                style: Style::Law(3),
                 values: p.impacts.iter().map(|i| i.lambda_hc.unwrap_or(f64::NAN)).collect(),
             },
             BarSeries {
                 label: "Lambda_HC exact".into(),
-                side: Side::Law(5),
+                style: Style::Law(5),
                 values: (0..n).map(|k| ours(k).and_then(|i| i.lambda_hc).unwrap_or(f64::NAN)).collect(),
             },
         ],

@@ -3,85 +3,15 @@
 
 use std::fmt::Write;
 
-use crate::gate::render::in_words;
 use crate::gate::{Deviations, Gate, Status, Verdict};
-use crate::pipeline::RunResult;
+use crate::present::html::{cell, cell_opt, esc, folded_table, page};
+use crate::present::words::{self, in_words};
+use crate::sides::RunResult;
 use crate::trace::ImpactRecord;
 
 use super::figure::Figure;
-use super::findings::Finding;
+use super::observations::Observation;
 use super::paper::PaperTable;
-
-const STYLE: &str = "body{font-family:sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222}\
-table{border-collapse:collapse;margin:.5em 0 1.5em;font-size:.8em}td,th{border:1px solid #ccc;padding:.2em .4em;\
-text-align:right}th{background:#f2f2f2}td.l,th.l{text-align:left}figure{margin:1.5em 0}figcaption{font-size:.85em;\
-color:#555}img{max-width:100%;height:auto;border:1px solid #eee}.pass{color:#1a7f37}.fail{color:#c00;font-weight:bold}\
-li{margin:.4em 0}code{background:#f6f6f6}.metric{color:#666;font-size:.85em;white-space:nowrap}\
-td.w{text-align:left;max-width:16em;white-space:normal;overflow-wrap:anywhere}summary{cursor:pointer;color:#555}\
-caption{caption-side:top;text-align:left;font-size:.9em;color:#555;padding:.2em 0}";
-
-/// Verdict colours: green agrees, amber known deviation, blue improved (a stale record), red regressed or new.
-const VERDICT_STYLE: &str = ".agrees{color:#1a7f37}.known{color:#9a6700;font-weight:bold}.improved{color:#0550ae;\
-font-weight:bold}.bad{color:#c00;font-weight:bold}td.agrees,td.known,td.improved,td.bad{white-space:nowrap}\
-p.verdict{font-size:1.1em;padding:.4em .6em;border-left:4px solid currentColor}\
-table.findings td:first-child{width:45%}table.findings td{vertical-align:top}";
-
-/// Escapes text for HTML/XML.
-pub fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
-}
-
-/// A whole page around `body`, with the shared style.
-pub fn page(title: &str, body: &str) -> String {
-    format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{}</title>\n<style>{STYLE}{VERDICT_STYLE}</style>\n</head>\n<body>\n{body}</body>\n</html>\n",
-        esc(title)
-    )
-}
-
-fn num(x: f64) -> String {
-    if x.is_nan() {
-        "-".into()
-    } else if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) {
-        format!("{x:.4e}")
-    } else {
-        format!("{x:.4}")
-    }
-}
-
-fn opt(x: Option<f64>) -> String {
-    x.map_or("-".into(), num)
-}
-
-/// Rows of a table beyond which the rest are folded into a `<details>` element.
-const ROWS_SHOWN: usize = 40;
-
-/// A table of `rows` under `header` (one `<tr>` each): the first [`ROWS_SHOWN`] shown, "N of M shown" said, the
-/// rest one click away in a `<details>` element (no script).
-fn folded_table(header: &str, rows: &[String]) -> String {
-    let shown = rows.len().min(ROWS_SHOWN);
-    let mut s = String::from("<table>\n");
-    if rows.len() > shown {
-        let _ = writeln!(
-            s,
-            "<caption>{shown} of {} rows shown; the other {} below.</caption>",
-            rows.len(),
-            rows.len() - shown
-        );
-    }
-    s.push_str(header);
-    rows[..shown].iter().for_each(|r| s.push_str(r));
-    s.push_str("</table>\n");
-    if rows.len() > shown {
-        let _ = writeln!(
-            s,
-            "<details><summary>the other {} rows</summary>\n<table>\n{header}{}</table>\n</details>",
-            rows.len() - shown,
-            rows[shown..].concat()
-        );
-    }
-    s
-}
 
 /// A warnings cell: short text as it is, longer text folded behind its first words.
 fn warnings_cell(w: &[String]) -> String {
@@ -108,17 +38,17 @@ fn impact_table(impacts: &[ImpactRecord]) -> String {
                 k + 1,
                 i.t,
                 esc(&i.obstacle),
-                num(i.g_na),
-                num(i.g_ha),
-                opt(i.lambda_nc),
-                opt(i.lambda_hc),
-                opt(i.lambda_ne),
-                opt(i.lambda_he),
-                num(i.lambda_n),
-                num(i.lambda_h),
-                num(i.g_ne),
-                num(i.g_he),
-                num(i.delta_energy),
+                cell(i.g_na),
+                cell(i.g_ha),
+                cell_opt(i.lambda_nc),
+                cell_opt(i.lambda_hc),
+                cell_opt(i.lambda_ne),
+                cell_opt(i.lambda_he),
+                cell(i.lambda_n),
+                cell(i.lambda_h),
+                cell(i.g_ne),
+                cell(i.g_he),
+                cell(i.delta_energy),
                 i.regime.name(),
                 warnings_cell(&i.warnings)
             )
@@ -131,7 +61,7 @@ fn impact_table(impacts: &[ImpactRecord]) -> String {
 pub fn scene_page(
     r: &RunResult,
     figures: &[Figure],
-    findings: &[Finding],
+    observations: &[Observation],
     verdicts: Option<&[Verdict]>,
     deviations: Option<&Deviations>,
     paper: Option<&PaperTable>,
@@ -167,8 +97,8 @@ pub fn scene_page(
     if let Some(vs) = verdicts {
         b.push_str(&verdict_section(vs, deviations));
     }
-    b.push_str("<h2>Findings</h2>\n<ul>\n");
-    for f in findings {
+    b.push_str("<h2>Observations</h2>\n<ul>\n");
+    for f in observations {
         let _ = writeln!(b, "<li>{} <span class=\"metric\">[{}]</span></li>", esc(&f.text), esc(&f.metric));
     }
     b.push_str("</ul>\n");
@@ -202,8 +132,8 @@ pub fn scene_page(
             impact_table(&r.reference.impacts)
         );
     }
-    if let Some(e) = &r.engine {
-        let _ = writeln!(b, "<h2>Impacts: engine (rapier2d)</h2>\n{}", impact_table(&e.impacts));
+    for e in &r.engines {
+        let _ = writeln!(b, "<h2>Impacts: engine ({})</h2>\n{}", e.engine, impact_table(&e.run.impacts));
     }
     b.push_str(&contact_section(r));
     if let Some(p) = paper {
@@ -218,27 +148,25 @@ pub fn scene_page(
         );
         for (k, row) in p.impacts.iter().enumerate() {
             let ours = r.analytic.impacts.get(k);
-            let eng = r
-                .comparison
-                .as_ref()
-                .and_then(|c| c.pairs.iter().find(|q| q.analytic == k))
-                .zip(r.engine.as_ref())
-                .map(|(q, e)| e.impacts[q.engine].g_na);
+            let eng = r.engines.first().and_then(|e| {
+                let q = e.comparison.pairs.iter().find(|q| q.analytic == k)?;
+                Some(e.run.impacts[q.engine].g_na)
+            });
             let _ = writeln!(
                 b,
                 "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
                 k + 1,
-                num(row.t),
-                opt(ours.map(|i| i.t)),
-                num(row.g_na),
-                opt(ours.map(|i| i.g_na)),
-                num(row.g_ha),
-                opt(ours.map(|i| i.g_ha)),
-                num(row.lambda_nc),
-                opt(ours.and_then(|i| i.lambda_nc)),
-                opt(row.lambda_hc),
-                opt(ours.and_then(|i| i.lambda_hc)),
-                opt(eng)
+                cell(row.t),
+                cell_opt(ours.map(|i| i.t)),
+                cell(row.g_na),
+                cell_opt(ours.map(|i| i.g_na)),
+                cell(row.g_ha),
+                cell_opt(ours.map(|i| i.g_ha)),
+                cell(row.lambda_nc),
+                cell_opt(ours.and_then(|i| i.lambda_nc)),
+                cell_opt(row.lambda_hc),
+                cell_opt(ours.and_then(|i| i.lambda_hc)),
+                cell_opt(eng)
             );
         }
         b.push_str(
@@ -252,7 +180,8 @@ pub fn scene_page(
 /// Persistent contact: per-obstacle totals on both sides, the paired transitions, and the integrator's accuracy.
 fn contact_section(r: &RunResult) -> String {
     let reference = &r.reference.contact;
-    let engine = r.engine.as_ref().map(|e| &e.contact);
+    let first = r.engines.first();
+    let engine = first.map(|e| &e.run.contact);
     if reference.phases.is_empty() && engine.is_none_or(|e| e.phases.is_empty()) {
         return String::new();
     }
@@ -262,22 +191,22 @@ fn contact_section(r: &RunResult) -> String {
          <th>friction work exact [J]</th><th>engine</th><th>normal force RMS error [N]</th></tr>\n",
     );
     for (i, line) in r.scene.obstacles.iter().enumerate() {
-        let c = r.comparison.as_ref().and_then(|c| c.contact.obstacles.get(i));
-        let e = |f: &dyn Fn(&crate::trace::ContactHistory) -> f64| engine.map_or("-".into(), |h| num(f(h)));
+        let c = first.and_then(|e| e.comparison.contact.obstacles.get(i));
+        let e = |f: &dyn Fn(&crate::trace::ContactHistory) -> f64| engine.map_or("-".into(), |h| cell(f(h)));
         let _ = writeln!(
             b,
             "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
              <td>{}</td><td>{}</td></tr>",
             esc(&line.name),
-            num(reference.time_in(i, |_| true)),
+            cell(reference.time_in(i, |_| true)),
             e(&|h| h.time_in(i, |_| true)),
-            num(reference.time_sticking(i)),
+            cell(reference.time_sticking(i)),
             e(&|h| h.time_sticking(i)),
-            num(reference.time_sliding(i)),
+            cell(reference.time_sliding(i)),
             e(&|h| h.time_sliding(i)),
-            num(reference.friction_work.get(i).copied().unwrap_or(0.0)),
+            cell(reference.friction_work.get(i).copied().unwrap_or(0.0)),
             e(&|h| h.friction_work.get(i).copied().unwrap_or(0.0)),
-            c.map_or("-".into(), |c| num(c.normal_force_rms_error))
+            c.map_or("-".into(), |c| cell(c.normal_force_rms_error))
         );
     }
     b.push_str("</table>\n");
@@ -287,9 +216,9 @@ fn contact_section(r: &RunResult) -> String {
             "<p>Impacts on '{}' accumulate at t = {} s (last resolved impact {} s, ratio {}, {} impacts): persistent \
              contact from there.</p>",
             esc(&s.obstacle),
-            num(s.t_accumulation),
-            num(s.t_last_impact),
-            num(s.ratio),
+            cell(s.t_accumulation),
+            cell(s.t_last_impact),
+            cell(s.ratio),
             s.impacts
         );
     }
@@ -301,22 +230,22 @@ fn contact_section(r: &RunResult) -> String {
          tolerance; largest constraint drift {} m.</p>",
         st.contact_phases,
         st.contact_steps,
-        num(tol.rtol),
-        num(tol.atol),
-        num(st.contact_max_error),
-        num(st.contact_max_drift)
+        cell(tol.rtol),
+        cell(tol.atol),
+        cell(st.contact_max_error),
+        cell(st.contact_max_drift)
     );
-    if let Some(c) = r.comparison.as_ref().map(|c| &c.contact) {
+    if let Some(c) = first.map(|e| &e.comparison.contact) {
         if let (Some(p), Some([a, e])) = (c.vibration_period, c.friction_work_per_cycle) {
             let _ = writeln!(
                 b,
                 "<p>Energy dissipated by friction per platform cycle ({} s), mean over cycles {}-{}: exact {} J, \
                  engine {} J (every cycle: the figure contact-cycle-work).</p>",
-                num(p),
+                cell(p),
                 c.cycle_friction_work.len() + 1 - c.cycles,
                 c.cycle_friction_work.len(),
-                num(-a),
-                num(-e)
+                cell(-a),
+                cell(-e)
             );
         }
         let _ = writeln!(
@@ -324,8 +253,8 @@ fn contact_section(r: &RunResult) -> String {
             "<p>{} transitions paired within {} s (worst time error {} s); {} of the exact transitions have no engine \
              counterpart, {} engine transitions have none in the exact run.</p>",
             c.pairs.len(),
-            num(c.window),
-            num(c.transition_time_error_max),
+            cell(c.window),
+            cell(c.transition_time_error_max),
             c.missing.len(),
             c.extra.len()
         );
@@ -339,9 +268,9 @@ fn contact_section(r: &RunResult) -> String {
                     "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                     esc(&p.obstacle),
                     p.kind.name(),
-                    num(p.t_reference),
-                    num(p.t_engine),
-                    num(p.t_engine - p.t_reference)
+                    cell(p.t_reference),
+                    cell(p.t_engine),
+                    cell(p.t_engine - p.t_reference)
                 )
             })
             .collect();
@@ -355,18 +284,15 @@ fn contact_section(r: &RunResult) -> String {
 
 /// A verdict cell: the status in its colour.
 fn status_cell(st: Status) -> String {
-    format!("<td class=\"l {}\">{}</td>", st.css(), st.name())
+    format!("<td class=\"l {}\">{}</td>", words::css(st), words::status(st))
 }
 
 /// The scene's verdict first, then every metric: value, agreement bound, recorded band, verdict, finding.
 /// Metrics outside agreement come first, farthest outside first.
 fn verdict_section(vs: &[Verdict], deviations: Option<&Deviations>) -> String {
     let worst = crate::gate::verdict::worst(vs);
-    let mut b = format!(
-        "<h2>Verdict</h2>\n<p class=\"verdict {}\">{}</p>\n",
-        worst.css(),
-        esc(&crate::output::console::verdict_words(vs))
-    );
+    let mut b =
+        format!("<h2>Verdict</h2>\n<p class=\"verdict {}\">{}</p>\n", words::css(worst), esc(&words::verdict_line(vs)));
     // Worst verdict first, then by importance (the metric order of the headline).
     let mut sorted: Vec<&Verdict> = vs.iter().collect();
     sorted.sort_by(|a, c| c.status.cmp(&a.status).then(a.metric.importance().cmp(&c.metric.importance())));
@@ -384,9 +310,9 @@ fn verdict_section(vs: &[Verdict], deviations: Option<&Deviations>) -> String {
             "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td>{}<td class=\"l\">{}</td></tr>\n",
             v.metric,
             esc(v.metric.quantity()),
-            esc(&v.unit.format(v.measured.value)),
-            esc(&v.unit.format(v.agreement)),
-            v.band.map_or("-".into(), |[lo, hi]| esc(&v.unit.format_range(lo, hi))),
+            esc(&words::value(v.unit, v.measured.value)),
+            esc(&words::value(v.unit, v.agreement)),
+            v.band.map_or("-".into(), |[lo, hi]| esc(&words::range(v.unit, lo, hi))),
             status_cell(v.status),
             v.finding.as_deref().map_or(String::new(), |id| if id.is_empty() { "not written".into() } else { label(id) })
         )
@@ -524,7 +450,7 @@ fn findings_table(rows: &[IndexRow], gate: &Gate) -> String {
             g.upstream.as_ref().map_or(String::new(), |u| format!(" <small>(upstream: {})</small>", esc(u))),
             esc(&in_words(top)),
             esc(&top.scene),
-            esc(&top.unit.format(top.agreement)),
+            esc(&words::value(top.unit, top.agreement)),
             links.join(", "),
             esc(&metrics.join(", ")),
             status_cell(g.worst)
@@ -542,7 +468,7 @@ pub fn index_page(rows: &[IndexRow], gate: Option<&Gate>) -> String {
         "<h1>impact-xcheck: rapier2d against exact impact mechanics</h1>\n<p class=\"verdict {}\">{} scenes: {}.{}</p>\n",
         if failing > 0 { "bad" } else if statuses.iter().all(|s| *s == Status::Agrees) { "agrees" } else { "known" },
         rows.len(),
-        esc(&crate::gate::render::counts(statuses.iter().copied())),
+        esc(&words::counts(statuses.iter().copied())),
         if failing > 0 { " The gate fails: see the red rows." } else { "" }
     );
     if let Some(g) = gate {

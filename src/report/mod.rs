@@ -4,16 +4,16 @@
 pub(crate) mod contact;
 pub(crate) mod figure;
 pub(crate) mod figures;
-pub(crate) mod findings;
 pub(crate) mod html;
+pub(crate) mod observations;
 pub(crate) mod paper;
 pub(crate) mod plot;
 
 use std::path::{Path, PathBuf};
 
-use crate::gate::{verdict, Deviations, Gate, Status, Verdict};
+use crate::gate::{verdict, Deviations, Gate, Verdict};
 use crate::output::write_atomic;
-use crate::pipeline::RunResult;
+use crate::sides::RunResult;
 
 pub use paper::{load_all as load_paper_tables, PaperTable};
 
@@ -44,7 +44,7 @@ pub fn write_scene(
     for f in &figs {
         written.extend(write_figure(f, dir)?);
     }
-    let page = html::scene_page(r, &figs, &findings::findings(r), verdicts, deviations, paper.as_ref());
+    let page = html::scene_page(r, &figs, &observations::observations(r), verdicts, deviations, paper.as_ref());
     let index = dir.join("index.html");
     write_atomic(&index, page.as_bytes()).map_err(io(&index))?;
     written.push(index);
@@ -71,17 +71,14 @@ pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> html::IndexRow 
     html::IndexRow {
         scene: r.scene.name.clone(),
         law: format!("{} / {}", r.scene.contact.law.name(), r.scene.contact.friction.name()),
-        engine: if r.engine.is_some() {
-            format!("{:?}, dt {} s, {} it., {} pts", e.precision, e.dt, e.solver_iterations, e.polygon_vertices)
-        } else {
+        engine: if r.engines.is_empty() {
             "not run".into()
+        } else {
+            format!("{:?}, dt {} s, {} it., {} pts", e.precision, e.dt, e.solver_iterations, e.polygon_vertices)
         },
-        impacts: (r.analytic.impacts.len(), r.engine.as_ref().map(|x| x.impacts.len())),
+        impacts: (r.analytic.impacts.len(), r.engines.first().map(|x| x.run.impacts.len())),
         verdict: verdicts.map(verdict::worst),
-        largest: verdicts
-            .filter(|vs| verdict::worst(vs) != Status::Agrees)
-            .and_then(verdict::largest)
-            .map(|v| format!("{} (agreement {})", crate::gate::render::in_words(v), v.unit.format(v.agreement))),
+        largest: verdicts.and_then(crate::present::words::largest),
         verdicts: verdicts.map(<[_]>::to_vec).unwrap_or_default(),
     }
 }

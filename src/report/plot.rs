@@ -13,7 +13,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::figure::{Bars, Figure, HeatMap, Mark, Side};
+use super::figure::{Bars, Figure, HeatMap, Mark, Style};
 
 /// Width of every figure (px).
 pub const WIDTH: u32 = 900;
@@ -48,8 +48,8 @@ struct Entry {
     swatch: Swatch,
 }
 
-fn rgb(side: Side) -> RGBColor {
-    let (r, g, b) = side.rgb();
+fn rgb(style: Style) -> RGBColor {
+    let (r, g, b) = style.rgb();
     RGBColor(r, g, b)
 }
 
@@ -58,10 +58,10 @@ fn entries(fig: &Figure) -> Vec<Entry> {
         .series
         .iter()
         .filter(|s| !s.label.is_empty())
-        .map(|s| Entry { label: s.label.clone(), color: rgb(s.side), swatch: Swatch::Mark(s.mark) })
+        .map(|s| Entry { label: s.label.clone(), color: rgb(s.style), swatch: Swatch::Mark(s.mark) })
         .collect();
     if let Some(b) = &fig.bars {
-        out.extend(b.series.iter().map(|s| Entry { label: s.label.clone(), color: rgb(s.side), swatch: Swatch::Bar }));
+        out.extend(b.series.iter().map(|s| Entry { label: s.label.clone(), color: rgb(s.style), swatch: Swatch::Bar }));
     }
     if let Some(h) = fig.heat.as_ref().filter(|h| h.cells.iter().any(|c| c.value.is_none())) {
         out.push(Entry { label: h.missing.clone(), color: MISSING, swatch: Swatch::Missing });
@@ -125,7 +125,7 @@ fn data_layers(fig: &Figure) -> Vec<(String, &'static str)> {
     } else {
         fig.series
             .iter()
-            .map(|s| (s.label.clone(), if s.side == Side::Geometry { "geometry" } else { name(s.mark) }))
+            .map(|s| (s.label.clone(), if s.style == Style::Geometry { "geometry" } else { name(s.mark) }))
             .collect()
     }
 }
@@ -153,7 +153,7 @@ pub fn svg(fig: &Figure) -> Result<String, String> {
     for (k, (label, mark)) in data_layers(fig).iter().enumerate() {
         doc.push_str(&format!(
             "<g class=\"series\" data-label=\"{}\" data-mark=\"{mark}\">\n",
-            super::html::esc(label)
+            crate::present::html::esc(label)
         ));
         doc.push_str(&render_svg(fig, Layer::Data(k))?);
         doc.push_str("</g>\n");
@@ -276,13 +276,13 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
         axes(&mut chart, fig, (x0, x1, y0, y1), true)?;
     }
     for (k, s) in fig.series.iter().enumerate().filter(|(k, _)| layer.data(*k)) {
-        let color = rgb(s.side);
+        let color = rgb(s.style);
         // A solid curve that a later solid curve covers exactly (two platforms both at zero gap) is drawn wide,
         // so that it shows as a border around the one on top instead of vanishing under it.
         let covered = s.mark == Mark::Line
             && fig.series[k + 1..].iter().any(|t| t.mark == Mark::Line && covers(&t.paths, &s.paths, y1 - y0));
-        let style = color.stroke_width(match s.side {
-            Side::Geometry => 1,
+        let style = color.stroke_width(match s.style {
+            Style::Geometry => 1,
             _ if covered => 6,
             _ => 2,
         });
@@ -447,7 +447,7 @@ fn draw_bars<DB: DrawingBackend>(
     let tick = 0.004 * (y1 - y0);
     let label = ("sans-serif", 11).into_font().transform(FontTransform::Rotate90).color(&BLACK);
     for (j, s) in bars.series.iter().enumerate().filter(|(j, _)| layer.data(*j)) {
-        let color = rgb(s.side);
+        let color = rgb(s.style);
         for (g, &v) in s.values.iter().enumerate().filter(|(_, v)| v.is_finite()) {
             let left = g as f64 - 0.4 + j as f64 * width;
             let right = left + width * 0.9;

@@ -57,6 +57,12 @@ pub const CONTACT_RTOL: (f64, f64) = (1e-14, 1e-2);
 pub const MAX_FREQUENCY: f64 = 1e5;
 /// Logged samples of a run (`rate_hz * duration`).
 pub const MAX_LOG_SAMPLES: f64 = 1e7;
+/// Most worker threads `sweep --threads` starts: far more than any machine's cores, far fewer than a thread bomb.
+pub const MAX_THREADS: usize = 1024;
+/// Most random scenes of one `stress` run.
+pub const MAX_STRESS_CASES: usize = 1_000_000;
+/// Longest `stress --time-budget` (s): a week.
+pub const MAX_TIME_BUDGET: f64 = 7.0 * 86400.0;
 
 /// A limit that a scene is outside: `(field, expected, found)`.
 pub type Violation = (String, String, String);

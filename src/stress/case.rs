@@ -1,5 +1,6 @@
-//! One stress case: a scene through both sides, each under `catch_unwind`, its analytic runs checked against
-//! the invariants, and the engine's penetration and energy drift measured (measurements, not violations).
+//! One stress case: a scene through every side (the stages of [`crate::sides`], each under `catch_unwind`), its
+//! analytic runs checked against the invariants, and each engine's penetration and energy drift measured
+//! (measurements, not violations).
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
@@ -7,11 +8,12 @@ use std::time::Instant;
 use serde::Serialize;
 
 use super::invariants::{check_analytic, energy_scale, record_numbers};
-use super::violation::{panic_message, Finding, ViolationKind};
-use crate::analytic::{self, AnalyticRun};
-use crate::compare;
-use crate::engine::{self, EngineOptions, EngineRun};
+use super::violation::{panic_message, Violation, ViolationKind};
+use crate::analytic::AnalyticRun;
+use crate::engine::{EngineOptions, EngineRun};
+use crate::model::{EngineId, Side};
 use crate::scene::Scene;
+use crate::sides;
 use crate::trace::Termination;
 
 /// What one case measured.
@@ -39,20 +41,29 @@ pub struct CaseMeasurements {
     pub gap_evaluations: usize,
     /// Intervals the sweeps left uncertified (neither clear nor penetrating).
     pub uncertified_intervals: usize,
-    /// Engine impacts (`None` without the engine side, or if it panicked).
-    pub engine_impacts: Option<usize>,
+    /// Each engine's run that did not panic, in the order asked.
+    pub engines: Vec<EngineCase>,
+    /// Wall time of the case (s).
+    pub wall_seconds: f64,
+}
+
+/// What one engine's run of a case measured.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EngineCase {
+    /// The engine.
+    pub engine: EngineId,
+    /// Engine impacts.
+    pub impacts: usize,
     /// Largest penetration of the exact shape at the engine's pose (m).
-    pub engine_max_penetration: Option<f64>,
-    /// Engine `(E(horizon) - E_0) / E_scale`, horizon as in the comparison.
-    pub engine_energy_drift_rel: Option<f64>,
+    pub max_penetration: f64,
+    /// Engine `(E(horizon) - E_0) / E_scale`, horizon as in the comparison (`None` without a reference).
+    pub energy_drift_rel: Option<f64>,
     /// Reference `(E(horizon) - E_0) / E_scale`.
     pub reference_energy_drift_rel: Option<f64>,
     /// Reference impacts the engine did not have.
     pub missing_impacts: Option<usize>,
     /// Engine impacts the reference did not have.
     pub extra_impacts: Option<usize>,
-    /// Wall time of the case (s).
-    pub wall_seconds: f64,
 }
 
 /// The result of one case.
@@ -63,15 +74,15 @@ pub struct CaseOutcome {
     /// The case's scene file text (reproduces it).
     pub text: String,
     /// What went wrong, if anything.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
     /// What the case measured.
     pub measurements: CaseMeasurements,
 }
 
 /// Runs `f`, turning a panic into a finding on `side`.
-pub fn guarded<T>(side: &str, f: impl FnOnce() -> T) -> Result<T, Finding> {
+pub fn guarded<T>(side: &str, f: impl FnOnce() -> T) -> Result<T, Violation> {
     catch_unwind(AssertUnwindSafe(f))
-        .map_err(|p| Finding::new(ViolationKind::Panic, side, format!("panicked: {}", panic_message(p.as_ref()))))
+        .map_err(|p| Violation::new(ViolationKind::Panic, side, format!("panicked: {}", panic_message(p.as_ref()))))
 }
 
 /// The termination's reason as in summary.json.
@@ -87,17 +98,18 @@ pub fn reason(t: &Termination) -> &'static str {
 }
 
 /// Engine outputs that must be finite, and an early stop.
-pub fn check_engine(run: &EngineRun) -> Vec<Finding> {
+pub fn check_engine(id: EngineId, run: &EngineRun) -> Vec<Violation> {
+    let engine = Side::Engine(id).name();
     let mut out = Vec::new();
     if let Some(r) = run.impacts.iter().find(|r| !record_numbers(r).iter().all(|x| x.is_finite())) {
-        out.push(Finding::new(ViolationKind::NonFinite, "engine", format!("impact record {r:?}")));
+        out.push(Violation::new(ViolationKind::NonFinite, engine, format!("impact record {r:?}")));
     }
     let fs = &run.final_state;
     let n = [fs.position[0], fs.position[1], fs.angle, fs.velocity[0], fs.velocity[1], fs.angular_velocity];
     if !n.iter().all(|x| x.is_finite()) || !run.max_penetration.is_finite() {
-        out.push(Finding::new(
+        out.push(Violation::new(
             ViolationKind::NonFinite,
-            "engine",
+            engine,
             format!("final state {fs:?}, max penetration {}", run.max_penetration),
         ));
     }
@@ -106,17 +118,17 @@ pub fn check_engine(run: &EngineRun) -> Vec<Finding> {
             && s.angle.is_finite()
             && s.kinetic_energy.is_finite())
     }) {
-        out.push(Finding::new(ViolationKind::NonFinite, "engine", format!("sample {s:?}")));
+        out.push(Violation::new(ViolationKind::NonFinite, engine, format!("sample {s:?}")));
     }
     for w in run.warnings.iter().filter(|w| w.starts_with("stopped after")) {
-        out.push(Finding::new(ViolationKind::EngineStopped, "engine", w.clone()));
+        out.push(Violation::new(ViolationKind::EngineStopped, engine, w.clone()));
     }
     out
 }
 
-/// Runs one scene: the scene's own law and the Newton + Coulomb reference are checked; the engine (if `engine`)
-/// is run with samples and compared with the reference.
-pub fn run_case(name: &str, text: &str, scene: &Scene, engine: bool) -> CaseOutcome {
+/// Runs one scene: the scene's own law and the Newton + Coulomb reference are checked; each of `engines` is run
+/// with samples and compared with the reference.
+pub fn run_case(name: &str, text: &str, scene: &Scene, engines: &[EngineId]) -> CaseOutcome {
     let start = Instant::now();
     let mut findings = Vec::new();
     let mut m = CaseMeasurements {
@@ -126,7 +138,7 @@ pub fn run_case(name: &str, text: &str, scene: &Scene, engine: bool) -> CaseOutc
         min_gap: f64::INFINITY,
         ..CaseMeasurements::default()
     };
-    let check = |run: &AnalyticRun, side: &str, m: &mut CaseMeasurements, findings: &mut Vec<Finding>| match guarded(
+    let check = |run: &AnalyticRun, side: &str, m: &mut CaseMeasurements, findings: &mut Vec<Violation>| match guarded(
         side,
         || check_analytic(scene, run, side),
     ) {
@@ -139,27 +151,25 @@ pub fn run_case(name: &str, text: &str, scene: &Scene, engine: bool) -> CaseOutc
             Some(c)
         }
         Err(f) => {
-            findings.push(Finding::new(f.kind, side, format!("the invariant check {}", f.detail)));
+            findings.push(Violation::new(f.kind, side, format!("the invariant check {}", f.detail)));
             None
         }
     };
-    let own = guarded("analytic", || analytic::simulate(scene));
+    let analytic = Side::Analytic.name();
+    let own = guarded(analytic, || sides::analytic(scene));
     if let Ok(run) = &own {
         m.analytic_impacts = run.impacts.len();
         m.termination = reason(&run.termination).to_string();
-        if let Some(c) = check(run, "analytic", &mut m, &mut findings) {
+        if let Some(c) = check(run, analytic, &mut m, &mut findings) {
             m.analytic_energy_drift_rel = c.energy_drift_rel;
         }
     }
-    let reference_law = compare::reference_law(scene);
-    let reference = match &own {
-        Ok(run) if reference_law == scene.contact => Ok(run.clone()),
-        _ => guarded("reference", || crate::pipeline::reference_run(scene)),
-    };
+    let reference_side = Side::Reference.name();
+    let reference = guarded(reference_side, || sides::reference(scene, own.as_ref().ok()));
     if let Ok(run) = &reference {
         m.reference_impacts = run.impacts.len();
-        if reference_law != scene.contact {
-            check(run, "reference", &mut m, &mut findings);
+        if own.as_ref().is_ok_and(|own| own.law != run.law) {
+            check(run, reference_side, &mut m, &mut findings);
         }
     }
     for r in [&own, &reference] {
@@ -169,27 +179,27 @@ pub fn run_case(name: &str, text: &str, scene: &Scene, engine: bool) -> CaseOutc
             }
         }
     }
-    if engine {
-        let options = EngineOptions { record_samples: true, ..EngineOptions::default() };
-        match guarded("engine", || engine::simulate(scene, &options)) {
-            Ok(e) => {
-                findings.extend(check_engine(&e));
-                m.engine_impacts = Some(e.impacts.len());
-                m.engine_max_penetration = Some(e.max_penetration);
-                if let Ok(reference) = &reference {
-                    match guarded("comparison", || compare::compare(scene, reference, &e)) {
-                        Ok(c) => {
-                            let scale = energy_scale(scene);
-                            m.engine_energy_drift_rel = Some(c.run.energy_drift_engine / scale);
-                            m.reference_energy_drift_rel = Some(c.run.energy_drift_reference / scale);
-                            m.missing_impacts = Some(c.missing.len());
-                            m.extra_impacts = Some(c.extra.len());
-                        }
-                        Err(f) => findings.push(f),
-                    }
+    if let Ok(reference) = &reference {
+        let options = EngineOptions::default();
+        for &id in engines {
+            let name = Side::Engine(id).name();
+            match guarded(name, || sides::engine(scene, id, reference, &options)) {
+                Ok(side) => {
+                    let (e, c) = (&side.run, &side.comparison);
+                    findings.extend(check_engine(id, e));
+                    let scale = energy_scale(scene);
+                    m.engines.push(EngineCase {
+                        engine: id,
+                        impacts: e.impacts.len(),
+                        max_penetration: e.max_penetration,
+                        energy_drift_rel: Some(c.run.energy_drift_engine / scale),
+                        reference_energy_drift_rel: Some(c.run.energy_drift_reference / scale),
+                        missing_impacts: Some(c.missing.len()),
+                        extra_impacts: Some(c.extra.len()),
+                    });
                 }
+                Err(f) => findings.push(f),
             }
-            Err(f) => findings.push(f),
         }
     }
     m.wall_seconds = start.elapsed().as_secs_f64();

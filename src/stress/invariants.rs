@@ -19,7 +19,7 @@ use crate::model::BodyState;
 use crate::scene::Scene;
 use crate::trace::{ImpactRecord, Termination};
 
-use super::violation::{Finding, ViolationKind};
+use super::violation::{Violation, ViolationKind};
 
 /// Penetration tolerance (m). The model brackets impact times to 1e-13 s, so at the speeds used here (up to
 /// 1e4 m/s in the targeted cases, ~100 m/s at random) its gap at an impact is below 1e-9 m; positions of order
@@ -49,7 +49,7 @@ const MAX_FINDINGS_PER_KIND: usize = 3;
 #[derive(Clone, Debug, Default)]
 pub struct AnalyticCheck {
     /// Invariant violations found.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
     /// Gap evaluations of the sweep.
     pub gap_evaluations: usize,
     /// Intervals neither certified clear nor shown to penetrate (at the width limit or beyond the budget).
@@ -98,7 +98,7 @@ fn simultaneous(r: &ImpactRecord) -> bool {
 }
 
 struct Findings {
-    list: Vec<Finding>,
+    list: Vec<Violation>,
     side: String,
 }
 
@@ -106,9 +106,9 @@ impl Findings {
     fn push(&mut self, kind: ViolationKind, detail: String) {
         let n = self.list.iter().filter(|f| f.kind == kind).count();
         if n < MAX_FINDINGS_PER_KIND {
-            self.list.push(Finding::new(kind, &self.side, detail));
+            self.list.push(Violation::new(kind, &self.side, detail));
         } else if n == MAX_FINDINGS_PER_KIND {
-            self.list.push(Finding::new(kind, &self.side, "(further findings of this kind not listed)"));
+            self.list.push(Violation::new(kind, &self.side, "(further findings of this kind not listed)"));
         }
     }
 }

@@ -41,6 +41,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::model::EngineId;
 use crate::output::write_atomic;
 pub use case::{run_case, CaseMeasurements, CaseOutcome};
 pub use invariants::GAP_TOL;
@@ -50,7 +51,7 @@ pub use stability::{
 };
 pub use stats::Distribution;
 pub use targeted::{Row, TargetedReport};
-pub use violation::{Finding, Violation, ViolationKind};
+pub use violation::{CaseViolation, Violation, ViolationKind};
 pub use watchdog::{run_bounded, Outcome};
 
 /// What a stress run does.
@@ -62,8 +63,10 @@ pub struct StressConfig {
     pub cases: usize,
     /// Wall-clock budget; `None` runs everything.
     pub time_budget: Option<Duration>,
-    /// Run the engine side of the random cases.
-    pub engine: bool,
+    /// The engines the targeted cases and (with `random_engines`) the random cases run in.
+    pub engines: Vec<EngineId>,
+    /// Run the engines on the random cases too (the targeted cases always run them).
+    pub random_engines: bool,
     /// Run the targeted cases.
     pub targeted: bool,
     /// Compute the stability map.
@@ -79,7 +82,8 @@ impl Default for StressConfig {
             seed: 1,
             cases: 200,
             time_budget: None,
-            engine: true,
+            engines: crate::engine::BUILT.to_vec(),
+            random_engines: true,
             targeted: true,
             stability_map: true,
             case_timeout: Duration::from_secs(10),
@@ -99,17 +103,32 @@ pub struct CaseRecord {
     pub measurements: CaseMeasurements,
 }
 
+/// Statistics of one engine over the random cases.
+#[derive(Clone, Debug, Serialize)]
+pub struct EngineStats {
+    /// The engine.
+    pub engine: EngineId,
+    /// Largest penetration (m) and the case.
+    pub max_penetration: Option<(f64, String)>,
+    /// Distribution over the cases of the engine's largest penetration of the exact shape (m).
+    pub penetration: Distribution,
+    /// Engine `(E(horizon) - E_0) / E_scale`.
+    pub energy_drift: Distribution,
+    /// Engine minus reference drift (the solver's share).
+    pub minus_reference_drift: Distribution,
+    /// Engine impacts over every case.
+    pub impacts: usize,
+    /// Reference impacts the engine did not have, over every case.
+    pub missing_impacts: usize,
+    /// Engine impacts the reference did not have, over every case.
+    pub extra_impacts: usize,
+}
+
 /// Summary statistics over the random cases.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Summary {
-    /// Largest engine penetration (m) and the case.
-    pub max_engine_penetration: Option<(f64, String)>,
-    /// Distribution over the cases of the engine's largest penetration of the exact shape (m).
-    pub engine_penetration: Distribution,
-    /// Engine `(E(horizon) - E_0) / E_scale`.
-    pub engine_energy_drift: Distribution,
-    /// Engine minus reference drift (the solver's share).
-    pub engine_minus_reference_drift: Distribution,
+    /// Each engine's statistics, in the order the engines ran.
+    pub engines: Vec<EngineStats>,
     /// Analytic (scene's law) `(E_end - E_0) / E_scale`.
     pub analytic_energy_drift: Distribution,
     /// Analytic terminations by reason.
@@ -120,12 +139,6 @@ pub struct Summary {
     pub flagged_energy_gains: usize,
     /// Analytic impacts over every case (the scene's law).
     pub analytic_impacts: usize,
-    /// Engine impacts over every case.
-    pub engine_impacts: usize,
-    /// Reference impacts the engine did not have, over every case.
-    pub engine_missing_impacts: usize,
-    /// Engine impacts the reference did not have, over every case.
-    pub engine_extra_impacts: usize,
     /// Gap evaluations of the certified sweeps, over every case.
     pub gap_evaluations: usize,
     /// Intervals the certified gap sweeps left uncertified (neither clear nor penetrating), over every case.
@@ -146,7 +159,7 @@ pub struct StressReport {
     /// Random cases run (including rejected and abandoned ones).
     pub cases_run: usize,
     /// Every violation, each with the scene that reproduces it.
-    pub violations: Vec<Violation>,
+    pub violations: Vec<CaseViolation>,
     /// Generated scenes that did not validate (each also a violation).
     pub rejected_scenes: usize,
     /// Statistics over the random cases.
@@ -188,10 +201,10 @@ impl Clock {
         match watchdog::run_bounded(f, limit) {
             watchdog::Outcome::Done(v) => Bounded::Done(v),
             watchdog::Outcome::Panicked(m) => {
-                Bounded::Failed(Finding::new(ViolationKind::Panic, what, format!("panicked: {m}")), String::new())
+                Bounded::Failed(Violation::new(ViolationKind::Panic, what, format!("panicked: {m}")), String::new())
             }
             watchdog::Outcome::Abandoned { scene, seconds } if Instant::now() >= timeout => Bounded::Failed(
-                Finding::new(
+                Violation::new(
                     ViolationKind::Hang,
                     what,
                     format!("did not finish in {seconds:.1} s (case timeout); abandoned, its thread still runs"),
@@ -209,7 +222,7 @@ type RandomOutcome = Result<CaseOutcome, Box<random_scene::Rejected>>;
 enum Bounded<T> {
     Done(T),
     /// A finding and the scene it was working on.
-    Failed(Finding, String),
+    Failed(Violation, String),
     /// Started, but still running when the time budget (plus grace) ran out.
     Cut,
     NotStarted,
@@ -225,7 +238,7 @@ pub fn run(config: &StressConfig) -> StressReport {
     // Targeted cases, one unit per row.
     let mut targeted = TargetedReport::default();
     if config.targeted {
-        let units: Vec<(usize, targeted::Unit)> = targeted::units().into_iter().enumerate().collect();
+        let units: Vec<(usize, targeted::Unit)> = targeted::units(&config.engines).into_iter().enumerate().collect();
         let mut results: Vec<(usize, &'static str, Bounded<targeted::AnyRow>)> = units
             .into_par_iter()
             .map(|(i, u)| (i, u.case, clock.run(&format!("targeted case '{}', row {i}", u.case), u.run)))
@@ -237,7 +250,7 @@ pub fn run(config: &StressConfig) -> StressReport {
                 Bounded::Done(row) => targeted.push(row),
                 Bounded::Failed(f, scene) => {
                     let name = scene_name(&scene).unwrap_or_else(|| format!("targeted-{case}-row{i}"));
-                    violations.push(Violation::from_finding(&name, f, &scene))
+                    violations.push(CaseViolation::from_violation(&name, f, &scene))
                 }
                 Bounded::Cut | Bounded::NotStarted => *unreached.entry(case).or_default() += 1,
             }
@@ -248,22 +261,23 @@ pub fn run(config: &StressConfig) -> StressReport {
     }
     for (_, row) in targeted.rows() {
         for f in row.findings() {
-            violations.push(Violation::from_finding(row.label(), f.clone(), row.toml()));
+            violations.push(CaseViolation::from_violation(row.label(), f.clone(), row.toml()));
         }
     }
 
     // Stability map.
     let mut map = None;
-    if config.stability_map {
-        match clock.run("stability-map", stability::stability_map) {
+    if let (true, Some(&engine)) = (config.stability_map, config.engines.first()) {
+        match clock.run("stability-map", move || stability::stability_map(engine)) {
             Bounded::Done(m) => map = Some(m),
-            Bounded::Failed(f, scene) => violations.push(Violation::from_finding("stability-map", f, &scene)),
+            Bounded::Failed(f, scene) => violations.push(CaseViolation::from_violation("stability-map", f, &scene)),
             Bounded::Cut | Bounded::NotStarted => not_reached.push("the stability map".into()),
         }
     }
 
     // Random cases.
-    let engine = config.engine;
+    let engines = if config.random_engines { config.engines.clone() } else { Vec::new() };
+    let engines = &engines;
     let outcomes: Vec<(u64, Bounded<RandomOutcome>)> = (0..config.cases as u64)
         .into_par_iter()
         .map(|i| {
@@ -272,10 +286,13 @@ pub fn run(config: &StressConfig) -> StressReport {
                 return (i, Bounded::NotStarted);
             }
             let r = match random_scene(seed, i, Choice::default()) {
-                Ok(s) => clock.run(&s.name.clone(), move || {
-                    watchdog::announce(&s.text);
-                    Ok(run_case(&s.name, &s.text, &s.scene, engine))
-                }),
+                Ok(s) => {
+                    let engines = engines.clone();
+                    clock.run(&s.name.clone(), move || {
+                        watchdog::announce(&s.text);
+                        Ok(run_case(&s.name, &s.text, &s.scene, &engines))
+                    })
+                }
                 Err(rejected) => Bounded::Done(Err(rejected)),
             };
             (i, r)
@@ -289,13 +306,13 @@ pub fn run(config: &StressConfig) -> StressReport {
         match o {
             Bounded::Done(Ok(c)) => {
                 for f in &c.findings {
-                    violations.push(Violation::from_finding(&c.name, f.clone(), &c.text));
+                    violations.push(CaseViolation::from_violation(&c.name, f.clone(), &c.text));
                 }
                 cases.push(CaseRecord { name: c.name, violations: c.findings.len(), measurements: c.measurements });
             }
             Bounded::Done(Err(r)) => {
                 rejected += 1;
-                violations.push(Violation {
+                violations.push(CaseViolation {
                     case: r.name,
                     kind: ViolationKind::GeneratorRejected,
                     side: "generator".into(),
@@ -306,7 +323,7 @@ pub fn run(config: &StressConfig) -> StressReport {
             Bounded::Failed(f, scene) => {
                 abandoned += 1;
                 let name = f.side.clone();
-                violations.push(Violation::from_finding(&name, f, &scene));
+                violations.push(CaseViolation::from_violation(&name, f, &scene));
             }
             Bounded::Cut | Bounded::NotStarted => unreached.push(i),
         }
@@ -360,12 +377,40 @@ fn ranges(idx: &[u64]) -> String {
 /// Summary statistics of the random cases.
 pub fn summarize(cases: &[CaseRecord]) -> Summary {
     let m = || cases.iter().map(|c| &c.measurements);
+    let mut engines: Vec<EngineId> = Vec::new();
+    for e in m().flat_map(|x| x.engines.iter()) {
+        if !engines.contains(&e.engine) {
+            engines.push(e.engine);
+        }
+    }
+    let engine_stats = |id: EngineId| {
+        let runs = || {
+            cases
+                .iter()
+                .flat_map(|c| c.measurements.engines.iter().map(move |e| (c, e)))
+                .filter(move |(_, e)| e.engine == id)
+        };
+        let mut s = EngineStats {
+            engine: id,
+            max_penetration: None,
+            penetration: Distribution::of(runs().map(|(_, e)| e.max_penetration)),
+            energy_drift: Distribution::of(runs().filter_map(|(_, e)| e.energy_drift_rel)),
+            minus_reference_drift: Distribution::of(
+                runs().filter_map(|(_, e)| Some(e.energy_drift_rel? - e.reference_energy_drift_rel?)),
+            ),
+            impacts: runs().map(|(_, e)| e.impacts).sum(),
+            missing_impacts: runs().filter_map(|(_, e)| e.missing_impacts).sum(),
+            extra_impacts: runs().filter_map(|(_, e)| e.extra_impacts).sum(),
+        };
+        for (c, e) in runs() {
+            if s.max_penetration.as_ref().is_none_or(|(q, _)| e.max_penetration > *q) {
+                s.max_penetration = Some((e.max_penetration, c.name.clone()));
+            }
+        }
+        s
+    };
     let mut s = Summary {
-        engine_penetration: Distribution::of(m().filter_map(|x| x.engine_max_penetration)),
-        engine_energy_drift: Distribution::of(m().filter_map(|x| x.engine_energy_drift_rel)),
-        engine_minus_reference_drift: Distribution::of(
-            m().filter_map(|x| Some(x.engine_energy_drift_rel? - x.reference_energy_drift_rel?)),
-        ),
+        engines: engines.into_iter().map(engine_stats).collect(),
         analytic_energy_drift: Distribution::of(m().map(|x| x.analytic_energy_drift_rel)),
         min_analytic_gap: f64::INFINITY,
         ..Summary::default()
@@ -378,17 +423,9 @@ pub fn summarize(cases: &[CaseRecord]) -> Summary {
         *s.shapes.entry(x.shape.clone()).or_default() += 1;
         s.flagged_energy_gains += x.flagged_energy_gains;
         s.analytic_impacts += x.analytic_impacts;
-        s.engine_impacts += x.engine_impacts.unwrap_or(0);
-        s.engine_missing_impacts += x.missing_impacts.unwrap_or(0);
-        s.engine_extra_impacts += x.extra_impacts.unwrap_or(0);
         s.gap_evaluations += x.gap_evaluations;
         s.uncertified_intervals += x.uncertified_intervals;
         s.min_analytic_gap = s.min_analytic_gap.min(x.min_gap);
-        if let Some(p) = x.engine_max_penetration {
-            if s.max_engine_penetration.as_ref().is_none_or(|(q, _)| p > *q) {
-                s.max_engine_penetration = Some((p, c.name.clone()));
-            }
-        }
         if s.slowest_case.as_ref().is_none_or(|(_, t)| x.wall_seconds > *t) {
             s.slowest_case = Some((c.name.clone(), x.wall_seconds));
         }
@@ -431,26 +468,29 @@ impl StressReport {
         }
         let _ = writeln!(t, "random cases:");
         let _ = writeln!(t, "  shapes {:?}, terminations {:?}", s.shapes, s.terminations);
-        let _ = writeln!(
-            t,
-            "  impacts: analytic {}, engine {} (missing {}, extra {}); flagged energy gains {}",
-            s.analytic_impacts,
-            s.engine_impacts,
-            s.engine_missing_impacts,
-            s.engine_extra_impacts,
-            s.flagged_energy_gains
-        );
+        let _ =
+            writeln!(t, "  impacts: analytic {}; flagged energy gains {}", s.analytic_impacts, s.flagged_energy_gains);
+        for e in &s.engines {
+            let _ = writeln!(
+                t,
+                "  impacts: {} {} (missing {}, extra {})",
+                e.engine, e.impacts, e.missing_impacts, e.extra_impacts
+            );
+        }
         let _ = writeln!(
             t,
             "  gap sweep: {} evaluations, {} uncertified intervals, smallest gap {:.3e} m",
             s.gap_evaluations, s.uncertified_intervals, s.min_analytic_gap
         );
-        if let Some((p, c)) = &s.max_engine_penetration {
-            let _ = writeln!(t, "  max engine penetration {p:.3e} m ({c})");
+        for e in &s.engines {
+            let n = e.engine.name();
+            if let Some((p, c)) = &e.max_penetration {
+                let _ = writeln!(t, "  max {n} penetration {p:.3e} m ({c})");
+            }
+            let _ = writeln!(t, "  {n} penetration (m):          {}", e.penetration.describe());
+            let _ = writeln!(t, "  {n} energy drift (rel.):      {}", e.energy_drift.describe());
+            let _ = writeln!(t, "  {n} - reference drift (rel.): {}", e.minus_reference_drift.describe());
         }
-        let _ = writeln!(t, "  engine penetration (m):          {}", s.engine_penetration.describe());
-        let _ = writeln!(t, "  engine energy drift (rel.):      {}", s.engine_energy_drift.describe());
-        let _ = writeln!(t, "  engine - reference drift (rel.): {}", s.engine_minus_reference_drift.describe());
         let _ = writeln!(t, "  analytic energy drift (rel.):    {}", s.analytic_energy_drift.describe());
         if let Some((c, w)) = &s.slowest_case {
             let _ = writeln!(t, "  slowest case {c}: {w:.3} s");
@@ -508,7 +548,7 @@ impl StressReport {
         write_atomic(&summary, self.text().as_bytes()).map_err(err(&summary))?;
         written.push(summary);
         // One scene file per case, its violations as comments at the top.
-        let mut by_case: BTreeMap<&str, Vec<&Violation>> = BTreeMap::new();
+        let mut by_case: BTreeMap<&str, Vec<&CaseViolation>> = BTreeMap::new();
         for v in self.violations.iter().filter(|v| !v.scene_toml.is_empty()) {
             by_case.entry(&v.case).or_default().push(v);
         }

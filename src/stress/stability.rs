@@ -8,13 +8,13 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::scene_text;
-use crate::compare;
-use crate::engine::{self, EngineOptions};
-use crate::model::{FrictionModel, ImpactLaw};
+use crate::engine::EngineOptions;
+use crate::model::{EngineId, FrictionModel, ImpactLaw};
 use crate::output::write_atomic;
 use crate::report::figure::{Figure, HeatCell, HeatMap};
 use crate::report::plot;
 use crate::scene::file::ShapeFile;
+use crate::sides;
 
 /// Engine time steps of the grid (s).
 pub const STEPS: [f64; 7] = [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 1e-1];
@@ -72,11 +72,11 @@ pub fn cell_scene(dt: f64, speed: f64) -> (String, crate::scene::Scene) {
 }
 
 /// Runs one cell.
-pub fn cell(dt: f64, speed: f64) -> Cell {
+pub fn cell(engine: EngineId, dt: f64, speed: f64) -> Cell {
     let (_, scene) = cell_scene(dt, speed);
-    let reference = crate::pipeline::reference_run(&scene);
-    let e = engine::simulate(&scene, &EngineOptions::default());
-    let c = compare::compare(&scene, &reference, &e);
+    let reference = sides::reference(&scene, None);
+    let side = sides::engine(&scene, engine, &reference, &EngineOptions::default());
+    let (e, c) = (&side.run, &side.comparison);
     let pair = c.pairs.iter().find(|p| p.analytic == 0);
     let lambda = pair.map(|p| p.errors.lambda_n_rel_error);
     let g_ne = pair.map(|p| p.errors.g_ne_error / reference.impacts[0].g_ne.abs().max(1e-300));
@@ -162,10 +162,10 @@ pub fn csv(cells: &[Cell]) -> String {
 }
 
 /// Runs the whole grid (cells in parallel).
-pub fn stability_map() -> StabilityMap {
+pub fn stability_map(engine: EngineId) -> StabilityMap {
     use rayon::prelude::*;
     let grid: Vec<(f64, f64)> = STEPS.iter().flat_map(|&dt| SPEEDS.iter().map(move |&v| (dt, v))).collect();
-    let cells: Vec<Cell> = grid.par_iter().map(|&(dt, v)| cell(dt, v)).collect();
+    let cells: Vec<Cell> = grid.par_iter().map(|&(dt, v)| cell(engine, dt, v)).collect();
     StabilityMap { figure: figure(&cells), csv: csv(&cells), cells }
 }
 
@@ -191,7 +191,7 @@ pub fn write_map(map: &StabilityMap, dir: &Path) -> Result<Vec<PathBuf>, String>
     Ok(vec![svg_path, png_path, csv_path, json_path])
 }
 
-/// Computes the map and writes it into `dir`; returns the paths written.
-pub fn write_stability_map(dir: &Path) -> Result<Vec<PathBuf>, String> {
-    write_map(&stability_map(), dir)
+/// Computes engine `engine`'s map and writes it into `dir`; returns the paths written.
+pub fn write_stability_map(engine: EngineId, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    write_map(&stability_map(engine), dir)
 }

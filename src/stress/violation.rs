@@ -39,32 +39,34 @@ pub enum ViolationKind {
     Targeted,
 }
 
-/// One finding of a check, before it is attached to its case.
+/// One broken invariant (or failed requirement), before it is attached to its case.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Finding {
+pub struct Violation {
     /// What kind of violation.
     pub kind: ViolationKind,
-    /// `analytic`, `reference` (the Newton + Coulomb run), `engine`, or a targeted case's name.
+    /// Where: a side's name (`analytic`, `reference`, an engine's: [`crate::model::Side::name`]),
+    /// `comparison`, `generator`, or a targeted case's name.
     pub side: String,
     /// What was found, with its numbers.
     pub detail: String,
 }
 
-impl Finding {
-    /// A finding of `kind` on `side`.
-    pub fn new(kind: ViolationKind, side: &str, detail: impl Into<String>) -> Finding {
-        Finding { kind, side: side.to_string(), detail: detail.into() }
+impl Violation {
+    /// A violation of `kind` on `side`.
+    pub fn new(kind: ViolationKind, side: &str, detail: impl Into<String>) -> Violation {
+        Violation { kind, side: side.to_string(), detail: detail.into() }
     }
 }
 
 /// A violation with the scene that reproduces it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Violation {
+pub struct CaseViolation {
     /// The case's scene name.
     pub case: String,
     /// What kind of violation.
     pub kind: ViolationKind,
-    /// `analytic`, `reference` (the Newton + Coulomb run), `engine`, or a targeted case's name.
+    /// Where: a side's name (`analytic`, `reference`, an engine's: [`crate::model::Side::name`]),
+    /// `comparison`, `generator`, or a targeted case's name.
     pub side: String,
     /// What was found, with its numbers.
     pub detail: String,
@@ -72,10 +74,10 @@ pub struct Violation {
     pub scene_toml: String,
 }
 
-impl Violation {
+impl CaseViolation {
     /// The violation `f` of case `case`, with the scene file text that reproduces it.
-    pub fn from_finding(case: &str, f: Finding, scene_toml: &str) -> Violation {
-        Violation {
+    pub fn from_violation(case: &str, f: Violation, scene_toml: &str) -> CaseViolation {
+        CaseViolation {
             case: case.to_string(),
             kind: f.kind,
             side: f.side,

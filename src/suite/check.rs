@@ -1,13 +1,16 @@
-//! `xcheck check`: every scene through both sides, each metric judged against the gate files; optionally the
+//! `xcheck check`: every scene through every engine, each metric judged against the gate files; optionally the
 //! deviation records re-measured (`--accept`) and the verdicts written as JUnit XML and Markdown.
+//!
+//! [`CheckPlan::run`] judges and writes the files asked for; what the terminal shows is made from its
+//! [`CheckOutcome`] by [`crate::present::terminal::check_report`].
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use crate::gate::{self, accept::Accepted, render, Gate, Status, Verdict};
-use crate::output::{console, write_atomic};
-use crate::pipeline::{run_scene, RunOptions, RunResult};
+use crate::gate::{self, accept::Accepted, Gate, Verdict};
+use crate::output::write_atomic;
+use crate::present::{junit, markdown};
 use crate::scene::Scene;
+use crate::sides::{run_scene, RunOptions, RunResult};
 use crate::Error;
 
 /// What `xcheck check` was asked for.
@@ -15,20 +18,16 @@ use crate::Error;
 pub struct CheckSettings {
     /// Scene files or folders (none: the reference suite; then records of scenes not in it are stale).
     pub scenes: Vec<PathBuf>,
-    /// The agreement file.
-    pub agreement: PathBuf,
-    /// The deviations file.
-    pub deviations: PathBuf,
+    /// The agreement and deviations files.
+    pub gate: super::GateFiles,
     /// Re-measure and rewrite the records of the scenes run, with bands of this relative half-width.
     pub accept: Option<f64>,
     /// Also write the verdicts as JUnit XML here.
     pub junit: Option<PathBuf>,
     /// Also write the verdicts as a Markdown table here.
     pub markdown: Option<PathBuf>,
-    /// Every metric's verdict in the text, not only the scene lines and failures.
-    pub verbose: bool,
     /// Test-only: the engine's restitution and friction coefficient instead of the scene's.
-    pub override_engine: (Option<f64>, Option<f64>),
+    pub overrides: crate::engine::EngineOverrides,
 }
 
 /// A validated check: gate files read, scenes loaded, flags checked.
@@ -39,21 +38,49 @@ pub struct CheckPlan {
     scenes: Vec<Scene>,
 }
 
+/// One scene's run and verdicts.
+#[derive(Debug)]
+pub struct SceneVerdicts {
+    /// Both sides of the scene.
+    pub result: RunResult,
+    /// Every metric judged, in metric order.
+    pub verdicts: Vec<Verdict>,
+}
+
 /// What a check found.
 #[derive(Debug)]
 pub struct CheckOutcome {
-    /// Notes for standard error (bounds of scenes not in the suite).
-    pub notes: String,
-    /// The text for the terminal: stale records, scene lines, failures, the gate line and the files written.
-    pub text: String,
-    /// Metrics and records to act on: failing verdicts, records without a finding, stale records.
-    pub failed: usize,
+    /// The gate files as judged with (after `--accept`, the new records).
+    pub gate: Gate,
+    /// Per scene, in the order given.
+    pub scenes: Vec<SceneVerdicts>,
+    /// Scenes of the gate files' bounds that were not run (reported when the whole suite ran).
+    pub unrun_bounds: usize,
+    /// Scenes with records that are not in the suite (only when the whole suite ran): stale records.
+    pub stale: Vec<String>,
+    /// What `--accept` changed, when asked.
+    pub accepted: Option<Accepted>,
+    /// Files written, in order.
+    pub written: Vec<PathBuf>,
+}
+
+impl CheckOutcome {
+    /// Every verdict, scene by scene.
+    pub fn verdicts(&self) -> impl Iterator<Item = &Verdict> {
+        self.scenes.iter().flat_map(|s| s.verdicts.iter())
+    }
+
+    /// Metrics and records to act on: failing verdicts, records without a finding, stale records. The check
+    /// fails (exit 1) when this is not zero.
+    pub fn failed(&self) -> usize {
+        self.verdicts().filter(|v| v.status.fails()).count() + self.gate.undocumented().len() + self.stale.len()
+    }
 }
 
 impl CheckPlan {
     /// Loads and checks everything; writes nothing.
     pub fn new(settings: CheckSettings) -> Result<CheckPlan, Error> {
-        let gate = Gate::load(&settings.agreement, &settings.deviations)?;
+        let gate = settings.gate.load()?;
         if let Some(m) = settings.accept {
             if !(0.0..1.0).contains(&m) {
                 return Err(Error::Input(format!("--band-margin: expected a number in [0, 1), found {m}")));
@@ -72,39 +99,21 @@ impl CheckPlan {
     /// each scene.
     pub fn run(mut self, done: &dyn Fn(&Scene)) -> Result<CheckOutcome, Error> {
         let s = &self.settings;
-        let (mut notes, mut text) = (String::new(), String::new());
         let whole_suite = s.scenes.is_empty();
+        let is_run = |name: &str| self.scenes.iter().any(|s| s.name == name);
         let unrun_bounds =
-            self.gate.agreement.scenes.keys().filter(|n| !self.scenes.iter().any(|s| &s.name == *n)).count();
-        if unrun_bounds > 0 && whole_suite {
-            let _ = writeln!(
-                notes,
-                "note: {} has bounds for {unrun_bounds} scenes that are not in the suite",
-                s.agreement.display()
-            );
-        }
+            if whole_suite { self.gate.agreement.scenes.keys().filter(|n| !is_run(n)).count() } else { 0 };
         // Records of scenes not run: on the whole suite they are stale (the scene is gone); on a subset of it
         // they are simply not judged.
-        let mut unrun: Vec<&str> = self
-            .gate
-            .deviations
-            .records
-            .keys()
-            .map(|(s, _)| s.as_str())
-            .filter(|name| !self.scenes.iter().any(|s| s.name == *name))
-            .collect();
-        unrun.dedup();
-        let stale = if whole_suite { unrun.len() } else { 0 };
-        for name in unrun.iter().filter(|_| whole_suite) {
-            let _ = writeln!(
-                text,
-                "STALE {}: recorded in {} but not a scene of the suite: remove its records",
-                console::printable(name),
-                s.deviations.display()
-            );
+        let mut stale: Vec<String> = Vec::new();
+        if whole_suite {
+            for (name, _) in self.gate.deviations.records.keys() {
+                if !is_run(name) && !stale.contains(name) {
+                    stale.push(name.clone());
+                }
+            }
         }
-        let mut options = RunOptions::default();
-        (options.engine.override_restitution, options.engine.override_mu) = s.override_engine;
+        let options = RunOptions { engine: s.overrides.into(), ..RunOptions::default() };
         let results: Vec<RunResult> = self
             .scenes
             .iter()
@@ -114,70 +123,30 @@ impl CheckPlan {
                 r
             })
             .collect();
-        let judge = |gate: &Gate| -> Vec<Vec<Verdict>> {
-            results
-                .iter()
-                .map(|r| gate.evaluate(&r.scene.name, r.comparison.as_ref().expect("check runs the engine side")))
-                .collect()
+        let judge = |gate: &Gate, r: &RunResult| -> Vec<Verdict> {
+            r.engines.iter().flat_map(|e| gate.evaluate(&r.scene.name, &e.comparison)).collect()
         };
-        let mut per_scene = judge(&self.gate);
+        let mut per_scene: Vec<Vec<Verdict>> = results.iter().map(|r| judge(&self.gate, r)).collect();
         let mut written = Vec::new();
+        let mut accepted = None;
         if let Some(margin) = s.accept {
             let all: Vec<Verdict> = per_scene.iter().flatten().cloned().collect();
-            let accepted = accept(&mut self.gate, &s.deviations, &all, margin)?;
-            let _ = write!(text, "{}", accepted_text(&accepted, self.scenes.len(), &s.deviations));
-            per_scene = judge(&self.gate);
-            written.push(s.deviations.clone());
-        }
-        let s = &self.settings;
-        let name_width = self.scenes.iter().map(|s| s.name.chars().count()).max().unwrap_or(0).min(32);
-        for (r, vs) in results.iter().zip(&per_scene) {
-            let _ = writeln!(text, "{}", console::scene_line(r, Some(vs), name_width));
-            if s.verbose {
-                for v in vs {
-                    let _ = writeln!(
-                        text,
-                        "    {:<16} {:<20} {:>22}  agreement {:>18}  band {}",
-                        v.status.name(),
-                        v.metric,
-                        v.unit.format(v.measured.value),
-                        v.unit.format(v.agreement),
-                        v.band.map_or("-".into(), |[lo, hi]| v.unit.format_range(lo, hi))
-                    );
-                }
-            }
+            accepted = Some(accept(&mut self.gate, &s.gate.deviations, &all, margin)?);
+            per_scene = results.iter().map(|r| judge(&self.gate, r)).collect();
+            written.push(s.gate.deviations.clone());
         }
         let verdicts: Vec<Verdict> = per_scene.iter().flatten().cloned().collect();
-        let failures = render::failures(&verdicts, &self.gate);
-        if !failures.is_empty() {
-            let _ = write!(text, "\n{failures}");
-        }
         for (path, page) in
-            [(&s.junit, render::junit as fn(&[Verdict], &Gate) -> String), (&s.markdown, render::markdown)]
+            [(&s.junit, junit::junit as fn(&[Verdict], &Gate) -> String), (&s.markdown, markdown::markdown)]
         {
             if let Some(p) = path {
                 write_atomic(p, page(&verdicts, &self.gate).as_bytes()).map_err(Error::write(p))?;
                 written.push(p.clone());
             }
         }
-        let statuses: Vec<Status> = per_scene.iter().map(|vs| gate::verdict::worst(vs)).collect();
-        let failed = verdicts.iter().filter(|v| v.status.fails()).count() + self.gate.undocumented().len() + stale;
-        let _ = writeln!(
-            text,
-            "\ngate: {}; {} metrics: {}. {}",
-            console::suite_line(&statuses, statuses.len(), self.scenes.len()),
-            verdicts.len(),
-            render::counts(verdicts.iter().map(|v| v.status)),
-            if failed == 0 {
-                "No regression: every metric agrees with exact mechanics or is a known deviation.".to_string()
-            } else {
-                format!("FAILED: {failed} to act on (above).")
-            }
-        );
-        for p in &written {
-            let _ = writeln!(text, "wrote {}", p.display());
-        }
-        Ok(CheckOutcome { notes, text, failed })
+        let scenes =
+            results.into_iter().zip(per_scene).map(|(result, verdicts)| SceneVerdicts { result, verdicts }).collect();
+        Ok(CheckOutcome { gate: self.gate, scenes, unrun_bounds, stale, accepted, written })
     }
 }
 
@@ -194,25 +163,4 @@ fn accept(gate: &mut Gate, path: &std::path::Path, verdicts: &[Verdict], margin:
     write_atomic(path, new_text.as_bytes()).map_err(Error::write(path))?;
     gate.deviations = deviations;
     Ok(accepted)
-}
-
-/// What `--accept` changed, for the terminal.
-fn accepted_text(a: &Accepted, scenes: usize, path: &std::path::Path) -> String {
-    let list = |v: &[(String, gate::Metric)]| {
-        v.iter().map(|(s, m)| format!("{}/{m}", console::printable(s))).collect::<Vec<_>>().join(", ")
-    };
-    let mut text = format!(
-        "accepted {scenes} scenes into {}: {} records updated, {} added, {} removed, {} unchanged\n",
-        path.display(),
-        a.updated.len(),
-        a.added.len(),
-        a.removed.len(),
-        a.unchanged
-    );
-    for (what, v) in [("updated", &a.updated), ("added", &a.added), ("removed", &a.removed)] {
-        if !v.is_empty() {
-            let _ = writeln!(text, "  {what}: {}", list(v));
-        }
-    }
-    text
 }

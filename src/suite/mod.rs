@@ -1,11 +1,49 @@
 //! The commands' sequences as library calls: load and check every input first, then run, judge and write.
 //!
-//! `xcheck` (src/main.rs) only parses flags into these settings, shows progress and prints the outcome.
+//! Each command is `Settings -> Plan` (every input loaded and checked, nothing written) `-> run -> Outcome`;
+//! `xcheck` (src/main.rs) only parses flags into the settings, shows progress, prints the outcome through
+//! [`crate::present`] and maps the error to the exit code.
 
 mod check;
+mod diff;
 mod inputs;
+mod inspect;
 mod run;
+mod stress;
+mod sweep;
 
-pub use check::{CheckOutcome, CheckPlan, CheckSettings};
+use std::path::PathBuf;
+
+pub use check::{CheckOutcome, CheckPlan, CheckSettings, SceneVerdicts};
+pub use diff::{DiffOutcome, DiffPlan, DiffSettings};
 pub use inputs::{load_scenes, scene_files, DEFAULT_SCENES};
-pub use run::{RunOutcome, RunPlan, RunSettings, SceneOutcome};
+pub use inspect::{inspect, InspectSettings};
+pub use run::{LogSettings, RunOutcome, RunPlan, RunSettings, SceneOutcome};
+pub use stress::{StressOutcome, StressPlan, StressSettings};
+pub use sweep::{merge, MergeSettings, SweepOutcome, SweepPlan, SweepSettings};
+
+/// The gate's two files.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GateFiles {
+    /// What agreement with exact mechanics means: a bound per metric, each with its reason.
+    pub agreement: PathBuf,
+    /// The known deviations of the pinned engines: measured value, band, finding.
+    pub deviations: PathBuf,
+}
+
+impl Default for GateFiles {
+    /// The reference suite's: `reference/agreement.toml` and `reference/deviations.toml`.
+    fn default() -> Self {
+        GateFiles {
+            agreement: PathBuf::from("reference/agreement.toml"),
+            deviations: PathBuf::from("reference/deviations.toml"),
+        }
+    }
+}
+
+impl GateFiles {
+    /// Loads both (a deviations file that does not exist has no records).
+    pub fn load(&self) -> Result<crate::gate::Gate, crate::Error> {
+        Ok(crate::gate::Gate::load(&self.agreement, &self.deviations)?)
+    }
+}

@@ -9,11 +9,13 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use crate::gate::{self, Gate, Status, Verdict};
-use crate::output::{console, remove_orphans, scene_dir, summary::Summary, table, write_atomic, ReproducibleOutputs};
-use crate::pipeline::{run_scene, RunOptions, RunResult};
+use crate::model::EngineId;
+use crate::output::{remove_orphans, scene_dir, summary::Summary, write_atomic, ReproducibleOutputs};
+use crate::present::{printable, tables, terminal};
 use crate::record::{self, Channels, Compression, LogOptions};
 use crate::report;
 use crate::scene::Scene;
+use crate::sides::{run_scene, RunOptions, RunResult};
 use crate::Error;
 
 /// What `xcheck run` was asked for.
@@ -23,19 +25,27 @@ pub struct RunSettings {
     pub scenes: Vec<PathBuf>,
     /// Output folder; each scene writes into `out/<scene name>/`.
     pub out: PathBuf,
-    /// Skip the engine side (and so the comparison and the verdicts).
-    pub analytic_only: bool,
+    /// The engines to run each scene in (none: the exact side only, no comparison and no verdicts).
+    pub engines: Vec<EngineId>,
     /// Write the HTML pages and figures.
     pub report: bool,
-    /// Write `run.mcap`; its rate (`None`: the scene's `[log] rate_hz`, else [`record::DEFAULT_RATE_HZ`]),
-    /// channel groups and compression.
-    pub log: Option<(Option<f64>, Channels, Compression)>,
-    /// The agreement file (no verdicts if it does not exist) and the deviations file.
-    pub agreement: PathBuf,
-    /// The known deviations of the pinned engine.
-    pub deviations: PathBuf,
+    /// Write `run.mcap`, with these settings.
+    pub log: Option<LogSettings>,
+    /// The gate files (no verdicts if the agreement file does not exist).
+    pub gate: super::GateFiles,
     /// Each scene's impact tables in its terminal text, as well as its line.
     pub verbose: bool,
+}
+
+/// How `run.mcap` is written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LogSettings {
+    /// Samples per simulated second (`None`: the scene's `[log] rate_hz`, else [`record::DEFAULT_RATE_HZ`]).
+    pub rate_hz: Option<f64>,
+    /// The channel groups written.
+    pub channels: Channels,
+    /// Chunk compression.
+    pub compression: Compression,
 }
 
 /// A validated run: scenes loaded, gate files read, log settings checked.
@@ -76,8 +86,8 @@ impl RunPlan {
     /// Loads and checks everything the run needs; writes nothing.
     pub fn new(settings: RunSettings) -> Result<RunPlan, Error> {
         let scenes = super::load_scenes(&settings.scenes)?;
-        let gate = if settings.agreement.is_file() && !settings.analytic_only {
-            Some(Gate::load(&settings.agreement, &settings.deviations)?)
+        let gate = if settings.gate.agreement.is_file() && !settings.engines.is_empty() {
+            Some(settings.gate.load()?)
         } else {
             None
         };
@@ -97,7 +107,7 @@ impl RunPlan {
                          at most {:.0e}",
                         log.rate_hz,
                         scene.duration,
-                        crate::output::printable(&scene.name),
+                        printable(&scene.name),
                         crate::scene::limits::MAX_LOG_SAMPLES
                     )));
                 }
@@ -117,10 +127,10 @@ impl RunPlan {
     }
 
     fn log_options(&self, scene: &Scene) -> Option<LogOptions> {
-        self.settings.log.map(|(rate, channels, compression)| LogOptions {
-            rate_hz: rate.or(scene.log_rate_hz).unwrap_or(record::DEFAULT_RATE_HZ),
-            channels,
-            compression,
+        self.settings.log.map(|log| LogOptions {
+            rate_hz: log.rate_hz.or(scene.log_rate_hz).unwrap_or(record::DEFAULT_RATE_HZ),
+            channels: log.channels,
+            compression: log.compression,
         })
     }
 
@@ -156,17 +166,12 @@ impl RunPlan {
         dir: &Path,
         name_width: usize,
     ) -> Result<(SceneOutcome, Option<report::html::IndexRow>), Error> {
-        let options = RunOptions {
-            analytic_only: self.settings.analytic_only,
-            all_laws: true,
-            figures: self.settings.report,
-            ..RunOptions::default()
-        };
+        let options = RunOptions { engines: self.settings.engines.clone(), all_laws: true, ..RunOptions::default() };
         let result = run_scene(scene, &options);
-        let verdicts = match (&self.gate, &result.comparison) {
-            (Some(g), Some(c)) => Some(g.evaluate(&scene.name, c)),
-            _ => None,
-        };
+        let verdicts = self
+            .gate
+            .as_ref()
+            .map(|g| result.engines.iter().flat_map(|e| g.evaluate(&scene.name, &e.comparison)).collect::<Vec<_>>());
         let orphans = remove_orphans(dir);
         let written = self.write_scene(&result, verdicts.as_deref(), dir)?;
         let row = self.settings.report.then(|| report::index_row(&result, verdicts.as_deref()));
@@ -197,13 +202,13 @@ impl RunPlan {
 
 /// A scene's lines for the terminal.
 fn scene_text(result: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize, verbose: bool) -> String {
-    let mut text = console::scene_line(result, verdicts, name_width) + "\n";
-    if let Some(line) = console::contact_line(result) {
+    let mut text = terminal::scene_line(result, verdicts, name_width) + "\n";
+    if let Some(line) = terminal::contact_line(result) {
         text += &(line + "\n");
     }
     if verbose {
-        text += &table::impact_table(&result.analytic.impacts);
-        text += &table::side_by_side(result);
+        text += &tables::impact_table(&result.analytic.impacts);
+        text += &tables::side_by_side(result);
     }
     text
 }

@@ -1,6 +1,7 @@
 //! Figures of a sweep: each error against run time with the Pareto front, and each error against dt.
 
-use crate::report::figure::{Figure, Mark, Side};
+use crate::model::EngineId;
+use crate::report::figure::{Figure, Mark, Style, ANALYTIC, REFERENCE};
 
 use super::Row;
 
@@ -44,10 +45,10 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
             "log10 wall time per simulated second [s/s]",
             &format!("log10 {label}"),
         );
-        let groups: [(&str, Side, &str); 3] = [
-            ("rapier2d-f64", Side::Engine, "engine f64"),
-            ("rapier2d-f32", Side::Law(1), "engine f32"),
-            ("rk4", Side::Analytic, "analytic RK4"),
+        let groups: [(&str, Style, &str); 3] = [
+            ("rapier2d-f64", Style::engine(EngineId::Rapier2d), "engine f64"),
+            ("rapier2d-f32", Style::Law(1), "engine f32"),
+            ("rk4", ANALYTIC, "analytic RK4"),
         ];
         for (method, side, label) in groups {
             let pts: Vec<[f64; 2]> =
@@ -55,19 +56,16 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
             if !pts.is_empty() {
                 f.series.push(crate::report::figure::Series {
                     label: label.into(),
-                    side,
+                    style: side,
                     mark: Mark::Points,
                     paths: pts.into_iter().map(|p| vec![p]).collect(),
                 });
             }
         }
-        let engine: Vec<(f64, f64)> = rows
-            .iter()
-            .filter(|r| r.side == crate::model::Side::Engine)
-            .map(|r| (r.wall_time_per_sim_s, get(r)))
-            .collect();
+        let engine: Vec<(f64, f64)> =
+            rows.iter().filter(|r| r.side.engine().is_some()).map(|r| (r.wall_time_per_sim_s, get(r))).collect();
         let front: Vec<[f64; 2]> = pareto(&engine).into_iter().map(|(t, e)| [lg(t), lg(e)]).collect();
-        f = f.line("engine Pareto front", Side::Reference, Mark::Line, front);
+        f = f.line("engine Pareto front", REFERENCE, Mark::Line, front);
         f.caption = format!("Each point a grid setting; errors of 0 are drawn at {FLOOR:e}. The line joins the engine settings no other setting beats on both cost and error.");
         figs.push(f);
 
@@ -79,7 +77,7 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
         );
         let max_vertices = rows.iter().map(|r| r.polygon_vertices).max().unwrap_or(0);
         let mut iterations: Vec<usize> =
-            rows.iter().filter(|r| r.side == crate::model::Side::Engine).map(|r| r.solver_iterations).collect();
+            rows.iter().filter(|r| r.side.engine().is_some()).map(|r| r.solver_iterations).collect();
         iterations.sort();
         iterations.dedup();
         for (k, it) in iterations.iter().enumerate() {
@@ -95,7 +93,7 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
                 if !pts.is_empty() {
                     d = d.line(
                         &format!("{method}, {it} iterations"),
-                        Side::Law(k * 2 + usize::from(dash == Mark::Dashed)),
+                        Style::Law(k * 2 + usize::from(dash == Mark::Dashed)),
                         dash,
                         pts,
                     );

@@ -13,10 +13,11 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::analytic::{self, AnalyticRun};
-use crate::compare::{self, pairing, ImpactErrors};
+use crate::compare::{pairing, ImpactErrors};
 use crate::engine::{self, EngineOptions};
-use crate::model::{FlightMethod, Side};
+use crate::model::{EngineId, FlightMethod, Side};
 use crate::scene::{Precision, Scene};
+use crate::sides;
 pub use figures::sweep_figures;
 pub use grid::{Grid, Point, Shard};
 
@@ -190,13 +191,14 @@ fn measure_engine(
         Precision::F32 => "rapier2d-f32",
         Precision::F64 => "rapier2d-f64",
     };
-    let mut row = base_row(index, Side::Engine, method);
+    let id = EngineId::Rapier2d;
+    let mut row = base_row(index, Side::Engine(id), method);
     (row.dt, row.solver_iterations, row.polygon_vertices, row.ccd) = (dt, iterations, vertices, ccd);
     let quiet = EngineOptions::default();
     row.wall_time_per_sim_s =
-        median_time(repeats, || drop(std::hint::black_box(engine::simulate(&sc, &quiet)))) / sc.duration;
-    let run = engine::simulate(&sc, &EngineOptions { record_samples: true, ..EngineOptions::default() });
-    let c = compare::compare(&sc, reference, &run);
+        median_time(repeats, || drop(std::hint::black_box(engine::simulate(id, &sc, &quiet)))) / sc.duration;
+    let side = sides::engine(&sc, id, reference, &EngineOptions::default());
+    let (run, c) = (&side.run, &side.comparison);
     let counted: Vec<_> = c.pairs.iter().filter(|p| p.analytic < opts.first_impacts).collect();
     fill_errors(&mut row, &ImpactErrors::worst(counted.iter().map(|p| &p.errors)));
     let missing = c.missing.iter().filter(|m| m.index < opts.first_impacts).count();
@@ -224,8 +226,8 @@ pub fn run(
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
     let opts = SweepOptions { repeats: grid.repeats, first_impacts: first_impacts.unwrap_or(usize::MAX) };
-    let exact = analytic::simulate(scene);
-    let reference = crate::pipeline::reference_run(scene);
+    let exact = sides::analytic(scene);
+    let reference = sides::reference(scene, Some(&exact));
     let points: Vec<(usize, Point)> =
         grid.points().into_iter().enumerate().filter(|(k, _)| shard.is_none_or(|s| s.contains(*k))).collect();
     let mut rows: Vec<Row> = points
@@ -257,41 +259,10 @@ pub fn run(
     rows
 }
 
-/// The sweep's conclusion for the terminal: the exact model's cost and the cheapest engine setting that meets
-/// the impact-time and impulse targets (or that none does).
-pub fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
-    let mut text = String::new();
-    if let Some(e) = rows.iter().find(|r| r.method.parse() == Ok(FlightMethod::ClosedForm)) {
-        text += &format!("exact model (closed form): {:.3e} s per simulated second\n", e.wall_time_per_sim_s);
-    }
-    text += &match cheapest(rows, time, impulse) {
-        Some(r) => format!(
-            "cheapest engine setting with impact time within {time:e} s and impulses within {:.1} %: {} dt {} s, {} \
-             iterations, {} arc points, ccd {}: {:.3e} s per simulated second (errors: time {:.2e} s, Lambda_N {:.2e}, \
-             Lambda_H {:.2e})\n",
-            100.0 * impulse,
-            r.method,
-            r.dt,
-            r.solver_iterations,
-            r.polygon_vertices,
-            r.ccd,
-            r.wall_time_per_sim_s,
-            r.impact_time_err,
-            r.lambda_n_rel_err,
-            r.lambda_h_rel_err
-        ),
-        None => format!(
-            "no engine setting of this grid reaches impact time within {time:e} s and impulses within {:.1} %\n",
-            100.0 * impulse
-        ),
-    };
-    text
-}
-
 /// The cheapest engine row within the targets, with no missing impact.
 pub fn cheapest(rows: &[Row], time_target: f64, impulse_target: f64) -> Option<&Row> {
     rows.iter()
-        .filter(|r| r.side == Side::Engine && r.missing == 0 && r.impact_time_err <= time_target)
+        .filter(|r| r.side.engine().is_some() && r.missing == 0 && r.impact_time_err <= time_target)
         .filter(|r| r.lambda_n_rel_err <= impulse_target && r.lambda_h_rel_err <= impulse_target)
         .min_by(|a, b| a.wall_time_per_sim_s.total_cmp(&b.wall_time_per_sim_s))
 }

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use impact_xcheck::analytic::ballistic;
 use impact_xcheck::engine::{simulate, EngineOptions, EngineRun};
+use impact_xcheck::model::EngineId;
 use impact_xcheck::scene::Scene;
 
 const PRECISIONS: [&str; 2] = ["f64", "f32"];
@@ -16,7 +17,7 @@ fn scene(text: &str) -> Scene {
 }
 
 fn run(sc: &Scene) -> EngineRun {
-    simulate(sc, &EngineOptions::default())
+    simulate(EngineId::Rapier2d, sc, &EngineOptions::default())
 }
 
 /// A scene over one floor line through `(0, floor_y)` along `direction`; `body`, `contact` and `engine` are
@@ -69,7 +70,7 @@ fn paper(precision: &str) -> Scene {
 /// motion (from which it differs by `g t h / 2` = 0.6 mm at t = 1 s here, printed).
 fn free_flight(precision: &str) -> (Scene, EngineRun) {
     let sc = disk_scene(precision, [0.5, 1.0], [3.0, 5.0], 2.0, -50.0, [1.0, 0.0], FRICTIONLESS, 1.0);
-    let r = simulate(&sc, &EngineOptions { record_samples: true, ..Default::default() });
+    let r = simulate(EngineId::Rapier2d, &sc, &EngineOptions { record_samples: true, ..Default::default() });
     assert_eq!(r.steps, 1000);
     assert!(r.impacts.is_empty());
     (sc, r)
@@ -233,7 +234,7 @@ fn friction_impulse_opposes_sliding_in_both_precisions() {
 fn impulses_balance_momentum_on_the_paper_scene() {
     for p in PRECISIONS {
         let sc = paper(p);
-        let r = simulate(&sc, &EngineOptions { record_samples: true, ..Default::default() });
+        let r = simulate(EngineId::Rapier2d, &sc, &EngineOptions { record_samples: true, ..Default::default() });
         println!("{p}: {} impacts", r.impacts.len());
         assert_eq!(r.impacts.len(), 3);
         let dt = sc.engine.dt;
@@ -331,7 +332,7 @@ fn samples_do_not_change_the_result() {
     for p in PRECISIONS {
         let sc = paper(p);
         let lean = run(&sc);
-        let full = simulate(&sc, &EngineOptions { record_samples: true, ..Default::default() });
+        let full = simulate(EngineId::Rapier2d, &sc, &EngineOptions { record_samples: true, ..Default::default() });
         let deepest = full.samples.iter().flat_map(|s| s.gaps.iter()).fold(0.0f64, |a, g| a.max(-g));
         println!("{p}: max penetration {:.4e} m (lean) / {:.4e} m (from the samples)", lean.max_penetration, deepest);
         assert_eq!(lean.impacts, full.impacts);
@@ -347,12 +348,13 @@ fn samples_do_not_change_the_result() {
 fn overrides_change_what_the_engine_is_given() {
     for p in PRECISIONS {
         let sc = disk_scene(p, [0.0, 1.5], [0.0, 0.0], 0.0, 0.0, [1.0, 0.0], FRICTIONLESS, 0.6);
-        let r = simulate(&sc, &EngineOptions { override_restitution: Some(0.9), ..Default::default() });
+        let r =
+            simulate(EngineId::Rapier2d, &sc, &EngineOptions { override_restitution: Some(0.9), ..Default::default() });
         let i = &r.impacts[0];
         println!("{p}: scene e 0.5, engine given 0.9: g_ne / -g_na = {:.5}", i.g_ne / -i.g_na);
         assert!((i.g_ne / -i.g_na - 0.9).abs() < 0.01);
         let sc = disk_scene(p, [0.0, 0.6], [10.0, -5.0], 0.0, 0.0, [1.0, 0.0], FRICTIONLESS, 0.3);
-        let r = simulate(&sc, &EngineOptions { override_mu: Some(0.2), ..Default::default() });
+        let r = simulate(EngineId::Rapier2d, &sc, &EngineOptions { override_mu: Some(0.2), ..Default::default() });
         let i = &r.impacts[0];
         println!("{p}: scene frictionless, engine given mu 0.2: lambda_h {:.4} N s, regime {}", i.lambda_h, i.regime);
         assert!(i.lambda_h < -0.1 && i.regime != impact_xcheck::model::Regime::Frictionless);

@@ -8,6 +8,7 @@
 use std::path::Path;
 
 use impact_xcheck::engine::{simulate, EngineOptions, EngineRun};
+use impact_xcheck::model::EngineId;
 use impact_xcheck::scene::Scene;
 use impact_xcheck::trace::{ContactHistory, ContactMode, TransitionKind};
 
@@ -22,7 +23,7 @@ fn scene(text: &str) -> Scene {
 }
 
 fn sampled(sc: &Scene) -> EngineRun {
-    simulate(sc, &EngineOptions { record_samples: true, ..Default::default() })
+    simulate(EngineId::Rapier2d, sc, &EngineOptions { record_samples: true, ..Default::default() })
 }
 
 /// The box resting flat on the line through the origin at angle `theta` (direction `(cos, sin)`), with
@@ -145,7 +146,7 @@ fn sliding_box_stops_where_coulomb_says() {
         let mid = &h.samples[h.samples.len() / 4];
         assert!((mid.normal_force - G).abs() < 1e-2 * G && (mid.tangential_force + mu * mid.normal_force).abs() < 1e-2);
         // The lean path computes the same phases and work, without samples.
-        let lean = simulate(&sc, &EngineOptions::default());
+        let lean = simulate(EngineId::Rapier2d, &sc, &EngineOptions::default());
         assert!(lean.contact.samples.is_empty());
         assert_eq!((&lean.contact.phases, &lean.contact.transitions), (&h.phases, &h.transitions));
         assert_eq!(lean.contact.friction_work, h.friction_work);

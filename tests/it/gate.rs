@@ -246,7 +246,7 @@ fn bad_gate_files_exit_2_naming_file_and_field() {
 #[test]
 fn readme_lists_the_recorded_findings_not_a_copy_that_drifts() {
     let d = impact_xcheck::gate::Deviations::load(&root().join("reference/deviations.toml")).unwrap();
-    let expected = impact_xcheck::gate::findings_markdown(&d);
+    let expected = impact_xcheck::present::markdown::findings_markdown(&d);
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     let (begin, end) = ("<!-- findings:begin -->\n", "<!-- findings:end -->");
     let start = readme.find(begin).expect("README has the findings block") + begin.len();

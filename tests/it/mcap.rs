@@ -85,10 +85,10 @@ fn expected_topics(r: &RunResult, rate: f64) -> BTreeMap<String, usize> {
     let mut log = s.analytic.impacts.len() + 1;
     if let Some(e) = &s.engine {
         let n = engine_samples(e.steps, e.dt, rate);
-        let samples = r.engine.as_ref().map_or(0, |e| e.contact.samples.len());
-        sides.push(("engine", n, e.impacts.len(), samples));
+        let samples = r.engines.first().map_or(0, |e| e.run.contact.samples.len());
+        sides.push(("rapier2d", n, e.impacts.len(), samples));
         log += e.impacts.len() + 1 + e.warnings.len();
-        t.insert("/diff".to_string(), n);
+        t.insert("/rapier2d/diff".to_string(), n);
     }
     for (side, n, impacts, contact) in sides {
         let topics =
@@ -165,7 +165,7 @@ fn check_with_python(r: &RunResult, options: &LogOptions) {
 #[test]
 fn python_reader_counts_match_the_summary() {
     let r = frictionless();
-    let e = r.engine.as_ref().unwrap();
+    let e = &r.engines[0].run;
     println!(
         "{}: analytic {} impacts, engine {} impacts, {} steps, {} warnings",
         r.scene.name,
@@ -195,7 +195,7 @@ fn python_reader_at_another_rate_and_with_a_reference_side() {
     };
     assert_eq!(count("/reference/impacts"), Some(r.reference.impacts.len()));
     assert_eq!(count("/reference/state"), Some(1001));
-    assert_eq!(count("/diff"), Some(1001));
+    assert_eq!(count("/rapier2d/diff"), Some(1001));
     let (code, out, err) = python_reader(&path, &[]);
     println!("{out}{err}");
     assert_eq!(code, 0);
@@ -225,7 +225,7 @@ fn every_compression_reads_back() {
 #[test]
 fn analytic_only_logs_the_analytic_side() {
     let scene = Scene::load(&manifest(FRICTIONLESS)).unwrap();
-    let r = run_scene(&scene, &RunOptions { analytic_only: true, ..RunOptions::default() });
+    let r = run_scene(&scene, &RunOptions::analytic_only());
     check_with_python(&r, &LogOptions::default());
 }
 
@@ -519,7 +519,7 @@ fn each_impact_marker_message_carries_every_impact_before_it() {
         else {
             continue;
         };
-        let impacts = if side == "engine" { &r.engine.as_ref().unwrap().impacts } else { &r.analytic.impacts };
+        let impacts = if side == "rapier2d" { &r.engines[0].run.impacts } else { &r.analytic.impacts };
         let update = foxglove::messages::SceneUpdate::decode(m.data.as_ref()).unwrap();
         let k = seen.entry(side.clone()).or_default();
         println!("/{side}/contacts #{k}: {} entities", update.entities.len());
@@ -533,7 +533,7 @@ fn each_impact_marker_message_carries_every_impact_before_it() {
         *k += 1;
     }
     assert_eq!(seen.get("analytic"), Some(&r.analytic.impacts.len()));
-    assert_eq!(seen.get("engine"), Some(&r.engine.as_ref().unwrap().impacts.len()));
+    assert_eq!(seen.get("rapier2d"), Some(&r.engines[0].run.impacts.len()));
 }
 
 #[test]
@@ -556,10 +556,10 @@ fn persistent_contact_is_logged_and_validates() {
         }
     }
     let count = |topic: &str| counts.get(topic).copied().unwrap_or(0);
-    let (a, e) = (count("/analytic/contact"), count("/engine/contact"));
+    let (a, e) = (count("/analytic/contact"), count("/rapier2d/contact"));
     println!("contact messages: analytic {a}, engine {e}; scene/tf {}", count("/scene/tf"));
     assert_eq!(a, r.analytic.contact.samples.len());
-    assert_eq!(e, r.engine.as_ref().unwrap().contact.samples.len());
+    assert_eq!(e, r.engines[0].run.contact.samples.len());
     assert!(a > 0 && e > 0);
     assert_eq!(count("/scene/lines"), 1, "the lines are drawn once");
     assert_eq!(count("/scene/tf"), count("/analytic/tf"), "the moving platform moves at every analytic sample");

@@ -288,7 +288,7 @@ fn every_law_variant_is_its_own_run_and_frictionless_means_frictionless_in_conta
     use impact_xcheck::model::{ContactLaw, FrictionModel};
     for name in ["box-slide-to-rest", "disk-bounce-settle"] {
         let sc = reference_scene(name);
-        let options = impact_xcheck::RunOptions { analytic_only: true, all_laws: true, ..Default::default() };
+        let options = impact_xcheck::RunOptions { all_laws: true, ..impact_xcheck::RunOptions::analytic_only() };
         let r = impact_xcheck::run_scene(&sc, &options);
         assert_eq!(r.laws.len(), 12);
         for run in &r.laws {

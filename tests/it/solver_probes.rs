@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use impact_xcheck::compare::compare;
 use impact_xcheck::engine::{self, EngineOptions};
-use impact_xcheck::reference_run;
+use impact_xcheck::sides::reference;
 use impact_xcheck::Scene;
 
 fn root() -> PathBuf {
@@ -63,8 +63,8 @@ fn impact_at_every_phase_of_a_step() {
     for k in 0..20 {
         let phase = k as f64 / 20.0;
         let sc = drop(h0 + phase * v * dt, 0.0, e, "none", 0.6);
-        let reference = reference_run(&sc);
-        let eng = engine::simulate(&sc, &samples());
+        let reference = reference(&sc, None);
+        let eng = engine::simulate(impact_xcheck::model::EngineId::Rapier2d, &sc, &samples());
         let c = compare(&sc, &reference, &eng);
         let p = &c.pairs[0];
         // Where in its step the exact impact falls: 0 = at a step boundary.
@@ -94,7 +94,7 @@ fn impact_at_every_phase_of_a_step() {
 #[test]
 fn flat_landing_of_a_box() {
     let sc = Scene::load(&root().join("reference/scenes/box-flat-landing.toml")).unwrap();
-    let reference = reference_run(&sc);
+    let reference = reference(&sc, None);
     let first = &reference.impacts[0];
     let after = reference.trajectory.state_at(first.t + 1e-6);
     println!(
@@ -107,7 +107,7 @@ fn flat_landing_of_a_box() {
     assert!(after.omega.abs() < 1e-12, "the symmetric simultaneous impact gives no spin");
     assert!((first.g_ne + sc.contact.restitution * first.g_na).abs() < 1e-12, "vy+ = -e vy-");
 
-    let eng = engine::simulate(&sc, &samples());
+    let eng = engine::simulate(impact_xcheck::model::EngineId::Rapier2d, &sc, &samples());
     let i = &eng.impacts[0];
     let w = eng.samples.iter().find(|s| s.t > i.t + 0.01).unwrap();
     println!(
@@ -131,8 +131,8 @@ fn a_slipping_bounce_gets_friction_on_its_compression_impulse_only() {
     // slips throughout (exact: Lambda_H = -mu Lambda_N), the engine gives Lambda_H = -mu Lambda_N / (1 + e).
     for e in [0.0, 0.25, 0.5, 1.0] {
         let sc = drop(0.6, 10.0, e, "coulomb", 0.3);
-        let reference = reference_run(&sc);
-        let eng = engine::simulate(&sc, &samples());
+        let reference = reference(&sc, None);
+        let eng = engine::simulate(impact_xcheck::model::EngineId::Rapier2d, &sc, &samples());
         let (r, i) = (&reference.impacts[0], &eng.impacts[0]);
         let ratio = i.lambda_h / (-sc.contact.mu * i.lambda_n);
         println!(
@@ -151,8 +151,8 @@ fn free_flight_before_the_first_impact_is_symplectic_euler() {
     // trails the exact parabola by g t h / 2 in position, with h the substep: rapier's solver iterations are
     // substeps of dt / solver_iterations.
     let sc = Scene::load(&root().join("reference/scenes/paper-fitted-newton-frictionless.toml")).unwrap();
-    let reference = reference_run(&sc);
-    let eng = engine::simulate(&sc, &samples());
+    let reference = reference(&sc, None);
+    let eng = engine::simulate(impact_xcheck::model::EngineId::Rapier2d, &sc, &samples());
     let t1 = reference.impacts[0].t;
     let s = eng.samples.iter().filter(|s| s.t < t1 - 2e-3).last().unwrap();
     let exact = reference.trajectory.state_at(s.t);

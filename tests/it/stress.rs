@@ -4,6 +4,8 @@
 //! Work that could hang (a bug in the code under test) runs under `stress::watchdog` with a time limit, so a
 //! hang fails its test instead of stalling the suite.
 
+use impact_xcheck::engine::BUILT;
+use impact_xcheck::model::EngineId;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -12,7 +14,7 @@ use proptest::test_runner::{Config as ProptestConfig, RngSeed};
 
 use impact_xcheck::model::{FrictionModel, ImpactLaw};
 use impact_xcheck::stress::targeted::{self, Row};
-use impact_xcheck::stress::{self, Choice, Finding, ShapeKind, StressConfig, ViolationKind};
+use impact_xcheck::stress::{self, Choice, ShapeKind, StressConfig, Violation, ViolationKind};
 use impact_xcheck::stress::{run_bounded, Outcome};
 use impact_xcheck::Scene;
 
@@ -31,15 +33,16 @@ fn config(cases: u32, seed: u64) -> ProptestConfig {
 /// Longest one random case may take (s): the slowest of 4000 measured took 0.4 s (engine included).
 const CASE_LIMIT: Duration = Duration::from_secs(20);
 
-fn describe(findings: &[Finding]) -> String {
+fn describe(findings: &[Violation]) -> String {
     findings.iter().map(|f| format!("\n  [{:?}, {}] {}", f.kind, f.side, f.detail)).collect()
 }
 
 /// Runs a random case under the watchdog; `Err` carries the message to fail with (with the scene).
 fn random_case(seed: u64, choice: Choice, engine: bool) -> Result<stress::CaseOutcome, String> {
+    let engines: Vec<EngineId> = if engine { BUILT.to_vec() } else { Vec::new() };
     let s = random_scene_or_fail(seed, choice)?;
     let text = s.text.clone();
-    match run_bounded(move || stress::run_case(&s.name, &s.text, &s.scene, engine), Instant::now() + CASE_LIMIT) {
+    match run_bounded(move || stress::run_case(&s.name, &s.text, &s.scene, &engines), Instant::now() + CASE_LIMIT) {
         Outcome::Done(c) => Ok(c),
         Outcome::Panicked(m) => Err(format!("the case panicked outside its guards: {m}\n{text}")),
         Outcome::Abandoned { seconds, .. } => Err(format!("the case did not finish in {seconds:.1} s:\n{text}")),
@@ -53,8 +56,7 @@ fn random_scene_or_fail(seed: u64, choice: Choice) -> Result<stress::RandomScene
 fn print_case(c: &stress::CaseOutcome) {
     let m = &c.measurements;
     println!(
-        "{}: {} {}/{}: {} impacts ({}), min gap {:.2e} m, {} gap evaluations; engine {:?} impacts, penetration {:?} m, \
-         drift {:?}; {} finding(s)",
+        "{}: {} {}/{}: {} impacts ({}), min gap {:.2e} m, {} gap evaluations; engines {:?}; {} finding(s)",
         c.name,
         m.shape,
         m.law,
@@ -63,9 +65,7 @@ fn print_case(c: &stress::CaseOutcome) {
         m.termination,
         m.min_gap,
         m.gap_evaluations,
-        m.engine_impacts,
-        m.engine_max_penetration,
-        m.engine_energy_drift_rel,
+        m.engines.iter().map(|e| (e.engine, e.impacts, e.max_penetration, e.energy_drift_rel)).collect::<Vec<_>>(),
         c.findings.len()
     );
 }
@@ -122,14 +122,14 @@ proptest! {
     fn both_sides_never_panic_nor_produce_non_finite_numbers(seed in any::<u64>()) {
         let c = random_case(seed, Choice::default(), true).map_err(TestCaseError::fail)?;
         print_case(&c);
-        let bad: Vec<Finding> = c
+        let bad: Vec<Violation> = c
             .findings
             .iter()
             .filter(|f| matches!(f.kind, ViolationKind::Panic | ViolationKind::NonFinite | ViolationKind::EngineStopped))
             .cloned()
             .collect();
         prop_assert!(bad.is_empty(), "{}{}\n{}", c.name, describe(&bad), c.text);
-        prop_assert!(c.measurements.engine_impacts.is_some(), "the engine side did not run");
+        prop_assert!(c.measurements.engines.len() == BUILT.len(), "an engine side did not run");
     }
 }
 
@@ -287,7 +287,7 @@ fn accumulation_runs_satisfy_the_invariants() {
 #[test]
 fn fast_bodies_exact_impact_and_engine_tunnelling_recorded() {
     use targeted::fast::*;
-    let r = rows(cases(), Duration::from_secs(10));
+    let r = rows(cases(BUILT), Duration::from_secs(10));
     print_rows(&r);
     for row in r.iter().flatten() {
         assert_eq!(row.analytic_impacts, 1, "{}", row.label);
@@ -301,7 +301,7 @@ fn fast_bodies_exact_impact_and_engine_tunnelling_recorded() {
 #[test]
 fn ten_thousand_impacts_keep_the_exact_energy() {
     use targeted::long_run::*;
-    let r = rows(cases(), Duration::from_secs(30));
+    let r = rows(cases(BUILT), Duration::from_secs(30));
     print_rows(&r);
     let all = ok(r.to_vec());
     let disk = &all[0];
@@ -317,7 +317,7 @@ fn ten_thousand_impacts_keep_the_exact_energy() {
 /// A very flat (p1 = 1e-4) and a very sharp (p1 = 1e3) parabola: no analytic penetration, no search failure.
 #[test]
 fn degenerate_parabolas_do_not_penetrate() {
-    let r = rows(targeted::degenerate::cases(), Duration::from_secs(10));
+    let r = rows(targeted::degenerate::cases(BUILT), Duration::from_secs(10));
     print_rows(&r);
     for row in r.iter().flatten() {
         assert!(row.min_gap >= -stress::GAP_TOL, "{}: gap {:e} m", row.label, row.min_gap);
@@ -331,7 +331,7 @@ fn degenerate_parabolas_do_not_penetrate() {
 /// printed: measurements).
 #[test]
 fn extreme_engine_steps_run_to_the_end() {
-    let r = rows(targeted::extreme_dt::cases(), Duration::from_secs(20));
+    let r = rows(targeted::extreme_dt::cases(BUILT), Duration::from_secs(20));
     print_rows(&r);
     for row in r.iter().flatten() {
         let sc = Scene::parse(&row.toml, Path::new("x.toml")).unwrap();
@@ -345,7 +345,7 @@ fn extreme_engine_steps_run_to_the_end() {
 #[test]
 fn stability_map_is_written() {
     let dir = tempfile::tempdir().unwrap();
-    let paths = stress::write_stability_map(dir.path()).unwrap();
+    let paths = stress::write_stability_map(BUILT[0], dir.path()).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("stability-map.csv")).unwrap();
     println!("{csv}");
     let names: Vec<String> = paths.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
@@ -391,7 +391,7 @@ fn run_respects_its_time_budget_and_is_reproducible() {
     let strip = |r: &stress::StressReport| {
         r.cases
             .iter()
-            .map(|c| (c.name.clone(), c.measurements.analytic_impacts, c.measurements.engine_impacts))
+            .map(|c| (c.name.clone(), c.measurements.analytic_impacts, c.measurements.engines.clone()))
             .collect::<Vec<_>>()
     };
     assert_eq!(strip(&a), strip(&b));
@@ -421,8 +421,7 @@ fn random_cases_found_by_the_stress_run_satisfy_the_invariants() {
         let s = stress::random_scene(seed, index, Choice::default()).expect("valid scene");
         let text = s.text.clone();
         let c =
-            match run_bounded(move || stress::run_case(&s.name, &s.text, &s.scene, false), Instant::now() + CASE_LIMIT)
-            {
+            match run_bounded(move || stress::run_case(&s.name, &s.text, &s.scene, &[]), Instant::now() + CASE_LIMIT) {
                 Outcome::Done(c) => c,
                 other => panic!("seed {seed} case {index}: {other:?}\n{text}"),
             };

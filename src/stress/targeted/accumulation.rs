@@ -13,7 +13,7 @@ use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::reason;
 use crate::stress::scene_text;
-use crate::stress::violation::Finding;
+use crate::stress::violation::Violation;
 use crate::trace::Termination;
 
 /// Restitution coefficients of the bouncing disk.
@@ -50,7 +50,7 @@ pub struct AccumulationRow {
     /// The scene file that reproduces the row.
     pub toml: String,
     /// Invariant findings and failed requirements.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
 }
 
 impl_row!(AccumulationRow, |self| {

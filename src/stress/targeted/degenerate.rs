@@ -9,11 +9,11 @@ use serde::Serialize;
 
 use super::{analytic_checked, build, require};
 use crate::engine::{self, EngineOptions};
-use crate::model::{FrictionModel, ImpactLaw};
+use crate::model::{EngineId, FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::{check_engine, reason};
 use crate::stress::scene_text;
-use crate::stress::violation::Finding;
+use crate::stress::violation::Violation;
 use crate::trace::Termination;
 
 /// One degenerate dome.
@@ -21,6 +21,8 @@ use crate::trace::Termination;
 pub struct DegenerateRow {
     /// Unique label (also the scene's name).
     pub label: String,
+    /// The engine run beside the exact model.
+    pub engine: EngineId,
     /// Curvature coefficient `p1` of the dome (1/m).
     pub p1: f64,
     /// Half width of the dome (m).
@@ -46,7 +48,7 @@ pub struct DegenerateRow {
     /// The scene file that reproduces the row.
     pub toml: String,
     /// Invariant findings and failed requirements.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
 }
 
 impl_row!(DegenerateRow, |self| {
@@ -68,7 +70,8 @@ impl_row!(DegenerateRow, |self| {
 });
 
 /// A dome `p1`, half width `w` (height `p1 w^2`, centre of mass half way up), spinning at 2 rad/s.
-pub fn dome(label: &str, p1: f64, w: f64, mu: Option<f64>) -> DegenerateRow {
+pub fn dome(engine: EngineId, label: &str, p1: f64, w: f64, mu: Option<f64>) -> DegenerateRow {
+    let label = &format!("{label}-{engine}");
     let height = p1 * w * w;
     let reach = (w * w + height * height).sqrt();
     let shape = ShapeFile::Parabola { p1, p2: 0.5 * height, half_width: w };
@@ -87,10 +90,11 @@ pub fn dome(label: &str, p1: f64, w: f64, mu: Option<f64>) -> DegenerateRow {
     require(&mut findings, label, !matches!(run.termination, Termination::SearchFailed { .. }), || {
         run.termination.describe()
     });
-    let e = engine::simulate(&scene, &EngineOptions::default());
-    findings.extend(check_engine(&e));
+    let e = engine::simulate(engine, &scene, &EngineOptions::default());
+    findings.extend(check_engine(engine, &e));
     DegenerateRow {
         label: label.to_string(),
+        engine,
         p1,
         half_width: w,
         friction: friction.name().into(),
@@ -107,19 +111,16 @@ pub fn dome(label: &str, p1: f64, w: f64, mu: Option<f64>) -> DegenerateRow {
     }
 }
 
-/// The flat and the sharp dome, frictionless and with Coulomb friction, not yet run.
-pub fn cases() -> Vec<Box<dyn FnOnce() -> DegenerateRow + Send>> {
+/// The flat and the sharp dome, frictionless and with Coulomb friction, beside each of `engines`, not yet run.
+pub fn cases(engines: &[EngineId]) -> Vec<Box<dyn FnOnce() -> DegenerateRow + Send>> {
     // Half width of the sharp dome, 1 m high.
     let sharp = (1e-3f64).sqrt();
-    vec![
-        Box::new(|| dome("degenerate-flat", 1e-4, 1.0, None)),
-        Box::new(|| dome("degenerate-flat-coulomb", 1e-4, 1.0, Some(0.3))),
-        Box::new(move || dome("degenerate-sharp", 1e3, sharp, None)),
-        Box::new(move || dome("degenerate-sharp-coulomb", 1e3, sharp, Some(0.3))),
-    ]
-}
-
-/// The flat and the sharp dome, frictionless and with Coulomb friction.
-pub fn degenerate() -> Vec<DegenerateRow> {
-    cases().into_iter().map(|f| f()).collect()
+    let mut c: Vec<Box<dyn FnOnce() -> DegenerateRow + Send>> = Vec::new();
+    for &e in engines {
+        c.push(Box::new(move || dome(e, "degenerate-flat", 1e-4, 1.0, None)));
+        c.push(Box::new(move || dome(e, "degenerate-flat-coulomb", 1e-4, 1.0, Some(0.3))));
+        c.push(Box::new(move || dome(e, "degenerate-sharp", 1e3, sharp, None)));
+        c.push(Box::new(move || dome(e, "degenerate-sharp-coulomb", 1e3, sharp, Some(0.3))));
+    }
+    c
 }

@@ -2,20 +2,18 @@
 //! example (fitted reading, frictionless). Measurements only: the engine's impacts against the reference, its
 //! impulse and timing errors, penetration and energy drift; the requirement is finite engine output.
 
-use std::time::Instant;
-
 use serde::Serialize;
 
 use super::build;
-use crate::compare;
-use crate::engine::{self, EngineOptions};
-use crate::model::{FrictionModel, ImpactLaw};
+use crate::engine::EngineOptions;
+use crate::model::{EngineId, FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::scene::SceneFile;
+use crate::sides;
 use crate::stress::case::check_engine;
 use crate::stress::invariants::energy_scale;
 use crate::stress::scene_text;
-use crate::stress::violation::Finding;
+use crate::stress::violation::Violation;
 
 /// Engine steps (s).
 pub const STEPS: [f64; 3] = [1e-5, 1e-3, 0.05];
@@ -26,6 +24,8 @@ const PAPER: &str = include_str!("../../../reference/scenes/paper-fitted-newton-
 pub struct ExtremeDtRow {
     /// Unique label (also the scene's name).
     pub label: String,
+    /// The engine run.
+    pub engine: EngineId,
     /// Engine time step (s).
     pub dt: f64,
     /// Engine steps taken.
@@ -55,7 +55,7 @@ pub struct ExtremeDtRow {
     /// The scene file that reproduces the row.
     pub toml: String,
     /// Invariant findings and failed requirements.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
 }
 
 impl_row!(ExtremeDtRow, |self| {
@@ -93,17 +93,16 @@ fn paper_file() -> SceneFile {
 }
 
 /// One scene file at one engine step.
-pub fn extreme_dt_case(base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
+pub fn extreme_dt_case(engine: EngineId, base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
     let mut file = base.clone();
-    file.name = format!("extreme-dt-{tag}-{dt:.0e}");
+    file.name = format!("extreme-dt-{engine}-{tag}-{dt:.0e}");
     file.engine.dt = dt;
     let (toml, scene) = build(&file, &format!("{tag} with engine dt = {dt:e} s"));
-    let reference = crate::pipeline::reference_run(&scene);
-    let start = Instant::now();
-    let e = engine::simulate(&scene, &EngineOptions::default());
-    let engine_seconds = start.elapsed().as_secs_f64();
-    let findings = check_engine(&e);
-    let c = compare::compare(&scene, &reference, &e);
+    let reference = sides::reference(&scene, None);
+    let side = sides::engine(&scene, engine, &reference, &EngineOptions::default());
+    let (e, c) = (&side.run, &side.comparison);
+    let engine_seconds = e.wall_seconds;
+    let findings = check_engine(engine, e);
     let body = &scene.body;
     let energy = |s: &crate::model::BodyState| body.kinetic_energy(s) + body.potential_energy(s, &scene.gravity);
     let e0 = energy(&scene.initial);
@@ -111,6 +110,7 @@ pub fn extreme_dt_case(base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
     let t_end = e.final_state.t.min(reference.trajectory.end);
     ExtremeDtRow {
         label: file.name.clone(),
+        engine,
         dt,
         steps: e.steps,
         reference_impacts: reference.impacts.len(),
@@ -129,19 +129,16 @@ pub fn extreme_dt_case(base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
     }
 }
 
-/// Both scenes at every step, not yet run.
-pub fn cases() -> Vec<Box<dyn FnOnce() -> ExtremeDtRow + Send>> {
+/// Both scenes at every step in each of `engines`, not yet run.
+pub fn cases(engines: &[EngineId]) -> Vec<Box<dyn FnOnce() -> ExtremeDtRow + Send>> {
     let mut c: Vec<Box<dyn FnOnce() -> ExtremeDtRow + Send>> = Vec::new();
-    for (tag, file) in [("disk", disk_file()), ("paper", paper_file())] {
-        for dt in STEPS {
-            let file = file.clone();
-            c.push(Box::new(move || extreme_dt_case(&file, tag, dt)));
+    for &engine in engines {
+        for (tag, file) in [("disk", disk_file()), ("paper", paper_file())] {
+            for dt in STEPS {
+                let file = file.clone();
+                c.push(Box::new(move || extreme_dt_case(engine, &file, tag, dt)));
+            }
         }
     }
     c
-}
-
-/// Both scenes at every step.
-pub fn extreme_dt() -> Vec<ExtremeDtRow> {
-    cases().into_iter().map(|f| f()).collect()
 }

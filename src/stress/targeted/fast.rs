@@ -3,20 +3,18 @@
 //! is recorded: its missing impacts, how deep the exact shape went into the floor, and whether the body ended
 //! beyond the floor.
 
-use std::time::Instant;
-
 use nalgebra::Vector2;
 use serde::Serialize;
 
 use super::{analytic_checked, build, require};
-use crate::compare;
-use crate::engine::{self, EngineOptions};
+use crate::engine::EngineOptions;
 use crate::geometry::Shape;
-use crate::model::{FrictionModel, ImpactLaw};
+use crate::model::{EngineId, FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
+use crate::sides;
 use crate::stress::case::check_engine;
 use crate::stress::scene_text;
-use crate::stress::violation::Finding;
+use crate::stress::violation::Violation;
 
 /// Speeds (m/s).
 pub const SPEEDS: [f64; 5] = [1.0, 10.0, 100.0, 1e3, 1e4];
@@ -32,6 +30,8 @@ pub const TIME_TOL: f64 = 1e-12;
 pub struct FastRow {
     /// Unique label (also the scene's name).
     pub label: String,
+    /// The engine run.
+    pub engine: EngineId,
     /// The body: `disk` or `box`.
     pub shape: String,
     /// Impact speed (m/s).
@@ -57,13 +57,14 @@ pub struct FastRow {
     /// The scene file that reproduces the row.
     pub toml: String,
     /// Invariant findings and failed requirements.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
 }
 
 impl_row!(FastRow, |self| {
     format!(
-        "{:<4} {:>7.0e} m/s ccd {:<5}: analytic {} impact(s) (dt {}), engine {} impact(s), missing {}, \
+        "{:<8} {:<4} {:>7.0e} m/s ccd {:<5}: analytic {} impact(s) (dt {}), engine {} impact(s), missing {}, \
              penetration {:.3e} m, tunnelled {}, final vy {:+.3e} m/s",
+        self.engine,
         self.shape,
         self.speed,
         self.ccd,
@@ -77,8 +78,8 @@ impl_row!(FastRow, |self| {
     )
 });
 
-/// One body, speed and CCD setting.
-pub fn fast_case(disk: bool, speed: f64, ccd: bool) -> FastRow {
+/// One body, speed and CCD setting, in `engine`.
+pub fn fast_case(engine: EngineId, disk: bool, speed: f64, ccd: bool) -> FastRow {
     let (name, shape_file, shape, inertia, angle) = if disk {
         ("disk", ShapeFile::Circle { radius: 0.1 }, Shape::Circle { radius: 0.1 }, 0.005, 0.0)
     } else {
@@ -88,7 +89,7 @@ pub fn fast_case(disk: bool, speed: f64, ccd: bool) -> FastRow {
     // Height of the centre of mass above the lowest point at this angle.
     let down = nalgebra::Rotation2::new(-angle) * Vector2::new(0.0, -1.0);
     let below = shape.support(down).1.coords.dot(&down);
-    let label = format!("fast-{name}-{speed:.0e}-ccd-{}", if ccd { "on" } else { "off" });
+    let label = format!("fast-{engine}-{name}-{speed:.0e}-ccd-{}", if ccd { "on" } else { "off" });
     let body = scene_text::body(1.0, inertia, [0.0, below + speed * T_CONTACT], angle, [0.0, -speed], 0.0, shape_file);
     let what = format!("{name} at {speed:e} m/s onto a floor, CCD {}", if ccd { "on" } else { "off" });
     let mut file = scene_text::scene_file(&label, &what, 3.0 * T_CONTACT, [0.0, 0.0], body);
@@ -103,13 +104,12 @@ pub fn fast_case(disk: bool, speed: f64, ccd: bool) -> FastRow {
     require(&mut findings, &label, time_error.is_some_and(|e| e.abs() <= TIME_TOL), || {
         format!("analytic impact time off by {} s", super::opt(time_error))
     });
-    let start = Instant::now();
-    let e = engine::simulate(&scene, &EngineOptions::default());
-    let engine_seconds = start.elapsed().as_secs_f64();
-    findings.extend(check_engine(&e));
-    let c = compare::compare(&scene, &run, &e);
+    let side = sides::engine(&scene, engine, &sides::reference(&scene, Some(&run)), &EngineOptions::default());
+    let (e, c) = (&side.run, &side.comparison);
+    findings.extend(check_engine(engine, e));
     FastRow {
         label: label.clone(),
+        engine,
         shape: name.into(),
         speed,
         ccd,
@@ -120,26 +120,23 @@ pub fn fast_case(disk: bool, speed: f64, ccd: bool) -> FastRow {
         max_penetration: e.max_penetration,
         tunnelled: e.final_state.position[1] < 0.0,
         engine_final_vy: e.final_state.velocity[1],
-        engine_seconds,
+        engine_seconds: e.wall_seconds,
         toml,
         findings,
     }
 }
 
-/// Both bodies at every speed, CCD off and on, not yet run.
-pub fn cases() -> Vec<Box<dyn FnOnce() -> FastRow + Send>> {
+/// Both bodies at every speed, CCD off and on, in each of `engines`, not yet run.
+pub fn cases(engines: &[EngineId]) -> Vec<Box<dyn FnOnce() -> FastRow + Send>> {
     let mut c: Vec<Box<dyn FnOnce() -> FastRow + Send>> = Vec::new();
-    for disk in [true, false] {
-        for speed in SPEEDS {
-            for ccd in [false, true] {
-                c.push(Box::new(move || fast_case(disk, speed, ccd)));
+    for &engine in engines {
+        for disk in [true, false] {
+            for speed in SPEEDS {
+                for ccd in [false, true] {
+                    c.push(Box::new(move || fast_case(engine, disk, speed, ccd)));
+                }
             }
         }
     }
     c
-}
-
-/// Both bodies at every speed, CCD off and on.
-pub fn fast() -> Vec<FastRow> {
-    cases().into_iter().map(|f| f()).collect()
 }

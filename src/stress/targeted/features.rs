@@ -11,7 +11,7 @@ use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::reason;
 use crate::stress::scene_text;
-use crate::stress::violation::Finding;
+use crate::stress::violation::Violation;
 use crate::trace::Termination;
 
 /// Tilts of the almost flat box (rad).
@@ -42,7 +42,7 @@ pub struct FeatureRow {
     /// The scene file that reproduces the row.
     pub toml: String,
     /// Invariant findings and failed requirements.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
 }
 
 impl_row!(FeatureRow, |self| {

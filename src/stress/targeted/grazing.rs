@@ -18,7 +18,7 @@ use crate::model::BodyState;
 use crate::model::{FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::scene_text;
-use crate::stress::violation::Finding;
+use crate::stress::violation::Violation;
 
 /// Approach speeds (m/s).
 pub const SPEEDS: [f64; 9] = [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9];
@@ -101,7 +101,7 @@ pub struct GrazingRow {
     /// The scene file that reproduces the row.
     pub toml: String,
     /// Invariant findings and failed requirements.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
 }
 
 impl_row!(GrazingRow, |self| {

@@ -9,12 +9,12 @@ use serde::Serialize;
 
 use super::{build, require};
 use crate::engine::{self, EngineOptions};
-use crate::model::{FrictionModel, ImpactLaw};
+use crate::model::{EngineId, FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::{check_engine, reason};
 use crate::stress::invariants::check_analytic;
 use crate::stress::scene_text;
-use crate::stress::violation::Finding;
+use crate::stress::violation::Violation;
 use crate::trace::Termination;
 
 /// Impacts of the disk's run.
@@ -29,6 +29,8 @@ pub const DRIFT_TOL: f64 = 1e-9;
 pub struct LongRunRow {
     /// Unique label (also the scene's name).
     pub label: String,
+    /// The engine run beside the exact model.
+    pub engine: EngineId,
     /// Analytic impacts.
     pub analytic_impacts: usize,
     /// How the analytic run ended, as summary.json names it (`duration`, `accumulation`, ...).
@@ -50,7 +52,7 @@ pub struct LongRunRow {
     /// The scene file that reproduces the row.
     pub toml: String,
     /// Invariant findings and failed requirements.
-    pub findings: Vec<Finding>,
+    pub findings: Vec<Violation>,
 }
 
 impl_row!(LongRunRow, |self| {
@@ -72,6 +74,7 @@ impl_row!(LongRunRow, |self| {
 
 #[allow(clippy::too_many_arguments)]
 fn long_run(
+    engine: EngineId,
     label: &str,
     what: &str,
     shape: ShapeFile,
@@ -109,13 +112,13 @@ fn long_run(
             run.termination.describe()
         });
     }
-    let start = Instant::now();
-    let e = engine::simulate(&scene, &EngineOptions::default());
-    let engine_seconds = start.elapsed().as_secs_f64();
-    findings.extend(check_engine(&e));
+    let e = engine::simulate(engine, &scene, &EngineOptions::default());
+    let engine_seconds = e.wall_seconds;
+    findings.extend(check_engine(engine, &e));
     let engine_e = e.final_state.kinetic_energy;
     LongRunRow {
         label: label.to_string(),
+        engine,
         analytic_impacts: run.impacts.len(),
         termination: reason(&run.termination).to_string(),
         analytic_drift_rel: drift,
@@ -132,9 +135,10 @@ fn long_run(
 
 /// A disk of radius 0.5 m between lines 2 m apart at 50 m/s (a flight of 1 m every 20 ms): its impacts fall at
 /// `0.01 + 0.02 k` s, so 200 s hold exactly 10^4.
-pub fn disk() -> LongRunRow {
+pub fn disk(engine: EngineId) -> LongRunRow {
     long_run(
-        "long-run-disk",
+        engine,
+        &format!("long-run-disk-{engine}"),
         "disk bouncing elastically between two parallel lines, 10^4 impacts",
         ShapeFile::Circle { radius: 0.5 },
         0.125,
@@ -146,9 +150,10 @@ pub fn disk() -> LongRunRow {
 }
 
 /// A spinning box between the same lines (corner impacts, occasionally two corners nearly together).
-pub fn spinning_box() -> LongRunRow {
+pub fn spinning_box(engine: EngineId) -> LongRunRow {
     long_run(
-        "long-run-box",
+        engine,
+        &format!("long-run-box-{engine}"),
         "box spinning and bouncing elastically between two parallel lines",
         ShapeFile::Box { half_extents: [0.3, 0.2] },
         0.0433,
@@ -159,12 +164,12 @@ pub fn spinning_box() -> LongRunRow {
     )
 }
 
-/// Both long runs, not yet run.
-pub fn cases() -> Vec<Box<dyn FnOnce() -> LongRunRow + Send>> {
-    vec![Box::new(disk), Box::new(spinning_box)]
-}
-
-/// Both long runs.
-pub fn long_runs() -> Vec<LongRunRow> {
-    cases().into_iter().map(|f| f()).collect()
+/// Both long runs beside each of `engines`, not yet run.
+pub fn cases(engines: &[EngineId]) -> Vec<Box<dyn FnOnce() -> LongRunRow + Send>> {
+    let mut c: Vec<Box<dyn FnOnce() -> LongRunRow + Send>> = Vec::new();
+    for &e in engines {
+        c.push(Box::new(move || disk(e)));
+        c.push(Box::new(move || spinning_box(e)));
+    }
+    c
 }

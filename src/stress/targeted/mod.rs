@@ -20,7 +20,7 @@ macro_rules! impl_row {
             fn toml(&self) -> &str {
                 &self.toml
             }
-            fn findings(&self) -> &[$crate::stress::violation::Finding] {
+            fn findings(&self) -> &[$crate::stress::violation::Violation] {
                 &self.findings
             }
             fn line(&$s) -> String $line
@@ -39,8 +39,9 @@ pub mod long_run;
 use serde::Serialize;
 
 use super::invariants::{check_analytic, AnalyticCheck};
-use super::violation::{Finding, ViolationKind};
+use super::violation::{Violation, ViolationKind};
 use crate::analytic::{self, AnalyticRun};
+use crate::model::EngineId;
 use crate::scene::{Scene, SceneFile};
 
 pub use accumulation::AccumulationRow;
@@ -58,7 +59,7 @@ pub trait Row {
     /// The scene file that reproduces the row.
     fn toml(&self) -> &str;
     /// Invariant findings and failed requirements.
-    fn findings(&self) -> &[Finding];
+    fn findings(&self) -> &[Violation];
     /// The measured numbers, one line.
     fn line(&self) -> String;
 }
@@ -132,8 +133,8 @@ pub struct Unit {
     pub run: Box<dyn FnOnce() -> AnyRow + Send>,
 }
 
-/// Every row of every targeted case, in [`CASES`] order.
-pub fn units() -> Vec<Unit> {
+/// Every row of every targeted case, in [`CASES`] order, the engine cases in each of `engines`.
+pub fn units(engines: &[EngineId]) -> Vec<Unit> {
     fn wrap<R: 'static>(
         case: &'static str,
         list: Vec<Box<dyn FnOnce() -> R + Send>>,
@@ -145,10 +146,10 @@ pub fn units() -> Vec<Unit> {
     u.extend(wrap("grazing", grazing::cases(), AnyRow::Grazing));
     u.extend(wrap("features", features::cases(), AnyRow::Features));
     u.extend(wrap("accumulation", accumulation::closures(), AnyRow::Accumulation));
-    u.extend(wrap("fast", fast::cases(), AnyRow::Fast));
-    u.extend(wrap("long-run", long_run::cases(), AnyRow::LongRun));
-    u.extend(wrap("degenerate", degenerate::cases(), AnyRow::Degenerate));
-    u.extend(wrap("extreme-dt", extreme_dt::cases(), AnyRow::ExtremeDt));
+    u.extend(wrap("fast", fast::cases(engines), AnyRow::Fast));
+    u.extend(wrap("long-run", long_run::cases(engines), AnyRow::LongRun));
+    u.extend(wrap("degenerate", degenerate::cases(engines), AnyRow::Degenerate));
+    u.extend(wrap("extreme-dt", extreme_dt::cases(engines), AnyRow::ExtremeDt));
     u
 }
 
@@ -188,9 +189,9 @@ pub(crate) fn analytic_checked(scene: &Scene) -> (AnalyticRun, AnalyticCheck) {
 }
 
 /// A requirement of a targeted case: a finding when `ok` is false.
-pub(crate) fn require(findings: &mut Vec<Finding>, case: &str, ok: bool, what: impl FnOnce() -> String) {
+pub(crate) fn require(findings: &mut Vec<Violation>, case: &str, ok: bool, what: impl FnOnce() -> String) {
     if !ok {
-        findings.push(Finding::new(ViolationKind::Targeted, case, what()));
+        findings.push(Violation::new(ViolationKind::Targeted, case, what()));
     }
 }
 

@@ -1,19 +1,22 @@
-//! The findings section: sentences written from the numbers of one run (the comparison the pipeline made; nothing
-//! is recomputed), saying where the engine differs from the like-for-like reference and by how much, the largest
-//! disagreement first, and then what the reader needs to place them.
+//! A scene's observations: sentences written from the numbers of one run (the comparisons made where the sides
+//! meet; nothing is recomputed), saying where each engine differs from the like-for-like reference and by how
+//! much, the largest disagreement first, and then what the reader needs to place them. (A deviation record's
+//! explanation is a [`crate::gate::Finding`]; these are computed, not written by people.)
 //!
-//! Each finding names the metric it comes from (the gate's name where the gate has one). A difference is given
+//! Each observation names the metric it comes from (the gate's name where the gate has one). A difference is given
 //! relative to the reference only when the reference is well away from zero; otherwise absolutely, with its unit.
 
 use crate::compare::contact::{ContactComparison, CycleFrictionWork, ObstacleContactComparison};
 use crate::compare::Comparison;
 use crate::engine::EngineRun;
-use crate::model::Regime;
-use crate::pipeline::RunResult;
+use crate::model::{EngineId, Regime};
+use crate::sides::RunResult;
 
-/// One finding.
+/// One observation.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Finding {
+pub struct Observation {
+    /// The engine it is about (`None`: the exact side, or context).
+    pub engine: Option<EngineId>,
     /// The metric it comes from (a gate metric, or a summary.json quantity).
     pub metric: String,
     /// The finding in one sentence, with its numbers.
@@ -26,11 +29,11 @@ pub struct Finding {
     pub weight: f64,
 }
 
-fn finding(metric: &str, weight: f64, text: String) -> Finding {
-    Finding { metric: metric.into(), text, primary: false, weight }
+fn finding(metric: &str, weight: f64, text: String) -> Observation {
+    Observation { engine: None, metric: metric.into(), text, primary: false, weight }
 }
 
-fn primary(mut f: Finding) -> Finding {
+fn primary(mut f: Observation) -> Observation {
     f.primary = true;
     f
 }
@@ -61,18 +64,21 @@ fn sig(x: f64) -> String {
     }
 }
 
-/// Findings of one scene, the largest disagreement first, context after.
-pub fn findings(r: &RunResult) -> Vec<Finding> {
+/// Observations of one scene, the largest disagreement first, context after.
+pub fn observations(r: &RunResult) -> Vec<Observation> {
     let mut out = Vec::new();
-    if let (Some(e), Some(c)) = (&r.engine, &r.comparison) {
+    for side in &r.engines {
+        let (e, c) = (&side.run, &side.comparison);
         // What the scene is for comes first: the platform's dissipation, else the contact, else the impact.
-        let (cycles, contact, impact) = (cycle_work(&c.contact), contact(r, &c.contact), first_impact(r, e, c));
+        let (cycles, contact, impact) = (cycle_work(&c.contact), contact(r, c), first_impact(r, e, c));
         let lead =
             [!cycles.is_empty(), cycles.is_empty() && !contact.is_empty(), cycles.is_empty() && contact.is_empty()];
+        let mut mine = Vec::new();
         for (group, lead) in [cycles, contact, impact].into_iter().zip(lead) {
-            out.extend(group.into_iter().map(|f| if lead { primary(f) } else { f }));
+            mine.extend(group.into_iter().map(|f| if lead { primary(f) } else { f }));
         }
-        out.extend(trajectory(r, c));
+        mine.extend(trajectory(r, c));
+        out.extend(mine.into_iter().map(|o| Observation { engine: Some(side.engine), ..o }));
     }
     out.sort_by(|a, b| b.primary.cmp(&a.primary).then(b.weight.total_cmp(&a.weight)));
     out.extend(context(r));
@@ -80,7 +86,7 @@ pub fn findings(r: &RunResult) -> Vec<Finding> {
 }
 
 /// The energy friction takes out per platform cycle, and whether it has settled.
-fn cycle_work(c: &ContactComparison) -> Vec<Finding> {
+fn cycle_work(c: &ContactComparison) -> Vec<Observation> {
     let (Some(period), Some([a, e])) = (c.vibration_period, c.friction_work_per_cycle) else { return Vec::new() };
     let n = c.cycle_friction_work.len();
     let (what, size) = difference(-e, -a, 1e-6, "J", "more", "less");
@@ -162,7 +168,8 @@ fn trend(cycles: &[CycleFrictionWork], k: usize) -> String {
 }
 
 /// Persistent contact: friction work, time sticking and sliding, normal force, transitions.
-fn contact(r: &RunResult, c: &ContactComparison) -> Vec<Finding> {
+fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
+    let c = &comparison.contact;
     let mut out = Vec::new();
     if c.obstacles.iter().all(|o| o.time_in_contact == [0.0, 0.0]) {
         return out;
@@ -223,13 +230,7 @@ fn contact(r: &RunResult, c: &ContactComparison) -> Vec<Finding> {
             ),
         ));
     }
-    let exact = r
-        .reference
-        .contact
-        .transitions
-        .iter()
-        .filter(|t| t.t <= r.comparison.as_ref().map_or(0.0, |c| c.horizon))
-        .count();
+    let exact = r.reference.contact.transitions.iter().filter(|t| t.t <= comparison.horizon).count();
     if exact > 0 || !c.extra.is_empty() {
         out.push(finding(
             "missing_transitions",
@@ -254,7 +255,7 @@ pub fn windowed(i: &crate::trace::ImpactRecord) -> bool {
 }
 
 /// The first paired impact: time, normal and friction impulse, separation velocity.
-fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Finding> {
+fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Observation> {
     let mut out = Vec::new();
     let Some(p) = c.pairs.first() else { return out };
     let law = &c.reference;
@@ -341,7 +342,7 @@ fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Finding> {
 }
 
 /// The whole run: trajectory, penetration, energy.
-fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Finding> {
+fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Observation> {
     let m = &c.run;
     let size = r.scene.body.shape.bounding_radius();
     // Energy changes are compared absolutely (a conservative reference changes by ~0), and sized against the
@@ -389,11 +390,12 @@ fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Finding> {
     ]
 }
 
-/// What the reader needs to place the findings: what is compared, the engine's polygon, the other laws.
-fn context(r: &RunResult) -> Vec<Finding> {
+/// What the reader needs to place the observations: what is compared, each engine's polygon, the other laws.
+fn context(r: &RunResult) -> Vec<Observation> {
     let mut out = Vec::new();
     let sc = &r.scene;
-    if let (Some(e), Some(c)) = (&r.engine, &r.comparison) {
+    for side in &r.engines {
+        let (e, c) = (&side.run, &side.comparison);
         let law = &c.reference;
         out.push(finding(
             "pairs",

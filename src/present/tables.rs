@@ -38,7 +38,7 @@ pub fn impact_table(impacts: &[ImpactRecord]) -> String {
 
 fn truncate(s: &str, n: usize) -> String {
     // Names come from scene files: control characters are shown escaped, never sent to the terminal.
-    let s = &super::console::printable(s);
+    let s = &super::text::printable(s);
     if s.chars().count() <= n {
         s.to_string()
     } else {
@@ -47,8 +47,9 @@ fn truncate(s: &str, n: usize) -> String {
 }
 
 /// The engine beside its like-for-like reference, one row per paired impact, then the unpaired ones.
-pub fn side_by_side(r: &crate::pipeline::RunResult) -> String {
-    let (Some(engine), Some(cmp)) = (&r.engine, &r.comparison) else { return String::new() };
+pub fn side_by_side(r: &crate::sides::RunResult) -> String {
+    let Some(side) = r.engines.first() else { return String::new() };
+    let (engine, cmp) = (&side.run, &side.comparison);
     let reference = &r.reference;
     let mut s = String::new();
     let law = &cmp.reference;
@@ -89,7 +90,7 @@ pub fn side_by_side(r: &crate::pipeline::RunResult) -> String {
             s,
             "  missing in the engine: reference impact at t = {:.6} s on '{}'",
             m.t,
-            super::console::printable(&m.obstacle)
+            super::text::printable(&m.obstacle)
         );
     }
     for x in &cmp.extra {
@@ -97,7 +98,7 @@ pub fn side_by_side(r: &crate::pipeline::RunResult) -> String {
             s,
             "  extra in the engine: impact at t = {:.6} s on '{}'",
             x.t,
-            super::console::printable(&x.obstacle)
+            super::text::printable(&x.obstacle)
         );
     }
     let sh = &engine.shape;

@@ -1,0 +1,120 @@
+//! `xcheck diff` for people: the terminal text, a Markdown table and an HTML page of a [`Diff`].
+
+use std::fmt::Write;
+
+use super::html::{esc, page};
+use super::text::printable;
+use super::words;
+use crate::gate::diff::{Change, Diff};
+
+fn relative(c: &Change) -> String {
+    if c.before.abs() > 0.0 {
+        format!("{:+.1} %", 100.0 * (c.after - c.before) / c.before.abs())
+    } else {
+        "new".into()
+    }
+}
+
+/// Terminal text: verdict changes first, then every changed value.
+pub fn text(d: &Diff) -> String {
+    let mut s =
+        format!("diff {} -> {}: {} metrics compared, {} changed", d.before, d.after, d.compared, d.changes.len());
+    let _ = writeln!(s, ", {} verdicts changed", d.verdict_changes().count());
+    for c in d.verdict_changes() {
+        let _ = writeln!(
+            s,
+            "  verdict  {}: {}: {} -> {} ({} -> {})",
+            printable(&c.scene),
+            c.metric,
+            words::status(c.status_before),
+            words::status(c.status_after),
+            words::value(c.unit, c.before),
+            words::value(c.unit, c.after)
+        );
+    }
+    for c in d.changes.iter().filter(|c| c.status_before == c.status_after) {
+        let _ = writeln!(
+            s,
+            "  value    {}: {}: {} -> {} ({}), still {}",
+            printable(&c.scene),
+            c.metric,
+            words::value(c.unit, c.before),
+            words::value(c.unit, c.after),
+            relative(c),
+            words::status(c.status_after)
+        );
+    }
+    for (sc, set) in d.only_in() {
+        let _ = writeln!(s, "  scene {sc} only in {set}");
+    }
+    s
+}
+
+/// A Markdown table of the changes.
+pub fn markdown(d: &Diff) -> String {
+    let mut s = format!(
+        "### xcheck diff\n\n`{}` -> `{}`: {} metrics compared, {} changed, {} verdicts changed.\n\n",
+        d.before,
+        d.after,
+        d.compared,
+        d.changes.len(),
+        d.verdict_changes().count()
+    );
+    if !d.changes.is_empty() {
+        s.push_str("| scene | metric | before | after | change | verdict before | verdict after |\n|---|---|---:|---:|---:|---|---|\n");
+        for c in &d.changes {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {}{}{} |",
+                printable(&c.scene),
+                c.metric,
+                words::value(c.unit, c.before),
+                words::value(c.unit, c.after),
+                relative(c),
+                words::status(c.status_before),
+                if c.status_before != c.status_after { "**" } else { "" },
+                words::status(c.status_after),
+                if c.status_before != c.status_after { "**" } else { "" }
+            );
+        }
+    }
+    for (sc, set) in d.only_in() {
+        let _ = writeln!(s, "- scene {sc} only in `{set}`");
+    }
+    s
+}
+
+/// A self-contained HTML page of the changes.
+pub fn html(d: &Diff) -> String {
+    let mut b = format!(
+        "<h1>xcheck diff</h1>\n<p><code>{}</code> &#8594; <code>{}</code>: {} metrics compared, {} changed, {} verdicts \
+         changed.</p>\n<table>\n<tr><th class=\"l\">scene</th><th class=\"l\">metric</th><th>before</th><th>after</th>\
+         <th>change</th><th class=\"l\">verdict before</th><th class=\"l\">verdict after</th></tr>\n",
+        esc(&d.before),
+        esc(&d.after),
+        d.compared,
+        d.changes.len(),
+        d.verdict_changes().count()
+    );
+    for c in &d.changes {
+        let _ = writeln!(
+            b,
+            "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td>\
+             <td class=\"l {}\">{}</td><td class=\"l {}\">{}</td></tr>",
+            esc(&c.scene),
+            c.metric,
+            esc(&words::value(c.unit, c.before)),
+            esc(&words::value(c.unit, c.after)),
+            esc(&relative(c)),
+            words::css(c.status_before),
+            words::status(c.status_before),
+            words::css(c.status_after),
+            words::status(c.status_after)
+        );
+    }
+    b.push_str("</table>\n");
+    for (sc, set) in d.only_in() {
+        let _ = writeln!(b, "<p>scene {} only in <code>{}</code></p>", esc(sc), esc(set));
+    }
+    page("xcheck diff", &b)
+}

@@ -1,0 +1,61 @@
+//! The gate's verdicts as JUnit XML: one test suite per scene, one test case per metric; failing verdicts are
+//! failures, known deviations pass with their finding in `system-out`, undocumented records fail in a
+//! `records` suite.
+
+use std::fmt::Write;
+
+use super::text::xml;
+use super::words;
+use crate::gate::{Gate, Status, Verdict};
+
+/// JUnit XML of all verdicts: failing verdicts are failures, known deviations pass with their finding in
+/// `system-out`, and undocumented records fail in a `records` suite.
+pub fn junit(verdicts: &[Verdict], gate: &Gate) -> String {
+    let mut scenes: Vec<&str> = verdicts.iter().map(|v| v.scene.as_str()).collect();
+    scenes.dedup();
+    let undocumented = gate.undocumented();
+    let failures = verdicts.iter().filter(|v| v.status.fails()).count() + undocumented.len();
+    let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        s,
+        "<testsuites name=\"xcheck\" tests=\"{}\" failures=\"{failures}\">",
+        verdicts.len() + undocumented.len()
+    );
+    for scene in scenes {
+        let vs: Vec<&Verdict> = verdicts.iter().filter(|v| v.scene == scene).collect();
+        let f = vs.iter().filter(|v| v.status.fails()).count();
+        let _ = writeln!(s, "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{f}\">", xml(scene), vs.len());
+        for v in vs {
+            let _ = write!(s, "    <testcase classname=\"xcheck.{}\" name=\"{}\" time=\"0\"", xml(scene), v.metric);
+            if v.status.fails() {
+                let msg = format!("{}: {}", words::status(v.status), words::advice(v));
+                let _ = writeln!(s, ">\n      <failure message=\"{}\"/>\n    </testcase>", xml(&msg));
+            } else if v.status == Status::KnownDeviation {
+                let msg = format!(
+                    "known deviation: {} (agreement {}): {}",
+                    words::value(v.unit, v.measured.value),
+                    words::value(v.unit, v.agreement),
+                    gate.finding_text(v).unwrap_or("no finding written")
+                );
+                let _ = writeln!(s, ">\n      <system-out>{}</system-out>\n    </testcase>", xml(&msg));
+            } else {
+                let _ = writeln!(s, "/>");
+            }
+        }
+        let _ = writeln!(s, "  </testsuite>");
+    }
+    if !undocumented.is_empty() {
+        let _ = writeln!(s, "  <testsuite name=\"records\" tests=\"{0}\" failures=\"{0}\">", undocumented.len());
+        for (scene, metric) in &undocumented {
+            let _ = writeln!(
+                s,
+                "    <testcase classname=\"xcheck.records\" name=\"{}.{metric}\" time=\"0\">\n      <failure \
+                 message=\"recorded deviation without a finding\"/>\n    </testcase>",
+                xml(scene)
+            );
+        }
+        let _ = writeln!(s, "  </testsuite>");
+    }
+    s.push_str("</testsuites>\n");
+    s
+}

@@ -1,0 +1,67 @@
+//! The gate's verdicts as Markdown (a CI job's step summary) and the findings of a deviations file as a list.
+
+use std::fmt::Write;
+
+use super::text::markdown_cell;
+use super::words;
+use crate::gate::{Deviations, Gate, Metric, Status, Verdict};
+
+/// Markdown: a headline, then every verdict that is not plain agreement (failures first), then the counts.
+pub fn markdown(verdicts: &[Verdict], gate: &Gate) -> String {
+    let failed = verdicts.iter().filter(|v| v.status.fails()).count() + gate.undocumented().len();
+    let mut s = format!(
+        "### xcheck gate: {}\n\n{} metrics: {}.\n\n",
+        if failed == 0 { "no regression (agreement or known deviations)" } else { "FAILED" },
+        verdicts.len(),
+        words::counts(verdicts.iter().map(|v| v.status))
+    );
+    let mut shown: Vec<&Verdict> = verdicts.iter().filter(|v| v.status != Status::Agrees).collect();
+    shown.sort_by_key(|v| std::cmp::Reverse(v.status));
+    if !shown.is_empty() {
+        s.push_str("| scene | metric | value | agreement | recorded band | verdict | finding |\n|---|---|---:|---:|---:|---|---|\n");
+        for v in shown {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {} | {} |",
+                markdown_cell(&v.scene),
+                v.metric,
+                words::value(v.unit, v.measured.value),
+                words::value(v.unit, v.agreement),
+                v.band.map_or("-".into(), |[lo, hi]| words::range(v.unit, lo, hi)),
+                if v.status.fails() {
+                    format!("**{}**", words::status(v.status))
+                } else {
+                    words::status(v.status).into()
+                },
+                markdown_cell(gate.finding_text(v).unwrap_or("-"))
+            );
+        }
+    }
+    let agree = verdicts.iter().filter(|v| v.status == Status::Agrees).count();
+    let _ = writeln!(s, "\n{agree} metrics agree with exact mechanics (not listed).");
+    for (scene, metric) in gate.undocumented() {
+        let _ = writeln!(s, "- **undocumented**: {scene} / {metric}: the recorded deviation has no finding");
+    }
+    s
+}
+
+/// The findings of a deviations file as a Markdown list, one item per finding with the scenes and metrics it
+/// explains (README's "What the comparison shows" is this list, checked by a test).
+pub fn findings_markdown(d: &Deviations) -> String {
+    let mut s = String::new();
+    for (id, f) in &d.findings {
+        let records: Vec<&(String, Metric)> =
+            d.records.iter().filter(|(_, r)| &r.finding == id).map(|(k, _)| k).collect();
+        let mut scenes: Vec<&str> = records.iter().map(|(s, _)| s.as_str()).collect();
+        scenes.dedup();
+        let _ = writeln!(
+            s,
+            "- **{id}**: {}{} *({} records in {})*",
+            f.text,
+            f.upstream.as_ref().map_or(String::new(), |u| format!(" Upstream: {u}.")),
+            records.len(),
+            scenes.join(", ")
+        );
+    }
+    s
+}

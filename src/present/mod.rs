@@ -1,0 +1,19 @@
+//! Presenting: everything a person reads, made from what the stages computed (runs, comparisons, verdicts)
+//! and never computing it again. One number formatter ([`number`]), one set of words for verdicts
+//! ([`words`]), one page helper ([`html`]), one palette ([`palette`]); the terminal lines, JUnit XML, Markdown
+//! and `diff` outputs are built from them.
+
+pub mod diff;
+pub mod html;
+pub mod junit;
+pub mod markdown;
+pub mod number;
+mod palette;
+pub mod tables;
+pub mod terminal;
+pub mod text;
+pub mod words;
+
+pub use number::{num, pct, sig};
+pub use palette::side_rgb;
+pub use text::printable;

@@ -1,0 +1,189 @@
+//! Verdicts in words: a status, a metric's value in its unit, the largest disagreement, what to do about a
+//! failure, counts of verdicts.
+
+use crate::gate::{verdict, Metric, Status, Unit, Verdict};
+
+use super::number::{num, pct};
+
+/// `agrees`, `known deviation`, `improved`, `new deviation`, `regressed`.
+pub fn status(s: Status) -> &'static str {
+    match s {
+        Status::Agrees => "agrees",
+        Status::KnownDeviation => "known deviation",
+        Status::Improved => "improved",
+        Status::NewDeviation => "new deviation",
+        Status::Regressed => "regressed",
+    }
+}
+
+/// The status after a count of `n`: "1 agrees", "5 agree", "18 known deviations".
+pub fn counted(s: Status, n: usize) -> &'static str {
+    match (s, n) {
+        (Status::Agrees, 1) => "agrees",
+        (Status::Agrees, _) => "agree",
+        (Status::KnownDeviation, 1) => "known deviation",
+        (Status::KnownDeviation, _) => "known deviations",
+        (Status::NewDeviation, 1) => "new deviation",
+        (Status::NewDeviation, _) => "new deviations",
+        (s, _) => status(s),
+    }
+}
+
+/// The CSS class (and colour) of a status in the pages.
+pub fn css(s: Status) -> &'static str {
+    match s {
+        Status::Agrees => "agrees",
+        Status::KnownDeviation => "known",
+        Status::Improved => "improved",
+        Status::NewDeviation | Status::Regressed => "bad",
+    }
+}
+
+/// Counts of each status, as "6 agree, 14 known deviations, 1 regressed" (zero counts left out).
+pub fn counts<I: IntoIterator<Item = Status>>(statuses: I) -> String {
+    let mut n = [0usize; Status::ALL.len()];
+    for s in statuses {
+        n[s as usize] += 1;
+    }
+    let parts: Vec<String> =
+        Status::ALL.iter().zip(n).filter(|(_, k)| *k > 0).map(|(s, k)| format!("{k} {}", counted(*s, k))).collect();
+    if parts.is_empty() {
+        "none".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// The number of a value in `unit` (a percentage for ratios).
+fn number(unit: Unit, v: f64) -> String {
+    match unit {
+        Unit::Count => format!("{}", v.round()),
+        u if u.is_ratio() => num(100.0 * v),
+        _ => num(v),
+    }
+}
+
+/// What follows the number.
+fn suffix(unit: Unit) -> &'static str {
+    match unit {
+        Unit::Steps => "steps",
+        Unit::BodySize => "% of the body size",
+        Unit::ApproachSpeed => "% of the approach speed",
+        Unit::EnergyScale => "% of the energy scale",
+        Unit::Relative => "%",
+        Unit::Radian => "rad",
+        Unit::Count => "",
+    }
+}
+
+/// How a value in `unit` reads ("3.1 steps", "2.4 % of the body size").
+pub fn value(unit: Unit, v: f64) -> String {
+    match suffix(unit) {
+        "" => number(unit, v),
+        s => format!("{} {s}", number(unit, v)),
+    }
+}
+
+/// A range in `unit`, the unit said once ("9.64 - 10.7 % of the approach speed").
+pub fn range(unit: Unit, lo: f64, hi: f64) -> String {
+    format!("{} - {}", number(unit, lo), value(unit, hi))
+}
+
+/// A metric's disagreement in words: "tangential (friction) impulse short by 33.3 %".
+pub fn in_words(v: &Verdict) -> String {
+    let less_more = |more: f64| if more < 0.0 { "less" } else { "more" };
+    let how = match (v.metric, v.measured.signed) {
+        (Metric::CycleWorkRel, Some(more)) if v.measured.value > 0.0 => {
+            let amount = pct(v.measured.value);
+            return format!("the engine dissipates {amount} {} friction work per platform cycle", less_more(more));
+        }
+        (Metric::FrictionWork, Some(more)) if v.measured.value > 0.0 => {
+            return format!(
+                "the engine dissipates {} J {} by friction ({})",
+                num(v.measured.raw),
+                less_more(more),
+                value(v.unit, v.measured.value)
+            );
+        }
+        // `e` is the error along the reference impulse's direction: below -1 the engine's points the other way.
+        (Metric::LambdaNRel | Metric::LambdaHRel, Some(e)) if e < -1.0 => {
+            format!("of the opposite sign (off by {})", value(v.unit, v.measured.value))
+        }
+        (Metric::LambdaNRel | Metric::LambdaHRel, Some(e)) if e != 0.0 => {
+            format!("{} {}", if e < 0.0 { "short by" } else { "over by" }, value(v.unit, v.measured.value))
+        }
+        (m, _) if m.is_count() => return format!("{}: {}", m.quantity(), num(v.measured.value)),
+        _ => format!("off by {}", value(v.unit, v.measured.value)),
+    };
+    format!("{} {how}", v.metric.quantity())
+}
+
+/// The scene's verdict and its largest deviation in words, e.g. `known deviation: tangential (friction)
+/// impulse short by 33.3 % (agreement 2 %), +7 metrics`.
+pub fn verdict_line(verdicts: &[Verdict]) -> String {
+    let worst = verdict::worst(verdicts);
+    match verdict::largest(verdicts) {
+        Some(v) if worst != Status::Agrees => format!(
+            "{}: {} (agreement {}){}",
+            status(worst),
+            in_words(v),
+            value(v.unit, v.agreement),
+            match verdicts.iter().filter(|x| x.status != Status::Agrees).count() {
+                1 => String::new(),
+                n => format!(", +{} metrics", n - 1),
+            }
+        ),
+        Some(v) => format!("agrees (closest: {} at {} of its bound)", v.metric.quantity(), pct(v.excess())),
+        None => "agrees".into(),
+    }
+}
+
+/// The largest deviation of a scene that does not agree, with its bound: "normal impulse short by 1.35 %
+/// (agreement 1 %)"; `None` when the scene agrees.
+pub fn largest(verdicts: &[Verdict]) -> Option<String> {
+    (verdict::worst(verdicts) != Status::Agrees)
+        .then(|| verdict::largest(verdicts))
+        .flatten()
+        .map(|v| format!("{} (agreement {})", in_words(v), value(v.unit, v.agreement)))
+}
+
+/// What to do about a failing verdict, in one sentence.
+pub fn advice(v: &Verdict) -> String {
+    let val = value(v.unit, v.measured.value);
+    let a = value(v.unit, v.agreement);
+    let scene = &v.scene;
+    match (v.status, v.band) {
+        (Status::Regressed, Some([_, hi])) => format!(
+            "{val} is worse than the recorded band (up to {}): find what made the engine worse, or if intended run \
+             `xcheck check --accept {scene}` and say why in the finding",
+            value(v.unit, hi)
+        ),
+        (Status::Improved, Some(_)) if v.measured.value <= v.agreement => format!(
+            "{val} now agrees (bound {a}): the record is stale; run `xcheck check --accept {scene}` to remove it"
+        ),
+        (Status::Improved, Some([lo, _])) => format!(
+            "{val} is better than the recorded band (from {}): run `xcheck check --accept {scene}` to record it",
+            value(v.unit, lo)
+        ),
+        (Status::NewDeviation, _) => format!(
+            "{val} is outside agreement ({a}) and not recorded: if it is understood, run `xcheck check --accept \
+             {scene}` and write its finding"
+        ),
+        _ => format!("{val} (agreement {a})"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_name_each_status_in_number() {
+        let s = counts([Status::Agrees, Status::KnownDeviation, Status::KnownDeviation, Status::Regressed]);
+        println!("{s}");
+        assert_eq!(s, "1 agrees, 2 known deviations, 1 regressed");
+        assert_eq!(counts([]), "none");
+        assert_eq!(value(Unit::BodySize, 0.024), "2.4 % of the body size");
+        assert_eq!(range(Unit::Steps, 1.0, 2.5), "1 - 2.5 steps");
+    }
+}

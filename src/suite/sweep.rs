@@ -1,0 +1,148 @@
+//! `xcheck sweep SCENE.toml`: one scene over a grid of engine and analytic settings, as CSV and figures;
+//! `xcheck merge`: shards of one sweep joined into the table one run would give.
+
+use std::path::{Path, PathBuf};
+
+use crate::output::write_atomic;
+use crate::report;
+use crate::scene::limits::MAX_THREADS;
+use crate::scene::Scene;
+use crate::sweep::{self, Grid, Row, Shard};
+use crate::Error;
+
+/// What `xcheck sweep` was asked for.
+#[derive(Clone, Debug)]
+pub struct SweepSettings {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// The grid file (`None`: the built-in grid).
+    pub grid: Option<PathBuf>,
+    /// Only share i of n of the grid.
+    pub shard: Option<Shard>,
+    /// Output folder (`None`: `reports/sweep/<scene name>/`).
+    pub out: Option<PathBuf>,
+    /// Impact-time target for the "cheapest setting" line (s).
+    pub target_time: f64,
+    /// Relative impulse target for the "cheapest setting" line.
+    pub target_impulse: f64,
+    /// Worker threads (`None`: every core).
+    pub threads: Option<usize>,
+    /// Count only the first N impacts in the per-impact errors.
+    pub first_impacts: Option<usize>,
+}
+
+/// A validated sweep: scene and grid loaded, flags checked.
+#[derive(Debug)]
+pub struct SweepPlan {
+    settings: SweepSettings,
+    scene: Scene,
+    grid: Grid,
+}
+
+/// What a sweep (or a merge) measured and wrote.
+#[derive(Debug)]
+pub struct SweepOutcome {
+    /// The rows measured (a merge: every shard's), by grid index.
+    pub rows: Vec<Row>,
+    /// Points of the whole grid.
+    pub grid_points: usize,
+    /// Files written: the CSV, then the figures' SVGs.
+    pub written: Vec<PathBuf>,
+}
+
+/// Writes a sweep table and, for a whole (unsharded) table, its figures; returns the files written.
+fn write_table(rows: &[Row], csv_path: &Path, scene: &str, figures: bool) -> Result<Vec<PathBuf>, Error> {
+    let csv = sweep::to_csv(rows).map_err(|message| Error::Output { path: csv_path.into(), message })?;
+    write_atomic(csv_path, csv.as_bytes()).map_err(Error::write(csv_path))?;
+    let mut written = vec![csv_path.to_path_buf()];
+    if figures {
+        let dir = csv_path.parent().unwrap_or(Path::new("."));
+        for f in sweep::sweep_figures(scene, rows) {
+            written.extend(
+                report::write_figure(&f, dir)?.into_iter().filter(|p| p.extension().is_some_and(|x| x == "svg")),
+            );
+        }
+    }
+    Ok(written)
+}
+
+impl SweepPlan {
+    /// Loads the scene and the grid and checks the flags; writes nothing.
+    pub fn new(settings: SweepSettings) -> Result<SweepPlan, Error> {
+        let scene = Scene::load(&settings.scene)?;
+        let grid = match &settings.grid {
+            Some(p) => {
+                Grid::load(p, scene.duration).map_err(|message| Error::InputFile { path: p.clone(), message })?
+            }
+            None => Grid::default(),
+        };
+        if let Some(n) = settings.threads {
+            if n == 0 || n > MAX_THREADS {
+                return Err(Error::Flag {
+                    flag: "--threads",
+                    expected: format!("1 to {MAX_THREADS}"),
+                    found: n.to_string(),
+                });
+            }
+        }
+        Ok(SweepPlan { settings, scene, grid })
+    }
+
+    /// Grid points this run measures (its shard's, or all).
+    pub fn points(&self) -> usize {
+        let shard = self.settings.shard;
+        (0..self.grid.points().len()).filter(|&k| shard.is_none_or(|s| s.contains(k))).count()
+    }
+
+    /// The scene swept.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Measures the grid points (calling `done` after each) and writes the CSV (and, unsharded, the figures).
+    pub fn run(self, done: &(dyn Fn() + Sync)) -> Result<SweepOutcome, Error> {
+        let s = &self.settings;
+        if let Some(n) = s.threads {
+            rayon::ThreadPoolBuilder::new().num_threads(n).build_global().map_err(|e| Error::Flag {
+                flag: "--threads",
+                expected: "a thread pool".into(),
+                found: e.to_string(),
+            })?;
+        }
+        let rows = sweep::run(&self.scene, &self.grid, s.shard, s.first_impacts, done);
+        let dir = s.out.clone().unwrap_or_else(|| PathBuf::from("reports/sweep").join(&self.scene.name));
+        let csv_path = match s.shard {
+            Some(sh) => dir.join(format!("sweep.shard-{}-of-{}.csv", sh.index, sh.count)),
+            None => dir.join("sweep.csv"),
+        };
+        let written = write_table(&rows, &csv_path, &self.scene.name, s.shard.is_none())?;
+        Ok(SweepOutcome { rows, grid_points: self.grid.points().len(), written })
+    }
+}
+
+/// What `xcheck merge` was asked for.
+#[derive(Clone, Debug)]
+pub struct MergeSettings {
+    /// The shards' CSV files.
+    pub inputs: Vec<PathBuf>,
+    /// The merged CSV; its figures are written beside it.
+    pub out: PathBuf,
+}
+
+/// Reads and joins the shards, writes the table and its figures.
+pub fn merge(settings: &MergeSettings) -> Result<SweepOutcome, Error> {
+    if settings.inputs.is_empty() {
+        return Err(Error::Input("merge: give the sweep CSV files to join".into()));
+    }
+    let tables = settings
+        .inputs
+        .iter()
+        .map(|p| sweep::read_csv(p).map(|rows| (p.clone(), rows)))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(Error::Input)?;
+    let rows = sweep::merge(tables).map_err(Error::Input)?;
+    let name = settings.out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let written = write_table(&rows, &settings.out, &name, true)?;
+    let grid_points = rows.first().map_or(0, |r| r.grid_points);
+    Ok(SweepOutcome { rows, grid_points, written })
+}
