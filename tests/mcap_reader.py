@@ -230,7 +230,11 @@ def main():
                 for i, (msg, rec) in enumerate(zip(got, records)):
                     check(msg["index"] == i, f"{side} impact {i}: index {msg['index']}")
                     for key, value in rec.items():
-                        if value is None:
+                        if key == "notes":
+                            # Data in the summary, words in the log: one line per note.
+                            check(len(msg.get(key, [])) == len(value), f"{side} impact {i}: {len(msg.get(key, []))} "
+                                                                        f"notes, summary has {len(value)}")
+                        elif value is None:
                             # An absent optional field; a list has no absent state in protobuf: empty.
                             check(msg.get(key, []) == [], f"{side} impact {i}: {key} should be absent")
                         else:

@@ -8,7 +8,7 @@ use super::laws::complementarity::{State, Tangential};
 use super::persistent::{self, Closed, ForceSample, PhaseEnd, PhaseResult};
 use super::EventLoop;
 use crate::model::Feature;
-use crate::trace::{ContactSample, Termination};
+use crate::trace::{ContactNote, ContactSample, Termination};
 
 /// Most consecutive phases that do not move time on before the run stops.
 const MAX_STALLED_PHASES: usize = 16;
@@ -76,7 +76,7 @@ impl EventLoop<'_> {
     fn choose_states(&mut self) -> Result<Vec<ClosedState>, Termination> {
         let sc = self.scene;
         let states = persistent::choose(sc, self.t, &self.state, &self.closed).map_err(|detail| {
-            self.history.warnings.push(detail.clone());
+            self.history.notes.push(ContactNote::Painleve { t: self.t, detail: detail.clone() });
             Termination::Painleve { t: self.t, detail }
         })?;
         let pairs: Vec<ClosedState> = self.closed.iter().copied().zip(states).collect();

@@ -18,31 +18,127 @@ use super::laws::complementarity::{self, Answer, ContactRow, Normal, Scale, Solu
 use super::EventLoop;
 use crate::geometry::proximity::frame_at_time;
 use crate::geometry::ContactFrame;
-use crate::model::Feature;
-use crate::model::{FrictionModel, ImpactLaw, Regime};
-use crate::trace::{ImpactRecord, Termination};
+use crate::model::{ContactLaw, Feature, FrictionModel, ImpactLaw, Regime};
+use crate::trace::{
+    ImpactNote, ImpactParts, ImpactPhase, ImpactRecord, Impulses, JointContact, JointState, Termination,
+};
 
-/// Solves one impulse problem; falls back to the most admissible combination with a warning.
-fn solve_reported(
+/// Solves one impulse problem; falls back to the most admissible combination with a note.
+fn solve_noted(
     m_inv: &nalgebra::Matrix3<f64>,
     rows: &[ContactRow],
     scale: Scale,
-    phase: &str,
-    warnings: &mut Vec<String>,
+    phase: ImpactPhase,
+    notes: &mut Vec<ImpactNote>,
 ) -> Option<Solution> {
     match complementarity::solve(m_inv, rows, scale) {
         Answer::Unique(s) => Some(s),
         Answer::Indeterminate(mut sols) => {
-            warnings.push(format!(
-                "{phase}: {} admissible impulse solutions with different outcomes (Painleve-type indeterminacy); \
-                 the one farthest inside its friction cones is used",
-                sols.len()
-            ));
+            notes.push(ImpactNote::JointIndeterminate { phase, solutions: sols.len() });
             Some(sols.remove(0))
         }
         Answer::Inconsistent => {
-            warnings.push(format!("{phase}: no admissible impulse solution (Painleve-type inconsistency)"));
+            notes.push(ImpactNote::JointInconsistent { phase });
             None
+        }
+    }
+}
+
+/// The impulses of a simultaneous impact at every contact: per contact `(Lambda_N, Lambda_H)` of each phase.
+struct JointImpulses {
+    compression: Solution,
+    expansion: Solution,
+    /// Whether the law has phases (Poisson; Stronge applied as Poisson): Newton's has none.
+    split: bool,
+}
+
+impl JointImpulses {
+    /// Contact `i`'s whole impulse.
+    fn total(&self, i: usize) -> Vector2<f64> {
+        Vector2::new(
+            self.compression.lambda_n[i] + self.expansion.lambda_n[i],
+            self.compression.lambda_h[i] + self.expansion.lambda_h[i],
+        )
+    }
+
+    /// Change of `q'` over the impact.
+    fn delta(&self) -> Vector3<f64> {
+        self.compression.delta + self.expansion.delta
+    }
+}
+
+/// No impulse at `n` contacts.
+fn zero(n: usize) -> Solution {
+    Solution {
+        states: vec![State::Open; n],
+        lambda_n: vec![0.0; n],
+        lambda_h: vec![0.0; n],
+        y_n: vec![0.0; n],
+        y_h: vec![0.0; n],
+        delta: Vector3::zeros(),
+        margin: 0.0,
+        redundant: false,
+    }
+}
+
+/// Solves the impulse problem(s) of the law (see the module documentation) at contacts `frames`, the body's
+/// velocities `qdot_a` before the impact (approach velocities `u`).
+fn solve_joint(
+    law: &ContactLaw,
+    frames: &[ContactFrame],
+    qdot_a: &Vector3<f64>,
+    u: &[Vector2<f64>],
+    m_inv: &nalgebra::Matrix3<f64>,
+    scale: Scale,
+    notes: &mut Vec<ImpactNote>,
+) -> JointImpulses {
+    let mu = if law.friction == FrictionModel::None { 0.0 } else { law.mu };
+    let e = law.restitution;
+    let n = frames.len();
+    let row = |f: &ContactFrame, b_n: f64, b_h: f64, normal: Normal| ContactRow {
+        w_n: f.w_n(),
+        w_h: f.w_h(),
+        b_n,
+        b_h,
+        mu,
+        tangential: Tangential::Free,
+        normal,
+    };
+    match law.law {
+        ImpactLaw::Newton => {
+            let rows: Vec<ContactRow> =
+                frames.iter().zip(u).map(|(f, v)| row(f, (1.0 + e) * v.x, v.y, Normal::Unilateral)).collect();
+            let total = solve_noted(m_inv, &rows, scale, ImpactPhase::Whole, notes).unwrap_or_else(|| zero(n));
+            JointImpulses { compression: total, expansion: zero(n), split: false }
+        }
+        ImpactLaw::Poisson | ImpactLaw::Stronge => {
+            if law.law == ImpactLaw::Stronge {
+                notes.push(ImpactNote::JointStrongeAsPoisson);
+            }
+            let rows: Vec<ContactRow> =
+                frames.iter().zip(u).map(|(f, v)| row(f, v.x, v.y, Normal::Unilateral)).collect();
+            let comp = solve_noted(m_inv, &rows, scale, ImpactPhase::Compression, notes).unwrap_or_else(|| zero(n));
+            let qdot_c = qdot_a + comp.delta;
+            let active: Vec<usize> = (0..n).filter(|&i| comp.lambda_n[i] > 0.0).collect();
+            let mut exp = zero(n);
+            if e > 0.0 && !active.is_empty() {
+                let rows: Vec<ContactRow> = active
+                    .iter()
+                    .map(|&i| {
+                        let v = frames[i].relative_velocity(&qdot_c);
+                        row(&frames[i], v.x, v.y, Normal::Fixed(e * comp.lambda_n[i]))
+                    })
+                    .collect();
+                if let Some(s) = solve_noted(m_inv, &rows, scale, ImpactPhase::Expansion, notes) {
+                    for (k, &i) in active.iter().enumerate() {
+                        exp.lambda_n[i] = s.lambda_n[k];
+                        exp.lambda_h[i] = s.lambda_h[k];
+                        exp.states[i] = s.states[k];
+                    }
+                    exp.delta = s.delta;
+                }
+            }
+            JointImpulses { compression: comp, expansion: exp, split: true }
         }
     }
 }
@@ -59,186 +155,152 @@ impl EventLoop<'_> {
         let qdot_a = self.state.qdot();
         let u: Vec<Vector2<f64>> = frames.iter().map(|f| f.relative_velocity(&qdot_a)).collect();
         let mu = if law.friction == FrictionModel::None { 0.0 } else { law.mu };
-        let e = law.restitution;
         let speed = u.iter().map(|v| v.norm()).fold(0.0, f64::max).max(1e-12);
         let scale = Scale { force: sc.body.mass * speed, mass: sc.body.mass };
-        let mut warnings = Vec::new();
+        let mut notes = Vec::new();
         if mu > 0.0 && !matches!(law.friction, FrictionModel::Coulomb) {
-            warnings.push(format!(
-                "simultaneous contacts: the {} friction model is an assumption about one contact; Coulomb's law is \
-                 applied at impulse level instead",
-                law.friction.name()
-            ));
+            notes.push(ImpactNote::JointFrictionAsCoulomb { friction: law.friction });
         }
-        let row = |f: &ContactFrame, b_n: f64, b_h: f64, normal: Normal| ContactRow {
-            w_n: f.w_n(),
-            w_h: f.w_h(),
-            b_n,
-            b_h,
-            mu,
-            tangential: Tangential::Free,
-            normal,
-        };
-        let n = frames.len();
-        let zero = || Solution {
-            states: vec![State::Open; n],
-            lambda_n: vec![0.0; n],
-            lambda_h: vec![0.0; n],
-            y_n: vec![0.0; n],
-            y_h: vec![0.0; n],
-            delta: Vector3::zeros(),
-            margin: 0.0,
-            redundant: false,
-        };
-        let (compression, expansion) = match law.law {
-            ImpactLaw::Newton => {
-                let rows: Vec<ContactRow> =
-                    frames.iter().zip(&u).map(|(f, v)| row(f, (1.0 + e) * v.x, v.y, Normal::Unilateral)).collect();
-                let total = solve_reported(&m_inv, &rows, scale, "Newton impact", &mut warnings).unwrap_or_else(zero);
-                // Newton's law has no phases: report the whole impulse under compression.
-                (total, zero())
-            }
-            ImpactLaw::Poisson | ImpactLaw::Stronge => {
-                if law.law == ImpactLaw::Stronge {
-                    warnings.push("Stronge's law with simultaneous contacts is applied as Poisson's".into());
-                }
-                let rows: Vec<ContactRow> =
-                    frames.iter().zip(&u).map(|(f, v)| row(f, v.x, v.y, Normal::Unilateral)).collect();
-                let comp = solve_reported(&m_inv, &rows, scale, "compression", &mut warnings).unwrap_or_else(zero);
-                let qdot_c = qdot_a + comp.delta;
-                let active: Vec<usize> = (0..n).filter(|&i| comp.lambda_n[i] > 0.0).collect();
-                let mut exp = zero();
-                if e > 0.0 && !active.is_empty() {
-                    let rows: Vec<ContactRow> = active
-                        .iter()
-                        .map(|&i| {
-                            let v = frames[i].relative_velocity(&qdot_c);
-                            row(&frames[i], v.x, v.y, Normal::Fixed(e * comp.lambda_n[i]))
-                        })
-                        .collect();
-                    if let Some(s) = solve_reported(&m_inv, &rows, scale, "expansion", &mut warnings) {
-                        for (k, &i) in active.iter().enumerate() {
-                            exp.lambda_n[i] = s.lambda_n[k];
-                            exp.lambda_h[i] = s.lambda_h[k];
-                            exp.states[i] = s.states[k];
-                        }
-                        exp.delta = s.delta;
-                    }
-                }
-                (comp, exp)
-            }
-        };
-        let qdot_e = qdot_a + compression.delta + expansion.delta;
+        let impulses = solve_joint(law, &frames, &qdot_a, &u, &m_inv, scale, &mut notes);
+        let qdot_e = qdot_a + impulses.delta();
         let t_a = sc.body.kinetic_energy(&self.state);
         self.state = self.state.with_qdot(&qdot_e);
         // Less the work of moving platforms (see `EventLoop::impact`).
-        let platform_work: f64 = (0..frames.len())
-            .map(|i| {
-                let pv = frames[i].platform_velocity;
-                let l = Vector2::new(
-                    compression.lambda_n[i] + expansion.lambda_n[i],
-                    compression.lambda_h[i] + expansion.lambda_h[i],
-                );
-                l.dot(&Vector2::new(frames[i].normal.dot(&pv), frames[i].tangent.dot(&pv)))
+        let platform_work: f64 = frames
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let pv = f.platform_velocity;
+                impulses.total(i).dot(&Vector2::new(f.normal.dot(&pv), f.tangent.dot(&pv)))
             })
             .sum();
         let d_t = sc.body.kinetic_energy(&self.state) - t_a - platform_work;
         let u_e: Vec<Vector2<f64>> = frames.iter().map(|f| f.relative_velocity(&qdot_e)).collect();
-        let total = |i: usize| {
-            Vector2::new(
-                compression.lambda_n[i] + expansion.lambda_n[i],
-                compression.lambda_h[i] + expansion.lambda_h[i],
-            )
-        };
         // Energy identity per contact (exact for the linear velocity-impulse map): 1/2 Lambda . (g'_A + g'_E).
-        let share = |i: usize| 0.5 * total(i).dot(&(u[i] + u_e[i]));
-        let share_total: f64 = (0..n).map(share).sum();
+        let shares: Vec<f64> = (0..frames.len()).map(|i| 0.5 * impulses.total(i).dot(&(u[i] + u_e[i]))).collect();
+        let share_total: f64 = shares.iter().sum();
         // Newton's kinematic law with friction can gain energy when contacts couple (as for one contact with
         // B != 0); say so, as the single-contact maps do.
-        let energy_scale: f64 = (0..n).map(|i| u[i].norm_squared()).sum::<f64>() * sc.body.mass;
+        let energy_scale: f64 = u.iter().map(|v| v.norm_squared()).sum::<f64>() * sc.body.mass;
         if share_total > 1e-12 * energy_scale {
-            warnings.push(format!(
-                "energy gained: dT = {share_total:+.6e} J with the {} law and {} friction (simultaneous contacts)",
-                law.law.name(),
-                law.friction.name()
-            ));
+            notes.push(ImpactNote::EnergyGained {
+                delta: share_total,
+                law: law.law,
+                friction: law.friction,
+                simultaneous: true,
+            });
         }
-
+        let joint = Joint { contacts, frames: &frames, impulses: &impulses, shares: &shares, mu, qdot_a, qdot_e };
         let mut lines: Vec<usize> = contacts.iter().map(|c| c.line).collect();
         lines.sort_unstable();
         lines.dedup();
         let (mut hit_line, mut best) = (lines[0], f64::NEG_INFINITY);
         for &li in &lines {
-            let idx: Vec<usize> = (0..n).filter(|&i| contacts[i].line == li).collect();
-            let ln: f64 = idx.iter().map(|&i| total(i).x).sum();
-            let lh: f64 = idx.iter().map(|&i| total(i).y).sum();
-            let sum = |v: &[f64]| idx.iter().map(|&i| v[i]).sum::<f64>();
-            let point = if ln > 0.0 {
-                Point2::from(idx.iter().fold(Vector2::zeros(), |a, &i| a + frames[i].point.coords * total(i).x) / ln)
-            } else {
-                frames[idx[0]].point
-            };
-            let line = &sc.obstacles[li];
-            let frame = ContactFrame { point, lever: point - self.state.position, ..frames[idx[0]] };
-            let (before, after) = (frame.relative_velocity(&qdot_a), frame.relative_velocity(&qdot_e));
-            let de: f64 = idx.iter().map(|&i| share(i)).sum();
-            let features: Vec<Feature> = idx.iter().map(|&i| contacts[i].feature).collect();
-            let names: Vec<String> = features.iter().map(Feature::to_string).collect();
-            let state_name = |s: State| match s {
-                State::Open => "open",
-                State::Stick => "stick",
-                State::Slip(_) if mu == 0.0 => "frictionless",
-                State::Slip(_) => "slip",
-            };
-            let mut notes = warnings.clone();
-            notes.push(format!(
-                "simultaneous contact of {} on '{}', solved jointly (complementarity problem over {n} contacts); \
-                 impulses (N, H) {}; states {}",
-                names.join(", "),
-                line.name,
-                idx.iter().map(|&i| format!("({:.6}, {:.6})", total(i).x, total(i).y)).collect::<Vec<_>>().join(", "),
-                idx.iter().map(|&i| state_name(compression.states[i])).collect::<Vec<_>>().join(", ")
-            ));
-            let regime = if mu == 0.0 {
-                Regime::Frictionless
-            } else if idx.iter().all(|&i| compression.states[i] == State::Stick) {
-                Regime::Stick
-            } else {
-                Regime::Slip
-            };
-            self.impacts.push(ImpactRecord {
-                t: self.t,
-                obstacle: line.name.clone(),
-                obstacle_index: li,
-                point: [point.x, point.y],
-                normal: [line.normal.x, line.normal.y],
-                tangent: [line.tangent.x, line.tangent.y],
-                g_na: before.x,
-                g_ha: before.y,
-                lambda_nc: Some(sum(&compression.lambda_n)),
-                lambda_hc: Some(sum(&compression.lambda_h)),
-                lambda_ne: Some(sum(&expansion.lambda_n)),
-                lambda_he: Some(sum(&expansion.lambda_h)),
-                lambda_n: ln,
-                lambda_h: lh,
-                g_ne: after.x,
-                g_he: after.y,
-                delta_energy: de,
-                // One obstacle: the whole kinetic energy change; several: apportioned like the identity's terms.
-                delta_energy_velocities: if share_total != 0.0 { d_t * de / share_total } else { 0.0 },
-                regime,
-                warnings: notes,
-                feature: features,
-                abc: None,
-            });
-            if ln > best {
-                best = ln;
+            // One obstacle: the whole kinetic energy change; several: apportioned like the identity's terms.
+            let record =
+                joint.record(self, li, &notes, |de| if share_total != 0.0 { d_t * de / share_total } else { 0.0 });
+            if record.lambda_n > best {
+                best = record.lambda_n;
                 hit_line = li;
             }
+            self.impacts.push(record);
         }
         self.pieces.push((self.t, self.state));
         self.anchors = contacts.iter().map(|c| (c.line, c.feature)).collect();
-        let g_ne = (0..n).filter(|&i| contacts[i].line == hit_line).map(|i| u_e[i].x).fold(f64::INFINITY, f64::min);
+        let g_ne = (0..contacts.len())
+            .filter(|&i| contacts[i].line == hit_line)
+            .map(|i| u_e[i].x)
+            .fold(f64::INFINITY, f64::min);
         self.accumulation(hit_line, g_ne)
+    }
+}
+
+/// A simultaneous impact, solved: what each obstacle's record is made from.
+struct Joint<'a> {
+    contacts: &'a [ContactPoint],
+    frames: &'a [ContactFrame],
+    impulses: &'a JointImpulses,
+    /// Each contact's share of the energy identity (J).
+    shares: &'a [f64],
+    mu: f64,
+    qdot_a: Vector3<f64>,
+    qdot_e: Vector3<f64>,
+}
+
+impl Joint<'_> {
+    /// The record of obstacle `li`: its contacts' impulses summed, at their impulse-weighted point;
+    /// `velocities_share` turns its share of the identity into its share of `T_E - T_A`.
+    fn record(
+        &self,
+        at: &EventLoop<'_>,
+        li: usize,
+        notes: &[ImpactNote],
+        velocities_share: impl Fn(f64) -> f64,
+    ) -> ImpactRecord {
+        let (c, e) = (&self.impulses.compression, &self.impulses.expansion);
+        let idx: Vec<usize> = (0..self.contacts.len()).filter(|&i| self.contacts[i].line == li).collect();
+        let sum = |v: &[f64]| idx.iter().map(|&i| v[i]).sum::<f64>();
+        let ln: f64 = idx.iter().map(|&i| self.impulses.total(i).x).sum();
+        let point = if ln > 0.0 {
+            Point2::from(
+                idx.iter().fold(Vector2::zeros(), |a, &i| a + self.frames[i].point.coords * self.impulses.total(i).x)
+                    / ln,
+            )
+        } else {
+            self.frames[idx[0]].point
+        };
+        let line = &at.scene.obstacles[li];
+        let frame = ContactFrame { point, lever: point - at.state.position, ..self.frames[idx[0]] };
+        let state = |s: State| match s {
+            State::Open => JointState::Open,
+            State::Stick => JointState::Stick,
+            State::Slip(_) if self.mu == 0.0 => JointState::Frictionless,
+            State::Slip(_) => JointState::Slip,
+        };
+        let features: Vec<Feature> = idx.iter().map(|&i| self.contacts[i].feature).collect();
+        let mut notes = notes.to_vec();
+        notes.push(ImpactNote::SolvedJointly {
+            obstacle: line.name.clone(),
+            contacts: self.contacts.len(),
+            on_obstacle: idx
+                .iter()
+                .map(|&i| {
+                    let l = self.impulses.total(i);
+                    JointContact { feature: self.contacts[i].feature, impulse: [l.x, l.y], state: state(c.states[i]) }
+                })
+                .collect(),
+        });
+        let regime = if self.mu == 0.0 {
+            Regime::Frictionless
+        } else if idx.iter().all(|&i| c.states[i] == State::Stick) {
+            Regime::Stick
+        } else {
+            Regime::Slip
+        };
+        // Newton's law has no phases: only the whole impulse is reported.
+        let impulses = if self.impulses.split {
+            Impulses::Split {
+                compression: Vector2::new(sum(&c.lambda_n), sum(&c.lambda_h)),
+                expansion: Vector2::new(sum(&e.lambda_n), sum(&e.lambda_h)),
+            }
+        } else {
+            Impulses::Total(Vector2::new(sum(&c.lambda_n), sum(&c.lambda_h)))
+        };
+        let de: f64 = idx.iter().map(|&i| self.shares[i]).sum();
+        ImpactRecord::new(ImpactParts {
+            t: at.t,
+            line,
+            obstacle_index: li,
+            point,
+            approach: frame.relative_velocity(&self.qdot_a),
+            after: frame.relative_velocity(&self.qdot_e),
+            impulses,
+            delta_energy: de,
+            delta_energy_velocities: velocities_share(de),
+            regime,
+            notes,
+            feature: features,
+            abc: None,
+        })
     }
 }

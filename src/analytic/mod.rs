@@ -28,7 +28,9 @@ use crate::model::BodyState;
 use crate::model::Feature;
 use crate::model::{ContactLaw, FlightMethod, FrictionModel};
 use crate::scene::Scene;
-use crate::trace::{ContactHistory, FinalState, ImpactRecord, Settling, Termination};
+use crate::trace::{
+    ContactHistory, FinalState, ImpactNote, ImpactParts, ImpactRecord, Impulses, Settling, Termination,
+};
 use contact_loop::ContactPoint;
 use flight::rk4_step;
 use laws::resolve;
@@ -371,12 +373,12 @@ impl<'a> EventLoop<'a> {
         let qdot_a = self.state.qdot();
         let approach = frame.relative_velocity(&qdot_a);
         let out = resolve(self.law, &g, &approach);
-        if out.warnings.iter().any(|w| w == laws::darboux_keller::PATH_DOES_NOT_END) {
+        if out.notes.contains(&ImpactNote::PathDoesNotEnd) {
             return Some(Termination::Inadmissible {
                 t: self.t,
                 detail: format!(
-                    "{} at the impact on '{}'",
-                    laws::darboux_keller::PATH_DOES_NOT_END,
+                    "the Darboux-Keller impulse path does not end (G not positive definite in f64) at the impact on \
+                     '{}'",
                     sc.obstacles[li].name
                 ),
             });
@@ -392,37 +394,25 @@ impl<'a> EventLoop<'a> {
             - total.dot(&Vector2::new(frame.normal.dot(&pv), frame.tangent.dot(&pv)));
         let velocity_e = frame.relative_velocity(&qdot_e);
 
-        let mut warnings = out.warnings.clone();
+        let mut notes = out.notes.clone();
         if !simultaneous.is_empty() {
-            warnings.push(format!(
-                "simultaneous contact with {}: resolved as a single-contact impact",
-                simultaneous.join(", ")
-            ));
+            notes.push(ImpactNote::SimultaneousAsSingle { others: simultaneous });
         }
-        self.impacts.push(ImpactRecord {
+        self.impacts.push(ImpactRecord::new(ImpactParts {
             t: self.t,
-            obstacle: line.name.clone(),
+            line,
             obstacle_index: li,
-            point: [frame.point.x, frame.point.y],
-            normal: [line.normal.x, line.normal.y],
-            tangent: [line.tangent.x, line.tangent.y],
-            g_na: approach.x,
-            g_ha: approach.y,
-            lambda_nc: Some(out.compression.x),
-            lambda_hc: Some(out.compression.y),
-            lambda_ne: Some(out.expansion.x),
-            lambda_he: Some(out.expansion.y),
-            lambda_n: total.x,
-            lambda_h: total.y,
-            g_ne: velocity_e.x,
-            g_he: velocity_e.y,
+            point: frame.point,
+            approach,
+            after: velocity_e,
+            impulses: Impulses::Split { compression: out.compression, expansion: out.expansion },
             delta_energy: out.delta_energy(&approach),
             delta_energy_velocities: t_e - t_a,
             regime: out.regime,
-            warnings,
+            notes,
             feature: vec![feature],
             abc: Some([g[(0, 0)], g[(0, 1)], g[(1, 1)]]),
-        });
+        }));
         self.pieces.push((self.t, self.state));
         self.anchors = vec![(li, feature)];
         self.accumulation(li, velocity_e.x)

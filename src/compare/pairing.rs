@@ -78,7 +78,7 @@ mod tests {
             delta_energy: 0.0,
             delta_energy_velocities: 0.0,
             regime: Regime::Frictionless,
-            warnings: Vec::new(),
+            notes: Vec::new(),
             feature: Vec::new(),
             abc: None,
         }

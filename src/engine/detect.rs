@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use crate::body::RigidBody;
 use crate::geometry::{proximity, Line};
 use crate::model::{BodyState, Regime};
-use crate::trace::ImpactRecord;
+use crate::trace::{ImpactNote, ImpactParts, ImpactRecord, Impulses};
 
 /// Penetrations of the exact shape deeper than this (m) are flagged: rapier's default allowed linear error
 /// (`normalized_allowed_linear_error` 0.005 times `length_unit` 1).
@@ -223,48 +223,36 @@ impl<'a> Detector<'a> {
         } else {
             Regime::Stick
         };
-        let mut warnings = Vec::new();
+        let mut notes = Vec::new();
         if capped {
-            warnings.push(format!("impact window capped at {} steps: persistent contact", w.steps));
+            notes.push(ImpactNote::WindowCapped { steps: w.steps });
         }
         if cut {
-            warnings.push("the run ended inside the impact window".to_string());
+            notes.push(ImpactNote::RunEndedInWindow);
         }
         if w.penetration > PENETRATION_WARNING {
-            warnings.push(format!("exact shape penetrated {:.3e} m (> {PENETRATION_WARNING} m)", w.penetration));
+            notes.push(ImpactNote::Penetrated { depth: w.penetration, threshold: PENETRATION_WARNING });
         }
-        let (g_he, g_ha) = (line.tangent.dot(&ve), line.tangent.dot(&va));
-        let g_na = line.normal.dot(&va);
-        if regime == Regime::Stick && g_he.abs() > STICK_RESIDUAL * g_ha.abs().max(g_na.abs()) {
-            warnings.push(format!(
-                "the contact still slides after the window (g_he = {g_he:.4e} m/s) although \
-                 |lambda_h| < {SLIP_FRACTION} mu lambda_n: the engine's friction bound is below mu lambda_n"
-            ));
+        let approach = Vector2::new(line.normal.dot(&va), line.tangent.dot(&va));
+        let after = Vector2::new(line.normal.dot(&ve), line.tangent.dot(&ve));
+        if regime == Regime::Stick && after.y.abs() > STICK_RESIDUAL * approach.y.abs().max(approach.x.abs()) {
+            notes.push(ImpactNote::SlidesAfterStick { g_he: after.y, slip_fraction: SLIP_FRACTION });
         }
-        let record = ImpactRecord {
+        let record = ImpactRecord::new(ImpactParts {
             t: w.t,
-            obstacle: line.name.clone(),
+            line,
             obstacle_index: i,
-            point: [w.point.x, w.point.y],
-            normal: [line.normal.x, line.normal.y],
-            tangent: [line.tangent.x, line.tangent.y],
-            g_na,
-            g_ha,
-            lambda_nc: None,
-            lambda_hc: None,
-            lambda_ne: None,
-            lambda_he: None,
-            lambda_n: w.lambda_n,
-            lambda_h: w.lambda_h,
-            g_ne: line.normal.dot(&ve),
-            g_he,
+            point: w.point,
+            approach,
+            after,
+            impulses: Impulses::Total(Vector2::new(w.lambda_n, w.lambda_h)),
             delta_energy: energy(&w.post) - energy(&w.pre),
             delta_energy_velocities: body.kinetic_energy(&w.post) - body.kinetic_energy(&w.pre),
             regime,
-            warnings,
+            notes,
             feature: Vec::new(),
             abc: None,
-        };
+        });
         let detail = ImpactDetail { gap_start: w.gap_start, penetration: w.penetration, steps: w.steps, capped };
         self.impacts.push((record, detail));
     }

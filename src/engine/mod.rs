@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::EngineId;
 use crate::scene::{Precision, Scene};
-use crate::trace::{ContactHistory, FinalState, ImpactRecord};
+use crate::trace::{ContactHistory, EngineNote, FinalState, ImpactRecord};
 pub use detect::ImpactDetail;
 pub use shape::CollisionShape;
 pub use world::{rapier_f32, rapier_f64};
@@ -116,8 +116,8 @@ pub struct EngineRun {
     pub steps: usize,
     /// Wall time of the run, building the world included (s): a measurement, different on every run.
     pub wall_seconds: f64,
-    /// Problems of the run (degenerate collision shape, non-finite state, ...).
-    pub warnings: Vec<String>,
+    /// Problems of the run (degenerate collision shape, an early stop, a deep penetration).
+    pub notes: Vec<EngineNote>,
     /// Persistent contact: phases, transitions, friction work, and (with `record_samples`) force samples per
     /// obstacle (see `contact` for the definitions).
     pub contact: ContactHistory,

@@ -16,7 +16,7 @@ use super::{EngineOptions, EngineRun, StepSample};
 use crate::geometry::{proximity, Line};
 use crate::model::BodyState;
 use crate::scene::Scene;
-use crate::trace::FinalState;
+use crate::trace::{EngineNote, EngineStop, FinalState};
 
 /// One precision's rapier world, as the step loop sees it (all values `f64`).
 pub trait Backend {
@@ -28,11 +28,11 @@ pub trait Backend {
     /// start and end.
     fn contact(&self, i: usize, pre: &BodyState, post: &BodyState) -> StepContact;
     /// Why the engine cannot go on, if it cannot.
-    fn failure(&self) -> Option<String>;
+    fn failure(&self) -> Option<EngineStop>;
     /// The collision shape as the engine holds it.
     fn collision_shape(&self) -> &CollisionShape;
     /// Problems met while building the world (taken once).
-    fn take_warnings(&mut self) -> Vec<String>;
+    fn take_notes(&mut self) -> Vec<EngineNote>;
 }
 
 fn finite(s: &BodyState) -> bool {
@@ -44,7 +44,7 @@ fn finite(s: &BodyState) -> bool {
 
 /// Steps `world` for the scene's duration and detects impacts.
 pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> EngineRun {
-    let mut warnings = world.take_warnings();
+    let mut notes = world.take_notes();
     let dt = scene.engine.dt;
     let steps = (scene.duration / dt).round().max(0.0) as usize;
     let lines = &scene.obstacles;
@@ -73,11 +73,11 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         world.step();
         let post = world.state();
         if let Some(why) = world.failure() {
-            warnings.push(format!("stopped after {k} steps: {why}"));
+            notes.push(EngineNote::Stopped { steps: k, why });
             break;
         }
         if !finite(&post) {
-            warnings.push(format!("stopped after {k} steps: non-finite body state {post:?}"));
+            notes.push(EngineNote::Stopped { steps: k, why: EngineStop::NonFinite });
             break;
         }
         taken = k + 1;
@@ -116,10 +116,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
     }
     detector.finish();
     if max_penetration > PENETRATION_WARNING {
-        warnings.push(format!(
-            "the exact shape penetrated a line by {max_penetration:.3e} m (> {PENETRATION_WARNING} m); e.g. a body \
-             moving about its size per step (rapier's CCD does not sweep half-spaces) or spinning too fast for the step"
-        ));
+        notes.push(EngineNote::Penetration { depth: max_penetration, threshold: PENETRATION_WARNING });
     }
     let mut found = std::mem::take(&mut detector.impacts);
     found.sort_by(|a, b| a.0.t.total_cmp(&b.0.t));
@@ -134,7 +131,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         max_penetration,
         steps: taken,
         wall_seconds: 0.0,
-        warnings,
+        notes,
         contact: tracker.finish(taken as f64 * dt),
     }
 }

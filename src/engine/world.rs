@@ -39,6 +39,7 @@ use crate::engine::EngineOptions;
 use crate::geometry::Line;
 use crate::model::BodyState;
 use crate::scene::Scene;
+use crate::trace::{EngineNote, EngineStop};
 
 macro_rules! rapier_adapter {
     ($krate:ident) => {
@@ -77,7 +78,7 @@ macro_rules! rapier_adapter {
             /// The collision shape as the engine holds it, read back in `f64`.
             pub shape: CollisionShape,
             /// Problems met while building (a degenerate polygon, a mass that underflows the precision).
-            pub warnings: Vec<String>,
+            pub notes: Vec<EngineNote>,
             lines: Vec<Line>,
             /// Body angle, unwrapped (rapier keeps a unit complex number).
             angle: f64,
@@ -93,7 +94,7 @@ macro_rules! rapier_adapter {
         }
 
         /// The rapier shape for `shape`, and that shape read back in `f64`.
-        fn collider_shape(shape: &CollisionShape, warnings: &mut Vec<String>) -> (SharedShape, CollisionShape) {
+        fn collider_shape(shape: &CollisionShape, notes: &mut Vec<EngineNote>) -> (SharedShape, CollisionShape) {
             match shape {
                 CollisionShape::Ball { radius } => {
                     let r = *radius as Real;
@@ -107,11 +108,7 @@ macro_rules! rapier_adapter {
                     let points: Vec<Vector> = vertices.iter().map(|p| vector(p.x, p.y)).collect();
                     // Not `convex_hull`: it merges nearly collinear edges of a finely sampled arc.
                     let polygon = ConvexPolygon::from_convex_polyline_unmodified(points.clone()).or_else(|| {
-                        warnings.push(format!(
-                            "collision polygon of {} vertices is degenerate at this precision: \
-                                 its convex hull is used",
-                            points.len()
-                        ));
+                        notes.push(EngineNote::DegeneratePolygon { vertices: points.len() });
                         ConvexPolygon::from_convex_hull(&points)
                     });
                     match polygon {
@@ -123,10 +120,7 @@ macro_rules! rapier_adapter {
                             // Collapsed to a segment or a point: keep the area with a ball.
                             let area = crate::geometry::shape::polygon_area(vertices).abs();
                             let r = (area / std::f64::consts::PI).sqrt().max(1e-9) as Real;
-                            warnings.push(format!(
-                                "collision polygon collapsed at this precision: replaced by a ball \
-                                 of radius {r:e}"
-                            ));
+                            notes.push(EngineNote::PolygonCollapsed { radius: r as f64 });
                             (SharedShape::ball(r), CollisionShape::Ball { radius: r as f64 })
                         }
                     }
@@ -137,7 +131,7 @@ macro_rules! rapier_adapter {
         /// Builds the scene's world (see the module documentation for what it is given).
         pub fn build(scene: &Scene, options: &EngineOptions) -> EngineWorld {
             let e = &scene.engine;
-            let mut warnings = Vec::new();
+            let mut notes = Vec::new();
             let mut physics = PhysicsWorld::new();
             physics.gravity = vector(scene.gravity.x, scene.gravity.y);
             let p = &mut physics.integration_parameters;
@@ -171,14 +165,10 @@ macro_rules! rapier_adapter {
 
             let (mass, inertia) = (scene.body.mass as Real, scene.body.inertia as Real);
             if !(mass.is_normal() && inertia.is_normal() && mass.is_finite() && inertia.is_finite()) {
-                warnings.push(format!(
-                    "mass {} kg or inertia {} kg m^2 is not a normal number at this precision \
-                     ({mass:e}, {inertia:e})",
-                    scene.body.mass, scene.body.inertia
-                ));
+                notes.push(EngineNote::MassNotNormal { mass: scene.body.mass, inertia: scene.body.inertia });
             }
             let wanted = CollisionShape::for_shape(&scene.body.shape, e.polygon_vertices);
-            let (shared, shape) = collider_shape(&wanted, &mut warnings);
+            let (shared, shape) = collider_shape(&wanted, &mut notes);
             let collider = ColliderBuilder::new(shared)
                 .mass_properties(MassProperties::new(Vector::ZERO, mass, inertia))
                 .restitution(restitution)
@@ -225,7 +215,7 @@ macro_rules! rapier_adapter {
                 steps: 0,
                 dt: e.dt,
                 shape,
-                warnings,
+                notes,
                 lines: scene.obstacles.clone(),
                 angle: s.angle,
                 rotation,
@@ -320,19 +310,14 @@ macro_rules! rapier_adapter {
                 &self.shape
             }
 
-            fn take_warnings(&mut self) -> Vec<String> {
-                std::mem::take(&mut self.warnings)
+            fn take_notes(&mut self) -> Vec<EngineNote> {
+                std::mem::take(&mut self.notes)
             }
 
-            fn failure(&self) -> Option<String> {
+            fn failure(&self) -> Option<EngineStop> {
                 let q = self.physics.quarantine();
-                (!q.is_empty()).then(|| {
-                    format!(
-                        "rapier quarantined {} bodies and {} colliders (non-finite state)",
-                        q.bodies().len(),
-                        q.colliders().len()
-                    )
-                })
+                (!q.is_empty())
+                    .then(|| EngineStop::Quarantined { bodies: q.bodies().len(), colliders: q.colliders().len() })
             }
         }
     };

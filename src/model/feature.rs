@@ -41,6 +41,18 @@ impl FromStr for Feature {
     }
 }
 
+impl serde::Serialize for Feature {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Feature {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        String::deserialize(d)?.parse().map_err(serde::de::Error::custom)
+    }
+}
+
 /// The names of `features` joined by ` + ` (`"vertex 0 + vertex 1"`), `None` for none.
 pub fn joined(features: &[Feature]) -> Option<String> {
     (!features.is_empty()).then(|| features.iter().map(Feature::to_string).collect::<Vec<_>>().join(" + "))

@@ -65,7 +65,7 @@ pub struct EngineSummary {
     /// Largest penetration of the exact shape into any line over the run (m, >= 0).
     pub max_penetration: f64,
     /// Problems met in the run (a degenerate collision polygon, a run stopped early, a deep penetration).
-    pub warnings: Vec<String>,
+    pub notes: Vec<crate::trace::EngineNote>,
     /// Persistent contact: per-obstacle totals, phases, transitions.
     pub contact: ContactSummary,
 }
@@ -186,7 +186,7 @@ impl EngineSummary {
                 .collect(),
             final_state: e.final_state.clone(),
             max_penetration: e.max_penetration,
-            warnings: e.warnings.clone(),
+            notes: e.notes.clone(),
             contact: ContactSummary::new(&e.contact, &names(scene)),
         }
     }

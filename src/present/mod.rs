@@ -7,6 +7,7 @@ pub mod diff;
 pub mod html;
 pub mod junit;
 pub mod markdown;
+pub mod notes;
 pub mod number;
 mod palette;
 pub mod tables;

@@ -30,7 +30,7 @@ pub fn impact_table(impacts: &[ImpactRecord]) -> String {
             m.g_he,
             m.delta_energy,
             m.regime,
-            if m.warnings.is_empty() { String::new() } else { format!("  ! {}", m.warnings.join("; ")) }
+            if m.notes.is_empty() { String::new() } else { format!("  ! {}", super::notes::joined(&m.notes)) }
         );
     }
     s

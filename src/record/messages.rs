@@ -220,8 +220,8 @@ pub struct Impact<'a> {
     pub delta_energy_velocities: f64,
     /// What the impact did tangentially (a [`crate::model::Regime`] name).
     pub regime: &'static str,
-    /// Where the law's assumption is not physical, and other notes.
-    pub warnings: Vec<String>,
+    /// The impact's notes in words (summary.json has them as data).
+    pub notes: Vec<String>,
     /// The shape features that touched (`vertex 0 + vertex 1`), where known.
     pub feature: Option<String>,
     /// `[A, B, C]` of the effective inverse mass (eq. (19)), empty where unknown.
@@ -262,7 +262,7 @@ impl<'a> Impact<'a> {
             delta_energy: r.delta_energy,
             delta_energy_velocities: r.delta_energy_velocities,
             regime: r.regime.name(),
-            warnings: r.warnings.clone(),
+            notes: r.notes.iter().map(ToString::to_string).collect(),
             feature: r.features(),
             abc: r.abc.map_or_else(Vec::new, |abc| abc.to_vec()),
             gap_start: None,

@@ -348,7 +348,7 @@ impl<'a> Log<'a> {
                     e.max_penetration
                 ),
             )];
-            closing.extend(e.warnings.iter().map(|w| (messages::LOG_WARNING, format!("{kind}: {w}"))));
+            closing.extend(e.notes.iter().map(|w| (messages::LOG_WARNING, format!("{kind}: {w}"))));
             let sampled = options.channels.scene || options.channels.plots;
             sides.push(Side {
                 kind,
@@ -640,7 +640,7 @@ impl<'a> Log<'a> {
         let r = &side.impacts[k];
         let ns = time_ns(r.t);
         if let Some(ch) = log_ch {
-            let level = if r.warnings.is_empty() { messages::LOG_INFO } else { messages::LOG_WARNING };
+            let level = if r.notes.is_empty() { messages::LOG_INFO } else { messages::LOG_WARNING };
             out.write(ch, ns, &log_line(ns, level, impact_text(name, k, r), name))?;
         }
         if let Some(ch) = side.ch.impacts {
@@ -677,9 +677,9 @@ pub fn impact_text(side: &str, index: usize, r: &ImpactRecord) -> String {
         r.delta_energy,
         r.regime
     );
-    for w in &r.warnings {
-        s.push_str("; warning: ");
-        s.push_str(w);
+    for w in &r.notes {
+        s.push_str("; note: ");
+        s.push_str(&w.to_string());
     }
     s
 }

@@ -13,9 +13,8 @@ use super::figure::Figure;
 use super::observations::Observation;
 use super::paper::PaperTable;
 
-/// A warnings cell: short text as it is, longer text folded behind its first words.
-fn warnings_cell(w: &[String]) -> String {
-    let text = w.join("; ");
+/// A notes cell: short text as it is, longer text folded behind its first words.
+fn notes_cell(text: &str) -> String {
     if text.len() <= 60 {
         return format!("<td class=\"w\">{}</td>", esc(&text));
     }
@@ -27,7 +26,7 @@ fn impact_table(impacts: &[ImpactRecord]) -> String {
     let header =
         "<tr><th>#</th><th>t [s]</th><th class=\"l\">obstacle</th><th>gN'_A</th><th>gH'_A</th><th>Lambda_NC</th>\
          <th>Lambda_HC</th><th>Lambda_NE</th><th>Lambda_HE</th><th>Lambda_N</th><th>Lambda_H</th><th>gN'_E</th>\
-         <th>gH'_E</th><th>dT [J]</th><th class=\"l\">regime</th><th class=\"l\">warnings</th></tr>\n";
+         <th>gH'_E</th><th>dT [J]</th><th class=\"l\">regime</th><th class=\"l\">notes</th></tr>\n";
     let rows: Vec<String> = impacts
         .iter()
         .enumerate()
@@ -50,7 +49,7 @@ fn impact_table(impacts: &[ImpactRecord]) -> String {
                 cell(i.g_he),
                 cell(i.delta_energy),
                 i.regime.name(),
-                warnings_cell(&i.warnings)
+                notes_cell(&crate::present::notes::joined(&i.notes))
             )
         })
         .collect();
@@ -276,8 +275,8 @@ fn contact_section(r: &RunResult) -> String {
             .collect();
         b.push_str(&folded_table(header, &rows));
     }
-    for w in reference.warnings.iter().chain(engine.into_iter().flat_map(|e| e.warnings.iter())) {
-        let _ = writeln!(b, "<p class=\"fail\">{}</p>", esc(w));
+    for w in reference.notes.iter().chain(engine.into_iter().flat_map(|e| e.notes.iter())) {
+        let _ = writeln!(b, "<p class=\"fail\">{}</p>", esc(&w.to_string()));
     }
     b
 }

@@ -249,9 +249,9 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
 }
 
 /// Whether the engine booked this impact as a whole capped window (persistent contact followed); the engine's
-/// impact detection says so in the impact's warnings.
+/// impact detection notes it.
 pub fn windowed(i: &crate::trace::ImpactRecord) -> bool {
-    i.warnings.iter().any(|w| w.starts_with("impact window capped"))
+    i.notes.iter().any(|n| matches!(n, crate::trace::ImpactNote::WindowCapped { .. }))
 }
 
 /// The first paired impact: time, normal and friction impulse, separation velocity.
@@ -452,11 +452,12 @@ fn context(r: &RunResult) -> Vec<Observation> {
             ),
         ));
     }
-    let warned: Vec<String> = r.analytic.impacts.iter().flat_map(|i| i.warnings.iter().cloned()).collect();
+    let warned: Vec<String> =
+        r.analytic.impacts.iter().flat_map(|i| i.notes.iter().filter(|n| n.flags()).map(|n| n.to_string())).collect();
     if !warned.is_empty() {
         let shown = warned.iter().take(3).cloned().collect::<Vec<_>>().join("; ");
         out.push(finding(
-            "analytic.impacts[].warnings",
+            "analytic.impacts[].notes",
             0.0,
             format!(
                 "The scene's own law ({} / {}) is flagged at {} impacts: {}{}.",

@@ -14,7 +14,7 @@ use crate::engine::{EngineOptions, EngineRun};
 use crate::model::{EngineId, Side};
 use crate::scene::Scene;
 use crate::sides;
-use crate::trace::Termination;
+use crate::trace::{EngineNote, Termination};
 
 /// What one case measured.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -120,8 +120,8 @@ pub fn check_engine(id: EngineId, run: &EngineRun) -> Vec<Violation> {
     }) {
         out.push(Violation::new(ViolationKind::NonFinite, engine, format!("sample {s:?}")));
     }
-    for w in run.warnings.iter().filter(|w| w.starts_with("stopped after")) {
-        out.push(Violation::new(ViolationKind::EngineStopped, engine, w.clone()));
+    for w in run.notes.iter().filter(|n| matches!(n, EngineNote::Stopped { .. })) {
+        out.push(Violation::new(ViolationKind::EngineStopped, engine, w.to_string()));
     }
     out
 }

@@ -90,11 +90,11 @@ fn state_finite(s: &BodyState) -> bool {
 }
 
 fn gained(r: &ImpactRecord) -> bool {
-    r.warnings.iter().any(|w| w.starts_with("energy gained"))
+    r.notes.iter().any(|n| matches!(n, crate::trace::ImpactNote::EnergyGained { .. }))
 }
 
 fn simultaneous(r: &ImpactRecord) -> bool {
-    r.warnings.iter().any(|w| w.contains("simultaneous"))
+    r.notes.iter().any(crate::trace::ImpactNote::is_simultaneous)
 }
 
 struct Findings {

@@ -80,8 +80,8 @@ pub struct ContactHistory {
     pub samples: Vec<ContactSample>,
     /// Friction work per obstacle over the whole run, persistent contact only (J), in scene order.
     pub friction_work: Vec<f64>,
-    /// Problems met (a Painleve case, an integration tolerance not reached, ...).
-    pub warnings: Vec<String>,
+    /// Problems met (a Painleve case).
+    pub notes: Vec<super::ContactNote>,
     /// Accumulations of impacts that led into persistent contact.
     pub settlings: Vec<Settling>,
 }
@@ -217,8 +217,8 @@ pub struct ContactSummary {
     pub transitions: Vec<ContactTransition>,
     /// Accumulations of impacts that led into persistent contact (analytic side).
     pub settlings: Vec<Settling>,
-    /// Problems met (a Painleve case, an integration tolerance not reached, ...).
-    pub warnings: Vec<String>,
+    /// Problems met (a Painleve case).
+    pub notes: Vec<super::ContactNote>,
 }
 
 impl ContactSummary {
@@ -242,7 +242,7 @@ impl ContactSummary {
             phases: h.phases.clone(),
             transitions: h.transitions.clone(),
             settlings: h.settlings.clone(),
-            warnings: h.warnings.clone(),
+            notes: h.notes.clone(),
         }
     }
 }

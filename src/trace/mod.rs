@@ -4,6 +4,7 @@
 //! positive, tangential quantities along the line's `direction`.
 
 pub(crate) mod contact;
+mod note;
 mod sample;
 
 use serde::{Deserialize, Serialize};
@@ -12,9 +13,13 @@ pub use contact::{
     ContactHistory, ContactMode, ContactPhase, ContactSample, ContactSummary, ContactTransition, ObstacleContact,
     Settling, TransitionKind,
 };
+pub use note::{ContactNote, EngineNote, EngineStop, ImpactNote, ImpactPhase, JointContact, JointState};
 pub use sample::StateSample;
 
+use nalgebra::{Point2, Vector2};
+
 use crate::body::RigidBody;
+use crate::geometry::Line;
 use crate::model::{BodyState, Feature, Regime};
 
 /// One impact, as the summary reports it.
@@ -60,8 +65,9 @@ pub struct ImpactRecord {
     pub delta_energy_velocities: f64,
     /// What the impact did tangentially.
     pub regime: Regime,
-    /// Where the impact law's assumption is not physical, and other notes.
-    pub warnings: Vec<String>,
+    /// Where the impact law's assumption is not physical, how a special case was resolved, what the engine's
+    /// detection did.
+    pub notes: Vec<ImpactNote>,
     /// The shape features that touched (one, or several in a simultaneous impact); empty where a side does not
     /// know them. Written `"vertex 0 + vertex 1"`, `null` when empty.
     #[serde(default, with = "crate::model::feature::touching")]
@@ -70,7 +76,97 @@ pub struct ImpactRecord {
     pub abc: Option<[f64; 3]>,
 }
 
+/// The impulses of an impact: split into its compression and expansion phases, or only their sum where a side
+/// cannot split them (an engine's step impulses; Newton's law resolving several contacts at once).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Impulses {
+    /// `(Lambda_NC, Lambda_HC)` and `(Lambda_NE, Lambda_HE)` (N s).
+    Split {
+        /// The compression phase's.
+        compression: Vector2<f64>,
+        /// The expansion phase's.
+        expansion: Vector2<f64>,
+    },
+    /// `(Lambda_N, Lambda_H)` only (N s).
+    Total(Vector2<f64>),
+}
+
+impl Impulses {
+    /// `(Lambda_N, Lambda_H)`.
+    pub fn total(&self) -> Vector2<f64> {
+        match *self {
+            Impulses::Split { compression, expansion } => compression + expansion,
+            Impulses::Total(t) => t,
+        }
+    }
+}
+
+/// Everything an impact record is made from, in the line frame of the obstacle hit.
+#[derive(Clone, Debug)]
+pub struct ImpactParts<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// The obstacle hit.
+    pub line: &'a Line,
+    /// Its index in the scene's list.
+    pub obstacle_index: usize,
+    /// Contact point, world frame (m).
+    pub point: Point2<f64>,
+    /// `(gN'_A, gH'_A)` (m/s).
+    pub approach: Vector2<f64>,
+    /// `(gN'_E, gH'_E)` (m/s).
+    pub after: Vector2<f64>,
+    /// The impulses.
+    pub impulses: Impulses,
+    /// `1/2 Lambda . (g'_A + g'_E)` (J).
+    pub delta_energy: f64,
+    /// `T_E - T_A` less a moving platform's work (J).
+    pub delta_energy_velocities: f64,
+    /// What the impact did tangentially.
+    pub regime: Regime,
+    /// Notes on the impact.
+    pub notes: Vec<ImpactNote>,
+    /// The shape features that touched.
+    pub feature: Vec<Feature>,
+    /// `[A, B, C]`, where known.
+    pub abc: Option<[f64; 3]>,
+}
+
 impl ImpactRecord {
+    /// The record of an impact: the one place its fields are filled (the line's frame, the phases' impulses or
+    /// their absence).
+    pub fn new(p: ImpactParts) -> ImpactRecord {
+        let (c, e) = match p.impulses {
+            Impulses::Split { compression, expansion } => (Some(compression), Some(expansion)),
+            Impulses::Total(_) => (None, None),
+        };
+        let total = p.impulses.total();
+        ImpactRecord {
+            t: p.t,
+            obstacle: p.line.name.clone(),
+            obstacle_index: p.obstacle_index,
+            point: [p.point.x, p.point.y],
+            normal: [p.line.normal.x, p.line.normal.y],
+            tangent: [p.line.tangent.x, p.line.tangent.y],
+            g_na: p.approach.x,
+            g_ha: p.approach.y,
+            lambda_nc: c.map(|v| v.x),
+            lambda_hc: c.map(|v| v.y),
+            lambda_ne: e.map(|v| v.x),
+            lambda_he: e.map(|v| v.y),
+            lambda_n: total.x,
+            lambda_h: total.y,
+            g_ne: p.after.x,
+            g_he: p.after.y,
+            delta_energy: p.delta_energy,
+            delta_energy_velocities: p.delta_energy_velocities,
+            regime: p.regime,
+            notes: p.notes,
+            feature: p.feature,
+            abc: p.abc,
+        }
+    }
+
     /// The features that touched, as written in files (`"vertex 0 + vertex 1"`), `None` where unknown.
     pub fn features(&self) -> Option<String> {
         crate::model::feature::joined(&self.feature)

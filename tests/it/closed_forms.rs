@@ -145,7 +145,10 @@ fn laws_coincide_when_b_is_zero_and_differ_on_the_rod() {
     assert!((r[1].lambda_n - r[2].lambda_n).abs() > 0.05);
     assert!((r[0].lambda_n - r[2].lambda_n).abs() > 0.05);
     // Newton's kinematic law with friction gains energy here; Poisson and Stronge dissipate.
-    assert!(r[0].delta_energy > 0.0 && r[0].warnings.iter().any(|w| w.contains("energy gained")));
+    assert!(
+        r[0].delta_energy > 0.0
+            && r[0].notes.iter().any(|n| matches!(n, impact_xcheck::trace::ImpactNote::EnergyGained { .. }))
+    );
     assert!(r[1].delta_energy < 0.0 && r[2].delta_energy < 0.0);
 }
 
@@ -177,16 +180,16 @@ fn painleve_jam_breaks_assumed_sliding_and_coulomb_resolves_it() {
     let i = &sliding.impacts[0];
     let [a, b, _] = i.abc.unwrap();
     let s = i.g_ha.signum();
-    println!("A - s mu B = {:.4}; assumed sliding: {:?}", a - s * sc.contact.mu * b, i.warnings);
+    println!("A - s mu B = {:.4}; assumed sliding: {:?}", a - s * sc.contact.mu * b, i.notes);
     assert!(a - s * sc.contact.mu * b < 0.0);
-    assert!(i.warnings.iter().any(|w| w.contains("Lambda_N < 0")));
+    assert!(i.notes.iter().any(|n| matches!(n, impact_xcheck::trace::ImpactNote::NegativeNormalImpulse { .. })));
     let coulomb = simulate(&sc);
     let c = &coulomb.impacts[0];
     println!("coulomb: Lambda_NC {:?}, Lambda_HC {:?}, regime {}", c.lambda_nc, c.lambda_hc, c.regime);
     assert_eq!(c.regime, impact_xcheck::model::Regime::SlipStick);
     assert!(c.lambda_nc.unwrap() > 0.0 && c.lambda_ne.unwrap() > 0.0);
     assert!(c.g_ne > 0.0 && c.g_he.abs() < 1e-12);
-    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
+    assert!(c.notes.is_empty(), "{:?}", c.notes);
 }
 
 const FLIGHT: &str = r#"

@@ -213,7 +213,7 @@ fn friction_impulse_opposes_sliding_in_both_precisions() {
                 i.lambda_h.abs() / (0.1 * i.lambda_n),
                 i.g_he,
                 i.regime,
-                i.warnings
+                i.notes
             );
             assert_eq!(r.impacts.len(), 1);
             assert_eq!(i.g_ha.signum(), dir[0]);
@@ -373,12 +373,12 @@ fn persistent_contact_is_one_capped_window() {
         "{} impact(s): {:?} {:?}; final y {:.6} m",
         r.impacts.len(),
         r.impact_details,
-        r.impacts.first().map(|i| &i.warnings),
+        r.impacts.first().map(|i| &i.notes),
         r.final_state.position[1]
     );
     assert_eq!(r.impacts.len(), 1);
     assert!(r.impact_details[0].capped && r.impact_details[0].steps == 20);
-    assert!(r.impacts[0].warnings[0].contains("capped"));
+    assert!(matches!(r.impacts[0].notes[0], impact_xcheck::trace::ImpactNote::WindowCapped { steps: 20 }));
     // 20 steps of weight.
     assert!((r.impacts[0].lambda_n - 2.0 * 9.81 * 0.02).abs() < 1e-3);
     assert!((r.final_state.position[1] - 0.5).abs() < 1e-3);
@@ -410,8 +410,8 @@ fn extreme_scenes_stay_finite() {
                 r.impacts.len(),
                 r.max_penetration,
                 f.position,
-                r.warnings,
-                r.impacts.first().map(|i| &i.warnings)
+                r.notes,
+                r.impacts.first().map(|i| &i.notes)
             );
             let numbers = [f.position[0], f.position[1], f.angle, f.velocity[0], f.velocity[1], f.total_energy];
             assert!(numbers.iter().all(|x| x.is_finite()));
@@ -421,7 +421,10 @@ fn extreme_scenes_stay_finite() {
                 .all(|i| [i.g_na, i.g_ne, i.lambda_n, i.lambda_h, i.delta_energy].iter().all(|x| x.is_finite())));
             assert!(r.max_penetration.is_finite());
             if vy < -1e3 {
-                assert!(r.impacts[0].warnings.iter().any(|w| w.contains("penetrated")));
+                assert!(r.impacts[0]
+                    .notes
+                    .iter()
+                    .any(|n| matches!(n, impact_xcheck::trace::ImpactNote::Penetrated { .. })));
             }
         }
     }

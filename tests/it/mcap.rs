@@ -87,7 +87,7 @@ fn expected_topics(r: &RunResult, rate: f64) -> BTreeMap<String, usize> {
         let n = engine_samples(e.steps, e.dt, rate);
         let samples = r.engines.first().map_or(0, |e| e.run.contact.samples.len());
         sides.push(("rapier2d", n, e.impacts.len(), samples));
-        log += e.impacts.len() + 1 + e.warnings.len();
+        log += e.impacts.len() + 1 + e.notes.len();
         t.insert("/rapier2d/diff".to_string(), n);
     }
     for (side, n, impacts, contact) in sides {
@@ -172,7 +172,7 @@ fn python_reader_counts_match_the_summary() {
         r.analytic.impacts.len(),
         e.impacts.len(),
         e.steps,
-        e.warnings.len()
+        e.notes.len()
     );
     assert!(!r.analytic.impacts.is_empty() && !e.impacts.is_empty());
     check_with_python(r, &LogOptions::default());

@@ -14,9 +14,10 @@
 //! Poisson `Lambda_NE = e Lambda_NC` (4.2.3, 4.2.4), Stronge `Lambda_NE = e sqrt(2 |W_C| / k)` with
 //! `W_C = gN'_A Lambda_NC / 2` the (negative) work of the normal impulse in compression.
 //!
-//! The assumptions are checked, not enforced: warnings report adherence that needs more than `mu Lambda_N`,
+//! The assumptions are checked, not enforced: notes report adherence that needs more than `mu Lambda_N`,
 //! sliding whose slip would change sign, and negative normal impulses.
 
+use crate::trace::{ImpactNote, ImpactPhase};
 use nalgebra::{Matrix2, Vector2};
 
 use super::{slip_sign, ContactLaw, FrictionModel, ImpactLaw, ImpactOutcome, Regime};
@@ -26,7 +27,7 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
     let (a, b, c) = (g[(0, 0)], g[(0, 1)], g[(1, 1)]);
     let (e, mu) = (law.restitution, law.mu);
     let s = slip_sign(approach.y);
-    let mut warnings = Vec::new();
+    let mut notes = Vec::new();
 
     // Compression: the impulse that brings gN' to zero along the assumed path.
     let (compression, r_e, regime) = match law.friction {
@@ -42,9 +43,7 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
             let k = a - s * mu * b;
             let ln = if k != 0.0 { -approach.x / k } else { 0.0 };
             if k <= 0.0 {
-                warnings.push(format!(
-                    "sliding map degenerate: A - s mu B = {k:.6e} <= 0, gN' cannot reach 0 along the assumed slip"
-                ));
+                notes.push(ImpactNote::SlidingMapDegenerate { k });
             }
             let regime = if s == 0.0 { Regime::Frictionless } else { Regime::Sliding };
             (Vector2::new(ln, -s * mu * ln), -s * mu, regime)
@@ -63,7 +62,7 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
             if k > 0.0 {
                 e * (2.0 * work_c.abs() / k).sqrt()
             } else {
-                warnings.push(format!("Stronge expansion undefined: gN' does not grow along the path (k = {k:.6e})"));
+                notes.push(ImpactNote::StrongeExpansionUndefined { k });
                 0.0
             }
         }
@@ -71,29 +70,24 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
     let expansion = Vector2::new(ln_e, r_e * ln_e);
     let velocity_e = velocity_c + g * expansion;
 
-    for (phase, lam) in [("compression", compression), ("expansion", expansion)] {
+    for (phase, lam) in [(ImpactPhase::Compression, compression), (ImpactPhase::Expansion, expansion)] {
         if lam.x < 0.0 {
-            warnings.push(format!("Lambda_N < 0 in {phase}: Lambda_N = {:.6e} (the contact would pull)", lam.x));
+            notes.push(ImpactNote::NegativeNormalImpulse { phase, lambda_n: lam.x });
         }
         if law.friction == FrictionModel::Adherence && lam.y.abs() > mu * lam.x.max(0.0) * (1.0 + 1e-12) {
-            warnings.push(format!(
-                "adherence needs |Lambda_H| = {:.6e} > mu Lambda_N = {:.6e} in {phase}",
-                lam.y.abs(),
-                mu * lam.x
-            ));
+            notes.push(ImpactNote::AdherenceExceedsFriction { phase, lambda_h: lam.y.abs(), limit: mu * lam.x });
         }
     }
     if law.friction == FrictionModel::Sliding && s != 0.0 {
-        for (phase, v) in [("compression", velocity_c.y), ("expansion", velocity_e.y)] {
+        for (phase, v) in [(ImpactPhase::Compression, velocity_c.y), (ImpactPhase::Expansion, velocity_e.y)] {
             if s * v < 0.0 {
-                warnings
-                    .push(format!("sliding would reverse in {phase}: gH' goes from {:+.6e} to {:+.6e}", approach.y, v));
+                notes.push(ImpactNote::SlidingReverses { phase, from: approach.y, to: v });
                 break;
             }
         }
     }
 
-    ImpactOutcome { compression, expansion, velocity_c, velocity_e, regime, warnings }
+    ImpactOutcome { compression, expansion, velocity_c, velocity_e, regime, notes }
 }
 
 #[cfg(test)]
@@ -113,8 +107,8 @@ mod tests {
     fn run(l: ContactLaw, g: &Matrix2<f64>, approach: Vector2<f64>) -> ImpactOutcome {
         let o = resolve(&l, g, &approach);
         println!(
-            "{} / {}: Lambda_C {:?}, Lambda_E {:?}, g'_E {:?}, regime {}, warnings {:?}",
-            l.law, l.friction, o.compression, o.expansion, o.velocity_e, o.regime, o.warnings
+            "{} / {}: Lambda_C {:?}, Lambda_E {:?}, g'_E {:?}, regime {}, notes {:?}",
+            l.law, l.friction, o.compression, o.expansion, o.velocity_e, o.regime, o.notes
         );
         o
     }
@@ -128,7 +122,7 @@ mod tests {
             assert!((o.compression.x - 2.0).abs() < 1e-15 && o.compression.y == 0.0);
             assert!((o.velocity_e.x - 1.2).abs() < 1e-14, "gN'_E = -e gN'_A");
             assert_eq!((o.velocity_e.y, o.regime), (0.7, Regime::Frictionless));
-            assert!(o.warnings.is_empty());
+            assert!(o.notes.is_empty());
         }
     }
 
@@ -140,10 +134,10 @@ mod tests {
         assert!(o.velocity_c.norm() < 1e-15, "the contact point stops: {:?}", o.velocity_c);
         assert!((o.velocity_e.x - 0.5).abs() < 1e-15 && o.velocity_e.y.abs() < 1e-15);
         assert_eq!(o.regime, Regime::Adherence);
-        assert!(o.warnings.is_empty(), "|Lambda_H| <= mu Lambda_N at mu = 1");
+        assert!(o.notes.is_empty(), "|Lambda_H| <= mu Lambda_N at mu = 1");
         // The same impact at mu = 0.05 needs more friction than Coulomb allows: reported, not enforced.
         let o = run(law(ImpactLaw::Newton, FrictionModel::Adherence, 0.5, 0.05), &g, Vector2::new(-1.0, 0.3));
-        assert!(o.warnings.iter().any(|w| w.contains("adherence needs")), "{:?}", o.warnings);
+        assert!(o.notes.iter().any(|n| matches!(n, ImpactNote::AdherenceExceedsFriction { .. })), "{:?}", o.notes);
     }
 
     #[test]
@@ -155,10 +149,10 @@ mod tests {
         assert!((o.expansion.x - 0.5).abs() < 1e-15, "Poisson: Lambda_NE = e Lambda_NC");
         assert!((o.expansion.y + mu * 0.5).abs() < 1e-15);
         assert_eq!(o.regime, Regime::Sliding);
-        assert!(o.warnings.is_empty(), "the slip stays positive: 2 - 3 * 0.3 > 0");
+        assert!(o.notes.is_empty(), "the slip stays positive: 2 - 3 * 0.3 > 0");
         // A slow slip would stop and reverse under the assumed sliding: flagged.
         let o = run(law(ImpactLaw::Poisson, FrictionModel::Sliding, 0.5, mu), &disk(), Vector2::new(-1.0, 0.1));
-        assert!(o.warnings.iter().any(|w| w.contains("reverse")), "{:?}", o.warnings);
+        assert!(o.notes.iter().any(|n| matches!(n, ImpactNote::SlidingReverses { .. })), "{:?}", o.notes);
         // No slip at all: the sliding map has no direction and acts frictionless.
         let o = run(law(ImpactLaw::Poisson, FrictionModel::Sliding, 0.5, mu), &disk(), Vector2::new(-1.0, 0.0));
         assert_eq!((o.regime, o.compression.y), (Regime::Frictionless, 0.0));

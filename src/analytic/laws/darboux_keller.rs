@@ -13,6 +13,7 @@
 //! `A - mu s B <= 0` together with accelerating slip would need `AC < B^2`, impossible for positive definite
 //! `G`. The paper's "sliding with sticking" of the abstract is the `SlipStick` regime here.
 
+use crate::trace::ImpactNote;
 use nalgebra::{Matrix2, Vector2};
 
 use super::{slip_sign, ContactLaw, ImpactLaw, ImpactOutcome, Regime};
@@ -148,13 +149,11 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
     } else {
         Regime::Slip
     };
-    let warnings = if unfinished { vec![PATH_DOES_NOT_END.to_string()] } else { Vec::new() };
-    ImpactOutcome { compression, expansion: lam - compression, velocity_c, velocity_e: u, regime, warnings }
+    // An impact whose impulse path does not end (`G` not positive definite in f64): the event loop stops the
+    // run as inadmissible rather than continue from it.
+    let notes = if unfinished { vec![ImpactNote::PathDoesNotEnd] } else { Vec::new() };
+    ImpactOutcome { compression, expansion: lam - compression, velocity_c, velocity_e: u, regime, notes }
 }
-
-/// The warning of an impact whose impulse path does not end (`G` not positive definite in f64): the event
-/// loop stops the run as inadmissible rather than continue from it.
-pub const PATH_DOES_NOT_END: &str = "the Darboux-Keller impulse path does not end (G not positive definite in f64)";
 
 #[cfg(test)]
 mod tests {
@@ -193,8 +192,8 @@ mod tests {
         let g = Matrix2::new(1.0, 2.0, 2.0, 1.0);
         for l in [ImpactLaw::Newton, ImpactLaw::Poisson, ImpactLaw::Stronge] {
             let out = resolve(&law(l, 0.5, 0.6), &g, &Vector2::new(-1.0, 1.0));
-            println!("{l:?}: {:?}", out.warnings);
-            assert_eq!(out.warnings, vec![PATH_DOES_NOT_END.to_string()]);
+            println!("{l:?}: {:?}", out.notes);
+            assert_eq!(out.notes, vec![ImpactNote::PathDoesNotEnd]);
         }
     }
 }

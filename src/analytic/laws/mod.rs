@@ -23,6 +23,7 @@ pub(crate) mod assumed;
 pub(crate) mod complementarity;
 pub(crate) mod darboux_keller;
 
+use crate::trace::ImpactNote;
 use nalgebra::{Matrix2, Vector2};
 
 use crate::model::{ContactLaw, FrictionModel, ImpactLaw, Regime};
@@ -41,7 +42,7 @@ pub struct ImpactOutcome {
     /// What the impact did tangentially.
     pub regime: Regime,
     /// Where the law's assumption is not physical (see `assumed`).
-    pub warnings: Vec<String>,
+    pub notes: Vec<ImpactNote>,
 }
 
 impl ImpactOutcome {
@@ -65,12 +66,12 @@ pub fn resolve(law: &ContactLaw, g: &Matrix2<f64>, approach: &Vector2<f64>) -> I
     };
     let scale = approach.norm_squared() / g.trace();
     if out.delta_energy(approach) > 1e-12 * scale {
-        out.warnings.push(format!(
-            "energy gained: dT = {:+.6e} J with the {} law and {} friction",
-            out.delta_energy(approach),
-            law.law.name(),
-            law.friction.name()
-        ));
+        out.notes.push(ImpactNote::EnergyGained {
+            delta: out.delta_energy(approach),
+            law: law.law,
+            friction: law.friction,
+            simultaneous: false,
+        });
     }
     out
 }

@@ -104,7 +104,7 @@ fn floor_case(
         termination: reason(&run.termination).to_string(),
         first: first.map(|r| (r.t, r.features().unwrap_or_default(), r.g_na, r.g_ne)),
         first_group: t1.map_or(0, |t| run.impacts.iter().filter(|r| r.t - t < 1e-3).count()),
-        simultaneous: first.is_some_and(|r| r.warnings.iter().any(|w| w.contains("simultaneous"))),
+        simultaneous: first.is_some_and(|r| r.notes.iter().any(crate::trace::ImpactNote::is_simultaneous)),
         omega_after: t1.filter(|t| t + 1e-3 <= run.trajectory.end).map(|t| run.trajectory.state_at(t + 1e-3).omega),
         min_gap: check.min_gap,
         toml,

@@ -1,0 +1,130 @@
+//! Notes in words: the one place [`ImpactNote`], [`EngineNote`] and [`ContactNote`] become text (terminal
+//! tables, pages, log lines).
+
+use std::fmt;
+
+use crate::trace::{ContactNote, EngineNote, EngineStop, ImpactNote};
+
+impl fmt::Display for ImpactNote {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ImpactNote::SlidingMapDegenerate { k } => write!(
+                f,
+                "sliding map degenerate: A - s mu B = {k:.6e} <= 0, gN' cannot reach 0 along the assumed slip"
+            ),
+            ImpactNote::StrongeExpansionUndefined { k } => {
+                write!(f, "Stronge expansion undefined: gN' does not grow along the path (k = {k:.6e})")
+            }
+            ImpactNote::NegativeNormalImpulse { phase, lambda_n } => {
+                write!(f, "Lambda_N < 0 in {phase}: Lambda_N = {lambda_n:.6e} (the contact would pull)")
+            }
+            ImpactNote::AdherenceExceedsFriction { phase, lambda_h, limit } => {
+                write!(f, "adherence needs |Lambda_H| = {lambda_h:.6e} > mu Lambda_N = {limit:.6e} in {phase}")
+            }
+            ImpactNote::SlidingReverses { phase, from, to } => {
+                write!(f, "sliding would reverse in {phase}: gH' goes from {from:+.6e} to {to:+.6e}")
+            }
+            ImpactNote::PathDoesNotEnd => {
+                f.write_str("the Darboux-Keller impulse path does not end (G not positive definite in f64)")
+            }
+            ImpactNote::EnergyGained { delta, law, friction, simultaneous } => write!(
+                f,
+                "energy gained: dT = {delta:+.6e} J with the {law} law and {friction} friction{}",
+                if *simultaneous { " (simultaneous contacts)" } else { "" }
+            ),
+            ImpactNote::SimultaneousAsSingle { others } => {
+                write!(f, "simultaneous contact with {}: resolved as a single-contact impact", others.join(", "))
+            }
+            ImpactNote::JointFrictionAsCoulomb { friction } => write!(
+                f,
+                "simultaneous contacts: the {friction} friction model is an assumption about one contact; Coulomb's \
+                 law is applied at impulse level instead"
+            ),
+            ImpactNote::JointStrongeAsPoisson => {
+                f.write_str("Stronge's law with simultaneous contacts is applied as Poisson's")
+            }
+            ImpactNote::JointIndeterminate { phase, solutions } => write!(
+                f,
+                "{phase}: {solutions} admissible impulse solutions with different outcomes (Painleve-type \
+                 indeterminacy); the one farthest inside its friction cones is used"
+            ),
+            ImpactNote::JointInconsistent { phase } => {
+                write!(f, "{phase}: no admissible impulse solution (Painleve-type inconsistency)")
+            }
+            ImpactNote::SolvedJointly { obstacle, contacts, on_obstacle } => {
+                let features: Vec<String> = on_obstacle.iter().map(|c| c.feature.to_string()).collect();
+                let impulses: Vec<String> =
+                    on_obstacle.iter().map(|c| format!("({:.6}, {:.6})", c.impulse[0], c.impulse[1])).collect();
+                let states: Vec<&str> = on_obstacle.iter().map(|c| c.state.name()).collect();
+                write!(
+                    f,
+                    "simultaneous contact of {} on '{}', solved jointly (complementarity problem over {contacts} \
+                     contacts); impulses (N, H) {}; states {}",
+                    features.join(", "),
+                    super::printable(obstacle),
+                    impulses.join(", "),
+                    states.join(", ")
+                )
+            }
+            ImpactNote::WindowCapped { steps } => {
+                write!(f, "impact window capped at {steps} steps: persistent contact")
+            }
+            ImpactNote::RunEndedInWindow => f.write_str("the run ended inside the impact window"),
+            ImpactNote::Penetrated { depth, threshold } => {
+                write!(f, "exact shape penetrated {depth:.3e} m (> {threshold} m)")
+            }
+            ImpactNote::SlidesAfterStick { g_he, slip_fraction } => write!(
+                f,
+                "the contact still slides after the window (g_he = {g_he:.4e} m/s) although |lambda_h| < \
+                 {slip_fraction} mu lambda_n: the engine's friction bound is below mu lambda_n"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for EngineStop {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EngineStop::Quarantined { bodies, colliders } => {
+                write!(f, "the engine removed {bodies} bodies and {colliders} colliders (non-finite state)")
+            }
+            EngineStop::NonFinite => f.write_str("non-finite body state"),
+        }
+    }
+}
+
+impl fmt::Display for EngineNote {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EngineNote::DegeneratePolygon { vertices } => write!(
+                f,
+                "collision polygon of {vertices} vertices is degenerate at this precision: its convex hull is used"
+            ),
+            EngineNote::PolygonCollapsed { radius } => {
+                write!(f, "collision polygon collapsed at this precision: replaced by a ball of radius {radius:e}")
+            }
+            EngineNote::MassNotNormal { mass, inertia } => {
+                write!(f, "mass {mass} kg or inertia {inertia} kg m^2 is not a normal number at this precision")
+            }
+            EngineNote::Stopped { steps, why } => write!(f, "stopped after {steps} steps: {why}"),
+            EngineNote::Penetration { depth, threshold } => write!(
+                f,
+                "the exact shape penetrated a line by {depth:.3e} m (> {threshold} m); e.g. a body moving about its \
+                 size per step or spinning too fast for the step"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for ContactNote {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ContactNote::Painleve { detail, .. } => f.write_str(detail),
+        }
+    }
+}
+
+/// Notes joined by `; ` for a table cell or a log line.
+pub fn joined<T: fmt::Display>(notes: &[T]) -> String {
+    notes.iter().map(T::to_string).collect::<Vec<_>>().join("; ")
+}

@@ -1,0 +1,242 @@
+//! Notes: what a side says about one impact or one run beyond its numbers (an impact law's assumption that does
+//! not hold, how a special case was resolved, what the engine's impact detection did), as data. They are put
+//! into words only where text is presented ([`crate::present::notes`]); code decides on the variant, never on
+//! the wording.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::{Feature, FrictionModel, ImpactLaw};
+
+named_enum! {
+    /// The phase of an impact a note is about.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum ImpactPhase {
+        /// From first contact to `gN' = 0`.
+        Compression = "compression",
+        /// From `gN' = 0` to separation.
+        Expansion = "expansion",
+        /// Newton's law in a simultaneous impact: the whole impact at once.
+        Whole = "whole impact",
+    }
+}
+
+named_enum! {
+    /// The state of one contact in a simultaneous impact.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum JointState {
+        /// The contact did not take impulse.
+        Open = "open",
+        /// The contact point stuck.
+        Stick = "stick",
+        /// The contact point slipped.
+        Slip = "slip",
+        /// Closed without friction.
+        Frictionless = "frictionless",
+    }
+}
+
+/// One contact of a simultaneous impact solved jointly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointContact {
+    /// The shape feature that touched.
+    pub feature: Feature,
+    /// Its impulse `(Lambda_N, Lambda_H)` (N s).
+    pub impulse: [f64; 2],
+    /// Its state in compression.
+    pub state: JointState,
+}
+
+/// A note on one impact record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "note", rename_all = "kebab-case")]
+pub enum ImpactNote {
+    /// The assumed-sliding map cannot bring `gN'` to zero: `A - s mu B = k <= 0` (eq. (20)).
+    SlidingMapDegenerate {
+        /// `A - s mu B`.
+        k: f64,
+    },
+    /// Stronge's expansion is undefined: `gN'` does not grow along the expansion path (`k = A + B r_E <= 0`).
+    StrongeExpansionUndefined {
+        /// `A + B r_E`.
+        k: f64,
+    },
+    /// The law gives a negative normal impulse in a phase: the contact would pull.
+    NegativeNormalImpulse {
+        /// The phase.
+        phase: ImpactPhase,
+        /// Its `Lambda_N` (N s).
+        lambda_n: f64,
+    },
+    /// Adherence needs more friction than Coulomb allows in a phase.
+    AdherenceExceedsFriction {
+        /// The phase.
+        phase: ImpactPhase,
+        /// `|Lambda_H|` the adherence map needs (N s).
+        lambda_h: f64,
+        /// `mu Lambda_N` (N s).
+        limit: f64,
+    },
+    /// Assumed sliding would reverse in a phase.
+    SlidingReverses {
+        /// The phase.
+        phase: ImpactPhase,
+        /// `gH'_A` (m/s).
+        from: f64,
+        /// `gH'` at the phase's end (m/s).
+        to: f64,
+    },
+    /// The Darboux-Keller impulse path does not end (`G` not positive definite in f64): the run stops there.
+    PathDoesNotEnd,
+    /// The impact gained kinetic energy (an admissible outcome of Newton's kinematic law with friction).
+    EnergyGained {
+        /// `dT` from the impulse identity (J, > 0).
+        delta: f64,
+        /// The impact law.
+        law: ImpactLaw,
+        /// The friction model.
+        friction: FrictionModel,
+        /// Whether it was a simultaneous impact solved jointly.
+        simultaneous: bool,
+    },
+    /// Another contact touched at the same instant, resolved as a single-contact impact.
+    SimultaneousAsSingle {
+        /// The other obstacles touching.
+        others: Vec<String>,
+    },
+    /// In a simultaneous impact the friction model (an assumption about one contact) is replaced by Coulomb's
+    /// law at impulse level.
+    JointFrictionAsCoulomb {
+        /// The scene's friction model.
+        friction: FrictionModel,
+    },
+    /// In a simultaneous impact Stronge's law is applied as Poisson's.
+    JointStrongeAsPoisson,
+    /// A phase of a simultaneous impact has several admissible outcomes (Painleve-type indeterminacy); the one
+    /// farthest inside its friction cones is used.
+    JointIndeterminate {
+        /// The phase.
+        phase: ImpactPhase,
+        /// Admissible solutions.
+        solutions: usize,
+    },
+    /// A phase of a simultaneous impact has no admissible outcome (Painleve-type inconsistency).
+    JointInconsistent {
+        /// The phase.
+        phase: ImpactPhase,
+    },
+    /// A simultaneous impact solved jointly (a complementarity problem over every contact).
+    SolvedJointly {
+        /// The obstacle this record is about.
+        obstacle: String,
+        /// Contacts of the whole problem.
+        contacts: usize,
+        /// This obstacle's contacts.
+        on_obstacle: Vec<JointContact>,
+    },
+    /// Engine: the impact window reached `max_impact_steps`; persistent contact follows.
+    WindowCapped {
+        /// Steps in the window.
+        steps: usize,
+    },
+    /// Engine: the run ended inside the impact window.
+    RunEndedInWindow,
+    /// Engine: the exact shape went deeper into the line than the engine's allowed error.
+    Penetrated {
+        /// Deepest penetration in the window (m).
+        depth: f64,
+        /// The threshold (m).
+        threshold: f64,
+    },
+    /// Engine: a "stick" impact whose contact point still slides after the window: the engine's friction
+    /// bound is below `mu lambda_n`.
+    SlidesAfterStick {
+        /// `gH'_E` (m/s).
+        g_he: f64,
+        /// The fraction of `mu lambda_n` below which an impact counts as stick.
+        slip_fraction: f64,
+    },
+}
+
+impl ImpactNote {
+    /// Whether the note says the impact law's assumption does not hold (or energy was gained): the impact
+    /// is flagged (as opposed to a note of how it was resolved).
+    pub fn flags(&self) -> bool {
+        !matches!(
+            self,
+            ImpactNote::SimultaneousAsSingle { .. }
+                | ImpactNote::SolvedJointly { .. }
+                | ImpactNote::JointFrictionAsCoulomb { .. }
+                | ImpactNote::JointStrongeAsPoisson
+        )
+    }
+
+    /// Whether the impact touched another contact at the same instant.
+    pub fn is_simultaneous(&self) -> bool {
+        matches!(self, ImpactNote::SimultaneousAsSingle { .. } | ImpactNote::SolvedJointly { .. })
+    }
+}
+
+/// Why an engine stopped before the scene's end.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "reason", rename_all = "kebab-case")]
+pub enum EngineStop {
+    /// The engine removed or quarantined bodies or colliders (non-finite state inside it).
+    Quarantined {
+        /// Bodies removed.
+        bodies: usize,
+        /// Colliders removed.
+        colliders: usize,
+    },
+    /// The body's state read back is not finite.
+    NonFinite,
+}
+
+/// A note on one engine run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "note", rename_all = "kebab-case")]
+pub enum EngineNote {
+    /// The collision polygon is degenerate at the engine's precision: its convex hull is used.
+    DegeneratePolygon {
+        /// Vertices given.
+        vertices: usize,
+    },
+    /// The collision polygon collapsed at the engine's precision: a ball of the same area is used.
+    PolygonCollapsed {
+        /// The ball's radius (m).
+        radius: f64,
+    },
+    /// The mass or inertia is not a normal number at the engine's precision.
+    MassNotNormal {
+        /// The scene's mass (kg).
+        mass: f64,
+        /// The scene's inertia (kg m^2).
+        inertia: f64,
+    },
+    /// The run stopped before the scene's end.
+    Stopped {
+        /// Steps taken.
+        steps: usize,
+        /// Why.
+        why: EngineStop,
+    },
+    /// The exact shape penetrated a line deeper than the threshold over the run.
+    Penetration {
+        /// Deepest penetration (m).
+        depth: f64,
+        /// The threshold (m).
+        threshold: f64,
+    },
+}
+
+/// A note on a run's persistent contact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "note", rename_all = "kebab-case")]
+pub enum ContactNote {
+    /// No admissible contact state, or several different motions (Painleve's paradox): the run stops there.
+    Painleve {
+        /// Time (s).
+        t: f64,
+        /// What the contact problem found.
+        detail: String,
+    },
+}
