@@ -1,26 +1,53 @@
 #![warn(missing_docs)]
-//! impact-xcheck: cross-checks a rigid-body engine (rapier2d) against exact, event-based impact mechanics.
+//! impact-xcheck: cross-checks rigid-body engines against exact, event-based impact mechanics.
 //!
 //! Data flows one way; each stage is a module with typed inputs and outputs:
 //!
 //! ```text
-//!                        +-> analytic::simulate (exact model) -> AnalyticRun --+
-//! scene file -> Scene ---|                                                     +-> compare -> Comparison -+-> output (summary.json, terminal)
-//!   (scene)              +-> engine::simulate (rapier2d) ----> EngineRun ------+                          +-> record (MCAP log)
-//!                                                                                                         +-> report (figures, HTML)
-//!                                                                                                         +-> gate (verdicts, JUnit)
+//!                        +-> analytic (exact model) --------> AnalyticRun --+
+//! scene file -> Scene ---|      (the scene's law, the reference)            +-> compare -> Comparison -> gate -> Verdicts
+//!   (scene)              +-> engine (each engine: rapier2d) -> EngineRun ---+        (sides: where they meet)   |
+//!                                                                                                                  v
+//!                          present (words, numbers, pages) -> summary.json | record (MCAP) | report (figures, HTML)
 //! ```
 //!
-//! [`model`] holds the words every stage shares (laws, regimes, contact modes, features, sides, the body's
-//! state); [`trace`] what both sides emit (impact records, contact phases, terminations). [`run_scene`] runs
-//! one scene through both sides and the comparison into a [`RunResult`]; [`suite`] is the command line's
-//! sequences (load and check every input, run, judge, write) as library calls.
+//! [`model`] holds the words every stage shares (laws, regimes, contact modes, features, engines, sides, the
+//! body's state); [`trace`] what every side emits (impact records, notes, contact phases, terminations).
+//! [`sides`] is the one place the sides of a scene meet: [`run_scene`] makes the exact run, the reference each
+//! engine is compared with, each engine's run and its comparison, into a [`RunResult`]. [`gate`] judges a
+//! comparison into verdicts without text; [`present`] is the one layer that puts anything into words.
+//! [`suite`] is the command line's commands as library calls (`Settings -> Plan -> run -> Outcome`).
+//!
+//! # Layers
+//!
+//! A module may use the modules of the layers below its own, and none above or beside it (siblings of one
+//! layer do not use each other). `tests/it/layers.rs` reads every `crate::` path of the source and fails on
+//! one that runs back up this table:
+//!
+//! <!-- layers:begin -->
+//! | layer | modules | what |
+//! |---|---|---|
+//! | 0 | `model`, `files` | the shared vocabulary; atomic files and output folders |
+//! | 1 | `geometry` | shapes, lines, distances, contact frames |
+//! | 2 | `body` | the rigid body's mass, inertia and energies |
+//! | 3 | `scene` | the scene file, validated, with its limits |
+//! | 4 | `trace` | what the sides emit: impact records, notes, contact history |
+//! | 5 | `analytic`, `engine` | the exact model; the engines (one adapter each) |
+//! | 6 | `compare` | an engine run against its reference |
+//! | 7 | `sides` | where the sides of a scene meet |
+//! | 8 | `gate` | verdicts: agreement, known deviation, regression |
+//! | 9 | `present` | numbers, words, pages, palette |
+//! | 10 | `summary`, `record`, `report` | summary.json, the MCAP log, figures and HTML |
+//! | 11 | `sweep`, `stress` | many runs: run time against error; invariants under stress |
+//! | 12 | `error` | every way a command can fail, with its exit code |
+//! | 13 | `suite` | the commands as library calls |
+//! <!-- layers:end -->
 //!
 //! The analytic side follows the event-driven model of *Simulation of impact between rigid elements*
 //! (a parabolic damper against turbine blade platforms; equation numbers in doc comments refer to it),
 //! extended with Stronge's energetic law and Coulomb friction decided during the impact.
 //!
-//! # Example: a disk dropped on a floor, exact model against rapier2d
+//! # Example: a disk dropped on a floor, exact model against each engine
 //!
 //! ```
 //! use impact_xcheck::{run_scene, RunOptions, Scene};
@@ -55,10 +82,12 @@
 //! assert!((exact.t - (2.0_f64 / 9.81).sqrt()).abs() < 1e-12);
 //! assert!((exact.g_ne + 0.8 * exact.g_na).abs() < 1e-12);
 //!
-//! // The engine's impact, paired with it: within a few 1 ms steps.
-//! let comparison = result.comparison.as_ref().expect("both sides ran");
-//! let pair = &comparison.pairs[0];
-//! assert!((pair.t_engine - pair.t_analytic).abs() < 5.0 * scene.engine.dt);
+//! // Each engine's impact, paired with it: within a few 1 ms steps.
+//! assert!(!result.engines.is_empty(), "every engine built in ran");
+//! for side in &result.engines {
+//!     let pair = &side.comparison.pairs[0];
+//!     assert!((pair.t_engine - pair.t_analytic).abs() < 5.0 * scene.engine.dt, "{}", side.engine);
+//! }
 //! # Ok::<(), impact_xcheck::SceneError>(())
 //! ```
 
@@ -71,9 +100,9 @@ pub mod body;
 pub mod compare;
 pub mod engine;
 mod error;
+pub mod files;
 pub mod gate;
 pub mod geometry;
-pub mod output;
 pub mod present;
 pub mod record;
 pub mod report;
@@ -81,6 +110,7 @@ pub mod scene;
 pub mod sides;
 pub mod stress;
 pub mod suite;
+pub mod summary;
 pub mod sweep;
 pub mod trace;
 

@@ -10,7 +10,7 @@ use clap::{Args, Parser, Subcommand};
 
 use impact_xcheck::engine::EngineOverrides;
 use impact_xcheck::model::EngineId;
-use impact_xcheck::present::{printable, terminal};
+use impact_xcheck::present::printable;
 use impact_xcheck::suite::{self, GateFiles};
 use impact_xcheck::{gate, record, sweep, Error, Scene};
 
@@ -286,8 +286,8 @@ fn run(args: RunArgs) -> Result<ExitCode> {
     let bar = progress(plan.scenes().len(), "{bar:30} {pos}/{len} scenes");
     let outcome = plan.run(&|| bar.inc(1))?;
     bar.finish_and_clear();
-    eprint!("{}", terminal::orphan_notes(&outcome));
-    print!("{}", terminal::run_report(&outcome, &plan.settings().out, args.quiet, args.verbose, !args.no_log));
+    eprint!("{}", outcome.orphan_notes());
+    print!("{}", outcome.report(&plan.settings().out, args.quiet, args.verbose, !args.no_log));
     Ok(ExitCode::SUCCESS)
 }
 
@@ -306,7 +306,7 @@ fn check(args: CheckArgs) -> Result<ExitCode> {
         bar.inc(1);
     })?;
     bar.finish_and_clear();
-    let (notes, text) = terminal::check_report(&outcome, args.verbose);
+    let (notes, text) = outcome.report(args.verbose);
     eprint!("{notes}");
     print!("{text}");
     Ok(if outcome.failed() == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
@@ -345,7 +345,7 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
     let bar = progress(plan.points(), "{bar:30} {pos}/{len} grid points, {elapsed} (eta {eta})");
     let outcome = plan.run(&|| bar.inc(1))?;
     bar.finish_and_clear();
-    print!("{}", terminal::sweep_report(&outcome, time, impulse));
+    print!("{}", outcome.report(time, impulse));
     print_written(&outcome.written);
     Ok(ExitCode::SUCCESS)
 }

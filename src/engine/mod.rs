@@ -123,6 +123,9 @@ pub struct EngineRun {
     pub contact: ContactHistory,
 }
 
+/// Version of rapier2d the engine side is built against (kept in step with Cargo.toml by a test).
+pub const RAPIER_VERSION: &str = "0.36";
+
 /// The engines this build can run, in report order.
 pub const BUILT: &[EngineId] = &[EngineId::Rapier2d];
 
@@ -137,4 +140,14 @@ pub fn simulate(id: EngineId, scene: &Scene, options: &EngineOptions) -> EngineR
     };
     run.wall_seconds = start.elapsed().as_secs_f64();
     run
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rapier_version_matches_cargo_toml() {
+        let manifest = include_str!("../../Cargo.toml");
+        let line = manifest.lines().find(|l| l.starts_with("rapier2d =")).expect("rapier2d dependency");
+        assert!(line.contains(&format!("\"{}\"", super::RAPIER_VERSION)), "{line}");
+    }
 }

@@ -25,8 +25,8 @@ use super::scene::{self as draw, WORLD};
 use super::{LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
 use crate::engine::ImpactDetail;
+use crate::files::AtomicFile;
 use crate::model::Side as RunSide;
-use crate::output::AtomicFile;
 use crate::scene::Scene;
 use crate::sides::RunResult;
 use crate::trace::{ContactSample, ContactTransition, ImpactRecord, StateSample};
@@ -36,7 +36,7 @@ pub const METADATA_NAME: &str = "xcheck.run";
 /// Media type of the scene-file attachment.
 pub const SCENE_MEDIA_TYPE: &str = "application/toml";
 
-/// Writes `result` to `path` atomically ([`crate::output::AtomicFile`]): on any error `path` is left as it was.
+/// Writes `result` to `path` atomically ([`crate::files::AtomicFile`]): on any error `path` is left as it was.
 pub fn write_run(result: &RunResult, path: &Path, options: &LogOptions) -> Result<WriteStats, RecordError> {
     options.validate().map_err(|detail| RecordError::Invalid { path: path.to_path_buf(), detail })?;
     let io =
@@ -692,7 +692,7 @@ fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap
         m.insert(k.to_string(), v);
     };
     put("harness_version", env!("CARGO_PKG_VERSION").into());
-    put("rapier_version", crate::output::summary::RAPIER_VERSION.into());
+    put("rapier_version", crate::engine::RAPIER_VERSION.into());
     put("foxglove_sdk_version", messages::FOXGLOVE_SDK_VERSION.into());
     put("scene", sc.name.clone());
     put("scene_description", sc.description.clone());

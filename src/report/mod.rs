@@ -11,8 +11,8 @@ pub(crate) mod plot;
 
 use std::path::{Path, PathBuf};
 
+use crate::files::write_atomic;
 use crate::gate::{verdict, Deviations, Gate, Verdict};
-use crate::output::write_atomic;
 use crate::sides::RunResult;
 
 pub use paper::{load_all as load_paper_tables, PaperTable};

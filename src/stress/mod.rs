@@ -41,8 +41,8 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::files::write_atomic;
 use crate::model::EngineId;
-use crate::output::write_atomic;
 pub use case::{run_case, CaseMeasurements, CaseOutcome};
 pub use invariants::GAP_TOL;
 pub use random_scene::{random_scene, Choice, RandomScene, ShapeKind};

@@ -9,8 +9,8 @@ use serde::Serialize;
 
 use super::scene_text;
 use crate::engine::EngineOptions;
+use crate::files::write_atomic;
 use crate::model::{EngineId, FrictionModel, ImpactLaw};
-use crate::output::write_atomic;
 use crate::report::figure::{Figure, HeatCell, HeatMap};
 use crate::report::plot;
 use crate::scene::file::ShapeFile;

@@ -6,9 +6,13 @@
 
 use std::path::PathBuf;
 
+use crate::files::write_atomic;
 use crate::gate::{self, accept::Accepted, Gate, Verdict};
-use crate::output::write_atomic;
-use crate::present::{junit, markdown};
+use std::fmt::Write as _;
+
+use crate::gate::Status;
+use crate::present::terminal::{accepted_text, failures, scene_line, suite_line, verdict_row};
+use crate::present::{junit, markdown, printable, words};
 use crate::scene::Scene;
 use crate::sides::{run_scene, RunOptions, RunResult};
 use crate::Error;
@@ -65,6 +69,66 @@ pub struct CheckOutcome {
 }
 
 impl CheckOutcome {
+    /// What `xcheck check` prints: notes for standard error (bounds of scenes not in the suite), and for standard
+    /// output the stale records, what `--accept` changed, one line per scene (and each metric with `verbose`), the
+    /// failures with what to do, the gate line and the files written.
+    pub fn report(&self, verbose: bool) -> (String, String) {
+        let o = self;
+        let (mut notes, mut text) = (String::new(), String::new());
+        let files = &o.gate;
+        if o.unrun_bounds > 0 {
+            let _ = writeln!(
+                notes,
+                "note: {} has bounds for {} scenes that are not in the suite",
+                files.agreement.file.display(),
+                o.unrun_bounds
+            );
+        }
+        for name in &o.stale {
+            let _ = writeln!(
+                text,
+                "STALE {}: recorded in {} but not a scene of the suite: remove its records",
+                printable(name),
+                files.deviations.file.display()
+            );
+        }
+        if let Some(a) = &o.accepted {
+            text += &accepted_text(a, o.scenes.len(), &files.deviations.file);
+        }
+        let name_width = o.scenes.iter().map(|s| s.result.scene.name.chars().count()).max().unwrap_or(0).min(32);
+        for s in &o.scenes {
+            let _ = writeln!(text, "{}", scene_line(&s.result, Some(&s.verdicts), name_width));
+            if verbose {
+                for v in &s.verdicts {
+                    let _ = writeln!(text, "{}", verdict_row(v));
+                }
+            }
+        }
+        let verdicts: Vec<Verdict> = o.verdicts().cloned().collect();
+        let failures = failures(&verdicts, &o.gate);
+        if !failures.is_empty() {
+            let _ = write!(text, "\n{failures}");
+        }
+        let statuses: Vec<Status> = o.scenes.iter().map(|s| crate::gate::verdict::worst(&s.verdicts)).collect();
+        let failed = o.failed();
+        let _ = writeln!(
+            text,
+            "\ngate: {}; {} metrics: {}. {}",
+            suite_line(&statuses, statuses.len(), o.scenes.len()),
+            verdicts.len(),
+            words::counts(verdicts.iter().map(|v| v.status)),
+            if failed == 0 {
+                "No regression: every metric agrees with exact mechanics or is a known deviation.".to_string()
+            } else {
+                format!("FAILED: {failed} to act on (above).")
+            }
+        );
+        for p in &o.written {
+            let _ = writeln!(text, "wrote {}", p.display());
+        }
+        (notes, text)
+    }
+
     /// Every verdict, scene by scene.
     pub fn verdicts(&self) -> impl Iterator<Item = &Verdict> {
         self.scenes.iter().flat_map(|s| s.verdicts.iter())

@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
+use crate::files::write_atomic;
 use crate::gate::diff::{diff, Diff, ResultSet};
-use crate::output::write_atomic;
 use crate::present;
 use crate::Error;
 

@@ -8,9 +8,14 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
+use crate::files::{remove_orphans, write_atomic, ReproducibleOutputs};
 use crate::gate::{self, Gate, Status, Verdict};
 use crate::model::EngineId;
-use crate::output::{remove_orphans, scene_dir, summary::Summary, write_atomic, ReproducibleOutputs};
+use crate::scene::limits::check_name;
+use crate::summary::Summary;
+use std::fmt::Write as _;
+
+use crate::present::terminal::suite_line;
 use crate::present::{printable, tables, terminal};
 use crate::record::{self, Channels, Compression, LogOptions};
 use crate::report;
@@ -69,6 +74,7 @@ pub struct SceneOutcome {
     pub status: Option<Status>,
     /// Files written, in order.
     pub written: Vec<PathBuf>,
+
     /// Temporary files of an interrupted run removed from its folder.
     pub orphans: usize,
 }
@@ -211,4 +217,83 @@ fn scene_text(result: &RunResult, verdicts: Option<&[Verdict]>, name_width: usiz
         text += &tables::side_by_side(result);
     }
     text
+}
+
+impl RunOutcome {
+    /// Temporary files of an interrupted run that the run removed, one note per folder (for standard error).
+    pub fn orphan_notes(&self) -> String {
+        let o = self;
+        let mut s = String::new();
+        for scene in o.scenes.iter().filter(|s| s.orphans > 0) {
+            let _ = writeln!(
+                s,
+                "note: removed {} temporary files of an interrupted run in {}",
+                scene.orphans,
+                scene.dir.display()
+            );
+        }
+        s
+    }
+
+    /// What `xcheck run` prints: each scene's lines (unless `quiet`), every path written (with `verbose`), the suite
+    /// line and where the results are.
+    pub fn report(&self, out: &std::path::Path, quiet: bool, verbose: bool, log: bool) -> String {
+        let o = self;
+        let mut s = String::new();
+        let mut written = Vec::new();
+        for scene in &o.scenes {
+            if !quiet {
+                s.push_str(&scene.text);
+            }
+            written.extend(scene.written.iter());
+        }
+        written.extend(o.index.iter());
+        if verbose {
+            s.push_str("\nwrote:\n");
+            for p in &written {
+                let _ = writeln!(s, "  {}", p.display());
+            }
+        }
+        let statuses: Vec<Status> = o.scenes.iter().filter_map(|s| s.status).collect();
+        let _ = writeln!(s, "\n{}", suite_line(&statuses, statuses.len(), o.scenes.len()));
+        let _ = match &o.index {
+            Some(p) => writeln!(
+                s,
+                "report: {} (summary.json{} and a page per scene under {}/<scene>/)",
+                p.display(),
+                if log { ", run.mcap" } else { "" },
+                out.display()
+            ),
+            None => writeln!(s, "results: {}/<scene>/summary.json", out.display()),
+        };
+        s
+    }
+}
+
+/// The output folder of scene `name` under `out`. Scene names are checked at validation
+/// ([`check_name`]); this is the one place an output path is built from one, and it
+/// refuses anything that is not a single plain path component, so no output can land outside `out`.
+pub fn scene_dir(out: &Path, name: &str) -> std::io::Result<std::path::PathBuf> {
+    let mut parts = Path::new(name).components();
+    match (parts.next(), parts.next()) {
+        (Some(std::path::Component::Normal(n)), None) if n == name && check_name(name).is_ok() => Ok(out.join(name)),
+        _ => Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("scene name {name:?} is not a single plain path component"),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scene_folders_stay_inside_the_output_folder() {
+        let out = Path::new("reports");
+        assert_eq!(scene_dir(out, "disk").unwrap(), out.join("disk"));
+        for bad in ["..", ".", "a/b", "/abs", "", "index.html", "a/../.."] {
+            assert!(scene_dir(out, bad).is_err(), "{bad:?}");
+        }
+    }
 }

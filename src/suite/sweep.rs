@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::output::write_atomic;
+use crate::files::write_atomic;
 use crate::report;
 use crate::scene::limits::MAX_THREADS;
 use crate::scene::Scene;
@@ -145,4 +145,44 @@ pub fn merge(settings: &MergeSettings) -> Result<SweepOutcome, Error> {
     let written = write_table(&rows, &settings.out, &name, true)?;
     let grid_points = rows.first().map_or(0, |r| r.grid_points);
     Ok(SweepOutcome { rows, grid_points, written })
+}
+
+/// The sweep's conclusion for the terminal: the exact model's cost and the cheapest engine setting that meets
+/// the impact-time and impulse targets (or that none does).
+fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
+    let mut text = String::new();
+    if let Some(e) = rows.iter().find(|r| r.method.parse() == Ok(crate::model::FlightMethod::ClosedForm)) {
+        text += &format!("exact model (closed form): {:.3e} s per simulated second\n", e.wall_time_per_sim_s);
+    }
+    text += &match sweep::cheapest(rows, time, impulse) {
+        Some(r) => format!(
+            "cheapest engine setting with impact time within {time:e} s and impulses within {:.1} %: {} dt {} s, {} \
+             iterations, {} arc points, ccd {}: {:.3e} s per simulated second (errors: time {:.2e} s, Lambda_N {:.2e}, \
+             Lambda_H {:.2e})\n",
+            100.0 * impulse,
+            r.method,
+            r.dt,
+            r.solver_iterations,
+            r.polygon_vertices,
+            r.ccd,
+            r.wall_time_per_sim_s,
+            r.impact_time_err,
+            r.lambda_n_rel_err,
+            r.lambda_h_rel_err
+        ),
+        None => format!(
+            "no engine setting of this grid reaches impact time within {time:e} s and impulses within {:.1} %\n",
+            100.0 * impulse
+        ),
+    };
+    text
+}
+
+impl SweepOutcome {
+    /// What `xcheck sweep` prints: the exact model's cost, the cheapest engine setting that meets the targets, and
+    /// how many grid points were measured.
+    pub fn report(&self, time: f64, impulse: f64) -> String {
+        let o = self;
+        format!("{}{} grid points of {}\n", cheapest_text(&o.rows, time, impulse), o.rows.len(), o.grid_points)
+    }
 }

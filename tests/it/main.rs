@@ -16,6 +16,8 @@ mod engine_contact;
 mod fuzz;
 /// The CI gate: verdicts, `--accept`, `diff`, the README findings block.
 mod gate;
+/// The layer order of lib.rs, read from every `crate::` path of the source.
+mod layers;
 /// MCAP logs read back by an independent reader.
 mod mcap;
 /// The paper's Tables 1-6 reproduced from the exact model.

@@ -13,9 +13,9 @@ use std::time::Instant;
 
 use serde_json::{json, Value};
 
-use impact_xcheck::output::Summary;
 use impact_xcheck::record::messages::{self as schema, names};
 use impact_xcheck::record::{self, ChannelGroup, Channels, Compression, LogOptions, RecordError};
+use impact_xcheck::summary::Summary;
 use impact_xcheck::{run_scene, RunOptions, RunResult, Scene};
 use prost::Message as _;
 

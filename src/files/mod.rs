@@ -1,30 +1,11 @@
-//! Outputs written to disk. Every file is written atomically: to a temporary file beside it, then renamed.
+//! Files: every output written atomically (to a temporary file beside it, then renamed), output folders that
+//! and the clean-up of an interrupted run's temporary files. Imports nothing of the crate.
 
 mod atomic;
-pub(crate) mod summary;
 
 pub use atomic::{write_atomic, AtomicFile, ReproducibleOutputs};
-pub use summary::Summary;
 
 use std::path::Path;
-
-/// The output folder of scene `name` under `out`. Scene names are checked at validation
-/// (`crate::scene::limits::check_name`); this is the one place an output path is built from one, and it
-/// refuses anything that is not a single plain path component, so no output can land outside `out`.
-pub fn scene_dir(out: &Path, name: &str) -> std::io::Result<std::path::PathBuf> {
-    let mut parts = Path::new(name).components();
-    match (parts.next(), parts.next()) {
-        (Some(std::path::Component::Normal(n)), None)
-            if n == name && crate::scene::limits::check_name(name).is_ok() =>
-        {
-            Ok(out.join(name))
-        }
-        _ => Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!("scene name {name:?} is not a single plain path component"),
-        )),
-    }
-}
 
 /// Whether `file_name` is one of this program's temporary files (`.NAME.tmpPID`, `.NAME.tmpPID-N`,
 /// `.NAME.tmpPID.png`), and the process id it names.
@@ -56,15 +37,6 @@ pub fn remove_orphans(dir: &Path) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn scene_folders_stay_inside_the_output_folder() {
-        let out = Path::new("reports");
-        assert_eq!(scene_dir(out, "disk").unwrap(), out.join("disk"));
-        for bad in ["..", ".", "a/b", "/abs", "", "index.html", "a/../.."] {
-            assert!(scene_dir(out, bad).is_err(), "{bad:?}");
-        }
-    }
 
     #[test]
     fn orphaned_temporary_files_are_recognised_and_removed() {

@@ -1,4 +1,4 @@
-//! `summary.json`: the machine-readable result of one scene (schema documented in README.md).
+//! `summary.json`: the machine-readable result of one scene (its layout: docs/summary-json.md).
 
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +26,7 @@ pub struct Summary {
     pub scene_sha256: String,
     /// Version of this harness (the crate's).
     pub harness_version: String,
-    /// Version of rapier2d the engine side is built against: `RAPIER_VERSION`.
+    /// Version of rapier2d the engine side is built against: [`crate::engine::RAPIER_VERSION`].
     pub rapier_version: String,
     /// The scene's own law.
     pub analytic: AnalyticSummary,
@@ -128,9 +128,6 @@ pub struct ContactAccuracy {
     pub max_constraint_drift: f64,
 }
 
-/// Version of rapier2d the engine side is built against (kept in step with Cargo.toml by a test).
-pub const RAPIER_VERSION: &str = "0.36";
-
 fn names(scene: &crate::scene::Scene) -> Vec<&str> {
     scene.obstacles.iter().map(|o| o.name.as_str()).collect()
 }
@@ -201,7 +198,7 @@ impl Summary {
             scene_file: r.scene.source.display().to_string(),
             scene_sha256: r.scene.source_hash(),
             harness_version: env!("CARGO_PKG_VERSION").to_string(),
-            rapier_version: RAPIER_VERSION.to_string(),
+            rapier_version: crate::engine::RAPIER_VERSION.to_string(),
             analytic: AnalyticSummary::new(&r.analytic, &r.scene),
             engine: r.engines.first().map(|e| EngineSummary::new(&e.run, &r.scene)),
             comparison: r.engines.first().map(|e| e.comparison.clone()),
@@ -223,11 +220,4 @@ impl Summary {
 }
 
 #[cfg(test)]
-mod tests {
-    #[test]
-    fn rapier_version_matches_cargo_toml() {
-        let manifest = include_str!("../../Cargo.toml");
-        let line = manifest.lines().find(|l| l.starts_with("rapier2d =")).expect("rapier2d dependency");
-        assert!(line.contains(&format!("\"{}\"", super::RAPIER_VERSION)), "{line}");
-    }
-}
+mod tests {}
