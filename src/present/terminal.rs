@@ -9,7 +9,7 @@ use super::text::printable;
 use super::words;
 use crate::gate::{Gate, Status, Verdict};
 use crate::sides::RunResult;
-use crate::trace::{ContactHistory, TransitionKind};
+use crate::trace::{ContactHistory, ContactMode};
 
 /// One line for a scene: name, law / friction, impacts exact / engine, verdict and largest deviation.
 pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize) -> String {
@@ -26,28 +26,38 @@ pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize
     format!("{:<name_width$}  {:<22} impacts {impacts}  {verdict}", printable(&r.scene.name), law)
 }
 
-/// When contact first sticks on any obstacle (a stop, or rolling), if it does.
+/// When contact first sticks on any obstacle (a stop, rolling, or sticking from the moment it closes), if it
+/// does: the start of the first sticking phase.
 fn first_stick(h: &ContactHistory) -> Option<f64> {
-    h.transitions.iter().find(|t| t.kind == TransitionKind::SlipToStick).map(|t| t.t)
+    h.phases.iter().filter(|p| p.mode == ContactMode::Stick).map(|p| p.start).min_by(f64::total_cmp)
 }
 
-/// The contact summary of a scene with persistent contact (exact / engine), or `None` without any.
+/// The contact summary of a scene with persistent contact (exact / each engine), or `None` without any. Without
+/// friction a closed contact neither sticks nor slides: only its time in contact is given.
 pub fn contact_line(r: &RunResult) -> Option<String> {
     let exact = &r.reference.contact;
-    let engine = r.engines.first().map(|e| &e.run.contact);
-    if exact.phases.is_empty() && engine.is_none_or(|e| e.phases.is_empty()) {
+    let sides: Vec<&ContactHistory> = std::iter::once(exact).chain(r.engines.iter().map(|e| &e.run.contact)).collect();
+    if sides.iter().all(|h| h.phases.is_empty()) {
         return None;
     }
+    let names: Vec<&str> = std::iter::once("exact").chain(r.engines.iter().map(|e| e.engine.name())).collect();
     let n = r.scene.obstacles.len();
     let total = |h: &ContactHistory, f: &dyn Fn(&ContactHistory, usize) -> f64| (0..n).map(|i| f(h, i)).sum::<f64>();
-    let pair = |f: &dyn Fn(&ContactHistory) -> String| format!("{} / {}", f(exact), engine.map_or("-".to_string(), f));
+    let each = |f: &dyn Fn(&ContactHistory) -> String| sides.iter().map(|h| f(h)).collect::<Vec<_>>().join(" / ");
+    let head = format!("    contact ({})", names.join(" / "));
+    if r.reference.law.mu == 0.0 {
+        return Some(format!(
+            "{head}: frictionless; in contact {} s",
+            each(&|h| fmt_num(total(h, &|h, i| h.time_in(i, |_| true))))
+        ));
+    }
     let stick = |h: &ContactHistory| first_stick(h).map_or("never".to_string(), |t| format!("{} s", fmt_num(t)));
     Some(format!(
-        "    contact (exact / engine): sticks or rolls from {}; sticking {} s, sliding {} s; friction work {} J",
-        pair(&stick),
-        pair(&|h| fmt_num(total(h, &|h, i| h.time_sticking(i)))),
-        pair(&|h| fmt_num(total(h, &|h, i| h.time_sliding(i)))),
-        pair(&|h| fmt_num(h.total_friction_work())),
+        "{head}: sticks (or rolls) from {}; sticking {} s, sliding {} s; friction work {} J",
+        each(&stick),
+        each(&|h| fmt_num(total(h, &|h, i| h.time_sticking(i)))),
+        each(&|h| fmt_num(total(h, &|h, i| h.time_sliding(i)))),
+        each(&|h| fmt_num(h.total_friction_work())),
     ))
 }
 

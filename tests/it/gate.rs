@@ -244,17 +244,17 @@ fn bad_gate_files_exit_2_naming_file_and_field() {
 }
 
 #[test]
-fn readme_lists_the_recorded_findings_not_a_copy_that_drifts() {
+fn docs_list_the_recorded_findings_not_a_copy_that_drifts() {
     let d = impact_xcheck::gate::Deviations::load(&root().join("reference/deviations.toml")).unwrap();
     let expected = impact_xcheck::present::markdown::findings_markdown(&d);
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(root().join("docs/verdicts.md")).unwrap();
     let (begin, end) = ("<!-- findings:begin -->\n", "<!-- findings:end -->");
-    let start = readme.find(begin).expect("README has the findings block") + begin.len();
+    let start = readme.find(begin).expect("docs/verdicts.md has the findings block") + begin.len();
     let block = &readme[start..readme[start..].find(end).unwrap() + start];
     println!("{} findings", d.findings.len());
     assert!(
         block == expected,
-        "README's findings block is stale; between the markers it should read:\n{begin}{expected}{end}"
+        "docs/verdicts.md's findings block is stale; between the markers it should read:\n{begin}{expected}{end}"
     );
 }
 

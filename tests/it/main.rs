@@ -26,6 +26,8 @@ mod paper_tables;
 mod persistent_contact;
 /// README's counts against the repository.
 mod readme;
+/// The scenes of the bugs found, one file each, with their causes.
+mod regressions;
 /// Reports: pages, figures and their data against summary.json.
 mod report;
 /// Malformed scene files: the file, the field, what was expected; exit 2, nothing written.

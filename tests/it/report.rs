@@ -189,8 +189,8 @@ fn contact_figures_are_continuous_and_match_the_summary() {
 
     // The first finding is the per-cycle dissipation, with the word the numbers call for.
     let page = std::fs::read_to_string(scene.join("index.html")).unwrap();
-    // The page's findings (after the verdict's list of recorded deviations).
-    let page = page.split("<h2>Findings</h2>").nth(1).unwrap().to_string();
+    // The page's observations (after the verdict's list of recorded deviations).
+    let page = page.split("<h2>Observations</h2>").nth(1).unwrap().to_string();
     let first = page.split("<li>").nth(1).unwrap().split("</li>").next().unwrap();
     println!("first finding: {first}");
     let word = if -e < -a { "less" } else { "more" };

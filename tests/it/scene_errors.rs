@@ -171,7 +171,7 @@ fn the_cli_runs_a_scene_and_prints_what_it_wrote() {
         "g_he",
         "delta_energy",
         "regime",
-        "warnings",
+        "notes",
     ] {
         assert!(impacts[0].get(key).is_some(), "impact key {key}");
     }
