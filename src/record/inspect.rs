@@ -61,7 +61,7 @@ impl std::fmt::Display for Crcs {
     }
 }
 
-/// Reads and checks `path`; returns a report, or an error naming the file and what is wrong with it.
+/// Reads and checks `path`; returns its description, or an error naming the file and what is wrong with it.
 pub fn inspect(path: &Path) -> Result<String, RecordError> {
     let buf =
         std::fs::read(path).map_err(|e| RecordError::Io { path: path.to_path_buf(), doing: "reading", cause: e })?;
@@ -72,8 +72,39 @@ fn secs(ns: u64) -> String {
     format!("{}.{:09}", ns / 1_000_000_000, ns % 1_000_000_000)
 }
 
-/// The report of an MCAP file in memory.
+/// One channel of a checked log.
+struct ChannelRow {
+    id: u16,
+    topic: String,
+    schema: String,
+    encoding: String,
+    count: Option<ChannelCount>,
+}
+
+/// What a checked log holds.
+struct Inventory {
+    bytes: usize,
+    library: String,
+    profile: String,
+    stats: mcap::records::Statistics,
+    chunk_kinds: BTreeMap<String, usize>,
+    channels: Vec<ChannelRow>,
+    /// `(id, name, encoding, bytes)`.
+    schemas: Vec<(u16, String, String, usize)>,
+    /// `(name, media type, bytes, log time)`.
+    attachments: Vec<(String, String, u64, u64)>,
+    crcs: Crcs,
+    /// `(name, key-value pairs)`.
+    metadata: Vec<(String, BTreeMap<String, String>)>,
+}
+
+/// The description of an MCAP file in memory, after checking it.
 pub fn report(buf: &[u8]) -> Result<String, String> {
+    check(buf).map(|inventory| inventory.describe())
+}
+
+/// Checks an MCAP file in memory (see the module documentation) and lists what it holds.
+fn check(buf: &[u8]) -> Result<Inventory, String> {
     let f = footer(buf).map_err(|e| format!("not a complete MCAP file (cut short or not MCAP): {e}"))?;
     let (profile, library) = match mcap::read::LinearReader::new(buf).map_err(|e| e.to_string())?.next() {
         Some(Ok(Record::Header(h))) => (h.profile, h.library),
@@ -83,7 +114,7 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
     let summary = Summary::read(buf)
         .map_err(|e| format!("unreadable summary section: {e}"))?
         .ok_or("no summary section (nothing to list channels from)")?;
-    let stats = summary.stats.as_ref().ok_or("no statistics record in the summary")?;
+    let stats = summary.stats.clone().ok_or("no statistics record in the summary")?;
 
     // CRCs of the summary and data sections.
     let mut crcs = Crcs::default();
@@ -112,6 +143,7 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
         }
         crcs.data = Some(crc);
     }
+    let mut chunk_kinds: BTreeMap<String, usize> = BTreeMap::new();
     for c in &summary.chunk_indexes {
         // Opcode, record length, start and end time, uncompressed size; then the uncompressed data's CRC.
         let at = c.chunk_start_offset as usize + 1 + 8 + 8 + 8 + 8;
@@ -120,6 +152,9 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
             0 => crcs.chunks_absent += 1,
             _ => crcs.chunks += 1,
         }
+        *chunk_kinds
+            .entry(if c.compression.is_empty() { "none".into() } else { c.compression.clone() })
+            .or_default() += 1;
     }
 
     // Every message, chunk CRCs checked.
@@ -142,62 +177,21 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
             return Err(format!("channel {id}: {read} messages read, but the statistics record says {n}"));
         }
     }
-
-    let mut out = String::new();
-    let w = &mut out;
-    let _ = writeln!(w, "{} bytes, library {library:?}, profile {profile:?}", buf.len());
-    let _ = writeln!(
-        w,
-        "time {} s .. {} s (log time), {} messages, {} channels, {} schemas, {} chunks, {} attachments, {} metadata",
-        secs(stats.message_start_time),
-        secs(stats.message_end_time),
-        stats.message_count,
-        stats.channel_count,
-        stats.schema_count,
-        stats.chunk_count,
-        stats.attachment_count,
-        stats.metadata_count
-    );
-    let mut chunk_kinds: BTreeMap<&str, usize> = BTreeMap::new();
-    for c in &summary.chunk_indexes {
-        *chunk_kinds.entry(if c.compression.is_empty() { "none" } else { &c.compression }).or_default() += 1;
-    }
-    let kinds: Vec<String> = chunk_kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
-    let _ = writeln!(w, "chunks: {}", if kinds.is_empty() { "none".into() } else { kinds.join(", ") });
-
-    let _ = writeln!(w, "\nchannels:");
-    let _ = writeln!(
-        w,
-        "  {:>3}  {:<28} {:<26} {:<5} {:>8}  {:>12}  {:>12}",
-        "id", "topic", "schema", "enc", "messages", "first (s)", "last (s)"
-    );
     let channels: BTreeMap<u16, _> = summary.channels.iter().map(|(k, v)| (*k, v)).collect();
-    for (id, ch) in &channels {
-        let c = counts.get(id);
-        let schema = ch.schema.as_ref().map_or("(none)".to_string(), |s| s.name.clone());
-        let (first, last) = c.map_or(("-".into(), "-".into()), |c| (secs(c.first), secs(c.last)));
-        let _ = writeln!(
-            w,
-            "  {:>3}  {:<28} {:<26} {:<5} {:>8}  {:>12}  {:>12}",
+    let channels = channels
+        .into_iter()
+        .map(|(id, ch)| ChannelRow {
             id,
-            ch.topic,
-            schema,
-            ch.message_encoding,
-            c.map_or(0, |c| c.messages),
-            first,
-            last
-        );
-    }
-
-    let _ = writeln!(w, "\nschemas:");
+            topic: ch.topic.clone(),
+            schema: ch.schema.as_ref().map_or("(none)".to_string(), |s| s.name.clone()),
+            encoding: ch.message_encoding.clone(),
+            count: counts.remove(&id),
+        })
+        .collect();
     let schemas: BTreeMap<u16, _> = summary.schemas.iter().map(|(k, v)| (*k, v)).collect();
-    for (id, s) in &schemas {
-        let _ = writeln!(w, "  {:>3}  {:<26} {:<11} {:>6} bytes", id, s.name, s.encoding, s.data.len());
-    }
+    let schemas = schemas.into_iter().map(|(id, s)| (id, s.name.clone(), s.encoding.clone(), s.data.len())).collect();
 
-    if !summary.attachment_indexes.is_empty() {
-        let _ = writeln!(w, "\nattachments:");
-    }
+    let mut attachments = Vec::new();
     for a in &summary.attachment_indexes {
         let (start, len) = (a.offset as usize, a.length as usize);
         let rec = buf
@@ -213,17 +207,85 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
             0 => crcs.attachments_absent += 1,
             _ => crcs.attachments += 1,
         }
-        let _ = writeln!(w, "  {}  {}  {} bytes  log time {} s", a.name, a.media_type, a.data_size, secs(a.log_time));
+        attachments.push((a.name.clone(), a.media_type.clone(), a.data_size, a.log_time));
     }
-
-    let _ = writeln!(w, "\n{crcs}");
-
+    let mut metadata = Vec::new();
     for index in &summary.metadata_indexes {
         let m = mcap::read::metadata(buf, index).map_err(|e| format!("metadata '{}': {e}", index.name))?;
-        let _ = writeln!(w, "\nmetadata {}:", m.name);
-        for (k, v) in &m.metadata {
-            let _ = writeln!(w, "  {k} = {v}");
-        }
+        metadata.push((m.name, m.metadata));
     }
-    Ok(out)
+    Ok(Inventory {
+        bytes: buf.len(),
+        library,
+        profile,
+        stats,
+        chunk_kinds,
+        channels,
+        schemas,
+        attachments,
+        crcs,
+        metadata,
+    })
+}
+
+impl Inventory {
+    /// The inventory as text for the terminal (names from the file shown escaped).
+    fn describe(&self) -> String {
+        let p = crate::present::printable;
+        let (stats, w) = (&self.stats, &mut String::new());
+        let _ = writeln!(w, "{} bytes, library {:?}, profile {:?}", self.bytes, self.library, self.profile);
+        let _ = writeln!(
+            w,
+            "time {} s .. {} s (log time), {} messages, {} channels, {} schemas, {} chunks, {} attachments, {} metadata",
+            secs(stats.message_start_time),
+            secs(stats.message_end_time),
+            stats.message_count,
+            stats.channel_count,
+            stats.schema_count,
+            stats.chunk_count,
+            stats.attachment_count,
+            stats.metadata_count
+        );
+        let kinds: Vec<String> = self.chunk_kinds.iter().map(|(k, n)| format!("{n} {}", p(k))).collect();
+        let _ = writeln!(w, "chunks: {}", if kinds.is_empty() { "none".into() } else { kinds.join(", ") });
+        let _ = writeln!(w, "\nchannels:");
+        let _ = writeln!(
+            w,
+            "  {:>3}  {:<28} {:<26} {:<5} {:>8}  {:>12}  {:>12}",
+            "id", "topic", "schema", "enc", "messages", "first (s)", "last (s)"
+        );
+        for ch in &self.channels {
+            let c = ch.count.as_ref();
+            let (first, last) = c.map_or(("-".into(), "-".into()), |c| (secs(c.first), secs(c.last)));
+            let _ = writeln!(
+                w,
+                "  {:>3}  {:<28} {:<26} {:<5} {:>8}  {:>12}  {:>12}",
+                ch.id,
+                p(&ch.topic),
+                p(&ch.schema),
+                p(&ch.encoding),
+                c.map_or(0, |c| c.messages),
+                first,
+                last
+            );
+        }
+        let _ = writeln!(w, "\nschemas:");
+        for (id, name, encoding, bytes) in &self.schemas {
+            let _ = writeln!(w, "  {:>3}  {:<26} {:<11} {:>6} bytes", id, p(name), p(encoding), bytes);
+        }
+        if !self.attachments.is_empty() {
+            let _ = writeln!(w, "\nattachments:");
+        }
+        for (name, media, bytes, t) in &self.attachments {
+            let _ = writeln!(w, "  {}  {}  {} bytes  log time {} s", p(name), p(media), bytes, secs(*t));
+        }
+        let _ = writeln!(w, "\n{}", self.crcs);
+        for (name, pairs) in &self.metadata {
+            let _ = writeln!(w, "\nmetadata {}:", p(name));
+            for (k, v) in pairs {
+                let _ = writeln!(w, "  {} = {}", p(k), p(v));
+            }
+        }
+        std::mem::take(w)
+    }
 }

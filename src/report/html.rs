@@ -65,6 +65,22 @@ pub fn scene_page(
     deviations: Option<&Deviations>,
     paper: Option<&PaperTable>,
 ) -> String {
+    let mut b = header(r);
+    if let Some(vs) = verdicts {
+        b.push_str(&verdict_section(vs, deviations));
+    }
+    b.push_str(&observations_section(observations));
+    b.push_str(&figures_section(figures));
+    b.push_str(&impacts_section(r));
+    b.push_str(&contact_section(r));
+    if let Some(p) = paper {
+        b.push_str(&paper_section(r, p));
+    }
+    page(&format!("xcheck: {}", r.scene.name), &b)
+}
+
+/// The scene's name, description and settings.
+fn header(r: &RunResult) -> String {
     let sc = &r.scene;
     let mut b = String::new();
     let _ = writeln!(
@@ -93,14 +109,23 @@ pub fn scene_page(
         esc(&sc.source.display().to_string()),
         &sc.source_hash()[..12]
     );
-    if let Some(vs) = verdicts {
-        b.push_str(&verdict_section(vs, deviations));
-    }
+    b
+}
+
+/// The sentences the run's numbers call for.
+fn observations_section(observations: &[Observation]) -> String {
+    let mut b = String::new();
     b.push_str("<h2>Observations</h2>\n<ul>\n");
     for f in observations {
         let _ = writeln!(b, "<li>{} <span class=\"metric\">[{}]</span></li>", esc(&f.text), esc(&f.metric));
     }
     b.push_str("</ul>\n");
+    b
+}
+
+/// Every figure, with its caption and links to its PNG and data.
+fn figures_section(figures: &[Figure]) -> String {
+    let mut b = String::new();
     b.push_str("<h2>Figures</h2>\n");
     for f in figures {
         let _ = writeln!(
@@ -114,6 +139,12 @@ pub fn scene_page(
             c = esc(&f.caption)
         );
     }
+    b
+}
+
+/// The impact tables of the exact run, the reference (when its law differs) and each engine.
+fn impacts_section(r: &RunResult) -> String {
+    let mut b = String::new();
     let _ = writeln!(
         b,
         "<h2>Impacts: exact model, {} law with {} friction</h2>\n<p>{}</p>\n{}",
@@ -134,46 +165,49 @@ pub fn scene_page(
     for e in &r.engines {
         let _ = writeln!(b, "<h2>Impacts: engine ({})</h2>\n{}", e.engine, impact_table(&e.run.impacts));
     }
-    b.push_str(&contact_section(r));
-    if let Some(p) = paper {
+    b
+}
+
+/// The paper's table beside the exact model (and the first engine's approach velocities).
+fn paper_section(r: &RunResult, p: &PaperTable) -> String {
+    let mut b = String::new();
+    let _ = writeln!(
+        b,
+        "<h2>The paper's Table {}</h2>\n<p>{}{}</p>\n<table>\n<tr><th>#</th><th>t paper</th><th>t exact</th>\
+         <th>gN'_A paper</th><th>gN'_A exact</th><th>gH'_A paper</th><th>gH'_A exact</th><th>Lambda_NC paper</th>\
+         <th>Lambda_NC exact</th><th>Lambda_HC paper</th><th>Lambda_HC exact</th><th>gN'_A engine</th></tr>",
+        p.table,
+        esc(&p.caption),
+        p.caption_corrected.as_ref().map_or(String::new(), |c| format!(" (corrected: {})", esc(c)))
+    );
+    for (k, row) in p.impacts.iter().enumerate() {
+        let ours = r.analytic.impacts.get(k);
+        let eng = r.engines.first().and_then(|e| {
+            let q = e.comparison.pairs.iter().find(|q| q.analytic == k)?;
+            Some(e.run.impacts[q.engine].g_na)
+        });
         let _ = writeln!(
             b,
-            "<h2>The paper's Table {}</h2>\n<p>{}{}</p>\n<table>\n<tr><th>#</th><th>t paper</th><th>t exact</th>\
-             <th>gN'_A paper</th><th>gN'_A exact</th><th>gH'_A paper</th><th>gH'_A exact</th><th>Lambda_NC paper</th>\
-             <th>Lambda_NC exact</th><th>Lambda_HC paper</th><th>Lambda_HC exact</th><th>gN'_A engine</th></tr>",
-            p.table,
-            esc(&p.caption),
-            p.caption_corrected.as_ref().map_or(String::new(), |c| format!(" (corrected: {})", esc(c)))
-        );
-        for (k, row) in p.impacts.iter().enumerate() {
-            let ours = r.analytic.impacts.get(k);
-            let eng = r.engines.first().and_then(|e| {
-                let q = e.comparison.pairs.iter().find(|q| q.analytic == k)?;
-                Some(e.run.impacts[q.engine].g_na)
-            });
-            let _ = writeln!(
-                b,
-                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-                k + 1,
-                cell(row.t),
-                cell_opt(ours.map(|i| i.t)),
-                cell(row.g_na),
-                cell_opt(ours.map(|i| i.g_na)),
-                cell(row.g_ha),
-                cell_opt(ours.map(|i| i.g_ha)),
-                cell(row.lambda_nc),
-                cell_opt(ours.and_then(|i| i.lambda_nc)),
-                cell_opt(row.lambda_hc),
-                cell_opt(ours.and_then(|i| i.lambda_hc)),
-                cell_opt(eng)
-            );
-        }
-        b.push_str(
-            "</table>\n<p>The engine column follows the Newton + Coulomb reference, not the table's law. See \
-                    reference/README.md for the readings of the paper's example.</p>\n",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            k + 1,
+            cell(row.t),
+            cell_opt(ours.map(|i| i.t)),
+            cell(row.g_na),
+            cell_opt(ours.map(|i| i.g_na)),
+            cell(row.g_ha),
+            cell_opt(ours.map(|i| i.g_ha)),
+            cell(row.lambda_nc),
+            cell_opt(ours.and_then(|i| i.lambda_nc)),
+            cell_opt(row.lambda_hc),
+            cell_opt(ours.and_then(|i| i.lambda_hc)),
+            cell_opt(eng)
         );
     }
-    page(&format!("xcheck: {}", sc.name), &b)
+    b.push_str(
+        "</table>\n<p>The engine column follows the Newton + Coulomb reference, not the table's law. See \
+                reference/README.md for the readings of the paper's example.</p>\n",
+    );
+    b
 }
 
 /// Persistent contact: per-obstacle totals on both sides, the paired transitions, and the integrator's accuracy.
