@@ -7,11 +7,14 @@
 //! - `world`: the rapier world built from a scene, one adapter written once for both precisions;
 //! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
 //! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
-//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines.
+//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines;
+//! - [`box2d`] (feature `box2d`, on by default): the same scene in Box2D v3, driven by the same loop.
 //!
 //! Moving lines are kinematic bodies in rapier (`world`); every gap and relative velocity here is measured
 //! against the line where it is at that time and relative to its velocity.
 
+#[cfg(feature = "box2d")]
+pub mod box2d;
 pub(crate) mod contact;
 pub(crate) mod detect;
 pub(crate) mod run;
@@ -23,6 +26,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::scene::{Precision, Scene};
 use crate::trace::{ContactHistory, FinalState, ImpactRecord};
+#[cfg(feature = "box2d")]
+pub use box2d::simulate_box2d;
 pub use detect::ImpactDetail;
 pub use world::{rapier_f32, rapier_f64};
 

@@ -4,8 +4,10 @@
 //! vertex. The parabolic dome has none: it is sampled at `n` points along the arc (end points included) and
 //! closed by its chord, an inscribed polygon, so its area and polar moment are slightly too small.
 //!
-//! Everything here is `f64`; the precision-specific adapters ([`super::world`]) convert at their boundary and
-//! hand back what the engine actually holds, so that [`shape_report`] measures the engine's own polygon.
+//! Everything here is `f64`; the precision-specific adapters ([`super::world`], and `super::box2d`) convert at
+//! their boundary and hand back what the engine actually holds, so that [`shape_report`] measures the engine's
+//! own polygon. An engine whose polygons are small (Box2D: at most 8 vertices) holds a larger polygon as a
+//! [`CollisionShape::Compound`] of convex pieces on one body.
 
 use nalgebra::Point2;
 
@@ -31,6 +33,12 @@ pub enum CollisionShape {
         /// Vertices, body frame (m).
         vertices: Vec<Point2<f64>>,
     },
+    /// Convex pieces on one body that tile the collision region without overlap (Box2D's fan of a polygon of
+    /// more than 8 vertices), each counter-clockwise.
+    Compound {
+        /// Each piece's vertices, body frame (m).
+        pieces: Vec<Vec<Point2<f64>>>,
+    },
 }
 
 impl CollisionShape {
@@ -44,12 +52,13 @@ impl CollisionShape {
         }
     }
 
-    /// Number of polygon vertices (0 for a ball, 4 for a cuboid).
+    /// Number of polygon vertices (0 for a ball, 4 for a cuboid; a compound's outline's).
     pub fn vertex_count(&self) -> usize {
         match self {
             CollisionShape::Ball { .. } => 0,
             CollisionShape::Cuboid { .. } => 4,
             CollisionShape::Polygon { vertices } => vertices.len(),
+            CollisionShape::Compound { pieces } => convex_outline(pieces.iter().flatten().copied()).len(),
         }
     }
 
@@ -59,6 +68,8 @@ impl CollisionShape {
             CollisionShape::Ball { radius } => std::f64::consts::PI * radius * radius,
             CollisionShape::Cuboid { half_extents: h } => 4.0 * h[0] * h[1],
             CollisionShape::Polygon { vertices } => polygon_area(vertices),
+            // The pieces do not overlap: areas and moments add.
+            CollisionShape::Compound { pieces } => pieces.iter().map(|p| polygon_area(p)).sum(),
         }
     }
 
@@ -68,8 +79,38 @@ impl CollisionShape {
             CollisionShape::Ball { radius } => std::f64::consts::PI * radius.powi(4) / 2.0,
             CollisionShape::Cuboid { half_extents: h } => 4.0 * h[0] * h[1] * (h[0] * h[0] + h[1] * h[1]) / 3.0,
             CollisionShape::Polygon { vertices } => polygon_polar_moment(vertices),
+            CollisionShape::Compound { pieces } => pieces.iter().map(|p| polygon_polar_moment(p)).sum(),
         }
     }
+}
+
+/// The convex hull of `points`, counter-clockwise, without collinear or repeated points (Andrew's monotone
+/// chain): the outline of a compound whose pieces tile a convex polygon. Where an engine dropped a vertex that
+/// one piece shares with its neighbour, the union has a notch there that the hull bridges (area and moment are
+/// summed over the pieces, not taken from the hull).
+pub fn convex_outline(points: impl Iterator<Item = Point2<f64>>) -> Vec<Point2<f64>> {
+    let mut p: Vec<Point2<f64>> = points.collect();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: &Point2<f64>, a: &Point2<f64>, b: &Point2<f64>| (a - o).perp(&(b - o));
+    let mut hull: Vec<Point2<f64>> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &Point2<f64>>> =
+            if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        for q in iter {
+            while hull.len() >= start + 2 && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], q) <= 0.0 {
+                hull.pop();
+            }
+            hull.push(*q);
+        }
+        // The last point of each chain starts the other.
+        hull.pop();
+    }
+    hull
 }
 
 /// `n >= 3` points on the arc `y = p2 - p1 x^2`, equally spaced in `x` from `+w` to `-w` (end points
@@ -172,6 +213,21 @@ mod tests {
             let area = polygon_area(&arc_polygon(&arc, 20_001));
             assert!(((area - arc.area()) / arc.area()).abs() < 1e-7);
         }
+    }
+
+    #[test]
+    fn a_fan_of_pieces_measures_as_its_polygon() {
+        let arc = ParabolicArc { p1: 2.0, p2: 2.0, half_width: 1.0 };
+        let v = arc_polygon(&arc, 20);
+        let c = Point2::new(0.0, 0.8);
+        let pieces: Vec<Vec<Point2<f64>>> = (0..v.len()).map(|i| vec![c, v[i], v[(i + 1) % v.len()]]).collect();
+        let whole = CollisionShape::Polygon { vertices: v.clone() };
+        let fan = CollisionShape::Compound { pieces };
+        println!("area {} vs {}, J {} vs {}", fan.area(), whole.area(), fan.polar_moment(), whole.polar_moment());
+        assert!((fan.area() - whole.area()).abs() < 1e-14);
+        assert!((fan.polar_moment() - whole.polar_moment()).abs() < 1e-14);
+        assert_eq!(fan.vertex_count(), 20);
+        assert_eq!(convex_outline(v.iter().copied()).len(), 20);
     }
 
     #[test]

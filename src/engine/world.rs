@@ -103,6 +103,11 @@ macro_rules! rapier_adapter {
                     let (hx, hy) = (h[0] as Real, h[1] as Real);
                     (SharedShape::cuboid(hx, hy), CollisionShape::Cuboid { half_extents: [hx as f64, hy as f64] })
                 }
+                // `for_shape` makes none (only Box2D splits polygons): rapier takes the pieces' outline whole.
+                CollisionShape::Compound { pieces } => {
+                    let vertices = crate::engine::shape::convex_outline(pieces.iter().flatten().copied());
+                    collider_shape(&CollisionShape::Polygon { vertices }, warnings)
+                }
                 CollisionShape::Polygon { vertices } => {
                     let points: Vec<Vector> = vertices.iter().map(|p| vector(p.x, p.y)).collect();
                     // Not `convex_hull`: it merges nearly collinear edges of a finely sampled arc.

@@ -13,7 +13,7 @@ use foxglove::messages::{
 
 use super::messages::{about_z, timestamp, xy};
 use super::side::LoggedSide;
-use crate::engine::shape::{arc_polygon, CollisionShape};
+use crate::engine::shape::{arc_polygon, convex_outline, CollisionShape};
 use crate::geometry::{Line, Shape};
 use crate::trace::ImpactRecord;
 
@@ -51,6 +51,7 @@ pub fn engine_outline(shape: &CollisionShape) -> Vec<Point2<f64>> {
             vec![Point2::new(-hx, -hy), Point2::new(*hx, -hy), Point2::new(*hx, *hy), Point2::new(-hx, *hy)]
         }
         CollisionShape::Polygon { vertices } => vertices.clone(),
+        CollisionShape::Compound { pieces } => convex_outline(pieces.iter().flatten().copied()),
     }
 }
 

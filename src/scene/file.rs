@@ -307,6 +307,58 @@ pub struct EngineFile {
     /// A closed contact whose slip speed is below this sticks, in the engine's contact phases (m/s).
     #[serde(default = "default_stick_speed")]
     pub stick_speed: f64,
+    /// Settings of the Box2D v3 engine (`[engine.box2d]`); the shared `dt`, `polygon_vertices`,
+    /// `max_impact_steps` and `stick_speed` above apply to it too.
+    #[serde(default)]
+    pub box2d: Box2dFile,
+}
+
+/// Settings of the Box2D v3 engine (`[engine.box2d]`). Defaults are Box2D's own (`b2DefaultWorldDef`, the
+/// 4 sub-steps its samples use): they are the engine as shipped, and none of them is something the scene asks
+/// for differently (the settings the scene does ask for, such as bouncing at any speed, are fixed by the
+/// adapter, see `engine::box2d`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Box2dFile {
+    /// Sub-steps per step (`b2World_Step`'s `subStepCount`; Box2D recommends 4).
+    #[serde(default = "default_substeps")]
+    pub substeps: usize,
+    /// `b2WorldDef::contactHertz` (Hz): stiffness of the soft contact. Box2D gives contacts with a static body
+    /// (every fixed line) twice this, and caps it at a quarter (static) or an eighth of the sub-step rate
+    /// (`b2World_Step`, physics_world.c). Box2D's default: 30 Hz.
+    #[serde(default = "default_contact_hertz")]
+    pub contact_hertz: f64,
+    /// `b2WorldDef::contactDampingRatio` (non-dimensional). Box2D's default: 10.
+    #[serde(default = "default_box2d_damping_ratio")]
+    pub damping_ratio: f64,
+    /// `b2WorldDef::contactSpeed` (m/s): the largest speed at which the solver pushes an overlap apart
+    /// (`contactPushMaxVelocity` in Box2D 3.0). Box2D's default: 3 m/s.
+    #[serde(default = "default_push_out_speed")]
+    pub push_out_speed: f64,
+}
+
+fn default_substeps() -> usize {
+    4
+}
+fn default_contact_hertz() -> f64 {
+    30.0
+}
+fn default_box2d_damping_ratio() -> f64 {
+    10.0
+}
+fn default_push_out_speed() -> f64 {
+    3.0
+}
+
+impl Default for Box2dFile {
+    fn default() -> Self {
+        Box2dFile {
+            substeps: default_substeps(),
+            contact_hertz: default_contact_hertz(),
+            damping_ratio: default_box2d_damping_ratio(),
+            push_out_speed: default_push_out_speed(),
+        }
+    }
 }
 
 fn default_dt() -> f64 {
@@ -346,6 +398,7 @@ impl Default for EngineFile {
             static_contact_damping_ratio: default_damping_ratio(),
             max_impact_steps: default_max_impact_steps(),
             stick_speed: default_stick_speed(),
+            box2d: Box2dFile::default(),
         }
     }
 }

@@ -195,6 +195,16 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
         MAX_FREQUENCY,
         "a frequency (Hz)",
     )?;
+    let b = &e.box2d;
+    at_most("engine.box2d.substeps", b.substeps as f64, MAX_SOLVER_ITERATIONS as f64, "sub-steps")?;
+    at_most(
+        "engine.box2d.substeps",
+        d / e.dt * b.substeps as f64,
+        MAX_SOLVER_WORK,
+        "duration / dt * substeps (sub-steps of the run)",
+    )?;
+    at_most("engine.box2d.contact_hertz", b.contact_hertz, MAX_FREQUENCY, "a frequency (Hz)")?;
+    at_most("engine.box2d.push_out_speed", b.push_out_speed, MAX_SPEED, "a speed (m/s)")?;
     if let Some(r) = raw.log.rate_hz {
         at_most("log.rate_hz", r * d, MAX_LOG_SAMPLES, "rate_hz * duration (logged samples)")?;
     }

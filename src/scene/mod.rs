@@ -16,7 +16,7 @@ use crate::body::RigidBody;
 use crate::geometry::Line;
 use crate::model::BodyState;
 use crate::model::{ContactLaw, FlightMethod};
-pub use file::{EngineFile, Precision, SceneFile, ShapeFile};
+pub use file::{Box2dFile, EngineFile, Precision, SceneFile, ShapeFile};
 
 /// A scene that failed to load.
 #[derive(Clone, Debug, PartialEq)]

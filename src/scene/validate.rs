@@ -327,5 +327,18 @@ fn engine_settings(raw: &SceneFile) -> Result<(), Violation> {
     if e.max_impact_steps == 0 {
         return invalid("engine.max_impact_steps", "at least 1", "0".into());
     }
+    let b = &e.box2d;
+    if b.substeps == 0 {
+        return invalid("engine.box2d.substeps", "at least 1", "0".into());
+    }
+    if !finite_positive(b.contact_hertz) {
+        return invalid("engine.box2d.contact_hertz", "a positive frequency in Hz", b.contact_hertz.to_string());
+    }
+    if !(b.damping_ratio.is_finite() && b.damping_ratio >= 0.0) {
+        return invalid("engine.box2d.damping_ratio", "a finite damping ratio >= 0", b.damping_ratio.to_string());
+    }
+    if !(b.push_out_speed.is_finite() && b.push_out_speed >= 0.0) {
+        return invalid("engine.box2d.push_out_speed", "a finite speed >= 0 in m/s", b.push_out_speed.to_string());
+    }
     Ok(())
 }

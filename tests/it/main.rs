@@ -4,6 +4,8 @@
 
 mod common;
 
+/// The Box2D v3 side: impacts and contact against the exact side.
+mod box2d;
 /// Reports rendered in headless Chromium.
 mod browser;
 /// Closed forms of flight, impacts and the laws (to 1e-9).

@@ -1,0 +1,38 @@
+//! The Box2D v3 side: the scene in a Box2D world (crate `boxdd` 0.6 over the vendored Box2D 3.2 of
+//! `boxdd-sys`, commit 56edae79), stepped by the same loop as rapier ([`crate::engine::run::run`] over its
+//! [`Backend`](crate::engine::run::Backend)), so impacts, contact phases and reports are defined once.
+//!
+//! - `world`: the world built from a scene, every setting overridden and why, and the `Backend`;
+//! - `shape`: the collision shape as Box2D shapes (one circle or polygon, or a fan of convex pieces);
+//! - `contact`: a step's contact impulses read out per obstacle (what Box2D reports and what is recovered).
+//!
+//! Box2D's foundation is process-global (its length scale is frozen at the first use: 1 unit = 1 m here)
+//! and a `World` is `!Send`: each run builds its own world on its own thread and drops it at the end (Box2D
+//! holds at most 128 worlds at once). With one worker Box2D's results do not depend on the machine's threads.
+
+pub(crate) mod contact;
+pub(crate) mod shape;
+pub mod world;
+
+pub use world::{build, segment_half_length, Box2dWorld, MAX_LINEAR_SPEED};
+
+use crate::engine::run::run;
+use crate::engine::shape::CollisionShape;
+use crate::engine::{EngineOptions, EngineRun};
+use crate::scene::Scene;
+
+/// Runs the scene in Box2D with the scene's `[engine]` and `[engine.box2d]` settings (the counterpart of
+/// [`crate::engine::simulate`]). A world Box2D refuses to build gives a run of no steps that says why.
+pub fn simulate_box2d(scene: &Scene, options: &EngineOptions) -> EngineRun {
+    match build(scene, options) {
+        Ok(world) => run(world, scene, options),
+        Err(why) => {
+            let unbuilt = world::Unbuilt {
+                why,
+                state: scene.initial,
+                shape: CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices),
+            };
+            run(unbuilt, scene, options)
+        }
+    }
+}

@@ -1,0 +1,450 @@
+//! The Box2D world built from a [`Scene`], and the [`Backend`] the step loop drives.
+//!
+//! This is the only place (with `shape` and `contact` beside it) that touches Box2D's types; everything
+//! leaving it is nalgebra `f64`. Box2D's solver is `f32` in every build (the crate's `double-precision`
+//! feature widens absolute positions only), so values are rounded to `f32` once on the way in and read back
+//! exactly.
+//!
+//! What the world is given, and why (C sources: boxdd-sys 0.6's vendored Box2D 3.2, commit 56edae79):
+//!
+//! - `b2WorldDef` (from `b2DefaultWorldDef`, types.c): gravity the scene's; `restitutionThreshold` 0, because
+//!   Box2D skips restitution for a point whose approach speed is below it (1 m/s by default: a slower impact
+//!   would not bounce at all; `b2ApplyRestitutionTask`, contact_solver.c) and the scene's law applies at every
+//!   speed; `contactHertz`, `contactDampingRatio` and `contactSpeed` (the push-out speed) from
+//!   `[engine.box2d]` (`b2World_Step` builds the soft constraints from them: `b2MakeSoft(min(hertz,
+//!   0.125 substep rate))` for contacts with a moving body and twice that hertz for contacts with a static body,
+//!   physics_world.c; `b2SolveContactsTask` caps the push-out velocity at `contactSpeed`);
+//!   `maximumLinearSpeed` lifted from 400 m/s to [`MAX_LINEAR_SPEED`] (`b2IntegratePositionsTask`, solver.c,
+//!   clamps the speed silently: a game limit, not physics); sleeping off (a body at rest would freeze);
+//!   `enableContactSoftening` off (it softens dynamic-versus-dynamic contacts by mass ratio; none here);
+//!   continuous collision on (Box2D's default: a fast body is swept against static bodies, `b2SolveContinuous`);
+//!   one worker (results are then independent of the machine);
+//! - contact recycling off (`b2World_SetContactRecycleDistance(0)` and the body's `enableContactRecycling`):
+//!   otherwise a contact whose shapes moved less than 5 cm keeps last step's manifold (anchors and normal) and
+//!   only updates its separation (`b2CollideTask`, physics_world.c), and the harness compares the contact the
+//!   geometry of each step gives;
+//! - the body: a dynamic body at the scene's initial pose and velocity, damping 0, never sleeping,
+//!   `allowFastRotation` (else `b2IntegratePositionsTask` clamps the rotation to 45 degrees per step),
+//!   `isBullet` with `engine.ccd` or a moving line (bullets are also swept against kinematic bodies). Its
+//!   shapes are the [`CollisionShape`] of the scene shape (`super::shape`: one circle or polygon, or a fan of
+//!   pieces), and then its mass data is set to the scene's mass and inertia with the centre at the body origin
+//!   (`b2Body_SetMassData`, body.c). The order matters: creating a shape recomputes the mass from the shapes'
+//!   densities (`b2CreateShape` calls `b2UpdateBodyMassData`, shape.c), and that also computes the body's
+//!   extents that continuous collision uses, which `b2Body_SetMassData` keeps;
+//! - restitution and friction: the scene's values (or the test overrides) on every shape. Box2D mixes them as
+//!   `sqrtf(mu_a mu_b)` and `max(e_a, e_b)` (`b2DefaultFrictionCallback`, `b2DefaultRestitutionCallback`,
+//!   physics_world.c), which give back exactly the value both sides hold (`sqrtf(fl(mu * mu)) == mu` for every
+//!   normal `f32`, checked exhaustively over `[1e-19, 10]`), so no mixing callback is installed;
+//! - each obstacle: Box2D has no half-space, so a line is a two-sided `b2Segment` of half-length
+//!   [`segment_half_length`] on its own body, centred on the line's point nearest to the body's start (a
+//!   polygon's collision with a segment is computed relative to the segment's first vertex,
+//!   `b2CollidePolygons` in manifold.c, so its round-off grows with the segment's length: the length is sized
+//!   to the scene, not to "infinity"). A body that reaches a segment's end stops the run ([`Backend::failure`]).
+//!   Against a long segment the separating axis is always the segment's own normal but for polygon edges within
+//!   about `1e-6` rad of parallel to it (the far end points make any other axis lose), so the contact normal is
+//!   the line's, as with rapier's half-space;
+//! - a fixed line: a static body. A moving line ([`Line::is_moving`]): a kinematic body whose velocity is set
+//!   before each step from `t` to `t + dt` to the chord `(d(t + dt) - d(t)) / dt` of its prescribed motion, as
+//!   for rapier. Its origin is at the displacement `d(t)` alone, the segment at its offset in the body frame:
+//!   the position Box2D integrates in `f32` then stays small and its round-off negligible (the segment's own
+//!   rounding is fixed). Box2D gives contacts with a kinematic body the soft constraint of `contactHertz`,
+//!   and contacts with a static body twice it (`b2PrepareContactsTask`): so that moving and fixed lines are
+//!   equally stiff, a scene with a moving line puts **every** line on a kinematic body (fixed ones at rest) and
+//!   asks Box2D for twice `contact_hertz`. The two caps differ (an eighth of the sub-step rate against a quarter
+//!   for static contacts): a warning says so where it bites.
+
+use boxdd::{
+    shapes, BodyId, BodyType, Foundation, Position, ShapeDef, ShapeId, SurfaceMaterial, Vec2, WorkerCount, World,
+};
+use nalgebra::{Point2, Vector2};
+
+use super::contact::Readout;
+use super::shape::{pieces, Piece};
+use crate::engine::detect::StepContact;
+use crate::engine::run::Backend;
+use crate::engine::shape::CollisionShape;
+use crate::engine::EngineOptions;
+use crate::geometry::Line;
+use crate::model::BodyState;
+use crate::scene::Scene;
+
+/// `b2WorldDef::maximumLinearSpeed` (m/s): far above any scene's speed (`scene::limits::MAX_SPEED` is 1e5),
+/// with a square that is still finite in `f32` (Box2D compares squared speeds).
+pub const MAX_LINEAR_SPEED: f32 = 1e9;
+
+/// One obstacle as Box2D holds it.
+struct Obstacle {
+    /// The segment shape.
+    shape: ShapeId,
+    /// The kinematic body of a line of a scene with moving lines (`None`: a static body).
+    kinematic: Option<BodyId>,
+    /// The segment's centre at `t = 0` (its body's origin) and its half-length.
+    origin: Point2<f64>,
+    half_length: f64,
+}
+
+/// The scene's Box2D world, with the ids the harness reads.
+pub struct Box2dWorld {
+    /// The Box2D world: bodies, shapes, contacts.
+    pub world: World,
+    /// The moving body.
+    pub body: BodyId,
+    /// Its shapes (one, or the pieces of a fan).
+    body_shapes: Vec<ShapeId>,
+    obstacles: Vec<Obstacle>,
+    lines: Vec<Line>,
+    /// The step (s) and sub-steps, as Box2D is given them.
+    pub dt: f32,
+    /// `b2World_Step`'s `subStepCount`.
+    pub substeps: i32,
+    dt64: f64,
+    steps: usize,
+    /// The body's state after the last step (before the first: as Box2D holds the initial state).
+    state: BodyState,
+    /// Body angle, unwrapped, and the rotation it came from.
+    rotation: (f64, f64),
+    /// Each line's velocity over the last step and over the one before (zero for a fixed line).
+    line_velocity: Vec<Vector2<f64>>,
+    line_velocity_pre: Vec<Vector2<f64>>,
+    readout: Readout,
+    reach: f64,
+    failure: Option<String>,
+    shape: CollisionShape,
+    warnings: Vec<String>,
+}
+
+/// Half-length (m) of the segment standing for `line`: four times the farthest the body can get from the
+/// segment's centre `origin` over the run in free flight (start offset, speed and gravity over the duration,
+/// plus the body's size and the line's own travel), and at least 10 m. A body that bounces back and forth
+/// stays within it; one that gets further stops the run with a failure instead of falling off the end.
+pub fn segment_half_length(scene: &Scene, line: &Line, origin: &Point2<f64>) -> f64 {
+    let s = &scene.initial;
+    let t = scene.duration;
+    let r = scene.body.shape.bounding_radius();
+    let m = &line.motion;
+    let travel = t * (s.velocity.norm() + s.omega.abs() * r) + 0.5 * scene.gravity.norm() * t * t;
+    let line_travel =
+        t * (m.velocity.norm() + 2.0 * m.amplitude.norm() * std::f64::consts::TAU * m.frequency) + m.amplitude.norm();
+    (4.0 * ((s.position - origin).norm() + travel + r + line_travel)).max(10.0)
+}
+
+fn vec2(v: Vector2<f64>) -> Vec2 {
+    Vec2::new(v.x as f32, v.y as f32)
+}
+
+fn position(p: Point2<f64>) -> Position {
+    Position::new(p.x as f32, p.y as f32)
+}
+
+fn to_f64(v: Vec2) -> Vector2<f64> {
+    Vector2::new(v.x as f64, v.y as f64)
+}
+
+fn err(what: &str) -> impl Fn(boxdd::Error) -> String + '_ {
+    move |e| format!("Box2D: {what}: {e}")
+}
+
+/// Builds the scene's Box2D world (see the module documentation for what it is given).
+pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, String> {
+    let e = &scene.engine;
+    let b = &e.box2d;
+    let mut warnings = Vec::new();
+    let foundation = Foundation::initialize_default().map_err(err("initializing the foundation"))?;
+    let moving = scene.obstacles.iter().any(Line::is_moving);
+    let substeps = b.substeps as i32;
+    let dt = e.dt as f32;
+    // Box2D's cap, for the softness actually used (`b2World_Step`).
+    let cap = 0.125 * substeps as f64 / dt as f64;
+    let hertz = if moving { 2.0 * b.contact_hertz } else { b.contact_hertz };
+    if hertz > cap {
+        warnings.push(format!(
+            "Box2D caps contact_hertz at {cap} Hz (an eighth of the sub-step rate{}): the contacts are softer \
+             than the {} Hz asked",
+            if moving { "; lines are kinematic in a scene with a moving line" } else { "" },
+            b.contact_hertz
+        ));
+    }
+    let def = foundation
+        .world_builder()
+        .gravity(vec2(scene.gravity))
+        .restitution_threshold(0.0)
+        .contact_hertz(hertz as f32)
+        .contact_damping_ratio(b.damping_ratio as f32)
+        .contact_speed(b.push_out_speed as f32)
+        .maximum_linear_speed(MAX_LINEAR_SPEED)
+        .enable_sleep(false)
+        .enable_continuous(true)
+        .enable_contact_softening(false)
+        .worker_count(WorkerCount::default())
+        .build()
+        .map_err(err("world definition"))?;
+    let mut world = foundation.create_world(def).map_err(err("creating the world"))?;
+    world.set_contact_recycle_distance(0.0).map_err(err("contact recycling"))?;
+
+    let restitution = options.override_restitution.unwrap_or(scene.contact.restitution) as f32;
+    let mu = options.override_mu.unwrap_or(scene.contact.mu) as f32;
+    let material = SurfaceMaterial::new()
+        .with_friction(mu)
+        .and_then(|m| m.with_restitution(restitution))
+        .map_err(err("surface material"))?;
+    // No events: the read-out asks the body for its contacts. Density 1 gives Box2D the extents; the mass
+    // data is set afterwards.
+    let shape_def = ShapeDef::builder()
+        .material(material)
+        .density(1.0)
+        .enable_contact_events(false)
+        .enable_hit_events(false)
+        .build()
+        .map_err(err("shape definition"))?;
+
+    let s = &scene.initial;
+    let body_def = foundation
+        .body_builder()
+        .body_type(BodyType::Dynamic)
+        .position(position(s.position))
+        .angle(s.angle as f32)
+        .linear_velocity(vec2(s.velocity))
+        .angular_velocity(s.omega as f32)
+        .linear_damping(0.0)
+        .angular_damping(0.0)
+        .gravity_scale(1.0)
+        .enable_sleep(false)
+        .bullet(e.ccd || moving)
+        .allow_fast_rotation(true)
+        .enable_contact_recycling(false)
+        .build()
+        .map_err(err("body definition"))?;
+    let body = world.create_body(body_def).map_err(err("creating the body"))?;
+
+    let wanted = CollisionShape::for_shape(&scene.body.shape, e.polygon_vertices);
+    let (geometry, shape) = pieces(&wanted, &mut warnings);
+    let mut body_shapes = Vec::with_capacity(geometry.len());
+    {
+        let mut handle = world.body(body).map_err(err("the body"))?;
+        for g in &geometry {
+            let id = match g {
+                Piece::Circle(c) => handle.create_circle(&shape_def, c),
+                Piece::Polygon(p) => handle.create_polygon(&shape_def, p),
+            }
+            .map_err(err("creating a body shape"))?;
+            body_shapes.push(id);
+        }
+        let (mass, inertia) = (scene.body.mass as f32, scene.body.inertia as f32);
+        if !(mass.is_normal() && inertia.is_normal()) {
+            warnings.push(format!(
+                "mass {} kg or inertia {} kg m^2 is not a normal f32 ({mass:e}, {inertia:e})",
+                scene.body.mass, scene.body.inertia
+            ));
+        }
+        let data = boxdd::MassData::new(mass, Vec2::new(0.0, 0.0), inertia).map_err(err("mass data"))?;
+        handle.set_mass_data(data).map_err(err("setting the mass data"))?;
+    }
+
+    let line_def = ShapeDef::builder()
+        .material(material)
+        .density(0.0)
+        .enable_contact_events(false)
+        .enable_hit_events(false)
+        .build()
+        .map_err(err("line shape definition"))?;
+    let mut obstacles = Vec::with_capacity(scene.obstacles.len());
+    for line in &scene.obstacles {
+        // The line's point nearest to the body's start: the segment's centre.
+        let origin = line.point + line.tangent * line.tangent.dot(&(s.position - line.point));
+        let half_length = segment_half_length(scene, line, &origin);
+        // A static body sits at the segment's centre; a kinematic one at the displacement (see above).
+        let (at, centre) = if moving {
+            (Point2::from(line.motion.displacement(0.0)), origin.coords)
+        } else {
+            (origin, Vector2::zeros())
+        };
+        let def = foundation
+            .body_builder()
+            .body_type(if moving { BodyType::Kinematic } else { BodyType::Static })
+            .position(position(at))
+            .enable_sleep(false)
+            .build()
+            .map_err(err("line body definition"))?;
+        let id = world.create_body(def).map_err(err("creating a line body"))?;
+        let a = line.tangent * half_length;
+        let segment = shapes::segment(vec2(centre - a), vec2(centre + a)).map_err(err("line segment"))?;
+        let shape = world
+            .body(id)
+            .and_then(|mut h| h.create_segment(&line_def, &segment))
+            .map_err(err("creating a line segment"))?;
+        obstacles.push(Obstacle { shape, kinematic: moving.then_some(id), origin, half_length });
+    }
+
+    let line_velocity: Vec<Vector2<f64>> = scene.obstacles.iter().map(|l| l.velocity_at(0.0)).collect();
+    let mut w = Box2dWorld {
+        world,
+        body,
+        body_shapes,
+        obstacles,
+        lines: scene.obstacles.clone(),
+        dt,
+        substeps,
+        dt64: e.dt,
+        steps: 0,
+        state: *s,
+        rotation: (1.0, 0.0),
+        line_velocity_pre: line_velocity.clone(),
+        line_velocity,
+        readout: Readout::new(scene, options, dt, substeps),
+        reach: scene.body.shape.bounding_radius(),
+        failure: None,
+        shape,
+        warnings,
+    };
+    // Pre-step state as Box2D holds it (rounded to f32), so that velocity changes are Box2D's own.
+    let (state, rotation) = w.read_state(s.angle).map_err(err("reading the initial state"))?;
+    w.state = state;
+    w.rotation = rotation;
+    Ok(w)
+}
+
+impl Box2dWorld {
+    /// The body's state from Box2D, its angle unwrapped from `angle` (the previous angle).
+    fn read_state(&mut self, angle: f64) -> boxdd::Result<(BodyState, (f64, f64))> {
+        let h = self.world.body(self.body)?;
+        let p = h.position()?;
+        let q = h.rotation()?;
+        let v = h.linear_velocity()?;
+        let w = h.angular_velocity()?;
+        let (c1, s1) = (q.cosine() as f64, q.sine() as f64);
+        let (c0, s0) = self.rotation;
+        let angle = if self.steps == 0 { angle } else { angle + (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0) };
+        let state =
+            BodyState { position: Point2::new(p.x as f64, p.y as f64), angle, velocity: to_f64(v), omega: w as f64 };
+        Ok((state, (c1, s1)))
+    }
+
+    /// Sets each moving line's velocity for the step from `t0` to `t1`: the chord of its motion.
+    fn drive_lines(&mut self, t0: f64, t1: f64) -> boxdd::Result<()> {
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let line = &self.lines[i];
+            let Some(id) = o.kinematic.filter(|_| line.is_moving()) else { continue };
+            let u = (line.motion.displacement(t1) - line.motion.displacement(t0)) / self.dt64;
+            let mut h = self.world.body(id)?;
+            h.set_linear_velocity(vec2(u))?;
+            // The velocity as Box2D holds it: what the contact acts against.
+            self.line_velocity_pre[i] = self.line_velocity[i];
+            self.line_velocity[i] = to_f64(h.linear_velocity()?);
+        }
+        Ok(())
+    }
+
+    /// One native step: `b2World_Step(dt, substeps)`, nothing read.
+    pub fn step_native(&mut self) -> boxdd::Result<()> {
+        self.world.step(self.dt, self.substeps).map(drop)
+    }
+
+    fn try_step(&mut self) -> boxdd::Result<()> {
+        let (t0, t1) = (self.steps as f64 * self.dt64, (self.steps + 1) as f64 * self.dt64);
+        self.drive_lines(t0, t1)?;
+        let pre = self.state;
+        {
+            let done = self.world.step(self.dt, self.substeps)?;
+            if let Some(e) = done.post_step_error() {
+                return Err(e);
+            }
+        }
+        self.steps += 1;
+        let (post, rotation) = self.read_state(pre.angle)?;
+        self.state = post;
+        self.rotation = rotation;
+        let contacts = self.world.body(self.body)?.contact_data()?;
+        let shapes: Vec<ShapeId> = self.obstacles.iter().map(|o| o.shape).collect();
+        self.readout.update(&contacts, &self.body_shapes, &shapes, &pre, &post);
+        self.check_ends(t1);
+        Ok(())
+    }
+
+    /// Fails the run when the body reaches the end of a line's segment (see [`segment_half_length`]).
+    fn check_ends(&mut self, t: f64) {
+        let c = self.state.position;
+        for (o, line) in self.obstacles.iter().zip(&self.lines) {
+            let centre = o.origin + line.motion.displacement(t);
+            let along = line.tangent.dot(&(c - centre)).abs();
+            let across = line.normal.dot(&(c - centre)).abs();
+            if along > o.half_length - self.reach && across < 2.0 * self.reach {
+                self.failure = Some(format!(
+                    "the body reached the end of the {:.1} m segment standing for line `{}` in Box2D",
+                    2.0 * o.half_length,
+                    line.name
+                ));
+            }
+        }
+    }
+}
+
+impl Backend for Box2dWorld {
+    fn step(&mut self) {
+        if self.failure.is_some() {
+            return;
+        }
+        if let Err(e) = self.try_step() {
+            self.failure = Some(format!("Box2D: {e}"));
+        }
+    }
+
+    fn state(&self) -> BodyState {
+        self.state
+    }
+
+    fn contact(&self, i: usize, pre: &BodyState, post: &BodyState) -> StepContact {
+        let line = &self.lines[i];
+        let (u, u0) = if line.is_moving() {
+            (self.line_velocity[i], self.line_velocity_pre[i])
+        } else {
+            (Vector2::zeros(), Vector2::zeros())
+        };
+        self.readout.contact(i, line, pre, post, u, u0)
+    }
+
+    fn failure(&self) -> Option<String> {
+        self.failure.clone()
+    }
+
+    fn collision_shape(&self) -> &CollisionShape {
+        &self.shape
+    }
+
+    fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.warnings)
+    }
+}
+
+/// A world that could not be built: the step loop stops at once with the reason.
+pub struct Unbuilt {
+    /// Why.
+    pub why: String,
+    /// The scene's initial state.
+    pub state: BodyState,
+    /// The collision shape that was asked for.
+    pub shape: CollisionShape,
+}
+
+impl Backend for Unbuilt {
+    fn step(&mut self) {}
+
+    fn state(&self) -> BodyState {
+        self.state
+    }
+
+    fn contact(&self, _: usize, _: &BodyState, _: &BodyState) -> StepContact {
+        StepContact::default()
+    }
+
+    fn failure(&self) -> Option<String> {
+        Some(self.why.clone())
+    }
+
+    fn collision_shape(&self) -> &CollisionShape {
+        &self.shape
+    }
+
+    fn take_warnings(&mut self) -> Vec<String> {
+        Vec::new()
+    }
+}
