@@ -448,3 +448,77 @@ impl Backend for Unbuilt {
         Vec::new()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reference(name: &str) -> Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("reference/scenes/{name}.toml"));
+        Scene::load(&path).expect("reference scene")
+    }
+
+    /// The scene's mass and inertia, centre at the body origin, as Box2D holds them after the shapes.
+    #[test]
+    fn mass_data_is_the_scenes() {
+        let sc = reference("paper-newton-frictionless");
+        let mut w = build(&sc, &EngineOptions::default()).unwrap();
+        let body = w.body;
+        let h = w.world.body(body).unwrap();
+        let (m, i, c) = (h.mass().unwrap(), h.rotational_inertia().unwrap(), h.local_center_of_mass().unwrap());
+        println!(
+            "Box2D mass {m} kg, inertia {i} kg m^2, centre ({}, {}); scene {} / {}",
+            c.x, c.y, sc.body.mass, sc.body.inertia
+        );
+        assert_eq!((m, i, c.x, c.y), (sc.body.mass as f32, sc.body.inertia as f32, 0.0, 0.0));
+    }
+
+    /// Why the threshold is overridden: with Box2D's default (1 m/s) a disk hitting the floor at 0.4 m/s does
+    /// not bounce at all (`b2ApplyRestitutionTask` skips the point); with 0 it leaves at `e` times 0.4 m/s.
+    #[test]
+    fn the_default_restitution_threshold_would_not_bounce_a_slow_impact() {
+        let text = "name = \"t\"\nduration = 0.1\n[body]\nmass = 2.0\ninertia = 0.25\nposition = [0.0, 0.50815]\n\
+                    shape = { kind = \"circle\", radius = 0.5 }\n[[obstacles]]\nname = \"floor\"\nkind = \"line\"\n\
+                    point = [0.0, 0.0]\ndirection = [1.0, 0.0]\n[contact]\nlaw = \"newton\"\nfriction = \"none\"\n\
+                    restitution = 0.5\n";
+        let sc = Scene::parse(text, std::path::Path::new("t.toml")).unwrap();
+        let mut top = Vec::new();
+        for threshold in [0.0, 1.0] {
+            let mut w = build(&sc, &EngineOptions::default()).unwrap();
+            w.world.set_restitution_threshold(threshold).unwrap();
+            let mut fastest_up: f64 = 0.0;
+            for _ in 0..100 {
+                w.step();
+                fastest_up = fastest_up.max(w.state().velocity.y);
+            }
+            println!("threshold {threshold} m/s: fastest upward speed after the impact {fastest_up:.5} m/s");
+            top.push(fastest_up);
+        }
+        assert!((top[0] - 0.5 * 0.4).abs() < 0.01);
+        assert!(top[1] < 1e-3);
+    }
+
+    /// A moving line's kinematic body ends every step where the prescribed motion puts it, with the chord
+    /// velocity over the step.
+    #[test]
+    fn moving_lines_follow_their_prescribed_motion() {
+        let sc = reference("damper-wedge-vibrating");
+        let mut w = build(&sc, &EngineOptions::default()).unwrap();
+        let (mut worst_x, mut worst_u): (f64, f64) = (0.0, 0.0);
+        for k in 1..=500 {
+            w.step();
+            assert!(w.failure().is_none());
+            let t = k as f64 * sc.engine.dt;
+            for (i, line) in sc.obstacles.iter().enumerate() {
+                let Some(id) = w.obstacles[i].kinematic.filter(|_| line.is_moving()) else { continue };
+                let p = w.world.body(id).unwrap().position().unwrap();
+                let d = line.motion.displacement(t);
+                worst_x = worst_x.max((p.x as f64 - d.x).hypot(p.y as f64 - d.y));
+                let chord = (d - line.motion.displacement(t - sc.engine.dt)) / sc.engine.dt;
+                worst_u = worst_u.max((w.line_velocity[i] - chord).norm());
+            }
+        }
+        println!("worst position error {worst_x:.3e} m, worst velocity error {worst_u:.3e} m/s over 500 steps");
+        assert!(worst_x < 1e-7 && worst_u < 1e-6);
+    }
+}
