@@ -4,7 +4,8 @@
 
 mod common;
 
-/// The Box2D v3 side: impacts and contact against the exact side.
+/// The Box2D v3 side (feature `box2d`): impacts and contact against the exact side.
+#[cfg(feature = "box2d")]
 mod box2d;
 /// Reports rendered in headless Chromium.
 mod browser;

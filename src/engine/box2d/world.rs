@@ -17,7 +17,13 @@
 //!   `maximumLinearSpeed` lifted from 400 m/s to [`MAX_LINEAR_SPEED`] (`b2IntegratePositionsTask`, solver.c,
 //!   clamps the speed silently: a game limit, not physics); sleeping off (a body at rest would freeze);
 //!   `enableContactSoftening` off (it softens dynamic-versus-dynamic contacts by mass ratio; none here);
-//!   continuous collision on (Box2D's default: a fast body is swept against static bodies, `b2SolveContinuous`);
+//!   continuous collision on (Box2D's default: a body moving more than half its smallest extent in a step is
+//!   swept against static bodies and put back at the time of impact, `b2FinalizeBodiesTask` and
+//!   `b2SolveContinuous`, solver.c), but for a fan of pieces without `engine.ccd`: a fan of a fine arc is made
+//!   of slivers 3 cm wide (`super::shape`), whose extent (`b2ComputeShapeExtent`, shape.c: the least distance
+//!   from a piece's centroid to its edges, about 1 cm) flags the body as fast from 5 m/s on, where the one
+//!   polygon it stands for would not be; it is then swept every step and moved back at near contacts (the
+//!   paper scene's trajectory changes, and the step costs 1.5 times as much);
 //!   one worker (results are then independent of the machine);
 //! - contact recycling off (`b2World_SetContactRecycleDistance(0)` and the body's `enableContactRecycling`):
 //!   otherwise a contact whose shapes moved less than 5 cm keeps last step's manifold (anchors and normal) and
@@ -92,6 +98,8 @@ pub struct Box2dWorld {
     /// Its shapes (one, or the pieces of a fan).
     body_shapes: Vec<ShapeId>,
     obstacles: Vec<Obstacle>,
+    /// The obstacles' segment shapes, in scene order (what the read-out matches contacts against).
+    obstacle_shapes: Vec<ShapeId>,
     lines: Vec<Line>,
     /// The step (s) and sub-steps, as Box2D is given them.
     pub dt: f32,
@@ -164,6 +172,10 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Strin
             b.contact_hertz
         ));
     }
+    let wanted = CollisionShape::for_shape(&scene.body.shape, e.polygon_vertices);
+    let (geometry, shape) = pieces(&wanted, &mut warnings);
+    // A fan's slivers make the body "fast" (see the module documentation).
+    let continuous = e.ccd || !matches!(shape, CollisionShape::Compound { .. });
     let def = foundation
         .world_builder()
         .gravity(vec2(scene.gravity))
@@ -173,7 +185,7 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Strin
         .contact_speed(b.push_out_speed as f32)
         .maximum_linear_speed(MAX_LINEAR_SPEED)
         .enable_sleep(false)
-        .enable_continuous(true)
+        .enable_continuous(continuous)
         .enable_contact_softening(false)
         .worker_count(WorkerCount::default())
         .build()
@@ -216,8 +228,6 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Strin
         .map_err(err("body definition"))?;
     let body = world.create_body(body_def).map_err(err("creating the body"))?;
 
-    let wanted = CollisionShape::for_shape(&scene.body.shape, e.polygon_vertices);
-    let (geometry, shape) = pieces(&wanted, &mut warnings);
     let mut body_shapes = Vec::with_capacity(geometry.len());
     {
         let mut handle = world.body(body).map_err(err("the body"))?;
@@ -280,6 +290,7 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Strin
         world,
         body,
         body_shapes,
+        obstacle_shapes: obstacles.iter().map(|o| o.shape).collect(),
         obstacles,
         lines: scene.obstacles.clone(),
         dt,
@@ -354,8 +365,7 @@ impl Box2dWorld {
         self.state = post;
         self.rotation = rotation;
         let contacts = self.world.body(self.body)?.contact_data()?;
-        let shapes: Vec<ShapeId> = self.obstacles.iter().map(|o| o.shape).collect();
-        self.readout.update(&contacts, &self.body_shapes, &shapes, &pre, &post);
+        self.readout.update(&contacts, &self.body_shapes, &self.obstacle_shapes, &pre, &post);
         self.check_ends(t1);
         Ok(())
     }
