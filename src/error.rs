@@ -5,7 +5,6 @@
 
 use std::path::PathBuf;
 
-use crate::gate::diff::DiffError;
 use crate::gate::GateFileError;
 use crate::record::RecordError;
 use crate::report::ReportError;
@@ -20,9 +19,6 @@ pub enum Error {
     /// A malformed agreement or deviations file.
     #[error(transparent)]
     GateFile(#[from] GateFileError),
-    /// A result folder `diff` cannot read.
-    #[error(transparent)]
-    Diff(#[from] DiffError),
     /// A bad flag or input file other than the above; the text names it and says what was expected.
     #[error("{0}")]
     Input(String),
@@ -77,7 +73,6 @@ impl Error {
         match self {
             Error::Scene(_)
             | Error::GateFile(_)
-            | Error::Diff(_)
             | Error::Input(_)
             | Error::Unreadable(_)
             | Error::Flag { .. }

@@ -110,7 +110,7 @@ struct RunArgs {
     #[arg(long, default_value = "all")]
     log_channels: record::Channels,
     /// Chunk compression of run.mcap.
-    #[arg(long, value_enum, default_value = "none")]
+    #[arg(long, value_enum, default_value = "zstd")]
     log_compression: record::Compression,
 }
 
@@ -118,6 +118,8 @@ struct RunArgs {
 struct CheckArgs {
     /// Scene files (TOML) or folders of them. Default: reference/scenes/.
     scenes: Vec<PathBuf>,
+    #[command(flatten)]
+    engines: EngineArgs,
     #[command(flatten)]
     gate: GateArgs,
     /// Re-measure the scenes given and rewrite their records in the deviations file: new values and bands,
@@ -157,6 +159,13 @@ struct DiffArgs {
     /// Also write the changes as an HTML page here.
     #[arg(long)]
     html: Option<PathBuf>,
+    /// Compare this engine of BEFORE with --after-engine of AFTER (two engines of one run: give one folder
+    /// twice). Default: each engine with itself.
+    #[arg(long, requires = "after_engine")]
+    before_engine: Option<EngineId>,
+    /// The engine of AFTER that --before-engine is compared with.
+    #[arg(long, requires = "before_engine")]
+    after_engine: Option<EngineId>,
 }
 
 #[derive(Args)]
@@ -294,6 +303,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
 fn check(args: CheckArgs) -> Result<ExitCode> {
     let plan = suite::CheckPlan::new(suite::CheckSettings {
         scenes: args.scenes,
+        engines: args.engines.engines(),
         gate: args.gate.into(),
         accept: args.accept.then_some(args.band_margin),
         junit: args.junit,
@@ -318,6 +328,7 @@ fn diff(args: DiffArgs) -> Result<ExitCode> {
         after: args.after,
         markdown: args.markdown,
         html: args.html,
+        engines: args.before_engine.zip(args.after_engine),
     })?
     .run()?;
     print!("{}", impact_xcheck::present::diff::text(&outcome.diff));

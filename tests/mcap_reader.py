@@ -222,8 +222,8 @@ def main():
                     msg = as_dict(decoded)
                     impacts[msg["side"]].append(msg)
             sides = {"analytic": summary["analytic"]["impacts"]}
-            if summary.get("engine"):
-                sides["rapier2d"] = summary["engine"]["impacts"]
+            for entry in summary.get("engines", []):
+                sides[entry["engine"]] = entry["run"]["impacts"]
             for side, records in sides.items():
                 got = impacts.get(side, [])
                 check(len(got) == len(records), f"{side}: {len(got)} impact messages, summary has {len(records)}")

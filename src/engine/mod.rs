@@ -7,15 +7,19 @@
 //! - `world`: the rapier world built from a scene, one adapter written once for both precisions;
 //! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
 //! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
-//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines.
+//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines;
+//! - [`box2d`] (feature `box2d`, on by default): the same scene in Box2D v3, driven by the same loop.
 //!
 //! Moving lines are kinematic bodies in rapier (`world`); every gap and relative velocity here is measured
 //! against the line where it is at that time and relative to its velocity.
 
+#[cfg(feature = "box2d")]
+pub mod box2d;
 pub(crate) mod contact;
 pub(crate) mod detect;
 pub(crate) mod run;
 pub(crate) mod screen;
+mod settings;
 pub(crate) mod shape;
 pub(crate) mod world;
 
@@ -25,6 +29,7 @@ use crate::model::EngineId;
 use crate::scene::{Precision, Scene};
 use crate::trace::{ContactHistory, EngineNote, FinalState, ImpactRecord};
 pub use detect::ImpactDetail;
+pub use settings::{EngineSettings, OwnSettings};
 pub use shape::CollisionShape;
 pub use world::{rapier_f32, rapier_f64};
 
@@ -126,8 +131,23 @@ pub struct EngineRun {
 /// Version of rapier2d the engine side is built against (kept in step with Cargo.toml by a test).
 pub const RAPIER_VERSION: &str = "0.36";
 
-/// The engines this build can run, in report order.
+/// The engines this build can run, in report order (Box2D with the cargo feature `box2d`, on by default).
+#[cfg(feature = "box2d")]
+pub const BUILT: &[EngineId] = &[EngineId::Rapier2d, EngineId::Box2d];
+/// The engines this build can run, in report order (built without the cargo feature `box2d`).
+#[cfg(not(feature = "box2d"))]
 pub const BUILT: &[EngineId] = &[EngineId::Rapier2d];
+
+/// The version of Box2D the `box2d` engine is (the snapshot `boxdd-sys` vendors).
+pub const BOX2D_VERSION: &str = "3.2";
+
+/// The version of the engine `id` as it is built here.
+pub fn version(id: EngineId) -> &'static str {
+    match id {
+        EngineId::Rapier2d => RAPIER_VERSION,
+        EngineId::Box2d => BOX2D_VERSION,
+    }
+}
 
 /// Runs the scene in engine `id` with the scene's `[engine]` settings.
 pub fn simulate(id: EngineId, scene: &Scene, options: &EngineOptions) -> EngineRun {
@@ -137,6 +157,10 @@ pub fn simulate(id: EngineId, scene: &Scene, options: &EngineOptions) -> EngineR
             Precision::F32 => run::run(world::rapier_f32::build(scene, options), scene, options),
             Precision::F64 => run::run(world::rapier_f64::build(scene, options), scene, options),
         },
+        #[cfg(feature = "box2d")]
+        EngineId::Box2d => box2d::simulate(scene, options),
+        #[cfg(not(feature = "box2d"))]
+        EngineId::Box2d => run::not_built(id, scene),
     };
     run.wall_seconds = start.elapsed().as_secs_f64();
     run

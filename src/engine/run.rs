@@ -35,6 +35,51 @@ pub trait Backend {
     fn take_notes(&mut self) -> Vec<EngineNote>;
 }
 
+/// A world that could not be built: the step loop stops at once with the reason.
+pub struct Unbuilt {
+    /// Why.
+    pub why: String,
+    /// The scene's initial state.
+    pub state: BodyState,
+    /// The collision shape that was asked for.
+    pub shape: CollisionShape,
+}
+
+impl Backend for Unbuilt {
+    fn step(&mut self) {}
+
+    fn state(&self) -> BodyState {
+        self.state
+    }
+
+    fn contact(&self, _: usize, _: &BodyState, _: &BodyState) -> StepContact {
+        StepContact::default()
+    }
+
+    fn failure(&self) -> Option<EngineStop> {
+        Some(EngineStop::Engine { message: self.why.clone() })
+    }
+
+    fn collision_shape(&self) -> &CollisionShape {
+        &self.shape
+    }
+
+    fn take_notes(&mut self) -> Vec<EngineNote> {
+        Vec::new()
+    }
+}
+
+/// The run of an engine this build does not have: no step, and the reason.
+#[cfg_attr(feature = "box2d", allow(dead_code))]
+pub fn not_built(id: crate::model::EngineId, scene: &Scene) -> EngineRun {
+    let unbuilt = Unbuilt {
+        why: format!("{id} is not built in (cargo feature `{id}`)"),
+        state: scene.initial,
+        shape: CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices),
+    };
+    run(unbuilt, scene, &EngineOptions::default())
+}
+
 fn finite(s: &BodyState) -> bool {
     s.position.coords.iter().all(|x| x.is_finite())
         && s.velocity.iter().all(|x| x.is_finite())

@@ -6,19 +6,18 @@ use std::path::Path;
 use toml_edit::{Array, DocumentMut, Item, Table, Value};
 
 use super::agreement::GateFileError;
-use super::deviations::band;
-use super::metric::Metric;
+use super::deviations::{band, RecordKey};
 use super::verdict::Verdict;
 
-/// What `--accept` changed, as `(scene, metric)`.
+/// What `--accept` changed.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Accepted {
     /// Records whose value or band changed.
-    pub updated: Vec<(String, Metric)>,
+    pub updated: Vec<RecordKey>,
     /// New records (their finding is empty until somebody writes it).
-    pub added: Vec<(String, Metric)>,
+    pub added: Vec<RecordKey>,
     /// Records removed because the metric now agrees.
-    pub removed: Vec<(String, Metric)>,
+    pub removed: Vec<RecordKey>,
     /// Records re-measured at the value they already had.
     pub unchanged: usize,
 }
@@ -41,37 +40,50 @@ fn set_keeping_decor(t: &mut Table, key: &str, mut v: Value) {
     t.insert(key, Item::Value(v));
 }
 
-/// Applies `verdicts` (those of the scenes being accepted) to the deviations text; returns the new text.
+/// The table `key` of `parent`, made (implicit, so that only its children are written) if it is not there.
+fn table<'a>(parent: &'a mut Table, key: &str, at: &str, path: &Path) -> Result<&'a mut Table, GateFileError> {
+    if !parent.contains_key(key) {
+        let mut t = Table::new();
+        t.set_implicit(true);
+        parent.insert(key, Item::Table(t));
+    }
+    parent[key]
+        .as_table_mut()
+        .ok_or_else(|| GateFileError { file: path.to_path_buf(), message: format!("`{at}`: expected a table") })
+}
+
+/// Removes the tables of `t` left without entries.
+fn prune(t: &mut Table) {
+    let empty: Vec<String> =
+        t.iter().filter(|(_, i)| i.as_table().is_some_and(|t| t.is_empty())).map(|(k, _)| k.to_string()).collect();
+    for k in empty {
+        t.remove(&k);
+    }
+}
+
+/// Applies `verdicts` (those of the scenes and engines being accepted) to the deviations text; returns the new
+/// text.
 pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Result<(String, Accepted), GateFileError> {
     let err = |message: String| GateFileError { file: path.to_path_buf(), message };
     let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| err(e.to_string().trim().to_string()))?;
-    let root = doc.as_table_mut();
-    if !root.contains_key("deviations") {
-        let mut t = Table::new();
-        t.set_implicit(true);
-        root.insert("deviations", Item::Table(t));
-    }
-    let all = root["deviations"].as_table_mut().ok_or_else(|| err("`deviations`: expected a table".into()))?;
+    let all = table(doc.as_table_mut(), "deviations", "deviations", path)?;
     let mut out = Accepted::default();
     for v in verdicts {
-        let key = (v.scene.clone(), v.metric);
+        let key = RecordKey::new(v.engine, &v.scene, v.metric);
         let name = v.metric.name();
+        let engine = v.engine.name();
         let agrees = v.measured.value <= v.agreement;
         if agrees {
-            if let Some(scene) = all.get_mut(&v.scene).and_then(Item::as_table_mut) {
+            let scene = all.get_mut(engine).and_then(Item::as_table_mut).and_then(|e| e.get_mut(&v.scene));
+            if let Some(scene) = scene.and_then(Item::as_table_mut) {
                 if scene.remove(name).is_some() {
                     out.removed.push(key);
                 }
             }
             continue;
         }
-        if !all.contains_key(&v.scene) {
-            let mut t = Table::new();
-            t.set_implicit(true);
-            all.insert(&v.scene, Item::Table(t));
-        }
-        let scene =
-            all[&v.scene].as_table_mut().ok_or_else(|| err(format!("`deviations.{}`: expected a table", v.scene)))?;
+        let at = format!("deviations.{engine}");
+        let scene = table(table(all, engine, &at, path)?, &v.scene, &format!("{at}.{}", v.scene), path)?;
         let measured = round4(v.measured.value);
         let [lo, hi] = band(v.metric, measured, margin);
         let band_value = Value::Array(Array::from_iter([round4(lo), round4(hi)]));
@@ -96,22 +108,27 @@ pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Res
             }
         }
     }
-    // Scenes left without records go too.
-    let empty: Vec<String> =
-        all.iter().filter(|(_, i)| i.as_table().is_some_and(|t| t.is_empty())).map(|(k, _)| k.to_string()).collect();
-    for k in empty {
-        all.remove(&k);
+    // Scenes and engines left without records go too.
+    for (_, e) in all.iter_mut() {
+        if let Some(t) = e.as_table_mut() {
+            prune(t);
+        }
     }
+    prune(all);
     Ok((doc.to_string(), out))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::gate::{Measurement, Status, Unit};
+    use crate::gate::{Measurement, Metric, Status, Unit};
+    use crate::model::EngineId;
+
+    const E: EngineId = EngineId::Rapier2d;
 
     fn verdict(scene: &str, metric: Metric, value: f64, agreement: f64) -> Verdict {
         Verdict {
+            engine: E,
             scene: scene.into(),
             metric,
             unit: Unit::Relative,
@@ -127,8 +144,8 @@ mod tests {
     #[test]
     fn accept_updates_adds_removes_and_keeps_comments_and_findings() {
         let text = "# header comment\n\n[findings.f]\ntext = \"why\" # kept\n\n# about this record\n\
-                    [deviations.a.lambda_h_rel]\nfinding = \"f\"\nmeasured = 0.3\nband = [0.285, 0.315]\n\n\
-                    [deviations.a.g_he]\nfinding = \"f\"\nmeasured = 0.1\nband = [0.095, 0.105]\n";
+                    [deviations.rapier2d.a.lambda_h_rel]\nfinding = \"f\"\nmeasured = 0.3\nband = [0.285, 0.315]\n\n\
+                    [deviations.rapier2d.a.g_he]\nfinding = \"f\"\nmeasured = 0.1\nband = [0.095, 0.105]\n";
         let vs = [
             verdict("a", Metric::LambdaHRel, 0.4, 0.02),  // updated
             verdict("a", Metric::GHe, 0.01, 0.02),        // agrees now: removed
@@ -136,17 +153,17 @@ mod tests {
         ];
         let (out, acc) = accept(text, Path::new("d.toml"), &vs, 0.05).unwrap();
         println!("{out}\n{acc:?}");
-        assert_eq!(acc.updated, vec![("a".to_string(), Metric::LambdaHRel)]);
-        assert_eq!(acc.removed, vec![("a".to_string(), Metric::GHe)]);
-        assert_eq!(acc.added, vec![("b".to_string(), Metric::ExtraImpacts)]);
+        assert_eq!(acc.updated, vec![RecordKey::new(E, "a", Metric::LambdaHRel)]);
+        assert_eq!(acc.removed, vec![RecordKey::new(E, "a", Metric::GHe)]);
+        assert_eq!(acc.added, vec![RecordKey::new(E, "b", Metric::ExtraImpacts)]);
         for kept in ["# header comment", "# about this record", "text = \"why\" # kept", "finding = \"f\""] {
             assert!(out.contains(kept), "{kept}");
         }
         let d = crate::gate::Deviations::parse(&out, Path::new("d.toml")).unwrap();
-        let r = d.record("a", Metric::LambdaHRel).unwrap();
+        let r = d.record(E, "a", Metric::LambdaHRel).unwrap();
         assert_eq!((r.measured, r.band), (0.4, [0.38, 0.42]));
-        assert!(d.record("a", Metric::GHe).is_none());
-        let b = d.record("b", Metric::ExtraImpacts).unwrap();
+        assert!(d.record(E, "a", Metric::GHe).is_none());
+        let b = d.record(E, "b", Metric::ExtraImpacts).unwrap();
         assert_eq!((b.finding.as_str(), b.band), ("", [2.0, 4.0]));
     }
 }

@@ -1,6 +1,6 @@
-//! Known deviations: for each (scene, metric) where the pinned engine is outside agreement, the value measured
-//! and the band it is held to (both written by `xcheck check --accept`), and the finding that explains it
-//! (written by people, kept by `--accept`).
+//! Known deviations: for each (engine, scene, metric) where a pinned engine is outside agreement, the value
+//! measured and the band it is held to (both written by `xcheck check --accept`), and the finding that explains
+//! it (written by people, kept by `--accept`). In the file: `[deviations.<engine>.<scene>.<metric>]`.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -9,6 +9,25 @@ use serde::{Deserialize, Serialize};
 
 use super::agreement::GateFileError;
 use super::metric::Metric;
+use crate::model::EngineId;
+
+/// What a record is of: one metric of one scene on one engine.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct RecordKey {
+    /// The engine.
+    pub engine: EngineId,
+    /// The scene's name.
+    pub scene: String,
+    /// The metric.
+    pub metric: Metric,
+}
+
+impl RecordKey {
+    /// The key of `metric` on `scene` in `engine`.
+    pub fn new(engine: EngineId, scene: &str, metric: Metric) -> RecordKey {
+        RecordKey { engine, scene: scene.to_string(), metric }
+    }
+}
 
 /// What differs and why, shared by every record it explains.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -19,6 +38,9 @@ pub struct Finding {
     /// An upstream issue or document, where one exists.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub upstream: Option<String>,
+    /// Where it sits in each engine's source (file and function), for the engines it applies to.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub source: BTreeMap<EngineId, String>,
 }
 
 /// One recorded deviation.
@@ -41,8 +63,8 @@ pub struct Deviations {
     pub file: PathBuf,
     /// The findings, keyed by the id records refer to.
     pub findings: BTreeMap<String, Finding>,
-    /// The recorded deviations, keyed by `(scene, metric)`.
-    pub records: BTreeMap<(String, Metric), Record>,
+    /// The recorded deviations.
+    pub records: BTreeMap<RecordKey, Record>,
 }
 
 #[derive(Deserialize)]
@@ -51,7 +73,7 @@ struct DeviationsFile {
     #[serde(default)]
     findings: BTreeMap<String, Finding>,
     #[serde(default)]
-    deviations: BTreeMap<String, BTreeMap<String, Record>>,
+    deviations: BTreeMap<String, BTreeMap<String, BTreeMap<String, Record>>>,
 }
 
 impl Deviations {
@@ -78,34 +100,43 @@ impl Deviations {
                 return Err(err(format!("`findings.{id}.text`: expected one line saying what differs and why")));
             }
         }
-        for (scene, metrics) in raw.deviations {
-            for (key, r) in metrics {
-                let at = format!("deviations.{scene}.{key}");
-                let m = key
-                    .parse::<Metric>()
-                    .map_err(|_| err(format!("`{at}`: not a metric; expected one of {}", Metric::NAMES.join(", "))))?;
-                let [lo, hi] = r.band;
-                if !(lo >= 0.0 && lo <= r.measured && r.measured <= hi) {
-                    return Err(err(format!(
-                        "`{at}.band` = [{lo}, {hi}]: expected 0 <= low <= measured ({}) <= high",
-                        r.measured
-                    )));
+        for (engine_name, scenes) in raw.deviations {
+            let engine: EngineId = engine_name.parse().map_err(|_| {
+                err(format!(
+                    "`deviations.{engine_name}`: not an engine; expected one of {} (records are \
+                     [deviations.<engine>.<scene>.<metric>])",
+                    EngineId::NAMES.join(", ")
+                ))
+            })?;
+            for (scene, metrics) in scenes {
+                for (key, r) in metrics {
+                    let at = format!("deviations.{engine}.{scene}.{key}");
+                    let m = key.parse::<Metric>().map_err(|_| {
+                        err(format!("`{at}`: not a metric; expected one of {}", Metric::NAMES.join(", ")))
+                    })?;
+                    let [lo, hi] = r.band;
+                    if !(lo >= 0.0 && lo <= r.measured && r.measured <= hi) {
+                        return Err(err(format!(
+                            "`{at}.band` = [{lo}, {hi}]: expected 0 <= low <= measured ({}) <= high",
+                            r.measured
+                        )));
+                    }
+                    if !r.finding.is_empty() && !out.findings.contains_key(&r.finding) {
+                        return Err(err(format!(
+                            "`{at}.finding` = \"{}\": no [findings.{}] in this file",
+                            r.finding, r.finding
+                        )));
+                    }
+                    out.records.insert(RecordKey::new(engine, &scene, m), r);
                 }
-                if !r.finding.is_empty() && !out.findings.contains_key(&r.finding) {
-                    return Err(err(format!(
-                        "`{at}.finding` = \"{}\": no [findings.{}] in this file",
-                        r.finding, r.finding
-                    )));
-                }
-                out.records.insert((scene.clone(), m), r);
             }
         }
         Ok(out)
     }
 
-    /// The record of `metric` on `scene`, if any.
-    pub fn record(&self, scene: &str, metric: Metric) -> Option<&Record> {
-        self.records.get(&(scene.to_string(), metric))
+    /// The record of `metric` on `scene` in `engine`, if any.
+    pub fn record(&self, engine: EngineId, scene: &str, metric: Metric) -> Option<&Record> {
+        self.records.get(&RecordKey::new(engine, scene, metric))
     }
 }
 

@@ -1,88 +1,46 @@
-//! `xcheck diff BEFORE AFTER`: two result folders (or two `summary.json` files) side by side, per scene and
-//! metric: what changed and which verdicts changed. For reviewing an engine upgrade or a scene's settings.
+//! `xcheck diff BEFORE AFTER`: two sets of verdicts side by side, per engine, scene and metric: what changed and
+//! which verdicts changed. For reviewing an engine upgrade, a scene's settings, or two engines of one run.
+//! (Reading the sets from result folders is the command's: [`crate::suite::DiffPlan`].)
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use serde::Deserialize;
-
+use super::deviations::RecordKey;
 use super::verdict::{Status, Verdict};
 use super::{Metric, Unit};
+use crate::model::EngineId;
 
-/// What `diff` reads of a summary.
-#[derive(Deserialize)]
-struct SummaryVerdicts {
-    scene: String,
-    #[serde(default)]
-    rapier_version: String,
-    #[serde(default)]
-    verdicts: Option<Vec<Verdict>>,
-}
-
-/// One side of a diff: the verdicts of every scene found.
+/// One side of a diff: the verdicts of every scene and engine found.
 #[derive(Clone, Debug, Default)]
 pub struct ResultSet {
     /// The folder or `summary.json` read.
     pub path: PathBuf,
-    /// The rapier version the summaries were written with (the last one read).
-    pub rapier_version: String,
-    /// Every verdict found, keyed by `(scene, metric)`.
-    pub verdicts: BTreeMap<(String, Metric), Verdict>,
+    /// Each engine's version, as the summaries say (the last one read).
+    pub versions: BTreeMap<EngineId, String>,
+    /// Every verdict found.
+    pub verdicts: BTreeMap<RecordKey, Verdict>,
     /// The scenes found, in the order read.
     pub scenes: Vec<String>,
 }
 
-/// Input that `diff` cannot read (exit 2).
-#[derive(Debug, thiserror::Error)]
-#[error("{path}: {message}")]
-pub struct DiffError {
-    /// The file or folder that cannot be read.
-    pub path: PathBuf,
-    /// What is wrong with it.
-    pub message: String,
-}
-
 impl ResultSet {
-    /// Reads `path`: a `summary.json`, or a folder whose `*/summary.json` are read.
-    pub fn load(path: &Path) -> Result<ResultSet, DiffError> {
-        let err = |p: &Path, m: String| DiffError { path: p.to_path_buf(), message: m };
-        let files: Vec<PathBuf> = if path.is_dir() {
-            let mut f: Vec<PathBuf> = std::fs::read_dir(path)
-                .map_err(|e| err(path, e.to_string()))?
-                .filter_map(|e| e.ok().map(|e| e.path().join("summary.json")))
-                .filter(|p| p.is_file())
-                .collect();
-            f.sort();
-            if f.is_empty() {
-                return Err(err(path, "no <scene>/summary.json in this folder".into()));
-            }
-            f
-        } else if path.is_file() {
-            vec![path.to_path_buf()]
-        } else {
-            return Err(err(path, "no such folder or summary.json".into()));
-        };
-        let mut set = ResultSet { path: path.to_path_buf(), ..ResultSet::default() };
-        for f in files {
-            let text = std::fs::read_to_string(&f).map_err(|e| err(&f, e.to_string()))?;
-            let s: SummaryVerdicts =
-                serde_json::from_str(&text).map_err(|e| err(&f, format!("not a summary.json: {e}")))?;
-            let vs = s.verdicts.ok_or_else(|| {
-                err(&f, "has no verdicts (written with --analytic-only, or without an agreement file)".into())
-            })?;
-            set.rapier_version = s.rapier_version;
-            set.scenes.push(s.scene);
-            for v in vs {
-                set.verdicts.insert((v.scene.clone(), v.metric), v);
-            }
+    /// Adds the verdicts of one summary (scene `scene`, its engines' versions and verdicts).
+    pub fn add(&mut self, scene: &str, versions: &[(EngineId, String)], verdicts: Vec<Verdict>) {
+        self.versions.extend(versions.iter().cloned());
+        for v in verdicts {
+            self.verdicts.insert(RecordKey::new(v.engine, &v.scene, v.metric), v);
         }
-        Ok(set)
+        self.scenes.push(scene.to_string());
     }
 }
 
-/// One (scene, metric) in both sets.
+/// One (engine, scene, metric) in both sets (with [`diff_engines`], the engine of each set).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Change {
+    /// The engine in the `before` set.
+    pub engine_before: EngineId,
+    /// The engine in the `after` set.
+    pub engine_after: EngineId,
     /// The scene's name.
     pub scene: String,
     /// The metric.
@@ -120,22 +78,36 @@ pub struct Diff {
     pub only_before: Vec<String>,
     /// Scenes in the `after` set only.
     pub only_after: Vec<String>,
-    /// (scene, metric) pairs compared.
+    /// (engine, scene, metric) triples compared.
     pub compared: usize,
 }
 
-/// Compares two result sets.
+/// Compares two result sets, each engine with itself.
 pub fn diff(before: &ResultSet, after: &ResultSet) -> Diff {
+    compare(before, after, |k| Some(k.clone()))
+}
+
+/// Compares engine `b` of the `before` set with engine `a` of the `after` set (two engines of one run: give the
+/// same folder twice), scene by scene and metric by metric.
+pub fn diff_engines(before: &ResultSet, b: EngineId, after: &ResultSet, a: EngineId) -> Diff {
+    compare(before, after, |k| (k.engine == b).then(|| RecordKey { engine: a, ..k.clone() }))
+}
+
+/// Compares each verdict of `before` with the one of `after` that `counterpart` names.
+fn compare(before: &ResultSet, after: &ResultSet, counterpart: impl Fn(&RecordKey) -> Option<RecordKey>) -> Diff {
     let mut d =
         Diff { before: before.path.display().to_string(), after: after.path.display().to_string(), ..Diff::default() };
     d.only_before = before.scenes.iter().filter(|s| !after.scenes.contains(s)).cloned().collect();
     d.only_after = after.scenes.iter().filter(|s| !before.scenes.contains(s)).cloned().collect();
     for (key, b) in &before.verdicts {
-        let Some(a) = after.verdicts.get(key) else { continue };
+        let Some(other) = counterpart(key) else { continue };
+        let Some(a) = after.verdicts.get(&other) else { continue };
         d.compared += 1;
         let c = Change {
-            scene: key.0.clone(),
-            metric: key.1,
+            engine_before: key.engine,
+            engine_after: other.engine,
+            scene: key.scene.clone(),
+            metric: key.metric,
             unit: a.unit,
             before: b.measured.value,
             after: a.measured.value,

@@ -18,7 +18,7 @@ pub(crate) mod metric;
 pub(crate) mod verdict;
 
 pub use agreement::{Agreement, GateFileError};
-pub use deviations::{Deviations, Finding, Record, BAND_MARGIN};
+pub use deviations::{Deviations, Finding, Record, RecordKey, BAND_MARGIN};
 pub use metric::{Measurement, Metric, Unit};
 pub use verdict::{evaluate, Status, Verdict};
 
@@ -37,13 +37,23 @@ impl Gate {
         Ok(Gate { agreement: Agreement::load(agreement)?, deviations: Deviations::load(deviations)? })
     }
 
-    /// Judges one scene's comparison.
-    pub fn evaluate(&self, scene: &str, c: &crate::compare::Comparison) -> Vec<Verdict> {
-        verdict::evaluate(scene, c, &self.agreement, &self.deviations)
+    /// Judges one engine's comparison on one scene.
+    pub fn evaluate(
+        &self,
+        engine: crate::model::EngineId,
+        scene: &str,
+        c: &crate::compare::Comparison,
+    ) -> Vec<Verdict> {
+        verdict::evaluate(engine, scene, c, &self.agreement, &self.deviations)
     }
 
-    /// Records whose finding is not written yet, as `(scene, metric)`.
-    pub fn undocumented(&self) -> Vec<(String, Metric)> {
+    /// Every engine's verdicts on a run, engine by engine.
+    pub fn judge(&self, r: &crate::sides::RunResult) -> Vec<Verdict> {
+        r.engines.iter().flat_map(|e| self.evaluate(e.engine, &r.scene.name, &e.comparison)).collect()
+    }
+
+    /// Records whose finding is not written yet.
+    pub fn undocumented(&self) -> Vec<RecordKey> {
         self.deviations.records.iter().filter(|(_, r)| r.finding.trim().is_empty()).map(|(k, _)| k.clone()).collect()
     }
 

@@ -6,6 +6,7 @@ use super::agreement::Agreement;
 use super::deviations::{Deviations, Record};
 use super::metric::{measure, Measurement, Metric, Unit};
 use crate::compare::Comparison;
+use crate::model::EngineId;
 
 named_enum! {
     /// What a metric's value says about the engine, from best to worst (a scene takes the worst of its metrics).
@@ -32,9 +33,11 @@ impl Status {
     }
 }
 
-/// One metric of one scene, judged.
+/// One metric of one scene on one engine, judged.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Verdict {
+    /// The engine judged.
+    pub engine: EngineId,
     /// The scene's name.
     pub scene: String,
     /// The metric judged.
@@ -96,17 +99,25 @@ pub fn judge(value: f64, agreement: f64, record: Option<&Record>) -> Status {
     }
 }
 
-/// Judges every metric of one scene's comparison.
-pub fn evaluate(scene: &str, c: &Comparison, agreement: &Agreement, deviations: &Deviations) -> Vec<Verdict> {
+/// Judges every metric of one engine's comparison on one scene: against the scene's agreement bounds (one set
+/// for every engine: they define agreement with exact mechanics) and the engine's own records.
+pub fn evaluate(
+    engine: EngineId,
+    scene: &str,
+    c: &Comparison,
+    agreement: &Agreement,
+    deviations: &Deviations,
+) -> Vec<Verdict> {
     measure(c, agreement.scope(scene))
         .into_iter()
         .map(|(metric, measured)| {
             let bound = agreement.bound(scene, metric);
-            let record = deviations.record(scene, metric);
+            let record = deviations.record(engine, scene, metric);
             // A metric that cannot be measured (NaN) is as far outside as it gets.
             let v = if measured.value.is_nan() { f64::INFINITY } else { measured.value };
             let status = judge(v, bound.bound, record);
             Verdict {
+                engine,
                 scene: scene.to_string(),
                 metric,
                 unit: metric.unit(),
@@ -156,9 +167,10 @@ mod tests {
         // The bouncing disk until 2 s: one impact (at sqrt(2 h / g) = 1.01 s; the next at 2.62 s).
         let mut scene = crate::scene::Scene::load(&root.join("reference/scenes/bouncing-disk.toml")).unwrap();
         (scene.name, scene.duration) = ("disk".into(), 2.0);
-        let c = run_scene(&scene, &RunOptions::default()).engines.remove(0).comparison;
+        let options = RunOptions { engines: vec![EngineId::Rapier2d], ..RunOptions::default() };
+        let c = run_scene(&scene, &options).engines.remove(0).comparison;
         let mut agreement = Agreement::load(&root.join("reference/agreement.toml")).unwrap();
-        let plain = evaluate("disk", &c, &agreement, &Deviations::default());
+        let plain = evaluate(EngineId::Rapier2d, "disk", &c, &agreement, &Deviations::default());
         for v in &plain {
             println!("{:<20} {:>12.4e}  bound {:.4e}  {}", v.metric.name(), v.measured.value, v.agreement, v.status);
             assert_eq!(v.agreement, agreement.bound("disk", v.metric).bound, "{}: its own bound", v.metric);
@@ -176,14 +188,14 @@ mod tests {
             ([0.25 * x, 0.5 * x], Status::Regressed),
         ] {
             let text = format!(
-                "[findings.f]\ntext = \"why\"\n[deviations.disk.impact_time]\nfinding = \"f\"\nmeasured = {:e}\n\
+                "[findings.f]\ntext = \"why\"\n[deviations.rapier2d.disk.impact_time]\nfinding = \"f\"\nmeasured = {:e}\n\
                  band = [{:e}, {:e}]\n",
                 0.5 * (band[0] + band[1]),
                 band[0],
                 band[1]
             );
             let deviations = Deviations::parse(&text, Path::new("deviations.toml")).unwrap();
-            let vs = evaluate("disk", &c, &agreement, &deviations);
+            let vs = evaluate(EngineId::Rapier2d, "disk", &c, &agreement, &deviations);
             let v = vs.iter().find(|v| v.metric == Metric::ImpactTime).unwrap();
             println!("band {band:?}: {}", v.status);
             assert_eq!((v.status, v.band, v.finding.as_deref()), (expected, Some(band), Some("f")));
@@ -192,7 +204,9 @@ mod tests {
             // Within agreement, the same record is stale: `improved`, whatever its band.
             let mut loose = agreement.clone();
             loose.default.get_mut(&Metric::ImpactTime).unwrap().bound = 2.0 * x;
-            let v = evaluate("disk", &c, &loose, &deviations).into_iter().find(|v| v.metric == Metric::ImpactTime);
+            let v = evaluate(EngineId::Rapier2d, "disk", &c, &loose, &deviations)
+                .into_iter()
+                .find(|v| v.metric == Metric::ImpactTime);
             assert_eq!(v.unwrap().status, Status::Improved);
         }
     }

@@ -8,4 +8,4 @@ pub(crate) mod shape;
 pub use contact::{delassus, ContactFrame};
 pub use line::{Line, LineAt, LineMotion};
 pub use proximity::{contact_frame, gap};
-pub use shape::{ParabolicArc, Shape};
+pub use shape::{convex_hull, ParabolicArc, Shape};

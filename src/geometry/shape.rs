@@ -243,6 +243,35 @@ pub fn is_strictly_convex_ccw(v: &[Point2<f64>]) -> bool {
     (turning - 2.0 * std::f64::consts::PI).abs() < 1e-6
 }
 
+/// The convex hull of `points`, counter-clockwise, without collinear or repeated points (Andrew's monotone
+/// chain): the outline of a compound whose pieces tile a convex polygon. Where an engine dropped a vertex that
+/// one piece shares with its neighbour, the union has a notch there that the hull bridges (area and moment are
+/// summed over the pieces, not taken from the hull).
+pub fn convex_hull(points: impl Iterator<Item = Point2<f64>>) -> Vec<Point2<f64>> {
+    let mut p: Vec<Point2<f64>> = points.collect();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let cross = |o: &Point2<f64>, a: &Point2<f64>, b: &Point2<f64>| (a - o).perp(&(b - o));
+    let mut hull: Vec<Point2<f64>> = Vec::with_capacity(2 * p.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &Point2<f64>>> =
+            if pass == 0 { Box::new(p.iter()) } else { Box::new(p.iter().rev()) };
+        for q in iter {
+            while hull.len() >= start + 2 && cross(&hull[hull.len() - 2], &hull[hull.len() - 1], q) <= 0.0 {
+                hull.pop();
+            }
+            hull.push(*q);
+        }
+        // The last point of each chain starts the other.
+        hull.pop();
+    }
+    hull
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,5 +7,7 @@ named_enum! {
     pub enum EngineId {
         /// rapier2d 0.36 (dimforge), in `f32` or `f64` as the scene's `engine.precision` says.
         Rapier2d = "rapier2d",
+        /// Box2D v3.2 (Erin Catto), through the crate `boxdd` 0.6; its solver is `f32`.
+        Box2d = "box2d",
     }
 }

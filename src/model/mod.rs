@@ -40,7 +40,10 @@ mod tests {
         println!("{e}");
         assert!(e.contains("unknown variant `hooke`, expected one of `newton`, `poisson`, `stronge`"), "{e}");
         assert_eq!(ContactMode::SlipNegative.to_string(), "slip-negative");
-        assert_eq!(Side::ALL, [Side::Analytic, Side::Reference, Side::Engine(EngineId::Rapier2d)]);
+        assert_eq!(
+            Side::ALL,
+            [Side::Analytic, Side::Reference, Side::Engine(EngineId::Rapier2d), Side::Engine(EngineId::Box2d)]
+        );
         for side in Side::ALL {
             assert_eq!(side.name().parse::<Side>(), Ok(side));
             assert_eq!(serde_json::to_string(&side).unwrap(), format!("\"{side}\""));

@@ -3,9 +3,18 @@
 use std::fmt::Write;
 
 use super::html::{esc, page};
-use super::text::printable;
+use super::text::{markdown_cell, printable};
 use super::words;
 use crate::gate::diff::{Change, Diff};
+
+/// The engine of a change: `rapier2d`, or `rapier2d -> box2d` when two engines are compared.
+fn engine(c: &Change) -> String {
+    if c.engine_before == c.engine_after {
+        c.engine_before.to_string()
+    } else {
+        format!("{} -> {}", c.engine_before, c.engine_after)
+    }
+}
 
 fn relative(c: &Change) -> String {
     if c.before.abs() > 0.0 {
@@ -15,15 +24,24 @@ fn relative(c: &Change) -> String {
     }
 }
 
+/// The headline: what was compared and how much changed.
+fn headline(d: &Diff) -> String {
+    format!(
+        "{} metrics compared, {} changed, {} verdicts changed",
+        d.compared,
+        d.changes.len(),
+        d.verdict_changes().count()
+    )
+}
+
 /// Terminal text: verdict changes first, then every changed value.
 pub fn text(d: &Diff) -> String {
-    let mut s =
-        format!("diff {} -> {}: {} metrics compared, {} changed", d.before, d.after, d.compared, d.changes.len());
-    let _ = writeln!(s, ", {} verdicts changed", d.verdict_changes().count());
+    let mut s = format!("diff {} -> {}: {}\n", printable(&d.before), printable(&d.after), headline(d));
     for c in d.verdict_changes() {
         let _ = writeln!(
             s,
-            "  verdict  {}: {}: {} -> {} ({} -> {})",
+            "  verdict  {} {}: {}: {} -> {} ({} -> {})",
+            engine(c),
             printable(&c.scene),
             c.metric,
             words::status(c.status_before),
@@ -35,7 +53,8 @@ pub fn text(d: &Diff) -> String {
     for c in d.changes.iter().filter(|c| c.status_before == c.status_after) {
         let _ = writeln!(
             s,
-            "  value    {}: {}: {} -> {} ({}), still {}",
+            "  value    {} {}: {}: {} -> {} ({}), still {}",
+            engine(c),
             printable(&c.scene),
             c.metric,
             words::value(c.unit, c.before),
@@ -45,7 +64,7 @@ pub fn text(d: &Diff) -> String {
         );
     }
     for (sc, set) in d.only_in() {
-        let _ = writeln!(s, "  scene {sc} only in {set}");
+        let _ = writeln!(s, "  scene {} only in {}", printable(sc), printable(set));
     }
     s
 }
@@ -53,33 +72,34 @@ pub fn text(d: &Diff) -> String {
 /// A Markdown table of the changes.
 pub fn markdown(d: &Diff) -> String {
     let mut s = format!(
-        "### xcheck diff\n\n`{}` -> `{}`: {} metrics compared, {} changed, {} verdicts changed.\n\n",
-        d.before,
-        d.after,
-        d.compared,
-        d.changes.len(),
-        d.verdict_changes().count()
+        "### xcheck diff\n\n`{}` -> `{}`: {}.\n\n",
+        markdown_cell(&d.before),
+        markdown_cell(&d.after),
+        headline(d)
     );
     if !d.changes.is_empty() {
-        s.push_str("| scene | metric | before | after | change | verdict before | verdict after |\n|---|---|---:|---:|---:|---|---|\n");
+        s.push_str(
+            "| engine | scene | metric | before | after | change | verdict before | verdict after |\n\
+             |---|---|---|---:|---:|---:|---|---|\n",
+        );
         for c in &d.changes {
+            let bold = if c.status_before != c.status_after { "**" } else { "" };
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {}{}{} |",
-                printable(&c.scene),
+                "| {} | {} | {} | {} | {} | {} | {} | {bold}{}{bold} |",
+                engine(c),
+                markdown_cell(&c.scene),
                 c.metric,
                 words::value(c.unit, c.before),
                 words::value(c.unit, c.after),
                 relative(c),
                 words::status(c.status_before),
-                if c.status_before != c.status_after { "**" } else { "" },
-                words::status(c.status_after),
-                if c.status_before != c.status_after { "**" } else { "" }
+                words::status(c.status_after)
             );
         }
     }
     for (sc, set) in d.only_in() {
-        let _ = writeln!(s, "- scene {sc} only in `{set}`");
+        let _ = writeln!(s, "- scene {} only in `{}`", markdown_cell(sc), markdown_cell(set));
     }
     s
 }
@@ -87,20 +107,19 @@ pub fn markdown(d: &Diff) -> String {
 /// A self-contained HTML page of the changes.
 pub fn html(d: &Diff) -> String {
     let mut b = format!(
-        "<h1>xcheck diff</h1>\n<p><code>{}</code> &#8594; <code>{}</code>: {} metrics compared, {} changed, {} verdicts \
-         changed.</p>\n<table>\n<tr><th class=\"l\">scene</th><th class=\"l\">metric</th><th>before</th><th>after</th>\
-         <th>change</th><th class=\"l\">verdict before</th><th class=\"l\">verdict after</th></tr>\n",
+        "<h1>xcheck diff</h1>\n<p><code>{}</code> &#8594; <code>{}</code>: {}.</p>\n<table>\n<tr><th class=\"l\">engine</th>\
+         <th class=\"l\">scene</th><th class=\"l\">metric</th><th>before</th><th>after</th><th>change</th>\
+         <th class=\"l\">verdict before</th><th class=\"l\">verdict after</th></tr>\n",
         esc(&d.before),
         esc(&d.after),
-        d.compared,
-        d.changes.len(),
-        d.verdict_changes().count()
+        esc(&headline(d))
     );
     for c in &d.changes {
         let _ = writeln!(
             b,
-            "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td>\
+            "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td>\
              <td class=\"l {}\">{}</td><td class=\"l {}\">{}</td></tr>",
+            esc(&engine(c)),
             esc(&c.scene),
             c.metric,
             esc(&words::value(c.unit, c.before)),

@@ -7,12 +7,18 @@ use std::fmt::Write;
 use super::text::xml;
 use super::words;
 use crate::gate::{Gate, Status, Verdict};
+use crate::model::EngineId;
 
 /// JUnit XML of all verdicts: failing verdicts are failures, known deviations pass with their finding in
 /// `system-out`, and undocumented records fail in a `records` suite.
 pub fn junit(verdicts: &[Verdict], gate: &Gate) -> String {
-    let mut scenes: Vec<&str> = verdicts.iter().map(|v| v.scene.as_str()).collect();
-    scenes.dedup();
+    // One suite per engine and scene, in the verdicts' order.
+    let mut suites: Vec<(EngineId, &str)> = Vec::new();
+    for v in verdicts {
+        if suites.last() != Some(&(v.engine, v.scene.as_str())) {
+            suites.push((v.engine, v.scene.as_str()));
+        }
+    }
     let undocumented = gate.undocumented();
     let failures = verdicts.iter().filter(|v| v.status.fails()).count() + undocumented.len();
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -21,12 +27,13 @@ pub fn junit(verdicts: &[Verdict], gate: &Gate) -> String {
         "<testsuites name=\"xcheck\" tests=\"{}\" failures=\"{failures}\">",
         verdicts.len() + undocumented.len()
     );
-    for scene in scenes {
-        let vs: Vec<&Verdict> = verdicts.iter().filter(|v| v.scene == scene).collect();
+    for (engine, scene) in suites {
+        let vs: Vec<&Verdict> = verdicts.iter().filter(|v| v.engine == engine && v.scene == scene).collect();
         let f = vs.iter().filter(|v| v.status.fails()).count();
-        let _ = writeln!(s, "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{f}\">", xml(scene), vs.len());
+        let name = format!("{engine}.{scene}");
+        let _ = writeln!(s, "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{f}\">", xml(&name), vs.len());
         for v in vs {
-            let _ = write!(s, "    <testcase classname=\"xcheck.{}\" name=\"{}\" time=\"0\"", xml(scene), v.metric);
+            let _ = write!(s, "    <testcase classname=\"xcheck.{}\" name=\"{}\" time=\"0\"", xml(&name), v.metric);
             if v.status.fails() {
                 let msg = format!("{}: {}", words::status(v.status), words::advice(v));
                 let _ = writeln!(s, ">\n      <failure message=\"{}\"/>\n    </testcase>", xml(&msg));
@@ -46,12 +53,14 @@ pub fn junit(verdicts: &[Verdict], gate: &Gate) -> String {
     }
     if !undocumented.is_empty() {
         let _ = writeln!(s, "  <testsuite name=\"records\" tests=\"{0}\" failures=\"{0}\">", undocumented.len());
-        for (scene, metric) in &undocumented {
+        for k in &undocumented {
             let _ = writeln!(
                 s,
-                "    <testcase classname=\"xcheck.records\" name=\"{}.{metric}\" time=\"0\">\n      <failure \
+                "    <testcase classname=\"xcheck.records\" name=\"{}.{}.{}\" time=\"0\">\n      <failure \
                  message=\"recorded deviation without a finding\"/>\n    </testcase>",
-                xml(scene)
+                k.engine,
+                xml(&k.scene),
+                k.metric
             );
         }
         let _ = writeln!(s, "  </testsuite>");

@@ -4,7 +4,8 @@ use std::fmt::Write;
 
 use super::text::markdown_cell;
 use super::words;
-use crate::gate::{Deviations, Gate, Metric, Status, Verdict};
+use crate::gate::{Deviations, Gate, RecordKey, Status, Verdict};
+use crate::model::EngineId;
 
 /// Markdown: a headline, then every verdict that is not plain agreement (failures first), then the counts.
 pub fn markdown(verdicts: &[Verdict], gate: &Gate) -> String {
@@ -18,11 +19,15 @@ pub fn markdown(verdicts: &[Verdict], gate: &Gate) -> String {
     let mut shown: Vec<&Verdict> = verdicts.iter().filter(|v| v.status != Status::Agrees).collect();
     shown.sort_by_key(|v| std::cmp::Reverse(v.status));
     if !shown.is_empty() {
-        s.push_str("| scene | metric | value | agreement | recorded band | verdict | finding |\n|---|---|---:|---:|---:|---|---|\n");
+        s.push_str(
+            "| engine | scene | metric | value | agreement | recorded band | verdict | finding |\n\
+             |---|---|---|---:|---:|---:|---|---|\n",
+        );
         for v in shown {
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                v.engine,
                 markdown_cell(&v.scene),
                 v.metric,
                 words::value(v.unit, v.measured.value),
@@ -39,28 +44,40 @@ pub fn markdown(verdicts: &[Verdict], gate: &Gate) -> String {
     }
     let agree = verdicts.iter().filter(|v| v.status == Status::Agrees).count();
     let _ = writeln!(s, "\n{agree} metrics agree with exact mechanics (not listed).");
-    for (scene, metric) in gate.undocumented() {
-        let _ = writeln!(s, "- **undocumented**: {scene} / {metric}: the recorded deviation has no finding");
+    for k in gate.undocumented() {
+        let _ = writeln!(
+            s,
+            "- **undocumented**: {} / {} / {}: the recorded deviation has no finding",
+            k.engine,
+            markdown_cell(&k.scene),
+            k.metric
+        );
     }
     s
 }
 
-/// The findings of a deviations file as a Markdown list, one item per finding with the scenes and metrics it
-/// explains (README's "What the comparison shows" is this list, checked by a test).
+/// The findings of a deviations file as a Markdown list, one item per finding with the engines, scenes and
+/// records it explains (docs/verdicts.md's list is this, checked by a test).
 pub fn findings_markdown(d: &Deviations) -> String {
     let mut s = String::new();
     for (id, f) in &d.findings {
-        let records: Vec<&(String, Metric)> =
-            d.records.iter().filter(|(_, r)| &r.finding == id).map(|(k, _)| k).collect();
-        let mut scenes: Vec<&str> = records.iter().map(|(s, _)| s.as_str()).collect();
-        scenes.dedup();
+        let records: Vec<&RecordKey> = d.records.iter().filter(|(_, r)| &r.finding == id).map(|(k, _)| k).collect();
+        let mut per_engine: Vec<String> = Vec::new();
+        for engine in EngineId::ALL {
+            let mut scenes: Vec<&str> =
+                records.iter().filter(|k| k.engine == engine).map(|k| k.scene.as_str()).collect();
+            scenes.dedup();
+            if !scenes.is_empty() {
+                per_engine.push(format!("{engine}: {}", scenes.join(", ")));
+            }
+        }
         let _ = writeln!(
             s,
-            "- **{id}**: {}{} *({} records in {})*",
+            "- **{id}**: {}{} *({} records; {})*",
             f.text,
             f.upstream.as_ref().map_or(String::new(), |u| format!(" Upstream: {u}.")),
             records.len(),
-            scenes.join(", ")
+            per_engine.join("; ")
         );
     }
     s

@@ -89,6 +89,12 @@ impl fmt::Display for EngineStop {
                 write!(f, "the engine removed {bodies} bodies and {colliders} colliders (non-finite state)")
             }
             EngineStop::NonFinite => f.write_str("non-finite body state"),
+            EngineStop::LeftSegment { line, length } => write!(
+                f,
+                "the body reached the end of the {length:.1} m segment standing for line '{}'",
+                super::printable(line)
+            ),
+            EngineStop::Engine { message } => f.write_str(&super::printable(message)),
         }
     }
 }
@@ -103,6 +109,24 @@ impl fmt::Display for EngineNote {
             EngineNote::PolygonCollapsed { radius } => {
                 write!(f, "collision polygon collapsed at this precision: replaced by a ball of radius {radius:e}")
             }
+            EngineNote::HullDroppedVertices { kept, of } => write!(
+                f,
+                "the engine's hull builder kept {kept} of the polygon's {of} vertices (Box2D welds points closer \
+                 than its linear slop and drops points within it of their neighbours' chord)"
+            ),
+            EngineNote::FanDroppedVertices { dropped, of, pieces } => write!(
+                f,
+                "the engine's hull builder cannot hold {dropped} of the polygon's {of} vertices: the collision \
+                 shape is the {pieces} fan pieces without them"
+            ),
+            EngineNote::ShapeRefused { shape, error, instead } => {
+                write!(f, "the engine refused the {shape}: {}; {instead} stands for it", super::printable(error))
+            }
+            EngineNote::ContactSoftnessCapped { asked, cap } => write!(
+                f,
+                "the engine caps the contact stiffness at {cap} Hz (an eighth of the sub-step rate): the contacts \
+                 are softer than the {asked} Hz asked"
+            ),
             EngineNote::MassNotNormal { mass, inertia } => {
                 write!(f, "mass {mass} kg or inertia {inertia} kg m^2 is not a normal number at this precision")
             }

@@ -46,19 +46,22 @@ fn truncate(s: &str, n: usize) -> String {
     }
 }
 
-/// The engine beside its like-for-like reference, one row per paired impact, then the unpaired ones.
+/// Each engine beside its like-for-like reference.
 pub fn side_by_side(r: &crate::sides::RunResult) -> String {
-    let Some(side) = r.engines.first() else { return String::new() };
+    r.engines.iter().map(|side| engine_beside_reference(r, side)).collect()
+}
+
+/// One engine beside its like-for-like reference, one row per paired impact, then the unpaired ones.
+fn engine_beside_reference(r: &crate::sides::RunResult, side: &crate::sides::EngineSide) -> String {
     let (engine, cmp) = (&side.run, &side.comparison);
     let reference = &r.reference;
     let mut s = String::new();
     let law = &cmp.reference;
     let _ = writeln!(
         s,
-        "  engine (rapier2d {:?}, dt {} s, {} iterations) vs reference ({} law, {} friction):",
-        r.scene.engine.precision,
-        r.scene.engine.dt,
-        r.scene.engine.solver_iterations,
+        "  {} ({}) vs reference ({} law, {} friction):",
+        side.engine,
+        super::words::settings(&crate::engine::EngineSettings::of(side.engine, &r.scene)),
         law.law.name(),
         law.friction.name()
     );

@@ -8,22 +8,30 @@ use super::number::num as fmt_num;
 use super::text::printable;
 use super::words;
 use crate::gate::{Gate, Status, Verdict};
+use crate::model::EngineId;
 use crate::sides::RunResult;
 use crate::trace::{ContactHistory, ContactMode};
 
-/// One line for a scene: name, law / friction, impacts exact / engine, verdict and largest deviation.
+/// The lines of a scene: its name, law / friction and exact impacts, then one line per engine with its impacts,
+/// verdict and largest deviation (`verdicts`: every engine's), no newline after the last.
 pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize) -> String {
     let law = format!("{} / {}", r.scene.contact.law.name(), r.scene.contact.friction.name());
-    let impacts = match r.engines.first() {
-        Some(e) => format!("{:>3} / {:<3}", r.analytic.impacts.len(), e.run.impacts.len()),
-        None => format!("{:>3} / -  ", r.analytic.impacts.len()),
-    };
-    let verdict = match verdicts {
-        Some(vs) => words::verdict_line(vs),
-        None if r.engines.is_empty() => "exact side only".into(),
-        None => "no agreement file: not judged".into(),
-    };
-    format!("{:<name_width$}  {:<22} impacts {impacts}  {verdict}", printable(&r.scene.name), law)
+    let mut s =
+        format!("{:<name_width$}  {:<22} exact {:>3} impacts", printable(&r.scene.name), law, r.analytic.impacts.len());
+    if r.engines.is_empty() {
+        s.push_str("  (exact side only)");
+    }
+    for e in &r.engines {
+        let verdict = match verdicts {
+            Some(vs) => {
+                let mine: Vec<Verdict> = vs.iter().filter(|v| v.engine == e.engine).cloned().collect();
+                words::verdict_line(&mine)
+            }
+            None => "no agreement file: not judged".into(),
+        };
+        let _ = write!(s, "\n    {:<9} {:>3} impacts  {verdict}", e.engine.name(), e.run.impacts.len());
+    }
+    s
 }
 
 /// When contact first sticks on any obstacle (a stop, rolling, or sticking from the moment it closes), if it
@@ -79,21 +87,25 @@ pub fn failures(verdicts: &[Verdict], gate: &Gate) -> String {
     for v in verdicts.iter().filter(|v| v.status.fails()) {
         let _ = writeln!(
             s,
-            "{} {}: {}: {}",
+            "{} {} {}: {}: {}",
             words::status(v.status).to_uppercase(),
+            v.engine,
             printable(&v.scene),
             v.metric,
             words::advice(v)
         );
     }
     let undocumented = gate.undocumented();
-    let mut scenes: Vec<&str> = undocumented.iter().map(|(s, _)| s.as_str()).collect();
-    scenes.dedup();
-    for scene in scenes {
-        let metrics: Vec<&str> = undocumented.iter().filter(|(s, _)| s == scene).map(|(_, m)| m.name()).collect();
+    let mut groups: Vec<(EngineId, &str)> = undocumented.iter().map(|k| (k.engine, k.scene.as_str())).collect();
+    groups.dedup();
+    for (engine, scene) in groups {
+        let metrics: Vec<&str> =
+            undocumented.iter().filter(|k| k.engine == engine && k.scene == scene).map(|k| k.metric.name()).collect();
+        let scene = printable(scene);
         let _ = writeln!(
             s,
-            "UNDOCUMENTED {scene}: {}: recorded without a finding: name one in {} ([deviations.{scene}.<metric>] finding)",
+            "UNDOCUMENTED {engine} {scene}: {}: recorded without a finding: name one in {} \
+             ([deviations.{engine}.{scene}.<metric>] finding)",
             metrics.join(", "),
             gate.deviations.file.display()
         );
@@ -103,8 +115,8 @@ pub fn failures(verdicts: &[Verdict], gate: &Gate) -> String {
 
 /// What `--accept` changed.
 pub fn accepted_text(a: &crate::gate::accept::Accepted, scenes: usize, path: &std::path::Path) -> String {
-    let list = |v: &[(String, crate::gate::Metric)]| {
-        v.iter().map(|(s, m)| format!("{}/{m}", printable(s))).collect::<Vec<_>>().join(", ")
+    let list = |v: &[crate::gate::RecordKey]| {
+        v.iter().map(|k| format!("{}/{}/{}", k.engine, printable(&k.scene), k.metric)).collect::<Vec<_>>().join(", ")
     };
     let mut text = format!(
         "accepted {scenes} scenes into {}: {} records updated, {} added, {} removed, {} unchanged\n",

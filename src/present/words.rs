@@ -173,6 +173,28 @@ pub fn advice(v: &Verdict) -> String {
     }
 }
 
+/// An engine's settings in short: "f64, dt 1 ms, 8 iterations, 64 arc points".
+pub fn settings(s: &crate::engine::EngineSettings) -> String {
+    use crate::engine::OwnSettings;
+    let shared = format!("dt {} s, {} arc points", num(s.dt), s.polygon_vertices);
+    match &s.own {
+        OwnSettings::Rapier2d { precision, solver_iterations, ccd, static_contact_natural_frequency, .. } => format!(
+            "{:?}, {shared}, {solver_iterations} iterations, contacts {} Hz{}",
+            precision,
+            num(*static_contact_natural_frequency),
+            if *ccd { ", ccd" } else { "" }
+        ),
+        OwnSettings::Box2d { file, ccd } => format!(
+            "f32, {shared}, {} substeps, contacts {} Hz, damping {}, push-out {} m/s{}",
+            file.substeps,
+            num(file.contact_hertz),
+            num(file.damping_ratio),
+            num(file.push_out_speed),
+            if *ccd { ", bullet" } else { "" }
+        ),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

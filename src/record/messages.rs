@@ -149,26 +149,26 @@ impl Difference {
     }
 }
 
-/// `xcheck.Contact`: one obstacle's persistent contact at one instant (the summary's contact samples), the
-/// forces in f32 ([`plotted`]).
-#[derive(Clone, Debug, PartialEq, Encode)]
-pub struct Contact<'a> {
+/// `xcheck.Contact`: every obstacle's persistent contact at one instant (the summary's contact samples of that
+/// time), one entry per obstacle in scene order, NaN for an obstacle not in contact then; the forces in f32
+/// ([`plotted`]). One message per instant, so that a viewer showing a topic's latest message after a seek has
+/// every line's value (`normal_force[1]` is line 1's).
+#[derive(Clone, Debug, Default, PartialEq, Encode)]
+pub struct Contact {
     /// Log time: the simulated time.
     pub timestamp: Timestamp,
-    /// `analytic`, `reference` or `engine`.
-    pub side: &'a str,
-    /// The obstacle's name.
-    pub obstacle: &'a str,
-    /// The obstacle's index in the scene's list.
-    pub obstacle_index: u32,
-    /// Normal force (N).
-    pub normal_force: f32,
-    /// Friction force along the line's direction (N).
-    pub tangential_force: f32,
-    /// Slip velocity relative to the line (m/s).
-    pub slip_velocity: f32,
-    /// Cumulative friction work on this obstacle (J).
-    pub friction_work: f32,
+    /// `analytic`, `reference` or the engine's name.
+    pub side: String,
+    /// The obstacles' names, in scene order.
+    pub obstacles: Vec<String>,
+    /// Normal force on each obstacle (N).
+    pub normal_force: Vec<f32>,
+    /// Friction force along each line's direction (N).
+    pub tangential_force: Vec<f32>,
+    /// Slip velocity relative to each line (m/s).
+    pub slip_velocity: Vec<f32>,
+    /// Cumulative friction work on each obstacle (J).
+    pub friction_work: Vec<f32>,
 }
 
 /// `xcheck.Impact`: one impact of one side, with the keys of the summary's impact records. An `Option` is a

@@ -13,6 +13,7 @@ use foxglove::messages::{
 
 use super::messages::{about_z, timestamp, xy};
 use crate::engine::CollisionShape;
+use crate::geometry::convex_hull;
 use crate::geometry::{Line, Shape};
 use crate::model::Side;
 use crate::present::side_rgb;
@@ -49,6 +50,7 @@ pub fn engine_outline(shape: &CollisionShape) -> Vec<Point2<f64>> {
             vec![Point2::new(-hx, -hy), Point2::new(*hx, -hy), Point2::new(*hx, *hy), Point2::new(-hx, *hy)]
         }
         CollisionShape::Polygon { vertices } => vertices.clone(),
+        CollisionShape::Compound { pieces } => convex_hull(pieces.iter().flatten().copied()),
     }
 }
 

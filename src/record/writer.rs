@@ -218,6 +218,8 @@ struct Side<'a> {
     next_transition: usize,
     /// An engine's reference at each of its samples (empty for an exact side).
     on_grid: &'a [StateSample],
+    /// The contact message, reused: one entry per obstacle.
+    contact_message: messages::Contact,
 }
 
 impl Side<'_> {
@@ -321,6 +323,21 @@ fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, opti
         next_contact: 0,
         next_transition: 0,
         on_grid: &[],
+        contact_message: contact_message(kind, scene),
+    }
+}
+
+/// An empty contact message of `side` with one entry per obstacle of `scene`.
+fn contact_message(side: RunSide, scene: &Scene) -> messages::Contact {
+    let n = scene.obstacles.len();
+    messages::Contact {
+        side: side.name().to_string(),
+        obstacles: scene.obstacles.iter().map(|l| l.name.clone()).collect(),
+        normal_force: vec![f32::NAN; n],
+        tangential_force: vec![f32::NAN; n],
+        slip_velocity: vec![f32::NAN; n],
+        friction_work: vec![f32::NAN; n],
+        ..messages::Contact::default()
     }
 }
 
@@ -369,6 +386,7 @@ impl<'a> Log<'a> {
                 next_contact: 0,
                 next_transition: 0,
                 on_grid: &engine.comparison.reference_on_engine_grid,
+                contact_message: contact_message(kind, scene),
             });
         }
         let size = scene.body.shape.bounding_radius();
@@ -586,25 +604,25 @@ impl<'a> Log<'a> {
         Ok(())
     }
 
-    /// One persistent-contact sample on `/<side>/contact`.
+    /// The persistent-contact samples of one instant on `/<side>/contact`, every obstacle in one message.
     fn contact_sample(&mut self, out: &mut Out, i: usize) -> Result<(), McapError> {
-        let scene = self.scene;
         let side = &mut self.sides[i];
-        let s = &side.contact[side.next_contact];
-        side.next_contact += 1;
-        let ns = time_ns(s.t);
+        let t = side.contact[side.next_contact].t;
+        let msg = &mut side.contact_message;
+        msg.timestamp = timestamp(time_ns(t));
+        for v in [&mut msg.normal_force, &mut msg.tangential_force, &mut msg.slip_velocity, &mut msg.friction_work] {
+            v.iter_mut().for_each(|x| *x = f32::NAN);
+        }
+        while let Some(s) = side.contact.get(side.next_contact).filter(|s| s.t == t) {
+            let k = s.obstacle_index;
+            msg.normal_force[k] = plotted(s.normal_force);
+            msg.tangential_force[k] = plotted(s.tangential_force);
+            msg.slip_velocity[k] = plotted(s.slip_velocity);
+            msg.friction_work[k] = plotted(s.friction_work);
+            side.next_contact += 1;
+        }
         if let Some(ch) = side.ch.contact {
-            let msg = messages::Contact {
-                timestamp: timestamp(ns),
-                side: side.name(),
-                obstacle: &scene.obstacles[s.obstacle_index].name,
-                obstacle_index: s.obstacle_index as u32,
-                normal_force: plotted(s.normal_force),
-                tangential_force: plotted(s.tangential_force),
-                slip_velocity: plotted(s.slip_velocity),
-                friction_work: plotted(s.friction_work),
-            };
-            out.write(ch, ns, &msg)?;
+            out.write(ch, time_ns(t), &side.contact_message)?;
         }
         Ok(())
     }
@@ -692,7 +710,9 @@ fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap
         m.insert(k.to_string(), v);
     };
     put("harness_version", env!("CARGO_PKG_VERSION").into());
-    put("rapier_version", crate::engine::RAPIER_VERSION.into());
+    for e in &r.engines {
+        put(&format!("{}.version", e.engine), crate::engine::version(e.engine).into());
+    }
     put("foxglove_sdk_version", messages::FOXGLOVE_SDK_VERSION.into());
     put("scene", sc.name.clone());
     put("scene_description", sc.description.clone());

@@ -3,7 +3,7 @@
 //! contact phases as markers in a panel of their own (an impulse is not a force); and with a vibrating platform,
 //! the friction work of every platform cycle.
 
-use super::figure::{Figure, Mark, Series, Style};
+use super::figure::{engine_line, engine_marker, engines_key, Figure, Mark, Series, Style};
 use crate::model::EngineId;
 use crate::sides::RunResult;
 use crate::trace::{ContactHistory, ContactSample, ImpactRecord};
@@ -68,25 +68,25 @@ impl Run {
     fn label(self, obstacle: &str) -> String {
         match self {
             Run::Exact => format!("exact, {obstacle}"),
-            Run::Engine(_) => format!("engine, {obstacle}"),
+            Run::Engine(id) => format!("{id}, {obstacle}"),
         }
     }
     fn style(self, i: usize) -> Style {
         match self {
             Run::Exact => Style::ExactOn(i),
-            Run::Engine(_) => Style::EngineOn(i),
+            Run::Engine(id) => Style::EngineOn(id, i),
         }
     }
     fn line(self) -> Mark {
         match self {
             Run::Exact => Mark::Line,
-            Run::Engine(_) => Mark::Dashed,
+            Run::Engine(id) => engine_line(id),
         }
     }
     fn marker(self) -> Mark {
         match self {
             Run::Exact => Mark::Points,
-            Run::Engine(_) => Mark::Crosses,
+            Run::Engine(id) => engine_marker(id),
         }
     }
 }
@@ -98,8 +98,15 @@ fn histories(r: &RunResult) -> Vec<(Run, &ContactHistory)> {
     out
 }
 
+/// The caption's key to the engines' markers: "crosses: rapier2d; triangles: box2d".
+fn markers_key(r: &RunResult) -> String {
+    let word = |m: Mark| if m == Mark::Triangles { "triangles" } else { "crosses" };
+    r.engines.iter().map(|e| format!("{}: {}", word(engine_marker(e.engine)), e.engine)).collect::<Vec<_>>().join("; ")
+}
+
 /// The contact figures of a scene, if either side was ever in persistent contact.
 pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
+    let engines: Vec<EngineId> = r.engines.iter().map(|e| e.engine).collect();
     if histories(r).iter().all(|(_, h)| h.samples.is_empty()) {
         return Vec::new();
     }
@@ -152,8 +159,9 @@ pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
             }
         }
         f.caption = format!(
-            "Solid: the exact reference (Newton + Coulomb); dashed: rapier2d; one curve per contact interval \
-             (a gap is the contact open). {caption}"
+            "Solid: the exact reference (Newton + Coulomb); {}; one curve per contact interval (a gap is the \
+             contact open). {caption}",
+            engines_key(&engines)
         );
         out.push(f);
     }
@@ -188,7 +196,8 @@ fn impact_impulses(r: &RunResult) -> Option<Figure> {
     }
     let windowed = r.engines.iter().any(|e| e.run.impacts.iter().any(super::observations::windowed));
     f.caption = format!(
-        "Circles: the exact reference's impacts; crosses: the engine's. {}",
+        "Circles: the exact reference's impacts; {}. {}",
+        markers_key(r),
         if windowed {
             format!(
                 "An engine impact whose window reached {} steps is booked as that whole window's impulse (persistent \
@@ -224,8 +233,8 @@ fn cycle_work(r: &RunResult) -> Option<Figure> {
         };
         let total = series(&|w| w.work[k].iter().sum());
         let (label, style) = match run {
-            Run::Exact => ("exact, all contacts", Style::Paper),
-            Run::Engine(_) => ("engine, all contacts", Style::Law(2)),
+            Run::Exact => ("exact, all contacts".to_string(), Style::Paper),
+            Run::Engine(id) => (format!("{id}, all contacts"), Style::engine(id)),
         };
         f.series.push(Series { label: label.into(), style, mark: run.line(), paths: vec![total.clone()] });
         f.series.push(Series { label: String::new(), style, mark: run.marker(), paths: vec![total] });
@@ -241,8 +250,10 @@ fn cycle_work(r: &RunResult) -> Option<Figure> {
             }
         }
     }
-    f.caption = "Solid: the exact reference; dashed: rapier2d; black (exact) and purple (engine) with markers: the sum over the contacts. A \
-                 flat curve is a steady state; a rising or falling one is not (yet)."
-        .into();
+    f.caption = format!(
+        "Solid: the exact reference; {}; with markers: the sum over the contacts (black: exact, each engine in its \
+         own colour). A flat curve is a steady state; a rising or falling one is not (yet).",
+        engines_key(&r.engines.iter().map(|e| e.engine).collect::<Vec<_>>())
+    );
     Some(f)
 }

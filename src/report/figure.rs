@@ -18,14 +18,14 @@ pub enum Style {
     Law(usize),
     /// The exact side on obstacle `i` (cold colours, one per obstacle).
     ExactOn(usize),
-    /// The engine on obstacle `i` (warm colours, one per obstacle).
-    EngineOn(usize),
+    /// An engine on obstacle `i` (the engine's own shades, one per obstacle).
+    EngineOn(EngineId, usize),
     /// Fixed geometry (the lines).
     Geometry,
 }
 
 /// Written as the run's name (`analytic`, `reference`, `rapier2d`), `paper`, `geometry`, or `{"law": i}`,
-/// `{"exact-on": i}`, `{"engine-on": i}`.
+/// `{"exact-on": i}`, `{"engine-on": [engine, i]}`.
 impl Serialize for Style {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
@@ -40,7 +40,11 @@ impl Serialize for Style {
             Style::Geometry => s.serialize_str("geometry"),
             Style::Law(i) => indexed("law", i, s),
             Style::ExactOn(i) => indexed("exact-on", i, s),
-            Style::EngineOn(i) => indexed("engine-on", i, s),
+            Style::EngineOn(e, i) => {
+                let mut m = s.serialize_map(Some(1))?;
+                m.serialize_entry("engine-on", &(e, i))?;
+                m.end()
+            }
         }
     }
 }
@@ -77,13 +81,16 @@ impl Style {
     /// RGB colour.
     pub fn rgb(self) -> (u8, u8, u8) {
         const EXACT: [(u8, u8, u8); 3] = [(31, 119, 180), (23, 160, 175), (44, 140, 44)];
-        const ENGINE: [(u8, u8, u8); 3] = [(255, 127, 14), (214, 39, 40), (140, 86, 75)];
+        // Each engine's own colour first, then shades of it for further obstacles.
+        const RAPIER: [(u8, u8, u8); 3] = [(255, 127, 14), (214, 39, 40), (140, 86, 75)];
+        const BOX2D: [(u8, u8, u8); 3] = [(148, 103, 189), (227, 119, 194), (99, 65, 130)];
         match self {
             Style::Side(side) => side_rgb(side),
             Style::Paper => (0, 0, 0),
             Style::Law(i) => QUALITATIVE[i % QUALITATIVE.len()],
             Style::ExactOn(i) => EXACT[i % EXACT.len()],
-            Style::EngineOn(i) => ENGINE[i % ENGINE.len()],
+            Style::EngineOn(EngineId::Rapier2d, i) => RAPIER[i % RAPIER.len()],
+            Style::EngineOn(EngineId::Box2d, i) => BOX2D[i % BOX2D.len()],
             Style::Geometry => (90, 90, 90),
         }
     }
@@ -97,10 +104,14 @@ pub enum Mark {
     Line,
     /// Each path a dashed polyline (the second side of a pair, so overlapping curves stay visible).
     Dashed,
+    /// Each path a dotted polyline (a third side beside a solid and a dashed one).
+    Dotted,
     /// Each point a filled circle.
     Points,
     /// Each point a cross (the second side of a pair of marker series: tells them apart in greyscale).
     Crosses,
+    /// Each point a triangle (a third side of marker series).
+    Triangles,
 }
 
 /// One legend entry: one or more paths.
@@ -229,4 +240,29 @@ impl Figure {
         }
         b.filter(|b| b.2.is_finite() && b.3.is_finite())
     }
+}
+
+/// How an engine's curves are drawn beside the exact side's solid ones: rapier2d dashed, Box2D dotted.
+pub fn engine_line(id: EngineId) -> Mark {
+    match id {
+        EngineId::Rapier2d => Mark::Dashed,
+        EngineId::Box2d => Mark::Dotted,
+    }
+}
+
+/// How an engine's markers are drawn beside the exact side's circles: rapier2d crosses, Box2D triangles.
+pub fn engine_marker(id: EngineId) -> Mark {
+    match id {
+        EngineId::Rapier2d => Mark::Crosses,
+        EngineId::Box2d => Mark::Triangles,
+    }
+}
+
+/// The caption's key to the engines' lines: "dashed: rapier2d; dotted: box2d".
+pub fn engines_key(engines: &[EngineId]) -> String {
+    let word = |m: Mark| match m {
+        Mark::Dotted => "dotted",
+        _ => "dashed",
+    };
+    engines.iter().map(|&e| format!("{}: {e}", word(engine_line(e)))).collect::<Vec<_>>().join("; ")
 }

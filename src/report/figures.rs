@@ -6,8 +6,9 @@ use crate::model::BodyState;
 use crate::sides::{EngineSide, RunResult};
 use crate::trace::StateSample;
 
-use super::figure::{BarSeries, Bars, Figure, Mark, Series, Style, ANALYTIC, REFERENCE};
+use super::figure::{engine_line, engines_key, BarSeries, Bars, Figure, Mark, Series, Style, ANALYTIC, REFERENCE};
 use super::paper::PaperTable;
+use crate::model::EngineId;
 
 /// Impacts shown per figure at most.
 const MAX_IMPACTS: usize = 6;
@@ -24,6 +25,11 @@ pub fn exact_curve(r: &RunResult) -> Vec<StateSample> {
     t.extend(analytic.impacts.iter().chain(&reference.impacts).map(|i| i.t).filter(|&x| x <= end));
     t.sort_by(f64::total_cmp);
     t.into_iter().map(|t| analytic.trajectory.sample(scene, t)).collect()
+}
+
+/// The engines that ran, in order.
+fn engines(r: &RunResult) -> Vec<EngineId> {
+    r.engines.iter().map(|e| e.engine).collect()
 }
 
 /// An engine's legend label: "engine (rapier2d)".
@@ -108,7 +114,7 @@ fn motion(r: &RunResult, curve: &[StateSample]) -> Figure {
         f.series.push(Series {
             label: engine_label(side),
             style: Style::engine(side.engine),
-            mark: Mark::Dashed,
+            mark: engine_line(side.engine),
             paths,
         });
     }
@@ -128,8 +134,10 @@ fn motion(r: &RunResult, curve: &[StateSample]) -> Figure {
             .collect();
         f.series.push(Series { label: "platforms / lines".into(), style: Style::Geometry, mark: Mark::Line, paths });
     }
-    f.caption =
-        "Solid: the exact model with the scene's law (centre-of-mass path and outlines); dashed: rapier2d.".into();
+    f.caption = format!(
+        "Solid: the exact model with the scene's law (centre-of-mass path and outlines); {}.",
+        engines_key(&engines(r))
+    );
     f
 }
 
@@ -143,12 +151,14 @@ fn gaps(r: &RunResult, curve: &[StateSample]) -> Figure {
             let e = &side.run;
             let step = (e.samples.len() / 2000).max(1);
             let pts = e.samples.iter().step_by(step).map(|s| [s.t, s.gaps[i]]).collect();
-            f = f.line(&format!("engine, {}", line.name), Style::EngineOn(i), Mark::Dashed, pts);
+            let (id, mark) = (side.engine, engine_line(side.engine));
+            f = f.line(&format!("{id}, {}", line.name), Style::EngineOn(id, i), mark, pts);
         }
     }
     let persistent = has_persistent_contact(r);
     f.caption = format!(
-        "Solid: exact model; dashed: rapier2d. A curve touching zero is an impact{}{}",
+        "Solid: exact model; {}. A curve touching zero is an impact{}{}",
+        engines_key(&engines(r)),
         if persistent { ", one staying at zero persistent contact" } else { "" },
         if paper_scene(r) { " (the paper's figure 3c for this reading)." } else { "." }
     );
@@ -167,9 +177,11 @@ fn energy(r: &RunResult, curve: &[StateSample]) -> Figure {
         let pick = |g: &dyn Fn(&crate::engine::StepSample) -> f64| {
             e.samples.iter().step_by(step).map(|s| [s.t, g(s)]).collect::<Vec<_>>()
         };
-        f = f.line("kinetic, engine", Style::engine(side.engine), Mark::Dashed, pick(&|s| s.kinetic_energy));
-        f = f.line("potential, engine", Style::EngineOn(1), Mark::Dashed, pick(&|s| s.potential_energy));
-        f = f.line("total, engine", Style::EngineOn(2), Mark::Dashed, pick(&|s| s.kinetic_energy + s.potential_energy));
+        let (id, mark) = (side.engine, engine_line(side.engine));
+        f = f.line(&format!("kinetic, {id}"), Style::engine(id), mark, pick(&|s| s.kinetic_energy));
+        f = f.line(&format!("potential, {id}"), Style::EngineOn(id, 1), mark, pick(&|s| s.potential_energy));
+        let total = pick(&|s| s.kinetic_energy + s.potential_energy);
+        f = f.line(&format!("total, {id}"), Style::EngineOn(id, 2), mark, total);
     }
     f.caption = energy_caption(r);
     f
@@ -191,7 +203,7 @@ fn paper_scene(r: &RunResult) -> bool {
 /// total energy between impacts.
 fn energy_caption(r: &RunResult) -> String {
     let moving = r.scene.obstacles.iter().any(|l| !l.motion.is_fixed());
-    let mut s = String::from("Solid: exact model; dashed: rapier2d. ");
+    let mut s = format!("Solid: exact model; {}. ", engines_key(&engines(r)));
     if has_persistent_contact(r) {
         s.push_str("In persistent contact the total falls by the work of friction; ");
     }
@@ -252,8 +264,8 @@ fn impulses(r: &RunResult) -> Vec<Figure> {
 fn errors_over_time(r: &RunResult, side: &EngineSide) -> Figure {
     let (e, c) = (&side.run, &side.comparison);
     let mut f = Figure::new(
-        "errors",
-        "Engine minus exact reference over time",
+        &format!("errors-{}", side.engine),
+        &format!("{} minus exact reference over time", side.engine),
         "t [s]",
         "position [m], angle [rad], energy / 1000 [J]",
     );
@@ -272,7 +284,8 @@ fn errors_over_time(r: &RunResult, side: &EngineSide) -> Figure {
     f = f.line("centre-of-mass distance [m]", Style::engine(side.engine), Mark::Line, p);
     f = f.line("angle difference [rad]", REFERENCE, Mark::Line, a);
     f = f.line("energy difference / 1000 [J]", ANALYTIC, Mark::Line, en);
-    f.caption = "Differences between the engine and the like-for-like exact reference (Newton + Coulomb).".into();
+    f.caption =
+        format!("Differences between {} and the like-for-like exact reference (Newton + Coulomb).", side.engine);
     f
 }
 
@@ -283,7 +296,12 @@ fn impact_errors(side: &EngineSide) -> Option<Figure> {
     if pairs.is_empty() {
         return None;
     }
-    let mut f = Figure::new("impact_errors", "Per-impact errors of the engine against the reference", "", "error");
+    let mut f = Figure::new(
+        &format!("impact_errors-{}", side.engine),
+        &format!("Per-impact errors of {} against the reference", side.engine),
+        "",
+        "error",
+    );
     f.bars = Some(Bars {
         groups: pairs.iter().map(|p| format!("impact {}", p.analytic + 1)).collect(),
         series: vec![
@@ -309,7 +327,7 @@ fn impact_errors(side: &EngineSide) -> Option<Figure> {
             },
         ],
     });
-    f.caption = "Engine minus reference for each paired impact.".into();
+    f.caption = format!("{} minus reference for each paired impact.", side.engine);
     Some(f)
 }
 

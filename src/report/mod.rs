@@ -4,17 +4,19 @@
 pub(crate) mod contact;
 pub(crate) mod figure;
 pub(crate) mod figures;
-pub(crate) mod html;
 pub(crate) mod observations;
+pub(crate) mod page;
 pub(crate) mod paper;
 pub(crate) mod plot;
 
 use std::path::{Path, PathBuf};
 
+use crate::engine::EngineSettings;
 use crate::files::write_atomic;
 use crate::gate::{verdict, Deviations, Gate, Verdict};
 use crate::sides::RunResult;
 
+pub use page::{IndexEngine, IndexRow};
 pub use paper::{load_all as load_paper_tables, PaperTable};
 
 /// A report that could not be written.
@@ -44,7 +46,7 @@ pub fn write_scene(
     for f in &figs {
         written.extend(write_figure(f, dir)?);
     }
-    let page = html::scene_page(r, &figs, &observations::observations(r), verdicts, deviations, paper.as_ref());
+    let page = page::scene_page(r, &figs, &observations::observations(r), verdicts, deviations, paper.as_ref());
     let index = dir.join("index.html");
     write_atomic(&index, page.as_bytes()).map_err(io(&index))?;
     written.push(index);
@@ -66,26 +68,33 @@ pub fn write_figure(f: &figure::Figure, dir: &Path) -> Result<Vec<PathBuf>, Repo
 }
 
 /// The suite index row of one scene.
-pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> html::IndexRow {
-    let e = &r.scene.engine;
-    html::IndexRow {
+pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> page::IndexRow {
+    page::IndexRow {
         scene: r.scene.name.clone(),
         law: format!("{} / {}", r.scene.contact.law.name(), r.scene.contact.friction.name()),
-        engine: if r.engines.is_empty() {
-            "not run".into()
-        } else {
-            format!("{:?}, dt {} s, {} it., {} pts", e.precision, e.dt, e.solver_iterations, e.polygon_vertices)
-        },
-        impacts: (r.analytic.impacts.len(), r.engines.first().map(|x| x.run.impacts.len())),
-        verdict: verdicts.map(verdict::worst),
-        largest: verdicts.and_then(crate::present::words::largest),
+        exact_impacts: r.analytic.impacts.len(),
+        engines: r
+            .engines
+            .iter()
+            .map(|e| {
+                let mine: Option<Vec<Verdict>> =
+                    verdicts.map(|vs| vs.iter().filter(|v| v.engine == e.engine).cloned().collect());
+                page::IndexEngine {
+                    engine: e.engine,
+                    settings: crate::present::words::settings(&EngineSettings::of(e.engine, &r.scene)),
+                    impacts: e.run.impacts.len(),
+                    verdict: mine.as_deref().map(verdict::worst),
+                    largest: mine.as_deref().and_then(crate::present::words::largest),
+                }
+            })
+            .collect(),
         verdicts: verdicts.map(<[_]>::to_vec).unwrap_or_default(),
     }
 }
 
 /// Writes the suite index `dir/index.html`.
-pub fn write_index(dir: &Path, rows: &[html::IndexRow], gate: Option<&Gate>) -> Result<PathBuf, ReportError> {
+pub fn write_index(dir: &Path, rows: &[page::IndexRow], gate: Option<&Gate>) -> Result<PathBuf, ReportError> {
     let path = dir.join("index.html");
-    write_atomic(&path, html::index_page(rows, gate).as_bytes()).map_err(io(&path))?;
+    write_atomic(&path, page::index_page(rows, gate).as_bytes()).map_err(io(&path))?;
     Ok(path)
 }

@@ -70,7 +70,7 @@ pub fn observations(r: &RunResult) -> Vec<Observation> {
     for side in &r.engines {
         let (e, c) = (&side.run, &side.comparison);
         // What the scene is for comes first: the platform's dissipation, else the contact, else the impact.
-        let (cycles, contact, impact) = (cycle_work(&c.contact), contact(r, c), first_impact(r, e, c));
+        let (cycles, contact, impact) = (cycle_work(&c.contact), contact(r, c), first_impact(r, side.engine, e, c));
         let lead =
             [!cycles.is_empty(), cycles.is_empty() && !contact.is_empty(), cycles.is_empty() && contact.is_empty()];
         let mut mine = Vec::new();
@@ -254,8 +254,19 @@ pub fn windowed(i: &crate::trace::ImpactRecord) -> bool {
     i.notes.iter().any(|n| matches!(n, crate::trace::ImpactNote::WindowCapped { .. }))
 }
 
+/// Where engine `e` applies restitution without friction (the finding's `source` says it in full).
+fn restitution_pass_in(e: EngineId) -> &'static str {
+    match e {
+        EngineId::Rapier2d => "rapier applies restitution in an end-of-step pass without friction",
+        EngineId::Box2d => {
+            "Box2D applies restitution in a pass after its relax iterations that changes normal impulses only \
+             (b2ApplyRestitutionTask, contact_solver.c)"
+        }
+    }
+}
+
 /// The first paired impact: time, normal and friction impulse, separation velocity.
-fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Observation> {
+fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) -> Vec<Observation> {
     let mut out = Vec::new();
     let Some(p) = c.pairs.first() else { return out };
     let law = &c.reference;
@@ -300,9 +311,9 @@ fn first_impact(r: &RunResult, e: &EngineRun, c: &Comparison) -> Vec<Observation
         let why = if a.regime == Regime::Slip && (ratio - restitution_pass).abs() < 0.05 {
             format!(
                 " The exact impact slips throughout, so Coulomb gives -mu Lambda_N; the ratio matches 1/(1+e) = {:.3}: \
-                 rapier applies restitution in an end-of-step pass without friction, so only the compression impulse \
-                 carries friction.",
-                restitution_pass
+                 {}, so only the compression impulse carries friction.",
+                restitution_pass,
+                restitution_pass_in(engine)
             )
         } else {
             format!(" The exact impact's regime is {}.", a.regime)
@@ -401,9 +412,10 @@ fn context(r: &RunResult) -> Vec<Observation> {
             "pairs",
             0.0,
             format!(
-                "The engine is compared with the exact {} law with {} friction (e = {}, mu = {}), the like-for-like \
-                 reference for rapier's Newton-type velocity law; {} of {} reference impacts are paired, {} missing, {} \
+                "{} is compared with the exact {} law with {} friction (e = {}, mu = {}), the like-for-like \
+                 reference for its Newton-type velocity law; {} of {} reference impacts are paired, {} missing, {} \
                  extra.",
+                side.engine,
                 law.law.name(),
                 law.friction.name(),
                 law.restitution,

@@ -115,8 +115,10 @@ fn data_layers(fig: &Figure) -> Vec<(String, &'static str)> {
     let name = |m: Mark| match m {
         Mark::Line => "line",
         Mark::Dashed => "dashed",
+        Mark::Dotted => "dotted",
         Mark::Points => "points",
         Mark::Crosses => "crosses",
+        Mark::Triangles => "triangles",
     };
     if let Some(b) = &fig.bars {
         b.series.iter().map(|s| (s.label.clone(), "bars")).collect()
@@ -290,7 +292,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
             let pts = path.iter().map(|p| (p[0], p[1]));
             match s.mark {
                 // A path of one point draws no line: mark it, so that no datum vanishes.
-                Mark::Line | Mark::Dashed if path.len() == 1 => {
+                Mark::Line | Mark::Dashed | Mark::Dotted if path.len() == 1 => {
                     chart.draw_series(pts.map(|p| Circle::new(p, 2, color.filled()))).map_err(e)?;
                 }
                 Mark::Line => {
@@ -299,11 +301,17 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
                 Mark::Dashed => {
                     chart.draw_series(DashedLineSeries::new(pts, 7, 5, style)).map_err(e)?;
                 }
+                Mark::Dotted => {
+                    chart.draw_series(DashedLineSeries::new(pts, 2, 4, style)).map_err(e)?;
+                }
                 Mark::Points => {
                     chart.draw_series(pts.map(|p| Circle::new(p, 4, color.filled()))).map_err(e)?;
                 }
                 Mark::Crosses => {
                     chart.draw_series(pts.map(|p| Cross::new(p, 5, color.stroke_width(2)))).map_err(e)?;
+                }
+                Mark::Triangles => {
+                    chart.draw_series(pts.map(|p| TriangleMarker::new(p, 5, color.filled()))).map_err(e)?;
                 }
             }
         }
@@ -355,8 +363,15 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[Ent
                 }
                 Ok(())
             }
+            Swatch::Mark(Mark::Dotted) => {
+                for d in [0, 6, 12, 18] {
+                    area.draw(&PathElement::new(vec![(x + d, y), (x + d + 2, y)], c.stroke_width(2))).map_err(e)?;
+                }
+                Ok(())
+            }
             Swatch::Mark(Mark::Points) => area.draw(&Circle::new((x + 12, y), 4, c.filled())),
             Swatch::Mark(Mark::Crosses) => area.draw(&Cross::new((x + 12, y), 5, c.stroke_width(2))),
+            Swatch::Mark(Mark::Triangles) => area.draw(&TriangleMarker::new((x + 12, y), 5, c.filled())),
             Swatch::Bar => area.draw(&Rectangle::new([(x + 4, y - 6), (x + 20, y + 6)], c.filled())),
             Swatch::Missing => {
                 area.draw(&Rectangle::new([(x + 4, y - 6), (x + 20, y + 6)], c.filled())).map_err(e)?;

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 
 use crate::files::write_atomic;
 use crate::gate::{self, accept::Accepted, Gate, Verdict};
+use crate::model::EngineId;
 use std::fmt::Write as _;
 
 use crate::gate::Status;
@@ -18,10 +19,12 @@ use crate::sides::{run_scene, RunOptions, RunResult};
 use crate::Error;
 
 /// What `xcheck check` was asked for.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct CheckSettings {
     /// Scene files or folders (none: the reference suite; then records of scenes not in it are stale).
     pub scenes: Vec<PathBuf>,
+    /// The engines judged (their records only are accepted, and can be stale).
+    pub engines: Vec<EngineId>,
     /// The agreement and deviations files.
     pub gate: super::GateFiles,
     /// Re-measure and rewrite the records of the scenes run, with bands of this relative half-width.
@@ -144,6 +147,7 @@ impl CheckOutcome {
 impl CheckPlan {
     /// Loads and checks everything; writes nothing.
     pub fn new(settings: CheckSettings) -> Result<CheckPlan, Error> {
+        super::check_engines(&settings.engines)?;
         let gate = settings.gate.load()?;
         if let Some(m) = settings.accept {
             if !(0.0..1.0).contains(&m) {
@@ -171,13 +175,13 @@ impl CheckPlan {
         // they are simply not judged.
         let mut stale: Vec<String> = Vec::new();
         if whole_suite {
-            for (name, _) in self.gate.deviations.records.keys() {
-                if !is_run(name) && !stale.contains(name) {
-                    stale.push(name.clone());
+            for k in self.gate.deviations.records.keys() {
+                if s.engines.contains(&k.engine) && !is_run(&k.scene) && !stale.contains(&k.scene) {
+                    stale.push(k.scene.clone());
                 }
             }
         }
-        let options = RunOptions { engine: s.overrides.into(), ..RunOptions::default() };
+        let options = RunOptions { engines: s.engines.clone(), engine: s.overrides.into(), ..RunOptions::default() };
         let results: Vec<RunResult> = self
             .scenes
             .iter()
@@ -187,9 +191,7 @@ impl CheckPlan {
                 r
             })
             .collect();
-        let judge = |gate: &Gate, r: &RunResult| -> Vec<Verdict> {
-            r.engines.iter().flat_map(|e| gate.evaluate(&r.scene.name, &e.comparison)).collect()
-        };
+        let judge = |gate: &Gate, r: &RunResult| -> Vec<Verdict> { gate.judge(r) };
         let mut per_scene: Vec<Vec<Verdict>> = results.iter().map(|r| judge(&self.gate, r)).collect();
         let mut written = Vec::new();
         let mut accepted = None;

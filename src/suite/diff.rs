@@ -3,8 +3,12 @@
 use std::path::PathBuf;
 
 use crate::files::write_atomic;
-use crate::gate::diff::{diff, Diff, ResultSet};
+use std::path::Path;
+
+use crate::gate::diff::{diff, diff_engines, Diff, ResultSet};
+use crate::model::EngineId;
 use crate::present;
+use crate::summary::SummaryVerdicts;
 use crate::Error;
 
 /// What `xcheck diff` was asked for.
@@ -18,6 +22,8 @@ pub struct DiffSettings {
     pub markdown: Option<PathBuf>,
     /// Also write the changes as an HTML page here.
     pub html: Option<PathBuf>,
+    /// Compare this engine of `before` with `after`'s (`None`: each engine with itself).
+    pub engines: Option<(EngineId, EngineId)>,
 }
 
 /// Both result sets read.
@@ -40,14 +46,17 @@ pub struct DiffOutcome {
 impl DiffPlan {
     /// Reads both result sets; writes nothing.
     pub fn new(settings: DiffSettings) -> Result<DiffPlan, Error> {
-        let before = ResultSet::load(&settings.before)?;
-        let after = ResultSet::load(&settings.after)?;
+        let before = load(&settings.before)?;
+        let after = load(&settings.after)?;
         Ok(DiffPlan { settings, before, after })
     }
 
     /// Compares the sets and writes the pages asked for.
     pub fn run(self) -> Result<DiffOutcome, Error> {
-        let d = diff(&self.before, &self.after);
+        let d = match self.settings.engines {
+            None => diff(&self.before, &self.after),
+            Some((b, a)) => diff_engines(&self.before, b, &self.after, a),
+        };
         let mut written = Vec::new();
         for (path, page) in
             [(&self.settings.markdown, present::diff::markdown(&d)), (&self.settings.html, present::diff::html(&d))]
@@ -59,4 +68,41 @@ impl DiffPlan {
         }
         Ok(DiffOutcome { diff: d, written })
     }
+}
+
+/// Reads `path`: a `summary.json`, or a folder whose `*/summary.json` are read.
+fn load(path: &Path) -> Result<ResultSet, Error> {
+    let err = |p: &Path, message: String| Error::InputFile { path: p.to_path_buf(), message };
+    let files: Vec<PathBuf> = if path.is_dir() {
+        let mut f: Vec<PathBuf> = std::fs::read_dir(path)
+            .map_err(|e| err(path, e.to_string()))?
+            .filter_map(|e| e.ok().map(|e| e.path().join("summary.json")))
+            .filter(|p| p.is_file())
+            .collect();
+        f.sort();
+        if f.is_empty() {
+            return Err(err(path, "no <scene>/summary.json in this folder".into()));
+        }
+        f
+    } else if path.is_file() {
+        vec![path.to_path_buf()]
+    } else {
+        return Err(err(path, "no such folder or summary.json".into()));
+    };
+    let mut set = ResultSet { path: path.to_path_buf(), ..ResultSet::default() };
+    for f in files {
+        let text = std::fs::read_to_string(&f).map_err(|e| err(&f, e.to_string()))?;
+        let s = SummaryVerdicts::parse(&text).map_err(|m| err(&f, m))?;
+        if set.scenes.contains(&s.scene) {
+            return Err(err(&f, format!("scene '{}' is in this set twice", s.scene)));
+        }
+        let judged: Vec<_> = s.engines.into_iter().filter(|e| e.verdicts.is_some()).collect();
+        if judged.is_empty() {
+            return Err(err(&f, "has no verdicts (written with --analytic-only, or without an agreement file)".into()));
+        }
+        let versions: Vec<(EngineId, String)> = judged.iter().map(|e| (e.engine, e.version.clone())).collect();
+        let verdicts = judged.into_iter().flat_map(|e| e.verdicts.unwrap_or_default()).collect();
+        set.add(&s.scene, &versions, verdicts);
+    }
+    Ok(set)
 }

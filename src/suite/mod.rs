@@ -47,3 +47,19 @@ impl GateFiles {
         Ok(crate::gate::Gate::load(&self.agreement, &self.deviations)?)
     }
 }
+
+/// Checks that every engine asked for is built in (a build without the cargo feature `box2d` has no Box2D).
+pub fn check_engines(engines: &[crate::model::EngineId]) -> Result<(), crate::Error> {
+    let built = crate::engine::BUILT;
+    match engines.iter().find(|e| !built.contains(e)) {
+        Some(e) => Err(crate::Error::Flag {
+            flag: "--engines",
+            expected: format!(
+                "engines of this build ({}; {e} needs the cargo feature `{e}`)",
+                built.iter().map(|b| b.name()).collect::<Vec<_>>().join(", ")
+            ),
+            found: e.to_string(),
+        }),
+        None => Ok(()),
+    }
+}

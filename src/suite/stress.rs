@@ -46,6 +46,7 @@ pub struct StressOutcome {
 impl StressPlan {
     /// Checks the flags; runs and writes nothing.
     pub fn new(s: StressSettings) -> Result<StressPlan, Error> {
+        super::check_engines(&s.engines)?;
         if let Some(b) = s.time_budget {
             if !(b > 0.0 && b <= MAX_TIME_BUDGET) {
                 return Err(Error::Flag {

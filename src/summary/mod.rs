@@ -4,14 +4,14 @@ use serde::{Deserialize, Serialize};
 
 use crate::analytic::AnalyticRun;
 use crate::compare::Comparison;
-use crate::engine::{EngineRun, ShapeReport};
-use crate::model::{FlightMethod, FrictionModel, ImpactLaw};
-use crate::scene::Precision;
+use crate::engine::{EngineRun, EngineSettings, ShapeReport};
+use crate::gate::Verdict;
+use crate::model::{EngineId, FlightMethod, FrictionModel, ImpactLaw};
 use crate::sides::RunResult;
 use crate::trace::{ContactSummary, FinalState, ImpactRecord, Termination};
 
-/// Version of the summary layout; bumped on any incompatible change.
-pub const SCHEMA_VERSION: u32 = 1;
+/// Version of the summary layout; bumped on any incompatible change (2: one entry per engine).
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// Top level of `summary.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -26,34 +26,35 @@ pub struct Summary {
     pub scene_sha256: String,
     /// Version of this harness (the crate's).
     pub harness_version: String,
-    /// Version of rapier2d the engine side is built against: [`crate::engine::RAPIER_VERSION`].
-    pub rapier_version: String,
     /// The scene's own law.
     pub analytic: AnalyticSummary,
-    /// The engine side; `null` with `--analytic-only`.
-    pub engine: Option<EngineSummary>,
-    /// The engine against the like-for-like reference (Newton + Coulomb); `null` with `--analytic-only`.
-    pub comparison: Option<Comparison>,
+    /// Each engine that ran the scene (empty with `--analytic-only`).
+    pub engines: Vec<EngineEntry>,
     /// Every law and friction model on the same scene (empty unless asked for).
     pub laws: Vec<AnalyticSummary>,
-    /// The gate's verdict on every metric (`null` without the engine side or an agreement file).
-    #[serde(default)]
-    pub verdicts: Option<Vec<crate::gate::Verdict>>,
 }
 
-/// The engine side of a summary.
+/// One engine's side of a summary.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct EngineEntry {
+    /// The engine.
+    pub engine: EngineId,
+    /// Its version as built here.
+    pub version: String,
+    /// What it was asked for.
+    pub settings: EngineSettings,
+    /// Its run.
+    pub run: EngineSummary,
+    /// The run against the like-for-like reference (Newton + Coulomb).
+    pub comparison: Comparison,
+    /// The gate's verdict on every metric (`null` without an agreement file).
+    #[serde(default)]
+    pub verdicts: Option<Vec<Verdict>>,
+}
+
+/// An engine's run in a summary.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct EngineSummary {
-    /// Which rapier build ran the scene.
-    pub precision: Precision,
-    /// Engine time step (s).
-    pub dt: f64,
-    /// Solver iterations per step.
-    pub solver_iterations: usize,
-    /// Points sampled on a parabolic arc (`engine.polygon_vertices`; unused by other shapes).
-    pub polygon_vertices: usize,
-    /// Whether full continuous collision detection was on for the body.
-    pub ccd: bool,
     /// Steps taken.
     pub steps: usize,
     /// How well the collision shape represents the exact one.
@@ -160,13 +161,7 @@ impl AnalyticSummary {
 
 impl EngineSummary {
     fn new(e: &EngineRun, scene: &crate::scene::Scene) -> Self {
-        let s = &scene.engine;
         EngineSummary {
-            precision: s.precision,
-            dt: s.dt,
-            solver_iterations: s.solver_iterations,
-            polygon_vertices: s.polygon_vertices,
-            ccd: s.ccd,
             steps: e.steps,
             shape: e.shape.clone(),
             impacts: e
@@ -190,32 +185,81 @@ impl EngineSummary {
 }
 
 impl Summary {
-    /// The summary of one scene's run (no verdicts: see [`Summary::with_verdicts`]).
-    pub fn from_run(r: &RunResult) -> Summary {
+    /// The summary of one scene's run, with each engine's verdicts when judged (`verdicts`: every engine's, as
+    /// [`crate::gate::Gate::judge`] gives them).
+    pub fn new(r: &RunResult, verdicts: Option<&[Verdict]>) -> Summary {
         Summary {
             schema_version: SCHEMA_VERSION,
             scene: r.scene.name.clone(),
             scene_file: r.scene.source.display().to_string(),
             scene_sha256: r.scene.source_hash(),
             harness_version: env!("CARGO_PKG_VERSION").to_string(),
-            rapier_version: crate::engine::RAPIER_VERSION.to_string(),
             analytic: AnalyticSummary::new(&r.analytic, &r.scene),
-            engine: r.engines.first().map(|e| EngineSummary::new(&e.run, &r.scene)),
-            comparison: r.engines.first().map(|e| e.comparison.clone()),
+            engines: r
+                .engines
+                .iter()
+                .map(|e| EngineEntry {
+                    engine: e.engine,
+                    version: crate::engine::version(e.engine).to_string(),
+                    settings: EngineSettings::of(e.engine, &r.scene),
+                    run: EngineSummary::new(&e.run, &r.scene),
+                    comparison: e.comparison.clone(),
+                    verdicts: verdicts.map(|vs| vs.iter().filter(|v| v.engine == e.engine).cloned().collect()),
+                })
+                .collect(),
             laws: r.laws.iter().map(|a| AnalyticSummary::new(a, &r.scene)).collect(),
-            verdicts: None,
         }
-    }
-
-    /// The summary with the gate's verdicts.
-    pub fn with_verdicts(mut self, verdicts: Option<&[crate::gate::Verdict]>) -> Summary {
-        self.verdicts = verdicts.map(<[_]>::to_vec);
-        self
     }
 
     /// Pretty-printed JSON, newline-terminated.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("summary serializes") + "\n"
+    }
+}
+
+/// What tools read back of a summary: its scene and each engine's verdicts (`xcheck diff`).
+#[derive(Clone, Debug, Deserialize)]
+pub struct SummaryVerdicts {
+    /// The layout's version.
+    pub schema_version: u32,
+    /// The scene.
+    pub scene: String,
+    /// Each engine's entry.
+    #[serde(default)]
+    pub engines: Vec<EngineVerdicts>,
+}
+
+/// One engine's entry, as [`SummaryVerdicts`] reads it.
+#[derive(Clone, Debug, Deserialize)]
+pub struct EngineVerdicts {
+    /// The engine.
+    pub engine: EngineId,
+    /// Its version.
+    pub version: String,
+    /// Its verdicts, when judged.
+    #[serde(default)]
+    pub verdicts: Option<Vec<Verdict>>,
+}
+
+impl SummaryVerdicts {
+    /// Reads summary text; refuses another layout than this program writes.
+    pub fn parse(text: &str) -> Result<SummaryVerdicts, String> {
+        let s: SummaryVerdicts = serde_json::from_str(text).map_err(|e| format!("not a summary.json: {e}"))?;
+        if s.schema_version != SCHEMA_VERSION {
+            return Err(format!(
+                "summary layout {} (this xcheck reads layout {SCHEMA_VERSION}: make both sets with the same xcheck)",
+                s.schema_version
+            ));
+        }
+        for e in &s.engines {
+            if let Some(v) = e.verdicts.iter().flatten().find(|v| v.scene != s.scene || v.engine != e.engine) {
+                return Err(format!(
+                    "a verdict of {}/{} in the entry of {}/{}: not a summary this program wrote",
+                    v.engine, v.scene, e.engine, s.scene
+                ));
+            }
+        }
+        Ok(s)
     }
 }
 

@@ -189,6 +189,18 @@ pub enum EngineStop {
     },
     /// The body's state read back is not finite.
     NonFinite,
+    /// The body reached the end of the segment that stands for a line in an engine without half-spaces.
+    LeftSegment {
+        /// The line.
+        line: String,
+        /// The segment's length (m).
+        length: f64,
+    },
+    /// The engine reported an error, or refused to build the world (its own words).
+    Engine {
+        /// What the engine said.
+        message: String,
+    },
 }
 
 /// A note on one engine run.
@@ -204,6 +216,39 @@ pub enum EngineNote {
     PolygonCollapsed {
         /// The ball's radius (m).
         radius: f64,
+    },
+    /// The engine's hull builder kept fewer of a polygon's vertices than it was given.
+    HullDroppedVertices {
+        /// Vertices kept.
+        kept: usize,
+        /// Vertices given.
+        of: usize,
+    },
+    /// A polygon with more vertices than the engine's polygons hold became a fan of pieces, without the
+    /// vertices the engine's hull builder cannot hold.
+    FanDroppedVertices {
+        /// Vertices left out.
+        dropped: usize,
+        /// Vertices given.
+        of: usize,
+        /// Pieces of the fan.
+        pieces: usize,
+    },
+    /// The engine refused a shape.
+    ShapeRefused {
+        /// The shape (`box [0.5, 0.25]`, `circle of radius 1e-12`).
+        shape: String,
+        /// What the engine said.
+        error: String,
+        /// What stands for it (`a ball of the same area`, `no shape`).
+        instead: String,
+    },
+    /// The engine caps the contact stiffness below what was asked.
+    ContactSoftnessCapped {
+        /// The stiffness asked (Hz).
+        asked: f64,
+        /// The engine's cap (Hz).
+        cap: f64,
     },
     /// The mass or inertia is not a normal number at the engine's precision.
     MassNotNormal {

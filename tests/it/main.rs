@@ -4,6 +4,9 @@
 
 mod common;
 
+/// The Box2D v3 side (feature `box2d`): impacts and contact against the exact side.
+#[cfg(feature = "box2d")]
+mod box2d;
 /// Reports rendered in headless Chromium.
 mod browser;
 /// Closed forms of flight, impacts and the laws (to 1e-9).

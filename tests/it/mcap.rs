@@ -76,19 +76,34 @@ fn engine_samples(steps: usize, dt: f64, rate: f64) -> usize {
     steps / stride.round() as usize + 1
 }
 
+/// Instants with contact samples: one `/SIDE/contact` message each.
+fn contact_times(h: &impact_xcheck::trace::ContactHistory) -> usize {
+    let mut n = 0;
+    let mut last = f64::NAN;
+    for s in &h.samples {
+        if s.t != last {
+            n += 1;
+            last = s.t;
+        }
+    }
+    n
+}
+
 /// Expected messages per topic, from the summary (not from the writer), and the contact samples of the run.
 fn expected_topics(r: &RunResult, rate: f64) -> BTreeMap<String, usize> {
-    let s = &Summary::from_run(r);
+    let s = &Summary::new(r, None);
     let mut t = BTreeMap::new();
     let analytic_n = (s.analytic.termination.time() * rate + 1e-6).floor() as usize + 1;
-    let mut sides = vec![("analytic", analytic_n, s.analytic.impacts.len(), r.analytic.contact.samples.len())];
+    let sides = vec![("analytic", analytic_n, s.analytic.impacts.len(), contact_times(&r.analytic.contact))];
     let mut log = s.analytic.impacts.len() + 1;
-    if let Some(e) = &s.engine {
-        let n = engine_samples(e.steps, e.dt, rate);
-        let samples = r.engines.first().map_or(0, |e| e.run.contact.samples.len());
-        sides.push(("rapier2d", n, e.impacts.len(), samples));
-        log += e.impacts.len() + 1 + e.notes.len();
-        t.insert("/rapier2d/diff".to_string(), n);
+    let mut sides: Vec<(String, usize, usize, usize)> =
+        sides.into_iter().map(|(n, a, b, c)| (n.to_string(), a, b, c)).collect();
+    for (e, side) in s.engines.iter().zip(&r.engines) {
+        let n = engine_samples(e.run.steps, e.settings.dt, rate);
+        let name = e.engine.name().to_string();
+        sides.push((name.clone(), n, e.run.impacts.len(), contact_times(&side.run.contact)));
+        log += e.run.impacts.len() + 1 + e.run.notes.len();
+        t.insert(format!("/{name}/diff"), n);
     }
     for (side, n, impacts, contact) in sides {
         let topics =
@@ -117,11 +132,16 @@ fn schema_of(topic: &str) -> &'static str {
 }
 
 fn expected_json(r: &RunResult, rate: f64) -> Value {
-    let s = Summary::from_run(r);
+    let s = Summary::new(r, None);
     let mut topics = expected_topics(r, rate);
     topics.retain(|_, n| *n > 0); // a channel without messages is not seen by a message reader
     let schemas: BTreeMap<&String, &str> = topics.keys().map(|t| (t, schema_of(t))).collect();
-    let end = s.engine.as_ref().map_or(0.0, |e| e.steps as f64 * e.dt).max(s.analytic.termination.time());
+    let end = s
+        .engines
+        .iter()
+        .map(|e| e.run.steps as f64 * e.settings.dt)
+        .fold(0.0, f64::max)
+        .max(s.analytic.termination.time());
     json!({
         "topics": topics,
         "schemas": schemas,
@@ -132,7 +152,7 @@ fn expected_json(r: &RunResult, rate: f64) -> Value {
                 "scene": s.scene,
                 "scene_sha256": s.scene_sha256,
                 "harness_version": s.harness_version,
-                "rapier_version": s.rapier_version,
+                "rapier2d.version": impact_xcheck::engine::RAPIER_VERSION,
                 "log.rate_hz": rate.to_string(),
             }
         },
@@ -152,7 +172,7 @@ fn check_with_python(r: &RunResult, options: &LogOptions) {
     let summary = dir.path().join("summary.json");
     let exp = expected_json(r, options.rate_hz);
     std::fs::write(&expected, serde_json::to_string_pretty(&exp).unwrap()).unwrap();
-    std::fs::write(&summary, Summary::from_run(r).to_json()).unwrap();
+    std::fs::write(&summary, Summary::new(r, None).to_json()).unwrap();
     let (code, out, err) = python_reader(&path, &[&expected, &summary]);
     println!("{out}{err}");
     assert_eq!(code, 0, "the Python reader rejected the log: {err}");
@@ -402,10 +422,10 @@ fn the_official_check_catches_a_wrong_message() {
 #[test]
 fn impact_messages_carry_every_summary_impact_key() {
     let r = frictionless();
-    let s = Summary::from_run(r);
+    let s = Summary::new(r, None);
     let impact = descriptor(names::IMPACT);
     let props: Vec<&str> = impact.field.iter().filter_map(|f| f.name.as_deref()).collect();
-    let engine = serde_json::to_value(&s.engine.as_ref().unwrap().impacts[0]).unwrap();
+    let engine = serde_json::to_value(&s.engines[0].run.impacts[0]).unwrap();
     let analytic = serde_json::to_value(&s.analytic.impacts[0]).unwrap();
     for record in [analytic, engine] {
         for key in record.as_object().unwrap().keys() {
@@ -482,7 +502,7 @@ fn inspect_lists_channels_schemas_counts_and_time_range() {
     let (path, _) = write(r, dir.path(), "run.mcap", &LogOptions::default());
     let text = record::inspect(&path).unwrap();
     println!("{text}");
-    let s = Summary::from_run(r);
+    let s = Summary::new(r, None);
     for (topic, n) in expected_topics(r, 1000.0) {
         let line = text.lines().find(|l| l.split_whitespace().nth(1) == Some(topic.as_str()));
         let line = line.unwrap_or_else(|| panic!("{topic} not listed"));
@@ -539,7 +559,7 @@ fn each_impact_marker_message_carries_every_impact_before_it() {
 #[test]
 fn persistent_contact_is_logged_and_validates() {
     // The wedged damper: both sides in persistent contact, one platform moving; contact samples on
-    // /<side>/contact (one per obstacle and sample, as in the summary), transitions on /log, the moving platform
+    // /<side>/contact (one per sample time, every obstacle in it), transitions on /log, the moving platform
     // drawn once on /scene/lines in its own frame and moved by transforms on /scene/tf.
     let r = run("reference/scenes/damper-wedge-vibrating.toml");
     let dir = tempfile::tempdir().unwrap();
@@ -558,8 +578,8 @@ fn persistent_contact_is_logged_and_validates() {
     let count = |topic: &str| counts.get(topic).copied().unwrap_or(0);
     let (a, e) = (count("/analytic/contact"), count("/rapier2d/contact"));
     println!("contact messages: analytic {a}, engine {e}; scene/tf {}", count("/scene/tf"));
-    assert_eq!(a, r.analytic.contact.samples.len());
-    assert_eq!(e, r.engines[0].run.contact.samples.len());
+    assert_eq!(a, contact_times(&r.analytic.contact));
+    assert_eq!(e, contact_times(&r.engines[0].run.contact));
     assert!(a > 0 && e > 0);
     assert_eq!(count("/scene/lines"), 1, "the lines are drawn once");
     assert_eq!(count("/scene/tf"), count("/analytic/tf"), "the moving platform moves at every analytic sample");

@@ -1,0 +1,182 @@
+//! A scene's page: its settings, each engine's verdict line first, then the observations, the figures, the
+//! impact tables, persistent contact and (for the paper's scenes) the paper's table.
+
+use std::fmt::Write;
+
+use super::tables::{contact_section, impact_table};
+use super::verdicts::{engine_verdicts, verdict_lines};
+use crate::engine::EngineSettings;
+use crate::gate::{Deviations, Verdict};
+use crate::present::html::{cell, cell_opt, esc, page};
+use crate::present::words;
+use crate::report::figure::Figure;
+use crate::report::observations::Observation;
+use crate::report::paper::PaperTable;
+use crate::sides::RunResult;
+
+/// The scene page.
+pub fn scene_page(
+    r: &RunResult,
+    figures: &[Figure],
+    observations: &[Observation],
+    verdicts: Option<&[Verdict]>,
+    deviations: Option<&Deviations>,
+    paper: Option<&PaperTable>,
+) -> String {
+    let mut b = header(r);
+    if let Some(vs) = verdicts {
+        let engines: Vec<_> = r.engines.iter().map(|e| e.engine).collect();
+        b.push_str(&verdict_lines(&engines, vs));
+        for &e in &engines {
+            b.push_str(&engine_verdicts(e, vs, deviations));
+        }
+        b.push_str(
+            "<p>Values are in the scene's own units: steps of the engine's dt, the body's size, each impact's \
+             approach speed, the scene's energy scale (reference/agreement.toml says why each bound is what it \
+             is).</p>\n",
+        );
+    }
+    b.push_str(&observations_section(observations));
+    b.push_str(&figures_section(figures));
+    b.push_str(&impacts_section(r));
+    b.push_str(&contact_section(r));
+    if let Some(p) = paper {
+        b.push_str(&paper_section(r, p));
+    }
+    page(&format!("xcheck: {}", r.scene.name), &b)
+}
+
+/// The scene's name, description, law and each engine's settings.
+fn header(r: &RunResult) -> String {
+    let sc = &r.scene;
+    let mut b = format!(
+        "<p><a href=\"../index.html\">all scenes</a></p>\n<h1>{}</h1>\n<p>{}</p>\n",
+        esc(&sc.name),
+        esc(&sc.description)
+    );
+    let c = &sc.contact;
+    let _ = writeln!(
+        b,
+        "<table>\n<tr><th class=\"l\">law</th><th class=\"l\">friction</th><th>e</th><th>mu</th><th>duration [s]</th>\
+         <th class=\"l\">scene file</th></tr>\n<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td>\
+         <td>{}</td><td class=\"l\">{} (sha256 {})</td></tr>\n</table>",
+        c.law.name(),
+        c.friction.name(),
+        c.restitution,
+        c.mu,
+        sc.duration,
+        esc(&sc.source.display().to_string()),
+        &sc.source_hash()[..12]
+    );
+    if !r.engines.is_empty() {
+        b.push_str("<table>\n<tr><th class=\"l\">engine</th><th class=\"l\">settings</th><th>steps</th></tr>\n");
+        for e in &r.engines {
+            let _ = writeln!(
+                b,
+                "<tr><td class=\"l\">{} {}</td><td class=\"l\">{}</td><td>{}</td></tr>",
+                e.engine,
+                crate::engine::version(e.engine),
+                esc(&words::settings(&EngineSettings::of(e.engine, sc))),
+                e.run.steps
+            );
+        }
+        b.push_str("</table>\n");
+    }
+    b
+}
+
+/// The sentences the run's numbers call for, each engine's named.
+fn observations_section(observations: &[Observation]) -> String {
+    let mut b = String::from("<h2>Observations</h2>\n<ul>\n");
+    for f in observations {
+        let who = f.engine.map_or(String::new(), |e| format!("<b>{e}</b>: "));
+        let _ = writeln!(b, "<li>{who}{} <span class=\"metric\">[{}]</span></li>", esc(&f.text), esc(&f.metric));
+    }
+    b.push_str("</ul>\n");
+    b
+}
+
+/// Every figure, with its caption and links to its PNG and data.
+fn figures_section(figures: &[Figure]) -> String {
+    let mut b = String::from("<h2>Figures</h2>\n");
+    for f in figures {
+        let (w, h) = crate::report::plot::size(f);
+        let _ = writeln!(
+            b,
+            "<figure>\n<img src=\"{n}.svg\" alt=\"{t}\" width=\"{w}\" height=\"{h}\"/>\n<figcaption>{c} <a href=\"{n}.png\">PNG</a> \
+             <a href=\"{n}.json\">data</a></figcaption>\n</figure>",
+            n = esc(&f.name),
+            t = esc(&f.title),
+            c = esc(&f.caption)
+        );
+    }
+    b
+}
+
+/// The impact tables of the exact run, the reference (when its law differs) and each engine.
+fn impacts_section(r: &RunResult) -> String {
+    let mut b = format!(
+        "<h2>Impacts: exact model, {} law with {} friction</h2>\n<p>{}</p>\n{}",
+        r.analytic.law.law.name(),
+        r.analytic.law.friction.name(),
+        esc(&r.analytic.termination.describe()),
+        impact_table(&r.analytic.impacts)
+    );
+    if r.reference.law != r.analytic.law && !r.engines.is_empty() {
+        let _ = writeln!(
+            b,
+            "<h2>Impacts: like-for-like reference, {} law with {} friction</h2>\n{}",
+            r.reference.law.law.name(),
+            r.reference.law.friction.name(),
+            impact_table(&r.reference.impacts)
+        );
+    }
+    for e in &r.engines {
+        let _ = writeln!(b, "<h2>Impacts: {}</h2>\n{}", e.engine, impact_table(&e.run.impacts));
+    }
+    b
+}
+
+/// The paper's table beside the exact model and each engine's approach velocities.
+fn paper_section(r: &RunResult, p: &PaperTable) -> String {
+    let engine_heads: String = r.engines.iter().map(|e| format!("<th>gN'_A {}</th>", e.engine)).collect();
+    let mut b = format!(
+        "<h2>The paper's Table {}</h2>\n<p>{}{}</p>\n<table>\n<tr><th>#</th><th>t paper</th><th>t exact</th>\
+         <th>gN'_A paper</th><th>gN'_A exact</th><th>gH'_A paper</th><th>gH'_A exact</th><th>Lambda_NC paper</th>\
+         <th>Lambda_NC exact</th><th>Lambda_HC paper</th><th>Lambda_HC exact</th>{engine_heads}</tr>\n",
+        p.table,
+        esc(&p.caption),
+        p.caption_corrected.as_ref().map_or(String::new(), |c| format!(" (corrected: {})", esc(c)))
+    );
+    for (k, row) in p.impacts.iter().enumerate() {
+        let ours = r.analytic.impacts.get(k);
+        let engines: String = r
+            .engines
+            .iter()
+            .map(|e| {
+                let g = e.comparison.pairs.iter().find(|q| q.analytic == k).map(|q| e.run.impacts[q.engine].g_na);
+                format!("<td>{}</td>", cell_opt(g))
+            })
+            .collect();
+        let _ = writeln!(
+            b,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>{engines}</tr>",
+            k + 1,
+            cell(row.t),
+            cell_opt(ours.map(|i| i.t)),
+            cell(row.g_na),
+            cell_opt(ours.map(|i| i.g_na)),
+            cell(row.g_ha),
+            cell_opt(ours.map(|i| i.g_ha)),
+            cell(row.lambda_nc),
+            cell_opt(ours.and_then(|i| i.lambda_nc)),
+            cell_opt(row.lambda_hc),
+            cell_opt(ours.and_then(|i| i.lambda_hc))
+        );
+    }
+    b.push_str(
+        "</table>\n<p>The engine columns follow the Newton + Coulomb reference, not the table's law. See \
+         reference/README.md for the readings of the paper's example.</p>\n",
+    );
+    b
+}
