@@ -1,5 +1,5 @@
-//! Cost and size of the run log against the engine run it logs, on the frictionless paper scene (1 s, both
-//! sides) and on bouncing-disk (12 s simulated, the analytic side up to its accumulation point).
+//! Cost and size of the run log against the engine runs it logs (every engine built in), on the frictionless
+//! paper scene (1 s) and on bouncing-disk (12 s simulated, the analytic side up to its accumulation point).
 //!
 //! Per scene: `engine::simulate` with samples (as the pipeline runs it), and the log written at 1 kHz with every
 //! channel into memory, uncompressed and with lz4 and zstd chunks: the time relative to the engine run and the
@@ -91,13 +91,20 @@ fn simulated(result: &RunResult) -> f64 {
 
 /// One table row per compression: time against the engine run, bytes per simulated second.
 fn table(name: &str, scene: &Scene, result: &RunResult) {
-    let engine = || drop(black_box(simulate(EngineId::Rapier2d, scene, &engine_options())));
+    // The log holds every engine of the run, so it is measured against all of their runs together.
+    let engines: Vec<EngineId> = result.engines.iter().map(|e| e.engine).collect();
+    let engine = || {
+        for &id in &engines {
+            drop(black_box(simulate(id, scene, &engine_options())));
+        }
+    };
     let engine_ms = median_ms(15, engine);
     let engine_cpu = cpu_ms(2000.0, engine).unwrap_or(f64::NAN);
     let seconds = simulated(result);
     println!(
-        "{name}: engine run {engine_ms:.2} ms wall (median of 15), {engine_cpu:.2} ms CPU (mean over 2 s), \
-         {seconds:.3} s simulated"
+        "{name}: engine runs ({}) {engine_ms:.2} ms wall (median of 15), {engine_cpu:.2} ms CPU (mean over 2 s), \
+         {seconds:.3} s simulated",
+        engines.iter().map(|e| e.to_string()).collect::<Vec<_>>().join(" + ")
     );
     println!(
         "  {:<6} {:>9} {:>8} {:>9} {:>8} {:>10} {:>13} {:>13}",
@@ -125,6 +132,10 @@ fn bench(c: &mut Criterion) {
     let (bouncing, bouncing_run) = load(BOUNCING);
     table("paper", &paper, &paper_run);
     table("bouncing-disk", &bouncing, &bouncing_run);
+    // rapier2d alone: the lighter engine run, so the harder ratio.
+    let rapier = RunOptions { engines: vec![EngineId::Rapier2d], ..RunOptions::default() };
+    table("paper, rapier2d only", &paper, &run_scene(&paper, &rapier));
+    table("bouncing-disk, rapier2d only", &bouncing, &run_scene(&bouncing, &rapier));
 
     let dir = tempfile::tempdir().expect("temporary folder");
     let file = dir.path().join("run.mcap");
@@ -132,9 +143,11 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("mcap_logging");
     for (name, scene, result) in [("paper", &paper, &paper_run), ("bouncing-disk", &bouncing, &bouncing_run)] {
-        g.bench_function(format!("{name}: engine run, samples recorded"), |b| {
-            b.iter(|| simulate(EngineId::Rapier2d, black_box(scene), &engine_options()))
-        });
+        for side in &result.engines {
+            g.bench_function(format!("{name}: {} run, samples recorded", side.engine), |b| {
+                b.iter(|| simulate(side.engine, black_box(scene), &engine_options()))
+            });
+        }
         for c in COMPRESSIONS {
             let o = compressed(c);
             g.bench_function(format!("{name}: log 1 kHz, all channels, {c:?}, to memory"), |b| {

@@ -14,7 +14,7 @@ use impact_xcheck::present::printable;
 use impact_xcheck::suite::{self, GateFiles};
 use impact_xcheck::{gate, record, sweep, Error, Scene};
 
-/// Cross-checks rigid-body engines (rapier2d) against exact event-based impact mechanics.
+/// Cross-checks rigid-body engines (rapier2d, Box2D v3) against exact event-based impact mechanics.
 ///
 /// With no command, runs the whole reference suite (every scene under reference/scenes/) and writes the
 /// reports to reports/.
@@ -172,8 +172,9 @@ struct DiffArgs {
 struct SweepArgs {
     /// The scene file.
     scene: PathBuf,
-    /// Grid file (TOML: [engine] dt, solver_iterations, polygon_vertices, precision, ccd; [analytic]
-    /// closed_form, rk4_step; repeats). Default: the built-in grid (docs/performance.md).
+    /// Grid file (TOML: engines; [engine] dt, polygon_vertices; [engine.rapier2d] solver_iterations, precision,
+    /// ccd; [engine.box2d] substeps, contact_hertz; [analytic] closed_form, rk4_step; repeats). Default: the
+    /// built-in grid (docs/performance.md).
     #[arg(long)]
     grid: Option<PathBuf>,
     /// Run only share i of n of the grid (1 <= i <= n), e.g. for a CI matrix or Slurm array job.

@@ -87,8 +87,10 @@ pub struct StepSample {
 pub struct ShapeReport {
     /// The scene shape's kind (`parabola`, `circle`, `box`, `polygon`).
     pub kind: String,
-    /// Vertices of the engine's collision polygon (0 for a ball, 4 for a cuboid).
+    /// Vertices of the engine's collision polygon (0 for a ball, 4 for a cuboid; a compound's outline's).
     pub vertices: usize,
+    /// Convex pieces it is made of (1 but for a compound: Box2D's fan of a polygon of more than 8 vertices).
+    pub pieces: usize,
     /// Area of the exact shape (m^2).
     pub area_exact: f64,
     /// Area of the engine's collision shape (m^2).

@@ -147,6 +147,10 @@ pub fn shape_report(shape: &Shape, engine: &CollisionShape) -> ShapeReport {
     ShapeReport {
         kind: shape.kind().to_string(),
         vertices: engine.vertex_count(),
+        pieces: match engine {
+            CollisionShape::Compound { pieces } => pieces.len(),
+            _ => 1,
+        },
         area_exact,
         area_engine,
         area_error: (area_engine - area_exact) / area_exact,

@@ -71,9 +71,10 @@ pub fn findings_markdown(d: &Deviations) -> String {
                 per_engine.push(format!("{engine}: {}", scenes.join(", ")));
             }
         }
+        let sources: String = f.source.iter().map(|(e, src)| format!(" In {e}: {src}.")).collect();
         let _ = writeln!(
             s,
-            "- **{id}**: {}{} *({} records; {})*",
+            "- **{id}**: {}{}{sources} *({} records; {})*",
             f.text,
             f.upstream.as_ref().map_or(String::new(), |u| format!(" Upstream: {u}.")),
             records.len(),

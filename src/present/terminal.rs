@@ -16,8 +16,9 @@ use crate::trace::{ContactHistory, ContactMode};
 /// verdict and largest deviation (`verdicts`: every engine's), no newline after the last.
 pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize) -> String {
     let law = format!("{} / {}", r.scene.contact.law.name(), r.scene.contact.friction.name());
+    let count = |n: usize| format!("{n:>3} impact{}", if n == 1 { " " } else { "s" });
     let mut s =
-        format!("{:<name_width$}  {:<22} exact {:>3} impacts", printable(&r.scene.name), law, r.analytic.impacts.len());
+        format!("{:<name_width$}  {:<22} exact {}", printable(&r.scene.name), law, count(r.analytic.impacts.len()));
     if r.engines.is_empty() {
         s.push_str("  (exact side only)");
     }
@@ -29,7 +30,7 @@ pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize
             }
             None => "no agreement file: not judged".into(),
         };
-        let _ = write!(s, "\n    {:<9} {:>3} impacts  {verdict}", e.engine.name(), e.run.impacts.len());
+        let _ = write!(s, "\n    {:<9} {}  {verdict}", e.engine.name(), count(e.run.impacts.len()));
     }
     s
 }

@@ -178,7 +178,7 @@ pub struct Contact {
 pub struct Impact<'a> {
     /// Log time: the simulated time.
     pub timestamp: Timestamp,
-    /// `analytic`, `reference` or `engine`.
+    /// `analytic`, `reference` or the engine's name (`rapier2d`, `box2d`).
     pub side: &'a str,
     /// Index in that side's impact list (the summary's order).
     pub index: u32,
@@ -278,7 +278,7 @@ pub const LOG_INFO: fg::log::Level = fg::log::Level::Info;
 /// The log level of warnings.
 pub const LOG_WARNING: fg::log::Level = fg::log::Level::Warning;
 
-/// A `foxglove.Log` line logged by `name` (the side: `analytic`, `reference`, `engine`).
+/// A `foxglove.Log` line logged by `name` (the side: `analytic`, `reference` or an engine's name).
 pub fn log_line(ns: u64, level: fg::log::Level, message: String, name: &str) -> fg::Log {
     fg::Log {
         timestamp: Some(timestamp(ns)),

@@ -2,8 +2,8 @@
 //!
 //! One file per run, protobuf messages with their schemas ([`messages`]), log time = publish time =
 //! simulated time since t = 0 (ns), messages in log-time order. `SIDE` is `analytic` (the scene's own law),
-//! `reference` (the like-for-like Newton + Coulomb run the engine is compared with; logged only when its law
-//! differs from the scene's) and `engine` (when the engine ran).
+//! `reference` (the like-for-like Newton + Coulomb run the engines are compared with; logged only when its law
+//! differs from the scene's) and each engine that ran, by name (`rapier2d`, `box2d`).
 //!
 //! | group | topic | schema | when |
 //! |---|---|---|---|
@@ -13,8 +13,8 @@
 //! | scene | `/SIDE/tf` | `foxglove.FrameTransforms` | at the rate: `world` -> `SIDE/body` |
 //! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow of it and of every impact before |
 //! | plots | `/SIDE/state` | `xcheck.BodyState` | at the rate: pose, velocities, energies, `g_n[I]` to line I |
-//! | plots | `/SIDE/contact` | `xcheck.Contact` | each persistent-contact sample, per obstacle (empty without persistent contact) |
-//! | plots | `/diff` | `xcheck.Difference` | each logged engine sample: engine minus reference |
+//! | plots | `/SIDE/contact` | `xcheck.Contact` | each persistent-contact sample: one message, arrays indexed by obstacle |
+//! | plots | `/ENGINE/diff` | `xcheck.Difference` | each logged sample of that engine: engine minus reference |
 //! | events | `/log` | `foxglove.Log` | each impact of each side, and each side's closing lines |
 //! | events | `/SIDE/impacts` | `xcheck.Impact` | each impact: the summary's impact keys |
 //!
@@ -121,9 +121,10 @@ impl FromStr for Channels {
 /// How the chunks of a log are compressed.
 ///
 /// Zstandard by default, as the MCAP tooling and the Foxglove SDK write their chunks: at 1 kHz it makes the log
-/// 2.6-3.1 times smaller than uncompressed for 0.25-0.4 times the CPU time of the engine run being logged
-/// (measured by `benches/mcap_logging.rs`, docs/performance.md); lz4 costs as much and is 1.3-1.4 times larger.
-/// Foxglove and the `mcap` readers read all three.
+/// 2.3-3.5 times smaller than uncompressed (the suite's logs 13.7 MB instead of 35.8 MB) for 0.1 s more of the
+/// suite's 1.1 s wall time; logging costs 0.1-0.8 times the CPU time of the engine runs it logs, against
+/// 0.04-0.4 uncompressed (`benches/mcap_logging.rs`, docs/foxglove.md). lz4 costs as much and is 1.3 times
+/// larger. Foxglove and the `mcap` readers read all three.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum Compression {
     /// Chunks stored as they are.

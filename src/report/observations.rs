@@ -431,9 +431,11 @@ fn context(r: &RunResult) -> Vec<Observation> {
                 "engine.shape",
                 0.0,
                 format!(
-                    "The engine's collision polygon has {} vertices: area {:+.2} % and polar moment {:+.2} % against \
-                     the exact shape.",
+                    "{}'s collision polygon has {} vertices{}: area {:+.2} % and polar moment {:+.2} % against the \
+                     exact shape.",
+                    side.engine,
                     e.shape.vertices,
+                    if e.shape.pieces > 1 { format!(" (as {} convex pieces)", e.shape.pieces) } else { String::new() },
                     100.0 * e.shape.area_error,
                     100.0 * e.shape.inertia_error
                 ),

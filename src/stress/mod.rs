@@ -168,8 +168,8 @@ pub struct StressReport {
     pub cases: Vec<CaseRecord>,
     /// The targeted cases' rows.
     pub targeted: TargetedReport,
-    /// The engine's stability map, if computed.
-    pub stability_map: Option<StabilityMap>,
+    /// Each engine's stability map, if computed.
+    pub stability_maps: Vec<StabilityMap>,
     /// What the time budget did not reach.
     pub not_reached: Vec<String>,
     /// The wall-clock budget (s), if one was given.
@@ -265,13 +265,14 @@ pub fn run(config: &StressConfig) -> StressReport {
         }
     }
 
-    // Stability map.
-    let mut map = None;
-    if let (true, Some(&engine)) = (config.stability_map, config.engines.first()) {
-        match clock.run("stability-map", move || stability::stability_map(engine)) {
-            Bounded::Done(m) => map = Some(m),
-            Bounded::Failed(f, scene) => violations.push(CaseViolation::from_violation("stability-map", f, &scene)),
-            Bounded::Cut | Bounded::NotStarted => not_reached.push("the stability map".into()),
+    // Stability maps, one per engine.
+    let mut maps = Vec::new();
+    for &engine in config.engines.iter().filter(|_| config.stability_map) {
+        let name = format!("stability-map-{engine}");
+        match clock.run(&name, move || stability::stability_map(engine)) {
+            Bounded::Done(m) => maps.push(m),
+            Bounded::Failed(f, scene) => violations.push(CaseViolation::from_violation(&name, f, &scene)),
+            Bounded::Cut | Bounded::NotStarted => not_reached.push(format!("the stability map of {engine}")),
         }
     }
 
@@ -346,7 +347,7 @@ pub fn run(config: &StressConfig) -> StressReport {
         rejected_scenes: rejected,
         cases,
         targeted,
-        stability_map: map,
+        stability_maps: maps,
         not_reached,
         time_budget_seconds: config.time_budget.map(|b| b.as_secs_f64()),
         elapsed_seconds: start.elapsed().as_secs_f64(),
@@ -508,8 +509,12 @@ impl StressReport {
                 let _ = writeln!(t, "  {mark} {}", row.line());
             }
         }
-        if let Some(map) = &self.stability_map {
-            let _ = writeln!(t, "stability map (worst engine error of the first impact; rows: speed, columns: dt):");
+        for map in &self.stability_maps {
+            let _ = writeln!(
+                t,
+                "stability map of {} (worst error of the first impact; rows: speed, columns: dt):",
+                map.engine
+            );
             let _ = write!(t, "  {:>9}", "v \\ dt");
             for dt in stability::STEPS {
                 let _ = write!(t, " {dt:>9.0e}");
@@ -562,7 +567,7 @@ impl StressReport {
             write_atomic(&path, body.as_bytes()).map_err(err(&path))?;
             written.push(path);
         }
-        if let Some(map) = &self.stability_map {
+        for map in &self.stability_maps {
             written.extend(stability::write_map(map, dir)?);
         }
         Ok(written)

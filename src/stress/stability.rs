@@ -1,5 +1,6 @@
-//! A stability map of the engine: for a disk dropped on a floor (`e = 0.5`, frictionless, rapier f64), the
-//! worst engine error of the first impact over a grid of engine time steps and impact speeds. The error is the
+//! A stability map of an engine: for a disk dropped on a floor (`e = 0.5`, frictionless, the engine's default
+//! settings but the time step), the worst engine error of the first impact over a grid of engine time steps and
+//! impact speeds. One map per engine, so that where each one breaks down can be set side by side. The error is the
 //! larger of the relative normal-impulse error and the exact shape's penetration relative to the radius; a
 //! missing engine impact counts as infinite. The figure is a heat map of it on a sequential colour scale.
 
@@ -42,9 +43,11 @@ pub struct Cell {
     pub worst: f64,
 }
 
-/// The grid, its figure and its CSV.
+/// One engine's grid, its figure and its CSV.
 #[derive(Clone, Debug, Serialize)]
 pub struct StabilityMap {
+    /// The engine mapped.
+    pub engine: EngineId,
     /// Every cell, one per (time step, speed).
     pub cells: Vec<Cell>,
     /// The heat map of the cells' `worst`.
@@ -105,12 +108,12 @@ fn edges(centres: &[f64]) -> Vec<f64> {
 /// The name of the metric the map shows.
 pub const METRIC: &str = "worst of |Lambda_N rel. error| and penetration / radius";
 
-/// The figure of a grid: a heat map over x = log10 dt, y = log10 speed, coloured by the cell's worst error on a
-/// sequential (log) scale, each cell's value written in it.
-pub fn figure(cells: &[Cell]) -> Figure {
+/// The figure of engine `engine`'s grid: a heat map over x = log10 dt, y = log10 speed, coloured by the cell's
+/// worst error on a sequential (log) scale, each cell's value written in it.
+pub fn figure(engine: EngineId, cells: &[Cell]) -> Figure {
     let mut fig = Figure::new(
-        "stability-map",
-        "Disk on a floor (e = 0.5): worst engine error of the first impact",
+        &format!("stability-map-{engine}"),
+        &format!("Disk on a floor (e = 0.5): worst {engine} error of the first impact"),
         "log10 engine dt (s)",
         "log10 impact speed (m/s)",
     );
@@ -137,7 +140,8 @@ pub fn figure(cells: &[Cell]) -> Figure {
     });
     fig.caption = format!(
         "Colour: {METRIC} at the first impact (log scale, colour bar), each cell's value written in it; grey: \
-         the engine missed the impact. rapier2d f64, 8 solver iterations, exact model Newton frictionless."
+         the engine missed the impact. {engine} with its default settings but dt; exact model Newton \
+         frictionless."
     );
     fig
 }
@@ -161,12 +165,12 @@ pub fn csv(cells: &[Cell]) -> String {
     s
 }
 
-/// Runs the whole grid (cells in parallel).
+/// Runs engine `engine`'s whole grid (cells in parallel).
 pub fn stability_map(engine: EngineId) -> StabilityMap {
     use rayon::prelude::*;
     let grid: Vec<(f64, f64)> = STEPS.iter().flat_map(|&dt| SPEEDS.iter().map(move |&v| (dt, v))).collect();
     let cells: Vec<Cell> = grid.par_iter().map(|&(dt, v)| cell(engine, dt, v)).collect();
-    StabilityMap { figure: figure(&cells), csv: csv(&cells), cells }
+    StabilityMap { engine, figure: figure(engine, &cells), csv: csv(&cells), cells }
 }
 
 /// An I/O error as `path: message`.
@@ -174,7 +178,7 @@ pub(crate) fn io_error(p: &Path) -> impl Fn(std::io::Error) -> String + '_ {
     move |e| format!("{}: {e}", p.display())
 }
 
-/// Writes a computed map: `stability-map.svg`, `.png`, `.csv` and `.json` (the figure's data) in `dir`.
+/// Writes a computed map: `stability-map-<engine>.svg`, `.png`, `.csv` and `.json` (the figure's data) in `dir`.
 pub fn write_map(map: &StabilityMap, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let err = io_error;
     std::fs::create_dir_all(dir).map_err(err(dir))?;

@@ -4,14 +4,14 @@
 //! [`CheckPlan::run`] judges and writes the files asked for; what the terminal shows is made from its
 //! [`CheckOutcome`] by [`crate::present::terminal::check_report`].
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use crate::files::write_atomic;
-use crate::gate::{self, accept::Accepted, Gate, Verdict};
-use crate::model::EngineId;
-use std::fmt::Write as _;
+use rayon::prelude::*;
 
-use crate::gate::Status;
+use crate::files::write_atomic;
+use crate::gate::{self, accept::Accepted, Gate, Status, Verdict};
+use crate::model::EngineId;
 use crate::present::terminal::{accepted_text, failures, scene_line, suite_line, verdict_row};
 use crate::present::{junit, markdown, printable, words};
 use crate::scene::Scene;
@@ -163,9 +163,9 @@ impl CheckPlan {
         &self.scenes
     }
 
-    /// Runs every scene, judges it, accepts if asked, writes the JUnit and Markdown files. `done` is called after
-    /// each scene.
-    pub fn run(mut self, done: &dyn Fn(&Scene)) -> Result<CheckOutcome, Error> {
+    /// Runs every scene (in parallel, one scene per task, results in the order given), judges it, accepts if
+    /// asked, writes the JUnit and Markdown files. `done` is called after each scene.
+    pub fn run(mut self, done: &(dyn Fn(&Scene) + Sync)) -> Result<CheckOutcome, Error> {
         let s = &self.settings;
         let whole_suite = s.scenes.is_empty();
         let is_run = |name: &str| self.scenes.iter().any(|s| s.name == name);
@@ -184,7 +184,8 @@ impl CheckPlan {
         let options = RunOptions { engines: s.engines.clone(), engine: s.overrides.into(), ..RunOptions::default() };
         let results: Vec<RunResult> = self
             .scenes
-            .iter()
+            .par_iter()
+            .with_max_len(1) // one scene per task, as in `run`
             .map(|scene| {
                 let r = run_scene(scene, &options);
                 done(scene);

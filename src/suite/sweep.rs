@@ -147,34 +147,49 @@ pub fn merge(settings: &MergeSettings) -> Result<SweepOutcome, Error> {
     Ok(SweepOutcome { rows, grid_points, written })
 }
 
-/// The sweep's conclusion for the terminal: the exact model's cost and the cheapest engine setting that meets
-/// the impact-time and impulse targets (or that none does).
+/// The sweep's conclusion for the terminal: the exact model's cost and, per engine, the cheapest setting that
+/// meets the impact-time and impulse targets (or that none does), then which engine reaches them cheapest.
 fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
     let mut text = String::new();
     if let Some(e) = rows.iter().find(|r| r.method.parse() == Ok(crate::model::FlightMethod::ClosedForm)) {
         text += &format!("exact model (closed form): {:.3e} s per simulated second\n", e.wall_time_per_sim_s);
     }
-    text += &match sweep::cheapest(rows, time, impulse) {
-        Some(r) => format!(
-            "cheapest engine setting with impact time within {time:e} s and impulses within {:.1} %: {} dt {} s, {} \
-             iterations, {} arc points, ccd {}: {:.3e} s per simulated second (errors: time {:.2e} s, Lambda_N {:.2e}, \
-             Lambda_H {:.2e})\n",
-            100.0 * impulse,
-            r.method,
-            r.dt,
-            r.solver_iterations,
-            r.polygon_vertices,
-            r.ccd,
-            r.wall_time_per_sim_s,
-            r.impact_time_err,
-            r.lambda_n_rel_err,
-            r.lambda_h_rel_err
-        ),
-        None => format!(
-            "no engine setting of this grid reaches impact time within {time:e} s and impulses within {:.1} %\n",
-            100.0 * impulse
-        ),
-    };
+    let targets = format!("impact time within {time:e} s and impulses within {:.1} %", 100.0 * impulse);
+    let mut bests: Vec<(crate::model::EngineId, &Row)> = Vec::new();
+    for engine in crate::model::EngineId::ALL {
+        if !rows.iter().any(|r| r.side.engine() == Some(engine)) {
+            continue;
+        }
+        text += &match sweep::cheapest(rows, engine, time, impulse) {
+            Some(r) => {
+                bests.push((engine, r));
+                format!(
+                    "cheapest {engine} setting with {targets}: {} dt {} s, {} substeps{}, {} arc points{}: {:.3e} s per \
+                     simulated second (errors: time {:.2e} s, Lambda_N {:.2e}, Lambda_H {:.2e})\n",
+                    r.method,
+                    r.dt,
+                    r.substeps,
+                    if r.contact_hertz > 0.0 { format!(", contacts {} Hz", r.contact_hertz) } else { String::new() },
+                    r.polygon_vertices,
+                    if r.ccd { ", ccd" } else { "" },
+                    r.wall_time_per_sim_s,
+                    r.impact_time_err,
+                    r.lambda_n_rel_err,
+                    r.lambda_h_rel_err
+                )
+            }
+            None => format!("no {engine} setting of this grid reaches {targets}\n"),
+        };
+    }
+    // Which engine to use, when more than one can: the cheapest, and by how much.
+    bests.sort_by(|a, b| a.1.wall_time_per_sim_s.total_cmp(&b.1.wall_time_per_sim_s));
+    if let [(first, a), (second, b), ..] = bests[..] {
+        text += &format!(
+            "cheapest of all: {first} ({}), {:.1} times cheaper than {second}'s cheapest\n",
+            a.method,
+            b.wall_time_per_sim_s / a.wall_time_per_sim_s
+        );
+    }
     text
 }
 

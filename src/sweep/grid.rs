@@ -3,14 +3,16 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::FlightMethod;
+use crate::model::{EngineId, FlightMethod};
 use crate::scene::Precision;
 
 /// A grid file (TOML). Every list is optional; absent lists take [`Grid::default`]'s values.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Grid {
-    /// The engine axes, swept as a cartesian product.
+    /// The engines swept (default: every engine built in); each is a dimension of its own axes.
+    pub engines: Vec<EngineId>,
+    /// The engine axes: shared ones, and each engine's own (`[engine.rapier2d]`, `[engine.box2d]`).
     pub engine: EngineAxes,
     /// The analytic flight settings.
     pub analytic: AnalyticAxes,
@@ -18,20 +20,40 @@ pub struct Grid {
     pub repeats: usize,
 }
 
-/// Engine axes.
+/// Engine axes: the shared ones and each engine's own, swept as a cartesian product per engine.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EngineAxes {
     /// Engine time steps (s).
     pub dt: Vec<f64>,
-    /// Solver iterations per step.
-    pub solver_iterations: Vec<usize>,
     /// Points sampled on a parabolic arc.
     pub polygon_vertices: Vec<usize>,
+    /// rapier2d's own axes.
+    pub rapier2d: RapierAxes,
+    /// Box2D's own axes.
+    pub box2d: Box2dAxes,
+}
+
+/// rapier2d's axes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RapierAxes {
+    /// Solver iterations (substeps) per step.
+    pub solver_iterations: Vec<usize>,
     /// Engine builds (`f32`, `f64`).
     pub precision: Vec<Precision>,
     /// Continuous collision detection off and/or on.
     pub ccd: Vec<bool>,
+}
+
+/// Box2D's axes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Box2dAxes {
+    /// Sub-steps per step.
+    pub substeps: Vec<usize>,
+    /// Contact stiffness (Hz).
+    pub contact_hertz: Vec<f64>,
 }
 
 /// Analytic axes: the closed form once, RK4 at each step.
@@ -48,11 +70,26 @@ impl Default for EngineAxes {
     fn default() -> Self {
         EngineAxes {
             dt: vec![4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4],
-            solver_iterations: vec![1, 2, 4, 8],
             polygon_vertices: vec![16, 64, 256],
+            rapier2d: RapierAxes::default(),
+            box2d: Box2dAxes::default(),
+        }
+    }
+}
+
+impl Default for RapierAxes {
+    fn default() -> Self {
+        RapierAxes {
+            solver_iterations: vec![1, 2, 4, 8],
             precision: vec![Precision::F32, Precision::F64],
             ccd: vec![false],
         }
+    }
+}
+
+impl Default for Box2dAxes {
+    fn default() -> Self {
+        Box2dAxes { substeps: vec![1, 2, 4, 8], contact_hertz: vec![30.0, 60.0] }
     }
 }
 
@@ -64,25 +101,47 @@ impl Default for AnalyticAxes {
 
 impl Default for Grid {
     fn default() -> Self {
-        Grid { engine: EngineAxes::default(), analytic: AnalyticAxes::default(), repeats: 3 }
+        Grid {
+            engines: crate::engine::BUILT.to_vec(),
+            engine: EngineAxes::default(),
+            analytic: AnalyticAxes::default(),
+            repeats: 3,
+        }
     }
+}
+
+/// An engine's own settings at one grid point.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OwnPoint {
+    /// rapier2d's.
+    Rapier2d {
+        /// Solver iterations per step.
+        solver_iterations: usize,
+        /// Engine build.
+        precision: Precision,
+        /// Continuous collision detection on the body.
+        ccd: bool,
+    },
+    /// Box2D's.
+    Box2d {
+        /// Sub-steps per step.
+        substeps: usize,
+        /// Contact stiffness (Hz).
+        contact_hertz: f64,
+    },
 }
 
 /// One point of the grid.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Point {
-    /// An engine point: one combination of the engine axes.
+    /// An engine point: one engine, one combination of its axes.
     Engine {
         /// Engine time step (s).
         dt: f64,
-        /// Solver iterations per step.
-        solver_iterations: usize,
         /// Points sampled on a parabolic arc.
         polygon_vertices: usize,
-        /// Engine build.
-        precision: Precision,
-        /// Continuous collision detection on the body.
-        ccd: bool,
+        /// The engine's own settings.
+        own: OwnPoint,
     },
     /// An analytic point: the closed form (`rk4_step` 0) or RK4 at `rk4_step` (s).
     Analytic {
@@ -91,6 +150,16 @@ pub enum Point {
         /// RK4 step (s); 0 for the closed form.
         rk4_step: f64,
     },
+}
+
+impl OwnPoint {
+    /// The engine these settings are for.
+    pub fn engine(&self) -> EngineId {
+        match self {
+            OwnPoint::Rapier2d { .. } => EngineId::Rapier2d,
+            OwnPoint::Box2d { .. } => EngineId::Box2d,
+        }
+    }
 }
 
 impl Grid {
@@ -108,8 +177,17 @@ impl Grid {
         if e.dt.iter().any(|&d| !(d > 0.0 && d.is_finite())) {
             return Err("engine.dt: expected positive time steps".into());
         }
-        if e.solver_iterations.contains(&0) {
-            return Err("engine.solver_iterations: expected values >= 1".into());
+        if e.rapier2d.solver_iterations.contains(&0) {
+            return Err("engine.rapier2d.solver_iterations: expected values >= 1".into());
+        }
+        if e.box2d.substeps.contains(&0) {
+            return Err("engine.box2d.substeps: expected values >= 1".into());
+        }
+        if e.box2d.contact_hertz.iter().any(|&h| !(h > 0.0 && h.is_finite())) {
+            return Err("engine.box2d.contact_hertz: expected positive frequencies (Hz)".into());
+        }
+        if let Some(e) = self.engines.iter().find(|e| !crate::engine::BUILT.contains(e)) {
+            return Err(format!("engines: {e} is not built in"));
         }
         if e.polygon_vertices.iter().any(|&v| v < 3) {
             return Err("engine.polygon_vertices: expected values >= 3".into());
@@ -142,8 +220,17 @@ impl Grid {
                 limits::MAX_ENGINE_STEPS
             ));
         }
-        if let Some(n) = e.solver_iterations.iter().find(|&&n| n > limits::MAX_SOLVER_ITERATIONS) {
-            return Err(format!("engine.solver_iterations: {n}; expected at most {}", limits::MAX_SOLVER_ITERATIONS));
+        if let Some(n) = e.rapier2d.solver_iterations.iter().find(|&&n| n > limits::MAX_SOLVER_ITERATIONS) {
+            return Err(format!(
+                "engine.rapier2d.solver_iterations: {n}; expected at most {}",
+                limits::MAX_SOLVER_ITERATIONS
+            ));
+        }
+        if let Some(n) = e.box2d.substeps.iter().find(|&&n| n > limits::MAX_SOLVER_ITERATIONS) {
+            return Err(format!("engine.box2d.substeps: {n}; expected at most {}", limits::MAX_SOLVER_ITERATIONS));
+        }
+        if let Some(h) = e.box2d.contact_hertz.iter().find(|&&h| h > limits::MAX_FREQUENCY) {
+            return Err(format!("engine.box2d.contact_hertz: {h} Hz; expected at most {}", limits::MAX_FREQUENCY));
         }
         if let Some(n) = e.polygon_vertices.iter().find(|&&n| n > limits::MAX_ARC_POINTS) {
             return Err(format!("engine.polygon_vertices: {n}; expected at most {}", limits::MAX_ARC_POINTS));
@@ -161,8 +248,8 @@ impl Grid {
         Ok(())
     }
 
-    /// Every point, numbered by position in this list: analytic points first, then the engine product in
-    /// the order precision, ccd, polygon_vertices, solver_iterations, dt.
+    /// Every point, numbered by position in this list: analytic points first, then per engine (in `engines`
+    /// order) the product of its own axes, polygon_vertices and dt (dt fastest).
     pub fn points(&self) -> Vec<Point> {
         let mut p = Vec::new();
         if self.analytic.closed_form {
@@ -170,13 +257,35 @@ impl Grid {
         }
         p.extend(self.analytic.rk4_step.iter().map(|&h| Point::Analytic { flight: FlightMethod::Rk4, rk4_step: h }));
         let e = &self.engine;
-        for &precision in &e.precision {
-            for &ccd in &e.ccd {
-                for &polygon_vertices in &e.polygon_vertices {
-                    for &solver_iterations in &e.solver_iterations {
-                        for &dt in &e.dt {
-                            p.push(Point::Engine { dt, solver_iterations, polygon_vertices, precision, ccd });
+        for engine in &self.engines {
+            let own: Vec<OwnPoint> = match engine {
+                EngineId::Rapier2d => {
+                    let r = &e.rapier2d;
+                    let mut v = Vec::new();
+                    for &precision in &r.precision {
+                        for &ccd in &r.ccd {
+                            for &solver_iterations in &r.solver_iterations {
+                                v.push(OwnPoint::Rapier2d { solver_iterations, precision, ccd });
+                            }
                         }
+                    }
+                    v
+                }
+                EngineId::Box2d => {
+                    let b = &e.box2d;
+                    let mut v = Vec::new();
+                    for &contact_hertz in &b.contact_hertz {
+                        for &substeps in &b.substeps {
+                            v.push(OwnPoint::Box2d { substeps, contact_hertz });
+                        }
+                    }
+                    v
+                }
+            };
+            for o in own {
+                for &polygon_vertices in &e.polygon_vertices {
+                    for &dt in &e.dt {
+                        p.push(Point::Engine { dt, polygon_vertices, own: o.clone() });
                     }
                 }
             }

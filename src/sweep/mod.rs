@@ -19,7 +19,7 @@ use crate::model::{EngineId, FlightMethod, Side};
 use crate::scene::{Precision, Scene};
 use crate::sides;
 pub use figures::sweep_figures;
-pub use grid::{Grid, Point, Shard};
+pub use grid::{Grid, OwnPoint, Point, Shard};
 
 /// One measured grid point: a CSV row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -32,14 +32,16 @@ pub struct Row {
     pub grid_points: usize,
     /// Position in the grid (stable across shards).
     pub index: usize,
-    /// `engine` or `analytic`.
+    /// The engine's name, or `analytic`.
     pub side: Side,
-    /// `rapier2d-f32`, `rapier2d-f64`, `closed-form` or `rk4`.
+    /// `rapier2d-f32`, `rapier2d-f64`, `box2d`, `closed-form` or `rk4`.
     pub method: String,
     /// Engine time step, or RK4 step (s); 0 for the closed form.
     pub dt: f64,
-    /// Engine solver iterations per step; 0 on analytic rows.
-    pub solver_iterations: usize,
+    /// Sub-steps per step (rapier2d's solver iterations, Box2D's sub-steps); 0 on analytic rows.
+    pub substeps: usize,
+    /// Box2D's contact stiffness (Hz); 0 elsewhere.
+    pub contact_hertz: f64,
     /// Points sampled on a parabolic arc; 0 on analytic rows.
     pub polygon_vertices: usize,
     /// Whether full continuous collision detection was on; `false` on analytic rows.
@@ -111,7 +113,8 @@ fn base_row(index: usize, side: Side, method: &str) -> Row {
         side,
         method: method.into(),
         dt: 0.0,
-        solver_iterations: 0,
+        substeps: 0,
+        contact_hertz: 0.0,
         polygon_vertices: 0,
         ccd: false,
         wall_time_per_sim_s: 0.0,
@@ -170,33 +173,45 @@ fn measure_analytic(
     row
 }
 
+/// The scene with one engine point's settings.
+fn with_point(scene: &Scene, dt: f64, vertices: usize, own: &OwnPoint) -> Scene {
+    let mut sc = scene.clone();
+    (sc.engine.dt, sc.engine.polygon_vertices) = (dt, vertices);
+    match *own {
+        OwnPoint::Rapier2d { solver_iterations, precision, ccd } => {
+            (sc.engine.solver_iterations, sc.engine.precision, sc.engine.ccd) = (solver_iterations, precision, ccd);
+        }
+        OwnPoint::Box2d { substeps, contact_hertz } => {
+            (sc.engine.box2d.substeps, sc.engine.box2d.contact_hertz) = (substeps, contact_hertz);
+        }
+    }
+    sc
+}
+
 /// Measures one engine point against the like-for-like reference.
-#[allow(clippy::too_many_arguments)]
 fn measure_engine(
     scene: &Scene,
     reference: &AnalyticRun,
     index: usize,
-    dt: f64,
-    iterations: usize,
-    vertices: usize,
-    precision: Precision,
-    ccd: bool,
+    (dt, vertices, own): (f64, usize, &OwnPoint),
     opts: &SweepOptions,
 ) -> Row {
-    let repeats = opts.repeats;
-    let mut sc = scene.clone();
-    (sc.engine.dt, sc.engine.solver_iterations, sc.engine.polygon_vertices, sc.engine.precision, sc.engine.ccd) =
-        (dt, iterations, vertices, precision, ccd);
-    let method = match precision {
-        Precision::F32 => "rapier2d-f32",
-        Precision::F64 => "rapier2d-f64",
+    let sc = with_point(scene, dt, vertices, own);
+    let id = own.engine();
+    let method = match own {
+        OwnPoint::Rapier2d { precision: Precision::F32, .. } => "rapier2d-f32",
+        OwnPoint::Rapier2d { precision: Precision::F64, .. } => "rapier2d-f64",
+        OwnPoint::Box2d { .. } => "box2d",
     };
-    let id = EngineId::Rapier2d;
     let mut row = base_row(index, Side::Engine(id), method);
-    (row.dt, row.solver_iterations, row.polygon_vertices, row.ccd) = (dt, iterations, vertices, ccd);
+    (row.dt, row.polygon_vertices) = (dt, vertices);
+    match *own {
+        OwnPoint::Rapier2d { solver_iterations, ccd, .. } => (row.substeps, row.ccd) = (solver_iterations, ccd),
+        OwnPoint::Box2d { substeps, contact_hertz } => (row.substeps, row.contact_hertz) = (substeps, contact_hertz),
+    }
     let quiet = EngineOptions::default();
     row.wall_time_per_sim_s =
-        median_time(repeats, || drop(std::hint::black_box(engine::simulate(id, &sc, &quiet)))) / sc.duration;
+        median_time(opts.repeats, || drop(std::hint::black_box(engine::simulate(id, &sc, &quiet)))) / sc.duration;
     let side = sides::engine(&sc, id, reference, &EngineOptions::default());
     let (run, c) = (&side.run, &side.comparison);
     let counted: Vec<_> = c.pairs.iter().filter(|p| p.analytic < opts.first_impacts).collect();
@@ -235,17 +250,9 @@ pub fn run(
         .map(|(k, p)| {
             let row = match *p {
                 Point::Analytic { flight, rk4_step } => measure_analytic(scene, &exact, *k, flight, rk4_step, &opts),
-                Point::Engine { dt, solver_iterations, polygon_vertices, precision, ccd } => measure_engine(
-                    scene,
-                    &reference,
-                    *k,
-                    dt,
-                    solver_iterations,
-                    polygon_vertices,
-                    precision,
-                    ccd,
-                    &opts,
-                ),
+                Point::Engine { dt, polygon_vertices, ref own } => {
+                    measure_engine(scene, &reference, *k, (dt, polygon_vertices, own), &opts)
+                }
             };
             progress();
             row
@@ -259,10 +266,10 @@ pub fn run(
     rows
 }
 
-/// The cheapest engine row within the targets, with no missing impact.
-pub fn cheapest(rows: &[Row], time_target: f64, impulse_target: f64) -> Option<&Row> {
+/// The cheapest row of `engine` within the targets, with no missing impact.
+pub fn cheapest(rows: &[Row], engine: EngineId, time_target: f64, impulse_target: f64) -> Option<&Row> {
     rows.iter()
-        .filter(|r| r.side.engine().is_some() && r.missing == 0 && r.impact_time_err <= time_target)
+        .filter(|r| r.side == Side::Engine(engine) && r.missing == 0 && r.impact_time_err <= time_target)
         .filter(|r| r.lambda_n_rel_err <= impulse_target && r.lambda_h_rel_err <= impulse_target)
         .min_by(|a, b| a.wall_time_per_sim_s.total_cmp(&b.wall_time_per_sim_s))
 }

@@ -77,6 +77,11 @@ const SCRIPT: &str = r#"
         const r = c.r.baseVal.value;
         if (lb && boxHits(lb, c.cx.baseVal.value - r, c.cy.baseVal.value - r, 2 * r, 2 * r)) s.overlaps += 1;
       }
+      for (const p of g.querySelectorAll('polygon')) {
+        s.marks += 1;
+        const b = p.getBBox();
+        if (lb && boxHits(lb, b.x, b.y, b.width, b.height)) s.overlaps += 1;
+      }
       for (const r of g.querySelectorAll('rect')) {
         s.marks += 1;
         const v = (k) => r[k].baseVal.value;
@@ -189,7 +194,7 @@ fn check_page(page: &Path, shots: &Path, name: &str) -> Vec<String> {
             let (vertices, marks, overlaps) =
                 (s["vertices"].as_u64().unwrap(), s["marks"].as_u64().unwrap(), s["overlaps"].as_u64().unwrap());
             let enough = match mark {
-                "line" | "dashed" => vertices >= MIN_LINE_VERTICES,
+                "line" | "dashed" | "dotted" => vertices >= MIN_LINE_VERTICES,
                 "geometry" => vertices >= 2,
                 _ => marks >= 1,
             };

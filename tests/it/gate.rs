@@ -5,6 +5,7 @@
 //! bad gate files exit 2.
 
 use crate::common::{root, xcheck};
+use impact_xcheck::engine::BUILT;
 use impact_xcheck::gate::Metric;
 
 fn stdout(out: &std::process::Output) -> String {
@@ -31,18 +32,22 @@ fn the_reference_suite_is_agreement_or_known_deviation_in_junit_and_markdown() {
     assert!(text.contains("known deviation") && !text.contains(" pass"), "never reads as a plain pass");
     let xml = std::fs::read_to_string(&junit).unwrap();
     let scenes = std::fs::read_dir(root().join("reference/scenes")).unwrap().count();
-    assert_eq!(xml.matches("<testsuite ").count(), scenes);
-    assert_eq!(xml.matches("<testcase ").count(), Metric::ALL.len() * scenes);
+    // One suite per scene and engine, one case per metric.
+    assert_eq!(xml.matches("<testsuite ").count(), scenes * BUILT.len());
+    assert_eq!(xml.matches("<testcase ").count(), Metric::ALL.len() * scenes * BUILT.len());
     assert_eq!(xml.matches("<failure").count(), 0);
     let known = xml.matches("<system-out>known deviation").count();
     let records = impact_xcheck::gate::Deviations::load(&root().join("reference/deviations.toml")).unwrap();
     println!("{known} known deviations in JUnit, {} records", records.records.len());
     assert_eq!(known, records.records.len(), "every record is a known deviation, with its finding");
     let table = std::fs::read_to_string(&md).unwrap();
-    assert!(table.contains("| scene | metric | value | agreement | recorded band | verdict | finding |"));
+    assert!(table.contains("| engine | scene | metric | value | agreement | recorded band | verdict | finding |"));
     assert_eq!(table.matches("| known deviation |").count(), records.records.len());
-    // The headline finding is there in words.
+    // The headline finding is there in words, for both engines.
     assert!(table.contains("restitution in a velocity pass that carries no friction"));
+    for e in BUILT {
+        assert!(table.contains(&format!("| {e} | disk-oblique-slip | lambda_h_rel |")), "{e}");
+    }
 }
 
 #[test]
@@ -59,9 +64,16 @@ fn a_wrong_engine_restitution_is_a_regression() {
     ]);
     assert_eq!(out.status.code(), Some(1));
     let text = stdout(&out);
-    assert!(text.contains("REGRESSED paper-fitted-newton-frictionless: lambda_n_rel"), "the metric is named");
+    // Each engine given the wrong restitution regresses, named with its engine and metric.
+    for e in BUILT {
+        let line = format!("REGRESSED {e} paper-fitted-newton-frictionless: lambda_n_rel");
+        assert!(text.contains(&line), "the engine and the metric are named: {line}");
+    }
     assert!(text.contains("worse than the recorded band"), "and how");
-    assert!(text.contains("NEW DEVIATION paper-fitted-newton-frictionless: g_ne"), "a metric that agreed before");
+    assert!(
+        text.contains("NEW DEVIATION rapier2d paper-fitted-newton-frictionless: g_ne"),
+        "a metric that agreed before"
+    );
     assert!(std::fs::read_to_string(&junit).unwrap().contains("<failure message=\"regressed: "));
 }
 
@@ -69,17 +81,21 @@ fn a_wrong_engine_restitution_is_a_regression() {
 fn a_wrong_engine_friction_is_a_new_deviation_where_the_engine_agreed() {
     let out = xcheck(&["check", "reference/scenes/disk-oblique-stick.toml", "--override-engine-mu", "0.1"]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(stdout(&out).contains("NEW DEVIATION disk-oblique-stick: lambda_h_rel"));
+    for e in BUILT {
+        assert!(stdout(&out).contains(&format!("NEW DEVIATION {e} disk-oblique-stick: lambda_h_rel")), "{e}");
+    }
 }
 
 #[test]
 fn compensating_a_deviation_s_cause_is_an_improvement() {
-    // disk-oblique-slip: rapier's friction acts on the compression impulse only, Lambda_H = -mu Lambda_N / (1 + e).
-    // Giving the engine mu (1 + e) = 0.15 restores Coulomb's -mu Lambda_N: the recorded deviation is stale.
+    // disk-oblique-slip: both engines' friction acts on the compression impulse only, Lambda_H = -mu Lambda_N /
+    // (1 + e). Giving them mu (1 + e) = 0.15 restores Coulomb's -mu Lambda_N: the recorded deviations are stale.
     let out = xcheck(&["check", "reference/scenes/disk-oblique-slip.toml", "--override-engine-mu", "0.15"]);
     assert_eq!(out.status.code(), Some(1));
     let text = stdout(&out);
-    assert!(text.contains("IMPROVED disk-oblique-slip: lambda_h_rel"), "{text}");
+    for e in BUILT {
+        assert!(text.contains(&format!("IMPROVED {e} disk-oblique-slip: lambda_h_rel")), "{e}: {text}");
+    }
     assert!(text.contains("now agrees") && text.contains("--accept disk-oblique-slip"), "says what to do");
 }
 
@@ -92,7 +108,9 @@ fn a_disagreeing_scene_without_records_is_a_new_deviation() {
     let out = xcheck(&["check", scene.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let text = stdout(&out);
-    assert!(text.contains("NEW DEVIATION disk-oblique-slip-unrecorded: lambda_h_rel"), "{text}");
+    for e in BUILT {
+        assert!(text.contains(&format!("NEW DEVIATION {e} disk-oblique-slip-unrecorded: lambda_h_rel")), "{e}: {text}");
+    }
     assert!(text.contains("new deviation: tangential (friction) impulse short by 33.3 %"), "in words: {text}");
 }
 
@@ -112,12 +130,15 @@ fn scenes_where_the_engine_agrees_pass_on_the_default_bounds() {
     let out = xcheck(&args);
     assert_eq!(out.status.code(), Some(0));
     let text = stdout(&out);
-    let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with(' ') && l.contains("impacts")).collect();
-    assert_eq!(lines.len(), agreeing.len() + 1);
-    for l in lines {
+    // Every engine's line of every scene agrees.
+    let engine_lines: Vec<&str> =
+        text.lines().filter(|l| BUILT.iter().any(|e| l.trim_start().starts_with(e.name()))).collect();
+    assert_eq!(engine_lines.len(), (agreeing.len() + 1) * BUILT.len());
+    for l in engine_lines {
         assert!(l.contains("  agrees"), "{l}");
     }
-    assert!(text.contains(&format!("{} metrics: {} agree.", 20 * 6, 20 * 6)), "{text}");
+    let n = Metric::ALL.len() * 6 * BUILT.len();
+    assert!(text.contains(&format!("{n} metrics: {n} agree.")), "{text}");
 }
 
 #[test]
@@ -126,8 +147,8 @@ fn accept_rewrites_records_and_keeps_comments_and_findings() {
     let dev = dir.path().join("deviations.toml");
     let original = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
     let marked = original.replacen(
-        "[deviations.disk-oblique-slip.lambda_h_rel]",
-        "# a reviewer's note on this record\n[deviations.disk-oblique-slip.lambda_h_rel]",
+        "[deviations.rapier2d.disk-oblique-slip.lambda_h_rel]",
+        "# a reviewer's note on this record\n[deviations.rapier2d.disk-oblique-slip.lambda_h_rel]",
         1,
     );
     std::fs::write(&dev, &marked).unwrap();
@@ -142,8 +163,8 @@ fn accept_rewrites_records_and_keeps_comments_and_findings() {
     let after = std::fs::read_to_string(&dev).unwrap();
     assert!(after.contains("# a reviewer's note on this record"));
     assert!(after.contains("finding = \"restitution-pass-without-friction\""));
-    assert!(after.contains("[findings.restitution-pass-without-friction]\ntext = \"rapier applies restitution"));
-    let other = |t: &str| t.split("[deviations.disk-oblique-slip").next().unwrap().to_string();
+    assert!(after.contains("[findings.restitution-pass-without-friction]\ntext = \"Both engines apply restitution"));
+    let other = |t: &str| t.split("[deviations.rapier2d.disk-oblique-slip").next().unwrap().to_string();
     assert_eq!(other(&after), other(&marked), "other scenes' records and every finding untouched");
     assert_ne!(after, marked);
     let again = xcheck(&["check", scene, "--deviations", d, "--override-engine-mu", "0.05"]);
@@ -154,8 +175,11 @@ fn accept_rewrites_records_and_keeps_comments_and_findings() {
         edited_scene(dir2.path(), "disk-oblique-slip", |t| t.replace("\"disk-oblique-slip\"", "\"slip-copy\""));
     let add = xcheck(&["check", renamed.to_str().unwrap(), "--deviations", d, "--accept"]);
     assert_eq!(add.status.code(), Some(1), "records without findings fail the gate");
-    assert!(stdout(&add).contains("UNDOCUMENTED slip-copy: lambda_h_rel"));
-    assert!(std::fs::read_to_string(&dev).unwrap().contains("[deviations.slip-copy.lambda_h_rel]\nfinding = \"\""));
+    for e in BUILT {
+        assert!(stdout(&add).contains(&format!("UNDOCUMENTED {e} slip-copy: lambda_h_rel")), "{e}");
+        let record = format!("[deviations.{e}.slip-copy.lambda_h_rel]\nfinding = \"\"");
+        assert!(std::fs::read_to_string(&dev).unwrap().contains(&record), "{record}");
+    }
 }
 
 #[test]
@@ -183,8 +207,8 @@ fn diff_names_the_metrics_and_verdicts_that_changed() {
     ]);
     assert_eq!(out.status.code(), Some(0));
     let text = stdout(&out);
-    assert!(text.contains("paper-newton-frictionless: impact_time"), "half the step halves the step count: {text}");
-    assert!(std::fs::read_to_string(&md).unwrap().contains("| paper-newton-frictionless | impact_time |"));
+    assert!(text.contains("rapier2d paper-newton-frictionless: impact_time"), "half the step: {text}");
+    assert!(std::fs::read_to_string(&md).unwrap().contains("| rapier2d | paper-newton-frictionless | impact_time |"));
     let page = std::fs::read_to_string(&html).unwrap();
     let options = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
     roxmltree::Document::parse_with_options(&page, options).expect("well-formed page");
@@ -267,17 +291,27 @@ fn run_prints_a_line_per_scene_a_summary_and_the_index_path() {
     assert_eq!(o.status.code(), Some(0));
     let text = stdout(&o);
     let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
-    // Two scene lines, the contact line of the sliding box, the summary line and the index path.
-    assert_eq!(lines.len(), 5, "{text}");
-    assert!(lines[0].starts_with("disk-oblique-slip") && lines[0].contains("known deviation: tangential"));
-    assert!(lines[1].starts_with("box-slide-to-rest") && lines[1].contains("agrees"));
-    assert!(lines[2].contains("contact (exact / engine)") && lines[2].contains("friction work -2 / -2 J"));
-    assert_eq!(lines[3], "2 scenes: 1 agrees, 1 known deviation");
-    assert!(lines[4].starts_with("report: ") && lines[4].contains("index.html"));
+    // Per scene its line and a line per engine, the contact line of the sliding box, the summary line and the
+    // index path.
+    let n = BUILT.len();
+    assert_eq!(lines.len(), 2 * (1 + n) + 3, "{text}");
+    assert!(lines[0].starts_with("disk-oblique-slip") && lines[0].contains("exact   1 impact"));
+    for (k, e) in BUILT.iter().enumerate() {
+        assert!(
+            lines[1 + k].trim_start().starts_with(e.name()) && lines[1 + k].contains("known deviation: tangential")
+        );
+        assert!(lines[2 + n + k].trim_start().starts_with(e.name()) && lines[2 + n + k].contains("agrees"));
+    }
+    assert!(lines[1 + n].starts_with("box-slide-to-rest"));
+    let contact = lines[2 + 2 * n];
+    assert!(contact.contains("contact (exact / rapier2d") && contact.contains("friction work -2 / -2"), "{contact}");
+    assert_eq!(lines[3 + 2 * n], "2 scenes: 1 agrees, 1 known deviation");
+    assert!(lines[4 + 2 * n].starts_with("report: ") && lines[4 + 2 * n].contains("index.html"));
     assert!(lines.iter().all(|l| l.chars().count() <= 200) && !text.contains("-0.0000"));
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("disk-oblique-slip/summary.json")).unwrap()).unwrap();
-    let verdicts = summary["verdicts"].as_array().unwrap();
+    assert_eq!(summary["engines"].as_array().unwrap().len(), n, "one entry per engine");
+    let verdicts = summary["engines"][0]["verdicts"].as_array().unwrap();
     assert_eq!(verdicts.len(), Metric::ALL.len());
     let lh = verdicts.iter().find(|v| v["metric"] == "lambda_h_rel").unwrap();
     assert_eq!(
@@ -291,7 +325,8 @@ fn a_record_of_a_scene_no_longer_in_the_suite_is_stale() {
     let dir = tempfile::tempdir().unwrap();
     let dev = dir.path().join("deviations.toml");
     let text = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
-    let extra = "\n[deviations.gone-scene.lambda_n_rel]\nfinding = \"polygonal-dome\"\nmeasured = 0.02\nband = [0.019, 0.021]\n";
+    let extra =
+        "\n[deviations.rapier2d.gone-scene.lambda_n_rel]\nfinding = \"polygonal-dome\"\nmeasured = 0.02\nband = [0.019, 0.021]\n";
     std::fs::write(&dev, text + extra).unwrap();
     let out = xcheck(&["check", "--deviations", dev.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));

@@ -152,7 +152,7 @@ fn expected_json(r: &RunResult, rate: f64) -> Value {
                 "scene": s.scene,
                 "scene_sha256": s.scene_sha256,
                 "harness_version": s.harness_version,
-                "rapier2d.version": impact_xcheck::engine::RAPIER_VERSION,
+                "rapier2d.version": r.engine(impact_xcheck::model::EngineId::Rapier2d).map(|_| impact_xcheck::engine::RAPIER_VERSION),
                 "log.rate_hz": rate.to_string(),
             }
         },
@@ -539,7 +539,10 @@ fn each_impact_marker_message_carries_every_impact_before_it() {
         else {
             continue;
         };
-        let impacts = if side == "rapier2d" { &r.engines[0].run.impacts } else { &r.analytic.impacts };
+        let impacts = match r.engines.iter().find(|e| e.engine.name() == side) {
+            Some(e) => &e.run.impacts,
+            None => &r.analytic.impacts,
+        };
         let update = foxglove::messages::SceneUpdate::decode(m.data.as_ref()).unwrap();
         let k = seen.entry(side.clone()).or_default();
         println!("/{side}/contacts #{k}: {} entities", update.entities.len());
@@ -553,7 +556,9 @@ fn each_impact_marker_message_carries_every_impact_before_it() {
         *k += 1;
     }
     assert_eq!(seen.get("analytic"), Some(&r.analytic.impacts.len()));
-    assert_eq!(seen.get("rapier2d"), Some(&r.engines[0].run.impacts.len()));
+    for e in &r.engines {
+        assert_eq!(seen.get(e.engine.name()), Some(&e.run.impacts.len()), "{}", e.engine);
+    }
 }
 
 #[test]

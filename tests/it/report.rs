@@ -88,7 +88,8 @@ fn figure_data_match_the_summary() {
     let bars = json(&scene.join("impulse_normal.json"));
     let series = bars["bars"]["series"].as_array().unwrap();
     let laws = summary["laws"].as_array().unwrap();
-    assert_eq!(series.len(), laws.len() + 1);
+    let engines = summary["engines"].as_array().unwrap();
+    assert_eq!(series.len(), laws.len() + engines.len(), "a bar series per law and per engine");
     for (s, law) in series.iter().zip(laws) {
         for (k, v) in s["values"].as_array().unwrap().iter().enumerate() {
             match law["impacts"].get(k) {
@@ -99,11 +100,15 @@ fn figure_data_match_the_summary() {
             }
         }
     }
-    let engine_bars = series.last().unwrap()["values"].as_array().unwrap();
-    for p in summary["comparison"]["pairs"].as_array().unwrap() {
-        let (a, e) = (p["analytic"].as_u64().unwrap() as usize, p["engine"].as_u64().unwrap() as usize);
-        if a < engine_bars.len() {
-            assert_eq!(engine_bars[a].as_f64().unwrap(), summary["engine"]["impacts"][e]["lambda_n"].as_f64().unwrap());
+    for (k, entry) in engines.iter().enumerate() {
+        let engine_bars = series[laws.len() + k]["values"].as_array().unwrap();
+        assert_eq!(series[laws.len() + k]["label"], format!("engine ({})", entry["engine"].as_str().unwrap()));
+        for p in entry["comparison"]["pairs"].as_array().unwrap() {
+            let (a, e) = (p["analytic"].as_u64().unwrap() as usize, p["engine"].as_u64().unwrap() as usize);
+            if a < engine_bars.len() {
+                let want = entry["run"]["impacts"][e]["lambda_n"].as_f64().unwrap();
+                assert_eq!(engine_bars[a].as_f64().unwrap(), want);
+            }
         }
     }
     // The paper comparison: the exact column is the summary's compression impulse.
@@ -145,7 +150,10 @@ fn contact_figures_are_continuous_and_match_the_summary() {
     let series = force["series"].as_array().unwrap();
     let labels: Vec<&str> = series.iter().map(|s| s["label"].as_str().unwrap()).collect();
     println!("normal force series: {labels:?}");
-    for side in ["exact", "engine"] {
+    let engines: Vec<String> =
+        summary["engines"].as_array().unwrap().iter().map(|e| e["engine"].as_str().unwrap().to_string()).collect();
+    assert!(!engines.is_empty());
+    for side in std::iter::once("exact").chain(engines.iter().map(String::as_str)) {
         for line in ["left-platform", "right-platform"] {
             let label = format!("{side}, {line}");
             assert_eq!(labels.iter().filter(|l| **l == label).count(), 1, "one series '{label}'");
@@ -157,35 +165,50 @@ fn contact_figures_are_continuous_and_match_the_summary() {
         println!("{}: {} paths of {:?} points", s["label"], paths.len(), &lens[..lens.len().min(8)]);
         let points: usize = lens.iter().sum();
         assert!(points > 100 && paths.len() * 10 <= points, "{} is broken into short paths", s["label"]);
-        let mark = if s["label"].as_str().unwrap().starts_with("exact") { "line" } else { "dashed" };
-        assert_eq!(s["mark"], mark, "solid exact, dashed engine");
+        let label = s["label"].as_str().unwrap();
+        let mark = match label.split(',').next().unwrap() {
+            "exact" => "line",
+            "rapier2d" => "dashed",
+            "box2d" => "dotted",
+            other => panic!("series of {other}"),
+        };
+        assert_eq!(s["mark"], mark, "solid exact, dashed rapier2d, dotted box2d: {label}");
     }
-    // Per cycle: the figure's sum over the contacts is the comparison's, sign turned into dissipation.
-    let cycles = summary["comparison"]["contact"]["cycle_friction_work"].as_array().unwrap();
-    println!("{} cycles", cycles.len());
-    assert!(cycles.len() >= 14, "0.5 s at 30 Hz");
+    // Per cycle: the figure's sum over the contacts is each comparison's, sign turned into dissipation (index 0 the
+    // exact reference's, 1 the engine's).
     let fig = json(&scene.join("contact-cycle-work.json"));
-    for (label, k) in [("exact, all contacts", 0), ("engine, all contacts", 1)] {
-        let s = fig["series"].as_array().unwrap().iter().find(|s| s["label"] == label).unwrap();
-        let pts = s["paths"][0].as_array().unwrap();
-        assert_eq!(pts.len(), cycles.len());
-        for (p, c) in pts.iter().zip(cycles) {
-            let w: f64 = c["work"][k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).sum();
-            assert!((p[1].as_f64().unwrap() + w).abs() <= 1e-12 * w.abs().max(1e-12), "{label}: {p} vs {w}");
+    let mut first_rapier = (0.0, 0.0);
+    for (i, engine) in engines.iter().enumerate() {
+        let contact = &summary["engines"][i]["comparison"]["contact"];
+        let cycles = contact["cycle_friction_work"].as_array().unwrap();
+        println!("{engine}: {} cycles", cycles.len());
+        assert!(cycles.len() >= 14, "0.5 s at 30 Hz");
+        for (label, k) in [("exact, all contacts".to_string(), 0), (format!("{engine}, all contacts"), 1)] {
+            let s = fig["series"].as_array().unwrap().iter().find(|s| s["label"] == label.as_str()).unwrap();
+            let pts = s["paths"][0].as_array().unwrap();
+            assert_eq!(pts.len(), cycles.len());
+            for (p, c) in pts.iter().zip(cycles) {
+                let w: f64 = c["work"][k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).sum();
+                assert!((p[1].as_f64().unwrap() + w).abs() <= 1e-12 * w.abs().max(1e-12), "{label}: {p} vs {w}");
+            }
+        }
+        // The mean over the last cycles that the gate uses is the mean of those cycles' work.
+        let [a, e] = [0, 1].map(|k| contact["friction_work_per_cycle"][k].as_f64().unwrap());
+        let n = contact["cycles"].as_u64().unwrap() as usize;
+        let mean = |k: usize| {
+            cycles[cycles.len() - n..]
+                .iter()
+                .map(|c| c["work"][k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).sum::<f64>())
+                .sum::<f64>()
+                / n as f64
+        };
+        println!("{engine}: per cycle over the last {n}: exact {a} ({}), engine {e} ({})", mean(0), mean(1));
+        assert!((mean(0) - a).abs() < 1e-9 && (mean(1) - e).abs() < 1e-9);
+        if i == 0 {
+            first_rapier = (a, e);
         }
     }
-    // The mean over the last cycles that the gate uses is the mean of those cycles' work.
-    let [a, e] = [0, 1].map(|k| summary["comparison"]["contact"]["friction_work_per_cycle"][k].as_f64().unwrap());
-    let n = summary["comparison"]["contact"]["cycles"].as_u64().unwrap() as usize;
-    let mean = |k: usize| {
-        cycles[cycles.len() - n..]
-            .iter()
-            .map(|c| c["work"][k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).sum::<f64>())
-            .sum::<f64>()
-            / n as f64
-    };
-    println!("per cycle over the last {n}: exact {a} (cycles {}), engine {e} (cycles {})", mean(0), mean(1));
-    assert!((mean(0) - a).abs() < 1e-9 && (mean(1) - e).abs() < 1e-9);
+    let (a, e) = first_rapier;
 
     // The first finding is the per-cycle dissipation, with the word the numbers call for.
     let page = std::fs::read_to_string(scene.join("index.html")).unwrap();

@@ -341,26 +341,33 @@ fn extreme_engine_steps_run_to_the_end() {
     assert_clean(&r);
 }
 
-/// The stability map: a grid of cells, a figure with at least one band, SVG, PNG, CSV and JSON written.
+/// The stability maps, one per engine: a grid of cells, a figure with at least one band, SVG, PNG, CSV and JSON
+/// written under the engine's name.
 #[test]
 fn stability_map_is_written() {
-    let dir = tempfile::tempdir().unwrap();
-    let paths = stress::write_stability_map(BUILT[0], dir.path()).unwrap();
-    let csv = std::fs::read_to_string(dir.path().join("stability-map.csv")).unwrap();
-    println!("{csv}");
-    let names: Vec<String> = paths.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
-    for n in ["stability-map.svg", "stability-map.png", "stability-map.csv", "stability-map.json"] {
-        assert!(names.iter().any(|x| x == n), "{n} not written: {names:?}");
-        assert!(std::fs::metadata(dir.path().join(n)).unwrap().len() > 0, "{n} is empty");
+    for &engine in BUILT {
+        let dir = tempfile::tempdir().unwrap();
+        let paths = stress::write_stability_map(engine, dir.path()).unwrap();
+        let stem = format!("stability-map-{engine}");
+        let csv = std::fs::read_to_string(dir.path().join(format!("{stem}.csv"))).unwrap();
+        println!("{engine}:\n{csv}");
+        let names: Vec<String> = paths.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+        for ext in ["svg", "png", "csv", "json"] {
+            let n = format!("{stem}.{ext}");
+            assert!(names.contains(&n), "{n} not written: {names:?}");
+            assert!(std::fs::metadata(dir.path().join(&n)).unwrap().len() > 0, "{n} is empty");
+        }
+        let cells = stress::STABILITY_STEPS.len() * stress::STABILITY_SPEEDS.len();
+        assert_eq!(csv.lines().count(), cells + 1);
+        let svg = std::fs::read_to_string(dir.path().join(format!("{stem}.svg"))).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("Disk on a floor") && svg.contains(&engine.to_string()));
+        // At the default step (1 ms) and moderate speeds the engine's impulse is within a few per cent.
+        let cell = csv.lines().find(|l| l.starts_with("1e-3,1e0,")).expect("the 1 ms, 1 m/s cell");
+        println!("{engine}, 1 ms, 1 m/s: {cell}");
+        assert!(cell.contains(",true,"), "{engine} found the impact at 1 ms, 1 m/s");
+        let worst: f64 = cell.rsplit(',').next().unwrap().parse().unwrap();
+        assert!(worst < 0.05, "{engine}: worst error {worst} at 1 ms, 1 m/s");
     }
-    let cells = stress::STABILITY_STEPS.len() * stress::STABILITY_SPEEDS.len();
-    assert_eq!(csv.lines().count(), cells + 1);
-    let svg = std::fs::read_to_string(dir.path().join("stability-map.svg")).unwrap();
-    assert!(svg.contains("<svg") && svg.contains("Disk on a floor"));
-    // At the default step (1 ms) and moderate speeds the engine's impulse is within a few per cent.
-    let cell = csv.lines().find(|l| l.starts_with("1e-3,1e0,")).expect("the 1 ms, 1 m/s cell");
-    println!("1 ms, 1 m/s: {cell}");
-    assert!(cell.contains(",true,"), "the engine found the impact at 1 ms, 1 m/s");
 }
 
 /// `stress::run` finishes within its time budget (plus the one-second grace) and says what it did not reach;

@@ -9,12 +9,17 @@ use impact_xcheck::sweep::{read_csv, Row};
 
 const GRID: &str = r#"
 repeats = 1
+engines = ["rapier2d", "box2d"]
 [engine]
 dt = [0.002, 0.001]
-solver_iterations = [4]
 polygon_vertices = [16, 64]
+[engine.rapier2d]
+solver_iterations = [4]
 precision = ["f64", "f32"]
 ccd = [false]
+[engine.box2d]
+substeps = [4]
+contact_hertz = [30.0]
 [analytic]
 closed_form = true
 rk4_step = [0.001]
@@ -39,7 +44,10 @@ fn shards_merge_into_the_unsharded_table() {
     let whole = tempfile::tempdir().unwrap();
     assert!(sweep(whole.path(), &[]).status.success());
     let all = read_csv(&whole.path().join("sweep.csv")).unwrap();
-    assert_eq!(all.len(), 2 + 2 * 2 * 2, "closed form + RK4 + 8 engine settings");
+    assert_eq!(all.len(), 2 + 2 * 2 * 2 + 2 * 2, "closed form + RK4 + 8 rapier2d settings + 4 box2d settings");
+    for engine in ["rapier2d", "box2d"] {
+        assert!(all.iter().any(|r| r.side.to_string() == engine), "{engine} rows");
+    }
     for name in ["pareto_impact_time.svg", "dt_lambda_n.svg", "pareto_position.png"] {
         assert!(whole.path().join(name).metadata().unwrap().len() > 2000, "{name}");
     }
