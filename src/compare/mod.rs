@@ -4,6 +4,7 @@
 //! The reference is given: which exact run an engine is compared with is chosen where the sides meet
 //! ([`crate::sides::reference_law`]).
 
+pub(crate) mod completion;
 pub(crate) mod contact;
 mod grid;
 pub(crate) mod metrics;
@@ -16,6 +17,7 @@ use crate::analytic::AnalyticRun;
 use crate::engine::EngineRun;
 use crate::model::ContactLaw;
 use crate::scene::Scene;
+pub use completion::RunCompletion;
 pub use contact::ContactComparison;
 pub use metrics::{ImpactErrors, RunMetrics};
 pub use scales::SceneScales;
@@ -59,6 +61,8 @@ pub struct Unpaired {
 pub struct Comparison {
     /// The like-for-like reference law.
     pub reference: ContactLaw,
+    /// How much of the scene the engine simulated: a run that did not cover it has compared nothing.
+    pub completion: RunCompletion,
     /// Impacts are compared up to this time: the scene's duration, or the reference's accumulation point.
     pub horizon: f64,
     /// Paired impacts, in reference order.
@@ -131,6 +135,7 @@ pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Co
     let on_grid = grid::on_engine_grid(scene, reference, engine, horizon);
     Comparison {
         reference: reference.law,
+        completion: RunCompletion::measure(scene, engine),
         horizon,
         missing: unpaired(&reference.impacts, &matched.missing),
         extra: unpaired(&engine.impacts, &matched.extra),

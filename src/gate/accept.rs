@@ -7,7 +7,7 @@ use toml_edit::{Array, DocumentMut, Item, Table, Value};
 
 use super::agreement::GateFileError;
 use super::deviations::{band, RecordKey};
-use super::verdict::Verdict;
+use super::verdict::{Status, Verdict};
 
 /// What `--accept` changed.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -20,6 +20,8 @@ pub struct Accepted {
     pub removed: Vec<RecordKey>,
     /// Records re-measured at the value they already had.
     pub unchanged: usize,
+    /// Engine runs that did not cover their scene: nothing of them is accepted (their records stay as they were).
+    pub not_run: Vec<RecordKey>,
 }
 
 /// Four significant digits: what a record keeps of a measurement (the band absorbs the rest).
@@ -70,6 +72,10 @@ pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Res
     let mut out = Accepted::default();
     for v in verdicts {
         let key = RecordKey::new(v.engine, &v.scene, v.metric);
+        if v.status == Status::EngineFailed {
+            out.not_run.push(key);
+            continue;
+        }
         let name = v.metric.name();
         let engine = v.engine.name();
         let agrees = v.measured.value <= v.agreement;

@@ -87,7 +87,13 @@ impl Agreement {
                 err(format!("[{table}] `{key}`: not a metric; expected one of {}", Metric::NAMES.join(", ")))
             })
         };
-        let check = |b: &Bound, at: &str| {
+        let check = |m: Metric, b: &Bound, at: &str| {
+            if m == Metric::EngineRun && b.bound != 0.0 {
+                return Err(err(format!(
+                    "`{at}.bound` = {}: expected 0 (a run that did not cover the scene has compared nothing)",
+                    b.bound
+                )));
+            }
             if !(b.bound >= 0.0) {
                 return Err(err(format!("`{at}.bound` = {}: expected a number >= 0 (or inf)", b.bound)));
             }
@@ -99,7 +105,7 @@ impl Agreement {
         let mut out = Agreement { file: path.to_path_buf(), ..Agreement::default() };
         for (key, b) in raw.default {
             let m = metric(&key, "default")?;
-            check(&b, &format!("default.{key}"))?;
+            check(m, &b, &format!("default.{key}"))?;
             out.default.insert(m, b);
         }
         if let Some(m) = Metric::ALL.into_iter().find(|m| !out.default.contains_key(m)) {
@@ -119,7 +125,7 @@ impl Agreement {
                 } else {
                     let m = metric(&key, &format!("scenes.{scene}"))?;
                     let b: Bound = value.try_into().map_err(bad)?;
-                    check(&b, &at)?;
+                    check(m, &b, &at)?;
                     s.bounds.insert(m, b);
                 }
             }

@@ -114,6 +114,12 @@ impl Deviations {
                     let m = key.parse::<Metric>().map_err(|_| {
                         err(format!("`{at}`: not a metric; expected one of {}", Metric::NAMES.join(", ")))
                     })?;
+                    if m == Metric::EngineRun {
+                        return Err(err(format!(
+                            "`{at}`: an engine that did not simulate the scene is a failure, not a deviation to \
+                             record"
+                        )));
+                    }
                     let [lo, hi] = r.band;
                     if !(lo >= 0.0 && lo <= r.measured && r.measured <= hi) {
                         return Err(err(format!(

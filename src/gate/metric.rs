@@ -46,46 +46,49 @@ macro_rules! metrics {
 }
 
 metrics! {
+    /// The share of the scene the engine did not simulate (no step, an early stop, a non-finite state): 0 for a
+    /// complete run. A run that did not cover the scene fails the gate whatever the other metrics say.
+    EngineRun = "engine_run", "share of the scene not simulated", Relative, 0;
     /// `|t_engine - t_reference|` of paired impacts, in steps.
-    ImpactTime = "impact_time", "impact time", Steps, 14;
+    ImpactTime = "impact_time", "impact time", Steps, 15;
     /// `|Lambda_N error| / Lambda_N,ref` of paired impacts.
-    LambdaNRel = "lambda_n_rel", "normal impulse", Relative, 2;
+    LambdaNRel = "lambda_n_rel", "normal impulse", Relative, 3;
     /// `|Lambda_H error| / max(|Lambda_H,ref|, 0.05 Lambda_N,ref)` of paired impacts.
-    LambdaHRel = "lambda_h_rel", "tangential (friction) impulse", Relative, 1;
+    LambdaHRel = "lambda_h_rel", "tangential (friction) impulse", Relative, 2;
     /// `|gN'_E error|` of paired impacts, relative to each impact's approach speed.
-    GNe = "g_ne", "normal velocity after impact", ApproachSpeed, 4;
+    GNe = "g_ne", "normal velocity after impact", ApproachSpeed, 5;
     /// `|gH'_E error|` of paired impacts, relative to each impact's approach speed.
-    GHe = "g_he", "tangential velocity after impact", ApproachSpeed, 5;
+    GHe = "g_he", "tangential velocity after impact", ApproachSpeed, 6;
     /// `|Delta T error|` of paired impacts, relative to the scene's energy scale.
-    DeltaEnergy = "delta_energy", "energy change in impact", EnergyScale, 6;
+    DeltaEnergy = "delta_energy", "energy change in impact", EnergyScale, 7;
     /// Reference impacts the engine does not have.
-    MissingImpacts = "missing_impacts", "impacts missing in the engine", Count, 16;
+    MissingImpacts = "missing_impacts", "impacts missing in the engine", Count, 17;
     /// Engine impacts the reference does not have.
-    ExtraImpacts = "extra_impacts", "impacts only in the engine", Count, 17;
+    ExtraImpacts = "extra_impacts", "impacts only in the engine", Count, 18;
     /// Largest centre-of-mass distance between the runs, relative to the body's size.
-    PositionMax = "position_max", "position", BodySize, 11;
+    PositionMax = "position_max", "position", BodySize, 12;
     /// Largest angle difference between the runs (rad).
-    AngleMax = "angle_max", "angle", Radian, 12;
+    AngleMax = "angle_max", "angle", Radian, 13;
     /// Largest penetration of the exact shape at the engine's pose, relative to the body's size.
-    MaxPenetration = "max_penetration", "penetration", BodySize, 13;
+    MaxPenetration = "max_penetration", "penetration", BodySize, 14;
     /// `|energy drift engine - energy drift reference|` at the horizon, relative to the energy scale.
-    EnergyDrift = "energy_drift", "energy at the end", EnergyScale, 10;
+    EnergyDrift = "energy_drift", "energy at the end", EnergyScale, 11;
     /// Largest difference of the time spent sticking on an obstacle, in steps.
-    StickingTime = "sticking_time", "time sticking", Steps, 8;
+    StickingTime = "sticking_time", "time sticking", Steps, 9;
     /// Largest difference of the time spent sliding on an obstacle, in steps.
-    SlidingTime = "sliding_time", "time sliding", Steps, 9;
+    SlidingTime = "sliding_time", "time sliding", Steps, 10;
     /// Largest `|t_engine - t_reference|` of paired stick/slip/open/close transitions, in steps.
-    TransitionTime = "transition_time", "stick/slip transition times", Steps, 15;
+    TransitionTime = "transition_time", "stick/slip transition times", Steps, 16;
     /// Reference contact transitions the engine does not have.
-    MissingTransitions = "missing_transitions", "contact transitions missing in the engine", Count, 18;
+    MissingTransitions = "missing_transitions", "contact transitions missing in the engine", Count, 19;
     /// Engine contact transitions the reference does not have.
-    ExtraTransitions = "extra_transitions", "contact transitions only in the engine", Count, 19;
+    ExtraTransitions = "extra_transitions", "contact transitions only in the engine", Count, 20;
     /// `|W_f,engine - W_f,ref|` (total friction work), relative to the energy scale.
-    FrictionWork = "friction_work", "friction work", EnergyScale, 3;
+    FrictionWork = "friction_work", "friction work", EnergyScale, 4;
     /// RMS normal-force error relative to the reference's RMS force, worst obstacle.
-    NormalForceRel = "normal_force_rel", "normal force (RMS)", Relative, 7;
+    NormalForceRel = "normal_force_rel", "normal force (RMS)", Relative, 8;
     /// With a vibrating platform: `|friction work per cycle error|` relative to the reference's.
-    CycleWorkRel = "cycle_work_rel", "friction work per platform cycle", Relative, 0;
+    CycleWorkRel = "cycle_work_rel", "friction work per platform cycle", Relative, 1;
 }
 
 named_enum! {
@@ -202,6 +205,7 @@ pub fn measure(c: &Comparison, scope: ImpactScope) -> Vec<(Metric, Measurement)>
         .into_iter()
         .map(|m| {
             let v = match m {
+                Metric::EngineRun => magnitude(c.completion.shortfall(), c.completion.t_end),
                 Metric::ImpactTime => magnitude(per_step(time), time),
                 Metric::LambdaNRel => signed_impulse(|p| p.errors.lambda_n_rel_error, 0),
                 Metric::LambdaHRel => signed_impulse(|p| p.errors.lambda_h_rel_error, 1),

@@ -23,13 +23,17 @@ named_enum! {
         NewDeviation = "new-deviation",
         /// Worse than its recorded band.
         Regressed = "regressed",
+        /// The engine did not simulate the scene (no step, an early stop, a non-finite state): nothing was
+        /// compared. Never recordable as a deviation.
+        EngineFailed = "engine-failed",
     }
 }
 
 impl Status {
-    /// Whether this verdict fails the gate (exit 1): the engine changed, or a deviation is not recorded.
+    /// Whether this verdict fails the gate (exit 1): the engine changed, a deviation is not recorded, or the
+    /// engine did not run the scene.
     pub fn fails(self) -> bool {
-        matches!(self, Status::Improved | Status::NewDeviation | Status::Regressed)
+        matches!(self, Status::Improved | Status::NewDeviation | Status::Regressed | Status::EngineFailed)
     }
 }
 
@@ -100,7 +104,9 @@ pub fn judge(value: f64, agreement: f64, record: Option<&Record>) -> Status {
 }
 
 /// Judges every metric of one engine's comparison on one scene: against the scene's agreement bounds (one set
-/// for every engine: they define agreement with exact mechanics) and the engine's own records.
+/// for every engine: they define agreement with exact mechanics) and the engine's own records. A run that did
+/// not cover the scene is one verdict, [`Metric::EngineRun`] failed: its other metrics compare a run that did
+/// not happen, and no record can excuse it.
 pub fn evaluate(
     engine: EngineId,
     scene: &str,
@@ -108,14 +114,16 @@ pub fn evaluate(
     agreement: &Agreement,
     deviations: &Deviations,
 ) -> Vec<Verdict> {
+    let failed = c.completion.failed();
     measure(c, agreement.scope(scene))
         .into_iter()
+        .filter(|(metric, _)| !failed || *metric == Metric::EngineRun)
         .map(|(metric, measured)| {
             let bound = agreement.bound(scene, metric);
             let record = deviations.record(engine, scene, metric);
             // A metric that cannot be measured (NaN) is as far outside as it gets.
             let v = if measured.value.is_nan() { f64::INFINITY } else { measured.value };
-            let status = judge(v, bound.bound, record);
+            let status = if failed { Status::EngineFailed } else { judge(v, bound.bound, record) };
             Verdict {
                 engine,
                 scene: scene.to_string(),
@@ -156,7 +164,7 @@ mod tests {
             assert_eq!(got, expected);
         }
         assert!(Status::ALL.windows(2).all(|w| w[0] < w[1]), "severity order");
-        assert_eq!(Status::ALL.iter().filter(|s| s.fails()).count(), 3);
+        assert_eq!(Status::ALL.iter().filter(|s| s.fails()).count(), 4);
     }
 
     #[test]
@@ -209,5 +217,59 @@ mod tests {
                 .find(|v| v.metric == Metric::ImpactTime);
             assert_eq!(v.unwrap().status, Status::Improved);
         }
+    }
+
+    /// Regression (issue 24): an engine that stopped early, or took no step, was judged on the part it ran and
+    /// could read "agrees" or "improved". Its run is now one failed verdict, whatever its records say.
+    #[test]
+    fn an_engine_that_did_not_cover_the_scene_fails_whatever_its_records() {
+        use crate::sides::{run_scene, RunOptions};
+        use crate::trace::EngineStop;
+        use std::path::Path;
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let scene = crate::scene::Scene::load(&root.join("reference/scenes/box-slide-to-rest.toml")).unwrap();
+        let options = RunOptions { engines: vec![EngineId::Rapier2d], ..RunOptions::default() };
+        let complete = run_scene(&scene, &options).engines.remove(0).comparison;
+        let agreement = Agreement::load(&root.join("reference/agreement.toml")).unwrap();
+        let none = Deviations::default();
+        let judged = evaluate(EngineId::Rapier2d, &scene.name, &complete, &agreement, &none);
+        let run = judged.iter().find(|v| v.metric == Metric::EngineRun).expect("engine_run is judged");
+        println!(
+            "complete run: {} steps of {}, engine_run {}",
+            complete.completion.steps_taken, complete.completion.steps_asked, run.status
+        );
+        assert_eq!((run.status, run.measured.value), (Status::Agrees, 0.0));
+        // A record on another metric does not excuse a run that stopped at a quarter of the scene.
+        let recorded = Deviations::parse(
+            "[findings.f]\ntext = \"why\"\n[deviations.rapier2d.box-slide-to-rest.position_max]\nfinding = \"f\"\n\
+             measured = 0.5\nband = [0.0, 1.0]\n",
+            Path::new("deviations.toml"),
+        )
+        .unwrap();
+        let mut stopped = complete.clone();
+        let c = &mut stopped.completion;
+        (c.steps_taken, c.t_end, c.stopped) = (c.steps_asked / 4, 0.25 * c.duration, Some(EngineStop::NonFinite));
+        let mut no_step = complete.clone();
+        (no_step.completion.steps_taken, no_step.completion.t_end) = (0, 0.0);
+        for (what, c, shortfall) in [("stopped at a quarter", &stopped, 0.75), ("no step", &no_step, 1.0)] {
+            let vs = evaluate(EngineId::Rapier2d, &scene.name, c, &agreement, &recorded);
+            println!("{what}: {:?}", vs.iter().map(|v| (v.metric, v.status, v.measured.value)).collect::<Vec<_>>());
+            assert_eq!(vs.len(), 1, "{what}: only the run itself is judged");
+            assert_eq!((vs[0].metric, vs[0].status), (Metric::EngineRun, Status::EngineFailed), "{what}");
+            assert!((vs[0].measured.value - shortfall).abs() < 1e-12, "{what}: {}", vs[0].measured.value);
+            assert!(vs[0].status.fails() && worst(&vs) == Status::EngineFailed);
+        }
+        // Nor can one be recorded, or have a bound other than 0.
+        let text = "[findings.f]\ntext = \"why\"\n[deviations.box2d.s.engine_run]\nfinding = \"f\"\nmeasured = 1\n\
+                    band = [0.5, 1.0]\n";
+        let e = Deviations::parse(text, Path::new("deviations.toml")).unwrap_err();
+        println!("{e}");
+        assert!(e.message.contains("engine_run") && e.message.contains("failure"), "{e}");
+        let file = std::fs::read_to_string(root.join("reference/agreement.toml")).unwrap();
+        let loose = file.replace("engine_run = { bound = 0,", "engine_run = { bound = 0.5,");
+        assert_ne!(loose, file);
+        let e = Agreement::parse(&loose, Path::new("agreement.toml")).unwrap_err();
+        println!("{e}");
+        assert!(e.message.contains("default.engine_run.bound"), "{e}");
     }
 }

@@ -31,6 +31,10 @@ pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize
             None => "no agreement file: not judged".into(),
         };
         let _ = write!(s, "\n    {:<9} {}  {verdict}", e.engine.name(), count(e.run.impacts.len()));
+        // Why a run ended early: the engine's own stop note.
+        if let Some(stop) = e.run.notes.iter().find(|n| matches!(n, crate::trace::EngineNote::Stopped { .. })) {
+            let _ = write!(s, "; {stop}");
+        }
     }
     s
 }
@@ -131,6 +135,10 @@ pub fn accepted_text(a: &crate::gate::accept::Accepted, scenes: usize, path: &st
         if !v.is_empty() {
             let _ = writeln!(text, "  {what}: {}", list(v));
         }
+    }
+    if !a.not_run.is_empty() {
+        let runs: Vec<String> = a.not_run.iter().map(|k| format!("{} on {}", k.engine, printable(&k.scene))).collect();
+        let _ = writeln!(text, "  not accepted (the engine did not simulate the scene): {}", runs.join(", "));
     }
     text
 }

@@ -13,6 +13,7 @@ pub fn status(s: Status) -> &'static str {
         Status::Improved => "improved",
         Status::NewDeviation => "new deviation",
         Status::Regressed => "regressed",
+        Status::EngineFailed => "engine failed",
     }
 }
 
@@ -35,7 +36,7 @@ pub fn css(s: Status) -> &'static str {
         Status::Agrees => "agrees",
         Status::KnownDeviation => "known",
         Status::Improved => "improved",
-        Status::NewDeviation | Status::Regressed => "bad",
+        Status::NewDeviation | Status::Regressed | Status::EngineFailed => "bad",
     }
 }
 
@@ -93,6 +94,13 @@ pub fn range(unit: Unit, lo: f64, hi: f64) -> String {
 pub fn in_words(v: &Verdict) -> String {
     let less_more = |more: f64| if more < 0.0 { "less" } else { "more" };
     let how = match (v.metric, v.measured.signed) {
+        (Metric::EngineRun, _) => {
+            return format!(
+                "the engine did not simulate the scene (its run ended at t = {} s, {} of the scene not simulated)",
+                num(v.measured.raw),
+                pct(v.measured.value)
+            );
+        }
         (Metric::CycleWorkRel, Some(more)) if v.measured.value > 0.0 => {
             let amount = pct(v.measured.value);
             return format!("the engine dissipates {amount} {} friction work per platform cycle", less_more(more));
@@ -123,6 +131,7 @@ pub fn in_words(v: &Verdict) -> String {
 pub fn verdict_line(verdicts: &[Verdict]) -> String {
     let worst = verdict::worst(verdicts);
     match verdict::largest(verdicts) {
+        Some(v) if worst == Status::EngineFailed => format!("{}: {}", status(worst), in_words(v)),
         Some(v) if worst != Status::Agrees => format!(
             "{}: {} (agreement {}){}",
             status(worst),
@@ -141,10 +150,10 @@ pub fn verdict_line(verdicts: &[Verdict]) -> String {
 /// The largest deviation of a scene that does not agree, with its bound: "normal impulse short by 1.35 %
 /// (agreement 1 %)"; `None` when the scene agrees.
 pub fn largest(verdicts: &[Verdict]) -> Option<String> {
-    (verdict::worst(verdicts) != Status::Agrees)
-        .then(|| verdict::largest(verdicts))
-        .flatten()
-        .map(|v| format!("{} (agreement {})", in_words(v), value(v.unit, v.agreement)))
+    (verdict::worst(verdicts) != Status::Agrees).then(|| verdict::largest(verdicts)).flatten().map(|v| match v.status {
+        Status::EngineFailed => in_words(v),
+        _ => format!("{} (agreement {})", in_words(v), value(v.unit, v.agreement)),
+    })
 }
 
 /// What to do about a failing verdict, in one sentence.
@@ -164,6 +173,11 @@ pub fn advice(v: &Verdict) -> String {
         (Status::Improved, Some([lo, _])) => format!(
             "{val} is better than the recorded band (from {}): run `xcheck check --accept {scene}` to record it",
             value(v.unit, lo)
+        ),
+        (Status::EngineFailed, _) => format!(
+            "{}: find why (the engine's notes on the scene page and in summary.json say where it stopped); a run \
+             that did not cover the scene cannot be accepted",
+            in_words(v)
         ),
         (Status::NewDeviation, _) => format!(
             "{val} is outside agreement ({a}) and not recorded: if it is understood, run `xcheck check --accept \

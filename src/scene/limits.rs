@@ -36,6 +36,9 @@ pub const MAX_MU: f64 = 100.0;
 pub const MAX_POLYGON_POINTS: usize = 1024;
 /// Engine: largest number of steps of a run (`duration / dt`).
 pub const MAX_ENGINE_STEPS: f64 = 1e6;
+/// Fewest engine steps a run may have: with fewer, the engine's end (a whole number of steps) can miss the
+/// scene's by more than 5 % of it, and one step is most of the run.
+pub const MIN_ENGINE_STEPS: f64 = 10.0;
 /// Largest solver iterations per engine step.
 pub const MAX_SOLVER_ITERATIONS: usize = 1000;
 /// Solver iterations of a whole run (`duration / dt * solver_iterations`): with the step limit, what bounds the
@@ -186,6 +189,13 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
         .map_err(|(f, e, _)| (f, e, a.contact_atol.to_string()))?;
     let e = &raw.engine;
     at_most("engine.dt", d / e.dt, MAX_ENGINE_STEPS, "duration / dt (engine steps of the run)")?;
+    if d / e.dt < MIN_ENGINE_STEPS {
+        return Err((
+            "engine.dt".into(),
+            format!("at most duration / {MIN_ENGINE_STEPS} (at least {MIN_ENGINE_STEPS} engine steps over the run)"),
+            format!("{} (duration {})", show(e.dt), show(d)),
+        ));
+    }
     at_most("engine.solver_iterations", e.solver_iterations as f64, MAX_SOLVER_ITERATIONS as f64, "iterations")?;
     at_most(
         "engine.solver_iterations",

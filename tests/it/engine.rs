@@ -281,8 +281,8 @@ fn dome_polygon_area_and_inertia_errors() {
     let mut last = (f64::NEG_INFINITY, f64::NEG_INFINITY);
     for n in [16usize, 64, 256] {
         let text = std::fs::read_to_string("reference/scenes/paper-newton-frictionless.toml")
-            .expect("paper scene")
-            .replace("duration = 1.0", "duration = 0.001");
+            .expect("paper scene") // ten steps: the fewest a scene may have; only the shape is read
+            .replace("duration = 1.0", "duration = 0.01");
         let sc = scene(&format!("{text}\n[engine]\npolygon_vertices = {n}\n"));
         let rep = run(&sc).shape;
         let expected = -1.0 / ((n - 1) as f64).powi(2);
