@@ -69,6 +69,11 @@ pub fn observations(r: &RunResult) -> Vec<Observation> {
     let mut out = Vec::new();
     for side in &r.engines {
         let (e, c) = (&side.run, &side.comparison);
+        // A run that did not cover the scene compared nothing: say that, and only that.
+        if c.completion.failed() {
+            out.push(Observation { engine: Some(side.engine), ..primary(not_run(e, c)) });
+            continue;
+        }
         // What the scene is for comes first: the platform's dissipation, else the contact, else the impact.
         let (cycles, contact, impact) = (cycle_work(&c.contact), contact(r, c), first_impact(r, side.engine, e, c));
         let lead =
@@ -401,11 +406,31 @@ fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Observation> {
     ]
 }
 
+/// An engine run that did not cover the scene: where it ended and, if the engine said, why.
+fn not_run(e: &EngineRun, c: &Comparison) -> Observation {
+    let k = &c.completion;
+    let why = e.notes.iter().find(|n| matches!(n, crate::trace::EngineNote::Stopped { .. }));
+    finding(
+        "engine_run",
+        f64::INFINITY,
+        format!(
+            "The engine did not simulate the scene: {} of {} steps, ending at t = {} s of {} s{}{}; nothing of this \
+             run is compared.",
+            k.steps_taken,
+            k.steps_asked,
+            sig(k.t_end),
+            sig(k.duration),
+            if k.finite { "" } else { " in a non-finite state" },
+            why.map_or(String::new(), |n| format!(" ({n})"))
+        ),
+    )
+}
+
 /// What the reader needs to place the observations: what is compared, each engine's polygon, the other laws.
 fn context(r: &RunResult) -> Vec<Observation> {
     let mut out = Vec::new();
     let sc = &r.scene;
-    for side in &r.engines {
+    for side in r.engines.iter().filter(|s| !s.comparison.completion.failed()) {
         let (e, c) = (&side.run, &side.comparison);
         let law = &c.reference;
         out.push(finding(
