@@ -76,7 +76,7 @@ pub fn contact_line(r: &RunResult) -> Option<String> {
 
 /// The suite's summary line: scenes per verdict.
 pub fn suite_line(per_scene: &[Status], judged: usize, total: usize) -> String {
-    let mut s = format!("{total} scenes");
+    let mut s = format!("{total} scene{}", if total == 1 { "" } else { "s" });
     if judged > 0 {
         s += &format!(": {}", words::counts(per_scene.iter().copied()));
     }

@@ -11,7 +11,7 @@
 //! | scene | `/scene/tf` | `foxglove.FrameTransforms` | at the rate, with moving lines only: `world` -> `lines/NAME` |
 //! | scene | `/SIDE/body` | `foxglove.SceneUpdate` | once, t = 0: the outline in frame `SIDE/body` |
 //! | scene | `/SIDE/tf` | `foxglove.FrameTransforms` | at the rate: `world` -> `SIDE/body` |
-//! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow of it and of every impact before |
+//! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow of it and of the latest ones before it (at most `CARRIED_IMPACTS`) |
 //! | plots | `/SIDE/state` | `xcheck.BodyState` | at the rate: pose, velocities, energies, `g_n[I]` to line I |
 //! | plots | `/SIDE/contact` | `xcheck.Contact` | each persistent-contact sample: one message, arrays indexed by obstacle |
 //! | plots | `/ENGINE/diff` | `xcheck.Difference` | each logged sample of that engine: engine minus reference |
@@ -42,6 +42,7 @@ use std::path::PathBuf;
 use std::str::FromStr;
 
 pub use inspect::inspect;
+pub use scene::CARRIED_IMPACTS;
 pub use writer::{write_run, write_to, METADATA_NAME};
 
 /// A group of channels, for `--log-channels scene,plots,events`.

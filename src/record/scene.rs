@@ -188,18 +188,25 @@ fn lines_entity(lines: &[&Line], frame: &str, id: &str, centre: Point2<f64>, hal
 /// along the impulse on the body, `Lambda_N n + Lambda_H t`, of length `scale * |Lambda|` (m per N s); the last
 /// one carries its numbers as metadata (every impact's are on `/SIDE/impacts`).
 ///
-/// Every message holds all the impacts before it: a viewer that jumps to an instant shows only the latest
-/// message of a topic (Lichtblick does), and each impact's marker must still be there. Entities keep their ids,
-/// so a viewer playing through replaces them in place.
+/// Every message holds the [`CARRIED_IMPACTS`] latest impacts up to it: a viewer that jumps to an instant shows
+/// only the latest message of a topic (Lichtblick does), and the recent impacts' markers must still be there.
+/// Entities keep their ids, so a viewer playing through replaces them in place and keeps the older ones. The
+/// cap keeps the log linear in the impact count (all earlier impacts in every message made it quadratic: 2 GB
+/// at 4,000 impacts).
 pub fn impacts_update(side: Side, ns: u64, impacts: &[ImpactRecord], scale: f64, size: f64) -> SceneUpdate {
     let last = impacts.len().saturating_sub(1);
+    let first = impacts.len().saturating_sub(CARRIED_IMPACTS);
     let entities = impacts
         .iter()
         .enumerate()
+        .skip(first)
         .map(|(index, r)| impact_entity(side, index, ns, r, scale, size, index == last))
         .collect();
     SceneUpdate { deletions: Vec::new(), entities }
 }
+
+/// How many impact markers one `/SIDE/contacts` message carries at most: the latest impact and those before it.
+pub const CARRIED_IMPACTS: usize = 50;
 
 fn impact_entity(
     side: Side,

@@ -14,7 +14,7 @@ use std::time::Instant;
 use serde_json::{json, Value};
 
 use impact_xcheck::record::messages::{self as schema, names};
-use impact_xcheck::record::{self, ChannelGroup, Channels, Compression, LogOptions, RecordError};
+use impact_xcheck::record::{self, ChannelGroup, Channels, Compression, LogOptions, RecordError, CARRIED_IMPACTS};
 use impact_xcheck::summary::Summary;
 use impact_xcheck::{run_scene, RunOptions, RunResult, Scene};
 use prost::Message as _;
@@ -525,12 +525,15 @@ fn inspect_lists_channels_schemas_counts_and_time_range() {
 }
 
 #[test]
-fn each_impact_marker_message_carries_every_impact_before_it() {
+fn each_impact_marker_message_carries_the_latest_impacts_up_to_it() {
     // A viewer that jumps to an instant shows only the latest message of a topic: the k-th /SIDE/contacts
-    // message holds the markers of impacts 0..=k, at their own points, and only the newest one its numbers.
-    let r = frictionless();
+    // message holds the markers of the latest impacts up to k (at most CARRIED_IMPACTS, so that the log stays
+    // linear in the impact count), at their own points, and only the newest one its numbers. The bouncing disk's
+    // exact side has more impacts than the cap.
+    let r = run("reference/scenes/bouncing-disk.toml");
+    assert!(r.analytic.impacts.len() > CARRIED_IMPACTS, "{} exact impacts", r.analytic.impacts.len());
     let dir = tempfile::tempdir().unwrap();
-    let (path, _) = write(r, dir.path(), "run.mcap", &LogOptions::default());
+    let (path, _) = write(&r, dir.path(), "run.mcap", &LogOptions::default());
     let bytes = std::fs::read(&path).unwrap();
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
     for m in mcap::MessageStream::new(&bytes).unwrap() {
@@ -545,9 +548,9 @@ fn each_impact_marker_message_carries_every_impact_before_it() {
         };
         let update = foxglove::messages::SceneUpdate::decode(m.data.as_ref()).unwrap();
         let k = seen.entry(side.clone()).or_default();
-        println!("/{side}/contacts #{k}: {} entities", update.entities.len());
-        assert_eq!(update.entities.len(), *k + 1, "/{side}/contacts message {k}");
-        for (i, e) in update.entities.iter().enumerate() {
+        let first = (*k + 1).saturating_sub(CARRIED_IMPACTS);
+        assert_eq!(update.entities.len(), *k + 1 - first, "/{side}/contacts message {k}");
+        for (e, i) in update.entities.iter().zip(first..) {
             assert_eq!(e.id, format!("{side}/impact/{i}"));
             let p = e.spheres[0].pose.as_ref().unwrap().position.as_ref().unwrap();
             assert!((p.x - impacts[i].point[0]).abs() < 1e-6 && (p.y - impacts[i].point[1]).abs() < 1e-6);
@@ -555,6 +558,7 @@ fn each_impact_marker_message_carries_every_impact_before_it() {
         }
         *k += 1;
     }
+    println!("/SIDE/contacts messages: {seen:?} (each at most {CARRIED_IMPACTS} markers)");
     assert_eq!(seen.get("analytic"), Some(&r.analytic.impacts.len()));
     for e in &r.engines {
         assert_eq!(seen.get(e.engine.name()), Some(&e.run.impacts.len()), "{}", e.engine);
