@@ -1,6 +1,6 @@
 //! Atomic output files: every file this program writes appears whole or not at all.
 //!
-//! A file is written to a temporary name in its destination folder (`.NAME.tmpPID-N`), flushed to disk
+//! A file is written to a temporary name in its destination folder (`.NAME.xcheck-tmp-PID-N`), flushed to disk
 //! (`fsync`) and renamed over the destination; `rename` within one folder is atomic on POSIX file systems, so a
 //! reader sees the old file or the new one, never half of one. A temporary file left by a killed run is removed
 //! by [`super::remove_orphans`].
@@ -26,13 +26,20 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Creates the destination's folder and a temporary file beside `path`.
+    /// Creates the destination's folder and a temporary file beside `path`. A symbolic link at `path` (one the
+    /// user made, as for a shared deviations file) is written through: its target is replaced and the link
+    /// stays. The file replaced keeps its permissions.
     pub fn create(path: &Path) -> io::Result<Self> {
+        let is_link = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+        let path = if is_link { path.canonicalize()? } else { path.to_path_buf() };
         let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
         std::fs::create_dir_all(dir)?;
-        let tmp = temporary_path(dir, path);
+        let tmp = temporary_path(dir, &path);
         let file = File::create(&tmp)?;
-        Ok(Self { path: path.to_path_buf(), tmp, file: Some(BufWriter::with_capacity(1 << 16, file)) })
+        if let Ok(old) = std::fs::metadata(&path) {
+            file.set_permissions(old.permissions())?;
+        }
+        Ok(Self { path, tmp, file: Some(BufWriter::with_capacity(1 << 16, file)) })
     }
 
     /// The destination.
@@ -124,12 +131,35 @@ fn temporary_path(dir: &Path, path: &Path) -> PathBuf {
     static COUNTER: AtomicUsize = AtomicUsize::new(0);
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    dir.join(format!(".{name}.tmp{}-{n}", std::process::id()))
+    dir.join(format!(".{name}{}{}-{n}", super::TEMPORARY_TAG, std::process::id()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Regression (issue 24): `--accept` on a symlinked deviations file replaced the link with a regular file
+    /// and reset its mode.
+    #[test]
+    fn a_symbolic_link_is_written_through_and_the_mode_kept() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("shared.toml");
+        std::fs::write(&target, "old").unwrap();
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o640)).unwrap();
+        let link = dir.path().join("deviations.toml");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        let mode = std::fs::metadata(&target).unwrap().permissions().mode() & 0o777;
+        println!(
+            "link kept: {}, target {:?}, mode {mode:o}",
+            std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(),
+            std::fs::read_to_string(&target).unwrap()
+        );
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+        assert_eq!(mode, 0o640);
+    }
 
     #[test]
     fn a_file_appears_only_when_committed() {

@@ -1,19 +1,26 @@
-//! Files: every output written atomically (to a temporary file beside it, then renamed), output folders that
-//! and the clean-up of an interrupted run's temporary files. Imports nothing of the crate.
+//! Files: every output written atomically (to a temporary file beside it, then renamed), output paths checked
+//! against the inputs before anything is written, and the clean-up of an interrupted run's temporary files.
+//! Imports nothing of the crate.
 
 mod atomic;
+mod output;
 
 pub use atomic::{write_atomic, AtomicFile, ReproducibleOutputs};
+pub use output::check_output;
 
 use std::path::Path;
 
-/// Whether `file_name` is one of this program's temporary files (`.NAME.tmpPID`, `.NAME.tmpPID-N`,
-/// `.NAME.tmpPID.png`), and the process id it names.
+/// What marks this program's temporary files: `.NAME.xcheck-tmp-PID-N`. A name of its own, so that clean-up
+/// never takes another program's `*.tmp*` for one (it removed a user's `.draft.tmp424242`).
+const TEMPORARY_TAG: &str = ".xcheck-tmp-";
+
+/// Whether `file_name` is one of this program's temporary files (`.NAME.xcheck-tmp-PID-N`), and the process id
+/// it names.
 fn temporary_pid(file_name: &str) -> Option<u32> {
     let rest = file_name.strip_prefix('.')?;
-    let (_, tail) = rest.rsplit_once(".tmp")?;
-    let tail = tail.strip_suffix(".png").unwrap_or(tail);
-    let pid = tail.split('-').next()?;
+    let (name, tail) = rest.rsplit_once(TEMPORARY_TAG)?;
+    let (pid, n) = tail.split_once('-')?;
+    (!name.is_empty() && n.bytes().all(|b| b.is_ascii_digit()) && !n.is_empty()).then_some(())?;
     pid.parse().ok()
 }
 
@@ -40,18 +47,24 @@ mod tests {
 
     #[test]
     fn orphaned_temporary_files_are_recognised_and_removed() {
-        assert_eq!(temporary_pid(".summary.json.tmp123"), Some(123));
-        assert_eq!(temporary_pid(".run.mcap.tmp77-3"), Some(77));
-        assert_eq!(temporary_pid(".figure.tmp9.png"), Some(9));
-        assert_eq!(temporary_pid("summary.json"), None);
-        assert_eq!(temporary_pid(".hidden"), None);
+        assert_eq!(temporary_pid(".summary.json.xcheck-tmp-123-0"), Some(123));
+        assert_eq!(temporary_pid(".run.mcap.xcheck-tmp-77-3"), Some(77));
+        // Other programs' temporary files, and ours without their counter, are not ours to remove.
+        for other in
+            ["summary.json", ".hidden", ".draft.tmp424242", ".index.html.tmp0", ".x.xcheck-tmp-5", ".x.xcheck-tmp-5-a"]
+        {
+            assert_eq!(temporary_pid(other), None, "{other}");
+        }
         let dir = tempfile::tempdir().unwrap();
         // pid 0 never names a user process; our own pid is alive.
-        std::fs::write(dir.path().join(".index.html.tmp0"), "half").unwrap();
-        let mine = format!(".index.html.tmp{}", std::process::id());
+        std::fs::write(dir.path().join(".index.html.xcheck-tmp-0-0"), "half").unwrap();
+        let mine = format!(".index.html.xcheck-tmp-{}-0", std::process::id());
         std::fs::write(dir.path().join(&mine), "in progress").unwrap();
+        std::fs::write(dir.path().join(".draft.tmp424242"), "a user's").unwrap();
         std::fs::write(dir.path().join("index.html"), "kept").unwrap();
         assert_eq!(remove_orphans(dir.path()), 1);
-        assert!(dir.path().join(&mine).exists() && dir.path().join("index.html").exists());
+        for kept in [mine.as_str(), ".draft.tmp424242", "index.html"] {
+            assert!(dir.path().join(kept).exists(), "{kept}");
+        }
     }
 }

@@ -155,6 +155,17 @@ impl CheckPlan {
             }
         }
         let scenes = super::load_scenes(&settings.scenes)?;
+        let g = &settings.gate;
+        let inputs: Vec<&std::path::Path> =
+            scenes.iter().map(|s| s.source.as_path()).chain([g.agreement.as_path(), g.deviations.as_path()]).collect();
+        for (flag, out) in [("--junit", &settings.junit), ("--markdown", &settings.markdown)] {
+            if let Some(p) = out {
+                super::check_output(flag, p, &inputs)?;
+            }
+        }
+        if settings.junit.is_some() && settings.junit == settings.markdown {
+            return Err(Error::Input("--junit and --markdown: expected two different files".into()));
+        }
         Ok(CheckPlan { settings, gate, scenes })
     }
 

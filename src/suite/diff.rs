@@ -1,10 +1,8 @@
 //! `xcheck diff BEFORE AFTER`: two result folders (or two summary.json files) side by side.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::files::write_atomic;
-use std::path::Path;
-
 use crate::gate::diff::{diff, diff_engines, Diff, ResultSet};
 use crate::model::EngineId;
 use crate::present;
@@ -46,8 +44,14 @@ pub struct DiffOutcome {
 impl DiffPlan {
     /// Reads both result sets; writes nothing.
     pub fn new(settings: DiffSettings) -> Result<DiffPlan, Error> {
-        let before = load(&settings.before)?;
-        let after = load(&settings.after)?;
+        let (before, before_files) = load(&settings.before)?;
+        let (after, after_files) = load(&settings.after)?;
+        let inputs: Vec<&Path> = before_files.iter().chain(&after_files).map(PathBuf::as_path).collect();
+        for (flag, out) in [("--markdown", &settings.markdown), ("--html", &settings.html)] {
+            if let Some(p) = out {
+                super::check_output(flag, p, &inputs)?;
+            }
+        }
         Ok(DiffPlan { settings, before, after })
     }
 
@@ -70,8 +74,9 @@ impl DiffPlan {
     }
 }
 
-/// Reads `path`: a `summary.json`, or a folder whose `*/summary.json` are read.
-fn load(path: &Path) -> Result<ResultSet, Error> {
+/// Reads `path`: a `summary.json`, or a folder whose `*/summary.json` are read; returns the set and the files
+/// read.
+fn load(path: &Path) -> Result<(ResultSet, Vec<PathBuf>), Error> {
     let err = |p: &Path, message: String| Error::InputFile { path: p.to_path_buf(), message };
     let files: Vec<PathBuf> = if path.is_dir() {
         let mut f: Vec<PathBuf> = std::fs::read_dir(path)
@@ -90,19 +95,20 @@ fn load(path: &Path) -> Result<ResultSet, Error> {
         return Err(err(path, "no such folder or summary.json".into()));
     };
     let mut set = ResultSet { path: path.to_path_buf(), ..ResultSet::default() };
-    for f in files {
-        let text = std::fs::read_to_string(&f).map_err(|e| err(&f, e.to_string()))?;
-        let s = SummaryVerdicts::parse(&text).map_err(|m| err(&f, m))?;
+    for f in &files {
+        let f = f.as_path();
+        let text = std::fs::read_to_string(f).map_err(|e| err(f, e.to_string()))?;
+        let s = SummaryVerdicts::parse(&text).map_err(|m| err(f, m))?;
         if set.scenes.contains(&s.scene) {
-            return Err(err(&f, format!("scene '{}' is in this set twice", s.scene)));
+            return Err(err(f, format!("scene '{}' is in this set twice", s.scene)));
         }
         let judged: Vec<_> = s.engines.into_iter().filter(|e| e.verdicts.is_some()).collect();
         if judged.is_empty() {
-            return Err(err(&f, "has no verdicts (written with --analytic-only, or without an agreement file)".into()));
+            return Err(err(f, "has no verdicts (written with --analytic-only, or without an agreement file)".into()));
         }
         let versions: Vec<(EngineId, String)> = judged.iter().map(|e| (e.engine, e.version.clone())).collect();
         let verdicts = judged.into_iter().flat_map(|e| e.verdicts.unwrap_or_default()).collect();
         set.add(&s.scene, &versions, verdicts);
     }
-    Ok(set)
+    Ok((set, files))
 }

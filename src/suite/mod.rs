@@ -63,3 +63,14 @@ pub fn check_engines(engines: &[crate::model::EngineId]) -> Result<(), crate::Er
         None => Ok(()),
     }
 }
+
+/// Checks the output of `flag` against the inputs before anything is written (see [`crate::files::check_output`]):
+/// exit 2 instead of overwriting an input or replacing a special file.
+pub(crate) fn check_output(
+    flag: &str,
+    output: &std::path::Path,
+    inputs: &[&std::path::Path],
+) -> Result<(), crate::Error> {
+    crate::files::check_output(output, inputs)
+        .map_err(|m| crate::Error::Input(format!("{flag} {}: {m}", output.display())))
+}

@@ -134,6 +134,8 @@ pub fn merge(settings: &MergeSettings) -> Result<SweepOutcome, Error> {
     if settings.inputs.is_empty() {
         return Err(Error::Input("merge: give the sweep CSV files to join".into()));
     }
+    let inputs: Vec<&Path> = settings.inputs.iter().map(PathBuf::as_path).collect();
+    super::check_output("-o", &settings.out, &inputs)?;
     let tables = settings
         .inputs
         .iter()

@@ -381,3 +381,42 @@ fn a_record_of_a_scene_no_longer_in_the_suite_is_stale() {
     assert_eq!(out.status.code(), Some(1));
     assert!(stdout(&out).contains("STALE gone-scene"));
 }
+
+/// Regression (issue 24): `check --junit reference/deviations.toml`, `check --markdown <a scene>`, `diff
+/// --markdown <a summary read>` and `merge a.csv -o a.csv` each overwrote their own input, exit 0. Each is now
+/// refused (exit 2, the flag and path named) and the input is left as it was; so is a device as an output.
+#[test]
+fn outputs_that_are_inputs_are_refused_and_nothing_is_overwritten() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let scene = edited_scene(dir.path(), "disk-oblique-stick", |t| t);
+    let scene = scene.to_str().unwrap();
+    std::fs::copy(root().join("reference/deviations.toml"), p("deviations.toml")).unwrap();
+    let out = xcheck(&["run", scene, "--out", &p("out"), "--no-log", "--no-report"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary = p("out/disk-oblique-stick/summary.json");
+    let cases: Vec<(Vec<String>, String)> = vec![
+        (
+            ["check", scene, "--deviations", &p("deviations.toml"), "--junit", &p("deviations.toml")]
+                .map(String::from)
+                .to_vec(),
+            p("deviations.toml"),
+        ),
+        (["check", scene, "--markdown", scene].map(String::from).to_vec(), scene.to_string()),
+        (["diff", &p("out"), &p("out"), "--markdown", &summary].map(String::from).to_vec(), summary.clone()),
+    ];
+    for (args, input) in cases {
+        let before = std::fs::read(&input).unwrap();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = xcheck(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        println!("{}: exit {:?}: {err}", args.join(" "), out.status.code());
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("is also an input of this run"), "{err}");
+        assert_eq!(std::fs::read(&input).unwrap(), before, "{input} left as it was");
+    }
+    let out = xcheck(&["check", scene, "--markdown", "/dev/null"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--markdown /dev/null: is a special file"), "{err}");
+}

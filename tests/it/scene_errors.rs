@@ -184,7 +184,7 @@ fn the_cli_runs_a_scene_and_prints_what_it_wrote() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     assert!(names.contains(&"summary.json".to_string()) && names.contains(&"index.html".to_string()), "{names:?}");
-    assert!(names.iter().all(|n| !n.starts_with('.') && !n.contains(".tmp")), "{names:?}");
+    assert!(names.iter().all(|n| !n.starts_with('.') && !n.contains("tmp")), "{names:?}");
 }
 
 #[test]

@@ -72,6 +72,14 @@ fn shards_merge_into_the_unsharded_table() {
     let merged = read_csv(&merged_path).unwrap();
     // Same points, same errors; only the measured wall times differ from run to run.
     assert_eq!(untimed(&merged), untimed(&all));
+    // A merge into one of its own shards is refused, and the shard kept (regression, issue 24).
+    let before = std::fs::read(&shard_files[0]).unwrap();
+    let mut args = vec!["merge", "-o", shard_files[0].as_str()];
+    args.extend(shard_files.iter().map(String::as_str));
+    let out = xcheck(&args);
+    println!("{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(std::fs::read(&shard_files[0]).unwrap(), before);
 }
 
 #[test]
