@@ -41,31 +41,60 @@ struct Crcs {
 }
 
 impl std::fmt::Display for Crcs {
-    /// `CRCs checked, all match: data section 1a2b3c4d, summary section ..., 2 chunks, 1 attachment`.
+    /// `CRCs checked, all match: data section 1a2b3c4d, summary section ..., 2 of 2 chunks, 1 of 1 attachments`;
+    /// CRCs stored as 0 are MCAP's "not computed" and said so, never counted as a match.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let section = |crc: Option<u32>| crc.map_or("not stored".to_string(), |c| format!("{c:08x}"));
-        write!(
-            f,
-            "CRCs checked, all match: data section {}, summary section {}, {} of {} chunks, {} of {} attachments",
-            section(self.data),
-            section(self.summary),
-            self.chunks,
-            self.chunks + self.chunks_absent,
-            self.attachments,
-            self.attachments + self.attachments_absent
-        )?;
-        if self.chunks_absent + self.attachments_absent > 0 {
-            write!(f, " (the others store no CRC)")?;
+        let mut checked = Vec::new();
+        let mut absent = Vec::new();
+        for (what, crc) in [("data section", self.data), ("summary section", self.summary)] {
+            match crc {
+                Some(c) => checked.push(format!("{what} {c:08x}")),
+                None => absent.push(what.to_string()),
+            }
         }
-        Ok(())
+        for (what, n, missing) in
+            [("chunks", self.chunks, self.chunks_absent), ("attachments", self.attachments, self.attachments_absent)]
+        {
+            if n > 0 {
+                checked.push(format!("{n} of {} {what}", n + missing));
+            }
+            if missing > 0 {
+                absent.push(format!("{missing} {}", if missing == 1 { &what[..what.len() - 1] } else { what }));
+            }
+        }
+        match (checked.is_empty(), absent.is_empty()) {
+            (true, _) => write!(f, "no CRC checked: the writer computed none (stored as 0: {})", absent.join(", ")),
+            (false, true) => write!(f, "CRCs checked, all match: {}", checked.join(", ")),
+            (false, false) => write!(
+                f,
+                "CRCs checked, all match: {}; not computed by the writer (stored as 0): {}",
+                checked.join(", "),
+                absent.join(", ")
+            ),
+        }
     }
 }
 
+/// Largest file `inspect` reads (it checks the file in memory): 4 GiB.
+pub const MAX_INSPECT_BYTES: u64 = 4 << 30;
+
+/// Largest uncompressed chunk `inspect` decompresses: a chunk index claiming more is damage, not a log of
+/// this program (whose chunks are a few MB).
+const MAX_CHUNK_BYTES: u64 = 1 << 30;
+
 /// Reads and checks `path`; returns its description, or an error naming the file and what is wrong with it.
 pub fn inspect(path: &Path) -> Result<String, RecordError> {
-    let buf =
-        std::fs::read(path).map_err(|e| RecordError::Io { path: path.to_path_buf(), doing: "reading", cause: e })?;
-    report(&buf).map_err(|detail| RecordError::Invalid { path: path.to_path_buf(), detail })
+    let invalid = |detail: String| RecordError::Invalid { path: path.to_path_buf(), detail };
+    let io = |e| RecordError::Io { path: path.to_path_buf(), doing: "reading", cause: e };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(invalid("not a regular file (a folder, device or FIFO): expected an MCAP file".into()));
+    }
+    if meta.len() > MAX_INSPECT_BYTES {
+        return Err(invalid(format!("{} bytes: inspect reads files up to {MAX_INSPECT_BYTES} bytes", meta.len())));
+    }
+    let buf = std::fs::read(path).map_err(io)?;
+    report(&buf).map_err(invalid)
 }
 
 fn secs(ns: u64) -> String {
@@ -98,9 +127,45 @@ struct Inventory {
     metadata: Vec<(String, BTreeMap<String, String>)>,
 }
 
+thread_local! {
+    /// Whether this thread's panics are caught and reported (their default message silenced).
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f`, catching a panic; the panic hook stays silent for this thread meanwhile (the panic is reported as
+/// damage by the caller), and speaks as before for every other thread.
+fn quietly<T>(f: impl FnOnce() -> T + std::panic::UnwindSafe) -> std::thread::Result<T> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let r = std::panic::catch_unwind(f);
+    QUIET.with(|q| q.set(false));
+    r
+}
+
 /// The description of an MCAP file in memory, after checking it.
 pub fn report(buf: &[u8]) -> Result<String, String> {
-    check(buf).map(|inventory| inventory.describe())
+    // The `mcap` crate's readers can panic on some damaged records (a message index length of u64::MAX, a
+    // damaged lz4 frame: "capacity overflow"); such a file is damaged, not a reason to crash.
+    let checked = quietly(|| check(buf));
+    match checked {
+        Ok(r) => r.map(|inventory| inventory.describe()),
+        Err(panic) => {
+            let why = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".into());
+            Err(format!("damaged: the MCAP reader failed on it ({why})"))
+        }
+    }
 }
 
 /// Checks an MCAP file in memory (see the module documentation) and lists what it holds.
@@ -145,6 +210,16 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
     }
     let mut chunk_kinds: BTreeMap<String, usize> = BTreeMap::new();
     for c in &summary.chunk_indexes {
+        let end = c.chunk_start_offset.checked_add(c.chunk_length).filter(|e| *e <= buf.len() as u64);
+        if end.is_none() {
+            return Err(format!("a chunk index points outside the file (offset {})", c.chunk_start_offset));
+        }
+        if c.uncompressed_size > MAX_CHUNK_BYTES.min(1024 * c.compressed_size.max(1 << 20)) {
+            return Err(format!(
+                "a chunk claims {} uncompressed bytes from {} compressed: damaged",
+                c.uncompressed_size, c.compressed_size
+            ));
+        }
         // Opcode, record length, start and end time, uncompressed size; then the uncompressed data's CRC.
         let at = c.chunk_start_offset as usize + 1 + 8 + 8 + 8 + 8;
         let stored = slice(at..at + 4)?;
@@ -287,5 +362,24 @@ impl Inventory {
             }
         }
         std::mem::take(w)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A panic inside the reader is caught and becomes an error; other threads' panics are not silenced.
+    #[test]
+    fn a_panicking_reader_is_reported_not_a_crash() {
+        let caught = quietly(|| -> usize { panic!("capacity overflow") });
+        let why = caught.unwrap_err();
+        assert_eq!(why.downcast_ref::<&str>(), Some(&"capacity overflow"));
+        assert_eq!(quietly(|| 7).unwrap(), 7);
+        assert!(!QUIET.with(std::cell::Cell::get), "the thread speaks again afterwards");
+        // Not an MCAP file at all: an error naming what is wrong.
+        let e = report(b"not an mcap file").unwrap_err();
+        println!("{e}");
+        assert!(e.contains("not a complete MCAP file"), "{e}");
     }
 }

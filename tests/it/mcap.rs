@@ -327,6 +327,51 @@ fn a_file_cut_short_or_corrupted_is_detected() {
     println!("inspect: {e}");
 }
 
+/// Regression (issue 24): a file whose CRCs are all stored as 0 (MCAP's "not computed") was reported as "CRCs
+/// checked, all match"; and a chunk index claiming an absurd uncompressed size made the reader allocate it.
+#[test]
+fn crcs_stored_as_zero_are_reported_not_computed_and_absurd_chunks_refused() {
+    let r = frictionless();
+    let dir = tempfile::tempdir().unwrap();
+    let (path, _) = write(r, dir.path(), "run.mcap", &LogOptions::default());
+    let whole = record::inspect(&path).unwrap();
+    assert!(whole.contains("CRCs checked, all match") && !whole.contains("not computed"), "{whole}");
+    let mut bytes = std::fs::read(&path).unwrap();
+    let n = bytes.len();
+    let u64_at = |b: &[u8], at: usize| u64::from_le_bytes(b[at..at + 8].try_into().unwrap()) as usize;
+    // Footer: opcode, length, summary start, summary offset start, summary CRC; then the magic (8 bytes).
+    let summary_start = u64_at(&bytes, n - 8 - 4 - 8 - 8);
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let mut zero = |at: usize| bytes[at..at + 4].fill(0);
+    zero(n - 8 - 4); // summary section
+    zero(summary_start - 4); // data section (the data end record just before the summary)
+    for c in &summary.chunk_indexes {
+        zero(c.chunk_start_offset as usize + 1 + 8 + 8 + 8 + 8); // the chunk's uncompressed CRC
+    }
+    for a in &summary.attachment_indexes {
+        zero((a.offset + a.length) as usize - 4);
+    }
+    let unchecked = dir.path().join("no-crcs.mcap");
+    std::fs::write(&unchecked, &bytes).unwrap();
+    let text = record::inspect(&unchecked).unwrap();
+    println!("{}", text.lines().find(|l| l.contains("CRC")).unwrap_or(""));
+    assert!(text.contains("no CRC checked: the writer computed none") && !text.contains("all match"), "{text}");
+    // A chunk whose index (and record) claim 2^64-1 uncompressed bytes.
+    let c = &summary.chunk_indexes[0];
+    let mut absurd = bytes.clone(); // CRCs not computed: the bound must hold without them
+    let at = c.chunk_start_offset as usize + 1 + 8 + 8 + 8;
+    absurd[at..at + 8].fill(0xff);
+    // The chunk index's own copy: find its uncompressed size (the value of the chunk) in the summary section.
+    let size = c.uncompressed_size.to_le_bytes();
+    let index_at = (summary_start..n - 8).find(|&i| absurd[i..i + 8] == size).expect("the chunk index's size");
+    absurd[index_at..index_at + 8].fill(0xff);
+    let bad = dir.path().join("absurd.mcap");
+    std::fs::write(&bad, &absurd).unwrap();
+    let e = record::inspect(&bad).expect_err("an absurd chunk is damage");
+    println!("absurd chunk: {e}");
+    assert!(e.to_string().contains("uncompressed bytes") && e.to_string().contains("damaged"), "{e}");
+}
+
 #[test]
 fn the_same_input_gives_the_same_bytes() {
     let r = frictionless();
