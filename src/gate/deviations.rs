@@ -121,6 +121,12 @@ impl Deviations {
                         )));
                     }
                     let [lo, hi] = r.band;
+                    if !(lo.is_finite() && hi.is_finite() && r.measured.is_finite()) {
+                        return Err(err(format!(
+                            "`{at}`: expected finite numbers, found measured = {}, band = [{lo}, {hi}]",
+                            r.measured
+                        )));
+                    }
                     if !(lo >= 0.0 && lo <= r.measured && r.measured <= hi) {
                         return Err(err(format!(
                             "`{at}.band` = [{lo}, {hi}]: expected 0 <= low <= measured ({}) <= high",

@@ -150,8 +150,9 @@ impl CheckPlan {
         super::check_engines(&settings.engines)?;
         let gate = settings.gate.load()?;
         if let Some(m) = settings.accept {
-            if !(0.0..1.0).contains(&m) {
-                return Err(Error::Input(format!("--band-margin: expected a number in [0, 1), found {m}")));
+            // A band of zero width cannot hold the next measurement of the same value once rounded.
+            if !(m > 0.0 && m < 1.0) {
+                return Err(Error::Input(format!("--band-margin: expected a number in (0, 1), found {m}")));
             }
         }
         let scenes = super::load_scenes(&settings.scenes)?;

@@ -85,6 +85,11 @@ impl SweepPlan {
                 });
             }
         }
+        for (flag, v) in [("--target-time", settings.target_time), ("--target-impulse", settings.target_impulse)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::Flag { flag, expected: "a finite number > 0".into(), found: v.to_string() });
+            }
+        }
         Ok(SweepPlan { settings, scene, grid })
     }
 
