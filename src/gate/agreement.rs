@@ -71,7 +71,7 @@ impl Agreement {
     /// Loads and checks an agreement file: every metric has a default, every bound is a number >= 0 with a
     /// reason, every override names a known metric and gives its reason.
     pub fn load(path: &Path) -> Result<Agreement, GateFileError> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::files::read_text(path, crate::files::MAX_TABLE_BYTES)
             .map_err(|e| GateFileError { file: path.to_path_buf(), message: format!("cannot read: {e}") })?;
         Agreement::parse(&text, path)
     }

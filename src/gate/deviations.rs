@@ -79,7 +79,7 @@ struct DeviationsFile {
 impl Deviations {
     /// Loads a deviations file; a file that does not exist has no records.
     pub fn load(path: &Path) -> Result<Deviations, GateFileError> {
-        match std::fs::read_to_string(path) {
+        match crate::files::read_text(path, crate::files::MAX_TABLE_BYTES) {
             Ok(text) => Deviations::parse(&text, path),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
                 Ok(Deviations { file: path.to_path_buf(), ..Deviations::default() })

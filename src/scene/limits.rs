@@ -60,6 +60,8 @@ pub const CONTACT_RTOL: (f64, f64) = (1e-14, 1e-2);
 pub const MAX_FREQUENCY: f64 = 1e5;
 /// Logged samples of a run (`rate_hz * duration`).
 pub const MAX_LOG_SAMPLES: f64 = 1e7;
+/// Most points a sweep grid may have (each is a run of the scene).
+pub const MAX_GRID_POINTS: usize = 100_000;
 /// Most worker threads `sweep --threads` starts: far more than any machine's cores, far fewer than a thread bomb.
 pub const MAX_THREADS: usize = 1024;
 /// Most random scenes of one `stress` run.

@@ -102,7 +102,7 @@ pub struct Scene {
 impl Scene {
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        let text = crate::files::read_text(path, crate::files::MAX_SCENE_BYTES).map_err(|e| SceneError {
             file: path.to_path_buf(),
             field: "(file)".into(),
             expected: "a readable TOML scene file".into(),

@@ -232,7 +232,7 @@ impl CheckPlan {
 /// Rewrites the deviations file from `verdicts` (the new file must load before it replaces the old one) and
 /// puts its records in `gate`.
 fn accept(gate: &mut Gate, path: &std::path::Path, verdicts: &[Verdict], margin: f64) -> Result<Accepted, Error> {
-    let text = match std::fs::read_to_string(path) {
+    let text = match crate::files::read_text(path, crate::files::MAX_TABLE_BYTES) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
         Err(e) => return Err(Error::Input(format!("{}: cannot read: {e}", path.display()))),

@@ -97,7 +97,7 @@ fn load(path: &Path) -> Result<(ResultSet, Vec<PathBuf>), Error> {
     let mut set = ResultSet { path: path.to_path_buf(), ..ResultSet::default() };
     for f in &files {
         let f = f.as_path();
-        let text = std::fs::read_to_string(f).map_err(|e| err(f, e.to_string()))?;
+        let text = crate::files::read_text(f, crate::files::MAX_TABLE_BYTES).map_err(|e| err(f, e.to_string()))?;
         let s = SummaryVerdicts::parse(&text).map_err(|m| err(f, m))?;
         if set.scenes.contains(&s.scene) {
             return Err(err(f, format!("scene '{}' is in this set twice", s.scene)));

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{EngineId, FlightMethod};
+use crate::scene::limits::MAX_GRID_POINTS;
 use crate::scene::Precision;
 
 /// A grid file (TOML). Every list is optional; absent lists take [`Grid::default`]'s values.
@@ -163,11 +164,12 @@ impl OwnPoint {
 }
 
 impl Grid {
-    /// Reads and checks a grid file for a scene of `duration` seconds; the error names the file.
+    /// Reads and checks a grid file for a scene of `duration` seconds; the error names the field (the caller
+    /// names the file).
     pub fn load(path: &std::path::Path, duration: f64) -> Result<Grid, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let grid: Grid = toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.to_string().trim()))?;
-        grid.validate_for(duration).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = crate::files::read_text(path, crate::files::MAX_SCENE_BYTES).map_err(|e| e.to_string())?;
+        let grid: Grid = toml::from_str(&text).map_err(|e| e.to_string().trim().to_string())?;
+        grid.validate_for(duration)?;
         Ok(grid)
     }
 
@@ -198,7 +200,12 @@ impl Grid {
         if self.repeats == 0 {
             return Err("repeats: expected at least 1".into());
         }
-        if self.points().is_empty() {
+        // Counted before any point is made: a short grid file can multiply out to billions of points.
+        let n = self.point_count();
+        if n > MAX_GRID_POINTS as u128 {
+            return Err(format!("the grid has {n} points; expected at most {MAX_GRID_POINTS}"));
+        }
+        if n == 0 {
             return Err(
                 "the grid has no point: give at least one engine setting (every list non-empty) or the closed form"
                     .into(),
@@ -219,6 +226,29 @@ impl Grid {
                 duration / dt,
                 limits::MAX_ENGINE_STEPS
             ));
+        }
+        if let Some(dt) = e.dt.iter().find(|&&d| duration / d < limits::MIN_ENGINE_STEPS) {
+            return Err(format!(
+                "engine.dt: {dt} s gives {} steps of the {duration} s scene; expected at least {}",
+                duration / dt,
+                limits::MIN_ENGINE_STEPS
+            ));
+        }
+        // The solver's work of the costliest point: the finest step with the most iterations.
+        let finest = e.dt.iter().copied().fold(f64::INFINITY, f64::min);
+        for (field, most) in [
+            ("engine.rapier2d.solver_iterations", e.rapier2d.solver_iterations.iter().max()),
+            ("engine.box2d.substeps", e.box2d.substeps.iter().max()),
+        ] {
+            if let Some(&n) = most {
+                let work = duration / finest * n as f64;
+                if work > limits::MAX_SOLVER_WORK {
+                    return Err(format!(
+                        "{field}: {n} at dt = {finest} s gives {work:e} solver iterations; expected at most {:e}",
+                        limits::MAX_SOLVER_WORK
+                    ));
+                }
+            }
         }
         if let Some(n) = e.rapier2d.solver_iterations.iter().find(|&&n| n > limits::MAX_SOLVER_ITERATIONS) {
             return Err(format!(
@@ -246,6 +276,23 @@ impl Grid {
             return Err(format!("repeats: {}; expected at most 1000", self.repeats));
         }
         Ok(())
+    }
+
+    /// How many points [`Grid::points`] makes, without making them (in `u128`: the axes' lengths multiply).
+    pub fn point_count(&self) -> u128 {
+        let e = &self.engine;
+        let len = |n: usize| n as u128;
+        let shared = len(e.polygon_vertices.len()) * len(e.dt.len());
+        let own = |id: &EngineId| match id {
+            EngineId::Rapier2d => {
+                let r = &e.rapier2d;
+                len(r.precision.len()) * len(r.ccd.len()) * len(r.solver_iterations.len())
+            }
+            EngineId::Box2d => len(e.box2d.contact_hertz.len()) * len(e.box2d.substeps.len()),
+        };
+        len(usize::from(self.analytic.closed_form))
+            + len(self.analytic.rk4_step.len())
+            + self.engines.iter().map(|id| own(id) * shared).sum::<u128>()
     }
 
     /// Every point, numbered by position in this list: analytic points first, then per engine (in `engines`

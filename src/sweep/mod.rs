@@ -285,7 +285,9 @@ pub fn to_csv(rows: &[Row]) -> Result<String, String> {
 
 /// Reads a sweep CSV.
 pub fn read_csv(path: &Path) -> Result<Vec<Row>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text =
+        crate::files::read_text(path, crate::files::MAX_TABLE_BYTES).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut r = csv::Reader::from_reader(text.as_bytes());
     r.deserialize().map(|x| x.map_err(|e| format!("{}: {e}", path.display()))).collect()
 }
 

@@ -6,6 +6,8 @@ use std::process::Command;
 
 use impact_xcheck::Scene;
 
+use crate::common::{root, xcheck};
+
 const VALID: &str = r#"
 name = "valid"
 duration = 1.0
@@ -256,4 +258,25 @@ fn scales_outside_the_limits_are_rejected_with_the_range() {
         );
         assert!(!dir.path().join("out").exists(), "nothing written");
     }
+}
+
+/// Regression (issue 24): a FIFO named `*.toml` in a scene folder blocked the run forever, and an endless
+/// device as a gate file read until memory ran out. Both are refused at once (exit 2, the file named).
+#[test]
+fn special_files_as_inputs_are_refused_without_blocking() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(root().join("reference/scenes/disk-oblique-stick.toml"), dir.path().join("a.toml")).unwrap();
+    let fifo = dir.path().join("z.toml");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let start = std::time::Instant::now();
+    let out = xcheck(&["check", dir.path().to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    println!("{err} ({:.2} s)", start.elapsed().as_secs_f64());
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("z.toml") && err.contains("not a regular file"), "{err}");
+    let out = xcheck(&["check", "reference/scenes/disk-oblique-stick.toml", "--deviations", "/dev/zero"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    println!("{err}");
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("/dev/zero") && err.contains("not a regular file"), "{err}");
 }

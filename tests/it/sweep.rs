@@ -135,4 +135,30 @@ fn bad_grids_and_shards_exit_2() {
     std::fs::write(&bad, "[engine]\nstep = [0.001]\n").unwrap();
     assert_eq!(xcheck(&["sweep", SCENE, "--grid", bad.to_str().unwrap()]).status.code(), Some(2));
     assert_eq!(xcheck(&["sweep", SCENE, "--shard", "3/2"]).status.code(), Some(2));
+    // Regression (issue 24): values a scene refuses were accepted in a grid, and a short grid file that
+    // multiplies out to billions of points aborted on allocation. Each is refused at once, naming the field.
+    let list = |n: usize, f: &dyn Fn(usize) -> String| (0..n).map(f).collect::<Vec<_>>().join(", ");
+    let huge = format!(
+        "engines = [\"rapier2d\"]\n[engine]\ndt = [{}]\npolygon_vertices = [{}]\n[engine.rapier2d]\n\
+         solver_iterations = [{}]\n",
+        list(400, &|i| format!("{:e}", 1e-3 + i as f64 * 1e-7)),
+        list(400, &|i| (3 + i).to_string()),
+        list(100, &|i| (1 + i).to_string())
+    );
+    for (grid, field) in [
+        ("[engine]\ndt = [1e-6]\n[engine.rapier2d]\nsolver_iterations = [1000]\n", "solver iterations"),
+        ("[engine]\ndt = [0.5]\n", "engine.dt"),
+        (huge.as_str(), "points; expected at most"),
+    ] {
+        std::fs::write(&bad, grid).unwrap();
+        let start = std::time::Instant::now();
+        let out = xcheck(&["sweep", SCENE, "--grid", bad.to_str().unwrap(), "--out", d.path().to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        println!("{} ({:.2} s)", err.trim(), start.elapsed().as_secs_f64());
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains(field), "{err}");
+    }
+    for flag in ["--target-time=nan", "--target-impulse=-5"] {
+        assert_eq!(xcheck(&["sweep", SCENE, flag]).status.code(), Some(2), "{flag}");
+    }
 }
