@@ -67,7 +67,7 @@ impl From<GateArgs> for GateFiles {
 #[derive(Args)]
 struct EngineArgs {
     /// The engines to run, comma-separated (default: every engine built in).
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',')]
     engines: Option<Vec<EngineId>>,
 }
 
@@ -195,6 +195,9 @@ struct SweepArgs {
     /// Count only the first N impacts in the per-impact errors (later ones follow diverged trajectories).
     #[arg(long)]
     first_impacts: Option<usize>,
+    /// The engines to sweep, comma-separated (default: the grid's `engines`, every engine built in).
+    #[arg(long, value_delimiter = ',')]
+    engines: Option<Vec<EngineId>>,
 }
 
 #[derive(Args)]
@@ -353,6 +356,7 @@ fn sweep(args: SweepArgs) -> Result<ExitCode> {
         target_impulse: impulse,
         threads: args.threads,
         first_impacts: args.first_impacts,
+        engines: args.engines,
     })?;
     let bar = progress(plan.points(), "{bar:30} {pos}/{len} grid points, {elapsed} (eta {eta})");
     let outcome = plan.run(&|| bar.inc(1))?;

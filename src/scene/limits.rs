@@ -32,6 +32,8 @@ pub const MAX_ANGULAR_SPEED: f64 = 1e6;
 pub const MAX_GRAVITY: f64 = 1e6;
 /// Largest Coulomb coefficient: real materials stay below ~2; beyond 100 the friction cone is a wall.
 pub const MAX_MU: f64 = 100.0;
+/// Obstacles of a scene: every line is tested at every step and event of both sides.
+pub const MAX_OBSTACLES: usize = 100;
 /// Vertices of a polygon body.
 pub const MAX_POLYGON_POINTS: usize = 1024;
 /// Engine: largest number of steps of a run (`duration / dt`).
@@ -154,6 +156,7 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
     at_most("body.velocity", b.velocity[0].hypot(b.velocity[1]), MAX_SPEED, "a speed (m/s)")?;
     at_most("body.angular_velocity", b.angular_velocity.abs(), MAX_ANGULAR_SPEED, "an angular speed (rad/s)")?;
     at_most("gravity", raw.gravity[0].hypot(raw.gravity[1]), MAX_GRAVITY, "an acceleration (m/s^2)")?;
+    at_most("obstacles", raw.obstacles.len() as f64, MAX_OBSTACLES as f64, "a number of obstacles")?;
     for (i, o) in raw.obstacles.iter().enumerate() {
         at_most(
             &format!("obstacles[{i}].point"),
@@ -174,6 +177,14 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
                 m.velocity[0].hypot(m.velocity[1]),
                 MAX_SPEED,
                 "a speed (m/s)",
+            )?;
+            // The vibration's peak speed, 2 pi f A, on top of the drift.
+            let peak = m.velocity[0].hypot(m.velocity[1]) + std::f64::consts::TAU * m.frequency * m.amplitude.abs();
+            at_most(
+                &format!("obstacles[{i}].motion"),
+                peak,
+                MAX_SPEED,
+                "a peak line speed |velocity| + 2 pi f A (m/s)",
             )?;
         }
     }

@@ -98,6 +98,18 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             if !finite_positive(*half_width) {
                 return invalid("body.shape.half_width", "a positive half width", half_width.to_string());
             }
+            // The body frame's origin is the centre of mass: below the apex (height p2), and not absurdly far
+            // from the dome (the paper's fitted reading puts it 0.09 m below the chord: a damper's body extends
+            // below its contact profile).
+            let (height, chord) = (p1 * half_width * half_width, p2 - p1 * half_width * half_width);
+            if !(*p2 > 0.0 && chord.abs() <= 10.0 * height.max(*half_width)) {
+                return invalid(
+                    "body.shape.p2",
+                    "0 < p2 (the apex above the centre of mass, the body frame's origin) and the chord within 10 \
+                     dome sizes of it (|p2 - p1 half_width^2| <= 10 max(p1 half_width^2, half_width))",
+                    format!("{p2} (chord at {chord})"),
+                );
+            }
             Shape::Parabola(ParabolicArc { p1: *p1, p2: *p2, half_width: *half_width })
         }
         file::ShapeFile::Circle { radius } => {
@@ -131,6 +143,18 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
                 return invalid(
                     "body.shape.points",
                     "a strictly convex polygon (no reflex or collinear vertex, no self-intersection)",
+                    format!("{points:?}"),
+                );
+            }
+            // The body frame's origin is the centre of mass: inside the polygon (or on its boundary).
+            let outside = (0..v.len()).any(|i| {
+                let (a, b) = (v[i], v[(i + 1) % v.len()]);
+                (b - a).perp(&(Point2::origin() - a)) < 0.0
+            });
+            if outside {
+                return invalid(
+                    "body.shape.points",
+                    "a polygon around the centre of mass (the body frame's origin, (0, 0))",
                     format!("{points:?}"),
                 );
             }

@@ -29,6 +29,8 @@ pub struct SweepSettings {
     pub threads: Option<usize>,
     /// Count only the first N impacts in the per-impact errors.
     pub first_impacts: Option<usize>,
+    /// The engines to sweep (`None`: the grid's).
+    pub engines: Option<Vec<crate::model::EngineId>>,
 }
 
 /// A validated sweep: scene and grid loaded, flags checked.
@@ -70,12 +72,17 @@ impl SweepPlan {
     /// Loads the scene and the grid and checks the flags; writes nothing.
     pub fn new(settings: SweepSettings) -> Result<SweepPlan, Error> {
         let scene = Scene::load(&settings.scene)?;
-        let grid = match &settings.grid {
+        let mut grid = match &settings.grid {
             Some(p) => {
                 Grid::load(p, scene.duration).map_err(|message| Error::InputFile { path: p.clone(), message })?
             }
             None => Grid::default(),
         };
+        if let Some(engines) = &settings.engines {
+            super::check_engines(engines)?;
+            grid.engines = engines.clone();
+            grid.validate_for(scene.duration).map_err(Error::Input)?;
+        }
         if let Some(n) = settings.threads {
             if n == 0 || n > MAX_THREADS {
                 return Err(Error::Flag {

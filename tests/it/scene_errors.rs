@@ -74,6 +74,36 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
         ("rk4 without a step", VALID.to_string() + "[analytic]\nflight = \"rk4\"\n", "analytic.rk4_step", "required"),
         ("bad TOML", r("mass = 10.0", "mass = = 10.0"), "(syntax)", "TOML"),
         ("negative log rate", VALID.to_string() + "[log]\nrate_hz = -5.0\n", "log.rate_hz", "positive"),
+        // Physically inconsistent scenes (issue 24): refused with the reason.
+        ("dome below its centre of mass", r("p2 = 2.0", "p2 = -0.5"), "body.shape.p2", "apex"),
+        (
+            "polygon away from its centre of mass",
+            r(
+                r#"{ kind = "parabola", p1 = 2.0, p2 = 2.0, half_width = 1.0 }"#,
+                r#"{ kind = "polygon", points = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0], [1.0, 2.0]] }"#,
+            ),
+            "body.shape.points",
+            "centre of mass",
+        ),
+        ("fewer than 10 engine steps", VALID.to_string() + "[engine]\ndt = 0.5\n", "engine.dt", "at least 10"),
+        (
+            "too many obstacles",
+            VALID.replace(
+                "[contact]",
+                &((0..100)
+                    .map(|i| {
+                        format!(
+                            "[[obstacles]]\nname = \"far {i}\"\nkind = \"line\"\npoint = [0.0, {}]\n\
+                             direction = [1.0, 0.0]\n",
+                            -10.0 - i as f64
+                        )
+                    })
+                    .collect::<String>()
+                    + "[contact]"),
+            ),
+            "obstacles",
+            "number of obstacles",
+        ),
     ]
 }
 

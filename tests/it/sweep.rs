@@ -82,6 +82,19 @@ fn shards_merge_into_the_unsharded_table() {
     assert_eq!(std::fs::read(&shard_files[0]).unwrap(), before);
 }
 
+/// `--engines` picks the engines of the grid that run (issue 23: the flag on every command that runs engines).
+#[test]
+fn engines_flag_picks_the_engines_swept() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = sweep(dir.path(), &["--engines", "box2d"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = read_csv(&dir.path().join("sweep.csv")).unwrap();
+    let sides: std::collections::BTreeSet<String> = rows.iter().map(|r| r.side.to_string()).collect();
+    println!("{sides:?}: {} rows", rows.len());
+    assert_eq!(rows.len(), 2 + 2 * 2, "closed form + RK4 + 4 box2d settings");
+    assert!(!sides.contains("rapier2d") && sides.contains("box2d"), "{sides:?}");
+}
+
 #[test]
 fn merging_tables_of_different_grids_is_refused() {
     let a = tempfile::tempdir().unwrap();
