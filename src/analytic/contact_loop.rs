@@ -8,7 +8,8 @@ use super::laws::complementarity::{State, Tangential};
 use super::persistent::{self, Closed, ForceSample, PhaseEnd, PhaseResult};
 use super::EventLoop;
 use crate::model::Feature;
-use crate::trace::{ContactNote, ContactSample, Termination};
+use crate::scene::limits::MAX_CONTACT_EVALUATIONS;
+use crate::trace::{Budget, ContactNote, ContactSample, Termination};
 
 /// Most consecutive phases that do not move time on before the run stops.
 const MAX_STALLED_PHASES: usize = 16;
@@ -45,6 +46,9 @@ impl EventLoop<'_> {
         loop {
             if self.t >= sc.duration {
                 return Some(Termination::Duration { t: sc.duration });
+            }
+            if let Some(end) = self.events_spent() {
+                return Some(end);
             }
             let kept = match self.choose_states() {
                 Ok(kept) if kept.is_empty() => return None,
@@ -115,8 +119,9 @@ impl EventLoop<'_> {
             })
             .collect();
         self.state = persistent::project_velocity(sc, self.t, &self.state, &held);
+        let budget = MAX_CONTACT_EVALUATIONS.saturating_sub(self.stats.contact_evaluations);
         let PhaseResult { end, t, state, work, segment, samples, max_error, max_drift, next_step, evaluations } =
-            persistent::run_phase(sc, kept, (self.t, &self.state), &self.work, *step, sc.duration)
+            persistent::run_phase(sc, kept, (self.t, &self.state), &self.work, *step, (sc.duration, budget))
                 .map_err(|detail| Termination::SearchFailed { t: self.t, detail })?;
         *step = next_step;
         self.stats.contact_phases += 1;
@@ -140,6 +145,11 @@ impl EventLoop<'_> {
             PhaseEnd::Duration => Next::End(Termination::Duration { t: sc.duration }),
             PhaseEnd::Transition => Next::Phase,
             PhaseEnd::Failed(detail) => Next::End(Termination::SearchFailed { t: self.t, detail }),
+            PhaseEnd::BudgetExhausted => Next::End(Termination::BudgetExhausted {
+                t: self.t,
+                budget: Budget::ContactEvaluations,
+                limit: MAX_CONTACT_EVALUATIONS,
+            }),
             PhaseEnd::Touch { line, feature, rate } => {
                 self.pieces.push((self.t, self.state));
                 if rate > -sc.analytic.zeno_speed {

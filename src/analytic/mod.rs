@@ -27,6 +27,7 @@ use crate::geometry::Line;
 use crate::model::BodyState;
 use crate::model::Feature;
 use crate::model::{ContactLaw, FlightMethod, FrictionModel};
+use crate::scene::limits::MAX_EVENTS;
 use crate::scene::Scene;
 use crate::trace::{
     ContactHistory, FinalState, ImpactNote, ImpactParts, ImpactRecord, Impulses, Settling, Termination,
@@ -240,6 +241,9 @@ impl<'a> EventLoop<'a> {
                     return end;
                 }
             }
+            if let Some(end) = self.events_spent() {
+                return end;
+            }
             self.stats.searches += 1;
             let horizon = sc.duration - self.t;
             let (body, lines, gravity) = (&sc.body, &sc.obstacles, &sc.gravity);
@@ -279,6 +283,15 @@ impl<'a> EventLoop<'a> {
                 self.closed = persistent::touching(sc, self.t, &self.state);
             }
         }
+    }
+
+    /// The run's end when its events (flight searches and contact phases) reach [`MAX_EVENTS`].
+    fn events_spent(&self) -> Option<Termination> {
+        (self.stats.searches + self.stats.contact_phases >= MAX_EVENTS).then_some(Termination::BudgetExhausted {
+            t: self.t,
+            budget: crate::trace::Budget::Events,
+            limit: MAX_EVENTS,
+        })
     }
 
     /// Contacts that close together with the first, at distinct body points: within [`SIMULTANEOUS_TOL`] in

@@ -46,9 +46,61 @@ pub fn check_output(output: &Path, inputs: &[&Path]) -> Result<(), String> {
     Ok(())
 }
 
+/// Checks that writing `path` (a file or a folder this program fills) inside the output folder `root` stays
+/// inside it: `path` and, for a folder, each entry in it is not a symbolic link that leads out of `root` (a
+/// link `OUT/<scene> -> elsewhere` made a run write elsewhere). Links that stay inside are followed as usual.
+pub fn check_confined(root: &Path, path: &Path) -> Result<(), String> {
+    let Some(root) = resolved(root) else { return Ok(()) };
+    let leads_out = |p: &Path| {
+        let link = std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_symlink());
+        // A dangling link leads nowhere we can check: refused too.
+        link.then(|| p.canonicalize().ok().filter(|target| target.starts_with(&root)))
+            .is_some_and(|inside| inside.is_none())
+    };
+    let refuse = |p: &Path| {
+        let target = std::fs::read_link(p).map_or("?".into(), |t| t.display().to_string());
+        Err(format!(
+            "{} is a symbolic link to {target}, outside the output folder {}: refusing to write through it \
+             (remove the link or choose another --out)",
+            p.display(),
+            root.display()
+        ))
+    };
+    if leads_out(path) {
+        return refuse(path);
+    }
+    if path.is_dir() {
+        for entry in std::fs::read_dir(path).map_err(|e| format!("{}: {e}", path.display()))?.flatten() {
+            if leads_out(&entry.path()) {
+                return refuse(&entry.path());
+            }
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Regression (issue 24): an existing link `OUT/<scene> -> elsewhere` made a run write there.
+    #[test]
+    fn links_that_lead_out_of_the_output_folder_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let (out, elsewhere) = (dir.path().join("out"), dir.path().join("elsewhere"));
+        std::fs::create_dir_all(out.join("inside")).unwrap();
+        std::fs::create_dir_all(&elsewhere).unwrap();
+        std::os::unix::fs::symlink(&elsewhere, out.join("scene")).unwrap();
+        std::os::unix::fs::symlink(out.join("inside"), out.join("alias")).unwrap();
+        std::fs::create_dir_all(out.join("other")).unwrap();
+        std::os::unix::fs::symlink(elsewhere.join("summary.json"), out.join("other/summary.json")).unwrap();
+        let r = check_confined(&out, &out.join("scene"));
+        println!("{r:?}");
+        assert!(r.unwrap_err().contains("outside the output folder"));
+        assert!(check_confined(&out, &out.join("other")).is_err(), "a dangling link out of the folder");
+        assert!(check_confined(&out, &out.join("alias")).is_ok(), "a link inside --out is followed");
+        assert!(check_confined(&out, &out.join("new")).is_ok(), "a folder not made yet");
+    }
 
     #[test]
     fn outputs_that_are_inputs_or_not_regular_files_are_refused() {

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use toml_edit::{Array, DocumentMut, Item, Table, Value};
+use toml_edit::{Array, DocumentMut, InlineTable, Item, Table, TableLike, Value};
 
 use super::agreement::GateFileError;
 use super::deviations::{band, RecordKey};
@@ -35,29 +35,44 @@ fn round4(x: f64) -> f64 {
 }
 
 /// Replaces a value and keeps the comments around the old one.
-fn set_keeping_decor(t: &mut Table, key: &str, mut v: Value) {
+fn set_keeping_decor(t: &mut dyn TableLike, key: &str, mut v: Value) {
     if let Some(old) = t.get(key).and_then(Item::as_value) {
         *v.decor_mut() = old.decor().clone();
     }
     t.insert(key, Item::Value(v));
 }
 
-/// The table `key` of `parent`, made (implicit, so that only its children are written) if it is not there.
-fn table<'a>(parent: &'a mut Table, key: &str, at: &str, path: &Path) -> Result<&'a mut Table, GateFileError> {
+/// The table `key` of `parent` (`inline`: whether `parent` is written inline), made (implicit, so that only its
+/// children are written; inline inside an inline table) if it is not there, and whether it is inline. A table
+/// written inline (`bouncing-disk = { speed = { ... } }`) is edited as it is written.
+fn table<'a>(
+    (parent, inline): (&'a mut dyn TableLike, bool),
+    key: &str,
+    at: &str,
+    path: &Path,
+) -> Result<(&'a mut dyn TableLike, bool), GateFileError> {
     if !parent.contains_key(key) {
-        let mut t = Table::new();
-        t.set_implicit(true);
-        parent.insert(key, Item::Table(t));
+        let item = if inline {
+            Item::Value(Value::InlineTable(InlineTable::new()))
+        } else {
+            let mut t = Table::new();
+            t.set_implicit(true);
+            Item::Table(t)
+        };
+        parent.insert(key, item);
     }
-    parent[key]
-        .as_table_mut()
-        .ok_or_else(|| GateFileError { file: path.to_path_buf(), message: format!("`{at}`: expected a table") })
+    let item = parent.get_mut(key).expect("inserted above");
+    let inline = item.is_inline_table();
+    let t = item
+        .as_table_like_mut()
+        .ok_or_else(|| GateFileError { file: path.to_path_buf(), message: format!("`{at}`: expected a table") })?;
+    Ok((t, inline))
 }
 
 /// Removes the tables of `t` left without entries.
-fn prune(t: &mut Table) {
+fn prune(t: &mut dyn TableLike) {
     let empty: Vec<String> =
-        t.iter().filter(|(_, i)| i.as_table().is_some_and(|t| t.is_empty())).map(|(k, _)| k.to_string()).collect();
+        t.iter().filter(|(_, i)| i.as_table_like().is_some_and(|t| t.is_empty())).map(|(k, _)| k.to_string()).collect();
     for k in empty {
         t.remove(&k);
     }
@@ -68,7 +83,7 @@ fn prune(t: &mut Table) {
 pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Result<(String, Accepted), GateFileError> {
     let err = |message: String| GateFileError { file: path.to_path_buf(), message };
     let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| err(e.to_string().trim().to_string()))?;
-    let all = table(doc.as_table_mut(), "deviations", "deviations", path)?;
+    let (all, _) = table((doc.as_table_mut(), false), "deviations", "deviations", path)?;
     let mut out = Accepted::default();
     for v in verdicts {
         let key = RecordKey::new(v.engine, &v.scene, v.metric);
@@ -80,8 +95,8 @@ pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Res
         let engine = v.engine.name();
         let agrees = v.measured.value <= v.agreement;
         if agrees {
-            let scene = all.get_mut(engine).and_then(Item::as_table_mut).and_then(|e| e.get_mut(&v.scene));
-            if let Some(scene) = scene.and_then(Item::as_table_mut) {
+            let scene = all.get_mut(engine).and_then(Item::as_table_like_mut).and_then(|e| e.get_mut(&v.scene));
+            if let Some(scene) = scene.and_then(Item::as_table_like_mut) {
                 if scene.remove(name).is_some() {
                     out.removed.push(key);
                 }
@@ -89,13 +104,18 @@ pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Res
             continue;
         }
         let at = format!("deviations.{engine}");
-        let scene = table(table(all, engine, &at, path)?, &v.scene, &format!("{at}.{}", v.scene), path)?;
+        let engine_table = table((&mut *all, false), engine, &at, path)?;
+        let (scene, inline) = table(engine_table, &v.scene, &format!("{at}.{}", v.scene), path)?;
         let measured = round4(v.measured.value);
         let [lo, hi] = band(v.metric, measured, margin);
         let band_value = Value::Array(Array::from_iter([round4(lo), round4(hi)]));
-        match scene.get_mut(name).and_then(Item::as_table_mut) {
+        // A record written inline (`speed = { finding = "...", ... }`) keeps its finding and comments too.
+        match scene.get_mut(name).and_then(Item::as_table_like_mut) {
             Some(rec) => {
-                let same = rec.get("measured").and_then(Item::as_float) == Some(measured);
+                let old_band: Option<Vec<f64>> =
+                    rec.get("band").and_then(Item::as_array).map(|a| a.iter().filter_map(Value::as_float).collect());
+                let same = rec.get("measured").and_then(Item::as_float) == Some(measured)
+                    && old_band == Some(vec![round4(lo), round4(hi)]);
                 set_keeping_decor(rec, "measured", measured.into());
                 set_keeping_decor(rec, "band", band_value);
                 if same {
@@ -109,14 +129,16 @@ pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Res
                 rec.insert("finding", Item::Value("".into()));
                 rec.insert("measured", Item::Value(measured.into()));
                 rec.insert("band", Item::Value(band_value));
-                scene.insert(name, Item::Table(rec));
+                let rec =
+                    if inline { Item::Value(Value::InlineTable(rec.into_inline_table())) } else { Item::Table(rec) };
+                scene.insert(name, rec);
                 out.added.push(key);
             }
         }
     }
     // Scenes and engines left without records go too.
     for (_, e) in all.iter_mut() {
-        if let Some(t) = e.as_table_mut() {
+        if let Some(t) = e.as_table_like_mut() {
             prune(t);
         }
     }
@@ -171,5 +193,23 @@ mod tests {
         assert!(d.record(E, "a", Metric::GHe).is_none());
         let b = d.record(E, "b", Metric::ExtraImpacts).unwrap();
         assert_eq!((b.finding.as_str(), b.band), ("", [2.0, 4.0]));
+    }
+
+    /// Regression (issue 24): a record written as an inline table lost its finding and comment on `--accept`
+    /// (it was replaced by a new, empty record), and a band changed by another margin counted as unchanged.
+    #[test]
+    fn inline_records_keep_their_finding_and_a_new_band_counts_as_updated() {
+        let text = "[findings.f]\ntext = \"why\"\n\n[deviations.rapier2d]\n# the disk\n\
+                    a = { lambda_h_rel = { finding = \"f\", measured = 0.4, band = [0.38, 0.42] } }\n";
+        let vs = [verdict("a", Metric::LambdaHRel, 0.4, 0.02), verdict("a", Metric::GHe, 0.3, 0.02)];
+        let (out, acc) = accept(text, Path::new("d.toml"), &vs, 0.10).unwrap();
+        println!("{out}\n{acc:?}");
+        assert!(out.contains("# the disk") && out.contains("finding = \"f\""), "{out}");
+        let d = crate::gate::Deviations::parse(&out, Path::new("d.toml")).unwrap();
+        let r = d.record(E, "a", Metric::LambdaHRel).unwrap();
+        assert_eq!((r.finding.as_str(), r.measured, r.band), ("f", 0.4, [0.36, 0.44]));
+        assert_eq!(acc.updated, vec![RecordKey::new(E, "a", Metric::LambdaHRel)], "the band changed");
+        assert_eq!(acc.added, vec![RecordKey::new(E, "a", Metric::GHe)]);
+        assert!(d.record(E, "a", Metric::GHe).is_some());
     }
 }

@@ -17,6 +17,7 @@ pub mod diff;
 pub(crate) mod metric;
 pub(crate) mod verdict;
 
+pub use accept::{accept, Accepted};
 pub use agreement::{Agreement, GateFileError};
 pub use deviations::{Deviations, Finding, Record, RecordKey, BAND_MARGIN};
 pub use metric::{Measurement, Metric, Unit};

@@ -85,11 +85,12 @@ impl Line {
     /// Builds the fixed line through `point` along `direction`, its normal chosen towards `free_side`.
     /// Returns `None` if the direction is zero or `free_side` lies on the line.
     pub fn new(name: &str, point: Point2<f64>, direction: Vector2<f64>, free_side: Point2<f64>) -> Option<Line> {
-        let len = direction.norm();
-        if !(len > 0.0) || !len.is_finite() {
+        // Scaled first, so that a direction like [1e300, 0] is not squared into infinity.
+        let largest = direction.amax();
+        if !(largest > 0.0) || !largest.is_finite() {
             return None;
         }
-        let tangent = direction / len;
+        let tangent = (direction / largest).normalize();
         let mut normal = Vector2::new(tangent.y, -tangent.x);
         let side = normal.dot(&(free_side - point));
         if side == 0.0 {

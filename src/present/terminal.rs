@@ -22,6 +22,13 @@ pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize
     if r.engines.is_empty() {
         s.push_str("  (exact side only)");
     }
+    // An exact run that ended before the scene did for a reason other than its physics: the comparison covers
+    // only what it resolved.
+    for run in std::iter::once(&r.analytic).chain((r.reference.law != r.analytic.law).then_some(&r.reference)) {
+        if !run.termination.is_physical_end() {
+            let _ = write!(s, "; exact {} / {}: {}", run.law.law, run.law.friction, run.termination.describe());
+        }
+    }
     for e in &r.engines {
         let verdict = match verdicts {
             Some(vs) => {

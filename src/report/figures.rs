@@ -238,7 +238,12 @@ fn impulses(r: &RunResult) -> Vec<Figure> {
             .iter()
             .enumerate()
             .map(|(j, a)| BarSeries {
-                label: format!("{} / {}", a.law.law.name(), a.law.friction.name()),
+                label: format!(
+                    "{} / {}{}",
+                    a.law.law.name(),
+                    a.law.friction.name(),
+                    if a.termination.is_physical_end() { "" } else { " (stopped early)" }
+                ),
                 style: Style::Law(j),
                 values: (0..n).map(|k| a.impacts.get(k).map_or(f64::NAN, value)).collect(),
             })

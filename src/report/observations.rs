@@ -491,6 +491,27 @@ fn context(r: &RunResult) -> Vec<Observation> {
             ),
         ));
     }
+    // Variants that stopped short of the scene's end for want of budget or a method's failure: their later
+    // impacts are missing from the table and the impulse figures.
+    let short: Vec<String> = r
+        .laws
+        .iter()
+        .filter(|a| !a.termination.is_physical_end())
+        .map(|a| format!("{}/{} ({})", a.law.law.name(), a.law.friction.name(), a.termination.describe()))
+        .collect();
+    if !short.is_empty() {
+        out.push(finding(
+            "laws[].termination",
+            0.0,
+            format!(
+                "{} of the {} laws and friction models stopped before the scene's end, so their later impacts are \
+                 missing: {}.",
+                short.len(),
+                r.laws.len(),
+                short.join("; ")
+            ),
+        ));
+    }
     let warned: Vec<String> =
         r.analytic.impacts.iter().flat_map(|i| i.notes.iter().filter(|n| n.flags()).map(|n| n.to_string())).collect();
     if !warned.is_empty() {

@@ -10,9 +10,16 @@ use crate::model::{FlightMethod, FrictionModel, ImpactLaw};
 
 /// Two numbers, `[x, y]`. A plain `[f64; 2]` would let a TOML array of three numbers through (the extra
 /// one silently dropped), so the length is checked.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "Vec<f64>", into = "Vec<f64>")]
 pub struct Pair(pub [f64; 2]);
+
+/// As written in a file: `[x, y]`.
+impl std::fmt::Debug for Pair {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
 
 impl TryFrom<Vec<f64>> for Pair {
     type Error = String;

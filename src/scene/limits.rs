@@ -28,6 +28,16 @@ pub const MAX_COORDINATE: f64 = 1e6;
 pub const MAX_SPEED: f64 = 1e5;
 /// Largest angular speed (rad/s).
 pub const MAX_ANGULAR_SPEED: f64 = 1e6;
+/// Largest initial angle magnitude (rad), about 159 turns: an initial angle needs no more, and a larger one
+/// (1e300 made rapier quarantine the body) says nothing a smaller one does not.
+pub const MAX_ANGLE: f64 = 1e3;
+/// Damping ratio of an engine's soft contact (rapier's `static_contact_damping_ratio`, Box2D's
+/// `damping_ratio`): both engines default to 10; beyond 100 times that, the contact is all damper and no
+/// spring.
+pub const DAMPING_RATIO: (f64, f64) = (0.0, 1e3);
+/// Contact stiffness as a natural frequency (Hz): from a contact softer than any step resolves to one stiffer
+/// than 10^5 Hz, beyond the step rate of any scene here.
+pub const CONTACT_FREQUENCY: (f64, f64) = (1e-3, 1e5);
 /// Largest gravity magnitude (m/s^2).
 pub const MAX_GRAVITY: f64 = 1e6;
 /// Largest Coulomb coefficient: real materials stay below ~2; beyond 100 the friction cone is a wall.
@@ -50,12 +60,21 @@ pub const MAX_SOLVER_WORK: f64 = 1e8;
 pub const MAX_ARC_POINTS: usize = 4096;
 /// Longest impact window (`engine.max_impact_steps`, steps).
 pub const MAX_IMPACT_STEPS: usize = 100_000;
-/// Analytic side: largest number of impacts of a run (`analytic.max_impacts`).
-pub const MAX_IMPACTS: usize = 1_000_000;
+/// Analytic side: largest number of impacts of a run (`analytic.max_impacts`). Each variant of the laws table
+/// keeps its impacts too: at 10^5 a run holds about 1 GB of records at most.
+pub const MAX_IMPACTS: usize = 100_000;
 /// Largest number of RK4 steps of a run (`duration / rk4_step`).
 pub const MAX_RK4_STEPS: f64 = 1e7;
-/// Largest number of contact-force samples of a run (`duration / sample_interval`).
-pub const MAX_SAMPLES: f64 = 1e7;
+/// Largest number of contact-force samples of a run (`duration / sample_interval`): each costs about 1 kB
+/// across the run's records, summary, figures and log (10^7 took 11 GB), so 10^6 stays near 1 GB.
+pub const MAX_SAMPLES: f64 = 1e6;
+/// The exact side's work budget per run (the scene's own, the reference, each variant of the laws table):
+/// right-hand sides the persistent-contact integrator may evaluate (each one a solve of the contact mode,
+/// 2-40 us here depending on the contacts closed). The reference suite's largest run needs under 10^5; a valid
+/// scene that needs more (forces far beyond its scale, coincident contacts) ends as `budget-exhausted`.
+pub const MAX_CONTACT_EVALUATIONS: usize = 2_000_000;
+/// Events of one exact run: flight searches plus contact phases (each costs a search over every obstacle).
+pub const MAX_EVENTS: usize = 1_000_000;
 /// Tolerances of the persistent-contact integrator: below 1e-14 relative f64 cannot deliver.
 pub const CONTACT_RTOL: (f64, f64) = (1e-14, 1e-2);
 /// Platform motion: frequency (Hz) and amplitude (m).
@@ -154,6 +173,7 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
     let p = b.position;
     at_most("body.position", p[0].abs().max(p[1].abs()), MAX_COORDINATE, "coordinates (m) of magnitude")?;
     at_most("body.velocity", b.velocity[0].hypot(b.velocity[1]), MAX_SPEED, "a speed (m/s)")?;
+    at_most("body.angle", b.angle.abs(), MAX_ANGLE, "an angle (rad) of magnitude")?;
     at_most("body.angular_velocity", b.angular_velocity.abs(), MAX_ANGULAR_SPEED, "an angular speed (rad/s)")?;
     at_most("gravity", raw.gravity[0].hypot(raw.gravity[1]), MAX_GRAVITY, "an acceleration (m/s^2)")?;
     at_most("obstacles", raw.obstacles.len() as f64, MAX_OBSTACLES as f64, "a number of obstacles")?;
@@ -218,12 +238,8 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
     )?;
     at_most("engine.polygon_vertices", e.polygon_vertices as f64, MAX_ARC_POINTS as f64, "points on the arc")?;
     at_most("engine.max_impact_steps", e.max_impact_steps as f64, MAX_IMPACT_STEPS as f64, "steps")?;
-    at_most(
-        "engine.static_contact_natural_frequency",
-        e.static_contact_natural_frequency,
-        MAX_FREQUENCY,
-        "a frequency (Hz)",
-    )?;
+    range("engine.static_contact_natural_frequency", e.static_contact_natural_frequency, CONTACT_FREQUENCY, "Hz")?;
+    range("engine.static_contact_damping_ratio", e.static_contact_damping_ratio, DAMPING_RATIO, "(non-dimensional)")?;
     let b = &e.box2d;
     at_most("engine.box2d.substeps", b.substeps as f64, MAX_SOLVER_ITERATIONS as f64, "sub-steps")?;
     at_most(
@@ -232,7 +248,8 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
         MAX_SOLVER_WORK,
         "duration / dt * substeps (sub-steps of the run)",
     )?;
-    at_most("engine.box2d.contact_hertz", b.contact_hertz, MAX_FREQUENCY, "a frequency (Hz)")?;
+    range("engine.box2d.contact_hertz", b.contact_hertz, CONTACT_FREQUENCY, "Hz")?;
+    range("engine.box2d.damping_ratio", b.damping_ratio, DAMPING_RATIO, "(non-dimensional)")?;
     at_most("engine.box2d.push_out_speed", b.push_out_speed, MAX_SPEED, "a speed (m/s)")?;
     if let Some(r) = raw.log.rate_hz {
         at_most("log.rate_hz", r * d, MAX_LOG_SAMPLES, "rate_hz * duration (logged samples)")?;

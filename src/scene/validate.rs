@@ -222,12 +222,15 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
             }
         };
         let dir = Vector2::new(o.direction[0], o.direction[1]);
+        if !(dir.iter().all(|x| x.is_finite()) && dir.amax() > 0.0) {
+            return invalid(&field("direction"), "two finite numbers, not both zero", format!("{:?}", o.direction));
+        }
         let start = Point2::new(o.point[0], o.point[1]) + motion.displacement(0.0);
         let Some(line) = Line::new(&o.name, start, dir, initial.position) else {
             return invalid(
                 &field("direction"),
-                "a non-zero direction of a line that does not pass through the body's centre of mass",
-                format!("{:?}", o.direction),
+                "a line that does not pass through the body's centre of mass at t = 0",
+                format!("{:?} through {:?}", o.direction, o.point),
             );
         };
         // The free side is decided where the line is at t = 0; `point` is the displacement-zero position.
@@ -240,9 +243,44 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
                 format!("a penetration of {:.6} m", -g),
             );
         }
+        if let Some(other) = obstacles.iter().find(|l: &&Line| coincident(l, &line, body.shape.bounding_radius())) {
+            return invalid(
+                &field("point"),
+                &format!(
+                    "a line apart from obstacle '{}' (the two coincide and move alike: one platform is one line)",
+                    other.name
+                ),
+                format!("{:?} along {:?}", o.point, o.direction),
+            );
+        }
         obstacles.push(line);
     }
     Ok(obstacles)
+}
+
+/// Whether lines `a` and `b` are the same line at every time: parallel, at the same place at `t = 0` (within
+/// 1e-9 of the body's size `reach`), and moving alike across themselves (along itself a line stays itself). A
+/// contact on both at once is one contact counted twice, a degenerate problem the exact side would spend its
+/// whole budget on.
+fn coincident(a: &Line, b: &Line, reach: f64) -> bool {
+    let n = a.normal;
+    let tol = 1e-9 * reach;
+    let (ma, mb) = (&a.motion, &b.motion);
+    let across = |v: Vector2<f64>| v.dot(&n);
+    let oscillates = |m: &LineMotion| across(m.amplitude).abs() > 0.0 && m.frequency > 0.0;
+    let same_oscillation = match (oscillates(ma), oscillates(mb)) {
+        (false, false) => true,
+        (true, true) => {
+            (across(ma.amplitude) - across(mb.amplitude)).abs() <= tol
+                && ma.frequency == mb.frequency
+                && ma.phase == mb.phase
+        }
+        _ => false,
+    };
+    n.perp(&b.normal).abs() <= 1e-12
+        && across(b.at(0.0).point - a.at(0.0).point).abs() <= tol
+        && (across(ma.velocity) - across(mb.velocity)).abs() <= tol
+        && same_oscillation
 }
 
 /// The contact law: restitution in [0, 1], a friction coefficient where friction is asked for.

@@ -94,6 +94,7 @@ pub fn reason(t: &Termination) -> &'static str {
         Termination::SearchFailed { .. } => "search-failed",
         Termination::Inadmissible { .. } => "inadmissible",
         Termination::Painleve { .. } => "painleve",
+        Termination::BudgetExhausted { .. } => "budget-exhausted",
     }
 }
 

@@ -98,10 +98,13 @@ impl RunPlan {
         } else {
             None
         };
-        let dirs = scenes
+        let dirs: Vec<std::path::PathBuf> = scenes
             .iter()
             .map(|s| scene_dir(&settings.out, &s.name).map_err(|e| Error::Input(e.to_string())))
             .collect::<Result<_, _>>()?;
+        for path in dirs.iter().cloned().chain([settings.out.join("index.html")]) {
+            crate::files::check_confined(&settings.out, &path).map_err(Error::Input)?;
+        }
         let plan = RunPlan { settings, scenes, dirs, gate };
         for scene in &plan.scenes {
             if let Some(log) = plan.log_options(scene) {

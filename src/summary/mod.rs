@@ -123,6 +123,10 @@ pub struct ContactAccuracy {
     pub phases: usize,
     /// Accepted integrator steps in persistent contact.
     pub steps: usize,
+    /// Right-hand sides evaluated (each a solve of the contact mode): what the run's budget counts
+    /// (`scene::limits::MAX_CONTACT_EVALUATIONS`).
+    #[serde(default)]
+    pub evaluations: usize,
     /// Largest local error estimate of an accepted step relative to the tolerance (<= 1 by construction).
     pub max_error_ratio: f64,
     /// Largest gap of a closed contact at a step end (m): the drift of the contact constraint.
@@ -152,6 +156,7 @@ impl AnalyticSummary {
                 atol: tol.atol,
                 phases: a.stats.contact_phases,
                 steps: a.stats.contact_steps,
+                evaluations: a.stats.contact_evaluations,
                 max_error_ratio: a.stats.contact_max_error,
                 max_constraint_drift: a.stats.contact_max_drift,
             },

@@ -173,6 +173,17 @@ impl ImpactRecord {
     }
 }
 
+named_enum! {
+    /// A part of the exact side's work budget per run (`scene::limits`).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Budget {
+        /// Right-hand sides of the persistent-contact integrator (`MAX_CONTACT_EVALUATIONS`).
+        ContactEvaluations = "contact-evaluations",
+        /// Flight searches plus contact phases (`MAX_EVENTS`).
+        Events = "events",
+    }
+}
+
 /// Why a run stopped.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "reason", rename_all = "kebab-case")]
@@ -228,6 +239,17 @@ pub enum Termination {
         /// What happened, in words.
         detail: String,
     },
+    /// The run spent its work budget before the scene's end: it stops there with what it resolved, so that no
+    /// valid scene runs without bound (a contact whose forces are far beyond the scene's scale, coincident
+    /// contacts).
+    BudgetExhausted {
+        /// Time at which the run ended (s).
+        t: f64,
+        /// What ran out.
+        budget: Budget,
+        /// The budget (evaluations or events).
+        limit: usize,
+    },
 }
 
 impl Termination {
@@ -239,8 +261,16 @@ impl Termination {
             | Termination::ImpactLimit { t, .. }
             | Termination::SearchFailed { t, .. }
             | Termination::Inadmissible { t, .. }
-            | Termination::Painleve { t, .. } => *t,
+            | Termination::Painleve { t, .. }
+            | Termination::BudgetExhausted { t, .. } => *t,
         }
+    }
+
+    /// Whether the run ended where its physics or the scene ended it (the duration, an accumulation of impacts,
+    /// Painleve's paradox), rather than at a limit or a failure of the method (the impact limit, the budget, a
+    /// failed search, an inadmissible state).
+    pub fn is_physical_end(&self) -> bool {
+        matches!(self, Termination::Duration { .. } | Termination::Accumulation { .. } | Termination::Painleve { .. })
     }
 
     /// One-line description.
@@ -258,6 +288,13 @@ impl Termination {
             }
             Termination::Inadmissible { t, detail } => format!("stopped at t = {t:.6} s: {detail}"),
             Termination::Painleve { t, detail } => format!("stopped at t = {t:.9} s: {detail}"),
+            Termination::BudgetExhausted { t, budget, limit } => {
+                let what = match budget {
+                    Budget::ContactEvaluations => "contact-force evaluations",
+                    Budget::Events => "events (flight searches and contact phases)",
+                };
+                format!("budget exhausted at t = {t:.6} s: {limit} {what} spent")
+            }
         }
     }
 }

@@ -115,52 +115,41 @@ fn a_disagreeing_scene_without_records_is_a_new_deviation() {
 }
 
 /// Regression (issue 24): an engine that did not simulate the scene read as agreement (0 steps: "20 agree",
-/// exit 0). A scene both engines refuse at the first step (a body angle of 1e300, which rapier's f32 build
-/// quarantines and Box2D's body definition rejects) must be `engine failed` in the terminal, JUnit and the
-/// summary, exit 1, and `--accept` must not record it. (If such an angle is ever refused at load, take another
-/// scene the engines cannot step.)
+/// exit 0). A body angle of 1e300 is what made both engines refuse the scene at the first step (rapier's f32
+/// build quarantines the body, Box2D's body definition rejects it); scene files can no longer give it
+/// (`body.angle` is limited), and no scene inside the limits was found that an engine cannot step, so the state
+/// is set on the loaded scene. Each engine must really fail: `engine failed` in the verdicts, the terminal line
+/// and JUnit, and `--accept` must record nothing of it.
 #[test]
 fn an_engine_that_did_not_run_the_scene_fails_the_gate() {
-    let dir = tempfile::tempdir().unwrap();
-    let scene = edited_scene(dir.path(), "disk-oblique-stick", |t| {
-        t.replace("position = [0.0, 0.6]", "position = [0.0, 0.6]\nangle = 1e300") + "\n[engine]\nprecision = \"f32\"\n"
-    });
-    let junit = dir.path().join("gate.xml");
-    let out = xcheck(&["check", scene.to_str().unwrap(), "--junit", junit.to_str().unwrap()]);
-    let text = stdout(&out);
-    println!("{text}");
-    assert_eq!(out.status.code(), Some(1), "{text}");
+    use impact_xcheck::gate::{Gate, Status};
+    use impact_xcheck::sides::{run_scene, RunOptions};
+    let mut scene =
+        impact_xcheck::scene::Scene::load(&root().join("reference/scenes/disk-oblique-stick.toml")).unwrap();
+    scene.initial.angle = 1e300;
+    scene.engine.precision = impact_xcheck::scene::Precision::F32;
+    let r = run_scene(&scene, &RunOptions::default());
+    let gate = Gate::load(&root().join("reference/agreement.toml"), &root().join("reference/deviations.toml")).unwrap();
+    let verdicts = gate.judge(&r);
+    let line = impact_xcheck::present::terminal::scene_line(&r, Some(&verdicts), 20);
+    println!("{line}");
     for e in BUILT {
-        assert!(text.contains(&format!("ENGINE FAILED {e} disk-oblique-stick: engine_run")), "{e}: {text}");
+        let mine: Vec<_> = verdicts.iter().filter(|v| v.engine == e).collect();
+        let side = r.engines.iter().find(|s| s.engine == e).unwrap();
+        println!("{e}: {} steps, verdicts {:?}", side.run.steps, mine.iter().map(|v| v.status).collect::<Vec<_>>());
+        assert_eq!(side.run.steps, 0, "{e} stepped a body at angle 1e300");
+        assert!(!mine.is_empty() && mine.iter().all(|v| v.status == Status::EngineFailed), "{e}: {mine:?}");
     }
-    assert!(
-        text.contains("engine failed: the engine did not simulate the scene") && text.contains("stopped after 0 steps")
-    );
-    assert!(!text.contains("agree"), "nothing of a run that did not happen agrees: {text}");
-    let xml = std::fs::read_to_string(&junit).unwrap();
+    assert!(verdicts.iter().all(|v| v.status.fails()), "an engine failure fails the gate");
+    assert!(line.contains("engine failed") && line.contains("stopped after 0 steps"), "{line}");
+    assert!(!line.contains("agree"), "nothing of a run that did not happen agrees: {line}");
+    let xml = impact_xcheck::present::junit::junit(&verdicts, &gate);
     assert_eq!(xml.matches("<failure").count(), BUILT.len(), "{xml}");
-    // `--accept` records nothing of it, and the check still fails.
-    let deviations = dir.path().join("deviations.toml");
-    std::fs::copy(root().join("reference/deviations.toml"), &deviations).unwrap();
-    let before = std::fs::read_to_string(&deviations).unwrap();
-    let out = xcheck(&["check", scene.to_str().unwrap(), "--deviations", deviations.to_str().unwrap(), "--accept"]);
-    let text = stdout(&out);
-    println!("{text}");
-    assert_eq!(out.status.code(), Some(1), "{text}");
-    assert!(text.contains("not accepted (the engine did not simulate the scene)"), "{text}");
-    assert_eq!(std::fs::read_to_string(&deviations).unwrap(), before, "no record written for a failed run");
-    // The run's line and summary say so too (`run` reports; `check` is what fails a pipeline).
-    let out_dir = dir.path().join("out");
-    let out = xcheck(&["run", scene.to_str().unwrap(), "--out", out_dir.to_str().unwrap(), "--no-log"]);
-    assert!(stdout(&out).contains("engine failed"), "{}", stdout(&out));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("disk-oblique-stick/summary.json")).unwrap())
-            .unwrap();
-    for e in summary["engines"].as_array().unwrap() {
-        assert_eq!(e["comparison"]["completion"]["steps_taken"], 0, "{e}");
-        let verdicts = e["verdicts"].as_array().unwrap();
-        assert!(verdicts.iter().all(|v| v["status"] == "engine-failed"), "{verdicts:?}");
-    }
+    let text = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
+    let (after, accepted) =
+        impact_xcheck::gate::accept(&text, std::path::Path::new("deviations.toml"), &verdicts, 0.25).unwrap();
+    assert_eq!(after, text, "no record written for a failed run");
+    assert_eq!(accepted.not_run.len(), BUILT.len(), "{accepted:?}");
 }
 
 #[test]

@@ -104,6 +104,42 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
             "obstacles",
             "number of obstacles",
         ),
+        ("an absurd angle", r("angle = 0.0", "angle = 1e300"), "body.angle", "at most 1e3"),
+        (
+            "a damping ratio beyond any soft contact",
+            VALID.to_string() + "[engine]\nstatic_contact_damping_ratio = 1e9\n",
+            "engine.static_contact_damping_ratio",
+            "[0e0, 1e3]",
+        ),
+        (
+            "a Box2D contact stiffer than any step resolves",
+            VALID.to_string() + "[engine.box2d]\ncontact_hertz = 1e9\n",
+            "engine.box2d.contact_hertz",
+            "Hz",
+        ),
+        // A platform given twice: one contact counted twice (the exact side spent minutes on it).
+        (
+            "coincident obstacles",
+            r(
+                "[contact]",
+                "[[obstacles]]\nname = \"left copy\"\nkind = \"line\"\npoint = [2.0, 10.1942]\n\
+                 direction = [-2.0, -5.0]\n[contact]",
+            ),
+            "obstacles[1].point",
+            "coincide",
+        ),
+        // Imprecise errors (issue 24): a huge direction was called zero; a number beyond f64 said only that it
+        // overflowed; a bad point of a polygon was reported at the shape.
+        ("a duration beyond f64", r("duration = 1.0", "duration = 1e400"), "duration", "f64"),
+        (
+            "a polygon point of the wrong type",
+            r(
+                r#"{ kind = "parabola", p1 = 2.0, p2 = 2.0, half_width = 1.0 }"#,
+                r#"{ kind = "polygon", points = [[-1.0, -1.0], [1.0, "a"], [1.0, 1.0], [-1.0, 1.0]] }"#,
+            ),
+            "body.shape.points[1][1]",
+            "f64",
+        ),
     ]
 }
 
@@ -124,6 +160,17 @@ fn each_malformed_scene_names_file_field_and_expectation() {
             "{what}: expected the message to mention {expected:?}: {msg}"
         );
     }
+}
+
+/// Regression (issue 24): a direction of 1e300 was squared into infinity and refused as zero; it is the same
+/// line as [1, 2.5].
+#[test]
+fn a_huge_line_direction_is_a_direction() {
+    let scaled = VALID.replacen("direction = [1.0, 2.5]", "direction = [1e300, 2.5e300]", 1);
+    let a = Scene::parse(&scaled, Path::new("huge.toml")).unwrap();
+    let b = Scene::parse(VALID, Path::new("valid.toml")).unwrap();
+    println!("tangent {:?} vs {:?}", a.obstacles[0].tangent, b.obstacles[0].tangent);
+    assert!((a.obstacles[0].tangent - b.obstacles[0].tangent).norm() < 1e-15);
 }
 
 #[test]

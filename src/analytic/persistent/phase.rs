@@ -122,6 +122,8 @@ pub enum PhaseEnd {
     },
     /// The equalities of the states had no solution, or the integrator could not go on.
     Failed(String),
+    /// The run's budget of right-hand sides ran out ([`crate::scene::limits::MAX_CONTACT_EVALUATIONS`]).
+    BudgetExhausted,
 }
 
 /// What a phase produced.
@@ -149,23 +151,23 @@ pub struct PhaseResult {
 }
 
 /// One phase of `closed` contacts (with their states) from `(t0, s0)` with friction work per obstacle `work0`,
-/// integrated with first step size `h0` until its first event or `t_end` ([`Phase::run`]); the state vector
-/// is as short as the phase's obstacles allow.
+/// integrated with first step size `h0` until its first event, `t_end`, or `budget` right-hand sides
+/// ([`Phase::run`]); the state vector is as short as the phase's obstacles allow.
 pub fn run(
     scene: &Scene,
     closed: Vec<(Closed, State)>,
     (t0, s0): (f64, &BodyState),
     work0: &[f64],
     h0: f64,
-    t_end: f64,
+    (t_end, budget): (f64, usize),
 ) -> Result<PhaseResult, String> {
     let mut lines: Vec<usize> = closed.iter().map(|(c, _)| c.line).collect();
     lines.sort_unstable();
     lines.dedup();
     if lines.len() <= DIM_TWO - 6 && closed.len() <= CONTACTS_FOUR {
-        Ok(Phase::<DIM_TWO, CONTACTS_FOUR>::new(scene, closed, t0, s0, work0)?.run(h0, t_end))
+        Ok(Phase::<DIM_TWO, CONTACTS_FOUR>::new(scene, closed, t0, s0, work0)?.run(h0, t_end, budget))
     } else {
-        Ok(Phase::<DIM_MAX, MAX_CONTACTS>::new(scene, closed, t0, s0, work0)?.run(h0, t_end))
+        Ok(Phase::<DIM_MAX, MAX_CONTACTS>::new(scene, closed, t0, s0, work0)?.run(h0, t_end, budget))
     }
 }
 
@@ -595,8 +597,9 @@ impl<'a, const DIM: usize, const NC: usize> Phase<'a, DIM, NC> {
         }
     }
 
-    /// Integrates from the phase's start with first step size `h0` until the first event or `t_end`.
-    pub fn run(&self, h0: f64, t_end: f64) -> PhaseResult {
+    /// Integrates from the phase's start with first step size `h0` until the first event or `t_end`, or until
+    /// `budget` right-hand sides are spent.
+    pub fn run(&self, h0: f64, t_end: f64, budget: usize) -> PhaseResult {
         let sc = self.scene;
         let tol = {
             // The friction works (J) get the position tolerance times the force scale, the work a position error of
@@ -642,6 +645,11 @@ impl<'a, const DIM: usize, const NC: usize> Phase<'a, DIM, NC> {
         let mut guard = 0usize;
         let mut rejected = false;
         while t < t_end {
+            // Checked before each attempt: a step costs 12 evaluations, an event location a few more.
+            if self.evaluations.get() >= budget {
+                end = PhaseEnd::BudgetExhausted;
+                break;
+            }
             guard += 1;
             if guard > 10_000_000 {
                 end = PhaseEnd::Failed("more than 1e7 integration steps in one contact phase".into());
