@@ -99,6 +99,18 @@ impl Deviations {
             if f.text.trim().is_empty() {
                 return Err(err(format!("`findings.{id}.text`: expected one line saying what differs and why")));
             }
+            // The texts reach terminals, pages, JUnit and Markdown: no escape sequences or other control
+            // characters (a line break inside a finding is written as a space).
+            let texts = [("text", Some(&f.text)), ("upstream", f.upstream.as_ref())];
+            let sources = f.source.iter().map(|(e, s)| (e.name(), Some(s)));
+            for (field, s) in texts.into_iter().chain(sources) {
+                if let Some(c) = s.and_then(|s| s.chars().find(|c| c.is_control())) {
+                    return Err(err(format!(
+                        "`findings.{id}.{field}`: expected text without control characters, found {}",
+                        c.escape_unicode()
+                    )));
+                }
+            }
         }
         for (engine_name, scenes) in raw.deviations {
             let engine: EngineId = engine_name.parse().map_err(|_| {
@@ -166,5 +178,20 @@ pub fn band(metric: Metric, value: f64, margin: f64) -> [f64; 2] {
         [(value - d).max(0.0), value + d]
     } else {
         [value * (1.0 - margin), value * (1.0 + margin)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression (issue 24): a control character in a finding reached the terminal raw and made the JUnit XML
+    /// malformed; the gate file is refused, naming the field.
+    #[test]
+    fn control_characters_in_a_finding_are_refused() {
+        let text = "[findings.f]\ntext = \"red \\u001b[31m text\"\n";
+        let e = Deviations::parse(text, Path::new("d.toml")).unwrap_err();
+        println!("{e}");
+        assert!(e.message.contains("findings.f.text") && e.message.contains("control characters"), "{e}");
     }
 }

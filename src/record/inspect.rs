@@ -75,7 +75,7 @@ impl std::fmt::Display for Crcs {
     }
 }
 
-/// Largest file `inspect` reads (it checks the file in memory): 4 GiB.
+/// Largest file `inspect` reads (it maps the file, and checks every chunk and message of it): 4 GiB.
 pub const MAX_INSPECT_BYTES: u64 = 4 << 30;
 
 /// Largest uncompressed chunk `inspect` decompresses: a chunk index claiming more is damage, not a log of
@@ -93,8 +93,13 @@ pub fn inspect(path: &Path) -> Result<String, RecordError> {
     if meta.len() > MAX_INSPECT_BYTES {
         return Err(invalid(format!("{} bytes: inspect reads files up to {MAX_INSPECT_BYTES} bytes", meta.len())));
     }
-    let buf = std::fs::read(path).map_err(io)?;
-    report(&buf).map_err(invalid)
+    // Mapped, not read: the pages are brought in as the check walks the file and can be dropped again, so a
+    // large log does not have to fit in memory. (A file truncated by another process while it is mapped raises
+    // SIGBUS; a log being inspected is not being written.)
+    let file = std::fs::File::open(path).map_err(io)?;
+    // SAFETY: the mapping is read-only and private to this call; see above for concurrent truncation.
+    let map = unsafe { memmap2::Mmap::map(&file) }.map_err(io)?;
+    report(&map).map_err(invalid)
 }
 
 fn secs(ns: u64) -> String {

@@ -4,7 +4,7 @@
 //! and what was expected.
 
 pub(crate) mod file;
-pub(crate) mod limits;
+pub mod limits;
 mod validate;
 
 use std::fmt;

@@ -55,6 +55,12 @@ pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Re
 /// The scene's name, duration and gravity.
 fn name_duration_gravity(raw: &SceneFile) -> Result<(), Violation> {
     limits::check_name(&raw.name)?;
+    // Shown on the page and in the log: line breaks and tabs are text, other control characters are not.
+    if let Some(c) = raw.description.chars().find(|&c| c.is_control() && c != '\n' && c != '\t') {
+        return invalid("description", "text without control characters (other than line breaks and tabs)", {
+            c.escape_unicode().to_string()
+        });
+    }
     if !finite_positive(raw.duration) {
         return invalid("duration", "a positive number of seconds", raw.duration.to_string());
     }
@@ -180,8 +186,20 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
     let mut obstacles = Vec::new();
     for (i, o) in raw.obstacles.iter().enumerate() {
         let field = |f: &str| format!("obstacles[{i}].{f}");
-        if o.name.is_empty() || raw.obstacles[..i].iter().any(|p| p.name == o.name) {
-            return invalid(&field("name"), "a non-empty name, unique among the obstacles", format!("{:?}", o.name));
+        // The name labels figures, tables, logs and terminal lines: plain text of a label's length.
+        if o.name.is_empty()
+            || raw.obstacles[..i].iter().any(|p| p.name == o.name)
+            || o.name.chars().any(char::is_control)
+            || o.name.len() > limits::MAX_NAME_LEN
+        {
+            return invalid(
+                &field("name"),
+                &format!(
+                    "a non-empty name, unique among the obstacles, without control characters, at most {} bytes",
+                    limits::MAX_NAME_LEN
+                ),
+                format!("{:?}", o.name.chars().take(40).collect::<String>()),
+            );
         }
         if !o.point.iter().all(|x| x.is_finite()) {
             return invalid(&field("point"), "two finite numbers", format!("{:?}", o.point));

@@ -61,6 +61,19 @@ impl DiffPlan {
             None => diff(&self.before, &self.after),
             Some((b, a)) => diff_engines(&self.before, b, &self.after, a),
         };
+        // Two sets with nothing in common are not "no change": they were not compared at all.
+        if d.compared == 0 {
+            let list = |s: &ResultSet| s.scenes.join(", ");
+            return Err(Error::Input(format!(
+                "diff: nothing to compare: no (engine, scene, metric) is in both sets ({}: {}; {}: {}); give two \
+                 results of the same scenes{}",
+                self.before.path.display(),
+                list(&self.before),
+                self.after.path.display(),
+                list(&self.after),
+                if self.settings.engines.is_some() { " with both engines judged" } else { "" }
+            )));
+        }
         let mut written = Vec::new();
         for (path, page) in
             [(&self.settings.markdown, present::diff::markdown(&d)), (&self.settings.html, present::diff::html(&d))]

@@ -97,7 +97,17 @@ impl SweepPlan {
                 return Err(Error::Flag { flag, expected: "a finite number > 0".into(), found: v.to_string() });
             }
         }
-        Ok(SweepPlan { settings, scene, grid })
+        let plan = SweepPlan { settings, scene, grid };
+        if let Some(sh) = plan.settings.shard {
+            if plan.points() == 0 {
+                return Err(Error::Flag {
+                    flag: "--shard",
+                    expected: format!("at most {0}/{0} shards for this grid of {0} points", plan.grid.points().len()),
+                    found: format!("{}/{}", sh.index, sh.count),
+                });
+            }
+        }
+        Ok(plan)
     }
 
     /// Grid points this run measures (its shard's, or all).

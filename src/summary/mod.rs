@@ -100,8 +100,11 @@ pub struct AnalyticSummary {
     pub mu: f64,
     /// How flight between impacts was integrated.
     pub flight: FlightMethod,
-    /// Impacts in time order.
+    /// Impacts in time order (in the `laws` table, the first [`LAW_IMPACTS_KEPT`] of them).
     pub impacts: Vec<ImpactRecord>,
+    /// How many impacts the run resolved (more than `impacts` holds where the laws table cut the list).
+    #[serde(default)]
+    pub impacts_total: usize,
     /// Why the run stopped.
     pub termination: Termination,
     /// The body's state where the run ended.
@@ -133,6 +136,10 @@ pub struct ContactAccuracy {
     pub max_constraint_drift: f64,
 }
 
+/// Impacts of each variant of the `laws` table kept in the summary: the report uses the first few, and with
+/// every impact of twelve variants a summary grew to 1 GB at 10^5 impacts. The scene's own run keeps all.
+pub const LAW_IMPACTS_KEPT: usize = 100;
+
 fn names(scene: &crate::scene::Scene) -> Vec<&str> {
     scene.obstacles.iter().map(|o| o.name.as_str()).collect()
 }
@@ -148,6 +155,7 @@ impl AnalyticSummary {
             mu: a.law.mu,
             flight,
             impacts: a.impacts.clone(),
+            impacts_total: a.impacts.len(),
             termination: a.termination.clone(),
             final_state: a.final_state.clone(),
             contact: ContactSummary::new(&a.contact, &names(scene)),
@@ -212,7 +220,15 @@ impl Summary {
                     verdicts: verdicts.map(|vs| vs.iter().filter(|v| v.engine == e.engine).cloned().collect()),
                 })
                 .collect(),
-            laws: r.laws.iter().map(|a| AnalyticSummary::new(a, &r.scene)).collect(),
+            laws: r
+                .laws
+                .iter()
+                .map(|a| {
+                    let mut s = AnalyticSummary::new(a, &r.scene);
+                    s.impacts.truncate(LAW_IMPACTS_KEPT);
+                    s
+                })
+                .collect(),
         }
     }
 

@@ -30,6 +30,12 @@ pub struct Row {
     pub scene_sha256: String,
     /// Points of the whole grid (every shard's rows together cover `0..grid_points` once).
     pub grid_points: usize,
+    /// First 16 hex digits of the SHA-256 of the grid's points: shards of two grids of the same size differ.
+    #[serde(default)]
+    pub grid_sha256: String,
+    /// `--first-impacts` of the run (empty: every impact), which the error columns depend on.
+    #[serde(default)]
+    pub first_impacts: Option<usize>,
     /// Position in the grid (stable across shards).
     pub index: usize,
     /// The engine's name, or `analytic`.
@@ -109,6 +115,8 @@ fn base_row(index: usize, side: Side, method: &str) -> Row {
         scene: String::new(),
         scene_sha256: String::new(),
         grid_points: 0,
+        grid_sha256: String::new(),
+        first_impacts: None,
         index,
         side,
         method: method.into(),
@@ -259,11 +267,20 @@ pub fn run(
         })
         .collect();
     let (name, hash, total) = (scene.name.clone(), scene.source_hash()[..16].to_string(), grid.points().len());
+    let grid_hash = grid_sha256(grid);
     for r in &mut rows {
         (r.scene, r.scene_sha256, r.grid_points) = (name.clone(), hash.clone(), total);
+        (r.grid_sha256, r.first_impacts) = (grid_hash.clone(), first_impacts);
     }
     rows.sort_by_key(|r| r.index);
     rows
+}
+
+/// First 16 hex digits of the SHA-256 of the grid's points (their settings in order).
+fn grid_sha256(grid: &Grid) -> String {
+    use sha2::{Digest, Sha256};
+    let digest = Sha256::digest(format!("{:?}", grid.points()).as_bytes());
+    digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
 }
 
 /// The cheapest row of `engine` within the targets, with no missing impact.
@@ -287,6 +304,15 @@ pub fn to_csv(rows: &[Row]) -> Result<String, String> {
 pub fn read_csv(path: &Path) -> Result<Vec<Row>, String> {
     let text =
         crate::files::read_text(path, crate::files::MAX_TABLE_BYTES).map_err(|e| format!("{}: {e}", path.display()))?;
+    // xcheck writes no byte-order mark: one means the table was saved again by another program (a spreadsheet
+    // rewrites numbers), so it is not a shard as measured.
+    if text.starts_with('\u{feff}') {
+        return Err(format!(
+            "{}: starts with a byte-order mark: not a table as `xcheck sweep` wrote it (saved again by another \
+             program?); use the shard as written",
+            path.display()
+        ));
+    }
     let mut r = csv::Reader::from_reader(text.as_bytes());
     r.deserialize().map(|x| x.map_err(|e| format!("{}: {e}", path.display()))).collect()
 }
@@ -295,7 +321,8 @@ pub fn read_csv(path: &Path) -> Result<Vec<Row>, String> {
 /// shard must come from the same scene file and grid, and together they must cover the grid once.
 pub fn merge(tables: Vec<(std::path::PathBuf, Vec<Row>)>) -> Result<Vec<Row>, String> {
     let Some(first) = tables.iter().find_map(|(p, t)| t.first().map(|r| (p.clone(), r.clone()))) else {
-        return Err("the shards have no rows".into());
+        let names: Vec<String> = tables.iter().map(|(p, _)| p.display().to_string()).collect();
+        return Err(format!("{}: no rows (empty shards)", names.join(", ")));
     };
     let (first_path, first) = first;
     let mut owner: BTreeMap<usize, &std::path::Path> = BTreeMap::new();
@@ -305,17 +332,41 @@ pub fn merge(tables: Vec<(std::path::PathBuf, Vec<Row>)>) -> Result<Vec<Row>, St
             return Err(format!("{}: an empty shard", path.display()));
         }
         for r in rows {
-            if (&r.scene, &r.scene_sha256, r.grid_points) != (&first.scene, &first.scene_sha256, first.grid_points) {
+            let sweep = |r: &Row| (r.scene.clone(), r.scene_sha256.clone(), r.grid_points, r.grid_sha256.clone());
+            if sweep(r) != sweep(&first) {
                 return Err(format!(
-                    "{}: a shard of scene '{}' ({}, a grid of {} points), but {} is of '{}' ({}, {} points): shards of different sweeps",
+                    "{}: a shard of scene '{}' ({}, a grid of {} points, grid {}), but {} is of '{}' ({}, {} points, \
+                     grid {}): shards of different sweeps",
                     path.display(),
                     r.scene,
                     r.scene_sha256,
                     r.grid_points,
+                    r.grid_sha256,
                     first_path.display(),
                     first.scene,
                     first.scene_sha256,
-                    first.grid_points
+                    first.grid_points,
+                    first.grid_sha256
+                ));
+            }
+            if r.first_impacts != first.first_impacts {
+                let show = |n: Option<usize>| n.map_or("every impact".to_string(), |n| n.to_string());
+                return Err(format!(
+                    "{}: measured with --first-impacts {}, but {} with {}: the error columns are not comparable",
+                    path.display(),
+                    show(r.first_impacts),
+                    first_path.display(),
+                    show(first.first_impacts)
+                ));
+            }
+            if r.grid_points > crate::scene::limits::MAX_GRID_POINTS || r.index >= r.grid_points {
+                return Err(format!(
+                    "{}: row of grid point {} in a grid of {} points: expected an index below the grid's size, and \
+                     at most {} points",
+                    path.display(),
+                    r.index,
+                    r.grid_points,
+                    crate::scene::limits::MAX_GRID_POINTS
                 ));
             }
             if let Some(other) = owner.insert(r.index, path) {
@@ -331,8 +382,10 @@ pub fn merge(tables: Vec<(std::path::PathBuf, Vec<Row>)>) -> Result<Vec<Row>, St
     }
     let missing: Vec<usize> = (0..first.grid_points).filter(|k| !owner.contains_key(k)).collect();
     if !missing.is_empty() {
+        let names: Vec<String> = tables.iter().map(|(p, _)| p.display().to_string()).collect();
         return Err(format!(
-            "{} of {} grid points are in no shard (first: {:?}): a shard is missing",
+            "{}: {} of {} grid points are in no shard (first: {:?}): a shard is missing",
+            names.join(", "),
             missing.len(),
             first.grid_points,
             &missing[..missing.len().min(5)]

@@ -229,3 +229,301 @@ fn mutated_scenes_never_panic_hang_or_write_outside_the_output_folder() {
     );
     assert!(rejected.get() > 0 && !accepted.is_empty(), "the mutations reach both outcomes");
 }
+
+/// A byte-level mutation of a file that is not a scene: bytes flipped, a run set to `0xff` (lengths and sizes
+/// of u64::MAX), a range zeroed (CRCs "not computed"), or the file cut short.
+#[derive(Clone, Debug)]
+enum Damage {
+    Flip(usize, u8),
+    Saturate(usize),
+    Zero(usize, usize),
+    Cut(usize),
+}
+
+fn damage() -> impl Strategy<Value = Damage> {
+    prop_oneof![
+        (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Damage::Flip(i, b)),
+        any::<usize>().prop_map(Damage::Saturate),
+        (any::<usize>(), 1..64usize).prop_map(|(i, n)| Damage::Zero(i, n)),
+        any::<usize>().prop_map(Damage::Cut),
+    ]
+}
+
+fn damaged(bytes: &[u8], ds: &[Damage]) -> Vec<u8> {
+    let mut b = bytes.to_vec();
+    for d in ds {
+        let n = b.len().max(1);
+        match *d {
+            Damage::Flip(i, x) if !b.is_empty() => b[i % n] ^= x.max(1),
+            Damage::Saturate(i) => {
+                let at = i % n;
+                let end = (at + 8).min(b.len());
+                b[at..end].fill(0xff);
+            }
+            Damage::Zero(i, k) => {
+                let at = i % n;
+                let end = (at + k).min(b.len());
+                b[at..end].fill(0);
+            }
+            Damage::Cut(i) => b.truncate(i % n),
+            _ => {}
+        }
+    }
+    b
+}
+
+/// Runs the binary with `args` in `cwd` under [`run_bounded`]'s bounds; returns the exit code.
+fn xcheck_bounded(cwd: &Path, args: &[&str]) -> (Option<i32>, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_xcheck"));
+    cmd.current_dir(cwd).args(args).stdout(Stdio::null()).stderr(Stdio::piped());
+    bounded(cmd, Duration::from_secs(60))
+}
+
+fn bounded(mut cmd: Command, limit: Duration) -> (Option<i32>, String) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::CommandExt;
+        // SAFETY: only setrlimit between fork and exec.
+        unsafe {
+            cmd.pre_exec(|| {
+                let lim = libc::rlimit { rlim_cur: 4 << 30, rlim_max: 4 << 30 };
+                libc::setrlimit(libc::RLIMIT_AS, &lim);
+                Ok(())
+            });
+        }
+    }
+    let mut child = cmd.spawn().unwrap();
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            use std::io::Read;
+            child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+            return (status.code(), err);
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            return (None, format!("no exit within {limit:?} (hang)"));
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Every file under `dir` with its bytes: what must not change (the inputs).
+fn snapshot(dir: &Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
+    tree(dir)
+        .into_iter()
+        .filter(|p| dir.join(p).is_file())
+        .map(|p| (p.clone(), std::fs::read(dir.join(&p)).unwrap()))
+        .collect()
+}
+
+/// Issue 24, item 6: the other surfaces other people's files reach. Gate files, summaries (for `diff`), sweep
+/// shards (for `merge`) and logs (for `inspect`), damaged byte by byte and line by line, in-process (Err or Ok,
+/// never a panic, the file named) and through the binary (exit 0, 1 or 2 only, within 60 s and 4 GiB); random
+/// command lines of extreme flag values; and special files and symbolic links in every input position. No
+/// input is ever changed. Seeded; `XCHECK_FUZZ_SURFACES` (default 400) sets the in-process mutants per
+/// surface, a tenth of them (at least 10) also run through the binary.
+#[test]
+fn gate_files_summaries_shards_logs_flags_and_special_files_never_crash() {
+    use impact_xcheck::gate::{Agreement, Deviations};
+    use impact_xcheck::summary::SummaryVerdicts;
+    let root = crate::common::root();
+    let work = tempfile::tempdir().unwrap();
+    let w = work.path();
+    // The real files each surface reads: the gate files, and a run's summary and log and a sweep's shard.
+    let scene = w.join("disk.toml");
+    std::fs::copy(root.join("reference/scenes/bouncing-disk.toml"), &scene).unwrap();
+    std::fs::copy(root.join("reference/agreement.toml"), w.join("agreement.toml")).unwrap();
+    std::fs::copy(root.join("reference/deviations.toml"), w.join("deviations.toml")).unwrap();
+    let (code, err) = xcheck_bounded(
+        w,
+        &[
+            "run",
+            "disk.toml",
+            "--out",
+            "base",
+            "--no-report",
+            "--quiet",
+            "--agreement",
+            "agreement.toml",
+            "--deviations",
+            "deviations.toml",
+        ],
+    );
+    assert_eq!(code, Some(0), "{err}");
+    std::fs::write(w.join("grid.toml"), "repeats = 1\nengines = [\"rapier2d\"]\n[engine]\ndt = [0.002]\npolygon_vertices = [16]\n[engine.rapier2d]\nsolver_iterations = [4]\nprecision = [\"f64\"]\nccd = [false]\n[analytic]\nclosed_form = true\n").unwrap();
+    let (code, err) =
+        xcheck_bounded(w, &["sweep", "disk.toml", "--grid", "grid.toml", "--out", "sweep", "--shard", "1/1"]);
+    assert_eq!(code, Some(0), "{err}");
+    let inputs_before = snapshot(w);
+    let surfaces: [(&str, PathBuf); 5] = [
+        ("agreement", w.join("agreement.toml")),
+        ("deviations", w.join("deviations.toml")),
+        ("summary", w.join("base/bouncing-disk/summary.json")),
+        ("shard", w.join("sweep/sweep.shard-1-of-1.csv")),
+        ("log", w.join("base/bouncing-disk/run.mcap")),
+    ];
+    let cases = env_count("XCHECK_FUZZ_SURFACES", 400);
+    let through_binary = (cases / 10).max(10) as usize;
+    let mutants = w.join("mutants");
+    std::fs::create_dir_all(&mutants).unwrap();
+    for (k, (surface, original)) in surfaces.iter().enumerate() {
+        let bytes = std::fs::read(original).unwrap();
+        let config = Config { cases, failure_persistence: None, ..Config::default() };
+        let mut runner =
+            TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[11 + k as u8; 32]));
+        let text = String::from_utf8_lossy(&bytes).into_owned();
+        let strategy = (proptest::collection::vec(damage(), 1..4), proptest::collection::vec(mutation(), 0..3));
+        let (errors, oks, n) = (std::cell::Cell::new(0), std::cell::Cell::new(0), std::cell::Cell::new(0usize));
+        let mut kept: Vec<PathBuf> = Vec::new();
+        let kept_cell = std::cell::RefCell::new(&mut kept);
+        runner
+            .run(&strategy, |(ds, ms)| {
+                // Text surfaces get line mutations too; the log only bytes.
+                let base = if *surface == "log" {
+                    bytes.clone()
+                } else {
+                    ms.iter().fold(text.clone(), |t, m| apply(&t, m)).into_bytes()
+                };
+                let b = damaged(&base, &ds);
+                let i = n.get();
+                n.set(i + 1);
+                let file = mutants.join(format!("{surface}-{i}.{}", original.extension().unwrap().to_string_lossy()));
+                std::fs::write(&file, &b).unwrap();
+                let s = String::from_utf8_lossy(&b).into_owned();
+                let outcome = std::panic::catch_unwind(|| -> Result<(), String> {
+                    match *surface {
+                        "agreement" => Agreement::parse(&s, &file).map(|_| ()).map_err(|e| e.to_string()),
+                        "deviations" => Deviations::parse(&s, &file).map(|_| ()).map_err(|e| e.to_string()),
+                        "summary" => SummaryVerdicts::parse(&s).map(|_| ()),
+                        "shard" => impact_xcheck::sweep::read_csv(&file)
+                            .and_then(|rows| impact_xcheck::sweep::merge(vec![(file.clone(), rows)]))
+                            .map(|_| ()),
+                        _ => impact_xcheck::record::inspect(&file).map(|_| ()).map_err(|e| e.to_string()),
+                    }
+                });
+                let outcome =
+                    outcome.map_err(|_| TestCaseError::fail(format!("{surface}: panicked on {}", file.display())))?;
+                match outcome {
+                    Ok(()) => oks.set(oks.get() + 1),
+                    Err(e) => {
+                        errors.set(errors.get() + 1);
+                        if *surface != "summary" {
+                            prop_assert!(
+                                e.contains(&file.display().to_string()),
+                                "{surface}: the error names the file: {e}"
+                            );
+                        }
+                    }
+                }
+                if kept_cell.borrow().len() < through_binary && i % 10 == 0 {
+                    kept_cell.borrow_mut().push(file);
+                } else {
+                    std::fs::remove_file(&file).unwrap();
+                }
+                Ok(())
+            })
+            .unwrap();
+        println!("{surface}: {cases} mutants, {} refused, {} read", errors.get(), oks.get());
+        // Through the binary: the command that reads the surface.
+        let mut codes = std::collections::BTreeMap::new();
+        for file in &kept {
+            let f = file.to_str().unwrap();
+            let out = w.join("out-binary");
+            let args: Vec<&str> = match *surface {
+                "agreement" => vec!["check", "disk.toml", "--agreement", f, "--deviations", "deviations.toml"],
+                "deviations" => vec!["check", "disk.toml", "--agreement", "agreement.toml", "--deviations", f],
+                "summary" => vec!["diff", "base", f],
+                "shard" => vec!["merge", "-o", out.to_str().unwrap(), f],
+                _ => vec!["inspect", f],
+            };
+            let (code, err) = xcheck_bounded(w, &args);
+            assert!(matches!(code, Some(0..=2)), "{surface}: exit {code:?} on {f}: {err}");
+            *codes.entry(code.unwrap()).or_insert(0) += 1;
+        }
+        println!("{surface}: {} through the binary, exit codes {codes:?}", kept.len());
+    }
+    // Command lines of extreme and malformed flag values: exit 0, 1 or 2, never a panic (101) or a signal.
+    let words = [
+        "run",
+        "check",
+        "diff",
+        "sweep",
+        "merge",
+        "inspect",
+        "disk.toml",
+        "base",
+        "--out",
+        "o",
+        "--engines",
+        "box2d",
+        "nope",
+        "--log-rate",
+        "nan",
+        "-1",
+        "1e300",
+        "--threads",
+        "0",
+        "--target-time",
+        "inf",
+        "--shard",
+        "0/0",
+        "9/2",
+        "--junit",
+        "disk.toml",
+        "--markdown",
+        "/dev/null",
+        "--band-margin",
+        "1",
+        "--accept",
+        "--analytic-only",
+        "--first-impacts",
+        "18446744073709551616",
+        "--grid",
+        "grid.toml",
+        "--compression",
+        "zip",
+        "",
+        "-",
+    ];
+    let mut rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[23; 32]);
+    let mut codes = std::collections::BTreeMap::new();
+    for _ in 0..through_binary * 3 {
+        let mut pick = |n: usize| rng.next_u32() as usize % n;
+        let len = 1 + pick(6);
+        let args: Vec<&str> = (0..len).map(|_| words[pick(words.len())]).collect();
+        // `--accept` rewrites the gate file it is given: keep it on the copies in `w`.
+        let (code, err) = xcheck_bounded(w, &args);
+        assert!(matches!(code, Some(0..=2)), "exit {code:?} on {args:?}: {err}");
+        *codes.entry(code.unwrap()).or_insert(0) += 1;
+    }
+    println!("{} command lines: exit codes {codes:?}", through_binary * 3);
+    // Special files and links in each input position: refused at once (exit 2), nothing blocks.
+    let fifo = w.join("fifo.toml");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    std::os::unix::fs::symlink("/dev/zero", w.join("zero.toml")).unwrap();
+    std::fs::create_dir_all(w.join("folder.toml")).unwrap();
+    for special in ["fifo.toml", "zero.toml", "folder.toml", "/dev/zero"] {
+        for args in [
+            vec!["run", special, "--out", "o", "--analytic-only"],
+            vec!["check", "disk.toml", "--deviations", special],
+            vec!["check", "disk.toml", "--agreement", special],
+            vec!["diff", "base", special],
+            vec!["merge", "-o", "m.csv", special],
+            vec!["inspect", special],
+            vec!["sweep", "disk.toml", "--grid", special],
+        ] {
+            let start = Instant::now();
+            let (code, err) = xcheck_bounded(w, &args);
+            assert!(matches!(code, Some(1..=2)), "exit {code:?} on {args:?}: {err}");
+            assert!(start.elapsed() < Duration::from_secs(30), "{args:?} took {:?}", start.elapsed());
+        }
+    }
+    // No input changed, whatever the command lines asked (`--junit disk.toml` is refused as an input).
+    let after = snapshot(w);
+    for (p, bytes) in &inputs_before {
+        assert_eq!(after.get(p), Some(bytes), "{} changed", p.display());
+    }
+}

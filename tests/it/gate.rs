@@ -133,7 +133,7 @@ fn an_engine_that_did_not_run_the_scene_fails_the_gate() {
     let verdicts = gate.judge(&r);
     let line = impact_xcheck::present::terminal::scene_line(&r, Some(&verdicts), 20);
     println!("{line}");
-    for e in BUILT {
+    for &e in BUILT {
         let mine: Vec<_> = verdicts.iter().filter(|v| v.engine == e).collect();
         let side = r.engines.iter().find(|s| s.engine == e).unwrap();
         println!("{e}: {} steps, verdicts {:?}", side.run.steps, mine.iter().map(|v| v.status).collect::<Vec<_>>());

@@ -308,3 +308,44 @@ fn every_law_variant_is_its_own_run_and_frictionless_means_frictionless_in_conta
         }
     }
 }
+
+/// Regression (issue 24): `bouncing-disk` with a sideways gravity of 1e5 m/s^2 and friction took 111 s and
+/// 5.6 GB, almost all in the laws table's adherence variants (900,000 integrator steps each). Every exact run
+/// has a work budget: the adherence run ends where it spends it, as `budget-exhausted`, with what it resolved;
+/// the scene's own (Coulomb) run stays within it and reaches the scene's end.
+#[test]
+fn a_run_that_spends_its_budget_ends_as_budget_exhausted() {
+    use impact_xcheck::analytic::simulate_with;
+    use impact_xcheck::model::{ContactLaw, FrictionModel};
+    use impact_xcheck::scene::limits::MAX_CONTACT_EVALUATIONS;
+    use impact_xcheck::trace::Budget;
+    let text = std::fs::read_to_string(crate::common::root().join("reference/scenes/bouncing-disk.toml")).unwrap();
+    let text = text
+        .replace("gravity = [0.0, -9.81]", "gravity = [1e5, -9.81]")
+        .replace("friction = \"none\"", "friction = \"coulomb\"")
+        .replace("restitution = 0.8", "restitution = 0.5\nmu = 0.3");
+    let scene = Scene::parse(&text, std::path::Path::new("sideways-gravity.toml")).unwrap();
+    let own = simulate(&scene);
+    let adherence = simulate_with(&scene, &ContactLaw { friction: FrictionModel::Adherence, ..scene.contact });
+    for (what, run) in [("coulomb", &own), ("adherence", &adherence)] {
+        println!(
+            "{what}: {} ({} impacts, {} contact steps, {} evaluations)",
+            run.termination.describe(),
+            run.impacts.len(),
+            run.stats.contact_steps,
+            run.stats.contact_evaluations
+        );
+    }
+    assert!(matches!(own.termination, Termination::Duration { .. }), "{:?}", own.termination);
+    assert!(own.stats.contact_evaluations < MAX_CONTACT_EVALUATIONS);
+    let Termination::BudgetExhausted { t, budget, limit } = adherence.termination else {
+        panic!("expected budget-exhausted, found {:?}", adherence.termination)
+    };
+    assert_eq!((budget, limit), (Budget::ContactEvaluations, MAX_CONTACT_EVALUATIONS));
+    assert!(t < scene.duration && t > 0.0, "{t}");
+    // Checked before each step's attempt: the overshoot is at most one attempt's evaluations and an event's.
+    let spent = adherence.stats.contact_evaluations;
+    assert!((MAX_CONTACT_EVALUATIONS..MAX_CONTACT_EVALUATIONS + 100).contains(&spent), "{spent}");
+    assert_eq!(adherence.final_state.t, t, "the run's state is where it stopped");
+    assert!(!adherence.termination.is_physical_end() && own.termination.is_physical_end());
+}

@@ -60,7 +60,7 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
             "zero line direction",
             r("direction = [1.0, 2.5]", "direction = [0.0, 0.0]"),
             "obstacles[0].direction",
-            "non-zero",
+            "not both zero",
         ),
         ("wrong array length", r("gravity = [0.0, -9.81]", "gravity = [0.0, -9.81, 1.0]"), "gravity", "2"),
         ("negative duration", r("duration = 1.0", "duration = -1.0"), "duration", "positive"),
@@ -103,6 +103,12 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
             ),
             "obstacles",
             "number of obstacles",
+        ),
+        (
+            "an escape sequence in an obstacle name",
+            r("name = \"left platform\"", "name = \"left\\u001b[31m platform\""),
+            "obstacles[0].name",
+            "control characters",
         ),
         ("an absurd angle", r("angle = 0.0", "angle = 1e300"), "body.angle", "at most 1e3"),
         (

@@ -134,6 +134,46 @@ fn merging_tables_of_different_grids_is_refused() {
     ]);
     assert_eq!(mixed.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&mixed.stderr).contains("shards of different sweeps"));
+    // Regression (issue 24): each of these was merged, exit 0. A row outside the grid, a grid of another
+    // 14-point set of settings, a shard measured with another --first-impacts, a grid claiming 1e12 points
+    // (which took 20 GB), a table saved again with a byte-order mark.
+    // Each edit is of the first shard's rows: every check named comes before the one for a point given twice.
+    let shard = read_csv(&a.path().join("sweep.shard-1-of-2.csv")).unwrap();
+    let edits: [(&str, &dyn Fn(&mut Row), &str); 4] = [
+        ("index outside", &|r| r.index += 1000, "an index below the grid's size"),
+        ("another grid", &|r| r.grid_sha256 = "0123456789abcdef".into(), "shards of different sweeps"),
+        ("first impacts", &|r| r.first_impacts = Some(1), "--first-impacts"),
+        ("1e12 points", &|r| r.grid_points = 1_000_000_000_000, "shards of different sweeps"),
+    ];
+    for (what, edit, says) in edits {
+        let mut rows = shard.clone();
+        rows.iter_mut().for_each(|r| edit(r));
+        std::fs::write(&other, impact_xcheck::sweep::to_csv(&rows).unwrap()).unwrap();
+        let first = a.path().join("sweep.shard-1-of-2.csv");
+        let out = xcheck(&[
+            "merge",
+            "-o",
+            a.path().join("m.csv").to_str().unwrap(),
+            first.to_str().unwrap(),
+            other.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        println!("{what}: {}", err.trim());
+        assert_eq!(out.status.code(), Some(2), "{what}");
+        assert!(err.contains(says), "{what}: {err}");
+    }
+    let text = std::fs::read_to_string(a.path().join("sweep.shard-1-of-2.csv")).unwrap();
+    std::fs::write(&other, format!("\u{feff}{text}")).unwrap();
+    let first = a.path().join("sweep.shard-1-of-2.csv");
+    let out = xcheck(&[
+        "merge",
+        "-o",
+        a.path().join("m.csv").to_str().unwrap(),
+        first.to_str().unwrap(),
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("byte-order mark"));
     assert!(!a.path().join("m.csv").exists(), "nothing written");
 }
 
@@ -148,6 +188,25 @@ fn bad_grids_and_shards_exit_2() {
     std::fs::write(&bad, "[engine]\nstep = [0.001]\n").unwrap();
     assert_eq!(xcheck(&["sweep", SCENE, "--grid", bad.to_str().unwrap()]).status.code(), Some(2));
     assert_eq!(xcheck(&["sweep", SCENE, "--shard", "3/2"]).status.code(), Some(2));
+    // Regression (issue 24): a shard with no point of the grid wrote an empty table that merge then refused.
+    std::fs::write(
+        &bad,
+        "engines = [\"rapier2d\"]\n[engine]\ndt = [0.001]\npolygon_vertices = [64]\n[analytic]\nclosed_form = true\n",
+    )
+    .unwrap();
+    let out = xcheck(&[
+        "sweep",
+        SCENE,
+        "--grid",
+        bad.to_str().unwrap(),
+        "--shard",
+        "13/13",
+        "--out",
+        d.path().to_str().unwrap(),
+    ]);
+    println!("{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--shard"));
     // Regression (issue 24): values a scene refuses were accepted in a grid, and a short grid file that
     // multiplies out to billions of points aborted on allocation. Each is refused at once, naming the field.
     let list = |n: usize, f: &dyn Fn(usize) -> String| (0..n).map(f).collect::<Vec<_>>().join(", ");
