@@ -44,6 +44,45 @@ enum Command {
     /// Random and targeted stress scenes through every side, checking the exact model's invariants; exit 1 on a
     /// violation (each written as a scene file that reproduces it).
     Stress(StressArgs),
+    /// Check scene files without running them: syntax, fields, ranges and limits; one line per file, every error
+    /// with file:line:col. Exit 0 when every file is valid, 2 otherwise.
+    Validate(ValidateArgs),
+    /// Write a commented starting scene NAME.toml (or a copy of an existing scene under a new name) that
+    /// validates and runs; never overwrites.
+    New(NewArgs),
+    /// Print the scene file's JSON Schema (reference/scene.schema.json), for editors and other tools.
+    Schema(SchemaArgs),
+}
+
+#[derive(Args)]
+struct ValidateArgs {
+    /// Scene files or folders of them (default: reference/scenes).
+    paths: Vec<PathBuf>,
+    /// `text` (one line per file) or `json` (an array of {file, ok, errors}) for tools.
+    #[arg(long, default_value = "text")]
+    format: suite::ValidateFormat,
+}
+
+#[derive(Args)]
+struct NewArgs {
+    /// The scene's name (its file is NAME.toml, and its output folder NAME).
+    name: String,
+    /// Copy this scene instead of the starting one (its name replaced).
+    #[arg(long)]
+    from: Option<PathBuf>,
+    /// The folder to write NAME.toml into.
+    #[arg(long, default_value = ".")]
+    dir: PathBuf,
+}
+
+#[derive(Args)]
+struct SchemaArgs {
+    /// Write the schema to this file instead of standard output.
+    #[arg(long, short)]
+    out: Option<PathBuf>,
+    /// Print the table of every field (docs/scene-format.md, "Every field") instead of the schema.
+    #[arg(long)]
+    fields: bool,
 }
 
 /// The gate's files.
@@ -260,6 +299,9 @@ fn main() -> ExitCode {
         Some(Command::Merge(args)) => merge(args),
         Some(Command::Stress(args)) => stress(args),
         Some(Command::Inspect(args)) => inspect(args),
+        Some(Command::Validate(args)) => validate(args),
+        Some(Command::New(args)) => new_scene(args),
+        Some(Command::Schema(args)) => schema(args),
     };
     match result {
         Ok(code) => code,
@@ -391,4 +433,32 @@ fn stress(args: StressArgs) -> Result<ExitCode> {
     print!("{}", outcome.report.text());
     print_written(&outcome.written);
     Ok(if outcome.report.passed() { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+fn validate(args: ValidateArgs) -> Result<ExitCode> {
+    let outcome = suite::validate(&args.paths)?;
+    print!("{}", outcome.render(args.format));
+    Ok(if outcome.all_valid() { ExitCode::SUCCESS } else { ExitCode::from(2) })
+}
+
+fn new_scene(args: NewArgs) -> Result<ExitCode> {
+    let written = suite::new_scene(&suite::NewSettings { name: args.name, from: args.from, dir: args.dir })?;
+    print_written(&written);
+    Ok(ExitCode::SUCCESS)
+}
+
+fn schema(args: SchemaArgs) -> Result<ExitCode> {
+    let text = if args.fields {
+        impact_xcheck::scene::schema::fields_markdown()
+    } else {
+        impact_xcheck::scene::schema::scene_schema_text()
+    };
+    match args.out {
+        Some(p) => {
+            impact_xcheck::files::write_atomic(&p, text.as_bytes()).map_err(Error::write(&p))?;
+            print_written(&[p]);
+        }
+        None => print!("{text}"),
+    }
+    Ok(ExitCode::SUCCESS)
 }

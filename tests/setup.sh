@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Test set-up: for tests/it/mcap.rs the independent MCAP reader (PyPI `mcap`, `mcap-protobuf-support`, with
+# Test set-up (also taplo, below): for tests/it/mcap.rs the independent MCAP reader (PyPI `mcap`, `mcap-protobuf-support`, with
 # `zstandard` and `lz4` for compressed chunks) and the official Foxglove protobuf definitions (PyPI
 # `foxglove-schemas-protobuf`); for tests/it/browser.rs Debian's Chromium. Idempotent: does nothing that is
 # already done.
@@ -44,5 +44,18 @@ elif command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
 else
     echo "setup: tests/it/browser.rs needs Chromium; install Debian's 'chromium' package (as root: apt-get install chromium)" >&2
+    exit 1
+fi
+
+# tests/it/schema.rs checks every reference and test scene against reference/scene.schema.json with taplo, the
+# TOML toolkit behind editors' completion (npm `@taplo/cli`, pinned; installed under target/, not globally).
+taplo="$root/target/taplo/node_modules/.bin/taplo"
+if [ -x "$taplo" ]; then
+    echo "setup: taplo $("$taplo" --version | cut -d' ' -f2) present"
+elif command -v npm >/dev/null 2>&1; then
+    echo "setup: npm install @taplo/cli@0.7.0"
+    npm install --silent --no-audit --no-fund --prefix "$root/target/taplo" @taplo/cli@0.7.0 >/dev/null
+else
+    echo "setup: tests/it/schema.rs needs taplo: install Node.js and npm (Debian: apt-get install npm)" >&2
     exit 1
 fi

@@ -14,6 +14,22 @@ use crate::model::{FlightMethod, FrictionModel, ImpactLaw};
 #[serde(try_from = "Vec<f64>", into = "Vec<f64>")]
 pub struct Pair(pub [f64; 2]);
 
+/// Two numbers.
+impl schemars::JsonSchema for Pair {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Pair".into()
+    }
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "type": "array",
+            "items": { "type": "number" },
+            "minItems": 2,
+            "maxItems": 2,
+            "description": "Two numbers, [x, y]."
+        })
+    }
+}
+
 /// As written in a file: `[x, y]`.
 impl std::fmt::Debug for Pair {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -45,7 +61,7 @@ impl Deref for Pair {
 }
 
 /// A whole scene file.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     /// Scene name; also the name of its output folder (letters, digits, `-`, `_`, `.`).
@@ -61,6 +77,7 @@ pub struct SceneFile {
     /// The moving body: mass, inertia, initial state, shape.
     pub body: BodyFile,
     /// The obstacles (lines) the body can hit, at least one.
+    #[schemars(length(min = 1))]
     pub obstacles: Vec<ObstacleFile>,
     /// The contact law.
     pub contact: ContactFile,
@@ -76,7 +93,7 @@ pub struct SceneFile {
 }
 
 /// Settings of the MCAP log (`run.mcap`).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LogFile {
     /// Samples per simulated second; the CLI's `--log-rate` overrides it; default 1000.
@@ -92,7 +109,7 @@ fn zero_pair() -> Pair {
 }
 
 /// The moving body.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BodyFile {
     /// Mass (kg), > 0.
@@ -115,7 +132,7 @@ pub struct BodyFile {
 }
 
 /// Shape in the body frame, origin at the centre of mass.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 pub enum ShapeFile {
     /// `y_b = p2 - p1 x_b^2`, `|x_b| <= half_width`, closed by its chord; `p1 > 0`.
@@ -145,7 +162,7 @@ pub enum ShapeFile {
 }
 
 /// A fixed obstacle.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleFile {
     /// Obstacle name, unique in the scene (reported in impacts and contacts).
@@ -162,7 +179,7 @@ pub struct ObstacleFile {
 }
 
 /// A prescribed translation of a line: `point(t) = point + velocity t + amplitude axis sin(2 pi frequency t + phase)`.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MotionFile {
     /// Constant drift velocity (m/s).
@@ -182,7 +199,7 @@ pub struct MotionFile {
 }
 
 /// Kind of obstacle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ObstacleKind {
     /// An infinite fixed straight line.
@@ -190,7 +207,7 @@ pub enum ObstacleKind {
 }
 
 /// The contact law.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ContactFile {
     /// Impact law: `newton`, `poisson` or `stronge`.
@@ -204,7 +221,7 @@ pub struct ContactFile {
 }
 
 /// Settings of the analytic side.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AnalyticFile {
     /// `closed-form` (exact, default) or `rk4` (the paper's method, for comparison).
@@ -271,7 +288,7 @@ impl Default for AnalyticFile {
 }
 
 /// Floating-point precision of the engine build used.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Precision {
     /// `f32`: the `rapier2d` crate.
@@ -281,7 +298,7 @@ pub enum Precision {
 }
 
 /// Settings of the engine side (rapier2d). Defaults are rapier's own where rapier has one.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EngineFile {
     /// Time step (s); `IntegrationParameters::dt` (rapier's default is 1/60 s; 1 ms here).
@@ -335,7 +352,7 @@ impl EngineFile {
 /// 4 sub-steps its samples use): they are the engine as shipped, and none of them is something the scene asks
 /// for differently (the settings the scene does ask for, such as bouncing at any speed, are fixed by the
 /// adapter, see `engine::box2d`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Box2dFile {
     /// Sub-steps per step (`b2World_Step`'s `subStepCount`; Box2D recommends 4).

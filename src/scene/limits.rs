@@ -90,6 +90,181 @@ pub const MAX_STRESS_CASES: usize = 1_000_000;
 /// Longest `stress --time-budget` (s): a week.
 pub const MAX_TIME_BUDGET: f64 = 7.0 * 86400.0;
 
+/// A range a field's value must lie in whatever the rest of the scene says. Written into the scene's JSON
+/// Schema (`minimum` / `maximum`, and the expectation in the field's description) and checked at validation, with
+/// the same words in both: this table is where those ranges are defined.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldRange {
+    /// The field, as errors name it, without array indices (`obstacles.motion.frequency`).
+    pub field: &'static str,
+    /// Lowest value (`-inf`: none).
+    pub min: f64,
+    /// Whether `min` itself is outside (`> min` rather than `>= min`).
+    pub min_open: bool,
+    /// Highest value (`inf`: none).
+    pub max: f64,
+    /// The unit, as written after the range (empty for a number without one).
+    pub unit: &'static str,
+    /// What a reader who got it wrong most likely meant (appended to the expectation), or empty.
+    pub note: &'static str,
+}
+
+impl FieldRange {
+    /// What the field must be, in words: `a value in [1e-9, 1e9] kg`, `a value > 0 s`.
+    pub fn expected(&self) -> String {
+        let unit = if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) };
+        let open = if self.min_open { "(" } else { "[" };
+        let range = match (self.min.is_finite(), self.max.is_finite()) {
+            (true, true) => format!("a value in {open}{}, {}]{unit}", show(self.min), show(self.max)),
+            (true, false) => format!("a value {} {}{unit}", if self.min_open { ">" } else { ">=" }, show(self.min)),
+            (false, true) => format!("a value <= {}{unit}", show(self.max)),
+            (false, false) => format!("a finite number{unit}"),
+        };
+        if self.note.is_empty() {
+            range
+        } else {
+            format!("{range} ({})", self.note)
+        }
+    }
+
+    /// Whether `v` lies in the range (NaN never does).
+    pub fn contains(&self, v: f64) -> bool {
+        let above = if self.min_open { v > self.min } else { v >= self.min };
+        above && v <= self.max && v.is_finite()
+    }
+}
+
+const fn field(field: &'static str, min: f64, max: f64, unit: &'static str) -> FieldRange {
+    FieldRange { field, min, min_open: false, max, unit, note: "" }
+}
+
+const fn positive(field: &'static str, max: f64, unit: &'static str) -> FieldRange {
+    FieldRange { field, min: 0.0, min_open: true, max, unit, note: "" }
+}
+
+const INF: f64 = f64::INFINITY;
+
+/// Every field whose range does not depend on the rest of the scene (ranges that do, such as `duration / dt`,
+/// are checked in [`check`]).
+pub const FIELD_RANGES: &[FieldRange] = &[
+    positive("duration", MAX_DURATION, "s"),
+    field("body.mass", MASS.0, MASS.1, "kg"),
+    positive("body.inertia", INF, "kg m^2"),
+    field("body.angle", -MAX_ANGLE, MAX_ANGLE, "rad"),
+    field("body.angular_velocity", -MAX_ANGULAR_SPEED, MAX_ANGULAR_SPEED, "rad/s"),
+    FieldRange {
+        note: "a dome y = p2 - p1 x^2; the paper's printed p1 = -2 means p1 = 2 here",
+        ..positive("body.shape.p1", INF, "1/m")
+    },
+    field("body.shape.half_width", SIZE.0, SIZE.1, "m"),
+    field("body.shape.radius", SIZE.0, SIZE.1, "m"),
+    field("body.shape.half_extents", SIZE.0, SIZE.1, "m"),
+    field("obstacles.motion.amplitude", -MAX_COORDINATE, MAX_COORDINATE, "m"),
+    field("obstacles.motion.frequency", 0.0, MAX_FREQUENCY, "Hz"),
+    field("contact.restitution", 0.0, 1.0, ""),
+    field("contact.mu", 0.0, MAX_MU, ""),
+    positive("analytic.rk4_step", INF, "s"),
+    field("analytic.max_impacts", 1.0, MAX_IMPACTS as f64, "impacts"),
+    positive("analytic.zeno_speed", INF, "m/s"),
+    field("analytic.contact_rtol", CONTACT_RTOL.0, CONTACT_RTOL.1, ""),
+    positive("analytic.contact_atol", INF, ""),
+    positive("analytic.sample_interval", INF, "s"),
+    positive("engine.dt", INF, "s"),
+    field("engine.solver_iterations", 1.0, MAX_SOLVER_ITERATIONS as f64, "iterations"),
+    field("engine.polygon_vertices", 3.0, MAX_ARC_POINTS as f64, "points"),
+    field("engine.max_impact_steps", 1.0, MAX_IMPACT_STEPS as f64, "steps"),
+    positive("engine.stick_speed", INF, "m/s"),
+    field("engine.static_contact_natural_frequency", CONTACT_FREQUENCY.0, CONTACT_FREQUENCY.1, "Hz"),
+    field("engine.static_contact_damping_ratio", DAMPING_RATIO.0, DAMPING_RATIO.1, ""),
+    field("engine.box2d.substeps", 1.0, MAX_SOLVER_ITERATIONS as f64, "sub-steps"),
+    field("engine.box2d.contact_hertz", CONTACT_FREQUENCY.0, CONTACT_FREQUENCY.1, "Hz"),
+    field("engine.box2d.damping_ratio", DAMPING_RATIO.0, DAMPING_RATIO.1, ""),
+    field("engine.box2d.push_out_speed", 0.0, MAX_SPEED, "m/s"),
+    positive("log.rate_hz", INF, "Hz"),
+];
+
+/// The range of `field` (array indices ignored: `obstacles[2].motion.frequency`), if it has a static one.
+pub fn field_range(field: &str) -> Option<&'static FieldRange> {
+    let mut plain = String::with_capacity(field.len());
+    let mut depth = 0;
+    for c in field.chars() {
+        match c {
+            '[' => depth += 1,
+            ']' => depth -= 1,
+            c if depth == 0 => plain.push(c),
+            _ => {}
+        }
+    }
+    FIELD_RANGES.iter().find(|r| r.field == plain)
+}
+
+/// The values of a scene file's fields that have a [`FieldRange`], with their field names as errors give them.
+fn ranged_values(raw: &SceneFile) -> Vec<(String, f64)> {
+    let mut v: Vec<(String, f64)> = Vec::new();
+    let mut put = |f: &str, x: f64| v.push((f.to_string(), x));
+    let b = &raw.body;
+    put("duration", raw.duration);
+    put("body.mass", b.mass);
+    put("body.inertia", b.inertia);
+    put("body.angle", b.angle);
+    put("body.angular_velocity", b.angular_velocity);
+    match &b.shape {
+        ShapeFile::Parabola { p1, half_width, .. } => {
+            put("body.shape.p1", *p1);
+            put("body.shape.half_width", *half_width);
+        }
+        ShapeFile::Circle { radius } => put("body.shape.radius", *radius),
+        ShapeFile::Box { half_extents } => half_extents.iter().for_each(|h| put("body.shape.half_extents", *h)),
+        ShapeFile::Polygon { .. } => {}
+    }
+    for (i, o) in raw.obstacles.iter().enumerate() {
+        if let Some(m) = &o.motion {
+            put(&format!("obstacles[{i}].motion.amplitude"), m.amplitude);
+            put(&format!("obstacles[{i}].motion.frequency"), m.frequency);
+        }
+    }
+    put("contact.restitution", raw.contact.restitution);
+    if let Some(mu) = raw.contact.mu {
+        put("contact.mu", mu);
+    }
+    let a = &raw.analytic;
+    if let Some(h) = a.rk4_step {
+        put("analytic.rk4_step", h);
+    }
+    put("analytic.max_impacts", a.max_impacts as f64);
+    put("analytic.zeno_speed", a.zeno_speed);
+    put("analytic.contact_rtol", a.contact_rtol);
+    put("analytic.contact_atol", a.contact_atol);
+    put("analytic.sample_interval", a.sample_interval);
+    let e = &raw.engine;
+    put("engine.dt", e.dt);
+    put("engine.solver_iterations", e.solver_iterations as f64);
+    put("engine.polygon_vertices", e.polygon_vertices as f64);
+    put("engine.max_impact_steps", e.max_impact_steps as f64);
+    put("engine.stick_speed", e.stick_speed);
+    put("engine.static_contact_natural_frequency", e.static_contact_natural_frequency);
+    put("engine.static_contact_damping_ratio", e.static_contact_damping_ratio);
+    put("engine.box2d.substeps", e.box2d.substeps as f64);
+    put("engine.box2d.contact_hertz", e.box2d.contact_hertz);
+    put("engine.box2d.damping_ratio", e.box2d.damping_ratio);
+    put("engine.box2d.push_out_speed", e.box2d.push_out_speed);
+    if let Some(r) = raw.log.rate_hz {
+        put("log.rate_hz", r);
+    }
+    v
+}
+
+/// Every field of `raw` outside its [`FieldRange`] (all of them, not only the first).
+pub fn check_fields(raw: &SceneFile) -> Vec<Violation> {
+    ranged_values(raw)
+        .into_iter()
+        .filter_map(|(f, x)| {
+            let r = field_range(&f).expect("every ranged value has a range");
+            (!r.contains(x)).then(|| (f, r.expected(), show(x)))
+        })
+        .collect()
+}
+
 /// A limit that a scene is outside: `(field, expected, found)`.
 pub type Violation = (String, String, String);
 

@@ -5,6 +5,9 @@
 
 pub(crate) mod file;
 pub mod limits;
+pub mod schema;
+mod structure;
+pub mod template;
 mod validate;
 
 use std::fmt;
@@ -102,18 +105,33 @@ pub struct Scene {
 impl Scene {
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        let text = crate::files::read_text(path, crate::files::MAX_SCENE_BYTES).map_err(|e| SceneError {
-            file: path.to_path_buf(),
-            field: "(file)".into(),
-            expected: "a readable TOML scene file".into(),
-            found: e.to_string(),
-            location: None,
-        })?;
-        Scene::parse(&text, path)
+        Scene::load_checked(path).map_err(|mut errors| errors.swap_remove(0))
     }
 
-    /// Parses and validates scene text; `path` is used in error messages.
+    /// Loads and validates a scene file, returning every error found ([`Scene::check`]).
+    pub fn load_checked(path: &Path) -> Result<Scene, Vec<SceneError>> {
+        let text = crate::files::read_text(path, crate::files::MAX_SCENE_BYTES).map_err(|e| {
+            vec![SceneError {
+                file: path.to_path_buf(),
+                field: "(file)".into(),
+                expected: "a readable TOML scene file".into(),
+                found: e.to_string(),
+                location: None,
+            }]
+        })?;
+        Scene::check(&text, path)
+    }
+
+    /// Parses and validates scene text; `path` is used in error messages. The first error of [`Scene::check`].
     pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
+        Scene::check(text, path).map_err(|mut errors| errors.swap_remove(0))
+    }
+
+    /// Parses and validates scene text, returning every error found (at least one on failure): a syntax error
+    /// alone; else every structural error (unknown, missing or mistyped fields, static ranges: see
+    /// [`schema`]); else every field outside its static range and the first error of the checks that depend on
+    /// other fields.
+    pub fn check(text: &str, path: &Path) -> Result<Scene, Vec<SceneError>> {
         let err = |field: String, expected: String, found: String, span| SceneError {
             file: path.to_path_buf(),
             field,
@@ -122,19 +140,26 @@ impl Scene {
             location: at(text, span),
         };
         let de = toml::Deserializer::parse(text)
-            .map_err(|e| err("(syntax)".into(), "valid TOML".into(), e.message().trim().to_string(), e.span()))?;
-        // serde would take a table written as an array (`body = [1.0, ...]`) field by field, position by
-        // position, and drop what is left over: every table must be written as a table.
-        if let Ok(doc) = text.parse::<toml::Table>() {
-            if let Some(field) = positional_table(&doc) {
-                return Err(err(
-                    field,
-                    "a table (`[name]` or `{ key = value, ... }`), with named fields".into(),
-                    "an array".into(),
-                    None,
-                ));
+            .map_err(|e| vec![err("(syntax)".into(), "valid TOML".into(), e.message().trim().to_string(), e.span())])?;
+        // The schema's checks first: they see every field at once (serde stops at the first), and a table
+        // written as an array (`body = [1.0, ...]`, which serde would read position by position) is a type error.
+        if let Ok(table) = text.parse::<toml::Table>() {
+            let structural = structure::errors(text, &table);
+            if !structural.is_empty() {
+                return Err(structural.into_iter().map(|e| err(e.field, e.expected, e.found, e.span)).collect());
             }
         }
+        Scene::from_toml(de, text, path).map_err(|e| vec![e]).and_then(|raw| validate::validate(raw, text, path))
+    }
+
+    fn from_toml(de: toml::Deserializer<'_>, text: &str, path: &Path) -> Result<SceneFile, SceneError> {
+        let err = |field: String, expected: String, found: String, span| SceneError {
+            file: path.to_path_buf(),
+            field,
+            expected,
+            found,
+            location: at(text, span),
+        };
         let raw: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
             let path_str = e.path().to_string();
             let inner = e.inner();
@@ -167,7 +192,7 @@ impl Scene {
             };
             err(field, expected, found, inner.span())
         })?;
-        validate::validate(raw, text, path)
+        Ok(raw)
     }
 
     /// The body's initial generalized state.
@@ -208,31 +233,6 @@ fn shape_field(text: &str) -> Option<String> {
         };
         inner.map(|p| format!("body.shape.{key}{p}"))
     })
-}
-
-/// The first field that the scene format defines as a table but the file gives as an array, if any.
-fn positional_table(doc: &toml::Table) -> Option<String> {
-    let is_array = |v: Option<&toml::Value>| matches!(v, Some(toml::Value::Array(_)));
-    for key in ["body", "contact", "analytic", "engine", "log"] {
-        if is_array(doc.get(key)) {
-            return Some(key.to_string());
-        }
-    }
-    if let Some(body) = doc.get("body").and_then(toml::Value::as_table) {
-        if is_array(body.get("shape")) {
-            return Some("body.shape".into());
-        }
-    }
-    if let Some(toml::Value::Array(obstacles)) = doc.get("obstacles") {
-        for (i, o) in obstacles.iter().enumerate() {
-            match o {
-                toml::Value::Table(t) if is_array(t.get("motion")) => return Some(format!("obstacles[{i}].motion")),
-                toml::Value::Table(_) => {}
-                _ => return Some(format!("obstacles[{i}]")),
-            }
-        }
-    }
-    None
 }
 
 /// Line and column (1-based) of a byte span's start.

@@ -20,8 +20,20 @@ fn finite_positive(v: f64) -> bool {
     v.is_finite() && v > 0.0
 }
 
-/// Validates a parsed scene file (`text` and `path` are kept in the scene and name it in errors).
-pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Result<Scene, SceneError> {
+/// Validates a parsed scene file (`text` and `path` are kept in the scene and name it in errors): every field
+/// outside its static range, or else the first error of the checks that depend on other fields.
+pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Result<Scene, Vec<SceneError>> {
+    let error = |(field, expected, found): Violation| SceneError {
+        file: path.to_path_buf(),
+        field,
+        expected,
+        found,
+        location: None,
+    };
+    let out_of_range = limits::check_fields(&raw);
+    if !out_of_range.is_empty() {
+        return Err(out_of_range.into_iter().map(error).collect());
+    }
     let checked = (|| {
         name_duration_gravity(&raw)?;
         let (body, initial) = body(&raw)?;
@@ -32,9 +44,7 @@ pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Re
         engine_settings(&raw)?;
         Ok((body, initial, obstacles, contact, analytic))
     })();
-    let (body, initial, obstacles, contact, analytic) = checked.map_err(|(field, expected, found): Violation| {
-        SceneError { file: path.to_path_buf(), field, expected, found, location: None }
-    })?;
+    let (body, initial, obstacles, contact, analytic) = checked.map_err(|v| vec![error(v)])?;
     Ok(Scene {
         name: raw.name.clone(),
         description: raw.description.clone(),

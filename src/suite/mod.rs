@@ -8,9 +8,11 @@ mod check;
 mod diff;
 mod inputs;
 mod inspect;
+mod new;
 mod run;
 mod stress;
 mod sweep;
+mod validate;
 
 use std::path::PathBuf;
 
@@ -18,9 +20,11 @@ pub use check::{CheckOutcome, CheckPlan, CheckSettings, SceneVerdicts};
 pub use diff::{DiffOutcome, DiffPlan, DiffSettings};
 pub use inputs::{load_scenes, scene_files, DEFAULT_SCENES};
 pub use inspect::{inspect, InspectSettings};
+pub use new::{new_scene, NewSettings};
 pub use run::{LogSettings, RunOutcome, RunPlan, RunSettings, SceneOutcome};
 pub use stress::{StressOutcome, StressPlan, StressSettings};
 pub use sweep::{merge, MergeSettings, SweepOutcome, SweepPlan, SweepSettings};
+pub use validate::{validate, FileCheck, ValidateFormat, ValidateOutcome};
 
 /// The gate's two files.
 #[derive(Clone, Debug, PartialEq)]

@@ -35,6 +35,8 @@ mod regressions;
 mod report;
 /// Malformed scene files: the file, the field, what was expected; exit 2, nothing written.
 mod scene_errors;
+/// The scene format's one source: the schema, the reference table, taplo, `validate` and `new`.
+mod schema;
 /// Measured solver behaviour the findings rest on.
 mod solver_probes;
 /// `xcheck stress` and the scenes of the bugs it found.

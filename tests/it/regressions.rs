@@ -28,8 +28,13 @@ fn every_regression_scene_keeps_the_invariants() {
     let mut failures = String::new();
     for file in files {
         let text = std::fs::read_to_string(&file).unwrap();
-        let cause = text.lines().next().and_then(|l| l.strip_prefix("# regression: "));
-        assert!(cause.is_some_and(|c| !c.trim().is_empty()), "{}: first line `# regression: <cause>`", file.display());
+        // After the schema directive (which editors read on the first line).
+        let cause = text.lines().find(|l| !l.starts_with("#:schema")).and_then(|l| l.strip_prefix("# regression: "));
+        assert!(
+            cause.is_some_and(|c| !c.trim().is_empty()),
+            "{}: first line after `#:schema`: `# regression: <cause>`",
+            file.display()
+        );
         let scene = Scene::parse(&text, Path::new(&file)).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(Some(scene.name.as_str()), file.file_stem().and_then(|s| s.to_str()), "scene name = file name");
         let (name, body) = (scene.name.clone(), text.clone());

@@ -38,8 +38,8 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
     vec![
         ("missing field", r("mass = 10.0\n", ""), "body.mass", "required"),
         ("wrong type", r("mass = 10.0", "mass = \"ten\""), "body.mass", "f64"),
-        ("negative mass", r("mass = 10.0", "mass = -1.0"), "body.mass", "positive"),
-        ("zero inertia", r("inertia = 30.0", "inertia = 0.0"), "body.inertia", "positive"),
+        ("negative mass", r("mass = 10.0", "mass = -1.0"), "body.mass", "[1e-9, 1e9] kg"),
+        ("zero inertia", r("inertia = 30.0", "inertia = 0.0"), "body.inertia", "> 0 kg m^2"),
         (
             "non-convex polygon",
             r(
@@ -63,17 +63,17 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
             "not both zero",
         ),
         ("wrong array length", r("gravity = [0.0, -9.81]", "gravity = [0.0, -9.81, 1.0]"), "gravity", "2"),
-        ("negative duration", r("duration = 1.0", "duration = -1.0"), "duration", "positive"),
+        ("negative duration", r("duration = 1.0", "duration = -1.0"), "duration", "(0, 10000] s"),
         (
             "no obstacles",
             "obstacles = []\n".to_string()
                 + &VALID.replace(&VALID[VALID.find("[[obstacles]]").unwrap()..VALID.find("[contact]").unwrap()], ""),
             "obstacles",
-            "at least one",
+            "at least 1 entries",
         ),
         ("rk4 without a step", VALID.to_string() + "[analytic]\nflight = \"rk4\"\n", "analytic.rk4_step", "required"),
         ("bad TOML", r("mass = 10.0", "mass = = 10.0"), "(syntax)", "TOML"),
-        ("negative log rate", VALID.to_string() + "[log]\nrate_hz = -5.0\n", "log.rate_hz", "positive"),
+        ("negative log rate", VALID.to_string() + "[log]\nrate_hz = -5.0\n", "log.rate_hz", "> 0 Hz"),
         // Physically inconsistent scenes (issue 24): refused with the reason.
         ("dome below its centre of mass", r("p2 = 2.0", "p2 = -0.5"), "body.shape.p2", "apex"),
         (
@@ -110,12 +110,12 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
             "obstacles[0].name",
             "control characters",
         ),
-        ("an absurd angle", r("angle = 0.0", "angle = 1e300"), "body.angle", "at most 1e3"),
+        ("an absurd angle", r("angle = 0.0", "angle = 1e300"), "body.angle", "[-1000, 1000] rad"),
         (
             "a damping ratio beyond any soft contact",
             VALID.to_string() + "[engine]\nstatic_contact_damping_ratio = 1e9\n",
             "engine.static_contact_damping_ratio",
-            "[0e0, 1e3]",
+            "[0, 1000]",
         ),
         (
             "a Box2D contact stiffer than any step resolves",
@@ -336,7 +336,8 @@ fn scales_outside_the_limits_are_rejected_with_the_range() {
         assert_eq!(out.status.code(), Some(2), "{field}");
         assert!(
             stderr.contains("limits.toml") && stderr.contains(field) && stderr.contains("at most")
-                || stderr.contains("a value in ["),
+                || stderr.contains("a value in [")
+                || stderr.contains("a value in ("),
             "{stderr}"
         );
         assert!(!dir.path().join("out").exists(), "nothing written");

@@ -1,0 +1,132 @@
+//! `xcheck validate SCENE.toml|DIR...`: every scene file checked as a run would check it (syntax, fields,
+//! ranges, limits, geometry), without running anything; every error of each file, with its line and column.
+
+use std::fmt::Write;
+use std::path::PathBuf;
+
+use crate::scene::{Scene, SceneError};
+use crate::Error;
+
+named_enum! {
+    /// How `xcheck validate` prints its findings.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum ValidateFormat {
+        /// One line per valid file, one per error of the others, and a summary line.
+        Text = "text",
+        /// A JSON array of `{file, ok, errors: [{field, expected, found, line, column, message}]}`.
+        Json = "json",
+    }
+}
+
+/// One file's result.
+#[derive(Debug)]
+pub struct FileCheck {
+    /// The scene file.
+    pub file: PathBuf,
+    /// Every error found (none: the scene is valid).
+    pub errors: Vec<SceneError>,
+}
+
+/// The result of `xcheck validate`.
+#[derive(Debug)]
+pub struct ValidateOutcome {
+    /// Each file, in the order given (a folder's `*.toml` sorted).
+    pub files: Vec<FileCheck>,
+}
+
+/// Checks every scene of `paths` (files or folders; none: the reference suite's).
+pub fn validate(paths: &[PathBuf]) -> Result<ValidateOutcome, Error> {
+    let files = super::scene_files(paths)?;
+    let mut out: Vec<FileCheck> = Vec::new();
+    let mut names: Vec<(String, PathBuf)> = Vec::new();
+    for file in files {
+        let errors = match Scene::load_checked(&file) {
+            Ok(scene) => match names.iter().find(|(n, _)| *n == scene.name) {
+                // Run together, two scenes of one name would write one output folder.
+                Some((_, other)) => vec![SceneError {
+                    file: file.clone(),
+                    field: "name".into(),
+                    expected: format!(
+                        "a name no other scene given uses ({} is also '{}')",
+                        other.display(),
+                        scene.name
+                    ),
+                    found: format!("{:?}", scene.name),
+                    location: None,
+                }],
+                None => {
+                    names.push((scene.name.clone(), file.clone()));
+                    Vec::new()
+                }
+            },
+            Err(errors) => errors,
+        };
+        out.push(FileCheck { file, errors });
+    }
+    Ok(ValidateOutcome { files: out })
+}
+
+impl ValidateOutcome {
+    /// Whether every file is valid.
+    pub fn all_valid(&self) -> bool {
+        self.files.iter().all(|f| f.errors.is_empty())
+    }
+
+    /// The findings in `format`.
+    pub fn render(&self, format: ValidateFormat) -> String {
+        match format {
+            ValidateFormat::Text => self.text(),
+            ValidateFormat::Json => self.json(),
+        }
+    }
+
+    fn text(&self) -> String {
+        let mut s = String::new();
+        for f in &self.files {
+            if f.errors.is_empty() {
+                let _ = writeln!(s, "ok: {}", f.file.display());
+            }
+            for e in &f.errors {
+                let _ = writeln!(s, "{}", crate::present::printable(&e.to_string()));
+            }
+        }
+        let bad: Vec<&FileCheck> = self.files.iter().filter(|f| !f.errors.is_empty()).collect();
+        let errors: usize = bad.iter().map(|f| f.errors.len()).sum();
+        let n = self.files.len();
+        let _ = match bad.len() {
+            0 => writeln!(s, "{n} scene file{}: all valid", if n == 1 { "" } else { "s" }),
+            b => writeln!(
+                s,
+                "{n} scene file{}: {b} with {errors} error{}",
+                if n == 1 { "" } else { "s" },
+                if errors == 1 { "" } else { "s" }
+            ),
+        };
+        s
+    }
+
+    fn json(&self) -> String {
+        let files: Vec<serde_json::Value> = self
+            .files
+            .iter()
+            .map(|f| {
+                let errors: Vec<serde_json::Value> = f
+                    .errors
+                    .iter()
+                    .map(|e| {
+                        serde_json::json!({
+                            "field": e.field,
+                            "expected": e.expected,
+                            "found": e.found,
+                            "line": e.location.map(|l| l.0),
+                            "column": e.location.map(|l| l.1),
+                            "message": e.to_string(),
+                        })
+                    })
+                    .collect();
+                serde_json::json!({ "file": f.file.display().to_string(), "ok": f.errors.is_empty(), "errors": errors })
+            })
+            .collect();
+        serde_json::to_string_pretty(&files).expect("JSON serializes") + "\n"
+    }
+}
