@@ -11,6 +11,7 @@ pub mod template;
 mod validate;
 
 use std::fmt;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector2;
@@ -51,6 +52,18 @@ impl fmt::Display for SceneError {
 }
 
 impl std::error::Error for SceneError {}
+
+impl SceneError {
+    /// The error `(field, expected, found)` of the scene `text` read from `path`, at byte span `span`.
+    fn at(
+        path: &Path,
+        text: &str,
+        (field, expected, found): (String, String, String),
+        span: Option<Range<usize>>,
+    ) -> Self {
+        SceneError { file: path.to_path_buf(), field, expected, found, location: at(text, span) }
+    }
+}
 
 /// Settings of the analytic side, validated.
 #[derive(Clone, Debug, PartialEq)]
@@ -132,13 +145,7 @@ impl Scene {
     /// [`schema`]); else every field outside its static range and the first error of the checks that depend on
     /// other fields.
     pub fn check(text: &str, path: &Path) -> Result<Scene, Vec<SceneError>> {
-        let err = |field: String, expected: String, found: String, span| SceneError {
-            file: path.to_path_buf(),
-            field,
-            expected,
-            found,
-            location: at(text, span),
-        };
+        let err = |field, expected, found, span| SceneError::at(path, text, (field, expected, found), span);
         let de = toml::Deserializer::parse(text)
             .map_err(|e| vec![err("(syntax)".into(), "valid TOML".into(), e.message().trim().to_string(), e.span())])?;
         // The schema's checks first: they see every field at once (serde stops at the first), and a table
@@ -153,13 +160,7 @@ impl Scene {
     }
 
     fn from_toml(de: toml::Deserializer<'_>, text: &str, path: &Path) -> Result<SceneFile, SceneError> {
-        let err = |field: String, expected: String, found: String, span| SceneError {
-            file: path.to_path_buf(),
-            field,
-            expected,
-            found,
-            location: at(text, span),
-        };
+        let err = |field, expected, found, span| SceneError::at(path, text, (field, expected, found), span);
         let raw: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
             let path_str = e.path().to_string();
             let inner = e.inner();

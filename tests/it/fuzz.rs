@@ -132,34 +132,7 @@ fn run_bounded(scene: &Path, out: &Path, limit: Duration) -> (Option<i32>, Strin
     cmd.args(["run", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), "--no-report", "--quiet"])
         .stdout(Stdio::null())
         .stderr(Stdio::piped());
-    #[cfg(unix)]
-    {
-        use std::os::unix::process::CommandExt;
-        // SAFETY: only setrlimit between fork and exec.
-        unsafe {
-            cmd.pre_exec(|| {
-                let lim = libc::rlimit { rlim_cur: 4 << 30, rlim_max: 4 << 30 };
-                libc::setrlimit(libc::RLIMIT_AS, &lim);
-                Ok(())
-            });
-        }
-    }
-    let mut child = cmd.spawn().unwrap();
-    let start = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            let mut err = String::new();
-            use std::io::Read;
-            child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
-            return (status.code(), err);
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            return (None, format!("no exit within {limit:?} (hang)"));
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    bounded(cmd, limit)
 }
 
 #[test]

@@ -145,18 +145,16 @@ fn merging_tables_of_different_grids_is_refused() {
         ("first impacts", &|r| r.first_impacts = Some(1), "--first-impacts"),
         ("1e12 points", &|r| r.grid_points = 1_000_000_000_000, "shards of different sweeps"),
     ];
+    let first = a.path().join("sweep.shard-1-of-2.csv");
+    let merge_with_first = || {
+        let m = a.path().join("m.csv");
+        xcheck(&["merge", "-o", m.to_str().unwrap(), first.to_str().unwrap(), other.to_str().unwrap()])
+    };
     for (what, edit, says) in edits {
         let mut rows = shard.clone();
         rows.iter_mut().for_each(|r| edit(r));
         std::fs::write(&other, impact_xcheck::sweep::to_csv(&rows).unwrap()).unwrap();
-        let first = a.path().join("sweep.shard-1-of-2.csv");
-        let out = xcheck(&[
-            "merge",
-            "-o",
-            a.path().join("m.csv").to_str().unwrap(),
-            first.to_str().unwrap(),
-            other.to_str().unwrap(),
-        ]);
+        let out = merge_with_first();
         let err = String::from_utf8_lossy(&out.stderr);
         println!("{what}: {}", err.trim());
         assert_eq!(out.status.code(), Some(2), "{what}");
@@ -164,14 +162,7 @@ fn merging_tables_of_different_grids_is_refused() {
     }
     let text = std::fs::read_to_string(a.path().join("sweep.shard-1-of-2.csv")).unwrap();
     std::fs::write(&other, format!("\u{feff}{text}")).unwrap();
-    let first = a.path().join("sweep.shard-1-of-2.csv");
-    let out = xcheck(&[
-        "merge",
-        "-o",
-        a.path().join("m.csv").to_str().unwrap(),
-        first.to_str().unwrap(),
-        other.to_str().unwrap(),
-    ]);
+    let out = merge_with_first();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("byte-order mark"));
     assert!(!a.path().join("m.csv").exists(), "nothing written");
