@@ -22,6 +22,11 @@ pub const MASS: (f64, f64) = (1e-9, 1e9);
 pub const INERTIA_RATIO: (f64, f64) = (1e-6, 1e6);
 /// Lengths of the shape and of positions (m): the contact geometry is computed to 1e-12 m in f64.
 pub const SIZE: (f64, f64) = (1e-4, 1e4);
+/// Thinnest shape, as its smallest width over its largest extent: a polygon's narrowest width (over its edges,
+/// the farthest vertex from each edge's line), a dome's height over its half width. Below 1e-6 an engine's f32
+/// build (7 digits) holds the shape as a line, and a 1e-15-thin sliver has no contact normal at all; the stress
+/// run's flat dome (1e-4) is well above it.
+pub const MIN_THICKNESS: f64 = 1e-6;
 /// Largest coordinate of a position or line point (m).
 pub const MAX_COORDINATE: f64 = 1e6;
 /// Largest speed (m/s).

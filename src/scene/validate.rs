@@ -114,6 +114,18 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             if !finite_positive(*half_width) {
                 return invalid("body.shape.half_width", "a positive half width", half_width.to_string());
             }
+            let height = p1 * half_width * half_width;
+            if !(height >= limits::MIN_THICKNESS * half_width) {
+                return invalid(
+                    "body.shape.p1",
+                    &format!(
+                        "a dome at least {:e} of its half width high (p1 half_width >= {:e})",
+                        limits::MIN_THICKNESS,
+                        limits::MIN_THICKNESS
+                    ),
+                    format!("{p1} (a dome {height:e} m high over {half_width} m)"),
+                );
+            }
             // The body frame's origin is the centre of mass: below the apex (height p2), and not absurdly far
             // from the dome (the paper's fitted reading puts it 0.09 m below the chord: a damper's body extends
             // below its contact profile).
@@ -160,6 +172,22 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
                     "body.shape.points",
                     "a strictly convex polygon (no reflex or collinear vertex, no self-intersection)",
                     format!("{points:?}"),
+                );
+            }
+            // Thick enough to be a body: the narrowest width against the largest extent.
+            let width = (0..v.len())
+                .map(|i| {
+                    let (a, b) = (v[i], v[(i + 1) % v.len()]);
+                    let along = (b - a).normalize();
+                    v.iter().map(|p| along.perp(&(p - a)).abs()).fold(0.0, f64::max)
+                })
+                .fold(f64::INFINITY, f64::min);
+            let extent = v.iter().flat_map(|p| v.iter().map(move |q| (p - q).norm())).fold(0.0, f64::max);
+            if !(width >= limits::MIN_THICKNESS * extent) {
+                return invalid(
+                    "body.shape.points",
+                    &format!("a polygon at least {:e} of its extent thick", limits::MIN_THICKNESS),
+                    format!("{width:e} m thick across {extent:e} m"),
                 );
             }
             // The body frame's origin is the centre of mass: inside the polygon (or on its boundary).

@@ -110,6 +110,15 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
             "obstacles[0].name",
             "control characters",
         ),
+        (
+            "a 1e-15-thin sliver",
+            r(
+                r#"{ kind = "parabola", p1 = 2.0, p2 = 2.0, half_width = 1.0 }"#,
+                r#"{ kind = "polygon", points = [[-1.0, 0.0], [1.0, 0.0], [1.0, 1e-15], [-1.0, 1e-15]] }"#,
+            ),
+            "body.shape.points",
+            "thick",
+        ),
         ("an absurd angle", r("angle = 0.0", "angle = 1e300"), "body.angle", "[-1000, 1000] rad"),
         (
             "a damping ratio beyond any soft contact",
