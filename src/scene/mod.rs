@@ -142,8 +142,8 @@ impl Scene {
 
     /// Parses and validates scene text, returning every error found (at least one on failure): a syntax error
     /// alone; else every structural error (unknown, missing or mistyped fields, static ranges: see
-    /// [`schema`]); else every field outside its static range and the first error of the checks that depend on
-    /// other fields.
+    /// [`schema`]); else every field outside its static range; else the first error of each section's checks
+    /// that depend on other fields.
     pub fn check(text: &str, path: &Path) -> Result<Scene, Vec<SceneError>> {
         let err = |field, expected, found, span| SceneError::at(path, text, (field, expected, found), span);
         let de = toml::Deserializer::parse(text)

@@ -21,7 +21,7 @@ fn finite_positive(v: f64) -> bool {
 }
 
 /// Validates a parsed scene file (`text` and `path` are kept in the scene and name it in errors): every field
-/// outside its static range, or else the first error of the checks that depend on other fields.
+/// outside its static range, or else the first error of each section's checks that depend on other fields.
 pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Result<Scene, Vec<SceneError>> {
     let error = |(field, expected, found): Violation| SceneError {
         file: path.to_path_buf(),
@@ -34,17 +34,25 @@ pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Re
     if !out_of_range.is_empty() {
         return Err(out_of_range.into_iter().map(error).collect());
     }
-    let checked = (|| {
-        name_duration_gravity(&raw)?;
-        let (body, initial) = body(&raw)?;
-        let obstacles = obstacles(&raw, &body, &initial)?;
-        let contact = contact_law(&raw)?;
-        let analytic = analytic_settings(&raw)?;
-        log_settings(&raw)?;
-        engine_settings(&raw)?;
-        Ok((body, initial, obstacles, contact, analytic))
-    })();
-    let (body, initial, obstacles, contact, analytic) = checked.map_err(|v| vec![error(v)])?;
+    // Each section on its own, so that a file with errors in several gets them all (the first of each; the
+    // obstacles need a valid body, whose check also holds the work limits).
+    let general = name_duration_gravity(&raw);
+    let body = body(&raw);
+    let obstacles = body.as_ref().ok().map(|(b, s)| obstacles(&raw, b, s));
+    let (contact, analytic) = (contact_law(&raw), analytic_settings(&raw));
+    let (log, engine) = (log_settings(&raw), engine_settings(&raw));
+    let errors: Vec<SceneError> =
+        [general.err(), body.as_ref().err().cloned(), obstacles.as_ref().and_then(|o| o.as_ref().err().cloned())]
+            .into_iter()
+            .chain([contact.as_ref().err().cloned(), analytic.as_ref().err().cloned(), log.err(), engine.err()])
+            .flatten()
+            .map(error)
+            .collect();
+    let (Ok((body, initial)), Some(Ok(obstacles)), Ok(contact), Ok(analytic), true) =
+        (body, obstacles, contact, analytic, errors.is_empty())
+    else {
+        return Err(errors);
+    };
     Ok(Scene {
         name: raw.name.clone(),
         description: raw.description.clone(),

@@ -197,6 +197,16 @@ fn validate_reports_every_error_of_a_file_with_its_place() {
     assert_eq!(v[0]["ok"], false);
     assert_eq!(v[0]["errors"].as_array().unwrap().len(), 7);
     assert_eq!((v[0]["errors"][0]["line"].as_u64(), v[0]["errors"][0]["field"].as_str()), (Some(4), Some("body.mass")));
+    // Checks across fields: the first of each section (here the contact law and the engine's step count).
+    let base = std::fs::read_to_string(root().join("reference/scenes/disk-oblique-slip.toml")).unwrap();
+    assert!(base.contains("mu = 0.1\n"));
+    let two = dir.path().join("two.toml");
+    std::fs::write(&two, base.replacen("mu = 0.1\n", "", 1) + "\n[engine]\ndt = 0.1\n").unwrap();
+    let out = xcheck(&["validate", two.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text.contains("field `engine.dt`") && text.contains("field `contact.mu`"), "{text}");
+    assert!(text.contains("1 scene file: 1 with 2 errors"), "{text}");
     // The reference folder (the default) is valid.
     let out = xcheck(&["validate"]);
     assert_eq!(out.status.code(), Some(0));
