@@ -262,6 +262,21 @@ fn shape(instance: &Value, path: &[Segment], out: &mut Vec<StructuralError>, spa
     }
 }
 
+/// The byte span of field `field` (as errors name it: `obstacles[1].motion.frequency`) in scene text `text`: where
+/// it is written, or else where the nearest table around it is (a missing field is missing from its table).
+pub fn field_span(text: &str, field: &str) -> Option<Range<usize>> {
+    let mut path = Vec::new();
+    for part in field.split('.') {
+        let (key, indices) = part.split_once('[').map_or((part, ""), |(k, rest)| (k, rest));
+        path.push(Segment::Key(key.to_string()));
+        for i in indices.split('[').filter(|s| !s.is_empty()) {
+            path.push(Segment::Index(i.trim_end_matches(']').parse().ok()?));
+        }
+    }
+    let doc = toml_edit::Document::parse(text).ok()?;
+    (1..=path.len()).rev().find_map(|n| span_of(doc.as_table(), &path[..n], n < path.len()))
+}
+
 /// The byte span of the value (or, with `key`, the key) at `path` in a parsed document.
 fn span_of(root: &toml_edit::Table, path: &[Segment], key: bool) -> Option<Range<usize>> {
     use toml_edit::{Item, Value as T};

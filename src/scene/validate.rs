@@ -23,12 +23,10 @@ fn finite_positive(v: f64) -> bool {
 /// Validates a parsed scene file (`text` and `path` are kept in the scene and name it in errors): every field
 /// outside its static range, or else the first error of each section's checks that depend on other fields.
 pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Result<Scene, Vec<SceneError>> {
-    let error = |(field, expected, found): Violation| SceneError {
-        file: path.to_path_buf(),
-        field,
-        expected,
-        found,
-        location: None,
+    // At the field's place in the file where it is written (a default is written nowhere).
+    let error = |v: Violation| {
+        let span = super::structure::field_span(text, &v.0);
+        SceneError::at(path, text, v, span)
     };
     let out_of_range = limits::check_fields(&raw);
     if !out_of_range.is_empty() {
@@ -41,13 +39,15 @@ pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Re
     let obstacles = body.as_ref().ok().map(|(b, s)| obstacles(&raw, b, s));
     let (contact, analytic) = (contact_law(&raw), analytic_settings(&raw));
     let (log, engine) = (log_settings(&raw), engine_settings(&raw));
-    let errors: Vec<SceneError> =
+    let mut errors: Vec<SceneError> =
         [general.err(), body.as_ref().err().cloned(), obstacles.as_ref().and_then(|o| o.as_ref().err().cloned())]
             .into_iter()
             .chain([contact.as_ref().err().cloned(), analytic.as_ref().err().cloned(), log.err(), engine.err()])
             .flatten()
             .map(error)
             .collect();
+    // In the order of the file.
+    errors.sort_by_key(|e| e.location.unwrap_or((usize::MAX, 0)));
     let (Ok((body, initial)), Some(Ok(obstacles)), Ok(contact), Ok(analytic), true) =
         (body, obstacles, contact, analytic, errors.is_empty())
     else {

@@ -207,6 +207,9 @@ fn validate_reports_every_error_of_a_file_with_its_place() {
     assert_eq!(out.status.code(), Some(2));
     assert!(text.contains("field `engine.dt`") && text.contains("field `contact.mu`"), "{text}");
     assert!(text.contains("1 scene file: 1 with 2 errors"), "{text}");
+    // Each at its place: the step where it is written, the missing coefficient at its table.
+    let errors = Scene::check(&std::fs::read_to_string(&two).unwrap(), &two).unwrap_err();
+    assert!(errors.iter().all(|e| e.location.is_some()), "{errors:?}");
     // The reference folder (the default) is valid.
     let out = xcheck(&["validate"]);
     assert_eq!(out.status.code(), Some(0));
