@@ -182,12 +182,6 @@ impl Scene {
                         ),
                         None => (msg.clone(), String::new()),
                     };
-                    // The shape is an internally tagged enum: serde buffers it and reports its errors at the
-                    // shape; the field inside is found by reading each of its fields on its own.
-                    let field = match field.as_str() {
-                        "body.shape" => shape_field(text).unwrap_or(field),
-                        _ => field,
-                    };
                     (if field.is_empty() { "(top level)".into() } else { field }, split)
                 }
             };
@@ -211,29 +205,6 @@ impl Scene {
         use sha2::{Digest, Sha256};
         Sha256::digest(self.source_text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect()
     }
-}
-
-/// The first field of the body's shape table that does not read as its kind of value (`body.shape.points[1][1]`),
-/// if one can be named.
-fn shape_field(text: &str) -> Option<String> {
-    fn first_error<T: serde::de::DeserializeOwned>(v: &toml::Value) -> Option<String> {
-        serde_path_to_error::deserialize::<_, T>(v.clone()).err().map(|e| match e.path().to_string() {
-            p if p == "." => String::new(),
-            p if p.starts_with('[') => p,
-            p => format!(".{p}"),
-        })
-    }
-    let doc: toml::Table = text.parse().ok()?;
-    let shape = doc.get("body")?.get("shape")?.as_table()?;
-    shape.iter().find_map(|(key, value)| {
-        let inner = match key.as_str() {
-            "kind" => None,
-            "points" => first_error::<Vec<file::Pair>>(value),
-            "half_extents" => first_error::<file::Pair>(value),
-            _ => first_error::<f64>(value),
-        };
-        inner.map(|p| format!("body.shape.{key}{p}"))
-    })
 }
 
 /// Line and column (1-based) of a byte span's start.

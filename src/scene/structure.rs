@@ -114,6 +114,10 @@ pub fn nearest<'a>(typo: &str, known: impl Iterator<Item = &'a str>) -> Option<&
 /// Every structural error of `text` (valid TOML, read as `table`), in the order of the file.
 pub fn errors(text: &str, table: &toml::Table) -> Vec<StructuralError> {
     let instance = serde_json::to_value(table).unwrap_or(Value::Null);
+    // A valid scene (every run's) needs no spans: the second parse, for them, only on an error.
+    if validator().is_valid(&instance) {
+        return Vec::new();
+    }
     let doc = toml_edit::Document::parse(text).ok();
     let spans = |path: &[Segment], key: bool| doc.as_ref().and_then(|d| span_of(d.as_table(), path, key));
     let mut out = Vec::new();
