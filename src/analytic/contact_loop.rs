@@ -85,7 +85,7 @@ impl EventLoop<'_> {
         })?;
         let pairs: Vec<ClosedState> = self.closed.iter().copied().zip(states).collect();
         for (li, line) in sc.obstacles.iter().enumerate() {
-            match persistent::obstacle_mode(&pairs, li) {
+            match persistent::obstacle_mode(&pairs, li, sc.contact.mu == 0.0) {
                 Some(mode) => self.history.enter(self.t, &line.name, li, mode),
                 None => self.history.leave(self.t, &line.name, li),
             }

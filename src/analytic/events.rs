@@ -171,8 +171,12 @@ pub fn feature_root(
     horizon: f64,
     anchored: bool,
 ) -> Result<Option<f64>, f64> {
-    if f == Feature::Rim && !line.is_moving() {
-        return Ok(rim_root(shape, line, start, gravity, horizon, anchored));
+    // Against a fixed line a disk's rim, and any vertex of a body that does not turn, moves on a parabola: its
+    // gap is exactly quadratic in time, so its root is closed-form (and, from an anchored impact, exactly
+    // `-2 g' / (n . gravity)`: the bounce is symmetric to the last float).
+    let translating_vertex = matches!(f, Feature::Vertex(_)) && start.omega == 0.0;
+    if (f == Feature::Rim || translating_vertex) && !line.is_moving() {
+        return Ok(parabola_root(shape, f, line, start, gravity, horizon, anchored));
     }
     let kappa = curvature_bound(shape, f, line, start, gravity);
     let gap_at = |tau: f64| feature_gap_at(shape, f, &ballistic(start, gravity, tau), line, t0 + tau);
@@ -262,19 +266,60 @@ fn refine(
             lo = mid;
         }
     }
-    Some(lo)
+    Some(polish(&gap_lo, lo, hi))
 }
 
-/// Closed-form first contact of a disk: `g(t) = g0 + g0' t + (n . gravity) t^2 / 2` exactly.
-fn rim_root(
+/// Narrows a bracket `[lo, hi]` of a crossing (gap `>= 0` at `lo`, `< 0` at `hi`) towards adjacent floats by
+/// the Illinois variant of regula falsi, keeping the safe end. An absolute [`TIME_TOL`] is not enough for slow
+/// approaches: the approach speed is off by `|g| dt` for a time `dt` off, so a bounce at 2e-6 m/s located to
+/// 1e-13 s has its impulse off by 5e-7 relative (box-flat-landing's late bounces were 1e-9 to 1.3e-8 off); `tau`
+/// counts from the search's start, so it resolves such a root to far below 1e-13 s.
+fn polish(gap: &impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    let (mut g_lo, mut g_hi) = (gap(lo), gap(hi));
+    if !(g_lo >= 0.0 && g_hi < 0.0) {
+        return lo;
+    }
+    // The side kept twice in a row has its value halved (Illinois), so the bracket shrinks from both ends.
+    let mut kept = 0i8;
+    for _ in 0..60 {
+        if g_lo == 0.0 {
+            break;
+        }
+        let t = lo + (hi - lo) * (g_lo / (g_lo - g_hi));
+        let t = if t > lo && t < hi { t } else { 0.5 * (lo + hi) };
+        if t <= lo || t >= hi {
+            break;
+        }
+        let g = gap(t);
+        if g >= 0.0 {
+            (lo, g_lo) = (t, g);
+            if kept == 1 {
+                g_hi *= 0.5;
+            }
+            kept = 1;
+        } else {
+            (hi, g_hi) = (t, g);
+            if kept == -1 {
+                g_lo *= 0.5;
+            }
+            kept = -1;
+        }
+    }
+    lo
+}
+
+/// Closed-form first contact of a feature whose gap to a fixed line is `g(t) = g0 + g0' t + (n . gravity) t^2 / 2`
+/// exactly: a disk's rim, or a vertex of a body that does not turn.
+fn parabola_root(
     shape: &Shape,
+    f: Feature,
     line: &Line,
     start: &BodyState,
     gravity: &Vector2<f64>,
     horizon: f64,
     anchored: bool,
 ) -> Option<f64> {
-    let fg = crate::geometry::proximity::feature_gap(shape, Feature::Rim, start, line)?;
+    let fg = crate::geometry::proximity::feature_gap(shape, f, start, line)?;
     let g0 = if anchored { 0.0 } else { fg.gap.max(0.0) };
     let (r, a) = (fg.rate, line.normal.dot(gravity));
     let tau = if g0 == 0.0 {

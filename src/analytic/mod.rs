@@ -493,10 +493,15 @@ impl<'a> EventLoop<'a> {
             last_impact: self.t,
             ratio,
             detail: format!(
-                "post-impact normal velocity {g_ne:.3e} m/s < zeno_speed {:.1e} m/s after {} impacts on it; \
-                 persistent contact follows",
+                "post-impact normal velocity {g_ne:.3e} m/s < zeno_speed {:.1e} m/s after {} impacts on it; the \
+                 exact run ends here: {}",
                 sc.analytic.zeno_speed,
-                times.len()
+                times.len(),
+                if sc.analytic.persistent_contact {
+                    "persistent contact needs closed-form flight (analytic.flight)"
+                } else {
+                    "persistent contact is off (analytic.persistent_contact = false)"
+                }
             ),
         })
     }

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::scene::Scene;
 use crate::trace::contact::interpolate;
-use crate::trace::{ContactHistory, ContactTransition, TransitionKind};
+use crate::trace::{ContactHistory, ContactMode, ContactTransition, TransitionKind};
 
 /// One obstacle's persistent contact on both sides (`[reference, engine]`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -18,6 +18,9 @@ pub struct ObstacleContactComparison {
     pub time_sticking: [f64; 2],
     /// Time sliding over the run, `[reference, engine]` (s).
     pub time_sliding: [f64; 2],
+    /// Time in frictionless contact over the run (neither sticking nor sliding), `[reference, engine]` (s).
+    #[serde(default)]
+    pub time_frictionless: [f64; 2],
     /// Friction work in persistent contact over the run, `[reference, engine]` (J, <= 0 up to round-off).
     pub friction_work: [f64; 2],
     /// RMS of the reference normal force over the engine's contact samples (N).
@@ -60,6 +63,9 @@ pub struct ContactComparison {
     pub sticking_time_error_max: f64,
     /// Largest difference of time sliding over the obstacles (s).
     pub sliding_time_error_max: f64,
+    /// Largest difference of time in frictionless contact over the obstacles (s).
+    #[serde(default)]
+    pub frictionless_time_error_max: f64,
     /// Total friction work of the reference (J).
     pub friction_work_reference: f64,
     /// Total friction work of the engine (J).
@@ -132,9 +138,11 @@ pub fn compare(scene: &Scene, reference: &ContactHistory, engine: &ContactHistor
         let both = |f: &dyn Fn(&ContactHistory) -> f64| [f(reference), f(engine)];
         let o = ObstacleContactComparison {
             obstacle: line.name.clone(),
-            time_in_contact: both(&|h| h.time_in(i, |_| true)),
-            time_sticking: both(&|h| h.time_sticking(i)),
-            time_sliding: both(&|h| h.time_sliding(i)),
+            // Up to the horizon: the reference has nothing after it to compare with.
+            time_in_contact: both(&|h| h.time_in_until(i, horizon, |_| true)),
+            time_sticking: both(&|h| h.time_in_until(i, horizon, |m| m == ContactMode::Stick)),
+            time_sliding: both(&|h| h.time_in_until(i, horizon, ContactMode::is_slip)),
+            time_frictionless: both(&|h| h.time_in_until(i, horizon, |m| m == ContactMode::Frictionless)),
             friction_work: both(&|h| h.friction_work.get(i).copied().unwrap_or(0.0)),
             normal_force_rms: rms(sum_ref),
             normal_force_rms_error: rms(sum_err),
@@ -142,6 +150,8 @@ pub fn compare(scene: &Scene, reference: &ContactHistory, engine: &ContactHistor
         };
         out.sticking_time_error_max = out.sticking_time_error_max.max((o.time_sticking[1] - o.time_sticking[0]).abs());
         out.sliding_time_error_max = out.sliding_time_error_max.max((o.time_sliding[1] - o.time_sliding[0]).abs());
+        let frictionless = (o.time_frictionless[1] - o.time_frictionless[0]).abs();
+        out.frictionless_time_error_max = out.frictionless_time_error_max.max(frictionless);
         if o.normal_force_rms > 0.0 {
             out.normal_force_rel_rms_error =
                 out.normal_force_rel_rms_error.max(o.normal_force_rms_error / o.normal_force_rms);

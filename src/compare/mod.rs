@@ -85,6 +85,24 @@ pub struct Comparison {
     pub reference_on_engine_grid: Vec<crate::trace::StateSample>,
 }
 
+impl Comparison {
+    /// The share of the scene beyond the comparison's horizon, in [0, 1]: `1 - horizon / duration` when the
+    /// reference ended before the scene did (nothing after its end can be compared), 0 when it reached the
+    /// scene's end (to 1e-12 of the duration: the event loop's own end time).
+    pub fn uncovered(&self) -> f64 {
+        let duration = self.completion.duration;
+        if !(duration > 0.0) {
+            return 0.0;
+        }
+        let share = ((duration - self.horizon) / duration).clamp(0.0, 1.0);
+        if share <= 1e-12 {
+            0.0
+        } else {
+            share
+        }
+    }
+}
+
 /// Below this approach speed an "impact" is a touch that starts persistent contact (a body set down on a line,
 /// a resting contact taking part in another contact's impact): the engine's `stick_speed`, at least the
 /// analytic side's `zeno_speed`. Touches are not paired; persistent contact is compared instead.

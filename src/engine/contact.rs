@@ -80,6 +80,7 @@ pub struct ContactTracker<'a> {
     lines: &'a [Line],
     dt: f64,
     stick_speed: f64,
+    frictionless: bool,
     max_steps: usize,
     record_samples: bool,
     tracks: Vec<Track>,
@@ -89,7 +90,15 @@ pub struct ContactTracker<'a> {
 impl<'a> ContactTracker<'a> {
     /// A tracker for `lines`, with the engine's step `dt`, the stick threshold `stick_speed` (m/s) and the
     /// persistence threshold `max_steps` (steps); samples are kept only with `record_samples`.
-    pub fn new(lines: &'a [Line], dt: f64, stick_speed: f64, max_steps: usize, record_samples: bool) -> Self {
+    /// `frictionless`: the engine is given `mu = 0`, so a closed contact is [`ContactMode::Frictionless`] (it
+    /// neither sticks nor slips).
+    pub fn new(
+        lines: &'a [Line],
+        dt: f64,
+        (stick_speed, frictionless): (f64, bool),
+        max_steps: usize,
+        record_samples: bool,
+    ) -> Self {
         let tracks = lines
             .iter()
             .map(|_| Track {
@@ -103,6 +112,7 @@ impl<'a> ContactTracker<'a> {
             lines,
             dt,
             stick_speed,
+            frictionless,
             max_steps: max_steps.max(1),
             record_samples,
             tracks,
@@ -128,7 +138,11 @@ impl<'a> ContactTracker<'a> {
             return;
         }
         let slip = c.weighted_slip / c.impulse;
-        let mode = if slip.abs() < self.stick_speed { ContactMode::Stick } else { ContactMode::slip(slip) };
+        let mode = match () {
+            _ if self.frictionless => ContactMode::Frictionless,
+            _ if slip.abs() < self.stick_speed => ContactMode::Stick,
+            _ => ContactMode::slip(slip),
+        };
         let step = Step {
             t0,
             t1,
@@ -219,7 +233,7 @@ mod tests {
     fn short_windows_are_impacts_and_long_ones_start_at_their_first_step() {
         let lines = lines();
         let dt = 0.5;
-        let mut tr = ContactTracker::new(&lines, dt, 1e-3, 3, true);
+        let mut tr = ContactTracker::new(&lines, dt, (1e-3, false), 3, true);
         let t = |k: usize| k as f64 * dt;
         // Obstacle 0: a 2-step window (an impact), a gap, then 5 steps: slip, slip, stick, stick, stick.
         // Obstacle 1: 3 steps of stick from step 1 on, becoming persistent at step 3, before obstacle 0's.

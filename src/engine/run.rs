@@ -103,8 +103,13 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         mu,
         max_steps: scene.engine.max_impact_steps,
     });
-    let mut tracker =
-        ContactTracker::new(lines, dt, scene.engine.stick_speed, scene.engine.max_impact_steps, options.record_samples);
+    let mut tracker = ContactTracker::new(
+        lines,
+        dt,
+        (scene.engine.stick_speed, mu == 0.0),
+        scene.engine.max_impact_steps,
+        options.record_samples,
+    );
     // Each line where it is at the start and at the end of the current step.
     let moving: Vec<usize> = (0..lines.len()).filter(|&i| lines[i].is_moving()).collect();
     let mut line_pre: Vec<Line> = lines.iter().map(|l| l.at(0.0)).collect();

@@ -1,13 +1,15 @@
 //! Files: inputs read as regular files of bounded size, every output written atomically (to a temporary file
 //! beside it, then renamed), output paths checked against the inputs before anything is written, and the
-//! clean-up of an interrupted run's temporary files. Imports nothing of the crate.
+//! clean-up of an interrupted run's temporary files, JSON without negative zeros. Imports nothing of the crate.
 
 mod atomic;
 mod input;
+mod json;
 mod output;
 
 pub use atomic::{write_atomic, AtomicFile, ReproducibleOutputs};
 pub use input::{read_text, MAX_SCENE_BYTES, MAX_TABLE_BYTES};
+pub use json::{to_json, to_json_pretty};
 pub use output::{check_confined, check_output};
 
 use std::path::Path;

@@ -20,7 +20,8 @@ pub struct Accepted {
     pub removed: Vec<RecordKey>,
     /// Records re-measured at the value they already had.
     pub unchanged: usize,
-    /// Engine runs that did not cover their scene: nothing of them is accepted (their records stay as they were).
+    /// Runs that did not cover their scene (the engine stopped, was not run, or the exact reference ended early):
+    /// their coverage is a failure, never a record (an engine that stopped has nothing else accepted either).
     pub not_run: Vec<RecordKey>,
 }
 
@@ -87,8 +88,12 @@ pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Res
     let mut out = Accepted::default();
     for v in verdicts {
         let key = RecordKey::new(v.engine, &v.scene, v.metric);
-        if v.status == Status::EngineFailed {
+        if matches!(v.status, Status::EngineFailed | Status::NotCompared) {
             out.not_run.push(key);
+            continue;
+        }
+        if v.metric.is_coverage() {
+            // A complete run and a complete comparison: nothing to record, nothing recordable.
             continue;
         }
         let name = v.metric.name();
@@ -166,6 +171,7 @@ mod tests {
             band: None,
             finding: None,
             status: Status::Agrees,
+            uncovered: None,
         }
     }
 

@@ -88,9 +88,10 @@ impl Agreement {
             })
         };
         let check = |m: Metric, b: &Bound, at: &str| {
-            if m == Metric::EngineRun && b.bound != 0.0 {
+            if m.is_coverage() && b.bound != 0.0 {
                 return Err(err(format!(
-                    "`{at}.bound` = {}: expected 0 (a run that did not cover the scene has compared nothing)",
+                    "`{at}.bound` = {}: expected 0 (a run or a reference that did not cover the scene has compared \
+                     nothing after its end)",
                     b.bound
                 )));
             }

@@ -126,10 +126,10 @@ impl Deviations {
                     let m = key.parse::<Metric>().map_err(|_| {
                         err(format!("`{at}`: not a metric; expected one of {}", Metric::NAMES.join(", ")))
                     })?;
-                    if m == Metric::EngineRun {
+                    if m.is_coverage() {
                         return Err(err(format!(
-                            "`{at}`: an engine that did not simulate the scene is a failure, not a deviation to \
-                             record"
+                            "`{at}`: a scene that was not simulated or not compared is a failure, not a deviation \
+                             to record"
                         )));
                     }
                     let [lo, hi] = r.band;

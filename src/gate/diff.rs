@@ -78,27 +78,57 @@ pub struct Diff {
     pub only_before: Vec<String>,
     /// Scenes in the `after` set only.
     pub only_after: Vec<String>,
+    /// Engine runs `(engine, scene)` of scenes in both sets that only the `before` set has: an engine that
+    /// disappeared (the `after` run left it out, or it no longer ran the scene). With [`diff_engines`], the
+    /// `before` engine's runs that the `after` engine lacks.
+    pub runs_only_before: Vec<(EngineId, String)>,
+    /// Engine runs of scenes in both sets that only the `after` set has (with [`diff_engines`]: named by the
+    /// `after` engine).
+    pub runs_only_after: Vec<(EngineId, String)>,
     /// (engine, scene, metric) triples compared.
     pub compared: usize,
 }
 
 /// Compares two result sets, each engine with itself.
 pub fn diff(before: &ResultSet, after: &ResultSet) -> Diff {
-    compare(before, after, |k| Some(k.clone()))
+    compare(before, after, |k| Some(k.clone()), None)
 }
 
 /// Compares engine `b` of the `before` set with engine `a` of the `after` set (two engines of one run: give the
 /// same folder twice), scene by scene and metric by metric.
 pub fn diff_engines(before: &ResultSet, b: EngineId, after: &ResultSet, a: EngineId) -> Diff {
-    compare(before, after, |k| (k.engine == b).then(|| RecordKey { engine: a, ..k.clone() }))
+    compare(before, after, |k| (k.engine == b).then(|| RecordKey { engine: a, ..k.clone() }), Some(a))
 }
 
 /// Compares each verdict of `before` with the one of `after` that `counterpart` names.
-fn compare(before: &ResultSet, after: &ResultSet, counterpart: impl Fn(&RecordKey) -> Option<RecordKey>) -> Diff {
+/// `after_engine`: with two engines compared, the `after` engine (its other engines are nobody's counterpart).
+fn compare(
+    before: &ResultSet,
+    after: &ResultSet,
+    counterpart: impl Fn(&RecordKey) -> Option<RecordKey>,
+    after_engine: Option<EngineId>,
+) -> Diff {
     let mut d =
         Diff { before: before.path.display().to_string(), after: after.path.display().to_string(), ..Diff::default() };
     d.only_before = before.scenes.iter().filter(|s| !after.scenes.contains(s)).cloned().collect();
     d.only_after = after.scenes.iter().filter(|s| !before.scenes.contains(s)).cloned().collect();
+    // Engine runs of the scenes both sets have, each named as the `after` set names its engines.
+    let runs = |set: &ResultSet, map: &dyn Fn(&RecordKey) -> Option<RecordKey>| -> Vec<(EngineId, String)> {
+        let mut r: Vec<(EngineId, String)> = set
+            .verdicts
+            .keys()
+            .filter(|k| before.scenes.contains(&k.scene) && after.scenes.contains(&k.scene))
+            .filter_map(map)
+            .map(|k| (k.engine, k.scene))
+            .collect();
+        r.sort();
+        r.dedup();
+        r
+    };
+    let runs_before = runs(before, &counterpart);
+    let runs_after = runs(after, &|k| after_engine.is_none_or(|e| e == k.engine).then(|| k.clone()));
+    d.runs_only_before = runs_before.iter().filter(|r| !runs_after.contains(r)).cloned().collect();
+    d.runs_only_after = runs_after.iter().filter(|r| !runs_before.contains(r)).cloned().collect();
     for (key, b) in &before.verdicts {
         let Some(other) = counterpart(key) else { continue };
         let Some(a) = after.verdicts.get(&other) else { continue };
@@ -126,6 +156,12 @@ impl Diff {
     pub fn only_in(&self) -> impl Iterator<Item = (&str, &str)> {
         let before = self.only_before.iter().map(|s| (s.as_str(), self.before.as_str()));
         before.chain(self.only_after.iter().map(|s| (s.as_str(), self.after.as_str())))
+    }
+
+    /// Engine runs in one set only, with the set's path: `(engine, scene, set)`.
+    pub fn runs_only_in(&self) -> impl Iterator<Item = (crate::model::EngineId, &str, &str)> {
+        let before = self.runs_only_before.iter().map(|(e, s)| (*e, s.as_str(), self.before.as_str()));
+        before.chain(self.runs_only_after.iter().map(|(e, s)| (*e, s.as_str(), self.after.as_str())))
     }
 
     /// Verdicts that changed.

@@ -49,6 +49,11 @@ metrics! {
     /// The share of the scene the engine did not simulate (no step, an early stop, a non-finite state): 0 for a
     /// complete run. A run that did not cover the scene fails the gate whatever the other metrics say.
     EngineRun = "engine_run", "share of the scene not simulated", Relative, 0;
+    /// The share of the scene the comparison does not cover: `1 - horizon / duration`, where the exact
+    /// reference ended before the scene did (an impact limit, an accumulation without persistent contact, a
+    /// budget), or 1 for an engine that was asked for and did not run the scene. A scene that was not compared
+    /// fails the gate whatever its other metrics say: an engine cannot agree on what nobody looked at.
+    NotCompared = "not_compared", "share of the scene not compared", Relative, 0;
     /// `|t_engine - t_reference|` of paired impacts, in steps.
     ImpactTime = "impact_time", "impact time", Steps, 15;
     /// `|Lambda_N error| / Lambda_N,ref` of paired impacts.
@@ -77,6 +82,9 @@ metrics! {
     StickingTime = "sticking_time", "time sticking", Steps, 9;
     /// Largest difference of the time spent sliding on an obstacle, in steps.
     SlidingTime = "sliding_time", "time sliding", Steps, 10;
+    /// Largest difference of the time spent in frictionless contact on an obstacle (which neither sticks nor
+    /// slides), in steps.
+    ContactTime = "contact_time", "time in frictionless contact", Steps, 9;
     /// Largest `|t_engine - t_reference|` of paired stick/slip/open/close transitions, in steps.
     TransitionTime = "transition_time", "stick/slip transition times", Steps, 16;
     /// Reference contact transitions the engine does not have.
@@ -132,6 +140,13 @@ impl Unit {
 }
 
 impl Metric {
+    /// Whether the metric says how much of the scene was compared ([`Metric::EngineRun`],
+    /// [`Metric::NotCompared`]) rather than how well: its bound is fixed at 0, its failure is never a deviation
+    /// to record, and `--accept` skips it.
+    pub fn is_coverage(self) -> bool {
+        matches!(self, Metric::EngineRun | Metric::NotCompared)
+    }
+
     /// Whether the metric is a count of events (its recorded band is in whole events).
     pub fn is_count(self) -> bool {
         self.unit() == Unit::Count
@@ -206,6 +221,7 @@ pub fn measure(c: &Comparison, scope: ImpactScope) -> Vec<(Metric, Measurement)>
         .map(|m| {
             let v = match m {
                 Metric::EngineRun => magnitude(c.completion.shortfall(), c.completion.t_end),
+                Metric::NotCompared => magnitude(c.uncovered(), c.horizon),
                 Metric::ImpactTime => magnitude(per_step(time), time),
                 Metric::LambdaNRel => signed_impulse(|p| p.errors.lambda_n_rel_error, 0),
                 Metric::LambdaHRel => signed_impulse(|p| p.errors.lambda_h_rel_error, 1),
@@ -220,6 +236,9 @@ pub fn measure(c: &Comparison, scope: ImpactScope) -> Vec<(Metric, Measurement)>
                 Metric::EnergyDrift => magnitude(per_energy(drift), drift),
                 Metric::StickingTime => magnitude(per_step(k.sticking_time_error_max), k.sticking_time_error_max),
                 Metric::SlidingTime => magnitude(per_step(k.sliding_time_error_max), k.sliding_time_error_max),
+                Metric::ContactTime => {
+                    magnitude(per_step(k.frictionless_time_error_max), k.frictionless_time_error_max)
+                }
                 Metric::TransitionTime => magnitude(per_step(k.transition_time_error_max), k.transition_time_error_max),
                 Metric::MissingTransitions => count(k.missing.len()),
                 Metric::ExtraTransitions => count(k.extra.len()),

@@ -21,7 +21,7 @@ pub use accept::{accept, Accepted};
 pub use agreement::{Agreement, GateFileError};
 pub use deviations::{Deviations, Finding, Record, RecordKey, BAND_MARGIN};
 pub use metric::{Measurement, Metric, Unit};
-pub use verdict::{evaluate, Status, Verdict};
+pub use verdict::{evaluate, Status, Uncovered, Verdict};
 
 /// The agreement and deviation files together: everything a verdict needs besides the measurement.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -38,19 +38,16 @@ impl Gate {
         Ok(Gate { agreement: Agreement::load(agreement)?, deviations: Deviations::load(deviations)? })
     }
 
-    /// Judges one engine's comparison on one scene.
-    pub fn evaluate(
-        &self,
-        engine: crate::model::EngineId,
-        scene: &str,
-        c: &crate::compare::Comparison,
-    ) -> Vec<Verdict> {
-        verdict::evaluate(engine, scene, c, &self.agreement, &self.deviations)
-    }
-
-    /// Every engine's verdicts on a run, engine by engine.
+    /// Every engine's verdicts on a run, engine by engine, then one [`Status::NotCompared`] verdict for each
+    /// engine that was asked for and that the scene leaves out: a scene is never judged on no comparison.
     pub fn judge(&self, r: &crate::sides::RunResult) -> Vec<Verdict> {
-        r.engines.iter().flat_map(|e| self.evaluate(e.engine, &r.scene.name, &e.comparison)).collect()
+        let (scene, end) = (&r.scene.name, &r.reference.termination);
+        let scene_engines = r.scene.engine.engines.as_deref().unwrap_or_default();
+        r.engines
+            .iter()
+            .flat_map(|e| verdict::evaluate(e.engine, scene, &e.comparison, end, &self.agreement, &self.deviations))
+            .chain(r.not_run.iter().map(|&e| verdict::not_run(e, scene, scene_engines, &self.agreement)))
+            .collect()
     }
 
     /// Records whose finding is not written yet.

@@ -7,6 +7,7 @@ use super::deviations::{Deviations, Record};
 use super::metric::{measure, Measurement, Metric, Unit};
 use crate::compare::Comparison;
 use crate::model::EngineId;
+use crate::trace::Termination;
 
 named_enum! {
     /// What a metric's value says about the engine, from best to worst (a scene takes the worst of its metrics).
@@ -23,6 +24,10 @@ named_enum! {
         NewDeviation = "new-deviation",
         /// Worse than its recorded band.
         Regressed = "regressed",
+        /// The scene was not compared, or not all of it: the engine was asked for and did not run it (the
+        /// scene's `[engine] engines` leaves it out), or the exact reference ended before the scene did.
+        /// Never recordable as a deviation.
+        NotCompared = "not-compared",
         /// The engine did not simulate the scene (no step, an early stop, a non-finite state): nothing was
         /// compared. Never recordable as a deviation.
         EngineFailed = "engine-failed",
@@ -33,7 +38,10 @@ impl Status {
     /// Whether this verdict fails the gate (exit 1): the engine changed, a deviation is not recorded, or the
     /// engine did not run the scene.
     pub fn fails(self) -> bool {
-        matches!(self, Status::Improved | Status::NewDeviation | Status::Regressed | Status::EngineFailed)
+        matches!(
+            self,
+            Status::Improved | Status::NewDeviation | Status::Regressed | Status::NotCompared | Status::EngineFailed
+        )
     }
 }
 
@@ -61,6 +69,29 @@ pub struct Verdict {
     pub finding: Option<String>,
     /// The verdict.
     pub status: Status,
+    /// Why the scene was not (wholly) compared: on a [`Metric::NotCompared`] verdict that is not 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncovered: Option<Uncovered>,
+}
+
+/// Why a scene was not compared, or not all of it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "why", rename_all = "kebab-case")]
+pub enum Uncovered {
+    /// The engine was asked for and did not run the scene: its `[engine] engines` names only these.
+    NotRun {
+        /// The engines the scene names.
+        scene_engines: Vec<EngineId>,
+    },
+    /// The exact reference ended before the scene did: nothing after its end is compared.
+    ReferenceEnded {
+        /// Where the reference ended (s).
+        t: f64,
+        /// The scene's duration (s).
+        duration: f64,
+        /// Why it ended there.
+        termination: Termination,
+    },
 }
 
 impl Verdict {
@@ -111,6 +142,7 @@ pub fn evaluate(
     engine: EngineId,
     scene: &str,
     c: &Comparison,
+    reference_end: &Termination,
     agreement: &Agreement,
     deviations: &Deviations,
 ) -> Vec<Verdict> {
@@ -123,7 +155,17 @@ pub fn evaluate(
             let record = deviations.record(engine, scene, metric);
             // A metric that cannot be measured (NaN) is as far outside as it gets.
             let v = if measured.value.is_nan() { f64::INFINITY } else { measured.value };
-            let status = if failed { Status::EngineFailed } else { judge(v, bound.bound, record) };
+            let status = match () {
+                _ if failed => Status::EngineFailed,
+                // Coverage is judged against its bound alone: no record can excuse what was not compared.
+                _ if metric.is_coverage() && v > bound.bound => Status::NotCompared,
+                _ => judge(v, bound.bound, record),
+            };
+            let uncovered = (metric == Metric::NotCompared && v > 0.0).then(|| Uncovered::ReferenceEnded {
+                t: c.horizon,
+                duration: c.completion.duration,
+                termination: reference_end.clone(),
+            });
             Verdict {
                 engine,
                 scene: scene.to_string(),
@@ -135,9 +177,29 @@ pub fn evaluate(
                 band: record.map(|r| r.band),
                 finding: record.map(|r| r.finding.clone()),
                 status,
+                uncovered,
             }
         })
         .collect()
+}
+
+/// The one verdict on an engine that was asked for and did not run the scene (its `[engine] engines` leaves it
+/// out): [`Metric::NotCompared`], the whole scene, [`Status::NotCompared`].
+pub fn not_run(engine: EngineId, scene: &str, scene_engines: &[EngineId], agreement: &Agreement) -> Verdict {
+    let bound = agreement.bound(scene, Metric::NotCompared);
+    Verdict {
+        engine,
+        scene: scene.to_string(),
+        metric: Metric::NotCompared,
+        unit: Metric::NotCompared.unit(),
+        measured: Measurement { value: 1.0, raw: 0.0, signed: None },
+        agreement: bound.bound,
+        agreement_reason: bound.reason.clone(),
+        band: None,
+        finding: None,
+        status: Status::NotCompared,
+        uncovered: Some(Uncovered::NotRun { scene_engines: scene_engines.to_vec() }),
+    }
 }
 
 #[cfg(test)]
@@ -164,7 +226,7 @@ mod tests {
             assert_eq!(got, expected);
         }
         assert!(Status::ALL.windows(2).all(|w| w[0] < w[1]), "severity order");
-        assert_eq!(Status::ALL.iter().filter(|s| s.fails()).count(), 4);
+        assert_eq!(Status::ALL.iter().filter(|s| s.fails()).count(), 5);
     }
 
     #[test]
@@ -176,9 +238,10 @@ mod tests {
         let mut scene = crate::scene::Scene::load(&root.join("reference/scenes/bouncing-disk.toml")).unwrap();
         (scene.name, scene.duration) = ("disk".into(), 2.0);
         let options = RunOptions { engines: vec![EngineId::Rapier2d], ..RunOptions::default() };
-        let c = run_scene(&scene, &options).engines.remove(0).comparison;
+        let mut r = run_scene(&scene, &options);
+        let (c, end) = (r.engines.remove(0).comparison, r.reference.termination);
         let mut agreement = Agreement::load(&root.join("reference/agreement.toml")).unwrap();
-        let plain = evaluate(EngineId::Rapier2d, "disk", &c, &agreement, &Deviations::default());
+        let plain = evaluate(EngineId::Rapier2d, "disk", &c, &end, &agreement, &Deviations::default());
         for v in &plain {
             println!("{:<20} {:>12.4e}  bound {:.4e}  {}", v.metric.name(), v.measured.value, v.agreement, v.status);
             assert_eq!(v.agreement, agreement.bound("disk", v.metric).bound, "{}: its own bound", v.metric);
@@ -203,7 +266,7 @@ mod tests {
                 band[1]
             );
             let deviations = Deviations::parse(&text, Path::new("deviations.toml")).unwrap();
-            let vs = evaluate(EngineId::Rapier2d, "disk", &c, &agreement, &deviations);
+            let vs = evaluate(EngineId::Rapier2d, "disk", &c, &end, &agreement, &deviations);
             let v = vs.iter().find(|v| v.metric == Metric::ImpactTime).unwrap();
             println!("band {band:?}: {}", v.status);
             assert_eq!((v.status, v.band, v.finding.as_deref()), (expected, Some(band), Some("f")));
@@ -212,7 +275,7 @@ mod tests {
             // Within agreement, the same record is stale: `improved`, whatever its band.
             let mut loose = agreement.clone();
             loose.default.get_mut(&Metric::ImpactTime).unwrap().bound = 2.0 * x;
-            let v = evaluate(EngineId::Rapier2d, "disk", &c, &loose, &deviations)
+            let v = evaluate(EngineId::Rapier2d, "disk", &c, &end, &loose, &deviations)
                 .into_iter()
                 .find(|v| v.metric == Metric::ImpactTime);
             assert_eq!(v.unwrap().status, Status::Improved);
@@ -229,10 +292,11 @@ mod tests {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let scene = crate::scene::Scene::load(&root.join("reference/scenes/box-slide-to-rest.toml")).unwrap();
         let options = RunOptions { engines: vec![EngineId::Rapier2d], ..RunOptions::default() };
-        let complete = run_scene(&scene, &options).engines.remove(0).comparison;
+        let mut r = run_scene(&scene, &options);
+        let (complete, end) = (r.engines.remove(0).comparison, r.reference.termination);
         let agreement = Agreement::load(&root.join("reference/agreement.toml")).unwrap();
         let none = Deviations::default();
-        let judged = evaluate(EngineId::Rapier2d, &scene.name, &complete, &agreement, &none);
+        let judged = evaluate(EngineId::Rapier2d, &scene.name, &complete, &end, &agreement, &none);
         let run = judged.iter().find(|v| v.metric == Metric::EngineRun).expect("engine_run is judged");
         println!(
             "complete run: {} steps of {}, engine_run {}",
@@ -252,7 +316,7 @@ mod tests {
         let mut no_step = complete.clone();
         (no_step.completion.steps_taken, no_step.completion.t_end) = (0, 0.0);
         for (what, c, shortfall) in [("stopped at a quarter", &stopped, 0.75), ("no step", &no_step, 1.0)] {
-            let vs = evaluate(EngineId::Rapier2d, &scene.name, c, &agreement, &recorded);
+            let vs = evaluate(EngineId::Rapier2d, &scene.name, c, &end, &agreement, &recorded);
             println!("{what}: {:?}", vs.iter().map(|v| (v.metric, v.status, v.measured.value)).collect::<Vec<_>>());
             assert_eq!(vs.len(), 1, "{what}: only the run itself is judged");
             assert_eq!((vs[0].metric, vs[0].status), (Metric::EngineRun, Status::EngineFailed), "{what}");

@@ -10,13 +10,16 @@ named_enum! {
         SlipPositive = "slip-positive",
         /// Slip against the line's direction (`gH' < 0`), `lambda_H = +mu lambda_N`.
         SlipNegative = "slip-negative",
+        /// Closed without friction (`mu = 0`): the contact carries no tangential force, so it neither sticks nor
+        /// slips, whatever its tangential velocity.
+        Frictionless = "frictionless",
     }
 }
 
 impl ContactMode {
     /// True for either slip direction.
     pub fn is_slip(self) -> bool {
-        self != ContactMode::Stick
+        matches!(self, ContactMode::SlipPositive | ContactMode::SlipNegative)
     }
 
     /// The slip mode for slip velocity `v` (`v != 0`).

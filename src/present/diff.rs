@@ -24,14 +24,28 @@ fn relative(c: &Change) -> String {
     }
 }
 
-/// The headline: what was compared and how much changed.
+/// The headline: what was compared and how much changed, and what only one set has.
 fn headline(d: &Diff) -> String {
-    format!(
+    let mut s = format!(
         "{} metrics compared, {} changed, {} verdicts changed",
         d.compared,
         d.changes.len(),
         d.verdict_changes().count()
-    )
+    );
+    let runs = d.runs_only_before.len() + d.runs_only_after.len();
+    let scenes = d.only_before.len() + d.only_after.len();
+    if scenes > 0 {
+        let _ = write!(s, "; {scenes} scene{} in one set only", if scenes == 1 { "" } else { "s" });
+    }
+    if runs > 0 {
+        let _ = write!(s, "; {runs} engine run{} in one set only (not compared)", if runs == 1 { "" } else { "s" });
+    }
+    s
+}
+
+/// An engine run that only one set has, in words.
+fn run_only(engine: crate::model::EngineId, scene: &str, set: &str) -> String {
+    format!("engine {engine} on scene {scene} only in {set}: not compared")
 }
 
 /// Terminal text: verdict changes first, then every changed value.
@@ -65,6 +79,9 @@ pub fn text(d: &Diff) -> String {
     }
     for (sc, set) in d.only_in() {
         let _ = writeln!(s, "  scene {} only in {}", printable(sc), printable(set));
+    }
+    for (e, sc, set) in d.runs_only_in() {
+        let _ = writeln!(s, "  {}", run_only(e, &printable(sc), &printable(set)));
     }
     s
 }
@@ -101,6 +118,9 @@ pub fn markdown(d: &Diff) -> String {
     for (sc, set) in d.only_in() {
         let _ = writeln!(s, "- scene {} only in `{}`", markdown_cell(sc), markdown_cell(set));
     }
+    for (e, sc, set) in d.runs_only_in() {
+        let _ = writeln!(s, "- {}", run_only(e, &markdown_cell(sc), &format!("`{}`", markdown_cell(set))));
+    }
     s
 }
 
@@ -134,6 +154,9 @@ pub fn html(d: &Diff) -> String {
     b.push_str("</table>\n");
     for (sc, set) in d.only_in() {
         let _ = writeln!(b, "<p>scene {} only in <code>{}</code></p>", esc(sc), esc(set));
+    }
+    for (e, sc, set) in d.runs_only_in() {
+        let _ = writeln!(b, "<p>{}</p>", run_only(e, &esc(sc), &format!("<code>{}</code>", esc(set))));
     }
     page("xcheck diff", &b)
 }

@@ -20,13 +20,23 @@ pub fn junit(verdicts: &[Verdict], gate: &Gate) -> String {
         }
     }
     let undocumented = gate.undocumented();
-    let failures = verdicts.iter().filter(|v| v.status.fails()).count() + undocumented.len();
+    // A gate that judged nothing has not passed: it is one failing test case, never an empty (green) file.
+    let nothing = verdicts.is_empty();
+    let failures = verdicts.iter().filter(|v| v.status.fails()).count() + undocumented.len() + usize::from(nothing);
     let mut s = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         s,
         "<testsuites name=\"xcheck\" tests=\"{}\" failures=\"{failures}\">",
-        verdicts.len() + undocumented.len()
+        verdicts.len() + undocumented.len() + usize::from(nothing)
     );
+    if nothing {
+        let _ = writeln!(
+            s,
+            "  <testsuite name=\"gate\" tests=\"1\" failures=\"1\">\n    <testcase classname=\"xcheck.gate\" \
+             name=\"judged\" time=\"0\">\n      <failure message=\"no metric was judged: no scene was compared in \
+             any engine\"/>\n    </testcase>\n  </testsuite>"
+        );
+    }
     for (engine, scene) in suites {
         let vs: Vec<&Verdict> = verdicts.iter().filter(|v| v.engine == engine && v.scene == scene).collect();
         let f = vs.iter().filter(|v| v.status.fails()).count();

@@ -32,6 +32,16 @@ pub fn sig(x: f64, digits: usize) -> String {
     }
 }
 
+/// `x` with `decimals` decimals, as in a fixed-width table column: `format!("{x:.decimals$}")`, but a value that
+/// rounds to zero prints without a sign (`-0.00004` at 4 decimals is `0.0000`, never `-0.0000`).
+pub fn fixed(x: f64, decimals: usize) -> String {
+    let s = format!("{x:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+        _ => s,
+    }
+}
+
 /// A number for people: [`sig`] with 3 digits.
 pub fn num(x: f64) -> String {
     sig(x, 3)
@@ -50,6 +60,15 @@ pub fn seconds(t: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fixed_decimals_never_print_a_negative_zero() {
+        for (x, d, want) in [(-0.0, 4, "0.0000"), (-4e-5, 4, "0.0000"), (-5e-4, 3, "-0.001"), (1.23456, 2, "1.23")] {
+            println!("fixed({x}, {d}) = {}", fixed(x, d));
+            assert_eq!(fixed(x, d), want);
+        }
+        assert_eq!(fixed(f64::NAN, 4), "NaN");
+    }
 
     #[test]
     fn numbers_print_without_negative_zero_or_noise() {

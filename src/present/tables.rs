@@ -2,7 +2,17 @@
 
 use std::fmt::Write;
 
+use super::number::fixed;
 use crate::trace::ImpactRecord;
+
+/// A table's signed column: `+` before a positive number, as `{:+}` writes it, and none before zero.
+fn signed(s: String) -> String {
+    if s.starts_with('-') || s.bytes().all(|b| b == b'0' || b == b'.') {
+        s
+    } else {
+        format!("+{s}")
+    }
+}
 
 /// Formats impacts as a fixed-width table, one row per impact.
 pub fn impact_table(impacts: &[ImpactRecord]) -> String {
@@ -12,23 +22,24 @@ pub fn impact_table(impacts: &[ImpactRecord]) -> String {
         "  {:>3} {:>12} {:<16} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>11} {:<13}",
         "#", "t [s]", "obstacle", "gNA", "gHA", "LNC", "LHC", "LNE", "LHE", "gNE", "gHE", "dT [J]", "regime"
     );
-    let opt = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.4}"));
+    let f4 = |x: f64| fixed(x, 4);
+    let opt = |v: Option<f64>| v.map_or("-".to_string(), f4);
     for (i, m) in impacts.iter().enumerate() {
         let _ = writeln!(
             s,
-            "  {:>3} {:>12.9} {:<16} {:>9.4} {:>9.4} {:>10} {:>10} {:>10} {:>10} {:>9.4} {:>9.4} {:>11.4} {:<13}{}",
+            "  {:>3} {:>12} {:<16} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9} {:>11} {:<13}{}",
             i + 1,
-            m.t,
+            fixed(m.t, 9),
             truncate(&m.obstacle, 16),
-            m.g_na,
-            m.g_ha,
+            f4(m.g_na),
+            f4(m.g_ha),
             opt(m.lambda_nc),
             opt(m.lambda_hc),
             opt(m.lambda_ne),
             opt(m.lambda_he),
-            m.g_ne,
-            m.g_he,
-            m.delta_energy,
+            f4(m.g_ne),
+            f4(m.g_he),
+            f4(m.delta_energy),
             m.regime,
             if m.notes.is_empty() { String::new() } else { format!("  ! {}", super::notes::joined(&m.notes)) }
         );
@@ -70,22 +81,23 @@ fn engine_beside_reference(r: &crate::sides::RunResult, side: &crate::sides::Eng
         "  {:>3} {:<16} {:>11} {:>11} {:>9} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8}",
         "#", "obstacle", "t ref", "t engine", "dt [ms]", "LN ref", "LN eng", "LH ref", "LH eng", "gNE ref", "gNE eng"
     );
+    let f4 = |x: f64| fixed(x, 4);
     for (k, p) in cmp.pairs.iter().enumerate() {
         let (a, e) = (&reference.impacts[p.analytic], &engine.impacts[p.engine]);
         let _ = writeln!(
             s,
-            "  {:>3} {:<16} {:>11.6} {:>11.6} {:>+9.3} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>8.4} {:>8.4}",
+            "  {:>3} {:<16} {:>11} {:>11} {:>9} {:>10} {:>10} {:>10} {:>10} {:>8} {:>8}",
             k + 1,
             truncate(&a.obstacle, 16),
-            a.t,
-            e.t,
-            1e3 * p.errors.time_error,
-            a.lambda_n,
-            e.lambda_n,
-            a.lambda_h,
-            e.lambda_h,
-            a.g_ne,
-            e.g_ne
+            fixed(a.t, 6),
+            fixed(e.t, 6),
+            signed(fixed(1e3 * p.errors.time_error, 3)),
+            f4(a.lambda_n),
+            f4(e.lambda_n),
+            f4(a.lambda_h),
+            f4(e.lambda_h),
+            f4(a.g_ne),
+            f4(e.g_ne)
         );
     }
     for m in &cmp.missing {

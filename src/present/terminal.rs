@@ -19,13 +19,14 @@ pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize
     let count = |n: usize| format!("{n:>3} impact{}", if n == 1 { " " } else { "s" });
     let mut s =
         format!("{:<name_width$}  {:<22} exact {}", printable(&r.scene.name), law, count(r.analytic.impacts.len()));
-    if r.engines.is_empty() {
+    if r.engines.is_empty() && r.not_run.is_empty() {
         s.push_str("  (exact side only)");
     }
-    // An exact run that ended before the scene did for a reason other than its physics: the comparison covers
-    // only what it resolved.
+    // An exact run that ended before the scene did (or for a reason other than its physics): the comparison
+    // covers only what it resolved.
     for run in std::iter::once(&r.analytic).chain((r.reference.law != r.analytic.law).then_some(&r.reference)) {
-        if !run.termination.is_physical_end() {
+        let early = run.termination.time() < r.scene.duration * (1.0 - 1e-12);
+        if early || !run.termination.is_physical_end() {
             let _ = write!(s, "; exact {} / {}: {}", run.law.law, run.law.friction, run.termination.describe());
         }
     }
@@ -37,11 +38,26 @@ pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize
             }
             None => "no agreement file: not judged".into(),
         };
-        let _ = write!(s, "\n    {:<9} {}  {verdict}", e.engine.name(), count(e.run.impacts.len()));
+        // Engine impacts slower than the touch speed start persistent contact and are compared as contact: a
+        // body set down on a line has no impact on either side, only the engine's touch.
+        let touch = crate::compare::touch_speed(&r.scene);
+        let touches = e.run.impacts.iter().filter(|i| i.g_na >= -touch).count();
+        let _ = write!(s, "\n    {:<9} {}", e.engine.name(), count(e.run.impacts.len() - touches));
+        if touches > 0 {
+            let _ = write!(s, " + {touches} touch{}", if touches == 1 { "" } else { "es" });
+        }
+        let _ = write!(s, "  {verdict}");
         // Why a run ended early: the engine's own stop note.
         if let Some(stop) = e.run.notes.iter().find(|n| matches!(n, crate::trace::EngineNote::Stopped { .. })) {
             let _ = write!(s, "; {stop}");
         }
+    }
+    for &e in &r.not_run {
+        let verdict = match verdicts {
+            Some(vs) => words::verdict_line(&vs.iter().filter(|v| v.engine == e).cloned().collect::<Vec<_>>()),
+            None => "not run: the scene's [engine] engines leaves it out".into(),
+        };
+        let _ = write!(s, "\n    {:<9} {:>11}  {verdict}", e.name(), "-");
     }
     s
 }
@@ -52,8 +68,10 @@ fn first_stick(h: &ContactHistory) -> Option<f64> {
     h.phases.iter().filter(|p| p.mode == ContactMode::Stick).map(|p| p.start).min_by(f64::total_cmp)
 }
 
-/// The contact summary of a scene with persistent contact (exact / each engine), or `None` without any. Without
-/// friction a closed contact neither sticks nor slides: only its time in contact is given.
+/// The contact summary of a scene with persistent contact (exact / each engine), or `None` without any. Times
+/// count the time the body is in contact with at least one obstacle (two obstacles at once count once), so no
+/// time exceeds the run's. Without friction a closed contact neither sticks nor slides: only its time in contact
+/// is given.
 pub fn contact_line(r: &RunResult) -> Option<String> {
     let exact = &r.reference.contact;
     let sides: Vec<&ContactHistory> = std::iter::once(exact).chain(r.engines.iter().map(|e| &e.run.contact)).collect();
@@ -61,22 +79,18 @@ pub fn contact_line(r: &RunResult) -> Option<String> {
         return None;
     }
     let names: Vec<&str> = std::iter::once("exact").chain(r.engines.iter().map(|e| e.engine.name())).collect();
-    let n = r.scene.obstacles.len();
-    let total = |h: &ContactHistory, f: &dyn Fn(&ContactHistory, usize) -> f64| (0..n).map(|i| f(h, i)).sum::<f64>();
     let each = |f: &dyn Fn(&ContactHistory) -> String| sides.iter().map(|h| f(h)).collect::<Vec<_>>().join(" / ");
+    let time = |filter: fn(ContactMode) -> bool| move |h: &ContactHistory| fmt_num(h.time_in_any(filter));
     let head = format!("    contact ({})", names.join(" / "));
     if r.reference.law.mu == 0.0 {
-        return Some(format!(
-            "{head}: frictionless; in contact {} s",
-            each(&|h| fmt_num(total(h, &|h, i| h.time_in(i, |_| true))))
-        ));
+        return Some(format!("{head}: frictionless; in contact {} s", each(&time(|_| true))));
     }
     let stick = |h: &ContactHistory| first_stick(h).map_or("never".to_string(), |t| format!("{} s", fmt_num(t)));
     Some(format!(
         "{head}: sticks (or rolls) from {}; sticking {} s, sliding {} s; friction work {} J",
         each(&stick),
-        each(&|h| fmt_num(total(h, &|h, i| h.time_sticking(i)))),
-        each(&|h| fmt_num(total(h, &|h, i| h.time_sliding(i)))),
+        each(&time(|m| m == ContactMode::Stick)),
+        each(&time(ContactMode::is_slip)),
         each(&|h| fmt_num(h.total_friction_work())),
     ))
 }

@@ -1,7 +1,8 @@
 //! Verdicts in words: a status, a metric's value in its unit, the largest disagreement, what to do about a
 //! failure, counts of verdicts.
 
-use crate::gate::{verdict, Metric, Status, Unit, Verdict};
+use crate::gate::{verdict, Metric, Status, Uncovered, Unit, Verdict};
+use crate::trace::Termination;
 
 use super::number::{num, pct};
 
@@ -13,6 +14,7 @@ pub fn status(s: Status) -> &'static str {
         Status::Improved => "improved",
         Status::NewDeviation => "new deviation",
         Status::Regressed => "regressed",
+        Status::NotCompared => "not compared",
         Status::EngineFailed => "engine failed",
     }
 }
@@ -36,7 +38,7 @@ pub fn css(s: Status) -> &'static str {
         Status::Agrees => "agrees",
         Status::KnownDeviation => "known",
         Status::Improved => "improved",
-        Status::NewDeviation | Status::Regressed | Status::EngineFailed => "bad",
+        Status::NewDeviation | Status::Regressed | Status::NotCompared | Status::EngineFailed => "bad",
     }
 }
 
@@ -94,6 +96,7 @@ pub fn range(unit: Unit, lo: f64, hi: f64) -> String {
 pub fn in_words(v: &Verdict) -> String {
     let less_more = |more: f64| if more < 0.0 { "less" } else { "more" };
     let how = match (v.metric, v.measured.signed) {
+        (Metric::NotCompared, _) if v.measured.value > 0.0 => return not_compared(v),
         (Metric::EngineRun, _) => {
             return format!(
                 "the engine did not simulate the scene (its run ended at t = {} s, {} of the scene not simulated)",
@@ -126,12 +129,49 @@ pub fn in_words(v: &Verdict) -> String {
     format!("{} {how}", v.metric.quantity())
 }
 
+/// Which engines a scene's `[engine] engines` names, in words ("names only rapier2d", "is empty").
+fn scene_engines(list: &[crate::model::EngineId]) -> String {
+    match list {
+        [] => "is empty".into(),
+        l => format!("names only {}", l.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+/// Why the exact reference ended, for a scene it did not cover: the termination in words.
+fn reference_end(t: &Termination) -> String {
+    match t {
+        Termination::Accumulation { obstacle, .. } => {
+            format!("its impacts accumulate on '{obstacle}' and it does not follow persistent contact")
+        }
+        other => other.describe(),
+    }
+}
+
+/// A scene not (wholly) compared, in words: "nothing compared: the scene's [engine] engines names only
+/// rapier2d", "compared 0.45 of 100 s: the exact reference ended there (impact limit 1 reached at ...)".
+fn not_compared(v: &Verdict) -> String {
+    match &v.uncovered {
+        Some(Uncovered::NotRun { scene_engines: list }) => {
+            format!("nothing compared: the scene's [engine] engines {}", scene_engines(list))
+        }
+        Some(Uncovered::ReferenceEnded { t, duration, termination }) => format!(
+            "compared {} of {} s: the exact reference ended there ({})",
+            num(*t),
+            num(*duration),
+            reference_end(termination)
+        ),
+        None => format!("{} of the scene not compared", pct(v.measured.value)),
+    }
+}
+
 /// The scene's verdict and its largest deviation in words, e.g. `known deviation: tangential (friction)
 /// impulse short by 33.3 % (agreement 2 %), +7 metrics`.
 pub fn verdict_line(verdicts: &[Verdict]) -> String {
     let worst = verdict::worst(verdicts);
     match verdict::largest(verdicts) {
-        Some(v) if worst == Status::EngineFailed => format!("{}: {}", status(worst), in_words(v)),
+        Some(v) if matches!(worst, Status::EngineFailed | Status::NotCompared) => {
+            format!("{}: {}", status(worst), in_words(v))
+        }
         Some(v) if worst != Status::Agrees => format!(
             "{}: {} (agreement {}){}",
             status(worst),
@@ -151,7 +191,7 @@ pub fn verdict_line(verdicts: &[Verdict]) -> String {
 /// (agreement 1 %)"; `None` when the scene agrees.
 pub fn largest(verdicts: &[Verdict]) -> Option<String> {
     (verdict::worst(verdicts) != Status::Agrees).then(|| verdict::largest(verdicts)).flatten().map(|v| match v.status {
-        Status::EngineFailed => in_words(v),
+        Status::EngineFailed | Status::NotCompared => in_words(v),
         _ => format!("{} (agreement {})", in_words(v), value(v.unit, v.agreement)),
     })
 }
@@ -179,11 +219,32 @@ pub fn advice(v: &Verdict) -> String {
              that did not cover the scene cannot be accepted",
             in_words(v)
         ),
+        (Status::NotCompared, _) => format!("{}: {}", in_words(v), cover_advice(v)),
         (Status::NewDeviation, _) => format!(
             "{val} is outside agreement ({a}) and not recorded: if it is understood, run `xcheck check --accept \
              {scene}` and write its finding"
         ),
         _ => format!("{val} (agreement {a})"),
+    }
+}
+
+/// What makes a scene that was not compared comparable.
+fn cover_advice(v: &Verdict) -> &'static str {
+    match &v.uncovered {
+        Some(Uncovered::NotRun { .. }) => {
+            "name the engine in the scene's [engine] engines (or leave the list out: every engine), or do not ask \
+             for it with --engines"
+        }
+        Some(Uncovered::ReferenceEnded { termination, .. }) => match termination {
+            Termination::ImpactLimit { .. } => "raise analytic.max_impacts, or end the scene before the limit",
+            Termination::Accumulation { .. } => {
+                "set analytic.persistent_contact = true (with closed-form flight) so that the exact side follows \
+                 the contact, or end the scene at the accumulation"
+            }
+            Termination::BudgetExhausted { .. } => "end the scene earlier: the exact side's work budget ran out",
+            _ => "end the scene where the exact model ends: nothing after it can be compared",
+        },
+        None => "end the scene where the exact model ends: nothing after it can be compared",
     }
 }
 
@@ -193,8 +254,11 @@ pub fn settings(s: &crate::engine::EngineSettings) -> String {
     let shared = format!("dt {} s, {} arc points", num(s.dt), s.polygon_vertices);
     match &s.own {
         OwnSettings::Rapier2d { precision, solver_iterations, ccd, static_contact_natural_frequency, .. } => format!(
-            "{:?}, {shared}, {solver_iterations} iterations, contacts {} Hz{}",
-            precision,
+            "{}, {shared}, {solver_iterations} iterations, contacts {} Hz{}",
+            match precision {
+                crate::scene::Precision::F32 => "f32",
+                crate::scene::Precision::F64 => "f64",
+            },
             num(*static_contact_natural_frequency),
             if *ccd { ", ccd" } else { "" }
         ),

@@ -62,7 +62,7 @@ pub fn write_figure(f: &figure::Figure, dir: &Path) -> Result<Vec<PathBuf>, Repo
     let png = plot::png(f).map_err(|m| ReportError { path: png_path.clone(), message: m })?;
     write_atomic(&png_path, &png).map_err(io(&png_path))?;
     let json_path = dir.join(format!("{}.json", f.name));
-    let json = serde_json::to_string(f).expect("figure data serializes");
+    let json = crate::files::to_json(f);
     write_atomic(&json_path, json.as_bytes()).map_err(io(&json_path))?;
     Ok(vec![svg_path, png_path, json_path])
 }
@@ -73,16 +73,19 @@ pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> page::IndexRow 
         scene: r.scene.name.clone(),
         law: format!("{} / {}", r.scene.contact.law.name(), r.scene.contact.friction.name()),
         exact_impacts: r.analytic.impacts.len(),
+        // Every engine asked for: those that ran, then those the scene leaves out (judged `not compared`).
         engines: r
             .engines
             .iter()
-            .map(|e| {
+            .map(|e| (e.engine, e.run.impacts.len()))
+            .chain(r.not_run.iter().map(|&e| (e, 0)))
+            .map(|(engine, impacts)| {
                 let mine: Option<Vec<Verdict>> =
-                    verdicts.map(|vs| vs.iter().filter(|v| v.engine == e.engine).cloned().collect());
+                    verdicts.map(|vs| vs.iter().filter(|v| v.engine == engine).cloned().collect());
                 page::IndexEngine {
-                    engine: e.engine,
-                    settings: crate::present::words::settings(&EngineSettings::of(e.engine, &r.scene)),
-                    impacts: e.run.impacts.len(),
+                    engine,
+                    settings: crate::present::words::settings(&EngineSettings::of(engine, &r.scene)),
+                    impacts,
                     verdict: mine.as_deref().map(verdict::worst),
                     largest: mine.as_deref().and_then(crate::present::words::largest),
                 }

@@ -85,8 +85,44 @@ pub fn observations(r: &RunResult) -> Vec<Observation> {
         mine.extend(trajectory(r, c));
         out.extend(mine.into_iter().map(|o| Observation { engine: Some(side.engine), ..o }));
     }
+    out.extend(uncovered(r));
     out.sort_by(|a, b| b.primary.cmp(&a.primary).then(b.weight.total_cmp(&a.weight)));
     out.extend(context(r));
+    out
+}
+
+/// What of the scene was not compared: the exact reference ending before the scene does, and each engine asked
+/// for that the scene leaves out. Each is a gate failure (`not_compared`), so it leads.
+fn uncovered(r: &RunResult) -> Vec<Observation> {
+    let mut out = Vec::new();
+    let (end, duration) = (&r.reference.termination, r.scene.duration);
+    if end.time() < duration * (1.0 - 1e-12) {
+        out.push(primary(finding(
+            "not_compared",
+            f64::INFINITY,
+            format!(
+                "The exact reference ({} law, {} friction) ends at t = {} s of the scene's {} s: {}. Nothing after \
+                 that is compared, so no engine is judged on the rest of the scene.",
+                r.reference.law.law.name(),
+                r.reference.law.friction.name(),
+                sig(end.time()),
+                sig(duration),
+                end.describe()
+            ),
+        )));
+    }
+    for &e in &r.not_run {
+        out.push(Observation {
+            engine: Some(e),
+            ..primary(finding(
+                "not_compared",
+                f64::INFINITY,
+                "Asked for, but the scene's [engine] engines leaves this engine out: nothing of the scene is \
+                 compared in it."
+                    .into(),
+            ))
+        });
+    }
     out
 }
 
@@ -179,7 +215,8 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
     if c.obstacles.iter().all(|o| o.time_in_contact == [0.0, 0.0]) {
         return out;
     }
-    if c.vibration_period.is_none() {
+    // Without friction there is no friction work to compare, and no stick or slip: only time in contact.
+    if c.vibration_period.is_none() && comparison.reference.mu != 0.0 {
         let (what, size) = difference(-c.friction_work_engine, -c.friction_work_reference, 1e-3, "J", "more", "less");
         out.push(finding(
             "friction_work_rel",
@@ -195,7 +232,12 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
     type Pick = fn(&ObstacleContactComparison) -> [f64; 2];
     let sticking: Pick = |o| o.time_sticking;
     let sliding: Pick = |o| o.time_sliding;
-    for (metric, what, pick) in [("sticking_time", "sticks", sticking), ("sliding_time", "slides", sliding)] {
+    let frictionless: Pick = |o| o.time_frictionless;
+    for (metric, what, pick) in [
+        ("sticking_time", "sticks", sticking),
+        ("sliding_time", "slides", sliding),
+        ("contact_time", "is in (frictionless) contact", frictionless),
+    ] {
         let gap = |o: &&ObstacleContactComparison| (pick(o)[1] - pick(o)[0]).abs();
         let Some(o) = c.obstacles.iter().max_by(|a, b| gap(a).total_cmp(&gap(b))) else { continue };
         let [a, e] = pick(o);

@@ -55,6 +55,9 @@ pub struct RunResult {
     pub laws: Vec<AnalyticRun>,
     /// Each engine's run and comparison, in [`RunOptions::engines`] order.
     pub engines: Vec<EngineSide>,
+    /// The engines asked for that the scene leaves out (its `[engine] engines`), in [`RunOptions::engines`]
+    /// order: nothing of the scene is compared in them, which the gate judges as a failure.
+    pub not_run: Vec<EngineId>,
 }
 
 impl RunResult {

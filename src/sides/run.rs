@@ -26,11 +26,8 @@ pub fn run_scene(scene: &Scene, options: &RunOptions) -> RunResult {
     let own = analytic(scene);
     let reference = super::reference(scene, Some(&own));
     let laws = if options.all_laws { super::every_law(scene, &own, &reference) } else { Vec::new() };
-    let engines = options
-        .engines
-        .iter()
-        .filter(|&&id| scene.engine.applies_to(id))
-        .map(|&id| engine(scene, id, &reference, &options.engine))
-        .collect();
-    RunResult { scene: scene.clone(), analytic: own, reference, laws, engines }
+    let (run, not_run): (Vec<EngineId>, Vec<EngineId>) =
+        options.engines.iter().partition(|&&id| scene.engine.applies_to(id));
+    let engines = run.into_iter().map(|id| engine(scene, id, &reference, &options.engine)).collect();
+    RunResult { scene: scene.clone(), analytic: own, reference, laws, engines, not_run }
 }

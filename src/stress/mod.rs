@@ -546,7 +546,7 @@ impl StressReport {
         let err = stability::io_error;
         let mut written = Vec::new();
         let json = dir.join("stress-report.json");
-        let text = serde_json::to_string_pretty(self).map_err(|e| e.to_string())?;
+        let text = crate::files::to_json_pretty(self);
         write_atomic(&json, text.as_bytes()).map_err(err(&json))?;
         written.push(json);
         let summary = dir.join("stress-summary.txt");

@@ -190,7 +190,7 @@ pub fn write_map(map: &StabilityMap, dir: &Path) -> Result<Vec<PathBuf>, String>
     let csv_path = dir.join(format!("{stem}.csv"));
     write_atomic(&csv_path, map.csv.as_bytes()).map_err(err(&csv_path))?;
     let json_path = dir.join(format!("{stem}.json"));
-    let json = serde_json::to_string_pretty(map).map_err(|e| e.to_string())?;
+    let json = crate::files::to_json_pretty(map);
     write_atomic(&json_path, json.as_bytes()).map_err(err(&json_path))?;
     Ok(vec![svg_path, png_path, csv_path, json_path])
 }

@@ -112,6 +112,9 @@ impl CheckOutcome {
         if !failures.is_empty() {
             let _ = write!(text, "\n{failures}");
         }
+        if verdicts.is_empty() {
+            let _ = write!(text, "\nNOTHING JUDGED: no scene was compared in any engine, so nothing can pass\n");
+        }
         let statuses: Vec<Status> = o.scenes.iter().map(|s| crate::gate::verdict::worst(&s.verdicts)).collect();
         let failed = o.failed();
         let _ = writeln!(
@@ -140,7 +143,13 @@ impl CheckOutcome {
     /// Metrics and records to act on: failing verdicts, records without a finding, stale records. The check
     /// fails (exit 1) when this is not zero.
     pub fn failed(&self) -> usize {
-        self.verdicts().filter(|v| v.status.fails()).count() + self.gate.undocumented().len() + self.stale.len()
+        // Nothing judged is not a pass (every scene yields a verdict per engine asked for, so this needs no scene
+        // or no engine; both are refused before a run, this stays as the last guard).
+        let nothing = usize::from(self.verdicts().next().is_none());
+        self.verdicts().filter(|v| v.status.fails()).count()
+            + self.gate.undocumented().len()
+            + self.stale.len()
+            + nothing
     }
 }
 
@@ -148,6 +157,13 @@ impl CheckPlan {
     /// Loads and checks everything; writes nothing.
     pub fn new(settings: CheckSettings) -> Result<CheckPlan, Error> {
         super::check_engines(&settings.engines)?;
+        if settings.engines.is_empty() {
+            return Err(Error::Flag {
+                flag: "--engines",
+                expected: "at least one engine: the gate judges engines".into(),
+                found: "none".into(),
+            });
+        }
         let gate = settings.gate.load()?;
         if let Some(m) = settings.accept {
             // A band of zero width cannot hold the next measurement of the same value once rounded.

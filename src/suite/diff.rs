@@ -115,7 +115,7 @@ fn load(path: &Path) -> Result<(ResultSet, Vec<PathBuf>), Error> {
         if set.scenes.contains(&s.scene) {
             return Err(err(f, format!("scene '{}' is in this set twice", s.scene)));
         }
-        let judged: Vec<_> = s.engines.into_iter().filter(|e| e.verdicts.is_some()).collect();
+        let judged: Vec<_> = s.engines.into_iter().chain(s.not_run).filter(|e| e.verdicts.is_some()).collect();
         if judged.is_empty() {
             return Err(err(f, "has no verdicts (written with --analytic-only, or without an agreement file)".into()));
         }

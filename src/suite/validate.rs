@@ -127,6 +127,6 @@ impl ValidateOutcome {
                 serde_json::json!({ "file": f.file.display().to_string(), "ok": f.errors.is_empty(), "errors": errors })
             })
             .collect();
-        serde_json::to_string_pretty(&files).expect("JSON serializes") + "\n"
+        crate::files::to_json_pretty(&files) + "\n"
     }
 }

@@ -30,6 +30,10 @@ pub struct Summary {
     pub analytic: AnalyticSummary,
     /// Each engine that ran the scene (empty with `--analytic-only`).
     pub engines: Vec<EngineEntry>,
+    /// Each engine asked for that the scene leaves out (its `[engine] engines`), with its one `not compared`
+    /// verdict when judged (absent when every engine asked for ran).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub not_run: Vec<NotRunEntry>,
     /// Every law and friction model on the same scene (empty unless asked for).
     pub laws: Vec<AnalyticSummary>,
 }
@@ -48,6 +52,18 @@ pub struct EngineEntry {
     /// The run against the like-for-like reference (Newton + Coulomb).
     pub comparison: Comparison,
     /// The gate's verdict on every metric (`null` without an agreement file).
+    #[serde(default)]
+    pub verdicts: Option<Vec<Verdict>>,
+}
+
+/// An engine that was asked for and did not run the scene.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct NotRunEntry {
+    /// The engine.
+    pub engine: EngineId,
+    /// Its version as built here.
+    pub version: String,
+    /// Its verdict (`not compared`; `null` without an agreement file).
     #[serde(default)]
     pub verdicts: Option<Vec<Verdict>>,
 }
@@ -220,6 +236,15 @@ impl Summary {
                     verdicts: verdicts.map(|vs| vs.iter().filter(|v| v.engine == e.engine).cloned().collect()),
                 })
                 .collect(),
+            not_run: r
+                .not_run
+                .iter()
+                .map(|&e| NotRunEntry {
+                    engine: e,
+                    version: crate::engine::version(e).to_string(),
+                    verdicts: verdicts.map(|vs| vs.iter().filter(|v| v.engine == e).cloned().collect()),
+                })
+                .collect(),
             laws: r
                 .laws
                 .iter()
@@ -234,7 +259,7 @@ impl Summary {
 
     /// Pretty-printed JSON, newline-terminated.
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("summary serializes") + "\n"
+        crate::files::to_json_pretty(self) + "\n"
     }
 }
 
@@ -248,9 +273,12 @@ pub struct SummaryVerdicts {
     /// Each engine's entry.
     #[serde(default)]
     pub engines: Vec<EngineVerdicts>,
+    /// Each engine asked for that did not run the scene (its verdict is `not compared`).
+    #[serde(default)]
+    pub not_run: Vec<EngineVerdicts>,
 }
 
-/// One engine's entry, as [`SummaryVerdicts`] reads it.
+/// One engine's entry (or [`NotRunEntry`]), as [`SummaryVerdicts`] reads it.
 #[derive(Clone, Debug, Deserialize)]
 pub struct EngineVerdicts {
     /// The engine.
@@ -272,7 +300,7 @@ impl SummaryVerdicts {
                 s.schema_version
             ));
         }
-        for e in &s.engines {
+        for e in s.engines.iter().chain(&s.not_run) {
             if let Some(v) = e.verdicts.iter().flatten().find(|v| v.scene != s.scene || v.engine != e.engine) {
                 return Err(format!(
                     "a verdict of {}/{} in the entry of {}/{}: not a summary this program wrote",

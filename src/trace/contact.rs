@@ -94,7 +94,33 @@ impl ContactHistory {
 
     /// Time spent on obstacle `i` in persistent contact, in modes accepted by `filter`.
     pub fn time_in(&self, i: usize, filter: impl Fn(ContactMode) -> bool) -> f64 {
-        self.phases.iter().filter(|p| p.obstacle_index == i && filter(p.mode)).map(|p| p.end - p.start).sum()
+        self.time_in_until(i, f64::INFINITY, filter)
+    }
+
+    /// [`Self::time_in`] up to time `until` (phases cut there): what a comparison that ends at `until` compares.
+    pub fn time_in_until(&self, i: usize, until: f64, filter: impl Fn(ContactMode) -> bool) -> f64 {
+        let spans = self.phases.iter().filter(|p| p.obstacle_index == i && filter(p.mode));
+        spans.map(|p| (p.end.min(until) - p.start).max(0.0)).sum()
+    }
+
+    /// Time with at least one obstacle in persistent contact in a mode accepted by `filter`: the union of those
+    /// phases over the obstacles (two obstacles in contact at once count that time once).
+    pub fn time_in_any(&self, filter: impl Fn(ContactMode) -> bool) -> f64 {
+        let mut spans: Vec<(f64, f64)> =
+            self.phases.iter().filter(|p| filter(p.mode)).map(|p| (p.start, p.end.max(p.start))).collect();
+        spans.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (mut total, mut open) = (0.0, None::<(f64, f64)>);
+        for (a, b) in spans {
+            open = match open {
+                Some((s, e)) if a <= e => Some((s, e.max(b))),
+                Some((s, e)) => {
+                    total += e - s;
+                    Some((a, b))
+                }
+                None => Some((a, b)),
+            };
+        }
+        total + open.map_or(0.0, |(s, e)| e - s)
     }
 
     /// Time sticking on obstacle `i`.
@@ -105,6 +131,11 @@ impl ContactHistory {
     /// Time sliding on obstacle `i`.
     pub fn time_sliding(&self, i: usize) -> f64 {
         self.time_in(i, ContactMode::is_slip)
+    }
+
+    /// Time in frictionless contact on obstacle `i` (neither sticking nor sliding).
+    pub fn time_frictionless(&self, i: usize) -> f64 {
+        self.time_in(i, |m| m == ContactMode::Frictionless)
     }
 
     /// Total friction work over every obstacle (J).
@@ -285,6 +316,12 @@ mod tests {
             [TransitionKind::Close, TransitionKind::SlipToStick, TransitionKind::Open, TransitionKind::Close]
         );
         assert_eq!(h.time_sliding(0), 2.0);
+        // A second obstacle in contact over [2.5, 3.5]: the union counts [2.5, 3] once.
+        h.enter(2.5, "wall", 1, ContactMode::Stick);
+        h.leave(3.5, "wall", 1);
+        println!("in contact on any obstacle: {}", h.time_in_any(|_| true));
+        assert_eq!((h.time_in(0, |_| true) + h.time_in(1, |_| true), h.time_in_any(|_| true)), (3.5, 3.0));
+        assert_eq!(h.time_in_any(|m| m == ContactMode::Stick), 1.5);
         assert_eq!(h.time_sticking(0), 0.5);
         assert!(h.is_closed(0) && !h.is_closed(1));
     }

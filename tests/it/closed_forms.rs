@@ -323,3 +323,41 @@ restitution = 0.5
     // At the impact the vertex is exactly on the floor.
     assert!(i.point[1].abs() < 1e-11);
 }
+
+/// Regression (issue 29): the box landing flat bounces on both corners at once, each bounce with `e` times the
+/// last approach speed. Its late bounces (13-21, approach speeds 5e-4 down to 2e-6 m/s) were 1e-9 to 1.3e-8 off
+/// in impulse: their times were located to 1e-13 s by bisection on a gap with round-off, which at 2e-6 m/s is
+/// 5e-7 of the speed. A corner of a body that does not turn moves on a parabola, so its root is closed-form.
+#[test]
+fn box_flat_landing_every_bounce_is_e_times_the_last_to_1e_9() {
+    let sc = scene("box-flat-landing");
+    let (e, g, m) = (sc.contact.restitution, -sc.gravity.y, sc.body.mass);
+    let h = sc.initial.position.y - 0.25; // half height 0.25 m, floor at y = 0
+    let v1 = (2.0 * g * h).sqrt();
+    let run = simulate(&sc);
+    assert!(run.impacts.len() >= 21, "{} impacts", run.impacts.len());
+    let (mut t, mut worst) = ((2.0 * h / g).sqrt(), [0.0f64; 3]);
+    for (k, imp) in run.impacts.iter().take(21).enumerate() {
+        // Approach speed v_k = e^(k-1) v_1, impulse (1 + e) m v_k, flight between bounces 2 e v_k / g.
+        let v = v1 * e.powi(k as i32);
+        if k > 0 {
+            t += 2.0 * v / g;
+        }
+        let errors = [(imp.g_na + v) / v, (imp.lambda_n - (1.0 + e) * m * v) / ((1.0 + e) * m * v), imp.t - t];
+        if k == 0 || k >= 12 {
+            println!(
+                "bounce {:2}: v {v:.3e} m/s, approach {:+.1e}, impulse {:+.1e} (relative), time {:+.1e} s",
+                k + 1,
+                errors[0],
+                errors[1],
+                errors[2]
+            );
+        }
+        for (w, x) in worst.iter_mut().zip(errors) {
+            *w = w.max(x.abs());
+        }
+    }
+    println!("worst over 21 bounces: approach {:.1e}, impulse {:.1e}, time {:.1e} s", worst[0], worst[1], worst[2]);
+    assert!(worst[0] < 1e-9 && worst[1] < 1e-9, "the exact side's stated accuracy: {worst:?}");
+    assert!(worst[2] < 1e-12, "impact times to 1e-12 s: {worst:?}");
+}

@@ -500,3 +500,69 @@ fn gate_files_summaries_shards_logs_flags_and_special_files_never_crash() {
         assert_eq!(after.get(p), Some(bytes), "{} changed", p.display());
     }
 }
+
+/// Issue 29, item 1: a gate never passes on nothing. Engine lists in the scene and on the command line (none,
+/// empty, one, both, one the other leaves out) and exact sides cut short (`max_impacts = 1`, persistent contact
+/// off) through `check`, seeded: exit 0 only when every engine asked for ran and the exact reference covered
+/// the scene; otherwise exit 1 with the `not_compared` case failing in JUnit; never a JUnit file without a test
+/// case. `XCHECK_FUZZ_GATES` (default 24) sets the number of cases.
+#[test]
+fn a_gate_never_passes_on_nothing() {
+    use impact_xcheck::sides::{run_scene, RunOptions};
+    let root = crate::common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let scenes = [("incline-slide", None), ("bouncing-disk", Some(3.0)), ("disk-oblique-stick", None)];
+    let lists: [Option<&[&str]>; 5] =
+        [None, Some(&[]), Some(&["rapier2d"]), Some(&["box2d"]), Some(&["rapier2d", "box2d"])];
+    let flags: [Option<&str>; 4] = [None, Some("rapier2d"), Some("box2d"), Some("rapier2d,box2d")];
+    let tables = ["", "[analytic]\nmax_impacts = 1\n", "[analytic]\npersistent_contact = false\n"];
+    let built: Vec<&str> = impact_xcheck::engine::BUILT.iter().map(|e| e.name()).collect();
+    let mut rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[29; 32]);
+    let cases = env_count("XCHECK_FUZZ_GATES", 24);
+    let (mut passed, mut uncovered) = (0, 0);
+    for case in 0..cases {
+        let mut pick = |n: usize| rng.next_u32() as usize % n;
+        let (name, duration) = scenes[pick(scenes.len())];
+        let list = lists[pick(lists.len())];
+        let flag = flags[pick(flags.len())].filter(|f| f.split(',').all(|e| built.contains(&e)));
+        let table = tables[pick(tables.len())];
+        let mut text = std::fs::read_to_string(root.join(format!("reference/scenes/{name}.toml"))).unwrap();
+        if let Some(d) = duration {
+            text = text
+                .lines()
+                .map(|l| if l.starts_with("duration") { format!("duration = {d}") } else { l.into() })
+                .collect::<Vec<_>>()
+                .join("\n")
+                + "\n";
+        }
+        if let Some(l) = list {
+            let quoted: Vec<String> = l.iter().map(|e| format!("\"{e}\"")).collect();
+            text += &format!("\n[engine]\nengines = [{}]\n", quoted.join(", "));
+        }
+        text += &format!("\n{table}");
+        let path = dir.path().join(format!("case-{case}.toml"));
+        std::fs::write(&path, &text).unwrap();
+        // What the gate must see: the engines asked for that the scene leaves out, and the reference's reach.
+        let scene = impact_xcheck::Scene::load(&path).unwrap();
+        let asked: Vec<&str> = flag.map_or(built.clone(), |f| f.split(',').collect());
+        let left_out = asked.iter().filter(|e| list.is_some_and(|l| !l.contains(e))).count();
+        let r = run_scene(&scene, &RunOptions::analytic_only());
+        let short = r.reference.termination.time() < scene.duration * (1.0 - 1e-12);
+        let junit = dir.path().join(format!("case-{case}.xml"));
+        let mut args = vec!["check", path.to_str().unwrap(), "--junit", junit.to_str().unwrap()];
+        args.extend(flag.map(|f| ["--engines", f]).into_iter().flatten());
+        let (code, err) = xcheck_bounded(&root, &args);
+        let xml = std::fs::read_to_string(&junit).unwrap_or_default();
+        println!("case {case}: {name} engines {list:?} --engines {flag:?} {table:?}: left out {left_out}, short {short}, exit {code:?}");
+        assert!(matches!(code, Some(0) | Some(1)), "case {case}: exit {code:?}: {err}");
+        assert!(xml.contains("<testcase "), "case {case}: a JUnit file without a test case: {xml}");
+        if left_out > 0 || short {
+            uncovered += 1;
+            assert_eq!(code, Some(1), "case {case}: passed on a scene not (wholly) compared");
+            assert!(xml.contains("name=\"not_compared\" time=\"0\">\n      <failure"), "case {case}: {xml}");
+        }
+        passed += usize::from(code == Some(0));
+    }
+    println!("{cases} cases: {uncovered} not wholly compared (all failed), {passed} passed");
+    assert!(uncovered > 0 && uncovered < cases as usize, "the seed covers both kinds");
+}

@@ -409,3 +409,105 @@ fn outputs_that_are_inputs_are_refused_and_nothing_is_overwritten() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("--markdown /dev/null: is a special file"), "{err}");
 }
+
+/// The JUnit file of a check: (test cases, failures), and the failure messages.
+fn junit_counts(path: &std::path::Path) -> (usize, usize, String) {
+    let xml = std::fs::read_to_string(path).unwrap();
+    roxmltree::Document::parse(&xml).expect("well-formed JUnit");
+    (xml.matches("<testcase ").count(), xml.matches("<failure").count(), xml)
+}
+
+/// Regression (issue 29): a scene whose `[engine] engines` is empty, or `--engines box2d` on a scene that names
+/// only rapier2d, printed "agrees ... No regression", exited 0 and wrote a JUnit file of 0 tests. An engine asked
+/// for that the scene leaves out is `not compared`: a failure, with the reason, in every output.
+#[test]
+fn a_scene_compared_in_no_engine_fails_the_gate() {
+    let dir = tempfile::tempdir().unwrap();
+    let junit = dir.path().join("gate.xml");
+    let none = edited_scene(dir.path(), "bouncing-disk", |t| format!("{t}\n[engine]\nengines = []\n"));
+    let out = xcheck(&["check", none.to_str().unwrap(), "--junit", junit.to_str().unwrap()]);
+    let text = stdout(&out);
+    assert_eq!(out.status.code(), Some(1), "{text}");
+    assert!(!text.contains("No regression") && !text.contains("agrees"), "{text}");
+    for e in BUILT {
+        assert!(text.contains(&format!("NOT COMPARED {e} bouncing-disk: not_compared")), "{e}: {text}");
+    }
+    assert!(text.contains("the scene's [engine] engines is empty"), "{text}");
+    let (cases, failures, xml) = junit_counts(&junit);
+    println!("{xml}");
+    assert_eq!((cases, failures), (BUILT.len(), BUILT.len()), "one failing case per engine asked for");
+
+    let only = edited_scene(dir.path(), "incline-slide", |t| format!("{t}\n[engine]\nengines = [\"rapier2d\"]\n"));
+    for e in BUILT.iter().filter(|e| e.name() != "rapier2d") {
+        let out = xcheck(&["check", only.to_str().unwrap(), "--engines", e.name(), "--junit", junit.to_str().unwrap()]);
+        let text = stdout(&out);
+        assert_eq!(out.status.code(), Some(1), "{text}");
+        assert!(text.contains("names only rapier2d") && text.contains(&format!("NOT COMPARED {e}")), "{text}");
+        assert_eq!(junit_counts(&junit).1, 1);
+    }
+    // A JUnit file of no verdict at all is never a pass.
+    let gate = impact_xcheck::gate::Gate::default();
+    let xml = impact_xcheck::present::junit::junit(&[], &gate);
+    println!("{xml}");
+    assert!(xml.contains("failures=\"1\"") && xml.contains("no metric was judged"), "{xml}");
+}
+
+/// Regression (issue 29): engines were judged only up to where the exact reference stopped, so a 12 s scene whose
+/// exact side ended at its first bounce (`max_impacts = 1`), or at the accumulation of its bounces with
+/// persistent contact off, passed with every metric agreeing, and the terminal said nothing of the early end.
+/// Such a scene is `not compared`, saying how much was compared and why the reference ended; `--accept` records
+/// nothing of it.
+#[test]
+fn a_scene_the_exact_side_did_not_cover_is_not_compared() {
+    let dir = tempfile::tempdir().unwrap();
+    let junit = dir.path().join("gate.xml");
+    let cases = [
+        ("[analytic]\nmax_impacts = 1\n", "compared 1.01 of 12 s", "raise analytic.max_impacts"),
+        ("[analytic]\npersistent_contact = false\n", "compared 9.09 of 12 s", "set analytic.persistent_contact = true"),
+    ];
+    for (table, compared, advice) in cases {
+        let scene = edited_scene(dir.path(), "bouncing-disk", |t| format!("{t}\n{table}"));
+        let out = xcheck(&["check", scene.to_str().unwrap(), "--junit", junit.to_str().unwrap()]);
+        let text = stdout(&out);
+        assert_eq!(out.status.code(), Some(1), "{text}");
+        let first = text.lines().next().unwrap();
+        assert!(first.contains("exact newton / none: "), "the early end is on the scene's line: {first}");
+        for e in BUILT {
+            assert!(text.contains(&format!("NOT COMPARED {e} bouncing-disk: not_compared: {compared}")), "{text}");
+        }
+        assert!(text.contains(advice), "{text}");
+        assert!(!text.contains("persistent contact follows"), "a false word: {text}");
+        let (_, failures, xml) = junit_counts(&junit);
+        assert!(failures >= BUILT.len() && xml.contains(compared), "{xml}");
+        // Nothing of the shortfall can be recorded.
+        let records = dir.path().join("deviations.toml");
+        let out = xcheck(&["check", scene.to_str().unwrap(), "--accept", "--deviations", records.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(1), "not compared is never accepted");
+        let written = std::fs::read_to_string(&records).unwrap_or_default();
+        assert!(!written.contains("not_compared"), "{written}");
+        assert!(stdout(&out).contains("not accepted"), "{}", stdout(&out));
+    }
+}
+
+/// Regression (issue 29): `diff` said "0 changed" when AFTER was run without an engine that BEFORE had.
+#[test]
+fn diff_names_the_engine_runs_that_appear_or_disappear() {
+    let dir = tempfile::tempdir().unwrap();
+    let (all, one) = (dir.path().join("all"), dir.path().join("one"));
+    let scene = "reference/scenes/incline-slide.toml";
+    for (out, engines) in [(&all, None), (&one, Some("rapier2d"))] {
+        let mut args = vec!["run", scene, "--out", out.to_str().unwrap(), "--no-log", "--no-report"];
+        args.extend(engines.map(|e| ["--engines", e]).into_iter().flatten());
+        assert_eq!(xcheck(&args).status.code(), Some(0));
+    }
+    let text = stdout(&xcheck(&["diff", all.to_str().unwrap(), one.to_str().unwrap()]));
+    let gone = BUILT.len() - 1;
+    if gone > 0 {
+        assert!(text.contains(&format!("{gone} engine run{} in one set only", if gone == 1 { "" } else { "s" })));
+        for e in BUILT.iter().filter(|e| e.name() != "rapier2d") {
+            assert!(text.contains(&format!("engine {e} on scene incline-slide only in")), "{text}");
+        }
+    }
+    let same = stdout(&xcheck(&["diff", one.to_str().unwrap(), one.to_str().unwrap()]));
+    assert!(!same.contains("one set only"), "{same}");
+}

@@ -93,8 +93,9 @@ fn tangential_of(state: State) -> Tangential {
     }
 }
 
-/// The contact mode of obstacle `line` given its closed contacts' states: stick only if all stick.
-pub fn obstacle_mode(states: &[(Closed, State)], line: usize) -> Option<ContactMode> {
+/// The contact mode of obstacle `line` given its closed contacts' states: stick only if all stick; without
+/// friction (`frictionless`: `mu = 0`) a closed contact is [`ContactMode::Frictionless`].
+pub fn obstacle_mode(states: &[(Closed, State)], line: usize, frictionless: bool) -> Option<ContactMode> {
     let mine: Vec<State> = states.iter().filter(|(c, _)| c.line == line).map(|(_, s)| *s).collect();
     if mine.is_empty() || mine.iter().all(|s| *s == State::Open) {
         return None;
@@ -104,9 +105,9 @@ pub fn obstacle_mode(states: &[(Closed, State)], line: usize) -> Option<ContactM
         _ => None,
     });
     Some(match slip {
+        _ if frictionless => ContactMode::Frictionless,
         Some(d) if d > 0.0 => ContactMode::SlipPositive,
         Some(d) if d < 0.0 => ContactMode::SlipNegative,
-        // Sticking, or frictionless (`Slip(0)`: no friction state to report).
         _ => ContactMode::Stick,
     })
 }

@@ -25,7 +25,7 @@ pub fn scene_page(
 ) -> String {
     let mut b = header(r);
     if let Some(vs) = verdicts {
-        let engines: Vec<_> = r.engines.iter().map(|e| e.engine).collect();
+        let engines: Vec<_> = r.engines.iter().map(|e| e.engine).chain(r.not_run.iter().copied()).collect();
         b.push_str(&verdict_lines(&engines, vs));
         for &e in &engines {
             b.push_str(&engine_verdicts(e, vs, deviations));

@@ -64,26 +64,30 @@ pub fn contact_section(r: &RunResult) -> String {
         std::iter::once("exact".to_string()).chain(r.engines.iter().map(|e| e.engine.to_string())).collect();
     let group =
         |what: &str| -> String { names.iter().map(|n| format!("<th>{what} {}</th>", esc(n))).collect::<String>() };
-    let mut b = format!(
-        "<h2>Persistent contact</h2>\n<table>\n<tr><th class=\"l\">obstacle</th>{}{}{}{}</tr>\n",
-        group("in contact [s]"),
-        group("sticking [s]"),
-        group("sliding [s]"),
-        group("friction work [J]")
-    );
+    // Without friction a closed contact neither sticks nor slides and does no friction work: only its time in
+    // contact is a fact.
+    let frictionless = r.reference.law.mu == 0.0;
+    let mut b =
+        format!("<h2>Persistent contact</h2>\n<table>\n<tr><th class=\"l\">obstacle</th>{}", group("in contact [s]"));
+    if !frictionless {
+        b += &format!("{}{}{}", group("sticking [s]"), group("sliding [s]"), group("friction work [J]"));
+    }
+    b.push_str("</tr>\n");
     for (i, line) in r.scene.obstacles.iter().enumerate() {
         let row = |f: &dyn Fn(&ContactHistory) -> f64| {
             histories.iter().map(|h| format!("<td>{}</td>", cell(f(h)))).collect::<String>()
         };
-        let _ = writeln!(
-            b,
-            "<tr><td class=\"l\">{}</td>{}{}{}{}</tr>",
-            esc(&line.name),
-            row(&|h| h.time_in(i, |_| true)),
-            row(&|h| h.time_sticking(i)),
-            row(&|h| h.time_sliding(i)),
-            row(&|h| h.friction_work.get(i).copied().unwrap_or(0.0))
-        );
+        let _ = write!(b, "<tr><td class=\"l\">{}</td>{}", esc(&line.name), row(&|h| h.time_in(i, |_| true)));
+        if !frictionless {
+            let _ = write!(
+                b,
+                "{}{}{}",
+                row(&|h| h.time_sticking(i)),
+                row(&|h| h.time_sliding(i)),
+                row(&|h| h.friction_work.get(i).copied().unwrap_or(0.0))
+            );
+        }
+        b.push_str("</tr>\n");
     }
     b.push_str("</table>\n");
     for s in &reference.settlings {
