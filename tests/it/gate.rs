@@ -511,3 +511,17 @@ fn diff_names_the_engine_runs_that_appear_or_disappear() {
     let same = stdout(&xcheck(&["diff", one.to_str().unwrap(), one.to_str().unwrap()]));
     assert!(!same.contains("one set only"), "{same}");
 }
+
+/// Regression (issue 29): a scene whose exact side has no impact (the block starts on its incline) showed
+/// "1 impact" for each engine, where the engine's first contact is a touch (slower than the touch speed, compared
+/// as persistent contact, never paired as an impact).
+#[test]
+fn an_engine_touch_is_not_called_an_impact() {
+    let out = xcheck(&["check", "reference/scenes/incline-slide.toml"]);
+    let text = stdout(&out);
+    assert!(text.lines().next().unwrap().contains("exact   0 impacts"), "{text}");
+    for e in BUILT {
+        let line = text.lines().find(|l| l.trim_start().starts_with(e.name())).unwrap();
+        assert!(line.contains(" 0 impacts + 1 touch "), "{line}");
+    }
+}

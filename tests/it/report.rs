@@ -229,3 +229,62 @@ fn contact_figures_are_continuous_and_match_the_summary() {
     assert!(bouncing.contains(&format!("40 of {impacts} rows shown")));
     assert!(bouncing.contains(&format!("<details><summary>the other {} rows</summary>", impacts - 40)));
 }
+
+/// Regression (issue 29): `-0.0` in summary.json (every floor normal `[-0.0, 1.0]`, phase times) and in figure
+/// data read as negative numbers that are not; and a frictionless rest was reported as "stick" (the phase mode,
+/// `time_sticking`, a judged `sticking_time`), although frictionless contact neither sticks nor slides.
+#[test]
+fn outputs_have_no_negative_zero_and_frictionless_contact_is_not_stick() {
+    let dir = run_scenes(&["bouncing-disk", "box-flat-landing"]);
+    let mut files = 0;
+    let mut stack = vec![dir.path().to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "json") {
+                let text = std::fs::read_to_string(&p).unwrap();
+                let bytes = text.as_bytes();
+                let negative_zero = text.match_indices("-0.0").any(|(i, _)| {
+                    let rest = &bytes[i + 4..];
+                    let digits = rest.iter().take_while(|b| b.is_ascii_digit()).count();
+                    // "-0.0", "-0.00" but not "-0.01" or "-0.0e-5"
+                    !rest[digits..].first().is_some_and(|b| *b == b'e' || *b == b'E')
+                        && rest[..digits].iter().all(|&b| b == b'0')
+                        && (i == 0 || !bytes[i - 1].is_ascii_digit())
+                });
+                assert!(!negative_zero, "{}: a negative zero", p.display());
+                files += 1;
+            }
+        }
+    }
+    println!("{files} JSON files without a negative zero");
+    assert!(files > 10);
+    let s = json(&dir.path().join("bouncing-disk/summary.json"));
+    let sides = std::iter::once(&s["analytic"]["contact"])
+        .chain(s["engines"].as_array().unwrap().iter().map(|e| &e["run"]["contact"]));
+    for (k, c) in sides.enumerate() {
+        let modes: Vec<&str> = c["phases"].as_array().unwrap().iter().map(|p| p["mode"].as_str().unwrap()).collect();
+        let o = &c["obstacles"][0];
+        println!(
+            "side {k}: modes {modes:?}, time in contact {}, sticking {}",
+            o["time_in_contact"], o["time_sticking"]
+        );
+        assert!(!modes.is_empty() && modes.iter().all(|m| *m == "frictionless"), "side {k}: {modes:?}");
+        assert_eq!((o["time_sticking"].as_f64(), o["time_sliding"].as_f64()), (Some(0.0), Some(0.0)));
+        assert!(o["time_in_contact"].as_f64().unwrap() > 2.0);
+    }
+    for e in s["engines"].as_array().unwrap() {
+        let v = e["verdicts"].as_array().unwrap();
+        let by = |m: &str| v.iter().find(|x| x["metric"] == m).unwrap_or_else(|| panic!("{m}"));
+        println!(
+            "{}: sticking_time {}, contact_time {}",
+            e["engine"],
+            by("sticking_time")["value"],
+            by("contact_time")["value"]
+        );
+        assert_eq!(by("sticking_time")["value"].as_f64(), Some(0.0), "no stick without friction");
+        assert!(by("contact_time")["value"].as_f64().unwrap() > 2.0, "the engines rest early: judged as contact time");
+    }
+}
