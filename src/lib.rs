@@ -27,7 +27,7 @@
 //! <!-- layers:begin -->
 //! | layer | modules | what |
 //! |---|---|---|
-//! | 0 | `model`, `files` | the shared vocabulary; atomic files and output folders |
+//! | 0 | `model`, `files`, `embedded` | the shared vocabulary; atomic files and output folders; the reference suite compiled in |
 //! | 1 | `geometry` | shapes, lines, distances, contact frames |
 //! | 2 | `body` | the rigid body's mass, inertia and energies |
 //! | 3 | `scene` | the scene file, validated, with its limits |
@@ -98,6 +98,7 @@ pub mod model;
 pub mod analytic;
 pub mod body;
 pub mod compare;
+pub mod embedded;
 pub mod engine;
 mod error;
 pub mod files;

@@ -88,17 +88,19 @@ struct SchemaArgs {
 /// The gate's files.
 #[derive(Args)]
 struct GateArgs {
-    /// What agreement with exact mechanics means: a bound per metric, each with its reason.
-    #[arg(long, default_value = "reference/agreement.toml")]
-    agreement: PathBuf,
-    /// The known deviations of the pinned engines: measured value, band, finding.
-    #[arg(long, default_value = "reference/deviations.toml")]
-    deviations: PathBuf,
+    /// What agreement with exact mechanics means: a bound per metric, each with its reason (default: xcheck's own,
+    /// `xcheck agreement` prints them; in an impact-xcheck checkout, its reference/agreement.toml).
+    #[arg(long)]
+    agreement: Option<PathBuf>,
+    /// Your known deviations: measured value, band, finding (default: the reference suite's records, which apply
+    /// to the reference scenes only; `check --accept --deviations FILE` creates a file of your own).
+    #[arg(long)]
+    deviations: Option<PathBuf>,
 }
 
 impl From<GateArgs> for GateFiles {
     fn from(g: GateArgs) -> Self {
-        GateFiles { agreement: g.agreement, deviations: g.deviations }
+        GateFiles { agreement: g.agreement, deviations: g.deviations, ..GateFiles::default() }
     }
 }
 

@@ -164,6 +164,24 @@ impl Deviations {
     }
 }
 
+/// The text of a deviations file of one's own before any record: comments saying what it holds and how to
+/// write a finding. `check --accept --deviations FILE` starts a missing FILE with it, `xcheck init` writes it.
+pub const STARTER: &str = "\
+# Known deviations of your engines on your scenes, for `xcheck check SCENES --deviations THIS_FILE`.
+#
+# Each record is where an engine is outside agreement with exact mechanics on one metric of one scene:
+# [deviations.<engine>.<scene>.<metric>] with the value measured and the band it is held to, both written by
+# `xcheck check SCENES --accept --deviations THIS_FILE` (which keeps every comment and finding here), and a
+# finding that says why, written by you. A record without a finding fails the check until you write one:
+#
+#   [findings.my-finding]
+#   text = \"What differs and why, in one line.\"
+#   upstream = \"https://... (an issue or a document, where one exists)\"
+#
+# and name it in each record it explains: finding = \"my-finding\". A record whose value leaves its band fails as
+# regressed (worse) or improved (better): run --accept again once the change is understood.
+";
+
 /// Relative half-width of a band written by `--accept`: a change of the engine's deviation by more than this
 /// fraction of itself is a regression (or an improvement). The engine is deterministic on one build, so the
 /// band only has to absorb floating-point differences between compilers and machines; 5 % also keeps a
@@ -184,6 +202,18 @@ pub fn band(metric: Metric, value: f64, margin: f64) -> [f64; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_starter_file_loads_with_no_record() {
+        let d = Deviations::parse(STARTER, Path::new("deviations.toml")).unwrap();
+        assert!(d.records.is_empty() && d.findings.is_empty());
+        // Its example, uncommented, is a valid finding.
+        let example: String =
+            STARTER.lines().filter_map(|l| l.strip_prefix("#   ")).map(|l| format!("{l}\n")).collect();
+        println!("{example}");
+        let d = Deviations::parse(&example, Path::new("example.toml")).unwrap();
+        assert_eq!(d.findings.len(), 1);
+    }
 
     /// Regression (issue 24): a control character in a finding reached the terminal raw and made the JUnit XML
     /// malformed; the gate file is refused, naming the field.

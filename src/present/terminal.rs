@@ -139,6 +139,45 @@ pub fn failures(verdicts: &[Verdict], gate: &Gate) -> String {
     s
 }
 
+/// What the reference suite's gate entries do not cover, one line each: scenes named like a reference scene
+/// that differ from it (its bound overrides and records do not apply), and, when the records are the reference
+/// suite's and a scene of the user's has a new deviation, that no records of the user's were given.
+pub fn reference_notes(gate: &Gate, results: &[&RunResult], verdicts: &[Verdict]) -> String {
+    use crate::gate::Membership;
+    let mut s = String::new();
+    let Some(scope) = &gate.reference else { return s };
+    let mut strangers_deviate = false;
+    for r in results {
+        match scope.scenes.membership(&r.scene) {
+            Membership::Impostor => {
+                let _ = writeln!(
+                    s,
+                    "note: {} is named like the reference scene '{}' but differs from it: the reference suite's bound \
+                     overrides and deviation records do not apply to it",
+                    r.scene.source.display(),
+                    printable(&r.scene.name)
+                );
+                strangers_deviate |=
+                    verdicts.iter().any(|v| v.scene == r.scene.name && v.status == Status::NewDeviation);
+            }
+            Membership::Stranger => {
+                strangers_deviate |=
+                    verdicts.iter().any(|v| v.scene == r.scene.name && v.status == Status::NewDeviation);
+            }
+            Membership::Member => {}
+        }
+    }
+    if scope.deviations && strangers_deviate {
+        let _ = writeln!(
+            s,
+            "note: no deviation records were given for your scenes, so every deviation is new: record the understood \
+             ones with `xcheck check SCENES --accept --deviations FILE` (FILE is created) and judge with \
+             `--deviations FILE` from then on"
+        );
+    }
+    s
+}
+
 /// What `--accept` changed.
 pub fn accepted_text(a: &crate::gate::accept::Accepted, scenes: usize, path: &std::path::Path) -> String {
     let list = |v: &[crate::gate::RecordKey]| {

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use crate::files::write_atomic;
 use crate::gate::{self, accept::Accepted, Gate, Status, Verdict};
 use crate::model::EngineId;
-use crate::present::terminal::{accepted_text, failures, scene_line, suite_line, verdict_row};
+use crate::present::terminal::{accepted_text, failures, reference_notes, scene_line, suite_line, verdict_row};
 use crate::present::{junit, markdown, printable, words};
 use crate::scene::Scene;
 use crate::sides::{run_scene, RunOptions, RunResult};
@@ -108,6 +108,8 @@ impl CheckOutcome {
             }
         }
         let verdicts: Vec<Verdict> = o.verdicts().cloned().collect();
+        let results: Vec<&RunResult> = o.scenes.iter().map(|s| &s.result).collect();
+        text += &reference_notes(&o.gate, &results, &verdicts);
         let failures = failures(&verdicts, &o.gate);
         if !failures.is_empty() {
             let _ = write!(text, "\n{failures}");
@@ -171,10 +173,11 @@ impl CheckPlan {
                 return Err(Error::Input(format!("--band-margin: expected a number in (0, 1), found {m}")));
             }
         }
-        let scenes = super::load_scenes(&settings.scenes)?;
+        let scenes = super::load_scenes(&settings.scenes, settings.gate.suite)?;
         let g = &settings.gate;
+        let gate_inputs = g.inputs();
         let inputs: Vec<&std::path::Path> =
-            scenes.iter().map(|s| s.source.as_path()).chain([g.agreement.as_path(), g.deviations.as_path()]).collect();
+            scenes.iter().map(|s| s.source.as_path()).chain(gate_inputs.iter().map(PathBuf::as_path)).collect();
         for (flag, out) in [("--junit", &settings.junit), ("--markdown", &settings.markdown)] {
             if let Some(p) = out {
                 super::check_output(flag, p, &inputs)?;
@@ -226,9 +229,16 @@ impl CheckPlan {
         let mut accepted = None;
         if let Some(margin) = s.accept {
             let all: Vec<Verdict> = per_scene.iter().flatten().cloned().collect();
-            accepted = Some(accept(&mut self.gate, &s.gate.deviations, &all, margin)?);
+            let file = s.gate.writable_deviations().ok_or_else(|| {
+                Error::Input(
+                    "--accept: the reference records are compiled into xcheck here (this folder is not an \
+                     impact-xcheck checkout): give --deviations FILE to record the deviations in a file of your own"
+                        .into(),
+                )
+            })?;
+            accepted = Some(accept(&mut self.gate, &file, &all, margin)?);
             per_scene = results.iter().map(|r| judge(&self.gate, r)).collect();
-            written.push(s.gate.deviations.clone());
+            written.push(file);
         }
         let verdicts: Vec<Verdict> = per_scene.iter().flatten().cloned().collect();
         for (path, page) in
@@ -248,12 +258,16 @@ impl CheckPlan {
 /// Rewrites the deviations file from `verdicts` (the new file must load before it replaces the old one) and
 /// puts its records in `gate`.
 fn accept(gate: &mut Gate, path: &std::path::Path, verdicts: &[Verdict], margin: f64) -> Result<Accepted, Error> {
-    let text = match crate::files::read_text(path, crate::files::MAX_TABLE_BYTES) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+    let (text, new) = match crate::files::read_text(path, crate::files::MAX_TABLE_BYTES) {
+        Ok(t) => (t, false),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => (String::new(), true),
         Err(e) => return Err(Error::Input(format!("{}: cannot read: {e}", path.display()))),
     };
-    let (new_text, accepted) = gate::accept::accept(&text, path, verdicts, margin)?;
+    let (mut new_text, accepted) = gate::accept::accept(&text, path, verdicts, margin)?;
+    if new {
+        // A file of one's own starts with what it is for and how to write a finding.
+        new_text = format!("{}\n{new_text}", crate::gate::STARTER);
+    }
     let deviations = gate::Deviations::parse(&new_text, path)?;
     write_atomic(path, new_text.as_bytes()).map_err(Error::write(path))?;
     gate.deviations = deviations;

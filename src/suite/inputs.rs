@@ -5,13 +5,21 @@ use std::path::PathBuf;
 use crate::scene::Scene;
 use crate::Error;
 
-/// The reference suite's folder, used when no scene is given.
+/// The reference suite's folder in a checkout, used when no scene is given there.
 pub const DEFAULT_SCENES: &str = "reference/scenes";
 
 /// Expands files and folders into scene files (a folder gives its `*.toml`, sorted); no input means
-/// [`DEFAULT_SCENES`].
+/// [`DEFAULT_SCENES`] in a checkout, and is an error elsewhere (the suite compiled in has no files: see
+/// [`load_scenes`]).
 pub fn scene_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let defaults = [PathBuf::from(DEFAULT_SCENES)];
+    if inputs.is_empty() && super::ReferenceSuite::here() != super::ReferenceSuite::Checkout {
+        return Err(Error::Input(
+            "no scene file or folder given (and this folder is not an impact-xcheck checkout, whose \
+             reference/scenes/ is the default): name scene files or folders, or see `xcheck reference`"
+                .into(),
+        ));
+    }
     let inputs = if inputs.is_empty() { &defaults[..] } else { inputs };
     let mut files = Vec::new();
     for p in inputs {
@@ -36,7 +44,11 @@ pub fn scene_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
 }
 
 /// Loads and validates every scene of `inputs`; two scenes may not share a name (their output folders would).
-pub fn load_scenes(inputs: &[PathBuf]) -> Result<Vec<Scene>, Error> {
+/// No input is the reference suite `suite` (the checkout's files, or the copy compiled in).
+pub fn load_scenes(inputs: &[PathBuf], suite: super::ReferenceSuite) -> Result<Vec<Scene>, Error> {
+    if inputs.is_empty() {
+        return suite.scenes();
+    }
     let mut scenes: Vec<Scene> = Vec::new();
     for f in scene_files(inputs)? {
         let s = Scene::load(&f)?;

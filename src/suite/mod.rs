@@ -9,6 +9,7 @@ mod diff;
 mod inputs;
 mod inspect;
 mod new;
+mod reference;
 mod run;
 mod stress;
 mod sweep;
@@ -21,34 +22,72 @@ pub use diff::{DiffOutcome, DiffPlan, DiffSettings};
 pub use inputs::{load_scenes, scene_files, DEFAULT_SCENES};
 pub use inspect::{inspect, InspectSettings};
 pub use new::{new_scene, NewSettings};
+pub use reference::ReferenceSuite;
 pub use run::{LogSettings, RunOutcome, RunPlan, RunSettings, SceneOutcome};
 pub use stress::{StressOutcome, StressPlan, StressSettings};
 pub use sweep::{merge, MergeSettings, SweepOutcome, SweepPlan, SweepSettings};
 pub use validate::{validate, FileCheck, ValidateFormat, ValidateOutcome};
 
-/// The gate's two files.
+/// The gate's two files: a user's, or (`None`) the reference suite's, whose per-scene entries apply to its own
+/// scenes only; and which reference suite that is (also the scenes run when none is given).
 #[derive(Clone, Debug, PartialEq)]
 pub struct GateFiles {
     /// What agreement with exact mechanics means: a bound per metric, each with its reason.
-    pub agreement: PathBuf,
-    /// The known deviations of the pinned engines: measured value, band, finding.
-    pub deviations: PathBuf,
+    pub agreement: Option<PathBuf>,
+    /// The known deviations: measured value, band, finding.
+    pub deviations: Option<PathBuf>,
+    /// The reference suite: this checkout's, or the copy compiled in.
+    pub suite: ReferenceSuite,
 }
 
 impl Default for GateFiles {
-    /// The reference suite's: `reference/agreement.toml` and `reference/deviations.toml`.
+    /// The reference suite's files, from [`ReferenceSuite::here`].
     fn default() -> Self {
-        GateFiles {
-            agreement: PathBuf::from("reference/agreement.toml"),
-            deviations: PathBuf::from("reference/deviations.toml"),
-        }
+        GateFiles { agreement: None, deviations: None, suite: ReferenceSuite::here() }
     }
 }
 
 impl GateFiles {
-    /// Loads both (a deviations file that does not exist has no records).
+    /// Loads both (a user's deviations file that does not exist has no records).
     pub fn load(&self) -> Result<crate::gate::Gate, crate::Error> {
-        Ok(crate::gate::Gate::load(&self.agreement, &self.deviations)?)
+        let suite = self.suite;
+        let agreement = match &self.agreement {
+            Some(p) => crate::gate::Agreement::load(p)?,
+            None => suite.agreement()?,
+        };
+        let deviations = match &self.deviations {
+            Some(p) => crate::gate::Deviations::load(p)?,
+            None => suite.deviations()?,
+        };
+        let reference = (self.agreement.is_none() || self.deviations.is_none())
+            .then(|| -> Result<_, crate::Error> {
+                Ok(crate::gate::ReferenceScope {
+                    scenes: suite.scene_contents()?,
+                    agreement: self.agreement.is_none(),
+                    deviations: self.deviations.is_none(),
+                })
+            })
+            .transpose()?;
+        Ok(crate::gate::Gate { agreement, deviations, reference })
+    }
+
+    /// The files read, as paths (for the check that no output overwrites one): the user's, or the checkout's.
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        let suite = self.suite;
+        let default = |name: &str| (suite == ReferenceSuite::Checkout).then(|| suite.path(name));
+        [
+            self.agreement.clone().or_else(|| default("agreement.toml")),
+            self.deviations.clone().or_else(|| default("deviations.toml")),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// The deviations file `--accept` rewrites: the user's, or the checkout's; `None` outside a checkout without
+    /// `--deviations` (the reference records are compiled in).
+    pub fn writable_deviations(&self) -> Option<PathBuf> {
+        self.deviations.clone().or_else(|| self.suite.deviations_file())
     }
 }
 

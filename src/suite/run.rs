@@ -92,12 +92,9 @@ impl RunPlan {
     /// Loads and checks everything the run needs; writes nothing.
     pub fn new(settings: RunSettings) -> Result<RunPlan, Error> {
         super::check_engines(&settings.engines)?;
-        let scenes = super::load_scenes(&settings.scenes)?;
-        let gate = if settings.gate.agreement.is_file() && !settings.engines.is_empty() {
-            Some(settings.gate.load()?)
-        } else {
-            None
-        };
+        let scenes = super::load_scenes(&settings.scenes, settings.gate.suite)?;
+        // The agreement bounds are the tool's own (compiled in): every run with an engine is judged.
+        let gate = if settings.engines.is_empty() { None } else { Some(settings.gate.load()?) };
         let dirs: Vec<std::path::PathBuf> = scenes
             .iter()
             .map(|s| scene_dir(&settings.out, &s.name).map_err(|e| Error::Input(e.to_string())))
