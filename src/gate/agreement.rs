@@ -2,7 +2,7 @@
 //! (steps of `dt`, the body's size, the approach speed, the energy scale), each with the physical reason for
 //! it. A scene may override a bound, or limit the per-impact metrics to its first impacts, only with a reason.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -132,6 +132,22 @@ impl Agreement {
             out.scenes.insert(scene, s);
         }
         Ok(out)
+    }
+
+    /// Refuses a per-scene override of a scene that is not `known` (the scenes of the suite the file belongs to
+    /// and those being judged): a typo (`[scenes.bouncing-disc]`) would leave the default bounds in force without
+    /// a word. `suite` says in the error where the known scenes are.
+    pub fn check_scenes(&self, known: &BTreeSet<String>, suite: &str) -> Result<(), GateFileError> {
+        let Some(unknown) = self.scenes.keys().find(|s| !known.contains(*s)) else { return Ok(()) };
+        let hint = crate::scene::nearest(unknown, known.iter().map(String::as_str))
+            .map_or(String::new(), |k| format!(", did you mean `{k}`?"));
+        Err(GateFileError {
+            file: self.file.clone(),
+            message: format!(
+                "[scenes.{unknown}]: expected the name of a scene of {suite} or of a scene given (an override of a \
+                 scene that is not judged is never used){hint}"
+            ),
+        })
     }
 
     /// The agreement bound of `metric` for `scene`: the scene's own, else the default.

@@ -53,7 +53,22 @@ pub struct Record {
     /// The value measured when the record was accepted, in the metric's unit.
     pub measured: f64,
     /// `[low, high]`: inside it the deviation is known; above it the engine regressed, below it improved.
+    #[serde(deserialize_with = "two_numbers")]
     pub band: [f64; 2],
+}
+
+/// Exactly two numbers: serde's `[f64; 2]` reads the first two of a longer array and drops the rest, so that
+/// `band = [0.01, 0.02, 0.5, 9]` passed as the band `[0.01, 0.02]`.
+fn two_numbers<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    match v[..] {
+        [low, high] => Ok([low, high]),
+        _ => Err(serde::de::Error::custom(format!(
+            "expected a band of exactly two numbers [low, high], found {} number{}",
+            v.len(),
+            if v.len() == 1 { "" } else { "s" }
+        ))),
+    }
 }
 
 /// The deviations file (`reference/deviations.toml`).
@@ -138,6 +153,9 @@ impl Deviations {
                             "`{at}`: expected finite numbers, found measured = {}, band = [{lo}, {hi}]",
                             r.measured
                         )));
+                    }
+                    if lo > hi {
+                        return Err(err(format!("`{at}.band` = [{lo}, {hi}]: expected [low, high] with low <= high")));
                     }
                     if !(lo >= 0.0 && lo <= r.measured && r.measured <= hi) {
                         return Err(err(format!(

@@ -29,19 +29,28 @@ impl LineMotion {
         std::f64::consts::TAU * self.frequency
     }
 
+    /// The oscillation's angle `2 pi f t + phase` at `t`, the one argument of every sine and cosine here, so that
+    /// position, velocity and acceleration are of one motion. The phase is validated to one turn either way
+    /// (`scene::limits::MAX_PHASE`): a phase of 1e300 swallowed `2 pi f t` whole, freezing the position while
+    /// the velocity kept its amplitude.
+    #[inline]
+    fn angle(&self, t: f64) -> f64 {
+        self.omega() * t + self.phase
+    }
+
     /// Displacement `d(t)` (m).
     pub fn displacement(&self, t: f64) -> Vector2<f64> {
-        self.velocity * t + self.amplitude * (self.omega() * t + self.phase).sin()
+        self.velocity * t + self.amplitude * self.angle(t).sin()
     }
 
     /// `d'(t)` (m/s): the paper's `z'`.
     pub fn velocity_at(&self, t: f64) -> Vector2<f64> {
-        self.velocity + self.amplitude * (self.omega() * (self.omega() * t + self.phase).cos())
+        self.velocity + self.amplitude * (self.omega() * self.angle(t).cos())
     }
 
     /// `d''(t)` (m/s^2).
     pub fn acceleration_at(&self, t: f64) -> Vector2<f64> {
-        -self.amplitude * (self.omega().powi(2) * (self.omega() * t + self.phase).sin())
+        -self.amplitude * (self.omega().powi(2) * self.angle(t).sin())
     }
 
     /// `(d(t), d'(t), d''(t))` with the phase's sine and cosine computed once (the same values as
@@ -49,7 +58,7 @@ impl LineMotion {
     #[inline]
     pub fn kinematics_at(&self, t: f64) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>) {
         let w = self.omega();
-        let (sin, cos) = (w * t + self.phase).sin_cos();
+        let (sin, cos) = self.angle(t).sin_cos();
         (
             self.velocity * t + self.amplitude * sin,
             self.velocity + self.amplitude * (w * cos),
@@ -206,5 +215,30 @@ mod tests {
         }
         assert!(!m.is_fixed());
         assert!(LineMotion::default().is_fixed());
+    }
+
+    /// Regression (issue 29): a phase of 1e300 froze the line's position (`2 pi f t` rounds away against it) but
+    /// not its velocity. At every phase validation lets through (one turn either way) they are one motion.
+    #[test]
+    fn position_and_velocity_are_one_motion_at_every_valid_phase() {
+        use std::f64::consts::TAU;
+        let motion =
+            |phase| LineMotion { amplitude: Vector2::new(0.0, 5e-4), frequency: 30.0, phase, ..Default::default() };
+        let h = 1e-6;
+        let rate = |m: &LineMotion, t: f64| (m.displacement(t + h) - m.displacement(t - h)) / (2.0 * h);
+        for phase in [-TAU, -1.0, 0.0, 3.0, TAU] {
+            let m = motion(phase);
+            for t in [0.0, 0.0123, 0.5] {
+                let (fd, v) = (rate(&m, t), m.velocity_at(t));
+                println!("phase {phase:+.4}, t = {t}: d' by differences {:.9}, velocity {:.9}", fd.y, v.y);
+                assert!((fd - v).norm() < 1e-7 * m.amplitude.norm() * m.omega());
+            }
+        }
+        // What the bound refuses: the position stands still while the velocity says the line moves.
+        let frozen = motion(1e300);
+        let (fd, v) = (rate(&frozen, 0.0123), frozen.velocity_at(0.0123));
+        println!("phase 1e300: d' by differences {:.3e}, velocity {:.3e}", fd.y, v.y);
+        assert_eq!(fd.y, 0.0);
+        assert!(v.y.abs() > 1e-3, "the velocity of a 1e300 phase is not frozen: {}", v.y);
     }
 }

@@ -19,6 +19,10 @@ impl schemars::JsonSchema for Pair {
     fn schema_name() -> std::borrow::Cow<'static, str> {
         "Pair".into()
     }
+    // Each pair in its place: the fields' ranges differ (a position's, a velocity's).
+    fn inline_schema() -> bool {
+        true
+    }
     fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
         schemars::json_schema!({
             "type": "array",
@@ -238,9 +242,10 @@ pub struct AnalyticFile {
     /// Relative tolerance of the integrator in persistent contact (Dormand-Prince 8(5,3), per step).
     #[serde(default = "default_contact_rtol")]
     pub contact_rtol: f64,
-    /// Absolute tolerance of the integrator in persistent contact (m, rad, m/s, rad/s, J).
-    #[serde(default = "default_contact_atol")]
-    pub contact_atol: f64,
+    /// Absolute tolerance of the integrator in persistent contact (m, rad, m/s, rad/s, J); default 1e-12, or
+    /// 1e-14 of the body's size (bounding radius) for a body larger than 100 m: a fixed 1e-12 is finer than f64
+    /// resolves on the coordinates of a larger body (and refused every body larger than 100 m).
+    pub contact_atol: Option<f64>,
     /// After an accumulation of impacts or a touch at zero normal speed, go on in persistent contact (default);
     /// `false` ends the run there with `accumulation`, as a flight-only model.
     #[serde(default = "default_true")]
@@ -265,11 +270,17 @@ fn default_true() -> bool {
 fn default_contact_rtol() -> f64 {
     1e-11
 }
-fn default_contact_atol() -> f64 {
-    1e-12
-}
 fn default_sample_interval() -> f64 {
     1e-3
+}
+
+impl AnalyticFile {
+    /// The integrator's absolute tolerance for a body of size (bounding radius) `reach`: the file's, else the
+    /// default (see [`super::limits::CONTACT_ATOL_FIXED_UP_TO`]).
+    pub fn contact_atol_for(&self, reach: f64) -> f64 {
+        use super::limits::{CONTACT_ATOL_FIXED_UP_TO, CONTACT_RTOL};
+        self.contact_atol.unwrap_or(if reach <= CONTACT_ATOL_FIXED_UP_TO { 1e-12 } else { CONTACT_RTOL.0 * reach })
+    }
 }
 
 impl Default for AnalyticFile {
@@ -280,7 +291,7 @@ impl Default for AnalyticFile {
             max_impacts: default_max_impacts(),
             zeno_speed: default_zeno_speed(),
             contact_rtol: default_contact_rtol(),
-            contact_atol: default_contact_atol(),
+            contact_atol: None,
             sample_interval: default_sample_interval(),
             persistent_contact: true,
         }

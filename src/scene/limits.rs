@@ -22,6 +22,12 @@ pub const MASS: (f64, f64) = (1e-9, 1e9);
 pub const INERTIA_RATIO: (f64, f64) = (1e-6, 1e6);
 /// Lengths of the shape and of positions (m): the contact geometry is computed to 1e-12 m in f64.
 pub const SIZE: (f64, f64) = (1e-4, 1e4);
+/// Moment of inertia (kg m^2): [`INERTIA_RATIO`] at the extremes of [`MASS`] and [`SIZE`] (`I = ratio m L^2`),
+/// the static part of the ratio's check.
+pub const INERTIA: (f64, f64) = (1e-23, 1e23);
+/// A dome's curvature `p1` (1/m): its height `p1 half_width^2` at least [`MIN_THICKNESS`] of its half width and at
+/// most the largest size, over half widths in [`SIZE`] (`MIN_THICKNESS / SIZE.1` to `SIZE.1 / SIZE.0^2`).
+pub const DOME_CURVATURE: (f64, f64) = (1e-10, 1e12);
 /// Thinnest shape, as its smallest width over its largest extent: a polygon's narrowest width (over its edges,
 /// the farthest vertex from each edge's line), a dome's height over its half width. Below 1e-6 an engine's f32
 /// build (7 digits) holds the shape as a line, and a 1e-15-thin sliver has no contact normal at all; the stress
@@ -80,11 +86,30 @@ pub const MAX_SAMPLES: f64 = 1e6;
 pub const MAX_CONTACT_EVALUATIONS: usize = 2_000_000;
 /// Events of one exact run: flight searches plus contact phases (each costs a search over every obstacle).
 pub const MAX_EVENTS: usize = 1_000_000;
-/// Tolerances of the persistent-contact integrator: below 1e-14 relative f64 cannot deliver.
+/// Tolerances of the persistent-contact integrator: below 1e-14 relative f64 cannot deliver; above 1e-2 the
+/// contact forces and phases it integrates are wrong in the second digit.
 pub const CONTACT_RTOL: (f64, f64) = (1e-14, 1e-2);
+/// Below this size (m) the default `contact_atol` is 1e-12 (what a metre-sized body resolves); above it
+/// [`CONTACT_RTOL`]`.0` of the body's size, the least f64 can deliver there: a fixed 1e-12 refused every body
+/// larger than 100 m although sizes up to 10^4 m are allowed.
+pub const CONTACT_ATOL_FIXED_UP_TO: f64 = 100.0;
+/// Largest `zeno_speed` (m/s): at 1e-2 m/s a bounce under 1 g lasts 2 ms (`2 v / g`), two steps of the default
+/// engine; a larger threshold calls an accumulation where the body still visibly flies (`zeno_speed = 1e3`
+/// declared one at the first bounce of a drop).
+pub const MAX_ZENO_SPEED: f64 = 1e-2;
+/// Largest `engine.stick_speed` (m/s): gravity changes a velocity by 1e-2 m/s in one default step (`g dt`), so a
+/// slower slip is within one step's noise; a faster one is sliding, and calling it stick hides the slip the
+/// comparison is about.
+pub const MAX_STICK_SPEED: f64 = 1e-2;
+/// Largest phase of a platform's oscillation (rad), either way: one turn says every phase. A larger one says
+/// nothing more, and at 1e300 `2 pi f t + phase` rounds to the phase itself, so the line's position froze while
+/// its velocity did not (10,000 impacts where the equivalent phase gives 23). A phase in degrees (90) is refused
+/// rather than read as radians.
+pub const MAX_PHASE: f64 = std::f64::consts::TAU;
 /// Platform motion: frequency (Hz) and amplitude (m).
 pub const MAX_FREQUENCY: f64 = 1e5;
-/// Logged samples of a run (`rate_hz * duration`).
+/// Logged samples of a run (`rate_hz * duration`); also the largest `rate_hz`, 10^7 samples in a simulated
+/// second (a run's whole budget in one second).
 pub const MAX_LOG_SAMPLES: f64 = 1e7;
 /// Most points a sweep grid may have (each is a run of the scene).
 pub const MAX_GRID_POINTS: usize = 100_000;
@@ -153,39 +178,64 @@ const INF: f64 = f64::INFINITY;
 /// are checked in [`check`]).
 pub const FIELD_RANGES: &[FieldRange] = &[
     positive("duration", MAX_DURATION, "s"),
+    field("gravity", -MAX_GRAVITY, MAX_GRAVITY, "m/s^2"),
     field("body.mass", MASS.0, MASS.1, "kg"),
-    positive("body.inertia", INF, "kg m^2"),
+    FieldRange {
+        note: "and within [1e-6, 1e6] m L^2 for the body's mass m and bounding radius L",
+        ..field("body.inertia", INERTIA.0, INERTIA.1, "kg m^2")
+    },
+    field("body.position", -MAX_COORDINATE, MAX_COORDINATE, "m"),
     field("body.angle", -MAX_ANGLE, MAX_ANGLE, "rad"),
+    field("body.velocity", -MAX_SPEED, MAX_SPEED, "m/s"),
     field("body.angular_velocity", -MAX_ANGULAR_SPEED, MAX_ANGULAR_SPEED, "rad/s"),
     FieldRange {
         note: "a dome y = p2 - p1 x^2; the paper's printed p1 = -2 means p1 = 2 here",
-        ..positive("body.shape.p1", INF, "1/m")
+        ..field("body.shape.p1", DOME_CURVATURE.0, DOME_CURVATURE.1, "1/m")
+    },
+    FieldRange {
+        note: "the apex above the centre of mass, the body frame's origin",
+        ..positive("body.shape.p2", SIZE.1, "m")
     },
     field("body.shape.half_width", SIZE.0, SIZE.1, "m"),
     field("body.shape.radius", SIZE.0, SIZE.1, "m"),
     field("body.shape.half_extents", SIZE.0, SIZE.1, "m"),
+    field("body.shape.points", -SIZE.1, SIZE.1, "m"),
+    field("obstacles.point", -MAX_COORDINATE, MAX_COORDINATE, "m"),
+    // Directions are normalised (scaled first, so that [1e300, 0] is not squared into infinity): any finite
+    // numbers say one.
+    FieldRange { note: "only its direction counts", ..field("obstacles.direction", -INF, INF, "") },
+    field("obstacles.motion.velocity", -MAX_SPEED, MAX_SPEED, "m/s"),
+    FieldRange { note: "only its direction counts", ..field("obstacles.motion.axis", -INF, INF, "") },
     field("obstacles.motion.amplitude", -MAX_COORDINATE, MAX_COORDINATE, "m"),
     field("obstacles.motion.frequency", 0.0, MAX_FREQUENCY, "Hz"),
+    FieldRange {
+        note: "one turn either way; a phase in degrees, 90, is 1.5707963267948966 rad",
+        ..field("obstacles.motion.phase", -MAX_PHASE, MAX_PHASE, "rad")
+    },
     field("contact.restitution", 0.0, 1.0, ""),
     field("contact.mu", 0.0, MAX_MU, ""),
-    positive("analytic.rk4_step", INF, "s"),
+    positive("analytic.rk4_step", MAX_DURATION, "s"),
     field("analytic.max_impacts", 1.0, MAX_IMPACTS as f64, "impacts"),
-    positive("analytic.zeno_speed", INF, "m/s"),
+    positive("analytic.zeno_speed", MAX_ZENO_SPEED, "m/s"),
     field("analytic.contact_rtol", CONTACT_RTOL.0, CONTACT_RTOL.1, ""),
-    positive("analytic.contact_atol", INF, ""),
-    positive("analytic.sample_interval", INF, "s"),
-    positive("engine.dt", INF, "s"),
+    FieldRange {
+        note: "and within [1e-14, 1e-2] times the body's size; default 1e-12, or 1e-14 of the size of a body \
+               larger than 100 m",
+        ..positive("analytic.contact_atol", CONTACT_RTOL.1 * SIZE.1, "")
+    },
+    positive("analytic.sample_interval", MAX_DURATION, "s"),
+    positive("engine.dt", MAX_DURATION / MIN_ENGINE_STEPS, "s"),
     field("engine.solver_iterations", 1.0, MAX_SOLVER_ITERATIONS as f64, "iterations"),
     field("engine.polygon_vertices", 3.0, MAX_ARC_POINTS as f64, "points"),
     field("engine.max_impact_steps", 1.0, MAX_IMPACT_STEPS as f64, "steps"),
-    positive("engine.stick_speed", INF, "m/s"),
+    positive("engine.stick_speed", MAX_STICK_SPEED, "m/s"),
     field("engine.static_contact_natural_frequency", CONTACT_FREQUENCY.0, CONTACT_FREQUENCY.1, "Hz"),
     field("engine.static_contact_damping_ratio", DAMPING_RATIO.0, DAMPING_RATIO.1, ""),
     field("engine.box2d.substeps", 1.0, MAX_SOLVER_ITERATIONS as f64, "sub-steps"),
     field("engine.box2d.contact_hertz", CONTACT_FREQUENCY.0, CONTACT_FREQUENCY.1, "Hz"),
     field("engine.box2d.damping_ratio", DAMPING_RATIO.0, DAMPING_RATIO.1, ""),
     field("engine.box2d.push_out_speed", 0.0, MAX_SPEED, "m/s"),
-    positive("log.rate_hz", INF, "Hz"),
+    positive("log.rate_hz", MAX_LOG_SAMPLES, "Hz"),
 ];
 
 /// The range of `field` (array indices ignored: `obstacles[2].motion.frequency`), if it has a static one.
@@ -209,23 +259,32 @@ fn ranged_values(raw: &SceneFile) -> Vec<(String, f64)> {
     let mut put = |f: &str, x: f64| v.push((f.to_string(), x));
     let b = &raw.body;
     put("duration", raw.duration);
+    raw.gravity.iter().for_each(|g| put("gravity", *g));
     put("body.mass", b.mass);
     put("body.inertia", b.inertia);
+    b.position.iter().for_each(|x| put("body.position", *x));
     put("body.angle", b.angle);
+    b.velocity.iter().for_each(|x| put("body.velocity", *x));
     put("body.angular_velocity", b.angular_velocity);
     match &b.shape {
-        ShapeFile::Parabola { p1, half_width, .. } => {
+        ShapeFile::Parabola { p1, p2, half_width } => {
             put("body.shape.p1", *p1);
+            put("body.shape.p2", *p2);
             put("body.shape.half_width", *half_width);
         }
         ShapeFile::Circle { radius } => put("body.shape.radius", *radius),
         ShapeFile::Box { half_extents } => half_extents.iter().for_each(|h| put("body.shape.half_extents", *h)),
-        ShapeFile::Polygon { .. } => {}
+        ShapeFile::Polygon { points } => points.iter().flatten().for_each(|x| put("body.shape.points", *x)),
     }
     for (i, o) in raw.obstacles.iter().enumerate() {
+        o.point.iter().for_each(|x| put(&format!("obstacles[{i}].point"), *x));
+        o.direction.iter().for_each(|x| put(&format!("obstacles[{i}].direction"), *x));
         if let Some(m) = &o.motion {
+            m.velocity.iter().for_each(|x| put(&format!("obstacles[{i}].motion.velocity"), *x));
+            m.axis.iter().flat_map(|a| a.iter()).for_each(|x| put(&format!("obstacles[{i}].motion.axis"), *x));
             put(&format!("obstacles[{i}].motion.amplitude"), m.amplitude);
             put(&format!("obstacles[{i}].motion.frequency"), m.frequency);
+            put(&format!("obstacles[{i}].motion.phase"), m.phase);
         }
     }
     put("contact.restitution", raw.contact.restitution);
@@ -239,7 +298,9 @@ fn ranged_values(raw: &SceneFile) -> Vec<(String, f64)> {
     put("analytic.max_impacts", a.max_impacts as f64);
     put("analytic.zeno_speed", a.zeno_speed);
     put("analytic.contact_rtol", a.contact_rtol);
-    put("analytic.contact_atol", a.contact_atol);
+    if let Some(atol) = a.contact_atol {
+        put("analytic.contact_atol", atol);
+    }
     put("analytic.sample_interval", a.sample_interval);
     let e = &raw.engine;
     put("engine.dt", e.dt);
@@ -350,20 +411,12 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
     let ratio = b.inertia / (b.mass * reach * reach);
     range("body.inertia", ratio, INERTIA_RATIO, "times m L^2 (L: the shape's bounding radius)")
         .map_err(|(f, e, _)| (f, e, format!("{} (ratio {})", show(b.inertia), show(ratio))))?;
-    let p = b.position;
-    at_most("body.position", p[0].abs().max(p[1].abs()), MAX_COORDINATE, "coordinates (m) of magnitude")?;
     at_most("body.velocity", b.velocity[0].hypot(b.velocity[1]), MAX_SPEED, "a speed (m/s)")?;
     at_most("body.angle", b.angle.abs(), MAX_ANGLE, "an angle (rad) of magnitude")?;
     at_most("body.angular_velocity", b.angular_velocity.abs(), MAX_ANGULAR_SPEED, "an angular speed (rad/s)")?;
     at_most("gravity", raw.gravity[0].hypot(raw.gravity[1]), MAX_GRAVITY, "an acceleration (m/s^2)")?;
     at_most("obstacles", raw.obstacles.len() as f64, MAX_OBSTACLES as f64, "a number of obstacles")?;
     for (i, o) in raw.obstacles.iter().enumerate() {
-        at_most(
-            &format!("obstacles[{i}].point"),
-            o.point[0].abs().max(o.point[1].abs()),
-            MAX_COORDINATE,
-            "coordinates (m) of magnitude",
-        )?;
         if let Some(m) = &o.motion {
             at_most(&format!("obstacles[{i}].motion.frequency"), m.frequency, MAX_FREQUENCY, "a frequency (Hz)")?;
             at_most(
@@ -398,8 +451,9 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
     }
     at_most("analytic.sample_interval", d / a.sample_interval, MAX_SAMPLES, "duration / sample_interval (samples)")?;
     range("analytic.contact_rtol", a.contact_rtol, CONTACT_RTOL, "(relative)")?;
-    range("analytic.contact_atol", a.contact_atol / reach, CONTACT_RTOL, "times the body size")
-        .map_err(|(f, e, _)| (f, e, a.contact_atol.to_string()))?;
+    let atol = a.contact_atol_for(reach);
+    range("analytic.contact_atol", atol / reach, CONTACT_RTOL, "times the body size")
+        .map_err(|(f, e, _)| (f, e, format!("{} (body size {})", show(atol), show(reach))))?;
     let e = &raw.engine;
     at_most("engine.dt", d / e.dt, MAX_ENGINE_STEPS, "duration / dt (engine steps of the run)")?;
     if d / e.dt < MIN_ENGINE_STEPS {
@@ -440,6 +494,18 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn derived_ranges_are_those_of_the_limits_they_come_from() {
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+        let inertia = (INERTIA_RATIO.0 * MASS.0 * SIZE.0 * SIZE.0, INERTIA_RATIO.1 * MASS.1 * SIZE.1 * SIZE.1);
+        let curvature = (MIN_THICKNESS / SIZE.1, SIZE.1 / (SIZE.0 * SIZE.0));
+        println!("inertia {inertia:?} vs {INERTIA:?}; curvature {curvature:?} vs {DOME_CURVATURE:?}");
+        assert!(close(inertia.0, INERTIA.0) && close(inertia.1, INERTIA.1));
+        assert!(close(curvature.0, DOME_CURVATURE.0) && close(curvature.1, DOME_CURVATURE.1));
+        // The largest body's own atol range holds the default's.
+        assert!(close(CONTACT_RTOL.0 * CONTACT_ATOL_FIXED_UP_TO, 1e-12));
+    }
 
     #[test]
     fn names_that_would_leave_or_clobber_the_output_folder_are_refused() {

@@ -3,6 +3,7 @@
 //! Every error names the file, the field (a dotted path such as `body.shape.p1` or `obstacles[1].direction`)
 //! and what was expected.
 
+mod errors;
 pub(crate) mod file;
 pub mod limits;
 pub mod schema;
@@ -10,8 +11,6 @@ mod structure;
 pub mod template;
 mod validate;
 
-use std::fmt;
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector2;
@@ -20,50 +19,10 @@ use crate::body::RigidBody;
 use crate::geometry::Line;
 use crate::model::BodyState;
 use crate::model::{ContactLaw, FlightMethod};
+use errors::Place;
+pub use errors::{Omitted, SceneError, SceneErrors, MAX_SHOWN_PER_KIND};
 pub use file::{Box2dFile, EngineFile, Precision, SceneFile, ShapeFile};
-
-/// A scene that failed to load.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SceneError {
-    /// The scene file (empty for scenes built in code).
-    pub file: PathBuf,
-    /// Dotted path of the offending field, or `(file)` / `(syntax)`.
-    pub field: String,
-    /// What was expected there.
-    pub expected: String,
-    /// What was found (may be empty).
-    pub found: String,
-    /// Line and column in the file, where known.
-    pub location: Option<(usize, usize)>,
-}
-
-impl fmt::Display for SceneError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file.display())?;
-        if let Some((line, col)) = self.location {
-            write!(f, ":{line}:{col}")?;
-        }
-        write!(f, ": field `{}`: expected {}", self.field, self.expected)?;
-        if !self.found.is_empty() {
-            write!(f, ", found {}", self.found)?;
-        }
-        Ok(())
-    }
-}
-
-impl std::error::Error for SceneError {}
-
-impl SceneError {
-    /// The error `(field, expected, found)` of the scene `text` read from `path`, at byte span `span`.
-    fn at(
-        path: &Path,
-        text: &str,
-        (field, expected, found): (String, String, String),
-        span: Option<Range<usize>>,
-    ) -> Self {
-        SceneError { file: path.to_path_buf(), field, expected, found, location: at(text, span) }
-    }
-}
+pub use structure::nearest;
 
 /// Settings of the analytic side, validated.
 #[derive(Clone, Debug, PartialEq)]
@@ -118,49 +77,52 @@ pub struct Scene {
 impl Scene {
     /// Loads and validates a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
-        Scene::load_checked(path).map_err(|mut errors| errors.swap_remove(0))
+        Scene::load_checked(path).map_err(SceneErrors::first)
     }
 
     /// Loads and validates a scene file, returning every error found ([`Scene::check`]).
-    pub fn load_checked(path: &Path) -> Result<Scene, Vec<SceneError>> {
-        let text = crate::files::read_text(path, crate::files::MAX_SCENE_BYTES).map_err(|e| {
-            vec![SceneError {
-                file: path.to_path_buf(),
-                field: "(file)".into(),
-                expected: "a readable TOML scene file".into(),
-                found: e.to_string(),
-                location: None,
-            }]
+    pub fn load_checked(path: &Path) -> Result<Scene, SceneErrors> {
+        let text = crate::files::read_text(path, crate::files::MAX_SCENE_BYTES).map_err(|e| SceneError {
+            file: path.to_path_buf(),
+            field: "(file)".into(),
+            expected: "a readable TOML scene file".into(),
+            found: e.to_string(),
+            location: None,
         })?;
         Scene::check(&text, path)
     }
 
     /// Parses and validates scene text; `path` is used in error messages. The first error of [`Scene::check`].
     pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
-        Scene::check(text, path).map_err(|mut errors| errors.swap_remove(0))
+        Scene::check(text, path).map_err(SceneErrors::first)
     }
 
-    /// Parses and validates scene text, returning every error found (at least one on failure): a syntax error
-    /// alone; else every structural error (unknown, missing or mistyped fields, static ranges: see
-    /// [`schema`]); else every field outside its static range; else the first error of each section's checks
-    /// that depend on other fields.
-    pub fn check(text: &str, path: &Path) -> Result<Scene, Vec<SceneError>> {
-        let err = |field, expected, found, span| SceneError::at(path, text, (field, expected, found), span);
-        let de = toml::Deserializer::parse(text)
-            .map_err(|e| vec![err("(syntax)".into(), "valid TOML".into(), e.message().trim().to_string(), e.span())])?;
+    /// Parses and validates scene text, returning every error found (at least one on failure; of each kind the
+    /// first [`MAX_SHOWN_PER_KIND`], the others counted): a syntax error alone; else every structural error
+    /// (unknown, missing or mistyped fields, static ranges: see [`schema`]); else every field outside its static
+    /// range; else the first error of each section's checks that depend on other fields. Linear in the size of
+    /// the text (each error is placed by a binary search over the line starts, found once).
+    pub fn check(text: &str, path: &Path) -> Result<Scene, SceneErrors> {
+        let place = Place::new(path, text);
+        let de = toml::Deserializer::parse(text).map_err(|e| {
+            place.error(("(syntax)".into(), "valid TOML".into(), e.message().trim().to_string()), e.span())
+        })?;
         // The schema's checks first: they see every field at once (serde stops at the first), and a table
         // written as an array (`body = [1.0, ...]`, which serde would read position by position) is a type error.
         if let Ok(table) = text.parse::<toml::Table>() {
             let structural = structure::errors(text, &table);
             if !structural.is_empty() {
-                return Err(structural.into_iter().map(|e| err(e.field, e.expected, e.found, e.span)).collect());
+                let (kept, omitted) = errors::bounded(structural, |e| errors::kind(&e.field, e.unknown));
+                let errors = kept.into_iter().map(|e| place.error((e.field, e.expected, e.found), e.span)).collect();
+                return Err(SceneErrors { errors, omitted });
             }
         }
-        Scene::from_toml(de, text, path).map_err(|e| vec![e]).and_then(|raw| validate::validate(raw, text, path))
+        let raw = Scene::from_toml(de, text, &place)?;
+        validate::validate(raw, text, &place)
     }
 
-    fn from_toml(de: toml::Deserializer<'_>, text: &str, path: &Path) -> Result<SceneFile, SceneError> {
-        let err = |field, expected, found, span| SceneError::at(path, text, (field, expected, found), span);
+    fn from_toml(de: toml::Deserializer<'_>, text: &str, place: &Place<'_>) -> Result<SceneFile, SceneError> {
+        let err = |field, expected, found, span| place.error((field, expected, found), span);
         let raw: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
             let path_str = e.path().to_string();
             let inner = e.inner();
@@ -205,13 +167,4 @@ impl Scene {
         use sha2::{Digest, Sha256};
         Sha256::digest(self.source_text.as_bytes()).iter().map(|b| format!("{b:02x}")).collect()
     }
-}
-
-/// Line and column (1-based) of a byte span's start.
-fn at(text: &str, span: Option<std::ops::Range<usize>>) -> Option<(usize, usize)> {
-    let s = span?;
-    let before = &text[..s.start.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-    Some((line, col))
 }

@@ -26,12 +26,15 @@ pub fn scene_schema() -> Value {
         let segments: Vec<&str> = r.field.split('.').collect();
         for ptr in pointers(&v, String::new(), &segments) {
             let node = v.pointer_mut(&ptr).and_then(Value::as_object_mut).expect("a pointer found in the schema");
-            // A range applies to an array's numbers (`half_extents`).
-            let target = if node.get("type") == Some(&json!("array")) { "/items" } else { "" };
             let expected = format!("Expected: {}.", r.expected());
             let description = node.get("description").and_then(Value::as_str).unwrap_or("").to_string();
             node.insert("description".into(), json!(format!("{description} {expected}").trim()));
-            let numbers = v.pointer_mut(&format!("{ptr}{target}")).and_then(Value::as_object_mut).expect("items");
+            // A range applies to an array's numbers (`half_extents`), or to its arrays' (`points`).
+            let mut target = ptr.clone();
+            while v.pointer(&target).and_then(|n| n.get("type")) == Some(&json!("array")) {
+                target.push_str("/items");
+            }
+            let numbers = v.pointer_mut(&target).and_then(Value::as_object_mut).expect("items");
             numbers.remove("minimum");
             numbers.remove("exclusiveMinimum");
             if r.min.is_finite() {

@@ -4,6 +4,7 @@
 //! descriptions use. What the schema cannot say (a range that depends on another field, a convex polygon, a
 //! body clear of its lines) is [`super::validate`]'s.
 
+use std::cell::OnceCell;
 use std::ops::Range;
 use std::sync::OnceLock;
 
@@ -20,6 +21,8 @@ pub struct StructuralError {
     pub expected: String,
     pub found: String,
     pub span: Option<Range<usize>>,
+    /// A field the schema does not know (every one of a table is one kind of error, see [`super::errors::kind`]).
+    pub unknown: bool,
 }
 
 fn schema() -> &'static Value {
@@ -153,7 +156,7 @@ fn collect(
         let node = schema_nodes(&path).into_iter().next();
         let ranged = || field_range(&field).map(|r| r.expected());
         let push = |out: &mut Vec<StructuralError>, field: String, expected: String, found: String, span| {
-            out.push(StructuralError { field, expected, found, span })
+            out.push(StructuralError { field, expected, found, span, unknown: false })
         };
         match e.kind() {
             ValidationErrorKind::AdditionalProperties { unexpected } => {
@@ -162,13 +165,15 @@ fn collect(
                     .filter_map(|n| n.get("properties").and_then(Value::as_object))
                     .flat_map(|p| p.keys().map(String::as_str))
                     .collect();
+                let expected = one_of(known.iter().copied());
                 for u in unexpected {
                     let mut at = path.clone();
                     at.push(Segment::Key(u.clone()));
                     let hint =
                         nearest(u, known.iter().copied()).map_or(String::new(), |k| format!(", did you mean `{k}`?"));
                     let found = format!("unknown field `{u}`{hint}");
-                    push(out, field_name(&at), one_of(known.iter().copied()), found, spans(&at, true));
+                    let (field, span) = (field_name(&at), spans(&at, true));
+                    out.push(StructuralError { field, expected: expected.clone(), found, span, unknown: true });
                 }
             }
             ValidationErrorKind::Required { property } => {
@@ -244,7 +249,7 @@ fn shape(instance: &Value, path: &[Segment], out: &mut Vec<StructuralError>, spa
     let Some(kind) = instance.get("kind").and_then(Value::as_str) else {
         let found = if instance.is_object() { "nothing".into() } else { instance.to_string() };
         let expected = format!("a `kind`: {}", one_of(kinds.iter().map(String::as_str)));
-        out.push(StructuralError { field: field_name(&at), expected, found, span: spans(path, true) });
+        out.push(StructuralError { field: field_name(&at), expected, found, span: spans(path, true), unknown: false });
         return;
     };
     let Some(variant) = variants.iter().find(|v| kind_of(v).as_deref() == Some(kind)) else {
@@ -255,6 +260,7 @@ fn shape(instance: &Value, path: &[Segment], out: &mut Vec<StructuralError>, spa
             expected: one_of(kinds.iter().map(String::as_str)),
             found: format!("unknown kind `{kind}`{hint}"),
             span: spans(&at, false),
+            unknown: false,
         });
         return;
     };
@@ -262,23 +268,42 @@ fn shape(instance: &Value, path: &[Segment], out: &mut Vec<StructuralError>, spa
     alone["$defs"] = schema()["$defs"].clone();
     match jsonschema::validator_for(&alone) {
         Ok(v) => collect(&v, instance, path, out, spans, text),
-        Err(e) => out.push(StructuralError { field, expected: e.to_string(), found: String::new(), span: None }),
+        Err(e) => out.push(StructuralError {
+            field,
+            expected: e.to_string(),
+            found: String::new(),
+            span: None,
+            unknown: false,
+        }),
     }
 }
 
-/// The byte span of field `field` (as errors name it: `obstacles[1].motion.frequency`) in scene text `text`: where
-/// it is written, or else where the nearest table around it is (a missing field is missing from its table).
-pub fn field_span(text: &str, field: &str) -> Option<Range<usize>> {
-    let mut path = Vec::new();
-    for part in field.split('.') {
-        let (key, indices) = part.split_once('[').map_or((part, ""), |(k, rest)| (k, rest));
-        path.push(Segment::Key(key.to_string()));
-        for i in indices.split('[').filter(|s| !s.is_empty()) {
-            path.push(Segment::Index(i.trim_end_matches(']').parse().ok()?));
-        }
+/// The places of fields in a scene text, its TOML document parsed once (on the first lookup).
+pub struct FieldSpans<'a> {
+    text: &'a str,
+    doc: OnceCell<Option<toml_edit::Document<&'a str>>>,
+}
+
+impl<'a> FieldSpans<'a> {
+    /// The fields of `text`.
+    pub fn new(text: &'a str) -> Self {
+        FieldSpans { text, doc: OnceCell::new() }
     }
-    let doc = toml_edit::Document::parse(text).ok()?;
-    (1..=path.len()).rev().find_map(|n| span_of(doc.as_table(), &path[..n], n < path.len()))
+
+    /// The byte span of field `field` (as errors name it: `obstacles[1].motion.frequency`): where it is written,
+    /// or else where the nearest table around it is (a missing field is missing from its table).
+    pub fn span(&self, field: &str) -> Option<Range<usize>> {
+        let mut path = Vec::new();
+        for part in field.split('.') {
+            let (key, indices) = part.split_once('[').map_or((part, ""), |(k, rest)| (k, rest));
+            path.push(Segment::Key(key.to_string()));
+            for i in indices.split('[').filter(|s| !s.is_empty()) {
+                path.push(Segment::Index(i.trim_end_matches(']').parse().ok()?));
+            }
+        }
+        let doc = self.doc.get_or_init(|| toml_edit::Document::parse(self.text).ok()).as_ref()?;
+        (1..=path.len()).rev().find_map(|n| span_of(doc.as_table(), &path[..n], n < path.len()))
+    }
 }
 
 /// The byte span of the value (or, with `key`, the key) at `path` in a parsed document.

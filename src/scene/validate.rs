@@ -3,9 +3,11 @@
 
 use nalgebra::{Point2, Vector2};
 
+use super::errors::{bounded, kind, Place};
 use super::file::{self, SceneFile};
 use super::limits::{self, Violation};
-use super::{AnalyticSettings, Scene, SceneError};
+use super::structure::FieldSpans;
+use super::{AnalyticSettings, Scene, SceneError, SceneErrors};
 use crate::body::RigidBody;
 use crate::geometry::shape::{is_strictly_convex_ccw, polygon_area};
 use crate::geometry::{proximity, Line, LineMotion, ParabolicArc, Shape};
@@ -20,24 +22,27 @@ fn finite_positive(v: f64) -> bool {
     v.is_finite() && v > 0.0
 }
 
-/// Validates a parsed scene file (`text` and `path` are kept in the scene and name it in errors): every field
+/// Validates a parsed scene file (`text` and the file of `place` are kept in the scene and name it in errors): every field
 /// outside its static range, or else the first error of each section's checks that depend on other fields.
-pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Result<Scene, Vec<SceneError>> {
+pub(super) fn validate(raw: SceneFile, text: &str, place: &Place<'_>) -> Result<Scene, SceneErrors> {
     // At the field's place in the file where it is written (a default is written nowhere).
+    let spans = FieldSpans::new(text);
     let error = |v: Violation| {
-        let span = super::structure::field_span(text, &v.0);
-        SceneError::at(path, text, v, span)
+        let span = spans.span(&v.0);
+        place.error(v, span)
     };
     let out_of_range = limits::check_fields(&raw);
     if !out_of_range.is_empty() {
-        return Err(out_of_range.into_iter().map(error).collect());
+        let (kept, omitted) = bounded(out_of_range, |v| kind(&v.0, false));
+        return Err(SceneErrors { errors: kept.into_iter().map(error).collect(), omitted });
     }
     // Each section on its own, so that a file with errors in several gets them all (the first of each; the
     // obstacles need a valid body, whose check also holds the work limits).
     let general = name_duration_gravity(&raw);
     let body = body(&raw);
     let obstacles = body.as_ref().ok().map(|(b, s)| obstacles(&raw, b, s));
-    let (contact, analytic) = (contact_law(&raw), analytic_settings(&raw));
+    let reach = body.as_ref().ok().map(|(b, _)| b.shape.bounding_radius());
+    let (contact, analytic) = (contact_law(&raw), analytic_settings(&raw, reach));
     let (log, engine) = (log_settings(&raw), engine_settings(&raw));
     let mut errors: Vec<SceneError> =
         [general.err(), body.as_ref().err().cloned(), obstacles.as_ref().and_then(|o| o.as_ref().err().cloned())]
@@ -51,12 +56,12 @@ pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Re
     let (Ok((body, initial)), Some(Ok(obstacles)), Ok(contact), Ok(analytic), true) =
         (body, obstacles, contact, analytic, errors.is_empty())
     else {
-        return Err(errors);
+        return Err(SceneErrors { errors, omitted: Vec::new() });
     };
     Ok(Scene {
         name: raw.name.clone(),
-        description: raw.description.clone(),
-        source: path.to_path_buf(),
+        description: description(&raw),
+        source: place.path().to_path_buf(),
         source_text: text.to_string(),
         duration: raw.duration,
         gravity: Vector2::new(raw.gravity[0], raw.gravity[1]),
@@ -70,11 +75,17 @@ pub(super) fn validate(raw: SceneFile, text: &str, path: &std::path::Path) -> Re
     })
 }
 
+/// The description, its line breaks as `\n`: TOML keeps a multi-line string's CRLF line ends (a file saved on
+/// Windows) in the string, and a CRLF line break is a line break, not a carriage return to refuse.
+fn description(raw: &SceneFile) -> String {
+    raw.description.replace("\r\n", "\n")
+}
+
 /// The scene's name, duration and gravity.
 fn name_duration_gravity(raw: &SceneFile) -> Result<(), Violation> {
     limits::check_name(&raw.name)?;
     // Shown on the page and in the log: line breaks and tabs are text, other control characters are not.
-    if let Some(c) = raw.description.chars().find(|&c| c.is_control() && c != '\n' && c != '\t') {
+    if let Some(c) = description(raw).chars().find(|&c| c.is_control() && c != '\n' && c != '\t') {
         return invalid("description", "text without control characters (other than line breaks and tabs)", {
             c.escape_unicode().to_string()
         });
@@ -335,9 +346,11 @@ fn coincident(a: &Line, b: &Line, reach: f64) -> bool {
     let same_oscillation = match (oscillates(ma), oscillates(mb)) {
         (false, false) => true,
         (true, true) => {
+            // Phases a whole turn apart are one phase (both lie within a turn either way of zero).
+            let turns = (ma.phase - mb.phase).rem_euclid(std::f64::consts::TAU);
             (across(ma.amplitude) - across(mb.amplitude)).abs() <= tol
                 && ma.frequency == mb.frequency
-                && ma.phase == mb.phase
+                && turns.min(std::f64::consts::TAU - turns) <= 1e-12
         }
         _ => false,
     };
@@ -369,8 +382,9 @@ fn contact_law(raw: &SceneFile) -> Result<ContactLaw, Violation> {
     })
 }
 
-/// The exact side's settings.
-fn analytic_settings(raw: &SceneFile) -> Result<AnalyticSettings, Violation> {
+/// The exact side's settings; `reach`, the body's size, sets the default `contact_atol` (without a valid body
+/// the scene is refused whatever it is).
+fn analytic_settings(raw: &SceneFile, reach: Option<f64>) -> Result<AnalyticSettings, Violation> {
     let a = &raw.analytic;
     let rk4_step = match (a.flight, a.rk4_step) {
         (FlightMethod::Rk4, None) => {
@@ -391,9 +405,10 @@ fn analytic_settings(raw: &SceneFile) -> Result<AnalyticSettings, Violation> {
     if !finite_positive(a.zeno_speed) {
         return invalid("analytic.zeno_speed", "a positive speed in m/s", a.zeno_speed.to_string());
     }
+    let atol = a.contact_atol_for(reach.unwrap_or(1.0));
     for (field, v) in [
         ("analytic.contact_rtol", a.contact_rtol),
-        ("analytic.contact_atol", a.contact_atol),
+        ("analytic.contact_atol", atol),
         ("analytic.sample_interval", a.sample_interval),
     ] {
         if !finite_positive(v) {
@@ -405,7 +420,7 @@ fn analytic_settings(raw: &SceneFile) -> Result<AnalyticSettings, Violation> {
         rk4_step,
         max_impacts: a.max_impacts,
         zeno_speed: a.zeno_speed,
-        contact_tolerance: crate::model::Tolerance { rtol: a.contact_rtol, atol: a.contact_atol },
+        contact_tolerance: crate::model::Tolerance { rtol: a.contact_rtol, atol },
         sample_interval: a.sample_interval,
         persistent_contact: a.persistent_contact,
     })

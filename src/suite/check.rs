@@ -156,6 +156,7 @@ impl CheckPlan {
             }
         }
         let scenes = super::load_scenes(&settings.scenes)?;
+        settings.gate.check_overrides(&gate, &scenes)?;
         let g = &settings.gate;
         let inputs: Vec<&std::path::Path> =
             scenes.iter().map(|s| s.source.as_path()).chain([g.agreement.as_path(), g.deviations.as_path()]).collect();

@@ -1,6 +1,7 @@
 //! Scene files from the command line: files and folders, loaded and checked before anything runs.
 
-use std::path::PathBuf;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
 
 use crate::scene::Scene;
 use crate::Error;
@@ -51,4 +52,20 @@ pub fn load_scenes(inputs: &[PathBuf]) -> Result<Vec<Scene>, Error> {
         scenes.push(s);
     }
     Ok(scenes)
+}
+
+/// The names of the scenes in folder `dir`: of each `*.toml`, its `name` and its file stem, read without
+/// validating the scene (one being edited still names itself). Unreadable files give their stem only.
+pub fn scene_names(dir: &Path) -> BTreeSet<String> {
+    let mut names = BTreeSet::new();
+    for f in scene_files(&[dir.to_path_buf()]).unwrap_or_default() {
+        if let Some(stem) = f.file_stem().and_then(|s| s.to_str()) {
+            names.insert(stem.to_string());
+        }
+        let text = crate::files::read_text(&f, crate::files::MAX_SCENE_BYTES).unwrap_or_default();
+        if let Some(name) = text.parse::<toml::Table>().ok().and_then(|t| t.get("name")?.as_str().map(str::to_string)) {
+            names.insert(name);
+        }
+    }
+    names
 }

@@ -76,9 +76,20 @@ fn copy_of(from: &Path, name: &str, directive_path: &str) -> Result<String, Erro
             doc.insert("name", toml_edit::Item::Value(value));
         }
     }
-    let body = doc.to_string();
-    let body: String = body.lines().filter(|l| !l.starts_with("#:schema")).map(|l| format!("{l}\n")).collect();
-    Ok(format!("{}\n{body}", template::schema_directive(directive_path)))
+    let text = doc.to_string();
+    Ok(with_directive(&text, &template::schema_directive(directive_path)))
+}
+
+/// `text` with `directive` as its first line: in place of the directive it starts with, if it does (a line of
+/// a multi-line string that reads like one is the string's, and stays), and with the text's own line ends.
+fn with_directive(text: &str, directive: &str) -> String {
+    let end = if text.contains("\r\n") { "\r\n" } else { "\n" };
+    let body = match text.split_once('\n') {
+        Some((first, rest)) if first.starts_with("#:schema") => rest,
+        None if text.starts_with("#:schema") => "",
+        _ => text,
+    };
+    format!("{directive}{end}{body}")
 }
 
 /// The path from `dir` to the schema of the checkout `dir` lies in, if it lies in one.
@@ -95,4 +106,20 @@ fn find_checkout_schema(dir: &Path) -> Option<String> {
         rel.push_str("./");
     }
     Some(format!("{rel}{SCHEMA_IN_CHECKOUT}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression (issue 29): every line starting `#:schema` was dropped, one inside a multi-line string too.
+    #[test]
+    fn only_a_first_line_directive_is_replaced() {
+        let text = "#:schema ../old.json\nname = \"a\"\ndescription = \"\"\"\n#:schema not a directive\n\"\"\"\n";
+        let out = with_directive(text, "#:schema ./scene.schema.json");
+        println!("{out}");
+        assert_eq!(out, text.replacen("../old.json", "./scene.schema.json", 1));
+        let plain = "name = \"a\"\r\ndescription = \"\"\"\r\n#:schema kept\r\n\"\"\"\r\n";
+        assert_eq!(with_directive(plain, "#:schema s.json"), format!("#:schema s.json\r\n{plain}"));
+    }
 }

@@ -94,7 +94,9 @@ impl RunPlan {
         super::check_engines(&settings.engines)?;
         let scenes = super::load_scenes(&settings.scenes)?;
         let gate = if settings.gate.agreement.is_file() && !settings.engines.is_empty() {
-            Some(settings.gate.load()?)
+            let gate = settings.gate.load()?;
+            settings.gate.check_overrides(&gate, &scenes)?;
+            Some(gate)
         } else {
             None
         };

@@ -4,7 +4,7 @@
 use std::fmt::Write;
 use std::path::PathBuf;
 
-use crate::scene::{Scene, SceneError};
+use crate::scene::{Omitted, Scene, SceneError, MAX_SHOWN_PER_KIND};
 use crate::Error;
 
 named_enum! {
@@ -13,7 +13,8 @@ named_enum! {
     pub enum ValidateFormat {
         /// One line per valid file, one per error of the others, and a summary line.
         Text = "text",
-        /// A JSON array of `{file, ok, errors: [{field, expected, found, line, column, message}]}`.
+        /// A JSON array of `{file, ok, error_count, errors: [{field, expected, found, line, column, message}],
+        /// omitted: [{kind, count}]}` (`errors` holds the first hundred of each kind, `error_count` counts all).
         Json = "json",
     }
 }
@@ -23,8 +24,17 @@ named_enum! {
 pub struct FileCheck {
     /// The scene file.
     pub file: PathBuf,
-    /// Every error found (none: the scene is valid).
+    /// The errors found (none: the scene is valid): of each kind the first [`MAX_SHOWN_PER_KIND`].
     pub errors: Vec<SceneError>,
+    /// The kinds with more errors than are in `errors`, and how many more.
+    pub omitted: Vec<Omitted>,
+}
+
+impl FileCheck {
+    /// Every error found in the file, shown or not.
+    pub fn total(&self) -> usize {
+        self.errors.len() + self.omitted.iter().map(|o| o.count).sum::<usize>()
+    }
 }
 
 /// The result of `xcheck validate`.
@@ -40,28 +50,31 @@ pub fn validate(paths: &[PathBuf]) -> Result<ValidateOutcome, Error> {
     let mut out: Vec<FileCheck> = Vec::new();
     let mut names: Vec<(String, PathBuf)> = Vec::new();
     for file in files {
-        let errors = match Scene::load_checked(&file) {
+        let (errors, omitted) = match Scene::load_checked(&file) {
             Ok(scene) => match names.iter().find(|(n, _)| *n == scene.name) {
                 // Run together, two scenes of one name would write one output folder.
-                Some((_, other)) => vec![SceneError {
-                    file: file.clone(),
-                    field: "name".into(),
-                    expected: format!(
-                        "a name no other scene given uses ({} is also '{}')",
-                        other.display(),
-                        scene.name
-                    ),
-                    found: format!("{:?}", scene.name),
-                    location: None,
-                }],
+                Some((_, other)) => (
+                    vec![SceneError {
+                        file: file.clone(),
+                        field: "name".into(),
+                        expected: format!(
+                            "a name no other scene given uses ({} is also '{}')",
+                            other.display(),
+                            scene.name
+                        ),
+                        found: format!("{:?}", scene.name),
+                        location: None,
+                    }],
+                    Vec::new(),
+                ),
                 None => {
                     names.push((scene.name.clone(), file.clone()));
-                    Vec::new()
+                    (Vec::new(), Vec::new())
                 }
             },
-            Err(errors) => errors,
+            Err(e) => (e.errors, e.omitted),
         };
-        out.push(FileCheck { file, errors });
+        out.push(FileCheck { file, errors, omitted });
     }
     Ok(ValidateOutcome { files: out })
 }
@@ -89,17 +102,28 @@ impl ValidateOutcome {
             for e in &f.errors {
                 let _ = writeln!(s, "{}", crate::present::printable(&e.to_string()));
             }
+            for o in &f.omitted {
+                let _ = writeln!(
+                    s,
+                    "{}: {} more {} (not shown: the first {MAX_SHOWN_PER_KIND} of a kind are)",
+                    crate::present::printable(&f.file.display().to_string()),
+                    o.count,
+                    o.kind
+                );
+            }
         }
         let bad: Vec<&FileCheck> = self.files.iter().filter(|f| !f.errors.is_empty()).collect();
-        let errors: usize = bad.iter().map(|f| f.errors.len()).sum();
+        let errors: usize = bad.iter().map(|f| f.total()).sum();
+        let shown: usize = bad.iter().map(|f| f.errors.len()).sum();
         let n = self.files.len();
         let _ = match bad.len() {
             0 => writeln!(s, "{n} scene file{}: all valid", if n == 1 { "" } else { "s" }),
             b => writeln!(
                 s,
-                "{n} scene file{}: {b} with {errors} error{}",
+                "{n} scene file{}: {b} with {errors} error{}{}",
                 if n == 1 { "" } else { "s" },
-                if errors == 1 { "" } else { "s" }
+                if errors == 1 { "" } else { "s" },
+                if shown < errors { format!(" ({shown} shown)") } else { String::new() }
             ),
         };
         s
@@ -124,7 +148,15 @@ impl ValidateOutcome {
                         })
                     })
                     .collect();
-                serde_json::json!({ "file": f.file.display().to_string(), "ok": f.errors.is_empty(), "errors": errors })
+                let omitted: Vec<serde_json::Value> =
+                    f.omitted.iter().map(|o| serde_json::json!({ "kind": o.kind, "count": o.count })).collect();
+                serde_json::json!({
+                    "file": f.file.display().to_string(),
+                    "ok": f.errors.is_empty(),
+                    "error_count": f.total(),
+                    "errors": errors,
+                    "omitted": omitted,
+                })
             })
             .collect();
         serde_json::to_string_pretty(&files).expect("JSON serializes") + "\n"

@@ -39,7 +39,7 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
         ("missing field", r("mass = 10.0\n", ""), "body.mass", "required"),
         ("wrong type", r("mass = 10.0", "mass = \"ten\""), "body.mass", "f64"),
         ("negative mass", r("mass = 10.0", "mass = -1.0"), "body.mass", "[1e-9, 1e9] kg"),
-        ("zero inertia", r("inertia = 30.0", "inertia = 0.0"), "body.inertia", "> 0 kg m^2"),
+        ("zero inertia", r("inertia = 30.0", "inertia = 0.0"), "body.inertia", "[1e-23, 1e23] kg m^2"),
         (
             "non-convex polygon",
             r(
@@ -73,7 +73,7 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
         ),
         ("rk4 without a step", VALID.to_string() + "[analytic]\nflight = \"rk4\"\n", "analytic.rk4_step", "required"),
         ("bad TOML", r("mass = 10.0", "mass = = 10.0"), "(syntax)", "TOML"),
-        ("negative log rate", VALID.to_string() + "[log]\nrate_hz = -5.0\n", "log.rate_hz", "> 0 Hz"),
+        ("negative log rate", VALID.to_string() + "[log]\nrate_hz = -5.0\n", "log.rate_hz", "(0, 1e7] Hz"),
         // Physically inconsistent scenes (issue 24): refused with the reason.
         ("dome below its centre of mass", r("p2 = 2.0", "p2 = -0.5"), "body.shape.p2", "apex"),
         (
@@ -372,4 +372,211 @@ fn special_files_as_inputs_are_refused_without_blocking() {
     println!("{err}");
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("/dev/zero") && err.contains("not a regular file"), "{err}");
+}
+
+/// Issue 29: validation was quadratic in the number of errors (each placed by scanning the file from its start:
+/// 80,000 unknown tables in a 709 KB file took 85 s). Files of many errors of each kind are validated here, and
+/// the first hundred of each kind are shown with a line counting the rest. No timing is asserted: a quadratic
+/// pass would take minutes and time out CI, which is this test's guard (it takes about a second here).
+#[test]
+fn a_file_of_many_errors_is_validated_in_one_pass_and_shown_bounded() {
+    let base = std::fs::read_to_string(root().join("reference/scenes/bouncing-disk.toml")).unwrap();
+    let obstacle = |i: usize, extra: &str| {
+        format!(
+            "[[obstacles]]\nname = \"o{i}\"\nkind = \"line\"\npoint = [0.0, {}]\ndirection = [1.0, 0.0]\n{extra}\n",
+            -1.0 - i as f64
+        )
+    };
+    let cases: Vec<(&str, String, usize, &str)> = vec![
+        (
+            "unknown tables",
+            base.clone() + &(0..80_000).map(|i| format!("[t{i}]\n")).collect::<String>(),
+            80_000,
+            "unknown fields at the top level",
+        ),
+        (
+            "unknown keys",
+            base.replacen(
+                "[body]\n",
+                &format!("[body]\n{}", (0..50_000).map(|i| format!("k{i} = 1\n")).collect::<String>()),
+                1,
+            ),
+            50_000,
+            "unknown fields in `body`",
+        ),
+        (
+            "range errors",
+            base.clone() + &(0..5_000).map(|i| obstacle(i, "motion = { frequency = -1.0 }")).collect::<String>(),
+            5_000,
+            "errors of field `obstacles[].motion.frequency`",
+        ),
+        (
+            "obstacles with unknown keys",
+            base.clone() + &(0..5_000).map(|i| obstacle(i, "colour = 1")).collect::<String>(),
+            5_000,
+            "unknown fields in `obstacles[]`",
+        ),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (what, text, n, kind) in cases {
+        let start = std::time::Instant::now();
+        let errors = Scene::check(&text, Path::new("many.toml")).expect_err(what);
+        println!(
+            "{what}: {} KB, {} errors found, {} kept, omitted {:?} ({:.2} s)",
+            text.len() / 1000,
+            errors.total(),
+            errors.len(),
+            errors.omitted,
+            start.elapsed().as_secs_f64()
+        );
+        assert_eq!(errors.total(), n, "{what}");
+        assert_eq!(errors.len(), impact_xcheck::scene::MAX_SHOWN_PER_KIND, "{what}");
+        assert_eq!(errors.omitted.len(), 1, "{what}");
+        assert_eq!((errors.omitted[0].kind.as_str(), errors.omitted[0].count), (kind, n - 100), "{what}");
+        // The first of the file, in its order, each at its line.
+        let lines: Vec<usize> = errors.iter().map(|e| e.location.expect("a line").0).collect();
+        assert!(lines.windows(2).all(|w| w[0] <= w[1]), "{what}: in the order of the file");
+        // Through the command: the hundred, a line for the rest, the summary line.
+        let file = dir.path().join("many.toml");
+        std::fs::write(&file, &text).unwrap();
+        let out = xcheck(&["validate", file.to_str().unwrap()]);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(2));
+        assert_eq!(stdout.lines().count(), 102, "{what}");
+        assert!(stdout.contains(&format!("{} more {kind} (not shown", n - 100)), "{what}");
+        assert!(stdout.contains(&format!("1 scene file: 1 with {n} errors (100 shown)")), "{what}");
+    }
+}
+
+/// Issue 29: `motion.phase = 1e300` froze the line's position but not its velocity; `zeno_speed` and
+/// `stick_speed` had no upper bound (a zeno_speed of 1e3 declared an accumulation at the first bounce). Each is
+/// refused with its range; phases a turn apart are one motion.
+#[test]
+fn phases_thresholds_and_tolerances_have_upper_bounds() {
+    let floor = std::fs::read_to_string(root().join("reference/scenes/bouncing-disk.toml")).unwrap();
+    let vibrating = |phase: &str| {
+        floor.replacen(
+            "direction = [1.0, 0.0]\n",
+            &format!("direction = [1.0, 0.0]\nmotion = {{ axis = [0.0, 1.0], amplitude = 0.01, frequency = 3.0, phase = {phase} }}\n"),
+            1,
+        )
+    };
+    let cases = [
+        (vibrating("1e300"), "obstacles[0].motion.phase", "[-6.283185307179586, 6.283185307179586] rad"),
+        (vibrating("90.0"), "obstacles[0].motion.phase", "in degrees"),
+        (floor.clone() + "[analytic]\nzeno_speed = 1e3\n", "analytic.zeno_speed", "(0, 0.01] m/s"),
+        (floor.clone() + "[engine]\nstick_speed = 1.0\n", "engine.stick_speed", "(0, 0.01] m/s"),
+        (floor.clone() + "[analytic]\ncontact_atol = 1e3\n", "analytic.contact_atol", "(0, 100]"),
+        (floor.clone() + "[analytic]\ncontact_rtol = 0.5\n", "analytic.contact_rtol", "[1e-14, 0.01]"),
+        (floor.clone() + "[analytic]\nsample_interval = 1e9\n", "analytic.sample_interval", "(0, 10000] s"),
+        (floor.clone() + "[engine]\ndt = 1e9\n", "engine.dt", "(0, 1000] s"),
+        (floor.clone() + "[log]\nrate_hz = 1e300\n", "log.rate_hz", "(0, 1e7] Hz"),
+        (floor.replacen("position = [0.0, 5.5]", "position = [0.0, 5e6]", 1), "body.position[1]", "[-1e6, 1e6] m"),
+    ];
+    for (text, field, expected) in cases {
+        let errors = Scene::check(&text, Path::new("bounds.toml")).expect_err(field);
+        println!("{}", errors[0]);
+        assert_eq!(errors[0].field, field);
+        assert!(errors[0].expected.contains(expected), "{}", errors[0]);
+    }
+    // A phase and the same phase a turn later: one motion, the same impacts.
+    let impacts = |phase: f64| {
+        let scene = Scene::parse(&vibrating(&phase.to_string()), Path::new("phase.toml")).unwrap();
+        let run = impact_xcheck::analytic::simulate(&scene);
+        run.impacts.iter().map(|i| i.t).collect::<Vec<f64>>()
+    };
+    let (a, b) = (impacts(-1.0), impacts(std::f64::consts::TAU - 1.0));
+    println!("phase -1: {} impacts, phase 2 pi - 1: {} impacts", a.len(), b.len());
+    assert!(a.len() > 3);
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-9), "{a:?} vs {b:?}");
+}
+
+/// Issue 29: the default `contact_atol` (1e-12) refused every body larger than 100 m, although sizes up to
+/// 10^4 m are allowed; it now grows with the body above 100 m and stays 1e-12 below (the reference suite's
+/// numbers do not move: `xcheck check` is unchanged).
+#[test]
+fn the_default_contact_tolerance_scales_with_a_large_body() {
+    let base = std::fs::read_to_string(root().join("reference/scenes/bouncing-disk.toml")).unwrap();
+    for (radius, atol) in [(0.5, 1e-12), (100.0, 1e-12), (1e3, 1e-11), (1e4, 1e-10)] {
+        let text = base
+            .replacen("radius = 0.5", &format!("radius = {radius:?}"), 1)
+            .replacen("inertia = 0.125", &format!("inertia = {:?}", 0.5 * radius * radius), 1)
+            .replacen("position = [0.0, 5.5]", &format!("position = [0.0, {:?}]", radius + 5.0), 1);
+        let scene = Scene::parse(&text, Path::new("large.toml")).unwrap_or_else(|e| panic!("radius {radius}: {e}"));
+        let got = scene.analytic.contact_tolerance.atol;
+        println!("radius {radius} m: contact_atol {got:e}");
+        assert!((got - atol).abs() <= 1e-9 * atol, "radius {radius}: {got:e}");
+    }
+}
+
+/// Issue 29: a scene with CRLF line ends and a multi-line description was refused (TOML keeps the CR in the
+/// string). Every reference scene written with CRLF validates and runs exactly as it does with LF.
+#[test]
+fn every_reference_scene_with_crlf_line_ends_validates_and_runs_the_same() {
+    let mut files: Vec<_> =
+        std::fs::read_dir(root().join("reference/scenes")).unwrap().flatten().map(|e| e.path()).collect();
+    files.sort();
+    let summary = |text: &str, file: &Path| {
+        let scene = Scene::parse(text, file).unwrap_or_else(|e| panic!("{e}"));
+        let result = impact_xcheck::run_scene(&scene, &impact_xcheck::RunOptions::default());
+        let mut v: serde_json::Value =
+            serde_json::from_str(&impact_xcheck::summary::Summary::new(&result, None).to_json()).unwrap();
+        // The file's bytes differ, so does their hash; nothing else may.
+        v.as_object_mut().unwrap().remove("scene_sha256");
+        (scene.description.clone(), v)
+    };
+    for file in &files {
+        let lf = std::fs::read_to_string(file).unwrap();
+        // The description over several lines, in a multi-line string.
+        let multi = match lf.lines().find(|l| l.starts_with("description = \"")) {
+            Some(line) => {
+                lf.replacen(line, &format!("description = \"\"\"\n{}\nsecond line\"\"\"", &line[15..line.len() - 1]), 1)
+            }
+            None => lf.clone(),
+        };
+        let crlf = multi.replace('\n', "\r\n");
+        let (d_lf, s_lf) = summary(&multi, file);
+        let (d_crlf, s_crlf) = summary(&crlf, file);
+        println!(
+            "{}: {} impacts exact, description {:?}",
+            file.display(),
+            s_lf["analytic"]["impacts"].as_array().map_or(0, Vec::len),
+            d_crlf
+        );
+        assert_eq!(d_lf, d_crlf, "{}", file.display());
+        assert!(!d_crlf.contains('\r') && d_crlf.ends_with("\nsecond line"), "{d_crlf:?}");
+        assert!(s_lf == s_crlf, "{}: the CRLF scene runs differently", file.display());
+    }
+    // Through the command too.
+    let dir = tempfile::tempdir().unwrap();
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap().replace('\n', "\r\n");
+        std::fs::write(dir.path().join(file.file_name().unwrap()), text).unwrap();
+    }
+    let out = xcheck(&["validate", dir.path().to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains(&format!("{} scene files: all valid", files.len())));
+}
+
+/// Issue 29: `--engines rapier2d,rapier2d` ran the engine twice (its metrics counted double). Every command that
+/// takes `--engines` refuses a list that names an engine twice, before anything runs or is written.
+#[test]
+fn an_engine_named_twice_is_refused_by_every_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    let scene = "reference/scenes/bouncing-disk.toml";
+    for args in [
+        vec!["run", scene, "--engines", "rapier2d,rapier2d", "--out", o],
+        vec!["check", scene, "--engines", "rapier2d,box2d,rapier2d"],
+        vec!["sweep", scene, "--engines", "box2d,box2d", "--out", o],
+        vec!["stress", "--cases", "1", "--engines", "rapier2d,rapier2d", "--out", o],
+    ] {
+        let r = xcheck(&args);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("--engines: expected each engine at most once") && err.contains("twice"), "{err}");
+        assert!(!out.exists(), "{args:?}: nothing written");
+    }
 }

@@ -145,8 +145,10 @@ fn validate_and_the_schema_refuse_the_same_scenes_with_the_same_words() {
         for e in &errors {
             let (line, _) = e.location.unwrap_or_else(|| panic!("{what}: no line for {e}"));
             assert!(lines.contains(&line), "{what}: taplo reports nothing at line {line} ({e})\n{taplo_text}");
-            // A value out of its range (a value of the wrong type is told its type).
-            if let Some(range) = field_range(&e.field).filter(|_| !e.expected.starts_with("a number")) {
+            // A value out of its range (a value of the wrong type is told its type, an array of the wrong length
+            // its length).
+            let shape_error = e.expected.starts_with("a number") || e.expected.starts_with("an array");
+            if let Some(range) = field_range(&e.field).filter(|_| !shape_error) {
                 let keys: Vec<String> = e.field.split('.').map(|k| k.split('[').next().unwrap().to_string()).collect();
                 let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
                 for p in pointers(&s, String::new(), &keys) {
