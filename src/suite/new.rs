@@ -81,15 +81,20 @@ fn copy_of(from: &Path, name: &str, directive_path: &str) -> Result<String, Erro
 }
 
 /// `text` with `directive` as its first line: in place of the directive it starts with, if it does (a line of
-/// a multi-line string that reads like one is the string's, and stays), and with the text's own line ends.
+/// a multi-line string that reads like one is the string's, and stays). A text with CRLF line ends (the
+/// source's, of which toml_edit keeps only some) is written with CRLF throughout.
 fn with_directive(text: &str, directive: &str) -> String {
-    let end = if text.contains("\r\n") { "\r\n" } else { "\n" };
     let body = match text.split_once('\n') {
         Some((first, rest)) if first.starts_with("#:schema") => rest,
         None if text.starts_with("#:schema") => "",
         _ => text,
     };
-    format!("{directive}{end}{body}")
+    let lf = format!("{directive}\n{}", body.replace("\r\n", "\n"));
+    if text.contains("\r\n") {
+        lf.replace('\n', "\r\n")
+    } else {
+        lf
+    }
 }
 
 /// The path from `dir` to the schema of the checkout `dir` lies in, if it lies in one.
@@ -119,7 +124,8 @@ mod tests {
         let out = with_directive(text, "#:schema ./scene.schema.json");
         println!("{out}");
         assert_eq!(out, text.replacen("../old.json", "./scene.schema.json", 1));
-        let plain = "name = \"a\"\r\ndescription = \"\"\"\r\n#:schema kept\r\n\"\"\"\r\n";
-        assert_eq!(with_directive(plain, "#:schema s.json"), format!("#:schema s.json\r\n{plain}"));
+        let plain = "name = \"a\"\r\ndescription = \"\"\"\r\n#:schema kept\r\n\"\"\"\n";
+        let crlf = "name = \"a\"\r\ndescription = \"\"\"\r\n#:schema kept\r\n\"\"\"\r\n";
+        assert_eq!(with_directive(plain, "#:schema s.json"), format!("#:schema s.json\r\n{crlf}"));
     }
 }

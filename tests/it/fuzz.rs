@@ -500,3 +500,269 @@ fn gate_files_summaries_shards_logs_flags_and_special_files_never_crash() {
         assert_eq!(after.get(p), Some(bytes), "{} changed", p.display());
     }
 }
+
+/// Issue 29's surfaces, seeded: files of many errors of several kinds (every error counted, at most a hundred of
+/// each kind kept, in the order of the file); values around and beyond the new ranges (phase, zeno_speed,
+/// stick_speed, the tolerances, steps and rates: refused exactly outside, with the range's words, never inside);
+/// scenes with some or all lines ended CRLF (read as with LF); deviation records with bands of any length and
+/// value (accepted exactly when two finite numbers around the measured value); agreement overrides of misspelt
+/// scenes (refused exactly when no scene of the suite has the name, in-process and through `check`).
+/// `XCHECK_FUZZ_SURFACES` (default 400) sets the cases of each part.
+#[test]
+fn many_errors_ranges_crlf_bands_and_overrides_are_judged_exactly() {
+    use impact_xcheck::gate::{Agreement, Deviations};
+    use impact_xcheck::scene::limits::field_range;
+    use impact_xcheck::scene::MAX_SHOWN_PER_KIND;
+    use impact_xcheck::Scene;
+    let root = crate::common::root();
+    let read = |p: &str| std::fs::read_to_string(root.join(p)).unwrap();
+    let cases = env_count("XCHECK_FUZZ_SURFACES", 400);
+    let runner = |seed: u8, n: u32| {
+        let config = Config { cases: n, failure_persistence: None, ..Config::default() };
+        TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]))
+    };
+    let disk = read("reference/scenes/bouncing-disk.toml");
+
+    // Many errors of four kinds at once.
+    let strategy = (0..3000usize, 0..3000usize, 0..300usize, 0..300usize);
+    runner(41, cases / 10)
+        .run(&strategy, |(tables, keys, ranges, colours)| {
+            let mut text = disk.replacen("[body]\n", &format!("[body]\n{}", (0..keys).map(|i| format!("k{i} = 1\n")).collect::<String>()), 1);
+            for i in 0..ranges + colours {
+                let extra = if i < ranges { "motion = { frequency = -1.0 }" } else { "colour = 1" };
+                text += &format!("[[obstacles]]\nname = \"o{i}\"\nkind = \"line\"\npoint = [0.0, {}]\ndirection = [1.0, 0.0]\n{extra}\n", -1.0 - i as f64);
+            }
+            text += &(0..tables).map(|i| format!("[t{i}]\n")).collect::<String>();
+            let total = tables + keys + ranges + colours;
+            match Scene::check(&text, Path::new("many.toml")) {
+                Ok(_) => prop_assert_eq!(total, 0),
+                Err(e) => {
+                    prop_assert_eq!(e.total(), total);
+                    let shown: usize = [tables, keys, ranges, colours].iter().map(|n| (*n).min(MAX_SHOWN_PER_KIND)).sum();
+                    prop_assert_eq!(e.len(), shown);
+                    prop_assert!(e.omitted.iter().all(|o| o.count > 0));
+                    let places: Vec<(usize, usize)> = e.iter().map(|x| x.location.unwrap()).collect();
+                    prop_assert!(places.windows(2).all(|w| w[0] <= w[1]), "in the order of the file");
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    println!("many errors: {} files of up to 6600 errors, each counted", cases / 10);
+
+    // Values around and beyond the new ranges: (field as errors name it, scene, text to replace, its format).
+    let wedge = read("reference/scenes/damper-wedge-vibrating.toml");
+    let paper = read("reference/scenes/paper-newton-frictionless.toml");
+    let fields: Vec<(&str, &str, &str)> = vec![
+        ("obstacles[1].motion.phase", &wedge, "phase = 0.0"),
+        ("analytic.zeno_speed", &disk, ""),
+        ("analytic.contact_atol", &disk, ""),
+        ("analytic.contact_rtol", &disk, ""),
+        ("analytic.sample_interval", &disk, ""),
+        ("engine.stick_speed", &disk, ""),
+        ("engine.dt", &disk, ""),
+        ("log.rate_hz", &disk, ""),
+        ("body.inertia", &disk, "inertia = 0.125"),
+        ("body.shape.p1", &paper, "p1 = 2.0"),
+        ("body.shape.p2", &paper, "p2 = 2.0"),
+    ];
+    // A bound (0: the lowest, 1: the highest) moved by k steps of 1e-9 of itself, or any magnitude.
+    let value = prop_oneof![
+        (0usize..2, -2i32..3).prop_map(|(end, k)| (Some(end), k as f64)),
+        (-30.0f64..30.0, any::<bool>()).prop_map(|(e, neg)| (None, if neg { -10f64.powf(e) } else { 10f64.powf(e) })),
+    ];
+    let strategy = (0..fields.len(), value);
+    let (refused, inside) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+    runner(43, cases)
+        .run(&strategy, |(f, (end, k))| {
+            let (field, base, at) = fields[f];
+            let range = field_range(field).unwrap();
+            let v = match end {
+                Some(0) => {
+                    if range.min == 0.0 {
+                        k.abs() * 1e-300
+                    } else {
+                        range.min * (1.0 + k * 1e-9 * range.min.signum())
+                    }
+                }
+                Some(_) => range.max * (1.0 + k * 1e-9 * range.max.signum()),
+                None => k,
+            };
+            let key = field.rsplit('.').next().unwrap();
+            let text = if at.is_empty() {
+                let table = field.split('.').next().unwrap();
+                format!("{base}\n[{table}]\n{key} = {v:?}\n")
+            } else {
+                base.replacen(at, &format!("{key} = {v:?}"), 1)
+            };
+            let errors = match Scene::check(&text, Path::new("range.toml")) {
+                Ok(_) => Vec::new(),
+                Err(e) => e.errors,
+            };
+            let by_range = errors.iter().any(|e| e.field == field && e.expected == range.expected());
+            prop_assert_eq!(
+                by_range,
+                !range.contains(v),
+                "{} = {:?}: {:?}",
+                field,
+                v,
+                errors.first().map(|e| e.to_string())
+            );
+            if by_range {
+                refused.set(refused.get() + 1)
+            } else {
+                inside.set(inside.get() + 1)
+            }
+            Ok(())
+        })
+        .unwrap();
+    println!("ranges: {cases} values, {} refused by their range, {} inside it", refused.get(), inside.get());
+
+    // CRLF on some or all lines, with a multi-line description: read as the LF scene.
+    let mut scenes: Vec<String> = std::fs::read_dir(root.join("reference/scenes"))
+        .unwrap()
+        .flatten()
+        .map(|e| std::fs::read_to_string(e.path()).unwrap())
+        .collect();
+    scenes.sort();
+    let strategy = (0..scenes.len(), proptest::collection::vec(any::<bool>(), 64), any::<bool>());
+    runner(47, cases / 4)
+        .run(&strategy, |(s, crs, multi)| {
+            let mut lf = scenes[s].clone();
+            if multi {
+                let line = lf.lines().find(|l| l.starts_with("description = \"")).unwrap().to_string();
+                lf = lf.replacen(&line, &format!("description = \"\"\"\n{}\n\"\"\"", &line[15..line.len() - 1]), 1);
+            }
+            let mixed: String = lf
+                .split_inclusive('\n')
+                .enumerate()
+                .map(|(i, l)| if crs[i % crs.len()] { l.replace('\n', "\r\n") } else { l.to_string() })
+                .collect();
+            let shown = |t: &str| {
+                let mut sc = Scene::parse(t, Path::new("crlf.toml")).unwrap_or_else(|e| panic!("{e}"));
+                sc.source_text.clear();
+                format!("{sc:?}")
+            };
+            prop_assert_eq!(shown(&lf), shown(&mixed));
+            Ok(())
+        })
+        .unwrap();
+    println!("crlf: {} scenes with mixed line ends, each read as with LF", cases / 4);
+
+    // Deviation records with bands of every length and value.
+    let deviations = read("reference/deviations.toml");
+    let records: Vec<usize> = deviations.match_indices("band = [").map(|(i, _)| i).collect();
+    let number = prop_oneof![
+        Just("-1.0"),
+        Just("0.0"),
+        Just("0.5m"),
+        Just("m"),
+        Just("2m"),
+        Just("1e300"),
+        Just("nan"),
+        Just("inf"),
+        Just("-inf")
+    ];
+    let strategy = (0..records.len(), proptest::collection::vec(number, 0..6));
+    let file = Path::new("deviations.toml");
+    let (accepted, refused) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+    runner(53, cases)
+        .run(&strategy, |(r, numbers)| {
+            let at = records[r];
+            let end = at + deviations[at..].find('\n').unwrap();
+            let before = &deviations[..at];
+            let measured: f64 = before[before.rfind("measured = ").unwrap() + 11..].lines().next().unwrap().parse().unwrap();
+            let header = &before[before.rfind("[deviations.").unwrap() + 1..];
+            let record = &header[..header.find(']').unwrap()];
+            let values: Vec<String> = numbers.iter().map(|n| match *n {
+                "0.5m" => format!("{:?}", 0.5 * measured),
+                "m" => format!("{measured:?}"),
+                "2m" => format!("{:?}", 2.0 * measured),
+                n => n.to_string(),
+            }).collect();
+            let text = format!("{before}band = [{}]{}", values.join(", "), &deviations[end..]);
+            let nums: Vec<f64> = values.iter().map(|v| v.parse().unwrap()).collect();
+            let valid = matches!(nums[..], [lo, hi] if lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= measured && measured <= hi);
+            match Deviations::parse(&text, file) {
+                Ok(d) => {
+                    prop_assert!(valid, "[{}] accepted for measured {}", values.join(", "), measured);
+                    prop_assert_eq!(d.records.len(), records.len());
+                    accepted.set(accepted.get() + 1);
+                }
+                Err(e) => {
+                    prop_assert!(!valid, "[{}] refused: {}", values.join(", "), e);
+                    let msg = e.to_string();
+                    prop_assert!(msg.contains("deviations.toml") && msg.contains(record), "{}", msg);
+                    refused.set(refused.get() + 1);
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    println!(
+        "bands: {cases} records, {} accepted, {} refused naming the file and the record",
+        accepted.get(),
+        refused.get()
+    );
+
+    // Overrides of misspelt scenes: refused exactly when the suite has no scene of the name.
+    let agreement = read("reference/agreement.toml");
+    let names: std::collections::BTreeSet<String> =
+        scenes.iter().map(|t| t.parse::<toml::Table>().unwrap()["name"].as_str().unwrap().to_string()).collect();
+    let listed: Vec<String> = names.iter().cloned().collect();
+    let strategy = (0..listed.len(), 0..4usize, any::<usize>());
+    let work = tempfile::tempdir().unwrap();
+    let suite = work.path().join("suite");
+    std::fs::create_dir_all(suite.join("scenes")).unwrap();
+    for e in std::fs::read_dir(root.join("reference/scenes")).unwrap().flatten() {
+        std::fs::copy(e.path(), suite.join("scenes").join(e.file_name())).unwrap();
+    }
+    let through_binary = std::cell::RefCell::new(Vec::<(String, bool)>::new());
+    let refused = std::cell::Cell::new(0);
+    runner(59, cases / 4)
+        .run(&strategy, |(s, edit, at)| {
+            let mut name: Vec<char> = listed[s].chars().collect();
+            let i = at % name.len();
+            match edit {
+                0 => {}
+                1 => {
+                    name.remove(i);
+                }
+                2 => name.insert(i, 'x'),
+                _ => {
+                    let j = (i + 1) % name.len();
+                    name.swap(i, j)
+                }
+            }
+            let name: String = name.into_iter().collect();
+            if agreement.contains(&format!("[scenes.{name}]")) || name.is_empty() {
+                return Ok(());
+            }
+            let text =
+                format!("{agreement}\n[scenes.\"{name}\"]\nimpact_time = {{ bound = 2.0, reason = \"a test\" }}\n");
+            let file = suite.join("agreement.toml");
+            let a = Agreement::parse(&text, &file).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let known = names.contains(&name);
+            match a.check_scenes(&names, "the suite") {
+                Ok(()) => prop_assert!(known, "{} accepted", name),
+                Err(e) => {
+                    prop_assert!(!known, "{} refused: {}", name, e);
+                    prop_assert!(e.to_string().contains(&format!("[scenes.{name}]")), "{}", e);
+                    refused.set(refused.get() + 1);
+                }
+            }
+            if through_binary.borrow().len() < 6 && (known || through_binary.borrow().iter().all(|(_, k)| !k)) {
+                through_binary.borrow_mut().push((text, known));
+            }
+            Ok(())
+        })
+        .unwrap();
+    for (text, known) in through_binary.into_inner() {
+        std::fs::write(suite.join("agreement.toml"), &text).unwrap();
+        let (code, err) =
+            xcheck_bounded(&suite, &["check", "scenes/disk-oblique-stick.toml", "--agreement", "agreement.toml"]);
+        println!("override of a scene {}: exit {code:?}", if known { "of the suite" } else { "not in the suite" });
+        assert_eq!(code == Some(2), !known, "{err}");
+    }
+    println!("overrides: {} misspelt names refused", refused.get());
+}

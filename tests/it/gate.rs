@@ -261,6 +261,11 @@ fn bad_gate_files_exit_2_naming_file_and_field() {
     let dir = tempfile::tempdir().unwrap();
     let agreement = std::fs::read_to_string(root().join("reference/agreement.toml")).unwrap();
     let deviations = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
+    // The first record's band `[low, high]`, and its two numbers.
+    let at = deviations.find("band = [").unwrap() + "band = [".len();
+    let end = at + deviations[at..].find(']').unwrap();
+    let (low, high) = deviations[at..end].split_once(", ").unwrap();
+    let band = |b: &str| format!("{}{b}{}", &deviations[..at], &deviations[end..]);
     let cases = [
         ("negative bound", "agreement", agreement.replacen("bound = 1.5,", "bound = -1.0,", 1), "impact_time"),
         (
@@ -287,6 +292,10 @@ fn bad_gate_files_exit_2_naming_file_and_field() {
         ),
         ("not TOML", "agreement", "[default\n".to_string(), "TOML parse error"),
         ("band without measured", "deviations", deviations.replacen("band = [", "band = [9, ", 1), "band"),
+        // Issue 29: a band of four numbers was read as its first two.
+        ("a band of four numbers", "deviations", band(&format!("{low}, {high}, 0.5, 9")), "exactly two numbers"),
+        ("a band of one number", "deviations", band(low), "found 1 number"),
+        ("a band upside down", "deviations", band(&format!("{high}, {low}")), "low <= high"),
         (
             "unknown finding",
             "deviations",
@@ -302,7 +311,57 @@ fn bad_gate_files_exit_2_naming_file_and_field() {
         assert_eq!(out.status.code(), Some(2), "{what}");
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(stderr.contains(&format!("{which}.toml")) && stderr.contains(needle), "{what}: {stderr}");
+        if which == "deviations" && what.contains("band") {
+            assert!(
+                stderr.contains("`deviations.") && stderr.contains(".band"),
+                "{what}: the record is named: {stderr}"
+            );
+        }
     }
+}
+
+/// Issue 29: an agreement override of a scene that does not exist (a typo) was accepted, leaving the default
+/// bounds in force. An override must name a scene of the suite folder beside the agreement file (`scenes/`:
+/// reference/scenes/ for reference/agreement.toml) or a scene being judged; so checking one reference scene keeps
+/// the reference file's overrides of the others, and a typo'd one is refused with the scene named.
+#[test]
+fn an_override_of_a_scene_outside_its_suite_is_refused() {
+    // The reference file with one reference scene: its overrides of the 22 others are not refused.
+    let out = xcheck(&["check", "reference/scenes/bouncing-disk.toml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    // A copy of the reference suite whose agreement file misspells a scene.
+    let dir = tempfile::tempdir().unwrap();
+    let suite = dir.path().join("suite");
+    std::fs::create_dir_all(suite.join("scenes")).unwrap();
+    for e in std::fs::read_dir(root().join("reference/scenes")).unwrap().flatten() {
+        std::fs::copy(e.path(), suite.join("scenes").join(e.file_name())).unwrap();
+    }
+    let text = std::fs::read_to_string(root().join("reference/agreement.toml")).unwrap();
+    assert!(text.contains("[scenes.bouncing-disk]\n"));
+    let typo = suite.join("agreement.toml");
+    std::fs::write(&typo, text.replacen("[scenes.bouncing-disk]\n", "[scenes.bouncing-disc]\n", 1)).unwrap();
+    let a = typo.to_str().unwrap();
+    let one = suite.join("scenes/bouncing-disk.toml");
+    let one = one.to_str().unwrap();
+    let whole = suite.join("scenes");
+    for args in [
+        vec!["check", one, "--agreement", a],
+        vec!["check", whole.to_str().unwrap(), "--agreement", a],
+        vec!["run", one, "--agreement", a, "--out", dir.path().join("out").to_str().unwrap()],
+    ] {
+        let out = xcheck(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("agreement.toml") && err.contains("[scenes.bouncing-disc]"), "{err}");
+        assert!(err.contains("did you mean `bouncing-disk`?"), "{err}");
+    }
+    assert!(!dir.path().join("out").exists(), "nothing written");
+    // A scene of that name, given: the override is its own.
+    let disc = dir.path().join("bouncing-disc.toml");
+    let scene = std::fs::read_to_string(one).unwrap();
+    std::fs::write(&disc, scene.replacen("name = \"bouncing-disk\"", "name = \"bouncing-disc\"", 1)).unwrap();
+    let out = xcheck(&["check", disc.to_str().unwrap(), "--agreement", a]);
+    assert_ne!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
 #[test]

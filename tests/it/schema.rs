@@ -263,3 +263,28 @@ fn new_writes_a_scene_that_validates_and_runs_and_never_overwrites() {
     assert!(text.starts_with("#:schema ../../reference/scene.schema.json\n"), "{text}");
     assert!(!inside.path().join("scene.schema.json").exists());
 }
+
+/// Issue 29: `new --from` dropped every line starting `#:schema`, one inside a multi-line string too (the copy
+/// then lost a line of its description). Only a first-line directive is replaced; a CRLF source gives a CRLF copy.
+#[test]
+fn new_from_replaces_only_a_first_line_directive() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("reference/scenes/bouncing-disk.toml")).unwrap();
+    let line = base.lines().find(|l| l.starts_with("description = ")).unwrap();
+    let text = base.replacen(line, "description = \"\"\"\n#:schema is a line of this text\nDisk dropped.\"\"\"", 1);
+    for (name, source) in [("lf", text.clone()), ("crlf", text.replace('\n', "\r\n"))] {
+        let from = dir.path().join(format!("source-{name}.toml"));
+        std::fs::write(&from, &source).unwrap();
+        let d = dir.path().join("out");
+        let out = xcheck(&["new", name, "--from", from.to_str().unwrap(), "--dir", d.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        let copy = std::fs::read_to_string(d.join(format!("{name}.toml"))).unwrap();
+        println!("{name}:\n{copy}");
+        let end = if name == "crlf" { "\r\n" } else { "\n" };
+        assert!(copy.starts_with(&format!("#:schema ./scene.schema.json{end}")), "{copy}");
+        assert_eq!(copy.matches("#:schema").count(), 2, "the directive, and the string's line");
+        assert_eq!(copy.matches('\n').count(), copy.matches(end).count(), "one kind of line end");
+        let scene = Scene::load(&d.join(format!("{name}.toml"))).unwrap();
+        assert_eq!(scene.description, "#:schema is a line of this text\nDisk dropped.");
+    }
+}
