@@ -219,8 +219,7 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     positive("analytic.zeno_speed", MAX_ZENO_SPEED, "m/s"),
     field("analytic.contact_rtol", CONTACT_RTOL.0, CONTACT_RTOL.1, ""),
     FieldRange {
-        note: "and within [1e-14, 1e-2] times the body's size; default 1e-12, or 1e-14 of the size of a body \
-               larger than 100 m",
+        note: "and within [1e-14, 1e-2] times the body's size",
         ..positive("analytic.contact_atol", CONTACT_RTOL.1 * SIZE.1, "")
     },
     positive("analytic.sample_interval", MAX_DURATION, "s"),
