@@ -174,6 +174,7 @@ impl CheckPlan {
             }
         }
         let scenes = super::load_scenes(&settings.scenes, settings.gate.suite)?;
+        settings.gate.check_overrides(&gate, &scenes)?;
         let g = &settings.gate;
         let gate_inputs = g.inputs();
         let inputs: Vec<&std::path::Path> =

@@ -94,7 +94,13 @@ impl RunPlan {
         super::check_engines(&settings.engines)?;
         let scenes = super::load_scenes(&settings.scenes, settings.gate.suite)?;
         // The agreement bounds are the tool's own (compiled in): every run with an engine is judged.
-        let gate = if settings.engines.is_empty() { None } else { Some(settings.gate.load()?) };
+        let gate = if settings.engines.is_empty() {
+            None
+        } else {
+            let gate = settings.gate.load()?;
+            settings.gate.check_overrides(&gate, &scenes)?;
+            Some(gate)
+        };
         let dirs: Vec<std::path::PathBuf> = scenes
             .iter()
             .map(|s| scene_dir(&settings.out, &s.name).map_err(|e| Error::Input(e.to_string())))
