@@ -2,8 +2,8 @@
 //! (<https://mcap.dev/spec>): magic, header, schemas, channels, metadata and attachments, then the messages in
 //! chunks, each followed by one message index per channel, a data-end record with the data section's CRC, and
 //! a summary section (schemas, channels, statistics, chunk, attachment and metadata indexes, summary offsets)
-//! closed by a footer with the summary's CRC. Reading stays with the `mcap` crate ([`super::inspect()`]) and
-//! the independent Python reader (`tests/mcap_reader.py`).
+//! closed by a footer with the summary's CRC. Reading stays with the `mcap` crate ([`super::inspect()`], after
+//! `framing` has checked every length it will read) and the independent Python reader (`tests/mcap_reader.py`).
 //!
 //! Why not `mcap::Writer`: a log at 1 kHz is tens of thousands of messages of 50-100 bytes, and that writer
 //! puts each message header field by field through three layers of counting and CRC writers into a streaming

@@ -1,9 +1,11 @@
 //! `xcheck inspect FILE.mcap`: what a log holds (channels, schemas, message counts, time range, attachments,
 //! metadata), after checking that it is whole.
 //!
-//! Checks: both magic bytes and the footer (a file cut short fails here), the summary section and its CRC,
-//! every chunk's CRC while reading every message, the data section's CRC, each attachment's CRC, and that the
-//! messages read agree with the summary's statistics. The report says which CRCs were checked (a CRC stored as 0
+//! Checks: both magic bytes and the footer (a file cut short fails here); the framing of every record, in the
+//! file and in every chunk, with every length and offset in it (`framing`: before the `mcap` crate reads
+//! anything, since it allocates what a length says and a damaged one aborted the process); the summary section
+//! and its CRC, every chunk's CRC while reading every message, the data section's CRC, each attachment's CRC,
+//! and that the messages read agree with the summary's statistics. The report says which CRCs were checked (a CRC stored as 0
 //! means "not computed" in MCAP, and is listed as absent).
 
 use std::collections::BTreeMap;
@@ -17,8 +19,6 @@ use mcap::Summary;
 use super::RecordError;
 
 const MAGIC_LEN: usize = 8;
-/// Opcode + length + summary start + summary offset start + CRC.
-const FOOTER_RECORD_LEN: usize = 1 + 8 + 8 + 8 + 4;
 /// Opcode + length + CRC.
 const DATA_END_RECORD_LEN: usize = 1 + 8 + 4;
 
@@ -77,10 +77,6 @@ impl std::fmt::Display for Crcs {
 
 /// Largest file `inspect` reads (it maps the file, and checks every chunk and message of it): 4 GiB.
 pub const MAX_INSPECT_BYTES: u64 = 4 << 30;
-
-/// Largest uncompressed chunk `inspect` decompresses: a chunk index claiming more is damage, not a log of
-/// this program (whose chunks are a few MB).
-const MAX_CHUNK_BYTES: u64 = 1 << 30;
 
 /// Reads and checks `path`; returns its description, or an error naming the file and what is wrong with it.
 pub fn inspect(path: &Path) -> Result<String, RecordError> {
@@ -176,6 +172,8 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
 /// Checks an MCAP file in memory (see the module documentation) and lists what it holds.
 fn check(buf: &[u8]) -> Result<Inventory, String> {
     let f = footer(buf).map_err(|e| format!("not a complete MCAP file (cut short or not MCAP): {e}"))?;
+    // Every length and offset checked before the reader allocates from one.
+    let layout = super::framing::walk(buf).map_err(|d| d.to_string())?;
     let (profile, library) = match mcap::read::LinearReader::new(buf).map_err(|e| e.to_string())?.next() {
         Some(Ok(Record::Header(h))) => (h.profile, h.library),
         Some(Err(e)) => return Err(format!("unreadable header: {e}")),
@@ -198,13 +196,8 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
         }
         crcs.summary = Some(crc);
     }
-    let data_end = if summary_start > 0 { summary_start } else { end - FOOTER_RECORD_LEN }
-        .checked_sub(DATA_END_RECORD_LEN)
-        .ok_or("no room for a data end record")?;
+    let data_end = layout.data_end as usize;
     let record = slice(data_end..data_end + DATA_END_RECORD_LEN)?;
-    if record[0] != mcap::records::op::DATA_END {
-        return Err("no data end record before the summary".into());
-    }
     let stored = u32::from_le_bytes(record[9..13].try_into().expect("4 bytes"));
     if stored != 0 {
         let crc = crc32fast::hash(&buf[..data_end]);
@@ -215,16 +208,6 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
     }
     let mut chunk_kinds: BTreeMap<String, usize> = BTreeMap::new();
     for c in &summary.chunk_indexes {
-        let end = c.chunk_start_offset.checked_add(c.chunk_length).filter(|e| *e <= buf.len() as u64);
-        if end.is_none() {
-            return Err(format!("a chunk index points outside the file (offset {})", c.chunk_start_offset));
-        }
-        if c.uncompressed_size > MAX_CHUNK_BYTES.min(1024 * c.compressed_size.max(1 << 20)) {
-            return Err(format!(
-                "a chunk claims {} uncompressed bytes from {} compressed: damaged",
-                c.uncompressed_size, c.compressed_size
-            ));
-        }
         // Opcode, record length, start and end time, uncompressed size; then the uncompressed data's CRC.
         let at = c.chunk_start_offset as usize + 1 + 8 + 8 + 8 + 8;
         let stored = slice(at..at + 4)?;

@@ -28,9 +28,11 @@
 //! - `sample`: each side on the logging grid; `scene`: what the 3D panel draws;
 //! - `writer`: the log (merge by log time, metadata, attachment, atomic replacement); `container`: the
 //!   MCAP framing (chunks, indexes, summary, CRCs, compression);
+//! - `framing`: the framing read back, every length and offset of a log checked against what holds it;
 //! - [`inspect()`]: what a file holds, after checking it is whole.
 
 mod container;
+mod framing;
 mod inspect;
 pub mod messages;
 mod sample;
