@@ -77,7 +77,8 @@ struct NewArgs {
 
 #[derive(Args)]
 struct SchemaArgs {
-    /// Write the schema to this file instead of standard output.
+    /// Write the schema to this file instead of standard output: a new file, or an earlier output of this
+    /// command (anything else, a link, a device or a FIFO is refused).
     #[arg(long, short)]
     out: Option<PathBuf>,
     /// Print the table of every field (docs/scene-format.md, "Every field") instead of the schema.
@@ -448,17 +449,9 @@ fn new_scene(args: NewArgs) -> Result<ExitCode> {
 }
 
 fn schema(args: SchemaArgs) -> Result<ExitCode> {
-    let text = if args.fields {
-        impact_xcheck::scene::schema::fields_markdown()
-    } else {
-        impact_xcheck::scene::schema::scene_schema_text()
-    };
-    match args.out {
-        Some(p) => {
-            impact_xcheck::files::write_atomic(&p, text.as_bytes()).map_err(Error::write(&p))?;
-            print_written(&[p]);
-        }
-        None => print!("{text}"),
+    match suite::schema(&suite::SchemaSettings { out: args.out, fields: args.fields })? {
+        suite::SchemaOutcome::Printed(text) => print!("{text}"),
+        suite::SchemaOutcome::Written(p) => print_written(&[p]),
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -8,7 +8,7 @@ mod output;
 
 pub use atomic::{write_atomic, AtomicFile, ReproducibleOutputs};
 pub use input::{read_text, MAX_SCENE_BYTES, MAX_TABLE_BYTES};
-pub use output::{check_confined, check_output};
+pub use output::{check_confined, check_output, Outputs, Refused};
 
 use std::path::Path;
 

@@ -46,6 +46,75 @@ pub fn check_output(output: &Path, inputs: &[&Path]) -> Result<(), String> {
     Ok(())
 }
 
+/// Everything a command is going to write, known before it writes anything: files at paths fixed in advance,
+/// and folders it fills with files it names as it goes (a scene's figures), by their extensions. Checked once,
+/// against the command's inputs, by [`Outputs::check`].
+#[derive(Clone, Debug, Default)]
+pub struct Outputs {
+    files: Vec<PathBuf>,
+    folders: Vec<(PathBuf, &'static [&'static str])>,
+}
+
+/// What [`Outputs::check`] refused: the output path and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Refused {
+    /// The output that may not be written.
+    pub path: PathBuf,
+    /// What it is, and what was expected.
+    pub why: String,
+}
+
+impl Outputs {
+    /// A file the command writes.
+    pub fn file(&mut self, path: PathBuf) -> &mut Self {
+        self.files.push(path);
+        self
+    }
+
+    /// A folder the command writes files into whose names it chooses as it goes, each ending in one of
+    /// `extensions` (`"svg"`).
+    pub fn folder(&mut self, dir: PathBuf, extensions: &'static [&'static str]) -> &mut Self {
+        self.folders.push((dir, extensions));
+        self
+    }
+
+    /// Checks, before anything is written, that no output replaces what it should not: each file is a regular
+    /// file or a new path and none of `inputs` ([`check_output`]); in each folder, no input and no existing
+    /// symbolic link, device or FIFO has a name the command may write (one of the folder's extensions).
+    pub fn check(&self, inputs: &[&Path]) -> Result<(), Refused> {
+        for file in &self.files {
+            check_output(file, inputs).map_err(|why| Refused { path: file.clone(), why })?;
+        }
+        for (dir, extensions) in &self.folders {
+            let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir.as_path() };
+            let writes = |p: &Path| p.extension().is_some_and(|x| extensions.iter().any(|e| x == *e));
+            let pattern = extensions.iter().map(|e| format!("*.{e}")).collect::<Vec<_>>().join(", ");
+            // A folder that does not exist yet holds no input and no link.
+            let Some(folder) = resolved(&dir.join("x")).and_then(|p| p.parent().map(Path::to_path_buf)) else {
+                continue;
+            };
+            for input in inputs.iter().filter(|i| writes(i)) {
+                let Some(i) = resolved(input) else { continue };
+                if i.parent() == Some(folder.as_path()) {
+                    return Err(Refused {
+                        path: dir.join(i.file_name().unwrap_or_default()),
+                        why: format!(
+                            "is also an input of this run ({}), in a folder where the run writes {pattern} files; \
+                             choose another output folder or move the input",
+                            input.display()
+                        ),
+                    });
+                }
+            }
+            let Ok(entries) = std::fs::read_dir(dir) else { continue };
+            for entry in entries.flatten().filter(|e| writes(&e.path())) {
+                check_output(&entry.path(), &[]).map_err(|why| Refused { path: entry.path(), why })?;
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Checks that writing `path` (a file or a folder this program fills) inside the output folder `root` stays
 /// inside it: `path` and, for a folder, each entry in it is not a symbolic link that leads out of `root` (a
 /// link `OUT/<scene> -> elsewhere` made a run write elsewhere). Links that stay inside are followed as usual.
@@ -82,6 +151,7 @@ pub fn check_confined(root: &Path, path: &Path) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::process::Command;
 
     /// Regression (issue 24): an existing link `OUT/<scene> -> elsewhere` made a run write there.
     #[test]
@@ -100,6 +170,50 @@ mod tests {
         assert!(check_confined(&out, &out.join("other")).is_err(), "a dangling link out of the folder");
         assert!(check_confined(&out, &out.join("alias")).is_ok(), "a link inside --out is followed");
         assert!(check_confined(&out, &out.join("new")).is_ok(), "a folder not made yet");
+    }
+
+    /// Regression (issue 29): `run` and `sweep` overwrote an input scene sitting at one of their output paths.
+    /// Files are checked by path; a folder the command fills by the extensions it writes there.
+    #[test]
+    fn a_commands_outputs_are_checked_against_its_inputs_at_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        std::fs::create_dir_all(out.join("disk")).unwrap();
+        let at_summary = out.join("disk/summary.json");
+        let as_figure = out.join("disk/motion.svg");
+        let beside = out.join("disk/notes.toml");
+        for f in [&at_summary, &as_figure, &beside] {
+            std::fs::write(f, "name = \"disk\"").unwrap();
+        }
+        let mut outputs = Outputs::default();
+        outputs
+            .file(out.join("disk/summary.json"))
+            .file(out.join("index.html"))
+            .folder(out.join("disk"), &["svg", "png"]);
+        let refused = |inputs: &[&Path]| outputs.check(inputs).map_err(|r| format!("{}: {}", r.path.display(), r.why));
+        let cases: [(&Path, bool); 3] = [(&at_summary, false), (&as_figure, false), (&beside, true)];
+        for (input, ok) in cases {
+            let r = refused(&[input]);
+            println!("input {} -> {r:?}", input.display());
+            assert_eq!(r.is_ok(), ok, "{}", input.display());
+        }
+        // Spelled through a link to the folder, the input is still there.
+        std::os::unix::fs::symlink(out.join("disk"), dir.path().join("alias")).unwrap();
+        assert!(refused(&[&dir.path().join("alias/motion.svg")]).is_err());
+        // A link or a FIFO where the folder's figures go is refused too; a file of another kind is not looked at.
+        std::fs::remove_file(&as_figure).unwrap();
+        std::os::unix::fs::symlink("/etc/hostname", out.join("disk/energy.png")).unwrap();
+        let r = refused(&[]).unwrap_err();
+        println!("{r}");
+        assert!(r.contains("energy.png: is a symbolic link"), "{r}");
+        std::fs::remove_file(out.join("disk/energy.png")).unwrap();
+        assert!(Command::new("mkfifo").arg(out.join("disk/energy.png")).status().unwrap().success());
+        assert!(refused(&[]).unwrap_err().contains("special file"));
+        std::fs::remove_file(out.join("disk/energy.png")).unwrap();
+        std::os::unix::fs::symlink("/etc/hostname", out.join("disk/energy.txt")).unwrap();
+        assert!(refused(&[]).is_ok(), "a link the command never writes to");
+        // A folder not made yet holds nothing.
+        assert!(Outputs::default().folder(dir.path().join("new/deeper"), &["svg"]).check(&[&beside]).is_ok());
     }
 
     #[test]

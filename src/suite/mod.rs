@@ -10,6 +10,7 @@ mod inputs;
 mod inspect;
 mod new;
 mod run;
+mod schema;
 mod stress;
 mod sweep;
 mod validate;
@@ -22,6 +23,7 @@ pub use inputs::{load_scenes, scene_files, DEFAULT_SCENES};
 pub use inspect::{inspect, InspectSettings};
 pub use new::{new_scene, NewSettings};
 pub use run::{LogSettings, RunOutcome, RunPlan, RunSettings, SceneOutcome};
+pub use schema::{schema, SchemaOutcome, SchemaSettings};
 pub use stress::{StressOutcome, StressPlan, StressSettings};
 pub use sweep::{merge, MergeSettings, SweepOutcome, SweepPlan, SweepSettings};
 pub use validate::{validate, FileCheck, ValidateFormat, ValidateOutcome};
@@ -68,6 +70,10 @@ pub fn check_engines(engines: &[crate::model::EngineId]) -> Result<(), crate::Er
     }
 }
 
+/// The extensions of the files [`crate::report::write_figure`] writes for each figure, under names it takes
+/// from the figure: a folder that receives figures receives files of these kinds.
+const FIGURE_FILES: &[&str] = &["svg", "png", "json"];
+
 /// Checks the output of `flag` against the inputs before anything is written (see [`crate::files::check_output`]):
 /// exit 2 instead of overwriting an input or replacing a special file.
 pub(crate) fn check_output(
@@ -75,6 +81,44 @@ pub(crate) fn check_output(
     output: &std::path::Path,
     inputs: &[&std::path::Path],
 ) -> Result<(), crate::Error> {
-    crate::files::check_output(output, inputs)
-        .map_err(|m| crate::Error::Input(format!("{flag} {}: {m}", output.display())))
+    check_outputs(flag, output, crate::files::Outputs::default().file(output.to_path_buf()), inputs)
+}
+
+/// Checks every output a command will write (under `flag`'s `value`: a folder, or the file itself) against its
+/// inputs, once, before anything is written ([`crate::files::Outputs::check`]): exit 2 instead of overwriting an
+/// input or replacing a link, device or FIFO.
+pub(crate) fn check_outputs(
+    flag: &str,
+    value: &std::path::Path,
+    outputs: &crate::files::Outputs,
+    inputs: &[&std::path::Path],
+) -> Result<(), crate::Error> {
+    outputs.check(inputs).map_err(|r| {
+        crate::Error::Input(if r.path == value {
+            format!("{flag} {}: {}", value.display(), r.why)
+        } else {
+            format!("{flag} {}: {} {}", value.display(), r.path.display(), r.why)
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::figure::{Figure, Mark, Style};
+
+    /// The outputs' check knows a figure's files by [`FIGURE_FILES`]: they must be the kinds it is written as.
+    #[test]
+    fn figure_files_are_the_kinds_a_figure_is_written_as() {
+        let dir = tempfile::tempdir().unwrap();
+        let f = Figure::new("f", "title", "x", "y").line("a", Style::Paper, Mark::Line, vec![[0.0, 0.0], [1.0, 1.0]]);
+        let written = crate::report::write_figure(&f, dir.path()).unwrap();
+        let mut kinds: Vec<String> =
+            written.iter().map(|p| p.extension().unwrap().to_string_lossy().into_owned()).collect();
+        kinds.sort();
+        let mut expected: Vec<&str> = FIGURE_FILES.to_vec();
+        expected.sort();
+        println!("a figure is written as {kinds:?}");
+        assert_eq!(kinds, expected);
+    }
 }

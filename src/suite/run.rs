@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use crate::files::{remove_orphans, write_atomic, ReproducibleOutputs};
+use crate::files::{remove_orphans, write_atomic, Outputs, ReproducibleOutputs};
 use crate::gate::{self, Gate, Status, Verdict};
 use crate::model::EngineId;
 use crate::scene::limits::check_name;
@@ -105,6 +105,10 @@ impl RunPlan {
         for path in dirs.iter().cloned().chain([settings.out.join("index.html")]) {
             crate::files::check_confined(&settings.out, &path).map_err(Error::Input)?;
         }
+        let g = &settings.gate;
+        let inputs: Vec<&Path> =
+            scenes.iter().map(|s| s.source.as_path()).chain([g.agreement.as_path(), g.deviations.as_path()]).collect();
+        super::check_outputs("--out", &settings.out, &outputs(&settings, &dirs), &inputs)?;
         let plan = RunPlan { settings, scenes, dirs, gate };
         for scene in &plan.scenes {
             if let Some(log) = plan.log_options(scene) {
@@ -205,6 +209,25 @@ impl RunPlan {
         }
         Ok(written)
     }
+}
+
+/// Every file a run writes: each scene's summary, log, page and figures (named as the run goes: by extension),
+/// and the suite's index.
+fn outputs(settings: &RunSettings, dirs: &[PathBuf]) -> Outputs {
+    let mut outputs = Outputs::default();
+    for dir in dirs {
+        outputs.file(dir.join("summary.json"));
+        if settings.log.is_some() {
+            outputs.file(dir.join("run.mcap"));
+        }
+        if settings.report {
+            outputs.file(dir.join("index.html")).folder(dir.clone(), super::FIGURE_FILES);
+        }
+    }
+    if settings.report {
+        outputs.file(settings.out.join("index.html"));
+    }
+    outputs
 }
 
 /// A scene's lines for the terminal.

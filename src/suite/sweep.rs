@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::files::write_atomic;
+use crate::files::{write_atomic, Outputs};
 use crate::report;
 use crate::scene::limits::MAX_THREADS;
 use crate::scene::Scene;
@@ -52,16 +52,32 @@ pub struct SweepOutcome {
     pub written: Vec<PathBuf>,
 }
 
+/// What [`write_table`] writes: the table and, with `figures`, the figures beside it.
+fn table_outputs(csv_path: &Path, figures: bool) -> Outputs {
+    let mut outputs = Outputs::default();
+    outputs.file(csv_path.to_path_buf());
+    if figures {
+        outputs.folder(figures_dir(csv_path).to_path_buf(), super::FIGURE_FILES);
+    }
+    outputs
+}
+
+/// The folder of a table's figures: the table's own (`""` for a table in the working folder).
+fn figures_dir(csv_path: &Path) -> &Path {
+    csv_path.parent().unwrap_or(Path::new("."))
+}
+
 /// Writes a sweep table and, for a whole (unsharded) table, its figures; returns the files written.
 fn write_table(rows: &[Row], csv_path: &Path, scene: &str, figures: bool) -> Result<Vec<PathBuf>, Error> {
     let csv = sweep::to_csv(rows).map_err(|message| Error::Output { path: csv_path.into(), message })?;
     write_atomic(csv_path, csv.as_bytes()).map_err(Error::write(csv_path))?;
     let mut written = vec![csv_path.to_path_buf()];
     if figures {
-        let dir = csv_path.parent().unwrap_or(Path::new("."));
         for f in sweep::sweep_figures(scene, rows) {
             written.extend(
-                report::write_figure(&f, dir)?.into_iter().filter(|p| p.extension().is_some_and(|x| x == "svg")),
+                report::write_figure(&f, figures_dir(csv_path))?
+                    .into_iter()
+                    .filter(|p| p.extension().is_some_and(|x| x == "svg")),
             );
         }
     }
@@ -98,6 +114,9 @@ impl SweepPlan {
             }
         }
         let plan = SweepPlan { settings, scene, grid };
+        let s = &plan.settings;
+        let inputs: Vec<&Path> = [Some(s.scene.as_path()), s.grid.as_deref()].into_iter().flatten().collect();
+        super::check_outputs("--out", &plan.dir(), &table_outputs(&plan.csv_path(), s.shard.is_none()), &inputs)?;
         if let Some(sh) = plan.settings.shard {
             if plan.points() == 0 {
                 return Err(Error::Flag {
@@ -108,6 +127,19 @@ impl SweepPlan {
             }
         }
         Ok(plan)
+    }
+
+    /// The output folder: `--out`, or `reports/sweep/<scene name>/`.
+    fn dir(&self) -> PathBuf {
+        self.settings.out.clone().unwrap_or_else(|| PathBuf::from("reports/sweep").join(&self.scene.name))
+    }
+
+    /// The table written: `sweep.csv`, or a shard's `sweep.shard-I-of-N.csv`.
+    fn csv_path(&self) -> PathBuf {
+        match self.settings.shard {
+            Some(sh) => self.dir().join(format!("sweep.shard-{}-of-{}.csv", sh.index, sh.count)),
+            None => self.dir().join("sweep.csv"),
+        }
     }
 
     /// Grid points this run measures (its shard's, or all).
@@ -132,12 +164,7 @@ impl SweepPlan {
             })?;
         }
         let rows = sweep::run(&self.scene, &self.grid, s.shard, s.first_impacts, done);
-        let dir = s.out.clone().unwrap_or_else(|| PathBuf::from("reports/sweep").join(&self.scene.name));
-        let csv_path = match s.shard {
-            Some(sh) => dir.join(format!("sweep.shard-{}-of-{}.csv", sh.index, sh.count)),
-            None => dir.join("sweep.csv"),
-        };
-        let written = write_table(&rows, &csv_path, &self.scene.name, s.shard.is_none())?;
+        let written = write_table(&rows, &self.csv_path(), &self.scene.name, s.shard.is_none())?;
         Ok(SweepOutcome { rows, grid_points: self.grid.points().len(), written })
     }
 }
@@ -157,7 +184,7 @@ pub fn merge(settings: &MergeSettings) -> Result<SweepOutcome, Error> {
         return Err(Error::Input("merge: give the sweep CSV files to join".into()));
     }
     let inputs: Vec<&Path> = settings.inputs.iter().map(PathBuf::as_path).collect();
-    super::check_output("-o", &settings.out, &inputs)?;
+    super::check_outputs("-o", &settings.out, &table_outputs(&settings.out, true), &inputs)?;
     let tables = settings
         .inputs
         .iter()
