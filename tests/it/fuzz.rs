@@ -6,6 +6,9 @@
 //! Seeded and reproducible. `XCHECK_FUZZ_CASES` (default 3000) sets the number of mutated scenes and
 //! `XCHECK_FUZZ_RUNS` (default 150) how many accepted ones run end to end; README quotes a longer campaign.
 
+/// Damaged logs through `inspect` under an address-space limit.
+mod logs;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -272,6 +275,11 @@ fn bounded(mut cmd: Command, limit: Duration) -> (Option<i32>, String) {
             let mut err = String::new();
             use std::io::Read;
             child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+            // A signal (an abort on a failed allocation under the limit) has no exit code: say which it was.
+            #[cfg(unix)]
+            if let Some(signal) = std::os::unix::process::ExitStatusExt::signal(&status) {
+                err.push_str(&format!("\nkilled by signal {signal}"));
+            }
             return (status.code(), err);
         }
         if start.elapsed() > limit {
