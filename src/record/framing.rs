@@ -18,6 +18,7 @@
 //! offset) and what was wrong, the field named as the MCAP specification names it (<https://mcap.dev/spec>).
 
 use std::borrow::Cow;
+use std::collections::BTreeMap;
 use std::fmt;
 use std::io::Read;
 
@@ -230,6 +231,7 @@ struct ChunkHeader<'a> {
 
 /// A record's fields checked (see the module documentation); a chunk's header returned, its records not read.
 fn check_fields<'a>(opcode: u8, f: &mut Fields<'a>) -> Result<Option<ChunkHeader<'a>>, Damage> {
+    let mut chunk = None;
     match opcode {
         op::HEADER => {
             f.string("profile")?;
@@ -267,7 +269,7 @@ fn check_fields<'a>(opcode: u8, f: &mut Fields<'a>) -> Result<Option<ChunkHeader
             let compression = f.string("compression")?;
             let data = f.sized("compressed_size", true)?;
             let compressed_size = data.1.len() as u64;
-            return Ok(Some(ChunkHeader { uncompressed_size, uncompressed_crc, compression, compressed_size, data }));
+            chunk = Some(ChunkHeader { uncompressed_size, uncompressed_crc, compression, compressed_size, data });
         }
         op::MESSAGE_INDEX => {
             f.u16("channel_id")?;
@@ -290,10 +292,6 @@ fn check_fields<'a>(opcode: u8, f: &mut Fields<'a>) -> Result<Option<ChunkHeader
             f.string("media_type")?;
             f.sized("data", true)?;
             f.u32("crc")?;
-            // The CRC closes the record: inspect reads it from the record's last four bytes.
-            if f.remaining() > 0 {
-                return damage(f.place(), format!("{} bytes after the attachment's CRC", f.remaining()));
-            }
         }
         op::ATTACHMENT_INDEX => {
             for field in ["offset", "length", "log_time", "create_time", "data_size"] {
@@ -330,9 +328,14 @@ fn check_fields<'a>(opcode: u8, f: &mut Fields<'a>) -> Result<Option<ChunkHeader
             f.u32("data_section_crc")?;
         }
         // Unknown records are skipped, as the specification asks of readers.
-        _ => {}
+        _ => return Ok(None),
     }
-    Ok(None)
+    // Version 0 of the format has no fields after these: bytes left over are what a length cut short leaves
+    // (a name read shorter than it was written, the rest taken for a field to come).
+    if f.remaining() > 0 && opcode != op::MESSAGE {
+        return damage(f.place(), format!("{} bytes after the last field of the {} record", f.remaining(), f.kind));
+    }
+    Ok(chunk)
 }
 
 /// One record of a sequence (the file's, or a chunk's): its opcode and body, checked to fit in what is left.
@@ -437,7 +440,9 @@ pub fn walk(buf: &[u8]) -> Result<Layout, Damage> {
             _ => {}
         }
         if let Some(c) = chunk {
-            walk.last_chunk = Some((at, walk.chunk(at, c)?));
+            // One chunk's records in memory at a time.
+            walk.last_chunk = None;
+            walk.last_chunk = Some(walk.chunk(at, c)?);
         }
         if opcode == op::MESSAGE_INDEX && section == Section::Data {
             walk.message_index(at, body)?;
@@ -453,22 +458,31 @@ pub fn walk(buf: &[u8]) -> Result<Layout, Damage> {
         return damage(Place::File(at), "no data end record before the footer");
     };
     let field = |k: usize| u64::from_le_bytes(body[k..k + 8].try_into().expect("8 bytes"));
-    // The summary starts right after the data end record, its offsets where the first summary offset record
-    // is; 0 says there is none.
+    // The summary starts right after the data end record (0: the reader takes it to have none), its offsets
+    // where the first summary offset record is (0: there is none).
     let offsets_start = walk.summary_offset_start.unwrap_or(at);
-    for (name, stated, expected) in
-        [("summary_start", field(0), after_data_end), ("summary_offset_start", field(8), offsets_start)]
-    {
-        if stated != 0 && stated != expected {
+    for (name, stated, expected, none) in [
+        ("summary_start", field(0), after_data_end, true),
+        ("summary_offset_start", field(8), offsets_start, walk.summary_offset_start.is_none()),
+    ] {
+        if stated != expected && !(stated == 0 && none) {
             return damage(
                 Place::File(at),
-                format!("the footer's `{name}` is {stated}, but that part of the file starts at byte {expected} (or 0: none)"),
+                format!("the footer's `{name}` is {stated}, but that part of the file starts at byte {expected}"),
             );
         }
     }
     walk.summary_end = offsets_start;
     walk.check_offsets()?;
     Ok(Layout { data_end })
+}
+
+/// A chunk as walked: where it is, its uncompressed records, and how many messages of each channel they hold.
+#[derive(Debug)]
+struct Chunk<'a> {
+    at: u64,
+    records: Cow<'a, [u8]>,
+    messages: BTreeMap<u16, u64>,
 }
 
 /// The state of a walk over one file.
@@ -483,21 +497,24 @@ struct Walk<'a> {
     summary_offset_start: Option<u64>,
     /// Where the summary's records (before its offsets) end.
     summary_end: u64,
-    /// The latest chunk and its uncompressed records, which the message indexes after it point into.
-    last_chunk: Option<(u64, Cow<'a, [u8]>)>,
+    /// The latest chunk, which the message indexes after it index.
+    last_chunk: Option<Chunk<'a>>,
     /// Summary offset records, checked once the summary's extent is known: `(at, opcode, start, length)`.
     offsets: Vec<(u64, u8, u64, u64)>,
 }
 
 impl<'a> Walk<'a> {
     /// A chunk's sizes and records (decompressed, bounded), and its CRC.
-    fn chunk(&mut self, at: u64, c: ChunkHeader<'a>) -> Result<Cow<'a, [u8]>, Damage> {
+    fn chunk(&mut self, at: u64, c: ChunkHeader<'a>) -> Result<Chunk<'a>, Damage> {
         let place = Place::File(at);
         let claims = c.uncompressed_size;
         if claims > MAX_CHUNK_BYTES {
             return damage(
                 place,
-                format!("the chunk claims {claims} uncompressed bytes, more than the {MAX_CHUNK_BYTES} inspect decompresses"),
+                format!(
+                    "the chunk claims {claims} uncompressed bytes, more than the {MAX_CHUNK_BYTES} inspect \
+                     decompresses"
+                ),
             );
         }
         if claims > self.budget {
@@ -533,7 +550,8 @@ impl<'a> Walk<'a> {
                     return damage(
                         data_at,
                         format!(
-                            "the chunk's {} data decompresses to {} bytes, but the chunk's `uncompressed_size` says {claims}",
+                            "the chunk's {} data decompresses to {} bytes, but the chunk's `uncompressed_size` \
+                             says {claims}",
                             c.compression,
                             inflated.len()
                         ),
@@ -565,6 +583,7 @@ impl<'a> Walk<'a> {
         }
         let start = Place::Chunk { chunk: at, at: 0 };
         let mut pos = 0;
+        let mut messages = BTreeMap::new();
         while pos < records.len() {
             let (opcode, body) = next_record(&records, pos, start, "in the chunk")?;
             let here = start.plus(pos as u64);
@@ -580,20 +599,35 @@ impl<'a> Walk<'a> {
                 );
             }
             check_fields(opcode, &mut Fields::new(body, here.plus(RECORD_HEAD), kind(opcode)))?;
+            if opcode == op::MESSAGE {
+                *messages.entry(u16::from_le_bytes([body[0], body[1]])).or_insert(0) += 1;
+            }
             pos += RECORD_HEAD as usize + body.len();
         }
-        Ok(records)
+        Ok(Chunk { at, records, messages })
     }
 
-    /// A message index record: each entry points at a message of its channel, at its log time, in the chunk
-    /// before it.
+    /// A message index record: one entry for each message of its channel in the chunk before it, each pointing
+    /// at one, at its log time.
     fn message_index(&self, at: u64, body: &[u8]) -> Result<(), Damage> {
         let here = Place::File(at);
-        let Some((chunk, records)) = &self.last_chunk else {
+        let Some(Chunk { at: chunk, records, messages }) = &self.last_chunk else {
             return damage(here, "a message index record with no chunk before it");
         };
         let channel = &body[..2];
-        for (k, entry) in body[6..].chunks_exact(16).enumerate() {
+        let id = u16::from_le_bytes([channel[0], channel[1]]);
+        let entries = &body[6..6 + u32::from_le_bytes(body[2..6].try_into().expect("4 bytes")) as usize];
+        let (listed, held) = (entries.len() / 16, messages.get(&id).copied().unwrap_or(0));
+        if listed as u64 != held {
+            return damage(
+                here,
+                format!(
+                    "the message index of channel {id} lists {listed} messages, but the chunk at byte {chunk} holds \
+                     {held} of that channel"
+                ),
+            );
+        }
+        for (k, entry) in entries.chunks_exact(16).enumerate() {
             let log_time = &entry[..8];
             let offset = u64::from_le_bytes(entry[8..].try_into().expect("8 bytes"));
             let message = usize::try_from(offset)
@@ -606,8 +640,9 @@ impl<'a> Walk<'a> {
                 return damage(
                     here,
                     format!(
-                        "entry {k} of the message index of channel {} points at byte {offset} of the chunk at byte                          {chunk}, where no message of that channel at that log time starts",
-                        u16::from_le_bytes(channel.try_into().expect("2 bytes"))
+                        "entry {k} of the message index of channel {} points at byte {offset} of the chunk at byte \
+                         {chunk}, where no message of that channel at that log time starts",
+                        id
                     ),
                 );
             }
@@ -662,17 +697,21 @@ impl<'a> Walk<'a> {
                     if index[..2] != channel.to_le_bytes() {
                         return damage(
                             here,
-                            format!("the chunk index's message index for channel {channel}, at byte {offset}, is another channel's"),
+                            format!(
+                                "the chunk index's message index for channel {channel}, at byte {offset}, is \
+                                 another channel's"
+                            ),
                         );
                     }
                 }
                 let index_length = f.u64("message_index_length")?;
-                let end = offset + length;
-                if index_length > self.data_end.unwrap_or(0).saturating_sub(end) {
+                let indexes = self.message_indexes_after(offset + length);
+                if index_length != indexes {
                     return damage(
                         here,
                         format!(
-                            "the chunk index's `message_index_length` ({index_length}) runs past the data end record"
+                            "the chunk index's `message_index_length` is {index_length}, but the message index \
+                             records after the chunk at byte {offset} take {indexes} bytes"
                         ),
                     );
                 }
@@ -714,19 +753,25 @@ impl<'a> Walk<'a> {
                 let mut a = Fields::new(record, Place::File(offset + RECORD_HEAD), kind(op::ATTACHMENT));
                 a.u64("log_time")?;
                 a.u64("create_time")?;
-                a.string("name")?;
-                a.string("media_type")?;
+                let names = [("name", a.string("name")?, f.string("name")?)];
+                let media = [("media_type", a.string("media_type")?, f.string("media_type")?)];
                 let data = a.sized("data", true)?.1.len() as u64;
                 if data != data_size {
                     return damage(
                         here,
-                        format!("the attachment index's `data_size` is {data_size}, but the attachment at byte {offset} holds {data}"),
+                        format!(
+                            "the attachment index's `data_size` is {data_size}, but the attachment at byte {offset} \
+                             holds {data}"
+                        ),
                     );
                 }
+                same_names(here, "attachment", offset, names.into_iter().chain(media))?;
             }
             op::METADATA_INDEX => {
                 let (offset, length) = (f.u64("offset")?, f.u64("length")?);
-                self.target(offset, op::METADATA, Some(length), from("offset"))?;
+                let record = self.target(offset, op::METADATA, Some(length), from("offset"))?;
+                let mut m = Fields::new(record, Place::File(offset + RECORD_HEAD), kind(op::METADATA));
+                same_names(here, "metadata", offset, [("name", m.string("name")?, f.string("name")?)].into_iter())?;
             }
             _ => {
                 let group = f.u8("group_opcode")?;
@@ -735,6 +780,16 @@ impl<'a> Walk<'a> {
             }
         }
         Ok(())
+    }
+
+    /// The bytes the message index records right after `end` (a chunk's end) take.
+    fn message_indexes_after(&self, end: u64) -> u64 {
+        let data = &self.buf[..self.data_end.unwrap_or(0) as usize];
+        let mut pos = end;
+        while let Ok((op::MESSAGE_INDEX, body)) = next_record(data, pos as usize, Place::File(0), "") {
+            pos += RECORD_HEAD + body.len() as u64;
+        }
+        pos - end
     }
 
     /// Each summary offset's group: inside the summary, from a record of its kind to the end of a record.
@@ -747,8 +802,8 @@ impl<'a> Walk<'a> {
                 return damage(
                     here,
                     format!(
-                        "the summary offset's group ({} records, bytes {group_start} to {group_start} + {length}) lies outside the \
-                         summary's records (bytes {start} to {end})",
+                        "the summary offset's group ({} records, bytes {group_start} to {group_start} + \
+                         {length}) lies outside the summary's records (bytes {start} to {end})",
                         kind(group)
                     ),
                 );
@@ -779,9 +834,43 @@ impl<'a> Walk<'a> {
                 }
                 pos += RECORD_HEAD + body.len() as u64;
             }
+            // The whole group: not empty, and no record of its kind right after it.
+            let next = next_record(&self.buf[..end as usize], group_end as usize, Place::File(0), "");
+            if length == 0 || next.is_ok_and(|(found, _)| found == group) {
+                return damage(
+                    here,
+                    format!(
+                        "the summary offset's {} group ({length} bytes from byte {group_start}) is not the whole run \
+                         of those records",
+                        kind(group)
+                    ),
+                );
+            }
         }
         Ok(())
     }
+}
+
+/// Checks that an index names what the record at `offset` names: `(field, the record's, the index's)`.
+fn same_names<'n>(
+    index: Place,
+    record: &str,
+    offset: u64,
+    names: impl Iterator<Item = (&'static str, &'n str, &'n str)>,
+) -> Result<(), Damage> {
+    for (field, theirs, ours) in names {
+        if theirs != ours {
+            return damage(
+                index,
+                format!(
+                    "the {record} index's `{field}` is {:?}, but the {record} at byte {offset} says {:?}",
+                    printable(ours),
+                    printable(theirs)
+                ),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// `data` decompressed with `compression` into a buffer that grows with what it yields, to at most `size`
@@ -864,6 +953,48 @@ mod tests {
             println!("{compression:?}: {} bytes, data end at {}", buf.len(), layout.data_end);
             let text = super::super::inspect::report(&buf).unwrap();
             assert!(text.contains("CRCs checked, all match") && text.contains("200 messages"), "{text}");
+        }
+    }
+
+    /// The checks hold a log of another writer too (the `mcap` crate's, with its own chunking, indexes and
+    /// summary offsets) to the specification, not to this program's layout.
+    #[test]
+    fn a_log_of_the_mcap_crates_own_writer_walks_whole() {
+        for compression in [None, Some(mcap::Compression::Lz4), Some(mcap::Compression::Zstd)] {
+            let mut out = std::io::Cursor::new(Vec::new());
+            let options = mcap::WriteOptions::new().compression(compression).chunk_size(Some(4096));
+            let mut w = options.create(&mut out).unwrap();
+            let schema = w.add_schema("test.Message", "protobuf", b"descriptor").unwrap();
+            let meta = BTreeMap::from([("k".to_string(), "v".to_string())]);
+            let channels = [
+                w.add_channel(schema, "/a", "protobuf", &meta).unwrap(),
+                w.add_channel(0, "/b", "json", &BTreeMap::new()).unwrap(),
+            ];
+            w.write_metadata(&mcap::records::Metadata { name: "run".into(), metadata: meta.clone() }).unwrap();
+            let attachment = mcap::Attachment {
+                log_time: 1,
+                create_time: 2,
+                name: "scene.toml".into(),
+                media_type: "application/toml".into(),
+                data: std::borrow::Cow::Borrowed(b"x = 1"),
+            };
+            w.attach(&attachment).unwrap();
+            for k in 0..1000u64 {
+                let header = mcap::records::MessageHeader {
+                    channel_id: channels[k as usize % 2],
+                    sequence: k as u32,
+                    log_time: k * 1000,
+                    publish_time: k * 1000,
+                };
+                w.write_to_known_channel(&header, &k.to_le_bytes()).unwrap();
+            }
+            w.finish().unwrap();
+            drop(w);
+            let buf = out.into_inner();
+            walk(&buf).unwrap_or_else(|d| panic!("{compression:?}: {d}"));
+            let text = super::super::inspect::report(&buf).unwrap();
+            println!("{compression:?}: {} bytes, {}", buf.len(), text.lines().nth(1).unwrap());
+            assert!(text.contains("1000 messages"), "{text}");
         }
     }
 

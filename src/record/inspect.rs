@@ -5,8 +5,9 @@
 //! file and in every chunk, with every length and offset in it (`framing`: before the `mcap` crate reads
 //! anything, since it allocates what a length says and a damaged one aborted the process); the summary section
 //! and its CRC, every chunk's CRC while reading every message, the data section's CRC, each attachment's CRC,
-//! and that the messages read agree with the summary's statistics. The report says which CRCs were checked (a CRC stored as 0
-//! means "not computed" in MCAP, and is listed as absent).
+//! that the messages read agree with the summary's statistics, and that each channel the messages were read with
+//! is the one the summary lists. The report says which CRCs were checked (a CRC stored as 0 means "not computed"
+//! in MCAP, and is listed as absent).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -223,8 +224,11 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
     // Every message, chunk CRCs checked.
     let mut counts: BTreeMap<u16, ChannelCount> = BTreeMap::new();
     let mut total = 0u64;
+    // Each channel as its messages were read with (its records in the data section).
+    let mut defined = BTreeMap::new();
     for m in MessageStream::new_with_options(buf, Options::ValidateChunkCrcs.into()).map_err(|e| e.to_string())? {
         let m = m.map_err(|e| format!("reading messages: {e}"))?;
+        defined.entry(m.channel.id).or_insert_with(|| m.channel.clone());
         let c = counts.entry(m.channel.id).or_insert(ChannelCount { messages: 0, first: u64::MAX, last: 0 });
         c.messages += 1;
         c.first = c.first.min(m.log_time);
@@ -238,6 +242,16 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
         let read = counts.get(id).map_or(0, |c| c.messages);
         if read != *n {
             return Err(format!("channel {id}: {read} messages read, but the statistics record says {n}"));
+        }
+    }
+    // What the report lists is the summary's: it must be what the messages were read with.
+    for (id, channel) in &defined {
+        if summary.channels.get(id).is_some_and(|listed| listed != channel) {
+            return Err(format!(
+                "channel {id} ({}): the summary's channel or schema record differs from the one its messages were \
+                 read with: damaged",
+                crate::present::printable(&channel.topic)
+            ));
         }
     }
     let channels: BTreeMap<u16, _> = summary.channels.iter().map(|(k, v)| (*k, v)).collect();
