@@ -8,6 +8,8 @@
 
 /// Damaged logs through `inspect` under an address-space limit.
 mod logs;
+/// Outputs that are inputs, links, devices or FIFOs, refused by every command that writes.
+mod outputs;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};

@@ -393,7 +393,8 @@ enum LogDamage {
 
 fn log_damage() -> impl Strategy<Value = LogDamage> {
     prop_oneof![
-        3 => (any::<usize>(), any::<usize>(), 0..9usize).prop_map(|(class, field, value)| LogDamage::Field { class, field, value }),
+        3 => (any::<usize>(), any::<usize>(), 0..9usize)
+            .prop_map(|(class, field, value)| LogDamage::Field { class, field, value }),
         1 => proptest::collection::vec(damage(), 1..4).prop_map(LogDamage::Bytes),
     ]
 }
@@ -425,19 +426,19 @@ fn apply(log: &[u8], cat: &Catalogue, d: &LogDamage, crcs: bool) -> (Vec<u8>, St
         LogDamage::Field { class, field, value } => {
             let ((inner, opcode, name), fields) = &cat[class % cat.len()];
             let (chunk, f) = &fields[field % fields.len()];
+            // The value set, and the one it replaced.
             let put = |b: &mut [u8], current: u64| {
                 let v = values(f.width, current, log.len() as u64)[*value];
                 b[f.at..f.at + f.width].copy_from_slice(&v.to_le_bytes()[..f.width]);
-                v
+                (v, current)
             };
             let read = |b: &[u8]| if f.width == 4 { u64::from(u32_at(b, f.at)) } else { u64_at(b, f.at) };
-            let what = format!("{} {opcode:#04x} {name}", if *inner { "in a chunk:" } else { "file:" });
-            let v;
+            let (v, was);
             let b = match chunk {
                 None => {
                     let mut b = log.to_vec();
                     let current = read(log);
-                    v = put(&mut b, current);
+                    (v, was) = put(&mut b, current);
                     if crcs {
                         fix_crcs(&mut b, &file_records(log));
                     }
@@ -449,7 +450,7 @@ fn apply(log: &[u8], cat: &Catalogue, d: &LogDamage, crcs: bool) -> (Vec<u8>, St
                     let p = chunk_parts(log, r).unwrap();
                     let mut records = decompress(&p.compression, &log[p.data.clone()], p.uncompressed_size).unwrap();
                     let current = read(&records);
-                    v = put(&mut records, current);
+                    (v, was) = put(&mut records, current);
                     let mut b = if p.compression.is_empty() {
                         let mut b = log.to_vec();
                         b[p.data.clone()].copy_from_slice(&records);
@@ -468,6 +469,9 @@ fn apply(log: &[u8], cat: &Catalogue, d: &LogDamage, crcs: bool) -> (Vec<u8>, St
                     b
                 }
             };
+            let place = if *inner { "in a chunk:" } else { "file:" };
+            // A near miss may be the value already there (zero for an empty name): no damage, said so.
+            let what = format!("{place} {opcode:#04x} {name}{}", if v == was { " (unchanged)" } else { "" });
             (b, what, v >= log.len() as u64)
         }
     }
