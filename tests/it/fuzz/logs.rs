@@ -359,10 +359,13 @@ fn fix_crcs(b: &mut [u8], recs: &[Rec]) {
 /// Every field that can be damaged, by class (inside a chunk or not, record kind, field name): a class is
 /// picked first, then one of its fields, so that the thousands of message index entries do not drown the rest.
 /// Each field: the index of the chunk record it lies in (inside a chunk) and the field, at its offset there.
-type Catalogue = Vec<((bool, u8, &'static str), Vec<(Option<usize>, Field)>)>;
+type Catalogue = Vec<(Class, Vec<(Option<usize>, Field)>)>;
+
+/// A class of fields: inside a chunk or not, the record's opcode, the field's name.
+type Class = (bool, u8, &'static str);
 
 fn catalogue(b: &[u8]) -> Catalogue {
-    let mut classes: BTreeMap<(bool, u8, &'static str), Vec<(Option<usize>, Field)>> = BTreeMap::new();
+    let mut classes: BTreeMap<Class, Vec<(Option<usize>, Field)>> = BTreeMap::new();
     let recs = file_records(b);
     for (k, r) in recs.iter().enumerate() {
         for f in fields(b, r) {
