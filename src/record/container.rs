@@ -552,22 +552,30 @@ fn put_channel(r: &mut Vec<u8>, c: &Channel) {
     r.end_record(at);
 }
 
+/// A file begun for tests: a schema, channels `/a` (with metadata `k = v`) and `/b`, a metadata record `run` and
+/// an attachment `scene.toml`; returns it and the two channel ids.
+#[cfg(test)]
+pub(super) fn test_container(compression: Compression) -> (Container<io::Cursor<Vec<u8>>>, [u16; 2]) {
+    let mut c = Container::new(io::Cursor::new(Vec::new()), "test", compression).unwrap();
+    let schema = c.add_schema("test.Message", "protobuf", b"descriptor");
+    let meta = BTreeMap::from([("k".to_string(), "v".to_string())]);
+    let a = c.add_channel(schema, "/a", "protobuf", meta.clone());
+    let b = c.add_channel(schema, "/b", "protobuf", BTreeMap::new());
+    c.write_metadata("run", &meta).unwrap();
+    c.attach(0, 0, "scene.toml", "application/toml", b"x = 1").unwrap();
+    (c, [a, b])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::io::Cursor;
 
     /// A small file read back with the `mcap` crate: messages, statistics, indexes, attachment, metadata.
     #[test]
     fn the_mcap_crate_reads_what_is_written() {
         for compression in [Compression::None, Compression::Lz4, Compression::Zstd] {
-            let mut c = Container::new(Cursor::new(Vec::new()), "test", compression).unwrap();
-            let schema = c.add_schema("test.Message", "protobuf", b"descriptor");
+            let (mut c, [a, b]) = test_container(compression);
             let meta = BTreeMap::from([("k".to_string(), "v".to_string())]);
-            let a = c.add_channel(schema, "/a", "protobuf", meta.clone());
-            let b = c.add_channel(schema, "/b", "protobuf", BTreeMap::new());
-            c.write_metadata("run", &meta).unwrap();
-            c.attach(0, 0, "scene.toml", "application/toml", b"x = 1").unwrap();
             let mut chunk = c.first_chunk(0);
             for k in 0..1000u64 {
                 let ch = if k % 3 == 0 { b } else { a };

@@ -907,7 +907,7 @@ fn inflate(compression: &str, data: &[u8], size: usize) -> std::io::Result<Vec<u
 
 #[cfg(test)]
 mod tests {
-    use super::super::container::Container;
+    use super::super::container::test_container;
     use super::super::Compression;
     use super::*;
     use std::collections::BTreeMap;
@@ -915,13 +915,7 @@ mod tests {
     /// A small log of every record kind: a schema and two channels, metadata, an attachment, two chunks of
     /// messages (`damage` may change the first chunk's records before they are compressed and checksummed).
     fn log(compression: Compression, damage: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
-        let mut c = Container::new(std::io::Cursor::new(Vec::new()), "test", compression).unwrap();
-        let schema = c.add_schema("test.Message", "protobuf", b"descriptor");
-        let meta = BTreeMap::from([("k".to_string(), "v".to_string())]);
-        let a = c.add_channel(schema, "/a", "protobuf", meta.clone());
-        let b = c.add_channel(schema, "/b", "protobuf", BTreeMap::new());
-        c.write_metadata("run", &meta).unwrap();
-        c.attach(0, 0, "scene.toml", "application/toml", b"x = 1").unwrap();
+        let (mut c, [a, b]) = test_container(compression);
         let mut chunk = c.first_chunk(0);
         let mut damage = Some(damage);
         for k in 0..200u64 {
