@@ -1,10 +1,13 @@
 //! `xcheck inspect FILE.mcap`: what a log holds (channels, schemas, message counts, time range, attachments,
 //! metadata), after checking that it is whole.
 //!
-//! Checks: both magic bytes and the footer (a file cut short fails here), the summary section and its CRC,
-//! every chunk's CRC while reading every message, the data section's CRC, each attachment's CRC, and that the
-//! messages read agree with the summary's statistics. The report says which CRCs were checked (a CRC stored as 0
-//! means "not computed" in MCAP, and is listed as absent).
+//! Checks: both magic bytes and the footer (a file cut short fails here); the framing of every record, in the
+//! file and in every chunk, with every length and offset in it (`framing`: before the `mcap` crate reads
+//! anything, since it allocates what a length says and a damaged one aborted the process); the summary section
+//! and its CRC, every chunk's CRC while reading every message, the data section's CRC, each attachment's CRC,
+//! that the messages read agree with the summary's statistics, and that each channel the messages were read with
+//! is the one the summary lists. The report says which CRCs were checked (a CRC stored as 0 means "not computed"
+//! in MCAP, and is listed as absent).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -17,8 +20,6 @@ use mcap::Summary;
 use super::RecordError;
 
 const MAGIC_LEN: usize = 8;
-/// Opcode + length + summary start + summary offset start + CRC.
-const FOOTER_RECORD_LEN: usize = 1 + 8 + 8 + 8 + 4;
 /// Opcode + length + CRC.
 const DATA_END_RECORD_LEN: usize = 1 + 8 + 4;
 
@@ -77,10 +78,6 @@ impl std::fmt::Display for Crcs {
 
 /// Largest file `inspect` reads (it maps the file, and checks every chunk and message of it): 4 GiB.
 pub const MAX_INSPECT_BYTES: u64 = 4 << 30;
-
-/// Largest uncompressed chunk `inspect` decompresses: a chunk index claiming more is damage, not a log of
-/// this program (whose chunks are a few MB).
-const MAX_CHUNK_BYTES: u64 = 1 << 30;
 
 /// Reads and checks `path`; returns its description, or an error naming the file and what is wrong with it.
 pub fn inspect(path: &Path) -> Result<String, RecordError> {
@@ -176,6 +173,8 @@ pub fn report(buf: &[u8]) -> Result<String, String> {
 /// Checks an MCAP file in memory (see the module documentation) and lists what it holds.
 fn check(buf: &[u8]) -> Result<Inventory, String> {
     let f = footer(buf).map_err(|e| format!("not a complete MCAP file (cut short or not MCAP): {e}"))?;
+    // Every length and offset checked before the reader allocates from one.
+    let layout = super::framing::walk(buf).map_err(|d| d.to_string())?;
     let (profile, library) = match mcap::read::LinearReader::new(buf).map_err(|e| e.to_string())?.next() {
         Some(Ok(Record::Header(h))) => (h.profile, h.library),
         Some(Err(e)) => return Err(format!("unreadable header: {e}")),
@@ -198,13 +197,8 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
         }
         crcs.summary = Some(crc);
     }
-    let data_end = if summary_start > 0 { summary_start } else { end - FOOTER_RECORD_LEN }
-        .checked_sub(DATA_END_RECORD_LEN)
-        .ok_or("no room for a data end record")?;
+    let data_end = layout.data_end as usize;
     let record = slice(data_end..data_end + DATA_END_RECORD_LEN)?;
-    if record[0] != mcap::records::op::DATA_END {
-        return Err("no data end record before the summary".into());
-    }
     let stored = u32::from_le_bytes(record[9..13].try_into().expect("4 bytes"));
     if stored != 0 {
         let crc = crc32fast::hash(&buf[..data_end]);
@@ -215,16 +209,6 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
     }
     let mut chunk_kinds: BTreeMap<String, usize> = BTreeMap::new();
     for c in &summary.chunk_indexes {
-        let end = c.chunk_start_offset.checked_add(c.chunk_length).filter(|e| *e <= buf.len() as u64);
-        if end.is_none() {
-            return Err(format!("a chunk index points outside the file (offset {})", c.chunk_start_offset));
-        }
-        if c.uncompressed_size > MAX_CHUNK_BYTES.min(1024 * c.compressed_size.max(1 << 20)) {
-            return Err(format!(
-                "a chunk claims {} uncompressed bytes from {} compressed: damaged",
-                c.uncompressed_size, c.compressed_size
-            ));
-        }
         // Opcode, record length, start and end time, uncompressed size; then the uncompressed data's CRC.
         let at = c.chunk_start_offset as usize + 1 + 8 + 8 + 8 + 8;
         let stored = slice(at..at + 4)?;
@@ -240,8 +224,11 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
     // Every message, chunk CRCs checked.
     let mut counts: BTreeMap<u16, ChannelCount> = BTreeMap::new();
     let mut total = 0u64;
+    // Each channel as its messages were read with (its records in the data section).
+    let mut defined = BTreeMap::new();
     for m in MessageStream::new_with_options(buf, Options::ValidateChunkCrcs.into()).map_err(|e| e.to_string())? {
         let m = m.map_err(|e| format!("reading messages: {e}"))?;
+        defined.entry(m.channel.id).or_insert_with(|| m.channel.clone());
         let c = counts.entry(m.channel.id).or_insert(ChannelCount { messages: 0, first: u64::MAX, last: 0 });
         c.messages += 1;
         c.first = c.first.min(m.log_time);
@@ -255,6 +242,16 @@ fn check(buf: &[u8]) -> Result<Inventory, String> {
         let read = counts.get(id).map_or(0, |c| c.messages);
         if read != *n {
             return Err(format!("channel {id}: {read} messages read, but the statistics record says {n}"));
+        }
+    }
+    // What the report lists is the summary's: it must be what the messages were read with.
+    for (id, channel) in &defined {
+        if summary.channels.get(id).is_some_and(|listed| listed != channel) {
+            return Err(format!(
+                "channel {id} ({}): the summary's channel or schema record differs from the one its messages were \
+                 read with: damaged",
+                crate::present::printable(&channel.topic)
+            ));
         }
     }
     let channels: BTreeMap<u16, _> = summary.channels.iter().map(|(k, v)| (*k, v)).collect();
