@@ -16,8 +16,8 @@ use impact_xcheck::{gate, record, sweep, Error, Scene};
 
 /// Cross-checks rigid-body engines (rapier2d, Box2D v3) against exact event-based impact mechanics.
 ///
-/// With no command, runs the whole reference suite (every scene under reference/scenes/) and writes the
-/// reports to reports/.
+/// With no command, runs the whole reference suite (in an impact-xcheck checkout every scene under
+/// reference/scenes/, anywhere else the suite built into xcheck) and writes the reports to reports/.
 #[derive(Parser)]
 #[command(name = "xcheck", version, about, long_about)]
 struct Cli {
@@ -50,6 +50,16 @@ enum Command {
     /// Write a commented starting scene NAME.toml (or a copy of an existing scene under a new name) that
     /// validates and runs; never overwrites.
     New(NewArgs),
+    /// Run the reference suite built into xcheck (its scenes, agreement bounds and deviation records) in any
+    /// folder: both sides, summaries, MCAP logs and reports, as `cargo run --release` does in a checkout.
+    Reference(ReferenceArgs),
+    /// Print the agreement bounds built into xcheck (one bound per metric, each with its reason): the start of a
+    /// file of your own for `--agreement FILE`.
+    Agreement,
+    /// Write a folder a team can commit: scenes/ with a starting scene, deviations.toml (no records yet), a
+    /// sweep grid and a GitHub Actions workflow that judges the scenes and sweeps one over a job matrix. Never
+    /// overwrites.
+    Init(InitArgs),
     /// Print the scene file's JSON Schema (reference/scene.schema.json), for editors and other tools.
     Schema(SchemaArgs),
 }
@@ -87,7 +97,7 @@ struct SchemaArgs {
 }
 
 /// The gate's files.
-#[derive(Args)]
+#[derive(Args, Clone)]
 struct GateArgs {
     /// What agreement with exact mechanics means: a bound per metric, each with its reason (default: xcheck's own,
     /// `xcheck agreement` prints them; in an impact-xcheck checkout, its reference/agreement.toml).
@@ -154,6 +164,25 @@ struct RunArgs {
     /// Chunk compression of run.mcap.
     #[arg(long, value_enum, default_value = "zstd")]
     log_compression: record::Compression,
+}
+
+#[derive(Args)]
+struct ReferenceArgs {
+    /// Output folder; each scene writes into DIR/<scene name>/, the suite's page is DIR/index.html.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+    #[command(flatten)]
+    engines: EngineArgs,
+    /// Print only the summary line and the index path.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Args)]
+struct InitArgs {
+    /// The folder to fill (created if missing).
+    #[arg(default_value = ".")]
+    dir: PathBuf,
 }
 
 #[derive(Args)]
@@ -305,6 +334,12 @@ fn main() -> ExitCode {
         Some(Command::Validate(args)) => validate(args),
         Some(Command::New(args)) => new_scene(args),
         Some(Command::Schema(args)) => schema(args),
+        Some(Command::Reference(args)) => reference(args),
+        Some(Command::Agreement) => {
+            print!("{}", impact_xcheck::embedded::agreement());
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(Command::Init(args)) => init(args),
     };
     match result {
         Ok(code) => code,
@@ -327,6 +362,31 @@ fn print_written(written: &[PathBuf]) {
 }
 
 fn run(args: RunArgs) -> Result<ExitCode> {
+    let gate = args.gate.clone().into();
+    run_with(args, gate)
+}
+
+/// The reference suite compiled in, wherever xcheck runs (in a checkout too: the copy built from its files).
+fn reference(args: ReferenceArgs) -> Result<ExitCode> {
+    let mut run_args = RunArgs::parse_from(["xcheck-run"]);
+    (run_args.out, run_args.engines, run_args.quiet) = (args.out, args.engines, args.quiet);
+    run_with(run_args, GateFiles { suite: suite::ReferenceSuite::Builtin, ..GateFiles::default() })
+}
+
+fn init(args: InitArgs) -> Result<ExitCode> {
+    let written = suite::init(&suite::InitSettings { dir: args.dir.clone() })?;
+    print_written(&written);
+    let dir = args.dir.display();
+    println!(
+        "\nNext, in {dir}: `xcheck check scenes --deviations deviations.toml` judges the scenes; once a deviation \
+         is understood, `--accept` records it there (write its finding), and commit the folder: \
+         {} runs the same check on every push.",
+        suite::WORKFLOW
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_with(args: RunArgs, gate: GateFiles) -> Result<ExitCode> {
     let log = (!args.no_log).then_some(suite::LogSettings {
         rate_hz: args.log_rate,
         channels: args.log_channels,
@@ -338,7 +398,7 @@ fn run(args: RunArgs) -> Result<ExitCode> {
         engines: if args.analytic_only { Vec::new() } else { args.engines.engines() },
         report: !args.no_report,
         log,
-        gate: args.gate.into(),
+        gate,
         verbose: args.verbose,
     })?;
     let bar = progress(plan.scenes().len(), "{bar:30} {pos}/{len} scenes");

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Test set-up (also taplo, below): for tests/it/mcap.rs the independent MCAP reader (PyPI `mcap`, `mcap-protobuf-support`, with
 # `zstandard` and `lz4` for compressed chunks) and the official Foxglove protobuf definitions (PyPI
-# `foxglove-schemas-protobuf`); for tests/it/browser.rs Debian's Chromium. Idempotent: does nothing that is
+# `foxglove-schemas-protobuf`); for tests/it/init.rs PyYAML; for tests/it/browser.rs Debian's Chromium. Idempotent: does nothing that is
 # already done.
 #
 #   bash tests/setup.sh
@@ -23,6 +23,14 @@ if "$python" -c "import zstandard, lz4.frame" 2>/dev/null; then
 else
     echo "setup: pip install zstandard lz4"
     PIP_ROOT_USER_ACTION=ignore "$python" -m pip install --quiet --disable-pip-version-check zstandard lz4
+fi
+
+# tests/it/init.rs reads the workflow `xcheck init` writes with an independent YAML parser (PyPI `PyYAML`).
+if "$python" -c "import yaml" 2>/dev/null; then
+    echo "setup: python yaml present"
+else
+    echo "setup: pip install pyyaml"
+    PIP_ROOT_USER_ACTION=ignore "$python" -m pip install --quiet --disable-pip-version-check pyyaml
 fi
 
 # The logs are protobuf: decoded with the file's own schemas (mcap-protobuf-support) and checked against the

@@ -84,6 +84,15 @@ fn prune(t: &mut dyn TableLike) {
 pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Result<(String, Accepted), GateFileError> {
     let err = |message: String| GateFileError { file: path.to_path_buf(), message };
     let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| err(e.to_string().trim().to_string()))?;
+    // A file of comments only (the starter `xcheck init` writes) holds them as the document's trailing text,
+    // which would come after the records added: they stay on top.
+    let header = if doc.as_table().is_empty() {
+        let h = doc.trailing().as_str().unwrap_or_default().to_string();
+        doc.set_trailing("");
+        h
+    } else {
+        String::new()
+    };
     let (all, _) = table((doc.as_table_mut(), false), "deviations", "deviations", path)?;
     let mut out = Accepted::default();
     for v in verdicts {
@@ -148,7 +157,9 @@ pub fn accept(text: &str, path: &Path, verdicts: &[Verdict], margin: f64) -> Res
         }
     }
     prune(all);
-    Ok((doc.to_string(), out))
+    let records = doc.to_string();
+    let sep = if header.is_empty() || records.is_empty() { "" } else { "\n" };
+    Ok((format!("{header}{sep}{records}"), out))
 }
 
 #[cfg(test)]
@@ -199,6 +210,16 @@ mod tests {
         assert!(d.record(E, "a", Metric::GHe).is_none());
         let b = d.record(E, "b", Metric::ExtraImpacts).unwrap();
         assert_eq!((b.finding.as_str(), b.band), ("", [2.0, 4.0]));
+    }
+
+    /// Regression: records accepted into a file of comments only (the starter) came after the comments.
+    #[test]
+    fn records_accepted_into_a_starter_file_come_after_its_comments() {
+        let verdict = Verdict { status: Status::NewDeviation, ..verdict("a", Metric::LambdaHRel, 0.3, 0.02) };
+        let (out, accepted) = accept(crate::gate::STARTER, Path::new("d.toml"), &[verdict], 0.05).unwrap();
+        println!("{out}");
+        assert_eq!(accepted.added.len(), 1);
+        assert!(out.starts_with(crate::gate::STARTER) && out.contains("[deviations.rapier2d.a.lambda_h_rel]"));
     }
 
     /// Regression (issue 24): a record written as an inline table lost its finding and comment on `--accept`

@@ -45,7 +45,7 @@ pub fn junit(verdicts: &[Verdict], gate: &Gate) -> String {
         for v in vs {
             let _ = write!(s, "    <testcase classname=\"xcheck.{}\" name=\"{}\" time=\"0\"", xml(&name), v.metric);
             if v.status.fails() {
-                let msg = format!("{}: {}", words::status(v.status), words::advice(v));
+                let msg = format!("{}: {}", words::status(v.status), words::advice(v, gate));
                 let _ = writeln!(s, ">\n      <failure message=\"{}\"/>\n    </testcase>", xml(&msg));
             } else if v.status == Status::KnownDeviation {
                 let msg = format!(

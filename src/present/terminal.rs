@@ -118,7 +118,7 @@ pub fn failures(verdicts: &[Verdict], gate: &Gate) -> String {
             v.engine,
             printable(&v.scene),
             v.metric,
-            words::advice(v)
+            words::advice(v, gate)
         );
     }
     let undocumented = gate.undocumented();
@@ -148,23 +148,9 @@ pub fn reference_notes(gate: &Gate, results: &[&RunResult], verdicts: &[Verdict]
     let Some(scope) = &gate.reference else { return s };
     let mut strangers_deviate = false;
     for r in results {
-        match scope.scenes.membership(&r.scene) {
-            Membership::Impostor => {
-                let _ = writeln!(
-                    s,
-                    "note: {} is named like the reference scene '{}' but differs from it: the reference suite's bound \
-                     overrides and deviation records do not apply to it",
-                    r.scene.source.display(),
-                    printable(&r.scene.name)
-                );
-                strangers_deviate |=
-                    verdicts.iter().any(|v| v.scene == r.scene.name && v.status == Status::NewDeviation);
-            }
-            Membership::Stranger => {
-                strangers_deviate |=
-                    verdicts.iter().any(|v| v.scene == r.scene.name && v.status == Status::NewDeviation);
-            }
-            Membership::Member => {}
+        s += &impostor_note(gate, &r.scene);
+        if gate.membership(&r.scene) != Some(Membership::Member) {
+            strangers_deviate |= verdicts.iter().any(|v| v.scene == r.scene.name && v.status == Status::NewDeviation);
         }
     }
     if scope.deviations && strangers_deviate {
@@ -176,6 +162,20 @@ pub fn reference_notes(gate: &Gate, results: &[&RunResult], verdicts: &[Verdict]
         );
     }
     s
+}
+
+/// A line saying that `scene` is named like a reference scene but differs from it, so that the reference
+/// suite's overrides and records do not apply to it; empty otherwise.
+pub fn impostor_note(gate: &Gate, scene: &crate::scene::Scene) -> String {
+    if gate.membership(scene) != Some(crate::gate::Membership::Impostor) {
+        return String::new();
+    }
+    format!(
+        "note: {} is named like the reference scene '{}' but differs from it: the reference suite's bound overrides \
+         and deviation records do not apply to it\n",
+        scene.source.display(),
+        printable(&scene.name)
+    )
 }
 
 /// What `--accept` changed.

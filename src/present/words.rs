@@ -1,7 +1,7 @@
 //! Verdicts in words: a status, a metric's value in its unit, the largest disagreement, what to do about a
 //! failure, counts of verdicts.
 
-use crate::gate::{verdict, Metric, Status, Uncovered, Unit, Verdict};
+use crate::gate::{verdict, Gate, Metric, Status, Uncovered, Unit, Verdict};
 use crate::trace::Termination;
 
 use super::number::{num, pct};
@@ -196,24 +196,40 @@ pub fn largest(verdicts: &[Verdict]) -> Option<String> {
     })
 }
 
-/// What to do about a failing verdict, in one sentence.
-pub fn advice(v: &Verdict) -> String {
+/// The command that re-measures a scene's records with `gate`'s deviations: `xcheck check SCENE.toml --accept`,
+/// with `--deviations FILE` where the records are a user's file, or where no file of them was given (outside a
+/// checkout the reference records are compiled in, and `--accept` needs a file of one's own).
+pub fn accept_command(scene: &str, gate: &Gate) -> String {
+    let reference = gate.reference.as_ref().filter(|r| r.deviations);
+    let file = &gate.deviations.file;
+    if reference.is_none() {
+        format!("`xcheck check {scene}.toml --accept --deviations {}`", file.display())
+    } else if file.is_file() && reference.is_some_and(|r| r.scenes.names().any(|n| n == scene)) {
+        // This checkout's records, for one of its reference scenes (beside them).
+        let scenes = file.parent().unwrap_or(std::path::Path::new("")).join("scenes");
+        format!("`xcheck check {}/{scene}.toml --accept`", scenes.display())
+    } else {
+        format!("`xcheck check {scene}.toml --accept --deviations FILE`")
+    }
+}
+
+/// What to do about a failing verdict, in one sentence; `gate` says how to record it.
+pub fn advice(v: &Verdict, gate: &Gate) -> String {
     let val = value(v.unit, v.measured.value);
     let a = value(v.unit, v.agreement);
-    let scene = &v.scene;
+    let accept = accept_command(&v.scene, gate);
     match (v.status, v.band) {
         (Status::Regressed, Some([_, hi])) => format!(
             "{val} is worse than the recorded band (up to {}): find what made the engine worse, or if intended run \
-             `xcheck check --accept {scene}` and say why in the finding",
+             {accept} and say why in the finding",
             value(v.unit, hi)
         ),
-        (Status::Improved, Some(_)) if v.measured.value <= v.agreement => format!(
-            "{val} now agrees (bound {a}): the record is stale; run `xcheck check --accept {scene}` to remove it"
-        ),
-        (Status::Improved, Some([lo, _])) => format!(
-            "{val} is better than the recorded band (from {}): run `xcheck check --accept {scene}` to record it",
-            value(v.unit, lo)
-        ),
+        (Status::Improved, Some(_)) if v.measured.value <= v.agreement => {
+            format!("{val} now agrees (bound {a}): the record is stale; run {accept} to remove it")
+        }
+        (Status::Improved, Some([lo, _])) => {
+            format!("{val} is better than the recorded band (from {}): run {accept} to record it", value(v.unit, lo))
+        }
         (Status::EngineFailed, _) => format!(
             "{}: find why (the engine's notes on the scene page and in summary.json say where it stopped); a run \
              that did not cover the scene cannot be accepted",
@@ -221,8 +237,8 @@ pub fn advice(v: &Verdict) -> String {
         ),
         (Status::NotCompared, _) => format!("{}: {}", in_words(v), cover_advice(v)),
         (Status::NewDeviation, _) => format!(
-            "{val} is outside agreement ({a}) and not recorded: if it is understood, run `xcheck check --accept \
-             {scene}` and write its finding"
+            "{val} is outside agreement ({a}) and not recorded: if it is understood, run {accept} and \
+             write its finding"
         ),
         _ => format!("{val} (agreement {a})"),
     }

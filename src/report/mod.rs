@@ -40,7 +40,7 @@ pub fn write_scene(
     verdicts: Option<&[Verdict]>,
     deviations: Option<&Deviations>,
 ) -> Result<Vec<PathBuf>, ReportError> {
-    let paper = paper::table_for(&r.scene.source, &r.scene.name);
+    let paper = paper::table_for(&r.scene);
     let figs = figures::scene_figures(r, paper.as_ref());
     let mut written = Vec::new();
     for f in &figs {

@@ -58,22 +58,38 @@ pub fn load_all(dir: &Path) -> Result<Vec<PaperTable>, String> {
         .filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("table")))
         .collect();
     entries.sort();
-    entries
+    let texts: Vec<(String, String)> = entries
         .iter()
         .map(|p| {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            let raw: toml::Table = toml::from_str(&text).map_err(|e| format!("{}: {e}", p.display()))?;
+            Ok((p.display().to_string(), std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?))
+        })
+        .collect::<Result<_, String>>()?;
+    parse_all(texts.iter().map(|(p, t)| (p.as_str(), t.as_str())))
+}
+
+/// The impact tables among `files` (`(path, text)`), in their order.
+fn parse_all<'a>(files: impl Iterator<Item = (&'a str, &'a str)>) -> Result<Vec<PaperTable>, String> {
+    files
+        .map(|(path, text)| {
+            let raw: toml::Table = toml::from_str(text).map_err(|e| format!("{path}: {e}"))?;
             if !raw.contains_key("impacts") {
                 return Ok(None);
             }
-            toml::from_str::<PaperTable>(&text).map(Some).map_err(|e| format!("{}: {e}", p.display()))
+            toml::from_str::<PaperTable>(text).map(Some).map_err(|e| format!("{path}: {e}"))
         })
         .filter_map(Result::transpose)
         .collect()
 }
 
-/// The table reproduced by scene `name`, looked for in `<scene folder>/../paper/` (the reference layout).
-pub fn table_for(scene_file: &Path, name: &str) -> Option<PaperTable> {
-    let dir = scene_file.parent()?.join("../paper");
-    load_all(&dir).ok()?.into_iter().find(|t| t.scene == name || t.fitted_scene == name)
+/// The table reproduced by `scene`, from the paper's tables compiled into the binary ([`crate::embedded`]: in a
+/// checkout, reference/paper/ as built), when `scene` is a reference scene: the same name and content as one
+/// compiled in. A scene of one's own named like `paper-table2`, or a reference scene edited, is not compared with
+/// the paper's printed numbers, which belong to the paper's data.
+pub fn table_for(scene: &crate::scene::Scene) -> Option<PaperTable> {
+    let reference = crate::gate::ReferenceScenes::from_texts(crate::embedded::scenes().map(|(_, t)| t));
+    if reference.membership(scene) != crate::gate::Membership::Member {
+        return None;
+    }
+    let tables = crate::embedded::folder("paper").filter(|(p, _)| p.starts_with("paper/table"));
+    parse_all(tables).ok()?.into_iter().find(|t| t.scene == scene.name || t.fitted_scene == scene.name)
 }

@@ -175,6 +175,9 @@ impl CheckPlan {
         }
         let scenes = super::load_scenes(&settings.scenes, settings.gate.suite)?;
         settings.gate.check_overrides(&gate, &scenes)?;
+        if settings.accept.is_some() && settings.gate.deviations.is_none() {
+            check_accept_reference(&settings.gate, &gate, &scenes)?;
+        }
         let g = &settings.gate;
         let gate_inputs = g.inputs();
         let inputs: Vec<&std::path::Path> =
@@ -254,6 +257,26 @@ impl CheckPlan {
             results.into_iter().zip(per_scene).map(|(result, verdicts)| SceneVerdicts { result, verdicts }).collect();
         Ok(CheckOutcome { gate: self.gate, scenes, unrun_bounds, stale, accepted, written })
     }
+}
+
+/// `--accept` without `--deviations` rewrites the reference records: only in a checkout (the compiled-in copy
+/// has no file), and only for reference scenes, since the reference records never apply to any other scene.
+fn check_accept_reference(files: &super::GateFiles, gate: &Gate, scenes: &[Scene]) -> Result<(), Error> {
+    if files.writable_deviations().is_none() {
+        return Err(Error::Input(
+            "--accept: the reference records are compiled into xcheck here (this folder is not an impact-xcheck \
+             checkout): give --deviations FILE to record the deviations in a file of your own (it is created)"
+                .into(),
+        ));
+    }
+    if let Some(s) = scenes.iter().find(|s| gate.membership(s) != Some(gate::Membership::Member)) {
+        return Err(Error::Input(format!(
+            "--accept: {} is not one of the reference scenes (the same name and content), so the reference \
+             records never apply to it: give --deviations FILE to record its deviations in a file of your own",
+            s.source.display()
+        )));
+    }
+    Ok(())
 }
 
 /// Rewrites the deviations file from `verdicts` (the new file must load before it replaces the old one) and

@@ -6,6 +6,7 @@
 
 mod check;
 mod diff;
+mod init;
 mod inputs;
 mod inspect;
 mod new;
@@ -20,6 +21,7 @@ use std::path::PathBuf;
 
 pub use check::{CheckOutcome, CheckPlan, CheckSettings, SceneVerdicts};
 pub use diff::{DiffOutcome, DiffPlan, DiffSettings};
+pub use init::{init, InitSettings, STARTING_SCENE, SWEEP_SHARDS, WORKFLOW};
 pub use inputs::{load_scenes, scene_files, DEFAULT_SCENES};
 pub use inspect::{inspect, InspectSettings};
 pub use new::{new_scene, NewSettings};

@@ -189,7 +189,10 @@ impl RunPlan {
         let orphans = remove_orphans(dir);
         let written = self.write_scene(&result, verdicts.as_deref(), dir)?;
         let row = self.settings.report.then(|| report::index_row(&result, verdicts.as_deref()));
-        let text = scene_text(&result, verdicts.as_deref(), name_width, self.settings.verbose);
+        let mut text = scene_text(&result, verdicts.as_deref(), name_width, self.settings.verbose);
+        if let Some(g) = &self.gate {
+            text += &terminal::impostor_note(g, scene);
+        }
         let status = verdicts.as_deref().map(gate::verdict::worst);
         Ok((SceneOutcome { dir: dir.to_path_buf(), text, status, written, orphans }, row))
     }

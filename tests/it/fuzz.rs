@@ -575,6 +575,7 @@ fn a_gate_never_passes_on_nothing() {
     }
     println!("{cases} cases: {uncovered} not wholly compared (all failed), {passed} passed");
     assert!(uncovered > 0 && uncovered < cases as usize, "the seed covers both kinds");
+}
 
 /// Issue 29's surfaces, seeded: files of many errors of several kinds (every error counted, at most a hundred of
 /// each kind kept, in the order of the file); values around and beyond the new ranges (phase, zeno_speed,

@@ -96,7 +96,10 @@ fn compensating_a_deviation_s_cause_is_an_improvement() {
     for e in BUILT {
         assert!(text.contains(&format!("IMPROVED {e} disk-oblique-slip: lambda_h_rel")), "{e}: {text}");
     }
-    assert!(text.contains("now agrees") && text.contains("--accept disk-oblique-slip"), "says what to do");
+    assert!(
+        text.contains("now agrees") && text.contains("check reference/scenes/disk-oblique-slip.toml --accept"),
+        "says what to do"
+    );
 }
 
 #[test]

@@ -11,6 +11,8 @@ mod box2d;
 mod browser;
 /// Closed forms of flight, impacts and the laws (to 1e-9).
 mod closed_forms;
+/// The reference suite compiled in: equal to the checkout's, the same results anywhere.
+mod embedded;
 /// The rapier2d side: impacts, windows, free flight against the closed form.
 mod engine;
 /// The rapier2d side in persistent contact.
@@ -19,12 +21,16 @@ mod engine_contact;
 mod fuzz;
 /// The CI gate: verdicts, `--accept`, `diff`, the README findings block.
 mod gate;
+/// `xcheck init`: a team's folder, its workflow's commands run.
+mod init;
 /// The layer order of lib.rs, read from every `crate::` path of the source.
 mod layers;
 /// MCAP logs read back by an independent reader.
 mod mcap;
 /// The paper's Tables 1-6 reproduced from the exact model.
 mod paper_tables;
+/// An unreleased engine through `[patch.crates-io]`: the recipe resolves.
+mod patched_engine;
 /// Persistent contact: sliding, sticking, rolling, the wedged damper.
 mod persistent_contact;
 /// README's counts against the repository.
