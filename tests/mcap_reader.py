@@ -9,8 +9,10 @@ message with the schema the file carries for it, once through its summary sectio
 statistics, metadata and attachments. Every `foxglove.*` schema in the file must describe the same messages as
 the official definition (field names, numbers, types, labels, nested types and enums), and every message on it
 must parse with the official class and serialize back to the very same bytes (nothing unknown, nothing lost).
-With --expected, checks the counts per topic (exactly these topics), schema names, metadata values and the
-attachment; with --summary (the run's summary.json), checks each side's impact messages against the summary's
+With --expected, checks the counts per topic (exactly these topics), schema names, metadata values, the
+attachment and, with `lines` (the names of the lines the log carries values of: those near the body), that every
+per-line array (`g_n` of each state and difference, the obstacles and forces of each contact message) and the
+channels' `g_n` metadata hold exactly those lines; with --summary (the run's summary.json), checks each side's impact messages against the summary's
 impact records.
 
 Exit status: 0 all checks pass, 1 a check failed, 2 the file could not be read (cut short, bad CRC, ...).
@@ -55,7 +57,8 @@ def read_summary(path):
         metadata = [(m.name, dict(m.metadata)) for m in reader.iter_metadata()]
         attachments = [(a.name, a.media_type, bytes(a.data), a.log_time) for a in reader.iter_attachments()]
         topics = {c.id: c.topic for c in summary.channels.values()}
-        return summary.statistics, topics, metadata, attachments
+        channel_meta = {c.topic: dict(c.metadata) for c in summary.channels.values()}
+        return summary.statistics, topics, metadata, attachments, channel_meta
 
 
 def check(cond, what):
@@ -152,7 +155,7 @@ def main():
 
     try:
         messages = read_stream(args.file)
-        stats, channel_topics, metadata, attachments = read_summary(args.file)
+        stats, channel_topics, metadata, attachments, channel_meta = read_summary(args.file)
     except Exception as e:  # anything the reader raises means the file is not a whole, valid MCAP
         print(f"error: {args.file}: unreadable: {type(e).__name__}: {e}", file=sys.stderr)
         return 2
@@ -205,6 +208,24 @@ def main():
                 check(len(found) == 1, f"metadata '{m['name']}': {len(found)} records")
                 for k, v in m["values"].items():
                     check(found[0].get(k) == v, f"metadata {k} = {found[0].get(k)!r}, want {v!r}")
+            lines = exp.get("lines")
+            if lines is not None:
+                per_line = Counter()
+                for topic, _, _, _, _, decoded, _ in messages:
+                    kind = topic.rsplit("/", 1)[1]
+                    if kind in ("state", "diff"):
+                        check(len(decoded.g_n) == len(lines), f"{topic}: {len(decoded.g_n)} gaps, want {len(lines)}")
+                    elif kind == "contact":
+                        check(list(decoded.obstacles) == lines, f"{topic}: obstacles {list(decoded.obstacles)}")
+                        for field in ("normal_force", "tangential_force", "slip_velocity", "friction_work"):
+                            check(len(getattr(decoded, field)) == len(lines), f"{topic}.{field}: not one per line")
+                    else:
+                        continue
+                    per_line[kind] += 1
+                for topic, meta in channel_meta.items():
+                    if "g_n" in meta:
+                        check(meta["g_n"] == ", ".join(lines), f"{topic}: g_n metadata {meta['g_n']!r}, want {lines}")
+                print(f"  per-line values of {len(lines)} lines {lines}: {dict(per_line)} messages checked")
             a = exp.get("attachment")
             if a:
                 found = [x for x in attachments if x[0] == a["name"]]

@@ -1,5 +1,7 @@
-//! The reference on the engine's grid: the exact state, energies and gaps at each engine sample, computed once
-//! for every consumer (trajectory metrics, scales, the difference figure, the MCAP `/diff` channel).
+//! The reference on the engine's grid: the exact state and energies at each engine sample, computed once for
+//! every consumer (trajectory metrics, scales, the difference figure, the MCAP `/diff` channel). Without the gaps:
+//! no consumer reads them (the log computes the gaps of the lines it logs), and with 100 lines they were 800
+//! bytes and 100 gap evaluations a step.
 
 use crate::analytic::AnalyticRun;
 use crate::engine::EngineRun;
@@ -14,6 +16,16 @@ pub fn on_engine_grid(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun
         .samples
         .iter()
         .take_while(|s| s.t <= (reference.trajectory.end + 1e-12).max(horizon))
-        .map(|s| reference.trajectory.sample(scene, s.t))
+        .map(|s| {
+            let state = reference.trajectory.state_at(s.t);
+            let body = &scene.body;
+            StateSample {
+                t: s.t,
+                state,
+                kinetic_energy: body.kinetic_energy(&state),
+                potential_energy: body.potential_energy(&state, &scene.gravity),
+                gaps: Vec::new(),
+            }
+        })
         .collect()
 }

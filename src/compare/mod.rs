@@ -79,8 +79,8 @@ pub struct Comparison {
     pub contact: ContactComparison,
     /// The scene's time step, body size and energy scale, against which agreement is judged.
     pub scales: SceneScales,
-    /// The reference at each engine sample, index for index with the engine's samples (not written to
-    /// summary.json: it is the reference's trajectory, which the summary has).
+    /// The reference at each engine sample, index for index with the engine's samples: its state and energies,
+    /// the gaps left empty (not written to summary.json: it is the reference's trajectory, which the summary has).
     #[serde(skip)]
     pub reference_on_engine_grid: Vec<crate::trace::StateSample>,
 }

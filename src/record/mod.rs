@@ -30,6 +30,7 @@
 //!   MCAP framing (chunks, indexes, summary, CRCs, compression);
 //! - [`inspect()`]: what a file holds, after checking it is whole.
 
+mod budget;
 mod container;
 mod inspect;
 pub mod messages;
@@ -41,6 +42,7 @@ use std::fmt;
 use std::path::PathBuf;
 use std::str::FromStr;
 
+pub use budget::MAX_SAMPLED_BYTES;
 pub use inspect::inspect;
 pub use scene::CARRIED_IMPACTS;
 pub use writer::{write_run, write_to, METADATA_NAME};

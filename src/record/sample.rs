@@ -3,10 +3,13 @@
 //! The analytic side is exact at any time, so it is sampled at `k / rate` for `k = 0, 1, ...` up to the end of
 //! its run. The engine side exists only at its steps: its initial state and the state after each step are
 //! decimated to the rate (a step is kept when it is the first at or after the next grid time), each logged at
-//! its own time; at a rate above `1 / dt` every step is kept.
+//! its own time; at a rate above `1 / dt` every step is kept. Each sample's gaps are those of the exact shape to
+//! the logged lines only (the near ones, `sides::Reach`), computed here from the sample's pose: for an engine the
+//! same function of the same pose and line position as the engine's own.
 
 use crate::analytic::Trajectory;
 use crate::engine::StepSample;
+use crate::geometry::gap;
 use crate::model::BodyState;
 use crate::scene::Scene;
 use crate::trace::StateSample;
@@ -50,8 +53,15 @@ impl Decimator {
 pub struct Sample {
     /// Log time (ns).
     pub ns: u64,
-    /// The state, energies and gaps of the exact shape to each line.
+    /// The state, its energies, and the gaps of the exact shape to the logged lines (in their order).
     pub at: StateSample,
+}
+
+/// The gaps of the exact shape of `scene`'s body in `state` at `t` to the lines `lines` (scene indices), into
+/// `out`.
+pub fn gaps_to(scene: &Scene, lines: &[usize], t: f64, state: &BodyState, out: &mut Vec<f64>) {
+    out.clear();
+    out.extend(lines.iter().map(|&i| gap(&scene.body.shape, state, &scene.obstacles[i].snapshot(t))));
 }
 
 impl std::ops::Deref for Sample {
@@ -76,6 +86,8 @@ enum Source<'a> {
 /// Walks one side's logged samples in time order, computing each only when asked.
 pub struct Sampler<'a> {
     scene: &'a Scene,
+    /// The logged lines (scene indices).
+    lines: &'a [usize],
     source: Source<'a>,
     rate: f64,
     /// Analytic: next grid index. Engine: next candidate kept, if any.
@@ -84,10 +96,11 @@ pub struct Sampler<'a> {
 }
 
 impl<'a> Sampler<'a> {
-    pub fn analytic(scene: &'a Scene, trajectory: &'a Trajectory, rate: f64) -> Sampler<'a> {
+    pub fn analytic(scene: &'a Scene, lines: &'a [usize], trajectory: &'a Trajectory, rate: f64) -> Sampler<'a> {
         let count = analytic_count(trajectory.end, rate);
         Sampler {
             scene,
+            lines,
             source: Source::Analytic { trajectory, count },
             rate,
             next: Some(0),
@@ -95,9 +108,10 @@ impl<'a> Sampler<'a> {
         }
     }
 
-    pub fn engine(scene: &'a Scene, samples: &'a [StepSample], rate: f64) -> Sampler<'a> {
+    pub fn engine(scene: &'a Scene, lines: &'a [usize], samples: &'a [StepSample], rate: f64) -> Sampler<'a> {
         let mut s = Sampler {
             scene,
+            lines,
             source: Source::Engine { samples, decimator: Decimator::new(rate) },
             rate,
             next: None,
@@ -134,20 +148,22 @@ impl<'a> Sampler<'a> {
     pub fn advance(&mut self) -> Option<&Sample> {
         let j = self.next?;
         let scene = self.scene;
-        let c = &mut self.current;
-        match &self.source {
+        let energies = |s: &BodyState| (scene.body.kinetic_energy(s), scene.body.potential_energy(s, &scene.gravity));
+        let at = &mut self.current.at;
+        let analytic_next = match &self.source {
             Source::Analytic { trajectory, count } => {
                 let t = j as f64 / self.rate;
-                c.at.set(scene, t, trajectory.state_at(t));
-                self.next = (j + 1 < *count).then_some(j + 1);
+                (at.t, at.state) = (t, trajectory.state_at(t));
+                (at.kinetic_energy, at.potential_energy) = energies(&at.state);
+                Some((j + 1 < *count).then_some(j + 1))
             }
             Source::Engine { samples, .. } => {
                 if j == 0 {
                     // The engine starts from the scene's initial state.
-                    c.at.set(scene, 0.0, scene.initial_state());
+                    (at.t, at.state) = (0.0, scene.initial_state());
+                    (at.kinetic_energy, at.potential_energy) = energies(&at.state);
                 } else {
                     let k = &samples[j - 1];
-                    let at = &mut c.at;
                     at.t = k.t;
                     at.state = BodyState {
                         position: nalgebra::Point2::new(k.position[0], k.position[1]),
@@ -156,15 +172,17 @@ impl<'a> Sampler<'a> {
                         omega: k.angular_velocity,
                     };
                     (at.kinetic_energy, at.potential_energy) = (k.kinetic_energy, k.potential_energy);
-                    at.gaps.clear();
-                    at.gaps.extend_from_slice(&k.gaps);
                 }
-                self.next = self.find_engine(j + 1);
+                None
             }
-        }
-        let c = &mut self.current;
-        c.ns = time_ns(c.at.t);
-        Some(c)
+        };
+        gaps_to(scene, self.lines, at.t, &at.state, &mut at.gaps);
+        self.current.ns = time_ns(self.current.at.t);
+        self.next = match analytic_next {
+            Some(next) => next,
+            None => self.find_engine(j + 1),
+        };
+        Some(&self.current)
     }
 }
 

@@ -188,14 +188,21 @@ fn lines_entity(lines: &[&Line], frame: &str, id: &str, centre: Point2<f64>, hal
 /// along the impulse on the body, `Lambda_N n + Lambda_H t`, of length `scale * |Lambda|` (m per N s); the last
 /// one carries its numbers as metadata (every impact's are on `/SIDE/impacts`).
 ///
-/// Every message holds the [`CARRIED_IMPACTS`] latest impacts up to it: a viewer that jumps to an instant shows
-/// only the latest message of a topic (Lichtblick does), and the recent impacts' markers must still be there.
-/// Entities keep their ids, so a viewer playing through replaces them in place and keeps the older ones. The
-/// cap keeps the log linear in the impact count (all earlier impacts in every message made it quadratic: 2 GB
+/// Every message holds the `carried` latest impacts up to it ([`carried`]): a viewer that jumps to an instant
+/// shows only the latest message of a topic (Lichtblick does), and the recent impacts' markers must still be
+/// there. Entities keep their ids, so a viewer playing through replaces them in place and keeps the older ones.
+/// The cap keeps the log linear in the impact count (all earlier impacts in every message made it quadratic: 2 GB
 /// at 4,000 impacts).
-pub fn impacts_update(side: Side, ns: u64, impacts: &[ImpactRecord], scale: f64, size: f64) -> SceneUpdate {
+pub fn impacts_update(
+    side: Side,
+    ns: u64,
+    impacts: &[ImpactRecord],
+    carried: usize,
+    scale: f64,
+    size: f64,
+) -> SceneUpdate {
     let last = impacts.len().saturating_sub(1);
-    let first = impacts.len().saturating_sub(CARRIED_IMPACTS);
+    let first = impacts.len().saturating_sub(carried);
     let entities = impacts
         .iter()
         .enumerate()
@@ -207,6 +214,16 @@ pub fn impacts_update(side: Side, ns: u64, impacts: &[ImpactRecord], scale: f64,
 
 /// How many impact markers one `/SIDE/contacts` message carries at most: the latest impact and those before it.
 pub const CARRIED_IMPACTS: usize = 50;
+
+/// Markers the `/SIDE/contacts` messages of one log carry in all at most (about 250 bytes each uncompressed):
+/// a log of many impacts carries fewer per message.
+pub const MAX_CARRIED_MARKERS: usize = 200_000;
+
+/// Impacts each marker message carries in a log of `impacts` impacts (all sides): [`CARRIED_IMPACTS`], or as
+/// many as keep the markers within [`MAX_CARRIED_MARKERS`], at least the message's own.
+pub fn carried(impacts: usize) -> usize {
+    CARRIED_IMPACTS.min(MAX_CARRIED_MARKERS / impacts.max(1)).max(1)
+}
 
 fn impact_entity(
     side: Side,

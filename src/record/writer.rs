@@ -18,9 +18,10 @@ use foxglove::Encode;
 use mcap::McapError;
 use nalgebra::Point2;
 
+use super::budget::{self, Rate, SideCost};
 use super::container::{ChunkBuilder, Container};
 use super::messages::{self, about_z, drawn, log_line, names, plotted, time_ns, timestamp, xy, BodyState, Difference};
-use super::sample::{Sample, Sampler};
+use super::sample::{gaps_to, Decimator, Sample, Sampler};
 use super::scene::{self as draw, WORLD};
 use super::{LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
@@ -28,7 +29,7 @@ use crate::engine::ImpactDetail;
 use crate::files::AtomicFile;
 use crate::model::Side as RunSide;
 use crate::scene::Scene;
-use crate::sides::RunResult;
+use crate::sides::{Reach, RunResult};
 use crate::trace::{ContactSample, ContactTransition, ImpactRecord, StateSample};
 
 /// Name of the metadata record holding the run configuration.
@@ -72,7 +73,9 @@ pub fn write_to<W: Write + Seek + Send>(
         messages::FOXGLOVE_SDK_VERSION,
     );
     let mut file = Container::new(w, &library, options.compression)?;
-    let mut log = Log::new(result, options);
+    let reach = Reach::of(result);
+    let logged = reach.near();
+    let mut log = Log::new(result, options, &reach, &logged);
     log.register(&mut file);
     log.header(&mut file)?;
     let first = file.first_chunk(CHUNK_BYTES + CHUNK_SLACK);
@@ -214,11 +217,14 @@ struct Side<'a> {
     /// Persistent contact: force samples and transitions, each logged in time order.
     contact: &'a [ContactSample],
     transitions: &'a [ContactTransition],
+    /// First sample of the next contact instant logged.
     next_contact: usize,
+    /// Keeps the contact instants on the logging grid, as the states are, where the budget asks for it.
+    contact_grid: Option<Decimator>,
     next_transition: usize,
     /// An engine's reference at each of its samples (empty for an exact side).
     on_grid: &'a [StateSample],
-    /// The contact message, reused: one entry per obstacle.
+    /// The contact message, reused: one entry per logged line.
     contact_message: messages::Contact,
 }
 
@@ -241,6 +247,20 @@ impl Side<'_> {
         self.ch.contact.and(self.contact.get(self.next_contact)).map(|s| time_ns(s.t))
     }
 
+    /// Moves `next_contact` to the first sample of the next contact instant on the logging grid (an instant is
+    /// every sample of one time, one per closed contact).
+    fn skip_to_grid(&mut self) {
+        let Some(grid) = &mut self.contact_grid else { return };
+        while let Some(t) = self.contact.get(self.next_contact).map(|s| s.t) {
+            if grid.keep(t) {
+                return;
+            }
+            while self.contact.get(self.next_contact).is_some_and(|s| s.t == t) {
+                self.next_contact += 1;
+            }
+        }
+    }
+
     fn transition_ns(&self) -> Option<u64> {
         self.transitions.get(self.next_transition).map(|s| time_ns(s.t))
     }
@@ -258,6 +278,16 @@ struct Log<'a> {
     result: &'a RunResult,
     scene: &'a Scene,
     options: &'a LogOptions,
+    /// The lines logged (scene indices): the near ones.
+    logged: &'a [usize],
+    /// Per scene line, its place among the logged ones.
+    slot: Vec<Option<usize>>,
+    /// Lines screened out, and the margin they stay beyond (m).
+    far: (usize, f64),
+    /// The rate written at, within the budget.
+    rate: Rate,
+    /// Impacts each marker message carries: [`draw::CARRIED_IMPACTS`], fewer in a log of many impacts.
+    carried: usize,
     sides: Vec<Side<'a>>,
     lines: Option<u16>,
     /// The moving lines' transforms (`None` without moving lines), one per moving line, reused.
@@ -267,8 +297,9 @@ struct Log<'a> {
     /// Body size (m) for markers, and arrow length per unit impulse (m / N s).
     size: f64,
     arrow_scale: f64,
-    /// The difference message, reused, and the gap differences in f64 before it takes them.
+    /// The difference message, reused, the reference's gaps and the gap differences in f64 before it takes them.
     difference: Difference,
+    reference_gaps: Vec<f64>,
     gap_difference: Vec<f64>,
 }
 
@@ -288,9 +319,25 @@ fn body_transform(child: &str) -> FrameTransforms {
     FrameTransforms { transforms: vec![world_to(child)] }
 }
 
-fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, options: &LogOptions) -> Side<'a> {
+/// The first `cap` of a side's `items` (its impacts or its contact transitions), and the closing line that says
+/// how many there were, when that is more.
+fn first<'a, T>(items: &'a [T], cap: usize, side: &str, what: &str) -> (&'a [T], Option<(Level, String)>) {
+    let n = items.len().min(cap);
+    let note = (n < items.len()).then(|| {
+        let text = format!(
+            "{side}: {} {what}, the first {n} logged (as many as the scene's analytic.max_impacts); summary.json \
+             counts them all",
+            items.len()
+        );
+        (messages::LOG_WARNING, text)
+    });
+    (&items[..n], note)
+}
+
+fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, logged: &[usize]) -> Side<'a> {
     let name = kind.name();
-    let sampled = options.channels.scene || options.channels.plots;
+    let cap = scene.analytic.max_impacts;
+    let (transitions, more_transitions) = first(&run.contact.transitions, cap, name, "contact transitions");
     let mut closing = vec![(
         messages::LOG_INFO,
         format!(
@@ -304,6 +351,7 @@ fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, opti
     if !matches!(run.termination, crate::trace::Termination::Duration { .. }) {
         closing[0].0 = messages::LOG_WARNING;
     }
+    closing.extend(more_transitions);
     Side {
         kind,
         frame: format!("{name}/body"),
@@ -311,7 +359,7 @@ fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, opti
         state: BodyState::default(),
         impacts: &run.impacts,
         details: &[],
-        sampler: sampled.then(|| Sampler::analytic(scene, &run.trajectory, options.rate_hz)),
+        sampler: None,
         next_event: 0,
         end: run.trajectory.end,
         closing,
@@ -319,20 +367,21 @@ fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, opti
         outline_kind: format!("exact {}", scene.body.shape.kind()),
         ch: SideChannels::default(),
         contact: &run.contact.samples,
-        transitions: &run.contact.transitions,
+        transitions,
         next_contact: 0,
+        contact_grid: None,
         next_transition: 0,
         on_grid: &[],
-        contact_message: contact_message(kind, scene),
+        contact_message: contact_message(kind, scene, logged),
     }
 }
 
-/// An empty contact message of `side` with one entry per obstacle of `scene`.
-fn contact_message(side: RunSide, scene: &Scene) -> messages::Contact {
-    let n = scene.obstacles.len();
+/// An empty contact message of `side` with one entry per logged line of `scene`.
+fn contact_message(side: RunSide, scene: &Scene, logged: &[usize]) -> messages::Contact {
+    let n = logged.len();
     messages::Contact {
         side: side.name().to_string(),
-        obstacles: scene.obstacles.iter().map(|l| l.name.clone()).collect(),
+        obstacles: logged.iter().map(|&i| scene.obstacles[i].name.clone()).collect(),
         normal_force: vec![f32::NAN; n],
         tangential_force: vec![f32::NAN; n],
         slip_velocity: vec![f32::NAN; n],
@@ -342,11 +391,12 @@ fn contact_message(side: RunSide, scene: &Scene) -> messages::Contact {
 }
 
 impl<'a> Log<'a> {
-    fn new(result: &'a RunResult, options: &'a LogOptions) -> Self {
+    /// The log of `result` with the lines `logged` (the near ones of `reach`), at the rate the budget allows.
+    fn new(result: &'a RunResult, options: &'a LogOptions, reach: &Reach, logged: &'a [usize]) -> Self {
         let scene = &result.scene;
-        let mut sides = vec![analytic_side(RunSide::Analytic, &result.analytic, scene, options)];
+        let mut sides = vec![analytic_side(RunSide::Analytic, &result.analytic, scene, logged)];
         if !result.engines.is_empty() && result.reference.law != result.analytic.law {
-            sides.push(analytic_side(RunSide::Reference, &result.reference, scene, options));
+            sides.push(analytic_side(RunSide::Reference, &result.reference, scene, logged));
         }
         for engine in &result.engines {
             let (e, kind) = (&engine.run, RunSide::Engine(engine.engine));
@@ -366,15 +416,20 @@ impl<'a> Log<'a> {
                 ),
             )];
             closing.extend(e.notes.iter().map(|w| (messages::LOG_WARNING, format!("{kind}: {w}"))));
-            let sampled = options.channels.scene || options.channels.plots;
+            // The exact side's run ends at max_impacts; an engine's does not, so its log stops listing there.
+            let cap = scene.analytic.max_impacts;
+            let (impacts, more_impacts) = first(&e.impacts, cap, kind.name(), "impacts");
+            let (transitions, more_transitions) =
+                first(&e.contact.transitions, cap, kind.name(), "contact transitions");
+            closing.extend(more_impacts.into_iter().chain(more_transitions));
             sides.push(Side {
                 kind,
                 frame: format!("{kind}/body"),
                 transform: body_transform(&format!("{kind}/body")),
                 state: BodyState::default(),
-                impacts: &e.impacts,
-                details: &e.impact_details,
-                sampler: sampled.then(|| Sampler::engine(scene, &e.samples, options.rate_hz)),
+                impacts,
+                details: &e.impact_details[..impacts.len().min(e.impact_details.len())],
+                sampler: None,
                 next_event: 0,
                 end: e.final_state.t,
                 closing,
@@ -382,21 +437,47 @@ impl<'a> Log<'a> {
                 outline_kind: format!("engine collision shape, {} vertices", collision.vertex_count()),
                 ch: SideChannels::default(),
                 contact: &e.contact.samples,
-                transitions: &e.contact.transitions,
+                transitions,
                 next_contact: 0,
+                contact_grid: None,
                 next_transition: 0,
                 on_grid: &engine.comparison.reference_on_engine_grid,
-                contact_message: contact_message(kind, scene),
+                contact_message: contact_message(kind, scene, logged),
             });
+        }
+        let rate = Self::budget(result, options, logged, &sides);
+        let sampled = options.channels.scene || options.channels.plots;
+        for side in &mut sides {
+            let r = rate.rate_hz;
+            side.sampler = sampled.then(|| match side.kind {
+                RunSide::Analytic => Sampler::analytic(scene, logged, &result.analytic.trajectory, r),
+                RunSide::Reference => Sampler::analytic(scene, logged, &result.reference.trajectory, r),
+                RunSide::Engine(id) => {
+                    let e = result.engine(id).expect("a logged engine ran");
+                    Sampler::engine(scene, logged, &e.run.samples, r)
+                }
+            });
+            side.contact_grid = rate.contact_on_grid.then(|| Decimator::new(r));
+            side.skip_to_grid();
+        }
+        let mut slot = vec![None; scene.obstacles.len()];
+        for (k, &i) in logged.iter().enumerate() {
+            slot[i] = Some(k);
         }
         let size = scene.body.shape.bounding_radius();
         let max_impulse =
             sides.iter().flat_map(|s| s.impacts.iter()).map(|r| r.lambda_n.hypot(r.lambda_h)).fold(0.0, f64::max);
         let arrow_scale = if max_impulse > 0.0 { size / max_impulse } else { 0.0 };
+        let impacts: usize = sides.iter().map(|s| s.impacts.len()).sum();
         Log {
             result,
             scene,
             options,
+            carried: draw::carried(impacts),
+            logged,
+            slot,
+            far: (scene.obstacles.len() - logged.len(), reach.margin),
+            rate,
             sides,
             lines: None,
             lines_tf: None,
@@ -412,15 +493,36 @@ impl<'a> Log<'a> {
             size,
             arrow_scale,
             difference: Difference::default(),
+            reference_gaps: Vec::new(),
             gap_difference: Vec::new(),
         }
+    }
+
+    /// The rate within [`budget::MAX_SAMPLED_BYTES`] for these sides and lines.
+    fn budget(result: &RunResult, options: &LogOptions, logged: &[usize], sides: &[Side]) -> Rate {
+        let scene = &result.scene;
+        let instants =
+            |c: &[ContactSample]| c.windows(2).filter(|w| w[0].t != w[1].t).count() + usize::from(!c.is_empty());
+        let costs: Vec<SideCost> = sides
+            .iter()
+            .map(|s| SideCost {
+                side: s.kind,
+                frame: &s.frame,
+                contact_instants: instants(s.contact),
+                steps: s.kind.engine().and_then(|id| result.engine(id)).map(|e| e.run.samples.len()),
+            })
+            .collect();
+        let names: Vec<&str> = logged.iter().map(|&i| scene.obstacles[i].name.as_str()).collect();
+        let frames: Vec<String> = scene.obstacles.iter().filter(|l| l.is_moving()).map(draw::line_frame).collect();
+        let span = sides.iter().map(|s| s.end).fold(0.0, f64::max);
+        budget::rate(&costs, &names, &frames, options.channels, span, options.rate_hz)
     }
 
     /// Registers every channel asked for, in a fixed order.
     fn register<W: Write>(&mut self, out: &mut Container<W>) {
         let g = self.options.channels;
         let mut schemas = BTreeMap::new();
-        let rate = format!("{}", self.options.rate_hz);
+        let rate = format!("{}", self.rate.rate_hz);
         if g.scene {
             self.lines = Some(add_channel(out, &mut schemas, "/scene/lines", names::SCENE_UPDATE, &[]));
             if self.scene.obstacles.iter().any(|l| l.is_moving()) {
@@ -430,7 +532,7 @@ impl<'a> Log<'a> {
         if g.events {
             self.log = Some(add_channel(out, &mut schemas, "/log", names::LOG, &[]));
         }
-        let lines = self.scene.obstacles.iter().map(|l| l.name.as_str()).collect::<Vec<_>>().join(", ");
+        let lines = self.logged.iter().map(|&i| self.scene.obstacles[i].name.as_str()).collect::<Vec<_>>().join(", ");
         for side in &mut self.sides {
             let n = side.name();
             let who = [("side", n.to_string())];
@@ -475,7 +577,7 @@ impl<'a> Log<'a> {
 
     /// The metadata record and the scene-file attachment (in the data section before the first chunk).
     fn header<W: Write>(&self, file: &mut Container<W>) -> Result<(), McapError> {
-        file.write_metadata(METADATA_NAME, &run_metadata(self.result, self.options, &self.sides))?;
+        file.write_metadata(METADATA_NAME, &run_metadata(self))?;
         let scene = self.scene;
         if !scene.source_text.is_empty() {
             let name = scene.source.file_name().map_or("scene.toml".into(), |n| n.to_string_lossy().into_owned());
@@ -515,6 +617,16 @@ impl<'a> Log<'a> {
 
     /// At t = 0: the fixed lines and each side's body outline.
     fn static_scene(&self, out: &mut Out) -> Result<(), McapError> {
+        if let (Some(ch), true) = (self.log, self.rate.thinned()) {
+            let text = format!(
+                "log thinned to keep its sampled channels within {:e} bytes uncompressed: states at {} Hz (asked: {} \
+                 Hz), persistent-contact samples at the same rate; summary.json has every number",
+                budget::MAX_SAMPLED_BYTES,
+                self.rate.rate_hz,
+                self.rate.requested_hz
+            );
+            out.write(ch, 0, &log_line(0, messages::LOG_WARNING, text, "log"))?;
+        }
         if let Some(ch) = self.lines {
             let (centre, half) = self.extent();
             out.write(ch, 0, &draw::lines_update(&self.scene.obstacles, centre, half))?;
@@ -588,7 +700,8 @@ impl<'a> Log<'a> {
                 gaps.clear();
                 let (r, rk, rp) = match at {
                     Some(r) => {
-                        gaps.extend(s.gaps.iter().zip(&r.gaps).map(|(g, h)| g - h));
+                        gaps_to(self.scene, self.logged, r.t, &r.state, &mut self.reference_gaps);
+                        gaps.extend(s.gaps.iter().zip(&self.reference_gaps).map(|(g, h)| g - h));
                         (r.state, r.kinetic_energy, r.potential_energy)
                     }
                     None => {
@@ -614,16 +727,19 @@ impl<'a> Log<'a> {
             v.iter_mut().for_each(|x| *x = f32::NAN);
         }
         while let Some(s) = side.contact.get(side.next_contact).filter(|s| s.t == t) {
-            let k = s.obstacle_index;
-            msg.normal_force[k] = plotted(s.normal_force);
-            msg.tangential_force[k] = plotted(s.tangential_force);
-            msg.slip_velocity[k] = plotted(s.slip_velocity);
-            msg.friction_work[k] = plotted(s.friction_work);
+            // A line in contact is touched, so it is logged.
+            if let Some(k) = self.slot[s.obstacle_index] {
+                msg.normal_force[k] = plotted(s.normal_force);
+                msg.tangential_force[k] = plotted(s.tangential_force);
+                msg.slip_velocity[k] = plotted(s.slip_velocity);
+                msg.friction_work[k] = plotted(s.friction_work);
+            }
             side.next_contact += 1;
         }
         if let Some(ch) = side.ch.contact {
             out.write(ch, time_ns(t), &side.contact_message)?;
         }
+        side.skip_to_grid();
         Ok(())
     }
 
@@ -672,7 +788,8 @@ impl<'a> Log<'a> {
             out.write(ch, ns, &msg)?;
         }
         if let Some(ch) = side.ch.contacts {
-            out.write(ch, ns, &draw::impacts_update(kind, ns, &side.impacts[..=k], self.arrow_scale, self.size))?;
+            let update = draw::impacts_update(kind, ns, &side.impacts[..=k], self.carried, self.arrow_scale, self.size);
+            out.write(ch, ns, &update)?;
         }
         Ok(())
     }
@@ -703,7 +820,8 @@ pub fn impact_text(side: &str, index: usize, r: &ImpactRecord) -> String {
 }
 
 /// The metadata record: versions, the scene's identity and settings, the reference law and the log options.
-fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap<String, String> {
+fn run_metadata(log: &Log) -> BTreeMap<String, String> {
+    let (r, options, sides) = (log.result, log.options, &log.sides);
     let sc = &r.scene;
     let mut m = BTreeMap::new();
     let mut put = |k: &str, v: String| {
@@ -746,7 +864,15 @@ fn run_metadata(r: &RunResult, options: &LogOptions, sides: &[Side]) -> BTreeMap
     for e in &r.engines {
         put(&format!("{}.steps", e.engine), e.run.steps.to_string());
     }
-    put("log.rate_hz", options.rate_hz.to_string());
+    put("log.rate_hz", log.rate.rate_hz.to_string());
+    put("log.rate_hz_requested", log.rate.requested_hz.to_string());
+    put("log.contact_on_grid", log.rate.contact_on_grid.to_string());
+    put("log.lines", log.logged.iter().map(|&i| sc.obstacles[i].name.as_str()).collect::<Vec<_>>().join(", "));
+    let (far, margin) = log.far;
+    put(
+        "log.lines_screened_out",
+        format!("{far} lines never within {margin} m (the body's bounding radius) of the body on any side"),
+    );
     put("log.channels", options.channels.to_string());
     put("log.compression", options.compression.to_string());
     put("log.encoding", messages::MESSAGE_ENCODING.into());

@@ -8,9 +8,6 @@ use crate::model::EngineId;
 use crate::sides::RunResult;
 use crate::trace::{ContactHistory, ContactSample, ImpactRecord};
 
-/// Points per path at most (longer paths are thinned evenly, their ends kept).
-const MAX_PATH_POINTS: usize = 2000;
-
 /// The intervals in which obstacle `i` is in persistent contact: its phases, joined where one mode follows the
 /// other without the contact opening (a stick-slip transition does not break the curve).
 fn intervals(h: &ContactHistory, i: usize) -> Vec<(f64, f64)> {
@@ -37,24 +34,10 @@ fn paths(h: &ContactHistory, i: usize, value: &dyn Fn(&ContactSample) -> f64) ->
                 .filter(|s| s.obstacle_index == i && s.t >= a - tol && s.t <= b + tol)
                 .map(|s| [s.t, value(s)])
                 .collect();
-            thin(mine)
+            mine
         })
         .filter(|p| !p.is_empty())
         .collect()
-}
-
-/// Every k-th point so that at most [`MAX_PATH_POINTS`] remain, the last point kept.
-fn thin(p: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
-    if p.len() <= MAX_PATH_POINTS {
-        return p;
-    }
-    let stride = p.len().div_ceil(MAX_PATH_POINTS);
-    let last = p[p.len() - 1];
-    let mut out: Vec<[f64; 2]> = p.into_iter().step_by(stride).collect();
-    if out.last() != Some(&last) {
-        out.push(last);
-    }
-    out
 }
 
 /// The side of a contact series: which run produced it, its label, colour and mark.
@@ -149,12 +132,7 @@ pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
             for (run, h) in histories(r) {
                 let paths = paths(h, i, value);
                 if !paths.is_empty() {
-                    f.series.push(Series {
-                        label: run.label(&line.name),
-                        style: run.style(i),
-                        mark: run.line(),
-                        paths,
-                    });
+                    f.series.push(Series::new(&run.label(&line.name), run.style(i), run.line(), paths));
                 }
             }
         }
@@ -182,12 +160,7 @@ fn impact_impulses(r: &RunResult) -> Option<Figure> {
             let pts: Vec<[f64; 2]> =
                 impacts.iter().filter(|m| m.obstacle_index == i).map(|m| [m.t, m.lambda_n]).collect();
             if !pts.is_empty() {
-                f.series.push(Series {
-                    label: run.label(&line.name),
-                    style: run.style(i),
-                    mark: run.marker(),
-                    paths: vec![pts],
-                });
+                f.series.push(Series::new(&run.label(&line.name), run.style(i), run.marker(), vec![pts]));
             }
         }
     }
@@ -236,17 +209,12 @@ fn cycle_work(r: &RunResult) -> Option<Figure> {
             Run::Exact => ("exact, all contacts".to_string(), Style::Paper),
             Run::Engine(id) => (format!("{id}, all contacts"), Style::engine(id)),
         };
-        f.series.push(Series { label: label.into(), style, mark: run.line(), paths: vec![total.clone()] });
-        f.series.push(Series { label: String::new(), style, mark: run.marker(), paths: vec![total] });
+        f.series.push(Series::new(&label, style, run.line(), vec![total.clone()]));
+        f.series.push(Series::new("", style, run.marker(), vec![total]));
         for (i, line) in r.scene.obstacles.iter().enumerate() {
             let per = series(&|w| w.work[k].get(i).copied().unwrap_or(0.0));
             if per.iter().any(|p| p[1] != 0.0) {
-                f.series.push(Series {
-                    label: run.label(&line.name),
-                    style: run.style(i),
-                    mark: run.line(),
-                    paths: vec![per],
-                });
+                f.series.push(Series::new(&run.label(&line.name), run.style(i), run.line(), vec![per]));
             }
         }
     }

@@ -125,6 +125,30 @@ pub struct Series {
     pub mark: Mark,
     /// Its paths in data coordinates, each a list of `[x, y]` points.
     pub paths: Vec<Vec<[f64; 2]>>,
+    /// How many points the series had before it was thinned to what the figure can draw (see
+    /// [`super::decimate`]); absent when every point is kept.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub raw_points: Option<usize>,
+    /// A side's outlines in the motion figure when they are drawn at its first impacts only; absent when every
+    /// impact is outlined.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub outlines: Option<Outlines>,
+}
+
+impl Series {
+    /// A series of `paths`, every point kept, no outline count.
+    pub fn new(label: &str, style: Style, mark: Mark, paths: Vec<Vec<[f64; 2]>>) -> Series {
+        Series { label: label.into(), style, mark, paths, raw_points: None, outlines: None }
+    }
+}
+
+/// How many of a side's impacts the motion figure outlines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Outlines {
+    /// Impacts outlined: the first ones of the run.
+    pub outlined: usize,
+    /// Impacts of the run.
+    pub impacts: usize,
 }
 
 /// Grouped bars: one group per category (e.g. an impact), one bar per series in each group.
@@ -216,7 +240,7 @@ impl Figure {
 
     /// Adds a series with a single path.
     pub fn line(mut self, label: &str, style: Style, mark: Mark, points: Vec<[f64; 2]>) -> Figure {
-        self.series.push(Series { label: label.into(), style, mark, paths: vec![points] });
+        self.series.push(Series::new(label, style, mark, vec![points]));
         self
     }
 

@@ -1,12 +1,16 @@
 //! The figures of one scene, built from a [`RunResult`] (nothing is recomputed but sampling the exact
-//! trajectory, which is closed form).
+//! trajectory, which is closed form). Every figure is bounded: its curves thinned to what it can draw
+//! ([`super::decimate`]), its outlines drawn at the first [`MAX_OUTLINED`] impacts of each side, its gaps those of
+//! the [`MAX_GAP_LINES`] lines the body comes nearest (of those near it: `sides::Reach`).
 
-use crate::geometry::Shape;
+use crate::geometry::{gap, Shape};
 use crate::model::BodyState;
-use crate::sides::{EngineSide, RunResult};
+use crate::sides::{EngineSide, Reach, RunResult};
 use crate::trace::StateSample;
 
-use super::figure::{engine_line, engines_key, BarSeries, Bars, Figure, Mark, Series, Style, ANALYTIC, REFERENCE};
+use super::figure::{
+    engine_line, engines_key, BarSeries, Bars, Figure, Mark, Outlines, Series, Style, ANALYTIC, REFERENCE,
+};
 use super::paper::PaperTable;
 use crate::model::EngineId;
 
@@ -16,15 +20,50 @@ const MAX_IMPACTS: usize = 6;
 /// Even steps of the sampled exact curves.
 const CURVE_POINTS: usize = 600;
 
+/// Impacts of each side outlined in the motion figure at most: its first ones (beyond them the outlines
+/// cover each other and the data would grow with the run: 429 MB at 10^5 impacts).
+pub const MAX_OUTLINED: usize = 100;
+
+/// Vertices of one outline at most (a 1024-gon is drawn as a 256-gon: a quarter of a pixel apart at this size).
+const MAX_OUTLINE_POINTS: usize = 256;
+
+/// Lines whose gap the gap figure plots at most: the nearest of the near ones.
+pub const MAX_GAP_LINES: usize = 10;
+
 /// The scene's own run sampled for the figures: [`CURVE_POINTS`] even steps to the later end of it and the
-/// reference, and every impact time of both (the curves have corners there).
-pub fn exact_curve(r: &RunResult) -> Vec<StateSample> {
+/// reference, and every impact time of both (the curves have corners there), with the gaps to the lines
+/// `lines` (scene indices, in that order).
+pub fn exact_curve(r: &RunResult, lines: &[usize]) -> Vec<StateSample> {
     let (scene, analytic, reference) = (&r.scene, &r.analytic, &r.reference);
     let end = analytic.termination.time().min(scene.duration).max(reference.termination.time().min(scene.duration));
     let mut t: Vec<f64> = (0..=CURVE_POINTS).map(|i| end * i as f64 / CURVE_POINTS as f64).collect();
     t.extend(analytic.impacts.iter().chain(&reference.impacts).map(|i| i.t).filter(|&x| x <= end));
     t.sort_by(f64::total_cmp);
-    t.into_iter().map(|t| analytic.trajectory.sample(scene, t)).collect()
+    let body = &scene.body;
+    t.into_iter()
+        .map(|t| {
+            let state = analytic.trajectory.state_at(t);
+            StateSample {
+                t,
+                state,
+                kinetic_energy: body.kinetic_energy(&state),
+                potential_energy: body.potential_energy(&state, &scene.gravity),
+                gaps: lines.iter().map(|&i| gap(&body.shape, &state, &scene.obstacles[i].snapshot(t))).collect(),
+            }
+        })
+        .collect()
+}
+
+/// The lines the gap figure plots (scene indices, in scene order): those touched, then the nearest of the other
+/// near ones, [`MAX_GAP_LINES`] at most.
+fn gap_lines(reach: &Reach) -> Vec<usize> {
+    let mut near = reach.near();
+    near.sort_by(|&a, &b| {
+        reach.touched[b].cmp(&reach.touched[a]).then(reach.clearance[a].total_cmp(&reach.clearance[b]))
+    });
+    near.truncate(MAX_GAP_LINES);
+    near.sort_unstable();
+    near
 }
 
 /// The engines that ran, in order.
@@ -53,7 +92,8 @@ pub fn outline(shape: &Shape, s: &BodyState) -> Vec<[f64; 2]> {
             .collect(),
         _ => shape.vertices(),
     };
-    let mut w: Vec<[f64; 2]> = body.iter().map(|p| s.to_world(p)).map(|p| [p.x, p.y]).collect();
+    let stride = body.len().div_ceil(MAX_OUTLINE_POINTS).max(1);
+    let mut w: Vec<[f64; 2]> = body.iter().step_by(stride).map(|p| s.to_world(p)).map(|p| [p.x, p.y]).collect();
     if let Some(&first) = w.first() {
         w.push(first);
     }
@@ -69,10 +109,12 @@ fn engine_state(s: &crate::engine::StepSample) -> BodyState {
     }
 }
 
-/// Every figure of the scene.
+/// Every figure of the scene, each thinned to what it can draw.
 pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
-    let curve = exact_curve(r);
-    let mut figs = vec![motion(r, &curve), gaps(r, &curve), energy(r, &curve)];
+    let reach = Reach::of(r);
+    let lines = gap_lines(&reach);
+    let curve = exact_curve(r, &lines);
+    let mut figs = vec![motion(r, &curve), gaps(r, &curve, &lines, &reach), energy(r, &curve)];
     figs.extend(impulses(r));
     for e in &r.engines {
         figs.push(errors_over_time(r, e));
@@ -82,41 +124,63 @@ pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
     if let Some(p) = paper {
         figs.extend(paper_figures(r, p));
     }
+    for f in &mut figs {
+        if super::decimate::figure(f) {
+            f.caption.push_str(&format!(
+                " Curves of more than {} points are drawn from the first, lowest, highest and last point of each of \
+                 {} pixel columns (every peak kept; `raw_points` in the data says how many each had).",
+                super::decimate::MAX_POINTS,
+                super::decimate::COLUMNS
+            ));
+        }
+    }
     figs
+}
+
+/// The first impacts' times of a run, [`MAX_OUTLINED`] at most, and how many there are beyond them.
+fn outlined(impacts: &[crate::trace::ImpactRecord]) -> (Vec<f64>, Option<Outlines>) {
+    let shown = impacts.len().min(MAX_OUTLINED);
+    let times = impacts[..shown].iter().map(|i| i.t).collect();
+    (times, (shown < impacts.len()).then_some(Outlines { outlined: shown, impacts: impacts.len() }))
 }
 
 fn motion(r: &RunResult, curve: &[StateSample]) -> Figure {
     let sc = &r.scene;
     let end = r.analytic.termination.time().min(sc.duration);
-    let mut f = Figure::new("motion", "Motion: outlines at every impact and every tenth of the run", "x [m]", "y [m]");
+    let capped = std::iter::once(r.analytic.impacts.len())
+        .chain(r.engines.iter().map(|e| e.run.impacts.len()))
+        .any(|n| n > MAX_OUTLINED);
+    let title = if capped {
+        format!("Motion: outlines at the first {MAX_OUTLINED} impacts and every tenth of the run")
+    } else {
+        "Motion: outlines at every impact and every tenth of the run".to_string()
+    };
+    let mut f = Figure::new("motion", &title, "x [m]", "y [m]");
     f.equal_aspect = true;
     let snapshots = |impacts: &[f64]| -> Vec<f64> {
         let mut t: Vec<f64> = (0..=10).map(|i| end * i as f64 / 10.0).collect();
         t.extend(impacts.iter().copied());
         t
     };
-    let exact_times = snapshots(&r.analytic.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
+    let (exact_impacts, exact_outlines) = outlined(&r.analytic.impacts);
     let exact_path: Vec<[f64; 2]> = curve.iter().map(|s| [s.state.position.x, s.state.position.y]).collect();
     let mut exact_paths = vec![exact_path];
-    exact_paths.extend(exact_times.iter().map(|&t| outline(&sc.body.shape, &r.analytic.trajectory.state_at(t))));
+    exact_paths
+        .extend(snapshots(&exact_impacts).iter().map(|&t| outline(&sc.body.shape, &r.analytic.trajectory.state_at(t))));
     let law = format!("exact ({} law, {} friction)", r.analytic.law.law.name(), r.analytic.law.friction.name());
-    f.series.push(Series { label: law, style: ANALYTIC, mark: Mark::Line, paths: exact_paths });
+    f.series.push(Series { outlines: exact_outlines, ..Series::new(&law, ANALYTIC, Mark::Line, exact_paths) });
     for side in &r.engines {
         let e = &side.run;
         let path: Vec<[f64; 2]> = e.samples.iter().map(|s| s.position).collect();
-        let times = snapshots(&e.impacts.iter().map(|i| i.t).collect::<Vec<_>>());
+        let (impacts, outlines) = outlined(&e.impacts);
         let mut paths = vec![path];
-        for t in times {
-            if let Some(s) = e.samples.iter().find(|s| s.t >= t - 1e-12) {
+        for t in snapshots(&impacts) {
+            if let Some(s) = e.samples.get(e.samples.partition_point(|s| s.t < t - 1e-12)) {
                 paths.push(outline(&sc.body.shape, &engine_state(s)));
             }
         }
-        f.series.push(Series {
-            label: engine_label(side),
-            style: Style::engine(side.engine),
-            mark: engine_line(side.engine),
-            paths,
-        });
+        let (id, mark) = (side.engine, engine_line(side.engine));
+        f.series.push(Series { outlines, ..Series::new(&engine_label(side), Style::engine(id), mark, paths) });
     }
     // The lines, across the region the bodies visit.
     if let Some((x0, x1, y0, y1)) = f.bounds() {
@@ -132,35 +196,53 @@ fn motion(r: &RunResult, curve: &[StateSample]) -> Figure {
                 vec![[a.x, a.y], [b.x, b.y]]
             })
             .collect();
-        f.series.push(Series { label: "platforms / lines".into(), style: Style::Geometry, mark: Mark::Line, paths });
+        f.series.push(Series::new("platforms / lines", Style::Geometry, Mark::Line, paths));
     }
     f.caption = format!(
-        "Solid: the exact model with the scene's law (centre-of-mass path and outlines); {}.",
-        engines_key(&engines(r))
+        "Solid: the exact model with the scene's law (centre-of-mass path and outlines); {}.{}",
+        engines_key(&engines(r)),
+        if capped {
+            format!(" Each side's impacts after its first {MAX_OUTLINED} are not outlined (the data say how many).")
+        } else {
+            String::new()
+        }
     );
     f
 }
 
-fn gaps(r: &RunResult, curve: &[StateSample]) -> Figure {
+/// The gaps to `lines` (the curve's gaps are to those, in that order).
+fn gaps(r: &RunResult, curve: &[StateSample], lines: &[usize], reach: &Reach) -> Figure {
     let sc = &r.scene;
     let mut f = Figure::new("gap", "Normal distance g_N to each line", "t [s]", "g_N [m]");
-    for (i, line) in sc.obstacles.iter().enumerate() {
-        let exact: Vec<[f64; 2]> = curve.iter().map(|s| [s.t, s.gaps[i]]).collect();
+    for (k, &i) in lines.iter().enumerate() {
+        let line = &sc.obstacles[i];
+        let exact: Vec<[f64; 2]> = curve.iter().map(|s| [s.t, s.gaps[k]]).collect();
         f = f.line(&format!("exact, {}", line.name), Style::ExactOn(i), Mark::Line, exact);
         for side in &r.engines {
-            let e = &side.run;
-            let step = (e.samples.len() / 2000).max(1);
-            let pts = e.samples.iter().step_by(step).map(|s| [s.t, s.gaps[i]]).collect();
+            let pts = side.run.samples.iter().map(|s| [s.t, s.gaps[i]]).collect();
             let (id, mark) = (side.engine, engine_line(side.engine));
             f = f.line(&format!("{id}, {}", line.name), Style::EngineOn(id, i), mark, pts);
         }
     }
     let persistent = has_persistent_contact(r);
+    let left_out = sc.obstacles.len() - lines.len();
     f.caption = format!(
-        "Solid: exact model; {}. A curve touching zero is an impact{}{}",
+        "Solid: exact model; {}. A curve touching zero is an impact{}{}{}",
         engines_key(&engines(r)),
         if persistent { ", one staying at zero persistent contact" } else { "" },
-        if paper_scene(r) { " (the paper's figure 3c for this reading)." } else { "." }
+        if paper_scene(r) { " (the paper's figure 3c for this reading)." } else { "." },
+        match (left_out, reach.near().len() - lines.len()) {
+            (0, _) => String::new(),
+            (n, 0) => format!(
+                " The other {n} lines are left out: the body never comes within {} m (its bounding radius) of them.",
+                reach.margin
+            ),
+            (n, near) => format!(
+                " {n} lines are left out: the {} the body comes nearest are shown ({near} more come within {} m).",
+                lines.len(),
+                reach.margin
+            ),
+        }
     );
     f
 }
@@ -173,10 +255,7 @@ fn energy(r: &RunResult, curve: &[StateSample]) -> Figure {
     f = f.line("total, exact", Style::Paper, Mark::Line, series(&|s| s.kinetic_energy + s.potential_energy));
     for side in &r.engines {
         let e = &side.run;
-        let step = (e.samples.len() / 2000).max(1);
-        let pick = |g: &dyn Fn(&crate::engine::StepSample) -> f64| {
-            e.samples.iter().step_by(step).map(|s| [s.t, g(s)]).collect::<Vec<_>>()
-        };
+        let pick = |g: &dyn Fn(&crate::engine::StepSample) -> f64| e.samples.iter().map(|s| [s.t, g(s)]).collect();
         let (id, mark) = (side.engine, engine_line(side.engine));
         f = f.line(&format!("kinetic, {id}"), Style::engine(id), mark, pick(&|s| s.kinetic_energy));
         f = f.line(&format!("potential, {id}"), Style::EngineOn(id, 1), mark, pick(&|s| s.potential_energy));
@@ -274,8 +353,7 @@ fn errors_over_time(r: &RunResult, side: &EngineSide) -> Figure {
         "t [s]",
         "position [m], angle [rad], energy / 1000 [J]",
     );
-    let step = (e.samples.len() / 2000).max(1);
-    let within = e.samples.iter().zip(&c.reference_on_engine_grid).step_by(step).filter(|(s, _)| s.t <= c.horizon);
+    let within = e.samples.iter().zip(&c.reference_on_engine_grid).filter(|(s, _)| s.t <= c.horizon);
     let (mut p, mut a, mut en) = (Vec::new(), Vec::new(), Vec::new());
     let e0 = r.scene.body.kinetic_energy(&r.scene.initial)
         + r.scene.body.potential_energy(&r.scene.initial, &r.scene.gravity);

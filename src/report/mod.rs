@@ -1,7 +1,12 @@
 //! Reports: plotters figures (SVG for the page, PNG beside it, JSON of the plotted data) and HTML pages, one per
 //! scene and one for the suite. Reads a [`RunResult`] and the gate's verdicts; never recomputes a run.
+//!
+//! Bounded whatever the run: each curve of more than [`MAX_POINTS`] points thinned to at most twice that (min/max
+//! per pixel column, every extreme kept), outlines at each side's first [`MAX_OUTLINED`] impacts, gaps to
+//! [`MAX_GAP_LINES`] lines at most, each table on a page its first [`MAX_ROWS`] rows.
 
 pub(crate) mod contact;
+pub(crate) mod decimate;
 pub(crate) mod figure;
 pub(crate) mod figures;
 pub(crate) mod observations;
@@ -16,7 +21,9 @@ use crate::files::write_atomic;
 use crate::gate::{verdict, Deviations, Gate, Verdict};
 use crate::sides::RunResult;
 
-pub use page::{IndexEngine, IndexRow};
+pub use decimate::{COLUMNS, MAX_POINTS};
+pub use figures::{MAX_GAP_LINES, MAX_OUTLINED};
+pub use page::{IndexEngine, IndexRow, MAX_ROWS};
 pub use paper::{load_all as load_paper_tables, PaperTable};
 
 /// A report that could not be written.

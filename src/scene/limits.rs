@@ -88,6 +88,14 @@ pub const MAX_FREQUENCY: f64 = 1e5;
 pub const MAX_LOG_SAMPLES: f64 = 1e7;
 /// Most points a sweep grid may have (each is a run of the scene).
 pub const MAX_GRID_POINTS: usize = 100_000;
+/// Engine steps of a whole sweep grid (every point's `duration / dt` times its `repeats + 1` runs, summed): 100
+/// runs of the largest scene ([`MAX_ENGINE_STEPS`]); the built-in grid takes 1.5 x 10^6 per simulated second.
+pub const MAX_SWEEP_STEPS: f64 = 1e8;
+/// Solver iterations of a whole sweep grid (steps times sub-steps, summed as [`MAX_SWEEP_STEPS`]): 10 runs of the
+/// costliest scene ([`MAX_SOLVER_WORK`]), ten sub-steps a step over [`MAX_SWEEP_STEPS`].
+pub const MAX_SWEEP_SOLVER_WORK: f64 = 1e9;
+/// RK4 steps of a whole sweep grid's analytic points (summed as [`MAX_SWEEP_STEPS`]): 100 runs of the largest.
+pub const MAX_SWEEP_RK4_STEPS: f64 = 1e9;
 /// Most worker threads `sweep --threads` starts: far more than any machine's cores, far fewer than a thread bomb.
 pub const MAX_THREADS: usize = 1024;
 /// Most random scenes of one `stress` run.

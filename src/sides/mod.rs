@@ -8,11 +8,13 @@
 //! stage under its own guard (a stress case).
 
 mod laws;
+mod reach;
 mod reference;
 mod result;
 mod run;
 
 pub use laws::every_law;
+pub use reach::Reach;
 pub use reference::{reference, reference_law};
 pub use result::{EngineSide, RunOptions, RunResult};
 pub use run::{analytic, engine, run_scene};

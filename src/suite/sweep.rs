@@ -72,17 +72,20 @@ impl SweepPlan {
     /// Loads the scene and the grid and checks the flags; writes nothing.
     pub fn new(settings: SweepSettings) -> Result<SweepPlan, Error> {
         let scene = Scene::load(&settings.scene)?;
+        // A grid refused names its file, or says it is the built-in one (which a long scene can exceed too).
+        let refused = |message: String| match &settings.grid {
+            Some(p) => Error::InputFile { path: p.clone(), message },
+            None => Error::Input(format!("the built-in sweep grid: {message}")),
+        };
         let mut grid = match &settings.grid {
-            Some(p) => {
-                Grid::load(p, scene.duration).map_err(|message| Error::InputFile { path: p.clone(), message })?
-            }
+            Some(p) => Grid::load(p, scene.duration).map_err(refused)?,
             None => Grid::default(),
         };
         if let Some(engines) = &settings.engines {
             super::check_engines(engines)?;
             grid.engines = engines.clone();
-            grid.validate_for(scene.duration).map_err(Error::Input)?;
         }
+        grid.validate_for(scene.duration).map_err(refused)?;
         if let Some(n) = settings.threads {
             if n == 0 || n > MAX_THREADS {
                 return Err(Error::Flag {

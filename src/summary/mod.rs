@@ -50,6 +50,23 @@ pub struct EngineEntry {
     /// The gate's verdict on every metric (`null` without an agreement file).
     #[serde(default)]
     pub verdicts: Option<Vec<Verdict>>,
+    /// What the entry leaves out of a run with more impacts than the scene's `analytic.max_impacts` (absent:
+    /// nothing is left out).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truncated: Option<Truncated>,
+}
+
+/// An engine entry cut at the scene's `analytic.max_impacts`, the bound the exact side's run obeys: the engine's
+/// impacts and its unpaired (`extra`) impacts beyond that many are counted, not listed (the pairs and missing
+/// impacts are bounded by the reference's impacts already). A pair's `engine` index may then point past the list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Truncated {
+    /// Impacts and unpaired impacts listed at most: `analytic.max_impacts`.
+    pub kept: usize,
+    /// Impacts the engine run detected.
+    pub impacts: usize,
+    /// Engine impacts with no reference impact before the horizon.
+    pub extra: usize,
 }
 
 /// An engine's run in a summary.
@@ -173,13 +190,15 @@ impl AnalyticSummary {
 }
 
 impl EngineSummary {
-    fn new(e: &EngineRun, scene: &crate::scene::Scene) -> Self {
+    /// The run with its first `kept` impacts.
+    fn new(e: &EngineRun, scene: &crate::scene::Scene, kept: usize) -> Self {
         EngineSummary {
             steps: e.steps,
             shape: e.shape.clone(),
             impacts: e
                 .impacts
                 .iter()
+                .take(kept)
                 .zip(&e.impact_details)
                 .map(|(r, d)| EngineImpact {
                     record: r.clone(),
@@ -211,13 +230,20 @@ impl Summary {
             engines: r
                 .engines
                 .iter()
-                .map(|e| EngineEntry {
-                    engine: e.engine,
-                    version: crate::engine::version(e.engine).to_string(),
-                    settings: EngineSettings::of(e.engine, &r.scene),
-                    run: EngineSummary::new(&e.run, &r.scene),
-                    comparison: e.comparison.clone(),
-                    verdicts: verdicts.map(|vs| vs.iter().filter(|v| v.engine == e.engine).cloned().collect()),
+                .map(|e| {
+                    let kept = r.scene.analytic.max_impacts;
+                    let (impacts, extra) = (e.run.impacts.len(), e.comparison.extra.len());
+                    let mut entry = EngineEntry {
+                        engine: e.engine,
+                        version: crate::engine::version(e.engine).to_string(),
+                        settings: EngineSettings::of(e.engine, &r.scene),
+                        run: EngineSummary::new(&e.run, &r.scene, kept),
+                        comparison: e.comparison.clone(),
+                        verdicts: verdicts.map(|vs| vs.iter().filter(|v| v.engine == e.engine).cloned().collect()),
+                        truncated: (impacts.max(extra) > kept).then_some(Truncated { kept, impacts, extra }),
+                    };
+                    entry.comparison.extra.truncate(kept);
+                    entry
                 })
                 .collect(),
             laws: r

@@ -62,12 +62,8 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
             let pts: Vec<[f64; 2]> =
                 rows.iter().filter(|r| r.method == method).map(|r| [lg(r.wall_time_per_sim_s), lg(get(r))]).collect();
             if !pts.is_empty() {
-                f.series.push(crate::report::figure::Series {
-                    label: label.into(),
-                    style,
-                    mark: Mark::Points,
-                    paths: pts.into_iter().map(|p| vec![p]).collect(),
-                });
+                let paths = pts.into_iter().map(|p| vec![p]).collect();
+                f.series.push(crate::report::figure::Series::new(label, style, Mark::Points, paths));
             }
         }
         for &e in &engines {

@@ -111,6 +111,17 @@ impl Default for Grid {
     }
 }
 
+/// The work of a whole grid, summed over its points and their runs (see [`Grid::work`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GridWork {
+    /// Engine steps.
+    pub engine_steps: f64,
+    /// Solver iterations: each step's sub-steps (rapier2d's solver iterations, Box2D's sub-steps).
+    pub solver_iterations: f64,
+    /// RK4 steps of the analytic points.
+    pub rk4_steps: f64,
+}
+
 /// An engine's own settings at one grid point.
 #[derive(Clone, Debug, PartialEq)]
 pub enum OwnPoint {
@@ -275,7 +286,54 @@ impl Grid {
         if self.repeats > 1000 {
             return Err(format!("repeats: {}; expected at most 1000", self.repeats));
         }
+        let work = self.work(duration);
+        for (what, total, limit) in [
+            ("engine steps", work.engine_steps, limits::MAX_SWEEP_STEPS),
+            ("solver iterations (steps times sub-steps)", work.solver_iterations, limits::MAX_SWEEP_SOLVER_WORK),
+            ("RK4 steps", work.rk4_steps, limits::MAX_SWEEP_RK4_STEPS),
+        ] {
+            if total > limit {
+                return Err(format!(
+                    "the grid's runs take {total:.3e} {what} in all over the {duration} s scene (each point run \
+                     {} times: `repeats` timed, once compared); expected at most {limit:e}: fewer points, fewer \
+                     repeats or coarser steps",
+                    self.repeats + 1
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// The work of the whole grid on a scene of `duration` seconds, counted before any point runs: each point is
+    /// run `repeats` times for its timing and once more for its errors (a run shorter than the 5 ms a timing
+    /// sample takes at least is repeated within that sample: bounded in time, not counted here).
+    pub fn work(&self, duration: f64) -> GridWork {
+        let runs = (self.repeats + 1) as f64;
+        let e = &self.engine;
+        let steps: f64 = e.dt.iter().map(|dt| duration / dt).sum::<f64>() * e.polygon_vertices.len() as f64;
+        let mut work = GridWork::default();
+        for engine in &self.engines {
+            // Per engine: its own settings' sub-steps per step, summed over its own axes.
+            let (settings, substeps) = match engine {
+                EngineId::Rapier2d => {
+                    let r = &e.rapier2d;
+                    let others = (r.precision.len() * r.ccd.len()) as f64;
+                    (
+                        others * r.solver_iterations.len() as f64,
+                        others * r.solver_iterations.iter().sum::<usize>() as f64,
+                    )
+                }
+                EngineId::Box2d => {
+                    let b = &e.box2d;
+                    let hertz = b.contact_hertz.len() as f64;
+                    (hertz * b.substeps.len() as f64, hertz * b.substeps.iter().sum::<usize>() as f64)
+                }
+            };
+            work.engine_steps += runs * steps * settings;
+            work.solver_iterations += runs * steps * substeps;
+        }
+        work.rk4_steps = runs * self.analytic.rk4_step.iter().map(|h| duration / h).sum::<f64>();
+        work
     }
 
     /// How many points [`Grid::points`] makes, without making them (in `u128`: the axes' lengths multiply).

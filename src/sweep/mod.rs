@@ -19,7 +19,7 @@ use crate::model::{EngineId, FlightMethod, Side};
 use crate::scene::{Precision, Scene};
 use crate::sides;
 pub use figures::sweep_figures;
-pub use grid::{Grid, OwnPoint, Point, Shard};
+pub use grid::{Grid, GridWork, OwnPoint, Point, Shard};
 
 /// One measured grid point: a CSV row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

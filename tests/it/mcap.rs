@@ -131,7 +131,14 @@ fn schema_of(topic: &str) -> &'static str {
     }
 }
 
+/// The expected counts, schemas, metadata and attachment of `r`'s log at `rate`, with the lines it carries values
+/// of: every line of the scene (each reference scene's lines are all near its body).
 fn expected_json(r: &RunResult, rate: f64) -> Value {
+    let lines: Vec<&str> = r.scene.obstacles.iter().map(|l| l.name.as_str()).collect();
+    expected_with_lines(r, rate, &lines)
+}
+
+fn expected_with_lines(r: &RunResult, rate: f64, lines: &[&str]) -> Value {
     let s = Summary::new(r, None);
     let mut topics = expected_topics(r, rate);
     topics.retain(|_, n| *n > 0); // a channel without messages is not seen by a message reader
@@ -154,8 +161,10 @@ fn expected_json(r: &RunResult, rate: f64) -> Value {
                 "harness_version": s.harness_version,
                 "rapier2d.version": r.engine(impact_xcheck::model::EngineId::Rapier2d).map(|_| impact_xcheck::engine::RAPIER_VERSION),
                 "log.rate_hz": rate.to_string(),
+                "log.lines": lines.join(", "),
             }
         },
+        "lines": lines,
         "attachment": {
             "name": r.scene.source.file_name().unwrap().to_string_lossy(),
             "media_type": "application/toml",
@@ -166,11 +175,15 @@ fn expected_json(r: &RunResult, rate: f64) -> Value {
 
 /// Writes the log, the summary and the expected counts; runs the Python reader on them.
 fn check_with_python(r: &RunResult, options: &LogOptions) {
+    check_lines_with_python(r, options, expected_json(r, options.rate_hz));
+}
+
+/// [`check_with_python`] against the expectation `exp`.
+fn check_lines_with_python(r: &RunResult, options: &LogOptions, exp: Value) {
     let dir = tempfile::tempdir().unwrap();
     let (path, stats) = write(r, dir.path(), "run.mcap", options);
     let expected = dir.path().join("expected.json");
     let summary = dir.path().join("summary.json");
-    let exp = expected_json(r, options.rate_hz);
     std::fs::write(&expected, serde_json::to_string_pretty(&exp).unwrap()).unwrap();
     std::fs::write(&summary, Summary::new(r, None).to_json()).unwrap();
     let (code, out, err) = python_reader(&path, &[&expected, &summary]);
@@ -812,4 +825,103 @@ fn write_errors_are_reported_wherever_they_happen() {
         println!("failing after {limit} of {size} bytes: {e}");
         assert!(e.to_string().contains("I/O error") || format!("{e:?}").contains("disk full"), "{e:?}");
     }
+}
+
+/// A disk bouncing on a floor beside a wall it passes within a body size of, among 30 lines 50 m or more away.
+fn many_line_scene() -> RunResult {
+    let mut text = String::from(
+        r#"name = "many-lines"
+duration = 1.0
+[body]
+mass = 1.0
+inertia = 0.125
+position = [0.0, 1.0]
+shape = { kind = "circle", radius = 0.5 }
+[[obstacles]]
+name = "floor"
+kind = "line"
+point = [0.0, 0.0]
+direction = [1.0, 0.0]
+[[obstacles]]
+name = "near-wall"
+kind = "line"
+point = [0.9, 0.0]
+direction = [0.0, 1.0]
+"#,
+    );
+    for k in 0..30 {
+        let a = 0.3 + k as f64 * 0.2;
+        let (c, s) = (a.cos(), a.sin());
+        let r = 50.0 + k as f64;
+        let line =
+            format!("[[obstacles]]\nname = \"far-{k}\"\nkind = \"line\"\npoint = [{}, {}]\n", r * c, 1.0 + r * s);
+        text.push_str(&format!("{line}direction = [{}, {}]\n", -s, c));
+    }
+    // Bouncing for the whole second (e = 0.9 accumulates at 6 s): no persistent contact, no transitions.
+    text.push_str("[contact]\nlaw = \"newton\"\nfriction = \"none\"\nrestitution = 0.9\n");
+    let scene = Scene::parse(&text, "many-lines.toml".as_ref()).unwrap();
+    run_scene(&scene, &RunOptions::default())
+}
+
+/// Regression (issue 29): every state message carried every line's gap (a 688 MB log with 100 lines). The log
+/// carries the values of the lines the body comes near only, and says which.
+#[test]
+fn a_many_line_scene_logs_only_the_lines_near_the_body() {
+    let r = many_line_scene();
+    assert_eq!(r.scene.obstacles.len(), 32);
+    assert!(r.analytic.impacts.iter().all(|i| i.obstacle == "floor"), "the wall is passed, not hit");
+    // Independent of the writer's screen: the floor is hit, the wall is 0.4 m from the disk (within its 0.5 m
+    // radius), every other line 49 m or more.
+    let near = ["floor", "near-wall"];
+    check_lines_with_python(&r, &LogOptions::default(), expected_with_lines(&r, 1000.0, &near));
+    let dir = tempfile::tempdir().unwrap();
+    let (path, near_stats) = write(&r, dir.path(), "run.mcap", &LogOptions::default());
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    for c in summary.channels.values().filter(|c| c.metadata.contains_key("g_n")) {
+        assert_eq!(c.metadata["g_n"], "floor, near-wall", "{}", c.topic);
+    }
+    let text = record::inspect(&path).unwrap();
+    let screened = text.lines().find(|l| l.contains("log.lines_screened_out")).unwrap_or_default();
+    println!("{screened}\n{near_stats:?}");
+    assert!(screened.contains("30 lines never within 0.5 m"), "{screened}");
+}
+
+/// A log whose sampled channels would exceed their budget is written at the highest rate that fits, its contact
+/// samples on the logging grid, and says so; written uncompressed, it stays within the budget.
+#[test]
+fn a_log_beyond_its_budget_is_thinned_and_says_so() {
+    let r = frictionless();
+    let options = LogOptions { rate_hz: 1e6, compression: Compression::None, ..LogOptions::default() };
+    let dir = tempfile::tempdir().unwrap();
+    let (path, stats) = write(r, dir.path(), "run.mcap", &options);
+    let text = record::inspect(&path).unwrap();
+    let meta = |key: &str| {
+        let line =
+            text.lines().find(|l| l.trim_start().starts_with(&format!("{key} = "))).unwrap_or_else(|| panic!("{key}"));
+        line.split(" = ").nth(1).unwrap().trim().to_string()
+    };
+    let rate: f64 = meta("log.rate_hz").parse().unwrap();
+    println!("asked 1e6 Hz, written at {rate} Hz: {} bytes, {} messages", stats.bytes, stats.messages);
+    assert_eq!(meta("log.rate_hz_requested"), "1000000");
+    assert!(rate < 1e6 && rate > 1e4, "{rate}");
+    let count = |topic: &str| {
+        text.lines()
+            .find(|l| l.split_whitespace().nth(1) == Some(topic))
+            .map(|l| l.split_whitespace().nth(4).unwrap().parse::<usize>().unwrap())
+            .unwrap()
+    };
+    assert_eq!(count("/analytic/state"), (rate * 1.0 + 1e-6).floor() as usize + 1, "the analytic side at that rate");
+    assert_eq!(count("/rapier2d/state"), r.engines[0].run.steps + 1, "an engine logs its steps at most");
+    // Uncompressed, the whole file (events, scene, metadata and attachment besides) is within the budget.
+    assert!((stats.bytes as f64) < record::MAX_SAMPLED_BYTES + 1e6, "{} bytes", stats.bytes);
+    let bytes = std::fs::read(&path).unwrap();
+    let first_line = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .find(|m| m.channel.topic == "/log")
+        .map(|m| foxglove::messages::Log::decode(m.data.as_ref()).unwrap())
+        .unwrap();
+    println!("first /log line: {}", first_line.message);
+    assert!(first_line.message.starts_with("log thinned") && first_line.message.contains("asked: 1000000 Hz"));
 }

@@ -229,3 +229,162 @@ fn contact_figures_are_continuous_and_match_the_summary() {
     assert!(bouncing.contains(&format!("40 of {impacts} rows shown")));
     assert!(bouncing.contains(&format!("<details><summary>the other {} rows</summary>", impacts - 40)));
 }
+
+/// A disk bouncing between two walls 0.2 m apart at 20 m/s for 60 s, with gravity along the walls and a floor
+/// far below, beside lines it never comes near: 6 x 10^4 engine steps and thousands of impacts on every side.
+fn long_bouncing_scene(dir: &Path) -> impact_xcheck::Scene {
+    let mut text = String::from(
+        r#"name = "long-bounce"
+description = "A disk between two walls for a minute: many samples, many impacts."
+duration = 60.0
+gravity = [0.0, 0.0]
+[body]
+mass = 1.0
+inertia = 0.125
+position = [0.0, 0.0]
+velocity = [20.0, 0.3]
+shape = { kind = "circle", radius = 0.5 }
+[[obstacles]]
+name = "left"
+kind = "line"
+point = [-0.6, 0.0]
+direction = [0.0, -1.0]
+[[obstacles]]
+name = "right"
+kind = "line"
+point = [0.6, 0.0]
+direction = [0.0, 1.0]
+"#,
+    );
+    for k in 0..12 {
+        let a = 0.4 + k as f64 * 0.5;
+        let (c, s) = (a.cos(), a.sin());
+        text.push_str(&format!(
+            "[[obstacles]]\nname = \"far-{k}\"\nkind = \"line\"\npoint = [{}, {}]\ndirection = [{}, {}]\n",
+            80.0 * c,
+            80.0 * s,
+            -s,
+            c
+        ));
+    }
+    text.push_str("[contact]\nlaw = \"newton\"\nfriction = \"none\"\nrestitution = 1.0\n");
+    let path = dir.join("long-bounce.toml");
+    std::fs::write(&path, &text).unwrap();
+    impact_xcheck::Scene::load(&path).unwrap()
+}
+
+/// The smallest and largest finite y of every point of `series` (all its paths).
+fn y_range(series: &Value) -> (f64, f64) {
+    let points = series["paths"].as_array().unwrap().iter().flat_map(|p| p.as_array().unwrap());
+    let ys = points.filter_map(|p| p[1].as_f64()).filter(|y| y.is_finite());
+    ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)))
+}
+
+fn raw_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| (a.min(y), b.max(y)))
+}
+
+/// Regression (issue 29): a long run wrote a 429 MB motion.json (an outline at every impact) and figure data of
+/// every sample of every line. Every figure's data is now bounded, and thinning keeps every extreme.
+#[test]
+fn figure_data_of_a_long_run_are_bounded_and_keep_every_extreme() {
+    use impact_xcheck::report::{MAX_GAP_LINES, MAX_OUTLINED, MAX_POINTS, MAX_ROWS};
+    let dir = tempfile::tempdir().unwrap();
+    let scene = long_bouncing_scene(dir.path());
+    let r = impact_xcheck::run_scene(&scene, &impact_xcheck::RunOptions::default());
+    let out = dir.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let written = impact_xcheck::report::write_scene(&r, &out, None, None).unwrap();
+    let impacts: Vec<usize> =
+        std::iter::once(r.analytic.impacts.len()).chain(r.engines.iter().map(|e| e.run.impacts.len())).collect();
+    let steps: Vec<usize> = r.engines.iter().map(|e| e.run.samples.len()).collect();
+    println!("impacts (exact, engines): {impacts:?}; engine samples {steps:?}");
+    assert!(impacts.iter().all(|&n| n > MAX_ROWS) && steps.iter().all(|&n| n > 10 * MAX_POINTS));
+
+    // Every figure's data: a few MB at most, and no series of more than twice MAX_POINTS points but the motion
+    // figure's (its outlines: 11 + MAX_OUTLINED per side, each of at most 257 points).
+    for path in written.iter().filter(|p| p.extension().is_some_and(|e| e == "json")) {
+        let size = std::fs::metadata(path).unwrap().len();
+        let fig = json(path);
+        let name = fig["name"].as_str().unwrap().to_string();
+        let most = fig["series"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["paths"].as_array().unwrap().iter().map(|p| p.as_array().unwrap().len()).sum::<usize>());
+        let most = most.max().unwrap_or(0);
+        println!("{name}: {size} bytes, largest series {most} points");
+        assert!(size < 5_000_000, "{name}: {size} bytes");
+        let bound = if name == "motion" { 2 * MAX_POINTS + (11 + MAX_OUTLINED) * 257 } else { 2 * MAX_POINTS };
+        assert!(most <= bound, "{name}: a series of {most} points");
+    }
+
+    // The extremes of the raw curves are the extremes of the data written.
+    let gap = json(&out.join("gap.json"));
+    let energy = json(&out.join("energy.json"));
+    let series = |fig: &Value, label: &str| -> Value {
+        fig["series"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["label"] == label)
+            .unwrap_or_else(|| panic!("{label}"))
+            .clone()
+    };
+    for side in &r.engines {
+        let (e, id) = (&side.run, side.engine.name());
+        for (i, line) in ["left", "right"].iter().enumerate() {
+            let s = series(&gap, &format!("{id}, {line}"));
+            let raw = raw_range(e.samples.iter().map(|k| k.gaps[i]));
+            println!(
+                "{id} gap to {line}: raw {raw:?} ({} points), drawn {:?} ({:?})",
+                e.samples.len(),
+                y_range(&s),
+                s["raw_points"]
+            );
+            assert_eq!(y_range(&s), raw, "{id}, {line}: the deepest penetration and the widest gap are kept");
+            assert_eq!(s["raw_points"].as_u64(), Some(e.samples.len() as u64));
+        }
+        let s = series(&energy, &format!("kinetic, {id}"));
+        let raw = raw_range(e.samples.iter().map(|k| k.kinetic_energy));
+        println!("{id} kinetic energy: raw {raw:?}, drawn {:?}", y_range(&s));
+        assert_eq!(y_range(&s), raw);
+    }
+    // The exact curve is sampled at every impact: it touches the left wall (0) and, at the right wall's impacts,
+    // is 0.2 m from it; both survive the thinning.
+    let exact = series(&gap, "exact, left");
+    let (lo, hi) = y_range(&exact);
+    println!("exact gap to left: drawn [{lo:e}, {hi}] ({:?} raw points)", exact["raw_points"]);
+    assert!(lo.abs() < 1e-9 && (hi - 0.2).abs() < 1e-9, "[{lo}, {hi}]");
+
+    // The lines the body never comes near are left out of the gap figure and said to be: only the walls and a
+    // line some side reports an impact on (Box2D reports one on a line 80 m away) are plotted.
+    let labels: Vec<&str> = gap["series"].as_array().unwrap().iter().map(|s| s["label"].as_str().unwrap()).collect();
+    let mut plotted: Vec<&str> = labels.iter().map(|l| l.split(", ").nth(1).unwrap()).collect();
+    plotted.dedup();
+    let hit = |line: &str| {
+        r.analytic.impacts.iter().chain(r.engines.iter().flat_map(|e| &e.run.impacts)).any(|i| i.obstacle == line)
+    };
+    println!("gap figure: lines {plotted:?}");
+    assert!(plotted.len() <= MAX_GAP_LINES && plotted[..2] == ["left", "right"], "{plotted:?}");
+    assert!(plotted.iter().all(|l| ["left", "right"].contains(l) || hit(l)), "{plotted:?}");
+    let left_out = format!("The other {} lines are left out", 14 - plotted.len());
+    assert!(gap["caption"].as_str().unwrap().contains(&left_out), "{}", gap["caption"]);
+
+    // Outlines at the first impacts only, and the data say so.
+    let motion = json(&out.join("motion.json"));
+    for s in motion["series"].as_array().unwrap().iter().filter(|s| s["style"] != "geometry") {
+        let outlines = &s["outlines"];
+        println!("{}: outlines {outlines}, {} paths", s["label"], s["paths"].as_array().unwrap().len());
+        assert_eq!(outlines["outlined"].as_u64(), Some(MAX_OUTLINED as u64), "{}", s["label"]);
+        assert_eq!(s["paths"].as_array().unwrap().len(), 1 + 11 + MAX_OUTLINED);
+    }
+    assert!(motion["caption"].as_str().unwrap().contains(&format!("after its first {MAX_OUTLINED}")));
+
+    // The page lists the first MAX_ROWS impacts of each run and says how many more there are.
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    let more = format!("And {} more impacts", impacts[0] - MAX_ROWS);
+    println!("page: {} bytes", page.len());
+    assert!(page.contains(&more), "{more}");
+    assert!(page.len() < 3_000_000);
+}

@@ -14,3 +14,4 @@ mod verdicts;
 
 pub use index::{index_page, IndexEngine, IndexRow};
 pub use scene::scene_page;
+pub use tables::MAX_ROWS;

@@ -1,4 +1,6 @@
-//! The tables of a scene page: impacts of each run, persistent contact on each obstacle.
+//! The tables of a scene page: impacts of each run, persistent contact on each obstacle. Each lists its first
+//! [`MAX_ROWS`] rows (and the page its first [`MAX_PARAGRAPHS`] notes of a kind), then says how many more there
+//! are: a page of 10^5 impacts would be tens of MB that no reader scrolls, and summary.json has them.
 
 use std::fmt::Write;
 
@@ -6,6 +8,31 @@ use crate::present::html::{cell, cell_opt, esc, folded_table};
 use crate::present::notes::joined;
 use crate::sides::RunResult;
 use crate::trace::{ContactHistory, ImpactRecord};
+
+/// Rows of one table listed at most.
+pub const MAX_ROWS: usize = 1000;
+
+/// Paragraphs of one kind (accumulations, contact notes) at most.
+const MAX_PARAGRAPHS: usize = 20;
+
+/// The first [`MAX_ROWS`] of `total` rows (folded after the first few), then how many more `what` there are.
+fn bounded_table(header: &str, total: usize, rows: impl Iterator<Item = String>, what: &str) -> String {
+    let rows: Vec<String> = rows.take(MAX_ROWS).collect();
+    let mut b = folded_table(header, &rows);
+    if total > rows.len() {
+        let _ = writeln!(b, "<p>And {} more {what}, not listed here (summary.json has them).</p>", total - rows.len());
+    }
+    b
+}
+
+/// The first [`MAX_PARAGRAPHS`] of `total` paragraphs, then how many more `what` there are.
+fn bounded_paragraphs(total: usize, items: impl Iterator<Item = String>, what: &str) -> String {
+    let mut b: String = items.take(MAX_PARAGRAPHS).map(|p| p + "\n").collect();
+    if total > MAX_PARAGRAPHS {
+        let _ = writeln!(b, "<p>And {} more {what}.</p>", total - MAX_PARAGRAPHS);
+    }
+    b
+}
 
 /// A notes cell: short text as it is, longer text folded behind its first words.
 fn notes_cell(text: &str) -> String {
@@ -22,10 +49,7 @@ pub fn impact_table(impacts: &[ImpactRecord]) -> String {
         "<tr><th>#</th><th>t [s]</th><th class=\"l\">obstacle</th><th>gN'_A</th><th>gH'_A</th><th>Lambda_NC</th>\
          <th>Lambda_HC</th><th>Lambda_NE</th><th>Lambda_HE</th><th>Lambda_N</th><th>Lambda_H</th><th>gN'_E</th>\
          <th>gH'_E</th><th>dT [J]</th><th class=\"l\">regime</th><th class=\"l\">notes</th></tr>\n";
-    let rows: Vec<String> = impacts
-        .iter()
-        .enumerate()
-        .map(|(k, i)| {
+    let rows = impacts.iter().enumerate().map(|(k, i)| {
             format!(
                 "<tr><td>{}</td><td>{:.9}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
                  <td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td>{}</tr>\n",
@@ -46,9 +70,8 @@ pub fn impact_table(impacts: &[ImpactRecord]) -> String {
                 i.regime.name(),
                 notes_cell(&joined(&i.notes))
             )
-        })
-        .collect();
-    folded_table(header, &rows)
+    });
+    bounded_table(header, impacts.len(), rows, "impacts")
 }
 
 /// Persistent contact: per obstacle the exact reference's and each engine's totals, the integrator's accuracy,
@@ -86,9 +109,8 @@ pub fn contact_section(r: &RunResult) -> String {
         );
     }
     b.push_str("</table>\n");
-    for s in &reference.settlings {
-        let _ = writeln!(
-            b,
+    let settlings = reference.settlings.iter().map(|s| {
+        format!(
             "<p>Impacts on '{}' accumulate at t = {} s (last resolved impact {} s, ratio {}, {} impacts): persistent \
              contact from there.</p>",
             esc(&s.obstacle),
@@ -96,8 +118,9 @@ pub fn contact_section(r: &RunResult) -> String {
             cell(s.t_last_impact),
             cell(s.ratio),
             s.impacts
-        );
-    }
+        )
+    });
+    b.push_str(&bounded_paragraphs(reference.settlings.len(), settlings, "accumulations"));
     let st = &r.reference.stats;
     let tol = r.scene.analytic.contact_tolerance;
     let _ = writeln!(
@@ -144,26 +167,22 @@ pub fn contact_section(r: &RunResult) -> String {
             "<tr><th class=\"l\">obstacle</th><th class=\"l\">transition</th><th>t exact [s]</th><th>t {name} [s]</th>\
              <th>difference [s]</th></tr>\n"
         );
-        let rows: Vec<String> = c
-            .pairs
-            .iter()
-            .map(|p| {
-                format!(
-                    "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                    esc(&p.obstacle),
-                    p.kind.name(),
-                    cell(p.t_reference),
-                    cell(p.t_engine),
-                    cell(p.t_engine - p.t_reference)
-                )
-            })
-            .collect();
-        if !rows.is_empty() {
-            b.push_str(&folded_table(&header, &rows));
+        let rows = c.pairs.iter().map(|p| {
+            format!(
+                "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                esc(&p.obstacle),
+                p.kind.name(),
+                cell(p.t_reference),
+                cell(p.t_engine),
+                cell(p.t_engine - p.t_reference)
+            )
+        });
+        if !c.pairs.is_empty() {
+            b.push_str(&bounded_table(&header, c.pairs.len(), rows, "transitions"));
         }
     }
-    for w in histories.iter().flat_map(|h| h.notes.iter()) {
-        let _ = writeln!(b, "<p class=\"fail\">{}</p>", esc(&w.to_string()));
-    }
+    let notes =
+        histories.iter().flat_map(|h| h.notes.iter()).map(|w| format!("<p class=\"fail\">{}</p>", esc(&w.to_string())));
+    b.push_str(&bounded_paragraphs(histories.iter().map(|h| h.notes.len()).sum(), notes, "contact notes"));
     b
 }
