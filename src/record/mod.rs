@@ -11,21 +11,25 @@
 //! | scene | `/scene/tf` | `foxglove.FrameTransforms` | at the rate, with moving lines only: `world` -> `lines/NAME` |
 //! | scene | `/SIDE/body` | `foxglove.SceneUpdate` | once, t = 0: the outline in frame `SIDE/body` |
 //! | scene | `/SIDE/tf` | `foxglove.FrameTransforms` | at the rate: `world` -> `SIDE/body` |
-//! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow of it and of the latest ones before it (at most `CARRIED_IMPACTS`) |
-//! | plots | `/SIDE/state` | `xcheck.BodyState` | at the rate: pose, velocities, energies, `g_n[I]` to line I |
-//! | plots | `/SIDE/contact` | `xcheck.Contact` | each persistent-contact sample: one message, arrays indexed by obstacle |
+//! | scene | `/SIDE/contacts` | `foxglove.SceneUpdate` | each impact: contact point and impulse arrow of it and of the latest ones before it (at most `CARRIED_IMPACTS`, fewer in a log of many impacts) |
+//! | plots | `/SIDE/state` | `xcheck.BodyState` | at the rate: pose, velocities, energies, `g_n[I]` to logged line I |
+//! | plots | `/SIDE/contact` | `xcheck.Contact` | each persistent-contact sample: one message, arrays indexed by logged line |
 //! | plots | `/ENGINE/diff` | `xcheck.Difference` | each logged sample of that engine: engine minus reference |
 //! | events | `/log` | `foxglove.Log` | each impact of each side, and each side's closing lines |
 //! | events | `/SIDE/impacts` | `xcheck.Impact` | each impact: the summary's impact keys |
 //!
 //! Also a Metadata record `xcheck.run` (versions, scene hash, settings, log options) and the scene file as an
-//! Attachment. "At the rate": the analytic sides are sampled exactly at `k / rate_hz`; the engine's steps are
+//! Attachment. The logged lines are those near the body (`sides::Reach`): the values with one entry per line
+//! carry those only, named in the channels' `g_n` metadata and in `log.lines`. The log is bounded whatever the
+//! scene: its sampled channels within `budget::MAX_SAMPLED_BYTES` (the rate lowered, contact samples put on the
+//! grid, where a run would exceed it), each side's first `analytic.max_impacts` impacts and transitions. "At the rate": the analytic sides are sampled exactly at `k / rate_hz`; the engine's steps are
 //! decimated to it (see `sample`). The 3D scene is drawn once (lines, outlines in the bodies' own frames)
 //! and moved by the transforms; markers appear at impacts and stay. The numbers at the rate are f32, the
 //! poses rounded to f32 ([`messages::plotted`], [`messages::drawn`]); impacts are f64.
 //!
 //! - [`messages`]: the message types (the Foxglove SDK's and this project's) and their protobuf schemas;
-//! - `sample`: each side on the logging grid; `scene`: what the 3D panel draws;
+//! - `sample`: each side on the logging grid; `scene`: what the 3D panel draws; `budget`: the rate the log's
+//!   byte budget allows;
 //! - `writer`: the log (merge by log time, metadata, attachment, atomic replacement); `container`: the
 //!   MCAP framing (chunks, indexes, summary, CRCs, compression);
 //! - [`inspect()`]: what a file holds, after checking it is whole.

@@ -290,6 +290,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
         });
         for path in &s.paths {
             let pts = path.iter().map(|p| (p[0], p[1]));
+            let stretch = dash_stretch(&chart, path);
             match s.mark {
                 // A path of one point draws no line: mark it, so that no datum vanishes.
                 Mark::Line | Mark::Dashed | Mark::Dotted if path.len() == 1 => {
@@ -299,10 +300,10 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
                     chart.draw_series(LineSeries::new(pts, style)).map_err(e)?;
                 }
                 Mark::Dashed => {
-                    chart.draw_series(DashedLineSeries::new(pts, 7, 5, style)).map_err(e)?;
+                    chart.draw_series(DashedLineSeries::new(pts, 7 * stretch, 5 * stretch, style)).map_err(e)?;
                 }
                 Mark::Dotted => {
-                    chart.draw_series(DashedLineSeries::new(pts, 2, 4, style)).map_err(e)?;
+                    chart.draw_series(DashedLineSeries::new(pts, 2 * stretch, 4 * stretch, style)).map_err(e)?;
                 }
                 Mark::Points => {
                     chart.draw_series(pts.map(|p| Circle::new(p, 4, color.filled()))).map_err(e)?;
@@ -317,6 +318,22 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
         }
     }
     Ok(())
+}
+
+/// Dashes one dashed or dotted path is drawn with at most: each is an element of the SVG, and a thinned curve
+/// that runs up and down every pixel column is millions of pixels long (a 40 MB gap figure).
+const MAX_DASHES: f64 = 5000.0;
+
+/// How much longer than usual the dashes and gaps of `path` are drawn so that it has at most [`MAX_DASHES`] of
+/// them (1 for any curve shorter than about 30,000 pixels, 33 widths of the figure).
+fn dash_stretch<DB: DrawingBackend>(
+    chart: &ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    path: &[[f64; 2]],
+) -> u32 {
+    let px: Vec<(i32, i32)> = path.iter().map(|p| chart.backend_coord(&(p[0], p[1]))).collect();
+    let length: f64 = px.windows(2).map(|w| f64::from(w[1].0 - w[0].0).hypot(f64::from(w[1].1 - w[0].1))).sum();
+    // The shortest period drawn (the dotted one: 2 + 4 px).
+    (length / 6.0 / MAX_DASHES).ceil().clamp(1.0, 1e6) as u32
 }
 
 /// An axis tick on an axis spanning `span`: at most four significant digits, no trailing zeros ("2", "0.05",

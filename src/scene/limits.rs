@@ -65,9 +65,11 @@ pub const MAX_SOLVER_WORK: f64 = 1e8;
 pub const MAX_ARC_POINTS: usize = 4096;
 /// Longest impact window (`engine.max_impact_steps`, steps).
 pub const MAX_IMPACT_STEPS: usize = 100_000;
-/// Analytic side: largest number of impacts of a run (`analytic.max_impacts`). Each variant of the laws table
-/// keeps its impacts too: at 10^5 a run holds about 1 GB of records at most.
-pub const MAX_IMPACTS: usize = 100_000;
+/// Analytic side: largest number of impacts of a run (`analytic.max_impacts`), also how many of each engine's
+/// impacts summary.json and the log list. Every output grows with it: summary.json by about 3 kB an impact (the
+/// exact record, each engine's and their pairs), so at 10^5 (the limit before) a summary took 400 MB; at 2 x 10^4
+/// it stays near 80 MB. The stress run's long bounce needs 2 x 10^4.
+pub const MAX_IMPACTS: usize = 20_000;
 /// Largest number of RK4 steps of a run (`duration / rk4_step`).
 pub const MAX_RK4_STEPS: f64 = 1e7;
 /// Largest number of contact-force samples of a run (`duration / sample_interval`): each costs about 1 kB

@@ -429,3 +429,25 @@ impl Shard {
         k % self.count == self.index - 1
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_work_of_a_grid_is_counted_before_it_runs() {
+        // The built-in grid on a 1 s scene: 4 runs (3 timed, 1 compared) of dt 4, 2, 1, 0.5, 0.25 ms (7750 steps)
+        // at 3 arc resolutions for each of 8 rapier2d and 8 Box2D settings.
+        let w = Grid::default().work(1.0);
+        println!("{w:?}");
+        assert!((w.engine_steps - 4.0 * 7750.0 * 3.0 * 16.0).abs() < 1e-3);
+        // Sub-steps: rapier2d 2 builds x (1 + 2 + 4 + 8), Box2D 2 stiffnesses x (1 + 2 + 4 + 8).
+        assert!((w.solver_iterations - 4.0 * 7750.0 * 3.0 * 60.0).abs() < 1e-3);
+        assert!((w.rk4_steps - 4.0 * 11_100.0).abs() < 1e-6);
+        assert!(Grid::default().validate_for(60.0).is_ok(), "{:?}", Grid::default().work(60.0));
+        let e = Grid::default().validate_for(100.0).unwrap_err();
+        assert!(e.contains("1.488e8 engine steps") && e.contains("expected at most 1e8"), "{e}");
+        let heavy = Grid { repeats: 1000, ..Grid::default() };
+        assert!(heavy.validate_for(1.0).unwrap_err().contains("engine steps in all"));
+    }
+}

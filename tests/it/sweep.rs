@@ -225,3 +225,44 @@ fn bad_grids_and_shards_exit_2() {
         assert_eq!(xcheck(&["sweep", SCENE, flag]).status.code(), Some(2), "{flag}");
     }
 }
+
+/// Regression (issue 29): a sweep grid had no bound on its total work (`repeats` multiplies it, and the built-in
+/// grid was not checked against the scene at all). A grid whose runs would take more than the limits in all is
+/// refused at once, naming the grid file (or the built-in grid), the total and the limit.
+#[test]
+fn a_grid_beyond_its_total_work_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let grid = d.path().join("heavy.toml");
+    let out_dir = d.path().join("out");
+    let run = |scene: &str, grid: Option<&Path>| {
+        let mut args = vec!["sweep", scene, "--out", out_dir.to_str().unwrap()];
+        if let Some(g) = grid {
+            args.extend(["--grid", g.to_str().unwrap()]);
+        }
+        let start = std::time::Instant::now();
+        let out = xcheck(&args);
+        println!("refused in {:.2} s", start.elapsed().as_secs_f64());
+        out
+    };
+    // 1001 runs of 16 settings at 10^4 steps each, three arc resolutions: 4.8e8 steps.
+    std::fs::write(&grid, "repeats = 1000\n[engine]\ndt = [1e-4]\n").unwrap();
+    let out = run(SCENE, Some(&grid));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    for part in [grid.to_str().unwrap(), "4.805e8 engine steps in all", "expected at most 1e8", "1001 times"] {
+        assert!(err.contains(part), "{part}: {err}");
+    }
+    // RK4 points count too.
+    std::fs::write(&grid, "repeats = 100\nengines = []\n[analytic]\nrk4_step = [1e-7]\n").unwrap();
+    let err = String::from_utf8_lossy(&run(SCENE, Some(&grid)).stderr).to_string();
+    assert!(err.contains("RK4 steps in all") && err.contains("expected at most 1e9"), "{err}");
+    // The built-in grid against a 100 s scene: 1.5e8 steps.
+    let long = d.path().join("long.toml");
+    let text = std::fs::read_to_string(crate::common::root().join("reference/scenes/bouncing-disk.toml")).unwrap();
+    std::fs::write(&long, text.replace("duration = 12.0", "duration = 100.0")).unwrap();
+    let out = run(long.to_str().unwrap(), None);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("the built-in sweep grid") && err.contains("1.488e8 engine steps"), "{err}");
+    assert!(!out_dir.exists(), "nothing written");
+}
