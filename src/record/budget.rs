@@ -18,8 +18,10 @@ use super::scene::WORLD;
 use super::Channels;
 use crate::model::Side;
 
-/// Bytes of the sampled channels at most, uncompressed: with zstd (the default) the log is 3 to 5 times smaller.
-pub const MAX_SAMPLED_BYTES: f64 = 1.5e8;
+/// Bytes of the sampled channels at most, uncompressed. With zstd (the default) a log of a few lines is 3 to 5
+/// times smaller; the values of a hundred lines near the body compress less (1.4 times in a cage of 100 lines).
+/// With the events and the summary, this keeps every valid scene's outputs within 300 MB whatever the options.
+pub const MAX_SAMPLED_BYTES: f64 = 1e8;
 
 /// Bytes a message costs beyond its encoding: its MCAP record header (opcode 1, length 8, channel 2, sequence 4,
 /// log and publish time 8 + 8) and its entry in the chunk's message index (time 8, offset 8).

@@ -28,13 +28,15 @@ fn paths(h: &ContactHistory, i: usize, value: &dyn Fn(&ContactSample) -> f64) ->
     intervals(h, i)
         .into_iter()
         .map(|(a, b)| {
-            let mine: Vec<[f64; 2]> = h
-                .samples
+            // The samples are in time order: each interval's are found by bisection, not by a scan of all of
+            // them (10^4 intervals of 10^6 samples took minutes).
+            let from = h.samples.partition_point(|s| s.t < a - tol);
+            h.samples[from..]
                 .iter()
-                .filter(|s| s.obstacle_index == i && s.t >= a - tol && s.t <= b + tol)
+                .take_while(|s| s.t <= b + tol)
+                .filter(|s| s.obstacle_index == i)
                 .map(|s| [s.t, value(s)])
-                .collect();
-            mine
+                .collect::<Vec<[f64; 2]>>()
         })
         .filter(|p| !p.is_empty())
         .collect()
