@@ -39,3 +39,19 @@ pub fn distinct_colours(png_path: &std::path::Path) -> usize {
     colours.dedup();
     colours.len()
 }
+
+/// `n` `[[obstacles]]` tables `far-0` ... : line k tangent, at angle `a0 + k da`, to a circle of radius `r0 + k dr`
+/// about `centre`, its free side towards the centre (lines a body near the centre never comes near).
+pub fn far_lines(n: usize, centre: [f64; 2], (r0, dr): (f64, f64), (a0, da): (f64, f64)) -> String {
+    let mut text = String::new();
+    for k in 0..n {
+        let (a, r) = (a0 + k as f64 * da, r0 + k as f64 * dr);
+        let (c, s) = (a.cos(), a.sin());
+        let (x, y) = (centre[0] + r * c, centre[1] + r * s);
+        text.push_str(&format!(
+            "[[obstacles]]\nname = \"far-{k}\"\nkind = \"line\"\npoint = [{x}, {y}]\ndirection = [{}, {c}]\n",
+            -s
+        ));
+    }
+    text
+}

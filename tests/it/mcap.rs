@@ -849,14 +849,7 @@ point = [0.9, 0.0]
 direction = [0.0, 1.0]
 "#,
     );
-    for k in 0..30 {
-        let a = 0.3 + k as f64 * 0.2;
-        let (c, s) = (a.cos(), a.sin());
-        let r = 50.0 + k as f64;
-        let line =
-            format!("[[obstacles]]\nname = \"far-{k}\"\nkind = \"line\"\npoint = [{}, {}]\n", r * c, 1.0 + r * s);
-        text.push_str(&format!("{line}direction = [{}, {}]\n", -s, c));
-    }
+    text.push_str(&crate::common::far_lines(30, [0.0, 1.0], (50.0, 1.0), (0.3, 0.2)));
     // Bouncing for the whole second (e = 0.9 accumulates at 6 s): no persistent contact, no transitions.
     text.push_str("[contact]\nlaw = \"newton\"\nfriction = \"none\"\nrestitution = 0.9\n");
     let scene = Scene::parse(&text, "many-lines.toml".as_ref()).unwrap();

@@ -256,17 +256,7 @@ point = [0.6, 0.0]
 direction = [0.0, 1.0]
 "#,
     );
-    for k in 0..12 {
-        let a = 0.4 + k as f64 * 0.5;
-        let (c, s) = (a.cos(), a.sin());
-        text.push_str(&format!(
-            "[[obstacles]]\nname = \"far-{k}\"\nkind = \"line\"\npoint = [{}, {}]\ndirection = [{}, {}]\n",
-            80.0 * c,
-            80.0 * s,
-            -s,
-            c
-        ));
-    }
+    text.push_str(&crate::common::far_lines(12, [0.0, 0.0], (80.0, 0.0), (0.4, 0.5)));
     text.push_str("[contact]\nlaw = \"newton\"\nfriction = \"none\"\nrestitution = 1.0\n");
     let path = dir.join("long-bounce.toml");
     std::fs::write(&path, &text).unwrap();
