@@ -225,24 +225,27 @@ fn gaps(r: &RunResult, curve: &[StateSample], lines: &[usize], reach: &Reach) ->
         }
     }
     let persistent = has_persistent_contact(r);
-    let left_out = sc.obstacles.len() - lines.len();
+    let (near, far) = (reach.near().len() - lines.len(), sc.obstacles.len() - reach.near().len());
+    let m = reach.margin;
+    let left_out = match (near, far) {
+        (0, 0) => String::new(),
+        (0, far) => {
+            format!(
+                " The other {far} lines are left out: the body never comes within {m} m (its bounding radius) of them."
+            )
+        }
+        (near, far) => format!(
+            " The {} lines the body comes nearest are shown; {near} more come within {m} m (its bounding radius){}: \
+             their gaps are in run.mcap.",
+            lines.len(),
+            if far > 0 { format!(" and {far} never do") } else { String::new() }
+        ),
+    };
     f.caption = format!(
-        "Solid: exact model; {}. A curve touching zero is an impact{}{}{}",
+        "Solid: exact model; {}. A curve touching zero is an impact{}{}{left_out}",
         engines_key(&engines(r)),
         if persistent { ", one staying at zero persistent contact" } else { "" },
         if paper_scene(r) { " (the paper's figure 3c for this reading)." } else { "." },
-        match (left_out, reach.near().len() - lines.len()) {
-            (0, _) => String::new(),
-            (n, 0) => format!(
-                " The other {n} lines are left out: the body never comes within {} m (its bounding radius) of them.",
-                reach.margin
-            ),
-            (n, near) => format!(
-                " {n} lines are left out: the {} the body comes nearest are shown ({near} more come within {} m).",
-                lines.len(),
-                reach.margin
-            ),
-        }
     );
     f
 }
