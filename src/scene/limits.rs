@@ -51,16 +51,19 @@ pub const MAX_MU: f64 = 100.0;
 pub const MAX_OBSTACLES: usize = 100;
 /// Vertices of a polygon body.
 pub const MAX_POLYGON_POINTS: usize = 1024;
-/// Engine: largest number of steps of a run (`duration / dt`).
-pub const MAX_ENGINE_STEPS: f64 = 1e6;
+/// Engine: largest number of steps of a run (`duration / dt`). Both engines test every line at every step: a disk
+/// among 100 lines near it took 166 s of CPU over 10^6 steps (the limit before) here, 35 s over 3 x 10^5, which
+/// still runs the stress run's 2.8 s disk at `dt = 1e-5` (docs/scene-format.md, "Bounds per scene, measured").
+pub const MAX_ENGINE_STEPS: f64 = 3e5;
 /// Fewest engine steps a run may have: with fewer, the engine's end (a whole number of steps) can miss the
 /// scene's by more than 5 % of it, and one step is most of the run.
 pub const MIN_ENGINE_STEPS: f64 = 10.0;
 /// Largest solver iterations per engine step.
 pub const MAX_SOLVER_ITERATIONS: usize = 1000;
 /// Solver iterations of a whole run (`duration / dt * solver_iterations`): with the step limit, what bounds the
-/// engine side's time (about 1 us per iteration of a contact step here).
-pub const MAX_SOLVER_WORK: f64 = 1e8;
+/// engine side's time (about 1.8 us per iteration of a 1024-gon's contact step and engine here, so 10^8, the limit
+/// before, would take 360 s; the built-in sweep grid's finest point on a 12 s scene needs 4 x 10^5).
+pub const MAX_SOLVER_WORK: f64 = 1e7;
 /// Largest number of points on the parabolic arc (`engine.polygon_vertices`).
 pub const MAX_ARC_POINTS: usize = 4096;
 /// Longest impact window (`engine.max_impact_steps`, steps).
@@ -90,10 +93,10 @@ pub const MAX_FREQUENCY: f64 = 1e5;
 pub const MAX_LOG_SAMPLES: f64 = 1e7;
 /// Most points a sweep grid may have (each is a run of the scene).
 pub const MAX_GRID_POINTS: usize = 100_000;
-/// Engine steps of a whole sweep grid (every point's `duration / dt` times its `repeats + 1` runs, summed): 100
-/// runs of the largest scene ([`MAX_ENGINE_STEPS`]); the built-in grid takes 1.5 x 10^6 per simulated second.
+/// Engine steps of a whole sweep grid (every point's `duration / dt` times its `repeats + 1` runs, summed): about
+/// 300 runs of the largest scene ([`MAX_ENGINE_STEPS`]); the built-in grid takes 1.5 x 10^6 per simulated second.
 pub const MAX_SWEEP_STEPS: f64 = 1e8;
-/// Solver iterations of a whole sweep grid (steps times sub-steps, summed as [`MAX_SWEEP_STEPS`]): 10 runs of the
+/// Solver iterations of a whole sweep grid (steps times sub-steps, summed as [`MAX_SWEEP_STEPS`]): 100 runs of the
 /// costliest scene ([`MAX_SOLVER_WORK`]), ten sub-steps a step over [`MAX_SWEEP_STEPS`].
 pub const MAX_SWEEP_SOLVER_WORK: f64 = 1e9;
 /// RK4 steps of a whole sweep grid's analytic points (summed as [`MAX_SWEEP_STEPS`]): 100 runs of the largest.

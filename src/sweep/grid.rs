@@ -445,8 +445,10 @@ mod tests {
         assert!((w.solver_iterations - 4.0 * 7750.0 * 3.0 * 60.0).abs() < 1e-3);
         assert!((w.rk4_steps - 4.0 * 11_100.0).abs() < 1e-6);
         assert!(Grid::default().validate_for(60.0).is_ok(), "{:?}", Grid::default().work(60.0));
-        let e = Grid::default().validate_for(100.0).unwrap_err();
-        assert!(e.contains("1.488e8 engine steps") && e.contains("expected at most 1e8"), "{e}");
+        // 70 s: every point within the scene's own step limit, the grid's 1.04e8 steps in all beyond it.
+        let e = Grid::default().validate_for(70.0).unwrap_err();
+        println!("{e}");
+        assert!(e.contains("e8 engine steps in all") && e.contains("expected at most 1e8"), "{e}");
         let heavy = Grid { repeats: 1000, ..Grid::default() };
         assert!(heavy.validate_for(1.0).unwrap_err().contains("engine steps in all"));
     }

@@ -209,7 +209,7 @@ fn bad_grids_and_shards_exit_2() {
         list(100, &|i| (1 + i).to_string())
     );
     for (grid, field) in [
-        ("[engine]\ndt = [1e-6]\n[engine.rapier2d]\nsolver_iterations = [1000]\n", "solver iterations"),
+        ("[engine]\ndt = [1e-5]\n[engine.rapier2d]\nsolver_iterations = [1000]\n", "solver iterations"),
         ("[engine]\ndt = [0.5]\n", "engine.dt"),
         (huge.as_str(), "points; expected at most"),
     ] {
@@ -256,13 +256,14 @@ fn a_grid_beyond_its_total_work_is_refused() {
     std::fs::write(&grid, "repeats = 100\nengines = []\n[analytic]\nrk4_step = [1e-7]\n").unwrap();
     let err = String::from_utf8_lossy(&run(SCENE, Some(&grid)).stderr).to_string();
     assert!(err.contains("RK4 steps in all") && err.contains("expected at most 1e9"), "{err}");
-    // The built-in grid against a 100 s scene: 1.5e8 steps.
+    // The built-in grid against a 70 s scene: each point within the scene limit (2.8e5 steps at most), 1.04e8
+    // steps in all.
     let long = d.path().join("long.toml");
     let text = std::fs::read_to_string(crate::common::root().join("reference/scenes/bouncing-disk.toml")).unwrap();
-    std::fs::write(&long, text.replace("duration = 12.0", "duration = 100.0")).unwrap();
+    std::fs::write(&long, text.replace("duration = 12.0", "duration = 70.0")).unwrap();
     let out = run(long.to_str().unwrap(), None);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("the built-in sweep grid") && err.contains("1.488e8 engine steps"), "{err}");
+    assert!(err.contains("the built-in sweep grid") && err.contains("e8 engine steps in all"), "{err}");
     assert!(!out_dir.exists(), "nothing written");
 }
