@@ -52,9 +52,10 @@ pub const MAX_OBSTACLES: usize = 100;
 /// Vertices of a polygon body.
 pub const MAX_POLYGON_POINTS: usize = 1024;
 /// Engine: largest number of steps of a run (`duration / dt`). Both engines test every line at every step: a disk
-/// among 100 lines near it took 166 s of CPU over 10^6 steps (the limit before) here, 35 s over 3 x 10^5, which
-/// still runs the stress run's 2.8 s disk at `dt = 1e-5` (docs/scene-format.md, "Bounds per scene, measured").
-pub const MAX_ENGINE_STEPS: f64 = 3e5;
+/// among 100 lines near it took 166 s of CPU over 10^6 steps (the limit before) here, 35 s over 3 x 10^5. 3.5 x
+/// 10^5 still runs the stress run's 302 s accumulating disk at 1 ms and its 2.8 s disk at `dt = 1e-5`
+/// (docs/scene-format.md, "Bounds per scene, measured").
+pub const MAX_ENGINE_STEPS: f64 = 3.5e5;
 /// Fewest engine steps a run may have: with fewer, the engine's end (a whole number of steps) can miss the
 /// scene's by more than 5 % of it, and one step is most of the run.
 pub const MIN_ENGINE_STEPS: f64 = 10.0;
