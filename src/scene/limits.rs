@@ -57,23 +57,29 @@ pub const MAX_MU: f64 = 100.0;
 pub const MAX_OBSTACLES: usize = 100;
 /// Vertices of a polygon body.
 pub const MAX_POLYGON_POINTS: usize = 1024;
-/// Engine: largest number of steps of a run (`duration / dt`).
-pub const MAX_ENGINE_STEPS: f64 = 1e6;
+/// Engine: largest number of steps of a run (`duration / dt`). Both engines test every line at every step: a disk
+/// among 100 lines near it took 166 s of CPU over 10^6 steps (the limit before) here, 35 s over 3 x 10^5. 3.5 x
+/// 10^5 still runs the stress run's 302 s accumulating disk at 1 ms and its 2.8 s disk at `dt = 1e-5`
+/// (docs/scene-format.md, "Bounds per scene, measured").
+pub const MAX_ENGINE_STEPS: f64 = 3.5e5;
 /// Fewest engine steps a run may have: with fewer, the engine's end (a whole number of steps) can miss the
 /// scene's by more than 5 % of it, and one step is most of the run.
 pub const MIN_ENGINE_STEPS: f64 = 10.0;
 /// Largest solver iterations per engine step.
 pub const MAX_SOLVER_ITERATIONS: usize = 1000;
 /// Solver iterations of a whole run (`duration / dt * solver_iterations`): with the step limit, what bounds the
-/// engine side's time (about 1 us per iteration of a contact step here).
-pub const MAX_SOLVER_WORK: f64 = 1e8;
+/// engine side's time (about 1.8 us per iteration of a 1024-gon's contact step and engine here, so 10^8, the limit
+/// before, would take 360 s; the built-in sweep grid's finest point on a 12 s scene needs 4 x 10^5).
+pub const MAX_SOLVER_WORK: f64 = 1e7;
 /// Largest number of points on the parabolic arc (`engine.polygon_vertices`).
 pub const MAX_ARC_POINTS: usize = 4096;
 /// Longest impact window (`engine.max_impact_steps`, steps).
 pub const MAX_IMPACT_STEPS: usize = 100_000;
-/// Analytic side: largest number of impacts of a run (`analytic.max_impacts`). Each variant of the laws table
-/// keeps its impacts too: at 10^5 a run holds about 1 GB of records at most.
-pub const MAX_IMPACTS: usize = 100_000;
+/// Analytic side: largest number of impacts of a run (`analytic.max_impacts`), also how many of each engine's
+/// impacts summary.json and the log list. Every output grows with it: summary.json by about 3 kB an impact (the
+/// exact record, each engine's and their pairs), so at 10^5 (the limit before) a summary took 400 MB; at 2 x 10^4
+/// it stays near 80 MB. The stress run's long bounce needs 2 x 10^4.
+pub const MAX_IMPACTS: usize = 20_000;
 /// Largest number of RK4 steps of a run (`duration / rk4_step`).
 pub const MAX_RK4_STEPS: f64 = 1e7;
 /// Largest number of contact-force samples of a run (`duration / sample_interval`): each costs about 1 kB
@@ -113,6 +119,14 @@ pub const MAX_FREQUENCY: f64 = 1e5;
 pub const MAX_LOG_SAMPLES: f64 = 1e7;
 /// Most points a sweep grid may have (each is a run of the scene).
 pub const MAX_GRID_POINTS: usize = 100_000;
+/// Engine steps of a whole sweep grid (every point's `duration / dt` times its `repeats + 1` runs, summed): about
+/// 300 runs of the largest scene ([`MAX_ENGINE_STEPS`]); the built-in grid takes 1.5 x 10^6 per simulated second.
+pub const MAX_SWEEP_STEPS: f64 = 1e8;
+/// Solver iterations of a whole sweep grid (steps times sub-steps, summed as [`MAX_SWEEP_STEPS`]): 100 runs of the
+/// costliest scene ([`MAX_SOLVER_WORK`]), ten sub-steps a step over [`MAX_SWEEP_STEPS`].
+pub const MAX_SWEEP_SOLVER_WORK: f64 = 1e9;
+/// RK4 steps of a whole sweep grid's analytic points (summed as [`MAX_SWEEP_STEPS`]): 100 runs of the largest.
+pub const MAX_SWEEP_RK4_STEPS: f64 = 1e9;
 /// Most worker threads `sweep --threads` starts: far more than any machine's cores, far fewer than a thread bomb.
 pub const MAX_THREADS: usize = 1024;
 /// Most random scenes of one `stress` run.

@@ -111,6 +111,17 @@ impl Default for Grid {
     }
 }
 
+/// The work of a whole grid, summed over its points and their runs (see [`Grid::work`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GridWork {
+    /// Engine steps.
+    pub engine_steps: f64,
+    /// Solver iterations: each step's sub-steps (rapier2d's solver iterations, Box2D's sub-steps).
+    pub solver_iterations: f64,
+    /// RK4 steps of the analytic points.
+    pub rk4_steps: f64,
+}
+
 /// An engine's own settings at one grid point.
 #[derive(Clone, Debug, PartialEq)]
 pub enum OwnPoint {
@@ -275,7 +286,54 @@ impl Grid {
         if self.repeats > 1000 {
             return Err(format!("repeats: {}; expected at most 1000", self.repeats));
         }
+        let work = self.work(duration);
+        for (what, total, limit) in [
+            ("engine steps", work.engine_steps, limits::MAX_SWEEP_STEPS),
+            ("solver iterations (steps times sub-steps)", work.solver_iterations, limits::MAX_SWEEP_SOLVER_WORK),
+            ("RK4 steps", work.rk4_steps, limits::MAX_SWEEP_RK4_STEPS),
+        ] {
+            if total > limit {
+                return Err(format!(
+                    "the grid's runs take {total:.3e} {what} in all over the {duration} s scene (each point run \
+                     {} times: `repeats` timed, once compared); expected at most {limit:e}: fewer points, fewer \
+                     repeats or coarser steps",
+                    self.repeats + 1
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// The work of the whole grid on a scene of `duration` seconds, counted before any point runs: each point is
+    /// run `repeats` times for its timing and once more for its errors (a run shorter than the 5 ms a timing
+    /// sample takes at least is repeated within that sample: bounded in time, not counted here).
+    pub fn work(&self, duration: f64) -> GridWork {
+        let runs = (self.repeats + 1) as f64;
+        let e = &self.engine;
+        let steps: f64 = e.dt.iter().map(|dt| duration / dt).sum::<f64>() * e.polygon_vertices.len() as f64;
+        let mut work = GridWork::default();
+        for engine in &self.engines {
+            // Per engine: its own settings' sub-steps per step, summed over its own axes.
+            let (settings, substeps) = match engine {
+                EngineId::Rapier2d => {
+                    let r = &e.rapier2d;
+                    let others = (r.precision.len() * r.ccd.len()) as f64;
+                    (
+                        others * r.solver_iterations.len() as f64,
+                        others * r.solver_iterations.iter().sum::<usize>() as f64,
+                    )
+                }
+                EngineId::Box2d => {
+                    let b = &e.box2d;
+                    let hertz = b.contact_hertz.len() as f64;
+                    (hertz * b.substeps.len() as f64, hertz * b.substeps.iter().sum::<usize>() as f64)
+                }
+            };
+            work.engine_steps += runs * steps * settings;
+            work.solver_iterations += runs * steps * substeps;
+        }
+        work.rk4_steps = runs * self.analytic.rk4_step.iter().map(|h| duration / h).sum::<f64>();
+        work
     }
 
     /// How many points [`Grid::points`] makes, without making them (in `u128`: the axes' lengths multiply).
@@ -369,5 +427,29 @@ impl Shard {
     /// Whether grid point `k` belongs to this share.
     pub fn contains(&self, k: usize) -> bool {
         k % self.count == self.index - 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_work_of_a_grid_is_counted_before_it_runs() {
+        // The built-in grid on a 1 s scene: 4 runs (3 timed, 1 compared) of dt 4, 2, 1, 0.5, 0.25 ms (7750 steps)
+        // at 3 arc resolutions for each of 8 rapier2d and 8 Box2D settings.
+        let w = Grid::default().work(1.0);
+        println!("{w:?}");
+        assert!((w.engine_steps - 4.0 * 7750.0 * 3.0 * 16.0).abs() < 1e-3);
+        // Sub-steps: rapier2d 2 builds x (1 + 2 + 4 + 8), Box2D 2 stiffnesses x (1 + 2 + 4 + 8).
+        assert!((w.solver_iterations - 4.0 * 7750.0 * 3.0 * 60.0).abs() < 1e-3);
+        assert!((w.rk4_steps - 4.0 * 11_100.0).abs() < 1e-6);
+        assert!(Grid::default().validate_for(60.0).is_ok(), "{:?}", Grid::default().work(60.0));
+        // 70 s: every point within the scene's own step limit, the grid's 1.04e8 steps in all beyond it.
+        let e = Grid::default().validate_for(70.0).unwrap_err();
+        println!("{e}");
+        assert!(e.contains("e8 engine steps in all") && e.contains("expected at most 1e8"), "{e}");
+        let heavy = Grid { repeats: 1000, ..Grid::default() };
+        assert!(heavy.validate_for(1.0).unwrap_err().contains("engine steps in all"));
     }
 }
