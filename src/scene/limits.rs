@@ -62,6 +62,21 @@ pub const MAX_POLYGON_POINTS: usize = 1024;
 /// 10^5 still runs the stress run's 302 s accumulating disk at 1 ms and its 2.8 s disk at `dt = 1e-5`
 /// (docs/scene-format.md, "Bounds per scene, measured").
 pub const MAX_ENGINE_STEPS: f64 = 3.5e5;
+/// Engine: largest contact work of a run, `duration / dt * obstacles * vertices^(3/4)` (vertices of the body as the
+/// engines hold it: 1 for a disk, 4 for a box, a polygon's points, a dome's `polygon_vertices`). Both engines test
+/// every line against the body at every step, at a cost that grows with the body's vertices: a disk among 99 far
+/// lines took 23 s over 3.5 x 10^5 steps here (6.6 x 10^-7 s a unit of this measure), a 64-gon rocking on the floor
+/// among 99 far lines about 58 s over 3.9 x 10^4 steps (6.6 x 10^-7 s a unit again with the power 3/4; a 1024-gon
+/// falling among them 14.2 s over 10^4 steps, less). 6 x 10^7 keeps the engines near 40 s at worst
+/// (docs/scene-format.md, "Bounds per scene, measured"); the step limit binds first for a disk.
+pub const MAX_CONTACT_WORK: f64 = 6e7;
+/// Exact side: largest `duration * obstacles * vertices` (s; vertices as for [`MAX_CONTACT_WORK`], but 3 for a
+/// dome: its arc and end points). The exact side searches every vertex against every line at each event and
+/// contact step, for the scene and each variant of the laws table, over the whole duration whatever `dt` is: the
+/// rocking 64-gon among 100 lines took it 22 s over 39 s (2.5 x 10^5) and 107 s over 74.9 s (4191 impacts), so
+/// 1.5 x 10^5 keeps it within 20 s; a disk among 100 lines may run 1500 s, the reference suite's largest scene
+/// needs 256.
+pub const MAX_EXACT_WORK: f64 = 1.5e5;
 /// Fewest engine steps a run may have: with fewer, the engine's end (a whole number of steps) can miss the
 /// scene's by more than 5 % of it, and one step is most of the run.
 pub const MIN_ENGINE_STEPS: f64 = 10.0;
@@ -476,6 +491,26 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
             format!("{} (duration {})", show(e.dt), show(d)),
         ));
     }
+    let vertices = match &raw.body.shape {
+        ShapeFile::Circle { .. } => 1.0,
+        ShapeFile::Box { .. } => 4.0,
+        ShapeFile::Polygon { points } => points.len() as f64,
+        ShapeFile::Parabola { .. } => e.polygon_vertices as f64,
+    };
+    at_most(
+        "engine.dt",
+        d / e.dt * raw.obstacles.len() as f64 * vertices.powf(0.75),
+        MAX_CONTACT_WORK,
+        "duration / dt * obstacles * body vertices^(3/4) (the engines' line tests of the run)",
+    )?;
+    // The exact dome is its arc and two end points, whatever the engines' polygon.
+    let exact_vertices = if matches!(raw.body.shape, ShapeFile::Parabola { .. }) { 3.0 } else { vertices };
+    at_most(
+        "duration",
+        d * raw.obstacles.len() as f64 * exact_vertices,
+        MAX_EXACT_WORK,
+        "duration * obstacles * body vertices (s; the exact side's vertex-line searches over the run)",
+    )?;
     at_most("engine.solver_iterations", e.solver_iterations as f64, MAX_SOLVER_ITERATIONS as f64, "iterations")?;
     at_most(
         "engine.solver_iterations",

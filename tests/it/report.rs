@@ -287,6 +287,7 @@ fn outputs_have_no_negative_zero_and_frictionless_contact_is_not_stick() {
         assert_eq!(by("sticking_time")["value"].as_f64(), Some(0.0), "no stick without friction");
         assert!(by("contact_time")["value"].as_f64().unwrap() > 2.0, "the engines rest early: judged as contact time");
     }
+}
 
 /// A disk bouncing between two walls 0.2 m apart at 20 m/s for 60 s, with gravity along the walls and a floor
 /// far below, beside lines it never comes near: 6 x 10^4 engine steps and thousands of impacts on every side.

@@ -580,3 +580,50 @@ fn an_engine_named_twice_is_refused_by_every_command() {
         assert!(!out.exists(), "{args:?}: nothing written");
     }
 }
+
+/// Issue 29, item 3: a body of many vertices among many lines for long at a fine step took both engines minutes
+/// (a 64-gon among 100 lines over 3.5 x 10^5 steps, about 180 s here). The engines' line tests of the run,
+/// `duration / dt * obstacles * vertices^(3/4)`, and the exact side's, `duration * obstacles * vertices`, are
+/// bounded; a disk among as many lines at the step limit, and the same polygon for a shorter run, stay valid.
+#[test]
+fn many_vertices_among_many_lines_for_long_are_refused_with_the_product() {
+    use impact_xcheck::scene::limits::MAX_CONTACT_WORK;
+    let polygon: Vec<String> = (0..64)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 64.0;
+            format!("[{}, {}]", 0.5 * a.cos(), 0.5 * a.sin())
+        })
+        .collect();
+    let scene = |shape: &str, duration: f64| {
+        format!(
+            "name = \"many\"\nduration = {duration}\ngravity = [0.0, -9.81]\n\n[body]\nmass = 1.0\ninertia = 0.125\n\
+             position = [0.0, 1.5]\nangle = 0.0\nvelocity = [0.0, 0.0]\nangular_velocity = 0.0\nshape = {shape}\n\n\
+             [contact]\nlaw = \"newton\"\nfriction = \"none\"\nrestitution = 0.5\n\n\
+             [[obstacles]]\nname = \"floor\"\nkind = \"line\"\npoint = [0.0, 0.0]\ndirection = [1.0, 0.0]\n{}",
+            crate::common::far_lines(99, [0.0, 5.0], (60.0, 1.0), (0.013, std::f64::consts::TAU / 99.0))
+        )
+    };
+    let gon = format!("{{ kind = \"polygon\", points = [{}] }}", polygon.join(", "));
+    let disk = "{ kind = \"circle\", radius = 0.5 }";
+    let parse = |text: &str| impact_xcheck::Scene::parse(text, std::path::Path::new("many.toml"));
+    // 100 lines x 64^(3/4) per step: at most MAX_CONTACT_WORK / that steps (of 0.1 ms here).
+    let fine = |d: f64| scene(&gon, d).replace("[contact]", "[engine]\ndt = 1e-4\n\n[contact]");
+    let longest = MAX_CONTACT_WORK / (100.0 * 64f64.powf(0.75)) * 1e-4;
+    let refused = parse(&fine(longest * 1.5)).unwrap_err().to_string();
+    println!("{refused}");
+    assert!(
+        refused.contains("many.toml")
+            && refused.contains("engine.dt")
+            && refused.contains("obstacles * body vertices^(3/4)")
+    );
+    assert!(parse(&fine(longest * 0.9)).is_ok(), "a shorter run of the same polygon is valid");
+    assert!(parse(&scene(disk, 340.0)).is_ok(), "a disk among as many lines up to the step limit is valid");
+    // The exact side's searches: every vertex against every line over the duration, whatever dt.
+    use impact_xcheck::scene::limits::MAX_EXACT_WORK;
+    let exact_longest = MAX_EXACT_WORK / (100.0 * 64.0);
+    let coarse = |d: f64| scene(&gon, d).replace("[contact]", "[engine]\ndt = 0.01\n\n[contact]");
+    let refused = parse(&coarse(exact_longest * 1.2)).unwrap_err().to_string();
+    println!("{refused}");
+    assert!(refused.contains("duration * obstacles * body vertices"), "{refused}");
+    assert!(parse(&coarse(exact_longest * 0.9)).is_ok());
+}
