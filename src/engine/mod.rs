@@ -8,6 +8,7 @@
 //! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
 //! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
 //! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines;
+//! - [`limits`]: what an engine's floating-point numbers can step (a scene beyond it is refused for that engine);
 //! - [`box2d`] (feature `box2d`, on by default): the same scene in Box2D v3, driven by the same loop.
 //!
 //! Moving lines are kinematic bodies in rapier (`world`); every gap and relative velocity here is measured
@@ -17,6 +18,7 @@
 pub mod box2d;
 pub(crate) mod contact;
 pub(crate) mod detect;
+pub mod limits;
 pub(crate) mod run;
 pub(crate) mod screen;
 mod settings;
@@ -155,9 +157,10 @@ pub fn version(id: EngineId) -> &'static str {
 pub fn simulate(id: EngineId, scene: &Scene, options: &EngineOptions) -> EngineRun {
     let start = std::time::Instant::now();
     let mut run = match id {
-        EngineId::Rapier2d => match scene.engine.precision {
-            Precision::F32 => run::run(world::rapier_f32::build(scene, options), scene, options),
-            Precision::F64 => run::run(world::rapier_f64::build(scene, options), scene, options),
+        EngineId::Rapier2d => match (scene.engine.precision, limits::stepping_rapier(scene)) {
+            (_, Some(why)) => run::unbuilt(why, scene, options),
+            (Precision::F32, None) => run::run(world::rapier_f32::build(scene, options), scene, options),
+            (Precision::F64, None) => run::run(world::rapier_f64::build(scene, options), scene, options),
         },
         #[cfg(feature = "box2d")]
         EngineId::Box2d => box2d::simulate(scene, options),

@@ -31,14 +31,15 @@ pub trait Backend {
     fn failure(&self) -> Option<EngineStop>;
     /// The collision shape as the engine holds it.
     fn collision_shape(&self) -> &CollisionShape;
-    /// Problems met while building the world (taken once).
+    /// Problems met so far: taken when the run starts (building the world) and when it ends (what the engine
+    /// reported while stepping).
     fn take_notes(&mut self) -> Vec<EngineNote>;
 }
 
-/// A world that could not be built: the step loop stops at once with the reason.
+/// A world that could not be built, or was refused: the step loop stops at once with the reason.
 pub struct Unbuilt {
     /// Why.
-    pub why: String,
+    pub why: EngineStop,
     /// The scene's initial state.
     pub state: BodyState,
     /// The collision shape that was asked for.
@@ -57,7 +58,7 @@ impl Backend for Unbuilt {
     }
 
     fn failure(&self) -> Option<EngineStop> {
-        Some(EngineStop::Engine { message: self.why.clone() })
+        Some(self.why.clone())
     }
 
     fn collision_shape(&self) -> &CollisionShape {
@@ -69,15 +70,21 @@ impl Backend for Unbuilt {
     }
 }
 
-/// The run of an engine this build does not have: no step, and the reason.
-#[cfg_attr(feature = "box2d", allow(dead_code))]
-pub fn not_built(id: crate::model::EngineId, scene: &Scene) -> EngineRun {
+/// The run of an engine that was not built for the scene: no step, and the reason.
+pub fn unbuilt(why: EngineStop, scene: &Scene, options: &EngineOptions) -> EngineRun {
     let unbuilt = Unbuilt {
-        why: format!("{id} is not built in (cargo feature `{id}`)"),
+        why,
         state: scene.initial,
         shape: CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices),
     };
-    run(unbuilt, scene, &EngineOptions::default())
+    run(unbuilt, scene, options)
+}
+
+/// The run of an engine this build does not have: no step, and the reason.
+#[cfg_attr(feature = "box2d", allow(dead_code))]
+pub fn not_built(id: crate::model::EngineId, scene: &Scene) -> EngineRun {
+    let why = EngineStop::Engine { message: format!("{id} is not built in (cargo feature `{id}`)") };
+    unbuilt(why, scene, &EngineOptions::default())
 }
 
 fn finite(s: &BodyState) -> bool {
@@ -160,6 +167,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         pre = post;
     }
     detector.finish();
+    notes.append(&mut world.take_notes());
     if max_penetration > PENETRATION_WARNING {
         notes.push(EngineNote::Penetration { depth: max_penetration, threshold: PENETRATION_WARNING });
     }

@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-use crate::trace::{ContactNote, EngineNote, EngineStop, ImpactNote};
+use super::num;
+use crate::trace::{ContactNote, EngineLimit, EngineNote, EngineStop, ImpactNote};
 
 impl fmt::Display for ImpactNote {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -95,6 +96,53 @@ impl fmt::Display for EngineStop {
                 super::printable(line)
             ),
             EngineStop::Engine { message } => f.write_str(&super::printable(message)),
+            EngineStop::Refused { limit } => write!(f, "refused before the run: {limit}"),
+            EngineStop::Assertion { condition, file, line } => write!(
+                f,
+                "the engine's assertion `{}` failed ({}:{line}): its state from there on is not the scene's, so the \
+                 run stops at the end of that step",
+                super::printable(condition),
+                super::printable(file)
+            ),
+        }
+    }
+}
+
+impl fmt::Display for EngineLimit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EngineLimit::PositionSpacing { precision, axis, coordinate, spacing, first_step, stuck, lag, size } => {
+                write!(
+                    f,
+                    "where the body starts ({axis} = {} m) {precision:?} positions are {} m apart, and gravity moves a \
+                     body at rest by {} m over a step: it would stay put for {} s and lag its fall by at least {} m \
+                     (the body is {} m in size), so the engine cannot step it there",
+                    num(*coordinate),
+                    num(*spacing),
+                    num(*first_step),
+                    num(*stuck),
+                    num(*lag),
+                    num(*size)
+                )
+            }
+            EngineLimit::VelocitySpacing { precision, axis, speed, spacing, change } => write!(
+                f,
+                "at the body's starting speed along {axis} ({} m/s) {precision:?} velocities are {} m/s apart, more \
+                 than gravity's change over a sub-step ({} m/s): the engine would not feel gravity",
+                num(*speed),
+                num(*spacing),
+                num(*change)
+            ),
+            EngineLimit::SegmentTooLong { line, reach, limit, spacing } => write!(
+                f,
+                "the body can get {} m along line '{}' over the run (from its start, speed and gravity, and the \
+                 line's own motion), and Box2D holds a line as a segment: one longer than {} m either side is not \
+                 resolved (coordinates relative to its end {} m apart in f32, a tenth of Box2D's linear slop)",
+                num(*reach),
+                super::printable(line),
+                num(*limit),
+                num(*spacing)
+            ),
         }
     }
 }
@@ -130,12 +178,20 @@ impl fmt::Display for EngineNote {
             EngineNote::MassNotNormal { mass, inertia } => {
                 write!(f, "mass {mass} kg or inertia {inertia} kg m^2 is not a normal number at this precision")
             }
+            EngineNote::Stopped { steps: 0, why: EngineStop::Refused { limit } } => write!(f, "not run: {limit}"),
             EngineNote::Stopped { steps, why } => write!(f, "stopped after {steps} steps: {why}"),
             EngineNote::Penetration { depth, threshold } => write!(
                 f,
                 "the exact shape penetrated a line by {depth:.3e} m (> {threshold} m); e.g. a body moving about its \
                  size per step or spinning too fast for the step"
             ),
+            EngineNote::EngineLog { message, count: 1 } => {
+                write!(f, "the engine logged: {}", super::printable(message))
+            }
+            EngineNote::EngineLog { message, count } => {
+                write!(f, "the engine logged {count} times: {}", super::printable(message))
+            }
+            EngineNote::EngineLogOthers { count } => write!(f, "the engine logged {count} more messages (not kept)"),
         }
     }
 }

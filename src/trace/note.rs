@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Feature, FrictionModel, ImpactLaw};
+use crate::scene::Precision;
 
 named_enum! {
     /// The phase of an impact a note is about.
@@ -201,6 +202,74 @@ pub enum EngineStop {
         /// What the engine said.
         message: String,
     },
+    /// The scene is beyond what the engine accepts: the run was refused before the engine was built.
+    Refused {
+        /// Which limit, with the numbers.
+        limit: EngineLimit,
+    },
+    /// One of the engine's own assertions failed: its state from there on is not the scene's, and the run stopped
+    /// at the end of that step (Box2D: its assertion hook, `engine::box2d::hooks`).
+    Assertion {
+        /// The condition that failed, as the engine's source writes it.
+        condition: String,
+        /// The source file (its name only).
+        file: String,
+        /// The line in it.
+        line: u32,
+    },
+}
+
+/// A limit of an engine's arithmetic that a scene goes beyond, found before the engine is built.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum EngineLimit {
+    /// Where the body starts, the engine's positions are too far apart for gravity's motion: a body at rest there
+    /// stays where it is for `stuck` seconds and lags its fall by at least `lag` (the engine adds each step's
+    /// displacement to the position once, and one smaller than half the spacing is lost).
+    PositionSpacing {
+        /// The engine's precision.
+        precision: Precision,
+        /// The axis along which gravity acts (`x` or `y`).
+        axis: String,
+        /// The body's starting coordinate on it (m).
+        coordinate: f64,
+        /// The spacing of the engine's numbers there (m).
+        spacing: f64,
+        /// Gravity's displacement of a body at rest over its first step, `|g| dt^2` (m).
+        first_step: f64,
+        /// How long a body at rest stays put, `spacing / (2 |g| dt)` (s).
+        stuck: f64,
+        /// Its lag behind the fall by then, `|g| stuck^2 / 2` (m).
+        lag: f64,
+        /// The body's size (m).
+        size: f64,
+    },
+    /// At the body's starting speed along gravity the engine's velocities are farther apart than gravity's
+    /// change over a sub-step: the engine does not feel gravity there (the sum rounds back to the speed).
+    VelocitySpacing {
+        /// The engine's precision.
+        precision: Precision,
+        /// The axis along which gravity acts.
+        axis: String,
+        /// The body's starting speed along it (m/s).
+        speed: f64,
+        /// The spacing of the engine's numbers there (m/s).
+        spacing: f64,
+        /// Gravity's change of velocity over one sub-step (m/s).
+        change: f64,
+    },
+    /// An engine without half-spaces holds a line as a segment, and this one would have to be longer than the
+    /// engine's precision resolves: the body can get `reach` along it over the run.
+    SegmentTooLong {
+        /// The line.
+        line: String,
+        /// How far the body can get from the segment's centre along the line over the run (m).
+        reach: f64,
+        /// The longest half-length the engine resolves (m).
+        limit: f64,
+        /// The spacing of coordinates relative to the segment's end at that length (m).
+        spacing: f64,
+    },
 }
 
 /// A note on one engine run.
@@ -270,6 +339,18 @@ pub enum EngineNote {
         depth: f64,
         /// The threshold (m).
         threshold: f64,
+    },
+    /// A warning the engine logged while it ran (Box2D's log hook, `engine::box2d::hooks`).
+    EngineLog {
+        /// The engine's words.
+        message: String,
+        /// How many times it logged them.
+        count: usize,
+    },
+    /// More messages than the run keeps ([`EngineNote::EngineLog`]): how many were not kept.
+    EngineLogOthers {
+        /// Messages not kept.
+        count: usize,
     },
 }
 

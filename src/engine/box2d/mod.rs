@@ -3,6 +3,8 @@
 //! [`Backend`](crate::engine::run::Backend)), so impacts, contact phases and reports are defined once.
 //!
 //! - `world`: the world built from a scene, every setting overridden and why, and the `Backend`;
+//! - [`limits`]: what Box2D accepts, checked before a world is built, and the segments that stand for lines;
+//! - [`hooks`]: Box2D's assertion and log hooks (an assertion that still fails stops its run, not the process);
 //! - `shape`: the collision shape as Box2D shapes (one circle or polygon, or a fan of convex pieces);
 //! - `contact`: a step's contact impulses read out per obstacle (what Box2D reports and what is recovered).
 //!
@@ -11,13 +13,15 @@
 //! holds at most 128 worlds at once). With one worker Box2D's results do not depend on the machine's threads.
 
 pub(crate) mod contact;
+pub mod hooks;
+pub mod limits;
 pub(crate) mod shape;
 pub mod world;
 
-pub use world::{build, segment_half_length, Box2dWorld, MAX_LINEAR_SPEED};
+pub use limits::{reach, Segment, MAX_HALF_LENGTH};
+pub use world::{build, Box2dWorld, MAX_LINEAR_SPEED};
 
-use crate::engine::run::run;
-use crate::engine::shape::CollisionShape;
+use crate::engine::run::{run, unbuilt};
 use crate::engine::{EngineOptions, EngineRun};
 use crate::scene::Scene;
 
@@ -26,13 +30,6 @@ use crate::scene::Scene;
 pub fn simulate(scene: &Scene, options: &EngineOptions) -> EngineRun {
     match build(scene, options) {
         Ok(world) => run(world, scene, options),
-        Err(why) => {
-            let unbuilt = crate::engine::run::Unbuilt {
-                why,
-                state: scene.initial,
-                shape: CollisionShape::for_shape(&scene.body.shape, scene.engine.polygon_vertices),
-            };
-            run(unbuilt, scene, options)
-        }
+        Err(why) => unbuilt(why, scene, options),
     }
 }

@@ -211,6 +211,7 @@ mod tests {
 
     #[test]
     fn fan_runs_keep_every_vertex_box2d_can_hold() {
+        super::super::hooks::install();
         let _ = boxdd::Foundation::initialize_default().unwrap();
         let arc = crate::geometry::ParabolicArc { p1: 2.0, p2: 2.0, half_width: 1.0 };
         for n in [9, 16, 64, 200] {

@@ -41,11 +41,12 @@
 //!   `sqrtf(mu_a mu_b)` and `max(e_a, e_b)` (`b2DefaultFrictionCallback`, `b2DefaultRestitutionCallback`,
 //!   physics_world.c), which give back exactly the value both sides hold (`sqrtf(fl(mu * mu)) == mu` for every
 //!   normal `f32`, checked exhaustively over `[1e-19, 10]`), so no mixing callback is installed;
-//! - each obstacle: Box2D has no half-space, so a line is a two-sided `b2Segment` of half-length
-//!   [`segment_half_length`] on its own body, centred on the line's point nearest to the body's start (a
-//!   polygon's collision with a segment is computed relative to the segment's first vertex,
-//!   `b2CollidePolygons` in manifold.c, so its round-off grows with the segment's length: the length is sized
-//!   to the scene, not to "infinity"). A body that reaches a segment's end stops the run ([`Backend::failure`]).
+//! - each obstacle: Box2D has no half-space, so a line is a two-sided `b2Segment` on its own body, centred on the
+//!   line's point nearest to the body's start, its half-length sized to where the body can get over the run
+//!   (`super::limits`: a polygon's collision with a segment is computed relative to the segment's first vertex,
+//!   `b2CollidePolygons` in manifold.c, so its round-off grows with the segment's length; a scene whose body
+//!   can get beyond what `f32` resolves is refused). A body that reaches a segment's end stops the run
+//!   ([`Backend::failure`]).
 //!   Against a long segment the separating axis is always the segment's own normal but for polygon edges within
 //!   about `1e-6` rad of parallel to it (the far end points make any other axis lose), so the contact normal is
 //!   the line's, as with rapier's half-space;
@@ -65,6 +66,8 @@ use boxdd::{
 use nalgebra::{Point2, Vector2};
 
 use super::contact::Readout;
+use super::hooks;
+use super::limits::{check, Segment};
 use super::shape::{pieces, Piece};
 use crate::engine::detect::StepContact;
 use crate::engine::run::Backend;
@@ -122,21 +125,6 @@ pub struct Box2dWorld {
     notes: Vec<EngineNote>,
 }
 
-/// Half-length (m) of the segment standing for `line`: four times the farthest the body can get from the
-/// segment's centre `origin` over the run in free flight (start offset, speed and gravity over the duration,
-/// plus the body's size and the line's own travel), and at least 10 m. A body that bounces back and forth
-/// stays within it; one that gets further stops the run with a failure instead of falling off the end.
-pub fn segment_half_length(scene: &Scene, line: &Line, origin: &Point2<f64>) -> f64 {
-    let s = &scene.initial;
-    let t = scene.duration;
-    let r = scene.body.shape.bounding_radius();
-    let m = &line.motion;
-    let travel = t * (s.velocity.norm() + s.omega.abs() * r) + 0.5 * scene.gravity.norm() * t * t;
-    let line_travel =
-        t * (m.velocity.norm() + 2.0 * m.amplitude.norm() * std::f64::consts::TAU * m.frequency) + m.amplitude.norm();
-    (4.0 * ((s.position - origin).norm() + travel + r + line_travel)).max(10.0)
-}
-
 fn vec2(v: Vector2<f64>) -> Vec2 {
     Vec2::new(v.x as f32, v.y as f32)
 }
@@ -149,12 +137,23 @@ fn to_f64(v: Vec2) -> Vector2<f64> {
     Vector2::new(v.x as f64, v.y as f64)
 }
 
-fn err(what: &str) -> impl Fn(boxdd::Error) -> String + '_ {
-    move |e| format!("Box2D: {what}: {e}")
+fn err(what: &str) -> impl Fn(boxdd::Error) -> EngineStop + '_ {
+    move |e| EngineStop::Engine { message: format!("Box2D: {what}: {e}") }
 }
 
-/// Builds the scene's Box2D world (see the module documentation for what it is given).
-pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, String> {
+/// Builds the scene's Box2D world (see the module documentation for what it is given), or says why not: a scene
+/// beyond Box2D's limits (`super::limits`) is refused before anything is built.
+pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, EngineStop> {
+    let segments = check(scene)?;
+    hooks::install();
+    hooks::reset();
+    let world = build_with(scene, options, segments)?;
+    // An assertion while building (a shape, a body) that Box2D went on from.
+    hooks::take_assertion().map_or(Ok(world), Err)
+}
+
+/// Builds the world with the given segments, unchecked.
+fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) -> Result<Box2dWorld, EngineStop> {
     let e = &scene.engine;
     let b = &e.box2d;
     let mut notes = Vec::new();
@@ -251,10 +250,8 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Strin
         .build()
         .map_err(err("line shape definition"))?;
     let mut obstacles = Vec::with_capacity(scene.obstacles.len());
-    for line in &scene.obstacles {
-        // The line's point nearest to the body's start: the segment's centre.
-        let origin = line.point + line.tangent * line.tangent.dot(&(s.position - line.point));
-        let half_length = segment_half_length(scene, line, &origin);
+    for (line, segment) in scene.obstacles.iter().zip(segments) {
+        let (origin, half_length) = (segment.centre, segment.half_length);
         // A static body sits at the segment's centre; a kinematic one at the displacement (see above).
         let (at, centre) = if moving {
             (Point2::from(line.motion.displacement(0.0)), origin.coords)
@@ -354,6 +351,10 @@ impl Box2dWorld {
             }
         }
         self.steps += 1;
+        if let Some(stop) = hooks::take_assertion() {
+            self.failure = Some(stop);
+            return Ok(());
+        }
         let (post, rotation) = self.read_state(pre.angle)?;
         self.state = post;
         self.rotation = rotation;
@@ -410,7 +411,13 @@ impl Backend for Box2dWorld {
     }
 
     fn take_notes(&mut self) -> Vec<EngineNote> {
-        std::mem::take(&mut self.notes)
+        let (logged, others) = hooks::take_messages();
+        let mut notes = std::mem::take(&mut self.notes);
+        notes.extend(logged.into_iter().map(|(message, count)| EngineNote::EngineLog { message, count }));
+        if others > 0 {
+            notes.push(EngineNote::EngineLogOthers { count: others });
+        }
+        notes
     }
 }
 
@@ -461,6 +468,39 @@ mod tests {
         }
         assert!((top[0] - 0.5 * 0.4).abs() < 0.01);
         assert!(top[1] < 1e-3);
+    }
+
+    /// The safety net: incline-slide for 50 s given the 49 km segment it had before segments were sized to the
+    /// body's reach (`super::limits` refuses it now) fails Box2D's assertion of a non-zero distance in
+    /// `b2CollidePolygons` (manifold.c: it ended the process with SIGILL). The hook lets Box2D go on, and the run
+    /// stops at the end of that step with the assertion as its reason; the process, and a later world on the
+    /// same thread, go on.
+    #[test]
+    fn an_assertion_stops_its_run_not_the_process() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/scenes/incline-slide.toml");
+        let text = std::fs::read_to_string(&path).unwrap().replace("duration = 1.0", "duration = 50.0");
+        let sc = Scene::parse(&text, &path).unwrap();
+        assert!(matches!(check(&sc), Err(EngineStop::Refused { .. })));
+        let line = &sc.obstacles[0];
+        let centre = line.point + line.tangent * line.tangent.dot(&(sc.initial.position - line.point));
+        let old = vec![Segment { centre, half_length: 49_051.0 }];
+        hooks::install();
+        hooks::reset();
+        let world = build_with(&sc, &EngineOptions::default(), old).unwrap();
+        let run = crate::engine::run::run(world, &sc, &EngineOptions::default());
+        let stop = run.notes.iter().find_map(|n| match n {
+            EngineNote::Stopped { steps, why } => Some((*steps, why.clone())),
+            _ => None,
+        });
+        println!("{stop:?} after {} of {} steps", run.steps, (sc.duration / sc.engine.dt).round());
+        let Some((steps, EngineStop::Assertion { condition, file, .. })) = stop else { panic!("{:?}", run.notes) };
+        assert!(condition.contains("distanceSquared") && file == "manifold.c", "{condition} {file}");
+        assert!(steps > 0 && steps < 50_000);
+        // The next run on this thread starts clean and completes.
+        let fine = super::super::simulate(&reference("incline-slide"), &EngineOptions::default());
+        println!("incline-slide afterwards: {} steps, notes {:?}", fine.steps, fine.notes);
+        assert_eq!(fine.steps, 1000);
+        assert!(fine.notes.iter().all(|n| !matches!(n, EngineNote::Stopped { .. })));
     }
 
     /// A moving line's kinematic body ends every step where the prescribed motion puts it, with the chord
