@@ -7,7 +7,8 @@
 //! - `world`: the rapier world built from a scene, one adapter written once for both precisions;
 //! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
 //! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
-//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines;
+//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines; `sample`: what it
+//!   keeps of each step with `record_samples` (the gaps to the lines computed only when read);
 //! - [`limits`]: what an engine's floating-point numbers can step (a scene beyond it is refused for that engine);
 //! - [`box2d`] (feature `box2d`, on by default): the same scene in Box2D v3, driven by the same loop.
 //!
@@ -20,6 +21,7 @@ pub(crate) mod contact;
 pub(crate) mod detect;
 pub mod limits;
 pub(crate) mod run;
+mod sample;
 pub(crate) mod screen;
 mod settings;
 pub(crate) mod shape;
@@ -31,6 +33,7 @@ use crate::model::EngineId;
 use crate::scene::{Precision, Scene};
 use crate::trace::{ContactHistory, EngineNote, FinalState, ImpactRecord};
 pub use detect::ImpactDetail;
+pub use sample::{GapGeometry, Gaps, StepSample};
 pub use settings::{EngineSettings, OwnSettings};
 pub use shape::CollisionShape;
 pub use world::{rapier_f32, rapier_f64};
@@ -60,28 +63,6 @@ impl From<EngineOverrides> for EngineOptions {
     fn from(o: EngineOverrides) -> Self {
         EngineOptions { record_samples: false, override_restitution: o.restitution, override_mu: o.mu }
     }
-}
-
-/// The body's state after one engine step.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct StepSample {
-    /// Time at the end of the step (s).
-    pub t: f64,
-    /// Centre-of-mass position, world frame (m).
-    pub position: [f64; 2],
-    /// Unwrapped angle (rad).
-    pub angle: f64,
-    /// Centre-of-mass velocity, world frame (m/s).
-    pub velocity: [f64; 2],
-    /// Angular velocity (rad/s).
-    pub angular_velocity: f64,
-    /// Kinetic energy `1/2 m |v|^2 + 1/2 I omega^2` with the scene's mass and inertia (J).
-    pub kinetic_energy: f64,
-    /// Potential energy `-m g . x`, zero at the world origin (J).
-    pub potential_energy: f64,
-    /// Signed distance of the exact shape (at the engine's pose) to each obstacle where it is at `t`, in scene
-    /// order.
-    pub gaps: Vec<f64>,
 }
 
 /// How well the engine's collision polygon represents the exact shape.

@@ -1,8 +1,9 @@
 //! The step loop, written once over [`Backend`] (implemented by both precisions in [`super::world`]).
 //!
-//! The no-output path (`record_samples = false`) does per step: one rapier step, one read of the body's
-//! state, one contact-pair lookup per obstacle, and the exact-shape gap only where [`screen`] finds that it
-//! may not be positive; it allocates nothing (but at impacts and contact-mode changes, which push records).
+//! Per step: one engine step, one read of the body's state, one contact lookup per obstacle, and the
+//! exact-shape gap only where [`screen`] finds that it may not be positive; without `record_samples` it
+//! allocates nothing (but at impacts and contact-mode changes, which push records). With it, one
+//! [`StepSample`] per step, whose gaps are computed only when read.
 //!
 //! Gaps are measured against each line where it is at the time of the state: the loop keeps a snapshot of
 //! every line at the start and at the end of the step ([`Line::at`], updated in place for moving lines only,
@@ -12,7 +13,7 @@ use super::contact::ContactTracker;
 use super::detect::{DetectContext, Detector, StepContact, PENETRATION_WARNING};
 use super::screen;
 use super::shape::{shape_report, CollisionShape};
-use super::{EngineOptions, EngineRun, StepSample};
+use super::{EngineOptions, EngineRun, GapGeometry, Gaps, StepSample};
 use crate::geometry::{proximity, Line};
 use crate::model::BodyState;
 use crate::scene::Scene;
@@ -117,6 +118,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
     let mut line_pre: Vec<Line> = lines.iter().map(|l| l.at(0.0)).collect();
     let mut line_post = line_pre.clone();
     let mut samples = Vec::with_capacity(if options.record_samples { steps.min(1 << 20) } else { 0 });
+    let geometry = options.record_samples.then(|| GapGeometry::new(&body.shape, lines));
     let mut gaps = vec![0.0; lines.len()];
     let mut max_penetration: f64 = 0.0;
     let mut pre = world.state();
@@ -140,7 +142,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         }
         for (i, line) in line_post.iter().enumerate() {
             let c = world.contact(i, &pre, &post);
-            gaps[i] = if options.record_samples || c.active() || !screen::clear_of(&body.shape, reach, &post, line) {
+            gaps[i] = if c.active() || !screen::clear_of(&body.shape, reach, &post, line) {
                 proximity::gap(&body.shape, &post, line)
             } else {
                 f64::INFINITY
@@ -152,16 +154,17 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         for &i in &moving {
             line_pre[i].point = line_post[i].point;
         }
-        if options.record_samples {
+        if let Some(geometry) = &geometry {
+            let position = [post.position.x, post.position.y];
             samples.push(StepSample {
                 t: t1,
-                position: [post.position.x, post.position.y],
+                position,
                 angle: post.angle,
                 velocity: [post.velocity.x, post.velocity.y],
                 angular_velocity: post.omega,
                 kinetic_energy: body.kinetic_energy(&post),
                 potential_energy: body.potential_energy(&post, &scene.gravity),
-                gaps: gaps.clone(),
+                gaps: Gaps::new(geometry, t1, position, post.angle),
             });
         }
         pre = post;

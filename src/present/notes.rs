@@ -108,16 +108,25 @@ impl fmt::Display for EngineStop {
     }
 }
 
+/// `f32` or `f64`, as the scene file writes it.
+fn precision_name(p: crate::scene::Precision) -> &'static str {
+    match p {
+        crate::scene::Precision::F32 => "f32",
+        crate::scene::Precision::F64 => "f64",
+    }
+}
+
 impl fmt::Display for EngineLimit {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             EngineLimit::PositionSpacing { precision, axis, coordinate, spacing, first_step, stuck, lag, size } => {
                 write!(
                     f,
-                    "where the body starts ({axis} = {} m) {precision:?} positions are {} m apart, and gravity moves a \
+                    "where the body starts ({axis} = {} m) {} positions are {} m apart, and gravity moves a \
                      body at rest by {} m over a step: it would stay put for {} s and lag its fall by at least {} m \
                      (the body is {} m in size), so the engine cannot step it there",
                     num(*coordinate),
+                    precision_name(*precision),
                     num(*spacing),
                     num(*first_step),
                     num(*stuck),
@@ -127,21 +136,24 @@ impl fmt::Display for EngineLimit {
             }
             EngineLimit::VelocitySpacing { precision, axis, speed, spacing, change } => write!(
                 f,
-                "at the body's starting speed along {axis} ({} m/s) {precision:?} velocities are {} m/s apart, more \
-                 than gravity's change over a sub-step ({} m/s): the engine would not feel gravity",
+                "at the body's starting speed along {axis} ({} m/s) {} velocities are {} m/s apart, more than \
+                 gravity's change over a sub-step ({} m/s): the engine would not feel gravity",
                 num(*speed),
+                precision_name(*precision),
                 num(*spacing),
                 num(*change)
             ),
-            EngineLimit::SegmentTooLong { line, reach, limit, spacing } => write!(
+            EngineLimit::SegmentTooLong { line, reach, limit, spacing, resolution } => write!(
                 f,
                 "the body can get {} m along line '{}' over the run (from its start, speed and gravity, and the \
-                 line's own motion), and Box2D holds a line as a segment: one longer than {} m either side is not \
-                 resolved (coordinates relative to its end {} m apart in f32, a tenth of Box2D's linear slop)",
+                 lines' motion), and Box2D holds a line as a segment: beyond {} m either side of its centre, f32 \
+                 coordinates relative to its end are {} m apart or more, coarser than the {} m its collision \
+                 tolerates",
                 num(*reach),
                 super::printable(line),
                 num(*limit),
-                num(*spacing)
+                num(*spacing),
+                num(*resolution)
             ),
         }
     }

@@ -269,6 +269,8 @@ pub enum EngineLimit {
         limit: f64,
         /// The spacing of coordinates relative to the segment's end at that length (m).
         spacing: f64,
+        /// The coarsest spacing the engine's collision tolerates (m).
+        resolution: f64,
     },
 }
 

@@ -14,22 +14,22 @@
 //! most 0.49 mm apart: a segment is at most [`MAX_HALF_LENGTH`] = 4096 m either side of its centre.
 //!
 //! Each segment's half-length is [`MARGIN`] times the farthest the body can get from the segment's centre
-//! along the line over the run ([`reach`]): its start offset, its size, the line's own travel (drift and
-//! amplitude: the segment moves with its line) and the body's travel, which is the smaller of
+//! along the line over the run in free flight, between [`MIN_HALF_LENGTH`] and [`MAX_HALF_LENGTH`]: its start
+//! offset, its size, `t (|v0| + |omega0| r) + |g| t^2 / 2` (a passive contact adds no speed, and a body whose
+//! speed is at most `sqrt(v0^2 + 2 |g| s)` after moving `s` gets no farther in `t`), and the line's own travel,
+//! `t (|u| + 2 |a| omega) + |a|` for a line moving at `u` with amplitude `a` (its drift and amplitude, the
+//! segment moving with it, and twice its peak speed for what a strike adds to the body's). The margin allows the
+//! engine sixteen times the energy of the bound (Box2D's push-out adds some); a body that still gets to a
+//! segment's end stops the run ([`EngineStop::LeftSegment`](crate::trace::EngineStop::LeftSegment)).
 //!
-//! - free flight: `t (|v0| + |omega0| r) + |g| t^2 / 2` (a passive contact adds no speed, and a body whose speed
-//!   is at most `sqrt(v0^2 + 2 |g| s)` after moving `s` gets no farther in `t`);
-//! - with fixed lines only, energy: the body's kinetic energy is at most its start's plus the potential energy
-//!   it can lose inside the region the lines leave its centre (the half-planes' intersection, clipped to the
-//!   free-flight reach), which bounds the centre's speed, and the travel by that speed times `t`. A body
-//!   bouncing on a floor gets nowhere near its free fall's reach (`bouncing-disk`: 706 m of free fall in 12 s,
-//!   135 m by its energy).
-//!
-//! A moving line can strike the body: each line's peak speed, twice, is added to the body's speed for the
-//! whole run (a strike by a line moving at `u` adds up to `2 u`). The margin allows the engine four times the
-//! energy of the bound; a body that still gets to a segment's end stops the run
-//! ([`EngineStop::LeftSegment`](crate::trace::EngineStop::LeftSegment)). A reach beyond [`MAX_HALF_LENGTH`] is
-//! refused ([`EngineLimit::SegmentTooLong`]).
+//! Under the limit a longer segment only costs round-off within what the collision tolerates. Beyond it the
+//! segment is the longest resolved one, and the run is refused ([`EngineLimit::SegmentTooLong`]) when the body
+//! can get to its end by the tighter of two bounds ([`reach`]): the free flight above, and, with fixed lines
+//! only, energy: the body's kinetic energy is at most its start's plus the potential energy it can lose inside
+//! the region the lines leave its centre (the half-planes' intersection, clipped to the free-flight reach), which
+//! bounds its centre's speed, and its travel by that speed times `t`. A body bouncing on a floor gets nowhere
+//! near its free fall's reach (`bouncing-disk`: 706 m of free fall in 12 s, 135 m by its energy; run for 100 s,
+//! 49 km against 1.1 km: it runs), a box sliding down an incline for 50 s does (no bound below it: refused).
 //!
 //! # The rest
 //!
@@ -59,8 +59,8 @@ pub const MAX_HALF_LENGTH: f64 = 4096.0;
 /// The shortest segment half-length (m).
 pub const MIN_HALF_LENGTH: f64 = 10.0;
 
-/// A segment's half-length over the body's reach: four times, so that an engine that gains energy (Box2D's
-/// push-out) still stays on it.
+/// A segment's half-length over the body's free-flight reach: four times, so that an engine that gains energy
+/// (Box2D's push-out) still stays on it.
 pub const MARGIN: f64 = 4.0;
 
 /// Where Box2D is given each line: the segment's centre at `t = 0` and its half-length, in scene order.
@@ -79,59 +79,68 @@ pub fn check(scene: &Scene) -> Result<Vec<Segment>, EngineStop> {
         return Err(refused(limit));
     }
     let size = scene.body.shape.bounding_radius();
-    let travel = body_travel(scene);
+    let travel = travels(scene);
     let mut segments = Vec::with_capacity(scene.obstacles.len());
     for line in &scene.obstacles {
         let centre = line.point + line.tangent * line.tangent.dot(&(scene.initial.position - line.point));
-        let reach = reach_from(scene, line, &centre, travel);
-        if reach + size > MAX_HALF_LENGTH {
+        let free = reach_from(scene, line, &centre, travel.free);
+        let half_length = (MARGIN * free).clamp(MIN_HALF_LENGTH, MAX_HALF_LENGTH);
+        let reach = reach_from(scene, line, &centre, travel.tightest());
+        if reach + size > half_length {
             return Err(refused(EngineLimit::SegmentTooLong {
                 line: line.name.clone(),
                 reach,
                 limit: MAX_HALF_LENGTH,
                 spacing: spacing(2.0 * MAX_HALF_LENGTH, Precision::F32),
+                resolution: RESOLUTION,
             }));
         }
-        segments.push(Segment { centre, half_length: (MARGIN * reach).clamp(MIN_HALF_LENGTH, MAX_HALF_LENGTH) });
+        segments.push(Segment { centre, half_length });
     }
     Ok(segments)
 }
 
-/// The farthest the body can get from `centre` along `line` over the run (m), see the module documentation.
+/// The farthest the body can get from `centre` along `line` over the run (m): the tighter of the free-flight
+/// and energy bounds (see the module documentation).
 pub fn reach(scene: &Scene, line: &Line, centre: &Point2<f64>) -> f64 {
-    reach_from(scene, line, centre, body_travel(scene))
+    reach_from(scene, line, centre, travels(scene).tightest())
 }
 
 fn reach_from(scene: &Scene, line: &Line, centre: &Point2<f64>, travel: f64) -> f64 {
     let m = &line.motion;
-    let own = m.velocity.norm() * scene.duration + m.amplitude.norm();
+    let t = scene.duration;
+    let own = if m.is_fixed() {
+        0.0
+    } else {
+        t * (m.velocity.norm() + 2.0 * m.amplitude.norm() * std::f64::consts::TAU * m.frequency) + m.amplitude.norm()
+    };
     (scene.initial.position - centre).norm() + scene.body.shape.bounding_radius() + own + travel
 }
 
-/// A line's peak speed (m/s).
-fn peak_speed(line: &Line) -> f64 {
-    let m = &line.motion;
-    if m.is_fixed() {
-        return 0.0;
-    }
-    m.velocity.norm() + m.amplitude.norm() * std::f64::consts::TAU * m.frequency
+/// How far the body's centre can get from its start over the run (m), by each bound.
+struct Travels {
+    /// In free flight.
+    free: f64,
+    /// By its energy, with fixed lines only.
+    energy: Option<f64>,
 }
 
-/// How far the body's centre can get from its start over the run (m).
-fn body_travel(scene: &Scene) -> f64 {
-    let (s, t, g) = (&scene.initial, scene.duration, scene.gravity.norm());
-    let r = scene.body.shape.bounding_radius();
-    let free = t * (s.velocity.norm() + s.omega.abs() * r) + 0.5 * g * t * t;
-    let strike = 2.0 * scene.obstacles.iter().map(peak_speed).fold(0.0, f64::max);
-    if strike > 0.0 {
-        return free + strike * t;
+impl Travels {
+    fn tightest(&self) -> f64 {
+        self.energy.map_or(self.free, |e| e.min(self.free))
     }
+}
+
+fn travels(scene: &Scene) -> Travels {
+    let (s, t, g) = (&scene.initial, scene.duration, scene.gravity.norm());
     let b = &scene.body;
-    let drop = greatest_drop(scene, free);
-    let kinetic = b.kinetic_energy(s) + b.mass * drop;
-    // The centre's speed: the body's extent is in the reach already.
-    let speed = (2.0 * kinetic / b.mass).sqrt();
-    free.min(speed * t)
+    let free = t * (s.velocity.norm() + s.omega.abs() * b.shape.bounding_radius()) + 0.5 * g * t * t;
+    let energy = (!scene.obstacles.iter().any(Line::is_moving)).then(|| {
+        let kinetic = b.kinetic_energy(s) + b.mass * greatest_drop(scene, free);
+        // The centre's speed: the body's extent is in the reach already.
+        (2.0 * kinetic / b.mass).sqrt() * t
+    });
+    Travels { free, energy }
 }
 
 /// The most potential energy per unit mass (J/kg) the body can lose inside the region the fixed lines leave its
@@ -230,14 +239,20 @@ mod tests {
         let disk = reference("bouncing-disk");
         let (s, t) = (&disk.initial, disk.duration);
         let free = t * s.velocity.norm() + 0.5 * disk.gravity.norm() * t * t;
-        let travel = body_travel(&disk);
-        println!("bouncing-disk: travel {travel:.1} m against {free:.1} m of free flight");
-        assert!(travel < 0.2 * free);
+        let travel = travels(&disk);
+        println!("bouncing-disk: travel {:.1} m by energy against {free:.1} m of free flight", travel.tightest());
+        assert!(travel.free == free && travel.tightest() < 0.2 * free);
         let incline = with_duration("incline-slide", 50.0);
         let (t, g) = (incline.duration, incline.gravity.norm());
-        let travel = body_travel(&incline);
+        let travel = travels(&incline).tightest();
         println!("incline-slide, 50 s: travel {travel:.0} m against {:.0} m of free fall", 0.5 * g * t * t);
         assert!(travel <= 0.5 * g * t * t + 1e-9 && travel > 2000.0);
+        // Bouncing for 100 s: 49 km of free fall, about a kilometre by its energy: it runs on the longest segment.
+        let long = with_duration("bouncing-disk", 100.0);
+        let segments = check(&long).unwrap();
+        let r = reach_of(&long, &long.obstacles[0], &segments[0].centre);
+        println!("bouncing-disk, 100 s: reach {r:.0} m, half-length {} m", segments[0].half_length);
+        assert!(r < 2000.0 && segments[0].half_length == MAX_HALF_LENGTH);
     }
 
     /// incline-slide for 50 s (the box slides 2.9 km; the bound is free fall's 12 km) is refused, naming the
@@ -255,6 +270,7 @@ mod tests {
         let short = reference("incline-slide");
         let s = &check(&short).unwrap()[0];
         println!("incline-slide, 1 s: half-length {} m", s.half_length);
-        assert_eq!(s.half_length, MARGIN * reach_of(&short, &short.obstacles[0], &s.centre));
+        let free = reach_from(&short, &short.obstacles[0], &s.centre, travels(&short).free);
+        assert_eq!(s.half_length, MARGIN * free);
     }
 }
