@@ -8,6 +8,13 @@
 //! Gaps are measured against each line where it is at the time of the state: the loop keeps a snapshot of
 //! every line at the start and at the end of the step ([`Line::at`], updated in place for moving lines only,
 //! so a fixed scene does no more work than before).
+//!
+//! An engine whose state costs something to read back (Box2D: each read goes through `boxdd`'s checks) may
+//! skip it in free flight: after each step read, [`screen::free_steps`] bounds how many steps the body surely
+//! stays farther than the engine's contact range from every line, and those steps are taken without reading
+//! anything (no contact can act in them, so nothing the loop computes changes); the state they end in is read
+//! back before the step after them ([`Backend::read_back`]), which is read, as is the last step. With
+//! `record_samples` every step is read.
 
 use super::contact::ContactTracker;
 use super::detect::{DetectContext, Detector, StepContact, PENETRATION_WARNING};
@@ -23,6 +30,19 @@ use crate::trace::{EngineNote, EngineStop, FinalState};
 pub trait Backend {
     /// Advances one time step.
     fn step(&mut self);
+    /// Advances one time step without reading the engine's state back: the loop does not need it (the body is
+    /// surely farther than [`Backend::unread_margin`] from every line after it). By default [`Backend::step`].
+    fn step_unread(&mut self) {
+        self.step()
+    }
+    /// The distance from every line (m) beyond which the body gets no contact in a step, if reading the state
+    /// back costs enough to skip it in free flight (`None`: every step is read).
+    fn unread_margin(&self) -> Option<f64> {
+        None
+    }
+    /// Reads the state back after steps taken with [`Backend::step_unread`], so that [`Backend::state`] is the
+    /// engine's state now. By default nothing (the state is always read).
+    fn read_back(&mut self) {}
     /// The body's state now.
     fn state(&self) -> BodyState;
     /// The contact impulses of the last step on obstacle `i`; `pre` and `post` are the states at the step's
@@ -123,7 +143,32 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
     let mut max_penetration: f64 = 0.0;
     let mut pre = world.state();
     let mut taken = 0;
+    let unread_margin = if options.record_samples { None } else { world.unread_margin() };
+    let peak = lines.iter().map(screen::peak_speed).fold(0.0, f64::max);
+    // The first step whose end state is read (the ones before it end surely far from every line).
+    let mut read_at = 0;
+    let mut unread = false;
     for k in 0..steps {
+        if k < read_at && k + 1 < steps {
+            world.step_unread();
+            if let Some(why) = world.failure() {
+                notes.push(EngineNote::Stopped { steps: k, why });
+                break;
+            }
+            unread = true;
+            continue;
+        }
+        if unread {
+            // This step starts where the unread ones ended: its contacts and impacts are measured from there.
+            unread = false;
+            world.read_back();
+            if let Some(why) = world.failure() {
+                notes.push(EngineNote::Stopped { steps: k, why });
+                break;
+            }
+            pre = world.state();
+            taken = k;
+        }
         world.step();
         let post = world.state();
         if let Some(why) = world.failure() {
@@ -138,6 +183,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         let t = k as f64 * dt;
         let t1 = taken as f64 * dt;
         for &i in &moving {
+            line_pre[i].point = lines[i].point + lines[i].motion.displacement(t);
             line_post[i].point = lines[i].point + lines[i].motion.displacement(t1);
         }
         for (i, line) in line_post.iter().enumerate() {
@@ -151,8 +197,8 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
             detector.feed(i, t, &pre, &post, &c, gaps[i], &line_pre[i]);
             tracker.feed(i, t, t1, &c);
         }
-        for &i in &moving {
-            line_pre[i].point = line_post[i].point;
+        if let Some(margin) = unread_margin {
+            read_at = k + 1 + screen::free_steps(&post, &line_post, reach, scene.gravity.norm(), peak, dt, margin);
         }
         if let Some(geometry) = &geometry {
             let position = [post.position.x, post.position.y];

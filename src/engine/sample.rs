@@ -125,6 +125,32 @@ impl PartialEq for Gaps {
 mod tests {
     use super::*;
 
+    /// A sample costs the same whatever the number of lines: with 100 lines it holds no gap until its gaps are
+    /// read as a slice, and reading one gap keeps nothing.
+    #[test]
+    fn a_sample_holds_no_gap_until_read() {
+        let lines: Vec<Line> = (0..100)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 100.0;
+                let n = Vector2::new(a.cos(), a.sin());
+                Line::new(&format!("l{i}"), Point2::from(-5.0 * n), Vector2::new(-n.y, n.x), Point2::origin()).unwrap()
+            })
+            .collect();
+        let g = GapGeometry::new(&Shape::Circle { radius: 0.5 }, &lines);
+        let s = Gaps::new(&g, 0.0, [0.0, 0.0], 0.0);
+        println!(
+            "StepSample {} bytes, Gaps {} bytes, gap to l0 {}",
+            std::mem::size_of::<StepSample>(),
+            std::mem::size_of::<Gaps>(),
+            s.get(0)
+        );
+        assert!((s.get(0) - 4.5).abs() < 1e-12);
+        assert!(s.values.get().is_none());
+        assert!(std::mem::size_of::<StepSample>() <= 160);
+        assert_eq!(s.len(), 100);
+        assert!(s.values.get().is_some_and(|v| v.iter().all(|g| (g - 4.5).abs() < 1e-12)));
+    }
+
     /// The gaps read from a sample are the exact shape's gaps at its pose, to each line where it is at the
     /// sample's time (a moving line included), whether read one by one or as a slice.
     #[test]

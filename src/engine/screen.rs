@@ -1,4 +1,4 @@
-//! Which steps need the exact-shape gap: an allocation-free screen for the no-output path.
+//! Which steps need the exact-shape gap (and, for Box2D, its contacts read): an allocation-free screen.
 //!
 //! `geometry::proximity::gap` is the reference (and what samples and impacts use), but it allocates; the step
 //! loop asks it only where the exact shape may be within [`MARGIN`] of a line. The screen evaluates the exact
@@ -33,12 +33,45 @@ fn support_value(shape: &Shape, u: Vector2<f64>) -> f64 {
 /// shape's bounding radius. `line` is where the line is at the state's time (a [`Line::at`] snapshot for a
 /// moving line).
 pub fn clear_of(shape: &Shape, reach: f64, s: &BodyState, line: &Line) -> bool {
+    clear_by(shape, reach, s, line, MARGIN)
+}
+
+/// Whether the exact shape in state `s` is certainly more than `margin` clear of `line` (as [`clear_of`]).
+pub fn clear_by(shape: &Shape, reach: f64, s: &BodyState, line: &Line, margin: f64) -> bool {
     let d = line.signed_distance(&s.position);
-    if d > reach + MARGIN {
+    if d > reach + margin {
         return true;
     }
     let u = Rotation2::new(s.angle).inverse() * (-line.normal);
-    d - support_value(shape, u) > MARGIN
+    d - support_value(shape, u) > margin
+}
+
+/// A line's largest speed (m/s): its drift plus its oscillation's peak.
+pub fn peak_speed(line: &Line) -> f64 {
+    let m = &line.motion;
+    if m.is_fixed() {
+        return 0.0;
+    }
+    m.velocity.norm() + m.amplitude.norm() * std::f64::consts::TAU * m.frequency
+}
+
+/// How many steps after state `s` the body surely ends farther than `margin` from every line of `lines` (each
+/// where it is at the state's time) in free flight: its centre moves at most `|v| T + |g| T^2 / 2 + |g| dt T` in
+/// a time `T` (the last term for the sub-steps' semi-implicit Euler), plus `f32` rounding of its position per
+/// step, every line at most its peak speed `peak` times `T`, and the shape is within `reach` of its centre. At
+/// most as many steps as keep its turn below a radian (the angle is unwrapped from one read to the next).
+pub fn free_steps(s: &BodyState, lines: &[Line], reach: f64, g: f64, peak: f64, dt: f64, margin: f64) -> usize {
+    let clear = lines.iter().map(|l| l.signed_distance(&s.position)).fold(f64::INFINITY, f64::min) - reach - margin;
+    if clear.is_nan() || clear <= 0.0 {
+        return 0;
+    }
+    let rounding = crate::engine::limits::spacing(s.position.coords.amax(), crate::scene::Precision::F32) / dt;
+    let (a, b) = (0.5 * g, s.velocity.norm() + g * dt + peak + rounding);
+    // The time T at which a T^2 + b T reaches `clear`.
+    let t = if a > 0.0 { 2.0 * clear / (b + (b * b + 4.0 * a * clear).sqrt()) } else { clear / b };
+    let t = if s.omega != 0.0 { t.min(1.0 / s.omega.abs()) } else { t };
+    // One step less: the bound holds at the ends of the steps strictly before `t`.
+    ((t / dt).floor() - 1.0).clamp(0.0, 1e9) as usize
 }
 
 #[cfg(test)]
@@ -47,6 +80,31 @@ mod tests {
 
     use super::*;
     use crate::geometry::{proximity, ParabolicArc};
+
+    /// Over the steps `free_steps` gives, the ballistic body stays clear of the floor by the margin; a few steps
+    /// later it is not, so the bound is not idle either; a fast spin shortens it.
+    #[test]
+    fn free_steps_end_clear_of_every_line() {
+        let floor = Line::new("floor", Point2::origin(), Vector2::x(), Point2::new(0.0, 1.0)).unwrap();
+        let (g, dt, margin, reach) = (9.81, 1e-3, 0.04, 0.5);
+        let s =
+            BodyState { position: Point2::new(0.0, 10.0), angle: 0.0, velocity: Vector2::new(3.0, -5.0), omega: 0.5 };
+        let m = free_steps(&s, std::slice::from_ref(&floor), reach, g, 0.0, dt, margin);
+        let height = |k: usize| {
+            let t = k as f64 * dt;
+            s.position.y + s.velocity.y * t - 0.5 * g * t * t - reach
+        };
+        println!(
+            "{m} free steps; clearance then {:.4} m, at the impact step {}",
+            height(m),
+            (1..).find(|&k| height(k) <= margin).unwrap()
+        );
+        assert!((1..=m).all(|k| height(k) > margin));
+        assert!(m > 500 && height(m + 200) < margin);
+        // A turn of at most a radian between reads: 1 / omega.
+        let spinning = BodyState { omega: 100.0, ..s };
+        assert!(free_steps(&spinning, std::slice::from_ref(&floor), reach, g, 0.0, dt, margin) <= 10);
+    }
 
     #[test]
     fn screen_value_is_the_exact_gap() {

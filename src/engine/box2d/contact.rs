@@ -89,6 +89,14 @@ impl Readout {
         }
     }
 
+    /// Forgets the last step's points: a step with no contact (what [`Readout::update`] would read from an
+    /// empty list).
+    pub fn clear(&mut self) {
+        for p in &mut self.points {
+            p.clear();
+        }
+    }
+
     /// Reads the step from `pre` to `post`: `contacts` are the body's, `body` its shapes, `obstacles` the
     /// segment of each obstacle.
     pub fn update(
@@ -99,9 +107,7 @@ impl Readout {
         pre: &BodyState,
         post: &BodyState,
     ) {
-        for p in &mut self.points {
-            p.clear();
-        }
+        self.clear();
         let mut normal_sum = Vector2::zeros();
         for c in contacts {
             let (body_is_b, other) =

@@ -35,6 +35,7 @@
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, CStr};
 use std::io::Write;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Once;
 
 use crate::trace::EngineStop;
@@ -84,6 +85,10 @@ thread_local! {
     static SINK: RefCell<Sink> = RefCell::new(Sink::default());
 }
 
+/// Assertions kept and not yet taken, on any thread: lets [`take_assertion`], called after every step, skip the
+/// thread-local when there are none.
+static PENDING: AtomicUsize = AtomicUsize::new(0);
+
 /// Copies a C string Box2D passes (valid for the call; null accepted).
 ///
 /// # Safety
@@ -112,7 +117,10 @@ unsafe extern "C" fn on_assert(condition: *const c_char, file: *const c_char, li
         let file = file.rsplit(['/', '\\']).next().unwrap_or_default().to_string();
         if on_a_value(&condition) {
             with_sink(|s| {
-                s.assertion.get_or_insert((condition, file, line.max(0) as u32));
+                if s.assertion.is_none() {
+                    s.assertion = Some((condition, file, line.max(0) as u32));
+                    PENDING.fetch_add(1, Ordering::Relaxed);
+                }
             });
             true
         } else {
@@ -159,13 +167,20 @@ pub fn install() {
 
 /// Forgets what the hooks kept on this thread (before a world is built).
 pub fn reset() {
+    drop(take_assertion());
     with_sink(|s| *s = Sink::default());
 }
 
 /// The assertion that failed on this thread since the last [`reset`] or call, as the run's stop.
 pub fn take_assertion() -> Option<EngineStop> {
+    if PENDING.load(Ordering::Relaxed) == 0 {
+        return None;
+    }
     let mut out = None;
     with_sink(|s| out = s.assertion.take());
+    if out.is_some() {
+        PENDING.fetch_sub(1, Ordering::Relaxed);
+    }
     out.map(|(condition, file, line)| EngineStop::Assertion { condition, file, line })
 }
 

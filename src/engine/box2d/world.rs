@@ -71,12 +71,17 @@ use super::limits::{check, Segment};
 use super::shape::{pieces, Piece};
 use crate::engine::detect::StepContact;
 use crate::engine::run::Backend;
+use crate::engine::screen;
 use crate::engine::shape::CollisionShape;
 use crate::engine::EngineOptions;
 use crate::geometry::Line;
 use crate::model::BodyState;
 use crate::scene::Scene;
 use crate::trace::{EngineNote, EngineStop};
+
+/// Distance (m) beyond which the body has no contact point with a line in a step: twice Box2D's speculative
+/// distance (`B2_SPECULATIVE_DISTANCE`, 4 linear slops: 2 cm), for the `f32` rounding of poses and shapes.
+pub const CONTACT_MARGIN: f64 = 2.0 * 4.0 * super::limits::LINEAR_SLOP;
 
 /// `b2WorldDef::maximumLinearSpeed` (m/s): far above any scene's speed (`scene::limits::MAX_SPEED` is 1e5),
 /// with a square that is still finite in `f32` (Box2D compares squared speeds).
@@ -119,7 +124,14 @@ pub struct Box2dWorld {
     line_velocity: Vec<Vector2<f64>>,
     line_velocity_pre: Vec<Vector2<f64>>,
     readout: Readout,
+    /// The exact shape and its bounding radius (the screen of [`Box2dWorld::near`]).
+    exact: crate::geometry::Shape,
     reach: f64,
+    /// Contacts are read only in steps that start near a line, and no state in free flight far from every line
+    /// (both off in a test that proves they change nothing).
+    screen_contacts: bool,
+    /// Steps were taken unread since the state was last read: `state` is older than the world.
+    stale: bool,
     failure: Option<EngineStop>,
     shape: CollisionShape,
     notes: Vec<EngineNote>,
@@ -292,7 +304,10 @@ fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) ->
         line_velocity_pre: line_velocity.clone(),
         line_velocity,
         readout: Readout::new(scene, options, dt, substeps),
+        exact: scene.body.shape.clone(),
         reach: scene.body.shape.bounding_radius(),
+        screen_contacts: true,
+        stale: false,
         failure: None,
         shape,
         notes,
@@ -304,20 +319,30 @@ fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) ->
     Ok(w)
 }
 
+/// The state of the body `h` (three reads: its transform and velocities), its angle unwrapped from `angle`, the
+/// previous angle, whose rotation was `(cos, sin)` (the initial `angle` as it is on the `first` read).
+fn state_of(
+    h: &boxdd::Body<'_>,
+    angle: f64,
+    first: bool,
+    (c0, s0): (f64, f64),
+) -> boxdd::Result<(BodyState, (f64, f64))> {
+    let x = h.transform()?;
+    let (p, q) = (x.position(), x.rotation());
+    let v = h.linear_velocity()?;
+    let w = h.angular_velocity()?;
+    let (c1, s1) = (q.cosine() as f64, q.sine() as f64);
+    let angle = if first { angle } else { angle + (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0) };
+    let state =
+        BodyState { position: Point2::new(p.x as f64, p.y as f64), angle, velocity: to_f64(v), omega: w as f64 };
+    Ok((state, (c1, s1)))
+}
+
 impl Box2dWorld {
     /// The body's state from Box2D, its angle unwrapped from `angle` (the previous angle).
     fn read_state(&mut self, angle: f64) -> boxdd::Result<(BodyState, (f64, f64))> {
-        let h = self.world.body(self.body)?;
-        let p = h.position()?;
-        let q = h.rotation()?;
-        let v = h.linear_velocity()?;
-        let w = h.angular_velocity()?;
-        let (c1, s1) = (q.cosine() as f64, q.sine() as f64);
-        let (c0, s0) = self.rotation;
-        let angle = if self.steps == 0 { angle } else { angle + (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0) };
-        let state =
-            BodyState { position: Point2::new(p.x as f64, p.y as f64), angle, velocity: to_f64(v), omega: w as f64 };
-        Ok((state, (c1, s1)))
+        let (first, rotation) = (self.steps == 0, self.rotation);
+        state_of(&self.world.body(self.body)?, angle, first, rotation)
     }
 
     /// Sets each moving line's velocity for the step from `t0` to `t1`: the chord of its motion.
@@ -340,10 +365,10 @@ impl Box2dWorld {
         self.world.step(self.dt, self.substeps).map(drop)
     }
 
-    fn try_step(&mut self) -> boxdd::Result<()> {
+    /// Drives the lines and steps Box2D; `false` when the step's assertion stopped the run.
+    fn advance(&mut self) -> boxdd::Result<bool> {
         let (t0, t1) = (self.steps as f64 * self.dt64, (self.steps + 1) as f64 * self.dt64);
         self.drive_lines(t0, t1)?;
-        let pre = self.state;
         {
             let done = self.world.step(self.dt, self.substeps)?;
             if let Some(e) = done.post_step_error() {
@@ -353,18 +378,56 @@ impl Box2dWorld {
         self.steps += 1;
         if let Some(stop) = hooks::take_assertion() {
             self.failure = Some(stop);
+            return Ok(false);
+        }
+        Ok(true)
+    }
+
+    /// Reads the state after steps taken unread, so that `state` is where the world is.
+    fn catch_up(&mut self) -> boxdd::Result<()> {
+        if self.stale {
+            (self.state, self.rotation) = self.read_state(self.state.angle)?;
+            self.stale = false;
+        }
+        Ok(())
+    }
+
+    fn try_step(&mut self) -> boxdd::Result<()> {
+        self.catch_up()?;
+        let (t0, t1) = (self.steps as f64 * self.dt64, (self.steps + 1) as f64 * self.dt64);
+        let pre = self.state;
+        let touching = !self.screen_contacts || self.near(&pre, t0);
+        if !self.advance()? {
             return Ok(());
         }
-        let (post, rotation) = self.read_state(pre.angle)?;
+        // One handle for the state and the contacts.
+        let rotation = self.rotation;
+        let h = self.world.body(self.body)?;
+        let (post, rotation) = state_of(&h, pre.angle, false, rotation)?;
+        let contacts = if touching { Some(h.contact_data()?) } else { None };
         self.state = post;
         self.rotation = rotation;
-        let contacts = self.world.body(self.body)?.contact_data()?;
-        self.readout.update(&contacts, &self.body_shapes, &self.obstacle_shapes, &pre, &post);
+        match contacts {
+            Some(c) => self.readout.update(&c, &self.body_shapes, &self.obstacle_shapes, &pre, &post),
+            None => self.readout.clear(),
+        }
         self.check_ends(t1);
         Ok(())
     }
 
-    /// Fails the run when the body reaches the end of a line's segment (see [`segment_half_length`]).
+    /// Whether the body may touch a line in the step that starts at `t0` in state `pre`: Box2D computes a step's
+    /// contact points at its start (`b2Collide`, physics_world.c) and keeps only those closer than
+    /// `B2_SPECULATIVE_DISTANCE` (4 linear slops, 2 cm), and its collision shape is the exact one or inside it,
+    /// so a body whose exact shape is farther than [`CONTACT_MARGIN`] from every line gets no impulse in that
+    /// step, and its contacts are not read.
+    fn near(&self, pre: &BodyState, t0: f64) -> bool {
+        self.lines.iter().any(|line| {
+            let at = line.snapshot(t0);
+            !screen::clear_by(&self.exact, self.reach, pre, &at, CONTACT_MARGIN)
+        })
+    }
+
+    /// Fails the run when the body reaches the end of a line's segment (see `super::limits`).
     fn check_ends(&mut self, t: f64) {
         let c = self.state.position;
         for (o, line) in self.obstacles.iter().zip(&self.lines) {
@@ -386,6 +449,30 @@ impl Backend for Box2dWorld {
         if let Err(e) = self.try_step() {
             self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
         }
+    }
+
+    fn step_unread(&mut self) {
+        if self.failure.is_some() {
+            return;
+        }
+        self.readout.clear();
+        self.stale = true;
+        if let Err(e) = self.advance() {
+            self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
+        }
+    }
+
+    fn read_back(&mut self) {
+        if self.failure.is_some() {
+            return;
+        }
+        if let Err(e) = self.catch_up() {
+            self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
+        }
+    }
+
+    fn unread_margin(&self) -> Option<f64> {
+        self.screen_contacts.then_some(CONTACT_MARGIN)
     }
 
     fn state(&self) -> BodyState {
@@ -424,6 +511,7 @@ impl Backend for Box2dWorld {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trace::FinalState;
 
     fn reference(name: &str) -> Scene {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("reference/scenes/{name}.toml"));
@@ -501,6 +589,51 @@ mod tests {
         println!("incline-slide afterwards: {} steps, notes {:?}", fine.steps, fine.notes);
         assert_eq!(fine.steps, 1000);
         assert!(fine.notes.iter().all(|n| !matches!(n, EngineNote::Stopped { .. })));
+    }
+
+    /// Reading contacts only in steps that start near a line, and the state only where the body may come near
+    /// one, changes nothing: every impact, contact phase and final state is the same as with both read after
+    /// every step (a disk bouncing to rest, the fanned dome, the vibrating platform, a disk hitting the floor at
+    /// 100 m/s, a spinning box sliding), but for the round-off of the final angle, unwrapped over fewer reads;
+    /// with samples (every state read) the samples are the same too.
+    #[test]
+    fn contacts_read_near_lines_only_change_nothing() {
+        let fast = "name = \"fast\"\nduration = 0.5\n[body]\nmass = 1.0\ninertia = 0.125\nposition = [0.0, 20.0]\n\
+                    velocity = [3.0, -100.0]\nshape = { kind = \"circle\", radius = 0.5 }\n[[obstacles]]\n\
+                    name = \"floor\"\nkind = \"line\"\npoint = [0.0, 0.0]\ndirection = [1.0, 0.0]\n[contact]\n\
+                    law = \"newton\"\nfriction = \"coulomb\"\nrestitution = 0.5\nmu = 0.3\n";
+        let mut scenes: Vec<Scene> =
+            ["bouncing-disk", "paper-newton-sliding", "damper-wedge-vibrating", "disk-spin-to-roll"]
+                .into_iter()
+                .map(reference)
+                .collect();
+        scenes.push(Scene::parse(fast, std::path::Path::new("fast.toml")).unwrap());
+        for record_samples in [false, true] {
+            let options = EngineOptions { record_samples, ..EngineOptions::default() };
+            for sc in &scenes {
+                let screened = crate::engine::run::run(build(sc, &options).unwrap(), sc, &options);
+                let mut w = build(sc, &options).unwrap();
+                w.screen_contacts = false;
+                let every = crate::engine::run::run(w, sc, &options);
+                println!(
+                    "{} (samples {record_samples}): {} impacts, {} contact phases, final {:?}",
+                    sc.name,
+                    every.impacts.len(),
+                    every.contact.phases.len(),
+                    every.final_state.position
+                );
+                assert_eq!(screened.impacts, every.impacts, "{}", sc.name);
+                assert_eq!(screened.impact_details, every.impact_details, "{}", sc.name);
+                assert_eq!(screened.contact, every.contact, "{}", sc.name);
+                // The unwrapped angle sums the turns between reads: fewer reads, another round-off.
+                let (a, b) = (&screened.final_state, &every.final_state);
+                assert!((a.angle - b.angle).abs() <= 1e-12 * b.angle.abs().max(1.0), "{}: {a:?} {b:?}", sc.name);
+                assert_eq!(FinalState { angle: b.angle, ..a.clone() }, *b, "{}", sc.name);
+                assert_eq!(screened.max_penetration, every.max_penetration, "{}", sc.name);
+                assert_eq!((screened.steps, &screened.notes), (every.steps, &every.notes), "{}", sc.name);
+                assert_eq!(screened.samples, every.samples, "{}", sc.name);
+            }
+        }
     }
 
     /// A moving line's kinematic body ends every step where the prescribed motion puts it, with the chord
