@@ -15,6 +15,10 @@
 //!   velocities along gravity are farther apart than `|g| h`, the sum rounds to the old speed or to the next
 //!   number (gravity lost or doubled: `f32` at 99 km/s, 0.0078 m/s apart against 0.0025 m/s).
 //!
+//! - **motion without gravity**: along an axis without gravity, a moving body's displacement is rounded the
+//!   same way every step as long as it keeps its speed; the engine cannot step the scene when that error, over
+//!   the run, reaches the body's size (`f32` at `x = 1e6` m and 3 m/s, `dt` = 1 ms: 3 mm a step, lost).
+//!
 //! `f64` never reaches either inside the scene's limits (`scene::limits`: 1e6 m, 1e5 m/s); `f32` does.
 
 use crate::scene::{Precision, Scene};
@@ -35,6 +39,18 @@ pub fn spacing(x: f64, precision: Precision) -> f64 {
     }
 }
 
+/// The displacement an engine of `precision` makes when it adds `step` to the coordinate `x` (the sum rounded to
+/// its numbers there).
+fn rounded_step(x: f64, step: f64, precision: Precision) -> f64 {
+    match precision {
+        Precision::F32 => {
+            let a = x as f32;
+            ((a + step as f32) - a) as f64
+        }
+        Precision::F64 => (x + step) - x,
+    }
+}
+
 const AXES: [&str; 2] = ["x", "y"];
 
 /// The first limit of `precision` the scene goes beyond at the body's start, if any; `substeps` is the number of
@@ -46,11 +62,32 @@ pub fn stepping(scene: &Scene, precision: Precision, substeps: usize) -> Option<
     let size = scene.body.shape.bounding_radius();
     for (k, axis) in AXES.into_iter().enumerate() {
         let g = scene.gravity[k].abs();
-        if g == 0.0 {
-            continue;
-        }
         let (x, v) = (s.position[k], s.velocity[k].abs());
         let spacing_x = spacing(x, precision);
+        if g == 0.0 {
+            // No gravity along this axis: its spacing matters only where the body moves along it. A body at rest
+            // along it (the disk at x = 1e6 m on its floor) adds zero each step, exactly, and is stepped right;
+            // one that moves adds a displacement the spacing rounds the same way every step as long as it keeps
+            // its speed (the disk rolling at 3 m/s there: 3 mm a step against 0.0625 m, lost; at 100 m/s, 0.1 m
+            // rounded to 0.125 m). Motion an impact gives it later is not certain here and shows as a deviation.
+            let step = v * dt;
+            let stepped = rounded_step(x, step, precision);
+            let lag = (stepped - step).abs() * (scene.duration / dt).round();
+            if v > 0.0 && lag >= size {
+                return Some(EngineLimit::MotionLost {
+                    precision,
+                    axis: axis.into(),
+                    coordinate: x,
+                    spacing: spacing_x,
+                    speed: v,
+                    step,
+                    stepped,
+                    lag,
+                    size,
+                });
+            }
+            continue;
+        }
         // A body that moves along the axis from its first step is not at rest there.
         if v * dt < 0.5 * spacing_x {
             let stuck = spacing_x / (2.0 * g * dt);
@@ -136,6 +173,34 @@ mod tests {
         ] {
             let p = ok.initial.position;
             println!("({}, {}) dt {}: {:?}", p.x, p.y, ok.engine.dt, stepping(&ok, Precision::F32, 4));
+            assert_eq!(stepping(&ok, Precision::F32, 4), None);
+        }
+    }
+
+    /// Far along the floor (x = 1e6 m, no gravity along x) a disk at rest is stepped; one rolling at 3 m/s moves
+    /// 3 mm a step against f32's 0.0625 m there (lost) and one at 100 m/s 0.1 m (rounded to 0.125 m): both are
+    /// refused in f32, not in f64; at 125 m/s (two spacings a step, exact) or at x = 10 m f32 steps them.
+    #[test]
+    fn motion_lost_along_an_axis_without_gravity_is_refused_in_f32_only() {
+        let rolling = scene([1e6, 0.5], [3.0, 0.0], 1e-3, 1.0);
+        let refused = stepping(&rolling, Precision::F32, 4);
+        println!("{refused:?}");
+        let Some(EngineLimit::MotionLost { axis, step, stepped, lag, spacing, .. }) = refused else {
+            panic!("{refused:?}")
+        };
+        assert_eq!((axis.as_str(), spacing, stepped), ("x", 0.0625, 0.0));
+        assert!((step - 3e-3).abs() < 1e-15 && (lag - 3.0).abs() < 1e-9);
+        assert_eq!(stepping(&rolling, Precision::F64, 4), None);
+        let fast = stepping(&scene([1e6, 0.5], [100.0, 0.0], 1e-3, 1.0), Precision::F32, 4);
+        println!("{fast:?}");
+        let Some(EngineLimit::MotionLost { stepped, lag, .. }) = fast else { panic!("{fast:?}") };
+        assert!(stepped == 0.125 && (lag - 25.0).abs() < 1e-6, "{stepped} {lag}");
+        for ok in [
+            scene([1e6, 0.5], [0.0, 0.0], 1e-3, 1.0),
+            scene([1e6, 0.5], [125.0, 0.0], 1e-3, 1.0),
+            scene([10.0, 0.5], [3.0, 0.0], 1e-3, 1.0),
+        ] {
+            println!("v {:?}: {:?}", ok.initial.velocity, stepping(&ok, Precision::F32, 4));
             assert_eq!(stepping(&ok, Precision::F32, 4), None);
         }
     }

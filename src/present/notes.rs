@@ -134,6 +134,22 @@ impl fmt::Display for EngineLimit {
                     num(*size)
                 )
             }
+            EngineLimit::MotionLost { precision, axis, coordinate, spacing, speed, step, stepped, lag, size } => {
+                write!(
+                    f,
+                    "where the body starts ({axis} = {} m) {} positions are {} m apart, and its {} m/s along \
+                     {axis} moves it by {} m over a step, which the engine rounds to {} m every step: it would be \
+                     {} m off over the run (the body is {} m in size), so the engine cannot step it there",
+                    num(*coordinate),
+                    precision_name(*precision),
+                    num(*spacing),
+                    num(*speed),
+                    num(*step),
+                    num(*stepped),
+                    num(*lag),
+                    num(*size)
+                )
+            }
             EngineLimit::VelocitySpacing { precision, axis, speed, spacing, change } => write!(
                 f,
                 "at the body's starting speed along {axis} ({} m/s) {} velocities are {} m/s apart, more than \

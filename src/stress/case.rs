@@ -121,7 +121,13 @@ pub fn check_engine(id: EngineId, run: &EngineRun) -> Vec<Violation> {
     }) {
         out.push(Violation::new(ViolationKind::NonFinite, engine, format!("sample {s:?}")));
     }
-    for w in run.notes.iter().filter(|n| matches!(n, EngineNote::Stopped { .. })) {
+    // A scene refused before the engine is built is beyond that engine's numbers (`engine::limits`): the declared
+    // outcome (engine failed, with the reason), not an engine that broke on a scene it took.
+    let stopped = |n: &&EngineNote| {
+        matches!(n, EngineNote::Stopped { .. })
+            && !matches!(n, EngineNote::Stopped { why: crate::trace::EngineStop::Refused { .. }, .. })
+    };
+    for w in run.notes.iter().filter(stopped) {
         out.push(Violation::new(ViolationKind::EngineStopped, engine, w.to_string()));
     }
     out

@@ -178,7 +178,10 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
             let (ta, te) = (scene.body.kinetic_energy(&s1), scene.body.kinetic_energy(&after));
             let at_t: Vec<&ImpactRecord> = run.impacts.iter().filter(|r| (r.t - t1).abs() <= 1e-12).collect();
             let flagged = at_t.iter().any(|r| gained(r));
-            if te - ta > ENERGY_REL_TOL * ta.max(te) + 1e-300 && !flagged {
+            // A moving line does work on the body at an impact: its kinetic energy may rise without any gain of
+            // the law's.
+            let driven = at_t.iter().any(|r| !scene.obstacles[r.obstacle_index].motion.is_fixed());
+            if te - ta > ENERGY_REL_TOL * ta.max(te) + 1e-300 && !flagged && !driven {
                 f.push(
                     ViolationKind::EnergyRise,
                     format!(
@@ -210,7 +213,8 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
         }
         // An impact touches its line and approaches it.
         let line = &scene.obstacles[r.obstacle_index];
-        let g = proximity::gap(&scene.body.shape, &s, line);
+        // Where the line is at the impact (a moving line is not where the scene file puts it).
+        let g = proximity::gap(&scene.body.shape, &s, &line.snapshot(r.t));
         if g.abs() > GAP_TOL || (!simultaneous(r) && r.g_na > APPROACH_TOL) {
             f.push(
                 ViolationKind::PhantomImpact,

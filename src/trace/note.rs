@@ -244,6 +244,29 @@ pub enum EngineLimit {
         /// The body's size (m).
         size: f64,
     },
+    /// Along an axis without gravity the engine's positions are too far apart for the body's motion: each step's
+    /// displacement is rounded the same way as long as it keeps its speed (lost when below half the spacing), and
+    /// the error over the run reaches the body's size.
+    MotionLost {
+        /// The engine's precision.
+        precision: Precision,
+        /// The axis (`x` or `y`).
+        axis: String,
+        /// The body's starting coordinate on it (m).
+        coordinate: f64,
+        /// The spacing of the engine's numbers there (m).
+        spacing: f64,
+        /// The body's starting speed along it (m/s).
+        speed: f64,
+        /// Its displacement over one step, `|v| dt` (m).
+        step: f64,
+        /// The displacement the engine makes: `step` added to the coordinate at the engine's precision (m).
+        stepped: f64,
+        /// The error over the run at that speed, `|stepped - step|` times the steps (m).
+        lag: f64,
+        /// The body's size (m).
+        size: f64,
+    },
     /// At the body's starting speed along gravity the engine's velocities are farther apart than gravity's
     /// change over a sub-step: the engine does not feel gravity there (the sum rounds back to the speed).
     VelocitySpacing {

@@ -317,3 +317,78 @@ fn sliding_box_friction_force_and_work() {
     assert!(worst < 1e-3 && weight < 1e-3);
     assert!((work + 0.5 * m * v0 * v0).abs() < 0.02 * 0.5 * m * v0 * v0);
 }
+
+/// The verdict line of `engine` under scene `name` in `xcheck check`'s output (the scene line, then one line per
+/// engine, indented).
+fn verdict<'a>(stdout: &'a str, name: &str, engine: &str) -> &'a str {
+    let mut lines = stdout.lines().skip_while(|l| !l.starts_with(&format!("{name} ")));
+    lines.next().unwrap_or_else(|| panic!("no scene line for {name}"));
+    lines
+        .take_while(|l| l.starts_with(' '))
+        .find(|l| l.trim_start().starts_with(engine))
+        .unwrap_or_else(|| panic!("no {engine} line under {name}"))
+}
+
+/// Regression (issue 29): the two scenes whose Box2D assertions ended the whole process with SIGILL (exit 132, no
+/// output for any scene) run in one `xcheck check` process with bouncing-disk: Box2D is `engine failed` on both,
+/// with the reason, while rapier and bouncing-disk are judged; the exit is 1 for the failures, not a signal.
+#[test]
+fn crash_scenes_fail_box2d_alone_and_the_process_goes_on() {
+    use std::os::unix::process::ExitStatusExt;
+    let (slide, vibrating) = ("box2d-incline-slide-50s-segment-beyond-f32", "box2d-box-at-line-vibrating-10khz");
+    let out = crate::common::xcheck(&[
+        "check",
+        &format!("tests/regressions/{slide}.toml"),
+        &format!("tests/regressions/{vibrating}.toml"),
+        "reference/scenes/bouncing-disk.toml",
+    ]);
+    assert_eq!(out.status.signal(), None, "no signal");
+    assert_eq!(out.status.code(), Some(1), "exit 1: the engine failures are to act on");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for (scene, reach) in [(slide, "12263 m along line 'incline'"), (vibrating, "1.26e5 m along line 'tilted'")] {
+        let b = verdict(&stdout, scene, "box2d");
+        assert!(b.contains("engine failed") && b.contains("not run: the body can get"), "{b}");
+        assert!(b.contains(reach) && b.contains("Box2D holds a line as a segment"), "{b}");
+        let r = verdict(&stdout, scene, "rapier2d");
+        assert!(!r.contains("engine failed") && r.contains("impact"), "rapier is judged: {r}");
+    }
+    for engine in ["rapier2d", "box2d"] {
+        let b = verdict(&stdout, "bouncing-disk", engine);
+        assert!(b.contains("known deviation"), "bouncing-disk judged as before: {b}");
+    }
+    assert!(stdout.contains("2 engine failed"), "the two Box2D runs, and nothing else, failed");
+}
+
+/// Regression (issue 29): a disk at rest 1e6 m above its floor never moved in Box2D (f32 positions 0.0625 m apart
+/// there, gravity's first step 1e-5 m) and read as "time sticking"; it is `engine failed` with the reason. Far
+/// along the floor instead (x = 1e6 m) a disk at rest is stepped right (nothing moves along x, and adding zero is
+/// exact), while one rolling at 3 m/s (3 mm a step, lost) is refused.
+#[test]
+fn far_disks_are_refused_for_box2d_where_f32_cannot_step_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let disk = |name: &str, position: [f64; 2], velocity: [f64; 2]| {
+        let path = dir.path().join(format!("{name}.toml"));
+        let text = format!(
+            "name = \"{name}\"\nduration = 1.0\n[body]\nmass = 2.0\ninertia = 0.25\nposition = [{:?}, {:?}]\n\
+             velocity = [{:?}, {:?}]\nshape = {{ kind = \"circle\", radius = 0.5 }}\n[[obstacles]]\nname = \"floor\"\n\
+             kind = \"line\"\npoint = [0.0, 0.0]\ndirection = [1.0, 0.0]\n[contact]\nlaw = \"newton\"\n\
+             friction = \"coulomb\"\nmu = 0.3\nrestitution = 0.5\n",
+            position[0], position[1], velocity[0], velocity[1]
+        );
+        std::fs::write(&path, text).unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let high = disk("disk-high", [0.0, 1e6], [0.0, 0.0]);
+    let along = disk("disk-far-along", [1e6, 0.5], [0.0, 0.0]);
+    let rolling = disk("disk-far-rolling", [1e6, 0.5], [3.0, 0.0]);
+    let out = crate::common::xcheck(&["check", "--engines", "box2d", &high, &along, &rolling]);
+    assert_eq!(out.status.code(), Some(1), "the refusals fail the gate");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let b = verdict(&stdout, "disk-high", "box2d");
+    assert!(b.contains("engine failed") && b.contains("(y = 1.00e6 m) f32 positions are 0.0625 m apart"), "{b}");
+    assert!(!b.contains("time sticking"), "{b}");
+    let b = verdict(&stdout, "disk-far-along", "box2d");
+    assert!(b.contains("agrees"), "at rest far along the floor: stepped right: {b}");
+    let b = verdict(&stdout, "disk-far-rolling", "box2d");
+    assert!(b.contains("engine failed") && b.contains("rounds to 0 m every step: it would be 3 m off"), "{b}");
+}
