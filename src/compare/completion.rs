@@ -91,4 +91,33 @@ mod tests {
             assert_eq!(c.shortfall(), shortfall, "{c:?}");
         }
     }
+
+    /// A run whose engine warned that it left the scene (Box2D's "unstable: <body>", stopped at the end of that
+    /// step) fails, with the warning as the reason, even when the warning came on its last step; the same run
+    /// without the note, or with only the pair-buffer message (a note, no stop), is complete.
+    #[test]
+    fn a_run_with_a_failing_engine_warning_is_not_complete() {
+        use crate::engine::{simulate, EngineOptions};
+        use crate::model::EngineId;
+        let text = "name = \"t\"\nduration = 0.1\n[body]\nmass = 1.0\ninertia = 0.125\nposition = [0.0, 1.0]\n\
+                    shape = { kind = \"circle\", radius = 0.5 }\n[[obstacles]]\nname = \"floor\"\nkind = \"line\"\n\
+                    point = [0.0, 0.0]\ndirection = [1.0, 0.0]\n[contact]\nlaw = \"newton\"\nfriction = \"none\"\n\
+                    restitution = 0.5\n";
+        let scene = Scene::parse(text, std::path::Path::new("t.toml")).unwrap();
+        let mut run = simulate(EngineId::Rapier2d, &scene, &EngineOptions::default());
+        run.notes.push(EngineNote::EngineLog {
+            message: "Pair buffer capacity of 16 exceeded, too many overlaps".into(),
+            count: 1,
+        });
+        let complete = RunCompletion::measure(&scene, &run);
+        println!("{complete:?}");
+        assert!(!complete.failed());
+        let why = EngineStop::Warned { message: "unstable: body".into() };
+        run.notes.push(EngineNote::Stopped { steps: run.steps, why: why.clone() });
+        let warned = RunCompletion::measure(&scene, &run);
+        println!("{warned:?}: {}", run.notes.last().unwrap());
+        assert!(warned.failed());
+        assert_eq!(warned.stopped, Some(why));
+        assert!(run.notes.last().unwrap().to_string().contains("the engine warned \"unstable: body\""));
+    }
 }

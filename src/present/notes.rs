@@ -104,6 +104,12 @@ impl fmt::Display for EngineStop {
                 super::printable(condition),
                 super::printable(file)
             ),
+            EngineStop::Warned { message } => write!(
+                f,
+                "the engine warned \"{}\": a run that warns so did not simulate the scene, so it stops at the end of \
+                 that step",
+                super::printable(message)
+            ),
         }
     }
 }

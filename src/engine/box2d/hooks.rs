@@ -23,10 +23,13 @@
 //! The log function (`b2SetLogFcn`) keeps Box2D's warnings in the same thread-local (at most [`MAX_MESSAGES`]
 //! different ones per run, each with its count), and the run gives them as notes
 //! ([`EngineNote::EngineLog`](crate::trace::EngineNote::EngineLog)) instead of Box2D printing them on stdout.
-//! None of them fails a run by itself: "Pair buffer capacity of N exceeded, too many overlaps"
-//! (`b2PairQueryCallback`, broad_phase.c) does not drop a contact (the pair is allocated on the heap and its
-//! contact created), and Box2D logs it once per process; "unstable: <body>" comes with a non-finite velocity,
-//! whose assertion (and the harness's own check of the state) stops the run.
+//! Every warning but one means Box2D did not simulate the scene: the first such warning is kept like an
+//! assertion, and the run stops at the end of that step ([`EngineStop::Warned`]; "unstable: <body>", logged with
+//! a non-finite velocity, or any message this list does not know). The one exception ([`HARMLESS`]) is "Pair
+//! buffer capacity of N exceeded, too many overlaps" (`b2PairQueryCallback`, broad_phase.c): it does not drop a
+//! contact (the pair past the buffer is allocated on the heap and its contact created), and Box2D logs it once per
+//! process (a `static` flag), so failing the run on it would fail whichever scene of the process came first and
+//! pass the same scene run later. It stays a note.
 //!
 //! A world is built and stepped on one thread (`World` is `!Send`) with one worker, whose tasks Box2D runs on the
 //! calling thread (`b2DefaultAddTaskFcn`, physics_world.c): the thread-local is the run's own. [`reset`] clears it
@@ -65,6 +68,14 @@ pub const ON_A_VALUE: &[&str] = &[
     "Inertia >= 0.0f",
 ];
 
+/// The starts of the log messages that do not mean Box2D left the scene (see the module documentation).
+pub const HARMLESS: &[&str] = &["Pair buffer capacity of "];
+
+/// Whether Box2D logging `message` means it did not simulate the scene (every message not in [`HARMLESS`]).
+pub fn fails_the_run(message: &str) -> bool {
+    !HARMLESS.iter().any(|h| message.starts_with(h))
+}
+
 /// Whether an assertion on `condition` is about a value (Box2D may go on) rather than its structures.
 pub fn on_a_value(condition: &str) -> bool {
     ON_A_VALUE.iter().any(|s| condition.contains(s))
@@ -76,6 +87,8 @@ type Assertion = (String, String, u32);
 #[derive(Default)]
 struct Sink {
     assertion: Option<Assertion>,
+    /// The first message that fails the run ([`fails_the_run`]), not yet taken.
+    warning: Option<String>,
     messages: Vec<(String, usize)>,
     /// Messages beyond the first [`MAX_MESSAGES`] different ones.
     others: usize,
@@ -85,8 +98,8 @@ thread_local! {
     static SINK: RefCell<Sink> = RefCell::new(Sink::default());
 }
 
-/// Assertions kept and not yet taken, on any thread: lets [`take_assertion`], called after every step, skip the
-/// thread-local when there are none.
+/// Assertions and failing warnings kept and not yet taken, on any thread: lets [`take_stop`], called after every
+/// step, skip the thread-local when there are none.
 static PENDING: AtomicUsize = AtomicUsize::new(0);
 
 /// Copies a C string Box2D passes (valid for the call; null accepted).
@@ -142,6 +155,10 @@ unsafe extern "C" fn on_log(message: *const c_char) {
         // SAFETY: Box2D passes its formatted buffer, valid for the call.
         let message = unsafe { text(message) }.trim_end().to_string();
         with_sink(|s| {
+            if s.warning.is_none() && fails_the_run(&message) {
+                s.warning = Some(message.clone());
+                PENDING.fetch_add(1, Ordering::Relaxed);
+            }
             let known = s.messages.iter().position(|(m, _)| *m == message);
             match known {
                 Some(k) => s.messages[k].1 += 1,
@@ -167,21 +184,27 @@ pub fn install() {
 
 /// Forgets what the hooks kept on this thread (before a world is built).
 pub fn reset() {
-    drop(take_assertion());
+    while take_stop().is_some() {}
     with_sink(|s| *s = Sink::default());
 }
 
-/// The assertion that failed on this thread since the last [`reset`] or call, as the run's stop.
-pub fn take_assertion() -> Option<EngineStop> {
+/// Why the run must stop, if anything happened on this thread since the last [`reset`] or call: the assertion
+/// that failed, else the first warning that fails the run.
+pub fn take_stop() -> Option<EngineStop> {
     if PENDING.load(Ordering::Relaxed) == 0 {
         return None;
     }
     let mut out = None;
-    with_sink(|s| out = s.assertion.take());
+    with_sink(|s| {
+        out = match s.assertion.take() {
+            Some((condition, file, line)) => Some(EngineStop::Assertion { condition, file, line }),
+            None => s.warning.take().map(|message| EngineStop::Warned { message }),
+        }
+    });
     if out.is_some() {
         PENDING.fetch_sub(1, Ordering::Relaxed);
     }
-    out.map(|(condition, file, line)| EngineStop::Assertion { condition, file, line })
+    out
 }
 
 /// The messages Box2D logged on this thread since the last [`reset`] or call, with their counts, and the number
@@ -248,5 +271,27 @@ mod tests {
         assert_eq!(kept[0].1, 3);
         assert_eq!(kept.iter().map(|(_, n)| n).sum::<usize>() + others, 43);
         assert_eq!(take_messages(), (Vec::new(), 0));
+    }
+
+    /// A warning that means Box2D left the scene stops the run (the first one, once); the pair-buffer message,
+    /// which drops nothing, does not.
+    #[test]
+    fn failing_warnings_stop_the_run_and_the_pair_buffer_one_does_not() {
+        reset();
+        let say = |m: &str| {
+            let c = std::ffi::CString::new(m).unwrap();
+            // SAFETY: a valid C string for the call.
+            unsafe { on_log(c.as_ptr()) }
+        };
+        say("Pair buffer capacity of 16 exceeded, too many overlaps");
+        assert_eq!(take_stop(), None);
+        say("unstable: body");
+        say("something Box2D 3.3 might say");
+        let stop = take_stop();
+        println!("{stop:?}");
+        assert_eq!(stop, Some(EngineStop::Warned { message: "unstable: body".into() }));
+        assert_eq!(take_stop(), None, "taken once");
+        assert_eq!(take_messages().0.len(), 3, "all three stay notes");
+        assert!(fails_the_run("something Box2D 3.3 might say") && !fails_the_run(HARMLESS[0]));
     }
 }

@@ -160,8 +160,8 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Engin
     hooks::install();
     hooks::reset();
     let world = build_with(scene, options, segments)?;
-    // An assertion while building (a shape, a body) that Box2D went on from.
-    hooks::take_assertion().map_or(Ok(world), Err)
+    // An assertion (or a failing warning) while building (a shape, a body) that Box2D went on from.
+    hooks::take_stop().map_or(Ok(world), Err)
 }
 
 /// Builds the world with the given segments, unchecked.
@@ -376,7 +376,7 @@ impl Box2dWorld {
             }
         }
         self.steps += 1;
-        if let Some(stop) = hooks::take_assertion() {
+        if let Some(stop) = hooks::take_stop() {
             self.failure = Some(stop);
             return Ok(false);
         }
