@@ -141,7 +141,7 @@ pub fn compare(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun) -> Co
         extra: unpaired(&engine.impacts, &matched.extra),
         run: RunMetrics::measure(scene, engine, &on_grid, horizon),
         contact: contact::compare(scene, &reference.contact, &engine.contact, horizon),
-        scales: SceneScales::measure(scene, reference, engine, &on_grid, horizon),
+        scales: SceneScales::measure(scene, reference, &on_grid, horizon),
         pairs,
         worst,
         reference_on_engine_grid: on_grid,
