@@ -500,3 +500,100 @@ fn gate_files_summaries_shards_logs_flags_and_special_files_never_crash() {
         assert_eq!(after.get(p), Some(bytes), "{} changed", p.display());
     }
 }
+
+/// One seeded scene at an engine's limits (issue 29: Box2D's assertions ended the whole process with SIGILL):
+/// huge lengths (a long run along a long line), far positions, fast vibrating lines, a tiny step against a fast
+/// body, or many lines through the body's neighbourhood; the kind is `k % 5`.
+fn engine_limit_scene(k: usize, rng: &mut TestRng) -> String {
+    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    let (mut duration, mut dt, mut position, mut velocity) = (1.0, 1e-3, [0.0, 1.0], [0.0, 0.0]);
+    let (mut lines, mut motion) = (1usize, String::new());
+    let tilt = u(-0.6, 0.6);
+    match k % 5 {
+        0 => (duration, velocity) = (u(20.0, 60.0), [u(-50.0, 50.0), u(-5.0, 5.0)]),
+        1 => {
+            let far = 10f64.powf(u(3.0, 6.0)) * if u(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
+            position = if u(0.0, 1.0) < 0.5 { [far, 1.0] } else { [0.0, far.abs()] };
+            velocity = [u(-20.0, 20.0), 0.0];
+        }
+        2 => {
+            motion = format!(
+                "motion = {{ axis = [0.0, 1.0], amplitude = {:?}, frequency = {:?}, phase = 0.0 }}\n",
+                10f64.powf(u(-3.0, 0.0)),
+                10f64.powf(u(1.0, 4.0))
+            );
+            velocity = [u(-3.0, 3.0), u(-5.0, 0.0)];
+        }
+        3 => (duration, dt, velocity) = (0.02, 10f64.powf(u(-5.0, -4.0)), [u(-1e4, 1e4), -10f64.powf(u(2.0, 4.0))]),
+        _ => lines = 20 + (u(0.0, 80.0) as usize),
+    }
+    let mut text = format!(
+        "name = \"engine-limit-{k}\"\nduration = {duration:?}\ngravity = [0.0, -9.81]\n[body]\nmass = 1.0\n\
+         inertia = 0.01416666666666667\nposition = [{:?}, {:?}]\nangle = {:?}\nvelocity = [{:?}, {:?}]\n\
+         shape = {{ kind = {} }}\n",
+        position[0],
+        position[1],
+        u(-1.0, 1.0),
+        velocity[0],
+        velocity[1],
+        if k % 2 == 0 { "\"box\", half_extents = [0.2, 0.05]" } else { "\"circle\", radius = 0.2" }
+    );
+    for i in 0..lines {
+        // The first line under the body; the others around it, in every direction, clear of it.
+        let (point, direction) = if i == 0 {
+            ([position[0], position[1] - 1.0], [1.0, tilt])
+        } else {
+            // At a distance from the centre beyond the body's reach (0.21 m), normal in any direction.
+            let (a, d) = (u(0.0, std::f64::consts::TAU), u(0.3, 3.0));
+            ([position[0] + d * a.cos(), position[1] + d * a.sin()], [-a.sin(), a.cos()])
+        };
+        let m = if i == 0 { motion.as_str() } else { "" };
+        text.push_str(&format!(
+            "[[obstacles]]\nname = \"line{i}\"\nkind = \"line\"\npoint = [{:?}, {:?}]\ndirection = [{:?}, {:?}]\n{m}",
+            point[0], point[1], direction[0], direction[1]
+        ));
+    }
+    text.push_str(&format!(
+        "[contact]\nlaw = \"newton\"\nfriction = \"coulomb\"\nrestitution = 0.5\nmu = 0.3\n[engine]\ndt = {dt:?}\n"
+    ));
+    text
+}
+
+/// Issue 29: scenes at the engines' limits through `xcheck check` with both engines: every accepted scene exits 0
+/// or 1 (judged; an engine that cannot step it is `engine failed`), never a signal (Box2D's SIGILL), within a
+/// bound. `XCHECK_FUZZ_ENGINE_LIMITS` (default 10) sets how many; scenes the validator refuses (beyond the
+/// scene's own limits) are counted and not run.
+#[test]
+fn engine_limit_scenes_never_kill_the_process() {
+    let cases = env_count("XCHECK_FUZZ_ENGINE_LIMITS", 10) as usize;
+    let root = crate::common::root();
+    let work = tempfile::tempdir().unwrap();
+    let mut rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[29; 32]);
+    let (mut codes, mut refused) = (std::collections::BTreeMap::new(), 0usize);
+    let mut slowest = Duration::ZERO;
+    for k in 0..cases {
+        let text = engine_limit_scene(k, &mut rng);
+        if let Err(e) = impact_xcheck::Scene::parse(&text, Path::new("limit.toml")) {
+            println!("case {k}: refused by validation: {e}");
+            refused += 1;
+            continue;
+        }
+        let scene = work.path().join(format!("engine-limit-{k}.toml"));
+        std::fs::write(&scene, &text).unwrap();
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_xcheck"));
+        cmd.current_dir(&root)
+            .args(["check", scene.to_str().unwrap(), "--engines", "rapier2d,box2d"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped());
+        let start = Instant::now();
+        let (code, err) = bounded(cmd, Duration::from_secs(60));
+        slowest = slowest.max(start.elapsed());
+        assert!(
+            matches!(code, Some(0) | Some(1)),
+            "case {k}: exit {code:?} (None: a signal or a hang) on:\n{text}\n{err}"
+        );
+        *codes.entry(code.unwrap()).or_insert(0) += 1;
+    }
+    println!("{cases} engine-limit scenes: {refused} refused by validation, exit codes {codes:?}, slowest {slowest:?}");
+    assert!(codes.values().sum::<usize>() > cases / 2, "most scenes are valid and run");
+}
