@@ -536,7 +536,7 @@ fn engine_limit_scene(k: usize, rng: &mut TestRng) -> String {
         u(-1.0, 1.0),
         velocity[0],
         velocity[1],
-        if k % 2 == 0 { "\"box\", half_extents = [0.2, 0.05]" } else { "\"circle\", radius = 0.2" }
+        if k.is_multiple_of(2) { "\"box\", half_extents = [0.2, 0.05]" } else { "\"circle\", radius = 0.2" }
     );
     for i in 0..lines {
         // The first line under the body; the others around it, in every direction, clear of it.
