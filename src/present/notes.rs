@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-use crate::trace::{ContactNote, EngineNote, EngineStop, ImpactNote};
+use super::num;
+use crate::trace::{ContactNote, EngineLimit, EngineNote, EngineStop, ImpactNote};
 
 impl fmt::Display for ImpactNote {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -95,6 +96,87 @@ impl fmt::Display for EngineStop {
                 super::printable(line)
             ),
             EngineStop::Engine { message } => f.write_str(&super::printable(message)),
+            EngineStop::Refused { limit } => write!(f, "refused before the run: {limit}"),
+            EngineStop::Assertion { condition, file, line } => write!(
+                f,
+                "the engine's assertion `{}` failed ({}:{line}): its state from there on is not the scene's, so the \
+                 run stops at the end of that step",
+                super::printable(condition),
+                super::printable(file)
+            ),
+            EngineStop::Warned { message } => write!(
+                f,
+                "the engine warned \"{}\": a run that warns so did not simulate the scene, so it stops at the end of \
+                 that step",
+                super::printable(message)
+            ),
+        }
+    }
+}
+
+/// `f32` or `f64`, as the scene file writes it.
+fn precision_name(p: crate::scene::Precision) -> &'static str {
+    match p {
+        crate::scene::Precision::F32 => "f32",
+        crate::scene::Precision::F64 => "f64",
+    }
+}
+
+impl fmt::Display for EngineLimit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EngineLimit::PositionSpacing { precision, axis, coordinate, spacing, first_step, stuck, lag, size } => {
+                write!(
+                    f,
+                    "where the body starts ({axis} = {} m) {} positions are {} m apart, and gravity moves a \
+                     body at rest by {} m over a step: it would stay put for {} s and lag its fall by at least {} m \
+                     (the body is {} m in size), so the engine cannot step it there",
+                    num(*coordinate),
+                    precision_name(*precision),
+                    num(*spacing),
+                    num(*first_step),
+                    num(*stuck),
+                    num(*lag),
+                    num(*size)
+                )
+            }
+            EngineLimit::MotionLost { precision, axis, coordinate, spacing, speed, step, stepped, lag, size } => {
+                write!(
+                    f,
+                    "where the body starts ({axis} = {} m) {} positions are {} m apart, and its {} m/s along \
+                     {axis} moves it by {} m over a step, which the engine rounds to {} m every step: it would be \
+                     {} m off over the run (the body is {} m in size), so the engine cannot step it there",
+                    num(*coordinate),
+                    precision_name(*precision),
+                    num(*spacing),
+                    num(*speed),
+                    num(*step),
+                    num(*stepped),
+                    num(*lag),
+                    num(*size)
+                )
+            }
+            EngineLimit::VelocitySpacing { precision, axis, speed, spacing, change } => write!(
+                f,
+                "at the body's starting speed along {axis} ({} m/s) {} velocities are {} m/s apart, more than \
+                 gravity's change over a sub-step ({} m/s): the engine would not feel gravity",
+                num(*speed),
+                precision_name(*precision),
+                num(*spacing),
+                num(*change)
+            ),
+            EngineLimit::SegmentTooLong { line, reach, limit, spacing, resolution } => write!(
+                f,
+                "the body can get {} m along line '{}' over the run (from its start, speed and gravity, and the \
+                 lines' motion), and Box2D holds a line as a segment: beyond {} m either side of its centre, f32 \
+                 coordinates relative to its end are {} m apart or more, coarser than the {} m its collision \
+                 tolerates",
+                num(*reach),
+                super::printable(line),
+                num(*limit),
+                num(*spacing),
+                num(*resolution)
+            ),
         }
     }
 }
@@ -130,12 +212,20 @@ impl fmt::Display for EngineNote {
             EngineNote::MassNotNormal { mass, inertia } => {
                 write!(f, "mass {mass} kg or inertia {inertia} kg m^2 is not a normal number at this precision")
             }
+            EngineNote::Stopped { steps: 0, why: EngineStop::Refused { limit } } => write!(f, "not run: {limit}"),
             EngineNote::Stopped { steps, why } => write!(f, "stopped after {steps} steps: {why}"),
             EngineNote::Penetration { depth, threshold } => write!(
                 f,
                 "the exact shape penetrated a line by {depth:.3e} m (> {threshold} m); e.g. a body moving about its \
                  size per step or spinning too fast for the step"
             ),
+            EngineNote::EngineLog { message, count: 1 } => {
+                write!(f, "the engine logged: {}", super::printable(message))
+            }
+            EngineNote::EngineLog { message, count } => {
+                write!(f, "the engine logged {count} times: {}", super::printable(message))
+            }
+            EngineNote::EngineLogOthers { count } => write!(f, "the engine logged {count} more messages (not kept)"),
         }
     }
 }

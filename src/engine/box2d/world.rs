@@ -41,11 +41,12 @@
 //!   `sqrtf(mu_a mu_b)` and `max(e_a, e_b)` (`b2DefaultFrictionCallback`, `b2DefaultRestitutionCallback`,
 //!   physics_world.c), which give back exactly the value both sides hold (`sqrtf(fl(mu * mu)) == mu` for every
 //!   normal `f32`, checked exhaustively over `[1e-19, 10]`), so no mixing callback is installed;
-//! - each obstacle: Box2D has no half-space, so a line is a two-sided `b2Segment` of half-length
-//!   [`segment_half_length`] on its own body, centred on the line's point nearest to the body's start (a
-//!   polygon's collision with a segment is computed relative to the segment's first vertex,
-//!   `b2CollidePolygons` in manifold.c, so its round-off grows with the segment's length: the length is sized
-//!   to the scene, not to "infinity"). A body that reaches a segment's end stops the run ([`Backend::failure`]).
+//! - each obstacle: Box2D has no half-space, so a line is a two-sided `b2Segment` on its own body, centred on the
+//!   line's point nearest to the body's start, its half-length sized to where the body can get over the run
+//!   (`super::limits`: a polygon's collision with a segment is computed relative to the segment's first vertex,
+//!   `b2CollidePolygons` in manifold.c, so its round-off grows with the segment's length; a scene whose body
+//!   can get beyond what `f32` resolves is refused). A body that reaches a segment's end stops the run
+//!   ([`Backend::failure`]).
 //!   Against a long segment the separating axis is always the segment's own normal but for polygon edges within
 //!   about `1e-6` rad of parallel to it (the far end points make any other axis lose), so the contact normal is
 //!   the line's, as with rapier's half-space;
@@ -65,15 +66,22 @@ use boxdd::{
 use nalgebra::{Point2, Vector2};
 
 use super::contact::Readout;
+use super::hooks;
+use super::limits::{check, Segment};
 use super::shape::{pieces, Piece};
 use crate::engine::detect::StepContact;
 use crate::engine::run::Backend;
+use crate::engine::screen;
 use crate::engine::shape::CollisionShape;
 use crate::engine::EngineOptions;
 use crate::geometry::Line;
 use crate::model::BodyState;
 use crate::scene::Scene;
 use crate::trace::{EngineNote, EngineStop};
+
+/// Distance (m) beyond which the body has no contact point with a line in a step: twice Box2D's speculative
+/// distance (`B2_SPECULATIVE_DISTANCE`, 4 linear slops: 2 cm), for the `f32` rounding of poses and shapes.
+pub const CONTACT_MARGIN: f64 = 2.0 * 4.0 * super::limits::LINEAR_SLOP;
 
 /// `b2WorldDef::maximumLinearSpeed` (m/s): far above any scene's speed (`scene::limits::MAX_SPEED` is 1e5),
 /// with a square that is still finite in `f32` (Box2D compares squared speeds).
@@ -116,25 +124,17 @@ pub struct Box2dWorld {
     line_velocity: Vec<Vector2<f64>>,
     line_velocity_pre: Vec<Vector2<f64>>,
     readout: Readout,
+    /// The exact shape and its bounding radius (the screen of [`Box2dWorld::near`]).
+    exact: crate::geometry::Shape,
     reach: f64,
+    /// Contacts are read only in steps that start near a line, and no state in free flight far from every line
+    /// (both off in a test that proves they change nothing).
+    screen_contacts: bool,
+    /// Steps were taken unread since the state was last read: `state` is older than the world.
+    stale: bool,
     failure: Option<EngineStop>,
     shape: CollisionShape,
     notes: Vec<EngineNote>,
-}
-
-/// Half-length (m) of the segment standing for `line`: four times the farthest the body can get from the
-/// segment's centre `origin` over the run in free flight (start offset, speed and gravity over the duration,
-/// plus the body's size and the line's own travel), and at least 10 m. A body that bounces back and forth
-/// stays within it; one that gets further stops the run with a failure instead of falling off the end.
-pub fn segment_half_length(scene: &Scene, line: &Line, origin: &Point2<f64>) -> f64 {
-    let s = &scene.initial;
-    let t = scene.duration;
-    let r = scene.body.shape.bounding_radius();
-    let m = &line.motion;
-    let travel = t * (s.velocity.norm() + s.omega.abs() * r) + 0.5 * scene.gravity.norm() * t * t;
-    let line_travel =
-        t * (m.velocity.norm() + 2.0 * m.amplitude.norm() * std::f64::consts::TAU * m.frequency) + m.amplitude.norm();
-    (4.0 * ((s.position - origin).norm() + travel + r + line_travel)).max(10.0)
 }
 
 fn vec2(v: Vector2<f64>) -> Vec2 {
@@ -149,12 +149,23 @@ fn to_f64(v: Vec2) -> Vector2<f64> {
     Vector2::new(v.x as f64, v.y as f64)
 }
 
-fn err(what: &str) -> impl Fn(boxdd::Error) -> String + '_ {
-    move |e| format!("Box2D: {what}: {e}")
+fn err(what: &str) -> impl Fn(boxdd::Error) -> EngineStop + '_ {
+    move |e| EngineStop::Engine { message: format!("Box2D: {what}: {e}") }
 }
 
-/// Builds the scene's Box2D world (see the module documentation for what it is given).
-pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, String> {
+/// Builds the scene's Box2D world (see the module documentation for what it is given), or says why not: a scene
+/// beyond Box2D's limits (`super::limits`) is refused before anything is built.
+pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, EngineStop> {
+    let segments = check(scene)?;
+    hooks::install();
+    hooks::reset();
+    let world = build_with(scene, options, segments)?;
+    // An assertion (or a failing warning) while building (a shape, a body) that Box2D went on from.
+    hooks::take_stop().map_or(Ok(world), Err)
+}
+
+/// Builds the world with the given segments, unchecked.
+fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) -> Result<Box2dWorld, EngineStop> {
     let e = &scene.engine;
     let b = &e.box2d;
     let mut notes = Vec::new();
@@ -251,10 +262,8 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Strin
         .build()
         .map_err(err("line shape definition"))?;
     let mut obstacles = Vec::with_capacity(scene.obstacles.len());
-    for line in &scene.obstacles {
-        // The line's point nearest to the body's start: the segment's centre.
-        let origin = line.point + line.tangent * line.tangent.dot(&(s.position - line.point));
-        let half_length = segment_half_length(scene, line, &origin);
+    for (line, segment) in scene.obstacles.iter().zip(segments) {
+        let (origin, half_length) = (segment.centre, segment.half_length);
         // A static body sits at the segment's centre; a kinematic one at the displacement (see above).
         let (at, centre) = if moving {
             (Point2::from(line.motion.displacement(0.0)), origin.coords)
@@ -295,7 +304,10 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Strin
         line_velocity_pre: line_velocity.clone(),
         line_velocity,
         readout: Readout::new(scene, options, dt, substeps),
+        exact: scene.body.shape.clone(),
         reach: scene.body.shape.bounding_radius(),
+        screen_contacts: true,
+        stale: false,
         failure: None,
         shape,
         notes,
@@ -307,20 +319,30 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Strin
     Ok(w)
 }
 
+/// The state of the body `h` (three reads: its transform and velocities), its angle unwrapped from `angle`, the
+/// previous angle, whose rotation was `(cos, sin)` (the initial `angle` as it is on the `first` read).
+fn state_of(
+    h: &boxdd::Body<'_>,
+    angle: f64,
+    first: bool,
+    (c0, s0): (f64, f64),
+) -> boxdd::Result<(BodyState, (f64, f64))> {
+    let x = h.transform()?;
+    let (p, q) = (x.position(), x.rotation());
+    let v = h.linear_velocity()?;
+    let w = h.angular_velocity()?;
+    let (c1, s1) = (q.cosine() as f64, q.sine() as f64);
+    let angle = if first { angle } else { angle + (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0) };
+    let state =
+        BodyState { position: Point2::new(p.x as f64, p.y as f64), angle, velocity: to_f64(v), omega: w as f64 };
+    Ok((state, (c1, s1)))
+}
+
 impl Box2dWorld {
     /// The body's state from Box2D, its angle unwrapped from `angle` (the previous angle).
     fn read_state(&mut self, angle: f64) -> boxdd::Result<(BodyState, (f64, f64))> {
-        let h = self.world.body(self.body)?;
-        let p = h.position()?;
-        let q = h.rotation()?;
-        let v = h.linear_velocity()?;
-        let w = h.angular_velocity()?;
-        let (c1, s1) = (q.cosine() as f64, q.sine() as f64);
-        let (c0, s0) = self.rotation;
-        let angle = if self.steps == 0 { angle } else { angle + (s1 * c0 - c1 * s0).atan2(c1 * c0 + s1 * s0) };
-        let state =
-            BodyState { position: Point2::new(p.x as f64, p.y as f64), angle, velocity: to_f64(v), omega: w as f64 };
-        Ok((state, (c1, s1)))
+        let (first, rotation) = (self.steps == 0, self.rotation);
+        state_of(&self.world.body(self.body)?, angle, first, rotation)
     }
 
     /// Sets each moving line's velocity for the step from `t0` to `t1`: the chord of its motion.
@@ -343,10 +365,10 @@ impl Box2dWorld {
         self.world.step(self.dt, self.substeps).map(drop)
     }
 
-    fn try_step(&mut self) -> boxdd::Result<()> {
+    /// Drives the lines and steps Box2D; `false` when the step's assertion stopped the run.
+    fn advance(&mut self) -> boxdd::Result<bool> {
         let (t0, t1) = (self.steps as f64 * self.dt64, (self.steps + 1) as f64 * self.dt64);
         self.drive_lines(t0, t1)?;
-        let pre = self.state;
         {
             let done = self.world.step(self.dt, self.substeps)?;
             if let Some(e) = done.post_step_error() {
@@ -354,16 +376,58 @@ impl Box2dWorld {
             }
         }
         self.steps += 1;
-        let (post, rotation) = self.read_state(pre.angle)?;
+        if let Some(stop) = hooks::take_stop() {
+            self.failure = Some(stop);
+            return Ok(false);
+        }
+        Ok(true)
+    }
+
+    /// Reads the state after steps taken unread, so that `state` is where the world is.
+    fn catch_up(&mut self) -> boxdd::Result<()> {
+        if self.stale {
+            (self.state, self.rotation) = self.read_state(self.state.angle)?;
+            self.stale = false;
+        }
+        Ok(())
+    }
+
+    fn try_step(&mut self) -> boxdd::Result<()> {
+        self.catch_up()?;
+        let (t0, t1) = (self.steps as f64 * self.dt64, (self.steps + 1) as f64 * self.dt64);
+        let pre = self.state;
+        let touching = !self.screen_contacts || self.near(&pre, t0);
+        if !self.advance()? {
+            return Ok(());
+        }
+        // One handle for the state and the contacts.
+        let rotation = self.rotation;
+        let h = self.world.body(self.body)?;
+        let (post, rotation) = state_of(&h, pre.angle, false, rotation)?;
+        let contacts = if touching { Some(h.contact_data()?) } else { None };
         self.state = post;
         self.rotation = rotation;
-        let contacts = self.world.body(self.body)?.contact_data()?;
-        self.readout.update(&contacts, &self.body_shapes, &self.obstacle_shapes, &pre, &post);
+        match contacts {
+            Some(c) => self.readout.update(&c, &self.body_shapes, &self.obstacle_shapes, &pre, &post),
+            None => self.readout.clear(),
+        }
         self.check_ends(t1);
         Ok(())
     }
 
-    /// Fails the run when the body reaches the end of a line's segment (see [`segment_half_length`]).
+    /// Whether the body may touch a line in the step that starts at `t0` in state `pre`: Box2D computes a step's
+    /// contact points at its start (`b2Collide`, physics_world.c) and keeps only those closer than
+    /// `B2_SPECULATIVE_DISTANCE` (4 linear slops, 2 cm), and its collision shape is the exact one or inside it,
+    /// so a body whose exact shape is farther than [`CONTACT_MARGIN`] from every line gets no impulse in that
+    /// step, and its contacts are not read.
+    fn near(&self, pre: &BodyState, t0: f64) -> bool {
+        self.lines.iter().any(|line| {
+            let at = line.snapshot(t0);
+            !screen::clear_by(&self.exact, self.reach, pre, &at, CONTACT_MARGIN)
+        })
+    }
+
+    /// Fails the run when the body reaches the end of a line's segment (see `super::limits`).
     fn check_ends(&mut self, t: f64) {
         let c = self.state.position;
         for (o, line) in self.obstacles.iter().zip(&self.lines) {
@@ -385,6 +449,30 @@ impl Backend for Box2dWorld {
         if let Err(e) = self.try_step() {
             self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
         }
+    }
+
+    fn step_unread(&mut self) {
+        if self.failure.is_some() {
+            return;
+        }
+        self.readout.clear();
+        self.stale = true;
+        if let Err(e) = self.advance() {
+            self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
+        }
+    }
+
+    fn read_back(&mut self) {
+        if self.failure.is_some() {
+            return;
+        }
+        if let Err(e) = self.catch_up() {
+            self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
+        }
+    }
+
+    fn unread_margin(&self) -> Option<f64> {
+        self.screen_contacts.then_some(CONTACT_MARGIN)
     }
 
     fn state(&self) -> BodyState {
@@ -410,13 +498,20 @@ impl Backend for Box2dWorld {
     }
 
     fn take_notes(&mut self) -> Vec<EngineNote> {
-        std::mem::take(&mut self.notes)
+        let (logged, others) = hooks::take_messages();
+        let mut notes = std::mem::take(&mut self.notes);
+        notes.extend(logged.into_iter().map(|(message, count)| EngineNote::EngineLog { message, count }));
+        if others > 0 {
+            notes.push(EngineNote::EngineLogOthers { count: others });
+        }
+        notes
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::trace::FinalState;
 
     fn reference(name: &str) -> Scene {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("reference/scenes/{name}.toml"));
@@ -461,6 +556,84 @@ mod tests {
         }
         assert!((top[0] - 0.5 * 0.4).abs() < 0.01);
         assert!(top[1] < 1e-3);
+    }
+
+    /// The safety net: incline-slide for 50 s given the 49 km segment it had before segments were sized to the
+    /// body's reach (`super::limits` refuses it now) fails Box2D's assertion of a non-zero distance in
+    /// `b2CollidePolygons` (manifold.c: it ended the process with SIGILL). The hook lets Box2D go on, and the run
+    /// stops at the end of that step with the assertion as its reason; the process, and a later world on the
+    /// same thread, go on.
+    #[test]
+    fn an_assertion_stops_its_run_not_the_process() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("reference/scenes/incline-slide.toml");
+        let text = std::fs::read_to_string(&path).unwrap().replace("duration = 1.0", "duration = 50.0");
+        let sc = Scene::parse(&text, &path).unwrap();
+        assert!(matches!(check(&sc), Err(EngineStop::Refused { .. })));
+        let line = &sc.obstacles[0];
+        let centre = line.point + line.tangent * line.tangent.dot(&(sc.initial.position - line.point));
+        let old = vec![Segment { centre, half_length: 49_051.0 }];
+        hooks::install();
+        hooks::reset();
+        let world = build_with(&sc, &EngineOptions::default(), old).unwrap();
+        let run = crate::engine::run::run(world, &sc, &EngineOptions::default());
+        let stop = run.notes.iter().find_map(|n| match n {
+            EngineNote::Stopped { steps, why } => Some((*steps, why.clone())),
+            _ => None,
+        });
+        println!("{stop:?} after {} of {} steps", run.steps, (sc.duration / sc.engine.dt).round());
+        let Some((steps, EngineStop::Assertion { condition, file, .. })) = stop else { panic!("{:?}", run.notes) };
+        assert!(condition.contains("distanceSquared") && file == "manifold.c", "{condition} {file}");
+        assert!(steps > 0 && steps < 50_000);
+        // The next run on this thread starts clean and completes.
+        let fine = super::super::simulate(&reference("incline-slide"), &EngineOptions::default());
+        println!("incline-slide afterwards: {} steps, notes {:?}", fine.steps, fine.notes);
+        assert_eq!(fine.steps, 1000);
+        assert!(fine.notes.iter().all(|n| !matches!(n, EngineNote::Stopped { .. })));
+    }
+
+    /// Reading contacts only in steps that start near a line, and the state only where the body may come near
+    /// one, changes nothing: every impact, contact phase and final state is the same as with both read after
+    /// every step (a disk bouncing to rest, the fanned dome, the vibrating platform, a disk hitting the floor at
+    /// 100 m/s, a spinning box sliding), but for the round-off of the final angle, unwrapped over fewer reads;
+    /// with samples (every state read) the samples are the same too.
+    #[test]
+    fn contacts_read_near_lines_only_change_nothing() {
+        let fast = "name = \"fast\"\nduration = 0.5\n[body]\nmass = 1.0\ninertia = 0.125\nposition = [0.0, 20.0]\n\
+                    velocity = [3.0, -100.0]\nshape = { kind = \"circle\", radius = 0.5 }\n[[obstacles]]\n\
+                    name = \"floor\"\nkind = \"line\"\npoint = [0.0, 0.0]\ndirection = [1.0, 0.0]\n[contact]\n\
+                    law = \"newton\"\nfriction = \"coulomb\"\nrestitution = 0.5\nmu = 0.3\n";
+        let mut scenes: Vec<Scene> =
+            ["bouncing-disk", "paper-newton-sliding", "damper-wedge-vibrating", "disk-spin-to-roll"]
+                .into_iter()
+                .map(reference)
+                .collect();
+        scenes.push(Scene::parse(fast, std::path::Path::new("fast.toml")).unwrap());
+        for record_samples in [false, true] {
+            let options = EngineOptions { record_samples, ..EngineOptions::default() };
+            for sc in &scenes {
+                let screened = crate::engine::run::run(build(sc, &options).unwrap(), sc, &options);
+                let mut w = build(sc, &options).unwrap();
+                w.screen_contacts = false;
+                let every = crate::engine::run::run(w, sc, &options);
+                println!(
+                    "{} (samples {record_samples}): {} impacts, {} contact phases, final {:?}",
+                    sc.name,
+                    every.impacts.len(),
+                    every.contact.phases.len(),
+                    every.final_state.position
+                );
+                assert_eq!(screened.impacts, every.impacts, "{}", sc.name);
+                assert_eq!(screened.impact_details, every.impact_details, "{}", sc.name);
+                assert_eq!(screened.contact, every.contact, "{}", sc.name);
+                // The unwrapped angle sums the turns between reads: fewer reads, another round-off.
+                let (a, b) = (&screened.final_state, &every.final_state);
+                assert!((a.angle - b.angle).abs() <= 1e-12 * b.angle.abs().max(1.0), "{}: {a:?} {b:?}", sc.name);
+                assert_eq!(FinalState { angle: b.angle, ..a.clone() }, *b, "{}", sc.name);
+                assert_eq!(screened.max_penetration, every.max_penetration, "{}", sc.name);
+                assert_eq!((screened.steps, &screened.notes), (every.steps, &every.notes), "{}", sc.name);
+                assert_eq!(screened.samples, every.samples, "{}", sc.name);
+            }
+        }
     }
 
     /// A moving line's kinematic body ends every step where the prescribed motion puts it, with the chord
