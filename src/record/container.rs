@@ -600,7 +600,7 @@ mod tests {
             let mut n = 0;
             for m in mcap::MessageStream::new(&buf).unwrap() {
                 let m = m.unwrap();
-                assert_eq!(m.data.as_ref(), &(n as u64).to_le_bytes());
+                assert_eq!(m.data.as_ref(), &n.to_le_bytes());
                 assert_eq!(m.log_time, n * 1000);
                 n += 1;
             }

@@ -262,7 +262,7 @@ fn impact_entity(
             kv("lambda_h", r.lambda_h),
             kv("g_na", r.g_na),
             kv("g_ne", r.g_ne),
-            kv("regime", &r.regime),
+            kv("regime", r.regime),
         ];
     }
     e

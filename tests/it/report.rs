@@ -217,7 +217,7 @@ fn contact_figures_are_continuous_and_match_the_summary() {
     let first = page.split("<li>").nth(1).unwrap().split("</li>").next().unwrap();
     println!("first finding: {first}");
     let word = if -e < -a { "less" } else { "more" };
-    assert!(first.contains("[cycle_work_rel]") && first.contains(&format!("dissipates")) && first.contains(word));
+    assert!(first.contains("[cycle_work_rel]") && first.contains("dissipates") && first.contains(word));
     let second = page.split("<li>").nth(2).unwrap();
     assert!(second.contains("[cycle_friction_work]") && second.contains("not settled"), "{second}");
 
