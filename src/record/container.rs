@@ -597,7 +597,7 @@ mod tests {
             assert_eq!(stats.channel_message_counts[&b], 334);
             assert!(summary.chunk_indexes.len() > 1, "{compression:?}: several chunks");
             assert_eq!(summary.channels[&a].metadata, meta);
-            let mut n = 0;
+            let mut n: u64 = 0;
             for m in mcap::MessageStream::new(&buf).unwrap() {
                 let m = m.unwrap();
                 assert_eq!(m.data.as_ref(), &n.to_le_bytes());
