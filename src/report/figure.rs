@@ -196,7 +196,48 @@ pub struct HeatCell {
     pub text: String,
 }
 
-/// A figure: line/point series on x-y axes, grouped bars, or a heat map.
+/// Rows of markers on a logarithmic axis of ratios, drawn in percent (the suite index's findings): one row per
+/// category, one marker per series in each row where it has a value, a row's markers joined by a thin line.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Dots {
+    /// The rows, top first.
+    pub rows: Vec<DotRow>,
+    /// The series, each with one entry per row (in row order), `None` where it has no marker.
+    pub series: Vec<DotSeries>,
+}
+
+/// One row of a [`Dots`] chart.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DotRow {
+    /// What the row stands for (a finding's key).
+    pub key: String,
+    /// The row's label on the chart.
+    pub label: String,
+}
+
+/// One marker per row.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DotSeries {
+    /// Legend text.
+    pub label: String,
+    /// Which run it belongs to (decides its colour).
+    pub style: Style,
+    /// How its markers are drawn.
+    pub mark: Mark,
+    /// One marker per row, in row order.
+    pub dots: Vec<Option<Dot>>,
+}
+
+/// One marker: a ratio (drawn at `100 * value` %) and where it was measured.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Dot {
+    /// The ratio (0.33 is drawn at 33 %).
+    pub value: f64,
+    /// Where it was measured (for the data file and the reader: `metric in scene`).
+    pub at: String,
+}
+
+/// A figure: line/point series on x-y axes, grouped bars, rows of markers, or a heat map.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Figure {
     /// File stem (`motion` -> `motion.svg`, `motion.png`, `motion.json`).
@@ -217,6 +258,9 @@ pub struct Figure {
     pub bars: Option<Bars>,
     /// A heat map.
     pub heat: Option<HeatMap>,
+    /// Rows of markers on a logarithmic axis.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dots: Option<Dots>,
     /// One sentence under the figure.
     pub caption: String,
 }
@@ -234,6 +278,7 @@ impl Figure {
             series: Vec::new(),
             bars: None,
             heat: None,
+            dots: None,
             caption: String::new(),
         }
     }

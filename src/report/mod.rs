@@ -9,6 +9,7 @@ pub(crate) mod contact;
 pub(crate) mod decimate;
 pub(crate) mod figure;
 pub(crate) mod figures;
+pub(crate) mod findings;
 pub(crate) mod observations;
 pub(crate) mod page;
 pub(crate) mod paper;
@@ -102,9 +103,15 @@ pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> page::IndexRow 
     }
 }
 
-/// Writes the suite index `dir/index.html`.
+/// Writes the suite index `dir/index.html` and, when the gate judged a deviation, its findings figure beside it
+/// (`findings.svg`, `.png`, `.json`).
 pub fn write_index(dir: &Path, rows: &[page::IndexRow], gate: Option<&Gate>) -> Result<PathBuf, ReportError> {
+    let engines = page::index_engines(rows);
+    let figure = gate.and_then(|g| findings::figure(rows, g, &engines));
+    if let Some(f) = &figure {
+        write_figure(f, dir)?;
+    }
     let path = dir.join("index.html");
-    write_atomic(&path, page::index_page(rows, gate).as_bytes()).map_err(io(&path))?;
+    write_atomic(&path, page::index_page(rows, gate, figure.as_ref()).as_bytes()).map_err(io(&path))?;
     Ok(path)
 }

@@ -13,7 +13,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::figure::{Bars, Figure, HeatMap, Mark, Style};
+use super::figure::{Bars, Dots, Figure, HeatMap, Mark, Style};
 
 /// Width of every figure (px).
 pub const WIDTH: u32 = 900;
@@ -63,6 +63,16 @@ fn entries(fig: &Figure) -> Vec<Entry> {
     if let Some(b) = &fig.bars {
         out.extend(b.series.iter().map(|s| Entry { label: s.label.clone(), color: rgb(s.style), swatch: Swatch::Bar }));
     }
+    if let Some(d) = &fig.dots {
+        if joined(d) {
+            out.push(Entry { label: JOINED.into(), color: rgb(Style::Geometry), swatch: Swatch::Mark(Mark::Line) });
+        }
+        out.extend(d.series.iter().map(|s| Entry {
+            label: s.label.clone(),
+            color: rgb(s.style),
+            swatch: Swatch::Mark(s.mark),
+        }));
+    }
     if let Some(h) = fig.heat.as_ref().filter(|h| h.cells.iter().any(|c| c.value.is_none())) {
         out.push(Entry { label: h.missing.clone(), color: MISSING, swatch: Swatch::Missing });
     }
@@ -83,10 +93,18 @@ fn legend_grid(entries: &[Entry]) -> (u32, u32, u32) {
     (columns, column, rows)
 }
 
+/// Height of `fig`'s chart: [`CHART_HEIGHT`], or for rows of markers enough for each row's label and values.
+fn chart_height(fig: &Figure) -> u32 {
+    match &fig.dots {
+        Some(d) => 110 + DOT_ROW * d.rows.len().max(4) as u32,
+        None => CHART_HEIGHT,
+    }
+}
+
 /// Pixel size of `fig`: the chart plus the legend band.
 pub fn size(fig: &Figure) -> (u32, u32) {
     let (_, _, rows) = legend_grid(&entries(fig));
-    (WIDTH, CHART_HEIGHT + if rows > 0 { rows * LEGEND_ROW + 16 } else { 0 })
+    (WIDTH, chart_height(fig) + if rows > 0 { rows * LEGEND_ROW + 16 } else { 0 })
 }
 
 /// What one drawing pass draws.
@@ -122,6 +140,9 @@ fn data_layers(fig: &Figure) -> Vec<(String, &'static str)> {
     };
     if let Some(b) = &fig.bars {
         b.series.iter().map(|s| (s.label.clone(), "bars")).collect()
+    } else if let Some(d) = &fig.dots {
+        let join = joined(d).then(|| (JOINED.to_string(), "geometry"));
+        join.into_iter().chain(d.series.iter().map(|s| (s.label.clone(), name(s.mark)))).collect()
     } else if let Some(h) = &fig.heat {
         vec![(h.metric.clone(), "heat")]
     } else {
@@ -240,7 +261,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
     if layer.base() {
         root.fill(&WHITE).map_err(e)?;
     }
-    let (chart_area, legend_area) = root.split_vertically(CHART_HEIGHT);
+    let (chart_area, legend_area) = root.split_vertically(chart_height(fig));
     if layer == Layer::All || layer == Layer::Legend {
         draw_legend(&legend_area, &entries(fig))?;
     }
@@ -249,6 +270,9 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, layer: 
     }
     if let Some(heat) = &fig.heat {
         return draw_heat(&chart_area, fig, heat, layer);
+    }
+    if let Some(dots) = &fig.dots {
+        return draw_dots(&chart_area, fig, dots, layer);
     }
     let Some((x0, x1, y0, y1)) = fig.bounds() else { return Ok(()) };
     let (mut x0, mut x1) = padded(x0, x1);
@@ -597,4 +621,159 @@ fn draw_heat<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// Height of one row of a [`Dots`] chart (px): the row's label, and a marker's value above and below it.
+const DOT_ROW: u32 = 36;
+
+/// How far a [`Dots`] chart's axis runs past its last decade (a factor): room for a value right of its marker.
+const RIGHT_ROOM: f64 = 3.0;
+
+/// Legend text of the thin line that joins a row's markers.
+const JOINED: &str = "joined: a finding both engines show";
+
+/// Whether some row of `d` has more than one marker (and so a line joining them).
+fn joined(d: &Dots) -> bool {
+    (0..d.rows.len()).any(|i| d.series.iter().filter(|s| s.dots.get(i).is_some_and(Option::is_some)).count() > 1)
+}
+
+/// A ratio in percent on a logarithmic axis: "0.1 %", "1 %", "100 %", "1000 %".
+fn percent_tick(v: f64) -> String {
+    format!("{} %", tick(100.0 * v, 100.0 * v))
+}
+
+/// A marker's value in percent, two significant digits at least: "0.53 %", "5.3 %", "81 %", "9521 %".
+fn percent_value(v: f64) -> String {
+    let p = 100.0 * v;
+    if p >= 10.0 {
+        format!("{p:.0} %")
+    } else if p >= 1.0 {
+        format!("{p:.1} %")
+    } else {
+        format!("{p:.2} %")
+    }
+}
+
+/// The decades `[10^a, 10^b]` around the positive finite values, at least one decade wide.
+fn decades(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let logs = values.filter(|v| *v > 0.0 && v.is_finite()).map(f64::log10);
+    let (lo, hi) = logs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi {
+        return (0.01, 1.0);
+    }
+    let (a, b) = (lo.floor(), hi.ceil());
+    (10f64.powf(a), 10f64.powf(if b > a { b } else { a + 1.0 }))
+}
+
+fn draw_dots<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    dots: &Dots,
+    layer: Layer,
+) -> Result<(), String> {
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    let values = dots.series.iter().flat_map(|s| s.dots.iter().flatten()).map(|d| d.value);
+    let (lo, hi) = decades(values);
+    let n = dots.rows.len().max(1);
+    let label_font = ("sans-serif", 13).into_font();
+    let widest =
+        dots.rows.iter().map(|r| label_font.box_size(&r.label).map_or(8 * r.label.len() as u32, |b| b.0)).max();
+    let mut chart = ChartBuilder::on(root)
+        .caption(&fig.title, ("sans-serif", 20).into_font().color(&BLACK.mix(if layer.base() { 1.0 } else { 0.0 })))
+        .margin(12)
+        .margin_right(28)
+        .x_label_area_size(44)
+        .y_label_area_size(widest.unwrap_or(0).min(WIDTH / 2) + 16)
+        // A little room before the first decade, so that a marker on it is not cut by the frame, and half a decade
+        // after the last for the value written right of its marker.
+        .build_cartesian_2d((lo / 1.25..hi * RIGHT_ROOM).log_scale(), -0.5f64..(n as f64 - 0.5))
+        .map_err(e)?;
+    // Row i from the top.
+    let y = |i: usize| (n - 1 - i) as f64;
+    if layer.base() {
+        let decade_count = (hi / lo).log10().round() as usize + 1;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .y_labels(0)
+            .x_labels(decade_count)
+            .x_max_light_lines(0)
+            .x_label_formatter(&|v| percent_tick(*v))
+            .x_desc(fig.x_label.as_str())
+            .label_style(("sans-serif", 13))
+            .axis_desc_style(("sans-serif", 14))
+            .draw()
+            .map_err(e)?;
+        // Minor lines at 2..9 of each decade, and a guide along each row.
+        let light = BLACK.mix(0.06);
+        let mut decade = lo;
+        while decade < hi {
+            let minor = (2..10).map(|k| decade * k as f64);
+            chart
+                .draw_series(minor.map(|x| PathElement::new(vec![(x, -0.5), (x, n as f64 - 0.5)], light)))
+                .map_err(e)?;
+            decade *= 10.0;
+        }
+        let guide = BLACK.mix(0.15);
+        chart
+            .draw_series((0..n).map(|i| PathElement::new(vec![(lo / 1.25, y(i)), (hi * RIGHT_ROOM, y(i))], guide)))
+            .map_err(e)?;
+        let text = label_font.color(&BLACK).pos(Pos::new(HPos::Right, VPos::Center));
+        for (i, r) in dots.rows.iter().enumerate() {
+            let (px, py) = chart.backend_coord(&(lo / 1.25, y(i)));
+            root.draw(&Text::new(r.label.clone(), (px - 8, py), text.clone())).map_err(e)?;
+        }
+    }
+    let join = joined(dots);
+    if join && layer.data(0) {
+        for i in 0..n {
+            let row: Vec<f64> =
+                dots.series.iter().filter_map(|s| s.dots.get(i).cloned().flatten()).map(|d| d.value).collect();
+            if row.len() > 1 {
+                let (a, b) = row.iter().fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(*v), b.max(*v)));
+                let line = LineSeries::new([(a, y(i)), (b, y(i))], rgb(Style::Geometry).stroke_width(1));
+                chart.draw_series(line).map_err(e)?;
+            }
+        }
+    }
+    let value_font = ("sans-serif", 12).into_font();
+    for (_, s) in dots.series.iter().enumerate().filter(|(k, _)| layer.data(k + usize::from(join))) {
+        let color = rgb(s.style);
+        for (i, d) in s.dots.iter().enumerate() {
+            let Some(d) = d.as_ref().filter(|d| d.value > 0.0 && d.value.is_finite()) else { continue };
+            let p = (d.value, y(i));
+            match s.mark {
+                Mark::Crosses => chart.draw_series([Cross::new(p, 6, color.stroke_width(2))]).map_err(e)?,
+                Mark::Triangles => chart.draw_series([TriangleMarker::new(p, 7, color.filled())]).map_err(e)?,
+                _ => chart.draw_series([Circle::new(p, 5, color.filled())]).map_err(e)?,
+            };
+            // The value beside its marker, on the row's line: the smallest of a row's markers to its left, the
+            // others to their right, so that two markers close together keep their numbers apart.
+            let smallest =
+                dots.series.iter().filter_map(|t| t.dots.get(i).cloned().flatten()).all(|o| o.value >= d.value);
+            let shared = dots.series.iter().filter(|t| t.dots.get(i).is_some_and(Option::is_some)).count() > 1;
+            let (dx, h) = if smallest && shared { (-11, HPos::Right) } else { (11, HPos::Left) };
+            let text = value_font.clone().color(&color).pos(Pos::new(h, VPos::Center));
+            let (px, py) = chart.backend_coord(&p);
+            root.draw(&Text::new(percent_value(d.value), (px + dx, py), text)).map_err(e)?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A logarithmic axis in percent is labelled in percent at whole decades, never in `log10` values.
+    #[test]
+    fn log_axes_are_labelled_in_percent_at_decades() {
+        let ticks: Vec<String> = [0.001, 0.01, 0.1, 1.0, 10.0, 100.0].map(percent_tick).to_vec();
+        println!("{ticks:?}");
+        assert_eq!(ticks, ["0.1 %", "1 %", "10 %", "100 %", "1000 %", "10000 %"]);
+        assert_eq!(decades([0.053, 0.81, 95.2].into_iter()), (0.01, 100.0));
+        assert_eq!(decades([0.1].into_iter()), (0.1, 1.0), "one value: one decade");
+        assert_eq!(decades([0.0, f64::NAN].into_iter()), (0.01, 1.0), "nothing to plot: 1-100 %");
+        assert_eq!([0.0053, 0.053, 0.81, 95.21].map(percent_value), ["0.53 %", "5.3 %", "81 %", "9521 %"]);
+    }
 }

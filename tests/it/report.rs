@@ -437,3 +437,152 @@ fn figure_data_of_a_long_run_are_bounded_and_keep_every_extreme() {
     assert!(page.contains(&more), "{more}");
     assert!(page.len() < 3_000_000);
 }
+
+/// Units whose values are ratios (drawn in percent in the index figure): relative to the reference's own value,
+/// the body's size, the impact's approach speed, the scene's energy scale.
+const RATIO_UNITS: [&str; 4] = ["relative", "body-size", "approach-speed", "energy-scale"];
+
+/// Runs the whole reference suite into a fresh folder.
+fn run_suite() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_xcheck"))
+        .current_dir(root())
+        .args(["run", "reference/scenes", "--quiet", "--no-log", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    println!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success());
+    dir
+}
+
+/// The index figure's markers, recomputed from reference/deviations.toml and the verdicts in the run's summaries
+/// (not from the figure code): for each finding the records that name it, for each engine the largest verdict
+/// value of those records whose unit is a ratio. Every marker is one of these, every one of these is a marker,
+/// each row's label names its finding and scene count, and the index page shows the figure under its verdict
+/// line, before the findings table and the scenes.
+#[test]
+fn every_index_marker_is_a_findings_recorded_largest_effect() {
+    let dir = run_suite();
+    let text = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
+    let deviations: toml::Table = toml::from_str(&text).unwrap();
+    // (engine, scene, metric) -> finding
+    let mut finding_of = std::collections::BTreeMap::new();
+    for (engine, scenes) in deviations["deviations"].as_table().unwrap() {
+        for (scene, metrics) in scenes.as_table().unwrap() {
+            for (metric, record) in metrics.as_table().unwrap() {
+                let f = record["finding"].as_str().unwrap().to_string();
+                finding_of.insert((engine.clone(), scene.clone(), metric.clone()), f);
+            }
+        }
+    }
+    // finding -> (scenes, engine -> largest ratio value and where)
+    type Largest = std::collections::BTreeMap<String, (f64, Vec<String>)>;
+    let mut want: std::collections::BTreeMap<String, (std::collections::BTreeSet<String>, Largest)> =
+        Default::default();
+    for entry in std::fs::read_dir(dir.path()).unwrap() {
+        let summary = entry.unwrap().path().join("summary.json");
+        if !summary.exists() {
+            continue;
+        }
+        for engine in json(&summary)["engines"].as_array().unwrap() {
+            for v in engine["verdicts"].as_array().unwrap() {
+                let (e, s, m) =
+                    (v["engine"].as_str().unwrap(), v["scene"].as_str().unwrap(), v["metric"].as_str().unwrap());
+                assert_ne!(v["status"], "new-deviation", "the reference suite has no unrecorded deviation");
+                let Some(f) = finding_of.get(&(e.to_string(), s.to_string(), m.to_string())) else { continue };
+                let (scenes, largest) = want.entry(f.clone()).or_default();
+                scenes.insert(s.to_string());
+                let value = v["value"].as_f64().unwrap();
+                if RATIO_UNITS.contains(&v["unit"].as_str().unwrap()) && value > 0.0 {
+                    let slot = largest.entry(e.to_string()).or_insert((0.0, Vec::new()));
+                    if value > slot.0 {
+                        *slot = (value, Vec::new());
+                    }
+                    if value == slot.0 {
+                        slot.1.push(format!("{m} in {s}"));
+                    }
+                }
+            }
+        }
+    }
+    let fig = json(&dir.path().join("findings.json"));
+    let dots = &fig["dots"];
+    let rows = dots["rows"].as_array().unwrap();
+    let series = dots["series"].as_array().unwrap();
+    let keys: std::collections::BTreeSet<&str> = rows.iter().map(|r| r["key"].as_str().unwrap()).collect();
+    assert_eq!(keys, want.keys().map(String::as_str).collect(), "a row per finding of the records");
+    let mut markers = 0;
+    let mut all = Vec::new();
+    for (i, row) in rows.iter().enumerate() {
+        let key = row["key"].as_str().unwrap();
+        let (scenes, largest) = &want[key];
+        let n = scenes.len();
+        assert_eq!(row["label"], format!("{key} ({n} scene{})", if n == 1 { "" } else { "s" }));
+        for s in series {
+            let engine = s["label"].as_str().unwrap();
+            let dot = &s["dots"][i];
+            match largest.get(engine) {
+                Some((value, at)) => {
+                    println!("{key} ({n} scenes) {engine}: {:.2} % ({})", 100.0 * value, dot["at"]);
+                    assert_eq!(dot["value"].as_f64(), Some(*value), "{key} {engine}");
+                    assert!(at.iter().any(|a| dot["at"] == *a), "{key} {engine}: {} is not one of {at:?}", dot["at"]);
+                    markers += 1;
+                    all.push(*value);
+                }
+                None => assert!(dot.is_null(), "{key} {engine}: a marker with no ratio-valued record: {dot}"),
+            }
+        }
+        // Rows from the largest effect down.
+        let top = |r: usize| series.iter().filter_map(|s| s["dots"][r]["value"].as_f64()).fold(0.0, f64::max);
+        assert!(i == 0 || top(i - 1) >= top(i), "rows in order of their largest effect");
+    }
+    println!(
+        "{} rows, {markers} markers, from {:.2} % to {:.0} %",
+        rows.len(),
+        100.0 * all.iter().fold(f64::INFINITY, |a, b| a.min(*b)),
+        100.0 * all.iter().fold(0.0f64, |a, b| a.max(*b))
+    );
+    assert!(markers >= rows.len());
+    // Every marker drawn: one marker element per value in the SVG's series groups.
+    let svg = std::fs::read_to_string(dir.path().join("findings.svg")).unwrap();
+    for s in series {
+        let label = s["label"].as_str().unwrap();
+        let values = s["dots"].as_array().unwrap().iter().filter(|d| !d.is_null()).count();
+        let group = svg.split(&format!("data-label=\"{label}\"")).nth(1).unwrap().split("</g>").next().unwrap();
+        let drawn = match s["mark"].as_str().unwrap() {
+            "crosses" => group.matches("<line").count() / 2,
+            _ => group.matches("<polygon").count(),
+        };
+        println!("{label}: {values} markers, {drawn} drawn");
+        assert_eq!(drawn, values, "{label}: every marker drawn");
+    }
+    assert!(distinct_colours(&dir.path().join("findings.png")) > 8);
+    // The page: verdict line, figure, findings table, scenes.
+    let page = std::fs::read_to_string(dir.path().join("index.html")).unwrap();
+    let at = |s: &str| page.find(s).unwrap_or_else(|| panic!("index.html has no {s}"));
+    assert!(at("class=\"verdict") < at("<img src=\"findings.svg\""));
+    assert!(at("<img src=\"findings.svg\"") < at("<table class=\"findings\">"));
+    assert!(at("<table class=\"findings\">") < at("<h2>Scenes</h2>"));
+    assert!(page.contains("<a href=\"findings.png\">PNG</a>") && page.contains("<a href=\"findings.json\">data</a>"));
+}
+
+/// The README's copy of the index figure (reports/findings.json and .png, committed) is what the suite writes:
+/// the same data, value for value. After a change to the engines, the records or the figure, regenerate it with
+/// `cargo run --release` (the whole suite into reports/).
+#[test]
+fn the_committed_index_figure_is_the_suites() {
+    let dir = run_suite();
+    let committed = json(&root().join("reports/findings.json"));
+    let written = json(&dir.path().join("findings.json"));
+    let rows = |v: &Value| v["dots"]["rows"].as_array().map_or(0, Vec::len);
+    println!("committed: {} rows; the suite writes {} rows", rows(&committed), rows(&written));
+    assert!(
+        committed == written,
+        "reports/findings.json differs from what the suite writes: run `cargo run --release` and commit \
+         reports/findings.json and reports/findings.png"
+    );
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    assert!(readme.contains("](reports/findings.png)"), "the README shows the figure");
+    assert!(distinct_colours(&root().join("reports/findings.png")) > 8, "reports/findings.png is drawn");
+}

@@ -1,14 +1,17 @@
-//! The suite index: first where the engines differ from exact mechanics (one row per finding, one column per
-//! engine, so that a reader sees at a glance which deviations the engines share and which belong to one),
-//! then every scene with each engine's verdict.
+//! The suite index: first a figure of where the engines differ from exact mechanics (a row per finding, a
+//! marker per engine at its largest effect, see [`crate::report::findings`]), then the same as a table (one row
+//! per finding, one column per engine, so that a reader sees at a glance which deviations the engines share and
+//! which belong to one), then every scene with each engine's verdict.
 
 use std::fmt::Write;
 
+use super::scene::figure_html;
 use super::verdicts::status_cell;
 use crate::gate::{Gate, Status, Verdict};
 use crate::model::EngineId;
 use crate::present::html::{esc, page};
 use crate::present::words::{self, in_words};
+use crate::report::figure::Figure;
 
 /// One engine's part of an index row.
 #[derive(Clone, Debug, PartialEq)]
@@ -151,15 +154,21 @@ fn findings_table(rows: &[IndexRow], engines: &[EngineId], gate: &Gate) -> Strin
     b
 }
 
-/// The suite index: first where the engines differ from exact mechanics, then every scene with each engine's
-/// verdict.
-pub fn index_page(rows: &[IndexRow], gate: Option<&Gate>) -> String {
+/// The engines of the index's rows, each once, in the order they first appear.
+pub fn index_engines(rows: &[IndexRow]) -> Vec<EngineId> {
     let mut engines: Vec<EngineId> = Vec::new();
     for e in rows.iter().flat_map(|r| &r.engines) {
         if !engines.contains(&e.engine) {
             engines.push(e.engine);
         }
     }
+    engines
+}
+
+/// The suite index: the verdict line, the findings `figure` (when there is one), where the engines differ from
+/// exact mechanics, then every scene with each engine's verdict.
+pub fn index_page(rows: &[IndexRow], gate: Option<&Gate>, figure: Option<&Figure>) -> String {
+    let engines = index_engines(rows);
     let statuses: Vec<Status> =
         rows.iter().filter(|r| !r.verdicts.is_empty()).map(|r| crate::gate::verdict::worst(&r.verdicts)).collect();
     let failing = statuses.iter().filter(|s| s.fails()).count();
@@ -175,6 +184,9 @@ pub fn index_page(rows: &[IndexRow], gate: Option<&Gate>) -> String {
         esc(&words::counts(statuses.iter().copied())),
         if failing > 0 { " The gate fails: see the red rows." } else { "" }
     );
+    if let Some(f) = figure {
+        b.push_str(&figure_html(f));
+    }
     if let Some(g) = gate.filter(|_| !engines.is_empty()) {
         b.push_str(&findings_table(rows, &engines, g));
     }

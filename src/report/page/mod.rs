@@ -12,6 +12,6 @@ mod scene;
 mod tables;
 mod verdicts;
 
-pub use index::{index_page, IndexEngine, IndexRow};
+pub use index::{index_engines, index_page, IndexEngine, IndexRow};
 pub use scene::scene_page;
 pub use tables::MAX_ROWS;

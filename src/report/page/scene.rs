@@ -100,17 +100,21 @@ fn observations_section(observations: &[Observation]) -> String {
 fn figures_section(figures: &[Figure]) -> String {
     let mut b = String::from("<h2>Figures</h2>\n");
     for f in figures {
-        let (w, h) = crate::report::plot::size(f);
-        let _ = writeln!(
-            b,
-            "<figure>\n<img src=\"{n}.svg\" alt=\"{t}\" width=\"{w}\" height=\"{h}\"/>\n<figcaption>{c} <a href=\"{n}.png\">PNG</a> \
-             <a href=\"{n}.json\">data</a></figcaption>\n</figure>",
-            n = esc(&f.name),
-            t = esc(&f.title),
-            c = esc(&f.caption)
-        );
+        b.push_str(&figure_html(f));
     }
     b
+}
+
+/// One figure: its SVG at its own size, its caption, links to its PNG and its data.
+pub(super) fn figure_html(f: &Figure) -> String {
+    let (w, h) = crate::report::plot::size(f);
+    format!(
+        "<figure>\n<img src=\"{n}.svg\" alt=\"{t}\" width=\"{w}\" height=\"{h}\"/>\n<figcaption>{c} <a href=\"{n}.png\">PNG</a> \
+         <a href=\"{n}.json\">data</a></figcaption>\n</figure>\n",
+        n = esc(&f.name),
+        t = esc(&f.title),
+        c = esc(&f.caption)
+    )
 }
 
 /// The impact tables of the exact run, the reference (when its law differs) and each engine.
