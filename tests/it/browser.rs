@@ -6,7 +6,9 @@
 //!   one mark; the platform lines at least 2 vertices);
 //! - no element of a data series intersects the legend's box (SVG geometry: polyline segments, lines, circles and
 //!   rectangles against the bounding box of the legend group);
-//! - nothing is wider than the 1280 px viewport.
+//! - nothing is wider than the 1280 px viewport;
+//! - the suite index's figure (findings) lies wholly in the first screen (1280 x 800 px), and a screenshot of that
+//!   screen is kept (`index-first-screen.png`).
 //!
 //! The pages are script-free, so the script runs in a copy of each page written beside it (`*.check.html`) in
 //! which every `<img src="*.svg">` is replaced by the SVG itself, sized as the image was, so its geometry can be
@@ -20,6 +22,8 @@ use serde_json::Value;
 
 /// Viewport width the pages must fit.
 const VIEWPORT: u32 = 1280;
+/// Height of the first screen (px): a laptop's browser window at the viewport's width.
+const FIRST_SCREEN: u32 = 800;
 /// "More than a handful": vertices a line series must draw.
 const MIN_LINE_VERTICES: u64 = 6;
 
@@ -53,7 +57,9 @@ const SCRIPT: &str = r#"
   function boxHits(b, x, y, w, h) { return x < b.x + b.w && x + w > b.x && y < b.y + b.h && y + h > b.y; }
   for (const span of document.querySelectorAll('span.inlined')) {
     const svg = span.querySelector('svg');
-    const fig = { name: span.dataset.figure, legend: null, series: [] };
+    const box = svg.getBoundingClientRect();
+    const fig = { name: span.dataset.figure, legend: null, series: [],
+                  top: box.top + window.scrollY, bottom: box.bottom + window.scrollY, width: box.width };
     const legend = svg.querySelector('g.legend');
     let lb = null;
     if (legend) { const b = legend.getBBox(); lb = { x: b.x, y: b.y, w: b.width, h: b.height }; fig.legend = lb; }
@@ -154,8 +160,8 @@ fn instrumented(page: &Path) -> String {
     )
 }
 
-/// Checks one page; returns what is wrong with it.
-fn check_page(page: &Path, shots: &Path, name: &str) -> Vec<String> {
+/// Checks one page; returns what is wrong with it. `first`: the figure that must lie wholly in the first screen.
+fn check_page(page: &Path, shots: &Path, name: &str, first: Option<&str>) -> Vec<String> {
     let mut problems = Vec::new();
     let check = page.with_extension("check.html");
     std::fs::write(&check, instrumented(page)).unwrap();
@@ -208,6 +214,27 @@ fn check_page(page: &Path, shots: &Path, name: &str) -> Vec<String> {
             }
         }
     }
+    if let Some(want) = first {
+        match figures.iter().find(|f| f["name"] == want) {
+            Some(f) => {
+                let (top, bottom) = (f["top"].as_f64().unwrap(), f["bottom"].as_f64().unwrap());
+                println!("{name}: figure {want} at {top:.0}-{bottom:.0} px, {:.0} px wide", f["width"]);
+                if bottom > f64::from(FIRST_SCREEN) {
+                    problems.push(format!(
+                        "{name}: figure {want} ends at {bottom:.0} px, below the first screen ({FIRST_SCREEN} px)"
+                    ));
+                }
+            }
+            None => problems.push(format!("{name}: no figure {want}")),
+        }
+        let shot = shots.join(format!("{name}-first-screen.png"));
+        let (ok, _, log) = chromium(&[
+            format!("--window-size={VIEWPORT},{FIRST_SCREEN}"),
+            format!("--screenshot={}", shot.display()),
+            format!("file://{}", page.display()),
+        ]);
+        assert!(ok, "{name}: first-screen screenshot failed: {log}");
+    }
     let height = m["height"].as_u64().unwrap().clamp(800, 16000);
     let shot = shots.join(format!("{name}.png"));
     let (ok, _, log) = chromium(&[
@@ -250,7 +277,10 @@ fn every_page_shows_its_data_and_fits_the_viewport() {
     for d in &dirs {
         pages.push((d.file_name().unwrap().to_string_lossy().into_owned(), d.join("index.html")));
     }
-    let problems: Vec<String> = pages.iter().flat_map(|(name, page)| check_page(page, &shots, name)).collect();
+    let problems: Vec<String> = pages
+        .iter()
+        .flat_map(|(name, page)| check_page(page, &shots, name, (name == "index").then_some("findings")))
+        .collect();
     println!("{} pages checked, screenshots in {}", pages.len(), shots.display());
     for p in &problems {
         println!("PROBLEM {p}");
@@ -258,8 +288,9 @@ fn every_page_shows_its_data_and_fits_the_viewport() {
     assert!(problems.is_empty(), "{} problems (listed above)", problems.len());
 }
 
-/// The checks can fail: a page with a legend over a data path, a series of one-point paths and a table wider than
-/// the viewport is reported on all three counts.
+/// The checks can fail: a page with a legend over a data path, a series of one-point paths, a table wider than
+/// the viewport and no figure of the name the first screen must show is reported on all four counts, and a figure
+/// below the first screen is reported too.
 #[test]
 fn the_checks_catch_a_broken_page() {
     let dir = tempfile::tempdir().unwrap();
@@ -277,9 +308,21 @@ fn the_checks_catch_a_broken_page() {
          <table style=\"width:1500px\"><tr><td>wide</td></tr></table></body></html>\n",
     )
     .unwrap();
-    let problems = check_page(&page, dir.path(), "broken");
+    let problems = check_page(&page, dir.path(), "broken", Some("findings"));
     println!("{problems:#?}");
+    assert!(problems.iter().any(|p| p.contains("no figure findings")));
     assert!(problems.iter().any(|p| p.contains("'under the legend'") && p.contains("under the legend")));
     assert!(problems.iter().any(|p| p.contains("'one-point paths'") && p.contains("draws 0 line vertices")));
     assert!(problems.iter().any(|p| p.contains("px wide in a 1280 px viewport")));
+    // The same figure under a tall block: below the first screen.
+    let low = dir.path().join("low.html");
+    std::fs::write(
+        &low,
+        "<!DOCTYPE html>\n<html><head><title>t</title></head><body><div style=\"height:700px\">text</div>\
+         <img src=\"fig.svg\" width=\"400\" height=\"300\"/></body></html>\n",
+    )
+    .unwrap();
+    let problems = check_page(&low, dir.path(), "low", Some("fig"));
+    println!("{problems:#?}");
+    assert!(problems.iter().any(|p| p.contains("figure fig ends at") && p.contains("below the first screen")));
 }
