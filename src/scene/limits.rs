@@ -7,7 +7,8 @@
 use super::file::{SceneFile, ShapeFile};
 
 /// Names the run writes in the output folder, and the other commands' default folders beside the scenes.
-pub const RESERVED_NAMES: [&str; 5] = ["index.html", "summary.json", "run.mcap", "sweep", "stress"];
+pub const RESERVED_NAMES: [&str; 8] =
+    ["index.html", "summary.json", "run.mcap", "findings.svg", "findings.png", "findings.json", "sweep", "stress"];
 
 /// Longest scene name (bytes): far below any file system's 255 per component, with room for suffixes.
 pub const MAX_NAME_LEN: usize = 100;
@@ -557,9 +558,21 @@ mod tests {
 
     #[test]
     fn names_that_would_leave_or_clobber_the_output_folder_are_refused() {
-        for bad in
-            ["", ".", "..", ".hidden", "a/b", "a\\b", "index.html", "SUMMARY.JSON", "run.mcap", "sweep", "-x", "é"]
-        {
+        for bad in [
+            "",
+            ".",
+            "..",
+            ".hidden",
+            "a/b",
+            "a\\b",
+            "index.html",
+            "SUMMARY.JSON",
+            "run.mcap",
+            "findings.json",
+            "sweep",
+            "-x",
+            "é",
+        ] {
             println!("{bad:?}: {:?}", check_name(bad).err().map(|e| e.1));
             assert!(check_name(bad).is_err(), "{bad:?}");
         }

@@ -105,7 +105,7 @@ impl RunPlan {
             .iter()
             .map(|s| scene_dir(&settings.out, &s.name).map_err(|e| Error::Input(e.to_string())))
             .collect::<Result<_, _>>()?;
-        for path in dirs.iter().cloned().chain([settings.out.join("index.html")]) {
+        for path in dirs.iter().cloned().chain(index_files(&settings.out)) {
             crate::files::check_confined(&settings.out, &path).map_err(Error::Input)?;
         }
         let gate_inputs = settings.gate.inputs();
@@ -218,7 +218,7 @@ impl RunPlan {
 }
 
 /// Every file a run writes: each scene's summary, log, page and figures (named as the run goes: by extension),
-/// and the suite's index.
+/// and the suite's index with its figure.
 fn outputs(settings: &RunSettings, dirs: &[PathBuf]) -> Outputs {
     let mut outputs = Outputs::default();
     for dir in dirs {
@@ -231,9 +231,17 @@ fn outputs(settings: &RunSettings, dirs: &[PathBuf]) -> Outputs {
         }
     }
     if settings.report {
-        outputs.file(settings.out.join("index.html"));
+        for path in index_files(&settings.out) {
+            outputs.file(path);
+        }
     }
     outputs
+}
+
+/// The suite index's files in `out`: the page and its findings figure.
+fn index_files(out: &Path) -> [PathBuf; 4] {
+    let figure = |ext: &str| out.join(format!("{}.{ext}", crate::report::findings::NAME));
+    [out.join("index.html"), figure("svg"), figure("png"), figure("json")]
 }
 
 /// A scene's lines for the terminal.

@@ -586,3 +586,26 @@ fn the_committed_index_figure_is_the_suites() {
     assert!(readme.contains("](reports/findings.png)"), "the README shows the figure");
     assert!(distinct_colours(&root().join("reports/findings.png")) > 8, "reports/findings.png is drawn");
 }
+
+/// Regression: the index figure is written beside the suite's index.html, so a run whose deviations file is
+/// `OUT/findings.json` overwrote that input with the figure's data. It is refused (exit 2), the file untouched.
+#[test]
+fn the_index_figure_never_overwrites_an_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let records = dir.path().join("findings.json");
+    let text = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
+    std::fs::write(&records, &text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_xcheck"))
+        .current_dir(root())
+        .args(["run", "reference/scenes/bouncing-disk.toml", "--quiet", "--no-log", "--out"])
+        .arg(dir.path())
+        .arg("--deviations")
+        .arg(&records)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("exit {:?}: {stderr}", out.status.code());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr.contains("findings.json is also an input of this run"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&records).unwrap(), text, "the input is untouched");
+}
