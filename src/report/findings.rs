@@ -7,7 +7,7 @@
 //! speed (velocities after impact) or to the scene's energy scale (energies). Metrics in steps, radians or
 //! counts have no percentage and are left out of the figure (the findings table below it lists them).
 
-use super::figure::{engine_marker, Dot, DotRow, DotSeries, Dots, Figure, Style};
+use super::figure::{engine_marker, Dot, DotRow, DotSeries, Dots, Figure, Mark, Style};
 use super::page::IndexRow;
 use crate::gate::{Gate, Status, Verdict};
 use crate::model::EngineId;
@@ -93,7 +93,12 @@ pub fn figure(rows: &[IndexRow], gate: &Gate, engines: &[EngineId]) -> Option<Fi
         .iter()
         .map(|r| DotRow {
             key: r.key.to_string(),
-            label: format!("{} ({} scene{})", r.key, r.scenes, if r.scenes == 1 { "" } else { "s" }),
+            label: format!(
+                "{} ({} scene{})",
+                if r.key.is_empty() { "recorded, no finding written yet" } else { r.key },
+                r.scenes,
+                if r.scenes == 1 { "" } else { "s" }
+            ),
         })
         .collect();
     let mut f = Figure::new(
@@ -116,10 +121,10 @@ pub fn figure(rows: &[IndexRow], gate: &Gate, engines: &[EngineId]) -> Option<Fi
 }
 
 /// The caption's word for an engine's marker.
-fn mark_word(m: super::figure::Mark) -> &'static str {
+fn mark_word(m: Mark) -> &'static str {
     match m {
-        super::figure::Mark::Crosses => "crosses",
-        super::figure::Mark::Triangles => "triangles",
+        Mark::Crosses => "crosses",
+        Mark::Triangles => "triangles",
         _ => "circles",
     }
 }
@@ -179,6 +184,7 @@ mod tests {
                 vec![
                     verdict(Rapier2d, "b", Metric::PositionMax, 0.8, f, KnownDeviation),
                     verdict(Box2d, "b", Metric::GNe, 0.04, None, NewDeviation),
+                    verdict(Box2d, "b", Metric::LambdaNRel, 0.02, Some(""), KnownDeviation),
                 ],
             ),
         ];
@@ -187,7 +193,14 @@ mod tests {
         let dots = fig.dots.unwrap();
         let labels: Vec<&str> = dots.rows.iter().map(|r| r.label.as_str()).collect();
         println!("{labels:?}; {:?}", dots.series);
-        assert_eq!(labels, ["friction (2 scenes)", "not recorded (new deviation) (1 scene)"]);
+        assert_eq!(
+            labels,
+            [
+                "friction (2 scenes)",
+                "not recorded (new deviation) (1 scene)",
+                "recorded, no finding written yet (1 scene)"
+            ]
+        );
         let value = |s: usize, r: usize| dots.series[s].dots[r].as_ref().map(|d| (d.value, d.at.as_str()));
         assert_eq!(value(0, 0), Some((0.8, "position_max in b")));
         assert_eq!(value(1, 0), Some((0.5, "lambda_h_rel in a")));
