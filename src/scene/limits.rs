@@ -409,7 +409,10 @@ fn at_most(field: &str, v: f64, hi: f64, what: &str) -> Result<(), Violation> {
     if v <= hi {
         Ok(())
     } else {
-        Err((field.to_string(), format!("{what} at most {hi:e}"), show(v)))
+        // To ten significant digits: a product of the scene's numbers (`duration * obstacles * vertices`) reads
+        // 479360, not 479360.00000000006; a number as written keeps its digits.
+        let shown = format!("{v:.9e}").parse::<f64>().unwrap_or(v);
+        Err((field.to_string(), format!("{what} at most {hi:e}"), show(shown)))
     }
 }
 

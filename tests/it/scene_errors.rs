@@ -625,5 +625,9 @@ fn many_vertices_among_many_lines_for_long_are_refused_with_the_product() {
     let refused = parse(&coarse(exact_longest * 1.2)).unwrap_err().to_string();
     println!("{refused}");
     assert!(refused.contains("duration * obstacles * body vertices"), "{refused}");
+    // The product as a number, not its last bits of rounding.
+    // (74.9 * 100 * 64 is 479360.00000000006 in f64.)
+    let rounded = parse(&coarse(74.9)).unwrap_err().to_string();
+    assert!(rounded.contains("found 479360") && !rounded.contains("479360.0"), "{rounded}");
     assert!(parse(&coarse(exact_longest * 0.9)).is_ok());
 }
