@@ -63,7 +63,15 @@ pub fn figure(rows: &[IndexRow], gate: &Gate, engines: &[EngineId]) -> Option<Fi
                 mine.iter()
                     .copied()
                     .filter(|v| v.engine == e && effect(v).is_some())
-                    .max_by(|a, b| a.measured.value.total_cmp(&b.measured.value))
+                    // Ties (two scenes sharing a first touch) go to the first scene by name, then the first
+                    // metric: the figure does not depend on the order the scenes were given in.
+                    .max_by(|a, b| {
+                        a.measured
+                            .value
+                            .total_cmp(&b.measured.value)
+                            .then_with(|| b.scene.cmp(&a.scene))
+                            .then_with(|| b.metric.name().cmp(a.metric.name()))
+                    })
             })
             .collect();
         table.push(Row { key, scenes: scenes.len(), largest });
@@ -209,5 +217,25 @@ mod tests {
         // Nothing deviates: no figure.
         let agree = vec![row("a", vec![verdict(Rapier2d, "a", Metric::PositionMax, 0.002, None, Agrees)])];
         assert!(figure(&agree, &gate, &[Rapier2d]).is_none());
+    }
+
+    /// Regression: two records of one finding with the same value (the two wedged-damper scenes share their
+    /// first touch) named whichever scene ran last, so the figure's data changed with the order of the scenes
+    /// on the command line. The first scene by name is named, in either order.
+    #[test]
+    fn a_tie_names_the_first_scene_in_any_order() {
+        use EngineId::Rapier2d;
+        let f = Some("shared");
+        let one = |scene: &str| {
+            row(scene, vec![verdict(Rapier2d, scene, Metric::LambdaNRel, 0.5, f, Status::KnownDeviation)])
+        };
+        let gate = Gate { agreement: Agreement::default(), deviations: Deviations::default(), reference: None };
+        for rows in [vec![one("wedge"), one("wedge-2s")], vec![one("wedge-2s"), one("wedge")]] {
+            let fig = figure(&rows, &gate, &[Rapier2d]).expect("a figure");
+            let dots = fig.dots.unwrap();
+            let at = dots.series[0].dots[0].as_ref().map(|d| d.at.clone());
+            println!("{:?} -> {at:?}", rows.iter().map(|r| r.scene.as_str()).collect::<Vec<_>>());
+            assert_eq!(at.as_deref(), Some("lambda_n_rel in wedge"));
+        }
     }
 }
