@@ -99,11 +99,7 @@ mod tests {
     fn a_run_with_a_failing_engine_warning_is_not_complete() {
         use crate::engine::{simulate, EngineOptions};
         use crate::model::EngineId;
-        let text = "name = \"t\"\nduration = 0.1\n[body]\nmass = 1.0\ninertia = 0.125\nposition = [0.0, 1.0]\n\
-                    shape = { kind = \"circle\", radius = 0.5 }\n[[obstacles]]\nname = \"floor\"\nkind = \"line\"\n\
-                    point = [0.0, 0.0]\ndirection = [1.0, 0.0]\n[contact]\nlaw = \"newton\"\nfriction = \"none\"\n\
-                    restitution = 0.5\n";
-        let scene = Scene::parse(text, std::path::Path::new("t.toml")).unwrap();
+        let scene = crate::scene::testing::disk_on_floor(0.1, 1.0, 0.125, 1.0, 0.5);
         let mut run = simulate(EngineId::Rapier2d, &scene, &EngineOptions::default());
         run.notes.push(EngineNote::EngineLog {
             message: "Pair buffer capacity of 16 exceeded, too many overlaps".into(),

@@ -54,7 +54,6 @@ impl SceneScales {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::engine::{simulate, EngineOptions};
     use crate::gate::metric::{measure, ImpactScope, Metric};
     use crate::model::EngineId;
@@ -64,11 +63,7 @@ mod tests {
     /// of scales it is, not as a per cent of its own energy; and a run that stopped half-way has the same scale.
     #[test]
     fn a_runaway_engine_does_not_scale_its_own_energy_away() {
-        let text = "name = \"t\"\nduration = 1.0\n[body]\nmass = 0.03\ninertia = 0.001\nposition = [0.0, 1.0]\n\
-                    shape = { kind = \"circle\", radius = 0.25 }\n[[obstacles]]\nname = \"floor\"\nkind = \"line\"\n\
-                    point = [0.0, 0.0]\ndirection = [1.0, 0.0]\n[contact]\nlaw = \"newton\"\nfriction = \"none\"\n\
-                    restitution = 0.5\n";
-        let scene = Scene::parse(text, std::path::Path::new("t.toml")).unwrap();
+        let scene = crate::scene::testing::disk_on_floor(1.0, 0.03, 0.001, 1.0, 0.25);
         let reference = crate::analytic::simulate(&scene);
         let honest =
             simulate(EngineId::Rapier2d, &scene, &EngineOptions { record_samples: true, ..Default::default() });

@@ -11,6 +11,9 @@ mod structure;
 pub mod template;
 mod validate;
 
+#[cfg(test)]
+pub(crate) mod testing;
+
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector2;

@@ -537,11 +537,7 @@ mod tests {
     /// not bounce at all (`b2ApplyRestitutionTask` skips the point); with 0 it leaves at `e` times 0.4 m/s.
     #[test]
     fn the_default_restitution_threshold_would_not_bounce_a_slow_impact() {
-        let text = "name = \"t\"\nduration = 0.1\n[body]\nmass = 2.0\ninertia = 0.25\nposition = [0.0, 0.50815]\n\
-                    shape = { kind = \"circle\", radius = 0.5 }\n[[obstacles]]\nname = \"floor\"\nkind = \"line\"\n\
-                    point = [0.0, 0.0]\ndirection = [1.0, 0.0]\n[contact]\nlaw = \"newton\"\nfriction = \"none\"\n\
-                    restitution = 0.5\n";
-        let sc = Scene::parse(text, std::path::Path::new("t.toml")).unwrap();
+        let sc = crate::scene::testing::disk_on_floor(0.1, 2.0, 0.25, 0.50815, 0.5);
         let mut top = Vec::new();
         for threshold in [0.0, 1.0] {
             let mut w = build(&sc, &EngineOptions::default()).unwrap();
