@@ -72,7 +72,7 @@ fn plan(scene: &Scene) -> Plan {
 
 fn outside_world(scene: &Scene, plan: &Plan) -> Outside {
     let f = Foundation::initialize_default().unwrap();
-    let (e, b) = (&scene.engine, &scene.engine.box2d);
+    let b = &scene.engine.own.box2d;
     let moving = scene.obstacles.iter().any(|l| l.is_moving());
     let hertz = if moving { 2.0 * b.contact_hertz } else { b.contact_hertz };
     let fan = matches!(plan.pieces, CollisionShape::Compound { .. });
@@ -85,7 +85,7 @@ fn outside_world(scene: &Scene, plan: &Plan) -> Outside {
         .contact_speed(b.push_out_speed as f32)
         .maximum_linear_speed(box2d::MAX_LINEAR_SPEED)
         .enable_sleep(false)
-        .enable_continuous(e.ccd || !fan)
+        .enable_continuous(b.ccd || !fan)
         .enable_contact_softening(false)
         .worker_count(WorkerCount::default())
         .build()
@@ -114,7 +114,7 @@ fn outside_world(scene: &Scene, plan: &Plan) -> Outside {
         .linear_velocity(v(s.velocity))
         .angular_velocity(s.omega as f32)
         .enable_sleep(false)
-        .bullet(e.ccd || moving)
+        .bullet(b.ccd || moving)
         .allow_fast_rotation(true)
         .enable_contact_recycling(false)
         .build()
@@ -179,7 +179,7 @@ fn outside_run(scene: &Scene, plan: &Plan) -> [f32; 2] {
             let u = (m.displacement((k + 1) as f64 * dt) - m.displacement(k as f64 * dt)) / dt;
             o.world.body(id).unwrap().set_linear_velocity(v(u)).unwrap();
         }
-        drop(o.world.step(dt as f32, scene.engine.box2d.substeps as i32).unwrap());
+        drop(o.world.step(dt as f32, scene.engine.own.box2d.substeps as i32).unwrap());
     }
     let p = o.world.body(o.body).unwrap().position().unwrap();
     [p.x, p.y]

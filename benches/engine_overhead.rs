@@ -8,16 +8,17 @@ use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use impact_xcheck::engine::rapier_f64;
+use impact_xcheck::engine::rapier::rapier_f64;
 use impact_xcheck::engine::{simulate, EngineOptions};
 use impact_xcheck::model::EngineId;
-use impact_xcheck::scene::{Precision, Scene};
+use impact_xcheck::model::Precision;
+use impact_xcheck::scene::Scene;
 
 const PAPER: &str = include_str!("../reference/scenes/paper-newton-frictionless.toml");
 
 fn overhead(c: &mut Criterion) {
     let mut scene = Scene::parse(PAPER, Path::new("paper-newton-frictionless.toml")).expect("valid scene");
-    scene.engine.precision = Precision::F64;
+    scene.engine.own.rapier2d.precision = Precision::F64;
     let options = EngineOptions::default();
     let steps = (scene.duration / scene.engine.dt).round() as usize;
 

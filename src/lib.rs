@@ -28,7 +28,7 @@
 //! | layer | modules | what |
 //! |---|---|---|
 //! | 0 | `model`, `files`, `embedded` | the shared vocabulary; atomic files and output folders; the reference suite compiled in |
-//! | 1 | `geometry` | shapes, lines, distances, contact frames |
+//! | 1 | `geometry`, `engine_settings` | shapes, lines, distances, contact frames; each engine's own settings, described field by field |
 //! | 2 | `body` | the rigid body's mass, inertia and energies |
 //! | 3 | `scene` | the scene file, validated, with its limits |
 //! | 4 | `trace` | what the sides emit: impact records, notes, contact history |
@@ -100,6 +100,7 @@ pub mod body;
 pub mod compare;
 pub mod embedded;
 pub mod engine;
+pub mod engine_settings;
 mod error;
 pub mod files;
 pub mod gate;

@@ -125,7 +125,7 @@ struct EngineArgs {
 
 impl EngineArgs {
     fn engines(self) -> Vec<EngineId> {
-        self.engines.unwrap_or_else(|| impact_xcheck::engine::BUILT.to_vec())
+        self.engines.unwrap_or_else(|| impact_xcheck::engine::built().to_vec())
     }
 }
 

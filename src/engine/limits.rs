@@ -21,8 +21,9 @@
 //!
 //! `f64` never reaches either inside the scene's limits (`scene::limits`: 1e6 m, 1e5 m/s); `f32` does.
 
-use crate::scene::{Precision, Scene};
-use crate::trace::{EngineLimit, EngineStop};
+use crate::model::Precision;
+use crate::scene::Scene;
+use crate::trace::EngineLimit;
 
 /// The spacing of the numbers of `precision` at `x`: the distance from `|x|` (as that precision holds it) to
 /// the next larger number.
@@ -117,12 +118,6 @@ pub fn stepping(scene: &Scene, precision: Precision, substeps: usize) -> Option<
         }
     }
     None
-}
-
-/// rapier's refusal of the scene, if its precision cannot step it (rapier has half-spaces: no segment limit).
-pub fn stepping_rapier(scene: &Scene) -> Option<EngineStop> {
-    let e = &scene.engine;
-    stepping(scene, e.precision, e.solver_iterations).map(|limit| EngineStop::Refused { limit })
 }
 
 #[cfg(test)]

@@ -1,42 +1,45 @@
-//! The engine side: the scene in rapier2d (f32 or f64), stepped, with impacts detected from contact impulses.
+//! The engine sides: the scene in each registered engine, stepped by one shared loop, with impacts detected
+//! from contact impulses.
 //!
 //! Nothing here knows about the analytic side: it consumes a [`Scene`] and produces the shared vocabulary of
 //! [`crate::trace`].
 //!
+//! - [`registry`]: the engines as one list of descriptors (name, version, precision, look, run): what the
+//!   stages outside an engine's folder use of it;
+//! - one folder per engine: [`rapier`] (rapier2d, `f32` or `f64`) and [`box2d`] (Box2D v3, feature `box2d`);
 //! - `shape`: the collision shape for each scene shape and its area / polar-moment report;
-//! - `world`: the rapier world built from a scene, one adapter written once for both precisions;
 //! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
 //! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
-//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines; `sample`: what it
-//!   keeps of each step with `record_samples` (the gaps to the lines computed only when read);
+//! - `run`: the step loop over a [`run::Backend`], and `screen`, which spares it the exact gap far from the
+//!   lines; `sample`: what it keeps of each step with `record_samples` (the gaps computed only when read);
 //! - [`limits`]: what an engine's floating-point numbers can step (a scene beyond it is refused for that engine);
-//! - [`box2d`] (feature `box2d`, on by default): the same scene in Box2D v3, driven by the same loop.
+//! - `settings`: what an engine was asked for on a scene, as summary.json and reports show it.
 //!
-//! Moving lines are kinematic bodies in rapier (`world`); every gap and relative velocity here is measured
-//! against the line where it is at that time and relative to its velocity.
+//! Moving lines are kinematic bodies (rapier) or bodies moved each step (Box2D); every gap and relative velocity
+//! here is measured against the line where it is at that time and relative to its velocity.
 
-#[cfg(feature = "box2d")]
 pub mod box2d;
 pub(crate) mod contact;
 pub(crate) mod detect;
 pub mod limits;
+pub mod rapier;
+pub mod registry;
 pub(crate) mod run;
 mod sample;
 pub(crate) mod screen;
 mod settings;
 pub(crate) mod shape;
-pub(crate) mod world;
 
 use serde::{Deserialize, Serialize};
 
 use crate::model::EngineId;
-use crate::scene::{Precision, Scene};
+use crate::scene::Scene;
 use crate::trace::{ContactHistory, EngineNote, FinalState, ImpactRecord};
 pub use detect::ImpactDetail;
+pub use registry::{built, descriptor, Descriptor, Look, Marker, Stroke};
 pub use sample::{GapGeometry, Gaps, StepSample};
-pub use settings::{EngineSettings, OwnSettings};
+pub use settings::{precision, EngineSettings};
 pub use shape::CollisionShape;
-pub use world::{rapier_f32, rapier_f64};
 
 /// Options of an engine run that are not part of the scene.
 #[derive(Clone, Debug, Default)]
@@ -113,51 +116,22 @@ pub struct EngineRun {
     pub contact: ContactHistory,
 }
 
-/// Version of rapier2d the engine side is built against (kept in step with Cargo.toml by a test).
-pub const RAPIER_VERSION: &str = "0.36";
-
-/// The engines this build can run, in report order (Box2D with the cargo feature `box2d`, on by default).
-#[cfg(feature = "box2d")]
-pub const BUILT: &[EngineId] = &[EngineId::Rapier2d, EngineId::Box2d];
-/// The engines this build can run, in report order (built without the cargo feature `box2d`).
-#[cfg(not(feature = "box2d"))]
-pub const BUILT: &[EngineId] = &[EngineId::Rapier2d];
-
-/// The version of Box2D the `box2d` engine is (the snapshot `boxdd-sys` vendors).
-pub const BOX2D_VERSION: &str = "3.2";
+/// Every engine the harness knows, in report order: the registry's one list (each engine's descriptor is in its
+/// folder).
+pub const ENGINES: &[Descriptor] = &[rapier::ENGINE, box2d::ENGINE];
 
 /// The version of the engine `id` as it is built here.
 pub fn version(id: EngineId) -> &'static str {
-    match id {
-        EngineId::Rapier2d => RAPIER_VERSION,
-        EngineId::Box2d => BOX2D_VERSION,
-    }
+    descriptor(id).version
 }
 
-/// Runs the scene in engine `id` with the scene's `[engine]` settings.
+/// Runs the scene in engine `id` with the scene's `[engine]` and `[engine.<id>]` settings.
 pub fn simulate(id: EngineId, scene: &Scene, options: &EngineOptions) -> EngineRun {
     let start = std::time::Instant::now();
-    let mut run = match id {
-        EngineId::Rapier2d => match (scene.engine.precision, limits::stepping_rapier(scene)) {
-            (_, Some(why)) => run::unbuilt(why, scene, options),
-            (Precision::F32, None) => run::run(world::rapier_f32::build(scene, options), scene, options),
-            (Precision::F64, None) => run::run(world::rapier_f64::build(scene, options), scene, options),
-        },
-        #[cfg(feature = "box2d")]
-        EngineId::Box2d => box2d::simulate(scene, options),
-        #[cfg(not(feature = "box2d"))]
-        EngineId::Box2d => run::not_built(id, scene),
+    let mut run = match descriptor(id).run {
+        Some(simulate) => simulate(scene, options),
+        None => run::not_built(id, scene),
     };
     run.wall_seconds = start.elapsed().as_secs_f64();
     run
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn rapier_version_matches_cargo_toml() {
-        let manifest = include_str!("../../Cargo.toml");
-        let line = manifest.lines().find(|l| l.starts_with("rapier2d =")).expect("rapier2d dependency");
-        assert!(line.contains(&format!("\"{}\"", super::RAPIER_VERSION)), "{line}");
-    }
 }

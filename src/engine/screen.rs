@@ -65,7 +65,7 @@ pub fn free_steps(s: &BodyState, lines: &[Line], reach: f64, g: f64, peak: f64, 
     if clear.is_nan() || clear <= 0.0 {
         return 0;
     }
-    let rounding = crate::engine::limits::spacing(s.position.coords.amax(), crate::scene::Precision::F32) / dt;
+    let rounding = crate::engine::limits::spacing(s.position.coords.amax(), crate::model::Precision::F32) / dt;
     let (a, b) = (0.5 * g, s.velocity.norm() + g * dt + peak + rounding);
     // The time T at which a T^2 + b T reaches `clear`.
     let t = if a > 0.0 { 2.0 * clear / (b + (b * b + 4.0 * a * clear).sqrt()) } else { clear / b };

@@ -1,10 +1,10 @@
-//! What an engine was asked for on a scene: the shared `[engine]` settings and the engine's own, as reports and
-//! summary.json show them.
+//! What an engine was asked for on a scene: the shared `[engine]` settings and the engine's own
+//! (`[engine.<engine>]`), as reports and summary.json show them.
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::EngineId;
-use crate::scene::{Box2dFile, Precision, Scene};
+use crate::model::{EngineId, Precision};
+use crate::scene::Scene;
 
 /// The settings one engine ran a scene with.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -17,58 +17,26 @@ pub struct EngineSettings {
     pub max_impact_steps: usize,
     /// Slip speed below which a closed contact sticks in the contact phases (m/s).
     pub stick_speed: f64,
-    /// The engine's own settings.
+    /// The engine's own settings (`[engine.<engine>]`), by key, in its table's order.
     #[serde(flatten)]
-    pub own: OwnSettings,
-}
-
-/// An engine's own settings.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum OwnSettings {
-    /// rapier2d's.
-    Rapier2d {
-        /// Which build (`f32` or `f64`).
-        precision: Precision,
-        /// Solver iterations (substeps) per step.
-        solver_iterations: usize,
-        /// Full continuous collision detection on the body.
-        ccd: bool,
-        /// Stiffness of the soft contact (Hz).
-        static_contact_natural_frequency: f64,
-        /// Its damping ratio.
-        static_contact_damping_ratio: f64,
-    },
-    /// Box2D's (`[engine.box2d]`), and whether continuous collision was asked for.
-    Box2d {
-        /// `[engine.box2d]`.
-        #[serde(flatten)]
-        file: Box2dFile,
-        /// `engine.ccd` (the body is a bullet).
-        ccd: bool,
-    },
+    pub own: serde_json::Map<String, serde_json::Value>,
 }
 
 impl EngineSettings {
     /// What engine `id` is asked for on `scene`.
     pub fn of(id: EngineId, scene: &Scene) -> EngineSettings {
         let e = &scene.engine;
-        let own = match id {
-            EngineId::Rapier2d => OwnSettings::Rapier2d {
-                precision: e.precision,
-                solver_iterations: e.solver_iterations,
-                ccd: e.ccd,
-                static_contact_natural_frequency: e.static_contact_natural_frequency,
-                static_contact_damping_ratio: e.static_contact_damping_ratio,
-            },
-            EngineId::Box2d => OwnSettings::Box2d { file: e.box2d.clone(), ccd: e.ccd },
-        };
         EngineSettings {
             dt: e.dt,
             polygon_vertices: e.polygon_vertices,
             max_impact_steps: e.max_impact_steps,
             stick_speed: e.stick_speed,
-            own,
+            own: e.own.of(id).to_json(),
         }
     }
+}
+
+/// The precision engine `id` computes `scene` in.
+pub fn precision(id: EngineId, scene: &Scene) -> Precision {
+    super::descriptor(id).precision_under(&scene.engine.own)
 }

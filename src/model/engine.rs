@@ -5,7 +5,7 @@ named_enum! {
     /// the deviations file, in log topics and in reports.
     #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
     pub enum EngineId {
-        /// rapier2d 0.36 (dimforge), in `f32` or `f64` as the scene's `engine.precision` says.
+        /// rapier2d 0.36 (dimforge), in `f32` or `f64` as the scene's `engine.rapier2d.precision` says.
         Rapier2d = "rapier2d",
         /// Box2D v3.2 (Erin Catto), through the crate `boxdd` 0.6; its solver is `f32`.
         Box2d = "box2d",

@@ -12,6 +12,7 @@ mod engine;
 pub(crate) mod feature;
 mod integration;
 mod law;
+mod precision;
 mod side;
 mod state;
 
@@ -21,6 +22,7 @@ pub use feature::Feature;
 pub use integration::{FlightMethod, Tolerance};
 pub use law::{ContactLaw, FrictionModel, ImpactLaw, Regime};
 pub use named::UnknownName;
+pub use precision::Precision;
 pub use side::Side;
 pub use state::BodyState;
 

@@ -115,11 +115,8 @@ impl fmt::Display for EngineStop {
 }
 
 /// `f32` or `f64`, as the scene file writes it.
-fn precision_name(p: crate::scene::Precision) -> &'static str {
-    match p {
-        crate::scene::Precision::F32 => "f32",
-        crate::scene::Precision::F64 => "f64",
-    }
+fn precision_name(p: crate::model::Precision) -> &'static str {
+    p.name()
 }
 
 impl fmt::Display for EngineLimit {
@@ -168,7 +165,7 @@ impl fmt::Display for EngineLimit {
             EngineLimit::SegmentTooLong { line, reach, limit, spacing, resolution } => write!(
                 f,
                 "the body can get {} m along line '{}' over the run (from its start, speed and gravity, and the \
-                 lines' motion), and Box2D holds a line as a segment: beyond {} m either side of its centre, f32 \
+                 lines' motion), and the engine holds a line as a segment: beyond {} m either side of its centre, f32 \
                  coordinates relative to its end are {} m apart or more, coarser than the {} m its collision \
                  tolerates",
                 num(*reach),
@@ -193,7 +190,7 @@ impl fmt::Display for EngineNote {
             }
             EngineNote::HullDroppedVertices { kept, of } => write!(
                 f,
-                "the engine's hull builder kept {kept} of the polygon's {of} vertices (Box2D welds points closer \
+                "the engine's hull builder kept {kept} of the polygon's {of} vertices (it welds points closer \
                  than its linear slop and drops points within it of their neighbours' chord)"
             ),
             EngineNote::FanDroppedVertices { dropped, of, pieces } => write!(

@@ -72,7 +72,7 @@ fn engine_beside_reference(r: &crate::sides::RunResult, side: &crate::sides::Eng
         s,
         "  {} ({}) vs reference ({} law, {} friction):",
         side.engine,
-        super::words::settings(&crate::engine::EngineSettings::of(side.engine, &r.scene)),
+        super::words::settings(side.engine, &r.scene),
         law.law.name(),
         law.friction.name()
     );

@@ -164,6 +164,23 @@ pub fn reference_notes(gate: &Gate, results: &[&RunResult], verdicts: &[Verdict]
     s
 }
 
+/// One `note:` line per [`SceneNote`](crate::scene::SceneNote) of `scene` (a key of a former layout, read as
+/// the fields that replace it), as cargo words a renamed manifest key; empty for a scene without notes.
+pub fn scene_notes(scene: &crate::scene::Scene) -> String {
+    let file = printable(&scene.source.display().to_string());
+    scene.notes.iter().map(|n| format!("note: {file}: {}\n", scene_note(n))).collect()
+}
+
+/// A scene note in words: "`engine.precision` is deprecated: write `engine.rapier2d.precision` (read as that)".
+pub fn scene_note(note: &crate::scene::SceneNote) -> String {
+    match note {
+        crate::scene::SceneNote::Renamed { from, to } => {
+            let to: Vec<String> = to.iter().map(|t| format!("`{t}`")).collect();
+            format!("`{from}` is deprecated: write {} (read as that)", to.join(" and "))
+        }
+    }
+}
+
 /// A line saying that `scene` is named like a reference scene but differs from it, so that the reference
 /// suite's overrides and records do not apply to it; empty otherwise.
 pub fn impostor_note(gate: &Gate, scene: &crate::scene::Scene) -> String {

@@ -264,29 +264,33 @@ fn cover_advice(v: &Verdict) -> &'static str {
     }
 }
 
-/// An engine's settings in short: "f64, dt 1 ms, 8 iterations, 64 arc points".
-pub fn settings(s: &crate::engine::EngineSettings) -> String {
-    use crate::engine::OwnSettings;
-    let shared = format!("dt {} s, {} arc points", num(s.dt), s.polygon_vertices);
-    match &s.own {
-        OwnSettings::Rapier2d { precision, solver_iterations, ccd, static_contact_natural_frequency, .. } => format!(
-            "{}, {shared}, {solver_iterations} iterations, contacts {} Hz{}",
-            match precision {
-                crate::scene::Precision::F32 => "f32",
-                crate::scene::Precision::F64 => "f64",
-            },
-            num(*static_contact_natural_frequency),
-            if *ccd { ", ccd" } else { "" }
-        ),
-        OwnSettings::Box2d { file, ccd } => format!(
-            "f32, {shared}, {} substeps, contacts {} Hz, damping {}, push-out {} m/s{}",
-            file.substeps,
-            num(file.contact_hertz),
-            num(file.damping_ratio),
-            num(file.push_out_speed),
-            if *ccd { ", bullet" } else { "" }
-        ),
+/// An engine's settings in short: "f64, dt 0.001 s, 64 arc points, 8 iterations, contacts 60 Hz", each of its
+/// own settings as its field table's [`Brief`](crate::engine_settings::Brief) says.
+pub fn settings(engine: crate::model::EngineId, scene: &crate::scene::Scene) -> String {
+    use crate::engine_settings::{Brief, Value};
+    let e = &scene.engine;
+    let own = e.own.of(engine);
+    let show = |v: Value| match v {
+        Value::Count(n) => n.to_string(),
+        Value::Real(x) => num(x),
+        Value::Flag(b) => b.to_string(),
+        Value::Precision(p) => p.name().to_string(),
+    };
+    let mut parts = vec![
+        crate::engine::precision(engine, scene).name().to_string(),
+        format!("dt {} s, {} arc points", num(e.dt), e.polygon_vertices),
+    ];
+    for f in own.fields() {
+        let Some(v) = own.get(f.key) else { continue };
+        let unit = if f.unit.is_empty() { String::new() } else { format!(" {}", f.unit) };
+        match (f.brief, v) {
+            (Brief::Before(word), v) => parts.push(format!("{} {word}", show(v))),
+            (Brief::After(word), v) => parts.push(format!("{word} {}{unit}", show(v))),
+            (Brief::WhenOn(word), Value::Flag(true)) => parts.push(word.to_string()),
+            _ => {}
+        }
     }
+    parts.join(", ")
 }
 
 #[cfg(test)]

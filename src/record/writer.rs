@@ -405,10 +405,7 @@ impl<'a> Log<'a> {
                 messages::LOG_INFO,
                 format!(
                     "{kind} ({}, dt = {} s): {} steps, {} impacts, max penetration {:.3e} m",
-                    serde_json::to_value(scene.engine.precision)
-                        .ok()
-                        .and_then(|v| v.as_str().map(str::to_string))
-                        .unwrap_or_default(),
+                    crate::engine::precision(engine.engine, scene),
                     scene.engine.dt,
                     e.steps,
                     e.impacts.len(),

@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 
+use crate::engine::{Marker, Stroke};
 use crate::model::{EngineId, Side};
 use crate::present::side_rgb;
 
@@ -81,16 +82,16 @@ impl Style {
     /// RGB colour.
     pub fn rgb(self) -> (u8, u8, u8) {
         const EXACT: [(u8, u8, u8); 3] = [(31, 119, 180), (23, 160, 175), (44, 140, 44)];
-        // Each engine's own colour first, then shades of it for further obstacles.
-        const RAPIER: [(u8, u8, u8); 3] = [(255, 127, 14), (214, 39, 40), (140, 86, 75)];
-        const BOX2D: [(u8, u8, u8); 3] = [(148, 103, 189), (227, 119, 194), (99, 65, 130)];
         match self {
             Style::Side(side) => side_rgb(side),
             Style::Paper => (0, 0, 0),
             Style::Law(i) => QUALITATIVE[i % QUALITATIVE.len()],
             Style::ExactOn(i) => EXACT[i % EXACT.len()],
-            Style::EngineOn(EngineId::Rapier2d, i) => RAPIER[i % RAPIER.len()],
-            Style::EngineOn(EngineId::Box2d, i) => BOX2D[i % BOX2D.len()],
+            // Each engine's own colour first, then shades of it for further obstacles.
+            Style::EngineOn(id, i) => {
+                let colours = crate::engine::descriptor(id).look.colours;
+                colours[i % colours.len()]
+            }
             Style::Geometry => (90, 90, 90),
         }
     }
@@ -311,19 +312,19 @@ impl Figure {
     }
 }
 
-/// How an engine's curves are drawn beside the exact side's solid ones: rapier2d dashed, Box2D dotted.
+/// How an engine's curves are drawn beside the exact side's solid ones (its descriptor's stroke).
 pub fn engine_line(id: EngineId) -> Mark {
-    match id {
-        EngineId::Rapier2d => Mark::Dashed,
-        EngineId::Box2d => Mark::Dotted,
+    match crate::engine::descriptor(id).look.stroke {
+        Stroke::Dashed => Mark::Dashed,
+        Stroke::Dotted => Mark::Dotted,
     }
 }
 
-/// How an engine's markers are drawn beside the exact side's circles: rapier2d crosses, Box2D triangles.
+/// How an engine's markers are drawn beside the exact side's circles (its descriptor's marker).
 pub fn engine_marker(id: EngineId) -> Mark {
-    match id {
-        EngineId::Rapier2d => Mark::Crosses,
-        EngineId::Box2d => Mark::Triangles,
+    match crate::engine::descriptor(id).look.marker {
+        Marker::Crosses => Mark::Crosses,
+        Marker::Triangles => Mark::Triangles,
     }
 }
 

@@ -17,7 +17,6 @@ pub(crate) mod plot;
 
 use std::path::{Path, PathBuf};
 
-use crate::engine::EngineSettings;
 use crate::files::write_atomic;
 use crate::gate::{verdict, Deviations, Gate, Verdict};
 use crate::sides::RunResult;
@@ -92,7 +91,7 @@ pub fn index_row(r: &RunResult, verdicts: Option<&[Verdict]>) -> page::IndexRow 
                     verdicts.map(|vs| vs.iter().filter(|v| v.engine == engine).cloned().collect());
                 page::IndexEngine {
                     engine,
-                    settings: crate::present::words::settings(&EngineSettings::of(engine, &r.scene)),
+                    settings: crate::present::words::settings(engine, &r.scene),
                     impacts,
                     verdict: mine.as_deref().map(verdict::worst),
                     largest: mine.as_deref().and_then(crate::present::words::largest),

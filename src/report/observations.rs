@@ -303,13 +303,7 @@ pub fn windowed(i: &crate::trace::ImpactRecord) -> bool {
 
 /// Where engine `e` applies restitution without friction (the finding's `source` says it in full).
 fn restitution_pass_in(e: EngineId) -> &'static str {
-    match e {
-        EngineId::Rapier2d => "rapier applies restitution in an end-of-step pass without friction",
-        EngineId::Box2d => {
-            "Box2D applies restitution in a pass after its relax iterations that changes normal impulses only \
-             (b2ApplyRestitutionTask, contact_solver.c)"
-        }
-    }
+    crate::engine::descriptor(e).restitution_pass
 }
 
 /// The first paired impact: time, normal and friction impulse, separation velocity.

@@ -2,7 +2,8 @@
 //!
 //! These types mirror the file; [`super::Scene`] is the validated model the rest of the harness uses.
 
-use crate::model::EngineId;
+use crate::engine_settings::{OwnSettings, Value};
+use crate::model::{EngineId, Precision};
 use serde::{Deserialize, Serialize};
 use std::ops::Deref;
 
@@ -298,44 +299,18 @@ impl Default for AnalyticFile {
     }
 }
 
-/// Floating-point precision of the engine build used.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum Precision {
-    /// `f32`: the `rapier2d` crate.
-    F32,
-    /// `f64`: the `rapier2d-f64` crate.
-    F64,
-}
-
-/// Settings of the engine side (rapier2d). Defaults are rapier's own where rapier has one.
+/// Settings every engine shares (`[engine]`), and each engine's own (`[engine.<engine>]`, see
+/// [`crate::engine_settings`]).
 #[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EngineFile {
-    /// Time step (s); `IntegrationParameters::dt` (rapier's default is 1/60 s; 1 ms here).
+    /// Time step of every engine (s); rapier's `IntegrationParameters::dt` (its default is 1/60 s), Box2D's
+    /// `b2World_Step` time step. 1 ms here: a thousandth of the scenes' flights.
     #[serde(default = "default_dt")]
     pub dt: f64,
-    /// `IntegrationParameters::num_solver_iterations`: substeps per step (rapier's default is 4; 8 here).
-    #[serde(default = "default_iterations")]
-    pub solver_iterations: usize,
     /// Points sampled on the parabolic arc, end points included (the polygon is closed by the chord).
     #[serde(default = "default_vertices")]
     pub polygon_vertices: usize,
-    /// Which build runs the scene: `rapier2d` (`f32`) or `rapier2d-f64` (`f64`, default).
-    #[serde(default = "default_precision")]
-    pub precision: Precision,
-    /// Full ("bullet") continuous collision detection on the body (`RigidBodyBuilder::ccd_enabled`); fast
-    /// bodies are swept against fixed colliders even without it.
-    #[serde(default)]
-    pub ccd: bool,
-    /// `IntegrationParameters::static_contact_softness.natural_frequency` (Hz): stiffness of the soft contact
-    /// constraint against a fixed collider (every contact here; contacts with moving lines, which rapier would
-    /// give its `contact_softness`, get the same values). rapier's default: 60 Hz.
-    #[serde(default = "default_softness_hz")]
-    pub static_contact_natural_frequency: f64,
-    /// `IntegrationParameters::static_contact_softness.damping_ratio`. rapier's default: 10.
-    #[serde(default = "default_damping_ratio")]
-    pub static_contact_damping_ratio: f64,
     /// Longest impact window (steps): a run of consecutive steps with contact impulse on one obstacle longer
     /// than this is cut there and reported as persistent contact (see `engine::detect` and `engine::contact`).
     #[serde(default = "default_max_impact_steps")]
@@ -343,13 +318,37 @@ pub struct EngineFile {
     /// A closed contact whose slip speed is below this sticks, in the engine's contact phases (m/s).
     #[serde(default = "default_stick_speed")]
     pub stick_speed: f64,
-    /// Settings of the Box2D v3 engine (`[engine.box2d]`); the shared `dt`, `polygon_vertices`,
-    /// `max_impact_steps` and `stick_speed` above apply to it too.
-    #[serde(default)]
-    pub box2d: Box2dFile,
     /// The engines the scene applies to (default: every engine); `--engines` chooses among them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub engines: Option<Vec<EngineId>>,
+    /// Each engine's own settings: `[engine.rapier2d]`, `[engine.box2d]`.
+    #[serde(flatten)]
+    pub own: OwnSettings,
+    /// Deprecated: `[engine.rapier2d] solver_iterations` (the layout before per-engine tables).
+    #[serde(default, skip_serializing)]
+    #[schemars(extend("deprecated" = true))]
+    #[serde(rename = "solver_iterations")]
+    pub former_solver_iterations: Option<usize>,
+    /// Deprecated: `[engine.rapier2d] precision`.
+    #[serde(default, skip_serializing)]
+    #[schemars(extend("deprecated" = true))]
+    #[serde(rename = "precision")]
+    pub former_precision: Option<Precision>,
+    /// Deprecated: `[engine.rapier2d] ccd` and `[engine.box2d] ccd`.
+    #[serde(default, skip_serializing)]
+    #[schemars(extend("deprecated" = true))]
+    #[serde(rename = "ccd")]
+    pub former_ccd: Option<bool>,
+    /// Deprecated: `[engine.rapier2d] static_contact_natural_frequency`.
+    #[serde(default, skip_serializing)]
+    #[schemars(extend("deprecated" = true))]
+    #[serde(rename = "static_contact_natural_frequency")]
+    pub former_static_contact_natural_frequency: Option<f64>,
+    /// Deprecated: `[engine.rapier2d] static_contact_damping_ratio`.
+    #[serde(default, skip_serializing)]
+    #[schemars(extend("deprecated" = true))]
+    #[serde(rename = "static_contact_damping_ratio")]
+    pub former_static_contact_damping_ratio: Option<f64>,
 }
 
 impl EngineFile {
@@ -357,73 +356,25 @@ impl EngineFile {
     pub fn applies_to(&self, id: EngineId) -> bool {
         self.engines.as_ref().is_none_or(|list| list.contains(&id))
     }
-}
 
-/// Settings of the Box2D v3 engine (`[engine.box2d]`). Defaults are Box2D's own (`b2DefaultWorldDef`, the
-/// 4 sub-steps its samples use): they are the engine as shipped, and none of them is something the scene asks
-/// for differently (the settings the scene does ask for, such as bouncing at any speed, are fixed by the
-/// adapter, see `engine::box2d`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct Box2dFile {
-    /// Sub-steps per step (`b2World_Step`'s `subStepCount`; Box2D recommends 4).
-    #[serde(default = "default_substeps")]
-    pub substeps: usize,
-    /// `b2WorldDef::contactHertz` (Hz): stiffness of the soft contact. Box2D gives contacts with a static body
-    /// (every fixed line) twice this, and caps it at a quarter (static) or an eighth of the sub-step rate
-    /// (`b2World_Step`, physics_world.c). Box2D's default: 30 Hz.
-    #[serde(default = "default_contact_hertz")]
-    pub contact_hertz: f64,
-    /// `b2WorldDef::contactDampingRatio` (non-dimensional). Box2D's default: 10.
-    #[serde(default = "default_box2d_damping_ratio")]
-    pub damping_ratio: f64,
-    /// `b2WorldDef::contactSpeed` (m/s): the largest speed at which the solver pushes an overlap apart
-    /// (`contactPushMaxVelocity` in Box2D 3.0). Box2D's default: 3 m/s.
-    #[serde(default = "default_push_out_speed")]
-    pub push_out_speed: f64,
-}
-
-fn default_substeps() -> usize {
-    4
-}
-fn default_contact_hertz() -> f64 {
-    30.0
-}
-fn default_box2d_damping_ratio() -> f64 {
-    10.0
-}
-fn default_push_out_speed() -> f64 {
-    3.0
-}
-
-impl Default for Box2dFile {
-    fn default() -> Self {
-        Box2dFile {
-            substeps: default_substeps(),
-            contact_hertz: default_contact_hertz(),
-            damping_ratio: default_box2d_damping_ratio(),
-            push_out_speed: default_push_out_speed(),
-        }
+    /// The `[engine]` keys of the layout before per-engine tables that the file sets, with their values.
+    pub fn former_keys(&self) -> Vec<(&'static str, Value)> {
+        let mut v = Vec::new();
+        let mut put = |k, x: Option<Value>| v.extend(x.map(|x| (k, x)));
+        put("solver_iterations", self.former_solver_iterations.map(Value::Count));
+        put("precision", self.former_precision.map(Value::Precision));
+        put("ccd", self.former_ccd.map(Value::Flag));
+        put("static_contact_natural_frequency", self.former_static_contact_natural_frequency.map(Value::Real));
+        put("static_contact_damping_ratio", self.former_static_contact_damping_ratio.map(Value::Real));
+        v
     }
 }
 
 fn default_dt() -> f64 {
     1.0 / 1000.0
 }
-fn default_iterations() -> usize {
-    8
-}
 fn default_vertices() -> usize {
     64
-}
-fn default_precision() -> Precision {
-    Precision::F64
-}
-fn default_softness_hz() -> f64 {
-    60.0
-}
-fn default_damping_ratio() -> f64 {
-    10.0
 }
 fn default_max_impact_steps() -> usize {
     50
@@ -436,16 +387,16 @@ impl Default for EngineFile {
     fn default() -> Self {
         EngineFile {
             dt: default_dt(),
-            solver_iterations: default_iterations(),
             polygon_vertices: default_vertices(),
-            precision: default_precision(),
-            ccd: false,
-            static_contact_natural_frequency: default_softness_hz(),
-            static_contact_damping_ratio: default_damping_ratio(),
             max_impact_steps: default_max_impact_steps(),
             stick_speed: default_stick_speed(),
-            box2d: Box2dFile::default(),
             engines: None,
+            own: OwnSettings::default(),
+            former_solver_iterations: None,
+            former_precision: None,
+            former_ccd: None,
+            former_static_contact_natural_frequency: None,
+            former_static_contact_damping_ratio: None,
         }
     }
 }

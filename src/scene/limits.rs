@@ -5,6 +5,8 @@
 //! starts on a scene it cannot finish. The bounds are wide compared with the reference suite (README, "Limits").
 
 use super::file::{SceneFile, ShapeFile};
+pub use crate::engine_settings::limits::{CONTACT_FREQUENCY, DAMPING_RATIO, MAX_SOLVER_ITERATIONS};
+use crate::engine_settings::{Field, OwnSettings, Role, Value};
 
 /// Names the run writes in the output folder, and the other commands' default folders beside the scenes.
 pub const RESERVED_NAMES: [&str; 8] =
@@ -43,13 +45,6 @@ pub const MAX_ANGULAR_SPEED: f64 = 1e6;
 /// Largest initial angle magnitude (rad), about 159 turns: an initial angle needs no more, and a larger one
 /// (1e300 made rapier quarantine the body) says nothing a smaller one does not.
 pub const MAX_ANGLE: f64 = 1e3;
-/// Damping ratio of an engine's soft contact (rapier's `static_contact_damping_ratio`, Box2D's
-/// `damping_ratio`): both engines default to 10; beyond 100 times that, the contact is all damper and no
-/// spring.
-pub const DAMPING_RATIO: (f64, f64) = (0.0, 1e3);
-/// Contact stiffness as a natural frequency (Hz): from a contact softer than any step resolves to one stiffer
-/// than 10^5 Hz, beyond the step rate of any scene here.
-pub const CONTACT_FREQUENCY: (f64, f64) = (1e-3, 1e5);
 /// Largest gravity magnitude (m/s^2).
 pub const MAX_GRAVITY: f64 = 1e6;
 /// Largest Coulomb coefficient: real materials stay below ~2; beyond 100 the friction cone is a wall.
@@ -81,8 +76,6 @@ pub const MAX_EXACT_WORK: f64 = 1.5e5;
 /// Fewest engine steps a run may have: with fewer, the engine's end (a whole number of steps) can miss the
 /// scene's by more than 5 % of it, and one step is most of the run.
 pub const MIN_ENGINE_STEPS: f64 = 10.0;
-/// Largest solver iterations per engine step.
-pub const MAX_SOLVER_ITERATIONS: usize = 1000;
 /// Solver iterations of a whole run (`duration / dt * solver_iterations`): with the step limit, what bounds the
 /// engine side's time (about 1.8 us per iteration of a 1024-gon's contact step and engine here, so 10^8, the limit
 /// before, would take 360 s; the built-in sweep grid's finest point on a 12 s scene needs 4 x 10^5).
@@ -204,8 +197,9 @@ const fn positive(field: &'static str, max: f64, unit: &'static str) -> FieldRan
 
 const INF: f64 = f64::INFINITY;
 
-/// Every field whose range does not depend on the rest of the scene (ranges that do, such as `duration / dt`,
-/// are checked in [`check`]).
+/// Every field but the engines' own whose range does not depend on the rest of the scene (ranges that do, such
+/// as `duration / dt`, are checked in [`check`]; the engines' own are in their field tables, see
+/// [`field_ranges`]).
 pub const FIELD_RANGES: &[FieldRange] = &[
     positive("duration", MAX_DURATION, "s"),
     field("gravity", -MAX_GRAVITY, MAX_GRAVITY, "m/s^2"),
@@ -254,21 +248,36 @@ pub const FIELD_RANGES: &[FieldRange] = &[
     },
     positive("analytic.sample_interval", MAX_DURATION, "s"),
     positive("engine.dt", MAX_DURATION / MIN_ENGINE_STEPS, "s"),
-    field("engine.solver_iterations", 1.0, MAX_SOLVER_ITERATIONS as f64, "iterations"),
     field("engine.polygon_vertices", 3.0, MAX_ARC_POINTS as f64, "points"),
     field("engine.max_impact_steps", 1.0, MAX_IMPACT_STEPS as f64, "steps"),
     positive("engine.stick_speed", MAX_STICK_SPEED, "m/s"),
-    field("engine.static_contact_natural_frequency", CONTACT_FREQUENCY.0, CONTACT_FREQUENCY.1, "Hz"),
-    field("engine.static_contact_damping_ratio", DAMPING_RATIO.0, DAMPING_RATIO.1, ""),
-    field("engine.box2d.substeps", 1.0, MAX_SOLVER_ITERATIONS as f64, "sub-steps"),
-    field("engine.box2d.contact_hertz", CONTACT_FREQUENCY.0, CONTACT_FREQUENCY.1, "Hz"),
-    field("engine.box2d.damping_ratio", DAMPING_RATIO.0, DAMPING_RATIO.1, ""),
-    field("engine.box2d.push_out_speed", 0.0, MAX_SPEED, "m/s"),
     positive("log.rate_hz", MAX_LOG_SAMPLES, "Hz"),
 ];
 
+/// The range of an engine's own setting, as its field table gives it, under its path or its former one.
+fn engine_range(field: &'static Field, path: &'static str) -> Option<FieldRange> {
+    let (min, max) = field.range?;
+    Some(FieldRange { field: path, min, min_open: false, max, unit: field.unit, note: "" })
+}
+
+/// Every field whose range does not depend on the rest of the scene: [`FIELD_RANGES`], then each engine's own
+/// settings (`engine.box2d.substeps`) and the former `[engine]` keys they replace (`engine.solver_iterations`).
+pub fn field_ranges() -> impl Iterator<Item = FieldRange> {
+    let own = OwnSettings::all_fields().filter_map(|(_, f)| engine_range(f, f.path));
+    let former = OwnSettings::all_fields().filter_map(|(_, f)| {
+        let was = f.was?;
+        // The former key's path: one per key, though `ccd` went to several engines.
+        FORMER_PATHS.iter().find(|p| p.strip_prefix("engine.") == Some(was)).and_then(|p| engine_range(f, p))
+    });
+    FIELD_RANGES.iter().copied().chain(own).chain(former)
+}
+
+/// The former `[engine]` keys that had a range, as paths (see `scene::former`).
+const FORMER_PATHS: &[&str] =
+    &["engine.solver_iterations", "engine.static_contact_natural_frequency", "engine.static_contact_damping_ratio"];
+
 /// The range of `field` (array indices ignored: `obstacles[2].motion.frequency`), if it has a static one.
-pub fn field_range(field: &str) -> Option<&'static FieldRange> {
+pub fn field_range(field: &str) -> Option<FieldRange> {
     let mut plain = String::with_capacity(field.len());
     let mut depth = 0;
     for c in field.chars() {
@@ -279,7 +288,7 @@ pub fn field_range(field: &str) -> Option<&'static FieldRange> {
             _ => {}
         }
     }
-    FIELD_RANGES.iter().find(|r| r.field == plain)
+    field_ranges().find(|r| r.field == plain)
 }
 
 /// The values of a scene file's fields that have a [`FieldRange`], with their field names as errors give them.
@@ -333,16 +342,19 @@ fn ranged_values(raw: &SceneFile) -> Vec<(String, f64)> {
     put("analytic.sample_interval", a.sample_interval);
     let e = &raw.engine;
     put("engine.dt", e.dt);
-    put("engine.solver_iterations", e.solver_iterations as f64);
     put("engine.polygon_vertices", e.polygon_vertices as f64);
     put("engine.max_impact_steps", e.max_impact_steps as f64);
     put("engine.stick_speed", e.stick_speed);
-    put("engine.static_contact_natural_frequency", e.static_contact_natural_frequency);
-    put("engine.static_contact_damping_ratio", e.static_contact_damping_ratio);
-    put("engine.box2d.substeps", e.box2d.substeps as f64);
-    put("engine.box2d.contact_hertz", e.box2d.contact_hertz);
-    put("engine.box2d.damping_ratio", e.box2d.damping_ratio);
-    put("engine.box2d.push_out_speed", e.box2d.push_out_speed);
+    for (id, f) in OwnSettings::all_fields().filter(|(_, f)| f.range.is_some()) {
+        if let Some(x) = e.own.of(id).get(f.key).and_then(Value::number) {
+            put(f.path, x);
+        }
+    }
+    for (key, value) in e.former_keys() {
+        if let (Some(x), true) = (value.number(), FORMER_PATHS.contains(&format!("engine.{key}").as_str())) {
+            put(&format!("engine.{key}"), x);
+        }
+    }
     if let Some(r) = raw.log.rate_hz {
         put("log.rate_hz", r);
     }
@@ -515,28 +527,13 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
         MAX_EXACT_WORK,
         "duration * obstacles * body vertices (s; the exact side's vertex-line searches over the run)",
     )?;
-    at_most("engine.solver_iterations", e.solver_iterations as f64, MAX_SOLVER_ITERATIONS as f64, "iterations")?;
-    at_most(
-        "engine.solver_iterations",
-        d / e.dt * e.solver_iterations as f64,
-        MAX_SOLVER_WORK,
-        "duration / dt * solver_iterations (solver iterations of the run)",
-    )?;
+    // Each engine's solver passes: its own setting of role `Substeps` (rapier2d's iterations, Box2D's sub-steps).
+    for (id, f) in OwnSettings::all_fields().filter(|(_, f)| f.role == Some(Role::Substeps)) {
+        let n = e.own.of(id).get(f.key).and_then(Value::number).unwrap_or(1.0);
+        at_most(f.path, d / e.dt * n, MAX_SOLVER_WORK, &format!("duration / dt * {} ({} of the run)", f.key, f.unit))?;
+    }
     at_most("engine.polygon_vertices", e.polygon_vertices as f64, MAX_ARC_POINTS as f64, "points on the arc")?;
     at_most("engine.max_impact_steps", e.max_impact_steps as f64, MAX_IMPACT_STEPS as f64, "steps")?;
-    range("engine.static_contact_natural_frequency", e.static_contact_natural_frequency, CONTACT_FREQUENCY, "Hz")?;
-    range("engine.static_contact_damping_ratio", e.static_contact_damping_ratio, DAMPING_RATIO, "(non-dimensional)")?;
-    let b = &e.box2d;
-    at_most("engine.box2d.substeps", b.substeps as f64, MAX_SOLVER_ITERATIONS as f64, "sub-steps")?;
-    at_most(
-        "engine.box2d.substeps",
-        d / e.dt * b.substeps as f64,
-        MAX_SOLVER_WORK,
-        "duration / dt * substeps (sub-steps of the run)",
-    )?;
-    range("engine.box2d.contact_hertz", b.contact_hertz, CONTACT_FREQUENCY, "Hz")?;
-    range("engine.box2d.damping_ratio", b.damping_ratio, DAMPING_RATIO, "(non-dimensional)")?;
-    at_most("engine.box2d.push_out_speed", b.push_out_speed, MAX_SPEED, "a speed (m/s)")?;
     if let Some(r) = raw.log.rate_hz {
         at_most("log.rate_hz", r * d, MAX_LOG_SAMPLES, "rate_hz * duration (logged samples)")?;
     }

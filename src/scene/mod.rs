@@ -5,6 +5,7 @@
 
 mod errors;
 pub(crate) mod file;
+mod former;
 pub mod limits;
 pub mod schema;
 mod structure;
@@ -24,7 +25,8 @@ use crate::model::BodyState;
 use crate::model::{ContactLaw, FlightMethod};
 use errors::Place;
 pub use errors::{Omitted, SceneError, SceneErrors, MAX_SHOWN_PER_KIND};
-pub use file::{Box2dFile, EngineFile, Precision, SceneFile, ShapeFile};
+pub use file::{EngineFile, SceneFile, ShapeFile};
+pub use former::SceneNote;
 pub use structure::nearest;
 
 /// Settings of the analytic side, validated.
@@ -71,10 +73,12 @@ pub struct Scene {
     pub contact: ContactLaw,
     /// Settings of the analytic side.
     pub analytic: AnalyticSettings,
-    /// Settings of the engine side (rapier2d).
+    /// Settings of the engines: those they share and each one's own.
     pub engine: EngineFile,
     /// `[log] rate_hz`, if the scene sets it.
     pub log_rate_hz: Option<f64>,
+    /// What the file should change though it loads (a key of a former layout).
+    pub notes: Vec<SceneNote>,
 }
 
 impl Scene {

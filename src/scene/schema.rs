@@ -1,6 +1,6 @@
 //! The scene file's JSON Schema (draft 2020-12), generated from the serde types of [`super::file`] (their doc
 //! comments are the descriptions, their serde defaults the defaults) with the static ranges of
-//! [`super::limits::FIELD_RANGES`] as `minimum` / `maximum` and, in words, in each field's description. Editors
+//! [`super::limits::field_ranges`] as `minimum` / `maximum` and, in words, in each field's description. Editors
 //! that speak JSON Schema for TOML (taplo: VS Code's Even Better TOML, Zed, Helix) complete and check a scene
 //! against it; `reference/scene.schema.json` is this schema, committed (a test keeps the two equal).
 
@@ -8,7 +8,8 @@ use schemars::generate::SchemaSettings;
 use serde_json::{json, Value};
 
 use super::file::SceneFile;
-use super::limits::FIELD_RANGES;
+use super::limits::field_ranges;
+use crate::engine_settings::OwnSettings;
 
 /// The schema's `$id`: where the repository keeps it.
 pub const SCHEMA_ID: &str = "https://github.com/impact-xcheck/impact-xcheck/reference/scene.schema.json";
@@ -22,7 +23,16 @@ pub fn scene_schema() -> Value {
         root.insert("$id".into(), json!(SCHEMA_ID));
         root.insert("title".into(), json!("impact-xcheck scene"));
     }
-    for r in FIELD_RANGES {
+    // Each engine setting says why its default is what it is (its field table's reason).
+    for (_, f) in OwnSettings::all_fields() {
+        let segments: Vec<&str> = f.path.split('.').collect();
+        for ptr in pointers(&v, String::new(), &segments) {
+            let node = v.pointer_mut(&ptr).and_then(Value::as_object_mut).expect("a pointer found in the schema");
+            let description = node.get("description").and_then(Value::as_str).unwrap_or("").to_string();
+            node.insert("description".into(), json!(format!("{description} Its default: {}.", f.why).trim()));
+        }
+    }
+    for r in field_ranges() {
         let segments: Vec<&str> = r.field.split('.').collect();
         for ptr in pointers(&v, String::new(), &segments) {
             let node = v.pointer_mut(&ptr).and_then(Value::as_object_mut).expect("a pointer found in the schema");
@@ -218,7 +228,7 @@ mod tests {
     #[test]
     fn every_static_range_is_in_the_schema_with_its_words() {
         let s = scene_schema();
-        for r in FIELD_RANGES {
+        for r in field_ranges() {
             let segments: Vec<&str> = r.field.split('.').collect();
             let found = pointers(&s, String::new(), &segments);
             println!("{} -> {found:?}", r.field);

@@ -52,15 +52,34 @@ mu = 0.3                        # Coulomb coefficient; required unless friction 
 
 # [engine]
 # dt = 0.001                    # s, every engine's step
-# solver_iterations = 8         # rapier2d
-# precision = "f64"             # rapier2d: f32 | f64
-
-# [engine.box2d]
-# substeps = 4
-
+{engines}
 # [log]
 # rate_hz = 1000.0              # samples per simulated second in run.mcap
 "#,
         directive = schema_directive(schema),
+        engines = engine_tables(),
     )
+}
+
+/// Each engine's own table, commented out at its defaults, each field with its unit (from the engines' field
+/// tables; the reasons for the defaults are in the schema and docs/scene-format.md).
+fn engine_tables() -> String {
+    use crate::engine_settings::{Kind, OwnSettings};
+    let defaults = OwnSettings::default();
+    let mut out = String::new();
+    for id in crate::model::EngineId::ALL {
+        let own = defaults.of(id);
+        out += &format!("\n# [engine.{id}]\n");
+        for f in own.fields() {
+            let Some(v) = own.get(f.key) else { continue };
+            let line = format!("# {} = {}", f.key, v.toml());
+            let hint = match f.kind {
+                Kind::Precision => "f32 | f64",
+                Kind::Flag => "true | false",
+                Kind::Count | Kind::Real => f.unit,
+            };
+            out += &if hint.is_empty() { line + "\n" } else { format!("{line:<31} # {hint}\n") };
+        }
+    }
+    out
 }

@@ -5,6 +5,7 @@ use nalgebra::{Point2, Vector2};
 
 use super::errors::{bounded, kind, Place};
 use super::file::{self, SceneFile};
+use super::former;
 use super::limits::{self, Violation};
 use super::structure::FieldSpans;
 use super::{AnalyticSettings, Scene, SceneError, SceneErrors};
@@ -36,6 +37,23 @@ pub(super) fn validate(raw: SceneFile, text: &str, place: &Place<'_>) -> Result<
         let (kept, omitted) = bounded(out_of_range, |v| kind(&v.0, false));
         return Err(SceneErrors { errors: kept.into_iter().map(error).collect(), omitted });
     }
+    let mut raw = raw;
+    // Whether the file itself writes a field (a span would name the nearest table of one it does not).
+    let table: Option<toml::Table> = text.parse().ok();
+    let written = |field: &str| {
+        let mut at = table.as_ref().map(|t| t as &toml::Table);
+        let mut parts = field.split('.').peekable();
+        while let (Some(t), Some(part)) = (at, parts.next()) {
+            match (t.get(part), parts.peek()) {
+                (Some(_), None) => return true,
+                (Some(v), Some(_)) => at = v.as_table(),
+                (None, _) => return false,
+            }
+        }
+        false
+    };
+    let notes =
+        former::migrate(&mut raw, written).map_err(|v| SceneErrors { errors: vec![error(v)], omitted: Vec::new() })?;
     // Each section on its own, so that a file with errors in several gets them all (the first of each; the
     // obstacles need a valid body, whose check also holds the work limits).
     let general = name_duration_gravity(&raw);
@@ -43,11 +61,11 @@ pub(super) fn validate(raw: SceneFile, text: &str, place: &Place<'_>) -> Result<
     let obstacles = body.as_ref().ok().map(|(b, s)| obstacles(&raw, b, s));
     let reach = body.as_ref().ok().map(|(b, _)| b.shape.bounding_radius());
     let (contact, analytic) = (contact_law(&raw), analytic_settings(&raw, reach));
-    let (log, engine) = (log_settings(&raw), engine_settings(&raw));
+    let log = log_settings(&raw);
     let mut errors: Vec<SceneError> =
         [general.err(), body.as_ref().err().cloned(), obstacles.as_ref().and_then(|o| o.as_ref().err().cloned())]
             .into_iter()
-            .chain([contact.as_ref().err().cloned(), analytic.as_ref().err().cloned(), log.err(), engine.err()])
+            .chain([contact.as_ref().err().cloned(), analytic.as_ref().err().cloned(), log.err()])
             .flatten()
             .map(error)
             .collect();
@@ -72,6 +90,7 @@ pub(super) fn validate(raw: SceneFile, text: &str, place: &Place<'_>) -> Result<
         analytic,
         engine: raw.engine.clone(),
         log_rate_hz: raw.log.rate_hz,
+        notes,
     })
 }
 
@@ -432,54 +451,6 @@ fn log_settings(raw: &SceneFile) -> Result<(), Violation> {
         if !finite_positive(r) {
             return invalid("log.rate_hz", "a positive logging rate in samples per second", r.to_string());
         }
-    }
-    Ok(())
-}
-
-/// The engine's settings.
-fn engine_settings(raw: &SceneFile) -> Result<(), Violation> {
-    let e = &raw.engine;
-    if !finite_positive(e.dt) {
-        return invalid("engine.dt", "a positive time step in seconds", e.dt.to_string());
-    }
-    if e.solver_iterations == 0 {
-        return invalid("engine.solver_iterations", "at least 1", "0".into());
-    }
-    if e.polygon_vertices < 3 {
-        return invalid("engine.polygon_vertices", "at least 3 points on the arc", e.polygon_vertices.to_string());
-    }
-    if !finite_positive(e.static_contact_natural_frequency) {
-        return invalid(
-            "engine.static_contact_natural_frequency",
-            "a positive frequency in Hz",
-            e.static_contact_natural_frequency.to_string(),
-        );
-    }
-    if !(e.static_contact_damping_ratio.is_finite() && e.static_contact_damping_ratio >= 0.0) {
-        return invalid(
-            "engine.static_contact_damping_ratio",
-            "a finite damping ratio >= 0",
-            e.static_contact_damping_ratio.to_string(),
-        );
-    }
-    if !finite_positive(e.stick_speed) {
-        return invalid("engine.stick_speed", "a positive slip speed in m/s", e.stick_speed.to_string());
-    }
-    if e.max_impact_steps == 0 {
-        return invalid("engine.max_impact_steps", "at least 1", "0".into());
-    }
-    let b = &e.box2d;
-    if b.substeps == 0 {
-        return invalid("engine.box2d.substeps", "at least 1", "0".into());
-    }
-    if !finite_positive(b.contact_hertz) {
-        return invalid("engine.box2d.contact_hertz", "a positive frequency in Hz", b.contact_hertz.to_string());
-    }
-    if !(b.damping_ratio.is_finite() && b.damping_ratio >= 0.0) {
-        return invalid("engine.box2d.damping_ratio", "a finite damping ratio >= 0", b.damping_ratio.to_string());
-    }
-    if !(b.push_out_speed.is_finite() && b.push_out_speed >= 0.0) {
-        return invalid("engine.box2d.push_out_speed", "a finite speed >= 0 in m/s", b.push_out_speed.to_string());
     }
     Ok(())
 }

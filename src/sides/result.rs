@@ -20,7 +20,7 @@ pub struct RunOptions {
 impl Default for RunOptions {
     /// Every engine built in, without the laws table.
     fn default() -> Self {
-        RunOptions { engines: crate::engine::BUILT.to_vec(), engine: EngineOptions::default(), all_laws: false }
+        RunOptions { engines: crate::engine::built().to_vec(), engine: EngineOptions::default(), all_laws: false }
     }
 }
 

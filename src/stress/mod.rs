@@ -82,7 +82,7 @@ impl Default for StressConfig {
             seed: 1,
             cases: 200,
             time_budget: None,
-            engines: crate::engine::BUILT.to_vec(),
+            engines: crate::engine::built().to_vec(),
             random_engines: true,
             targeted: true,
             stability_map: true,

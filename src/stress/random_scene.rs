@@ -8,10 +8,11 @@ use nalgebra::{Point2, Vector2};
 
 use super::rng::Rng;
 use super::scene_text;
+use crate::engine_settings::{Role, Value};
 use crate::geometry::{ParabolicArc, Shape};
-use crate::model::{FrictionModel, ImpactLaw};
+use crate::model::{EngineId, FrictionModel, ImpactLaw, Precision};
 use crate::scene::file::ShapeFile;
-use crate::scene::{Precision, Scene, SceneError, SceneFile};
+use crate::scene::{Scene, SceneError, SceneFile};
 
 /// The shape kinds of the scene format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -189,9 +190,19 @@ pub fn generate(rng: &mut Rng, name: &str, choice: Choice) -> SceneFile {
 
     let e = &mut file.engine;
     e.dt = rng.pick(&[1e-3, 1e-3, 5e-4, 2e-3, 1.0 / 60.0]);
-    e.solver_iterations = rng.pick(&[4, 8]);
+    // Every engine's solver passes, precision (where it has builds) and continuous collision, by role.
+    let substeps = rng.pick(&[4, 8]);
     e.polygon_vertices = rng.pick(&[16, 64]);
-    e.precision = if rng.chance(0.2) { Precision::F32 } else { Precision::F64 };
-    e.ccd = rng.chance(0.25);
+    let precision = if rng.chance(0.2) { Precision::F32 } else { Precision::F64 };
+    let ccd = rng.chance(0.25);
+    for id in EngineId::ALL {
+        for (role, value) in [
+            (Role::Substeps, Value::Count(substeps)),
+            (Role::Precision, Value::Precision(precision)),
+            (Role::Ccd, Value::Flag(ccd)),
+        ] {
+            e.own.set_role(id, role, value);
+        }
+    }
     file
 }

@@ -101,6 +101,7 @@ impl CheckOutcome {
         let name_width = o.scenes.iter().map(|s| s.result.scene.name.chars().count()).max().unwrap_or(0).min(32);
         for s in &o.scenes {
             let _ = writeln!(text, "{}", scene_line(&s.result, Some(&s.verdicts), name_width));
+            text += &crate::present::terminal::scene_notes(&s.result.scene);
             if verbose {
                 for v in &s.verdicts {
                     let _ = writeln!(text, "{}", verdict_row(v));

@@ -127,7 +127,7 @@ impl GateFiles {
 /// asked for once: `--engines rapier2d,rapier2d` would run it twice and count its metrics double, so it is
 /// refused rather than merged (a list that says one thing twice is more likely a typo of another engine).
 pub fn check_engines(engines: &[crate::model::EngineId]) -> Result<(), crate::Error> {
-    let built = crate::engine::BUILT;
+    let built = crate::engine::built();
     let names = |list: &[crate::model::EngineId]| list.iter().map(|b| b.name()).collect::<Vec<_>>().join(", ");
     if let Some(e) = engines.iter().find(|e| !built.contains(e)) {
         return Err(crate::Error::Flag {

@@ -247,6 +247,7 @@ fn index_files(out: &Path) -> [PathBuf; 4] {
 /// A scene's lines for the terminal.
 fn scene_text(result: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize, verbose: bool) -> String {
     let mut text = terminal::scene_line(result, verdicts, name_width) + "\n";
+    text += &terminal::scene_notes(&result.scene);
     if let Some(line) = terminal::contact_line(result) {
         text += &(line + "\n");
     }

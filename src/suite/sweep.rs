@@ -205,7 +205,9 @@ pub fn merge(settings: &MergeSettings) -> Result<SweepOutcome, Error> {
 /// meets the impact-time and impulse targets (or that none does), then which engine reaches them cheapest.
 fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
     let mut text = String::new();
-    if let Some(e) = rows.iter().find(|r| r.method.parse() == Ok(crate::model::FlightMethod::ClosedForm)) {
+    if let Some(e) =
+        rows.iter().find(|r| r.method == crate::sweep::Method::Flight(crate::model::FlightMethod::ClosedForm))
+    {
         text += &format!("exact model (closed form): {:.3e} s per simulated second\n", e.wall_time_per_sim_s);
     }
     let targets = format!("impact time within {time:e} s and impulses within {:.1} %", 100.0 * impulse);

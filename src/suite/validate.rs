@@ -4,7 +4,7 @@
 use std::fmt::Write;
 use std::path::PathBuf;
 
-use crate::scene::{Omitted, Scene, SceneError, MAX_SHOWN_PER_KIND};
+use crate::scene::{Omitted, Scene, SceneError, SceneNote, MAX_SHOWN_PER_KIND};
 use crate::Error;
 
 named_enum! {
@@ -14,7 +14,8 @@ named_enum! {
         /// One line per valid file, one per error of the others, and a summary line.
         Text = "text",
         /// A JSON array of `{file, ok, error_count, errors: [{field, expected, found, line, column, message}],
-        /// omitted: [{kind, count}]}` (`errors` holds the first hundred of each kind, `error_count` counts all).
+        /// omitted: [{kind, count}], notes: [text]}` (`errors` holds the first hundred of each kind, `error_count`
+        /// counts all; `notes` says what a valid file should change, such as a key of a former layout).
         Json = "json",
     }
 }
@@ -28,6 +29,8 @@ pub struct FileCheck {
     pub errors: Vec<SceneError>,
     /// The kinds with more errors than are in `errors`, and how many more.
     pub omitted: Vec<Omitted>,
+    /// What a valid file should change though it loads (a key of a former layout).
+    pub notes: Vec<SceneNote>,
 }
 
 impl FileCheck {
@@ -50,6 +53,7 @@ pub fn validate(paths: &[PathBuf]) -> Result<ValidateOutcome, Error> {
     let mut out: Vec<FileCheck> = Vec::new();
     let mut names: Vec<(String, PathBuf)> = Vec::new();
     for file in files {
+        let mut notes = Vec::new();
         let (errors, omitted) = match Scene::load_checked(&file) {
             Ok(scene) => match names.iter().find(|(n, _)| *n == scene.name) {
                 // Run together, two scenes of one name would write one output folder.
@@ -69,12 +73,13 @@ pub fn validate(paths: &[PathBuf]) -> Result<ValidateOutcome, Error> {
                 ),
                 None => {
                     names.push((scene.name.clone(), file.clone()));
+                    notes = scene.notes;
                     (Vec::new(), Vec::new())
                 }
             },
             Err(e) => (e.errors, e.omitted),
         };
-        out.push(FileCheck { file, errors, omitted });
+        out.push(FileCheck { file, errors, omitted, notes });
     }
     Ok(ValidateOutcome { files: out })
 }
@@ -98,6 +103,10 @@ impl ValidateOutcome {
         for f in &self.files {
             if f.errors.is_empty() {
                 let _ = writeln!(s, "ok: {}", f.file.display());
+            }
+            for n in &f.notes {
+                let shown = format!("{}: {}", f.file.display(), crate::present::terminal::scene_note(n));
+                let _ = writeln!(s, "note: {}", crate::present::printable(&shown));
             }
             for e in &f.errors {
                 let _ = writeln!(s, "{}", crate::present::printable(&e.to_string()));
@@ -156,6 +165,7 @@ impl ValidateOutcome {
                     "error_count": f.total(),
                     "errors": errors,
                     "omitted": omitted,
+                    "notes": f.notes.iter().map(crate::present::terminal::scene_note).collect::<Vec<_>>(),
                 })
             })
             .collect();

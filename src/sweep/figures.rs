@@ -3,7 +3,7 @@
 use crate::model::EngineId;
 use crate::report::figure::{engine_line, Figure, Mark, Style, ANALYTIC};
 
-use super::Row;
+use super::{Method, Row};
 
 /// Errors are drawn as log10; exact zeros are drawn at this floor.
 const FLOOR: f64 = 1e-16;
@@ -35,14 +35,40 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     front
 }
 
-/// The point groups of the cost figures: method, colour and legend label.
-fn groups() -> [(&'static str, Style, &'static str); 4] {
-    [
-        ("rapier2d-f64", Style::engine(EngineId::Rapier2d), "rapier2d f64"),
-        ("rapier2d-f32", Style::Law(1), "rapier2d f32"),
-        ("box2d", Style::engine(EngineId::Box2d), "box2d (f32)"),
-        ("rk4", ANALYTIC, "analytic RK4"),
-    ]
+/// The engine methods of the rows, in report order (engines as registered, each in its descriptor's precision
+/// first).
+fn engine_methods(rows: &[Row]) -> Vec<Method> {
+    let mut methods: Vec<Method> = rows.iter().map(|r| r.method).filter(|m| m.engine().is_some()).collect();
+    let rank = |m: &Method| match *m {
+        Method::Engine { engine, precision } => {
+            let d = crate::engine::descriptor(engine);
+            (EngineId::ALL.iter().position(|&e| e == engine), precision != d.precision, precision)
+        }
+        Method::Flight(_) => (None, false, crate::model::Precision::F64),
+    };
+    methods.sort_by_key(rank);
+    methods.dedup();
+    methods
+}
+
+/// The point groups of the cost figures: method, colour and legend label. An engine in its own precision has
+/// its own colour; in another precision, one of the qualitative family.
+fn groups(rows: &[Row]) -> Vec<(Method, Style, String)> {
+    let mut out = Vec::new();
+    let mut other = 1;
+    for m in engine_methods(rows) {
+        let Method::Engine { engine, precision } = m else { continue };
+        let style = if precision == crate::engine::descriptor(engine).precision {
+            Style::engine(engine)
+        } else {
+            other += 1;
+            Style::Law(other - 1)
+        };
+        out.push((m, style, m.label()));
+    }
+    let rk4 = Method::Flight(crate::model::FlightMethod::Rk4);
+    out.push((rk4, ANALYTIC, rk4.label()));
+    out
 }
 
 /// Every figure of a sweep: per error, the error against run time with each engine's Pareto front (which engine
@@ -58,12 +84,12 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
             "log10 wall time per simulated second [s/s]",
             &format!("log10 {label}"),
         );
-        for (method, style, label) in groups() {
+        for (method, style, label) in groups(rows) {
             let pts: Vec<[f64; 2]> =
                 rows.iter().filter(|r| r.method == method).map(|r| [lg(r.wall_time_per_sim_s), lg(get(r))]).collect();
             if !pts.is_empty() {
                 let paths = pts.into_iter().map(|p| vec![p]).collect();
-                f.series.push(crate::report::figure::Series::new(label, style, Mark::Points, paths));
+                f.series.push(crate::report::figure::Series::new(&label, style, Mark::Points, paths));
             }
         }
         for &e in &engines {
@@ -87,35 +113,42 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
         );
         let max_vertices = rows.iter().map(|r| r.polygon_vertices).max().unwrap_or(0);
         let mut k = 0;
-        for (method, dash) in [("rapier2d-f64", Mark::Line), ("rapier2d-f32", Mark::Dashed), ("box2d", Mark::Dotted)] {
-            let mut substeps: Vec<usize> = rows.iter().filter(|r| r.method == method).map(|r| r.substeps).collect();
+        let mut key = Vec::new();
+        let mut stiffness = Vec::new();
+        const DASHES: [(Mark, &str); 3] = [(Mark::Line, "solid"), (Mark::Dashed, "dashed"), (Mark::Dotted, "dotted")];
+        for (m, method) in engine_methods(rows).into_iter().enumerate() {
+            let (dash, word) = DASHES[m % DASHES.len()];
+            let of_method = || rows.iter().filter(move |r| r.method == method);
+            // One contact stiffness per method: its first in the grid.
+            let hertz = of_method().next().map_or(0.0, |r| r.contact_hertz);
+            let mut substeps: Vec<usize> = of_method().map(|r| r.substeps).collect();
             substeps.sort();
             substeps.dedup();
+            let mut drawn = false;
             for n in substeps {
-                let mut pts: Vec<[f64; 2]> = rows
-                    .iter()
-                    .filter(|r| r.method == method && r.substeps == n && r.polygon_vertices == max_vertices && !r.ccd)
-                    .filter(|r| r.contact_hertz == first_hertz(rows))
+                let mut pts: Vec<[f64; 2]> = of_method()
+                    .filter(|r| r.substeps == n && r.polygon_vertices == max_vertices && !r.ccd)
+                    .filter(|r| r.contact_hertz == hertz)
                     .map(|r| [lg(r.dt), lg(get(r))])
                     .collect();
                 pts.sort_by(|a, b| a[0].total_cmp(&b[0]));
                 if !pts.is_empty() {
                     d = d.line(&format!("{method}, {n} substeps"), Style::Law(k), dash, pts);
                     k += 1;
+                    drawn = true;
                 }
+            }
+            if drawn {
+                key.push(format!("{word} {}", method.label()));
+                stiffness.push(format!("{} at {} Hz", method.label(), crate::present::number::sig(hertz, 3)));
             }
         }
         d.caption = format!(
-            "Engine settings with {max_vertices} arc points (Box2D at {} Hz); solid rapier2d f64, dashed f32, dotted \
-             box2d.",
-            first_hertz(rows)
+            "Engine settings with {max_vertices} arc points, each engine at its first contact stiffness ({}); {}.",
+            stiffness.join(", "),
+            key.join(", ")
         );
         figs.push(d);
     }
     figs
-}
-
-/// Box2D's first contact stiffness of the grid (the dt figure shows one), or 0 without Box2D rows.
-fn first_hertz(rows: &[Row]) -> f64 {
-    rows.iter().find(|r| r.method == "box2d").map_or(0.0, |r| r.contact_hertz)
 }

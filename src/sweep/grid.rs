@@ -1,14 +1,20 @@
 //! The sweep grid: engine settings (cartesian product) and analytic flight settings, each point numbered so that
 //! shards and merges agree on it.
+//!
+//! An engine's own axes are any of its settings (`[engine.<engine>] <key> = [values]`), checked against its field
+//! table ([`crate::engine_settings`]): the same kinds and ranges a scene file has. Absent, an engine is swept
+//! over its fields' built-in sweep values.
+
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::engine_settings::{Field, OwnSettings, Role, Value};
 use crate::model::{EngineId, FlightMethod};
 use crate::scene::limits::MAX_GRID_POINTS;
-use crate::scene::Precision;
 
 /// A grid file (TOML). Every list is optional; absent lists take [`Grid::default`]'s values.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Grid {
     /// The engines swept (default: every engine built in); each is a dimension of its own axes.
@@ -22,39 +28,88 @@ pub struct Grid {
 }
 
 /// Engine axes: the shared ones and each engine's own, swept as a cartesian product per engine.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct EngineAxes {
     /// Engine time steps (s).
     pub dt: Vec<f64>,
     /// Points sampled on a parabolic arc.
     pub polygon_vertices: Vec<usize>,
-    /// rapier2d's own axes.
-    pub rapier2d: RapierAxes,
-    /// Box2D's own axes.
-    pub box2d: Box2dAxes,
+    /// Each engine's own axes, in its field table's order (every engine has an entry).
+    pub own: BTreeMap<EngineId, Vec<Axis>>,
 }
 
-/// rapier2d's axes.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RapierAxes {
-    /// Solver iterations (substeps) per step.
-    pub solver_iterations: Vec<usize>,
-    /// Engine builds (`f32`, `f64`).
-    pub precision: Vec<Precision>,
-    /// Continuous collision detection off and/or on.
-    pub ccd: Vec<bool>,
+/// One of an engine's own settings, swept over its values.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// The setting.
+    pub field: &'static Field,
+    /// Its values, in the order given.
+    pub values: Vec<Value>,
 }
 
-/// Box2D's axes.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Box2dAxes {
-    /// Sub-steps per step.
-    pub substeps: Vec<usize>,
-    /// Contact stiffness (Hz).
-    pub contact_hertz: Vec<f64>,
+/// An engine's built-in axes: each of its fields with sweep values.
+fn default_axes(id: EngineId) -> Vec<Axis> {
+    let defaults = OwnSettings::default();
+    defaults
+        .of(id)
+        .fields()
+        .iter()
+        .filter(|f| !f.sweep.is_empty())
+        .map(|f| Axis { field: f, values: f.sweep.to_vec() })
+        .collect()
+}
+
+/// Reads `[engine.<id>]` of a grid file: each key a field of the engine, each value an array of its kind.
+fn read_axes(id: EngineId, table: &toml::Table) -> Result<Vec<Axis>, String> {
+    let defaults = OwnSettings::default();
+    let fields = defaults.of(id).fields();
+    let mut axes = default_axes(id);
+    for (key, v) in table {
+        let Some(field) = fields.iter().find(|f| f.key == key) else {
+            let known: Vec<&str> = fields.iter().map(|f| f.key).collect();
+            return Err(format!("engine.{id}.{key}: not a setting of {id} (expected one of {})", known.join(", ")));
+        };
+        let list = v.as_array().ok_or_else(|| format!("{}: expected an array of values", field.path))?;
+        let mut values = Vec::with_capacity(list.len());
+        for (k, x) in list.iter().enumerate() {
+            let value = Value::from_toml(field.kind, x)
+                .ok_or_else(|| format!("{}[{k}]: expected {}, found {x}", field.path, field.kind.expected()))?;
+            if let (Some((lo, hi)), Some(n)) = (field.range, value.number()) {
+                if !(lo..=hi).contains(&n) {
+                    return Err(format!("{}[{k}]: {n}; expected a value in [{lo}, {hi}] {}", field.path, field.unit));
+                }
+            }
+            values.push(value);
+        }
+        match axes.iter_mut().find(|a| a.field.key == field.key) {
+            Some(a) => a.values = values,
+            None => axes.push(Axis { field, values }),
+        }
+    }
+    // In the field table's order, whatever order the file gives.
+    axes.sort_by_key(|a| fields.iter().position(|f| f.key == a.field.key));
+    Ok(axes)
+}
+
+impl<'de> Deserialize<'de> for EngineAxes {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let mut table = toml::Table::deserialize(d)?;
+        let mut axes = EngineAxes::default();
+        if let Some(v) = table.remove("dt") {
+            axes.dt = v.try_into().map_err(|e| D::Error::custom(format!("engine.dt: {e}")))?;
+        }
+        if let Some(v) = table.remove("polygon_vertices") {
+            axes.polygon_vertices =
+                v.try_into().map_err(|e| D::Error::custom(format!("engine.polygon_vertices: {e}")))?;
+        }
+        for (key, v) in table {
+            let id: EngineId = key.parse().map_err(|e| D::Error::custom(format!("engine.{key}: {e}")))?;
+            let own = v.as_table().ok_or_else(|| D::Error::custom(format!("engine.{key}: expected a table")))?;
+            axes.own.insert(id, read_axes(id, own).map_err(D::Error::custom)?);
+        }
+        Ok(axes)
+    }
 }
 
 /// Analytic axes: the closed form once, RK4 at each step.
@@ -72,25 +127,8 @@ impl Default for EngineAxes {
         EngineAxes {
             dt: vec![4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4],
             polygon_vertices: vec![16, 64, 256],
-            rapier2d: RapierAxes::default(),
-            box2d: Box2dAxes::default(),
+            own: EngineId::ALL.into_iter().map(|id| (id, default_axes(id))).collect(),
         }
-    }
-}
-
-impl Default for RapierAxes {
-    fn default() -> Self {
-        RapierAxes {
-            solver_iterations: vec![1, 2, 4, 8],
-            precision: vec![Precision::F32, Precision::F64],
-            ccd: vec![false],
-        }
-    }
-}
-
-impl Default for Box2dAxes {
-    fn default() -> Self {
-        Box2dAxes { substeps: vec![1, 2, 4, 8], contact_hertz: vec![30.0, 60.0] }
     }
 }
 
@@ -103,7 +141,7 @@ impl Default for AnalyticAxes {
 impl Default for Grid {
     fn default() -> Self {
         Grid {
-            engines: crate::engine::BUILT.to_vec(),
+            engines: crate::engine::built().to_vec(),
             engine: EngineAxes::default(),
             analytic: AnalyticAxes::default(),
             repeats: 3,
@@ -122,27 +160,6 @@ pub struct GridWork {
     pub rk4_steps: f64,
 }
 
-/// An engine's own settings at one grid point.
-#[derive(Clone, Debug, PartialEq)]
-pub enum OwnPoint {
-    /// rapier2d's.
-    Rapier2d {
-        /// Solver iterations per step.
-        solver_iterations: usize,
-        /// Engine build.
-        precision: Precision,
-        /// Continuous collision detection on the body.
-        ccd: bool,
-    },
-    /// Box2D's.
-    Box2d {
-        /// Sub-steps per step.
-        substeps: usize,
-        /// Contact stiffness (Hz).
-        contact_hertz: f64,
-    },
-}
-
 /// One point of the grid.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Point {
@@ -152,8 +169,10 @@ pub enum Point {
         dt: f64,
         /// Points sampled on a parabolic arc.
         polygon_vertices: usize,
-        /// The engine's own settings.
-        own: OwnPoint,
+        /// The engine.
+        engine: EngineId,
+        /// Its own settings at this point: one value per axis, by key.
+        own: Vec<(&'static str, Value)>,
     },
     /// An analytic point: the closed form (`rk4_step` 0) or RK4 at `rk4_step` (s).
     Analytic {
@@ -164,12 +183,45 @@ pub enum Point {
     },
 }
 
-impl OwnPoint {
-    /// The engine these settings are for.
-    pub fn engine(&self) -> EngineId {
-        match self {
-            OwnPoint::Rapier2d { .. } => EngineId::Rapier2d,
-            OwnPoint::Box2d { .. } => EngineId::Box2d,
+impl EngineAxes {
+    /// Engine `id`'s own axes.
+    pub fn of(&self, id: EngineId) -> &[Axis] {
+        self.own.get(&id).map_or(&[], Vec::as_slice)
+    }
+
+    /// Engine `id`'s own settings at each point of its axes: the product, its sub-steps (role
+    /// [`Role::Substeps`]) fastest, the other axes in field-table order, the first slowest.
+    fn combinations(&self, id: EngineId) -> Vec<Vec<(&'static str, Value)>> {
+        let mut axes: Vec<&Axis> = self.of(id).iter().collect();
+        axes.sort_by_key(|a| a.field.role == Some(Role::Substeps));
+        let mut out: Vec<Vec<(&'static str, Value)>> = vec![Vec::new()];
+        for axis in axes {
+            out = out
+                .into_iter()
+                .flat_map(|prefix| {
+                    axis.values.iter().map(move |&v| {
+                        let mut p = prefix.clone();
+                        p.push((axis.field.key, v));
+                        p
+                    })
+                })
+                .collect();
+        }
+        out
+    }
+
+    /// How many combinations engine `id`'s own axes make, and their sub-steps summed (each combination's
+    /// setting of role [`Role::Substeps`], 1 without one), without making them.
+    fn count(&self, id: EngineId) -> (u128, f64) {
+        let axes = self.of(id);
+        let len = |a: &Axis| a.values.len() as u128;
+        let others: u128 = axes.iter().filter(|a| a.field.role != Some(Role::Substeps)).map(len).product();
+        match axes.iter().find(|a| a.field.role == Some(Role::Substeps)) {
+            Some(a) => (others * len(a), others as f64 * a.values.iter().filter_map(|v| v.number()).sum::<f64>()),
+            None => {
+                let n = OwnSettings::default().of(id).by_role(Role::Substeps).and_then(Value::number).unwrap_or(1.0);
+                (others, others as f64 * n)
+            }
         }
     }
 }
@@ -190,16 +242,8 @@ impl Grid {
         if e.dt.iter().any(|&d| !(d > 0.0 && d.is_finite())) {
             return Err("engine.dt: expected positive time steps".into());
         }
-        if e.rapier2d.solver_iterations.contains(&0) {
-            return Err("engine.rapier2d.solver_iterations: expected values >= 1".into());
-        }
-        if e.box2d.substeps.contains(&0) {
-            return Err("engine.box2d.substeps: expected values >= 1".into());
-        }
-        if e.box2d.contact_hertz.iter().any(|&h| !(h > 0.0 && h.is_finite())) {
-            return Err("engine.box2d.contact_hertz: expected positive frequencies (Hz)".into());
-        }
-        if let Some(e) = self.engines.iter().find(|e| !crate::engine::BUILT.contains(e)) {
+        // Each engine's own values are checked against its field table as they are read (`read_axes`).
+        if let Some(e) = self.engines.iter().find(|e| !crate::engine::built().contains(e)) {
             return Err(format!("engines: {e} is not built in"));
         }
         if e.polygon_vertices.iter().any(|&v| v < 3) {
@@ -245,33 +289,21 @@ impl Grid {
                 limits::MIN_ENGINE_STEPS
             ));
         }
-        // The solver's work of the costliest point: the finest step with the most iterations.
+        // The solver's work of the costliest point: the finest step with the most sub-steps (each engine's
+        // setting of role `Substeps`: rapier2d's solver iterations, Box2D's sub-steps).
         let finest = e.dt.iter().copied().fold(f64::INFINITY, f64::min);
-        for (field, most) in [
-            ("engine.rapier2d.solver_iterations", e.rapier2d.solver_iterations.iter().max()),
-            ("engine.box2d.substeps", e.box2d.substeps.iter().max()),
-        ] {
-            if let Some(&n) = most {
-                let work = duration / finest * n as f64;
+        for id in &self.engines {
+            let Some(axis) = e.of(*id).iter().find(|a| a.field.role == Some(Role::Substeps)) else { continue };
+            if let Some(n) = axis.values.iter().filter_map(|v| v.number()).reduce(f64::max) {
+                let work = duration / finest * n;
                 if work > limits::MAX_SOLVER_WORK {
                     return Err(format!(
-                        "{field}: {n} at dt = {finest} s gives {work:e} solver iterations; expected at most {:e}",
+                        "{}: {n} at dt = {finest} s gives {work:e} solver iterations; expected at most {:e}",
+                        axis.field.path,
                         limits::MAX_SOLVER_WORK
                     ));
                 }
             }
-        }
-        if let Some(n) = e.rapier2d.solver_iterations.iter().find(|&&n| n > limits::MAX_SOLVER_ITERATIONS) {
-            return Err(format!(
-                "engine.rapier2d.solver_iterations: {n}; expected at most {}",
-                limits::MAX_SOLVER_ITERATIONS
-            ));
-        }
-        if let Some(n) = e.box2d.substeps.iter().find(|&&n| n > limits::MAX_SOLVER_ITERATIONS) {
-            return Err(format!("engine.box2d.substeps: {n}; expected at most {}", limits::MAX_SOLVER_ITERATIONS));
-        }
-        if let Some(h) = e.box2d.contact_hertz.iter().find(|&&h| h > limits::MAX_FREQUENCY) {
-            return Err(format!("engine.box2d.contact_hertz: {h} Hz; expected at most {}", limits::MAX_FREQUENCY));
         }
         if let Some(n) = e.polygon_vertices.iter().find(|&&n| n > limits::MAX_ARC_POINTS) {
             return Err(format!("engine.polygon_vertices: {n}; expected at most {}", limits::MAX_ARC_POINTS));
@@ -313,23 +345,9 @@ impl Grid {
         let steps: f64 = e.dt.iter().map(|dt| duration / dt).sum::<f64>() * e.polygon_vertices.len() as f64;
         let mut work = GridWork::default();
         for engine in &self.engines {
-            // Per engine: its own settings' sub-steps per step, summed over its own axes.
-            let (settings, substeps) = match engine {
-                EngineId::Rapier2d => {
-                    let r = &e.rapier2d;
-                    let others = (r.precision.len() * r.ccd.len()) as f64;
-                    (
-                        others * r.solver_iterations.len() as f64,
-                        others * r.solver_iterations.iter().sum::<usize>() as f64,
-                    )
-                }
-                EngineId::Box2d => {
-                    let b = &e.box2d;
-                    let hertz = b.contact_hertz.len() as f64;
-                    (hertz * b.substeps.len() as f64, hertz * b.substeps.iter().sum::<usize>() as f64)
-                }
-            };
-            work.engine_steps += runs * steps * settings;
+            // Per engine: its own combinations, and their sub-steps per step summed.
+            let (settings, substeps) = e.count(*engine);
+            work.engine_steps += runs * steps * settings as f64;
             work.solver_iterations += runs * steps * substeps;
         }
         work.rk4_steps = runs * self.analytic.rk4_step.iter().map(|h| duration / h).sum::<f64>();
@@ -341,13 +359,7 @@ impl Grid {
         let e = &self.engine;
         let len = |n: usize| n as u128;
         let shared = len(e.polygon_vertices.len()) * len(e.dt.len());
-        let own = |id: &EngineId| match id {
-            EngineId::Rapier2d => {
-                let r = &e.rapier2d;
-                len(r.precision.len()) * len(r.ccd.len()) * len(r.solver_iterations.len())
-            }
-            EngineId::Box2d => len(e.box2d.contact_hertz.len()) * len(e.box2d.substeps.len()),
-        };
+        let own = |id: &EngineId| e.count(*id).0;
         len(usize::from(self.analytic.closed_form))
             + len(self.analytic.rk4_step.len())
             + self.engines.iter().map(|id| own(id) * shared).sum::<u128>()
@@ -362,35 +374,11 @@ impl Grid {
         }
         p.extend(self.analytic.rk4_step.iter().map(|&h| Point::Analytic { flight: FlightMethod::Rk4, rk4_step: h }));
         let e = &self.engine;
-        for engine in &self.engines {
-            let own: Vec<OwnPoint> = match engine {
-                EngineId::Rapier2d => {
-                    let r = &e.rapier2d;
-                    let mut v = Vec::new();
-                    for &precision in &r.precision {
-                        for &ccd in &r.ccd {
-                            for &solver_iterations in &r.solver_iterations {
-                                v.push(OwnPoint::Rapier2d { solver_iterations, precision, ccd });
-                            }
-                        }
-                    }
-                    v
-                }
-                EngineId::Box2d => {
-                    let b = &e.box2d;
-                    let mut v = Vec::new();
-                    for &contact_hertz in &b.contact_hertz {
-                        for &substeps in &b.substeps {
-                            v.push(OwnPoint::Box2d { substeps, contact_hertz });
-                        }
-                    }
-                    v
-                }
-            };
-            for o in own {
+        for &engine in &self.engines {
+            for own in e.combinations(engine) {
                 for &polygon_vertices in &e.polygon_vertices {
                     for &dt in &e.dt {
-                        p.push(Point::Engine { dt, polygon_vertices, own: o.clone() });
+                        p.push(Point::Engine { dt, polygon_vertices, engine, own: own.clone() });
                     }
                 }
             }

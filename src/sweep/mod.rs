@@ -4,6 +4,7 @@
 
 pub(crate) mod figures;
 pub(crate) mod grid;
+mod method;
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -15,11 +16,13 @@ use serde::{Deserialize, Serialize};
 use crate::analytic::{self, AnalyticRun};
 use crate::compare::{pairing, ImpactErrors};
 use crate::engine::{self, EngineOptions};
+use crate::engine_settings::{Role, Value};
 use crate::model::{EngineId, FlightMethod, Side};
-use crate::scene::{Precision, Scene};
+use crate::scene::Scene;
 use crate::sides;
 pub use figures::sweep_figures;
-pub use grid::{Grid, GridWork, OwnPoint, Point, Shard};
+pub use grid::{Axis, EngineAxes, Grid, GridWork, Point, Shard};
+pub use method::Method;
 
 /// One measured grid point: a CSV row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -40,17 +43,19 @@ pub struct Row {
     pub index: usize,
     /// The engine's name, or `analytic`.
     pub side: Side,
-    /// `rapier2d-f32`, `rapier2d-f64`, `box2d`, `closed-form` or `rk4`.
-    pub method: String,
+    /// What ran: an engine in its precision (`rapier2d-f64`, `rapier2d-f32`, `box2d`) or an analytic flight
+    /// method (`closed-form`, `rk4`).
+    pub method: Method,
     /// Engine time step, or RK4 step (s); 0 for the closed form.
     pub dt: f64,
-    /// Sub-steps per step (rapier2d's solver iterations, Box2D's sub-steps); 0 on analytic rows.
+    /// Sub-steps per step (the engine's setting of role `Substeps`: rapier2d's solver iterations, Box2D's
+    /// sub-steps); 0 on analytic rows.
     pub substeps: usize,
-    /// Box2D's contact stiffness (Hz); 0 elsewhere.
+    /// The engine's contact stiffness (Hz; its setting of role `ContactStiffness`); 0 on analytic rows.
     pub contact_hertz: f64,
     /// Points sampled on a parabolic arc; 0 on analytic rows.
     pub polygon_vertices: usize,
-    /// Whether full continuous collision detection was on; `false` on analytic rows.
+    /// Whether continuous collision on the body was on (role `Ccd`); `false` on analytic rows.
     pub ccd: bool,
     /// Median wall time per simulated second (s/s), outputs off.
     pub wall_time_per_sim_s: f64,
@@ -110,7 +115,7 @@ fn fill_errors(row: &mut Row, worst: &ImpactErrors) {
     row.g_he_err = worst.g_he_error;
 }
 
-fn base_row(index: usize, side: Side, method: &str) -> Row {
+fn base_row(index: usize, side: Side, method: Method) -> Row {
     Row {
         scene: String::new(),
         scene_sha256: String::new(),
@@ -119,7 +124,7 @@ fn base_row(index: usize, side: Side, method: &str) -> Row {
         first_impacts: None,
         index,
         side,
-        method: method.into(),
+        method,
         dt: 0.0,
         substeps: 0,
         contact_hertz: 0.0,
@@ -154,7 +159,7 @@ fn measure_analytic(
     sc.analytic.flight = flight;
     sc.analytic.rk4_step = h;
     let run = analytic::simulate(&sc);
-    let method = if h > 0.0 { FlightMethod::Rk4 } else { FlightMethod::ClosedForm }.name();
+    let method = Method::Flight(if h > 0.0 { FlightMethod::Rk4 } else { FlightMethod::ClosedForm });
     let mut row = base_row(index, Side::Analytic, method);
     row.dt = h;
     row.wall_time_per_sim_s =
@@ -182,18 +187,24 @@ fn measure_analytic(
 }
 
 /// The scene with one engine point's settings.
-fn with_point(scene: &Scene, dt: f64, vertices: usize, own: &OwnPoint) -> Scene {
+fn with_point(scene: &Scene, point: &EnginePoint) -> Scene {
     let mut sc = scene.clone();
-    (sc.engine.dt, sc.engine.polygon_vertices) = (dt, vertices);
-    match *own {
-        OwnPoint::Rapier2d { solver_iterations, precision, ccd } => {
-            (sc.engine.solver_iterations, sc.engine.precision, sc.engine.ccd) = (solver_iterations, precision, ccd);
-        }
-        OwnPoint::Box2d { substeps, contact_hertz } => {
-            (sc.engine.box2d.substeps, sc.engine.box2d.contact_hertz) = (substeps, contact_hertz);
-        }
+    (sc.engine.dt, sc.engine.polygon_vertices) = (point.dt, point.vertices);
+    let settings = sc.engine.own.of_mut(point.engine);
+    for &(key, value) in point.own {
+        // The grid's axes were read against this engine's field table: every key and kind is its own.
+        let set = settings.set(key, value);
+        debug_assert!(set, "{}: {key}", point.engine);
     }
     sc
+}
+
+/// One engine point: its settings.
+struct EnginePoint<'a> {
+    dt: f64,
+    vertices: usize,
+    engine: EngineId,
+    own: &'a [(&'static str, Value)],
 }
 
 /// Measures one engine point against the like-for-like reference.
@@ -201,22 +212,22 @@ fn measure_engine(
     scene: &Scene,
     reference: &AnalyticRun,
     index: usize,
-    (dt, vertices, own): (f64, usize, &OwnPoint),
+    point: EnginePoint,
     opts: &SweepOptions,
 ) -> Row {
-    let sc = with_point(scene, dt, vertices, own);
-    let id = own.engine();
-    let method = match own {
-        OwnPoint::Rapier2d { precision: Precision::F32, .. } => "rapier2d-f32",
-        OwnPoint::Rapier2d { precision: Precision::F64, .. } => "rapier2d-f64",
-        OwnPoint::Box2d { .. } => "box2d",
+    let sc = with_point(scene, &point);
+    let id = point.engine;
+    let mut row =
+        base_row(index, Side::Engine(id), Method::Engine { engine: id, precision: engine::precision(id, &sc) });
+    (row.dt, row.polygon_vertices) = (point.dt, point.vertices);
+    let own = sc.engine.own.of(id);
+    let role = |r: Role| own.by_role(r);
+    row.substeps = match role(Role::Substeps) {
+        Some(Value::Count(n)) => n,
+        _ => 1,
     };
-    let mut row = base_row(index, Side::Engine(id), method);
-    (row.dt, row.polygon_vertices) = (dt, vertices);
-    match *own {
-        OwnPoint::Rapier2d { solver_iterations, ccd, .. } => (row.substeps, row.ccd) = (solver_iterations, ccd),
-        OwnPoint::Box2d { substeps, contact_hertz } => (row.substeps, row.contact_hertz) = (substeps, contact_hertz),
-    }
+    row.contact_hertz = role(Role::ContactStiffness).and_then(Value::number).unwrap_or(0.0);
+    row.ccd = role(Role::Ccd) == Some(Value::Flag(true));
     let quiet = EngineOptions::default();
     row.wall_time_per_sim_s =
         median_time(opts.repeats, || drop(std::hint::black_box(engine::simulate(id, &sc, &quiet)))) / sc.duration;
@@ -258,8 +269,9 @@ pub fn run(
         .map(|(k, p)| {
             let row = match *p {
                 Point::Analytic { flight, rk4_step } => measure_analytic(scene, &exact, *k, flight, rk4_step, &opts),
-                Point::Engine { dt, polygon_vertices, ref own } => {
-                    measure_engine(scene, &reference, *k, (dt, polygon_vertices, own), &opts)
+                Point::Engine { dt, polygon_vertices, engine, ref own } => {
+                    let point = EnginePoint { dt, vertices: polygon_vertices, engine, own };
+                    measure_engine(scene, &reference, *k, point, &opts)
                 }
             };
             progress();
@@ -276,10 +288,35 @@ pub fn run(
     rows
 }
 
-/// First 16 hex digits of the SHA-256 of the grid's points (their settings in order).
+/// Version of the grid points' canonical text ([`grid_text`]); a change of that text changes it.
+pub const GRID_TEXT_VERSION: u32 = 1;
+
+/// The grid's points as canonical text, one line per point in grid order, after a first line
+/// `xcheck-grid <version>`: `analytic closed-form`, `analytic rk4 h=<s>`, or `<engine> dt=<s> polygon_vertices=<n>`
+/// then each own setting as `<key>=<value>` in the order the grid sweeps them. Numbers are written in their
+/// shortest form that reads back to the same `f64` (Rust's `Display`); names are those of scene files. It
+/// depends on the points only: not on the names or layout of the code that holds them.
+pub fn grid_text(grid: &Grid) -> String {
+    let mut text = format!("xcheck-grid {GRID_TEXT_VERSION}\n");
+    for p in grid.points() {
+        let line = match p {
+            Point::Analytic { flight: FlightMethod::ClosedForm, .. } => "analytic closed-form".to_string(),
+            Point::Analytic { flight, rk4_step } => format!("analytic {flight} h={rk4_step}"),
+            Point::Engine { dt, polygon_vertices, engine, own } => {
+                let settings: Vec<String> = own.iter().map(|(k, v)| format!(" {k}={}", v.toml())).collect();
+                format!("{engine} dt={dt} polygon_vertices={polygon_vertices}{}", settings.concat())
+            }
+        };
+        text += &line;
+        text.push('\n');
+    }
+    text
+}
+
+/// First 16 hex digits of the SHA-256 of the grid's canonical text ([`grid_text`]).
 fn grid_sha256(grid: &Grid) -> String {
     use sha2::{Digest, Sha256};
-    let digest = Sha256::digest(format!("{:?}", grid.points()).as_bytes());
+    let digest = Sha256::digest(grid_text(grid).as_bytes());
     digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
 }
 

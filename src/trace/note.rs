@@ -5,8 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::model::Precision;
 use crate::model::{Feature, FrictionModel, ImpactLaw};
-use crate::scene::Precision;
 
 named_enum! {
     /// The phase of an impact a note is about.

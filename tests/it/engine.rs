@@ -20,12 +20,12 @@ fn run(sc: &Scene) -> EngineRun {
     simulate(EngineId::Rapier2d, sc, &EngineOptions::default())
 }
 
-/// A scene over one floor line through `(0, floor_y)` along `direction`; `body`, `contact` and `engine` are
-/// the bodies of those tables.
+/// A scene over one floor line through `(0, floor_y)` along `direction`; `body` and `contact` are the bodies
+/// of those tables, `engine` TOML lines with their table headers (`[engine.rapier2d]`).
 fn floor_scene(duration: f64, body: &str, floor_y: f64, direction: [f64; 2], contact: &str, engine: &str) -> Scene {
     scene(&format!(
         "name = \"test\"\nduration = {duration}\n[body]\n{body}\n[[obstacles]]\nname = \"floor\"\nkind = \"line\"\n\
-         point = [0.0, {floor_y}]\ndirection = [{}, {}]\n[contact]\n{contact}\n[engine]\n{engine}\n",
+         point = [0.0, {floor_y}]\ndirection = [{}, {}]\n[contact]\n{contact}\n{engine}\n",
         direction[0], direction[1]
     ))
 }
@@ -47,14 +47,21 @@ fn disk_scene(
          angular_velocity = {omega}\nshape = {{ kind = \"circle\", radius = 0.5 }}",
         position[0], position[1], velocity[0], velocity[1]
     );
-    floor_scene(duration, &body, floor_y, direction, contact, &format!("precision = \"{precision}\""))
+    floor_scene(
+        duration,
+        &body,
+        floor_y,
+        direction,
+        contact,
+        &format!("[engine.rapier2d]\nprecision = \"{precision}\""),
+    )
 }
 
 const FRICTIONLESS: &str = "law = \"newton\"\nfriction = \"none\"\nrestitution = 0.5";
 
 fn paper(precision: &str) -> Scene {
     let text = std::fs::read_to_string("reference/scenes/paper-newton-frictionless.toml").expect("paper scene");
-    scene(&format!("{text}\n[engine]\nprecision = \"{precision}\"\n"))
+    scene(&format!("{text}\n[engine.rapier2d]\nprecision = \"{precision}\"\n"))
 }
 
 /// Free flight, 1 s, never near the floor. rapier integrates with `num_solver_iterations` substeps of
@@ -79,7 +86,7 @@ fn free_flight(precision: &str) -> (Scene, EngineRun) {
 /// Largest deviations `(position, velocity, angle)` from the semi-implicit Euler closed form, and from the
 /// exact ballistic motion (position only).
 fn flight_errors(sc: &Scene, r: &EngineRun) -> ([f64; 3], f64) {
-    let h = sc.engine.dt / sc.engine.solver_iterations as f64;
+    let h = sc.engine.dt / sc.engine.own.rapier2d.solver_iterations as f64;
     let mut e = [0.0f64; 3];
     let mut vs_exact = 0.0f64;
     for s in &r.samples {
@@ -99,7 +106,7 @@ fn flight_errors(sc: &Scene, r: &EngineRun) -> ([f64; 3], f64) {
 fn free_flight_f64_is_semi_implicit_euler_to_round_off() {
     let (sc, r) = free_flight("f64");
     let ([ex, ev, ephi], vs_exact) = flight_errors(&sc, &r);
-    let h = sc.engine.dt / sc.engine.solver_iterations as f64;
+    let h = sc.engine.dt / sc.engine.own.rapier2d.solver_iterations as f64;
     println!(
         "f64 free flight: |x - x_euler| {ex:.3e} m, |v - v_exact| {ev:.3e} m/s, |phi - phi_euler| {ephi:.3e} rad; \
          |x - x_exact| {vs_exact:.4e} m (g t h / 2 at t = 1 s: {:.4e} m)",
@@ -124,8 +131,8 @@ fn free_flight_f64_is_semi_implicit_euler_to_round_off() {
 fn free_flight_f32_within_the_rounding_bound() {
     let (sc, r) = free_flight("f32");
     let ([ex, ev, ephi], _) = flight_errors(&sc, &r);
-    let h = sc.engine.dt / sc.engine.solver_iterations as f64;
-    let n = r.steps as f64 * sc.engine.solver_iterations as f64;
+    let h = sc.engine.dt / sc.engine.own.rapier2d.solver_iterations as f64;
+    let n = r.steps as f64 * sc.engine.own.rapier2d.solver_iterations as f64;
     let t = sc.duration;
     let g = sc.gravity.norm();
     let x_max =
@@ -367,7 +374,7 @@ fn overrides_change_what_the_engine_is_given() {
 fn persistent_contact_is_one_capped_window() {
     let body = "mass = 2.0\ninertia = 0.25\nposition = [0.0, 0.5]\nshape = { kind = \"circle\", radius = 0.5 }";
     let contact = "law = \"newton\"\nfriction = \"none\"\nrestitution = 0.0";
-    let sc = floor_scene(0.2, body, 0.0, [1.0, 0.0], contact, "max_impact_steps = 20");
+    let sc = floor_scene(0.2, body, 0.0, [1.0, 0.0], contact, "[engine]\nmax_impact_steps = 20");
     let r = run(&sc);
     println!(
         "{} impact(s): {:?} {:?}; final y {:.6} m",
@@ -401,7 +408,8 @@ fn extreme_scenes_stay_finite() {
                  angular_velocity = {omega}\nshape = {{ kind = \"parabola\", p1 = 2.0, p2 = 0.5, half_width = 1.0 }}"
             );
             let contact = "law = \"newton\"\nfriction = \"coulomb\"\nmu = 0.3\nrestitution = 0.5";
-            let sc = floor_scene(0.5, &body, 0.0, [1.0, 0.0], contact, &format!("precision = \"{p}\""));
+            let sc =
+                floor_scene(0.5, &body, 0.0, [1.0, 0.0], contact, &format!("[engine.rapier2d]\nprecision = \"{p}\""));
             let r = run(&sc);
             let f = &r.final_state;
             println!(
@@ -437,7 +445,7 @@ fn contact_softness_reaches_the_engine() {
     let body = "mass = 2.0\ninertia = 0.25\nposition = [0.0, 0.5]\nshape = { kind = \"circle\", radius = 0.5 }";
     let contact = "law = \"newton\"\nfriction = \"none\"\nrestitution = 0.0";
     let sink = |hz: f64| {
-        let engine = format!("static_contact_natural_frequency = {hz}");
+        let engine = format!("[engine.rapier2d]\nstatic_contact_natural_frequency = {hz}");
         run(&floor_scene(0.5, body, 0.0, [1.0, 0.0], contact, &engine)).max_penetration
     };
     let (stiff, default, soft) = (sink(240.0), sink(60.0), sink(5.0));

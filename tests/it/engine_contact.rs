@@ -49,7 +49,7 @@ fn box_scene(
         "name = \"contact\"\nduration = {duration}\ngravity = [{}, {}]\n[body]\nmass = 1.0\ninertia = {inertia:e}\n\
          position = [{:e}, {:e}]\nangle = {theta:e}\nvelocity = [{:e}, {:e}]\n\
          shape = {{ kind = \"box\", half_extents = [{HX}, {HY}] }}\n[[obstacles]]\nname = \"floor\"\nkind = \"line\"\n\
-         point = [0.0, 0.0]\ndirection = [{c:e}, {s:e}]\n{motion}[contact]\n{contact}\n[engine]\n{engine}\n",
+         point = [0.0, 0.0]\ndirection = [{c:e}, {s:e}]\n{motion}[contact]\n{contact}\n[engine.rapier2d]\n{engine}\n",
         gravity[0],
         gravity[1],
         -s * d,
@@ -136,7 +136,7 @@ fn sliding_box_stops_where_coulomb_says() {
         assert!(r.impact_details[0].capped && h.phases[0].start == r.impacts[0].t && h.phases[0].start == 0.0);
         assert_eq!(h.phases.last().map(|ph| ph.end), Some(1.0));
         assert!((0.0..=1.5 * DT).contains(&dt_err));
-        let h_sub = DT / sc.engine.solver_iterations as f64;
+        let h_sub = DT / sc.engine.own.rapier2d.solver_iterations as f64;
         assert!(distance < d_exact && distance > d_exact - v0 * h_sub);
         let tol = if p == "f64" { 1e-7 } else { 1e-4 };
         assert!((work - kinetic).abs() < tol * kinetic.abs());
@@ -347,7 +347,7 @@ fn gaps_and_velocities_are_relative_to_the_moving_line() {
             "name = \"hit\"\nduration = 0.3\ngravity = [0.0, 0.0]\n[body]\nmass = 1.0\ninertia = 0.005\n\
              position = [0.0, 0.3]\nshape = {{ kind = \"circle\", radius = 0.1 }}\n[[obstacles]]\nname = \"floor\"\n\
              kind = \"line\"\npoint = [0.0, 0.0]\ndirection = [1.0, 0.0]\nmotion = {{ velocity = [0.0, 1.0] }}\n\
-             [contact]\n{contact}\n[engine]\nprecision = \"{p}\"\n"
+             [contact]\n{contact}\n[engine.rapier2d]\nprecision = \"{p}\"\n"
         ));
         let r = sampled(&sc);
         let i = &r.impacts[0];

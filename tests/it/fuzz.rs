@@ -37,7 +37,8 @@ const EXTREMES: [&str; 16] = [
     "{}",
 ];
 
-/// Fields a scene may have, with the table they belong to: inserted with extreme values.
+/// Fields a scene may have, with the table they belong to: inserted with extreme values (one, `engine`
+/// `static_contact_natural_frequency`, in the former layout that still loads).
 const FIELDS: [(&str, &str); 14] = [
     ("analytic", "zeno_speed"),
     ("analytic", "rk4_step"),
@@ -45,14 +46,14 @@ const FIELDS: [(&str, &str); 14] = [
     ("analytic", "sample_interval"),
     ("analytic", "contact_rtol"),
     ("engine", "dt"),
-    ("engine", "solver_iterations"),
+    ("engine.rapier2d", "solver_iterations"),
     ("engine", "polygon_vertices"),
     ("engine", "max_impact_steps"),
     ("engine", "stick_speed"),
     ("engine", "static_contact_natural_frequency"),
     ("log", "rate_hz"),
     ("analytic", "flight"),
-    ("engine", "precision"),
+    ("engine.rapier2d", "precision"),
 ];
 
 #[derive(Clone, Debug)]
@@ -526,7 +527,7 @@ fn a_gate_never_passes_on_nothing() {
         [None, Some(&[]), Some(&["rapier2d"]), Some(&["box2d"]), Some(&["rapier2d", "box2d"])];
     let flags: [Option<&str>; 4] = [None, Some("rapier2d"), Some("box2d"), Some("rapier2d,box2d")];
     let tables = ["", "[analytic]\nmax_impacts = 1\n", "[analytic]\npersistent_contact = false\n"];
-    let built: Vec<&str> = impact_xcheck::engine::BUILT.iter().map(|e| e.name()).collect();
+    let built: Vec<&str> = impact_xcheck::engine::built().iter().map(|e| e.name()).collect();
     let mut rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[29; 32]);
     let cases = env_count("XCHECK_FUZZ_GATES", 24);
     let (mut passed, mut uncovered) = (0, 0);

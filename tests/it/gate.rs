@@ -5,7 +5,6 @@
 //! bad gate files exit 2.
 
 use crate::common::{root, xcheck};
-use impact_xcheck::engine::BUILT;
 use impact_xcheck::gate::Metric;
 
 fn stdout(out: &std::process::Output) -> String {
@@ -33,8 +32,8 @@ fn the_reference_suite_is_agreement_or_known_deviation_in_junit_and_markdown() {
     let xml = std::fs::read_to_string(&junit).unwrap();
     let scenes = std::fs::read_dir(root().join("reference/scenes")).unwrap().count();
     // One suite per scene and engine, one case per metric.
-    assert_eq!(xml.matches("<testsuite ").count(), scenes * BUILT.len());
-    assert_eq!(xml.matches("<testcase ").count(), Metric::ALL.len() * scenes * BUILT.len());
+    assert_eq!(xml.matches("<testsuite ").count(), scenes * impact_xcheck::engine::built().len());
+    assert_eq!(xml.matches("<testcase ").count(), Metric::ALL.len() * scenes * impact_xcheck::engine::built().len());
     assert_eq!(xml.matches("<failure").count(), 0);
     let known = xml.matches("<system-out>known deviation").count();
     let records = impact_xcheck::gate::Deviations::load(&root().join("reference/deviations.toml")).unwrap();
@@ -45,7 +44,7 @@ fn the_reference_suite_is_agreement_or_known_deviation_in_junit_and_markdown() {
     assert_eq!(table.matches("| known deviation |").count(), records.records.len());
     // The headline finding is there in words, for both engines.
     assert!(table.contains("restitution in a velocity pass that carries no friction"));
-    for e in BUILT {
+    for e in impact_xcheck::engine::built() {
         assert!(table.contains(&format!("| {e} | disk-oblique-slip | lambda_h_rel |")), "{e}");
     }
 }
@@ -65,7 +64,7 @@ fn a_wrong_engine_restitution_is_a_regression() {
     assert_eq!(out.status.code(), Some(1));
     let text = stdout(&out);
     // Each engine given the wrong restitution regresses, named with its engine and metric.
-    for e in BUILT {
+    for e in impact_xcheck::engine::built() {
         let line = format!("REGRESSED {e} paper-fitted-newton-frictionless: lambda_n_rel");
         assert!(text.contains(&line), "the engine and the metric are named: {line}");
     }
@@ -81,7 +80,7 @@ fn a_wrong_engine_restitution_is_a_regression() {
 fn a_wrong_engine_friction_is_a_new_deviation_where_the_engine_agreed() {
     let out = xcheck(&["check", "reference/scenes/disk-oblique-stick.toml", "--override-engine-mu", "0.1"]);
     assert_eq!(out.status.code(), Some(1));
-    for e in BUILT {
+    for e in impact_xcheck::engine::built() {
         assert!(stdout(&out).contains(&format!("NEW DEVIATION {e} disk-oblique-stick: lambda_h_rel")), "{e}");
     }
 }
@@ -93,7 +92,7 @@ fn compensating_a_deviation_s_cause_is_an_improvement() {
     let out = xcheck(&["check", "reference/scenes/disk-oblique-slip.toml", "--override-engine-mu", "0.15"]);
     assert_eq!(out.status.code(), Some(1));
     let text = stdout(&out);
-    for e in BUILT {
+    for e in impact_xcheck::engine::built() {
         assert!(text.contains(&format!("IMPROVED {e} disk-oblique-slip: lambda_h_rel")), "{e}: {text}");
     }
     assert!(
@@ -111,7 +110,7 @@ fn a_disagreeing_scene_without_records_is_a_new_deviation() {
     let out = xcheck(&["check", scene.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let text = stdout(&out);
-    for e in BUILT {
+    for e in impact_xcheck::engine::built() {
         assert!(text.contains(&format!("NEW DEVIATION {e} disk-oblique-slip-unrecorded: lambda_h_rel")), "{e}: {text}");
     }
     assert!(text.contains("new deviation: tangential (friction) impulse short by 33.3 %"), "in words: {text}");
@@ -130,13 +129,13 @@ fn an_engine_that_did_not_run_the_scene_fails_the_gate() {
     let mut scene =
         impact_xcheck::scene::Scene::load(&root().join("reference/scenes/disk-oblique-stick.toml")).unwrap();
     scene.initial.angle = 1e300;
-    scene.engine.precision = impact_xcheck::scene::Precision::F32;
+    scene.engine.own.rapier2d.precision = impact_xcheck::model::Precision::F32;
     let r = run_scene(&scene, &RunOptions::default());
     let gate = Gate::load(&root().join("reference/agreement.toml"), &root().join("reference/deviations.toml")).unwrap();
     let verdicts = gate.judge(&r);
     let line = impact_xcheck::present::terminal::scene_line(&r, Some(&verdicts), 20);
     println!("{line}");
-    for &e in BUILT {
+    for &e in impact_xcheck::engine::built() {
         let mine: Vec<_> = verdicts.iter().filter(|v| v.engine == e).collect();
         let side = r.engines.iter().find(|s| s.engine == e).unwrap();
         println!("{e}: {} steps, verdicts {:?}", side.run.steps, mine.iter().map(|v| v.status).collect::<Vec<_>>());
@@ -147,12 +146,12 @@ fn an_engine_that_did_not_run_the_scene_fails_the_gate() {
     assert!(line.contains("engine failed") && line.contains("stopped after 0 steps"), "{line}");
     assert!(!line.contains("agree"), "nothing of a run that did not happen agrees: {line}");
     let xml = impact_xcheck::present::junit::junit(&verdicts, &gate);
-    assert_eq!(xml.matches("<failure").count(), BUILT.len(), "{xml}");
+    assert_eq!(xml.matches("<failure").count(), impact_xcheck::engine::built().len(), "{xml}");
     let text = std::fs::read_to_string(root().join("reference/deviations.toml")).unwrap();
     let (after, accepted) =
         impact_xcheck::gate::accept(&text, std::path::Path::new("deviations.toml"), &verdicts, 0.25).unwrap();
     assert_eq!(after, text, "no record written for a failed run");
-    assert_eq!(accepted.not_run.len(), BUILT.len(), "{accepted:?}");
+    assert_eq!(accepted.not_run.len(), impact_xcheck::engine::built().len(), "{accepted:?}");
 }
 
 #[test]
@@ -172,13 +171,15 @@ fn scenes_where_the_engine_agrees_pass_on_the_default_bounds() {
     assert_eq!(out.status.code(), Some(0));
     let text = stdout(&out);
     // Every engine's line of every scene agrees.
-    let engine_lines: Vec<&str> =
-        text.lines().filter(|l| BUILT.iter().any(|e| l.trim_start().starts_with(e.name()))).collect();
-    assert_eq!(engine_lines.len(), (agreeing.len() + 1) * BUILT.len());
+    let engine_lines: Vec<&str> = text
+        .lines()
+        .filter(|l| impact_xcheck::engine::built().iter().any(|e| l.trim_start().starts_with(e.name())))
+        .collect();
+    assert_eq!(engine_lines.len(), (agreeing.len() + 1) * impact_xcheck::engine::built().len());
     for l in engine_lines {
         assert!(l.contains("  agrees"), "{l}");
     }
-    let n = Metric::ALL.len() * 6 * BUILT.len();
+    let n = Metric::ALL.len() * 6 * impact_xcheck::engine::built().len();
     assert!(text.contains(&format!("{n} metrics: {n} agree.")), "{text}");
 }
 
@@ -216,7 +217,7 @@ fn accept_rewrites_records_and_keeps_comments_and_findings() {
         edited_scene(dir2.path(), "disk-oblique-slip", |t| t.replace("\"disk-oblique-slip\"", "\"slip-copy\""));
     let add = xcheck(&["check", renamed.to_str().unwrap(), "--deviations", d, "--accept"]);
     assert_eq!(add.status.code(), Some(1), "records without findings fail the gate");
-    for e in BUILT {
+    for e in impact_xcheck::engine::built() {
         assert!(stdout(&add).contains(&format!("UNDOCUMENTED {e} slip-copy: lambda_h_rel")), "{e}");
         let record = format!("[deviations.{e}.slip-copy.lambda_h_rel]\nfinding = \"\"");
         assert!(std::fs::read_to_string(&dev).unwrap().contains(&record), "{record}");
@@ -393,10 +394,10 @@ fn run_prints_a_line_per_scene_a_summary_and_the_index_path() {
     let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
     // Per scene its line and a line per engine, the contact line of the sliding box, the summary line and the
     // index path.
-    let n = BUILT.len();
+    let n = impact_xcheck::engine::built().len();
     assert_eq!(lines.len(), 2 * (1 + n) + 3, "{text}");
     assert!(lines[0].starts_with("disk-oblique-slip") && lines[0].contains("exact   1 impact"));
-    for (k, e) in BUILT.iter().enumerate() {
+    for (k, e) in impact_xcheck::engine::built().iter().enumerate() {
         assert!(
             lines[1 + k].trim_start().starts_with(e.name()) && lines[1 + k].contains("known deviation: tangential")
         );
@@ -491,16 +492,20 @@ fn a_scene_compared_in_no_engine_fails_the_gate() {
     let text = stdout(&out);
     assert_eq!(out.status.code(), Some(1), "{text}");
     assert!(!text.contains("No regression") && !text.contains("agrees"), "{text}");
-    for e in BUILT {
+    for e in impact_xcheck::engine::built() {
         assert!(text.contains(&format!("NOT COMPARED {e} bouncing-disk: not_compared")), "{e}: {text}");
     }
     assert!(text.contains("the scene's [engine] engines is empty"), "{text}");
     let (cases, failures, xml) = junit_counts(&junit);
     println!("{xml}");
-    assert_eq!((cases, failures), (BUILT.len(), BUILT.len()), "one failing case per engine asked for");
+    assert_eq!(
+        (cases, failures),
+        (impact_xcheck::engine::built().len(), impact_xcheck::engine::built().len()),
+        "one failing case per engine asked for"
+    );
 
     let only = edited_scene(dir.path(), "incline-slide", |t| format!("{t}\n[engine]\nengines = [\"rapier2d\"]\n"));
-    for e in BUILT.iter().filter(|e| e.name() != "rapier2d") {
+    for e in impact_xcheck::engine::built().iter().filter(|e| e.name() != "rapier2d") {
         let out = xcheck(&["check", only.to_str().unwrap(), "--engines", e.name(), "--junit", junit.to_str().unwrap()]);
         let text = stdout(&out);
         assert_eq!(out.status.code(), Some(1), "{text}");
@@ -534,13 +539,13 @@ fn a_scene_the_exact_side_did_not_cover_is_not_compared() {
         assert_eq!(out.status.code(), Some(1), "{text}");
         let first = text.lines().next().unwrap();
         assert!(first.contains("exact newton / none: "), "the early end is on the scene's line: {first}");
-        for e in BUILT {
+        for e in impact_xcheck::engine::built() {
             assert!(text.contains(&format!("NOT COMPARED {e} bouncing-disk: not_compared: {compared}")), "{text}");
         }
         assert!(text.contains(advice), "{text}");
         assert!(!text.contains("persistent contact follows"), "a false word: {text}");
         let (_, failures, xml) = junit_counts(&junit);
-        assert!(failures >= BUILT.len() && xml.contains(compared), "{xml}");
+        assert!(failures >= impact_xcheck::engine::built().len() && xml.contains(compared), "{xml}");
         // Nothing of the shortfall can be recorded.
         let records = dir.path().join("deviations.toml");
         let out = xcheck(&["check", scene.to_str().unwrap(), "--accept", "--deviations", records.to_str().unwrap()]);
@@ -563,10 +568,10 @@ fn diff_names_the_engine_runs_that_appear_or_disappear() {
         assert_eq!(xcheck(&args).status.code(), Some(0));
     }
     let text = stdout(&xcheck(&["diff", all.to_str().unwrap(), one.to_str().unwrap()]));
-    let gone = BUILT.len() - 1;
+    let gone = impact_xcheck::engine::built().len() - 1;
     if gone > 0 {
         assert!(text.contains(&format!("{gone} engine run{} in one set only", if gone == 1 { "" } else { "s" })));
-        for e in BUILT.iter().filter(|e| e.name() != "rapier2d") {
+        for e in impact_xcheck::engine::built().iter().filter(|e| e.name() != "rapier2d") {
             assert!(text.contains(&format!("engine {e} on scene incline-slide only in")), "{text}");
         }
     }
@@ -582,7 +587,7 @@ fn an_engine_touch_is_not_called_an_impact() {
     let out = xcheck(&["check", "reference/scenes/incline-slide.toml"]);
     let text = stdout(&out);
     assert!(text.lines().next().unwrap().contains("exact   0 impacts"), "{text}");
-    for e in BUILT {
+    for e in impact_xcheck::engine::built() {
         let line = text.lines().find(|l| l.trim_start().starts_with(e.name())).unwrap();
         assert!(line.contains(" 0 impacts + 1 touch "), "{line}");
     }

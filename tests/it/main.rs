@@ -35,6 +35,8 @@ mod patched_engine;
 mod persistent_contact;
 /// README's counts against the repository.
 mod readme;
+/// The engines as a registered list: named only where a list cannot hold them.
+mod registry;
 /// The scenes of the bugs found, one file each, with their causes.
 mod regressions;
 /// Reports: pages, figures and their data against summary.json.

@@ -159,7 +159,7 @@ fn expected_with_lines(r: &RunResult, rate: f64, lines: &[&str]) -> Value {
                 "scene": s.scene,
                 "scene_sha256": s.scene_sha256,
                 "harness_version": s.harness_version,
-                "rapier2d.version": r.engine(impact_xcheck::model::EngineId::Rapier2d).map(|_| impact_xcheck::engine::RAPIER_VERSION),
+                "rapier2d.version": r.engine(impact_xcheck::model::EngineId::Rapier2d).map(|_| impact_xcheck::engine::rapier::VERSION),
                 "log.rate_hz": rate.to_string(),
                 "log.lines": lines.join(", "),
             }

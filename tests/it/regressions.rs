@@ -5,7 +5,6 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use impact_xcheck::engine::BUILT;
 use impact_xcheck::scene::Scene;
 use impact_xcheck::stress::{self, run_bounded, Outcome};
 
@@ -38,7 +37,10 @@ fn every_regression_scene_keeps_the_invariants() {
         let scene = Scene::parse(&text, Path::new(&file)).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(Some(scene.name.as_str()), file.file_stem().and_then(|s| s.to_str()), "scene name = file name");
         let (name, body) = (scene.name.clone(), text.clone());
-        let c = match run_bounded(move || stress::run_case(&name, &body, &scene, BUILT), Instant::now() + LIMIT) {
+        let c = match run_bounded(
+            move || stress::run_case(&name, &body, &scene, impact_xcheck::engine::built()),
+            Instant::now() + LIMIT,
+        ) {
             Outcome::Done(c) => c,
             other => panic!("{}: {other:?}", file.display()),
         };

@@ -122,8 +122,8 @@ fn cases() -> Vec<(&'static str, String, &'static str, &'static str)> {
         ("an absurd angle", r("angle = 0.0", "angle = 1e300"), "body.angle", "[-1000, 1000] rad"),
         (
             "a damping ratio beyond any soft contact",
-            VALID.to_string() + "[engine]\nstatic_contact_damping_ratio = 1e9\n",
-            "engine.static_contact_damping_ratio",
+            VALID.to_string() + "[engine.rapier2d]\nstatic_contact_damping_ratio = 1e9\n",
+            "engine.rapier2d.static_contact_damping_ratio",
             "[0, 1000]",
         ),
         (
@@ -328,8 +328,8 @@ fn scales_outside_the_limits_are_rejected_with_the_range() {
         (VALID.replacen("duration = ", "duration = 1e9 #", 1), "duration"),
         (VALID.replacen("[body]", "[engine]\ndt = 1e-300\n\n[body]", 1), "engine.dt"),
         (
-            VALID.replacen("[body]", "[engine]\nsolver_iterations = 1000000000000\n\n[body]", 1),
-            "engine.solver_iterations",
+            VALID.replacen("[body]", "[engine.rapier2d]\nsolver_iterations = 1000000000000\n\n[body]", 1),
+            "engine.rapier2d.solver_iterations",
         ),
         (VALID.replacen("[body]", "[analytic]\nrk4_step = 1e-300\nflight = \"rk4\"\n\n[body]", 1), "analytic.rk4_step"),
     ] {

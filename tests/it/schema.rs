@@ -124,7 +124,7 @@ fn validate_and_the_schema_refuse_the_same_scenes_with_the_same_words() {
         ("a radius of the wrong type", r("radius = 0.5", "radius = \"big\"")),
         ("three numbers for a point", r("point = [0.0, 0.0]", "point = [0.0, 0.0, 1.0]")),
         ("an absurd angle", r("[body]\n", "[body]\nangle = 1e300\n")),
-        ("zero solver iterations", base.clone() + "\n[engine]\nsolver_iterations = 0\n"),
+        ("zero solver iterations", base.clone() + "\n[engine.rapier2d]\nsolver_iterations = 0\n"),
         ("a Box2D damping ratio beyond its range", base.clone() + "\n[engine.box2d]\ndamping_ratio = 1e9\n"),
         ("a restitution above 1", r("restitution = 0.5", "restitution = 1.5")),
     ];
@@ -238,7 +238,7 @@ fn new_writes_a_scene_that_validates_and_runs_and_never_overwrites() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(run_out.join("my-disk/summary.json")).unwrap()).unwrap();
     assert!(!summary["analytic"]["impacts"].as_array().unwrap().is_empty(), "the starting scene has impacts");
-    assert_eq!(summary["engines"].as_array().unwrap().len(), impact_xcheck::engine::BUILT.len());
+    assert_eq!(summary["engines"].as_array().unwrap().len(), impact_xcheck::engine::built().len());
     // Never overwrites.
     std::fs::write(&scene, "edited").unwrap();
     let again = xcheck(&["new", "my-disk", "--dir", d]);

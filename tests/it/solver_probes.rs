@@ -157,7 +157,7 @@ fn free_flight_before_the_first_impact_is_symplectic_euler() {
     let s = eng.samples.iter().filter(|s| s.t < t1 - 2e-3).last().unwrap();
     let exact = reference.trajectory.state_at(s.t);
     let dy = s.position[1] - exact.position.y;
-    let h = sc.engine.dt / sc.engine.solver_iterations as f64;
+    let h = sc.engine.dt / sc.engine.own.rapier2d.solver_iterations as f64;
     let predicted = -9.81 * s.t * h / 2.0;
     println!("t = {:.3} s: engine y - exact y = {dy:.6e} m, g t h / 2 predicts {predicted:.6e} m", s.t);
     assert!((dy - predicted).abs() < 1e-9);

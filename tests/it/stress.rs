@@ -4,7 +4,6 @@
 //! Work that could hang (a bug in the code under test) runs under `stress::watchdog` with a time limit, so a
 //! hang fails its test instead of stalling the suite.
 
-use impact_xcheck::engine::BUILT;
 use impact_xcheck::model::EngineId;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -39,7 +38,7 @@ fn describe(findings: &[Violation]) -> String {
 
 /// Runs a random case under the watchdog; `Err` carries the message to fail with (with the scene).
 fn random_case(seed: u64, choice: Choice, engine: bool) -> Result<stress::CaseOutcome, String> {
-    let engines: Vec<EngineId> = if engine { BUILT.to_vec() } else { Vec::new() };
+    let engines: Vec<EngineId> = if engine { impact_xcheck::engine::built().to_vec() } else { Vec::new() };
     let s = random_scene_or_fail(seed, choice)?;
     let text = s.text.clone();
     match run_bounded(move || stress::run_case(&s.name, &s.text, &s.scene, &engines), Instant::now() + CASE_LIMIT) {
@@ -129,7 +128,7 @@ proptest! {
             .cloned()
             .collect();
         prop_assert!(bad.is_empty(), "{}{}\n{}", c.name, describe(&bad), c.text);
-        prop_assert!(c.measurements.engines.len() == BUILT.len(), "an engine side did not run");
+        prop_assert!(c.measurements.engines.len() == impact_xcheck::engine::built().len(), "an engine side did not run");
     }
 }
 
@@ -287,7 +286,7 @@ fn accumulation_runs_satisfy_the_invariants() {
 #[test]
 fn fast_bodies_exact_impact_and_engine_tunnelling_recorded() {
     use targeted::fast::*;
-    let r = rows(cases(BUILT), Duration::from_secs(10));
+    let r = rows(cases(impact_xcheck::engine::built()), Duration::from_secs(10));
     print_rows(&r);
     for row in r.iter().flatten() {
         assert_eq!(row.analytic_impacts, 1, "{}", row.label);
@@ -301,7 +300,7 @@ fn fast_bodies_exact_impact_and_engine_tunnelling_recorded() {
 #[test]
 fn ten_thousand_impacts_keep_the_exact_energy() {
     use targeted::long_run::*;
-    let r = rows(cases(BUILT), Duration::from_secs(30));
+    let r = rows(cases(impact_xcheck::engine::built()), Duration::from_secs(30));
     print_rows(&r);
     let all = ok(r.to_vec());
     let disk = &all[0];
@@ -317,7 +316,7 @@ fn ten_thousand_impacts_keep_the_exact_energy() {
 /// A very flat (p1 = 1e-4) and a very sharp (p1 = 1e3) parabola: no analytic penetration, no search failure.
 #[test]
 fn degenerate_parabolas_do_not_penetrate() {
-    let r = rows(targeted::degenerate::cases(BUILT), Duration::from_secs(10));
+    let r = rows(targeted::degenerate::cases(impact_xcheck::engine::built()), Duration::from_secs(10));
     print_rows(&r);
     for row in r.iter().flatten() {
         assert!(row.min_gap >= -stress::GAP_TOL, "{}: gap {:e} m", row.label, row.min_gap);
@@ -331,7 +330,7 @@ fn degenerate_parabolas_do_not_penetrate() {
 /// printed: measurements).
 #[test]
 fn extreme_engine_steps_run_to_the_end() {
-    let r = rows(targeted::extreme_dt::cases(BUILT), Duration::from_secs(20));
+    let r = rows(targeted::extreme_dt::cases(impact_xcheck::engine::built()), Duration::from_secs(20));
     print_rows(&r);
     for row in r.iter().flatten() {
         let sc = Scene::parse(&row.toml, Path::new("x.toml")).unwrap();
@@ -345,7 +344,7 @@ fn extreme_engine_steps_run_to_the_end() {
 /// written under the engine's name.
 #[test]
 fn stability_map_is_written() {
-    for &engine in BUILT {
+    for &engine in impact_xcheck::engine::built() {
         let dir = tempfile::tempdir().unwrap();
         let paths = stress::write_stability_map(engine, dir.path()).unwrap();
         let stem = format!("stability-map-{engine}");

@@ -52,7 +52,7 @@ fn shards_merge_into_the_unsharded_table() {
         assert!(whole.path().join(name).metadata().unwrap().len() > 2000, "{name}");
     }
     // The closed form is the reference itself: no error. Every engine row has a positive cost.
-    let exact = all.iter().find(|r| r.method == "closed-form").unwrap();
+    let exact = all.iter().find(|r| r.method.to_string() == "closed-form").unwrap();
     assert_eq!((exact.impact_time_err, exact.lambda_n_rel_err, exact.position_err), (0.0, 0.0, 0.0));
     assert!(all.iter().all(|r| r.wall_time_per_sim_s > 0.0));
 

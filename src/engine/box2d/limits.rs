@@ -42,7 +42,8 @@ use nalgebra::{Point2, Vector2};
 
 use crate::engine::limits::{spacing, stepping};
 use crate::geometry::Line;
-use crate::scene::{Precision, Scene};
+use crate::model::Precision;
+use crate::scene::Scene;
 use crate::trace::{EngineLimit, EngineStop};
 
 /// `B2_LINEAR_SLOP` at one length unit per meter (constants.h): Box2D's collision tolerance (m).
@@ -75,7 +76,7 @@ pub struct Segment {
 /// The segment for each line, or the first of Box2D's limits the scene goes beyond.
 pub fn check(scene: &Scene) -> Result<Vec<Segment>, EngineStop> {
     let refused = |limit| EngineStop::Refused { limit };
-    if let Some(limit) = stepping(scene, Precision::F32, scene.engine.box2d.substeps) {
+    if let Some(limit) = stepping(scene, Precision::F32, scene.engine.own.box2d.substeps) {
         return Err(refused(limit));
     }
     let size = scene.body.shape.bounding_radius();

@@ -19,7 +19,7 @@
 //!   `enableContactSoftening` off (it softens dynamic-versus-dynamic contacts by mass ratio; none here);
 //!   continuous collision on (Box2D's default: a body moving more than half its smallest extent in a step is
 //!   swept against static bodies and put back at the time of impact, `b2FinalizeBodiesTask` and
-//!   `b2SolveContinuous`, solver.c), but for a fan of pieces without `engine.ccd`: a fan of a fine arc is made
+//!   `b2SolveContinuous`, solver.c), but for a fan of pieces without `engine.box2d.ccd`: a fan of a fine arc is made
 //!   of slivers 3 cm wide (`super::shape`), whose extent (`b2ComputeShapeExtent`, shape.c: the least distance
 //!   from a piece's centroid to its edges, about 1 cm) flags the body as fast from 5 m/s on, where the one
 //!   polygon it stands for would not be; it is then swept every step and moved back at near contacts (the
@@ -31,7 +31,7 @@
 //!   geometry of each step gives;
 //! - the body: a dynamic body at the scene's initial pose and velocity, damping 0, never sleeping,
 //!   `allowFastRotation` (else `b2IntegratePositionsTask` clamps the rotation to 45 degrees per step),
-//!   `isBullet` with `engine.ccd` or a moving line (bullets are also swept against kinematic bodies). Its
+//!   `isBullet` with `engine.box2d.ccd` or a moving line (bullets are also swept against kinematic bodies). Its
 //!   shapes are the [`CollisionShape`] of the scene shape (`super::shape`: one circle or polygon, or a fan of
 //!   pieces), and then its mass data is set to the scene's mass and inertia with the centre at the body origin
 //!   (`b2Body_SetMassData`, body.c). The order matters: creating a shape recomputes the mass from the shapes'
@@ -167,7 +167,7 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Engin
 /// Builds the world with the given segments, unchecked.
 fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) -> Result<Box2dWorld, EngineStop> {
     let e = &scene.engine;
-    let b = &e.box2d;
+    let b = &e.own.box2d;
     let mut notes = Vec::new();
     let foundation = Foundation::initialize_default().map_err(err("initializing the foundation"))?;
     let moving = scene.obstacles.iter().any(Line::is_moving);
@@ -182,7 +182,7 @@ fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) ->
     let wanted = CollisionShape::for_shape(&scene.body.shape, e.polygon_vertices);
     let (geometry, shape) = pieces(&wanted, &mut notes);
     // A fan's slivers make the body "fast" (see the module documentation).
-    let continuous = e.ccd || !matches!(shape, CollisionShape::Compound { .. });
+    let continuous = b.ccd || !matches!(shape, CollisionShape::Compound { .. });
     let def = foundation
         .world_builder()
         .gravity(vec2(scene.gravity))
@@ -228,7 +228,7 @@ fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) ->
         .angular_damping(0.0)
         .gravity_scale(1.0)
         .enable_sleep(false)
-        .bullet(e.ccd || moving)
+        .bullet(b.ccd || moving)
         .allow_fast_rotation(true)
         .enable_contact_recycling(false)
         .build()

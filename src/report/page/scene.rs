@@ -5,7 +5,6 @@ use std::fmt::Write;
 
 use super::tables::{contact_section, impact_table};
 use super::verdicts::{engine_verdicts, verdict_lines};
-use crate::engine::EngineSettings;
 use crate::gate::{Deviations, Verdict};
 use crate::present::html::{cell, cell_opt, esc, page};
 use crate::present::words;
@@ -76,7 +75,7 @@ fn header(r: &RunResult) -> String {
                 "<tr><td class=\"l\">{} {}</td><td class=\"l\">{}</td><td>{}</td></tr>",
                 e.engine,
                 crate::engine::version(e.engine),
-                esc(&words::settings(&EngineSettings::of(e.engine, sc))),
+                esc(&words::settings(e.engine, sc)),
                 e.run.steps
             );
         }

@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use super::{analytic_checked, build, require};
 use crate::engine::EngineOptions;
+use crate::engine_settings::{Role, Value};
 use crate::geometry::Shape;
 use crate::model::{EngineId, FrictionModel, ImpactLaw};
 use crate::scene::file::ShapeFile;
@@ -95,7 +96,9 @@ pub fn fast_case(engine: EngineId, disk: bool, speed: f64, ccd: bool) -> FastRow
     let mut file = scene_text::scene_file(&label, &what, 3.0 * T_CONTACT, [0.0, 0.0], body);
     file.obstacles.push(scene_text::line("floor", [0.0, 0.0], [1.0, 0.0]));
     file.contact = scene_text::contact(ImpactLaw::Newton, FrictionModel::None, 1.0, None);
-    file.engine.ccd = ccd;
+    for id in EngineId::ALL {
+        file.engine.own.set_role(id, Role::Ccd, Value::Flag(ccd));
+    }
     let (toml, scene) = build(&file, &what);
     let (run, check) = analytic_checked(&scene);
     let mut findings = check.findings;

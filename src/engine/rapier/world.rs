@@ -6,7 +6,7 @@
 //! What the world is given:
 //!
 //! - the body: a dynamic rigid body at the scene's initial pose and velocity, no damping, never sleeping,
-//!   CCD as `engine.ccd`, and rapier's two speed clamps lifted (`normalized_max_linear_velocity` 400 m/s and
+//!   CCD as `engine.rapier2d.ccd`, and rapier's two speed clamps lifted (`normalized_max_linear_velocity` 400 m/s and
 //!   the 45-degrees-per-step angular clamp, lifted with `allow_fast_rotation`): they are game-tuning limits,
 //!   not physics, and would silently bend fast scenes. Its collider is the [`CollisionShape`] of the scene
 //!   shape, with the scene's mass and inertia set explicitly, centre of mass at the body origin;
@@ -23,7 +23,7 @@
 //!   over the step, and the contact constraints and friction act on the velocity relative to it;
 //! - restitution and friction: the scene's values (or the test overrides) on both colliders, with
 //!   `CoefficientCombineRule::Max`, so the combined coefficient is exactly that value;
-//! - `IntegrationParameters`: `dt`, `num_solver_iterations`, and `static_contact_softness` from `[engine]`;
+//! - `IntegrationParameters`: `dt`, `num_solver_iterations`, and `static_contact_softness` from `[engine.rapier2d]`;
 //!   everything else rapier's defaults, except with a moving line: rapier 0.36 applies
 //!   `static_contact_softness` only where one side is world-attached (solver-body id `u32::MAX`: a fixed or
 //!   sleeping body), and a kinematic body holds a solver slot, so its contacts get `contact_softness`
@@ -135,16 +135,16 @@ macro_rules! rapier_adapter {
 
         /// Builds the scene's world (see the module documentation for what it is given).
         pub fn build(scene: &Scene, options: &EngineOptions) -> EngineWorld {
-            let e = &scene.engine;
+            let (e, r) = (&scene.engine, &scene.engine.own.rapier2d);
             let mut notes = Vec::new();
             let mut physics = PhysicsWorld::new();
             physics.gravity = vector(scene.gravity.x, scene.gravity.y);
             let p = &mut physics.integration_parameters;
             p.dt = e.dt as Real;
-            p.num_solver_iterations = e.solver_iterations;
+            p.num_solver_iterations = r.solver_iterations;
             p.static_contact_softness = SpringCoefficients::new(
-                e.static_contact_natural_frequency as Real,
-                e.static_contact_damping_ratio as Real,
+                r.static_contact_natural_frequency as Real,
+                r.static_contact_damping_ratio as Real,
             );
             p.normalized_max_linear_velocity = Real::MAX;
             if scene.obstacles.iter().any(Line::is_moving) {
@@ -164,7 +164,7 @@ macro_rules! rapier_adapter {
                 .linear_damping(0.0)
                 .angular_damping(0.0)
                 .can_sleep(false)
-                .ccd_enabled(e.ccd)
+                .ccd_enabled(r.ccd)
                 .allow_fast_rotation(true);
             let body = physics.bodies.insert(rb);
 
