@@ -6,10 +6,14 @@
 //! ```text
 //!                        +-> analytic (exact model) --------> AnalyticRun --+
 //! scene file -> Scene ---|      (the scene's law, the reference)            +-> compare -> Comparison -> gate -> Verdicts
-//!   (scene)              +-> engine (each engine: rapier2d) -> EngineRun ---+        (sides: where they meet)   |
+//!   (scene)              +-> engine (each of engine::ENGINES) -> EngineRun -+        (sides: where they meet)   |
 //!                                                                                                                  v
 //!                          present (words, numbers, pages) -> summary.json | record (MCAP) | report (figures, HTML)
 //! ```
+//!
+//! [`engine::ENGINES`] is the one list of engines (rapier2d, Box2D v3): each has a folder under `engine/` with its
+//! descriptor, and its own settings typed in [`engine_settings`]; the other stages loop over the list.
+//! `docs/architecture.md` says which files to change to add an engine, a metric, a law, a figure or a scene field.
 //!
 //! [`model`] holds the words every stage shares (laws, regimes, contact modes, features, engines, sides, the
 //! body's state); [`trace`] what every side emits (impact records, notes, contact phases, terminations).

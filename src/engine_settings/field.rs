@@ -182,58 +182,29 @@ pub trait SettingType: Sized {
     fn from_value(v: Value) -> Option<Self>;
 }
 
-impl SettingType for usize {
-    const KIND: Kind = Kind::Count;
-    fn to_value(&self) -> Value {
-        Value::Count(*self)
-    }
-    fn from_value(v: Value) -> Option<Self> {
-        match v {
-            Value::Count(n) => Some(n),
-            _ => None,
+/// `impl SettingType` for a type held by one [`Value`] variant (and, for `f64`, a count read as a number).
+macro_rules! setting_type {
+    ($ty:ty, $kind:ident, $variant:ident $(, $also:ident => $convert:expr)?) => {
+        impl SettingType for $ty {
+            const KIND: Kind = Kind::$kind;
+            fn to_value(&self) -> Value {
+                Value::$variant(*self)
+            }
+            fn from_value(v: Value) -> Option<Self> {
+                match v {
+                    Value::$variant(x) => Some(x),
+                    $( Value::$also(n) => Some($convert(n)), )?
+                    _ => None,
+                }
+            }
         }
-    }
+    };
 }
 
-impl SettingType for f64 {
-    const KIND: Kind = Kind::Real;
-    fn to_value(&self) -> Value {
-        Value::Real(*self)
-    }
-    fn from_value(v: Value) -> Option<Self> {
-        match v {
-            Value::Real(x) => Some(x),
-            Value::Count(n) => Some(n as f64),
-            _ => None,
-        }
-    }
-}
-
-impl SettingType for bool {
-    const KIND: Kind = Kind::Flag;
-    fn to_value(&self) -> Value {
-        Value::Flag(*self)
-    }
-    fn from_value(v: Value) -> Option<Self> {
-        match v {
-            Value::Flag(b) => Some(b),
-            _ => None,
-        }
-    }
-}
-
-impl SettingType for Precision {
-    const KIND: Kind = Kind::Precision;
-    fn to_value(&self) -> Value {
-        Value::Precision(*self)
-    }
-    fn from_value(v: Value) -> Option<Self> {
-        match v {
-            Value::Precision(p) => Some(p),
-            _ => None,
-        }
-    }
-}
+setting_type!(usize, Count, Count);
+setting_type!(f64, Real, Real, Count => |n: usize| n as f64);
+setting_type!(bool, Flag, Flag);
+setting_type!(Precision, Precision, Precision);
 
 /// An engine's settings, read and written by key (the code outside the engine sees them this way; the
 /// engine reads its own typed fields).

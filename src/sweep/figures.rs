@@ -152,3 +152,39 @@ pub fn sweep_figures(scene: &str, rows: &[Row]) -> Vec<Figure> {
     }
     figs
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Precision, Side};
+
+    /// A row of `method` at `dt` with `substeps` and the engine's contact stiffness `hertz`.
+    fn row(engine: EngineId, precision: Precision, dt: f64, substeps: usize, hertz: f64) -> Row {
+        let mut r = super::super::base_row(0, Side::Engine(engine), Method::Engine { engine, precision });
+        (r.dt, r.substeps, r.contact_hertz, r.polygon_vertices) = (dt, substeps, hertz, 64);
+        (r.impact_time_err, r.wall_time_per_sim_s) = (dt, 1e-3);
+        r
+    }
+
+    /// Regression: the dt figure kept only rows at Box2D's first stiffness, so rapier2d's rows (whose stiffness
+    /// column was 0) were never drawn beside Box2D's.
+    #[test]
+    fn the_dt_figure_draws_every_engine_at_its_own_first_stiffness() {
+        let mut rows = Vec::new();
+        for dt in [1e-3, 5e-4] {
+            rows.push(row(EngineId::Rapier2d, Precision::F64, dt, 8, 60.0));
+            rows.push(row(EngineId::Box2d, Precision::F32, dt, 4, 30.0));
+            rows.push(row(EngineId::Box2d, Precision::F32, dt, 4, 90.0));
+        }
+        let figs = sweep_figures("s", &rows);
+        let dt = figs.iter().find(|f| f.name == "dt_impact_time").expect("the dt figure");
+        let labels: Vec<&str> = dt.series.iter().map(|s| s.label.as_str()).collect();
+        println!("{labels:?}\n{}", dt.caption);
+        assert_eq!(labels, ["rapier2d-f64, 8 substeps", "box2d, 4 substeps"]);
+        assert!(dt.caption.contains("rapier2d f64 at 60 Hz, box2d (f32) at 30 Hz"), "{}", dt.caption);
+        let pareto = figs.iter().find(|f| f.name == "pareto_impact_time").unwrap();
+        let groups: Vec<&str> = pareto.series.iter().map(|s| s.label.as_str()).collect();
+        println!("{groups:?}");
+        assert!(groups.starts_with(&["rapier2d f64", "box2d (f32)"]), "{groups:?}");
+    }
+}

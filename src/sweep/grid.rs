@@ -440,4 +440,30 @@ mod tests {
         let heavy = Grid { repeats: 1000, ..Grid::default() };
         assert!(heavy.validate_for(1.0).unwrap_err().contains("engine steps in all"));
     }
+
+    #[test]
+    fn a_grid_file_sweeps_any_engine_setting_checked_against_its_table() {
+        let text = "engines = [\"rapier2d\"]\n[engine]\ndt = [0.001]\npolygon_vertices = [16]\n\
+                    [engine.rapier2d]\nstatic_contact_natural_frequency = [30, 90.0]\nsolver_iterations = [2]\n\
+                    precision = [\"f64\"]\n[analytic]\nclosed_form = false\nrk4_step = []\n";
+        let g: Grid = toml::from_str(text).unwrap();
+        let points = g.points();
+        println!("{points:?}");
+        assert_eq!(points.len(), 2);
+        let Point::Engine { own, .. } = &points[1] else { panic!("an engine point") };
+        // Field-table order, sub-steps last (fastest); an integer reads as a frequency.
+        let keys: Vec<&str> = own.iter().map(|(k, _)| *k).collect();
+        assert_eq!(keys, ["precision", "ccd", "static_contact_natural_frequency", "solver_iterations"]);
+        assert_eq!(own[2].1, Value::Real(90.0));
+        for (bad, says) in [
+            ("[engine.rapier2d]\nsubsteps = [4]\n", "engine.rapier2d.substeps: not a setting of rapier2d"),
+            ("[engine.box2d]\nsubsteps = [0]\n", "engine.box2d.substeps[0]: 0; expected a value in [1, 1000]"),
+            ("[engine.box2d]\ncontact_hertz = [\"x\"]\n", "engine.box2d.contact_hertz[0]: expected a number"),
+            ("[engine.box3d]\nsubsteps = [4]\n", "engine.box3d"),
+        ] {
+            let e = toml::from_str::<Grid>(bad).unwrap_err().to_string();
+            println!("{bad:?}: {e}");
+            assert!(e.contains(says), "{e}");
+        }
+    }
 }

@@ -107,4 +107,21 @@ mod tests {
         assert!("box3d".parse::<Method>().is_err());
         assert_eq!("box2d".parse::<Method>().unwrap().label(), "box2d (f32)");
     }
+
+    #[test]
+    fn the_grid_text_is_the_documented_canonical_form() {
+        let text =
+            "engines = [\"rapier2d\", \"box2d\"]\nrepeats = 1\n[engine]\ndt = [0.001]\npolygon_vertices = [16]\n\
+                    [engine.rapier2d]\nsolver_iterations = [2]\nprecision = [\"f32\"]\n[engine.box2d]\n\
+                    substeps = [4]\ncontact_hertz = [30]\n[analytic]\nrk4_step = [1e-3]\n";
+        let grid: crate::sweep::Grid = toml::from_str(text).unwrap();
+        let canonical = crate::sweep::grid_text(&grid);
+        println!("{canonical}");
+        assert_eq!(
+            canonical,
+            "xcheck-grid 1\nanalytic closed-form\nanalytic rk4 h=0.001\n\
+             rapier2d dt=0.001 polygon_vertices=16 precision=\"f32\" ccd=false solver_iterations=2\n\
+             box2d dt=0.001 polygon_vertices=16 contact_hertz=30.0 substeps=4\n"
+        );
+    }
 }

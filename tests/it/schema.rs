@@ -288,3 +288,26 @@ fn new_from_replaces_only_a_first_line_directive() {
         assert_eq!(scene.description, "#:schema is a line of this text\nDisk dropped.");
     }
 }
+
+/// A scene in the former `[engine]` layout (rapier2d's settings and `ccd` directly under `[engine]`) still
+/// validates and runs, with a note per former key naming the field that replaced it; the new layout has none.
+#[test]
+fn the_former_engine_layout_loads_with_a_note_per_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("reference/scenes/bouncing-disk.toml")).unwrap();
+    let old = dir.path().join("old.toml");
+    std::fs::write(&old, base.clone() + "\n[engine]\nprecision = \"f32\"\nccd = true\n").unwrap();
+    let out = xcheck(&["validate", old.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("`engine.precision` is deprecated: write `engine.rapier2d.precision`"), "{text}");
+    assert!(text.contains("`engine.ccd` is deprecated: write `engine.rapier2d.ccd` and `engine.box2d.ccd`"), "{text}");
+    let new = dir.path().join("new.toml");
+    std::fs::write(&new, base + "\n[engine.rapier2d]\nprecision = \"f32\"\nccd = true\n\n[engine.box2d]\nccd = true\n")
+        .unwrap();
+    let out = xcheck(&["validate", new.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(out.status.success() && !text.contains("note:"), "{text}");
+    let (a, b) = (Scene::load(&old).unwrap(), Scene::load(&new).unwrap());
+    assert_eq!(a.engine.own, b.engine.own, "the two layouts give one scene");
+}
