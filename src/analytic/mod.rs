@@ -58,11 +58,6 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// The state at `t` with its energies and the gap to each of `scene`'s obstacles: what outputs plot.
-    pub fn sample(&self, scene: &Scene, t: f64) -> crate::trace::StateSample {
-        crate::trace::StateSample::new(scene, t, self.state_at(t))
-    }
-
     /// State at time `t` (clamped to the run's span).
     pub fn state_at(&self, t: f64) -> BodyState {
         let t = t.clamp(0.0, self.end);

@@ -1,31 +1,22 @@
 //! The reference on the engine's grid: the exact state and energies at each engine sample, computed once for
-//! every consumer (trajectory metrics, scales, the difference figure, the MCAP `/diff` channel). Without the gaps:
-//! no consumer reads them (the log computes the gaps of the lines it logs), and with 100 lines they were 800
-//! bytes and 100 gap evaluations a step.
+//! every consumer (trajectory metrics, scales, the difference figure, the MCAP `/diff` channel). Its gaps are
+//! computed only when read: only the log reads them, those of the lines it logs (with 100 lines, kept, they were
+//! 800 bytes and 100 gap evaluations a step).
 
 use crate::analytic::AnalyticRun;
 use crate::engine::EngineRun;
 use crate::scene::Scene;
-use crate::trace::StateSample;
+use crate::trace::{GapGeometry, StateSample};
 
 /// Samples the reference at every engine sample up to the reference's end (past an accumulation point it has no
 /// motion to compare with) or the comparison's `horizon`, whichever is later; index for index with
 /// `engine.samples`.
 pub fn on_engine_grid(scene: &Scene, reference: &AnalyticRun, engine: &EngineRun, horizon: f64) -> Vec<StateSample> {
+    let geometry = GapGeometry::of(scene);
     engine
         .samples
         .iter()
         .take_while(|s| s.t <= (reference.trajectory.end + 1e-12).max(horizon))
-        .map(|s| {
-            let state = reference.trajectory.state_at(s.t);
-            let body = &scene.body;
-            StateSample {
-                t: s.t,
-                state,
-                kinetic_energy: body.kinetic_energy(&state),
-                potential_energy: body.potential_energy(&state, &scene.gravity),
-                gaps: Vec::new(),
-            }
-        })
+        .map(|s| StateSample::new(scene, Some(&geometry), s.t, reference.trajectory.state_at(s.t)))
         .collect()
 }

@@ -91,9 +91,9 @@ impl RunMetrics {
             |s: &crate::model::BodyState| scene.body.kinetic_energy(s) + scene.body.potential_energy(s, &scene.gravity);
         let e0 = energy(&scene.initial);
         for (s, rs) in engine.samples.iter().zip(reference).filter(|(s, _)| s.t <= horizon) {
-            let r = rs.state;
-            let dp = ((s.position[0] - r.position.x).powi(2) + (s.position[1] - r.position.y).powi(2)).sqrt();
-            let da = (s.angle - r.angle).abs();
+            let (e, r) = (s.state, rs.state);
+            let dp = ((e.position.x - r.position.x).powi(2) + (e.position.y - r.position.y).powi(2)).sqrt();
+            let da = (e.angle - r.angle).abs();
             m.position_error_max = m.position_error_max.max(dp);
             m.angle_error_max = m.angle_error_max.max(da);
             sum_p += dp * dp;

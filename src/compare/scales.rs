@@ -43,7 +43,7 @@ impl SceneScales {
         if !on_grid.is_empty() {
             let last = (horizon / dt + 1e-9).floor() as usize;
             for k in covered.count()..=last {
-                kinetic = kinetic.max(reference.trajectory.sample(scene, k as f64 * dt).kinetic_energy);
+                kinetic = kinetic.max(body.kinetic_energy(&reference.trajectory.state_at(k as f64 * dt)));
             }
         }
         let weight = body.mass * scene.gravity.norm() * length;
@@ -70,7 +70,7 @@ mod tests {
         let mut runaway = honest.clone();
         let t_bounce = honest.impacts[0].t;
         for s in runaway.samples.iter_mut().filter(|s| s.t > t_bounce) {
-            s.velocity = [0.0, 99_000.0];
+            s.state.velocity = nalgebra::Vector2::new(0.0, 99_000.0);
             s.kinetic_energy = 0.5 * scene.body.mass * 99_000.0_f64.powi(2);
         }
         let mut stopped = honest.clone();

@@ -7,8 +7,8 @@
 //! - `world`: the rapier world built from a scene, one adapter written once for both precisions;
 //! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
 //! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
-//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines; `sample`: what it
-//!   keeps of each step with `record_samples` (the gaps to the lines computed only when read);
+//! - `run`: the step loop, and `screen`, which spares it the exact gap far from the lines; with `record_samples`
+//!   it keeps a [`StateSample`] of each step (the gaps to the lines computed only when read);
 //! - [`limits`]: what an engine's floating-point numbers can step (a scene beyond it is refused for that engine);
 //! - [`box2d`] (feature `box2d`, on by default): the same scene in Box2D v3, driven by the same loop.
 //!
@@ -21,7 +21,6 @@ pub(crate) mod contact;
 pub(crate) mod detect;
 pub mod limits;
 pub(crate) mod run;
-mod sample;
 pub(crate) mod screen;
 mod settings;
 pub(crate) mod shape;
@@ -31,9 +30,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::EngineId;
 use crate::scene::{Precision, Scene};
-use crate::trace::{ContactHistory, EngineNote, FinalState, ImpactRecord};
+use crate::trace::{ContactHistory, EngineNote, FinalState, ImpactRecord, StateSample};
 pub use detect::ImpactDetail;
-pub use sample::{GapGeometry, Gaps, StepSample};
 pub use settings::{EngineSettings, OwnSettings};
 pub use shape::CollisionShape;
 pub use world::{rapier_f32, rapier_f64};
@@ -41,7 +39,7 @@ pub use world::{rapier_f32, rapier_f64};
 /// Options of an engine run that are not part of the scene.
 #[derive(Clone, Debug, Default)]
 pub struct EngineOptions {
-    /// Keep a [`StepSample`] for every step (for comparison, logging and reports).
+    /// Keep a [`StateSample`] for every step (for comparison, logging and reports).
     pub record_samples: bool,
     /// Test-only: replaces the restitution `e` given to the engine (to prove the gate catches it).
     pub override_restitution: Option<f64>,
@@ -92,7 +90,7 @@ pub struct EngineRun {
     /// Engine-side facts about each impact, index for index with `impacts`.
     pub impact_details: Vec<ImpactDetail>,
     /// One per step with `record_samples`, else empty.
-    pub samples: Vec<StepSample>,
+    pub samples: Vec<StateSample>,
     /// The body's state where the run ended, with its energies.
     pub final_state: FinalState,
     /// How well the engine's collision shape represents the exact one.

@@ -3,7 +3,7 @@
 //! Per step: one engine step, one read of the body's state, one contact lookup per obstacle, and the
 //! exact-shape gap only where [`screen`] finds that it may not be positive; without `record_samples` it
 //! allocates nothing (but at impacts and contact-mode changes, which push records). With it, one
-//! [`StepSample`] per step, whose gaps are computed only when read.
+//! [`StateSample`] per step, whose gaps are computed only when read.
 //!
 //! Gaps are measured against each line where it is at the time of the state: the loop keeps a snapshot of
 //! every line at the start and at the end of the step ([`Line::at`], updated in place for moving lines only,
@@ -20,11 +20,11 @@ use super::contact::ContactTracker;
 use super::detect::{DetectContext, Detector, StepContact, PENETRATION_WARNING};
 use super::screen;
 use super::shape::{shape_report, CollisionShape};
-use super::{EngineOptions, EngineRun, GapGeometry, Gaps, StepSample};
+use super::{EngineOptions, EngineRun};
 use crate::geometry::{proximity, Line};
 use crate::model::BodyState;
 use crate::scene::Scene;
-use crate::trace::{EngineNote, EngineStop, FinalState};
+use crate::trace::{EngineNote, EngineStop, FinalState, GapGeometry, StateSample};
 
 /// One precision's rapier world, as the step loop sees it (all values `f64`).
 pub trait Backend {
@@ -143,7 +143,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
     let mut line_pre: Vec<Line> = lines.iter().map(|l| l.at(0.0)).collect();
     let mut line_post = line_pre.clone();
     let mut samples = Vec::with_capacity(if options.record_samples { steps.min(1 << 20) } else { 0 });
-    let geometry = options.record_samples.then(|| GapGeometry::new(&body.shape, lines));
+    let geometry = options.record_samples.then(|| GapGeometry::of(scene));
     let mut gaps = vec![0.0; lines.len()];
     let mut max_penetration: f64 = 0.0;
     let mut pre = world.state();
@@ -205,18 +205,8 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
         if let Some(margin) = unread_margin {
             read_at = k + 1 + screen::free_steps(&post, &line_post, reach, scene.gravity.norm(), peak, dt, margin);
         }
-        if let Some(geometry) = &geometry {
-            let position = [post.position.x, post.position.y];
-            samples.push(StepSample {
-                t: t1,
-                position,
-                angle: post.angle,
-                velocity: [post.velocity.x, post.velocity.y],
-                angular_velocity: post.omega,
-                kinetic_energy: body.kinetic_energy(&post),
-                potential_energy: body.potential_energy(&post, &scene.gravity),
-                gaps: Gaps::new(geometry, t1, position, post.angle),
-            });
+        if geometry.is_some() {
+            samples.push(StateSample::new(scene, geometry.as_ref(), t1, post));
         }
         pre = post;
     }

@@ -3,16 +3,15 @@
 //! The analytic side is exact at any time, so it is sampled at `k / rate` for `k = 0, 1, ...` up to the end of
 //! its run. The engine side exists only at its steps: its initial state and the state after each step are
 //! decimated to the rate (a step is kept when it is the first at or after the next grid time), each logged at
-//! its own time; at a rate above `1 / dt` every step is kept. Each sample's gaps are those of the exact shape to
-//! the logged lines only (the near ones, `sides::Reach`), computed here from the sample's pose: for an engine the
-//! same function of the same pose and line position as the engine's own.
+//! its own time; at a rate above `1 / dt` every step is kept. A sample's gaps are computed from its pose when read
+//! (the log reads those of the logged lines only, the near ones, `sides::Reach`): for an engine the same function
+//! of the same pose and line position as the engine's own.
+
+use std::sync::Arc;
 
 use crate::analytic::Trajectory;
-use crate::engine::StepSample;
-use crate::geometry::gap;
-use crate::model::BodyState;
 use crate::scene::Scene;
-use crate::trace::StateSample;
+use crate::trace::{GapGeometry, StateSample};
 
 use super::messages::time_ns;
 
@@ -48,80 +47,62 @@ impl Decimator {
     }
 }
 
-/// One logged state of one side: the state with its energies and gaps, at its log time.
-#[derive(Clone, Debug, Default)]
-pub struct Sample {
-    /// Log time (ns).
-    pub ns: u64,
-    /// The state, its energies, and the gaps of the exact shape to the logged lines (in their order).
-    pub at: StateSample,
-}
-
-/// The gaps of the exact shape of `scene`'s body in `state` at `t` to the lines `lines` (scene indices), into
-/// `out`.
-pub fn gaps_to(scene: &Scene, lines: &[usize], t: f64, state: &BodyState, out: &mut Vec<f64>) {
-    out.clear();
-    out.extend(lines.iter().map(|&i| gap(&scene.body.shape, state, &scene.obstacles[i].snapshot(t))));
-}
-
-impl std::ops::Deref for Sample {
-    type Target = StateSample;
-    fn deref(&self) -> &StateSample {
-        &self.at
-    }
-}
-
 enum Source<'a> {
     Analytic {
         trajectory: &'a Trajectory,
         count: usize,
     },
-    /// Candidate `j`: 0 is the initial state, `j > 0` the state after step `j` (`samples[j - 1]`).
+    /// Candidate `j`: 0 is the initial state (`initial`), `j > 0` the state after step `j` (`samples[j - 1]`).
     Engine {
-        samples: &'a [StepSample],
+        samples: &'a [StateSample],
         decimator: Decimator,
+        initial: StateSample,
     },
 }
 
 /// Walks one side's logged samples in time order, computing each only when asked.
 pub struct Sampler<'a> {
     scene: &'a Scene,
-    /// The logged lines (scene indices).
-    lines: &'a [usize],
+    /// The scene's shape and lines, for the gaps of the analytic samples.
+    geometry: Arc<GapGeometry>,
     source: Source<'a>,
     rate: f64,
     /// Analytic: next grid index. Engine: next candidate kept, if any.
     next: Option<usize>,
-    current: Sample,
+    /// The analytic sample last computed.
+    current: StateSample,
 }
 
 impl<'a> Sampler<'a> {
-    pub fn analytic(scene: &'a Scene, lines: &'a [usize], trajectory: &'a Trajectory, rate: f64) -> Sampler<'a> {
+    pub fn analytic(scene: &'a Scene, trajectory: &'a Trajectory, rate: f64) -> Sampler<'a> {
         let count = analytic_count(trajectory.end, rate);
         Sampler {
             scene,
-            lines,
+            geometry: GapGeometry::of(scene),
             source: Source::Analytic { trajectory, count },
             rate,
             next: Some(0),
-            current: Sample::default(),
+            current: StateSample::default(),
         }
     }
 
-    pub fn engine(scene: &'a Scene, lines: &'a [usize], samples: &'a [StepSample], rate: f64) -> Sampler<'a> {
+    pub fn engine(scene: &'a Scene, samples: &'a [StateSample], rate: f64) -> Sampler<'a> {
+        let geometry = GapGeometry::of(scene);
+        // The engine starts from the scene's initial state.
+        let initial = StateSample::new(scene, Some(&geometry), 0.0, scene.initial_state());
         let mut s = Sampler {
             scene,
-            lines,
-            source: Source::Engine { samples, decimator: Decimator::new(rate) },
+            geometry,
+            source: Source::Engine { samples, decimator: Decimator::new(rate), initial },
             rate,
             next: None,
-            current: Sample::default(),
+            current: StateSample::default(),
         };
         s.next = s.find_engine(0);
         s
     }
 
-    fn engine_time(samples: &[StepSample], j: usize) -> f64 {
+    fn engine_time(samples: &[StateSample], j: usize) -> f64 {
         if j == 0 {
             0.0
         } else {
@@ -131,7 +112,7 @@ impl<'a> Sampler<'a> {
 
     /// The first kept engine candidate at or after `from`.
     fn find_engine(&mut self, from: usize) -> Option<usize> {
-        let Source::Engine { samples, decimator } = &mut self.source else { return None };
+        let Source::Engine { samples, decimator, .. } = &mut self.source else { return None };
         (from..=samples.len()).find(|&j| decimator.keep(Self::engine_time(samples, j)))
     }
 
@@ -144,45 +125,23 @@ impl<'a> Sampler<'a> {
         })
     }
 
-    /// Computes the next sample and advances.
-    pub fn advance(&mut self) -> Option<&Sample> {
+    /// The next sample (logged at `time_ns(t)`), and advances; its gaps are to every line of the scene, computed
+    /// when read.
+    pub fn advance(&mut self) -> Option<&StateSample> {
         let j = self.next?;
-        let scene = self.scene;
-        let energies = |s: &BodyState| (scene.body.kinetic_energy(s), scene.body.potential_energy(s, &scene.gravity));
-        let at = &mut self.current.at;
-        let analytic_next = match &self.source {
+        match &self.source {
             Source::Analytic { trajectory, count } => {
                 let t = j as f64 / self.rate;
-                (at.t, at.state) = (t, trajectory.state_at(t));
-                (at.kinetic_energy, at.potential_energy) = energies(&at.state);
-                Some((j + 1 < *count).then_some(j + 1))
+                self.current = StateSample::new(self.scene, Some(&self.geometry), t, trajectory.state_at(t));
+                self.next = (j + 1 < *count).then_some(j + 1);
             }
-            Source::Engine { samples, .. } => {
-                if j == 0 {
-                    // The engine starts from the scene's initial state.
-                    (at.t, at.state) = (0.0, scene.initial_state());
-                    (at.kinetic_energy, at.potential_energy) = energies(&at.state);
-                } else {
-                    let k = &samples[j - 1];
-                    at.t = k.t;
-                    at.state = BodyState {
-                        position: nalgebra::Point2::new(k.position[0], k.position[1]),
-                        angle: k.angle,
-                        velocity: nalgebra::Vector2::new(k.velocity[0], k.velocity[1]),
-                        omega: k.angular_velocity,
-                    };
-                    (at.kinetic_energy, at.potential_energy) = (k.kinetic_energy, k.potential_energy);
-                }
-                None
-            }
-        };
-        gaps_to(scene, self.lines, at.t, &at.state, &mut at.gaps);
-        self.current.ns = time_ns(self.current.at.t);
-        self.next = match analytic_next {
-            Some(next) => next,
-            None => self.find_engine(j + 1),
-        };
-        Some(&self.current)
+            Source::Engine { .. } => self.next = self.find_engine(j + 1),
+        }
+        Some(match &self.source {
+            Source::Analytic { .. } => &self.current,
+            Source::Engine { initial, .. } if j == 0 => initial,
+            Source::Engine { samples, .. } => &samples[j - 1],
+        })
     }
 }
 

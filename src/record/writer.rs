@@ -21,7 +21,7 @@ use nalgebra::Point2;
 use super::budget::{self, Rate, SideCost};
 use super::container::{ChunkBuilder, Container};
 use super::messages::{self, about_z, drawn, log_line, names, plotted, time_ns, timestamp, xy, BodyState, Difference};
-use super::sample::{gaps_to, Decimator, Sample, Sampler};
+use super::sample::{Decimator, Sampler};
 use super::scene::{self as draw, WORLD};
 use super::{LogOptions, RecordError, WriteStats};
 use crate::analytic::AnalyticRun;
@@ -297,9 +297,10 @@ struct Log<'a> {
     /// Body size (m) for markers, and arrow length per unit impulse (m / N s).
     size: f64,
     arrow_scale: f64,
-    /// The difference message, reused, the reference's gaps and the gap differences in f64 before it takes them.
+    /// The difference message, reused; the sample's gaps to the logged lines and the gap differences, in f64
+    /// before the messages take them.
     difference: Difference,
-    reference_gaps: Vec<f64>,
+    logged_gaps: Vec<f64>,
     gap_difference: Vec<f64>,
 }
 
@@ -450,11 +451,11 @@ impl<'a> Log<'a> {
         for side in &mut sides {
             let r = rate.rate_hz;
             side.sampler = sampled.then(|| match side.kind {
-                RunSide::Analytic => Sampler::analytic(scene, logged, &result.analytic.trajectory, r),
-                RunSide::Reference => Sampler::analytic(scene, logged, &result.reference.trajectory, r),
+                RunSide::Analytic => Sampler::analytic(scene, &result.analytic.trajectory, r),
+                RunSide::Reference => Sampler::analytic(scene, &result.reference.trajectory, r),
                 RunSide::Engine(id) => {
                     let e = result.engine(id).expect("a logged engine ran");
-                    Sampler::engine(scene, logged, &e.run.samples, r)
+                    Sampler::engine(scene, &e.run.samples, r)
                 }
             });
             side.contact_grid = rate.contact_on_grid.then(|| Decimator::new(r));
@@ -493,7 +494,7 @@ impl<'a> Log<'a> {
             size,
             arrow_scale,
             difference: Difference::default(),
-            reference_gaps: Vec::new(),
+            logged_gaps: Vec::new(),
             gap_difference: Vec::new(),
         }
     }
@@ -675,19 +676,22 @@ impl<'a> Log<'a> {
         let reference = &self.result.reference;
         let side = &mut self.sides[i];
         let sampler = side.sampler.as_mut().expect("a sampled side");
-        let s: &Sample = sampler.advance().expect("peeked");
-        let st = s.state;
+        let s: &StateSample = sampler.advance().expect("peeked");
+        let (st, ns) = (s.state, time_ns(s.t));
+        let gaps = &mut self.logged_gaps;
+        gaps.clear();
+        gaps.extend(self.logged.iter().map(|&i| s.gap(i)));
         if let Some(ch) = side.ch.tf {
             let tf = &mut side.transform.transforms[0];
-            tf.timestamp = Some(timestamp(s.ns));
+            tf.timestamp = Some(timestamp(ns));
             tf.translation = Some(xy(drawn(st.position.x), drawn(st.position.y)));
             let q = about_z(st.angle);
             tf.rotation = Some(Quaternion { x: 0.0, y: 0.0, z: drawn(q.z), w: drawn(q.w) });
-            out.write(ch, s.ns, &side.transform)?;
+            out.write(ch, ns, &side.transform)?;
         }
         if let Some(ch) = side.ch.state {
-            side.state.set(&st, s.kinetic_energy, s.potential_energy, &s.gaps);
-            out.write(ch, s.ns, &side.state)?;
+            side.state.set(&st, s.kinetic_energy, s.potential_energy, gaps);
+            out.write(ch, ns, &side.state)?;
         }
         if let Some(ch) = side.ch.diff {
             // Up to the reference's end only: past an accumulation point it has no motion to compare with.
@@ -696,22 +700,21 @@ impl<'a> Log<'a> {
                 // there, and needs none: both sides start from the scene's initial state.
                 let on_grid = side.on_grid;
                 let at = on_grid.binary_search_by(|r| r.t.total_cmp(&s.t)).ok().map(|k| &on_grid[k]);
-                let gaps = &mut self.gap_difference;
-                gaps.clear();
+                let difference = &mut self.gap_difference;
+                difference.clear();
                 let (r, rk, rp) = match at {
                     Some(r) => {
-                        gaps_to(self.scene, self.logged, r.t, &r.state, &mut self.reference_gaps);
-                        gaps.extend(s.gaps.iter().zip(&self.reference_gaps).map(|(g, h)| g - h));
+                        difference.extend(self.logged.iter().zip(gaps.iter()).map(|(&i, g)| g - r.gap(i)));
                         (r.state, r.kinetic_energy, r.potential_energy)
                     }
                     None => {
-                        gaps.extend(s.gaps.iter().map(|_| 0.0));
+                        difference.extend(gaps.iter().map(|_| 0.0));
                         (st, s.kinetic_energy, s.potential_energy)
                     }
                 };
                 let msg = &mut self.difference;
-                msg.set(&st, &r, s.kinetic_energy + s.potential_energy - rk - rp, gaps);
-                out.write(ch, s.ns, msg)?;
+                msg.set(&st, &r, s.kinetic_energy + s.potential_energy - rk - rp, difference);
+                out.write(ch, ns, msg)?;
             }
         }
         Ok(())

@@ -3,10 +3,10 @@
 //! ([`super::decimate`]), its outlines drawn at the first [`MAX_OUTLINED`] impacts of each side, its gaps those of
 //! the [`MAX_GAP_LINES`] lines the body comes nearest (of those near it: `sides::Reach`).
 
-use crate::geometry::{gap, Shape};
+use crate::geometry::Shape;
 use crate::model::BodyState;
 use crate::sides::{EngineSide, Reach, RunResult};
-use crate::trace::StateSample;
+use crate::trace::{GapGeometry, StateSample};
 
 use super::figure::{
     engine_line, engines_key, BarSeries, Bars, Figure, Mark, Outlines, Series, Style, ANALYTIC, REFERENCE,
@@ -31,27 +31,15 @@ const MAX_OUTLINE_POINTS: usize = 256;
 pub const MAX_GAP_LINES: usize = 10;
 
 /// The scene's own run sampled for the figures: [`CURVE_POINTS`] even steps to the later end of it and the
-/// reference, and every impact time of both (the curves have corners there), with the gaps to the lines
-/// `lines` (scene indices, in that order).
-pub fn exact_curve(r: &RunResult, lines: &[usize]) -> Vec<StateSample> {
+/// reference, and every impact time of both (the curves have corners there), with the gaps to the lines.
+pub fn exact_curve(r: &RunResult) -> Vec<StateSample> {
     let (scene, analytic, reference) = (&r.scene, &r.analytic, &r.reference);
     let end = analytic.termination.time().min(scene.duration).max(reference.termination.time().min(scene.duration));
     let mut t: Vec<f64> = (0..=CURVE_POINTS).map(|i| end * i as f64 / CURVE_POINTS as f64).collect();
     t.extend(analytic.impacts.iter().chain(&reference.impacts).map(|i| i.t).filter(|&x| x <= end));
     t.sort_by(f64::total_cmp);
-    let body = &scene.body;
-    t.into_iter()
-        .map(|t| {
-            let state = analytic.trajectory.state_at(t);
-            StateSample {
-                t,
-                state,
-                kinetic_energy: body.kinetic_energy(&state),
-                potential_energy: body.potential_energy(&state, &scene.gravity),
-                gaps: lines.iter().map(|&i| gap(&body.shape, &state, &scene.obstacles[i].snapshot(t))).collect(),
-            }
-        })
-        .collect()
+    let geometry = GapGeometry::of(scene);
+    t.into_iter().map(|t| StateSample::new(scene, Some(&geometry), t, analytic.trajectory.state_at(t))).collect()
 }
 
 /// The lines the gap figure plots (scene indices, in scene order): those touched, then the nearest of the other
@@ -100,20 +88,11 @@ pub fn outline(shape: &Shape, s: &BodyState) -> Vec<[f64; 2]> {
     w
 }
 
-fn engine_state(s: &crate::engine::StepSample) -> BodyState {
-    BodyState {
-        position: nalgebra::Point2::new(s.position[0], s.position[1]),
-        angle: s.angle,
-        velocity: nalgebra::Vector2::new(s.velocity[0], s.velocity[1]),
-        omega: s.angular_velocity,
-    }
-}
-
 /// Every figure of the scene, each thinned to what it can draw.
 pub fn scene_figures(r: &RunResult, paper: Option<&PaperTable>) -> Vec<Figure> {
     let reach = Reach::of(r);
     let lines = gap_lines(&reach);
-    let curve = exact_curve(r, &lines);
+    let curve = exact_curve(r);
     let mut figs = vec![motion(r, &curve), gaps(r, &curve, &lines, &reach), energy(r, &curve)];
     figs.extend(impulses(r));
     for e in &r.engines {
@@ -171,12 +150,12 @@ fn motion(r: &RunResult, curve: &[StateSample]) -> Figure {
     f.series.push(Series { outlines: exact_outlines, ..Series::new(&law, ANALYTIC, Mark::Line, exact_paths) });
     for side in &r.engines {
         let e = &side.run;
-        let path: Vec<[f64; 2]> = e.samples.iter().map(|s| s.position).collect();
+        let path: Vec<[f64; 2]> = e.samples.iter().map(|s| [s.state.position.x, s.state.position.y]).collect();
         let (impacts, outlines) = outlined(&e.impacts);
         let mut paths = vec![path];
         for t in snapshots(&impacts) {
             if let Some(s) = e.samples.get(e.samples.partition_point(|s| s.t < t - 1e-12)) {
-                paths.push(outline(&sc.body.shape, &engine_state(s)));
+                paths.push(outline(&sc.body.shape, &s.state));
             }
         }
         let (id, mark) = (side.engine, engine_line(side.engine));
@@ -210,16 +189,16 @@ fn motion(r: &RunResult, curve: &[StateSample]) -> Figure {
     f
 }
 
-/// The gaps to `lines` (the curve's gaps are to those, in that order).
+/// The gaps to `lines` (scene indices).
 fn gaps(r: &RunResult, curve: &[StateSample], lines: &[usize], reach: &Reach) -> Figure {
     let sc = &r.scene;
     let mut f = Figure::new("gap", "Normal distance g_N to each line", "t [s]", "g_N [m]");
-    for (k, &i) in lines.iter().enumerate() {
+    for &i in lines {
         let line = &sc.obstacles[i];
-        let exact: Vec<[f64; 2]> = curve.iter().map(|s| [s.t, s.gaps[k]]).collect();
+        let exact: Vec<[f64; 2]> = curve.iter().map(|s| [s.t, s.gap(i)]).collect();
         f = f.line(&format!("exact, {}", line.name), Style::ExactOn(i), Mark::Line, exact);
         for side in &r.engines {
-            let pts = side.run.samples.iter().map(|s| [s.t, s.gaps[i]]).collect();
+            let pts = side.run.samples.iter().map(|s| [s.t, s.gap(i)]).collect();
             let (id, mark) = (side.engine, engine_line(side.engine));
             f = f.line(&format!("{id}, {}", line.name), Style::EngineOn(id, i), mark, pts);
         }
@@ -258,7 +237,7 @@ fn energy(r: &RunResult, curve: &[StateSample]) -> Figure {
     f = f.line("total, exact", Style::Paper, Mark::Line, series(&|s| s.kinetic_energy + s.potential_energy));
     for side in &r.engines {
         let e = &side.run;
-        let pick = |g: &dyn Fn(&crate::engine::StepSample) -> f64| e.samples.iter().map(|s| [s.t, g(s)]).collect();
+        let pick = |g: &dyn Fn(&StateSample) -> f64| e.samples.iter().map(|s| [s.t, g(s)]).collect();
         let (id, mark) = (side.engine, engine_line(side.engine));
         f = f.line(&format!("kinetic, {id}"), Style::engine(id), mark, pick(&|s| s.kinetic_energy));
         f = f.line(&format!("potential, {id}"), Style::EngineOn(id, 1), mark, pick(&|s| s.potential_energy));
@@ -362,8 +341,9 @@ fn errors_over_time(r: &RunResult, side: &EngineSide) -> Figure {
         + r.scene.body.potential_energy(&r.scene.initial, &r.scene.gravity);
     for (s, rs) in within {
         let x = rs.state;
-        p.push([s.t, ((s.position[0] - x.position.x).powi(2) + (s.position[1] - x.position.y).powi(2)).sqrt()]);
-        a.push([s.t, s.angle - x.angle]);
+        let y = s.state;
+        p.push([s.t, ((y.position.x - x.position.x).powi(2) + (y.position.y - x.position.y).powi(2)).sqrt()]);
+        a.push([s.t, y.angle - x.angle]);
         let ex = rs.kinetic_energy + rs.potential_energy - e0;
         en.push([s.t, (s.kinetic_energy + s.potential_energy - e0 - ex) / 1000.0]);
     }

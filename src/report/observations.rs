@@ -389,7 +389,7 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
                      at {:.3} rad/s 10 ms later, with gN'_E/gN'_A = {:.3} instead of {:.3}.",
                     a.features().unwrap_or_default(),
                     exact_after.omega,
-                    s.angular_velocity,
+                    s.state.omega,
                     ratio_e,
                     ratio_a
                 ),

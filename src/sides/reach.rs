@@ -70,7 +70,7 @@ impl Reach {
                         origins(lines, s.t, &mut other);
                         &other
                     };
-                    screen(lines, origin, &Point2::new(s.position[0], s.position[1]), reach, &mut clearance);
+                    screen(lines, origin, &s.state.position, reach, &mut clearance);
                 }
             }
         }

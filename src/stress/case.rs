@@ -115,8 +115,9 @@ pub fn check_engine(id: EngineId, run: &EngineRun) -> Vec<Violation> {
         ));
     }
     if let Some(s) = run.samples.iter().find(|s| {
-        !(s.position.iter().chain(&s.velocity).all(|x| x.is_finite())
-            && s.angle.is_finite()
+        let b = s.state;
+        !([b.position.x, b.position.y, b.velocity.x, b.velocity.y, b.omega].iter().all(|x| x.is_finite())
+            && b.angle.is_finite()
             && s.kinetic_energy.is_finite())
     }) {
         out.push(Violation::new(ViolationKind::NonFinite, engine, format!("sample {s:?}")));

@@ -14,7 +14,7 @@ pub use contact::{
     Settling, TransitionKind,
 };
 pub use note::{ContactNote, EngineLimit, EngineNote, EngineStop, ImpactNote, ImpactPhase, JointContact, JointState};
-pub use sample::StateSample;
+pub use sample::{GapGeometry, StateSample};
 
 use nalgebra::{Point2, Vector2};
 

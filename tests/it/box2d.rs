@@ -35,7 +35,7 @@ fn after_window(r: &EngineRun, dt: f64, k: usize) -> ([f64; 2], f64, f64) {
     let i = &r.impacts[k];
     let last = (i.t / dt).round() as usize + r.impact_details[k].steps - 1;
     let s = &r.samples[last];
-    (s.velocity, s.angular_velocity, s.t)
+    ([s.state.velocity.x, s.state.velocity.y], s.state.omega, s.t)
 }
 
 /// An oblique impact of a disk that slips through the whole impact (Poisson's law, Coulomb friction, `e = 0.5`,

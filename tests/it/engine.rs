@@ -87,10 +87,11 @@ fn flight_errors(sc: &Scene, r: &EngineRun) -> ([f64; 3], f64) {
         let n = (s.t / h).round();
         let x = exact.position + sc.gravity * (s.t * h / 2.0);
         let phi = sc.initial.angle + n * (sc.initial.omega * h).atan();
-        e[0] = e[0].max((s.position[0] - x.x).hypot(s.position[1] - x.y));
-        e[1] = e[1].max((s.velocity[0] - exact.velocity.x).hypot(s.velocity[1] - exact.velocity.y));
-        e[2] = e[2].max((s.angle - phi).abs());
-        vs_exact = vs_exact.max((s.position[0] - exact.position.x).hypot(s.position[1] - exact.position.y));
+        let b = s.state;
+        e[0] = e[0].max((b.position.x - x.x).hypot(b.position.y - x.y));
+        e[1] = e[1].max((b.velocity.x - exact.velocity.x).hypot(b.velocity.y - exact.velocity.y));
+        e[2] = e[2].max((b.angle - phi).abs());
+        vs_exact = vs_exact.max((b.position.x - exact.position.x).hypot(b.position.y - exact.position.y));
     }
     (e, vs_exact)
 }
@@ -128,9 +129,16 @@ fn free_flight_f32_within_the_rounding_bound() {
     let n = r.steps as f64 * sc.engine.solver_iterations as f64;
     let t = sc.duration;
     let g = sc.gravity.norm();
-    let x_max =
-        r.samples.iter().flat_map(|s| s.position).fold(sc.initial.position.coords.amax(), |a, b| a.max(b.abs()));
-    let v_max = r.samples.iter().map(|s| s.velocity[0].hypot(s.velocity[1])).fold(sc.initial.velocity.norm(), f64::max);
+    let x_max = r
+        .samples
+        .iter()
+        .flat_map(|s| s.state.position.coords.iter().copied())
+        .fold(sc.initial.position.coords.amax(), |a, b| a.max(b.abs()));
+    let v_max = r
+        .samples
+        .iter()
+        .map(|s| s.state.velocity.x.hypot(s.state.velocity.y))
+        .fold(sc.initial.velocity.norm(), f64::max);
     let c = 3.0;
     let bx = c * U32 * (n * (x_max + v_max * h) + h * n * n * (v_max + g * h) / 2.0)
         + U32 * (x_max + 2.0 * v_max * t + g * t * t);
@@ -240,9 +248,12 @@ fn impulses_balance_momentum_on_the_paper_scene() {
         let dt = sc.engine.dt;
         for (i, d) in r.impacts.iter().zip(&r.impact_details) {
             let k0 = (i.t / dt).round() as usize; // the window's first step
-            let before =
-                if k0 == 0 { [sc.initial.velocity.x, sc.initial.velocity.y] } else { r.samples[k0 - 1].velocity };
-            let after = r.samples[k0 + d.steps - 1].velocity;
+            let before = if k0 == 0 {
+                [sc.initial.velocity.x, sc.initial.velocity.y]
+            } else {
+                r.samples[k0 - 1].state.velocity.into()
+            };
+            let after: [f64; 2] = r.samples[k0 + d.steps - 1].state.velocity.into();
             let m = sc.body.mass;
             let tw = dt * d.steps as f64;
             let residual: Vec<f64> = (0..2)
@@ -333,13 +344,16 @@ fn samples_do_not_change_the_result() {
         let sc = paper(p);
         let lean = run(&sc);
         let full = simulate(EngineId::Rapier2d, &sc, &EngineOptions { record_samples: true, ..Default::default() });
-        let deepest = full.samples.iter().flat_map(|s| s.gaps.iter()).fold(0.0f64, |a, g| a.max(-g));
+        let deepest = full.samples.iter().flat_map(|s| s.gaps().iter()).fold(0.0f64, |a, g| a.max(-g));
         println!("{p}: max penetration {:.4e} m (lean) / {:.4e} m (from the samples)", lean.max_penetration, deepest);
         assert_eq!(lean.impacts, full.impacts);
         assert_eq!(lean.max_penetration, full.max_penetration);
         assert_eq!(lean.max_penetration, deepest);
         assert!(lean.samples.is_empty() && full.samples.len() == full.steps);
-        assert_eq!(full.samples.last().map(|s| s.position), Some(full.final_state.position));
+        assert_eq!(
+            full.samples.last().map(|s| [s.state.position.x, s.state.position.y]),
+            Some(full.final_state.position)
+        );
     }
 }
 

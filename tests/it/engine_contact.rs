@@ -270,7 +270,7 @@ fn vibrating_platform_carries_or_shakes_the_box() {
         let lag = r
             .samples
             .iter()
-            .map(|s| (s.position[0] - sc.initial.position.x - (line.motion.displacement(s.t).x - amp)).abs())
+            .map(|s| (s.state.position.x - sc.initial.position.x - (line.motion.displacement(s.t).x - amp)).abs())
             .fold(0.0f64, f64::max);
         let max_slip = h.samples.iter().map(|s| s.slip_velocity.abs()).fold(0.0f64, f64::max);
         let reversals = h.transitions.iter().filter(|t| t.kind == TransitionKind::Reversal).count();
@@ -322,10 +322,10 @@ fn gaps_and_velocities_are_relative_to_the_moving_line() {
     let line = &sc.obstacles[0];
     let (mut worst, mut deepest) = (0.0f64, 0.0f64);
     for s in &r.samples {
-        let reach = HX * s.angle.sin().abs() + HY * s.angle.cos().abs();
-        let expected = s.position[1] - reach - (line.point.y + line.motion.displacement(s.t).y);
-        worst = worst.max((s.gaps[0] - expected).abs());
-        deepest = deepest.max(-s.gaps[0]);
+        let reach = HX * s.state.angle.sin().abs() + HY * s.state.angle.cos().abs();
+        let expected = s.state.position.y - reach - (line.point.y + line.motion.displacement(s.t).y);
+        worst = worst.max((s.gap(0) - expected).abs());
+        deepest = deepest.max(-s.gap(0));
     }
     let vy = r.final_state.velocity[1];
     println!(
@@ -391,7 +391,7 @@ fn moving_line_contacts_are_as_stiff_as_fixed_ones() {
     let fixed = sampled(&box_scene(0.3, 0.0, 0.0, "", [0.0, -G], contact, "", 0.05));
     let moving = sampled(&box_scene(0.3, 0.0, 0.0, "{ velocity = [1.0, 0.0] }", [0.0, -G], contact, "", 0.05));
     let diff =
-        fixed.samples.iter().zip(&moving.samples).map(|(a, b)| (a.gaps[0] - b.gaps[0]).abs()).fold(0.0f64, f64::max);
+        fixed.samples.iter().zip(&moving.samples).map(|(a, b)| (a.gap(0) - b.gap(0)).abs()).fold(0.0f64, f64::max);
     println!(
         "deepest penetration: fixed {:.4e} m, moving {:.4e} m; largest gap difference over {} steps {diff:.2e} m",
         fixed.max_penetration,

@@ -384,7 +384,7 @@ fn figure_data_of_a_long_run_are_bounded_and_keep_every_extreme() {
         let (e, id) = (&side.run, side.engine.name());
         for (i, line) in ["left", "right"].iter().enumerate() {
             let s = series(&gap, &format!("{id}, {line}"));
-            let raw = raw_range(e.samples.iter().map(|k| k.gaps[i]));
+            let raw = raw_range(e.samples.iter().map(|k| k.gap(i)));
             println!(
                 "{id} gap to {line}: raw {raw:?} ({} points), drawn {:?} ({:?})",
                 e.samples.len(),

@@ -116,13 +116,13 @@ fn flat_landing_of_a_box() {
         100.0 * (i.lambda_n / first.lambda_n - 1.0),
         -i.g_ne / i.g_na,
         sc.contact.restitution,
-        w.angular_velocity
+        w.state.omega
     );
     // FINDING (measured with rapier 0.36): with two equal contacts sharing the impact rapier returns less than
     // e of the approach speed (0.36 instead of 0.5) and the box leaves spinning (-0.57 rad/s) from the solver's
     // sequential sweep over the two contact points. The bounds guard those measured values.
     assert!(-i.g_ne / i.g_na < sc.contact.restitution);
-    assert!(w.angular_velocity.abs() > 1e-3 && w.angular_velocity.abs() < 1.0);
+    assert!(w.state.omega.abs() > 1e-3 && w.state.omega.abs() < 1.0);
 }
 
 #[test]
@@ -156,7 +156,7 @@ fn free_flight_before_the_first_impact_is_symplectic_euler() {
     let t1 = reference.impacts[0].t;
     let s = eng.samples.iter().filter(|s| s.t < t1 - 2e-3).last().unwrap();
     let exact = reference.trajectory.state_at(s.t);
-    let dy = s.position[1] - exact.position.y;
+    let dy = s.state.position.y - exact.position.y;
     let h = sc.engine.dt / sc.engine.solver_iterations as f64;
     let predicted = -9.81 * s.t * h / 2.0;
     println!("t = {:.3} s: engine y - exact y = {dy:.6e} m, g t h / 2 predicts {predicted:.6e} m", s.t);
