@@ -17,12 +17,7 @@ pub struct RigidBody {
 }
 
 impl RigidBody {
-    /// The mass matrix `M = diag(m, m, I)` of eq. (8), for `q = (x, y, phi)`.
-    pub fn mass_matrix(&self) -> Matrix3<f64> {
-        Matrix3::from_diagonal(&Vector3::new(self.mass, self.mass, self.inertia))
-    }
-
-    /// `M^-1`.
+    /// `M^-1`, the inverse of the mass matrix `M = diag(m, m, I)` of eq. (8), for `q = (x, y, phi)`.
     pub fn inverse_mass_matrix(&self) -> Matrix3<f64> {
         Matrix3::from_diagonal(&Vector3::new(1.0 / self.mass, 1.0 / self.mass, 1.0 / self.inertia))
     }

@@ -480,15 +480,17 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
 }
 
 fn stress(args: StressArgs) -> Result<ExitCode> {
-    let plan = suite::StressPlan::new(suite::StressSettings {
+    let config = suite::StressConfig {
         seed: args.seed,
         cases: args.cases,
         time_budget: args.time_budget,
         engines: args.engines.engines(),
-        no_engine: args.no_engine,
-        random_only: args.random_only,
-        out: args.out,
-    })?;
+        random_engines: !args.no_engine,
+        targeted: !args.random_only,
+        stability_map: !args.random_only,
+        ..suite::StressConfig::default()
+    };
+    let plan = suite::StressPlan::new(config, args.out)?;
     let spinner = indicatif::ProgressBar::new_spinner().with_message(format!("stress: {} random scenes", plan.cases()));
     spinner.enable_steady_tick(std::time::Duration::from_millis(200));
     let outcome = plan.run()?;

@@ -58,7 +58,6 @@ pub enum SearchError {
 /// `t0` is the absolute time of `start` (moving lines are where they are at `t0 + tau`). `anchors` are the
 /// pairs that were just resolved by an impact at `start`: its gap there is zero by construction (round-off
 /// aside), and they are separating.
-#[allow(clippy::too_many_arguments)]
 pub fn first_contacts(
     body: &RigidBody,
     lines: &[Line],
@@ -76,7 +75,8 @@ pub fn first_contacts(
         let Some(entry) = reach_entry(line, t0, start, gravity, reach, horizon) else { continue };
         for f in body.shape.features() {
             let anchored = anchors.contains(&(li, f)) && entry == 0.0;
-            if let Some(tau) = feature_root(&body.shape, f, line, t0, start, gravity, entry, horizon, anchored)
+            let flight = Flight { t0, start, gravity };
+            if let Some(tau) = feature_root(&body.shape, f, line, flight, entry, horizon, anchored)
                 .map_err(|tau| SearchError::NoConvergence { line: li, feature: f, tau })?
             {
                 found.push(Contact { tau, line: li, feature: f });
@@ -157,20 +157,27 @@ fn arc_entry_time(shape: &Shape, line: &Line, s: &BodyState) -> f64 {
     t + 1e-12 / s.omega.abs().max(1e-300) + 1e-15
 }
 
-/// First approach time of feature `f` to `line` in `[from, horizon]` after absolute time `t0`, `Ok(None)` if
-/// none, `Err(tau)` if the search ran out of steps at `tau`.
-#[allow(clippy::too_many_arguments)]
-pub fn feature_root(
+/// The free flight a search follows: the body leaves `start` at absolute time `t0` under `gravity`; a time `tau`
+/// of the search is `t0 + tau` for the lines.
+#[derive(Clone, Copy, Debug)]
+struct Flight<'a> {
+    t0: f64,
+    start: &'a BodyState,
+    gravity: &'a Vector2<f64>,
+}
+
+/// First approach time of feature `f` to `line` in `[from, horizon]` of `flight`, `Ok(None)` if none, `Err(tau)`
+/// if the search ran out of steps at `tau`.
+fn feature_root(
     shape: &Shape,
     f: Feature,
     line: &Line,
-    t0: f64,
-    start: &BodyState,
-    gravity: &Vector2<f64>,
+    flight: Flight,
     from: f64,
     horizon: f64,
     anchored: bool,
 ) -> Result<Option<f64>, f64> {
+    let Flight { t0, start, gravity } = flight;
     // Against a fixed line a disk's rim, and any vertex of a body that does not turn, moves on a parabola: its
     // gap is exactly quadratic in time, so its root is closed-form (and, from an anchored impact, exactly
     // `-2 g' / (n . gravity)`: the bounce is symmetric to the last float).

@@ -75,6 +75,18 @@ impl StepContact {
     }
 }
 
+/// One engine step, as every obstacle's detector sees it: it started at `t` (s) in state `pre` and ended in
+/// `post`.
+#[derive(Clone, Copy, Debug)]
+pub struct Step<'a> {
+    /// Time at the start of the step (s).
+    pub t: f64,
+    /// The body's state at the start of the step.
+    pub pre: &'a BodyState,
+    /// The body's state at the end of the step.
+    pub post: &'a BodyState,
+}
+
 /// Engine-side facts about one impact that [`ImpactRecord`] has no field for.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ImpactDetail {
@@ -140,20 +152,10 @@ impl<'a> Detector<'a> {
         Detector { ctx, tracks, impacts: Vec::new() }
     }
 
-    /// Feeds one step on obstacle `i`: the step started at `t` in state `pre` and ended in `post`, with
-    /// contact `c`; `gap_post` is the exact shape's gap after the step (only read while `c` is active) and
-    /// `line_pre` the line where it was at `t`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn feed(
-        &mut self,
-        i: usize,
-        t: f64,
-        pre: &BodyState,
-        post: &BodyState,
-        c: &StepContact,
-        gap_post: f64,
-        line_pre: &Line,
-    ) {
+    /// Feeds `step` on obstacle `i`, with contact `c`; `gap_post` is the exact shape's gap after the step (only
+    /// read while `c` is active) and `line_pre` the line where it was at the step's start.
+    pub fn feed(&mut self, i: usize, step: &Step, c: &StepContact, gap_post: f64, line_pre: &Line) {
+        let Step { t, pre, post } = *step;
         let track = std::mem::replace(&mut self.tracks[i], Track::Idle);
         self.tracks[i] = match (track, c.active()) {
             (Track::Idle, false) | (Track::Held, false) => Track::Idle,

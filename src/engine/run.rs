@@ -17,7 +17,7 @@
 //! `record_samples` every step is read.
 
 use super::contact::ContactTracker;
-use super::detect::{DetectContext, Detector, StepContact, PENETRATION_WARNING};
+use super::detect::{DetectContext, Detector, Step, StepContact, PENETRATION_WARNING};
 use super::screen;
 use super::shape::{shape_report, CollisionShape};
 use super::{EngineOptions, EngineRun};
@@ -191,6 +191,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
             line_pre[i].point = lines[i].point + lines[i].motion.displacement(t);
             line_post[i].point = lines[i].point + lines[i].motion.displacement(t1);
         }
+        let step = Step { t, pre: &pre, post: &post };
         for (i, line) in line_post.iter().enumerate() {
             let c = world.contact(i, &pre, &post);
             gaps[i] = if c.active() || !screen::clear_of(&body.shape, reach, &post, line) {
@@ -199,7 +200,7 @@ pub fn run<B: Backend>(mut world: B, scene: &Scene, options: &EngineOptions) -> 
                 f64::INFINITY
             };
             max_penetration = max_penetration.max(-gaps[i]);
-            detector.feed(i, t, &pre, &post, &c, gaps[i], &line_pre[i]);
+            detector.feed(i, &step, &c, gaps[i], &line_pre[i]);
             tracker.feed(i, t, t1, &c);
         }
         if let Some(margin) = unread_margin {

@@ -121,18 +121,6 @@ named_enum! {
 }
 
 impl Unit {
-    /// The SI unit of the raw quantity this unit normalises.
-    pub fn raw_unit(self) -> &'static str {
-        match self {
-            Unit::Steps => "s",
-            Unit::BodySize => "m",
-            Unit::ApproachSpeed => "m/s",
-            Unit::EnergyScale => "J",
-            Unit::Relative | Unit::Count => "",
-            Unit::Radian => "rad",
-        }
-    }
-
     /// Whether values in this unit are ratios (shown as percentages).
     pub fn is_ratio(self) -> bool {
         matches!(self, Unit::BodySize | Unit::ApproachSpeed | Unit::EnergyScale | Unit::Relative)

@@ -9,7 +9,7 @@ pub mod junit;
 pub mod markdown;
 pub mod notes;
 pub mod number;
-mod palette;
+pub mod palette;
 pub mod tables;
 pub mod terminal;
 pub mod text;

@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use crate::model::{EngineId, Side};
-use crate::present::side_rgb;
+use crate::present::palette::{self, side_rgb, Rgb};
 
 /// How a series is coloured: by the run it belongs to, or as one of a family; decides its colour everywhere.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,44 +54,25 @@ pub const ANALYTIC: Style = Style::Side(Side::Analytic);
 /// The like-for-like reference.
 pub const REFERENCE: Style = Style::Side(Side::Reference);
 
-/// A qualitative palette that keeps 13 series apart (after Kelly's colours of maximum contrast, without the
-/// engine's orange and the paper's black so that those stay unambiguous beside it).
-pub const QUALITATIVE: [(u8, u8, u8); 13] = [
-    (190, 0, 50),
-    (0, 136, 86),
-    (135, 86, 146),
-    (243, 195, 0),
-    (0, 103, 165),
-    (132, 132, 130),
-    (136, 45, 23),
-    (141, 182, 0),
-    (230, 143, 172),
-    (96, 78, 151),
-    (161, 202, 241),
-    (194, 178, 128),
-    (43, 61, 38),
-];
-
 impl Style {
     /// Engine `id`'s own colour.
     pub const fn engine(id: EngineId) -> Style {
         Style::Side(Side::Engine(id))
     }
 
-    /// RGB colour.
-    pub fn rgb(self) -> (u8, u8, u8) {
-        const EXACT: [(u8, u8, u8); 3] = [(31, 119, 180), (23, 160, 175), (44, 140, 44)];
+    /// RGB colour (the palette's, `present::palette`).
+    pub fn rgb(self) -> Rgb {
         // Each engine's own colour first, then shades of it for further obstacles.
         const RAPIER: [(u8, u8, u8); 3] = [(255, 127, 14), (214, 39, 40), (140, 86, 75)];
         const BOX2D: [(u8, u8, u8); 3] = [(148, 103, 189), (227, 119, 194), (99, 65, 130)];
         match self {
             Style::Side(side) => side_rgb(side),
-            Style::Paper => (0, 0, 0),
-            Style::Law(i) => QUALITATIVE[i % QUALITATIVE.len()],
-            Style::ExactOn(i) => EXACT[i % EXACT.len()],
+            Style::Paper => palette::PAPER,
+            Style::Law(i) => palette::QUALITATIVE[i % palette::QUALITATIVE.len()],
+            Style::ExactOn(i) => palette::EXACT_ON[i % palette::EXACT_ON.len()],
             Style::EngineOn(EngineId::Rapier2d, i) => RAPIER[i % RAPIER.len()],
             Style::EngineOn(EngineId::Box2d, i) => BOX2D[i % BOX2D.len()],
-            Style::Geometry => (90, 90, 90),
+            Style::Geometry => palette::GEOMETRY,
         }
     }
 }

@@ -14,6 +14,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::figure::{Bars, Dots, Figure, HeatMap, Mark, Style};
+use crate::present::palette;
 
 /// Width of every figure (px).
 pub const WIDTH: u32 = 900;
@@ -523,21 +524,11 @@ fn draw_bars<DB: DrawingBackend>(
 }
 
 /// Colour of heat-map cells without a value.
-const MISSING: RGBColor = RGBColor(215, 215, 215);
+const MISSING: RGBColor = RGBColor(palette::NO_VALUE.0, palette::NO_VALUE.1, palette::NO_VALUE.2);
 
-/// Viridis, a perceptually uniform sequential scale that also reads in greyscale, at `u` in [0, 1].
+/// Viridis ([`palette::VIRIDIS`]) at `u` in [0, 1], between its stops linearly.
 fn viridis(u: f64) -> RGBColor {
-    const STOPS: [(u8, u8, u8); 9] = [
-        (68, 1, 84),
-        (71, 45, 123),
-        (59, 82, 139),
-        (44, 114, 142),
-        (33, 145, 140),
-        (40, 174, 128),
-        (94, 201, 98),
-        (173, 220, 48),
-        (253, 231, 37),
-    ];
+    const STOPS: [(u8, u8, u8); 9] = palette::VIRIDIS;
     let x = u.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
     let i = (x.floor() as usize).min(STOPS.len() - 2);
     let f = x - i as f64;

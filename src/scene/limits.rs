@@ -416,47 +416,21 @@ fn at_most(field: &str, v: f64, hi: f64, what: &str) -> Result<(), Violation> {
     }
 }
 
-/// Checks the scales and the amounts of work of an otherwise valid scene file; `reach` is the shape's bounding
-/// radius.
+/// Checks the limits of an otherwise valid scene file that no one field's range holds: scales derived from the
+/// shape (its bounding radius `reach`), ratios and magnitudes of several fields, and amounts of work. Each field's
+/// own range is checked once, by [`check_fields`], before this.
 pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
     let d = raw.duration;
-    at_most("duration", d, MAX_DURATION, "a duration (s)")?;
     let b = &raw.body;
-    range("body.mass", b.mass, MASS, "kg")?;
-    match &b.shape {
-        ShapeFile::Polygon { points } if points.len() > MAX_POLYGON_POINTS => {
-            return Err((
-                "body.shape.points".into(),
-                format!("at most {MAX_POLYGON_POINTS} points"),
-                points.len().to_string(),
-            ));
-        }
-        ShapeFile::Box { half_extents } => {
-            for h in half_extents {
-                range("body.shape.half_extents", *h, SIZE, "m")?;
-            }
-        }
-        ShapeFile::Parabola { half_width, .. } => range("body.shape.half_width", *half_width, SIZE, "m")?,
-        _ => {}
-    }
     range("body.shape", reach, SIZE, "m (the shape's bounding radius)")?;
     let ratio = b.inertia / (b.mass * reach * reach);
     range("body.inertia", ratio, INERTIA_RATIO, "times m L^2 (L: the shape's bounding radius)")
         .map_err(|(f, e, _)| (f, e, format!("{} (ratio {})", show(b.inertia), show(ratio))))?;
     at_most("body.velocity", b.velocity[0].hypot(b.velocity[1]), MAX_SPEED, "a speed (m/s)")?;
-    at_most("body.angle", b.angle.abs(), MAX_ANGLE, "an angle (rad) of magnitude")?;
-    at_most("body.angular_velocity", b.angular_velocity.abs(), MAX_ANGULAR_SPEED, "an angular speed (rad/s)")?;
     at_most("gravity", raw.gravity[0].hypot(raw.gravity[1]), MAX_GRAVITY, "an acceleration (m/s^2)")?;
     at_most("obstacles", raw.obstacles.len() as f64, MAX_OBSTACLES as f64, "a number of obstacles")?;
     for (i, o) in raw.obstacles.iter().enumerate() {
         if let Some(m) = &o.motion {
-            at_most(&format!("obstacles[{i}].motion.frequency"), m.frequency, MAX_FREQUENCY, "a frequency (Hz)")?;
-            at_most(
-                &format!("obstacles[{i}].motion.amplitude"),
-                m.amplitude.abs(),
-                MAX_COORDINATE,
-                "an amplitude (m)",
-            )?;
             at_most(
                 &format!("obstacles[{i}].motion.velocity"),
                 m.velocity[0].hypot(m.velocity[1]),
@@ -473,16 +447,11 @@ pub fn check(raw: &SceneFile, reach: f64) -> Result<(), Violation> {
             )?;
         }
     }
-    if let Some(mu) = raw.contact.mu {
-        at_most("contact.mu", mu, MAX_MU, "a friction coefficient")?;
-    }
     let a = &raw.analytic;
-    at_most("analytic.max_impacts", a.max_impacts as f64, MAX_IMPACTS as f64, "a number of impacts")?;
     if let Some(h) = a.rk4_step {
         at_most("analytic.rk4_step", d / h, MAX_RK4_STEPS, "duration / rk4_step (RK4 steps of the run)")?;
     }
     at_most("analytic.sample_interval", d / a.sample_interval, MAX_SAMPLES, "duration / sample_interval (samples)")?;
-    range("analytic.contact_rtol", a.contact_rtol, CONTACT_RTOL, "(relative)")?;
     let atol = a.contact_atol_for(reach);
     range("analytic.contact_atol", atol / reach, CONTACT_RTOL, "times the body size")
         .map_err(|(f, e, _)| (f, e, format!("{} (body size {})", show(atol), show(reach))))?;

@@ -1,5 +1,9 @@
 //! Scene validation: from the file's serde types to the model both sides consume, one section at a time. Each
 //! check names the field (a dotted path), what was expected and what was found.
+//!
+//! Each field's own range (finite, positive, within its limits) is checked once, first, by
+//! [`limits::check_fields`] (the ranges of `limits::FIELD_RANGES`, which the schema also shows); the checks here
+//! are those no single field's range holds: shapes, lines, what one field requires of another.
 
 use nalgebra::{Point2, Vector2};
 
@@ -38,16 +42,16 @@ pub(super) fn validate(raw: SceneFile, text: &str, place: &Place<'_>) -> Result<
     }
     // Each section on its own, so that a file with errors in several gets them all (the first of each; the
     // obstacles need a valid body, whose check also holds the work limits).
-    let general = name_duration_gravity(&raw);
+    let general = name_and_description(&raw);
     let body = body(&raw);
     let obstacles = body.as_ref().ok().map(|(b, s)| obstacles(&raw, b, s));
     let reach = body.as_ref().ok().map(|(b, _)| b.shape.bounding_radius());
     let (contact, analytic) = (contact_law(&raw), analytic_settings(&raw, reach));
-    let (log, engine) = (log_settings(&raw), engine_settings(&raw));
+    let engine = engine_settings(&raw);
     let mut errors: Vec<SceneError> =
         [general.err(), body.as_ref().err().cloned(), obstacles.as_ref().and_then(|o| o.as_ref().err().cloned())]
             .into_iter()
-            .chain([contact.as_ref().err().cloned(), analytic.as_ref().err().cloned(), log.err(), engine.err()])
+            .chain([contact.as_ref().err().cloned(), analytic.as_ref().err().cloned(), engine.err()])
             .flatten()
             .map(error)
             .collect();
@@ -81,8 +85,8 @@ fn description(raw: &SceneFile) -> String {
     raw.description.replace("\r\n", "\n")
 }
 
-/// The scene's name, duration and gravity.
-fn name_duration_gravity(raw: &SceneFile) -> Result<(), Violation> {
+/// The scene's name and description.
+fn name_and_description(raw: &SceneFile) -> Result<(), Violation> {
     limits::check_name(&raw.name)?;
     // Shown on the page and in the log: line breaks and tabs are text, other control characters are not.
     if let Some(c) = description(raw).chars().find(|&c| c.is_control() && c != '\n' && c != '\t') {
@@ -90,49 +94,14 @@ fn name_duration_gravity(raw: &SceneFile) -> Result<(), Violation> {
             c.escape_unicode().to_string()
         });
     }
-    if !finite_positive(raw.duration) {
-        return invalid("duration", "a positive number of seconds", raw.duration.to_string());
-    }
-    if !raw.gravity.iter().all(|g| g.is_finite()) {
-        return invalid("gravity", "two finite numbers", format!("{:?}", raw.gravity));
-    }
     Ok(())
 }
 
 /// The body: mass properties, initial state, shape; then the work limits that depend on its size.
 fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
     let b = &raw.body;
-    if !finite_positive(b.mass) {
-        return invalid("body.mass", "a positive mass in kg", b.mass.to_string());
-    }
-    if !finite_positive(b.inertia) {
-        return invalid("body.inertia", "a positive moment of inertia in kg m^2", b.inertia.to_string());
-    }
-    for (field, v) in [
-        ("body.position", b.position.to_vec()),
-        ("body.velocity", b.velocity.to_vec()),
-        ("body.angle", vec![b.angle]),
-        ("body.angular_velocity", vec![b.angular_velocity]),
-    ] {
-        if !v.iter().all(|x| x.is_finite()) {
-            return invalid(field, "finite numbers", format!("{v:?}"));
-        }
-    }
     let shape = match &b.shape {
         file::ShapeFile::Parabola { p1, p2, half_width } => {
-            if !finite_positive(*p1) {
-                return invalid(
-                    "body.shape.p1",
-                    "p1 > 0 (a dome y = p2 - p1 x^2; the paper's printed p1 = -2 means p1 = 2 here)",
-                    p1.to_string(),
-                );
-            }
-            if !p2.is_finite() {
-                return invalid("body.shape.p2", "a finite number", p2.to_string());
-            }
-            if !finite_positive(*half_width) {
-                return invalid("body.shape.half_width", "a positive half width", half_width.to_string());
-            }
             let height = p1 * half_width * half_width;
             if !(height >= limits::MIN_THICKNESS * half_width) {
                 return invalid(
@@ -149,7 +118,7 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             // from the dome (the paper's fitted reading puts it 0.09 m below the chord: a damper's body extends
             // below its contact profile).
             let (height, chord) = (p1 * half_width * half_width, p2 - p1 * half_width * half_width);
-            if !(*p2 > 0.0 && chord.abs() <= 10.0 * height.max(*half_width)) {
+            if !(chord.abs() <= 10.0 * height.max(*half_width)) {
                 return invalid(
                     "body.shape.p2",
                     "0 < p2 (the apex above the centre of mass, the body frame's origin) and the chord within 10 \
@@ -159,16 +128,8 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             }
             Shape::Parabola(ParabolicArc { p1: *p1, p2: *p2, half_width: *half_width })
         }
-        file::ShapeFile::Circle { radius } => {
-            if !finite_positive(*radius) {
-                return invalid("body.shape.radius", "a positive radius", radius.to_string());
-            }
-            Shape::Circle { radius: *radius }
-        }
+        file::ShapeFile::Circle { radius } => Shape::Circle { radius: *radius },
         file::ShapeFile::Box { half_extents } => {
-            if !half_extents.iter().all(|h| finite_positive(*h)) {
-                return invalid("body.shape.half_extents", "two positive half extents", format!("{half_extents:?}"));
-            }
             Shape::Box { half_extents: Vector2::new(half_extents[0], half_extents[1]) }
         }
         file::ShapeFile::Polygon { points } => {
@@ -179,7 +140,7 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
                     points.len().to_string(),
                 );
             }
-            if points.len() < 3 || !points.iter().flatten().all(|x| x.is_finite()) {
+            if points.len() < 3 {
                 return invalid("body.shape.points", "at least 3 finite points", format!("{} points", points.len()));
             }
             let mut v: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p[0], p[1])).collect();
@@ -258,23 +219,9 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
                 format!("{:?}", o.name.chars().take(40).collect::<String>()),
             );
         }
-        if !o.point.iter().all(|x| x.is_finite()) {
-            return invalid(&field("point"), "two finite numbers", format!("{:?}", o.point));
-        }
         let motion = match &o.motion {
             None => LineMotion::default(),
             Some(m) => {
-                if !m.velocity.iter().all(|x| x.is_finite()) {
-                    return invalid(&field("motion.velocity"), "two finite numbers (m/s)", format!("{:?}", m.velocity));
-                }
-                for (name, v) in [("amplitude", m.amplitude), ("phase", m.phase)] {
-                    if !v.is_finite() {
-                        return invalid(&field(&format!("motion.{name}")), "a finite number", v.to_string());
-                    }
-                }
-                if !(m.frequency.is_finite() && m.frequency >= 0.0) {
-                    return invalid(&field("motion.frequency"), "a frequency >= 0 in Hz", m.frequency.to_string());
-                }
                 let amplitude = if m.amplitude == 0.0 {
                     Vector2::zeros()
                 } else {
@@ -297,7 +244,7 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
             }
         };
         let dir = Vector2::new(o.direction[0], o.direction[1]);
-        if !(dir.iter().all(|x| x.is_finite()) && dir.amax() > 0.0) {
+        if dir.amax() == 0.0 {
             return invalid(&field("direction"), "two finite numbers, not both zero", format!("{:?}", o.direction));
         }
         let start = Point2::new(o.point[0], o.point[1]) + motion.displacement(0.0);
@@ -363,17 +310,11 @@ fn coincident(a: &Line, b: &Line, reach: f64) -> bool {
 /// The contact law: restitution in [0, 1], a friction coefficient where friction is asked for.
 fn contact_law(raw: &SceneFile) -> Result<ContactLaw, Violation> {
     let c = &raw.contact;
-    if !(0.0..=1.0).contains(&c.restitution) {
-        return invalid("contact.restitution", "a coefficient of restitution in [0, 1]", c.restitution.to_string());
-    }
     let mu = match (c.friction, c.mu) {
         (FrictionModel::None, m) => m.unwrap_or(0.0),
         (_, None) => return invalid("contact.mu", "a friction coefficient (required with friction)", "nothing".into()),
         (_, Some(m)) => m,
     };
-    if !(mu.is_finite() && mu >= 0.0) {
-        return invalid("contact.mu", "a friction coefficient >= 0", mu.to_string());
-    }
     Ok(ContactLaw {
         law: c.law,
         friction: c.friction,
@@ -394,27 +335,9 @@ fn analytic_settings(raw: &SceneFile, reach: Option<f64>) -> Result<AnalyticSett
                 "nothing".into(),
             )
         }
-        (_, Some(h)) if !finite_positive(h) => {
-            return invalid("analytic.rk4_step", "a positive step in seconds", h.to_string())
-        }
         (_, h) => h.unwrap_or(0.0),
     };
-    if a.max_impacts == 0 {
-        return invalid("analytic.max_impacts", "at least 1", "0".into());
-    }
-    if !finite_positive(a.zeno_speed) {
-        return invalid("analytic.zeno_speed", "a positive speed in m/s", a.zeno_speed.to_string());
-    }
     let atol = a.contact_atol_for(reach.unwrap_or(1.0));
-    for (field, v) in [
-        ("analytic.contact_rtol", a.contact_rtol),
-        ("analytic.contact_atol", atol),
-        ("analytic.sample_interval", a.sample_interval),
-    ] {
-        if !finite_positive(v) {
-            return invalid(field, "a positive number", v.to_string());
-        }
-    }
     Ok(AnalyticSettings {
         flight: a.flight,
         rk4_step,
@@ -424,16 +347,6 @@ fn analytic_settings(raw: &SceneFile, reach: Option<f64>) -> Result<AnalyticSett
         sample_interval: a.sample_interval,
         persistent_contact: a.persistent_contact,
     })
-}
-
-/// The `[log]` table.
-fn log_settings(raw: &SceneFile) -> Result<(), Violation> {
-    if let Some(r) = raw.log.rate_hz {
-        if !finite_positive(r) {
-            return invalid("log.rate_hz", "a positive logging rate in samples per second", r.to_string());
-        }
-    }
-    Ok(())
 }
 
 /// The engine's settings.

@@ -54,15 +54,16 @@ pub use targeted::{Row, TargetedReport};
 pub use violation::{CaseViolation, Violation, ViolationKind};
 pub use watchdog::{run_bounded, Outcome};
 
-/// What a stress run does.
+/// What a stress run does: the one settings type of `xcheck stress` (its flags `--no-engine` and `--random-only`
+/// set `random_engines`, `targeted` and `stability_map` to false; `suite::StressPlan` checks the ranges).
 #[derive(Clone, Debug)]
 pub struct StressConfig {
     /// Seed of the random scenes: the same seed gives the same scenes.
     pub seed: u64,
     /// Random cases to run.
     pub cases: usize,
-    /// Wall-clock budget; `None` runs everything.
-    pub time_budget: Option<Duration>,
+    /// Wall-clock budget (s), positive and at most `scene::limits::MAX_TIME_BUDGET`; `None` runs everything.
+    pub time_budget: Option<f64>,
     /// The engines the targeted cases and (with `random_engines`) the random cases run in.
     pub engines: Vec<EngineId>,
     /// Run the engines on the random cases too (the targeted cases always run them).
@@ -231,7 +232,9 @@ enum Bounded<T> {
 /// Runs the stress test described by `config`.
 pub fn run(config: &StressConfig) -> StressReport {
     let start = Instant::now();
-    let clock = Clock { deadline: config.time_budget.map(|b| start + b), case_timeout: config.case_timeout };
+    // A budget out of its range (the plan refuses one) is none.
+    let budget = config.time_budget.and_then(|b| Duration::try_from_secs_f64(b).ok());
+    let clock = Clock { deadline: budget.map(|b| start + b), case_timeout: config.case_timeout };
     let mut violations = Vec::new();
     let mut not_reached = Vec::new();
 
@@ -349,7 +352,7 @@ pub fn run(config: &StressConfig) -> StressReport {
         targeted,
         stability_maps: maps,
         not_reached,
-        time_budget_seconds: config.time_budget.map(|b| b.as_secs_f64()),
+        time_budget_seconds: budget.map(|b| b.as_secs_f64()),
         elapsed_seconds: start.elapsed().as_secs_f64(),
     }
 }

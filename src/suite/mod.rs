@@ -28,7 +28,7 @@ pub use new::{new_scene, NewSettings};
 pub use reference::ReferenceSuite;
 pub use run::{LogSettings, RunOutcome, RunPlan, RunSettings, SceneOutcome};
 pub use schema::{schema, SchemaOutcome, SchemaSettings};
-pub use stress::{StressOutcome, StressPlan, StressSettings};
+pub use stress::{StressConfig, StressOutcome, StressPlan};
 pub use sweep::{merge, MergeSettings, SweepOutcome, SweepPlan, SweepSettings};
 pub use validate::{validate, FileCheck, ValidateFormat, ValidateOutcome};
 

@@ -1,31 +1,11 @@
 //! `xcheck stress`: random and targeted scenes through every side, the exact model's invariants checked.
 
 use std::path::PathBuf;
-use std::time::Duration;
 
-use crate::model::EngineId;
 use crate::scene::limits::{MAX_STRESS_CASES, MAX_TIME_BUDGET};
-use crate::stress::{self, StressConfig, StressReport};
+pub use crate::stress::StressConfig;
+use crate::stress::{self, StressReport};
 use crate::Error;
-
-/// What `xcheck stress` was asked for.
-#[derive(Clone, Debug)]
-pub struct StressSettings {
-    /// Seed of the random scenes.
-    pub seed: u64,
-    /// Random scenes to run.
-    pub cases: usize,
-    /// Wall-clock budget (s).
-    pub time_budget: Option<f64>,
-    /// The engines.
-    pub engines: Vec<EngineId>,
-    /// Skip the engines on the random scenes (the targeted cases still run them).
-    pub no_engine: bool,
-    /// Skip the targeted cases and the stability map.
-    pub random_only: bool,
-    /// Output folder.
-    pub out: PathBuf,
-}
 
 /// A checked stress run.
 #[derive(Debug)]
@@ -44,10 +24,10 @@ pub struct StressOutcome {
 }
 
 impl StressPlan {
-    /// Checks the flags; runs and writes nothing.
-    pub fn new(s: StressSettings) -> Result<StressPlan, Error> {
-        super::check_engines(&s.engines)?;
-        if let Some(b) = s.time_budget {
+    /// Checks the settings of a run writing into `out`; runs and writes nothing.
+    pub fn new(config: StressConfig, out: PathBuf) -> Result<StressPlan, Error> {
+        super::check_engines(&config.engines)?;
+        if let Some(b) = config.time_budget {
             if !(b > 0.0 && b <= MAX_TIME_BUDGET) {
                 return Err(Error::Flag {
                     flag: "--time-budget",
@@ -56,24 +36,14 @@ impl StressPlan {
                 });
             }
         }
-        if s.cases > MAX_STRESS_CASES {
+        if config.cases > MAX_STRESS_CASES {
             return Err(Error::Flag {
                 flag: "--cases",
                 expected: format!("at most {MAX_STRESS_CASES}"),
-                found: s.cases.to_string(),
+                found: config.cases.to_string(),
             });
         }
-        let config = StressConfig {
-            seed: s.seed,
-            cases: s.cases,
-            time_budget: s.time_budget.map(Duration::from_secs_f64),
-            engines: s.engines,
-            random_engines: !s.no_engine,
-            targeted: !s.random_only,
-            stability_map: !s.random_only,
-            ..StressConfig::default()
-        };
-        Ok(StressPlan { config, out: s.out })
+        Ok(StressPlan { config, out })
     }
 
     /// Random scenes asked for.

@@ -211,11 +211,6 @@ impl ContactHistory {
             .is_some_and(|tr| tr.kind == TransitionKind::Open);
         (!opened).then_some(last)
     }
-
-    /// Whether obstacle `i` is in persistent contact now.
-    pub fn is_closed(&self, i: usize) -> bool {
-        self.open_phase(i).is_some()
-    }
 }
 
 /// Persistent contact on one obstacle over a run, in totals.
@@ -323,7 +318,7 @@ mod tests {
         assert_eq!((h.time_in(0, |_| true) + h.time_in(1, |_| true), h.time_in_any(|_| true)), (3.5, 3.0));
         assert_eq!(h.time_in_any(|m| m == ContactMode::Stick), 1.5);
         assert_eq!(h.time_sticking(0), 0.5);
-        assert!(h.is_closed(0) && !h.is_closed(1));
+        assert!(h.open_phase(0).is_some() && h.open_phase(1).is_none(), "the floor's phase is open, the wall's closed");
     }
 
     #[test]

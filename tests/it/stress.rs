@@ -378,7 +378,7 @@ fn run_respects_its_time_budget_and_is_reproducible() {
     let cfg = StressConfig {
         seed: 7,
         cases: 100_000,
-        time_budget: Some(budget),
+        time_budget: Some(budget.as_secs_f64()),
         targeted: false,
         stability_map: true,
         ..StressConfig::default()

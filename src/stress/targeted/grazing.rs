@@ -118,11 +118,6 @@ impl_row!(GrazingRow, |self| {
         )
 });
 
-/// The scene file text of one shape at one approach speed.
-pub fn scene_for(shape: GrazeShape, speed: f64) -> String {
-    scene(shape, speed).0
-}
-
 fn scene(shape: GrazeShape, speed: f64) -> (String, crate::scene::Scene, String) {
     let (shape_file, geometry, inertia, angle, omega) = shape.body();
     let gravity = Vector2::new(0.0, -9.81);

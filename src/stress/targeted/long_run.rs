@@ -72,18 +72,27 @@ impl_row!(LongRunRow, |self| {
     )
 });
 
-#[allow(clippy::too_many_arguments)]
-fn long_run(
-    engine: EngineId,
-    label: &str,
-    what: &str,
+/// One long run: a body of mass 1 kg starting at `(0, 1)` between the floor `y = 0` and the ceiling `y = 2`,
+/// elastic impacts, no gravity.
+struct LongRun<'a> {
+    /// The scene's name, and the row's label.
+    label: &'a str,
+    /// The scene's description.
+    what: &'a str,
     shape: ShapeFile,
+    /// Moment of inertia (kg m^2).
     inertia: f64,
+    /// Initial velocity (m/s) and angular velocity (rad/s).
     velocity: [f64; 2],
     omega: f64,
+    /// Simulated time (s).
     duration: f64,
+    /// The exact impact count, where known (checked with the run ending at its duration).
     expected_impacts: Option<usize>,
-) -> LongRunRow {
+}
+
+fn long_run(engine: EngineId, case: LongRun) -> LongRunRow {
+    let LongRun { label, what, shape, inertia, velocity, omega, duration, expected_impacts } = case;
     let body = scene_text::body(1.0, inertia, [0.0, 1.0], 0.0, velocity, omega, shape);
     let mut file = scene_text::scene_file(label, what, duration, [0.0, 0.0], body);
     file.obstacles.push(scene_text::line("floor", [0.0, 0.0], [1.0, 0.0]));
@@ -138,14 +147,16 @@ fn long_run(
 pub fn disk(engine: EngineId) -> LongRunRow {
     long_run(
         engine,
-        &format!("long-run-disk-{engine}"),
-        "disk bouncing elastically between two parallel lines, 10^4 impacts",
-        ShapeFile::Circle { radius: 0.5 },
-        0.125,
-        [0.3, 50.0],
-        0.0,
-        200.0,
-        Some(DISK_IMPACTS),
+        LongRun {
+            label: &format!("long-run-disk-{engine}"),
+            what: "disk bouncing elastically between two parallel lines, 10^4 impacts",
+            shape: ShapeFile::Circle { radius: 0.5 },
+            inertia: 0.125,
+            velocity: [0.3, 50.0],
+            omega: 0.0,
+            duration: 200.0,
+            expected_impacts: Some(DISK_IMPACTS),
+        },
     )
 }
 
@@ -153,14 +164,16 @@ pub fn disk(engine: EngineId) -> LongRunRow {
 pub fn spinning_box(engine: EngineId) -> LongRunRow {
     long_run(
         engine,
-        &format!("long-run-box-{engine}"),
-        "box spinning and bouncing elastically between two parallel lines",
-        ShapeFile::Box { half_extents: [0.3, 0.2] },
-        0.0433,
-        [0.3, 60.0],
-        2.0,
-        200.0,
-        None,
+        LongRun {
+            label: &format!("long-run-box-{engine}"),
+            what: "box spinning and bouncing elastically between two parallel lines",
+            shape: ShapeFile::Box { half_extents: [0.3, 0.2] },
+            inertia: 0.0433,
+            velocity: [0.3, 60.0],
+            omega: 2.0,
+            duration: 200.0,
+            expected_impacts: None,
+        },
     )
 }
 
