@@ -11,7 +11,7 @@
 //! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
 //! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
 //! - `run`: the step loop over a [`run::Backend`], and `screen`, which spares it the exact gap far from the
-//!   lines; `sample`: what it keeps of each step with `record_samples` (the gaps computed only when read);
+//!   lines; with `record_samples` it keeps a [`StateSample`] of each step (the gaps computed only when read);
 //! - [`limits`]: what an engine's floating-point numbers can step (a scene beyond it is refused for that engine);
 //! - `settings`: what an engine was asked for on a scene, as summary.json and reports show it.
 //!
@@ -25,7 +25,6 @@ pub mod limits;
 pub mod rapier;
 pub mod registry;
 pub(crate) mod run;
-mod sample;
 pub(crate) mod screen;
 mod settings;
 pub(crate) mod shape;
@@ -34,17 +33,16 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::EngineId;
 use crate::scene::Scene;
-use crate::trace::{ContactHistory, EngineNote, FinalState, ImpactRecord};
+use crate::trace::{ContactHistory, EngineNote, FinalState, ImpactRecord, StateSample};
 pub use detect::ImpactDetail;
 pub use registry::{built, descriptor, Descriptor, Look, Marker, Stroke};
-pub use sample::{GapGeometry, Gaps, StepSample};
 pub use settings::{precision, EngineSettings};
 pub use shape::CollisionShape;
 
 /// Options of an engine run that are not part of the scene.
 #[derive(Clone, Debug, Default)]
 pub struct EngineOptions {
-    /// Keep a [`StepSample`] for every step (for comparison, logging and reports).
+    /// Keep a [`StateSample`] for every step (for comparison, logging and reports).
     pub record_samples: bool,
     /// Test-only: replaces the restitution `e` given to the engine (to prove the gate catches it).
     pub override_restitution: Option<f64>,
@@ -95,7 +93,7 @@ pub struct EngineRun {
     /// Engine-side facts about each impact, index for index with `impacts`.
     pub impact_details: Vec<ImpactDetail>,
     /// One per step with `record_samples`, else empty.
-    pub samples: Vec<StepSample>,
+    pub samples: Vec<StateSample>,
     /// The body's state where the run ended, with its energies.
     pub final_state: FinalState,
     /// How well the engine's collision shape represents the exact one.
