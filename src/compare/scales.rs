@@ -27,7 +27,7 @@ pub struct SceneScales {
 
 impl SceneScales {
     /// Measures the scales from the scene and the reference run, up to `horizon`; `on_grid` is the reference on
-    /// the engine's grid ([`super::grid::on_engine_grid`]), reused where it covers the scene's grid.
+    /// the engine's grid (`compare::grid::on_engine_grid`), reused where it covers the scene's grid.
     ///
     /// Nothing here is the engine's: a runaway engine (1.5e8 J gained at 99 km/s) must read against the scene's
     /// energy, not against its own. The kinetic energy is the reference's on the scene's grid `k dt` up to the

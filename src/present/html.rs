@@ -44,7 +44,7 @@ pub fn cell_opt(x: Option<f64>) -> String {
 }
 
 /// Rows of a table beyond which the rest are folded into a `<details>` element.
-const ROWS_SHOWN: usize = 40;
+pub const ROWS_SHOWN: usize = 40;
 
 /// A table of `rows` under `header` (one `<tr>` each): the first [`ROWS_SHOWN`] shown, "N of M shown" said, the
 /// rest one click away in a `<details>` element (no script).

@@ -1,6 +1,6 @@
 //! Presenting: everything a person reads, made from what the stages computed (runs, comparisons, verdicts)
 //! and never computing it again. One number formatter ([`number`]), one set of words for verdicts
-//! ([`words`]), one page helper ([`html`]), one palette ([`palette`]); the terminal lines, JUnit XML, Markdown
+//! ([`words`]), one page helper ([`html`]), one palette ([`side_rgb`]); the terminal lines, JUnit XML, Markdown
 //! and `diff` outputs are built from them.
 
 pub mod diff;

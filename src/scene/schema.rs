@@ -1,4 +1,4 @@
-//! The scene file's JSON Schema (draft 2020-12), generated from the serde types of [`super::file`] (their doc
+//! The scene file's JSON Schema (draft 2020-12), generated from the serde types of `scene::file` (their doc
 //! comments are the descriptions, their serde defaults the defaults) with the static ranges of
 //! [`super::limits::FIELD_RANGES`] as `minimum` / `maximum` and, in words, in each field's description. Editors
 //! that speak JSON Schema for TOML (taplo: VS Code's Even Better TOML, Zed, Helix) complete and check a scene

@@ -80,7 +80,7 @@ pub struct CaseOutcome {
 }
 
 /// Runs `f`, turning a panic into a finding on `side`.
-pub fn guarded<T>(side: &str, f: impl FnOnce() -> T) -> Result<T, Violation> {
+pub fn guarded<T>(side: Side, f: impl FnOnce() -> T) -> Result<T, Violation> {
     catch_unwind(AssertUnwindSafe(f))
         .map_err(|p| Violation::new(ViolationKind::Panic, side, format!("panicked: {}", panic_message(p.as_ref()))))
 }
@@ -100,7 +100,7 @@ pub fn reason(t: &Termination) -> &'static str {
 
 /// Engine outputs that must be finite, and an early stop.
 pub fn check_engine(id: EngineId, run: &EngineRun) -> Vec<Violation> {
-    let engine = Side::Engine(id).name();
+    let engine = Side::Engine(id);
     let mut out = Vec::new();
     if let Some(r) = run.impacts.iter().find(|r| !record_numbers(r).iter().all(|x| x.is_finite())) {
         out.push(Violation::new(ViolationKind::NonFinite, engine, format!("impact record {r:?}")));
@@ -145,7 +145,7 @@ pub fn run_case(name: &str, text: &str, scene: &Scene, engines: &[EngineId]) -> 
         min_gap: f64::INFINITY,
         ..CaseMeasurements::default()
     };
-    let check = |run: &AnalyticRun, side: &str, m: &mut CaseMeasurements, findings: &mut Vec<Violation>| match guarded(
+    let check = |run: &AnalyticRun, side: Side, m: &mut CaseMeasurements, findings: &mut Vec<Violation>| match guarded(
         side,
         || check_analytic(scene, run, side),
     ) {
@@ -162,7 +162,7 @@ pub fn run_case(name: &str, text: &str, scene: &Scene, engines: &[EngineId]) -> 
             None
         }
     };
-    let analytic = Side::Analytic.name();
+    let analytic = Side::Analytic;
     let own = guarded(analytic, || sides::analytic(scene));
     if let Ok(run) = &own {
         m.analytic_impacts = run.impacts.len();
@@ -171,7 +171,7 @@ pub fn run_case(name: &str, text: &str, scene: &Scene, engines: &[EngineId]) -> 
             m.analytic_energy_drift_rel = c.energy_drift_rel;
         }
     }
-    let reference_side = Side::Reference.name();
+    let reference_side = Side::Reference;
     let reference = guarded(reference_side, || sides::reference(scene, own.as_ref().ok()));
     if let Ok(run) = &reference {
         m.reference_impacts = run.impacts.len();
@@ -189,8 +189,7 @@ pub fn run_case(name: &str, text: &str, scene: &Scene, engines: &[EngineId]) -> 
     if let Ok(reference) = &reference {
         let options = EngineOptions::default();
         for &id in engines {
-            let name = Side::Engine(id).name();
-            match guarded(name, || sides::engine(scene, id, reference, &options)) {
+            match guarded(Side::Engine(id), || sides::engine(scene, id, reference, &options)) {
                 Ok(side) => {
                     let (e, c) = (&side.run, &side.comparison);
                     findings.extend(check_engine(id, e));

@@ -15,7 +15,7 @@
 
 use crate::analytic::AnalyticRun;
 use crate::geometry::{proximity, Shape};
-use crate::model::BodyState;
+use crate::model::{BodyState, Side};
 use crate::scene::Scene;
 use crate::trace::{ImpactRecord, Termination};
 
@@ -99,23 +99,23 @@ fn simultaneous(r: &ImpactRecord) -> bool {
 
 struct Findings {
     list: Vec<Violation>,
-    side: String,
+    side: Side,
 }
 
 impl Findings {
     fn push(&mut self, kind: ViolationKind, detail: String) {
         let n = self.list.iter().filter(|f| f.kind == kind).count();
         if n < MAX_FINDINGS_PER_KIND {
-            self.list.push(Violation::new(kind, &self.side, detail));
+            self.list.push(Violation::new(kind, self.side, detail));
         } else if n == MAX_FINDINGS_PER_KIND {
-            self.list.push(Violation::new(kind, &self.side, "(further findings of this kind not listed)"));
+            self.list.push(Violation::new(kind, self.side, "(further findings of this kind not listed)"));
         }
     }
 }
 
 /// Checks one analytic run of `scene`; `side` names it in the findings.
-pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticCheck {
-    let mut f = Findings { list: Vec::new(), side: side.to_string() };
+pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: Side) -> AnalyticCheck {
+    let mut f = Findings { list: Vec::new(), side };
     let mut out = AnalyticCheck { min_gap: f64::INFINITY, ..AnalyticCheck::default() };
     let traj = &run.trajectory;
     let end = traj.end;

@@ -51,7 +51,7 @@ pub use stability::{
 };
 pub use stats::Distribution;
 pub use targeted::{Row, TargetedReport};
-pub use violation::{CaseViolation, Violation, ViolationKind};
+pub use violation::{CaseViolation, Culprit, Violation, ViolationKind};
 pub use watchdog::{run_bounded, Outcome};
 
 /// What a stress run does.
@@ -198,15 +198,16 @@ impl Clock {
         }
         let timeout = Instant::now() + self.case_timeout;
         let limit = self.deadline.map_or(timeout, |d| timeout.min(d + GRACE));
+        let unit = || Culprit::Unit(what.to_string());
         match watchdog::run_bounded(f, limit) {
             watchdog::Outcome::Done(v) => Bounded::Done(v),
             watchdog::Outcome::Panicked(m) => {
-                Bounded::Failed(Violation::new(ViolationKind::Panic, what, format!("panicked: {m}")), String::new())
+                Bounded::Failed(Violation::new(ViolationKind::Panic, unit(), format!("panicked: {m}")), String::new())
             }
             watchdog::Outcome::Abandoned { scene, seconds } if Instant::now() >= timeout => Bounded::Failed(
                 Violation::new(
                     ViolationKind::Hang,
-                    what,
+                    unit(),
                     format!("did not finish in {seconds:.1} s (case timeout); abandoned, its thread still runs"),
                 ),
                 scene,
@@ -316,14 +317,15 @@ pub fn run(config: &StressConfig) -> StressReport {
                 violations.push(CaseViolation {
                     case: r.name,
                     kind: ViolationKind::GeneratorRejected,
-                    side: "generator".into(),
+                    side: Culprit::Generator,
                     detail: r.error.to_string(),
                     scene_toml: r.text,
                 });
             }
             Bounded::Failed(f, scene) => {
                 abandoned += 1;
-                let name = f.side.clone();
+                // A unit that failed as a whole is named by its culprit: its case.
+                let name = f.side.to_string();
                 violations.push(CaseViolation::from_violation(&name, f, &scene));
             }
             Bounded::Cut | Bounded::NotStarted => unreached.push(i),

@@ -217,7 +217,7 @@ pub enum EngineStop {
         /// The line in it.
         line: u32,
     },
-    /// The engine logged a warning that means it did not simulate the scene (Box2D: "unstable: <body>", or a
+    /// The engine logged a warning that means it did not simulate the scene (Box2D: "unstable: \<body\>", or a
     /// message not known to be harmless; `engine::box2d::hooks`): the run stopped at the end of that step.
     Warned {
         /// The engine's words.

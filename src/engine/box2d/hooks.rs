@@ -24,7 +24,7 @@
 //! different ones per run, each with its count), and the run gives them as notes
 //! ([`EngineNote::EngineLog`](crate::trace::EngineNote::EngineLog)) instead of Box2D printing them on stdout.
 //! Every warning but one means Box2D did not simulate the scene: the first such warning is kept like an
-//! assertion, and the run stops at the end of that step ([`EngineStop::Warned`]; "unstable: <body>", logged with
+//! assertion, and the run stops at the end of that step ([`EngineStop::Warned`]; "unstable: \<body\>", logged with
 //! a non-finite velocity, or any message this list does not know). The one exception ([`HARMLESS`]) is "Pair
 //! buffer capacity of N exceeded, too many overlaps" (`b2PairQueryCallback`, broad_phase.c): it does not drop a
 //! contact (the pair past the buffer is allocated on the heap and its contact created), and Box2D logs it once per

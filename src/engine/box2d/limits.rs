@@ -20,7 +20,7 @@
 //! `t (|u| + 2 |a| omega) + |a|` for a line moving at `u` with amplitude `a` (its drift and amplitude, the
 //! segment moving with it, and twice its peak speed for what a strike adds to the body's). The margin allows the
 //! engine sixteen times the energy of the bound (Box2D's push-out adds some); a body that still gets to a
-//! segment's end stops the run ([`EngineStop::LeftSegment`](crate::trace::EngineStop::LeftSegment)).
+//! segment's end stops the run ([`EngineStop::LeftSegment`]).
 //!
 //! Under the limit a longer segment only costs round-off within what the collision tolerates. Beyond it the
 //! segment is the longest resolved one, and the run is refused ([`EngineLimit::SegmentTooLong`]) when the body

@@ -1,6 +1,6 @@
 //! The Box2D v3 side: the scene in a Box2D world (crate `boxdd` 0.6 over the vendored Box2D 3.2 of
-//! `boxdd-sys`, commit 56edae79), stepped by the same loop as rapier ([`crate::engine::run::run`] over its
-//! [`Backend`](crate::engine::run::Backend)), so impacts, contact phases and reports are defined once.
+//! `boxdd-sys`, commit 56edae79), stepped by the same loop as rapier (`engine::run::run` over its
+//! `Backend`), so impacts, contact phases and reports are defined once.
 //!
 //! - `world`: the world built from a scene, every setting overridden and why, and the `Backend`;
 //! - [`limits`]: what Box2D accepts, checked before a world is built, and the segments that stand for lines;

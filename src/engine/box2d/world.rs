@@ -1,4 +1,4 @@
-//! The Box2D world built from a [`Scene`], and the [`Backend`] the step loop drives.
+//! The Box2D world built from a [`Scene`], and the `Backend` the step loop drives.
 //!
 //! This is the only place (with `shape` and `contact` beside it) that touches Box2D's types; everything
 //! leaving it is nalgebra `f64`. Box2D's solver is `f32` in every build (the crate's `double-precision`
@@ -46,7 +46,7 @@
 //!   (`super::limits`: a polygon's collision with a segment is computed relative to the segment's first vertex,
 //!   `b2CollidePolygons` in manifold.c, so its round-off grows with the segment's length; a scene whose body
 //!   can get beyond what `f32` resolves is refused). A body that reaches a segment's end stops the run
-//!   ([`Backend::failure`]).
+//!   (`Backend::failure`).
 //!   Against a long segment the separating axis is always the segment's own normal but for polygon edges within
 //!   about `1e-6` rad of parallel to it (the far end points make any other axis lose), so the contact normal is
 //!   the line's, as with rapier's half-space;

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::{build, require};
 use crate::engine::{self, EngineOptions};
-use crate::model::{EngineId, FrictionModel, ImpactLaw};
+use crate::model::{EngineId, FrictionModel, ImpactLaw, Side};
 use crate::scene::file::ShapeFile;
 use crate::stress::case::{check_engine, reason};
 use crate::stress::invariants::check_analytic;
@@ -94,7 +94,7 @@ fn long_run(
     let start = Instant::now();
     let run = crate::analytic::simulate(&scene);
     let analytic_seconds = start.elapsed().as_secs_f64();
-    let check = check_analytic(&scene, &run, "analytic");
+    let check = check_analytic(&scene, &run, Side::Analytic);
     let body = &scene.body;
     let e0 = body.kinetic_energy(&scene.initial);
     let max_drift =

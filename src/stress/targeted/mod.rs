@@ -39,9 +39,9 @@ pub mod long_run;
 use serde::Serialize;
 
 use super::invariants::{check_analytic, AnalyticCheck};
-use super::violation::{Violation, ViolationKind};
+use super::violation::{Culprit, Violation, ViolationKind};
 use crate::analytic::{self, AnalyticRun};
-use crate::model::EngineId;
+use crate::model::{EngineId, Side};
 use crate::scene::{Scene, SceneFile};
 
 pub use accumulation::AccumulationRow;
@@ -184,14 +184,14 @@ pub(crate) fn build(file: &SceneFile, what: &str) -> (String, Scene) {
 /// The analytic run of a scene and its invariant check.
 pub(crate) fn analytic_checked(scene: &Scene) -> (AnalyticRun, AnalyticCheck) {
     let run = analytic::simulate(scene);
-    let check = check_analytic(scene, &run, "analytic");
+    let check = check_analytic(scene, &run, Side::Analytic);
     (run, check)
 }
 
 /// A requirement of a targeted case: a finding when `ok` is false.
 pub(crate) fn require(findings: &mut Vec<Violation>, case: &str, ok: bool, what: impl FnOnce() -> String) {
     if !ok {
-        findings.push(Violation::new(ViolationKind::Targeted, case, what()));
+        findings.push(Violation::new(ViolationKind::Targeted, Culprit::Unit(case.into()), what()));
     }
 }
 
