@@ -3,22 +3,73 @@
 //! much, the largest disagreement first, and then what the reader needs to place them. (A deviation record's
 //! explanation is a [`crate::gate::Finding`]; these are computed, not written by people.)
 //!
-//! Each observation names the metric it comes from (the gate's name where the gate has one). A difference is given
-//! relative to the reference only when the reference is well away from zero; otherwise absolutely, with its unit.
+//! Each observation names what it comes from ([`Source`]): the gate's metric where the gate has one, else the
+//! summary.json quantity it reads. A difference is given relative to the reference only when the reference is well
+//! away from zero; otherwise absolutely, with its unit.
+
+use std::fmt;
 
 use crate::compare::contact::{ContactComparison, CycleFrictionWork, ObstacleContactComparison};
 use crate::compare::Comparison;
 use crate::engine::EngineRun;
+use crate::gate::Metric;
 use crate::model::{EngineId, Regime};
 use crate::sides::RunResult;
+
+named_enum! {
+    /// A summary.json quantity an observation of context reads, where no gate metric measures it.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Context {
+        /// The impacts paired with the reference, and the law compared with.
+        Pairs = "pairs",
+        /// The engine's collision polygon against the exact shape.
+        EngineShape = "engine.shape",
+        /// The first impact's normal impulse under every law and friction model.
+        LawsFirstImpulse = "laws[].impacts[0].lambda_n",
+        /// Where each law and friction model's run ended.
+        LawsTermination = "laws[].termination",
+        /// The notes that flag the scene's own law at its impacts.
+        AnalyticNotes = "analytic.impacts[].notes",
+    }
+}
+
+/// What an observation comes from: a gate metric, or a quantity of context.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// The gate's metric of the disagreement.
+    Metric(Metric),
+    /// A summary.json quantity no metric measures.
+    Context(Context),
+}
+
+impl fmt::Display for Source {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Source::Metric(m) => f.write_str(m.name()),
+            Source::Context(c) => f.write_str(c.name()),
+        }
+    }
+}
+
+impl From<Metric> for Source {
+    fn from(m: Metric) -> Source {
+        Source::Metric(m)
+    }
+}
+
+impl From<Context> for Source {
+    fn from(c: Context) -> Source {
+        Source::Context(c)
+    }
+}
 
 /// One observation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Observation {
     /// The engine it is about (`None`: the exact side, or context).
     pub engine: Option<EngineId>,
-    /// The metric it comes from (a gate metric, or a summary.json quantity).
-    pub metric: String,
+    /// What it comes from: a gate metric, or a summary.json quantity.
+    pub source: Source,
     /// The finding in one sentence, with its numbers.
     pub text: String,
     /// A quantity the scene exists to show (friction work per cycle for a vibrating platform, the contact for a
@@ -29,8 +80,8 @@ pub struct Observation {
     pub weight: f64,
 }
 
-fn finding(metric: &str, weight: f64, text: String) -> Observation {
-    Observation { engine: None, metric: metric.into(), text, primary: false, weight }
+fn finding(source: impl Into<Source>, weight: f64, text: String) -> Observation {
+    Observation { engine: None, source: source.into(), text, primary: false, weight }
 }
 
 fn primary(mut f: Observation) -> Observation {
@@ -98,7 +149,7 @@ fn uncovered(r: &RunResult) -> Vec<Observation> {
     let (end, duration) = (&r.reference.termination, r.scene.duration);
     if end.time() < duration * (1.0 - 1e-12) {
         out.push(primary(finding(
-            "not_compared",
+            Metric::NotCompared,
             f64::INFINITY,
             format!(
                 "The exact reference ({} law, {} friction) ends at t = {} s of the scene's {} s: {}. Nothing after \
@@ -115,7 +166,7 @@ fn uncovered(r: &RunResult) -> Vec<Observation> {
         out.push(Observation {
             engine: Some(e),
             ..primary(finding(
-                "not_compared",
+                Metric::NotCompared,
                 f64::INFINITY,
                 "Asked for, but the scene's [engine] engines leaves this engine out: nothing of the scene is \
                  compared in it."
@@ -132,7 +183,7 @@ fn cycle_work(c: &ContactComparison) -> Vec<Observation> {
     let n = c.cycle_friction_work.len();
     let (what, size) = difference(-e, -a, 1e-6, "J", "more", "less");
     let mut out = vec![finding(
-        "cycle_work_rel",
+        Metric::CycleWorkRel,
         size,
         format!(
             "Friction dissipation per platform cycle ({} s): the engine dissipates {what} than the exact reference \
@@ -147,7 +198,7 @@ fn cycle_work(c: &ContactComparison) -> Vec<Observation> {
     if n >= 4 {
         let side = |k: usize| trend(&c.cycle_friction_work, k);
         out.push(finding(
-            "cycle_friction_work",
+            Metric::CycleWorkRel,
             // Right after the per-cycle difference it qualifies.
             size * (1.0 - 1e-9),
             format!(
@@ -219,7 +270,7 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
     if c.vibration_period.is_none() && comparison.reference.mu != 0.0 {
         let (what, size) = difference(-c.friction_work_engine, -c.friction_work_reference, 1e-3, "J", "more", "less");
         out.push(finding(
-            "friction_work_rel",
+            Metric::FrictionWork,
             size,
             format!(
                 "Friction work in persistent contact over the run: the engine dissipates {what} than the exact \
@@ -234,9 +285,9 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
     let sliding: Pick = |o| o.time_sliding;
     let frictionless: Pick = |o| o.time_frictionless;
     for (metric, what, pick) in [
-        ("sticking_time", "sticks", sticking),
-        ("sliding_time", "slides", sliding),
-        ("contact_time", "is in (frictionless) contact", frictionless),
+        (Metric::StickingTime, "sticks", sticking),
+        (Metric::SlidingTime, "slides", sliding),
+        (Metric::ContactTime, "is in (frictionless) contact", frictionless),
     ] {
         let gap = |o: &&ObstacleContactComparison| (pick(o)[1] - pick(o)[0]).abs();
         let Some(o) = c.obstacles.iter().max_by(|a, b| gap(a).total_cmp(&gap(b))) else { continue };
@@ -264,7 +315,7 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
     }) {
         let rel = o.normal_force_rms_error / o.normal_force_rms;
         out.push(finding(
-            "normal_force_rel",
+            Metric::NormalForceRel,
             rel,
             format!(
                 "Normal contact force on {}: the RMS difference is {:.0} % of the exact RMS force ({} of {} N, over \
@@ -280,7 +331,7 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
     let exact = r.reference.contact.transitions.iter().filter(|t| t.t <= comparison.horizon).count();
     if exact > 0 || !c.extra.is_empty() {
         out.push(finding(
-            "missing_transitions",
+            Metric::MissingTransitions,
             c.missing.len() as f64 / exact.max(1) as f64,
             format!(
                 "Stick/slip/open/close transitions: {} of the {exact} exact ones have an engine counterpart within {} s \
@@ -320,7 +371,7 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
     let (a, g) = (&r.reference.impacts[p.analytic], &e.impacts[p.engine]);
     if windowed(g) {
         out.push(finding(
-            "lambda_n_rel",
+            Metric::LambdaNRel,
             0.0,
             format!(
                 "First contact on {} (not compared): the exact model has an impact of {} N s at {} s; the engine's \
@@ -337,7 +388,7 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
     }
     let (what, size) = difference(g.lambda_n, a.lambda_n, 1e-9, "N s", "larger", "smaller");
     out.push(finding(
-        "lambda_n_rel",
+        Metric::LambdaNRel,
         size,
         format!(
             "First impact ({}): the engine's normal impulse is {what} than the exact one ({} vs {} N s); it starts {} ms \
@@ -366,7 +417,7 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
             format!(" The exact impact's regime is {}.", a.regime)
         };
         out.push(finding(
-            "lambda_h_rel",
+            Metric::LambdaHRel,
             (ratio - 1.0).abs(),
             format!(
                 "Friction impulse of the first impact: the engine's is {:.3} times the exact one ({} vs {} N s).{why}",
@@ -382,7 +433,7 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
         if let Some(s) = after {
             let (ratio_e, ratio_a) = (-g.g_ne / g.g_na, -a.g_ne / a.g_na);
             out.push(finding(
-                "g_ne",
+                Metric::GNe,
                 (ratio_e - ratio_a).abs() / ratio_a.abs().max(0.05),
                 format!(
                     "Simultaneous contacts ({}): the exact impact leaves the body spinning at {:.2e} rad/s; the engine, \
@@ -409,7 +460,7 @@ fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Observation> {
     let moved = m.energy_drift_reference.abs().max(c.contact.friction_work_reference.abs()).max(1e-3);
     vec![
         finding(
-            "position_max",
+            Metric::PositionMax,
             m.position_error_max / size,
             format!(
                 "Trajectory: the centre of mass differs by at most {} m ({:.1} % of the body's radius {} m; RMS {} m), \
@@ -424,7 +475,7 @@ fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Observation> {
             ),
         ),
         finding(
-            "max_penetration",
+            Metric::MaxPenetration,
             m.max_penetration / size,
             format!(
                 "Penetration: the exact shape at the engine's pose goes at most {} m into a line ({:.2} % of the body's \
@@ -434,7 +485,7 @@ fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Observation> {
             ),
         ),
         finding(
-            "energy_drift",
+            Metric::EnergyDrift,
             (d.abs() / moved).min(10.0),
             format!(
                 "Energy: the engine ends the run with {} J {} energy than the exact model (change over the run: engine \
@@ -453,7 +504,7 @@ fn not_run(e: &EngineRun, c: &Comparison) -> Observation {
     let k = &c.completion;
     let why = e.notes.iter().find(|n| matches!(n, crate::trace::EngineNote::Stopped { .. }));
     finding(
-        "engine_run",
+        Metric::EngineRun,
         f64::INFINITY,
         format!(
             "The engine did not simulate the scene: {} of {} steps, ending at t = {} s of {} s{}{}; nothing of this \
@@ -476,7 +527,7 @@ fn context(r: &RunResult) -> Vec<Observation> {
         let (e, c) = (&side.run, &side.comparison);
         let law = &c.reference;
         out.push(finding(
-            "pairs",
+            Context::Pairs,
             0.0,
             format!(
                 "{} is compared with the exact {} law with {} friction (e = {}, mu = {}), the like-for-like \
@@ -495,7 +546,7 @@ fn context(r: &RunResult) -> Vec<Observation> {
         ));
         if e.shape.vertices > 4 {
             out.push(finding(
-                "engine.shape",
+                Context::EngineShape,
                 0.0,
                 format!(
                     "{}'s collision polygon has {} vertices{}: area {:+.2} % and polar moment {:+.2} % against the \
@@ -521,7 +572,7 @@ fn context(r: &RunResult) -> Vec<Observation> {
             .map(|(a, i)| format!("{}/{} ({:+.4} J)", a.law.law.name(), a.law.friction.name(), i.delta_energy))
             .collect();
         out.push(finding(
-            "laws[].impacts[0].lambda_n",
+            Context::LawsFirstImpulse,
             0.0,
             format!(
                 "Across the {} laws and friction models, the first impact's normal impulse ranges from {} to {} N s{}.{}",
@@ -543,7 +594,7 @@ fn context(r: &RunResult) -> Vec<Observation> {
         .collect();
     if !short.is_empty() {
         out.push(finding(
-            "laws[].termination",
+            Context::LawsTermination,
             0.0,
             format!(
                 "{} of the {} laws and friction models stopped before the scene's end, so their later impacts are \
@@ -559,7 +610,7 @@ fn context(r: &RunResult) -> Vec<Observation> {
     if !warned.is_empty() {
         let shown = warned.iter().take(3).cloned().collect::<Vec<_>>().join("; ");
         out.push(finding(
-            "analytic.impacts[].notes",
+            Context::AnalyticNotes,
             0.0,
             format!(
                 "The scene's own law ({} / {}) is flagged at {} impacts: {}{}.",
@@ -572,4 +623,55 @@ fn context(r: &RunResult) -> Vec<Observation> {
         ));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{run_scene, RunOptions, Scene};
+
+    fn run(name: &str) -> RunResult {
+        let path = format!("scenes/{name}.toml");
+        let text = crate::embedded::file(&path).expect("a reference scene");
+        let scene = Scene::parse(text, path.as_ref()).expect("a valid reference scene");
+        run_scene(&scene, &RunOptions::default())
+    }
+
+    /// Regression (issue 30): the friction work in persistent contact was labelled `friction_work_rel`, which is
+    /// no metric: the observation names the gate's `friction_work`, for every engine of a sliding scene.
+    #[test]
+    fn persistent_friction_work_is_observed_under_its_metric() {
+        let r = run("box-slide-to-rest");
+        let all = observations(&r);
+        for side in &r.engines {
+            let work: Vec<&Observation> = all
+                .iter()
+                .filter(|o| o.engine == Some(side.engine) && o.source == Source::Metric(Metric::FrictionWork))
+                .collect();
+            println!("{}: {:?}", side.engine, work.iter().map(|o| &o.text).collect::<Vec<_>>());
+            assert_eq!(work.len(), 1, "{}: one friction-work observation", side.engine);
+            assert!(work[0].text.starts_with("Friction work in persistent contact"), "{}", work[0].text);
+        }
+        for o in &all {
+            // Every label is a metric's or a context quantity's name, as the page prints it.
+            let label = o.source.to_string();
+            assert!(label.parse::<Metric>().is_ok() || label.parse::<Context>().is_ok(), "{label}");
+        }
+    }
+
+    /// The trend of the dissipation per platform cycle qualifies the gated per-cycle mean, so it names that
+    /// metric (it was labelled `cycle_friction_work`, a summary.json list, not a metric).
+    #[test]
+    fn the_cycle_trend_is_observed_under_the_per_cycle_metric() {
+        let r = run("damper-wedge-vibrating");
+        let all = observations(&r);
+        for side in &r.engines {
+            let mine: Vec<&Observation> = all.iter().filter(|o| o.engine == Some(side.engine)).collect();
+            let trend = mine.iter().find(|o| o.text.starts_with("Friction dissipation per cycle over the run"));
+            println!("{}: {:?}", side.engine, trend.map(|o| (o.source, &o.text)));
+            let trend = trend.expect("a vibrating platform's scene has the trend");
+            assert_eq!(trend.source, Source::Metric(Metric::CycleWorkRel));
+            assert!(trend.primary, "the platform's dissipation leads");
+        }
+    }
 }

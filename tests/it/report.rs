@@ -219,7 +219,7 @@ fn contact_figures_are_continuous_and_match_the_summary() {
     let word = if -e < -a { "less" } else { "more" };
     assert!(first.contains("[cycle_work_rel]") && first.contains("dissipates") && first.contains(word));
     let second = page.split("<li>").nth(2).unwrap();
-    assert!(second.contains("[cycle_friction_work]") && second.contains("not settled"), "{second}");
+    assert!(second.contains("[cycle_work_rel]") && second.contains("not settled"), "{second}");
 
     // A long impact table says how much of it is shown and folds the rest.
     let bouncing = std::fs::read_to_string(dir.path().join("bouncing-disk/index.html")).unwrap();

@@ -90,7 +90,7 @@ fn observations_section(observations: &[Observation]) -> String {
     let mut b = String::from("<h2>Observations</h2>\n<ul>\n");
     for f in observations {
         let who = f.engine.map_or(String::new(), |e| format!("<b>{e}</b>: "));
-        let _ = writeln!(b, "<li>{who}{} <span class=\"metric\">[{}]</span></li>", esc(&f.text), esc(&f.metric));
+        let _ = writeln!(b, "<li>{who}{} <span class=\"metric\">[{}]</span></li>", esc(&f.text), f.source);
     }
     b.push_str("</ul>\n");
     b
