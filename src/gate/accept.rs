@@ -209,7 +209,9 @@ mod tests {
         assert_eq!((r.measured, r.band), (0.4, [0.38, 0.42]));
         assert!(d.record(E, "a", Metric::GHe).is_none());
         let b = d.record(E, "b", Metric::ExtraImpacts).unwrap();
-        assert_eq!((b.finding.as_str(), b.band), ("", [2.0, 4.0]));
+        // Written `finding = ""` for a person to fill in: no finding yet.
+        assert!(out.contains("[deviations.rapier2d.b.extra_impacts]\nfinding = \"\""), "{out}");
+        assert_eq!((b.finding.as_deref(), b.band), (None, [2.0, 4.0]));
     }
 
     /// Regression: records accepted into a file of comments only (the starter) came after the comments.
@@ -234,7 +236,7 @@ mod tests {
         assert!(out.contains("# the disk") && out.contains("finding = \"f\""), "{out}");
         let d = crate::gate::Deviations::parse(&out, Path::new("d.toml")).unwrap();
         let r = d.record(E, "a", Metric::LambdaHRel).unwrap();
-        assert_eq!((r.finding.as_str(), r.measured, r.band), ("f", 0.4, [0.36, 0.44]));
+        assert_eq!((r.finding.as_deref(), r.measured, r.band), (Some("f"), 0.4, [0.36, 0.44]));
         assert_eq!(acc.updated, vec![RecordKey::new(E, "a", Metric::LambdaHRel)], "the band changed");
         assert_eq!(acc.added, vec![RecordKey::new(E, "a", Metric::GHe)]);
         assert!(d.record(E, "a", Metric::GHe).is_some());

@@ -47,14 +47,21 @@ pub struct Finding {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Record {
-    /// Key into the findings; empty until somebody writes it (then `check` reports the record undocumented).
-    #[serde(default)]
-    pub finding: String,
+    /// Key into the findings; `None` until somebody writes it (then `check` reports the record undocumented).
+    /// `xcheck check --accept` writes a new record with `finding = ""` to fill in, which reads as `None`.
+    #[serde(default, deserialize_with = "written", skip_serializing_if = "Option::is_none")]
+    pub finding: Option<String>,
     /// The value measured when the record was accepted, in the metric's unit.
     pub measured: f64,
     /// `[low, high]`: inside it the deviation is known; above it the engine regressed, below it improved.
     #[serde(deserialize_with = "two_numbers")]
     pub band: [f64; 2],
+}
+
+/// A finding key as written: blank (the `""` a new record gets) is none yet.
+fn written<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
+    let key = Option::<String>::deserialize(d)?;
+    Ok(key.filter(|k| !k.trim().is_empty()))
 }
 
 /// Exactly two numbers: serde's `[f64; 2]` reads the first two of a longer array and drops the rest, so that
@@ -163,11 +170,8 @@ impl Deviations {
                             r.measured
                         )));
                     }
-                    if !r.finding.is_empty() && !out.findings.contains_key(&r.finding) {
-                        return Err(err(format!(
-                            "`{at}.finding` = \"{}\": no [findings.{}] in this file",
-                            r.finding, r.finding
-                        )));
+                    if let Some(id) = r.finding.as_ref().filter(|id| !out.findings.contains_key(*id)) {
+                        return Err(err(format!("`{at}.finding` = \"{id}\": no [findings.{id}] in this file")));
                     }
                     out.records.insert(RecordKey::new(engine, &scene, m), r);
                 }
@@ -241,5 +245,26 @@ mod tests {
         let e = Deviations::parse(text, Path::new("d.toml")).unwrap_err();
         println!("{e}");
         assert!(e.message.contains("findings.f.text") && e.message.contains("control characters"), "{e}");
+    }
+
+    /// A record's finding not written yet is `None`, however it is left: absent, `""` (what `--accept` writes) or
+    /// blank; a written one is its key.
+    #[test]
+    fn a_finding_not_written_yet_is_none() {
+        let record = |finding: &str| {
+            let text = format!(
+                "[findings.f]\ntext = \"why\"\n[deviations.rapier2d.s.lambda_n_rel]\n{finding}measured = 0.1\n\
+                 band = [0.09, 0.11]\n"
+            );
+            let d = Deviations::parse(&text, Path::new("d.toml")).unwrap();
+            d.record(EngineId::Rapier2d, "s", Metric::LambdaNRel).unwrap().finding.clone()
+        };
+        for (line, expected) in
+            [("", None), ("finding = \"\"\n", None), ("finding = \"  \"\n", None), ("finding = \"f\"\n", Some("f"))]
+        {
+            let found = record(line);
+            println!("{line:?}: {found:?}");
+            assert_eq!(found.as_deref(), expected, "{line:?}");
+        }
     }
 }

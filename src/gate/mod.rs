@@ -80,7 +80,7 @@ impl Gate {
 
     /// Records whose finding is not written yet.
     pub fn undocumented(&self) -> Vec<RecordKey> {
-        self.deviations.records.iter().filter(|(_, r)| r.finding.trim().is_empty()).map(|(k, _)| k.clone()).collect()
+        self.deviations.records.iter().filter(|(_, r)| r.finding.is_none()).map(|(k, _)| k.clone()).collect()
     }
 
     /// The finding text of a verdict's record, if it has one.

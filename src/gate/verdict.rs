@@ -65,7 +65,8 @@ pub struct Verdict {
     pub agreement_reason: String,
     /// The recorded band, if a deviation is recorded.
     pub band: Option<[f64; 2]>,
-    /// The recorded finding's key ("" when the record has none yet).
+    /// The recorded finding's key: `None` without a record ([`Verdict::band`] is `None` too) or while the record's
+    /// finding is not written yet.
     pub finding: Option<String>,
     /// The verdict.
     pub status: Status,
@@ -104,6 +105,11 @@ impl Verdict {
         } else {
             0.0
         }
+    }
+
+    /// Whether a deviation is recorded for it (its finding may not be written yet).
+    pub fn is_recorded(&self) -> bool {
+        self.band.is_some()
     }
 }
 
@@ -175,7 +181,7 @@ pub fn evaluate(
                 agreement: bound.bound,
                 agreement_reason: bound.reason.clone(),
                 band: record.map(|r| r.band),
-                finding: record.map(|r| r.finding.clone()),
+                finding: record.and_then(|r| r.finding.clone()),
                 status,
                 uncovered,
             }
@@ -208,7 +214,7 @@ mod tests {
 
     #[test]
     fn each_verdict_from_value_bound_and_band() {
-        let rec = Record { finding: "f".into(), measured: 0.30, band: [0.285, 0.315] };
+        let rec = Record { finding: Some("f".into()), measured: 0.30, band: [0.285, 0.315] };
         let cases = [
             (0.005, None, Status::Agrees),
             (0.01, None, Status::Agrees), // on the bound is agreement

@@ -61,7 +61,8 @@ pub fn markdown(verdicts: &[Verdict], gate: &Gate) -> String {
 pub fn findings_markdown(d: &Deviations) -> String {
     let mut s = String::new();
     for (id, f) in &d.findings {
-        let records: Vec<&RecordKey> = d.records.iter().filter(|(_, r)| &r.finding == id).map(|(k, _)| k).collect();
+        let records: Vec<&RecordKey> =
+            d.records.iter().filter(|(_, r)| r.finding.as_ref() == Some(id)).map(|(k, _)| k).collect();
         let mut per_engine: Vec<String> = Vec::new();
         for engine in EngineId::ALL {
             let mut scenes: Vec<&str> =

@@ -18,11 +18,15 @@ pub const NAME: &str = "findings";
 /// Row key of the deviations that no record names (new deviations: the gate fails on them).
 pub const NOT_RECORDED: &str = "not recorded (new deviation)";
 
-/// The finding `v` is counted under, if any: its record's finding (`""` until one is written), or
-/// [`NOT_RECORDED`] for a deviation with no record.
+/// Row key of the deviations recorded without a finding yet.
+pub const NOT_WRITTEN: &str = "recorded, no finding written yet";
+
+/// The finding `v` is counted under, if any: its record's finding, [`NOT_WRITTEN`] for a record whose finding is
+/// not written yet, or [`NOT_RECORDED`] for a deviation with no record.
 fn finding_of(v: &Verdict) -> Option<&str> {
     match v.finding.as_deref() {
         Some(f) => Some(f),
+        None if v.is_recorded() => Some(NOT_WRITTEN),
         None if v.status == Status::NewDeviation => Some(NOT_RECORDED),
         None => None,
     }
@@ -101,12 +105,7 @@ pub fn figure(rows: &[IndexRow], gate: &Gate, engines: &[EngineId]) -> Option<Fi
         .iter()
         .map(|r| DotRow {
             key: r.key.to_string(),
-            label: format!(
-                "{} ({} scene{})",
-                if r.key.is_empty() { "recorded, no finding written yet" } else { r.key },
-                r.scenes,
-                if r.scenes == 1 { "" } else { "s" }
-            ),
+            label: format!("{} ({} scene{})", r.key, r.scenes, if r.scenes == 1 { "" } else { "s" }),
         })
         .collect();
     let mut f = Figure::new(
@@ -192,7 +191,11 @@ mod tests {
                 vec![
                     verdict(Rapier2d, "b", Metric::PositionMax, 0.8, f, KnownDeviation),
                     verdict(Box2d, "b", Metric::GNe, 0.04, None, NewDeviation),
-                    verdict(Box2d, "b", Metric::LambdaNRel, 0.02, Some(""), KnownDeviation),
+                    // Recorded, its finding not written yet.
+                    Verdict {
+                        band: Some([0.01, 0.03]),
+                        ..verdict(Box2d, "b", Metric::LambdaNRel, 0.02, None, KnownDeviation)
+                    },
                 ],
             ),
         ];

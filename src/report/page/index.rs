@@ -106,7 +106,7 @@ fn findings_table(rows: &[IndexRow], engines: &[EngineId], gate: &Gate) -> Strin
         let finding = v.finding.as_deref().and_then(|id| gate.deviations.findings.get(id));
         let (text, upstream, source) = match finding {
             Some(f) => (f.text.clone(), f.upstream.clone(), f.source.iter().map(|(e, s)| (*e, s.clone())).collect()),
-            None if v.finding.is_some() => ("Recorded, but no finding written yet".to_string(), None, Vec::new()),
+            None if v.is_recorded() => ("Recorded, but no finding written yet".to_string(), None, Vec::new()),
             None => ("Not recorded: a new deviation".to_string(), None, Vec::new()),
         };
         match groups.iter_mut().find(|g| g.text == text) {

@@ -55,7 +55,11 @@ pub fn engine_verdicts(engine: EngineId, vs: &[Verdict], deviations: Option<&Dev
             esc(&words::value(v.unit, v.agreement)),
             v.band.map_or("-".into(), |[lo, hi]| esc(&words::range(v.unit, lo, hi))),
             status_cell(v.status),
-            v.finding.as_deref().map_or(String::new(), |id| if id.is_empty() { "not written".into() } else { label(id) })
+            match v.finding.as_deref() {
+                Some(id) => label(id),
+                None if v.is_recorded() => "not written".into(),
+                None => String::new(),
+            }
         )
     };
     let head = "<table>\n<tr><th class=\"l\">metric</th><th class=\"l\">quantity</th><th>value</th><th>agreement</th>\
