@@ -104,8 +104,7 @@ pub fn unbuilt(why: EngineStop, scene: &Scene, options: &EngineOptions) -> Engin
 /// The run of an engine this build does not have: no step, and the reason.
 #[cfg_attr(feature = "box2d", allow(dead_code))]
 pub fn not_built(id: crate::model::EngineId, scene: &Scene) -> EngineRun {
-    let why = EngineStop::Engine { message: format!("{id} is not built in (cargo feature `{id}`)") };
-    unbuilt(why, scene, &EngineOptions::default())
+    unbuilt(EngineStop::NotBuiltIn { engine: id }, scene, &EngineOptions::default())
 }
 
 fn finite(s: &BodyState) -> bool {

@@ -96,6 +96,7 @@ impl fmt::Display for EngineStop {
                 super::printable(line)
             ),
             EngineStop::Engine { message } => f.write_str(&super::printable(message)),
+            EngineStop::NotBuiltIn { engine } => write!(f, "{engine} is not built in (cargo feature `{engine}`)"),
             EngineStop::Refused { limit } => write!(f, "refused before the run: {limit}"),
             EngineStop::Assertion { condition, file, line } => write!(
                 f,
@@ -241,4 +242,36 @@ impl fmt::Display for ContactNote {
 /// Notes joined by `; ` for a table cell or a log line.
 pub fn joined<T: fmt::Display>(notes: &[T]) -> String {
     notes.iter().map(T::to_string).collect::<Vec<_>>().join("; ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::EngineId;
+
+    /// An engine left out of the build says which cargo feature brings it (the words it had as a message).
+    #[test]
+    fn an_engine_not_built_in_names_its_feature() {
+        let why = EngineStop::NotBuiltIn { engine: EngineId::Box2d };
+        let note = EngineNote::Stopped { steps: 0, why: why.clone() };
+        println!("{note}");
+        assert_eq!(why.to_string(), "box2d is not built in (cargo feature `box2d`)");
+        assert_eq!(note.to_string(), "stopped after 0 steps: box2d is not built in (cargo feature `box2d`)");
+    }
+
+    /// What stands for a refused shape is a type; its words, on the page and in summary.json, are as they were.
+    #[test]
+    fn a_refused_shape_says_what_stands_for_it() {
+        use crate::trace::Stand;
+        let note = |instead| EngineNote::ShapeRefused { shape: "box [0.5, 0.0]".into(), error: "e".into(), instead };
+        for (stand, words) in [(Stand::BallOfSameArea, "a ball of the same area"), (Stand::NoShape, "no shape")] {
+            let json = serde_json::to_string(&note(stand)).unwrap();
+            println!("{}; {json}", note(stand));
+            assert_eq!(
+                note(stand).to_string(),
+                format!("the engine refused the box [0.5, 0.0]: e; {words} stands for it")
+            );
+            assert!(json.contains(&format!("\"instead\":\"{words}\"")), "{json}");
+        }
+    }
 }

@@ -13,7 +13,9 @@ pub use contact::{
     ContactHistory, ContactMode, ContactPhase, ContactSample, ContactSummary, ContactTransition, ObstacleContact,
     Settling, TransitionKind,
 };
-pub use note::{ContactNote, EngineLimit, EngineNote, EngineStop, ImpactNote, ImpactPhase, JointContact, JointState};
+pub use note::{
+    ContactNote, EngineLimit, EngineNote, EngineStop, ImpactNote, ImpactPhase, JointContact, JointState, Stand,
+};
 pub use sample::StateSample;
 
 use nalgebra::{Point2, Vector2};

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Feature, FrictionModel, ImpactLaw};
+use crate::model::{EngineId, Feature, FrictionModel, ImpactLaw};
 use crate::scene::Precision;
 
 named_enum! {
@@ -202,6 +202,11 @@ pub enum EngineStop {
         /// What the engine said.
         message: String,
     },
+    /// The engine is not in this build (its cargo feature is off).
+    NotBuiltIn {
+        /// The engine.
+        engine: EngineId,
+    },
     /// The scene is beyond what the engine accepts: the run was refused before the engine was built.
     Refused {
         /// Which limit, with the numbers.
@@ -303,6 +308,17 @@ pub enum EngineLimit {
     },
 }
 
+named_enum! {
+    /// What stands for a shape the engine refused ([`EngineNote::ShapeRefused`]), as summary.json names it.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Stand {
+        /// A ball of the refused shape's area.
+        BallOfSameArea = "a ball of the same area",
+        /// Nothing: the body has no collision shape.
+        NoShape = "no shape",
+    }
+}
+
 /// A note on one engine run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "note", rename_all = "kebab-case")]
@@ -340,8 +356,8 @@ pub enum EngineNote {
         shape: String,
         /// What the engine said.
         error: String,
-        /// What stands for it (`a ball of the same area`, `no shape`).
-        instead: String,
+        /// What stands for it.
+        instead: Stand,
     },
     /// The engine caps the contact stiffness below what was asked.
     ContactSoftnessCapped {

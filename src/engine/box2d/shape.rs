@@ -25,7 +25,7 @@ use nalgebra::Point2;
 
 use crate::engine::shape::CollisionShape;
 use crate::geometry::shape::polygon_area;
-use crate::trace::EngineNote;
+use crate::trace::{EngineNote, Stand};
 
 /// One piece of Box2D geometry on the body.
 pub enum Piece {
@@ -125,7 +125,7 @@ pub fn pieces(wanted: &CollisionShape, notes: &mut Vec<EngineNote>) -> (Vec<Piec
                 notes.push(EngineNote::ShapeRefused {
                     shape: format!("box {h:?}"),
                     error: e.to_string(),
-                    instead: "a ball of the same area".into(),
+                    instead: Stand::BallOfSameArea,
                 });
                 ball((4.0 * h[0] * h[1] / std::f64::consts::PI).sqrt(), notes)
             }
@@ -154,7 +154,7 @@ fn ball(radius: f64, notes: &mut Vec<EngineNote>) -> (Vec<Piece>, CollisionShape
             notes.push(EngineNote::ShapeRefused {
                 shape: format!("circle of radius {r:e}"),
                 error: e.to_string(),
-                instead: "no shape".into(),
+                instead: Stand::NoShape,
             });
             (Vec::new(), CollisionShape::Ball { radius: 0.0 })
         }

@@ -66,6 +66,7 @@ use boxdd::{
 use nalgebra::{Point2, Vector2};
 
 use super::contact::Readout;
+use super::error::{at, Box2dError, BuildStep};
 use super::hooks;
 use super::limits::{check, Segment};
 use super::shape::{pieces, Piece};
@@ -149,10 +150,6 @@ fn to_f64(v: Vec2) -> Vector2<f64> {
     Vector2::new(v.x as f64, v.y as f64)
 }
 
-fn err(what: &str) -> impl Fn(boxdd::Error) -> EngineStop + '_ {
-    move |e| EngineStop::Engine { message: format!("Box2D: {what}: {e}") }
-}
-
 /// Builds the scene's Box2D world (see the module documentation for what it is given), or says why not: a scene
 /// beyond Box2D's limits (`super::limits`) is refused before anything is built.
 pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, EngineStop> {
@@ -164,129 +161,25 @@ pub fn build(scene: &Scene, options: &EngineOptions) -> Result<Box2dWorld, Engin
     hooks::take_stop().map_or(Ok(world), Err)
 }
 
-/// Builds the world with the given segments, unchecked.
-fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) -> Result<Box2dWorld, EngineStop> {
+/// Builds the world with the given segments, unchecked: the world, the moving body, the obstacles, and the body's
+/// state as Box2D holds it.
+fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) -> Result<Box2dWorld, Box2dError> {
     let e = &scene.engine;
-    let b = &e.box2d;
     let mut notes = Vec::new();
-    let foundation = Foundation::initialize_default().map_err(err("initializing the foundation"))?;
+    let foundation = Foundation::initialize_default().map_err(at(BuildStep::Foundation))?;
     let moving = scene.obstacles.iter().any(Line::is_moving);
-    let substeps = b.substeps as i32;
-    let dt = e.dt as f32;
-    // Box2D's cap, for the softness actually used (`b2World_Step`).
-    let cap = 0.125 * substeps as f64 / dt as f64;
-    let hertz = if moving { 2.0 * b.contact_hertz } else { b.contact_hertz };
-    if hertz > cap {
-        notes.push(EngineNote::ContactSoftnessCapped { asked: hertz, cap });
-    }
     let wanted = CollisionShape::for_shape(&scene.body.shape, e.polygon_vertices);
     let (geometry, shape) = pieces(&wanted, &mut notes);
     // A fan's slivers make the body "fast" (see the module documentation).
     let continuous = e.ccd || !matches!(shape, CollisionShape::Compound { .. });
-    let def = foundation
-        .world_builder()
-        .gravity(vec2(scene.gravity))
-        .restitution_threshold(0.0)
-        .contact_hertz(hertz as f32)
-        .contact_damping_ratio(b.damping_ratio as f32)
-        .contact_speed(b.push_out_speed as f32)
-        .maximum_linear_speed(MAX_LINEAR_SPEED)
-        .enable_sleep(false)
-        .enable_continuous(continuous)
-        .enable_contact_softening(false)
-        .worker_count(WorkerCount::default())
-        .build()
-        .map_err(err("world definition"))?;
-    let mut world = foundation.create_world(def).map_err(err("creating the world"))?;
-    world.set_contact_recycle_distance(0.0).map_err(err("contact recycling"))?;
+    let mut world = create_world(foundation, scene, moving, continuous, &mut notes)?;
+    let material = surface(scene, options)?;
+    let made = Made { foundation, scene, moving, material };
+    let (body, body_shapes) = made.body(&mut world, &geometry, &mut notes)?;
+    let obstacles = made.obstacles(&mut world, segments)?;
 
-    let restitution = options.override_restitution.unwrap_or(scene.contact.restitution) as f32;
-    let mu = options.override_mu.unwrap_or(scene.contact.mu) as f32;
-    let material = SurfaceMaterial::new()
-        .with_friction(mu)
-        .and_then(|m| m.with_restitution(restitution))
-        .map_err(err("surface material"))?;
-    // No events: the read-out asks the body for its contacts. Density 1 gives Box2D the extents; the mass
-    // data is set afterwards.
-    let shape_def = ShapeDef::builder()
-        .material(material)
-        .density(1.0)
-        .enable_contact_events(false)
-        .enable_hit_events(false)
-        .build()
-        .map_err(err("shape definition"))?;
-
+    let (dt, substeps) = (e.dt as f32, e.box2d.substeps as i32);
     let s = &scene.initial;
-    let body_def = foundation
-        .body_builder()
-        .body_type(BodyType::Dynamic)
-        .position(position(s.position))
-        .angle(s.angle as f32)
-        .linear_velocity(vec2(s.velocity))
-        .angular_velocity(s.omega as f32)
-        .linear_damping(0.0)
-        .angular_damping(0.0)
-        .gravity_scale(1.0)
-        .enable_sleep(false)
-        .bullet(e.ccd || moving)
-        .allow_fast_rotation(true)
-        .enable_contact_recycling(false)
-        .build()
-        .map_err(err("body definition"))?;
-    let body = world.create_body(body_def).map_err(err("creating the body"))?;
-
-    let mut body_shapes = Vec::with_capacity(geometry.len());
-    {
-        let mut handle = world.body(body).map_err(err("the body"))?;
-        for g in &geometry {
-            let id = match g {
-                Piece::Circle(c) => handle.create_circle(&shape_def, c),
-                Piece::Polygon(p) => handle.create_polygon(&shape_def, p),
-            }
-            .map_err(err("creating a body shape"))?;
-            body_shapes.push(id);
-        }
-        let (mass, inertia) = (scene.body.mass as f32, scene.body.inertia as f32);
-        if !(mass.is_normal() && inertia.is_normal()) {
-            notes.push(EngineNote::MassNotNormal { mass: scene.body.mass, inertia: scene.body.inertia });
-        }
-        let data = boxdd::MassData::new(mass, Vec2::new(0.0, 0.0), inertia).map_err(err("mass data"))?;
-        handle.set_mass_data(data).map_err(err("setting the mass data"))?;
-    }
-
-    let line_def = ShapeDef::builder()
-        .material(material)
-        .density(0.0)
-        .enable_contact_events(false)
-        .enable_hit_events(false)
-        .build()
-        .map_err(err("line shape definition"))?;
-    let mut obstacles = Vec::with_capacity(scene.obstacles.len());
-    for (line, segment) in scene.obstacles.iter().zip(segments) {
-        let (origin, half_length) = (segment.centre, segment.half_length);
-        // A static body sits at the segment's centre; a kinematic one at the displacement (see above).
-        let (at, centre) = if moving {
-            (Point2::from(line.motion.displacement(0.0)), origin.coords)
-        } else {
-            (origin, Vector2::zeros())
-        };
-        let def = foundation
-            .body_builder()
-            .body_type(if moving { BodyType::Kinematic } else { BodyType::Static })
-            .position(position(at))
-            .enable_sleep(false)
-            .build()
-            .map_err(err("line body definition"))?;
-        let id = world.create_body(def).map_err(err("creating a line body"))?;
-        let a = line.tangent * half_length;
-        let segment = shapes::segment(vec2(centre - a), vec2(centre + a)).map_err(err("line segment"))?;
-        let shape = world
-            .body(id)
-            .and_then(|mut h| h.create_segment(&line_def, &segment))
-            .map_err(err("creating a line segment"))?;
-        obstacles.push(Obstacle { shape, kinematic: moving.then_some(id), origin, half_length });
-    }
-
     let line_velocity: Vec<Vector2<f64>> = scene.obstacles.iter().map(|l| l.velocity_at(0.0)).collect();
     let mut w = Box2dWorld {
         world,
@@ -313,10 +206,163 @@ fn build_with(scene: &Scene, options: &EngineOptions, segments: Vec<Segment>) ->
         notes,
     };
     // Pre-step state as Box2D holds it (rounded to f32), so that velocity changes are Box2D's own.
-    let (state, rotation) = w.read_state(s.angle).map_err(err("reading the initial state"))?;
+    let (state, rotation) = w.read_state(s.angle).map_err(at(BuildStep::InitialState))?;
     w.state = state;
     w.rotation = rotation;
     Ok(w)
+}
+
+/// The `b2WorldDef` and the world made from it (the module documentation says why each setting); a note where
+/// Box2D caps the contact stiffness asked.
+fn create_world(
+    foundation: &'static Foundation,
+    scene: &Scene,
+    moving: bool,
+    continuous: bool,
+    notes: &mut Vec<EngineNote>,
+) -> Result<World, Box2dError> {
+    let (e, b) = (&scene.engine, &scene.engine.box2d);
+    let substeps = b.substeps as i32;
+    let dt = e.dt as f32;
+    // Box2D's cap, for the softness actually used (`b2World_Step`).
+    let cap = 0.125 * substeps as f64 / dt as f64;
+    let hertz = if moving { 2.0 * b.contact_hertz } else { b.contact_hertz };
+    if hertz > cap {
+        notes.push(EngineNote::ContactSoftnessCapped { asked: hertz, cap });
+    }
+    let def = foundation
+        .world_builder()
+        .gravity(vec2(scene.gravity))
+        .restitution_threshold(0.0)
+        .contact_hertz(hertz as f32)
+        .contact_damping_ratio(b.damping_ratio as f32)
+        .contact_speed(b.push_out_speed as f32)
+        .maximum_linear_speed(MAX_LINEAR_SPEED)
+        .enable_sleep(false)
+        .enable_continuous(continuous)
+        .enable_contact_softening(false)
+        .worker_count(WorkerCount::default())
+        .build()
+        .map_err(at(BuildStep::WorldDefinition))?;
+    let mut world = foundation.create_world(def).map_err(at(BuildStep::CreateWorld))?;
+    world.set_contact_recycle_distance(0.0).map_err(at(BuildStep::ContactRecycling))?;
+    Ok(world)
+}
+
+/// The surface material of every shape: the scene's restitution and friction (or the test overrides).
+fn surface(scene: &Scene, options: &EngineOptions) -> Result<SurfaceMaterial, Box2dError> {
+    let restitution = options.override_restitution.unwrap_or(scene.contact.restitution) as f32;
+    let mu = options.override_mu.unwrap_or(scene.contact.mu) as f32;
+    SurfaceMaterial::new()
+        .with_friction(mu)
+        .and_then(|m| m.with_restitution(restitution))
+        .map_err(at(BuildStep::SurfaceMaterial))
+}
+
+/// What the bodies of a world are made with.
+struct Made<'a> {
+    foundation: &'static Foundation,
+    scene: &'a Scene,
+    /// Whether a line moves (every line is then on a kinematic body, and the body is a bullet).
+    moving: bool,
+    material: SurfaceMaterial,
+}
+
+impl Made<'_> {
+    /// The moving body at the scene's initial state, its shapes, then its mass data (in that order: creating a
+    /// shape recomputes the mass); a note where the mass or inertia is not a normal `f32`.
+    fn body(
+        &self,
+        world: &mut World,
+        geometry: &[Piece],
+        notes: &mut Vec<EngineNote>,
+    ) -> Result<(BodyId, Vec<ShapeId>), Box2dError> {
+        let scene = self.scene;
+        // No events: the read-out asks the body for its contacts. Density 1 gives Box2D the extents; the mass
+        // data is set afterwards.
+        let shape_def = ShapeDef::builder()
+            .material(self.material)
+            .density(1.0)
+            .enable_contact_events(false)
+            .enable_hit_events(false)
+            .build()
+            .map_err(at(BuildStep::ShapeDefinition))?;
+        let s = &scene.initial;
+        let body_def = self
+            .foundation
+            .body_builder()
+            .body_type(BodyType::Dynamic)
+            .position(position(s.position))
+            .angle(s.angle as f32)
+            .linear_velocity(vec2(s.velocity))
+            .angular_velocity(s.omega as f32)
+            .linear_damping(0.0)
+            .angular_damping(0.0)
+            .gravity_scale(1.0)
+            .enable_sleep(false)
+            .bullet(scene.engine.ccd || self.moving)
+            .allow_fast_rotation(true)
+            .enable_contact_recycling(false)
+            .build()
+            .map_err(at(BuildStep::BodyDefinition))?;
+        let body = world.create_body(body_def).map_err(at(BuildStep::CreateBody))?;
+        let mut body_shapes = Vec::with_capacity(geometry.len());
+        let mut handle = world.body(body).map_err(at(BuildStep::Body))?;
+        for g in geometry {
+            let id = match g {
+                Piece::Circle(c) => handle.create_circle(&shape_def, c),
+                Piece::Polygon(p) => handle.create_polygon(&shape_def, p),
+            }
+            .map_err(at(BuildStep::CreateBodyShape))?;
+            body_shapes.push(id);
+        }
+        let (mass, inertia) = (scene.body.mass as f32, scene.body.inertia as f32);
+        if !(mass.is_normal() && inertia.is_normal()) {
+            notes.push(EngineNote::MassNotNormal { mass: scene.body.mass, inertia: scene.body.inertia });
+        }
+        let data = boxdd::MassData::new(mass, Vec2::new(0.0, 0.0), inertia).map_err(at(BuildStep::MassData))?;
+        handle.set_mass_data(data).map_err(at(BuildStep::SetMassData))?;
+        Ok((body, body_shapes))
+    }
+
+    /// Each line as a segment on its own body: static, or kinematic at the line's displacement with the segment
+    /// at its offset when a line moves (see the module documentation).
+    fn obstacles(&self, world: &mut World, segments: Vec<Segment>) -> Result<Vec<Obstacle>, Box2dError> {
+        let line_def = ShapeDef::builder()
+            .material(self.material)
+            .density(0.0)
+            .enable_contact_events(false)
+            .enable_hit_events(false)
+            .build()
+            .map_err(at(BuildStep::LineShapeDefinition))?;
+        let moving = self.moving;
+        let mut obstacles = Vec::with_capacity(self.scene.obstacles.len());
+        for (line, segment) in self.scene.obstacles.iter().zip(segments) {
+            let (origin, half_length) = (segment.centre, segment.half_length);
+            let (body_at, centre) = if moving {
+                (Point2::from(line.motion.displacement(0.0)), origin.coords)
+            } else {
+                (origin, Vector2::zeros())
+            };
+            let def = self
+                .foundation
+                .body_builder()
+                .body_type(if moving { BodyType::Kinematic } else { BodyType::Static })
+                .position(position(body_at))
+                .enable_sleep(false)
+                .build()
+                .map_err(at(BuildStep::LineBodyDefinition))?;
+            let id = world.create_body(def).map_err(at(BuildStep::CreateLineBody))?;
+            let a = line.tangent * half_length;
+            let segment = shapes::segment(vec2(centre - a), vec2(centre + a)).map_err(at(BuildStep::LineSegment))?;
+            let shape = world
+                .body(id)
+                .and_then(|mut h| h.create_segment(&line_def, &segment))
+                .map_err(at(BuildStep::CreateLineSegment))?;
+            obstacles.push(Obstacle { shape, kinematic: moving.then_some(id), origin, half_length });
+        }
+        Ok(obstacles)
+    }
 }
 
 /// The state of the body `h` (three reads: its transform and velocities), its angle unwrapped from `angle`, the
@@ -447,7 +493,7 @@ impl Backend for Box2dWorld {
             return;
         }
         if let Err(e) = self.try_step() {
-            self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
+            self.failure = Some(Box2dError::Run(e).into());
         }
     }
 
@@ -458,7 +504,7 @@ impl Backend for Box2dWorld {
         self.readout.clear();
         self.stale = true;
         if let Err(e) = self.advance() {
-            self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
+            self.failure = Some(Box2dError::Run(e).into());
         }
     }
 
@@ -467,7 +513,7 @@ impl Backend for Box2dWorld {
             return;
         }
         if let Err(e) = self.catch_up() {
-            self.failure = Some(EngineStop::Engine { message: format!("Box2D: {e}") });
+            self.failure = Some(Box2dError::Run(e).into());
         }
     }
 
