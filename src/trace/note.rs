@@ -5,8 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::Precision;
-use crate::model::{Feature, FrictionModel, ImpactLaw};
+use crate::model::{EngineId, Feature, FrictionModel, ImpactLaw, Precision};
 
 named_enum! {
     /// The phase of an impact a note is about.
@@ -202,6 +201,11 @@ pub enum EngineStop {
         /// What the engine said.
         message: String,
     },
+    /// The engine is not in this build (its cargo feature is off).
+    NotBuiltIn {
+        /// The engine.
+        engine: EngineId,
+    },
     /// The scene is beyond what the engine accepts: the run was refused before the engine was built.
     Refused {
         /// Which limit, with the numbers.
@@ -217,7 +221,7 @@ pub enum EngineStop {
         /// The line in it.
         line: u32,
     },
-    /// The engine logged a warning that means it did not simulate the scene (Box2D: "unstable: <body>", or a
+    /// The engine logged a warning that means it did not simulate the scene (Box2D: "unstable: \<body\>", or a
     /// message not known to be harmless; `engine::box2d::hooks`): the run stopped at the end of that step.
     Warned {
         /// The engine's words.
@@ -303,6 +307,17 @@ pub enum EngineLimit {
     },
 }
 
+named_enum! {
+    /// What stands for a shape the engine refused ([`EngineNote::ShapeRefused`]), as summary.json names it.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Stand {
+        /// A ball of the refused shape's area.
+        BallOfSameArea = "a ball of the same area",
+        /// Nothing: the body has no collision shape.
+        NoShape = "no shape",
+    }
+}
+
 /// A note on one engine run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "note", rename_all = "kebab-case")]
@@ -340,8 +355,8 @@ pub enum EngineNote {
         shape: String,
         /// What the engine said.
         error: String,
-        /// What stands for it (`a ball of the same area`, `no shape`).
-        instead: String,
+        /// What stands for it.
+        instead: Stand,
     },
     /// The engine caps the contact stiffness below what was asked.
     ContactSoftnessCapped {

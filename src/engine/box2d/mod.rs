@@ -1,12 +1,13 @@
 //! The Box2D v3 side: the scene in a Box2D world (crate `boxdd` 0.6 over the vendored Box2D 3.2 of
-//! `boxdd-sys`, commit 56edae79), stepped by the same loop as rapier ([`crate::engine::run::run`] over its
-//! [`Backend`](crate::engine::run::Backend)), so impacts, contact phases and reports are defined once.
+//! `boxdd-sys`, commit 56edae79), stepped by the same loop as rapier (`engine::run::run` over its
+//! `Backend`), so impacts, contact phases and reports are defined once.
 //!
 //! - `world`: the world built from a scene, every setting overridden and why, and the `Backend`;
 //! - [`limits`]: what Box2D accepts, checked before a world is built, and the segments that stand for lines;
 //! - [`hooks`]: Box2D's assertion and log hooks (an assertion that still fails stops its run, not the process);
 //! - `shape`: the collision shape as Box2D shapes (one circle or polygon, or a fan of convex pieces);
-//! - `contact`: a step's contact impulses read out per obstacle (what Box2D reports and what is recovered).
+//! - `contact`: a step's contact impulses read out per obstacle (what Box2D reports and what is recovered);
+//! - [`error`]: Box2D's errors, typed by the step of building the world that met them.
 //!
 //! Box2D's foundation is process-global (its length scale is frozen at the first use: 1 unit = 1 m here)
 //! and a `World` is `!Send`: each run builds its own world on its own thread and drops it at the end (Box2D
@@ -18,6 +19,8 @@
 #[cfg(feature = "box2d")]
 pub(crate) mod contact;
 #[cfg(feature = "box2d")]
+pub mod error;
+#[cfg(feature = "box2d")]
 pub mod hooks;
 #[cfg(feature = "box2d")]
 pub mod limits;
@@ -26,6 +29,8 @@ pub(crate) mod shape;
 #[cfg(feature = "box2d")]
 pub mod world;
 
+#[cfg(feature = "box2d")]
+pub use error::{Box2dError, BuildStep};
 #[cfg(feature = "box2d")]
 pub use limits::{reach, Segment, MAX_HALF_LENGTH};
 #[cfg(feature = "box2d")]
