@@ -348,7 +348,7 @@ fn crash_scenes_fail_box2d_alone_and_the_process_goes_on() {
     for (scene, reach) in [(slide, "12263 m along line 'incline'"), (vibrating, "1.26e5 m along line 'tilted'")] {
         let b = verdict(&stdout, scene, "box2d");
         assert!(b.contains("engine failed") && b.contains("not run: the body can get"), "{b}");
-        assert!(b.contains(reach) && b.contains("Box2D holds a line as a segment"), "{b}");
+        assert!(b.contains(reach) && b.contains("the engine holds a line as a segment"), "{b}");
         let r = verdict(&stdout, scene, "rapier2d");
         assert!(!r.contains("engine failed") && r.contains("impact"), "rapier is judged: {r}");
     }
