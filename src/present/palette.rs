@@ -1,6 +1,6 @@
 //! Every colour of the outputs, 8-bit RGB: each side's, the same in figures, pages and the log's 3D panel, and
-//! the figures' families and scales. Engine `i`'s shades for further obstacles are the engine's own (its figure
-//! style, `report::figure`).
+//! the figures' families and scales. An engine's colour and its shades for further obstacles are its
+//! descriptor's (`engine::Descriptor::look`).
 
 use crate::model::Side;
 
@@ -14,14 +14,14 @@ pub const ANALYTIC: Rgb = (31, 119, 180);
 /// descriptor's; colours of the Tableau 10 palette, the default of matplotlib and most plotting tools).
 pub fn side_rgb(side: Side) -> Rgb {
     match side {
-        Side::Analytic => (31, 119, 180),
+        Side::Analytic => ANALYTIC,
         Side::Reference => (44, 160, 44),
         Side::Engine(id) => crate::engine::descriptor(id).look.colours[0],
     }
 }
 
 /// The exact side on obstacle `i`: cold colours, one per obstacle (`i % 3`), its own blue first.
-pub const EXACT_ON: [Rgb; 3] = [side_rgb(Side::Analytic), (23, 160, 175), (44, 140, 44)];
+pub const EXACT_ON: [Rgb; 3] = [ANALYTIC, (23, 160, 175), (44, 140, 44)];
 
 /// The paper's printed values: black, which no other series uses.
 pub const PAPER: Rgb = (0, 0, 0);
