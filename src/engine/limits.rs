@@ -1,5 +1,5 @@
 //! What an engine's floating-point numbers can step: a scene beyond it is refused for that engine before the
-//! engine is built ([`EngineStop::Refused`], the run `engine failed` with the
+//! engine is built ([`EngineStop::Refused`](crate::trace::EngineStop::Refused), the run `engine failed` with the
 //! reason), while the other engines and scenes go on.
 //!
 //! Both limits are about gravity, the one motion every body has, and both are checked at the body's start,

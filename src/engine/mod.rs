@@ -10,7 +10,7 @@
 //! - `shape`: the collision shape for each scene shape and its area / polar-moment report;
 //! - `detect`: impact detection from contact impulses (the definition of an engine impact is there);
 //! - `contact`: persistent contact, its phases, forces and friction work (its definition is there);
-//! - `run`: the step loop over a [`run::Backend`], and `screen`, which spares it the exact gap far from the
+//! - `run`: the step loop over a `run::Backend`, and `screen`, which spares it the exact gap far from the
 //!   lines; with `record_samples` it keeps a [`StateSample`] of each step (the gaps computed only when read);
 //! - [`limits`]: what an engine's floating-point numbers can step (a scene beyond it is refused for that engine);
 //! - `settings`: what an engine was asked for on a scene, as summary.json and reports show it.

@@ -1,6 +1,6 @@
 //! Each engine's own settings, below the scene that holds them: the types `[engine.<engine>]` is read into,
 //! each described field by field ([`Field`]: unit, range, the reason for its default, its role, its sweep
-//! values), declared once with [`engine_settings!`].
+//! values), declared once with the `engine_settings!` macro.
 //!
 //! The scene file, its JSON Schema, validation, the starting scene, the docs' field table, the engines' summary
 //! lines and the sweep's axes all read these tables; each engine's adapter (`engine::<engine>`) reads its own

@@ -366,4 +366,3 @@ fn analytic_settings(raw: &SceneFile, reach: Option<f64>) -> Result<AnalyticSett
         persistent_contact: a.persistent_contact,
     })
 }
-

@@ -1,5 +1,5 @@
 //! The rapier2d side: the scene in a rapier world (`f32` with the crate `rapier2d`, `f64` with `rapier2d-f64`,
-//! as `[engine.rapier2d] precision` says), stepped by the shared loop ([`crate::engine::run::run`]).
+//! as `[engine.rapier2d] precision` says), stepped by the shared loop (`engine::run`).
 //!
 //! - [`world`]: the world built from a scene, written once for both precisions, and the `Backend`.
 
