@@ -25,7 +25,7 @@ pub use agreement::{Agreement, GateFileError};
 pub use deviations::{Deviations, Finding, Record, RecordKey, BAND_MARGIN, STARTER};
 pub use metric::{Measurement, Metric, Unit};
 pub use reference::{Membership, ReferenceScenes, ReferenceScope};
-pub use verdict::{evaluate, Status, Uncovered, Verdict};
+pub use verdict::{evaluate, largest, Status, Uncovered, Verdict};
 
 /// The agreement and deviation files together: everything a verdict needs besides the measurement.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -10,6 +10,7 @@ pub(crate) mod decimate;
 pub(crate) mod figure;
 pub(crate) mod figures;
 pub(crate) mod findings;
+pub(crate) mod key_figure;
 pub(crate) mod observations;
 pub(crate) mod page;
 pub(crate) mod paper;
@@ -23,6 +24,7 @@ use crate::sides::RunResult;
 
 pub use decimate::{COLUMNS, MAX_POINTS};
 pub use figures::{MAX_GAP_LINES, MAX_OUTLINED};
+pub use key_figure::showing as figures_showing;
 pub use page::{IndexEngine, IndexRow, MAX_ROWS};
 pub use paper::{load_all as load_paper_tables, PaperTable};
 

@@ -609,3 +609,49 @@ fn the_index_figure_never_overwrites_an_input() {
     assert!(stderr.contains("findings.json is also an input of this run"), "{stderr}");
     assert_eq!(std::fs::read_to_string(&records).unwrap(), text, "the input is untouched");
 }
+
+/// Each reference scene's page opens on its key figure: right under the verdict lines, before the metric tables
+/// and the other figures, the figure that shows the deciding verdict's metric (recomputed here from summary.json
+/// with `gate::verdict::largest`), its caption naming that metric; the figure is not shown twice.
+#[test]
+fn every_scene_page_opens_on_the_figure_of_its_deciding_metric() {
+    let dir = run_suite();
+    let mut checked = 0;
+    for e in std::fs::read_dir(dir.path()).unwrap().flatten().filter(|e| e.path().is_dir()) {
+        let scene = e.path();
+        let summary = json(&scene.join("summary.json"));
+        let mut verdicts: Vec<impact_xcheck::gate::Verdict> = Vec::new();
+        for side in summary["engines"].as_array().into_iter().chain(summary["not_run"].as_array()).flatten() {
+            for v in side["verdicts"].as_array().into_iter().flatten() {
+                verdicts.push(serde_json::from_value(v.clone()).unwrap());
+            }
+        }
+        let page = std::fs::read_to_string(scene.join("index.html")).unwrap();
+        let Some(deciding) = impact_xcheck::gate::largest(&verdicts) else { continue };
+        let names = impact_xcheck::report::figures_showing(deciding.metric, deciding.engine);
+        let expected = names.iter().find(|n| scene.join(format!("{n}.svg")).exists());
+        let key = page.find("<div class=\"key\">");
+        println!(
+            "{}: deciding {} {} ({}), key figure {expected:?}",
+            scene.file_name().unwrap().to_string_lossy(),
+            deciding.engine,
+            deciding.metric,
+            deciding.status
+        );
+        let Some(name) = expected else {
+            assert!(key.is_none(), "no figure shows {}: no key figure", deciding.metric);
+            continue;
+        };
+        let at = key.expect("a key figure");
+        let img = format!("<img src=\"{name}.svg\"");
+        assert_eq!(page[at..].find(&img).map(|k| k + at), page.find(&img), "the key figure is {name}, shown once");
+        assert!(page[at..].find(&img).unwrap() < 200, "{name} is the key div's figure");
+        assert!(at > page.find("class=\"verdicts\"").unwrap(), "under the verdict lines");
+        for later in ["<h3>", "<h2>Figures</h2>", "<h2>Observations</h2>"] {
+            assert!(page.find(later).is_none_or(|k| k > at), "the key figure comes before {later}");
+        }
+        assert!(page[at..].contains(deciding.metric.quantity()), "its caption names the metric");
+        checked += 1;
+    }
+    assert!(checked >= 15, "the reference scenes have key figures ({checked})");
+}

@@ -1,5 +1,7 @@
-//! A scene's page: its settings, each engine's verdict line first, then the observations, the figures, the
-//! impact tables, persistent contact and (for the paper's scenes) the paper's table.
+//! A scene's page: its settings, each engine's verdict line first, then the key figure (the one that shows the
+//! metric that decided the verdict, [`crate::report::key_figure`]), the metric tables, the other figures, the
+//! observations per engine (the first few shown, the rest folded), the impact tables, persistent contact and
+//! (for the paper's scenes) the paper's table.
 
 use std::fmt::Write;
 
@@ -9,6 +11,7 @@ use crate::gate::{Deviations, Verdict};
 use crate::present::html::{cell, cell_opt, esc, page};
 use crate::present::words;
 use crate::report::figure::Figure;
+use crate::report::key_figure::key_figure;
 use crate::report::observations::Observation;
 use crate::report::paper::PaperTable;
 use crate::sides::RunResult;
@@ -23,9 +26,13 @@ pub fn scene_page(
     paper: Option<&PaperTable>,
 ) -> String {
     let mut b = header(r);
+    let key = verdicts.and_then(|vs| key_figure(figures, vs));
     if let Some(vs) = verdicts {
         let engines: Vec<_> = r.engines.iter().map(|e| e.engine).chain(r.not_run.iter().copied()).collect();
         b.push_str(&verdict_lines(&engines, vs));
+        if let Some((deciding, f)) = key {
+            b.push_str(&key_figure_html(deciding, f));
+        }
         for &e in &engines {
             b.push_str(&engine_verdicts(e, vs, deviations));
         }
@@ -35,8 +42,9 @@ pub fn scene_page(
              is).</p>\n",
         );
     }
+    let others: Vec<&Figure> = figures.iter().filter(|f| key.is_none_or(|(_, k)| k.name != f.name)).collect();
+    b.push_str(&figures_section(&others));
     b.push_str(&observations_section(observations));
-    b.push_str(&figures_section(figures));
     b.push_str(&impacts_section(r));
     b.push_str(&contact_section(r));
     if let Some(p) = paper {
@@ -84,19 +92,51 @@ fn header(r: &RunResult) -> String {
     b
 }
 
-/// The sentences the run's numbers call for, each engine's named.
+/// Observations shown per group before the rest are folded.
+const OBSERVATIONS_SHOWN: usize = 3;
+
+/// The sentences the run's numbers call for, per engine (the exact side and context first): the first
+/// [`OBSERVATIONS_SHOWN`] of each shown, the rest folded.
 fn observations_section(observations: &[Observation]) -> String {
-    let mut b = String::from("<h2>Observations</h2>\n<ul>\n");
-    for f in observations {
-        let who = f.engine.map_or(String::new(), |e| format!("<b>{e}</b>: "));
-        let _ = writeln!(b, "<li>{who}{} <span class=\"metric\">[{}]</span></li>", esc(&f.text), f.source);
+    let mut b = String::from("<h2>Observations</h2>\n");
+    let mut groups: Vec<Option<crate::model::EngineId>> = Vec::new();
+    for o in observations {
+        if !groups.contains(&o.engine) {
+            groups.push(o.engine);
+        }
     }
-    b.push_str("</ul>\n");
+    groups.sort();
+    for g in groups {
+        let mine: Vec<&Observation> = observations.iter().filter(|o| o.engine == g).collect();
+        let _ = writeln!(b, "<h3>{}</h3>", g.map_or("Exact side and context".to_string(), |e| e.to_string()));
+        let item =
+            |o: &Observation| format!("<li>{} <span class=\"metric\">[{}]</span></li>\n", esc(&o.text), o.source);
+        b.push_str("<ul>\n");
+        mine.iter().take(OBSERVATIONS_SHOWN).for_each(|o| b.push_str(&item(o)));
+        b.push_str("</ul>\n");
+        if mine.len() > OBSERVATIONS_SHOWN {
+            let _ = writeln!(b, "<details><summary>{} more</summary>\n<ul>", mine.len() - OBSERVATIONS_SHOWN);
+            mine.iter().skip(OBSERVATIONS_SHOWN).for_each(|o| b.push_str(&item(o)));
+            b.push_str("</ul>\n</details>\n");
+        }
+    }
     b
 }
 
+/// The key figure under the verdict lines, its caption saying which verdict it shows.
+fn key_figure_html(deciding: &Verdict, f: &Figure) -> String {
+    let lead = format!(
+        "Key figure: {}'s {} decided this page's verdict ({}: {}).",
+        deciding.engine,
+        deciding.metric.quantity(),
+        words::status(deciding.status),
+        words::in_words(deciding)
+    );
+    format!("<div class=\"key\">\n{}</div>\n", figure_with(f, &lead))
+}
+
 /// Every figure, with its caption and links to its PNG and data.
-fn figures_section(figures: &[Figure]) -> String {
+fn figures_section(figures: &[&Figure]) -> String {
     let mut b = String::from("<h2>Figures</h2>\n");
     for f in figures {
         b.push_str(&figure_html(f));
@@ -106,9 +146,15 @@ fn figures_section(figures: &[Figure]) -> String {
 
 /// One figure: its SVG at its own size, its caption, links to its PNG and its data.
 pub(super) fn figure_html(f: &Figure) -> String {
+    figure_with(f, "")
+}
+
+/// A figure whose caption starts with `lead` (empty: none).
+fn figure_with(f: &Figure, lead: &str) -> String {
     let (w, h) = crate::report::plot::size(f);
+    let lead = if lead.is_empty() { String::new() } else { format!("<b>{}</b> ", esc(lead)) };
     format!(
-        "<figure>\n<img src=\"{n}.svg\" alt=\"{t}\" width=\"{w}\" height=\"{h}\"/>\n<figcaption>{c} <a href=\"{n}.png\">PNG</a> \
+        "<figure>\n<img src=\"{n}.svg\" alt=\"{t}\" width=\"{w}\" height=\"{h}\"/>\n<figcaption>{lead}{c} <a href=\"{n}.png\">PNG</a> \
          <a href=\"{n}.json\">data</a></figcaption>\n</figure>\n",
         n = esc(&f.name),
         t = esc(&f.title),
