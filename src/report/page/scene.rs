@@ -95,8 +95,8 @@ fn header(r: &RunResult) -> String {
 /// Observations shown per group before the rest are folded.
 const OBSERVATIONS_SHOWN: usize = 3;
 
-/// The sentences the run's numbers call for, per engine (the exact side and context first): the first
-/// [`OBSERVATIONS_SHOWN`] of each shown, the rest folded.
+/// The sentences the run's numbers call for, per engine, the groups in the order of their first (most
+/// important) observation: the first [`OBSERVATIONS_SHOWN`] of each shown, the rest folded.
 fn observations_section(observations: &[Observation]) -> String {
     let mut b = String::from("<h2>Observations</h2>\n");
     let mut groups: Vec<Option<crate::model::EngineId>> = Vec::new();
@@ -105,7 +105,6 @@ fn observations_section(observations: &[Observation]) -> String {
             groups.push(o.engine);
         }
     }
-    groups.sort();
     for g in groups {
         let mine: Vec<&Observation> = observations.iter().filter(|o| o.engine == g).collect();
         let _ = writeln!(b, "<h3>{}</h3>", g.map_or("Exact side and context".to_string(), |e| e.to_string()));
