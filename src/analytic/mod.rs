@@ -439,6 +439,7 @@ impl<'a> EventLoop<'a> {
         if !(kinetic.is_finite() && s.position.coords.iter().all(|x| x.is_finite()) && kinetic < 1e6 * scale) {
             return Some(Termination::Inadmissible {
                 t: self.t,
+                // Fixed digits, not `present::number`: this layer is below `present` (lib.rs's table).
                 detail: format!(
                     "runaway: kinetic energy {kinetic:.3e} J, more than 1e6 times the scene's energy scale {scale:.3e} J, \
                      fed by a flagged energy-gaining impact law"
@@ -487,6 +488,7 @@ impl<'a> EventLoop<'a> {
             obstacle: sc.obstacles[li].name.clone(),
             last_impact: self.t,
             ratio,
+            // Fixed digits, not `present::number`: this layer is below `present` (lib.rs's table).
             detail: format!(
                 "post-impact normal velocity {g_ne:.3e} m/s < zeno_speed {:.1e} m/s after {} impacts on it; the \
                  exact run ends here: {}",

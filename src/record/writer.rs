@@ -405,7 +405,7 @@ impl<'a> Log<'a> {
             let mut closing = vec![(
                 messages::LOG_INFO,
                 format!(
-                    "{kind} ({}, dt = {} s): {} steps, {} impacts, max penetration {:.3e} m",
+                    "{kind} ({}, dt = {} s): {} steps, {} impacts, max penetration {} m",
                     serde_json::to_value(scene.engine.precision)
                         .ok()
                         .and_then(|v| v.as_str().map(str::to_string))
@@ -413,7 +413,7 @@ impl<'a> Log<'a> {
                     scene.engine.dt,
                     e.steps,
                     e.impacts.len(),
-                    e.max_penetration
+                    crate::present::num(e.max_penetration)
                 ),
             )];
             closing.extend(e.notes.iter().map(|w| (messages::LOG_WARNING, format!("{kind}: {w}"))));
@@ -619,6 +619,7 @@ impl<'a> Log<'a> {
     /// At t = 0: the fixed lines and each side's body outline.
     fn static_scene(&self, out: &mut Out) -> Result<(), McapError> {
         if let (Some(ch), true) = (self.log, self.rate.thinned()) {
+            // The budget is a limit, a power of ten, written as one (`{:e}`: 5e8).
             let text = format!(
                 "log thinned to keep its sampled channels within {:e} bytes uncompressed: states at {} Hz (asked: {} \
                  Hz), persistent-contact samples at the same rate; summary.json has every number",
@@ -753,6 +754,7 @@ impl<'a> Log<'a> {
         side.next_transition += 1;
         let ns = time_ns(tr.t);
         if let Some(ch) = self.log {
+            // To the nanosecond (`{:.9}`), the log's own time resolution: a viewer seeks to it.
             let text = format!("{}: {} on '{}' at t = {:.9} s", side.name(), tr.kind.name(), tr.obstacle, tr.t);
             out.write(ch, ns, &log_line(ns, messages::LOG_INFO, text, side.name()))?;
         }
@@ -800,6 +802,8 @@ impl<'a> Log<'a> {
 
 /// One impact as a log line.
 pub fn impact_text(side: &str, index: usize, r: &ImpactRecord) -> String {
+    // Fixed decimals (not `present::number`): a log panel lists the impacts line under line, their numbers in
+    // aligned columns, and the time to the microsecond seeks to the impact.
     let mut s = format!(
         "{side} impact {} on '{}' at t = {:.6} s: Lambda_N = {:.6} N s, Lambda_H = {:.6} N s, g_N {:.4} -> {:.4} m/s, \
          g_H {:.4} -> {:.4} m/s, dT = {:.6} J, {}",

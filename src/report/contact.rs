@@ -5,6 +5,7 @@
 
 use super::figure::{engine_line, engine_marker, engines_key, Figure, Mark, Series, Style};
 use crate::model::EngineId;
+use crate::present::number::seconds;
 use crate::sides::RunResult;
 use crate::trace::{ContactHistory, ContactSample, ImpactRecord};
 
@@ -196,7 +197,7 @@ fn cycle_work(r: &RunResult) -> Option<Figure> {
     }
     let mut f = Figure::new(
         "contact-cycle-work",
-        &format!("Energy dissipated by friction in each platform cycle ({:.4} s)", period),
+        &format!("Energy dissipated by friction in each platform cycle ({})", seconds(period)),
         "cycle",
         "-W_friction per cycle [J]",
     );

@@ -10,6 +10,7 @@ use crate::compare::contact::{ContactComparison, CycleFrictionWork, ObstacleCont
 use crate::compare::Comparison;
 use crate::engine::EngineRun;
 use crate::model::{EngineId, Regime};
+use crate::present::number::{num, pct, precise, sig, signed};
 use crate::sides::RunResult;
 
 /// One observation.
@@ -45,23 +46,11 @@ fn difference(engine: f64, exact: f64, floor: f64, unit: &str, more: &str, less:
     let word = if d >= 0.0 { more } else { less };
     let size = d.abs() / exact.abs().max(floor);
     let text = if exact.abs() > floor {
-        let pct = 100.0 * d.abs() / exact.abs();
-        format!("{pct:.*} % {word}", if pct < 1.0 { 2 } else { 1 })
+        format!("{} {word}", pct(d.abs() / exact.abs()))
     } else {
-        format!("{} {unit} {word}", sig(d.abs()))
+        format!("{} {unit} {word}", precise(d.abs()))
     };
     (text, size)
-}
-
-/// Four significant digits; rounding noise (below 1e-15) is zero.
-fn sig(x: f64) -> String {
-    if x.abs() < 1e-15 {
-        "0".into()
-    } else if x.abs() < 1e-3 || x.abs() >= 1e5 {
-        format!("{x:.3e}")
-    } else {
-        format!("{:.*}", (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize, x)
-    }
 }
 
 /// Observations of one scene, the largest disagreement first, context after.
@@ -105,8 +94,8 @@ fn uncovered(r: &RunResult) -> Vec<Observation> {
                  that is compared, so no engine is judged on the rest of the scene.",
                 r.reference.law.law.name(),
                 r.reference.law.friction.name(),
-                sig(end.time()),
-                sig(duration),
+                precise(end.time()),
+                precise(duration),
                 end.describe()
             ),
         )));
@@ -137,9 +126,9 @@ fn cycle_work(c: &ContactComparison) -> Vec<Observation> {
         format!(
             "Friction dissipation per platform cycle ({} s): the engine dissipates {what} than the exact reference \
              ({} vs {} J per cycle, mean over cycles {}-{}).",
-            sig(period),
-            sig(-e),
-            sig(-a),
+            precise(period),
+            precise(-e),
+            precise(-a),
             n + 1 - c.cycles,
             n
         ),
@@ -199,11 +188,11 @@ fn trend(cycles: &[CycleFrictionWork], k: usize) -> String {
         format!("{}, not settled", if change > 0.0 { "still rising" } else { "still falling" })
     };
     format!(
-        "{} J in cycle 1, {} J in cycle 2, {} J in cycle {n} ({state}: {:+.1} % over cycles {}-{n})",
-        sig(d[0]),
-        sig(d[1]),
-        sig(d[n - 1]),
-        100.0 * change,
+        "{} J in cycle 1, {} J in cycle 2, {} J in cycle {n} ({state}: {} % over cycles {}-{n})",
+        precise(d[0]),
+        precise(d[1]),
+        precise(d[n - 1]),
+        signed(100.0 * change, 3),
         n / 2 + 1
     )
 }
@@ -224,8 +213,8 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
             format!(
                 "Friction work in persistent contact over the run: the engine dissipates {what} than the exact \
                  reference ({} vs {} J).",
-                sig(-c.friction_work_engine),
-                sig(-c.friction_work_reference)
+                precise(-c.friction_work_engine),
+                precise(-c.friction_work_reference)
             ),
         ));
     }
@@ -251,11 +240,11 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
             format!(
                 "On {}, the engine {what} {} s {} than the exact reference ({} vs {} s of {} s in contact).",
                 o.obstacle,
-                sig((e - a).abs()),
+                precise((e - a).abs()),
                 if e > a { "longer" } else { "shorter" },
-                sig(e),
-                sig(a),
-                sig(span)
+                precise(e),
+                precise(a),
+                precise(span)
             ),
         ));
     }
@@ -267,12 +256,12 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
             "normal_force_rel",
             rel,
             format!(
-                "Normal contact force on {}: the RMS difference is {:.0} % of the exact RMS force ({} of {} N, over \
+                "Normal contact force on {}: the RMS difference is {} of the exact RMS force ({} of {} N, over \
                  the engine's {} contact samples).",
                 o.obstacle,
-                100.0 * rel,
-                sig(o.normal_force_rms_error),
-                sig(o.normal_force_rms),
+                pct(rel),
+                precise(o.normal_force_rms_error),
+                precise(o.normal_force_rms),
                 o.samples
             ),
         ));
@@ -286,8 +275,8 @@ fn contact(r: &RunResult, comparison: &Comparison) -> Vec<Observation> {
                 "Stick/slip/open/close transitions: {} of the {exact} exact ones have an engine counterpart within {} s \
                  (worst time difference {} s); the engine has {} of its own.",
                 c.pairs.len(),
-                sig(c.window),
-                sig(c.transition_time_error_max),
+                precise(c.window),
+                precise(c.transition_time_error_max),
                 c.extra.len()
             ),
         ));
@@ -327,10 +316,10 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
                  contact there lasted its whole {}-step impact window and became persistent contact, so its {} N s is \
                  the impulse of that window, not of an impact.",
                 a.obstacle,
-                sig(a.lambda_n),
-                sig(a.t),
+                precise(a.lambda_n),
+                precise(a.t),
                 r.scene.engine.max_impact_steps,
-                sig(g.lambda_n)
+                precise(g.lambda_n)
             ),
         ));
         return out;
@@ -341,15 +330,15 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
         size,
         format!(
             "First impact ({}): the engine's normal impulse is {what} than the exact one ({} vs {} N s); it starts {} ms \
-             {} the exact time {:.6} s (impacts begin in the step that ends in contact); the normal separation \
-             velocity differs by {:+.4} m/s.",
+             {} the exact time {} s (impacts begin in the step that ends in contact); the normal separation \
+             velocity differs by {} m/s.",
             a.obstacle,
-            sig(g.lambda_n),
-            sig(a.lambda_n),
-            sig(1e3 * p.errors.time_error.abs()),
+            precise(g.lambda_n),
+            precise(a.lambda_n),
+            precise(1e3 * p.errors.time_error.abs()),
             if p.errors.time_error <= 0.0 { "before" } else { "after" },
-            a.t,
-            p.errors.g_ne_error
+            sig(a.t, 7),
+            signed(p.errors.g_ne_error, 4)
         ),
     ));
     if law.mu > 0.0 && a.lambda_h.abs() > 0.05 * a.lambda_n {
@@ -357,9 +346,9 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
         let restitution_pass = 1.0 / (1.0 + law.restitution);
         let why = if a.regime == Regime::Slip && (ratio - restitution_pass).abs() < 0.05 {
             format!(
-                " The exact impact slips throughout, so Coulomb gives -mu Lambda_N; the ratio matches 1/(1+e) = {:.3}: \
+                " The exact impact slips throughout, so Coulomb gives -mu Lambda_N; the ratio matches 1/(1+e) = {}: \
                  {}, so only the compression impulse carries friction.",
-                restitution_pass,
+                num(restitution_pass),
                 restitution_pass_in(engine)
             )
         } else {
@@ -369,10 +358,10 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
             "lambda_h_rel",
             (ratio - 1.0).abs(),
             format!(
-                "Friction impulse of the first impact: the engine's is {:.3} times the exact one ({} vs {} N s).{why}",
-                ratio,
-                sig(g.lambda_h),
-                sig(a.lambda_h)
+                "Friction impulse of the first impact: the engine's is {} times the exact one ({} vs {} N s).{why}",
+                num(ratio),
+                precise(g.lambda_h),
+                precise(a.lambda_h)
             ),
         ));
     }
@@ -385,13 +374,13 @@ fn first_impact(r: &RunResult, engine: EngineId, e: &EngineRun, c: &Comparison) 
                 "g_ne",
                 (ratio_e - ratio_a).abs() / ratio_a.abs().max(0.05),
                 format!(
-                    "Simultaneous contacts ({}): the exact impact leaves the body spinning at {:.2e} rad/s; the engine, \
-                     at {:.3} rad/s 10 ms later, with gN'_E/gN'_A = {:.3} instead of {:.3}.",
+                    "Simultaneous contacts ({}): the exact impact leaves the body spinning at {} rad/s; the engine, \
+                     at {} rad/s 10 ms later, with gN'_E/gN'_A = {} instead of {}.",
                     a.features().unwrap_or_default(),
-                    exact_after.omega,
-                    s.state.omega,
-                    ratio_e,
-                    ratio_a
+                    num(exact_after.omega),
+                    num(s.state.omega),
+                    num(ratio_e),
+                    num(ratio_a)
                 ),
             ));
         }
@@ -412,25 +401,25 @@ fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Observation> {
             "position_max",
             m.position_error_max / size,
             format!(
-                "Trajectory: the centre of mass differs by at most {} m ({:.1} % of the body's radius {} m; RMS {} m), \
+                "Trajectory: the centre of mass differs by at most {} m ({} of the body's radius {} m; RMS {} m), \
                  the angle by {} rad; the runs {}.",
-                sig(m.position_error_max),
-                100.0 * m.position_error_max / size,
-                sig(size),
-                sig(m.position_error_rms),
-                sig(m.angle_error_max),
+                precise(m.position_error_max),
+                pct(m.position_error_max / size),
+                precise(size),
+                precise(m.position_error_rms),
+                precise(m.angle_error_max),
                 m.divergence_time
-                    .map_or("never part by more than 1 cm".into(), |t| format!("part by 1 cm at t = {t:.4} s"))
+                    .map_or("never part by more than 1 cm".into(), |t| format!("part by 1 cm at t = {} s", precise(t)))
             ),
         ),
         finding(
             "max_penetration",
             m.max_penetration / size,
             format!(
-                "Penetration: the exact shape at the engine's pose goes at most {} m into a line ({:.2} % of the body's \
+                "Penetration: the exact shape at the engine's pose goes at most {} m into a line ({} of the body's \
                  radius).",
-                sig(m.max_penetration),
-                100.0 * m.max_penetration / size
+                precise(m.max_penetration),
+                pct(m.max_penetration / size)
             ),
         ),
         finding(
@@ -439,10 +428,10 @@ fn trajectory(r: &RunResult, c: &Comparison) -> Vec<Observation> {
             format!(
                 "Energy: the engine ends the run with {} J {} energy than the exact model (change over the run: engine \
                  {} J, exact {} J).",
-                sig(d.abs()),
+                precise(d.abs()),
                 if d >= 0.0 { "more" } else { "less" },
-                sig(m.energy_drift_engine),
-                sig(m.energy_drift_reference)
+                precise(m.energy_drift_engine),
+                precise(m.energy_drift_reference)
             ),
         ),
     ]
@@ -460,8 +449,8 @@ fn not_run(e: &EngineRun, c: &Comparison) -> Observation {
              run is compared.",
             k.steps_taken,
             k.steps_asked,
-            sig(k.t_end),
-            sig(k.duration),
+            precise(k.t_end),
+            precise(k.duration),
             if k.finite { "" } else { " in a non-finite state" },
             why.map_or(String::new(), |n| format!(" ({n})"))
         ),
@@ -498,13 +487,13 @@ fn context(r: &RunResult) -> Vec<Observation> {
                 "engine.shape",
                 0.0,
                 format!(
-                    "{}'s collision polygon has {} vertices{}: area {:+.2} % and polar moment {:+.2} % against the \
+                    "{}'s collision polygon has {} vertices{}: area {} % and polar moment {} % against the \
                      exact shape.",
                     side.engine,
                     e.shape.vertices,
                     if e.shape.pieces > 1 { format!(" (as {} convex pieces)", e.shape.pieces) } else { String::new() },
-                    100.0 * e.shape.area_error,
-                    100.0 * e.shape.inertia_error
+                    signed(100.0 * e.shape.area_error, 3),
+                    signed(100.0 * e.shape.inertia_error, 3)
                 ),
             ));
         }
@@ -518,7 +507,7 @@ fn context(r: &RunResult) -> Vec<Observation> {
         let gains: Vec<String> = firsts
             .iter()
             .filter(|(_, i)| i.delta_energy > 1e-9 * i.lambda_n.abs().max(1.0))
-            .map(|(a, i)| format!("{}/{} ({:+.4} J)", a.law.law.name(), a.law.friction.name(), i.delta_energy))
+            .map(|(a, i)| format!("{}/{} ({} J)", a.law.law.name(), a.law.friction.name(), signed(i.delta_energy, 4)))
             .collect();
         out.push(finding(
             "laws[].impacts[0].lambda_n",
@@ -526,8 +515,8 @@ fn context(r: &RunResult) -> Vec<Observation> {
             format!(
                 "Across the {} laws and friction models, the first impact's normal impulse ranges from {} to {} N s{}.{}",
                 firsts.len(),
-                sig(lo),
-                sig(hi),
+                precise(lo),
+                precise(hi),
                 if hi - lo < 1e-9 * hi.abs().max(1.0) { " (they coincide)" } else { "" },
                 if gains.is_empty() { String::new() } else { format!(" Energy gained by: {}.", gains.join(", ")) }
             ),

@@ -14,6 +14,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::figure::{Bars, Dots, Figure, HeatMap, Mark, Style};
+use crate::present::number::{percent_tick, percent_value, short, tick};
 use crate::present::palette;
 
 /// Width of every figure (px).
@@ -361,24 +362,6 @@ fn dash_stretch<DB: DrawingBackend>(
     (length / 6.0 / MAX_DASHES).ceil().clamp(1.0, 1e6) as u32
 }
 
-/// An axis tick on an axis spanning `span`: at most four significant digits, no trailing zeros ("2", "0.05",
-/// "1.5e-4"); rounding noise next to zero is zero.
-fn tick(v: f64, span: f64) -> String {
-    if v.abs() <= 1e-9 * span.abs() {
-        return "0".into();
-    }
-    if v.abs() < 1e-3 || v.abs() >= 1e6 {
-        return format!("{v:.2e}");
-    }
-    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
-    let s = format!("{v:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
 /// The legend band: entries in rows of equal columns, each a sample of the mark and its label.
 fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[Entry]) -> Result<(), String> {
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
@@ -442,15 +425,6 @@ pub fn bar_cut(bars: &Bars) -> Option<f64> {
     m.sort_by(f64::total_cmp);
     let cut = 4.0 * m[(3 * (m.len() - 1)) / 4];
     (m[m.len() - 1] > cut).then_some(cut)
-}
-
-/// A short value for a cut bar's label.
-fn short(v: f64) -> String {
-    if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e4) {
-        format!("{v:.2e}")
-    } else {
-        format!("{v:.3}")
-    }
 }
 
 fn draw_bars<DB: DrawingBackend>(
@@ -626,23 +600,6 @@ const JOINED: &str = "joined: a finding both engines show";
 /// Whether some row of `d` has more than one marker (and so a line joining them).
 fn joined(d: &Dots) -> bool {
     (0..d.rows.len()).any(|i| d.series.iter().filter(|s| s.dots.get(i).is_some_and(Option::is_some)).count() > 1)
-}
-
-/// A ratio in percent on a logarithmic axis: "0.1 %", "1 %", "100 %", "1000 %".
-fn percent_tick(v: f64) -> String {
-    format!("{} %", tick(100.0 * v, 100.0 * v))
-}
-
-/// A marker's value in percent, two significant digits at least: "0.53 %", "5.3 %", "81 %", "9521 %".
-fn percent_value(v: f64) -> String {
-    let p = 100.0 * v;
-    if p >= 10.0 {
-        format!("{p:.0} %")
-    } else if p >= 1.0 {
-        format!("{p:.1} %")
-    } else {
-        format!("{p:.2} %")
-    }
 }
 
 /// The decades `[10^a, 10^b]` around the positive finite values, at least one decade wide.

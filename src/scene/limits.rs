@@ -388,7 +388,9 @@ pub fn check_name(name: &str) -> Result<(), Violation> {
     Ok(())
 }
 
-/// A number as found in a file, readable at any magnitude.
+/// A number as found in a file, readable at any magnitude: as written in the file (Rust's shortest round-trip
+/// digits, not `present::number`, which is above this layer and rounds), scientific where long, so that the user
+/// finds their own number.
 fn show(v: f64) -> String {
     if v == 0.0 || (1e-3..1e6).contains(&v.abs()) {
         v.to_string()
@@ -401,6 +403,7 @@ fn range(field: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), Vi
     if v >= lo && v <= hi {
         Ok(())
     } else {
+        // The limits are powers of ten (1e-4, 1e4): `{:e}` writes them as such.
         Err((field.to_string(), format!("a value in [{lo:e}, {hi:e}] {unit}"), show(v)))
     }
 }

@@ -106,6 +106,7 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             if !(height >= limits::MIN_THICKNESS * half_width) {
                 return invalid(
                     "body.shape.p1",
+                    // `{:e}`: the limits are powers of ten (1e-6), the found values any size (scene errors, below `present`).
                     &format!(
                         "a dome at least {:e} of its half width high (p1 half_width >= {:e})",
                         limits::MIN_THICKNESS,
@@ -166,6 +167,7 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             if !(width >= limits::MIN_THICKNESS * extent) {
                 return invalid(
                     "body.shape.points",
+                    // `{:e}`: the limit is a power of ten (1e-6), the found values any size (scene errors, below `present`).
                     &format!("a polygon at least {:e} of its extent thick", limits::MIN_THICKNESS),
                     format!("{width:e} m thick across {extent:e} m"),
                 );
@@ -262,6 +264,7 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
             return invalid(
                 "body.position",
                 &format!("the body clear of obstacle '{}' (gap >= 0)", o.name),
+                // To the micrometre, below `present`: a penetration found at t = 0 is a position to correct by that much.
                 format!("a penetration of {:.6} m", -g),
             );
         }

@@ -123,6 +123,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
     // Finite outputs.
     for (i, r) in run.impacts.iter().enumerate() {
         if !record_numbers(r).iter().all(|x| x.is_finite()) {
+            // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
             f.push(ViolationKind::NonFinite, format!("impact {i} at t = {:e} has a non-finite field: {r:?}", r.t));
         }
     }
@@ -132,12 +133,14 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
         f.push(ViolationKind::NonFinite, format!("final state {fs:?}"));
     }
     if let Some((t, s)) = traj.pieces.iter().find(|(t, s)| !t.is_finite() || !state_finite(s)) {
+        // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
         f.push(ViolationKind::NonFinite, format!("trajectory piece at t = {t:e}: {s:?}"));
     }
     if !end.is_finite() {
         f.push(ViolationKind::NonFinite, format!("the run ends at t = {end}"));
     }
     if let Termination::SearchFailed { t, detail } = &run.termination {
+        // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
         f.push(ViolationKind::SearchFailed, format!("at t = {t:.9e} s: {detail}"));
     }
     if !f.list.is_empty() && f.list.iter().any(|x| x.kind == ViolationKind::NonFinite) {
@@ -155,6 +158,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
     if let Some(r) = run.impacts.iter().find(|r| r.t > scene.duration) {
         f.push(
             ViolationKind::Inconsistent,
+            // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
             format!("an impact at t = {:e} s, after the scene's duration {} s", r.t, scene.duration),
         );
     }
@@ -171,6 +175,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
         if e_end - e_start > ENERGY_REL_TOL * (scene.body.kinetic_energy(&s0) + pe) + 1e-300 {
             f.push(
                 ViolationKind::EnergyRise,
+                // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
                 format!("in flight from t = {t0:.9e} to {t1:.9e} s: E rises by {:+.3e} J", e_end - e_start),
             );
         }
@@ -185,6 +190,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
                 f.push(
                     ViolationKind::EnergyRise,
                     format!(
+                        // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
                         "impact at t = {t1:.12e} s ({}): T rises from {ta:.9e} to {te:.9e} J ({:+.3e} relative) \
                          with no \"energy gained\" warning",
                         at_t.iter().map(|r| r.features().unwrap_or_default()).collect::<Vec<_>>().join(", "),
@@ -206,6 +212,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
             f.push(
                 ViolationKind::EnergyIdentity,
                 format!(
+                    // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
                     "impact at t = {:.12e} s: delta_energy {:.9e} J vs delta_energy_velocities {:.9e} J",
                     r.t, r.delta_energy, r.delta_energy_velocities
                 ),
@@ -219,6 +226,7 @@ pub fn check_analytic(scene: &Scene, run: &AnalyticRun, side: &str) -> AnalyticC
             f.push(
                 ViolationKind::PhantomImpact,
                 format!(
+                    // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
                     "impact on '{}' at t = {:.12e} s with gap {g:.3e} m and g_na = {:.3e} m/s ({})",
                     line.name,
                     r.t,
@@ -310,6 +318,7 @@ fn sweep(scene: &Scene, run: &AnalyticRun, f: &mut Findings, out: &mut AnalyticC
                 f.push(
                     kind,
                     format!(
+                        // All the digits, not `present::number`: a violation locates its event in the scene file that reproduces it.
                         "gap {g:.3e} m to '{}' at t = {t:.12e} s {what}; flight piece {k} from t = {t0:.12e} s \
                          (after {} impacts), state {s:?}",
                         line.name,

@@ -43,6 +43,7 @@ use serde::Serialize;
 
 use crate::files::write_atomic;
 use crate::model::EngineId;
+use crate::present::number::{num, seconds};
 pub use case::{run_case, CaseMeasurements, CaseOutcome};
 pub use invariants::GAP_TOL;
 pub use random_scene::{random_scene, Choice, RandomScene, ShapeKind};
@@ -204,11 +205,11 @@ impl Clock {
             watchdog::Outcome::Panicked(m) => {
                 Bounded::Failed(Violation::new(ViolationKind::Panic, what, format!("panicked: {m}")), String::new())
             }
-            watchdog::Outcome::Abandoned { scene, seconds } if Instant::now() >= timeout => Bounded::Failed(
+            watchdog::Outcome::Abandoned { scene, seconds: secs } if Instant::now() >= timeout => Bounded::Failed(
                 Violation::new(
                     ViolationKind::Hang,
                     what,
-                    format!("did not finish in {seconds:.1} s (case timeout); abandoned, its thread still runs"),
+                    format!("did not finish in {} (case timeout); abandoned, its thread still runs", seconds(secs)),
                 ),
                 scene,
             ),
@@ -449,11 +450,11 @@ impl StressReport {
         let s = &self.summary;
         let _ = writeln!(
             t,
-            "stress: seed {}, {} of {} random cases run in {:.1} s{}",
+            "stress: seed {}, {} of {} random cases run in {}{}",
             self.seed,
             self.cases_run,
             self.cases_requested,
-            self.elapsed_seconds,
+            seconds(self.elapsed_seconds),
             self.time_budget_seconds.map_or(String::new(), |b| format!(" (budget {b} s)"))
         );
         let _ = writeln!(t, "violations: {}", self.violations.len());
@@ -483,13 +484,15 @@ impl StressReport {
         }
         let _ = writeln!(
             t,
-            "  gap sweep: {} evaluations, {} uncertified intervals, smallest gap {:.3e} m",
-            s.gap_evaluations, s.uncertified_intervals, s.min_analytic_gap
+            "  gap sweep: {} evaluations, {} uncertified intervals, smallest gap {} m",
+            s.gap_evaluations,
+            s.uncertified_intervals,
+            num(s.min_analytic_gap)
         );
         for e in &s.engines {
             let n = e.engine.name();
             if let Some((p, c)) = &e.max_penetration {
-                let _ = writeln!(t, "  max {n} penetration {p:.3e} m ({c})");
+                let _ = writeln!(t, "  max {n} penetration {} m ({c})", num(*p));
             }
             let _ = writeln!(t, "  {n} penetration (m):          {}", e.penetration.describe());
             let _ = writeln!(t, "  {n} energy drift (rel.):      {}", e.energy_drift.describe());
@@ -497,7 +500,7 @@ impl StressReport {
         }
         let _ = writeln!(t, "  analytic energy drift (rel.):    {}", s.analytic_energy_drift.describe());
         if let Some((c, w)) = &s.slowest_case {
-            let _ = writeln!(t, "  slowest case {c}: {w:.3} s");
+            let _ = writeln!(t, "  slowest case {c}: {}", seconds(*w));
         }
         let rows = self.targeted.rows();
         if !rows.is_empty() {
@@ -527,6 +530,7 @@ impl StressReport {
                 let _ = write!(t, "  {v:>9}");
                 for dt in stability::STEPS {
                     let c = map.cells.iter().find(|c| c.dt == dt && c.speed == v);
+                    // A table column: one width, three digits, whatever the cell's magnitude.
                     let _ = write!(t, " {:>9}", c.map_or("-".into(), |c| format!("{:.2e}", c.worst)));
                 }
                 let _ = writeln!(t);

@@ -149,6 +149,7 @@ pub fn generate(rng: &mut Rng, name: &str, choice: Choice) -> SceneFile {
     let law = choice.law.unwrap_or_else(|| rng.pick(&ImpactLaw::ALL));
     let friction = choice.friction.unwrap_or_else(|| rng.pick(&FrictionModel::ALL));
     let description = format!(
+        // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
         "{kind:?}, {} / {}, m = {mass:.3e} kg, I/(m R^2) = {:.3e}, speed {speed:.3e} m/s, omega {omega:.3e} rad/s",
         law.name(),
         friction.name(),

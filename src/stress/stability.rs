@@ -12,6 +12,7 @@ use super::scene_text;
 use crate::engine::EngineOptions;
 use crate::files::write_atomic;
 use crate::model::{EngineId, FrictionModel, ImpactLaw};
+use crate::present::pct;
 use crate::report::figure::{Figure, HeatCell, HeatMap};
 use crate::report::plot;
 use crate::scene::file::ShapeFile;
@@ -65,6 +66,7 @@ pub fn cell_scene(dt: f64, speed: f64) -> (String, crate::scene::Scene) {
     let drop = speed * t_c - 0.5 * g * t_c * t_c;
     let body =
         scene_text::body(1.0, 0.125, [0.0, RADIUS + drop], 0.0, [0.0, -v0], 0.0, ShapeFile::Circle { radius: RADIUS });
+    // A scene and file name: a power of ten as `{:.0e}` writes it (`1e-3`).
     let name = format!("stability-dt{dt:.0e}-v{speed:.0e}");
     let what = format!("disk meeting a floor at {speed} m/s, engine dt = {dt} s");
     let mut file = scene_text::scene_file(&name, &what, t_c + (20.0 * dt).max(0.2), [0.0, -g], body);
@@ -123,14 +125,7 @@ pub fn figure(engine: EngineId, cells: &[Cell]) -> Figure {
         let i = STEPS.iter().position(|&d| d == c.dt)?;
         let j = SPEEDS.iter().position(|&v| v == c.speed)?;
         let value = c.worst.is_finite().then_some(c.worst);
-        let text = value.map_or(String::new(), |v| {
-            let pct = 100.0 * v;
-            if pct >= 0.01 || pct == 0.0 {
-                format!("{pct:.2} %")
-            } else {
-                format!("{pct:.1e} %")
-            }
-        });
+        let text = value.map_or(String::new(), pct);
         Some(HeatCell { x: [xs[i], xs[i + 1]], y: [ys[j], ys[j + 1]], value, text })
     };
     fig.heat = Some(HeatMap {
@@ -152,6 +147,7 @@ pub fn csv(cells: &[Cell]) -> String {
     let mut s = String::from("dt_s,speed_m_s,found,lambda_n_rel_error,g_ne_rel_error,penetration_m,worst\n");
     for c in cells {
         s.push_str(&format!(
+            // A CSV column: full precision for the reader's own analysis.
             "{:e},{:e},{},{},{},{:e},{:e}\n",
             c.dt,
             c.speed,

@@ -37,6 +37,7 @@ impl Distribution {
             return "no data".into();
         }
         format!(
+            // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
             "min {:+.3e}, p5 {:+.3e}, median {:+.3e}, p95 {:+.3e}, max {:+.3e} (n = {})",
             self.min, self.p05, self.median, self.p95, self.max, self.count
         )

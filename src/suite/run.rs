@@ -120,11 +120,13 @@ impl RunPlan {
                 let samples = log.rate_hz * scene.duration;
                 if samples > crate::scene::limits::MAX_LOG_SAMPLES {
                     return Err(Error::Input(format!(
-                        "--log-rate: {} Hz over the {} s of scene '{}' would log {samples:.3e} samples per side; \
-                         at most {:.0e}",
+                        "--log-rate: {} Hz over the {} s of scene '{}' would log {} samples per side; \
+                         at most {:e}",
                         log.rate_hz,
                         scene.duration,
                         printable(&scene.name),
+                        crate::present::num(samples),
+                        // A limit, a power of ten: written as one (1e8).
                         crate::scene::limits::MAX_LOG_SAMPLES
                     )));
                 }

@@ -32,7 +32,7 @@ impl StressPlan {
                 return Err(Error::Flag {
                     flag: "--time-budget",
                     expected: format!("a positive number of seconds, at most {MAX_TIME_BUDGET}"),
-                    found: format!("{b:e}"),
+                    found: crate::present::num(b),
                 });
             }
         }

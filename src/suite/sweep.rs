@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::files::{write_atomic, Outputs};
+use crate::present::number::{num, pct, precise};
 use crate::report;
 use crate::scene::limits::MAX_THREADS;
 use crate::scene::Scene;
@@ -206,9 +207,9 @@ pub fn merge(settings: &MergeSettings) -> Result<SweepOutcome, Error> {
 fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
     let mut text = String::new();
     if let Some(e) = rows.iter().find(|r| r.method.parse() == Ok(crate::model::FlightMethod::ClosedForm)) {
-        text += &format!("exact model (closed form): {:.3e} s per simulated second\n", e.wall_time_per_sim_s);
+        text += &format!("exact model (closed form): {} s per simulated second\n", precise(e.wall_time_per_sim_s));
     }
-    let targets = format!("impact time within {time:e} s and impulses within {:.1} %", 100.0 * impulse);
+    let targets = format!("impact time within {} s and impulses within {}", num(time), pct(impulse));
     let mut bests: Vec<(crate::model::EngineId, &Row)> = Vec::new();
     for engine in crate::model::EngineId::ALL {
         if !rows.iter().any(|r| r.side.engine() == Some(engine)) {
@@ -218,18 +219,18 @@ fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
             Some(r) => {
                 bests.push((engine, r));
                 format!(
-                    "cheapest {engine} setting with {targets}: {} dt {} s, {} substeps{}, {} arc points{}: {:.3e} s per \
-                     simulated second (errors: time {:.2e} s, Lambda_N {:.2e}, Lambda_H {:.2e})\n",
+                    "cheapest {engine} setting with {targets}: {} dt {} s, {} substeps{}, {} arc points{}: {} s per \
+                     simulated second (errors: time {} s, Lambda_N {}, Lambda_H {})\n",
                     r.method,
                     r.dt,
                     r.substeps,
                     if r.contact_hertz > 0.0 { format!(", contacts {} Hz", r.contact_hertz) } else { String::new() },
                     r.polygon_vertices,
                     if r.ccd { ", ccd" } else { "" },
-                    r.wall_time_per_sim_s,
-                    r.impact_time_err,
-                    r.lambda_n_rel_err,
-                    r.lambda_h_rel_err
+                    precise(r.wall_time_per_sim_s),
+                    num(r.impact_time_err),
+                    num(r.lambda_n_rel_err),
+                    num(r.lambda_h_rel_err)
                 )
             }
             None => format!("no {engine} setting of this grid reaches {targets}\n"),
@@ -239,9 +240,9 @@ fn cheapest_text(rows: &[Row], time: f64, impulse: f64) -> String {
     bests.sort_by(|a, b| a.1.wall_time_per_sim_s.total_cmp(&b.1.wall_time_per_sim_s));
     if let [(first, a), (second, b), ..] = bests[..] {
         text += &format!(
-            "cheapest of all: {first} ({}), {:.1} times cheaper than {second}'s cheapest\n",
+            "cheapest of all: {first} ({}), {} times cheaper than {second}'s cheapest\n",
             a.method,
-            b.wall_time_per_sim_s / a.wall_time_per_sim_s
+            num(b.wall_time_per_sim_s / a.wall_time_per_sim_s)
         );
     }
     text

@@ -124,6 +124,7 @@ pub fn choose(scene: &Scene, t: f64, s: &BodyState, closed: &[Closed]) -> Result
     let m_inv = scene.body.inverse_mass_matrix();
     match complementarity::solve(&m_inv, &rows, scale(scene)) {
         Answer::Unique(sol) => Ok(sol.states),
+        // Fixed digits, not `present::number`: this layer is below `present` (lib.rs's table); a time to the ns.
         Answer::Inconsistent => Err(format!(
             "Painleve inconsistency at t = {t:.9} s: no combination of contact states (open, stick, slip) is \
              admissible for {} closed contact(s) with mu = {} (the friction force would have to push the body into \

@@ -226,6 +226,7 @@ impl<'a, const DIM: usize, const NC: usize> Phase<'a, DIM, NC> {
         work0: &[f64],
     ) -> Result<Self, String> {
         if closed.len() > NC {
+            // Fixed digits, not `present::number`: this layer is below `present` (lib.rs's table); a time to the ns.
             return Err(format!(
                 "{} contacts closed at once at t = {t0:.9} s: persistent contact takes at most {NC}",
                 closed.len()
@@ -661,6 +662,7 @@ impl<'a, const DIM: usize, const NC: usize> Phase<'a, DIM, NC> {
             let attempt = ode::try_step(&f, t, &y, &here.deriv, hh, &tol);
             h = attempt.next_h;
             if !attempt.next_h.is_finite() || hh < 1e-15 {
+                // Fixed digits, not `present::number`: this layer is below `present` (lib.rs's table); a time to the ns.
                 end = PhaseEnd::Failed(format!("step size underflow at t = {t:.9} s"));
                 break;
             }

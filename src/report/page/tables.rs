@@ -6,6 +6,7 @@ use std::fmt::Write;
 
 use crate::present::html::{cell, cell_opt, esc, folded_table};
 use crate::present::notes::joined;
+use crate::present::number::fixed;
 use crate::sides::RunResult;
 use crate::trace::{ContactHistory, ImpactRecord};
 
@@ -50,26 +51,26 @@ pub fn impact_table(impacts: &[ImpactRecord]) -> String {
          <th>Lambda_HC</th><th>Lambda_NE</th><th>Lambda_HE</th><th>Lambda_N</th><th>Lambda_H</th><th>gN'_E</th>\
          <th>gH'_E</th><th>dT [J]</th><th class=\"l\">regime</th><th class=\"l\">notes</th></tr>\n";
     let rows = impacts.iter().enumerate().map(|(k, i)| {
-            format!(
-                "<tr><td>{}</td><td>{:.9}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
+        format!(
+            "<tr><td>{}</td><td>{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
                  <td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td>{}</tr>\n",
-                k + 1,
-                i.t,
-                esc(&i.obstacle),
-                cell(i.g_na),
-                cell(i.g_ha),
-                cell_opt(i.lambda_nc),
-                cell_opt(i.lambda_hc),
-                cell_opt(i.lambda_ne),
-                cell_opt(i.lambda_he),
-                cell(i.lambda_n),
-                cell(i.lambda_h),
-                cell(i.g_ne),
-                cell(i.g_he),
-                cell(i.delta_energy),
-                i.regime.name(),
-                notes_cell(&joined(&i.notes))
-            )
+            k + 1,
+            fixed(i.t, 9),
+            esc(&i.obstacle),
+            cell(i.g_na),
+            cell(i.g_ha),
+            cell_opt(i.lambda_nc),
+            cell_opt(i.lambda_hc),
+            cell_opt(i.lambda_ne),
+            cell_opt(i.lambda_he),
+            cell(i.lambda_n),
+            cell(i.lambda_h),
+            cell(i.g_ne),
+            cell(i.g_he),
+            cell(i.delta_energy),
+            i.regime.name(),
+            notes_cell(&joined(&i.notes))
+        )
     });
     bounded_table(header, impacts.len(), rows, "impacts")
 }

@@ -55,6 +55,7 @@ pub struct AccumulationRow {
 
 impl_row!(AccumulationRow, |self| {
     format!(
+        // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
         "{:<32} e = {:<4}: {:<12} at t = {:.9} s (exact {}, rel. error {}), {} impacts, {:.2e} s wall",
         self.label,
         self.restitution,
@@ -112,7 +113,7 @@ pub fn run(c: Case) -> AccumulationRow {
         run.termination.describe()
     });
     require(&mut findings, label, wall_seconds <= WALL_LIMIT, || {
-        format!("the analytic run took {wall_seconds:.3} s (> {WALL_LIMIT} s)")
+        format!("the analytic run took {} (> {WALL_LIMIT} s)", crate::present::number::seconds(wall_seconds))
     });
     AccumulationRow {
         label: label.to_string(),

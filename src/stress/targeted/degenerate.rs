@@ -54,6 +54,7 @@ pub struct DegenerateRow {
 impl_row!(DegenerateRow, |self| {
     format!(
         "{:<26} p1 = {:.0e}, w = {:.3}: {} impacts, {}, min gap {:.3e} m, {} searches in {:.2e} s; engine {} impacts, \
+             // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
              penetration {:.3e} m, polygon area error {:+.2e}",
         self.label,
         self.p1,
@@ -78,6 +79,7 @@ pub fn dome(engine: EngineId, label: &str, p1: f64, w: f64, mu: Option<f64>) -> 
     let body = scene_text::body(1.0, reach * reach / 3.0, [0.0, 1.0 + reach], 2.5, [0.5, 0.0], 2.0, shape);
     let friction = if mu.is_some() { FrictionModel::Coulomb } else { FrictionModel::None };
     let what =
+        // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
         format!("dome p1 = {p1:e}, half width {w} m, spinning, dropped on a floor, friction {}", friction.name());
     let mut file = scene_text::scene_file(label, &what, 2.0, [0.0, -9.81], body);
     file.obstacles.push(scene_text::line("floor", [0.0, 0.0], [1.0, 0.0]));

@@ -61,6 +61,7 @@ pub struct ExtremeDtRow {
 impl_row!(ExtremeDtRow, |self| {
     format!(
         "{:<22} dt = {:.0e} s ({} steps, {:.2} s): impacts ref {} / engine {} (paired {}, missing {}, extra {}), \
+             // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
              worst dLambda_N {:.3e}, worst dt {:.3e} s, penetration {:.3e} m, drift engine {:+.3e} / ref {:+.3e}",
         self.label,
         self.dt,
@@ -95,8 +96,10 @@ fn paper_file() -> SceneFile {
 /// One scene file at one engine step.
 pub fn extreme_dt_case(engine: EngineId, base: &SceneFile, tag: &str, dt: f64) -> ExtremeDtRow {
     let mut file = base.clone();
+    // A scene and file name: a power of ten as `{:.0e}` writes it (`1e-3`).
     file.name = format!("extreme-dt-{engine}-{tag}-{dt:.0e}");
     file.engine.dt = dt;
+    // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
     let (toml, scene) = build(&file, &format!("{tag} with engine dt = {dt:e} s"));
     let reference = sides::reference(&scene, None);
     let side = sides::engine(&scene, engine, &reference, &EngineOptions::default());

@@ -63,6 +63,7 @@ pub struct FastRow {
 impl_row!(FastRow, |self| {
     format!(
         "{:<8} {:<4} {:>7.0e} m/s ccd {:<5}: analytic {} impact(s) (dt {}), engine {} impact(s), missing {}, \
+             // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
              penetration {:.3e} m, tunnelled {}, final vy {:+.3e} m/s",
         self.engine,
         self.shape,
@@ -89,8 +90,10 @@ pub fn fast_case(engine: EngineId, disk: bool, speed: f64, ccd: bool) -> FastRow
     // Height of the centre of mass above the lowest point at this angle.
     let down = nalgebra::Rotation2::new(-angle) * Vector2::new(0.0, -1.0);
     let below = shape.support(down).1.coords.dot(&down);
+    // A scene and file name: a power of ten as `{:.0e}` writes it (`1e-3`).
     let label = format!("fast-{engine}-{name}-{speed:.0e}-ccd-{}", if ccd { "on" } else { "off" });
     let body = scene_text::body(1.0, inertia, [0.0, below + speed * T_CONTACT], angle, [0.0, -speed], 0.0, shape_file);
+    // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
     let what = format!("{name} at {speed:e} m/s onto a floor, CCD {}", if ccd { "on" } else { "off" });
     let mut file = scene_text::scene_file(&label, &what, 3.0 * T_CONTACT, [0.0, 0.0], body);
     file.obstacles.push(scene_text::line("floor", [0.0, 0.0], [1.0, 0.0]));

@@ -49,6 +49,7 @@ impl_row!(FeatureRow, |self| {
     let first = self
         .first
         .as_ref()
+        // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
         .map_or("-".into(), |(t, f, a, e)| format!("t = {t:.9} s, {f}, g_na = {a:+.4e}, g_ne = {e:+.4e}"));
     format!(
         "{:<28} first: {first}; {} record(s) in 1 ms{}, omega after {}, {} impacts, {}, min gap {:.2e} m",
@@ -71,6 +72,7 @@ pub(crate) fn tag(x: f64) -> String {
     } else {
         ""
     };
+    // A scene and file name: a power of ten as `{:.0e}` writes it (`1e-3`).
     format!("{sign}{:.0e}", x.abs())
 }
 
@@ -132,6 +134,7 @@ pub fn arc_end(right: bool, offset: f64) -> FeatureRow {
     let angle = PI + sign * (edge + offset);
     let label = format!("feature-arc-{end}-end-{}", tag(offset));
     let shape = ShapeFile::Parabola { p1, p2, half_width: w };
+    // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
     let what = format!("dome on the {end} end of its arc, tilt offset {offset:e} rad");
     floor_case(&label, &what, shape, 0.05, 1.5, angle, None)
 }
@@ -140,6 +143,7 @@ pub fn arc_end(right: bool, offset: f64) -> FeatureRow {
 pub fn box_near_flat(tilt: f64) -> FeatureRow {
     let label = format!("feature-box-tilt-{}", tag(tilt));
     let shape = ShapeFile::Box { half_extents: [0.4, 0.25] };
+    // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
     floor_case(&label, &format!("box landing flat but for a tilt of {tilt:e} rad"), shape, 0.074, 1.5, tilt, None)
 }
 

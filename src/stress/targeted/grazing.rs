@@ -106,6 +106,7 @@ pub struct GrazingRow {
 
 impl_row!(GrazingRow, |self| {
     format!(
+            // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
             "{:<5} v = {:.0e} m/s: found {:<5} dt = {:>10} s, g_na = {:>11}, rel. error {:>10}, feature {}, min gap {:.3e} m",
             self.shape.name(),
             self.speed,
@@ -132,6 +133,7 @@ fn scene(shape: GrazeShape, speed: f64) -> (String, crate::scene::Scene, String)
         omega,
     };
     let s0 = ballistic(&contact, &gravity, -T_CONTACT);
+    // A scene and file name: a power of ten as `{:.0e}` writes it (`1e-3`).
     let label = format!("grazing-{}-{speed:.0e}", shape.name());
     let body = scene_text::body(
         1.0,
@@ -144,6 +146,7 @@ fn scene(shape: GrazeShape, speed: f64) -> (String, crate::scene::Scene, String)
     );
     let mut file = scene_text::scene_file(
         &label,
+        // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
         &format!("grazing impact under a ceiling at t = {T_CONTACT} s, approach speed {speed:e} m/s"),
         2.0 * T_CONTACT,
         [gravity.x, gravity.y],
@@ -151,6 +154,7 @@ fn scene(shape: GrazeShape, speed: f64) -> (String, crate::scene::Scene, String)
     );
     file.obstacles.push(scene_text::line("ceiling", [0.0, 0.0], [1.0, 0.0]));
     file.contact = scene_text::contact(ImpactLaw::Newton, FrictionModel::None, 0.5, None);
+    // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
     let (toml, scene) = build(&file, &format!("grazing, {} at {speed:e} m/s", shape.name()));
     (toml, scene, label)
 }
@@ -176,6 +180,7 @@ pub fn grazing_case(shape: GrazeShape, speed: f64) -> GrazingRow {
     };
     if speed >= REQUIRED_FROM {
         let r = row(Vec::new());
+        // A generated scene's description: the number as the scene file has it (`{:e}`, Rust's shortest round-trip).
         require(&mut findings, &label, r.found, || format!("the grazing impact at {speed:e} m/s was not found"));
         require(&mut findings, &label, r.time_error.is_none_or(|e| e.abs() <= TIME_TOL), || {
             format!("impact time off by {} s (> {TIME_TOL} s)", opt(r.time_error))

@@ -58,6 +58,7 @@ pub struct LongRunRow {
 impl_row!(LongRunRow, |self| {
     format!(
         "{:<14} analytic {} impacts ({}), drift {:+.3e} (max {:.3e}) in {:.3} s; engine {} impacts, drift {:+.3e}, \
+             // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
              penetration {:.3e} m, in {:.3} s",
         self.label,
         self.analytic_impacts,
@@ -111,6 +112,7 @@ fn long_run(engine: EngineId, case: LongRun) -> LongRunRow {
     let drift = (run.final_state.kinetic_energy - e0) / e0;
     let mut findings = check.findings;
     require(&mut findings, label, drift.abs() <= DRIFT_TOL && max_drift <= DRIFT_TOL, || {
+        // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
         format!("analytic energy drift {drift:+.3e} (max {max_drift:.3e}) > {DRIFT_TOL}")
     });
     if let Some(n) = expected_impacts {

@@ -197,5 +197,6 @@ pub(crate) fn require(findings: &mut Vec<Violation>, case: &str, ok: bool, what:
 
 /// `Some(x)` formatted, or `-`.
 pub(crate) fn opt(x: Option<f64>) -> String {
+    // Fixed digits, not `present::number`: a row of the stress report, one case per line, read down its columns.
     x.map_or("-".into(), |v| format!("{v:.3e}"))
 }
