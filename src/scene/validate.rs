@@ -119,7 +119,7 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             // from the dome (the paper's fitted reading puts it 0.09 m below the chord: a damper's body extends
             // below its contact profile).
             let (height, chord) = (p1 * half_width * half_width, p2 - p1 * half_width * half_width);
-            if !(chord.abs() <= 10.0 * height.max(*half_width)) {
+            if chord.abs() > 10.0 * height.max(*half_width) {
                 return invalid(
                     "body.shape.p2",
                     "0 < p2 (the apex above the centre of mass, the body frame's origin) and the chord within 10 \

@@ -30,18 +30,27 @@ fn floor_scene(duration: f64, body: &str, floor_y: f64, direction: [f64; 2], con
     ))
 }
 
-/// A disk of mass 2 kg, radius 0.5 m, angle 0.3 rad over the floor `y = floor_y` (line direction `direction`).
-#[allow(clippy::too_many_arguments)]
+/// The floor of a [`disk_scene`]: the line through `(0, y)` along `direction`.
+#[derive(Clone, Copy)]
+struct Floor {
+    y: f64,
+    direction: [f64; 2],
+}
+
+/// The floor `y = 0`, along x.
+const FLOOR: Floor = Floor { y: 0.0, direction: [1.0, 0.0] };
+
+/// A disk of mass 2 kg, radius 0.5 m, angle 0.3 rad over `floor`.
 fn disk_scene(
     precision: &str,
     position: [f64; 2],
     velocity: [f64; 2],
     omega: f64,
-    floor_y: f64,
-    direction: [f64; 2],
+    floor: Floor,
     contact: &str,
     duration: f64,
 ) -> Scene {
+    let Floor { y: floor_y, direction } = floor;
     let body = format!(
         "mass = 2.0\ninertia = 0.25\nposition = [{}, {}]\nangle = 0.3\nvelocity = [{}, {}]\n\
          angular_velocity = {omega}\nshape = {{ kind = \"circle\", radius = 0.5 }}",
@@ -69,7 +78,7 @@ fn paper(precision: &str) -> Scene {
 /// `phi_n = phi0 + n atan(omega h)`. The test compares the engine with these, not with the exact ballistic
 /// motion (from which it differs by `g t h / 2` = 0.6 mm at t = 1 s here, printed).
 fn free_flight(precision: &str) -> (Scene, EngineRun) {
-    let sc = disk_scene(precision, [0.5, 1.0], [3.0, 5.0], 2.0, -50.0, [1.0, 0.0], FRICTIONLESS, 1.0);
+    let sc = disk_scene(precision, [0.5, 1.0], [3.0, 5.0], 2.0, Floor { y: -50.0, ..FLOOR }, FRICTIONLESS, 1.0);
     let r = simulate(EngineId::Rapier2d, &sc, &EngineOptions { record_samples: true, ..Default::default() });
     assert_eq!(r.steps, 1000);
     assert!(r.impacts.is_empty());
@@ -161,7 +170,7 @@ fn free_flight_f32_within_the_rounding_bound() {
 #[test]
 fn dropped_disk_bounces_with_its_restitution() {
     for p in PRECISIONS {
-        let sc = disk_scene(p, [0.0, 1.5], [0.0, 0.0], 0.0, 0.0, [1.0, 0.0], FRICTIONLESS, 0.6);
+        let sc = disk_scene(p, [0.0, 1.5], [0.0, 0.0], 0.0, FLOOR, FRICTIONLESS, 0.6);
         let r = run(&sc);
         let (m, e, dt, g) = (sc.body.mass, sc.contact.restitution, sc.engine.dt, 9.81);
         let i = &r.impacts[0];
@@ -209,7 +218,7 @@ fn friction_impulse_opposes_sliding_in_both_precisions() {
     let contact = "law = \"poisson\"\nfriction = \"coulomb\"\nrestitution = 0.5\nmu = 0.1";
     for p in PRECISIONS {
         for dir in [[1.0, 0.0], [-1.0, 0.0]] {
-            let sc = disk_scene(p, [0.0, 0.6], [10.0, -5.0], 0.0, 0.0, dir, contact, 0.3);
+            let sc = disk_scene(p, [0.0, 0.6], [10.0, -5.0], 0.0, Floor { direction: dir, ..FLOOR }, contact, 0.3);
             let r = run(&sc);
             let i = &r.impacts[0];
             println!(
@@ -361,13 +370,13 @@ fn samples_do_not_change_the_result() {
 #[test]
 fn overrides_change_what_the_engine_is_given() {
     for p in PRECISIONS {
-        let sc = disk_scene(p, [0.0, 1.5], [0.0, 0.0], 0.0, 0.0, [1.0, 0.0], FRICTIONLESS, 0.6);
+        let sc = disk_scene(p, [0.0, 1.5], [0.0, 0.0], 0.0, FLOOR, FRICTIONLESS, 0.6);
         let r =
             simulate(EngineId::Rapier2d, &sc, &EngineOptions { override_restitution: Some(0.9), ..Default::default() });
         let i = &r.impacts[0];
         println!("{p}: scene e 0.5, engine given 0.9: g_ne / -g_na = {:.5}", i.g_ne / -i.g_na);
         assert!((i.g_ne / -i.g_na - 0.9).abs() < 0.01);
-        let sc = disk_scene(p, [0.0, 0.6], [10.0, -5.0], 0.0, 0.0, [1.0, 0.0], FRICTIONLESS, 0.3);
+        let sc = disk_scene(p, [0.0, 0.6], [10.0, -5.0], 0.0, FLOOR, FRICTIONLESS, 0.3);
         let r = simulate(EngineId::Rapier2d, &sc, &EngineOptions { override_mu: Some(0.2), ..Default::default() });
         let i = &r.impacts[0];
         println!("{p}: scene frictionless, engine given mu 0.2: lambda_h {:.4} N s, regime {}", i.lambda_h, i.regime);

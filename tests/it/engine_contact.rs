@@ -27,19 +27,10 @@ fn sampled(sc: &Scene) -> EngineRun {
 }
 
 /// The box resting flat on the line through the origin at angle `theta` (direction `(cos, sin)`), with
-/// velocity `v` along the line; the line moves with `motion` (a TOML inline table, or empty); `gravity`,
-/// `contact` and `engine` are TOML lines.
-#[allow(clippy::too_many_arguments)]
-fn box_scene(
-    duration: f64,
-    theta: f64,
-    v: f64,
-    motion: &str,
-    gravity: [f64; 2],
-    contact: &str,
-    engine: &str,
-    lift: f64,
-) -> Scene {
+/// velocity `v` along the line, under gravity `(0, -G)`; the line moves with `motion` (a TOML inline table, or
+/// empty); `contact` and `engine` are TOML lines.
+fn box_scene(duration: f64, theta: f64, v: f64, motion: &str, contact: &str, engine: &str, lift: f64) -> Scene {
+    let gravity = [0.0, -G];
     let (c, s) = (theta.cos(), theta.sin());
     // The centre sits at HY + lift along the line's normal (-sin, cos).
     let d = HY + lift;
@@ -106,7 +97,7 @@ fn sliding_box_stops_where_coulomb_says() {
     let t_exact = v0 / (mu * G);
     let d_exact = v0 * v0 / (2.0 * mu * G);
     for p in PRECISIONS {
-        let sc = box_scene(1.0, 0.0, v0, "", [0.0, -G], &coulomb(mu), &format!("precision = \"{p}\""), 0.0);
+        let sc = box_scene(1.0, 0.0, v0, "", &coulomb(mu), &format!("precision = \"{p}\""), 0.0);
         let r = sampled(&sc);
         let h = &r.contact;
         let t_stop = transition(h, TransitionKind::SlipToStick).expect("the box stops");
@@ -168,7 +159,7 @@ fn box_on_an_incline_sticks_or_slides() {
     let mu = 0.5;
     for (deg, slides) in [(20.0f64, false), (35.0, true)] {
         let theta = deg.to_radians();
-        let sc = box_scene(0.5, theta, 0.0, "", [0.0, -G], &coulomb(mu), "", 0.0);
+        let sc = box_scene(0.5, theta, 0.0, "", &coulomb(mu), "", 0.0);
         let r = sampled(&sc);
         let h = &r.contact;
         let tangent = [theta.cos(), theta.sin()];
@@ -225,7 +216,7 @@ fn conveyor_drags_the_box_until_it_sticks() {
     let t_exact = u / (mu * G);
     for p in PRECISIONS {
         let motion = format!("{{ velocity = [{u}, 0.0] }}");
-        let sc = box_scene(0.6, 0.0, 0.0, &motion, [0.0, -G], &coulomb(mu), &format!("precision = \"{p}\""), 0.0);
+        let sc = box_scene(0.6, 0.0, 0.0, &motion, &coulomb(mu), &format!("precision = \"{p}\""), 0.0);
         let r = sampled(&sc);
         let h = &r.contact;
         let t_stick = transition(h, TransitionKind::SlipToStick).expect("the box sticks");
@@ -263,7 +254,7 @@ fn vibrating_platform_carries_or_shakes_the_box() {
     let motion =
         format!("{{ axis = [1.0, 0.0], amplitude = {amp}, frequency = {f}, phase = {} }}", std::f64::consts::FRAC_PI_2);
     for (mu, follows) in [(0.5, true), (0.1, false)] {
-        let sc = box_scene(2.0, 0.0, 0.0, &motion, [0.0, -G], &coulomb(mu), "", 0.0);
+        let sc = box_scene(2.0, 0.0, 0.0, &motion, &coulomb(mu), "", 0.0);
         let r = sampled(&sc);
         let h = &r.contact;
         let line = &sc.obstacles[0];
@@ -317,7 +308,7 @@ fn vibrating_platform_carries_or_shakes_the_box() {
 /// is within 1e-3 of `e` (rapier's end-of-step restitution pass, measured on a fixed line as 0.7995 for 0.8).
 #[test]
 fn gaps_and_velocities_are_relative_to_the_moving_line() {
-    let sc = box_scene(0.4, 0.0, 0.0, "{ velocity = [0.0, 0.5] }", [0.0, -G], &coulomb(0.3), "", 0.0);
+    let sc = box_scene(0.4, 0.0, 0.0, "{ velocity = [0.0, 0.5] }", &coulomb(0.3), "", 0.0);
     let r = sampled(&sc);
     let line = &sc.obstacles[0];
     let (mut worst, mut deepest) = (0.0f64, 0.0f64);
@@ -388,8 +379,8 @@ fn gaps_and_velocities_are_relative_to_the_moving_line() {
 #[test]
 fn moving_line_contacts_are_as_stiff_as_fixed_ones() {
     let contact = "law = \"newton\"\nfriction = \"none\"\nrestitution = 0.0";
-    let fixed = sampled(&box_scene(0.3, 0.0, 0.0, "", [0.0, -G], contact, "", 0.05));
-    let moving = sampled(&box_scene(0.3, 0.0, 0.0, "{ velocity = [1.0, 0.0] }", [0.0, -G], contact, "", 0.05));
+    let fixed = sampled(&box_scene(0.3, 0.0, 0.0, "", contact, "", 0.05));
+    let moving = sampled(&box_scene(0.3, 0.0, 0.0, "{ velocity = [1.0, 0.0] }", contact, "", 0.05));
     let diff =
         fixed.samples.iter().zip(&moving.samples).map(|(a, b)| (a.gap(0) - b.gap(0)).abs()).fold(0.0f64, f64::max);
     println!(
