@@ -124,6 +124,7 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             if !(height >= limits::MIN_THICKNESS * half_width) {
                 return invalid(
                     "body.shape.p1",
+                    // `{:e}`: the limits are powers of ten (1e-6), the found values any size (scene errors, below `present`).
                     &format!(
                         "a dome at least {:e} of its half width high (p1 half_width >= {:e})",
                         limits::MIN_THICKNESS,
@@ -136,7 +137,7 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             // from the dome (the paper's fitted reading puts it 0.09 m below the chord: a damper's body extends
             // below its contact profile).
             let (height, chord) = (p1 * half_width * half_width, p2 - p1 * half_width * half_width);
-            if !(chord.abs() <= 10.0 * height.max(*half_width)) {
+            if chord.abs() > 10.0 * height.max(*half_width) {
                 return invalid(
                     "body.shape.p2",
                     "0 < p2 (the apex above the centre of mass, the body frame's origin) and the chord within 10 \
@@ -184,6 +185,7 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
             if !(width >= limits::MIN_THICKNESS * extent) {
                 return invalid(
                     "body.shape.points",
+                    // `{:e}`: the limit is a power of ten (1e-6), the found values any size (scene errors, below `present`).
                     &format!("a polygon at least {:e} of its extent thick", limits::MIN_THICKNESS),
                     format!("{width:e} m thick across {extent:e} m"),
                 );
@@ -280,6 +282,7 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
             return invalid(
                 "body.position",
                 &format!("the body clear of obstacle '{}' (gap >= 0)", o.name),
+                // To the micrometre, below `present`: a penetration found at t = 0 is a position to correct by that much.
                 format!("a penetration of {:.6} m", -g),
             );
         }
