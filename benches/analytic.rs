@@ -65,7 +65,9 @@ fn interleaved(s: &Scene, opts: &impact_xcheck::engine::EngineOptions, n: usize)
                 opts,
             )))
         });
-        (exact.push(a), engine.push(b), ratio.push(a / b));
+        exact.push(a);
+        engine.push(b);
+        ratio.push(a / b);
     }
     let median = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);

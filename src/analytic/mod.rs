@@ -347,7 +347,7 @@ impl<'a> EventLoop<'a> {
                         lo = mid;
                     }
                 }
-                if hit.map_or(true, |(t, _)| lo < t) {
+                if hit.is_none_or(|(t, _)| lo < t) {
                     hit = Some((lo, li));
                 }
             }

@@ -187,7 +187,9 @@ pub fn try_step<const N: usize>(
     let err = if denominator > 0.0 { h.abs() * e5 * e5 / denominator } else { 0.0 };
     // Standard controller, order 8 (DOP853's): factor 0.9 err^(-1/8), limited to [1/3, 6].
     let factor = if err == 0.0 { 6.0 } else { (0.9 * err.powf(-0.125)).clamp(1.0 / 3.0, 6.0) };
-    if !(err <= 1.0) {
+    // A NaN error is not accepted either.
+    let accepted = err <= 1.0;
+    if !accepted {
         return Attempt { step: None, end: y1, error: err, next_h: h * factor.min(1.0) };
     }
     k[12] = f(t + h, &y1);

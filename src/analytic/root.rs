@@ -10,7 +10,7 @@
 /// first point where it is not (or of adjacent floats). `f` may be called with any point strictly inside. `a`
 /// may lie on either side of `b`.
 pub fn last_positive(mut f: impl FnMut(f64) -> f64, (a, fa): (f64, f64), (b, fb): (f64, f64), tol: f64) -> f64 {
-    debug_assert!(fa > 0.0 && !(fb > 0.0), "not a bracket: f({a}) = {fa}, f({b}) = {fb}");
+    debug_assert!(fa > 0.0 && (fb.is_nan() || fb <= 0.0), "not a bracket: f({a}) = {fa}, f({b}) = {fb}");
     let (mut a, mut b, mut fa, mut fb) = (a, b, fa, fb);
     let (mut c, mut fc) = (b, fb);
     let (mut d, mut e) = (b - a, b - a);

@@ -91,7 +91,9 @@ impl Comparison {
     /// scene's end (to 1e-12 of the duration: the event loop's own end time).
     pub fn uncovered(&self) -> f64 {
         let duration = self.completion.duration;
-        if !(duration > 0.0) {
+        // A NaN duration covers nothing either.
+        let positive = duration > 0.0;
+        if !positive {
             return 0.0;
         }
         let share = ((duration - self.horizon) / duration).clamp(0.0, 1.0);

@@ -95,7 +95,9 @@ impl Agreement {
                     b.bound
                 )));
             }
-            if !(b.bound >= 0.0) {
+            // NaN is refused too.
+            let non_negative = b.bound >= 0.0;
+            if !non_negative {
                 return Err(err(format!("`{at}.bound` = {}: expected a number >= 0 (or inf)", b.bound)));
             }
             if b.reason.trim().is_empty() {

@@ -96,7 +96,7 @@ impl Line {
     pub fn new(name: &str, point: Point2<f64>, direction: Vector2<f64>, free_side: Point2<f64>) -> Option<Line> {
         // Scaled first, so that a direction like [1e300, 0] is not squared into infinity.
         let largest = direction.amax();
-        if !(largest > 0.0) || !largest.is_finite() {
+        if !largest.is_finite() || largest <= 0.0 {
             return None;
         }
         let tangent = (direction / largest).normalize();

@@ -187,7 +187,7 @@ impl Shape {
             if let Some(p) = self.feature_point(f, u) {
                 let h = u.dot(&p.coords);
                 // Prefer the smooth feature on exact ties: an arc point that coincides with an end point.
-                if best.map_or(true, |(_, _, hb)| h > hb) {
+                if best.is_none_or(|(_, _, hb)| h > hb) {
                     best = Some((f, p, h));
                 }
             }

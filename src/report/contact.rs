@@ -95,7 +95,9 @@ pub fn contact_figures(r: &RunResult) -> Vec<Figure> {
     if histories(r).iter().all(|(_, h)| h.samples.is_empty()) {
         return Vec::new();
     }
-    let specs: [(&str, &str, &str, &dyn Fn(&ContactSample) -> f64, &str); 4] = [
+    // (file stem, title, y label, the quantity, its unit)
+    type Spec<'a> = (&'a str, &'a str, &'a str, &'a dyn Fn(&ContactSample) -> f64, &'a str);
+    let specs: [Spec; 4] = [
         (
             "contact-normal-force",
             "Normal contact force in persistent contact",

@@ -134,7 +134,9 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
                 return invalid("body.shape.half_width", "a positive half width", half_width.to_string());
             }
             let height = p1 * half_width * half_width;
-            if !(height >= limits::MIN_THICKNESS * half_width) {
+            // NaN is not thick enough either.
+            let thick_enough = height >= limits::MIN_THICKNESS * half_width;
+            if !thick_enough {
                 return invalid(
                     "body.shape.p1",
                     &format!(
@@ -202,7 +204,8 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
                 })
                 .fold(f64::INFINITY, f64::min);
             let extent = v.iter().flat_map(|p| v.iter().map(move |q| (p - q).norm())).fold(0.0, f64::max);
-            if !(width >= limits::MIN_THICKNESS * extent) {
+            let thick_enough = width >= limits::MIN_THICKNESS * extent;
+            if !thick_enough {
                 return invalid(
                     "body.shape.points",
                     &format!("a polygon at least {:e} of its extent thick", limits::MIN_THICKNESS),
@@ -310,7 +313,7 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
         };
         // The free side is decided where the line is at t = 0; `point` is the displacement-zero position.
         let line = Line { point: Point2::new(o.point[0], o.point[1]), ..line }.with_motion(motion);
-        let g = proximity::gap(&body.shape, &initial, &line.at(0.0));
+        let g = proximity::gap(&body.shape, initial, &line.at(0.0));
         if g < -1e-12 {
             return invalid(
                 "body.position",

@@ -12,8 +12,11 @@ fn lg(x: f64) -> f64 {
     x.max(FLOOR).log10()
 }
 
-/// `(name, label, accessor)` of the errors drawn.
-pub fn metrics() -> Vec<(&'static str, &'static str, fn(&Row) -> f64)> {
+/// One error drawn: `(name, label, accessor)`.
+pub type DrawnError = (&'static str, &'static str, fn(&Row) -> f64);
+
+/// The errors drawn.
+pub fn metrics() -> Vec<DrawnError> {
     vec![
         ("impact_time", "impact time error [s]", |r| r.impact_time_err),
         ("lambda_n", "relative normal impulse error", |r| r.lambda_n_rel_err),

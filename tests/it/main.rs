@@ -45,6 +45,8 @@ mod scene_errors;
 mod schema;
 /// Measured solver behaviour the findings rest on.
 mod solver_probes;
+/// Rules the source keeps: no function over 150 lines.
+mod source_rules;
 /// `xcheck stress` and the scenes of the bugs it found.
 mod stress;
 /// `xcheck sweep` and `merge`.

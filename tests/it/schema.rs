@@ -32,7 +32,7 @@ fn taplo_check(files: &[PathBuf], schema: Option<&Path>) -> (i32, Vec<usize>, St
     let lines = text
         .lines()
         .filter_map(|l| l.trim_start().strip_prefix("┌─ "))
-        .filter_map(|l| l.rsplitn(3, ':').nth(1).and_then(|n| n.parse().ok()))
+        .filter_map(|l| l.rsplit(':').nth(1).and_then(|n| n.parse().ok()))
         .collect();
     (out.status.code().unwrap_or(-1), lines, text)
 }

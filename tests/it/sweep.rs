@@ -139,7 +139,8 @@ fn merging_tables_of_different_grids_is_refused() {
     // (which took 20 GB), a table saved again with a byte-order mark.
     // Each edit is of the first shard's rows: every check named comes before the one for a point given twice.
     let shard = read_csv(&a.path().join("sweep.shard-1-of-2.csv")).unwrap();
-    let edits: [(&str, &dyn Fn(&mut Row), &str); 4] = [
+    type Edit<'a> = (&'a str, &'a dyn Fn(&mut Row), &'a str);
+    let edits: [Edit; 4] = [
         ("index outside", &|r| r.index += 1000, "an index below the grid's size"),
         ("another grid", &|r| r.grid_sha256 = "0123456789abcdef".into(), "shards of different sweeps"),
         ("first impacts", &|r| r.first_impacts = Some(1), "--first-impacts"),
@@ -152,7 +153,7 @@ fn merging_tables_of_different_grids_is_refused() {
     };
     for (what, edit, says) in edits {
         let mut rows = shard.clone();
-        rows.iter_mut().for_each(|r| edit(r));
+        rows.iter_mut().for_each(edit);
         std::fs::write(&other, impact_xcheck::sweep::to_csv(&rows).unwrap()).unwrap();
         let out = merge_with_first();
         let err = String::from_utf8_lossy(&out.stderr);

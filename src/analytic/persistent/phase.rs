@@ -461,7 +461,11 @@ impl<'a, const DIM: usize, const NC: usize> Phase<'a, DIM, NC> {
     /// the deepest feature below a line.
     fn failure(&self, e: &Eval<DIM>) -> Option<Failure> {
         (0..self.floors_len.min(e.events_len))
-            .find(|&j| !(self.event_margin(e, j) >= 0.0))
+            .find(|&j| {
+                // A NaN margin fails too.
+                let holds = self.event_margin(e, j) >= 0.0;
+                !holds
+            })
             .map(Failure::Event)
             .or(e.clearance.dip.map(Failure::Dip))
     }
