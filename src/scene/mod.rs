@@ -7,6 +7,7 @@ mod errors;
 pub(crate) mod file;
 pub mod limits;
 pub mod schema;
+mod serde_message;
 mod structure;
 pub mod template;
 mod validate;
@@ -25,6 +26,7 @@ use crate::model::{ContactLaw, FlightMethod};
 use errors::Place;
 pub use errors::{Omitted, SceneError, SceneErrors, MAX_SHOWN_PER_KIND};
 pub use file::{Box2dFile, EngineFile, Precision, SceneFile, ShapeFile};
+use serde_message::Said;
 pub use structure::nearest;
 
 /// Settings of the analytic side, validated.
@@ -129,26 +131,22 @@ impl Scene {
         let raw: SceneFile = serde_path_to_error::deserialize(de).map_err(|e| {
             let path_str = e.path().to_string();
             let inner = e.inner();
-            let msg = inner.message().to_string();
+            let msg = inner.message();
             let field = if path_str == "." { String::new() } else { path_str };
-            // serde reports a missing field at its parent; name the field itself.
-            let required = || ("this required field".to_string(), "nothing".to_string());
-            let (field, (expected, found)) = match msg.strip_prefix("missing field `").and_then(|m| m.strip_suffix('`'))
-            {
-                Some(name) if field.is_empty() => (name.to_string(), required()),
-                Some(name) => (format!("{field}.{name}"), required()),
-                None => {
-                    // serde's messages read "<what was found>, expected <what was expected>".
-                    let split = match msg.split_once(", expected ") {
-                        Some((found, expected)) => (expected.to_string(), found.to_string()),
-                        None if msg.contains("overflowed") => (
-                            "an f64 number (magnitude at most 1.8e308)".to_string(),
-                            inner.span().and_then(|s| text.get(s)).unwrap_or(&msg).trim().to_string(),
-                        ),
-                        None => (msg.clone(), String::new()),
-                    };
-                    (if field.is_empty() { "(top level)".into() } else { field }, split)
+            let at_top = |field: String| if field.is_empty() { "(top level)".into() } else { field };
+            let (field, expected, found) = match serde_message::said(msg) {
+                // serde reports a missing field at its parent; name the field itself.
+                Said::Missing(name) if field.is_empty() => {
+                    (name.to_string(), "this required field".into(), "nothing".into())
                 }
+                Said::Missing(name) => (format!("{field}.{name}"), "this required field".into(), "nothing".into()),
+                Said::Mismatch { found, expected } => (at_top(field), expected.to_string(), found.to_string()),
+                Said::Overflow => (
+                    at_top(field),
+                    "an f64 number (magnitude at most 1.8e308)".to_string(),
+                    inner.span().and_then(|s| text.get(s)).unwrap_or(msg).trim().to_string(),
+                ),
+                Said::Other(msg) => (at_top(field), msg.to_string(), String::new()),
             };
             err(field, expected, found, inner.span())
         })?;
