@@ -276,9 +276,9 @@ fn has_persistent_contact(r: &RunResult) -> bool {
         || r.engines.iter().any(|e| !e.run.contact.phases.is_empty())
 }
 
-/// One of the paper's example scenes (their figures are the paper's figure 3).
+/// One of the paper's example scenes (their figures are the paper's figure 3): the scene says so (`paper`).
 fn paper_scene(r: &RunResult) -> bool {
-    r.scene.name.starts_with("paper-")
+    r.scene.paper.is_some()
 }
 
 /// What the energy curves do in this scene: only a body in free flight between impacts on fixed lines keeps its
@@ -495,4 +495,33 @@ fn paper_figures(r: &RunResult, p: &PaperTable) -> Vec<Figure> {
         }
     }
     figs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+
+    /// The scene's disk dropped on a floor, named `name`, with `paper` as its paper field if given.
+    fn run(name: &str, paper: Option<&str>) -> RunResult {
+        let text = crate::scene::testing::disk_on_floor(0.5, 1.0, 0.125, 1.0, 0.5).source_text;
+        let text = text.replacen("name = \"t\"", &format!("name = \"{name}\""), 1);
+        let text = paper.map_or(text.clone(), |p| format!("paper = \"{p}\"\n{text}"));
+        let scene = Scene::parse(&text, "t.toml".as_ref()).unwrap();
+        crate::run_scene(&scene, &crate::RunOptions::default())
+    }
+
+    /// Regression (issue 30): a scene was taken for one of the paper's by the `paper-` prefix of its name; now by
+    /// its `paper` field, whatever its name.
+    #[test]
+    fn the_paper_s_scenes_are_known_by_their_field_not_their_name() {
+        for (name, paper, cites) in
+            [("paper-mine", None, false), ("drop", Some("Table 2"), true), ("paper-x", Some("Table 3"), true)]
+        {
+            let r = run(name, paper);
+            let caption = energy_caption(&r);
+            println!("{name} {paper:?}: {caption}");
+            assert_eq!(caption.contains("the paper's figure 3d"), cites, "{name} {paper:?}");
+        }
+    }
 }

@@ -73,6 +73,11 @@ pub struct SceneFile {
     /// Free text shown in reports.
     #[serde(default)]
     pub description: String,
+    /// The table of the paper (*Simulation of impact between rigid elements*, section 4) this scene is an example
+    /// of, e.g. `Table 2`: its gap and energy figures are then captioned as the paper's figure 3. Absent for every
+    /// other scene.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paper: Option<String>,
     /// Simulated time (s).
     pub duration: f64,
     /// Gravity vector (m/s^2).

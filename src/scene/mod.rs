@@ -55,6 +55,8 @@ pub struct Scene {
     pub name: String,
     /// Free text shown in reports.
     pub description: String,
+    /// The paper's table this scene is an example of (`paper`), if it is one.
+    pub paper: Option<String>,
     /// Where it was loaded from (empty for scenes built in code).
     pub source: PathBuf,
     /// The file's text, for hashing and attachment.

@@ -61,6 +61,7 @@ pub(super) fn validate(raw: SceneFile, text: &str, place: &Place<'_>) -> Result<
     Ok(Scene {
         name: raw.name.clone(),
         description: description(&raw),
+        paper: raw.paper.clone(),
         source: place.path().to_path_buf(),
         source_text: text.to_string(),
         duration: raw.duration,

@@ -14,6 +14,7 @@ pub fn scene_file(name: &str, description: &str, duration: f64, gravity: [f64; 2
     SceneFile {
         name: name.to_string(),
         description: description.to_string(),
+        paper: None,
         duration,
         gravity: Pair(gravity),
         body,
