@@ -1,5 +1,6 @@
 //! Presenting: everything a person reads, made from what the stages computed (runs, comparisons, verdicts)
-//! and never computing it again. One number formatter ([`number`]), one set of words for verdicts
+//! and never computing it again; the trace's notes and terminations are worded here ([`notes`],
+//! [`termination`]). One number formatter ([`number`]), one set of words for verdicts
 //! ([`words`]), one page helper ([`html`]), one palette ([`side_rgb`]); the terminal lines, JUnit XML, Markdown
 //! and `diff` outputs are built from them.
 
@@ -12,6 +13,7 @@ pub mod number;
 mod palette;
 pub mod tables;
 pub mod terminal;
+pub mod termination;
 pub mod text;
 pub mod words;
 

@@ -143,7 +143,7 @@ fn reference_end(t: &Termination) -> String {
         Termination::Accumulation { obstacle, .. } => {
             format!("its impacts accumulate on '{obstacle}' and it does not follow persistent contact")
         }
-        other => other.describe(),
+        other => other.to_string(),
     }
 }
 

@@ -344,7 +344,7 @@ fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, logg
             "{name} ({}, {} friction): {}, {} impacts",
             run.law.law.name(),
             run.law.friction.name(),
-            run.termination.describe(),
+            run.termination.to_string(),
             run.impacts.len()
         ),
     )];
@@ -850,7 +850,7 @@ fn run_metadata(log: &Log) -> BTreeMap<String, String> {
     }
     let flight = serde_json::to_value(sc.analytic.flight).ok();
     put("analytic.flight", flight.as_ref().and_then(|v| v.as_str()).unwrap_or_default().to_string());
-    put("analytic.termination", r.analytic.termination.describe());
+    put("analytic.termination", r.analytic.termination.to_string());
     if let Ok(serde_json::Value::Object(engine)) = serde_json::to_value(&sc.engine) {
         for (k, v) in engine {
             let text = match &v {

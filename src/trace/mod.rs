@@ -274,31 +274,6 @@ impl Termination {
     pub fn is_physical_end(&self) -> bool {
         matches!(self, Termination::Duration { .. } | Termination::Accumulation { .. } | Termination::Painleve { .. })
     }
-
-    /// One-line description.
-    pub fn describe(&self) -> String {
-        match self {
-            Termination::Duration { t } => format!("duration reached at t = {t:.6} s"),
-            Termination::Accumulation { t, obstacle, detail, .. } => {
-                format!("impacts accumulate on '{obstacle}' at t = {t:.9} s ({detail})")
-            }
-            Termination::ImpactLimit { t, limit } => {
-                format!("impact limit {limit} reached at t = {t:.6} s")
-            }
-            Termination::SearchFailed { t, detail } => {
-                format!("event search failed at t = {t:.6} s: {detail}")
-            }
-            Termination::Inadmissible { t, detail } => format!("stopped at t = {t:.6} s: {detail}"),
-            Termination::Painleve { t, detail } => format!("stopped at t = {t:.9} s: {detail}"),
-            Termination::BudgetExhausted { t, budget, limit } => {
-                let what = match budget {
-                    Budget::ContactEvaluations => "contact-force evaluations",
-                    Budget::Events => "events (flight searches and contact phases)",
-                };
-                format!("budget exhausted at t = {t:.6} s: {limit} {what} spent")
-            }
-        }
-    }
 }
 
 /// The body's state where a run ended, with its energies.

@@ -123,7 +123,7 @@ fn impacts_section(r: &RunResult) -> String {
         "<h2>Impacts: exact model, {} law with {} friction</h2>\n<p>{}</p>\n{}",
         r.analytic.law.law.name(),
         r.analytic.law.friction.name(),
-        esc(&r.analytic.termination.describe()),
+        esc(&r.analytic.termination.to_string()),
         impact_table(&r.analytic.impacts)
     );
     if r.reference.law != r.analytic.law && !r.engines.is_empty() {

@@ -88,7 +88,7 @@ pub fn dome(engine: EngineId, label: &str, p1: f64, w: f64, mu: Option<f64>) -> 
     let analytic_seconds = start.elapsed().as_secs_f64();
     let mut findings = check.findings;
     require(&mut findings, label, !matches!(run.termination, Termination::SearchFailed { .. }), || {
-        run.termination.describe()
+        run.termination.to_string()
     });
     let e = engine::simulate(engine, &scene, &EngineOptions::default());
     findings.extend(check_engine(engine, &e));

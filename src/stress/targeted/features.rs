@@ -94,7 +94,7 @@ fn floor_case(
     let mut findings = check.findings;
     require(&mut findings, label, !run.impacts.is_empty(), || "no impact".into());
     require(&mut findings, label, !matches!(run.termination, Termination::SearchFailed { .. }), || {
-        run.termination.describe()
+        run.termination.to_string()
     });
     let first = run.impacts.first();
     let t1 = first.map(|r| r.t);

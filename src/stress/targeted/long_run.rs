@@ -109,7 +109,7 @@ fn long_run(
             format!("{} impacts, expected {n}", run.impacts.len())
         });
         require(&mut findings, label, matches!(run.termination, Termination::Duration { .. }), || {
-            run.termination.describe()
+            run.termination.to_string()
         });
     }
     let e = engine::simulate(engine, &scene, &EngineOptions::default());
