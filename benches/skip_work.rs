@@ -63,7 +63,7 @@ fn bench(c: &mut Criterion) {
     for (name, s) in [("none", &none), ("coulomb mu=0", &mu0), ("coulomb mu=0.5", &mu)] {
         let r = simulate(s);
         let regimes: std::collections::BTreeSet<&str> = r.impacts.iter().map(|i| i.regime.name()).collect();
-        println!("friction {name}: {} impacts, regimes {regimes:?}, {}", r.impacts.len(), r.termination.describe());
+        println!("friction {name}: {} impacts, regimes {regimes:?}, {}", r.impacts.len(), r.termination);
     }
     let mut g = c.benchmark_group("friction");
     g.bench_function("analytic none", |b| b.iter(|| simulate(black_box(&none))));
@@ -136,12 +136,7 @@ fn bench(c: &mut Criterion) {
     let far = with_far_lines();
     for (name, s) in [("1 line", &none), ("21 lines", &far)] {
         let r = simulate(s);
-        println!(
-            "reach {name}: {} impacts, {} searches, {}",
-            r.impacts.len(),
-            r.stats.searches,
-            r.termination.describe()
-        );
+        println!("reach {name}: {} impacts, {} searches, {}", r.impacts.len(), r.stats.searches, r.termination);
     }
     let mut g = c.benchmark_group("lines in reach");
     g.bench_function("analytic 1 line", |b| b.iter(|| simulate(black_box(&none))));

@@ -27,7 +27,7 @@ pub fn scene_line(r: &RunResult, verdicts: Option<&[Verdict]>, name_width: usize
     for run in std::iter::once(&r.analytic).chain((r.reference.law != r.analytic.law).then_some(&r.reference)) {
         let early = run.termination.time() < r.scene.duration * (1.0 - 1e-12);
         if early || !run.termination.is_physical_end() {
-            let _ = write!(s, "; exact {} / {}: {}", run.law.law, run.law.friction, run.termination.to_string());
+            let _ = write!(s, "; exact {} / {}: {}", run.law.law, run.law.friction, run.termination);
         }
     }
     for e in &r.engines {

@@ -344,7 +344,7 @@ fn analytic_side<'a>(kind: RunSide, run: &'a AnalyticRun, scene: &'a Scene, logg
             "{name} ({}, {} friction): {}, {} impacts",
             run.law.law.name(),
             run.law.friction.name(),
-            run.termination.to_string(),
+            run.termination,
             run.impacts.len()
         ),
     )];

@@ -158,7 +158,7 @@ fn uncovered(r: &RunResult) -> Vec<Observation> {
                 r.reference.law.friction.name(),
                 sig(end.time()),
                 sig(duration),
-                end.to_string()
+                end
             ),
         )));
     }
@@ -590,7 +590,7 @@ fn context(r: &RunResult) -> Vec<Observation> {
         .laws
         .iter()
         .filter(|a| !a.termination.is_physical_end())
-        .map(|a| format!("{}/{} ({})", a.law.law.name(), a.law.friction.name(), a.termination.to_string()))
+        .map(|a| format!("{}/{} ({})", a.law.law.name(), a.law.friction.name(), a.termination))
         .collect();
     if !short.is_empty() {
         out.push(finding(

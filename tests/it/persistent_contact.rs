@@ -330,7 +330,7 @@ fn a_run_that_spends_its_budget_ends_as_budget_exhausted() {
     for (what, run) in [("coulomb", &own), ("adherence", &adherence)] {
         println!(
             "{what}: {} ({} impacts, {} contact steps, {} evaluations)",
-            run.termination.to_string(),
+            run.termination,
             run.impacts.len(),
             run.stats.contact_steps,
             run.stats.contact_evaluations

@@ -103,7 +103,7 @@ pub fn run(c: Case) -> AccumulationRow {
     let mut findings = check.findings;
     let accumulates = matches!(run.termination, Termination::Accumulation { .. });
     if c.exact.is_some() {
-        require(&mut findings, label, accumulates, || format!("ended as {}", run.termination.to_string()));
+        require(&mut findings, label, accumulates, || format!("ended as {}", run.termination));
         require(&mut findings, label, rel_error.is_some_and(|e| e.abs() <= TIME_REL_TOL), || {
             format!("accumulation time {t_end} s vs exact {} s: rel. error {}", opt(c.exact), opt(rel_error))
         });
