@@ -147,7 +147,7 @@ fn uncovered(r: &RunResult) -> Vec<Observation> {
                 r.reference.law.friction.name(),
                 precise(end.time()),
                 precise(duration),
-                end.describe()
+                end
             ),
         )));
     }
@@ -573,7 +573,7 @@ fn context(r: &RunResult) -> Vec<Observation> {
         .laws
         .iter()
         .filter(|a| !a.termination.is_physical_end())
-        .map(|a| format!("{}/{} ({})", a.law.law.name(), a.law.friction.name(), a.termination.describe()))
+        .map(|a| format!("{}/{} ({})", a.law.law.name(), a.law.friction.name(), a.termination))
         .collect();
     if !short.is_empty() {
         out.push(finding(

@@ -82,6 +82,7 @@ pub(super) fn validate(raw: SceneFile, text: &str, place: &Place<'_>) -> Result<
     Ok(Scene {
         name: raw.name.clone(),
         description: description(&raw),
+        paper: raw.paper.clone(),
         source: place.path().to_path_buf(),
         source_text: text.to_string(),
         duration: raw.duration,
@@ -121,7 +122,9 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
     let shape = match &b.shape {
         file::ShapeFile::Parabola { p1, p2, half_width } => {
             let height = p1 * half_width * half_width;
-            if !(height >= limits::MIN_THICKNESS * half_width) {
+            // NaN is not thick enough either.
+            let thick_enough = height >= limits::MIN_THICKNESS * half_width;
+            if !thick_enough {
                 return invalid(
                     "body.shape.p1",
                     // `{:e}`: the limits are powers of ten (1e-6), the found values any size (scene errors, below `present`).
@@ -182,7 +185,8 @@ fn body(raw: &SceneFile) -> Result<(RigidBody, BodyState), Violation> {
                 })
                 .fold(f64::INFINITY, f64::min);
             let extent = v.iter().flat_map(|p| v.iter().map(move |q| (p - q).norm())).fold(0.0, f64::max);
-            if !(width >= limits::MIN_THICKNESS * extent) {
+            let thick_enough = width >= limits::MIN_THICKNESS * extent;
+            if !thick_enough {
                 return invalid(
                     "body.shape.points",
                     // `{:e}`: the limit is a power of ten (1e-6), the found values any size (scene errors, below `present`).
@@ -277,7 +281,7 @@ fn obstacles(raw: &SceneFile, body: &RigidBody, initial: &BodyState) -> Result<V
         };
         // The free side is decided where the line is at t = 0; `point` is the displacement-zero position.
         let line = Line { point: Point2::new(o.point[0], o.point[1]), ..line }.with_motion(motion);
-        let g = proximity::gap(&body.shape, &initial, &line.at(0.0));
+        let g = proximity::gap(&body.shape, initial, &line.at(0.0));
         if g < -1e-12 {
             return invalid(
                 "body.position",

@@ -249,15 +249,15 @@ const DAMPER_CYCLE_WORK_D578FFA: [f64; 15] = [
     -1.477809153994393e-1,
     -7.939406818724942e-2,
     -8.116294240817742e-2,
-    -8.304799723683309e-2,
-    -8.490947156610540e-2,
+    -8.30479972368331e-2,
+    -8.49094715661054e-2,
     -8.674641631674829e-2,
     -8.855787618599731e-2,
     -9.034374795007927e-2,
     -9.210301359942763e-2,
-    -9.383501154497220e-2,
+    -9.38350115449722e-2,
     -9.554027759656769e-2,
-    -9.721758023128491e-2,
+    -9.72175802312849e-2,
     -9.886649110644186e-2,
     -1.004880412395273e-1,
     -1.020808420361612e-1,
@@ -330,7 +330,7 @@ fn a_run_that_spends_its_budget_ends_as_budget_exhausted() {
     for (what, run) in [("coulomb", &own), ("adherence", &adherence)] {
         println!(
             "{what}: {} ({} impacts, {} contact steps, {} evaluations)",
-            run.termination.describe(),
+            run.termination,
             run.impacts.len(),
             run.stats.contact_steps,
             run.stats.contact_evaluations
