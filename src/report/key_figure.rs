@@ -7,7 +7,7 @@ use crate::model::EngineId;
 
 use super::figure::Figure;
 
-/// The figures that show `metric` of `engine`, best first (names as [`super::figures`] and [`super::contact`]
+/// The figures that show `metric` of `engine`, best first (names as `report::figures` and `report::contact`
 /// give them); none for a metric no figure shows (an engine that did not run).
 pub fn showing(metric: Metric, engine: EngineId) -> Vec<String> {
     let own = |stem: &str| format!("{stem}-{engine}");
